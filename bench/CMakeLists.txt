@@ -1,0 +1,11 @@
+# Benchmarks print numbers; they are never run as tests. Built as bench_<name> in the build folder.
+file(GLOB GA_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+foreach(source ${GA_BENCH_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(bench_${name} ${source})
+  ga_target_defaults(bench_${name})
+  target_compile_definitions(bench_${name} PRIVATE _POSIX_C_SOURCE=200809L)
+  target_include_directories(bench_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(bench_${name} PRIVATE gltfanim)
+  set_target_properties(bench_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endforeach()

@@ -1,0 +1,7 @@
+file(GLOB GA_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+foreach(source ${GA_EXAMPLE_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(example_${name} ${source})
+  ga_target_defaults(example_${name})
+  target_link_libraries(example_${name} PRIVATE gltfanim)
+endforeach()

@@ -1,0 +1,530 @@
+/*
+ * gltfanim: a glTF 2.0 animation runtime.
+ *
+ * Data flow:  file/memory --ga_load_*--> ga_document (immutable, parsed, validated)
+ *             ga_document --ga_rig_create / ga_clip_create--> runtime rig + clips (immutable)
+ *             ga_clip --ga_sample--> ga_pose (caller-owned local TRS + weights)
+ *             ga_pose --ga_pose_world--> world matrices --ga_skin_joint_matrices--> joint matrices
+ *
+ * Conventions: every function returning ga_result returns GA_SUCCESS (0) on success. Pointers marked
+ * "may be NULL" accept NULL; all others must not be NULL. Nothing here prints, exits or keeps global
+ * state; all const objects may be shared between threads. Matrices are column-major float[16] as in
+ * glTF; quaternions are (x, y, z, w).
+ *
+ * The header compiles as C99 and C++.
+ */
+#ifndef GLTFANIM_H
+#define GLTFANIM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define GA_VERSION_MAJOR 0
+#define GA_VERSION_MINOR 1
+#define GA_VERSION_PATCH 0
+#define GA_VERSION_STRING "0.1.0"
+
+#if defined(_WIN32) && defined(GA_SHARED_LIBRARY)
+#  ifdef GA_BUILDING_LIBRARY
+#    define GA_API __declspec(dllexport)
+#  else
+#    define GA_API __declspec(dllimport)
+#  endif
+#elif defined(__GNUC__) && defined(GA_BUILDING_LIBRARY)
+#  define GA_API __attribute__((visibility("default")))
+#else
+#  define GA_API
+#endif
+
+/* "MAJOR.MINOR.PATCH" of the linked library (may differ from GA_VERSION_STRING of the header). */
+GA_API const char* ga_version(void);
+
+/* ------------------------------------------------------------------------------------------------
+ * Results and diagnostics
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef enum ga_result {
+    GA_SUCCESS = 0,
+    GA_ERROR_INVALID_ARGUMENT,   /* a NULL or out-of-range argument from the caller */
+    GA_ERROR_OUT_OF_MEMORY,      /* the allocator returned NULL */
+    GA_ERROR_IO,                 /* a file could not be opened or read */
+    GA_ERROR_INVALID_JSON,       /* not strict RFC 8259 JSON */
+    GA_ERROR_INVALID_GLB,        /* broken GLB container */
+    GA_ERROR_INVALID_GLTF,       /* schema, reference or semantic error (see diagnostics) */
+    GA_ERROR_INVALID_DATA,       /* binary data violates the spec (bounds, NaN, key order, ...) */
+    GA_ERROR_UNSUPPORTED,        /* an extensionsRequired entry gltfanim does not implement */
+    GA_ERROR_LIMIT_EXCEEDED,     /* a ga_limits value was exceeded */
+    GA_ERROR_PATH_POLICY,        /* a URI escapes the asset folder or is absolute / non-data scheme */
+    GA_ERROR_BUFFER_TOO_SMALL,   /* a caller-provided output buffer is too small */
+    GA_RESULT_COUNT
+} ga_result;
+
+/* Static English name of a result, e.g. "GA_ERROR_INVALID_JSON: invalid JSON". Never NULL. */
+GA_API const char* ga_result_string(ga_result result);
+
+typedef enum ga_severity {
+    GA_SEVERITY_ERROR = 0,   /* same numbering as the Khronos validator report */
+    GA_SEVERITY_WARNING = 1,
+    GA_SEVERITY_INFO = 2,
+    GA_SEVERITY_HINT = 3
+} ga_severity;
+
+/* One issue. All strings are valid only during the callback (copy them to keep them). */
+typedef struct ga_diagnostic {
+    const char* code;      /* Khronos validator code where one exists ("ACCESSOR_TOO_LONG"), else ours */
+    ga_severity severity;
+    const char* pointer;   /* RFC 6901 JSON pointer ("" = the root), or NULL when offset is used */
+    int64_t offset;        /* byte offset in the GLB / file for container issues, else -1 */
+    const char* message;   /* one line, no trailing newline */
+} ga_diagnostic;
+
+typedef void (*ga_diagnostic_fn)(void* user, const ga_diagnostic* diagnostic);
+
+/* ------------------------------------------------------------------------------------------------
+ * Options: a zero-initialised struct means all defaults.
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef struct ga_allocator {
+    void* (*alloc)(void* user, size_t size);  /* default: malloc; must return 16-byte aligned memory */
+    void (*free)(void* user, void* ptr);      /* default: free; set both or neither */
+    void* user;                               /* passed to alloc/free (default: NULL) */
+} ga_allocator;
+
+/* Reads a whole external file. `uri_path` is the percent-decoded relative URI, `base_dir` the asset's
+ * folder ("" for memory loads without base). On success sets *data and *size (memory from `alloc`)
+ * and returns GA_SUCCESS. The default reader opens base_dir/uri_path with stdio and refuses paths
+ * that are absolute or escape base_dir (GA_ERROR_PATH_POLICY). A custom reader decides its own
+ * policy; the library still rejects non-data URI schemes unless allow_any_uri is set. */
+typedef ga_result (*ga_read_file_fn)(void* user, const ga_allocator* alloc, const char* base_dir,
+                                     const char* uri_path, uint64_t max_size, void** data, size_t* size);
+
+typedef struct ga_limits {
+    uint64_t max_json_bytes;       /* default: 256 MiB */
+    uint64_t max_json_depth;       /* default: 512 nesting levels */
+    uint64_t max_nodes;            /* default: 2^24 */
+    uint64_t max_elements;         /* default: 2^26 array/object entries per collection */
+    uint64_t max_buffer_bytes;     /* default: 4 GiB, total over all buffers */
+    uint64_t max_diagnostics;      /* default: 1000; further ones are dropped (counted) */
+} ga_limits;
+
+typedef struct ga_load_options {
+    ga_allocator allocator;        /* default: malloc/free */
+    ga_read_file_fn read_file;     /* default: stdio reader confined to the asset's folder */
+    void* read_file_user;          /* passed to read_file (default: NULL) */
+    ga_limits limits;              /* zero fields take their defaults */
+    ga_diagnostic_fn diagnostic;   /* called for every issue found while loading (default: none) */
+    void* diagnostic_user;         /* passed to diagnostic (default: NULL) */
+    int skip_validation;           /* 1: skip ga_validate's semantic checks (default: 0 = validate) */
+    int allow_any_uri;             /* 1: hand absolute / escaping URIs to read_file (default: 0) */
+    int skip_external_buffers;     /* 1: do not load external buffer files (default: 0) */
+} ga_load_options;
+
+/* ------------------------------------------------------------------------------------------------
+ * The document: a faithful, read-only model of what animation needs. Indices are -1 when absent.
+ * All pointers are owned by the document and stay valid until ga_document_free.
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef struct ga_string {
+    const char* data;  /* UTF-8, NUL-terminated for convenience, may contain "\u0000" as 0 bytes */
+    size_t length;     /* bytes, without the terminating NUL */
+} ga_string;
+
+typedef enum ga_component_type {
+    GA_COMPONENT_NONE = 0,
+    GA_COMPONENT_BYTE = 5120,
+    GA_COMPONENT_UNSIGNED_BYTE = 5121,
+    GA_COMPONENT_SHORT = 5122,
+    GA_COMPONENT_UNSIGNED_SHORT = 5123,
+    GA_COMPONENT_UNSIGNED_INT = 5125,
+    GA_COMPONENT_FLOAT = 5126
+} ga_component_type;
+
+typedef enum ga_accessor_type {
+    GA_TYPE_NONE = 0,
+    GA_TYPE_SCALAR = 1,
+    GA_TYPE_VEC2 = 2,
+    GA_TYPE_VEC3 = 3,
+    GA_TYPE_VEC4 = 4,
+    GA_TYPE_MAT2 = 5,
+    GA_TYPE_MAT3 = 6,
+    GA_TYPE_MAT4 = 7
+} ga_accessor_type;
+
+typedef enum ga_interpolation {
+    GA_INTERPOLATION_LINEAR = 0,
+    GA_INTERPOLATION_STEP = 1,
+    GA_INTERPOLATION_CUBICSPLINE = 2,
+    GA_INTERPOLATION_UNKNOWN = 3   /* not in the spec (reported as VALUE_NOT_IN_LIST): channels using it are ignored */
+} ga_interpolation;
+
+typedef enum ga_path {
+    GA_PATH_TRANSLATION = 0,
+    GA_PATH_ROTATION = 1,
+    GA_PATH_SCALE = 2,
+    GA_PATH_WEIGHTS = 3,
+    GA_PATH_POINTER = 4,    /* KHR_animation_pointer: see ga_animation_channel.pointer */
+    GA_PATH_UNKNOWN = 5     /* a path from an unknown extension: the channel is ignored */
+} ga_path;
+
+typedef struct ga_asset {
+    ga_string version;       /* "2.0" */
+    ga_string min_version;   /* empty when absent */
+    ga_string generator;     /* empty when absent */
+    ga_string copyright;     /* empty when absent */
+} ga_asset;
+
+typedef struct ga_buffer {
+    const uint8_t* data;     /* resolved bytes (GLB BIN, data: URI or external file); NULL if unloaded */
+    uint64_t byte_length;    /* declared byteLength; data holds at least this many bytes when non-NULL */
+    ga_string uri;           /* empty for the GLB BIN buffer */
+    ga_string name;
+} ga_buffer;
+
+typedef struct ga_buffer_view {
+    int32_t buffer;
+    uint64_t byte_offset;
+    uint64_t byte_length;
+    uint32_t byte_stride;    /* 0 = tightly packed */
+    uint32_t target;         /* 34962 / 34963 or 0 */
+    const uint8_t* data;     /* byte_length bytes: the buffer range, or the meshopt-decoded bytes */
+    int meshopt_compressed;  /* 1 when EXT/KHR_meshopt_compression was decoded into data */
+    ga_string name;
+} ga_buffer_view;
+
+typedef struct ga_accessor_sparse {
+    uint32_t count;                       /* 0 = not sparse */
+    int32_t indices_buffer_view;
+    uint64_t indices_byte_offset;
+    ga_component_type indices_component_type;
+    int32_t values_buffer_view;
+    uint64_t values_byte_offset;
+} ga_accessor_sparse;
+
+typedef struct ga_accessor {
+    int32_t buffer_view;                  /* -1: all zeros (plus sparse) */
+    uint64_t byte_offset;
+    uint32_t count;
+    ga_component_type component_type;
+    ga_accessor_type type;
+    int normalized;
+    int has_min, has_max;
+    double min[16], max[16];              /* first ga_accessor_components(type) entries used */
+    ga_accessor_sparse sparse;
+    ga_string name;
+} ga_accessor;
+
+typedef struct ga_node {
+    int32_t parent;                       /* computed from children; -1 for roots */
+    const uint32_t* children;
+    uint32_t children_count;
+    int32_t mesh, skin, camera;
+    int has_matrix;                       /* 1: `matrix` was given; translation/rotation/scale hold its decomposition */
+    float matrix[16];                     /* column-major; identity when absent */
+    int has_translation, has_rotation, has_scale;
+    float translation[3];                 /* default 0,0,0 */
+    float rotation[4];                    /* x,y,z,w as stored (not renormalized); default 0,0,0,1 */
+    float scale[3];                       /* default 1,1,1 */
+    const float* weights;                 /* node.weights, NULL when absent */
+    uint32_t weights_count;
+    ga_string name;
+    ga_string extras;                     /* raw JSON text of "extras", empty when absent */
+} ga_node;
+
+typedef struct ga_mesh {
+    uint32_t primitive_count;
+    uint32_t target_count;                /* morph targets (of the first primitive) */
+    int has_joints;                       /* some primitive has JOINTS_0 (a skinned mesh) */
+    const float* weights;                 /* mesh.weights, NULL when absent */
+    uint32_t weights_count;
+    ga_string name;
+    ga_string extras;
+} ga_mesh;
+
+typedef struct ga_skin {
+    int32_t inverse_bind_matrices;        /* accessor, -1 = identities */
+    int32_t skeleton;                     /* node, -1 when absent */
+    const uint32_t* joints;
+    uint32_t joint_count;
+    ga_string name;
+    ga_string extras;
+} ga_skin;
+
+typedef struct ga_animation_sampler {
+    int32_t input;                        /* accessor of key times */
+    int32_t output;                       /* accessor of values */
+    ga_interpolation interpolation;
+} ga_animation_sampler;
+
+typedef struct ga_animation_channel {
+    int32_t sampler;
+    int32_t node;                         /* -1 when absent (ignored, or KHR_animation_pointer) */
+    ga_path path;
+    ga_string pointer;                    /* KHR_animation_pointer JSON pointer, empty otherwise */
+} ga_animation_channel;
+
+typedef struct ga_animation {
+    const ga_animation_channel* channels;
+    uint32_t channel_count;
+    const ga_animation_sampler* samplers;
+    uint32_t sampler_count;
+    ga_string name;
+    ga_string extras;
+} ga_animation;
+
+typedef struct ga_scene {
+    const uint32_t* nodes;
+    uint32_t node_count;
+    ga_string name;
+} ga_scene;
+
+typedef struct ga_document {
+    ga_asset asset;
+    int32_t scene;                        /* default scene, -1 when absent */
+    const ga_scene* scenes;          uint32_t scene_count;
+    const ga_node* nodes;            uint32_t node_count;
+    const ga_mesh* meshes;           uint32_t mesh_count;
+    const ga_skin* skins;            uint32_t skin_count;
+    const ga_accessor* accessors;    uint32_t accessor_count;
+    const ga_buffer_view* buffer_views; uint32_t buffer_view_count;
+    const ga_buffer* buffers;        uint32_t buffer_count;
+    const ga_animation* animations;  uint32_t animation_count;
+    const ga_string* extensions_used;     uint32_t extensions_used_count;
+    const ga_string* extensions_required; uint32_t extensions_required_count;
+    const uint32_t* node_order;           /* node_count node indices, every parent before its children */
+    ga_string extras;
+    int is_glb;                           /* 1 when loaded from a GLB container */
+    uint64_t json_bytes;                  /* size of the JSON text */
+    uint64_t binary_bytes;                /* total bytes of resolved buffers */
+    uint32_t warning_count;               /* warnings reported while loading */
+    uint32_t info_count;                  /* infos + hints reported while loading */
+} ga_document;
+
+/* Load from memory (.gltf JSON or .glb, detected by the magic). `data` must stay valid and unchanged
+ * until ga_document_free: GLB BIN chunks are referenced, not copied. `base_dir` is the folder external
+ * URIs are resolved against (may be NULL: external URIs then fail with GA_ERROR_IO).
+ * `options` may be NULL (defaults). On failure *out_document is NULL and nothing leaks. */
+GA_API ga_result ga_load_memory(const ga_load_options* options, const void* data, size_t size,
+                                const char* base_dir, ga_document** out_document);
+
+/* Load a .gltf or .glb file; external URIs are resolved against its folder. `options` may be NULL. */
+GA_API ga_result ga_load_file(const ga_load_options* options, const char* path, ga_document** out_document);
+
+/* Frees everything the document owns. `document` may be NULL. */
+GA_API void ga_document_free(ga_document* document);
+
+/* Runs the semantic (validator-level) checks on a loaded document: animation samplers and channels,
+ * skins, nodes, accessor data. Reports every issue through `diagnostic` (may be NULL) and returns
+ * GA_ERROR_INVALID_GLTF / GA_ERROR_INVALID_DATA when an error was found. ga_load_* calls it unless
+ * skip_validation is set. `limits` may be NULL (defaults; only max_diagnostics is used). */
+GA_API ga_result ga_validate(const ga_document* document, const ga_limits* limits,
+                             ga_diagnostic_fn diagnostic, void* diagnostic_user);
+
+/* ------------------------------------------------------------------------------------------------
+ * Accessors
+ * ---------------------------------------------------------------------------------------------- */
+
+/* Components per element: SCALAR 1, VEC2 2, VEC3 3, VEC4 4, MAT2 4, MAT3 9, MAT4 16; 0 for NONE. */
+GA_API uint32_t ga_accessor_components(ga_accessor_type type);
+/* Bytes per component: 1, 2, 4; 0 for NONE. */
+GA_API uint32_t ga_component_size(ga_component_type type);
+/* "SCALAR", "VEC3", ... and "BYTE", "FLOAT", ...; never NULL. */
+GA_API const char* ga_accessor_type_name(ga_accessor_type type);
+GA_API const char* ga_component_type_name(ga_component_type type);
+GA_API const char* ga_path_name(ga_path path);
+GA_API const char* ga_interpolation_name(ga_interpolation interpolation);
+
+/* Decodes one component per the spec: floats as-is, normalized integers per the spec table
+ * (signed: max(c / 127, -1), max(c / 32767, -1); unsigned: c / 255, c / 65535), other integers as
+ * their numeric value. */
+GA_API float ga_decode_component(const void* component, ga_component_type type, int normalized);
+
+/* Reads element `index` of `accessor` (sparse applied) into out[0 .. components-1] as floats.
+ * `out_count` must be >= ga_accessor_components. Bounds were checked at load; returns
+ * GA_ERROR_INVALID_ARGUMENT for an index >= count. */
+GA_API ga_result ga_accessor_read_float(const ga_document* document, uint32_t accessor, uint32_t index,
+                                        float* out, size_t out_count);
+
+/* Unpacks every element as floats (count * components values, sparse applied).
+ * Pass out = NULL to get the required float count in *out_count. Otherwise *out_count is the
+ * capacity in floats on entry and the number written on return (GA_ERROR_BUFFER_TOO_SMALL if short). */
+GA_API ga_result ga_accessor_unpack_floats(const ga_document* document, uint32_t accessor,
+                                           float* out, size_t* out_count);
+
+/* Byte size of element data (with matrix column padding) for an accessor's type/component type. */
+GA_API uint32_t ga_accessor_element_size(const ga_accessor* accessor);
+
+/* ------------------------------------------------------------------------------------------------
+ * Runtime: rig (hierarchy + rest pose) and clips, both immutable and shareable between threads.
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef struct ga_rig ga_rig;
+typedef struct ga_clip ga_clip;
+
+typedef struct ga_runtime_options {
+    ga_allocator allocator;        /* default: malloc/free */
+    ga_diagnostic_fn diagnostic;   /* notes about ignored channels etc. (default: none) */
+    void* diagnostic_user;         /* (default: NULL) */
+} ga_runtime_options;
+
+/* Builds the rig of every node of the document: slots in parent-first order, rest pose (static TRS,
+ * a static matrix decomposed), morph weight layout. `options` may be NULL. */
+GA_API ga_result ga_rig_create(const ga_document* document, const ga_runtime_options* options, ga_rig** out_rig);
+GA_API void ga_rig_free(ga_rig* rig);          /* rig may be NULL */
+
+GA_API uint32_t ga_rig_node_count(const ga_rig* rig);
+/* parents[slot] = parent slot or -1; parent slot < slot always. Array of ga_rig_node_count entries. */
+GA_API const int32_t* ga_rig_parents(const ga_rig* rig);
+/* glTF node index of a slot / slot of a glTF node index (-1 if out of range). */
+GA_API uint32_t ga_rig_slot_node(const ga_rig* rig, uint32_t slot);
+GA_API int32_t ga_rig_node_slot(const ga_rig* rig, uint32_t node);
+/* Morph weights of a slot live at pose.weights[offset .. offset + count - 1]; count 0 = none. */
+GA_API uint32_t ga_rig_weights_offset(const ga_rig* rig, uint32_t slot);
+GA_API uint32_t ga_rig_weights_count(const ga_rig* rig, uint32_t slot);
+GA_API uint32_t ga_rig_total_weights(const ga_rig* rig);
+
+/* A pose: local TRS per slot (structure of arrays) plus morph weights. The caller owns the memory. */
+typedef struct ga_pose {
+    float* translations;   /* 3 * node_count */
+    float* rotations;      /* 4 * node_count, x y z w, unit length after ga_sample / ga_pose_reset */
+    float* scales;         /* 3 * node_count */
+    float* weights;        /* ga_rig_total_weights floats (may be NULL when that is 0) */
+} ga_pose;
+
+/* Bytes needed by ga_pose_init for this rig. */
+GA_API size_t ga_pose_bytes(const ga_rig* rig);
+/* Lays a pose out in caller memory (>= ga_pose_bytes, 16-byte aligned) and sets it to the rest pose. */
+GA_API ga_result ga_pose_init(const ga_rig* rig, void* memory, size_t bytes, ga_pose* out_pose);
+/* Writes the rest pose (static node values; weights: node.weights, else mesh.weights, else 0). */
+GA_API void ga_pose_reset(const ga_rig* rig, ga_pose* pose);
+
+/* Builds the runtime clip of document animation `animation` for `rig`: per-track key times and
+ * values decoded once. Channels without a node or with an unknown path are ignored (reported). */
+GA_API ga_result ga_clip_create(const ga_document* document, const ga_rig* rig, uint32_t animation,
+                                const ga_runtime_options* options, ga_clip** out_clip);
+GA_API void ga_clip_free(ga_clip* clip);       /* clip may be NULL */
+/* Largest input max over the clip's channels (0 for a clip without channels). */
+GA_API float ga_clip_duration(const ga_clip* clip);
+GA_API uint32_t ga_clip_track_count(const ga_clip* clip);
+GA_API const ga_rig* ga_clip_rig(const ga_clip* clip);
+
+/* Samples the clip at `time` (seconds, clamped to [0, duration]; NaN is treated as 0) into `pose`:
+ * every slot is written: animated tracks from the clip, everything else from the rest pose.
+ * `cursor` may be NULL (binary search), or an array of ga_clip_track_count uint32_t, zeroed before
+ * first use, kept per playing instance: sequential playback then finds keys in amortized O(1).
+ * Rotations are renormalized. No allocation, thread-safe for distinct poses/cursors. */
+GA_API void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose);
+
+/* World matrices: out[16 * slot] = world(parent) * T * R * S, one forward pass. `out` holds
+ * 16 * ga_rig_node_count floats. The quaternion is renormalized before building the matrix. */
+GA_API void ga_pose_world(const ga_rig* rig, const ga_pose* pose, float* out);
+
+/* Local matrix of one slot (T * R * S) into out[16]. */
+GA_API void ga_pose_local_matrix(const ga_pose* pose, uint32_t slot, float* out);
+
+/* Joint matrices of document skin `skin`: out[16 * j] = world(joint j) * inverseBind(j) (identity
+ * when the skin has none). When mesh_node >= 0, each is premultiplied by inverse(world(mesh_node)).
+ * `world` is ga_pose_world output. `out` holds 16 * joint_count floats. */
+GA_API ga_result ga_skin_joint_matrices(const ga_rig* rig, uint32_t skin, const float* world,
+                                        int32_t mesh_node, float* out);
+GA_API uint32_t ga_rig_skin_count(const ga_rig* rig);
+GA_API uint32_t ga_rig_skin_joint_count(const ga_rig* rig, uint32_t skin);
+
+/* ---- gltfanim-writer (section owned by src/writer.c) ---- */
+
+/* ------------------------------------------------------------------------------------------------
+ * Writer: builds a small glTF 2.0 asset (named nodes with TRS, hierarchy, scenes, node animations)
+ * and writes it as GLB. Every ga_writer_add_* call checks its arguments and copies what it needs,
+ * so the caller's arrays may be reused at once and a successful write is a valid glTF 2.0 asset.
+ * Indices are handed out in call order from 0 and are the indices in the written arrays.
+ * Not thread-safe for one writer; distinct writers are independent.
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef struct ga_writer ga_writer;
+
+/* Creates an empty writer. `allocator` may be NULL (malloc/free); it is used for everything,
+ * including the memory returned by ga_writer_write_glb_memory. */
+GA_API ga_result ga_writer_create(const ga_allocator* allocator, ga_writer** out_writer);
+GA_API void ga_writer_free(ga_writer* writer);   /* writer may be NULL */
+
+/* Adds a node. `name` may be NULL (no name), else valid UTF-8. `translation`, `rotation` (x, y, z, w,
+ * unit length within 1e-3) and `scale` may be NULL (not written: the defaults). Values must be
+ * finite. `out_node` may be NULL. */
+GA_API ga_result ga_writer_add_node(ga_writer* writer, const char* name, const float translation[3],
+                                    const float rotation[4], const float scale[3], uint32_t* out_node);
+
+/* Makes `child` the next child of `parent`. GA_ERROR_INVALID_ARGUMENT when an index is out of range
+ * or `child` already has a parent, is a scene root, or is `parent` or one of its ancestors. */
+GA_API ga_result ga_writer_add_child(ga_writer* writer, uint32_t parent, uint32_t child);
+
+/* Adds a scene of `root_count` distinct root nodes (nodes without a parent; `roots` may be NULL when
+ * root_count is 0). `name` may be NULL. The first scene is the default one unless
+ * ga_writer_set_default_scene picks another. `out_scene` may be NULL. */
+GA_API ga_result ga_writer_add_scene(ga_writer* writer, const char* name, const uint32_t* roots,
+                                     uint32_t root_count, uint32_t* out_scene);
+GA_API ga_result ga_writer_set_default_scene(ga_writer* writer, uint32_t scene);
+
+/* Adds an animation without channels; it needs at least one before writing (else the write fails
+ * with GA_ERROR_INVALID_GLTF). `name` may be NULL. `out_animation` may be NULL. */
+GA_API ga_result ga_writer_add_animation(ga_writer* writer, const char* name, uint32_t* out_animation);
+
+/* One channel with its sampler. Zero-initialise it and set the fields: zero means the first enum
+ * value (translation, LINEAR) and float storage. */
+typedef struct ga_writer_channel {
+    uint32_t node;                     /* target node */
+    ga_path path;                      /* GA_PATH_TRANSLATION, GA_PATH_ROTATION or GA_PATH_SCALE */
+    ga_interpolation interpolation;
+    const float* times;                /* key_count seconds: finite, >= 0, strictly increasing */
+    uint32_t key_count;                /* >= 1 (>= 2 for CUBICSPLINE) */
+    const float* values;               /* key_count elements of 3 (T, S) or 4 (R: x y z w, unit
+                                        * length within 1e-3) floats; CUBICSPLINE: 3 * key_count
+                                        * elements, per key in-tangent, value, out-tangent. Finite. */
+    ga_component_type component_type;  /* storage: GA_COMPONENT_FLOAT (NONE = FLOAT); rotations also
+                                        * normalized GA_COMPONENT_BYTE / SHORT (values in [-1, 1])
+                                        * or UNSIGNED_BYTE / UNSIGNED_SHORT (values in [0, 1]) */
+} ga_writer_channel;
+
+/* Adds a channel to `animation`: an input accessor (with min/max) for the times, shared with earlier
+ * channels whose times are identical, and an output accessor for the values, each in its own
+ * 4-byte aligned bufferView of the GLB BIN buffer. Normalized integers are rounded to nearest; a
+ * rotation keeps the rounding closest to unit length. GA_ERROR_INVALID_ARGUMENT for bad values or
+ * a (node, path) target the animation already has; GA_ERROR_UNSUPPORTED for weights and pointer
+ * paths (the writer has no meshes yet). `out_channel` (index within the animation) may be NULL. */
+GA_API ga_result ga_writer_add_channel(ga_writer* writer, uint32_t animation,
+                                       const ga_writer_channel* channel, uint32_t* out_channel);
+
+/* Receives the GLB in order, in pieces. Return GA_SUCCESS to go on; any other result stops the
+ * write and is returned by ga_writer_write_glb_to. */
+typedef ga_result (*ga_write_fn)(void* user, const void* data, size_t size);
+
+/* Writes the GLB (asset.version "2.0", generator "gltfanim X.Y.Z"; JSON chunk padded with spaces,
+ * BIN chunk with zeros) through `write`. GA_ERROR_LIMIT_EXCEEDED when it would exceed 4 GiB. */
+GA_API ga_result ga_writer_write_glb_to(const ga_writer* writer, ga_write_fn write, void* user);
+
+/* Writes the GLB into memory from the writer's allocator: free it with ga_writer_free_memory. */
+GA_API ga_result ga_writer_write_glb_memory(const ga_writer* writer, void** out_data, size_t* out_size);
+
+/* Frees memory from ga_writer_write_glb_memory. `allocator` is the one given to ga_writer_create
+ * (may be NULL); `data` may be NULL. The writer itself may already be freed. */
+GA_API void ga_writer_free_memory(const ga_allocator* allocator, void* data);
+
+/* Writes the GLB to `path` atomically: into "path.tmp.XXXXXX" (mkstemp) in the same folder, flushed
+ * and fsync'ed, then renamed over `path`. On failure (GA_ERROR_IO) the temporary file is removed and
+ * an existing `path` is untouched. A new file gets mode 0644, a replaced one keeps its mode.
+ * GA_ERROR_UNSUPPORTED on platforms without POSIX files (use ga_writer_write_glb_to). */
+GA_API ga_result ga_writer_write_glb(const ga_writer* writer, const char* path);
+
+/* Writes size bytes to `path` with the same atomic procedure (for any file: SVG, JSON reports...).
+ * `data` may be NULL when size is 0. */
+GA_API ga_result ga_write_file_atomic(const char* path, const void* data, size_t size);
+
+/* ---- end of public API ---- */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GLTFANIM_H */

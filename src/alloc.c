@@ -1,0 +1,117 @@
+/* Allocation: the caller's allocator with malloc/free defaults, and a bump arena for documents. */
+#include "internal.h"
+
+#include <stdlib.h>
+
+static void* default_alloc(void* user, size_t size) {
+    (void)user;
+    return malloc(size);
+}
+
+static void default_free(void* user, void* ptr) {
+    (void)user;
+    free(ptr);
+}
+
+ga_allocator ga__allocator_or_default(const ga_allocator* allocator) {
+    ga_allocator result = {default_alloc, default_free, NULL};
+    if (allocator && allocator->alloc && allocator->free) result = *allocator;
+    return result;
+}
+
+void* ga__alloc(const ga_allocator* a, size_t size) {
+    if (size == 0) size = 1;
+    return a->alloc(a->user, size);
+}
+
+void* ga__alloc_array(const ga_allocator* a, size_t count, size_t size) {
+    size_t bytes;
+    if (__builtin_mul_overflow(count, size, &bytes)) return NULL;
+    return ga__alloc(a, bytes);
+}
+
+void* ga__calloc_array(const ga_allocator* a, size_t count, size_t size) {
+    size_t bytes;
+    if (__builtin_mul_overflow(count, size, &bytes)) return NULL;
+    void* p = ga__alloc(a, bytes);
+    if (p) memset(p, 0, bytes);
+    return p;
+}
+
+void ga__free(const ga_allocator* a, void* ptr) {
+    if (ptr) a->free(a->user, ptr);
+}
+
+/* ---- arena ---------------------------------------------------------------------------------- */
+
+struct ga_arena_block {
+    ga_arena_block* next;
+    size_t capacity;
+    /* data follows, 16-byte aligned */
+};
+
+enum { GA_ARENA_HEADER = (sizeof(ga_arena_block) + 15) & ~(size_t)15, GA_ARENA_MIN_BLOCK = 64 * 1024 };
+
+void ga__arena_init(ga_arena* arena, const ga_allocator* allocator) {
+    memset(arena, 0, sizeof *arena);
+    arena->allocator = ga__allocator_or_default(allocator);
+}
+
+/* Blocks grow geometrically so a document of n bytes costs O(log n) allocator calls. */
+static bool arena_grow(ga_arena* arena, size_t size) {
+    size_t capacity = arena->capacity ? arena->capacity * 2 : GA_ARENA_MIN_BLOCK;
+    if (capacity > ((size_t)64 << 20)) capacity = (size_t)64 << 20;
+    if (capacity < size) capacity = size;
+    size_t total;
+    if (__builtin_add_overflow(capacity, (size_t)GA_ARENA_HEADER, &total)) return false;
+    ga_arena_block* block = (ga_arena_block*)ga__alloc(&arena->allocator, total);
+    if (!block) return false;
+    block->next = arena->head;
+    block->capacity = capacity;
+    arena->head = block;
+    arena->used = 0;
+    arena->capacity = capacity;
+    arena->total_bytes += total;
+    return true;
+}
+
+void* ga__arena_alloc(ga_arena* arena, size_t size) {
+    if (size == 0) size = 1;
+    size_t rounded;
+    if (__builtin_add_overflow(size, (size_t)15, &rounded)) return NULL;
+    rounded &= ~(size_t)15;
+    if (!arena->head || arena->capacity - arena->used < rounded) {
+        if (!arena_grow(arena, rounded)) return NULL;
+    }
+    uint8_t* p = (uint8_t*)arena->head + GA_ARENA_HEADER + arena->used;
+    arena->used += rounded;
+    memset(p, 0, size);
+    return p;
+}
+
+void* ga__arena_array(ga_arena* arena, size_t count, size_t size) {
+    size_t bytes;
+    if (__builtin_mul_overflow(count, size, &bytes)) return NULL;
+    return ga__arena_alloc(arena, bytes);
+}
+
+char* ga__arena_strndup(ga_arena* arena, const char* s, size_t n) {
+    size_t bytes;
+    if (__builtin_add_overflow(n, (size_t)1, &bytes)) return NULL;
+    char* p = (char*)ga__arena_alloc(arena, bytes);
+    if (!p) return NULL;
+    if (n) memcpy(p, s, n);
+    p[n] = 0;
+    return p;
+}
+
+void ga__arena_free(ga_arena* arena) {
+    ga_arena_block* block = arena->head;
+    while (block) {
+        ga_arena_block* next = block->next;
+        ga__free(&arena->allocator, block);
+        block = next;
+    }
+    arena->head = NULL;
+    arena->used = arena->capacity = 0;
+}

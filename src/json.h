@@ -1,0 +1,40 @@
+/* Strict JSON on top of jsmn: tokens plus our own checks of what jsmn lets through
+ * (separators, trailing commas, numbers, literals, string escapes and UTF-8, nesting depth). */
+#ifndef GA_JSON_H
+#define GA_JSON_H
+
+#include "internal.h"
+
+typedef enum ga_json_type { GA_JSON_OBJECT, GA_JSON_ARRAY, GA_JSON_STRING, GA_JSON_NUMBER, GA_JSON_TRUE,
+                            GA_JSON_FALSE, GA_JSON_NULL } ga_json_type;
+
+/* One token in document order. For strings, [start, end) excludes the quotes. */
+typedef struct ga_json_token {
+    uint32_t start, end;
+    uint32_t size;            /* children: members of an object, elements of an array */
+    uint32_t next;            /* index of the token after this value's subtree */
+    uint16_t type;            /* ga_json_type */
+    uint16_t escaped;         /* string contains backslash escapes */
+} ga_json_token;
+
+typedef struct ga_json {
+    const char* text;
+    size_t size;
+    ga_json_token* tokens;
+    uint32_t count;
+} ga_json;
+
+/* Tokenizes and checks `text`. Reports INVALID_JSON (pointer "") or LIMIT_JSON_DEPTH and returns
+ * GA_ERROR_INVALID_JSON / GA_ERROR_LIMIT_EXCEEDED / GA_ERROR_OUT_OF_MEMORY on failure. */
+ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allocator, uint64_t max_depth,
+                         ga_diag_sink* sink, ga_json* out);
+void ga__json_free(ga_json* json, const ga_allocator* allocator);
+
+/* Compares a string token with a C string (raw bytes; keys with escapes never match). */
+bool ga__json_equals(const ga_json* json, uint32_t token, const char* s);
+/* Number value of a number token. Returns false for a non-number token. */
+bool ga__json_number(const ga_json* json, uint32_t token, double* out);
+/* Decoded string (escapes resolved, lone surrogates -> U+FFFD) copied into the arena. */
+bool ga__json_string(const ga_json* json, uint32_t token, ga_arena* arena, ga_string* out);
+
+#endif

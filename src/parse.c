@@ -1,0 +1,1238 @@
+/* JSON tokens -> ga_document. Schema checks (types, required properties, enums, ranges, references)
+ * are reported with the Khronos validator's codes and JSON pointers. Parsing goes on after an error
+ * so that one pass reports as much as possible; the loader fails if any error was reported. */
+#include "parse.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+/* ---- parser state and JSON pointer path ------------------------------------------------------ */
+
+typedef struct parser {
+    const ga_json* json;
+    ga_arena* arena;
+    ga_diag_sink* sink;
+    ga_parsed* out;
+    const ga_limits* limits;
+    char path[512];
+    size_t path_length;
+    size_t saved[64];
+    unsigned depth;
+    uint32_t* marks;          /* scratch for duplicate detection (stamp per node) */
+    uint32_t mark_stamp;
+    uint32_t mark_size;
+    bool out_of_memory;
+    bool limit_hit;
+} parser;
+
+static const ga_json_token* tok(const parser* p, uint32_t i) { return &p->json->tokens[i]; }
+static ga_json_type type_of(const parser* p, uint32_t i) { return (ga_json_type)tok(p, i)->type; }
+
+static void path_push(parser* p, const char* segment) {
+    if (p->depth < 64) p->saved[p->depth] = p->path_length;
+    p->depth++;
+    int n = snprintf(p->path + p->path_length, sizeof p->path - p->path_length, "/%s", segment);
+    if (n > 0) p->path_length += (size_t)n;
+    if (p->path_length >= sizeof p->path) p->path_length = sizeof p->path - 1;
+}
+
+static void path_push_index(parser* p, uint32_t index) {
+    char buffer[16];
+    snprintf(buffer, sizeof buffer, "%u", index);
+    path_push(p, buffer);
+}
+
+static void path_pop(parser* p) {
+    if (p->depth == 0) return;
+    p->depth--;
+    if (p->depth < 64) p->path_length = p->saved[p->depth];
+    p->path[p->path_length] = 0;
+}
+
+/* The current path with an optional extra segment. */
+static const char* pointer_at(parser* p, const char* leaf, char* buffer, size_t size) {
+    if (leaf) snprintf(buffer, size, "%s/%s", p->path, leaf);
+    else snprintf(buffer, size, "%s", p->path);
+    return buffer;
+}
+
+#define REPORT(p, severity, code, leaf, ...)                                                  \
+    do {                                                                                       \
+        char report_pointer_[640];                                                             \
+        ga__report((p)->sink, severity, code, pointer_at(p, leaf, report_pointer_, sizeof report_pointer_), __VA_ARGS__); \
+    } while (0)
+#define ERROR_AT(p, code, leaf, ...) REPORT(p, GA_SEVERITY_ERROR, code, leaf, __VA_ARGS__)
+
+/* ---- iteration over objects and arrays ------------------------------------------------------- */
+
+typedef struct member_iter {
+    uint32_t key, value, next_key, remaining;
+} member_iter;
+
+static member_iter members(const parser* p, uint32_t object) {
+    member_iter it = {0, 0, object + 1, tok(p, object)->size};
+    return it;
+}
+
+static bool members_next(const parser* p, member_iter* it) {
+    if (it->remaining == 0) return false;
+    it->remaining--;
+    it->key = it->next_key;
+    it->value = it->key + 1;
+    it->next_key = tok(p, it->value)->next;
+    return true;
+}
+
+typedef struct element_iter {
+    uint32_t token, next, index, count;
+} element_iter;
+
+static element_iter elements(const parser* p, uint32_t array) {
+    element_iter it = {0, array + 1, 0, tok(p, array)->size};
+    return it;
+}
+
+static bool elements_next(const parser* p, element_iter* it) {
+    if (it->index >= it->count) return false;
+    it->token = it->next;
+    it->next = tok(p, it->token)->next;
+    it->index++;
+    return true;
+}
+
+static bool key_is(const parser* p, uint32_t key, const char* name) { return ga__json_equals(p->json, key, name); }
+
+/* Key text for messages (keys are short; truncated at 63 bytes). */
+static const char* key_text(const parser* p, uint32_t key, char* buffer, size_t size) {
+    const ga_json_token* t = tok(p, key);
+    size_t n = t->end - t->start;
+    if (n >= size) n = size - 1;
+    memcpy(buffer, p->json->text + t->start, n);
+    buffer[n] = 0;
+    return buffer;
+}
+
+static void unexpected_property(parser* p, uint32_t key) {
+    char name[64];
+    key_text(p, key, name, sizeof name);
+    REPORT(p, GA_SEVERITY_WARNING, "UNEXPECTED_PROPERTY", name, "Unexpected property.");
+}
+
+static void missing_property(parser* p, const char* name) {
+    ERROR_AT(p, "UNDEFINED_PROPERTY", NULL, "Property '%s' must be defined.", name);
+}
+
+static const char* json_type_name(ga_json_type type) {
+    switch (type) {
+    case GA_JSON_OBJECT: return "object";
+    case GA_JSON_ARRAY: return "array";
+    case GA_JSON_STRING: return "string";
+    case GA_JSON_NUMBER: return "number";
+    case GA_JSON_TRUE:
+    case GA_JSON_FALSE: return "boolean";
+    case GA_JSON_NULL: return "null";
+    }
+    return "value";
+}
+
+static void type_mismatch(parser* p, uint32_t value, const char* leaf, const char* expected) {
+    ERROR_AT(p, "TYPE_MISMATCH", leaf, "Type mismatch. Property value of type '%s' is not a '%s'.",
+             json_type_name(type_of(p, value)), expected);
+}
+
+/* ---- scalar readers -------------------------------------------------------------------------- */
+
+/* Exact unsigned integer value of a number token: digits parsed with overflow saturation; values with
+ * fraction or exponent accepted when integral (spec: "1e0" and "2.0" are integers). */
+typedef enum int_status { INT_OK, INT_NOT_INTEGER, INT_NEGATIVE, INT_TOO_BIG } int_status;
+
+static int_status number_as_u64(const parser* p, uint32_t token, uint64_t* out) {
+    const ga_json_token* t = tok(p, token);
+    const char* s = p->json->text + t->start;
+    size_t n = t->end - t->start;
+    size_t i = 0;
+    bool negative = n > 0 && s[0] == '-';
+    if (negative) i = 1;
+    uint64_t v = 0;
+    bool overflow = false;
+    size_t digits_start = i;
+    while (i < n && s[i] >= '0' && s[i] <= '9') {
+        uint64_t d = (uint64_t)(s[i] - '0');
+        if (v > (UINT64_MAX - d) / 10) overflow = true;
+        else v = v * 10 + d;
+        i++;
+    }
+    if (i == n && i > digits_start) {
+        if (negative) { *out = 0; return v == 0 ? INT_OK : INT_NEGATIVE; }
+        *out = overflow ? UINT64_MAX : v;
+        return overflow ? INT_TOO_BIG : INT_OK;
+    }
+    double d;
+    ga__json_number(p->json, token, &d);
+    if (!isfinite(d)) return INT_TOO_BIG;
+    if (d != floor(d)) return INT_NOT_INTEGER;
+    if (d < 0) return INT_NEGATIVE;
+    if (d >= 18446744073709551616.0) { *out = UINT64_MAX; return INT_TOO_BIG; }
+    *out = (uint64_t)d;
+    return INT_OK;
+}
+
+/* An index into a collection of `count` objects. Reports and returns false when invalid. */
+static bool read_index(parser* p, uint32_t value, const char* leaf, uint32_t count, int32_t* out) {
+    *out = -1;
+    if (type_of(p, value) != GA_JSON_NUMBER) { type_mismatch(p, value, leaf, "integer"); return false; }
+    uint64_t v;
+    int_status status = number_as_u64(p, value, &v);
+    if (status == INT_NOT_INTEGER || status == INT_NEGATIVE) {
+        ERROR_AT(p, "INVALID_INDEX", leaf, "Index must be a non-negative integer.");
+        return false;
+    }
+    if (status == INT_TOO_BIG || v >= count) {
+        const ga_json_token* t = tok(p, value);
+        ERROR_AT(p, "UNRESOLVED_REFERENCE", leaf, "Unresolved reference: %.*s.", (int)(t->end - t->start),
+                 p->json->text + t->start);
+        return false;
+    }
+    *out = (int32_t)v;
+    return true;
+}
+
+/* A non-negative integer >= minimum. Saturates at UINT64_MAX (later bound checks then fail). */
+static bool read_u64(parser* p, uint32_t value, const char* leaf, uint64_t minimum, uint64_t* out) {
+    if (type_of(p, value) != GA_JSON_NUMBER) { type_mismatch(p, value, leaf, "integer"); return false; }
+    uint64_t v = 0;
+    int_status status = number_as_u64(p, value, &v);
+    if (status == INT_NOT_INTEGER) { type_mismatch(p, value, leaf, "integer"); return false; }
+    if (status == INT_NEGATIVE || v < minimum) {
+        const ga_json_token* t = tok(p, value);
+        ERROR_AT(p, "VALUE_NOT_IN_RANGE", leaf, "Value %.*s is out of range.", (int)(t->end - t->start),
+                 p->json->text + t->start);
+        return false;
+    }
+    *out = v;
+    return true;
+}
+
+static bool read_number(parser* p, uint32_t value, const char* leaf, double* out) {
+    if (type_of(p, value) != GA_JSON_NUMBER) { type_mismatch(p, value, leaf, "number"); return false; }
+    ga__json_number(p->json, value, out);
+    if (!isfinite(*out)) {
+        const ga_json_token* t = tok(p, value);
+        ERROR_AT(p, "VALUE_NOT_IN_RANGE", leaf, "Value %.*s is out of range.", (int)(t->end - t->start),
+                 p->json->text + t->start);
+        return false;
+    }
+    return true;
+}
+
+static bool read_bool(parser* p, uint32_t value, const char* leaf, int* out) {
+    ga_json_type type = type_of(p, value);
+    if (type != GA_JSON_TRUE && type != GA_JSON_FALSE) { type_mismatch(p, value, leaf, "boolean"); return false; }
+    *out = type == GA_JSON_TRUE;
+    return true;
+}
+
+static bool read_string(parser* p, uint32_t value, const char* leaf, ga_string* out) {
+    if (type_of(p, value) != GA_JSON_STRING) { type_mismatch(p, value, leaf, "string"); return false; }
+    if (!ga__json_string(p->json, value, p->arena, out)) { p->out_of_memory = true; return false; }
+    return true;
+}
+
+/* Raw JSON text of any value (for extras). */
+static bool read_raw(parser* p, uint32_t value, ga_string* out) {
+    const ga_json_token* t = tok(p, value);
+    size_t start = t->start, end = t->end;
+    if (t->type == GA_JSON_STRING) { start--; end++; }
+    char* copy = ga__arena_strndup(p->arena, p->json->text + start, end - start);
+    if (!copy) { p->out_of_memory = true; return false; }
+    out->data = copy;
+    out->length = end - start;
+    return true;
+}
+
+static bool expect_array(parser* p, uint32_t value, const char* leaf, bool non_empty) {
+    if (type_of(p, value) != GA_JSON_ARRAY) { type_mismatch(p, value, leaf, "array"); return false; }
+    if (non_empty && tok(p, value)->size == 0) {
+        ERROR_AT(p, "EMPTY_ENTITY", leaf, "Entity cannot be empty.");
+        return false;
+    }
+    if (p->limits->max_elements && tok(p, value)->size > p->limits->max_elements) {
+        ERROR_AT(p, "LIMIT_ELEMENTS", leaf, "Array of %u elements exceeds the limit of %llu.", tok(p, value)->size,
+                 (unsigned long long)p->limits->max_elements);
+        p->limit_hit = true;
+        return false;
+    }
+    return true;
+}
+
+static bool expect_object(parser* p, uint32_t value, const char* leaf) {
+    if (type_of(p, value) != GA_JSON_OBJECT) { type_mismatch(p, value, leaf, "object"); return false; }
+    return true;
+}
+
+/* A fixed-length float array (translation, rotation, scale, matrix). */
+static bool read_float_array(parser* p, uint32_t value, const char* leaf, uint32_t length, float* out) {
+    if (!expect_array(p, value, leaf, false)) return false;
+    if (tok(p, value)->size != length) {
+        ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", leaf, "Invalid array length %u. Valid lengths are: (%u).",
+                 tok(p, value)->size, length);
+        return false;
+    }
+    path_push(p, leaf);
+    bool ok = true;
+    element_iter it = elements(p, value);
+    while (elements_next(p, &it)) {
+        char index[16];
+        snprintf(index, sizeof index, "%u", it.index - 1);
+        double d = 0;
+        if (type_of(p, it.token) != GA_JSON_NUMBER) {
+            ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'number'.");
+            ok = false;
+        } else if (!read_number(p, it.token, index, &d)) {
+            ok = false;
+        } else {
+            out[it.index - 1] = (float)d;
+        }
+    }
+    path_pop(p);
+    return ok;
+}
+
+/* A variable-length float array (weights). */
+static bool read_float_list(parser* p, uint32_t value, const char* leaf, const float** out, uint32_t* count) {
+    if (!expect_array(p, value, leaf, true)) return false;
+    uint32_t n = tok(p, value)->size;
+    float* values = (float*)ga__arena_array(p->arena, n, sizeof(float));
+    if (!values) { p->out_of_memory = true; return false; }
+    path_push(p, leaf);
+    bool ok = true;
+    element_iter it = elements(p, value);
+    while (elements_next(p, &it)) {
+        char index[16];
+        snprintf(index, sizeof index, "%u", it.index - 1);
+        double d = 0;
+        if (type_of(p, it.token) != GA_JSON_NUMBER) {
+            ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'number'.");
+            ok = false;
+        } else if (read_number(p, it.token, index, &d)) {
+            values[it.index - 1] = (float)d;
+        } else {
+            ok = false;
+        }
+    }
+    path_pop(p);
+    *out = values;
+    *count = n;
+    return ok;
+}
+
+/* An array of indices into a collection, optionally with unique elements (DUPLICATE_ELEMENTS).
+ * Invalid entries are dropped (and reported). */
+static bool read_index_list(parser* p, uint32_t value, const char* leaf, uint32_t limit, bool unique,
+                            const uint32_t** out, uint32_t* count) {
+    *out = NULL;
+    *count = 0;
+    if (!expect_array(p, value, leaf, true)) return false;
+    uint32_t n = tok(p, value)->size;
+    uint32_t* indices = (uint32_t*)ga__arena_array(p->arena, n, sizeof(uint32_t));
+    if (!indices) { p->out_of_memory = true; return false; }
+    bool ok = true;
+    uint32_t stamp = 0;
+    if (unique && p->marks) stamp = ++p->mark_stamp;
+    path_push(p, leaf);
+    uint32_t kept = 0;
+    element_iter it = elements(p, value);
+    while (elements_next(p, &it)) {
+        char index[16];
+        snprintf(index, sizeof index, "%u", it.index - 1);
+        int32_t v;
+        if (!read_index(p, it.token, index, limit, &v)) { ok = false; continue; }
+        if (unique && p->marks && (uint32_t)v < p->mark_size) {
+            if (p->marks[v] == stamp) {
+                ERROR_AT(p, "DUPLICATE_ELEMENTS", index, "Duplicate element.");
+                ok = false;
+                continue;
+            }
+            p->marks[v] = stamp;
+        }
+        indices[kept++] = (uint32_t)v;
+    }
+    path_pop(p);
+    *out = indices;
+    *count = kept;
+    return ok;
+}
+
+/* Shared "name" / "extras" / "extensions" handling. Returns true when the key was consumed. */
+static bool common_member(parser* p, uint32_t key, uint32_t value, ga_string* name, ga_string* extras) {
+    if (name && key_is(p, key, "name")) { read_string(p, value, "name", name); return true; }
+    if (key_is(p, key, "extras")) {
+        if (extras) read_raw(p, value, extras);
+        return true;
+    }
+    if (key_is(p, key, "extensions")) { expect_object(p, value, "extensions"); return true; }
+    return false;
+}
+
+/* ---- top-level collections -------------------------------------------------------------------- */
+
+enum collection {
+    COL_SCENES, COL_NODES, COL_MESHES, COL_SKINS, COL_ACCESSORS, COL_BUFFER_VIEWS, COL_BUFFERS,
+    COL_ANIMATIONS, COL_CAMERAS, COL_MATERIALS, COL_TEXTURES, COL_IMAGES, COL_SAMPLERS, COL_COUNT
+};
+
+static const char* const collection_names[COL_COUNT] = {
+    "scenes", "nodes", "meshes", "skins", "accessors", "bufferViews", "buffers", "animations",
+    "cameras", "materials", "textures", "images", "samplers"};
+
+typedef struct root_tokens {
+    uint32_t collection[COL_COUNT];      /* value token, 0 = absent (token 0 is the root itself) */
+    uint32_t count[COL_COUNT];           /* usable element count (0 when absent or not an array) */
+    uint32_t asset, scene, extensions_used, extensions_required, extensions, extras;
+} root_tokens;
+
+/* ---- asset ------------------------------------------------------------------------------------ */
+
+static bool parse_version(const ga_string* s, unsigned* major, unsigned* minor) {
+    /* ^[0-9]+\.[0-9]+$ */
+    const char* c = s->data;
+    size_t i = 0, n = s->length;
+    unsigned long a = 0, b = 0;
+    size_t start = i;
+    while (i < n && c[i] >= '0' && c[i] <= '9' && a < 100000) a = a * 10 + (unsigned long)(c[i++] - '0');
+    if (i == start || i >= n || c[i] != '.') return false;
+    i++;
+    start = i;
+    while (i < n && c[i] >= '0' && c[i] <= '9' && b < 100000) b = b * 10 + (unsigned long)(c[i++] - '0');
+    if (i == start || i != n) return false;
+    *major = (unsigned)a;
+    *minor = (unsigned)b;
+    return true;
+}
+
+static void parse_asset(parser* p, uint32_t value) {
+    ga_asset* asset = &p->out->doc->asset;
+    path_push(p, "asset");
+    if (!expect_object(p, value, NULL)) { path_pop(p); return; }
+    bool has_version = false;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "version")) has_version = read_string(p, it.value, "version", &asset->version);
+        else if (key_is(p, it.key, "minVersion")) read_string(p, it.value, "minVersion", &asset->min_version);
+        else if (key_is(p, it.key, "generator")) read_string(p, it.value, "generator", &asset->generator);
+        else if (key_is(p, it.key, "copyright")) read_string(p, it.value, "copyright", &asset->copyright);
+        else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+    }
+    if (!has_version) {
+        if (!asset->version.data) missing_property(p, "version");
+        path_pop(p);
+        return;
+    }
+    unsigned major = 0, minor = 0;
+    if (!parse_version(&asset->version, &major, &minor)) {
+        ERROR_AT(p, "PATTERN_MISMATCH", "version", "Value '%s' does not match regexp pattern '^[0-9]+\\.[0-9]+$'.",
+                 asset->version.data);
+    } else if (major != 2) {
+        ERROR_AT(p, "UNKNOWN_ASSET_MAJOR_VERSION", "version", "Unknown glTF major asset version: %u.", major);
+    } else if (minor > 0) {
+        REPORT(p, GA_SEVERITY_WARNING, "UNKNOWN_ASSET_MINOR_VERSION", "version", "Unknown glTF minor asset version: %u.", minor);
+    }
+    if (asset->min_version.data) {
+        unsigned min_major = 0, min_minor = 0;
+        if (!parse_version(&asset->min_version, &min_major, &min_minor)) {
+            ERROR_AT(p, "PATTERN_MISMATCH", "minVersion", "Value '%s' does not match regexp pattern '^[0-9]+\\.[0-9]+$'.",
+                     asset->min_version.data);
+        } else if (min_major > major || (min_major == major && min_minor > minor)) {
+            ERROR_AT(p, "ASSET_MIN_VERSION_GREATER_THAN_VERSION", "minVersion",
+                     "Asset minVersion '%s' is greater than version '%s'.", asset->min_version.data, asset->version.data);
+        }
+    }
+    path_pop(p);
+}
+
+/* ---- extensions bookkeeping ------------------------------------------------------------------ */
+
+static void parse_extension_list(parser* p, uint32_t value, const char* leaf, const ga_string** out, uint32_t* count) {
+    path_push(p, leaf);
+    if (!expect_array(p, value, NULL, false)) { path_pop(p); return; }
+    uint32_t n = tok(p, value)->size;
+    ga_string* names = (ga_string*)ga__arena_array(p->arena, n, sizeof(ga_string));
+    if (!names) { p->out_of_memory = true; path_pop(p); return; }
+    uint32_t kept = 0;
+    element_iter it = elements(p, value);
+    while (elements_next(p, &it)) {
+        char index[16];
+        snprintf(index, sizeof index, "%u", it.index - 1);
+        if (type_of(p, it.token) != GA_JSON_STRING) {
+            ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'string'.");
+            continue;
+        }
+        ga_string name;
+        if (!read_string(p, it.token, index, &name)) continue;
+        bool duplicate = false;
+        for (uint32_t k = 0; k < kept && !duplicate; k++)
+            duplicate = names[k].length == name.length && memcmp(names[k].data, name.data, name.length) == 0;
+        if (duplicate) { ERROR_AT(p, "DUPLICATE_ELEMENTS", index, "Duplicate element."); continue; }
+        names[kept++] = name;
+    }
+    *out = names;
+    *count = kept;
+    path_pop(p);
+}
+
+static bool string_in(const ga_string* list, uint32_t count, const char* s) {
+    size_t n = strlen(s);
+    for (uint32_t i = 0; i < count; i++)
+        if (list[i].length == n && memcmp(list[i].data, s, n) == 0) return true;
+    return false;
+}
+
+/* Extensions gltfanim implements, and ones that cannot change animation results (materials,
+ * textures, lights, mesh geometry compression: gltfanim never reads those parts). */
+static bool extension_supported(const ga_string* name) {
+    static const char* const supported[] = {
+        "KHR_mesh_quantization", "EXT_meshopt_compression", "KHR_meshopt_compression", "KHR_animation_pointer",
+        "KHR_texture_transform", "KHR_texture_basisu", "EXT_texture_webp", "EXT_texture_avif",
+        "KHR_lights_punctual", "KHR_draco_mesh_compression", "KHR_materials_variants", "EXT_mesh_gpu_instancing"};
+    for (size_t i = 0; i < sizeof supported / sizeof supported[0]; i++) {
+        size_t n = strlen(supported[i]);
+        if (name->length == n && memcmp(name->data, supported[i], n) == 0) return true;
+    }
+    return name->length > 14 && memcmp(name->data, "KHR_materials_", 14) == 0;
+}
+
+static void check_extensions(parser* p) {
+    ga_document* doc = p->out->doc;
+    for (uint32_t i = 0; i < doc->extensions_required_count; i++) {
+        const ga_string* name = &doc->extensions_required[i];
+        char leaf[32];
+        snprintf(leaf, sizeof leaf, "extensionsRequired/%u", i);
+        if (!string_in(doc->extensions_used, doc->extensions_used_count, name->data)) {
+            ERROR_AT(p, "UNUSED_EXTENSION_REQUIRED", leaf, "Unused extension '%s' cannot be required.", name->data);
+        }
+        if (!extension_supported(name)) {
+            ERROR_AT(p, "UNSUPPORTED_EXTENSION_REQUIRED", leaf,
+                     "Extension '%s' is required but not supported by gltfanim.", name->data);
+            p->out->unsupported = true;
+        }
+    }
+    for (uint32_t i = 0; i < doc->extensions_used_count; i++) {
+        const ga_string* name = &doc->extensions_used[i];
+        if (!extension_supported(name)) {
+            char leaf[32];
+            snprintf(leaf, sizeof leaf, "extensionsUsed/%u", i);
+            REPORT(p, GA_SEVERITY_INFO, "UNSUPPORTED_EXTENSION", leaf,
+                   "Cannot validate an extension as it is not supported: '%s'.", name->data);
+        }
+    }
+}
+
+/* ---- buffers and buffer views ----------------------------------------------------------------- */
+
+static void parse_buffer(parser* p, uint32_t value, ga_buffer* buffer) {
+    bool has_length = false;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "uri")) read_string(p, it.value, "uri", &buffer->uri);
+        else if (key_is(p, it.key, "byteLength")) has_length = read_u64(p, it.value, "byteLength", 1, &buffer->byte_length);
+        else if (!common_member(p, it.key, it.value, &buffer->name, NULL)) unexpected_property(p, it.key);
+    }
+    if (!has_length && !buffer->byte_length) {
+        bool present = false;
+        member_iter again = members(p, value);
+        while (members_next(p, &again)) present |= key_is(p, again.key, "byteLength");
+        if (!present) missing_property(p, "byteLength");
+    }
+}
+
+static void parse_meshopt_extension(parser* p, uint32_t value, uint32_t buffer_count, ga_meshopt_view* m) {
+    if (!expect_object(p, value, NULL)) return;
+    bool has_buffer = false, has_length = false, has_stride = false, has_count = false, has_mode = false;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "buffer")) has_buffer = read_index(p, it.value, "buffer", buffer_count, &m->buffer);
+        else if (key_is(p, it.key, "byteOffset")) read_u64(p, it.value, "byteOffset", 0, &m->byte_offset);
+        else if (key_is(p, it.key, "byteLength")) has_length = read_u64(p, it.value, "byteLength", 1, &m->byte_length);
+        else if (key_is(p, it.key, "byteStride")) {
+            uint64_t v = 0;
+            has_stride = read_u64(p, it.value, "byteStride", 1, &v);
+            m->byte_stride = v > 256 ? 0 : (uint32_t)v;
+        } else if (key_is(p, it.key, "count")) {
+            uint64_t v = 0;
+            has_count = read_u64(p, it.value, "count", 1, &v);
+            if (v > UINT32_MAX) { ERROR_AT(p, "VALUE_NOT_IN_RANGE", "count", "Value is out of range."); has_count = false; }
+            m->count = (uint32_t)v;
+        } else if (key_is(p, it.key, "mode")) {
+            ga_string mode;
+            if (read_string(p, it.value, "mode", &mode)) {
+                has_mode = true;
+                snprintf(m->mode, sizeof m->mode, "%s", mode.data);
+            }
+        } else if (key_is(p, it.key, "filter")) {
+            ga_string filter;
+            if (read_string(p, it.value, "filter", &filter)) snprintf(m->filter, sizeof m->filter, "%s", filter.data);
+        } else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+    }
+    if (!m->filter[0]) snprintf(m->filter, sizeof m->filter, "NONE");
+    if (!has_buffer) missing_property(p, "buffer");
+    if (!has_length) missing_property(p, "byteLength");
+    if (!has_stride) missing_property(p, "byteStride");
+    if (!has_count) missing_property(p, "count");
+    if (!has_mode) missing_property(p, "mode");
+    m->present = has_buffer && has_length && has_stride && has_count && has_mode && m->byte_stride > 0;
+}
+
+static void parse_buffer_view_extensions(parser* p, uint32_t value, uint32_t index) {
+    if (!expect_object(p, value, "extensions")) return;
+    path_push(p, "extensions");
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "EXT_meshopt_compression") || key_is(p, it.key, "KHR_meshopt_compression")) {
+            char name[64];
+            path_push(p, key_text(p, it.key, name, sizeof name));
+            parse_meshopt_extension(p, it.value, p->out->doc->buffer_count, &p->out->meshopt[index]);
+            path_pop(p);
+        }
+    }
+    path_pop(p);
+}
+
+static void parse_buffer_view(parser* p, uint32_t value, uint32_t index, ga_buffer_view* view) {
+    bool has_buffer = false, has_length = false;
+    view->buffer = -1;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "buffer")) has_buffer = read_index(p, it.value, "buffer", p->out->doc->buffer_count, &view->buffer) || true;
+        else if (key_is(p, it.key, "byteOffset")) read_u64(p, it.value, "byteOffset", 0, &view->byte_offset);
+        else if (key_is(p, it.key, "byteLength")) has_length = read_u64(p, it.value, "byteLength", 1, &view->byte_length) || true;
+        else if (key_is(p, it.key, "byteStride")) {
+            uint64_t stride = 0;
+            if (read_u64(p, it.value, "byteStride", 0, &stride)) {
+                if (stride < 4 || stride > 252) ERROR_AT(p, "VALUE_NOT_IN_RANGE", "byteStride", "Value %llu is out of range.", (unsigned long long)stride);
+                else if (stride % 4) ERROR_AT(p, "VALUE_MULTIPLE_OF", "byteStride", "Value %llu is not a multiple of 4.", (unsigned long long)stride);
+                else view->byte_stride = (uint32_t)stride;
+            }
+        } else if (key_is(p, it.key, "target")) {
+            uint64_t target = 0;
+            if (read_u64(p, it.value, "target", 0, &target)) {
+                if (target != 34962 && target != 34963)
+                    REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "target", "Invalid value '%llu'. Valid values are ('34962', '34963').", (unsigned long long)target);
+                else view->target = (uint32_t)target;
+            }
+        } else if (key_is(p, it.key, "extensions")) parse_buffer_view_extensions(p, it.value, index);
+        else if (!common_member(p, it.key, it.value, &view->name, NULL)) unexpected_property(p, it.key);
+    }
+    if (!has_buffer) missing_property(p, "buffer");
+    if (!has_length) missing_property(p, "byteLength");
+    if (view->byte_stride && view->byte_length && view->byte_stride > view->byte_length)
+        ERROR_AT(p, "BUFFER_VIEW_TOO_BIG_BYTE_STRIDE", "byteStride", "Buffer view's byteStride (%u) is greater than byteLength (%llu).",
+                 view->byte_stride, (unsigned long long)view->byte_length);
+}
+
+/* ---- accessors ------------------------------------------------------------------------------- */
+
+static ga_accessor_type accessor_type_from(const ga_string* s) {
+    static const char* const names[] = {"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"};
+    for (int i = 0; i < 7; i++)
+        if (strcmp(s->data, names[i]) == 0) return (ga_accessor_type)(i + 1);
+    return GA_TYPE_NONE;
+}
+
+static bool valid_component_type(uint64_t v) {
+    return v == 5120 || v == 5121 || v == 5122 || v == 5123 || v == 5125 || v == 5126;
+}
+
+static void read_min_max(parser* p, uint32_t value, const char* leaf, double* out, int* present) {
+    if (!expect_array(p, value, leaf, false)) return;
+    uint32_t n = tok(p, value)->size;
+    if (n < 1 || n > 16) {
+        ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", leaf, "Invalid array length %u.", n);
+        return;
+    }
+    path_push(p, leaf);
+    bool ok = true;
+    element_iter it = elements(p, value);
+    while (elements_next(p, &it)) {
+        char index[16];
+        snprintf(index, sizeof index, "%u", it.index - 1);
+        if (type_of(p, it.token) != GA_JSON_NUMBER) {
+            ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'number'.");
+            ok = false;
+        } else if (!read_number(p, it.token, index, &out[it.index - 1])) ok = false;
+    }
+    path_pop(p);
+    *present = ok ? (int)n : 0;
+}
+
+static void parse_sparse_part(parser* p, uint32_t value, const char* leaf, bool indices, ga_accessor_sparse* s) {
+    path_push(p, leaf);
+    if (!expect_object(p, value, NULL)) { path_pop(p); return; }
+    bool has_view = false, has_component = !indices;
+    int32_t* view = indices ? &s->indices_buffer_view : &s->values_buffer_view;
+    uint64_t* offset = indices ? &s->indices_byte_offset : &s->values_byte_offset;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "bufferView")) has_view = read_index(p, it.value, "bufferView", p->out->doc->buffer_view_count, view) || true;
+        else if (key_is(p, it.key, "byteOffset")) read_u64(p, it.value, "byteOffset", 0, offset);
+        else if (indices && key_is(p, it.key, "componentType")) {
+            uint64_t v = 0;
+            has_component = true;
+            if (read_u64(p, it.value, "componentType", 0, &v)) {
+                if (v != 5121 && v != 5123 && v != 5125)
+                    ERROR_AT(p, "VALUE_NOT_IN_LIST", "componentType", "Invalid value '%llu'. Valid values are ('5121', '5123', '5125').", (unsigned long long)v);
+                else s->indices_component_type = (ga_component_type)v;
+            }
+        } else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+    }
+    if (!has_view) missing_property(p, "bufferView");
+    if (!has_component) missing_property(p, "componentType");
+    path_pop(p);
+}
+
+static void parse_sparse(parser* p, uint32_t value, ga_accessor* accessor, bool* sparse_ok) {
+    path_push(p, "sparse");
+    *sparse_ok = false;
+    if (!expect_object(p, value, NULL)) { path_pop(p); return; }
+    ga_accessor_sparse* s = &accessor->sparse;
+    s->indices_buffer_view = s->values_buffer_view = -1;
+    bool has_count = false, has_indices = false, has_values = false;
+    uint64_t count = 0;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "count")) has_count = read_u64(p, it.value, "count", 1, &count);
+        else if (key_is(p, it.key, "indices")) { has_indices = true; parse_sparse_part(p, it.value, "indices", true, s); }
+        else if (key_is(p, it.key, "values")) { has_values = true; parse_sparse_part(p, it.value, "values", false, s); }
+        else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+    }
+    if (!has_count) missing_property(p, "count");
+    if (!has_indices) missing_property(p, "indices");
+    if (!has_values) missing_property(p, "values");
+    s->count = count > UINT32_MAX ? UINT32_MAX : (uint32_t)count;
+    *sparse_ok = has_count && has_indices && has_values && s->indices_buffer_view >= 0 && s->values_buffer_view >= 0 &&
+                 s->indices_component_type != GA_COMPONENT_NONE;
+    if (!*sparse_ok) s->count = 0;
+    path_pop(p);
+}
+
+static void parse_accessor(parser* p, uint32_t value, uint32_t index, ga_accessor* accessor) {
+    bool has_component = false, has_count = false, has_type = false, has_offset = false, sparse_ok = true;
+    bool type_known = false;
+    uint64_t count = 0, component = 0;
+    accessor->buffer_view = -1;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "bufferView")) read_index(p, it.value, "bufferView", p->out->doc->buffer_view_count, &accessor->buffer_view);
+        else if (key_is(p, it.key, "byteOffset")) has_offset = read_u64(p, it.value, "byteOffset", 0, &accessor->byte_offset) || true;
+        else if (key_is(p, it.key, "componentType")) {
+            has_component = true;
+            if (read_u64(p, it.value, "componentType", 0, &component)) {
+                if (!valid_component_type(component))
+                    REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "componentType", "Invalid value '%llu'. Valid values are ('5120', '5121', '5122', '5123', '5125', '5126').", (unsigned long long)component);
+                else accessor->component_type = (ga_component_type)component;
+            }
+        } else if (key_is(p, it.key, "normalized")) read_bool(p, it.value, "normalized", &accessor->normalized);
+        else if (key_is(p, it.key, "count")) has_count = read_u64(p, it.value, "count", 1, &count) || true;
+        else if (key_is(p, it.key, "type")) {
+            ga_string type;
+            has_type = true;
+            if (read_string(p, it.value, "type", &type)) {
+                accessor->type = accessor_type_from(&type);
+                type_known = accessor->type != GA_TYPE_NONE;
+                if (!type_known)
+                    REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "type", "Invalid value '%s'. Valid values are ('SCALAR', 'VEC2', 'VEC3', 'VEC4', 'MAT2', 'MAT3', 'MAT4').", type.data);
+            }
+        } else if (key_is(p, it.key, "min")) read_min_max(p, it.value, "min", accessor->min, &accessor->has_min);
+        else if (key_is(p, it.key, "max")) read_min_max(p, it.value, "max", accessor->max, &accessor->has_max);
+        else if (key_is(p, it.key, "sparse")) parse_sparse(p, it.value, accessor, &sparse_ok);
+        else if (!common_member(p, it.key, it.value, &accessor->name, NULL)) unexpected_property(p, it.key);
+    }
+    if (!has_component) missing_property(p, "componentType");
+    if (!has_count) missing_property(p, "count");
+    if (!has_type) missing_property(p, "type");
+    if (has_offset && accessor->buffer_view < 0)
+        ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "byteOffset", "Dependency failed. 'bufferView' must be defined.");
+    if (count > UINT32_MAX) {
+        /* No buffer of the supported size can hold 2^32 elements: the validator's ACCESSOR_TOO_LONG. */
+        if (accessor->buffer_view >= 0) ERROR_AT(p, "ACCESSOR_TOO_LONG", NULL, "Accessor count %llu does not fit any buffer view.", (unsigned long long)count);
+        else { ERROR_AT(p, "LIMIT_ELEMENTS", "count", "Accessor count %llu exceeds the supported 2^32-1.", (unsigned long long)count); p->limit_hit = true; }
+        count = 0;
+    }
+    accessor->count = (uint32_t)count;
+    uint32_t components = ga_accessor_components(accessor->type);
+    if (accessor->has_min && (uint32_t)accessor->has_min != components && type_known)
+        ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", "min", "Invalid array length %d. Valid lengths are: (%u).", accessor->has_min, components);
+    if (accessor->has_max && (uint32_t)accessor->has_max != components && type_known)
+        ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", "max", "Invalid array length %d. Valid lengths are: (%u).", accessor->has_max, components);
+    accessor->has_min = accessor->has_min && (uint32_t)accessor->has_min == components;
+    accessor->has_max = accessor->has_max && (uint32_t)accessor->has_max == components;
+    /* Usable only when its structure is complete: readers rely on this flag. */
+    p->out->accessor_usable[index] = has_component && has_count && type_known && accessor->count > 0 &&
+                                     accessor->component_type != GA_COMPONENT_NONE && sparse_ok;
+}
+
+/* ---- meshes ---------------------------------------------------------------------------------- */
+
+static void parse_primitive(parser* p, uint32_t value, ga_mesh* mesh, uint32_t index, int32_t* targets) {
+    bool has_attributes = false;
+    int32_t target_count = 0;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "attributes")) {
+            has_attributes = true;
+            if (!expect_object(p, it.value, "attributes")) continue;
+            path_push(p, "attributes");
+            member_iter a = members(p, it.value);
+            while (members_next(p, &a)) {
+                char name[64];
+                int32_t accessor;
+                key_text(p, a.key, name, sizeof name);
+                read_index(p, a.value, name, p->out->doc->accessor_count, &accessor);
+                if (strcmp(name, "JOINTS_0") == 0) mesh->has_joints = 1;
+            }
+            path_pop(p);
+        } else if (key_is(p, it.key, "targets")) {
+            if (!expect_array(p, it.value, "targets", true)) continue;
+            target_count = (int32_t)tok(p, it.value)->size;
+            path_push(p, "targets");
+            element_iter e = elements(p, it.value);
+            while (elements_next(p, &e)) {
+                char index_text[16];
+                snprintf(index_text, sizeof index_text, "%u", e.index - 1);
+                if (!expect_object(p, e.token, index_text)) continue;
+                path_push(p, index_text);
+                member_iter a = members(p, e.token);
+                while (members_next(p, &a)) {
+                    char name[64];
+                    int32_t accessor;
+                    read_index(p, a.value, key_text(p, a.key, name, sizeof name), p->out->doc->accessor_count, &accessor);
+                }
+                path_pop(p);
+            }
+            path_pop(p);
+        } else if (key_is(p, it.key, "indices")) {
+            int32_t accessor;
+            read_index(p, it.value, "indices", p->out->doc->accessor_count, &accessor);
+        } else if (key_is(p, it.key, "material")) {
+            int32_t material;
+            read_index(p, it.value, "material", p->out->counts[COL_MATERIALS], &material);
+        } else if (key_is(p, it.key, "mode")) {
+            uint64_t mode;
+            if (read_u64(p, it.value, "mode", 0, &mode) && mode > 6)
+                REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "mode", "Invalid value '%llu'.", (unsigned long long)mode);
+        } else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+    }
+    if (!has_attributes) missing_property(p, "attributes");
+    if (index == 0) *targets = target_count;
+    else if (*targets != target_count)
+        ERROR_AT(p, "MESH_PRIMITIVES_UNEQUAL_TARGETS_COUNT", NULL, "All primitives must have the same number of morph targets.");
+}
+
+static void parse_mesh(parser* p, uint32_t value, ga_mesh* mesh) {
+    bool has_primitives = false;
+    int32_t targets = 0;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "primitives")) {
+            has_primitives = true;
+            if (!expect_array(p, it.value, "primitives", true)) continue;
+            path_push(p, "primitives");
+            element_iter e = elements(p, it.value);
+            while (elements_next(p, &e)) {
+                char index_text[16];
+                snprintf(index_text, sizeof index_text, "%u", e.index - 1);
+                if (!expect_object(p, e.token, index_text)) continue;
+                path_push(p, index_text);
+                parse_primitive(p, e.token, mesh, e.index - 1, &targets);
+                path_pop(p);
+                mesh->primitive_count++;
+            }
+            path_pop(p);
+        } else if (key_is(p, it.key, "weights")) read_float_list(p, it.value, "weights", &mesh->weights, &mesh->weights_count);
+        else if (!common_member(p, it.key, it.value, &mesh->name, &mesh->extras)) unexpected_property(p, it.key);
+    }
+    if (!has_primitives) missing_property(p, "primitives");
+    mesh->target_count = targets > 0 ? (uint32_t)targets : 0;
+}
+
+/* ---- nodes ----------------------------------------------------------------------------------- */
+
+static void parse_node(parser* p, uint32_t value, ga_node* node) {
+    const ga_document* doc = p->out->doc;
+    uint32_t node_count = doc->node_count;
+    node->parent = node->mesh = node->skin = node->camera = -1;
+    bool has_skin = false, has_weights = false;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "children")) read_index_list(p, it.value, "children", node_count, true, &node->children, &node->children_count);
+        else if (key_is(p, it.key, "mesh")) read_index(p, it.value, "mesh", doc->mesh_count, &node->mesh);
+        else if (key_is(p, it.key, "skin")) { has_skin = true; read_index(p, it.value, "skin", doc->skin_count, &node->skin); }
+        else if (key_is(p, it.key, "camera")) read_index(p, it.value, "camera", p->out->counts[COL_CAMERAS], &node->camera);
+        else if (key_is(p, it.key, "matrix")) node->has_matrix = read_float_array(p, it.value, "matrix", 16, node->matrix);
+        else if (key_is(p, it.key, "translation")) node->has_translation = read_float_array(p, it.value, "translation", 3, node->translation);
+        else if (key_is(p, it.key, "rotation")) {
+            node->has_rotation = read_float_array(p, it.value, "rotation", 4, node->rotation);
+            if (!node->has_rotation) { node->rotation[0] = node->rotation[1] = node->rotation[2] = 0; node->rotation[3] = 1; }
+        } else if (key_is(p, it.key, "scale")) {
+            node->has_scale = read_float_array(p, it.value, "scale", 3, node->scale);
+            if (!node->has_scale) node->scale[0] = node->scale[1] = node->scale[2] = 1;
+        } else if (key_is(p, it.key, "weights")) { has_weights = true; read_float_list(p, it.value, "weights", &node->weights, &node->weights_count); }
+        else if (!common_member(p, it.key, it.value, &node->name, &node->extras)) unexpected_property(p, it.key);
+    }
+    bool has_mesh_key = node->mesh >= 0;
+    if (!has_mesh_key) {
+        /* A present but invalid mesh index was already reported as such. */
+        member_iter again = members(p, value);
+        while (members_next(p, &again)) has_mesh_key |= key_is(p, again.key, "mesh");
+    }
+    if (has_skin && !has_mesh_key) ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "skin", "Dependency failed. 'mesh' must be defined.");
+    if (has_weights && !has_mesh_key) ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "weights", "Dependency failed. 'mesh' must be defined.");
+    if (node->has_matrix && (node->has_translation || node->has_rotation || node->has_scale))
+        ERROR_AT(p, "NODE_MATRIX_TRS", "matrix", "A node can have either a matrix or any combination of translation/rotation/scale (TRS) properties.");
+}
+
+/* ---- skins, scenes --------------------------------------------------------------------------- */
+
+static void parse_skin(parser* p, uint32_t value, ga_skin* skin) {
+    const ga_document* doc = p->out->doc;
+    skin->inverse_bind_matrices = skin->skeleton = -1;
+    bool has_joints = false;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "joints")) { has_joints = true; read_index_list(p, it.value, "joints", doc->node_count, true, &skin->joints, &skin->joint_count); }
+        else if (key_is(p, it.key, "inverseBindMatrices")) read_index(p, it.value, "inverseBindMatrices", doc->accessor_count, &skin->inverse_bind_matrices);
+        else if (key_is(p, it.key, "skeleton")) read_index(p, it.value, "skeleton", doc->node_count, &skin->skeleton);
+        else if (!common_member(p, it.key, it.value, &skin->name, &skin->extras)) unexpected_property(p, it.key);
+    }
+    if (!has_joints) missing_property(p, "joints");
+}
+
+static void parse_scene(parser* p, uint32_t value, ga_scene* scene) {
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "nodes")) read_index_list(p, it.value, "nodes", p->out->doc->node_count, true, &scene->nodes, &scene->node_count);
+        else if (!common_member(p, it.key, it.value, &scene->name, NULL)) unexpected_property(p, it.key);
+    }
+}
+
+/* ---- animations ------------------------------------------------------------------------------ */
+
+static void parse_sampler(parser* p, uint32_t value, ga_animation_sampler* sampler) {
+    uint32_t accessor_count = p->out->doc->accessor_count;
+    bool has_input = false, has_output = false;
+    sampler->input = sampler->output = -1;
+    sampler->interpolation = GA_INTERPOLATION_LINEAR;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "input")) { has_input = true; read_index(p, it.value, "input", accessor_count, &sampler->input); }
+        else if (key_is(p, it.key, "output")) { has_output = true; read_index(p, it.value, "output", accessor_count, &sampler->output); }
+        else if (key_is(p, it.key, "interpolation")) {
+            ga_string mode;
+            if (!read_string(p, it.value, "interpolation", &mode)) continue;
+            if (strcmp(mode.data, "LINEAR") == 0) sampler->interpolation = GA_INTERPOLATION_LINEAR;
+            else if (strcmp(mode.data, "STEP") == 0) sampler->interpolation = GA_INTERPOLATION_STEP;
+            else if (strcmp(mode.data, "CUBICSPLINE") == 0) sampler->interpolation = GA_INTERPOLATION_CUBICSPLINE;
+            else {
+                sampler->interpolation = GA_INTERPOLATION_UNKNOWN;
+                REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "interpolation", "Invalid value '%s'. Valid values are ('CUBICSPLINE', 'LINEAR', 'STEP').", mode.data);
+            }
+        } else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+    }
+    if (!has_input) missing_property(p, "input");
+    if (!has_output) missing_property(p, "output");
+}
+
+static void parse_target_extensions(parser* p, uint32_t value, ga_animation_channel* channel) {
+    if (!expect_object(p, value, "extensions")) return;
+    path_push(p, "extensions");
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (!key_is(p, it.key, "KHR_animation_pointer")) continue;
+        path_push(p, "KHR_animation_pointer");
+        if (expect_object(p, it.value, NULL)) {
+            bool has_pointer = false;
+            member_iter e = members(p, it.value);
+            while (members_next(p, &e)) {
+                if (key_is(p, e.key, "pointer")) has_pointer = read_string(p, e.value, "pointer", &channel->pointer) || true;
+                else if (!common_member(p, e.key, e.value, NULL, NULL)) unexpected_property(p, e.key);
+            }
+            if (!has_pointer) missing_property(p, "pointer");
+        }
+        path_pop(p);
+    }
+    path_pop(p);
+}
+
+static void parse_target(parser* p, uint32_t value, ga_animation_channel* channel) {
+    path_push(p, "target");
+    if (!expect_object(p, value, NULL)) { path_pop(p); return; }
+    bool has_path = false;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "node")) read_index(p, it.value, "node", p->out->doc->node_count, &channel->node);
+        else if (key_is(p, it.key, "path")) {
+            ga_string path;
+            has_path = true;
+            if (!read_string(p, it.value, "path", &path)) continue;
+            if (strcmp(path.data, "translation") == 0) channel->path = GA_PATH_TRANSLATION;
+            else if (strcmp(path.data, "rotation") == 0) channel->path = GA_PATH_ROTATION;
+            else if (strcmp(path.data, "scale") == 0) channel->path = GA_PATH_SCALE;
+            else if (strcmp(path.data, "weights") == 0) channel->path = GA_PATH_WEIGHTS;
+            else if (strcmp(path.data, "pointer") == 0) channel->path = GA_PATH_POINTER;
+            else {
+                channel->path = GA_PATH_UNKNOWN;
+                REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "path", "Invalid value '%s'. Valid values are ('translation', 'rotation', 'scale', 'weights').", path.data);
+            }
+        } else if (key_is(p, it.key, "extensions")) parse_target_extensions(p, it.value, channel);
+        else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+    }
+    if (!has_path) { missing_property(p, "path"); channel->path = GA_PATH_UNKNOWN; }
+    path_pop(p);
+}
+
+static void parse_channel(parser* p, uint32_t value, uint32_t sampler_count, ga_animation_channel* channel) {
+    bool has_sampler = false, has_target = false;
+    channel->sampler = channel->node = -1;
+    channel->path = GA_PATH_UNKNOWN;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "sampler")) { has_sampler = true; read_index(p, it.value, "sampler", sampler_count, &channel->sampler); }
+        else if (key_is(p, it.key, "target")) { has_target = true; parse_target(p, it.value, channel); }
+        else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+    }
+    if (!has_sampler) missing_property(p, "sampler");
+    if (!has_target) missing_property(p, "target");
+}
+
+/* Parses an array member of `value` into objects using `parse_one(p, token, index, object)`. */
+static uint32_t find_member(const parser* p, uint32_t object, const char* name) {
+    member_iter it = members(p, object);
+    uint32_t found = 0;
+    while (members_next(p, &it))
+        if (key_is(p, it.key, name)) found = it.value;   /* last one wins, like the spec says */
+    return found;
+}
+
+static void parse_animation(parser* p, uint32_t value, ga_animation* animation) {
+    uint32_t samplers_token = find_member(p, value, "samplers");
+    uint32_t channels_token = find_member(p, value, "channels");
+    uint32_t sampler_count = 0;
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        if (key_is(p, it.key, "samplers") || key_is(p, it.key, "channels")) continue;
+        if (!common_member(p, it.key, it.value, &animation->name, &animation->extras)) unexpected_property(p, it.key);
+    }
+    if (!samplers_token) missing_property(p, "samplers");
+    else if (expect_array(p, samplers_token, "samplers", true)) {
+        sampler_count = tok(p, samplers_token)->size;
+        ga_animation_sampler* samplers = (ga_animation_sampler*)ga__arena_array(p->arena, sampler_count, sizeof *samplers);
+        if (!samplers) { p->out_of_memory = true; return; }
+        path_push(p, "samplers");
+        element_iter e = elements(p, samplers_token);
+        while (elements_next(p, &e)) {
+            ga_animation_sampler* s = &samplers[e.index - 1];
+            s->input = s->output = -1;
+            path_push_index(p, e.index - 1);
+            if (expect_object(p, e.token, NULL)) parse_sampler(p, e.token, s);
+            path_pop(p);
+        }
+        path_pop(p);
+        animation->samplers = samplers;
+        animation->sampler_count = sampler_count;
+    }
+    if (!channels_token) missing_property(p, "channels");
+    else if (expect_array(p, channels_token, "channels", true)) {
+        uint32_t n = tok(p, channels_token)->size;
+        ga_animation_channel* channels = (ga_animation_channel*)ga__arena_array(p->arena, n, sizeof *channels);
+        if (!channels) { p->out_of_memory = true; return; }
+        path_push(p, "channels");
+        element_iter e = elements(p, channels_token);
+        while (elements_next(p, &e)) {
+            ga_animation_channel* c = &channels[e.index - 1];
+            c->sampler = c->node = -1;
+            c->path = GA_PATH_UNKNOWN;
+            path_push_index(p, e.index - 1);
+            if (expect_object(p, e.token, NULL)) parse_channel(p, e.token, sampler_count, c);
+            path_pop(p);
+        }
+        path_pop(p);
+        animation->channels = channels;
+        animation->channel_count = n;
+    }
+}
+
+/* ---- the root -------------------------------------------------------------------------------- */
+
+static void find_root_members(parser* p, root_tokens* root) {
+    member_iter it = members(p, 0);
+    while (members_next(p, &it)) {
+        bool known = false;
+        for (int c = 0; c < COL_COUNT; c++) {
+            if (key_is(p, it.key, collection_names[c])) { root->collection[c] = it.value; known = true; }
+        }
+        if (known) continue;
+        if (key_is(p, it.key, "asset")) root->asset = it.value;
+        else if (key_is(p, it.key, "scene")) root->scene = it.value;
+        else if (key_is(p, it.key, "extensionsUsed")) root->extensions_used = it.value;
+        else if (key_is(p, it.key, "extensionsRequired")) root->extensions_required = it.value;
+        else if (key_is(p, it.key, "extensions")) root->extensions = it.value;
+        else if (key_is(p, it.key, "extras")) root->extras = it.value;
+        else unexpected_property(p, it.key);
+    }
+}
+
+/* Type-checks a top-level collection: an array of objects. Sets its usable count. */
+static void check_collection(parser* p, root_tokens* root, int c) {
+    uint32_t value = root->collection[c];
+    if (!value) return;
+    const char* name = collection_names[c];
+    if (!expect_array(p, value, name, true)) return;
+    path_push(p, name);
+    bool ok = true;
+    element_iter it = elements(p, value);
+    while (elements_next(p, &it)) {
+        if (type_of(p, it.token) != GA_JSON_OBJECT) {
+            char index[16];
+            snprintf(index, sizeof index, "%u", it.index - 1);
+            type_mismatch(p, it.token, index, "object");
+            ok = false;
+        }
+    }
+    path_pop(p);
+    /* Elements that are not objects are reported; the collection keeps its size so indices stay
+     * meaningful, and each non-object element is parsed as an empty object (its fields default). */
+    (void)ok;
+    root->count[c] = tok(p, value)->size;
+}
+
+#define PARSE_COLLECTION(p, root, col, type, array_field, count_field, parse_call)                 \
+    do {                                                                                             \
+        uint32_t count_ = (root)->count[col];                                                        \
+        if (!count_) break;                                                                          \
+        type* items_ = (type*)ga__arena_array((p)->arena, count_, sizeof(type));                    \
+        if (!items_) { (p)->out_of_memory = true; break; }                                          \
+        (p)->out->doc->array_field = items_;                                                         \
+        (p)->out->doc->count_field = count_;                                                         \
+        path_push(p, collection_names[col]);                                                         \
+        element_iter e_ = elements(p, (root)->collection[col]);                                      \
+        while (elements_next(p, &e_)) {                                                              \
+            uint32_t index_ = e_.index - 1;                                                          \
+            type* item_ = &items_[index_];                                                           \
+            (void)index_; (void)item_;                                                               \
+            if (type_of(p, e_.token) != GA_JSON_OBJECT) continue;                                    \
+            path_push_index(p, index_);                                                              \
+            parse_call;                                                                              \
+            path_pop(p);                                                                             \
+        }                                                                                            \
+        path_pop(p);                                                                                 \
+    } while (0)
+
+static void init_node_defaults(ga_node* nodes, uint32_t count) {
+    static const float identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    for (uint32_t i = 0; i < count; i++) {
+        ga_node* n = &nodes[i];
+        n->parent = n->mesh = n->skin = n->camera = -1;
+        memcpy(n->matrix, identity, sizeof identity);
+        n->rotation[3] = 1;
+        n->scale[0] = n->scale[1] = n->scale[2] = 1;
+    }
+}
+
+static bool allocate_collections(parser* p, const root_tokens* root) {
+    ga_document* doc = p->out->doc;
+    ga_parsed* out = p->out;
+    /* Counts first: every reference check needs the size of the collection it points into. */
+    doc->scene_count = root->count[COL_SCENES];
+    doc->node_count = root->count[COL_NODES];
+    doc->mesh_count = root->count[COL_MESHES];
+    doc->skin_count = root->count[COL_SKINS];
+    doc->accessor_count = root->count[COL_ACCESSORS];
+    doc->buffer_view_count = root->count[COL_BUFFER_VIEWS];
+    doc->buffer_count = root->count[COL_BUFFERS];
+    doc->animation_count = root->count[COL_ANIMATIONS];
+    memcpy(out->counts, root->count, sizeof out->counts);
+    if (p->limits->max_nodes && doc->node_count > p->limits->max_nodes) {
+        ga__report(p->sink, GA_SEVERITY_ERROR, "LIMIT_NODES", "/nodes", "%u nodes exceed the limit of %llu.",
+                   doc->node_count, (unsigned long long)p->limits->max_nodes);
+        p->limit_hit = true;
+        return false;
+    }
+    ga_node* nodes = (ga_node*)ga__arena_array(p->arena, doc->node_count ? doc->node_count : 1, sizeof(ga_node));
+    out->accessor_usable = (bool*)ga__arena_array(p->arena, doc->accessor_count + 1u, sizeof(bool));
+    out->meshopt = (ga_meshopt_view*)ga__arena_array(p->arena, doc->buffer_view_count + 1u, sizeof(ga_meshopt_view));
+    p->marks = (uint32_t*)ga__arena_array(p->arena, doc->node_count + 1u, sizeof(uint32_t));
+    if (!nodes || !out->accessor_usable || !out->meshopt || !p->marks) { p->out_of_memory = true; return false; }
+    p->mark_size = doc->node_count;
+    init_node_defaults(nodes, doc->node_count);
+    out->nodes = nodes;
+    doc->nodes = nodes;
+    return true;
+}
+
+static void parse_root_scalars(parser* p, const root_tokens* root) {
+    ga_document* doc = p->out->doc;
+    doc->scene = -1;
+    if (root->scene) read_index(p, root->scene, "scene", doc->scene_count, &doc->scene);
+    if (root->extensions_used)
+        parse_extension_list(p, root->extensions_used, "extensionsUsed", &doc->extensions_used, &doc->extensions_used_count);
+    if (root->extensions_required)
+        parse_extension_list(p, root->extensions_required, "extensionsRequired", &doc->extensions_required, &doc->extensions_required_count);
+    if (root->extras) read_raw(p, root->extras, &doc->extras);
+    if (root->extensions) expect_object(p, root->extensions, "extensions");
+}
+
+ga_result ga__parse_document(const ga_json* json, ga_arena* arena, const ga_limits* limits, ga_diag_sink* sink,
+                             ga_parsed* out) {
+    parser p;
+    memset(&p, 0, sizeof p);
+    p.json = json;
+    p.arena = arena;
+    p.sink = sink;
+    p.out = out;
+    p.limits = limits;
+    uint32_t errors_before = sink->errors;
+    if (json->count == 0 || json->tokens[0].type != GA_JSON_OBJECT) {
+        ga__report(sink, GA_SEVERITY_ERROR, "TYPE_MISMATCH", "", "Type mismatch. The root is not a 'object'.");
+        return GA_ERROR_INVALID_GLTF;
+    }
+    root_tokens root;
+    memset(&root, 0, sizeof root);
+    find_root_members(&p, &root);
+    if (!root.asset) missing_property(&p, "asset");
+    else parse_asset(&p, root.asset);
+    for (int c = 0; c < COL_COUNT; c++) check_collection(&p, &root, c);
+    if (!allocate_collections(&p, &root)) return p.out_of_memory ? GA_ERROR_OUT_OF_MEMORY : GA_ERROR_LIMIT_EXCEEDED;
+    parse_root_scalars(&p, &root);
+
+    ga_document* doc = out->doc;
+    PARSE_COLLECTION(&p, &root, COL_BUFFERS, ga_buffer, buffers, buffer_count, parse_buffer(&p, e_.token, item_));
+    PARSE_COLLECTION(&p, &root, COL_BUFFER_VIEWS, ga_buffer_view, buffer_views, buffer_view_count,
+                     parse_buffer_view(&p, e_.token, index_, item_));
+    PARSE_COLLECTION(&p, &root, COL_ACCESSORS, ga_accessor, accessors, accessor_count,
+                     parse_accessor(&p, e_.token, index_, item_));
+    PARSE_COLLECTION(&p, &root, COL_MESHES, ga_mesh, meshes, mesh_count, parse_mesh(&p, e_.token, item_));
+    PARSE_COLLECTION(&p, &root, COL_SKINS, ga_skin, skins, skin_count, parse_skin(&p, e_.token, item_));
+    if (doc->node_count) {
+        path_push(&p, "nodes");
+        element_iter e = elements(&p, root.collection[COL_NODES]);
+        while (elements_next(&p, &e)) {
+            if (type_of(&p, e.token) != GA_JSON_OBJECT) continue;
+            path_push_index(&p, e.index - 1);
+            parse_node(&p, e.token, &out->nodes[e.index - 1]);
+            path_pop(&p);
+        }
+        path_pop(&p);
+    }
+    PARSE_COLLECTION(&p, &root, COL_SCENES, ga_scene, scenes, scene_count, parse_scene(&p, e_.token, item_));
+    PARSE_COLLECTION(&p, &root, COL_ANIMATIONS, ga_animation, animations, animation_count,
+                     parse_animation(&p, e_.token, item_));
+    /* Buffer views of invalid buffers are not usable either. */
+    for (uint32_t i = 0; i < doc->buffer_view_count; i++) {
+        if (doc->buffer_views[i].buffer < 0 && !out->meshopt[i].present) out->meshopt[i].present = false;
+    }
+    check_extensions(&p);
+    if (p.out_of_memory) return GA_ERROR_OUT_OF_MEMORY;
+    if (p.limit_hit) return GA_ERROR_LIMIT_EXCEEDED;
+    if (out->unsupported) return GA_ERROR_UNSUPPORTED;
+    return sink->errors > errors_before ? GA_ERROR_INVALID_GLTF : GA_SUCCESS;
+}
