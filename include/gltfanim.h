@@ -234,7 +234,29 @@ typedef struct ga_node {
     ga_string extras;                     /* raw JSON text of "extras", empty when absent */
 } ga_node;
 
+typedef struct ga_attribute {
+    ga_string name;                       /* "POSITION", "JOINTS_0", ... */
+    int32_t accessor;                     /* -1 when the index was invalid */
+} ga_attribute;
+
+typedef struct ga_morph_target {
+    const ga_attribute* attributes;
+    uint32_t attribute_count;
+} ga_morph_target;
+
+/* Mesh primitives are kept for validation and skinning consumers; gltfanim reads no geometry. */
+typedef struct ga_primitive {
+    const ga_attribute* attributes;
+    uint32_t attribute_count;
+    const ga_morph_target* targets;
+    uint32_t target_count;
+    int32_t indices;                      /* accessor, -1 when absent */
+    int32_t material;                     /* -1 when absent */
+    uint32_t mode;                        /* default 4 (triangles) */
+} ga_primitive;
+
 typedef struct ga_mesh {
+    const ga_primitive* primitives;
     uint32_t primitive_count;
     uint32_t target_count;                /* morph targets (of the first primitive) */
     int has_joints;                       /* some primitive has JOINTS_0 (a skinned mesh) */

@@ -136,8 +136,8 @@ typedef struct ga_document_impl {
     uint32_t owned_block_count, owned_block_capacity;
 } ga_document_impl;
 
-/* Returns a pointer to element `index` of accessor data before sparse substitution, or NULL when the
- * accessor has no buffer view. Bounds were checked at load. */
+/* Returns a pointer to element 0 of accessor data (before sparse substitution) and its stride, or
+ * NULL when the accessor has no buffer view or its data is not loaded. */
 const uint8_t* ga__accessor_base(const ga_document* document, const ga_accessor* accessor, uint32_t* stride);
 
 /* Hierarchy (hierarchy.c): computes parents from children, checks one parent / no cycle / scene

@@ -9,6 +9,8 @@
 #include "json.h"
 
 #include <assert.h>
+#include <locale.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -16,14 +18,46 @@ _Static_assert(sizeof(jsmntok_t) == sizeof(ga_json_token), "tokens are converted
 
 enum { GA_DEFAULT_MAX_DEPTH = 512 };
 
-/* An upper bound of the token count of valid JSON: every value but the root follows one of [ { , : */
-static size_t token_upper_bound(const char* text, size_t size) {
-    size_t count = 1;
+/* One pass before jsmn: an upper bound of the token count (every value but the root follows one of
+ * [ { , : outside strings) and the deepest nesting. jsmn's closing-bracket search costs O(depth) per
+ * bracket, so the depth limit must hold before jsmn runs. */
+typedef struct prescan_result {
+    size_t token_bound;
+    size_t max_depth;
+    size_t deep_offset;        /* where max_depth + 1 was first reached */
+} prescan_result;
+
+static prescan_result prescan(const char* text, size_t size, size_t depth_limit) {
+    prescan_result r = {1, 0, 0};
+    size_t depth = 0;
+    bool in_string = false;
     for (size_t i = 0; i < size; i++) {
         char c = text[i];
-        count += (c == '[') | (c == '{') | (c == ',') | (c == ':');
+        if (in_string) {
+            if (c == '\\') i++;
+            else if (c == '"') in_string = false;
+            continue;
+        }
+        switch (c) {
+        case '"': in_string = true; break;
+        case '[':
+        case '{':
+            r.token_bound++;
+            if (++depth > r.max_depth) {
+                r.max_depth = depth;
+                if (depth == depth_limit + 1) r.deep_offset = i;
+            }
+            break;
+        case ']':
+        case '}':
+            if (depth) depth--;
+            break;
+        case ',':
+        case ':': r.token_bound++; break;
+        default: break;
+        }
     }
-    return count;
+    return r;
 }
 
 static bool is_ws(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
@@ -142,6 +176,7 @@ typedef struct open_container {
 static bool close_container(checker* c, ga_json_token* tokens, open_container* top, uint32_t next) {
     ga_json_token* t = &tokens[top->token];
     t->next = next;
+    if (t->type == GA_JSON_OBJECT && (top->children & 1)) return fail(c, (size_t)t->end - 1, "missing value after key");
     return check_gap(c, top->last_end, (size_t)t->end - 1, 0);
 }
 
@@ -260,7 +295,32 @@ ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allo
         fail(&c, 0, "JSON larger than 2 GiB");
         return report_invalid(&c, GA_ERROR_LIMIT_EXCEEDED);
     }
-    size_t capacity = token_upper_bound(text, size);
+    /* jsmn's strict mode cannot take a primitive as the whole document ("1"): check it here. */
+    size_t first = 0, last = size;
+    while (first < size && is_ws(text[first])) first++;
+    while (last > first && is_ws(text[last - 1])) last--;
+    if (first < last && text[first] != '{' && text[first] != '[' && text[first] != '"') {
+        ga_json_type type;
+        if (!check_literal(&c, first, last, &type)) return report_invalid(&c, GA_ERROR_INVALID_JSON);
+        ga_json_token* single = (ga_json_token*)ga__alloc(allocator, sizeof *single);
+        if (!single) return GA_ERROR_OUT_OF_MEMORY;
+        memset(single, 0, sizeof *single);
+        single->start = (uint32_t)first;
+        single->end = (uint32_t)last;
+        single->next = 1;
+        single->type = (uint16_t)type;
+        out->text = text;
+        out->size = size;
+        out->tokens = single;
+        out->count = 1;
+        return GA_SUCCESS;
+    }
+    prescan_result scan = prescan(text, size, (size_t)max_depth);
+    if (scan.max_depth > max_depth) {
+        fail(&c, scan.deep_offset, "nesting deeper than the limit");
+        return report_invalid(&c, GA_ERROR_LIMIT_EXCEEDED);
+    }
+    size_t capacity = scan.token_bound;
     if (capacity > 0xFFFFFFF0u) capacity = 0xFFFFFFF0u;
     jsmntok_t* raw = (jsmntok_t*)ga__alloc_array(allocator, capacity, sizeof(jsmntok_t));
     if (!raw) return GA_ERROR_OUT_OF_MEMORY;
@@ -296,10 +356,54 @@ void ga__json_free(ga_json* json, const ga_allocator* allocator) {
     json->count = 0;
 }
 
-bool ga__json_equals(const ga_json* json, uint32_t token, const char* s) {
-    const ga_json_token* t = &json->tokens[token];
-    size_t n = strlen(s);
-    return t->type == GA_JSON_STRING && t->end - t->start == n && memcmp(json->text + t->start, s, n) == 0;
+/* Exact fast path for the usual glTF numbers ("-0.123456789", "1.5e-3"): the value is w * 10^e with
+ * an integer w <= 2^53 and |e| <= 22, so w and 10^e are exact doubles and one IEEE multiply or
+ * divide gives the correctly rounded result, the same as strtod. Needs plain double evaluation
+ * (FLT_EVAL_METHOD 0: SSE2, NEON; not x87). The token's grammar was checked by the tokenizer.
+ * Returns false when the number needs the general (strtod) conversion. */
+static bool number_fast(const char* s, size_t n, double* out) {
+#if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
+    static const double powers[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    size_t i = 0;
+    bool negative = n > 0 && s[0] == '-';
+    uint64_t w = 0;
+    unsigned significant = 0;
+    long e = 0;
+    if (negative) i++;
+    for (; i < n && s[i] >= '0' && s[i] <= '9'; i++) {
+        if (w == 0 && s[i] == '0') continue;
+        if (++significant > 19) return false;
+        w = w * 10 + (uint64_t)(s[i] - '0');
+    }
+    if (i < n && s[i] == '.') {
+        for (i++; i < n && s[i] >= '0' && s[i] <= '9'; i++) {
+            e--;
+            if (w == 0 && s[i] == '0') continue;
+            if (++significant > 19) return false;
+            w = w * 10 + (uint64_t)(s[i] - '0');
+        }
+    }
+    if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+        bool exp_negative = false;
+        long x = 0;
+        i++;
+        if (i < n && (s[i] == '+' || s[i] == '-')) exp_negative = s[i++] == '-';
+        for (; i < n && s[i] >= '0' && s[i] <= '9'; i++)
+            if (x < 100000) x = x * 10 + (s[i] - '0');
+        e += exp_negative ? -x : x;
+    }
+    if (i != n || w > ((uint64_t)1 << 53)) return false;
+    if (w == 0) { *out = negative ? -0.0 : 0.0; return true; }
+    if (e < -22 || e > 22) return false;
+    double v = (double)w;
+    v = e < 0 ? v / powers[-e] : v * powers[e];
+    *out = negative ? -v : v;
+    return true;
+#else
+    (void)s; (void)n; (void)out;
+    return false;
+#endif
 }
 
 bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
@@ -314,6 +418,7 @@ bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
         while (i < n && s[i] >= '0' && s[i] <= '9') v = v * 10 + (uint64_t)(s[i++] - '0');
         if (i == n) { *out = (double)v; return true; }
     }
+    if (number_fast(s, n, out)) return true;
     char buffer[512];
     if (n >= sizeof buffer) {
         /* Valid but absurdly long numbers: keep the significant prefix semantics of strtod by
@@ -323,6 +428,12 @@ bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
     }
     memcpy(buffer, s, n);
     buffer[n] = 0;
+    /* strtod follows LC_NUMERIC: write the number with the current locale's decimal point. */
+    char point = localeconv()->decimal_point[0];
+    if (point != '.') {
+        char* dot = memchr(buffer, '.', n);
+        if (dot) *dot = point;
+    }
     *out = strtod(buffer, NULL);
     return true;
 }

@@ -30,8 +30,13 @@ ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allo
                          ga_diag_sink* sink, ga_json* out);
 void ga__json_free(ga_json* json, const ga_allocator* allocator);
 
-/* Compares a string token with a C string (raw bytes; keys with escapes never match). */
-bool ga__json_equals(const ga_json* json, uint32_t token, const char* s);
+/* Compares a string token with a C string (raw bytes; keys with escapes never match). Inline so
+ * that strlen of the literal key names folds to a constant at every call site. */
+static inline bool ga__json_equals(const ga_json* json, uint32_t token, const char* s) {
+    const ga_json_token* t = &json->tokens[token];
+    size_t n = strlen(s);
+    return t->type == GA_JSON_STRING && t->end - t->start == n && memcmp(json->text + t->start, s, n) == 0;
+}
 /* Number value of a number token. Returns false for a non-number token. */
 bool ga__json_number(const ga_json* json, uint32_t token, double* out);
 /* Decoded string (escapes resolved, lone surrogates -> U+FFFD) copied into the arena. */

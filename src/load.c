@@ -193,16 +193,6 @@ static void load_external_uri(loader* l, uint32_t index, ga_buffer* buffer, ga_u
     read_external(l, index, buffer, path);
 }
 
-static bool uses_meshopt(const ga_document* doc) {
-    for (uint32_t i = 0; i < doc->extensions_used_count; i++) {
-        const ga_string* s = &doc->extensions_used[i];
-        if ((s->length == 23 && memcmp(s->data, "EXT_meshopt_compression", 23) == 0) ||
-            (s->length == 23 && memcmp(s->data, "KHR_meshopt_compression", 23) == 0))
-            return true;
-    }
-    return false;
-}
-
 static void load_buffers(loader* l) {
     ga_document* doc = &l->impl->doc;
     ga_buffer* buffers = (ga_buffer*)(uintptr_t)doc->buffers;
@@ -226,11 +216,8 @@ static void load_buffers(loader* l) {
                            "GLB-stored BIN chunk contains %llu extra padding byte(s).",
                            (unsigned long long)(l->glb.bin_size - buffer->byte_length));
             set_buffer_data(l, i, buffer, l->glb.bin, l->glb.bin_size);
-        } else if (!uses_meshopt(doc)) {
-            /* Only meshopt fallback buffers may lack both a URI and the GLB chunk. */
-            ga__report(&l->sink, GA_SEVERITY_ERROR, "UNDEFINED_PROPERTY", pointer, "Property 'uri' must be defined.");
-            fail_with(l, GA_ERROR_INVALID_GLTF);
         }
+        /* Other buffers without a URI (meshopt fallbacks, placeholders) stay unloaded: data NULL. */
         if (buffer->data) doc->binary_bytes += buffer->byte_length;
     }
 }
@@ -339,8 +326,9 @@ static void run_checks(loader* l) {
     if (r != GA_SUCCESS) fail_with(l, r);
     r = ga__check_accessors(doc, &l->sink);
     if (r != GA_SUCCESS) fail_with(l, r);
-    /* Semantic checks read accessor data: only once everything they rely on is known to be sound. */
-    if (!l->options.skip_validation && l->sink.errors == 0) {
+    /* ga_validate is safe on partial documents (every index and data range is checked again), so
+     * it runs even after errors: one load reports as much as the Khronos validator does. */
+    if (!l->options.skip_validation) {
         r = ga_validate(doc, &l->limits, l->sink.fn, l->sink.user);
         if (r != GA_SUCCESS) fail_with(l, r);
     }
@@ -357,7 +345,7 @@ static void free_impl(ga_document_impl* impl) {
 }
 
 static ga_result load_common(const ga_load_options* options, const void* data, size_t size, const char* base_dir,
-                             void* owned_file, ga_document** out) {
+                             void* owned_file, bool force_glb, ga_document** out) {
     loader l;
     memset(&l, 0, sizeof l);
     if (options) l.options = *options;
@@ -375,7 +363,7 @@ static ga_result load_common(const ga_load_options* options, const void* data, s
 
     const char* json_text = (const char*)data;
     size_t json_size = size;
-    l.is_glb = ga__is_glb(data, size);
+    l.is_glb = force_glb || ga__is_glb(data, size);
     if (l.is_glb) {
         ga_result r = ga__glb_parse((const uint8_t*)data, size, &l.sink, &l.glb);
         if (r != GA_SUCCESS) fail_with(&l, r);
@@ -404,7 +392,7 @@ GA_API ga_result ga_load_memory(const ga_load_options* options, const void* data
     if (!out_document) return GA_ERROR_INVALID_ARGUMENT;
     *out_document = NULL;
     if (!data && size) return GA_ERROR_INVALID_ARGUMENT;
-    return load_common(options, data ? data : "", size, base_dir, NULL, out_document);
+    return load_common(options, data ? data : "", size, base_dir, NULL, false, out_document);
 }
 
 /* The folder part of a path ("." for a bare file name), copied into `out`. */
@@ -439,7 +427,9 @@ GA_API ga_result ga_load_file(const ga_load_options* options, const char* path, 
     }
     char folder[4096];
     folder_of(path, folder, sizeof folder);
-    return load_common(options, data, size, folder, data, out_document);
+    size_t length = strlen(path);
+    bool glb_name = length >= 4 && (strcmp(path + length - 4, ".glb") == 0 || strcmp(path + length - 4, ".GLB") == 0);
+    return load_common(options, data, size, folder, data, glb_name, out_document);
 }
 
 GA_API void ga_document_free(ga_document* document) {

@@ -29,17 +29,34 @@ typedef struct parser {
 static const ga_json_token* tok(const parser* p, uint32_t i) { return &p->json->tokens[i]; }
 static ga_json_type type_of(const parser* p, uint32_t i) { return (ga_json_type)tok(p, i)->type; }
 
+/* Decimal text of v into out (>= 11 bytes, NUL-terminated); far cheaper than snprintf, which ran
+ * for every element of every array. */
+static void u32_text(char* out, uint32_t v) {
+    char digits[10];
+    size_t n = 0;
+    do { digits[n++] = (char)('0' + v % 10u); v /= 10u; } while (v);
+    for (size_t i = 0; i < n; i++) out[i] = digits[n - 1 - i];
+    out[n] = 0;
+}
+
 static void path_push(parser* p, const char* segment) {
     if (p->depth < 64) p->saved[p->depth] = p->path_length;
     p->depth++;
-    int n = snprintf(p->path + p->path_length, sizeof p->path - p->path_length, "/%s", segment);
-    if (n > 0) p->path_length += (size_t)n;
-    if (p->path_length >= sizeof p->path) p->path_length = sizeof p->path - 1;
+    /* "/" + segment, truncated to the buffer as snprintf did. */
+    size_t room = sizeof p->path - 1 - p->path_length;
+    size_t n = strlen(segment) + 1;
+    if (n > room) n = room;
+    if (n) {
+        p->path[p->path_length] = '/';
+        memcpy(p->path + p->path_length + 1, segment, n - 1);
+        p->path_length += n;
+    }
+    p->path[p->path_length] = 0;
 }
 
 static void path_push_index(parser* p, uint32_t index) {
     char buffer[16];
-    snprintf(buffer, sizeof buffer, "%u", index);
+    u32_text(buffer, index);
     path_push(p, buffer);
 }
 
@@ -111,6 +128,15 @@ static const char* key_text(const parser* p, uint32_t key, char* buffer, size_t 
     memcpy(buffer, p->json->text + t->start, n);
     buffer[n] = 0;
     return buffer;
+}
+
+/* Value token of member `name` of an object (0 when absent). */
+static uint32_t find_member(const parser* p, uint32_t object, const char* name) {
+    member_iter it = members(p, object);
+    uint32_t found = 0;
+    while (members_next(p, &it))
+        if (key_is(p, it.key, name)) found = it.value;   /* last one wins, like the spec says */
+    return found;
 }
 
 static void unexpected_property(parser* p, uint32_t key) {
@@ -284,7 +310,7 @@ static bool read_float_array(parser* p, uint32_t value, const char* leaf, uint32
     element_iter it = elements(p, value);
     while (elements_next(p, &it)) {
         char index[16];
-        snprintf(index, sizeof index, "%u", it.index - 1);
+        u32_text(index, it.index - 1);
         double d = 0;
         if (type_of(p, it.token) != GA_JSON_NUMBER) {
             ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'number'.");
@@ -310,7 +336,7 @@ static bool read_float_list(parser* p, uint32_t value, const char* leaf, const f
     element_iter it = elements(p, value);
     while (elements_next(p, &it)) {
         char index[16];
-        snprintf(index, sizeof index, "%u", it.index - 1);
+        u32_text(index, it.index - 1);
         double d = 0;
         if (type_of(p, it.token) != GA_JSON_NUMBER) {
             ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'number'.");
@@ -345,7 +371,7 @@ static bool read_index_list(parser* p, uint32_t value, const char* leaf, uint32_
     element_iter it = elements(p, value);
     while (elements_next(p, &it)) {
         char index[16];
-        snprintf(index, sizeof index, "%u", it.index - 1);
+        u32_text(index, it.index - 1);
         int32_t v;
         if (!read_index(p, it.token, index, limit, &v)) { ok = false; continue; }
         if (unique && p->marks && (uint32_t)v < p->mark_size) {
@@ -463,7 +489,7 @@ static void parse_extension_list(parser* p, uint32_t value, const char* leaf, co
     element_iter it = elements(p, value);
     while (elements_next(p, &it)) {
         char index[16];
-        snprintf(index, sizeof index, "%u", it.index - 1);
+        u32_text(index, it.index - 1);
         if (type_of(p, it.token) != GA_JSON_STRING) {
             ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'string'.");
             continue;
@@ -655,7 +681,7 @@ static void read_min_max(parser* p, uint32_t value, const char* leaf, double* ou
     element_iter it = elements(p, value);
     while (elements_next(p, &it)) {
         char index[16];
-        snprintf(index, sizeof index, "%u", it.index - 1);
+        u32_text(index, it.index - 1);
         if (type_of(p, it.token) != GA_JSON_NUMBER) {
             ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'number'.");
             ok = false;
@@ -717,13 +743,15 @@ static void parse_sparse(parser* p, uint32_t value, ga_accessor* accessor, bool*
 
 static void parse_accessor(parser* p, uint32_t value, uint32_t index, ga_accessor* accessor) {
     bool has_component = false, has_count = false, has_type = false, has_offset = false, sparse_ok = true;
-    bool type_known = false;
+    bool type_known = false, has_view_key = false;
     uint64_t count = 0, component = 0;
     accessor->buffer_view = -1;
     member_iter it = members(p, value);
     while (members_next(p, &it)) {
-        if (key_is(p, it.key, "bufferView")) read_index(p, it.value, "bufferView", p->out->doc->buffer_view_count, &accessor->buffer_view);
-        else if (key_is(p, it.key, "byteOffset")) has_offset = read_u64(p, it.value, "byteOffset", 0, &accessor->byte_offset) || true;
+        if (key_is(p, it.key, "bufferView")) {
+            has_view_key = true;
+            read_index(p, it.value, "bufferView", p->out->doc->buffer_view_count, &accessor->buffer_view);
+        } else if (key_is(p, it.key, "byteOffset")) has_offset = read_u64(p, it.value, "byteOffset", 0, &accessor->byte_offset) || true;
         else if (key_is(p, it.key, "componentType")) {
             has_component = true;
             if (read_u64(p, it.value, "componentType", 0, &component)) {
@@ -750,7 +778,7 @@ static void parse_accessor(parser* p, uint32_t value, uint32_t index, ga_accesso
     if (!has_component) missing_property(p, "componentType");
     if (!has_count) missing_property(p, "count");
     if (!has_type) missing_property(p, "type");
-    if (has_offset && accessor->buffer_view < 0)
+    if (has_offset && !has_view_key)
         ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "byteOffset", "Dependency failed. 'bufferView' must be defined.");
     if (count > UINT32_MAX) {
         /* No buffer of the supported size can hold 2^32 elements: the validator's ACCESSOR_TOO_LONG. */
@@ -773,86 +801,103 @@ static void parse_accessor(parser* p, uint32_t value, uint32_t index, ga_accesso
 
 /* ---- meshes ---------------------------------------------------------------------------------- */
 
-static void parse_primitive(parser* p, uint32_t value, ga_mesh* mesh, uint32_t index, int32_t* targets) {
+/* An attribute map {"NAME": accessor, ...} of a primitive or morph target. */
+static void parse_attributes(parser* p, uint32_t value, const char* leaf, const ga_attribute** out, uint32_t* count) {
+    if (!expect_object(p, value, leaf)) return;
+    uint32_t n = tok(p, value)->size;
+    ga_attribute* attributes = (ga_attribute*)ga__arena_array(p->arena, n ? n : 1, sizeof(ga_attribute));
+    if (!attributes) { p->out_of_memory = true; return; }
+    if (leaf) path_push(p, leaf);
+    member_iter a = members(p, value);
+    uint32_t i = 0;
+    while (members_next(p, &a)) {
+        ga_attribute* attribute = &attributes[i++];
+        char name[64];
+        key_text(p, a.key, name, sizeof name);
+        if (!ga__json_string(p->json, a.key, p->arena, &attribute->name)) { p->out_of_memory = true; break; }
+        read_index(p, a.value, name, p->out->doc->accessor_count, &attribute->accessor);
+    }
+    if (leaf) path_pop(p);
+    *out = attributes;
+    *count = i;
+}
+
+static void parse_targets(parser* p, uint32_t value, ga_primitive* primitive) {
+    if (!expect_array(p, value, "targets", true)) return;
+    uint32_t n = tok(p, value)->size;
+    ga_morph_target* targets = (ga_morph_target*)ga__arena_array(p->arena, n, sizeof(ga_morph_target));
+    if (!targets) { p->out_of_memory = true; return; }
+    path_push(p, "targets");
+    element_iter e = elements(p, value);
+    while (elements_next(p, &e)) {
+        char index_text[16];
+        snprintf(index_text, sizeof index_text, "%u", e.index - 1);
+        ga_morph_target* target = &targets[e.index - 1];
+        parse_attributes(p, e.token, index_text, &target->attributes, &target->attribute_count);
+    }
+    path_pop(p);
+    primitive->targets = targets;
+    primitive->target_count = n;
+}
+
+static void parse_primitive(parser* p, uint32_t value, ga_mesh* mesh, ga_primitive* primitive, uint32_t index) {
     bool has_attributes = false;
-    int32_t target_count = 0;
+    primitive->indices = primitive->material = -1;
+    primitive->mode = 4;
     member_iter it = members(p, value);
     while (members_next(p, &it)) {
         if (key_is(p, it.key, "attributes")) {
             has_attributes = true;
-            if (!expect_object(p, it.value, "attributes")) continue;
-            path_push(p, "attributes");
-            member_iter a = members(p, it.value);
-            while (members_next(p, &a)) {
-                char name[64];
-                int32_t accessor;
-                key_text(p, a.key, name, sizeof name);
-                read_index(p, a.value, name, p->out->doc->accessor_count, &accessor);
-                if (strcmp(name, "JOINTS_0") == 0) mesh->has_joints = 1;
-            }
-            path_pop(p);
-        } else if (key_is(p, it.key, "targets")) {
-            if (!expect_array(p, it.value, "targets", true)) continue;
-            target_count = (int32_t)tok(p, it.value)->size;
-            path_push(p, "targets");
-            element_iter e = elements(p, it.value);
-            while (elements_next(p, &e)) {
-                char index_text[16];
-                snprintf(index_text, sizeof index_text, "%u", e.index - 1);
-                if (!expect_object(p, e.token, index_text)) continue;
-                path_push(p, index_text);
-                member_iter a = members(p, e.token);
-                while (members_next(p, &a)) {
-                    char name[64];
-                    int32_t accessor;
-                    read_index(p, a.value, key_text(p, a.key, name, sizeof name), p->out->doc->accessor_count, &accessor);
-                }
-                path_pop(p);
-            }
-            path_pop(p);
-        } else if (key_is(p, it.key, "indices")) {
-            int32_t accessor;
-            read_index(p, it.value, "indices", p->out->doc->accessor_count, &accessor);
-        } else if (key_is(p, it.key, "material")) {
-            int32_t material;
-            read_index(p, it.value, "material", p->out->counts[COL_MATERIALS], &material);
-        } else if (key_is(p, it.key, "mode")) {
+            parse_attributes(p, it.value, "attributes", &primitive->attributes, &primitive->attribute_count);
+        } else if (key_is(p, it.key, "targets")) parse_targets(p, it.value, primitive);
+        else if (key_is(p, it.key, "indices")) read_index(p, it.value, "indices", p->out->doc->accessor_count, &primitive->indices);
+        else if (key_is(p, it.key, "material")) read_index(p, it.value, "material", p->out->counts[COL_MATERIALS], &primitive->material);
+        else if (key_is(p, it.key, "mode")) {
             uint64_t mode;
-            if (read_u64(p, it.value, "mode", 0, &mode) && mode > 6)
-                REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "mode", "Invalid value '%llu'.", (unsigned long long)mode);
+            if (read_u64(p, it.value, "mode", 0, &mode)) {
+                if (mode > 6) REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "mode", "Invalid value '%llu'.", (unsigned long long)mode);
+                else primitive->mode = (uint32_t)mode;
+            }
         } else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
     }
     if (!has_attributes) missing_property(p, "attributes");
-    if (index == 0) *targets = target_count;
-    else if (*targets != target_count)
+    for (uint32_t a = 0; a < primitive->attribute_count; a++)
+        if (strcmp(primitive->attributes[a].name.data, "JOINTS_0") == 0) mesh->has_joints = 1;
+    if (index == 0) mesh->target_count = primitive->target_count;
+    else if (mesh->target_count != primitive->target_count)
         ERROR_AT(p, "MESH_PRIMITIVES_UNEQUAL_TARGETS_COUNT", NULL, "All primitives must have the same number of morph targets.");
 }
 
 static void parse_mesh(parser* p, uint32_t value, ga_mesh* mesh) {
     bool has_primitives = false;
-    int32_t targets = 0;
     member_iter it = members(p, value);
     while (members_next(p, &it)) {
         if (key_is(p, it.key, "primitives")) {
             has_primitives = true;
             if (!expect_array(p, it.value, "primitives", true)) continue;
+            uint32_t n = tok(p, it.value)->size;
+            ga_primitive* primitives = (ga_primitive*)ga__arena_array(p->arena, n, sizeof(ga_primitive));
+            if (!primitives) { p->out_of_memory = true; return; }
             path_push(p, "primitives");
             element_iter e = elements(p, it.value);
             while (elements_next(p, &e)) {
                 char index_text[16];
                 snprintf(index_text, sizeof index_text, "%u", e.index - 1);
+                ga_primitive* primitive = &primitives[e.index - 1];
+                primitive->indices = primitive->material = -1;
+                primitive->mode = 4;
                 if (!expect_object(p, e.token, index_text)) continue;
                 path_push(p, index_text);
-                parse_primitive(p, e.token, mesh, e.index - 1, &targets);
+                parse_primitive(p, e.token, mesh, primitive, e.index - 1);
                 path_pop(p);
-                mesh->primitive_count++;
             }
             path_pop(p);
+            mesh->primitives = primitives;
+            mesh->primitive_count = n;
         } else if (key_is(p, it.key, "weights")) read_float_list(p, it.value, "weights", &mesh->weights, &mesh->weights_count);
         else if (!common_member(p, it.key, it.value, &mesh->name, &mesh->extras)) unexpected_property(p, it.key);
     }
     if (!has_primitives) missing_property(p, "primitives");
-    mesh->target_count = targets > 0 ? (uint32_t)targets : 0;
 }
 
 /* ---- nodes ----------------------------------------------------------------------------------- */
@@ -899,7 +944,14 @@ static void parse_skin(parser* p, uint32_t value, ga_skin* skin) {
     bool has_joints = false;
     member_iter it = members(p, value);
     while (members_next(p, &it)) {
-        if (key_is(p, it.key, "joints")) { has_joints = true; read_index_list(p, it.value, "joints", doc->node_count, true, &skin->joints, &skin->joint_count); }
+        if (key_is(p, it.key, "joints")) {
+            has_joints = true;
+            uint32_t listed = type_of(p, it.value) == GA_JSON_ARRAY ? tok(p, it.value)->size : 0;
+            read_index_list(p, it.value, "joints", doc->node_count, true, &skin->joints, &skin->joint_count);
+            /* A joint that is not a node cannot share a root with the others (as the validator says). */
+            if (listed && skin->joint_count < listed && tok(p, it.value)->size == listed && skin->joints)
+                ERROR_AT(p, "SKIN_NO_COMMON_ROOT", "joints", "Joints do not have a common root.");
+        }
         else if (key_is(p, it.key, "inverseBindMatrices")) read_index(p, it.value, "inverseBindMatrices", doc->accessor_count, &skin->inverse_bind_matrices);
         else if (key_is(p, it.key, "skeleton")) read_index(p, it.value, "skeleton", doc->node_count, &skin->skeleton);
         else if (!common_member(p, it.key, it.value, &skin->name, &skin->extras)) unexpected_property(p, it.key);
@@ -998,20 +1050,16 @@ static void parse_channel(parser* p, uint32_t value, uint32_t sampler_count, ga_
     while (members_next(p, &it)) {
         if (key_is(p, it.key, "sampler")) { has_sampler = true; read_index(p, it.value, "sampler", sampler_count, &channel->sampler); }
         else if (key_is(p, it.key, "target")) { has_target = true; parse_target(p, it.value, channel); }
-        else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+        else if (key_is(p, it.key, "extensions") && type_of(p, it.value) == GA_JSON_OBJECT) {
+            /* KHR_animation_pointer belongs on the target, not on the channel. */
+            if (find_member(p, it.value, "KHR_animation_pointer"))
+                ERROR_AT(p, "UNEXPECTED_EXTENSION_OBJECT", "extensions/KHR_animation_pointer", "Unexpected location for this extension.");
+        } else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
     }
     if (!has_sampler) missing_property(p, "sampler");
     if (!has_target) missing_property(p, "target");
 }
 
-/* Parses an array member of `value` into objects using `parse_one(p, token, index, object)`. */
-static uint32_t find_member(const parser* p, uint32_t object, const char* name) {
-    member_iter it = members(p, object);
-    uint32_t found = 0;
-    while (members_next(p, &it))
-        if (key_is(p, it.key, name)) found = it.value;   /* last one wins, like the spec says */
-    return found;
-}
 
 static void parse_animation(parser* p, uint32_t value, ga_animation* animation) {
     uint32_t samplers_token = find_member(p, value, "samplers");
@@ -1093,7 +1141,7 @@ static void check_collection(parser* p, root_tokens* root, int c) {
     while (elements_next(p, &it)) {
         if (type_of(p, it.token) != GA_JSON_OBJECT) {
             char index[16];
-            snprintf(index, sizeof index, "%u", it.index - 1);
+            u32_text(index, it.index - 1);
             type_mismatch(p, it.token, index, "object");
             ok = false;
         }

@@ -27,3 +27,7 @@ endforeach()
 if(NOT GA_SANITIZE)
   add_test(NAME header_compile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/header_compile/check.sh $<TARGET_FILE:gltfanim>)
 endif()
+
+# Tests that drive the built CLI (shell scripts ending with an "N passed, N failed" line).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/conformance.cmake)

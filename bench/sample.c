@@ -1,0 +1,308 @@
+/* Sampling benchmark: ns per node per sample for ga_sample alone and ga_sample + ga_pose_world,
+ * sequential playback (1/60 s steps, wrapping at the clip end) and random times, with 1 instance and
+ * with 1000 instances sharing one clip (each with its own pose, cursor and world matrices).
+ *   bench_sample [CORPUS_DIR]    (default ../shared/corpus, relative to the current directory)
+ * Assets: the corpus' CesiumMan and pab run (when present), a generated 67-node character-like rig
+ * with a 60 s clip at 30 fps, and a generated 1000-node rig (10 s at 30 fps); every generated node
+ * has LINEAR translation, rotation and scale tracks. Prints a table; it is not a test. */
+#include "gltfanim.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+enum { RANDOM_TIMES = 4096, REPEATS = 5, MANY = 1000 };
+
+typedef struct instance {
+    ga_pose pose;
+    void* memory;
+    uint32_t* cursor;
+    float* world;
+    float time;
+} instance;
+
+typedef struct bench_asset {
+    const char* label;
+    ga_document* doc;
+    ga_rig* rig;
+    ga_clip* clip;
+} bench_asset;
+
+static double now_seconds(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts); /* CPU time: the shared VM is often oversubscribed */
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static void print_error(void* user, const ga_diagnostic* d) {
+    (void)user;
+    if (d->severity == GA_SEVERITY_ERROR) fprintf(stderr, "  %s at %s: %s\n", d->code, d->pointer ? d->pointer : "", d->message);
+}
+
+/* Benchmarks measure sampling: validator-level findings (e.g. CesiumMan's old skin weights) are ignored. */
+static ga_load_options bench_load_options(void) {
+    ga_load_options options;
+    memset(&options, 0, sizeof options);
+    options.skip_validation = 1;
+    options.diagnostic = print_error;
+    return options;
+}
+
+/* ---- a generated rig as an in-memory GLB --------------------------------------------------- */
+
+typedef struct growing {
+    char* data;
+    size_t size, capacity;
+} growing;
+
+static void grow_append(growing* g, const void* bytes, size_t n) {
+    if (g->size + n > g->capacity) {
+        size_t capacity = g->capacity ? g->capacity : 4096;
+        while (capacity < g->size + n) capacity *= 2;
+        char* data = (char*)realloc(g->data, capacity);
+        if (!data) { fputs("out of memory\n", stderr); exit(1); }
+        g->data = data;
+        g->capacity = capacity;
+    }
+    memcpy(g->data + g->size, bytes, n);
+    g->size += n;
+}
+
+static void grow_printf(growing* g, const char* format, ...) __attribute__((format(printf, 2, 3)));
+static void grow_printf(growing* g, const char* format, ...) {
+    char text[1024];
+    va_list args;
+    va_start(args, format);
+    int n = vsnprintf(text, sizeof text, format, args);
+    va_end(args);
+    grow_append(g, text, (size_t)n);
+}
+
+/* Parent of node i in a character-like tree: a spine, then limbs as chains of 4 to 8 bones. */
+static int generated_parent(int i) {
+    if (i == 0) return -1;
+    if (i < 6) return i - 1;                 /* hips -> spine -> neck -> head */
+    int chain = (i - 6) % 6;
+    return chain == 0 ? (i * 7) % 6 : i - 1; /* a new limb starts on a spine bone */
+}
+
+static void write_keys(growing* bin, int nodes, int keys) {
+    for (int k = 0; k < keys; k++) {
+        float t = (float)(k / 30.0);
+        grow_append(bin, &t, sizeof t);
+    }
+    for (int n = 0; n < nodes; n++) { /* translations */
+        for (int k = 0; k < keys; k++) {
+            float v[3] = {sinf((float)k * 0.05f + (float)n), 0.1f * (float)n, cosf((float)k * 0.03f)};
+            grow_append(bin, v, sizeof v);
+        }
+    }
+    for (int n = 0; n < nodes; n++) { /* rotations: smooth, with a sign flip every 50 keys */
+        for (int k = 0; k < keys; k++) {
+            float a = 0.5f * sinf((float)k * 0.07f + (float)n), s = (k / 50) % 2 ? -1.0f : 1.0f;
+            float q[4] = {s * sinf(a) * 0.6f, s * sinf(a) * 0.8f, 0.0f, s * cosf(a)};
+            grow_append(bin, q, sizeof q);
+        }
+    }
+    for (int n = 0; n < nodes; n++) { /* scales */
+        for (int k = 0; k < keys; k++) {
+            float v[3] = {1.0f + 0.1f * sinf((float)k * 0.02f), 1.0f, 1.0f};
+            grow_append(bin, v, sizeof v);
+        }
+    }
+}
+
+static void write_json(growing* json, int nodes, int keys, size_t bin_size) {
+    const size_t time_bytes = (size_t)keys * 4, vec3_bytes = (size_t)keys * 12, vec4_bytes = (size_t)keys * 16;
+    grow_printf(json, "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":%zu}],\"bufferViews\":[", bin_size);
+    grow_printf(json, "{\"buffer\":0,\"byteOffset\":0,\"byteLength\":%zu}", bin_size);
+    grow_printf(json, "],\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":%d,\"type\":\"SCALAR\","
+                      "\"min\":[0],\"max\":[%.9g]}", keys, (double)(float)((keys - 1) / 30.0));
+    size_t offset = time_bytes;
+    const char* types[3] = {"VEC3", "VEC4", "VEC3"};
+    const size_t sizes[3] = {vec3_bytes, vec4_bytes, vec3_bytes};
+    for (int path = 0; path < 3; path++)
+        for (int n = 0; n < nodes; n++, offset += sizes[path])
+            grow_printf(json, ",{\"bufferView\":0,\"byteOffset\":%zu,\"componentType\":5126,\"count\":%d,\"type\":\"%s\"}",
+                        offset, keys, types[path]);
+    grow_printf(json, "],\"nodes\":[");
+    for (int n = 0; n < nodes; n++) {
+        grow_printf(json, "%s{", n ? "," : "");
+        int first = 1;
+        for (int c = n + 1; c < nodes; c++)
+            if (generated_parent(c) == n) { grow_printf(json, first ? "\"children\":[%d" : ",%d", c); first = 0; }
+        grow_printf(json, first ? "}" : "]}");
+    }
+    grow_printf(json, "],\"scenes\":[{\"nodes\":[0]}],\"animations\":[{\"samplers\":[");
+    for (int s = 0; s < 3 * nodes; s++) grow_printf(json, "%s{\"input\":0,\"output\":%d}", s ? "," : "", s + 1);
+    grow_printf(json, "],\"channels\":[");
+    const char* paths[3] = {"translation", "rotation", "scale"};
+    for (int s = 0; s < 3 * nodes; s++)
+        grow_printf(json, "%s{\"sampler\":%d,\"target\":{\"node\":%d,\"path\":\"%s\"}}", s ? "," : "", s, s % nodes,
+                    paths[s / nodes]);
+    grow_printf(json, "]}]}");
+}
+
+static void put_u32(growing* g, uint32_t v) { grow_append(g, &v, 4); }
+
+static ga_document* generated_document(int nodes, double seconds) {
+    int keys = (int)(seconds * 30.0) + 1;
+    growing bin = {0}, json = {0}, glb = {0};
+    write_keys(&bin, nodes, keys);
+    write_json(&json, nodes, keys, bin.size);
+    while (json.size % 4) grow_append(&json, " ", 1);
+    while (bin.size % 4) grow_append(&bin, "", 1);
+    put_u32(&glb, 0x46546C67u);
+    put_u32(&glb, 2);
+    put_u32(&glb, (uint32_t)(12 + 8 + json.size + 8 + bin.size));
+    put_u32(&glb, (uint32_t)json.size);
+    put_u32(&glb, 0x4E4F534Au);
+    grow_append(&glb, json.data, json.size);
+    put_u32(&glb, (uint32_t)bin.size);
+    put_u32(&glb, 0x004E4942u);
+    grow_append(&glb, bin.data, bin.size);
+    free(bin.data);
+    free(json.data);
+    ga_document* doc = NULL;
+    ga_load_options options = bench_load_options();
+    options.skip_validation = 0;
+    ga_result result = ga_load_memory(&options, glb.data, glb.size, NULL, &doc);
+    if (result != GA_SUCCESS) fprintf(stderr, "generated rig: %s\n", ga_result_string(result));
+    /* The GLB BIN chunk is referenced by the document: keep glb.data alive (leaked on purpose). */
+    return doc;
+}
+
+/* ---- measurement ------------------------------------------------------------------------------ */
+
+static int instance_init(instance* in, const bench_asset* a, float time) {
+    size_t bytes = ga_pose_bytes(a->rig);
+    in->memory = aligned_alloc(16, (bytes + 15u) & ~(size_t)15u);
+    in->cursor = (uint32_t*)calloc(ga_clip_track_count(a->clip) + 1u, sizeof(uint32_t));
+    in->world = (float*)aligned_alloc(16, 64 * (size_t)ga_rig_node_count(a->rig) + 64);
+    in->time = time;
+    return in->memory && in->cursor && in->world && ga_pose_init(a->rig, in->memory, bytes, &in->pose) == GA_SUCCESS;
+}
+
+static void instance_free(instance* in) {
+    free(in->memory);
+    free(in->cursor);
+    free(in->world);
+}
+
+typedef struct run_config {
+    int random_times, with_world;
+    const float* randoms;
+} run_config;
+
+/* One frame of one instance; returns nothing, advances the instance's time. */
+static void step(const bench_asset* a, instance* in, const run_config* c, uint32_t frame, float duration) {
+    float t = in->time;
+    if (c->random_times) {
+        t = c->randoms[frame % RANDOM_TIMES];
+    } else {
+        in->time += 1.0f / 60.0f;
+        if (in->time > duration) in->time -= duration;
+    }
+    ga_sample(a->clip, t, in->cursor, &in->pose);
+    if (c->with_world) ga_pose_world(a->rig, &in->pose, in->world);
+}
+
+/* Median over REPEATS of ns per node per sample. */
+static double measure(const bench_asset* a, instance* instances, int count, const run_config* c) {
+    const float duration = ga_clip_duration(a->clip);
+    const double nodes = ga_rig_node_count(a->rig);
+    const uint32_t frames = (uint32_t)fmax(2.0, 3e6 / (nodes * count)); /* ~3 M node samples */
+    double results[REPEATS];
+    for (int r = 0; r < REPEATS; r++) {
+        double start = now_seconds();
+        for (uint32_t f = 0; f < frames; f++)
+            for (int i = 0; i < count; i++) step(a, &instances[i], c, f * 131u + (uint32_t)i, duration);
+        results[r] = (now_seconds() - start) * 1e9 / ((double)frames * count * nodes);
+    }
+    for (int i = 1; i < REPEATS; i++) /* insertion sort for the median */
+        for (int j = i; j > 0 && results[j] < results[j - 1]; j--) {
+            double x = results[j];
+            results[j] = results[j - 1];
+            results[j - 1] = x;
+        }
+    return results[REPEATS / 2];
+}
+
+static void bench_row(const bench_asset* a, const float* randoms) {
+    static instance many[MANY];
+    srand(5);
+    const float duration = ga_clip_duration(a->clip);
+    for (int i = 0; i < MANY; i++)
+        if (!instance_init(&many[i], a, duration * (float)((double)rand() / RAND_MAX))) {
+            fputs("out of memory\n", stderr);
+            exit(1);
+        }
+    double v[8];
+    for (int m = 0; m < 4; m++) {
+        run_config c = {m >= 2, m % 2, randoms};
+        v[m] = measure(a, many, 1, &c);
+        v[4 + m] = measure(a, many, MANY, &c);
+    }
+    printf("| %-24s | %5u | %6u | %6.2f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f |\n", a->label,
+           ga_rig_node_count(a->rig), ga_clip_track_count(a->clip), (double)duration, v[0], v[1], v[2], v[3], v[4], v[5],
+           v[6], v[7]);
+    fflush(stdout);
+    for (int i = 0; i < MANY; i++) instance_free(&many[i]);
+}
+
+static int asset_open(bench_asset* a, const char* label, ga_document* doc) {
+    memset(a, 0, sizeof *a);
+    a->label = label;
+    a->doc = doc;
+    if (!doc || ga_rig_create(doc, NULL, &a->rig) != GA_SUCCESS || doc->animation_count == 0 ||
+        ga_clip_create(doc, a->rig, 0, NULL, &a->clip) != GA_SUCCESS) {
+        fprintf(stderr, "skipping %s\n", label);
+        return 0;
+    }
+    return 1;
+}
+
+static void asset_close(bench_asset* a) {
+    ga_clip_free(a->clip);
+    ga_rig_free(a->rig);
+    ga_document_free(a->doc);
+}
+
+static void run_asset(const char* label, ga_document* doc, float* randoms) {
+    bench_asset a;
+    if (asset_open(&a, label, doc)) {
+        float duration = ga_clip_duration(a.clip);
+        for (int i = 0; i < RANDOM_TIMES; i++) randoms[i] = duration * (float)((double)rand() / RAND_MAX);
+        bench_row(&a, randoms);
+    }
+    asset_close(&a);
+}
+
+static ga_document* corpus_document(const char* corpus, const char* relative) {
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s", corpus, relative);
+    ga_document* doc = NULL;
+    ga_load_options options = bench_load_options();
+    if (ga_load_file(&options, path, &doc) != GA_SUCCESS) fprintf(stderr, "cannot load %s\n", path);
+    return doc;
+}
+
+int main(int argc, char** argv) {
+    const char* corpus = argc > 1 ? argv[1] : "../shared/corpus";
+    static float randoms[RANDOM_TIMES];
+    printf("gltfanim %s: ns per node per sample (median of %d), 1 core\n\n", ga_version(), REPEATS);
+    printf("| %-24s | %5s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s |\n", "asset", "nodes", "tracks",
+           "dur s", "1 seq", "1 seq+w", "1 rnd", "1 rnd+w", "1k seq", "1k sq+w", "1k rnd", "1k rd+w");
+    printf("|%s|\n", "--------------------------|-------|--------|--------|--------|--------|--------|--------|--------|--------|--------|--------");
+    run_asset("cesium_man (corpus)", corpus_document(corpus, "real/ozz_cesium_man/cesium_man.gltf"), randoms);
+    run_asset("pab_run (corpus)", corpus_document(corpus, "real/pab/pab_run.glb"), randoms);
+    run_asset("generated 67 nodes, 60 s", generated_document(67, 60.0), randoms);
+    run_asset("generated 1000 nodes, 10 s", generated_document(1000, 10.0), randoms);
+    printf("\nseq: t += 1/60 s with a per-instance cursor; rnd: uniform random times; +w: with ga_pose_world.\n"
+           "1k: 1000 instances sharing the clip, each with its own pose, cursor and world matrices.\n");
+    return 0;
+}

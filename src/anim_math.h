@@ -1,0 +1,171 @@
+/* Small math kernels of the runtime: quaternions, interpolation, column-major matrices.
+ * Everything is static inline so the sampler and world loops get them inlined. */
+#ifndef GA_ANIM_MATH_H
+#define GA_ANIM_MATH_H
+
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+static inline float ga__quat_dot(const float* a, const float* b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+}
+
+/* Writes q / |q| to out (may equal q); a zero (or non-finite length) quaternion becomes the identity.
+ * Works on copies so that stores to `out` cannot slow down reads of `q`. */
+static inline void ga__quat_normalize_to(const float* q, float* out) {
+    const float x = q[0], y = q[1], z = q[2], w = q[3];
+    const float length_squared = x * x + y * y + z * z + w * w;
+    if (!(length_squared > 0.0f) || !isfinite(length_squared)) {
+        out[0] = out[1] = out[2] = 0.0f;
+        out[3] = 1.0f;
+        return;
+    }
+    /* Already-unit values stay bit-exact (exact keys are used as-is). */
+    const float inverse = length_squared == 1.0f ? 1.0f : 1.0f / sqrtf(length_squared);
+    out[0] = x * inverse;
+    out[1] = y * inverse;
+    out[2] = z * inverse;
+    out[3] = w * inverse;
+}
+
+static inline void ga__quat_normalize(float* q) { ga__quat_normalize_to(q, q); }
+
+/* Slerp weights come from the series sin(u*a)/sin(a) = u * sum_i c_i(u) (d - 1)^i with d = cos(a),
+ * c_i = c_{i-1} (u^2 - i^2) / (i (2i + 1)), evaluated in Horner form. It needs no acos/sin and is
+ * exact at u = 0 and u = 1. Six terms keep the error below 3e-7 for d >= 0.7 (angles between the
+ * quaternions up to ~45.6 degrees, i.e. rotations up to ~91 degrees apart); wider intervals take the
+ * libm path. */
+#define GA__SLERP_SERIES_MIN_DOT 0.7f
+
+static inline float ga__sin_ratio_series(float u, float d_minus_one) {
+    const float u2 = u * u;
+    float r = 1.0f;
+    r = 1.0f + d_minus_one * (u2 - 36.0f) * (1.0f / 78.0f) * r;
+    r = 1.0f + d_minus_one * (u2 - 25.0f) * (1.0f / 55.0f) * r;
+    r = 1.0f + d_minus_one * (u2 - 16.0f) * (1.0f / 36.0f) * r;
+    r = 1.0f + d_minus_one * (u2 - 9.0f) * (1.0f / 21.0f) * r;
+    r = 1.0f + d_minus_one * (u2 - 4.0f) * (1.0f / 10.0f) * r;
+    r = 1.0f + d_minus_one * (u2 - 1.0f) * (1.0f / 3.0f) * r;
+    return u * r;
+}
+
+/* Weights with slerp(a, b, u) = w0 * a + w1 * b for unit a, b whose dot product is d >= 0. */
+static inline void ga__slerp_weights(float d, float u, float* w0, float* w1) {
+    if (d >= GA__SLERP_SERIES_MIN_DOT) {
+        *w0 = ga__sin_ratio_series(1.0f - u, d - 1.0f);
+        *w1 = ga__sin_ratio_series(u, d - 1.0f);
+        return;
+    }
+    const float angle = acosf(d);
+    const float inverse_sin = 1.0f / sinf(angle);
+    *w0 = sinf(angle * (1.0f - u)) * inverse_sin;
+    *w1 = sinf(angle * u) * inverse_sin;
+}
+
+/* Spec slerp (Appendix C) of two stored keys: short path by the sign of the dot product, result
+ * renormalized (removes the residual error of the weights and of non-unit inputs). */
+static inline void ga__quat_slerp(const float* a, const float* b, float u, float* out) {
+    const float a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3], b0 = b[0], b1 = b[1], b2 = b[2], b3 = b[3];
+    const float d = a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3;
+    const float sign = d < 0.0f ? -1.0f : 1.0f;
+    float w0, w1;
+    ga__slerp_weights(d * sign, u, &w0, &w1);
+    w1 *= sign;
+    const float r[4] = {w0 * a0 + w1 * b0, w0 * a1 + w1 * b1, w0 * a2 + w1 * b2, w0 * a3 + w1 * b3};
+    ga__quat_normalize_to(r, out);
+}
+
+/* Hermite basis of Appendix C with the tangent terms already multiplied by t_d = t_{k+1} - t_k. */
+typedef struct ga__hermite {
+    float value0, tangent0, value1, tangent1;
+} ga__hermite;
+
+static inline ga__hermite ga__hermite_basis(float u, float segment_duration) {
+    const float u2 = u * u, u3 = u2 * u;
+    ga__hermite h;
+    h.value0 = 2.0f * u3 - 3.0f * u2 + 1.0f;
+    h.tangent0 = segment_duration * (u3 - 2.0f * u2 + u);
+    h.value1 = -2.0f * u3 + 3.0f * u2;
+    h.tangent1 = segment_duration * (u3 - u2);
+    return h;
+}
+
+/* out = v0 * h.value0 + b0 * h.tangent0 + v1 * h.value1 + a1 * h.tangent1 (n components). */
+static inline void ga__hermite_eval(const float* v0, const float* b0, const float* v1, const float* a1,
+                                    ga__hermite h, uint32_t n, float* out) {
+    for (uint32_t i = 0; i < n; i++)
+        out[i] = h.value0 * v0[i] + h.tangent0 * b0[i] + h.value1 * v1[i] + h.tangent1 * a1[i];
+}
+
+/* Column-major T * R * S. The quaternion need not be unit: 2 / |q|^2 makes the rotation part that of
+ * the normalized quaternion (a zero quaternion counts as the identity). */
+static inline void ga__trs_to_matrix(const float* t, const float* q, const float* s, float* m) {
+    const float x = q[0], y = q[1], z = q[2], w = q[3];
+    const float length_squared = x * x + y * y + z * z + w * w;
+    const float k = length_squared > 0.0f ? 2.0f / length_squared : 0.0f;
+    const float xx = k * x * x, yy = k * y * y, zz = k * z * z;
+    const float xy = k * x * y, xz = k * x * z, yz = k * y * z;
+    const float wx = k * w * x, wy = k * w * y, wz = k * w * z;
+    m[0] = (1.0f - yy - zz) * s[0];
+    m[1] = (xy + wz) * s[0];
+    m[2] = (xz - wy) * s[0];
+    m[3] = 0.0f;
+    m[4] = (xy - wz) * s[1];
+    m[5] = (1.0f - xx - zz) * s[1];
+    m[6] = (yz + wx) * s[1];
+    m[7] = 0.0f;
+    m[8] = (xz + wy) * s[2];
+    m[9] = (yz - wx) * s[2];
+    m[10] = (1.0f - xx - yy) * s[2];
+    m[11] = 0.0f;
+    m[12] = t[0];
+    m[13] = t[1];
+    m[14] = t[2];
+    m[15] = 1.0f;
+}
+
+/* out = a * b for affine matrices (last row 0 0 0 1). `out` must not alias a or b. Everything is read
+ * into locals and written with scalar stores: mixing scalar stores with vector reloads of a scratch
+ * array stalls store forwarding. */
+static inline void ga__affine_mul(const float* a, const float* b, float* out) {
+    const float a0 = a[0], a1 = a[1], a2 = a[2], a4 = a[4], a5 = a[5], a6 = a[6];
+    const float a8 = a[8], a9 = a[9], a10 = a[10], a12 = a[12], a13 = a[13], a14 = a[14];
+    for (int c = 0; c < 4; c++) {
+        const float b0 = b[4 * c], b1 = b[4 * c + 1], b2 = b[4 * c + 2];
+        const float w = c == 3 ? 1.0f : 0.0f; /* the translation column adds a's translation */
+        out[4 * c] = a0 * b0 + a4 * b1 + a8 * b2 + w * a12;
+        out[4 * c + 1] = a1 * b0 + a5 * b1 + a9 * b2 + w * a13;
+        out[4 * c + 2] = a2 * b0 + a6 * b1 + a10 * b2 + w * a14;
+        out[4 * c + 3] = w;
+    }
+}
+
+/* out = a * b for general column-major 4x4 matrices. `out` must not alias a or b. */
+static inline void ga__mat4_mul(const float* a, const float* b, float* out) {
+    for (int c = 0; c < 4; c++)
+        for (int r = 0; r < 4; r++)
+            out[4 * c + r] = a[r] * b[4 * c] + a[4 + r] * b[4 * c + 1] + a[8 + r] * b[4 * c + 2] + a[12 + r] * b[4 * c + 3];
+}
+
+/* Inverse of an affine matrix (last row 0 0 0 1) in double precision. Returns 0 when singular. */
+static inline int ga__affine_inverse(const float* m, float* out) {
+    const double a = m[0], b = m[4], c = m[8], d = m[1], e = m[5], f = m[9], g = m[2], h = m[6], i = m[10];
+    const double co00 = e * i - f * h, co01 = f * g - d * i, co02 = d * h - e * g;
+    const double det = a * co00 + b * co01 + c * co02;
+    if (!(det != 0.0) || !isfinite(det)) return 0;
+    const double k = 1.0 / det;
+    double r[9]; /* row-major inverse of the 3x3 part */
+    r[0] = co00 * k; r[1] = (c * h - b * i) * k; r[2] = (b * f - c * e) * k;
+    r[3] = co01 * k; r[4] = (a * i - c * g) * k; r[5] = (c * d - a * f) * k;
+    r[6] = co02 * k; r[7] = (b * g - a * h) * k; r[8] = (a * e - b * d) * k;
+    for (int row = 0; row < 3; row++) {
+        for (int col = 0; col < 3; col++) out[4 * col + row] = (float)r[3 * row + col];
+        out[12 + row] = (float)-(r[3 * row] * m[12] + r[3 * row + 1] * m[13] + r[3 * row + 2] * m[14]);
+    }
+    out[3] = out[7] = out[11] = 0.0f;
+    out[15] = 1.0f;
+    return 1;
+}
+
+#endif /* GA_ANIM_MATH_H */

@@ -1,0 +1,112 @@
+/* Internal layout of the runtime objects (ga_rig, ga_clip), shared by rig.c, clip.c, sample.c and world.c. */
+#ifndef GA_RUNTIME_H
+#define GA_RUNTIME_H
+
+#include "internal.h"
+
+/* One skin: joint slots and inverse bind matrices, decoded once at rig creation. */
+typedef struct ga__rig_skin {
+    uint32_t joint_count;
+    const uint32_t* joint_slots;   /* joint_count slots */
+    const float* inverse_binds;    /* 16 * joint_count, column-major; identities when the skin has none */
+} ga__rig_skin;
+
+struct ga_rig {
+    ga_allocator allocator;
+    uint32_t node_count;
+    uint32_t total_weights;
+    uint32_t skin_count;
+    const int32_t* parents;        /* per slot: parent slot or -1 (always < slot) */
+    const uint32_t* slot_node;     /* per slot: glTF node index */
+    const int32_t* node_slot;      /* per glTF node: slot */
+    const uint32_t* weights_offset;/* per slot */
+    const uint32_t* weights_count; /* per slot: morph target count of the node's mesh */
+    const float* rest_translations;/* 3 per slot */
+    const float* rest_rotations;   /* 4 per slot, unit length */
+    const float* rest_scales;      /* 3 per slot */
+    const float* rest_weights;     /* total_weights */
+    const ga__rig_skin* skins;
+};
+
+/* How a track is evaluated between two keys; fixed at clip build so the sampler never looks at
+ * component types or paths. */
+typedef enum ga__track_kind {
+    GA__KIND_STEP = 0,       /* copy key k (any component count) */
+    GA__KIND_LERP3,          /* translation, scale */
+    GA__KIND_LERP,           /* weights (any count) */
+    GA__KIND_SLERP,          /* rotation LINEAR: spec slerp of the stored keys, then normalized */
+    GA__KIND_CUBIC,          /* Hermite (translation, scale, weights) */
+    GA__KIND_CUBIC_ROTATION  /* Hermite, then normalized */
+} ga__track_kind;
+
+/* Key values of one channel. Its key times live in its ga__time_group. */
+typedef struct ga__track {
+    const float* values;     /* key k at values + k * stride; cubic keys hold [in-tangent, value, out-tangent] */
+    uint32_t components;     /* floats per value: 3, 4 or the morph target count */
+    uint32_t stride;         /* floats from one key to the next: the keys of a time group are interleaved */
+    uint32_t value_offset;   /* components for cubic (the value follows the in-tangent), else 0 */
+    uint32_t target;         /* float offset of the target in its pose array */
+    uint8_t path;            /* ga_path: selects the pose array */
+    uint8_t kind;            /* ga__track_kind */
+    uint8_t normalize;       /* 1 for rotations: results are renormalized */
+    uint8_t padding;
+    uint32_t channel;        /* channel index in the document animation */
+} ga__track;
+
+/* Tracks with identical key times (the same input accessor, or equal contents) share one key search
+ * per sample; they are stored consecutively. */
+typedef struct ga__time_group {
+    const float* times;      /* key_count strictly increasing key times */
+    uint32_t key_count;
+    uint32_t first_track;
+    uint32_t track_count;
+    uint32_t uniform;        /* 1: key k is found in O(1) from (time - first) * inverse_spacing */
+    float inverse_spacing;   /* (key_count - 1) / (last - first), when uniform */
+} ga__time_group;
+
+struct ga_clip {
+    ga_allocator allocator;
+    const ga_rig* rig;
+    float duration;
+    uint32_t track_count;
+    uint32_t group_count;    /* <= track_count: the cursor needs one entry per group */
+    const ga__track* tracks; /* ordered by group, then by kind */
+    const ga__time_group* groups;
+};
+
+/* First guess of the interval of `time` (first <= time) in a uniformly spaced track, clamped to the last
+ * interval. Shared by the clip builder, which verifies that the guess is off by at most one interval
+ * for every key, and the sampler, which corrects it by one step. */
+static inline uint32_t ga__uniform_guess(float time, float first, float inverse_spacing, uint32_t last_interval) {
+    float position = (time - first) * inverse_spacing;
+    return position < (float)last_interval ? (uint32_t)position : last_interval;
+}
+
+/* Sizes one allocation holding several 16-byte aligned arrays: each ga__layout_add returns the byte
+ * offset of its array. `overflow` is set when the total does not fit in size_t. */
+typedef struct ga__layout {
+    uint64_t size;
+    bool overflow;
+} ga__layout;
+
+static inline uint64_t ga__layout_add(ga__layout* layout, uint64_t count, uint64_t element_size) {
+    uint64_t bytes = 0, offset = (layout->size + 15u) & ~(uint64_t)15u;
+    if (offset < layout->size || !ga__mul_u64(count, element_size, &bytes) ||
+        !ga__add_u64(offset, bytes, &layout->size) || layout->size > (uint64_t)SIZE_MAX - 16u)
+        layout->overflow = true;
+    return offset;
+}
+
+/* The diagnostic sink of runtime options (NULL options: no callback). */
+static inline void ga__runtime_sink(ga_diag_sink* sink, const ga_runtime_options* options) {
+    ga__sink_init(sink, options ? options->diagnostic : NULL, options ? options->diagnostic_user : NULL, 0);
+}
+
+/* The allocator of runtime options with defaults filled in. */
+static inline ga_allocator ga__runtime_allocator(const ga_runtime_options* options) {
+    ga_allocator none;
+    memset(&none, 0, sizeof none);
+    return ga__allocator_or_default(options ? &options->allocator : &none);
+}
+
+#endif /* GA_RUNTIME_H */

@@ -1,0 +1,145 @@
+/* ga_sample: rest pose, then every track evaluated at one time exactly per glTF Appendix C.
+ * Allocation-free. All decisions that depend on the data (component types, paths, key spacing) were
+ * made when the clip was built; the key search runs once per time group, not per track. */
+#include "anim_math.h"
+#include "runtime.h"
+
+/* Where a time falls in a group's keys: copy key k as-is, or interpolate k -> k+1 at u. */
+typedef struct ga__key_span {
+    uint32_t k;
+    int exact;        /* before the first key, after the last, exactly on a key, or a single key */
+    float u;          /* (time - t_k) / t_d in (0, 1) when not exact */
+    float segment;    /* t_d = t_k+1 - t_k */
+} ga__key_span;
+
+/* Time clamped to [0, duration]; NaN counts as 0. */
+static float ga__clamp_time(float time, float duration) {
+    if (!(time > 0.0f)) return 0.0f;
+    return time < duration ? time : duration;
+}
+
+/* Largest k in [0, count - 2] with times[k] <= time, given times[0] <= time < times[count - 1]. */
+static uint32_t ga__binary_search(const float* times, uint32_t count, float time) {
+    uint32_t low = 0, size = count - 1; /* the answer is in [low, low + size) */
+    while (size > 1) {
+        uint32_t half = size / 2;
+        if (times[low + half] <= time) low += half;
+        size -= half;
+    }
+    return low;
+}
+
+/* The O(1) guess of a uniformly spaced group, corrected by the one step the clip builder guarantees. */
+static uint32_t ga__uniform_search(const ga__time_group* group, float time) {
+    const float* times = group->times;
+    uint32_t k = ga__uniform_guess(time, times[0], group->inverse_spacing, group->key_count - 2);
+    if (times[k] > time) return k - 1;
+    if (times[k + 1] <= time) return k + 1;
+    return k;
+}
+
+/* Interval k with times[k] <= time < times[k + 1] for a time strictly inside the key range.
+ * The cursor (this group's last interval) is tried first, then the next interval. */
+static uint32_t ga__find_interval(const ga__time_group* group, float time, uint32_t* cursor) {
+    const float* times = group->times;
+    const uint32_t last = group->key_count - 2;
+    if (cursor) {
+        uint32_t k = *cursor;
+        if (k <= last && times[k] <= time) {
+            if (time < times[k + 1]) return k;
+            if (k < last && time < times[k + 2]) return *cursor = k + 1;
+        }
+    }
+    uint32_t k = group->uniform ? ga__uniform_search(group, time) : ga__binary_search(times, group->key_count, time);
+    if (cursor) *cursor = k;
+    return k;
+}
+
+static ga__key_span ga__locate(const ga__time_group* group, float time, uint32_t* cursor) {
+    const float* times = group->times;
+    const uint32_t last_key = group->key_count - 1;
+    ga__key_span span = {0, 1, 0.0f, 0.0f};
+    if (time <= times[0]) return span; /* before (or at) the first key: hold it */
+    if (time >= times[last_key]) {
+        span.k = last_key; /* after (or at) the last key; also single-key groups */
+        return span;
+    }
+    span.k = ga__find_interval(group, time, cursor);
+    span.segment = times[span.k + 1] - times[span.k];
+    span.u = (time - times[span.k]) / span.segment;
+    span.exact = span.u == 0.0f; /* exactly at t_k: the key's value as-is */
+    return span;
+}
+
+/* ---- per-track evaluation ---- */
+
+static void ga__copy_key(const ga__track* track, uint32_t key, float* out) {
+    const float* value = track->values + (size_t)key * track->stride + track->value_offset;
+    if (track->components == 3) {
+        const float x = value[0], y = value[1], z = value[2];
+        out[0] = x;
+        out[1] = y;
+        out[2] = z;
+    } else if (track->normalize) {
+        ga__quat_normalize_to(value, out); /* stored rotations need not be unit */
+    } else {
+        memcpy(out, value, track->components * sizeof(float));
+    }
+}
+
+static void ga__eval_lerp3(const float* v0, const float* v1, float u, float* out) {
+    const float x = v0[0], y = v0[1], z = v0[2], dx = v1[0] - x, dy = v1[1] - y, dz = v1[2] - z;
+    out[0] = x + u * dx;
+    out[1] = y + u * dy;
+    out[2] = z + u * dz;
+}
+
+static void ga__eval_lerp(const float* v0, const float* v1, uint32_t n, float u, float* out) {
+    for (uint32_t i = 0; i < n; i++) out[i] = v0[i] + u * (v1[i] - v0[i]);
+}
+
+static void ga__eval_cubic(const ga__track* track, uint32_t k, const ga__key_span* span, float* out) {
+    const uint32_t n = track->components;
+    const float* key0 = track->values + (size_t)k * track->stride; /* a_k, v_k, b_k */
+    const float* key1 = key0 + track->stride;                       /* a_k+1, v_k+1, b_k+1 */
+    const ga__hermite h = ga__hermite_basis(span->u, span->segment);
+    if (track->kind == GA__KIND_CUBIC_ROTATION) {
+        float q[4];
+        ga__hermite_eval(key0 + 4, key0 + 8, key1 + 4, key1, h, 4, q);
+        ga__quat_normalize_to(q, out);
+        return;
+    }
+    ga__hermite_eval(key0 + n, key0 + 2 * n, key1 + n, key1, h, n, out);
+}
+
+static void ga__eval_track(const ga__track* track, const ga__key_span* span, float* out) {
+    const uint32_t k = span->k;
+    if (span->exact || track->kind == GA__KIND_STEP) {
+        ga__copy_key(track, k, out); /* STEP holds v_k on [t_k, t_k+1) */
+        return;
+    }
+    const float* v0 = track->values + (size_t)k * track->stride;
+    const float* v1 = v0 + track->stride;
+    switch ((ga__track_kind)track->kind) {
+    case GA__KIND_LERP3: ga__eval_lerp3(v0, v1, span->u, out); break;
+    case GA__KIND_LERP: ga__eval_lerp(v0, v1, track->components, span->u, out); break;
+    case GA__KIND_SLERP: ga__quat_slerp(v0, v1, span->u, out); break;
+    case GA__KIND_CUBIC:
+    case GA__KIND_CUBIC_ROTATION: ga__eval_cubic(track, k, span, out); break;
+    case GA__KIND_STEP: break;
+    }
+}
+
+void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose) {
+    if (!clip || !pose) return;
+    ga_pose_reset(clip->rig, pose);
+    const float t = ga__clamp_time(time, clip->duration);
+    float* const targets[4] = {pose->translations, pose->rotations, pose->scales, pose->weights};
+    for (uint32_t g = 0; g < clip->group_count; g++) {
+        const ga__time_group* group = &clip->groups[g];
+        const ga__key_span span = ga__locate(group, t, cursor ? cursor + g : NULL);
+        const ga__track* track = clip->tracks + group->first_track;
+        const ga__track* end = track + group->track_count;
+        for (; track < end; track++) ga__eval_track(track, &span, targets[track->path] + track->target);
+    }
+}

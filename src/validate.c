@@ -1,0 +1,1157 @@
+/* Semantic (validator-level) checks on a loaded document: animation samplers and channels,
+ * KHR_animation_pointer targets, node transforms and morph weights, skins and skinned-mesh nodes.
+ * Codes, pointers and conditions follow the Khronos glTF-Validator (see docs/VALIDATION.md).
+ * Everything is linear in the document size; scratch memory is proportional to the number of
+ * nodes, meshes and channels that exist, never to an untrusted count. */
+#include "internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+enum { GA_SLOT_T, GA_SLOT_R, GA_SLOT_S, GA_SLOT_W, GA_SLOT_WELEM, GA_NODE_SLOTS };
+enum { GA_MESH_W, GA_MESH_WELEM, GA_MESH_SLOTS };
+
+#define GA_UNIT_THRESHOLD_VEC4 0.00769
+#define GA_MATRIX_TOLERANCE 0.00005
+
+/* One element target of a pointer channel (/nodes/n/weights/k or /meshes/m/weights/k). */
+typedef struct ga_elem_target {
+    uint32_t object;      /* node or mesh index */
+    uint32_t element;     /* k */
+    uint32_t channel;
+    uint8_t is_mesh;
+} ga_elem_target;
+
+typedef struct ga_vctx {
+    const ga_document* doc;
+    ga_diag_sink* sink;
+    ga_allocator alloc;
+    int32_t* node_slots;        /* GA_NODE_SLOTS per node: first channel of the animation, or -1 */
+    int32_t* mesh_slots;        /* GA_MESH_SLOTS per mesh */
+    ga_elem_target* elems;      /* element targets of the current animation */
+    uint32_t elem_count;
+    int32_t* roots;             /* root node of every node's tree (-1 on a broken hierarchy) */
+    uint8_t* ancestor_transform;/* 1 when some ancestor has a non-default transform */
+    uint32_t* depth;            /* distance to the root */
+    int32_t* skin_roots;        /* root of each skin's joint tree, -1 without a common root */
+    uint32_t* stamp;            /* per-node scratch marks */
+    uint32_t stamp_value;
+} ga_vctx;
+
+/* ------------------------------------------------------------------------------------------------
+ * Small helpers
+ * ---------------------------------------------------------------------------------------------- */
+
+static const ga_accessor* ga__v_accessor(const ga_vctx* v, int32_t index) {
+    if (index < 0 || (uint32_t)index >= v->doc->accessor_count) return NULL;
+    return &v->doc->accessors[index];
+}
+
+static const ga_node* ga__v_node(const ga_vctx* v, int32_t index) {
+    if (index < 0 || (uint32_t)index >= v->doc->node_count) return NULL;
+    return &v->doc->nodes[index];
+}
+
+static const ga_mesh* ga__v_mesh(const ga_vctx* v, int32_t index) {
+    if (index < 0 || (uint32_t)index >= v->doc->mesh_count) return NULL;
+    return &v->doc->meshes[index];
+}
+
+static uint32_t ga__v_node_targets(const ga_vctx* v, const ga_node* node) {
+    const ga_mesh* mesh = node ? ga__v_mesh(v, node->mesh) : NULL;
+    return mesh ? mesh->target_count : 0;
+}
+
+static const ga_buffer_view* ga__v_view(const ga_vctx* v, int32_t index) {
+    if (index < 0 || (uint32_t)index >= v->doc->buffer_view_count) return NULL;
+    return &v->doc->buffer_views[index];
+}
+
+/* Writes "{VEC4, BYTE normalized}" as the validator prints accessor formats. */
+static void ga__v_format_name(char* out, size_t size, ga_accessor_type type, ga_component_type component,
+                              int normalized) {
+    snprintf(out, size, "{%s, %s%s}", ga_accessor_type_name(type), ga_component_type_name(component),
+             normalized ? " normalized" : "");
+}
+
+static void ga__v_accessor_format(char* out, size_t size, const ga_accessor* a) {
+    ga__v_format_name(out, size, a->type, a->component_type, a->normalized);
+}
+
+static int ga__v_has_stride(const ga_vctx* v, const ga_accessor* a) {
+    const ga_buffer_view* view = ga__v_view(v, a->buffer_view);
+    return view && view->byte_stride != 0;
+}
+
+static int ga__v_is_normalized_int(const ga_accessor* a) {
+    if (!a->normalized) return 0;
+    return a->component_type == GA_COMPONENT_BYTE || a->component_type == GA_COMPONENT_UNSIGNED_BYTE ||
+           a->component_type == GA_COMPONENT_SHORT || a->component_type == GA_COMPONENT_UNSIGNED_SHORT;
+}
+
+static int ga__v_is_float(const ga_accessor* a) {
+    return a->component_type == GA_COMPONENT_FLOAT && !a->normalized;
+}
+
+/* ------------------------------------------------------------------------------------------------
+ * Streaming element reader: base data plus sparse substitution, bounds-checked here again so a
+ * broken accessor is skipped instead of read out of range. No allocation.
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef struct ga_elem_reader {
+    const ga_accessor* accessor;
+    const uint8_t* base;          /* element 0, or NULL: zeros */
+    uint64_t stride;
+    uint32_t component_size;
+    uint32_t components;
+    const uint8_t* sparse_indices;
+    uint32_t sparse_index_size;
+    const uint8_t* sparse_values;
+    uint64_t sparse_value_size;   /* bytes per sparse value element */
+    uint32_t sparse_cursor;
+    uint32_t next;
+} ga_elem_reader;
+
+/* Pointer to `count` elements of `element_size` bytes at `stride` from `offset` in a view, or NULL. */
+static const uint8_t* ga__v_view_span(const ga_vctx* v, int32_t view_index, uint64_t offset, uint32_t count,
+                                      uint64_t stride, uint64_t element_size) {
+    const ga_buffer_view* view = ga__v_view(v, view_index);
+    if (!view || !view->data || count == 0) return NULL;
+    uint64_t span = 0, end = 0;
+    if (!ga__mul_u64(stride, (uint64_t)count - 1, &span)) return NULL;
+    if (!ga__add_u64(span, element_size, &span) || !ga__add_u64(span, offset, &end)) return NULL;
+    if (end > view->byte_length) return NULL;
+    return view->data + offset;
+}
+
+static uint32_t ga__v_read_index(const uint8_t* p, uint32_t size) {
+    uint32_t value = 0;
+    for (uint32_t i = 0; i < size; i++) value |= (uint32_t)p[i] << (8u * i);
+    return value;
+}
+
+static bool ga__v_reader_sparse(const ga_vctx* v, ga_elem_reader* r) {
+    const ga_accessor_sparse* sp = &r->accessor->sparse;
+    r->sparse_index_size = ga_component_size(sp->indices_component_type);
+    r->sparse_value_size = (uint64_t)r->component_size * r->components;
+    if (r->sparse_index_size == 0) return false;
+    r->sparse_indices = ga__v_view_span(v, sp->indices_buffer_view, sp->indices_byte_offset, sp->count,
+                                        r->sparse_index_size, r->sparse_index_size);
+    r->sparse_values = ga__v_view_span(v, sp->values_buffer_view, sp->values_byte_offset, sp->count,
+                                       r->sparse_value_size, r->sparse_value_size);
+    return r->sparse_indices && r->sparse_values;
+}
+
+/* Prepares reading a SCALAR/VECn/MAT4 accessor (no column padding). Returns false when the accessor
+ * has no data at all (no bufferView and no sparse, like the validator skips it) or is broken. */
+static bool ga__v_reader_init(const ga_vctx* v, ga_elem_reader* r, const ga_accessor* a) {
+    memset(r, 0, sizeof *r);
+    r->accessor = a;
+    r->component_size = ga_component_size(a->component_type);
+    r->components = ga_accessor_components(a->type);
+    if (r->component_size == 0 || r->components == 0 || a->count == 0) return false;
+    if (a->buffer_view < 0 && a->sparse.count == 0) return false;
+    uint64_t element_size = (uint64_t)r->component_size * r->components;
+    if (a->buffer_view >= 0) {
+        const ga_buffer_view* view = ga__v_view(v, a->buffer_view);
+        if (!view) return false;
+        r->stride = view->byte_stride ? view->byte_stride : element_size;
+        r->base = ga__v_view_span(v, a->buffer_view, a->byte_offset, a->count, r->stride, element_size);
+        if (!r->base) return false;
+    }
+    return a->sparse.count == 0 || ga__v_reader_sparse(v, r);
+}
+
+/* Decodes the next element into out[0 .. components-1]. `normalize` forces integer normalization. */
+static void ga__v_reader_next(ga_elem_reader* r, float* out, int normalize) {
+    const ga_accessor* a = r->accessor;
+    const uint8_t* src = r->base ? r->base + (uint64_t)r->next * r->stride : NULL;
+    const ga_accessor_sparse* sp = &a->sparse;
+    while (r->sparse_cursor < sp->count) {
+        uint32_t index = ga__v_read_index(r->sparse_indices + (uint64_t)r->sparse_cursor * r->sparse_index_size,
+                                          r->sparse_index_size);
+        if (index > r->next) break;
+        if (index == r->next) src = r->sparse_values + (uint64_t)r->sparse_cursor * r->sparse_value_size;
+        r->sparse_cursor++;
+        if (index == r->next) break;
+    }
+    int normalized = normalize || a->normalized;
+    for (uint32_t c = 0; c < r->components; c++)
+        out[c] = src ? ga_decode_component(src + (uint64_t)c * r->component_size, a->component_type, normalized)
+                     : 0.0f;
+    r->next++;
+}
+
+/* Element data to read directly as floats (float components, not normalized, no sparse), or NULL
+ * when the generic reader must be used. Element i, component c is at base + i * stride + 4 * c. */
+static const uint8_t* ga__v_float_base(const ga_elem_reader* r) {
+    const ga_accessor* a = r->accessor;
+    if (!r->base || a->component_type != GA_COMPONENT_FLOAT || a->normalized || a->sparse.count) return NULL;
+    return r->base;
+}
+
+/* ------------------------------------------------------------------------------------------------
+ * Animation samplers
+ * ---------------------------------------------------------------------------------------------- */
+
+static void ga__v_check_input_data(ga_vctx* v, const ga_accessor* input, const char* ptr) {
+    ga_elem_reader r;
+    if (!ga__v_reader_init(v, &r, input)) return;
+    double last = 0.0;
+    const uint8_t* floats = ga__v_float_base(&r);
+    for (uint32_t i = 0; i < input->count; i++) {
+        float value = 0.0f;
+        if (floats) memcpy(&value, floats + (uint64_t)i * r.stride, sizeof value);
+        else ga__v_reader_next(&r, &value, 0);
+        if (value < 0.0f) {
+            ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_INPUT_NEGATIVE", ptr,
+                       "Animation input accessor element at index %u is negative: %.9g.", i, (double)value);
+            continue;
+        }
+        if (i != 0 && (double)value <= last)
+            ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_INPUT_NON_INCREASING", ptr,
+                       "Animation input accessor element at index %u is less than or equal to previous: "
+                       "%.9g <= %.9g.", i, (double)value, last);
+        last = (double)value;
+    }
+}
+
+static void ga__v_check_input(ga_vctx* v, const ga_animation_sampler* s, const ga_accessor* input,
+                              const char* ptr) {
+    if (ga__v_has_stride(v, input))
+        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", ptr,
+                   "bufferView.byteStride must not be defined for buffer views used by animation sampler "
+                   "accessors.");
+    if (input->type != GA_TYPE_SCALAR || !ga__v_is_float(input)) {
+        char format[64];
+        ga__v_accessor_format(format, sizeof format, input);
+        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_INPUT_ACCESSOR_INVALID_FORMAT", ptr,
+                   "Invalid Animation sampler input accessor format '%s'. Must be one of ('{SCALAR, FLOAT}').",
+                   format);
+    } else {
+        ga__v_check_input_data(v, input, ptr);
+    }
+    if (!input->has_min || !input->has_max)
+        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_INPUT_ACCESSOR_WITHOUT_BOUNDS", ptr,
+                   "accessor.min and accessor.max must be defined for animation input accessor.");
+    if (s->interpolation == GA_INTERPOLATION_CUBICSPLINE && input->count < 2)
+        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_INPUT_ACCESSOR_TOO_FEW_ELEMENTS", ptr,
+                   "Animation sampler output accessor with 'CUBICSPLINE' interpolation must have at least 2 "
+                   "elements. Got %u.", input->count);
+}
+
+static void ga__v_check_sampler(ga_vctx* v, uint32_t a, uint32_t s) {
+    const ga_animation_sampler* sampler = &v->doc->animations[a].samplers[s];
+    ga_ptr ptr;
+    const ga_accessor* input = ga__v_accessor(v, sampler->input);
+    if (input) {
+        ga__ptr_set(&ptr, "/animations/%u/samplers/%u/input", a, s);
+        ga__v_check_input(v, sampler, input, ptr.text);
+    }
+    const ga_accessor* output = ga__v_accessor(v, sampler->output);
+    if (output && ga__v_has_stride(v, output)) {
+        ga__ptr_set(&ptr, "/animations/%u/samplers/%u/output", a, s);
+        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", ptr.text,
+                   "bufferView.byteStride must not be defined for buffer views used by animation sampler "
+                   "accessors.");
+    }
+}
+
+/* ------------------------------------------------------------------------------------------------
+ * Channel targets: what a channel animates, for core paths and KHR_animation_pointer alike.
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef enum ga_target_kind {
+    GA_TARGET_NONE = 0,           /* nothing we check (unknown path, unmodelled pointer) */
+    GA_TARGET_NODE_TRS,           /* node translation / rotation / scale */
+    GA_TARGET_NODE_WEIGHTS,       /* node weights, the whole array */
+    GA_TARGET_NODE_WEIGHT,        /* one node weight */
+    GA_TARGET_MESH_WEIGHTS,
+    GA_TARGET_MESH_WEIGHT
+} ga_target_kind;
+
+typedef struct ga_target {
+    ga_target_kind kind;
+    ga_path property;             /* translation/rotation/scale/weights */
+    uint32_t object;              /* node or mesh */
+    uint32_t element;             /* weight index for the *_WEIGHT kinds */
+    int resolved;                 /* 0: a pointer that must resolve but does not (already reported) */
+} ga_target;
+
+typedef struct ga_chan_ctx {
+    uint32_t animation, channel;
+    const ga_animation_channel* ch;
+    const ga_animation_sampler* sampler;  /* NULL when unresolved */
+    ga_ptr target_ptr;            /* /animations/a/channels/c/target */
+    ga_ptr pointer_ptr;           /* .../target/extensions/KHR_animation_pointer/pointer */
+} ga_chan_ctx;
+
+static void ga__v_pointer_unresolved(ga_vctx* v, const ga_chan_ctx* c, const char* reason) {
+    ga__report(v->sink, GA_SEVERITY_ERROR, "KHR_ANIMATION_POINTER_UNRESOLVED_TARGET", c->pointer_ptr.text,
+               "Animation pointer '%s' does not resolve to an animatable property: %s.", c->ch->pointer.data,
+               reason);
+}
+
+/* Next RFC 6901 reference token of `*cursor` (within [*cursor, end)), unescaped into `out`.
+ * Returns false when there is no further token or the escape is invalid. */
+static bool ga__v_next_token(const char** cursor, const char* end, char* out, size_t capacity, bool* bad) {
+    const char* p = *cursor;
+    if (p >= end || *p != '/') return false;
+    p++;
+    size_t n = 0;
+    while (p < end && *p != '/') {
+        char ch = *p++;
+        if (ch == '~') {
+            if (p >= end || (*p != '0' && *p != '1')) { *bad = true; return false; }
+            ch = *p++ == '0' ? '~' : '/';
+        }
+        if (n + 1 < capacity) out[n++] = ch;   /* longer tokens are truncated: they match nothing */
+    }
+    out[n] = 0;
+    *cursor = p;
+    return true;
+}
+
+/* Parses an array index token ("0" or [1-9][0-9]*). */
+static bool ga__v_parse_index(const char* token, uint32_t* out) {
+    if (!token[0] || (token[0] == '0' && token[1])) return false;
+    uint64_t value = 0;
+    for (const char* p = token; *p; p++) {
+        if (*p < '0' || *p > '9') return false;
+        value = value * 10u + (uint64_t)(*p - '0');
+        if (value > UINT32_MAX) return false;
+    }
+    *out = (uint32_t)value;
+    return true;
+}
+
+typedef struct ga_ptr_tokens {
+    char items[4][64];
+    uint32_t count;
+    bool more;                    /* more than 4 tokens */
+    bool bad;                     /* invalid syntax */
+} ga_ptr_tokens;
+
+static void ga__v_tokenize(const ga_string* pointer, ga_ptr_tokens* t) {
+    memset(t, 0, sizeof *t);
+    const char* p = pointer->data;
+    const char* end = p + pointer->length;
+    while (p < end && !t->bad) {
+        char scratch[64];
+        char* out = t->count < 4 ? t->items[t->count] : scratch;
+        if (!ga__v_next_token(&p, end, out, sizeof scratch, &t->bad)) { t->bad = true; break; }
+        if (t->count < 4) t->count++;
+        else t->more = true;
+    }
+}
+
+enum { GA_RESOLVE_FAILED = -1, GA_RESOLVE_IGNORED = 0, GA_RESOLVE_OK = 1 };
+
+static int ga__v_weights_element(ga_vctx* v, const ga_chan_ctx* c, const ga_ptr_tokens* t, uint32_t targets,
+                                 ga_target* out) {
+    if (t->count == 3) return GA_RESOLVE_OK;
+    if (t->count != 4 || t->more || !ga__v_parse_index(t->items[3], &out->element)) {
+        ga__v_pointer_unresolved(v, c, "invalid weights element");
+        return GA_RESOLVE_FAILED;
+    }
+    if (out->element >= targets) {
+        ga__v_pointer_unresolved(v, c, "weight index out of range");
+        return GA_RESOLVE_FAILED;
+    }
+    out->kind = out->kind == GA_TARGET_NODE_WEIGHTS ? GA_TARGET_NODE_WEIGHT : GA_TARGET_MESH_WEIGHT;
+    return GA_RESOLVE_OK;
+}
+
+static bool ga__v_is_unmodelled(const char* property) {
+    return strcmp(property, "extensions") == 0 || strcmp(property, "extras") == 0;
+}
+
+static int ga__v_resolve_node_pointer(ga_vctx* v, const ga_chan_ctx* c, const ga_ptr_tokens* t, uint32_t node,
+                                      ga_target* out) {
+    const char* prop = t->items[2];
+    out->object = node;
+    if (ga__v_is_unmodelled(prop)) return GA_RESOLVE_IGNORED;
+    uint32_t targets = ga__v_node_targets(v, &v->doc->nodes[node]);
+    if (strcmp(prop, "weights") == 0) {
+        out->kind = GA_TARGET_NODE_WEIGHTS;
+        out->property = GA_PATH_WEIGHTS;
+        if (targets == 0) {
+            ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS",
+                       c->pointer_ptr.text,
+                       "Animation channel cannot target WEIGHTS when mesh does not have morph targets.");
+            return GA_RESOLVE_FAILED;
+        }
+        return ga__v_weights_element(v, c, t, targets, out);
+    }
+    if (t->count != 3) {
+        ga__v_pointer_unresolved(v, c, "not a node property");
+        return GA_RESOLVE_FAILED;
+    }
+    if (strcmp(prop, "translation") == 0) out->property = GA_PATH_TRANSLATION;
+    else if (strcmp(prop, "rotation") == 0) out->property = GA_PATH_ROTATION;
+    else if (strcmp(prop, "scale") == 0) out->property = GA_PATH_SCALE;
+    else {
+        bool read_only = strcmp(prop, "matrix") == 0 || strcmp(prop, "globalMatrix") == 0;
+        ga__v_pointer_unresolved(v, c, read_only ? "read-only node property" : "not an animatable node property");
+        return GA_RESOLVE_FAILED;
+    }
+    out->kind = GA_TARGET_NODE_TRS;
+    return GA_RESOLVE_OK;
+}
+
+static int ga__v_resolve_mesh_pointer(ga_vctx* v, const ga_chan_ctx* c, const ga_ptr_tokens* t, uint32_t mesh,
+                                      ga_target* out) {
+    const char* prop = t->items[2];
+    out->object = mesh;
+    if (ga__v_is_unmodelled(prop)) return GA_RESOLVE_IGNORED;
+    if (strcmp(prop, "weights") != 0) {
+        ga__v_pointer_unresolved(v, c, "not an animatable mesh property");
+        return GA_RESOLVE_FAILED;
+    }
+    out->kind = GA_TARGET_MESH_WEIGHTS;
+    out->property = GA_PATH_WEIGHTS;
+    uint32_t targets = v->doc->meshes[mesh].target_count;
+    if (targets == 0) {
+        ga__v_pointer_unresolved(v, c, "the mesh has no morph targets");
+        return GA_RESOLVE_FAILED;
+    }
+    return ga__v_weights_element(v, c, t, targets, out);
+}
+
+static int ga__v_resolve_indexed(ga_vctx* v, const ga_chan_ctx* c, const ga_ptr_tokens* t, bool nodes,
+                                 ga_target* out) {
+    uint32_t index = 0;
+    uint32_t limit = nodes ? v->doc->node_count : v->doc->mesh_count;
+    if (t->count < 3 || !ga__v_parse_index(t->items[1], &index)) {
+        ga__v_pointer_unresolved(v, c, "not a property path");
+        return GA_RESOLVE_FAILED;
+    }
+    if (index >= limit) {
+        ga__v_pointer_unresolved(v, c, nodes ? "node index out of range" : "mesh index out of range");
+        return GA_RESOLVE_FAILED;
+    }
+    return nodes ? ga__v_resolve_node_pointer(v, c, t, index, out) : ga__v_resolve_mesh_pointer(v, c, t, index, out);
+}
+
+/* Resolves a KHR_animation_pointer target against nodes and meshes (R26-R30). Pointers into other
+ * objects (materials, cameras, extensions) are not modelled and left alone. */
+static void ga__v_resolve_pointer(ga_vctx* v, const ga_chan_ctx* c, ga_target* out) {
+    ga_ptr_tokens t;
+    ga__v_tokenize(&c->ch->pointer, &t);
+    if (t.bad || (c->ch->pointer.length > 0 && t.count == 0)) {
+        ga__report(v->sink, GA_SEVERITY_ERROR, "PATTERN_MISMATCH", c->pointer_ptr.text,
+                   "Value '%s' does not match regexp pattern '^(?:\\/(?:[^/~]|~0|~1)*)*$'.", c->ch->pointer.data);
+        out->resolved = 0;
+        return;
+    }
+    if (t.count < 1) return;
+    bool nodes = strcmp(t.items[0], "nodes") == 0;
+    if (!nodes && strcmp(t.items[0], "meshes") != 0) return;
+    int result = ga__v_resolve_indexed(v, c, &t, nodes, out);
+    if (result == GA_RESOLVE_OK) return;
+    out->kind = GA_TARGET_NONE;
+    out->resolved = result != GA_RESOLVE_FAILED;
+}
+
+static void ga__v_core_target(const ga_vctx* v, const ga_animation_channel* ch, ga_target* out) {
+    if (!ga__v_node(v, ch->node)) return;
+    out->object = (uint32_t)ch->node;
+    out->property = ch->path;
+    if (ch->path == GA_PATH_WEIGHTS) out->kind = GA_TARGET_NODE_WEIGHTS;
+    else if (ch->path <= GA_PATH_SCALE) out->kind = GA_TARGET_NODE_TRS;
+}
+
+/* ------------------------------------------------------------------------------------------------
+ * Channel checks
+ * ---------------------------------------------------------------------------------------------- */
+
+static void ga__v_check_pointer_channel_shape(ga_vctx* v, const ga_chan_ctx* c) {
+    if (c->ch->pointer.length == 0) return;
+    ga_ptr ext;
+    ga__ptr_set(&ext, "%s/extensions/KHR_animation_pointer", c->target_ptr.text);
+    if (c->ch->node >= 0)
+        ga__report(v->sink, GA_SEVERITY_ERROR, "KHR_ANIMATION_POINTER_ANIMATION_CHANNEL_TARGET_NODE", ext.text,
+                   "This extension requires the animation channel target node to be undefined.");
+    if (c->ch->path != GA_PATH_POINTER)
+        ga__report(v->sink, GA_SEVERITY_ERROR, "KHR_ANIMATION_POINTER_ANIMATION_CHANNEL_TARGET_PATH", ext.text,
+                   "This extension requires the animation channel target path to be 'pointer'. Found '%s' instead.",
+                   ga_path_name(c->ch->path));
+}
+
+/* Node-level rules of a TRS / weights target: matrix nodes, skinned nodes, morph targets. */
+static void ga__v_check_target_node(ga_vctx* v, const ga_chan_ctx* c, const ga_target* t) {
+    bool pointer = c->ch->path == GA_PATH_POINTER;
+    if (t->kind == GA_TARGET_NODE_TRS) {
+        const ga_node* node = &v->doc->nodes[t->object];
+        /* KHR_animation_pointer keeps translation defined on a matrix node (R30). */
+        if (node->has_matrix && !(pointer && t->property == GA_PATH_TRANSLATION))
+            ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_CHANNEL_TARGET_NODE_MATRIX",
+                       pointer ? c->pointer_ptr.text : c->target_ptr.text,
+                       "Animation channel cannot target TRS properties of a node with defined matrix.");
+        if (node->skin >= 0) {
+            ga_ptr path;
+            ga__ptr_set(&path, "%s/path", c->target_ptr.text);
+            ga__report(v->sink, GA_SEVERITY_WARNING, "ANIMATION_CHANNEL_TARGET_NODE_SKIN",
+                       pointer ? c->pointer_ptr.text : path.text,
+                       "Animated TRS properties will not affect a skinned mesh.");
+        }
+    } else if (t->kind == GA_TARGET_NODE_WEIGHTS && !pointer) {
+        if (ga__v_node_targets(v, &v->doc->nodes[t->object]) == 0)
+            ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS",
+                       c->target_ptr.text,
+                       "Animation channel cannot target WEIGHTS when mesh does not have morph targets.");
+    }
+}
+
+static const char* const GA_ROTATION_FORMATS =
+    "'{VEC4, FLOAT}', '{VEC4, BYTE normalized}', '{VEC4, UNSIGNED_BYTE normalized}', "
+    "'{VEC4, SHORT normalized}', '{VEC4, UNSIGNED_SHORT normalized}'";
+static const char* const GA_WEIGHTS_FORMATS =
+    "'{SCALAR, FLOAT}', '{SCALAR, BYTE normalized}', '{SCALAR, UNSIGNED_BYTE normalized}', "
+    "'{SCALAR, SHORT normalized}', '{SCALAR, UNSIGNED_SHORT normalized}'";
+
+/* Accepted output formats per core path (R11/R12). Sets *list to the validator's list text. */
+static bool ga__v_core_output_ok(ga_path path, const ga_accessor* out, const char** list) {
+    switch (path) {
+    case GA_PATH_TRANSLATION:
+    case GA_PATH_SCALE:
+        *list = "'{VEC3, FLOAT}'";
+        return out->type == GA_TYPE_VEC3 && ga__v_is_float(out);
+    case GA_PATH_ROTATION:
+        *list = GA_ROTATION_FORMATS;
+        return out->type == GA_TYPE_VEC4 && (ga__v_is_float(out) || ga__v_is_normalized_int(out));
+    case GA_PATH_WEIGHTS:
+        *list = GA_WEIGHTS_FORMATS;
+        return out->type == GA_TYPE_SCALAR && (ga__v_is_float(out) || ga__v_is_normalized_int(out));
+    default:
+        return true;
+    }
+}
+
+/* Pointer outputs: any component type converts to float (R29); only the element type matters. */
+static bool ga__v_pointer_output_ok(const ga_target* t, const ga_accessor* out, const char** list) {
+    if (t->kind == GA_TARGET_NONE) return true;
+    if (t->kind != GA_TARGET_NODE_TRS) {
+        *list = "'{SCALAR, *}'";
+        return out->type == GA_TYPE_SCALAR;
+    }
+    if (t->property == GA_PATH_ROTATION) {
+        *list = "'{VEC4, *}'";
+        return out->type == GA_TYPE_VEC4;
+    }
+    *list = "'{VEC3, *}'";
+    return out->type == GA_TYPE_VEC3;
+}
+
+static void ga__v_check_output_format(ga_vctx* v, const ga_chan_ctx* c, const ga_target* t, const ga_accessor* out,
+                                      const char* sampler_ptr) {
+    const char* list = "";
+    bool pointer = c->ch->path == GA_PATH_POINTER;
+    bool ok = pointer ? ga__v_pointer_output_ok(t, out, &list) : ga__v_core_output_ok(c->ch->path, out, &list);
+    if (ok) return;
+    char format[64];
+    ga__v_accessor_format(format, sizeof format, out);
+    ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_FORMAT", sampler_ptr,
+               "Invalid animation sampler output accessor format '%s' for path '%s'. Must be one of (%s).", format,
+               ga_path_name(c->ch->path), list);
+}
+
+/* Values per key of the target: 1 for vectors and single weights, the target count for arrays;
+ * 0 = unknown (no check), like the validator for weights channels without morph targets. */
+static uint64_t ga__v_values_per_key(const ga_vctx* v, const ga_chan_ctx* c, const ga_target* t) {
+    switch (t->kind) {
+    case GA_TARGET_NODE_WEIGHTS: return ga__v_node_targets(v, &v->doc->nodes[t->object]);
+    case GA_TARGET_MESH_WEIGHTS: return v->doc->meshes[t->object].target_count;
+    case GA_TARGET_NONE:
+        if (c->ch->path == GA_PATH_WEIGHTS) return 0;   /* no node: the validator skips it */
+        return t->resolved ? 1 : 0;
+    default: return 1;
+    }
+}
+
+static void ga__v_check_output_count(ga_vctx* v, const ga_chan_ctx* c, const ga_target* t, const ga_accessor* in,
+                                     const ga_accessor* out, const char* sampler_ptr) {
+    uint64_t expected = in->count;
+    if (c->sampler->interpolation == GA_INTERPOLATION_CUBICSPLINE) expected *= 3u;
+    expected *= ga__v_values_per_key(v, c, t);
+    if (expected == 0 || expected == out->count) return;
+    ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_COUNT", sampler_ptr,
+               "Animation sampler output accessor of count %llu expected. Found %u.", (unsigned long long)expected,
+               out->count);
+}
+
+/* Unit length of rotation keys (values only for CUBICSPLINE). Indices are flat component indices. */
+static void ga__v_check_quaternions(ga_vctx* v, const ga_accessor* out, int cubic, const char* sampler_ptr) {
+    ga_elem_reader r;
+    if (out->type != GA_TYPE_VEC4 || !ga__v_reader_init(v, &r, out)) return;
+    int normalize = out->component_type != GA_COMPONENT_FLOAT;
+    const uint8_t* floats = normalize ? NULL : ga__v_float_base(&r);
+    for (uint32_t i = 0; i < out->count; i++) {
+        float q[4];
+        if (floats) {
+            if (cubic && i % 3u != 1u) continue;   /* tangents: no unit-length rule */
+            memcpy(q, floats + (uint64_t)i * r.stride, sizeof q);
+        } else {
+            ga__v_reader_next(&r, q, normalize);
+            if (cubic && i % 3u != 1u) continue;
+        }
+        double sum = 0.0;
+        for (int k = 0; k < 4; k++) sum += (double)q[k] * (double)q[k];
+        double length = sqrt(sum);
+        if (fabs(length - 1.0) > GA_UNIT_THRESHOLD_VEC4) {
+            uint64_t first = (uint64_t)i * 4u;
+            ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_SAMPLER_OUTPUT_NON_NORMALIZED_QUATERNION",
+                       sampler_ptr, "Animation sampler output accessor element at indices %llu..%llu is not of unit "
+                       "length: %.9g.", (unsigned long long)first, (unsigned long long)(first + 3u), length);
+        }
+    }
+}
+
+static void ga__v_check_channel_sampler(ga_vctx* v, const ga_chan_ctx* c, const ga_target* t) {
+    const ga_accessor* out = ga__v_accessor(v, c->sampler->output);
+    if (!out) return;
+    ga_ptr sampler_ptr;
+    ga__ptr_set(&sampler_ptr, "/animations/%u/channels/%u/sampler", c->animation, c->channel);
+    bool rotation = c->ch->path == GA_PATH_ROTATION ||
+                    (t->kind == GA_TARGET_NODE_TRS && t->property == GA_PATH_ROTATION);
+    if (rotation)
+        ga__v_check_quaternions(v, out, c->sampler->interpolation == GA_INTERPOLATION_CUBICSPLINE, sampler_ptr.text);
+    ga__v_check_output_format(v, c, t, out, sampler_ptr.text);
+    const ga_accessor* in = ga__v_accessor(v, c->sampler->input);
+    if (in) ga__v_check_output_count(v, c, t, in, out, sampler_ptr.text);
+}
+
+/* ------------------------------------------------------------------------------------------------
+ * Duplicate targets: one slot per (node, property) and (mesh, weights), holding the first channel
+ * of the current animation; cleared per animation by revisiting the animation's channels.
+ * ---------------------------------------------------------------------------------------------- */
+
+static void ga__v_report_duplicate(ga_vctx* v, uint32_t animation, int32_t earlier, uint32_t later) {
+    ga_ptr ptr;
+    ga__ptr_set(&ptr, "/animations/%u/channels/%d/target", animation, earlier);
+    ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_DUPLICATE_TARGETS", ptr.text,
+               "Animation channel has the same target as channel %u.", later);
+}
+
+/* Claims `slot` for `channel`: reports a duplicate when it was taken. */
+static void ga__v_claim(ga_vctx* v, int32_t* slot, uint32_t animation, uint32_t channel) {
+    if (*slot >= 0) ga__v_report_duplicate(v, animation, *slot, channel);
+    *slot = (int32_t)channel;
+}
+
+static int32_t* ga__v_slots_of(ga_vctx* v, const ga_target* t) {
+    bool mesh = t->kind == GA_TARGET_MESH_WEIGHTS || t->kind == GA_TARGET_MESH_WEIGHT;
+    return mesh ? &v->mesh_slots[(size_t)t->object * GA_MESH_SLOTS] : &v->node_slots[(size_t)t->object * GA_NODE_SLOTS];
+}
+
+static void ga__v_track_target(ga_vctx* v, const ga_chan_ctx* c, const ga_target* t) {
+    if (t->kind == GA_TARGET_NONE) return;
+    int32_t* slots = ga__v_slots_of(v, t);
+    bool mesh = t->kind == GA_TARGET_MESH_WEIGHTS || t->kind == GA_TARGET_MESH_WEIGHT;
+    int whole = mesh ? GA_MESH_W : GA_SLOT_W;
+    int element = mesh ? GA_MESH_WELEM : GA_SLOT_WELEM;
+    if (t->kind == GA_TARGET_NODE_TRS) {
+        ga__v_claim(v, &slots[t->property], c->animation, c->channel);
+    } else if (t->kind == GA_TARGET_NODE_WEIGHTS || t->kind == GA_TARGET_MESH_WEIGHTS) {
+        if (slots[element] >= 0) ga__v_report_duplicate(v, c->animation, slots[element], c->channel);
+        ga__v_claim(v, &slots[whole], c->animation, c->channel);
+    } else {
+        if (slots[whole] >= 0) ga__v_report_duplicate(v, c->animation, slots[whole], c->channel);
+        if (slots[element] < 0) slots[element] = (int32_t)c->channel;
+        ga_elem_target* e = &v->elems[v->elem_count++];
+        e->object = t->object;
+        e->element = t->element;
+        e->channel = c->channel;
+        e->is_mesh = (uint8_t)mesh;
+    }
+}
+
+static int ga__v_elem_compare(const void* pa, const void* pb) {
+    const ga_elem_target* a = (const ga_elem_target*)pa;
+    const ga_elem_target* b = (const ga_elem_target*)pb;
+    if (a->is_mesh != b->is_mesh) return a->is_mesh < b->is_mesh ? -1 : 1;
+    if (a->object != b->object) return a->object < b->object ? -1 : 1;
+    if (a->element != b->element) return a->element < b->element ? -1 : 1;
+    return a->channel < b->channel ? -1 : (a->channel > b->channel ? 1 : 0);
+}
+
+/* Same single weight targeted twice in the animation (sorted, so O(E log E)). */
+static void ga__v_check_element_duplicates(ga_vctx* v, uint32_t animation) {
+    if (v->elem_count < 2) return;
+    qsort(v->elems, v->elem_count, sizeof *v->elems, ga__v_elem_compare);
+    for (uint32_t i = 1; i < v->elem_count; i++) {
+        const ga_elem_target* a = &v->elems[i - 1];
+        const ga_elem_target* b = &v->elems[i];
+        if (a->is_mesh == b->is_mesh && a->object == b->object && a->element == b->element)
+            ga__v_report_duplicate(v, animation, (int32_t)a->channel, b->channel);
+    }
+}
+
+static void ga__v_clear_slots(ga_vctx* v, const ga_target* t) {
+    if (t->kind == GA_TARGET_NONE) return;
+    int32_t* slots = ga__v_slots_of(v, t);
+    bool mesh = t->kind == GA_TARGET_MESH_WEIGHTS || t->kind == GA_TARGET_MESH_WEIGHT;
+    int n = mesh ? GA_MESH_SLOTS : GA_NODE_SLOTS;
+    for (int i = 0; i < n; i++) slots[i] = -1;
+}
+
+/* ------------------------------------------------------------------------------------------------
+ * Animations
+ * ---------------------------------------------------------------------------------------------- */
+
+static void ga__v_channel_init(const ga_vctx* v, ga_chan_ctx* c, uint32_t a, uint32_t i) {
+    const ga_animation* anim = &v->doc->animations[a];
+    c->animation = a;
+    c->channel = i;
+    c->ch = &anim->channels[i];
+    c->sampler = (c->ch->sampler >= 0 && (uint32_t)c->ch->sampler < anim->sampler_count)
+                     ? &anim->samplers[c->ch->sampler] : NULL;
+    ga__ptr_set(&c->target_ptr, "/animations/%u/channels/%u/target", a, i);
+    ga__ptr_set(&c->pointer_ptr, "%s/extensions/KHR_animation_pointer/pointer", c->target_ptr.text);
+}
+
+/* The target of a channel, reporting unresolvable pointers only when `report` is set. */
+static void ga__v_channel_target(ga_vctx* v, const ga_chan_ctx* c, ga_target* t, int report) {
+    memset(t, 0, sizeof *t);
+    t->resolved = 1;
+    if (c->ch->path == GA_PATH_POINTER && c->ch->pointer.length > 0) {
+        ga_diag_sink* saved = v->sink;
+        ga_diag_sink quiet;
+        if (!report) { ga__sink_init(&quiet, NULL, NULL, 0); v->sink = &quiet; }
+        ga__v_resolve_pointer(v, c, t);
+        v->sink = saved;
+    } else if (c->ch->path != GA_PATH_POINTER) {
+        ga__v_core_target(v, c->ch, t);
+    }
+}
+
+static void ga__v_check_channel(ga_vctx* v, uint32_t a, uint32_t i) {
+    ga_chan_ctx c;
+    ga__v_channel_init(v, &c, a, i);
+    ga__v_check_pointer_channel_shape(v, &c);
+    ga_target t;
+    ga__v_channel_target(v, &c, &t, 1);
+    ga__v_check_target_node(v, &c, &t);
+    if (c.sampler) ga__v_check_channel_sampler(v, &c, &t);
+    ga__v_track_target(v, &c, &t);
+}
+
+static void ga__v_check_animation(ga_vctx* v, uint32_t a) {
+    const ga_animation* anim = &v->doc->animations[a];
+    if (!anim->samplers && anim->sampler_count) return;
+    if (!anim->channels && anim->channel_count) return;
+    for (uint32_t s = 0; s < anim->sampler_count; s++) ga__v_check_sampler(v, a, s);
+    v->elem_count = 0;
+    for (uint32_t i = 0; i < anim->channel_count; i++) ga__v_check_channel(v, a, i);
+    ga__v_check_element_duplicates(v, a);
+    for (uint32_t i = 0; i < anim->channel_count; i++) {
+        ga_chan_ctx c;
+        ga_target t;
+        ga__v_channel_init(v, &c, a, i);
+        ga__v_channel_target(v, &c, &t, 0);
+        ga__v_clear_slots(v, &t);
+    }
+}
+
+/* ------------------------------------------------------------------------------------------------
+ * Nodes and meshes
+ * ---------------------------------------------------------------------------------------------- */
+
+static bool ga__v_is_identity(const float m[16]) {
+    for (int i = 0; i < 16; i++)
+        if (m[i] != ((i % 5 == 0) ? 1.0f : 0.0f)) return false;
+    return true;
+}
+
+/* Column-major T * R * S. */
+static void ga__v_compose(const float t[3], const float q[4], const float s[3], double out[16]) {
+    double x = q[0], y = q[1], z = q[2], w = q[3];
+    double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w),     2 * (x * z - y * w),
+                   2 * (x * y - z * w),     1 - 2 * (x * x + z * z), 2 * (y * z + x * w),
+                   2 * (x * z + y * w),     2 * (y * z - x * w),     1 - 2 * (x * x + y * y)};
+    for (int col = 0; col < 3; col++) {
+        for (int row = 0; row < 3; row++) out[col * 4 + row] = r[col * 3 + row] * (double)s[col];
+        out[col * 4 + 3] = 0.0;
+    }
+    for (int row = 0; row < 3; row++) out[12 + row] = t[row];
+    out[15] = 1.0;
+}
+
+static double ga__v_det3(const float m[16]) {
+    double a = m[0], b = m[4], c = m[8], d = m[1], e = m[5], f = m[9], g = m[2], h = m[6], i = m[10];
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+}
+
+/* Like the validator: exact affine last row, non-zero determinant, and decompose + recompose gives
+ * the matrix back (max element error 5e-5, relative to the matrix magnitude when that exceeds 1). */
+static bool ga__v_matrix_is_trs(const float m[16]) {
+    if (m[3] != 0.0f || m[7] != 0.0f || m[11] != 0.0f || m[15] != 1.0f) return false;
+    if (ga__v_det3(m) == 0.0) return false;
+    float t[3], r[4], s[3];
+    if (!ga__matrix_decompose(m, t, r, s)) return false;
+    double back[16], scale = 1.0, error = 0.0;
+    ga__v_compose(t, r, s, back);
+    for (int i = 0; i < 16; i++) {
+        scale = fmax(scale, fabs((double)m[i]));
+        error = fmax(error, fabs(back[i] - (double)m[i]));
+    }
+    return error < GA_MATRIX_TOLERANCE * scale;
+}
+
+static void ga__v_check_node_matrix(ga_vctx* v, uint32_t i, const ga_node* node) {
+    if (!node->has_matrix) return;
+    ga_ptr ptr;
+    ga__ptr_set(&ptr, "/nodes/%u/matrix", i);
+    if (ga__v_is_identity(node->matrix))
+        ga__report(v->sink, GA_SEVERITY_INFO, "NODE_MATRIX_DEFAULT", ptr.text, "Do not specify default transform matrix.");
+    else if (!ga__v_matrix_is_trs(node->matrix))
+        ga__report(v->sink, GA_SEVERITY_ERROR, "NODE_MATRIX_NON_TRS", ptr.text, "Matrix must be decomposable to TRS.");
+}
+
+static void ga__v_check_node_rotation(ga_vctx* v, uint32_t i, const ga_node* node) {
+    if (!node->has_rotation || node->has_matrix) return;
+    double sum = 0.0;
+    for (int k = 0; k < 4; k++) sum += (double)node->rotation[k] * (double)node->rotation[k];
+    if (fabs(1.0 - sqrt(sum)) <= GA_UNIT_THRESHOLD_VEC4) return;
+    ga_ptr ptr;
+    ga__ptr_set(&ptr, "/nodes/%u/rotation", i);
+    ga__report(v->sink, GA_SEVERITY_ERROR, "ROTATION_NON_UNIT", ptr.text, "Rotation quaternion must be normalized.");
+}
+
+static void ga__v_check_node_mesh(ga_vctx* v, uint32_t i, const ga_node* node) {
+    const ga_mesh* mesh = ga__v_mesh(v, node->mesh);
+    if (!mesh) return;
+    ga_ptr ptr;
+    if (node->weights && node->weights_count != mesh->target_count) {
+        ga__ptr_set(&ptr, "/nodes/%u/weights", i);
+        ga__report(v->sink, GA_SEVERITY_ERROR, "NODE_WEIGHTS_INVALID", ptr.text,
+                   "The length of weights array (%u) does not match the number of morph targets (%u).",
+                   node->weights_count, mesh->target_count);
+    }
+    ga__ptr_set(&ptr, "/nodes/%u", i);
+    bool has_skin = node->skin >= 0 && (uint32_t)node->skin < v->doc->skin_count;
+    if (has_skin && !mesh->has_joints)
+        ga__report(v->sink, GA_SEVERITY_ERROR, "NODE_SKIN_WITH_NON_SKINNED_MESH", ptr.text,
+                   "Node has skin defined, but mesh has no joints data.");
+    if (node->skin < 0 && mesh->has_joints)
+        ga__report(v->sink, GA_SEVERITY_WARNING, "NODE_SKINNED_MESH_WITHOUT_SKIN", ptr.text,
+                   "Node uses skinned mesh, but has no skin defined.");
+}
+
+static void ga__v_check_meshes(ga_vctx* v) {
+    for (uint32_t m = 0; m < v->doc->mesh_count; m++) {
+        const ga_mesh* mesh = &v->doc->meshes[m];
+        if (!mesh->weights || mesh->weights_count == mesh->target_count) continue;
+        ga_ptr ptr;
+        ga__ptr_set(&ptr, "/meshes/%u/weights", m);
+        ga__report(v->sink, GA_SEVERITY_ERROR, "MESH_INVALID_WEIGHTS_COUNT", ptr.text,
+                   "The length of weights array (%u) does not match the number of morph targets (%u).",
+                   mesh->weights_count, mesh->target_count);
+    }
+}
+
+/* UNUSED_MESH_WEIGHTS: every node that instantiates a mesh with weights overrides them. Uses
+ * mesh_slots as two counters per mesh (users, users with weights). */
+static void ga__v_check_unused_mesh_weights(ga_vctx* v) {
+    int32_t* counts = v->mesh_slots;   /* free after the animations */
+    memset(counts, 0, (size_t)v->doc->mesh_count * GA_MESH_SLOTS * sizeof(int32_t));
+    for (uint32_t i = 0; i < v->doc->node_count; i++) {
+        const ga_node* node = &v->doc->nodes[i];
+        if (!ga__v_mesh(v, node->mesh)) continue;
+        counts[(size_t)node->mesh * 2]++;
+        if (node->weights) counts[(size_t)node->mesh * 2 + 1]++;
+    }
+    for (uint32_t m = 0; m < v->doc->mesh_count; m++) {
+        int32_t users = counts[(size_t)m * 2], overriding = counts[(size_t)m * 2 + 1];
+        if (!v->doc->meshes[m].weights || users == 0 || users != overriding) continue;
+        ga_ptr ptr;
+        ga__ptr_set(&ptr, "/meshes/%u/weights", m);
+        ga__report(v->sink, GA_SEVERITY_INFO, "UNUSED_MESH_WEIGHTS", ptr.text,
+                   "The static morph target weights are always overridden.");
+    }
+}
+
+/* A non-default local transform, as the validator's Node.hasTransform. */
+static bool ga__v_has_transform(const ga_node* n) {
+    if (n->has_matrix) return !ga__v_is_identity(n->matrix);
+    return n->translation[0] != 0.0f || n->translation[1] != 0.0f || n->translation[2] != 0.0f ||
+           n->rotation[0] != 0.0f || n->rotation[1] != 0.0f || n->rotation[2] != 0.0f || n->rotation[3] != 1.0f ||
+           n->scale[0] != 1.0f || n->scale[1] != 1.0f || n->scale[2] != 1.0f;
+}
+
+static int32_t ga__v_parent(const ga_vctx* v, uint32_t node) {
+    int32_t p = v->doc->nodes[node].parent;
+    return (p >= 0 && (uint32_t)p < v->doc->node_count) ? p : -1;
+}
+
+/* roots[] and ancestor_transform[] in one parents-first pass over node_order. Without a usable
+ * order (broken hierarchy) every node walks its parent chain with a step bound. */
+static void ga__v_compute_tree(ga_vctx* v) {
+    const ga_document* d = v->doc;
+    for (uint32_t i = 0; i < d->node_count; i++) v->roots[i] = -1;
+    if (d->node_order) {
+        for (uint32_t k = 0; k < d->node_count; k++) {
+            uint32_t n = d->node_order[k];
+            if (n >= d->node_count) continue;
+            int32_t p = ga__v_parent(v, n);
+            v->roots[n] = p < 0 ? (int32_t)n : v->roots[p];
+            v->depth[n] = p < 0 ? 0 : v->depth[p] + 1;
+            v->ancestor_transform[n] = (uint8_t)(p >= 0 && (v->ancestor_transform[p] || ga__v_has_transform(&d->nodes[p])));
+        }
+        return;
+    }
+    for (uint32_t n = 0; n < d->node_count; n++) {
+        int32_t cur = (int32_t)n;
+        for (uint32_t steps = 0; steps <= d->node_count; steps++) {
+            int32_t p = ga__v_parent(v, (uint32_t)cur);
+            if (p < 0) { v->roots[n] = cur; v->depth[n] = steps; break; }
+            if (ga__v_has_transform(&d->nodes[p])) v->ancestor_transform[n] = 1;
+            cur = p;
+        }
+    }
+}
+
+static void ga__v_check_nodes(ga_vctx* v) {
+    for (uint32_t i = 0; i < v->doc->node_count; i++) {
+        const ga_node* node = &v->doc->nodes[i];
+        ga__v_check_node_matrix(v, i, node);
+        ga__v_check_node_rotation(v, i, node);
+        ga__v_check_node_mesh(v, i, node);
+    }
+}
+
+/* ------------------------------------------------------------------------------------------------
+ * Skins
+ * ---------------------------------------------------------------------------------------------- */
+
+static void ga__v_check_ibm_data(ga_vctx* v, const ga_accessor* ibm, const char* ptr) {
+    ga_elem_reader r;
+    if (!ga__v_reader_init(v, &r, ibm)) return;
+    static const int rows[4] = {3, 7, 11, 15};
+    for (uint32_t i = 0; i < ibm->count; i++) {
+        float m[16];
+        ga__v_reader_next(&r, m, 0);
+        for (int k = 0; k < 4; k++) {
+            float want = k == 3 ? 1.0f : 0.0f;
+            if (m[rows[k]] == want) continue;
+            ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_INVALID_IBM", ptr,
+                       "Matrix element at index %llu (component index %d) contains invalid value: %.9g.",
+                       (unsigned long long)i * 16u + (unsigned long long)rows[k], rows[k], (double)m[rows[k]]);
+        }
+    }
+}
+
+static void ga__v_check_ibm(ga_vctx* v, uint32_t s, const ga_skin* skin) {
+    const ga_accessor* ibm = ga__v_accessor(v, skin->inverse_bind_matrices);
+    if (!ibm) return;
+    ga_ptr ptr;
+    ga__ptr_set(&ptr, "/skins/%u/inverseBindMatrices", s);
+    if (ga__v_has_stride(v, ibm))
+        ga__report(v->sink, GA_SEVERITY_ERROR, "SKIN_IBM_ACCESSOR_WITH_BYTESTRIDE", ptr.text,
+                   "bufferView.byteStride must not be defined for buffer views used by inverse bind matrices "
+                   "accessors.");
+    if (ibm->type != GA_TYPE_MAT4 || !ga__v_is_float(ibm)) {
+        char format[64];
+        ga__v_accessor_format(format, sizeof format, ibm);
+        ga__report(v->sink, GA_SEVERITY_ERROR, "SKIN_IBM_INVALID_FORMAT", ptr.text,
+                   "Invalid IBM accessor format '%s'. Must be one of ('{MAT4, FLOAT}').", format);
+    } else {
+        ga__v_check_ibm_data(v, ibm, ptr.text);
+    }
+    if (ibm->count != skin->joint_count)
+        ga__report(v->sink, GA_SEVERITY_ERROR, "INVALID_IBM_ACCESSOR_COUNT", ptr.text,
+                   "IBM accessor must have at least %u elements. Found %u.", skin->joint_count, ibm->count);
+}
+
+/* Deepest common root of the skin's joints (an ancestor-or-self of every joint), or -1. Each joint
+ * walks up until it meets a node stamped by an earlier joint of this skin, so every node is walked
+ * at most once per skin. The met node and the current root both lie on one earlier joint's chain:
+ * the new common root is the shallower of the two. */
+static int32_t ga__v_common_root(ga_vctx* v, const ga_skin* skin) {
+    const ga_document* d = v->doc;
+    uint32_t mark = ++v->stamp_value;
+    int32_t deepest = -1;
+    bool first = true;
+    for (uint32_t j = 0; j < skin->joint_count; j++) {
+        uint32_t joint = skin->joints[j];
+        if (joint >= d->node_count) continue;
+        int32_t cur = (int32_t)joint, hit = -1;
+        for (uint32_t steps = 0; cur >= 0 && steps <= d->node_count; steps++) {
+            if (v->stamp[cur] == mark) { hit = cur; break; }
+            v->stamp[cur] = mark;
+            cur = ga__v_parent(v, (uint32_t)cur);
+        }
+        if (first) { first = false; deepest = (int32_t)joint; continue; }
+        if (hit < 0) return -1;                       /* a separate tree */
+        if (v->depth[hit] < v->depth[deepest]) deepest = hit;
+    }
+    return deepest;
+}
+
+static bool ga__v_is_ancestor_or_self(const ga_vctx* v, int32_t ancestor, int32_t node) {
+    for (uint32_t steps = 0; node >= 0 && steps <= v->doc->node_count; steps++) {
+        if (node == ancestor) return true;
+        node = ga__v_parent(v, (uint32_t)node);
+    }
+    return false;
+}
+
+static void ga__v_check_skin_roots(ga_vctx* v, uint32_t s, const ga_skin* skin) {
+    if (skin->joint_count == 0) return;
+    int32_t root = ga__v_common_root(v, skin);
+    v->skin_roots[s] = root >= 0 ? v->roots[root] : -1;
+    ga_ptr ptr;
+    if (root < 0) {
+        ga__ptr_set(&ptr, "/skins/%u/joints", s);
+        ga__report(v->sink, GA_SEVERITY_ERROR, "SKIN_NO_COMMON_ROOT", ptr.text, "Joints do not have a common root.");
+    }
+    if (skin->skeleton < 0 || (uint32_t)skin->skeleton >= v->doc->node_count) return;
+    if (root >= 0 && ga__v_is_ancestor_or_self(v, skin->skeleton, root)) return;
+    ga__ptr_set(&ptr, "/skins/%u/skeleton", s);
+    ga__report(v->sink, GA_SEVERITY_ERROR, "SKIN_SKELETON_INVALID", ptr.text, "Skeleton node is not a common root.");
+}
+
+static void ga__v_check_skins(ga_vctx* v) {
+    for (uint32_t s = 0; s < v->doc->skin_count; s++) {
+        const ga_skin* skin = &v->doc->skins[s];
+        ga__v_check_ibm(v, s, skin);
+        v->skin_roots[s] = -1;
+        if (skin->joints) ga__v_check_skin_roots(v, s, skin);
+    }
+}
+
+/* NODE_SKIN_NO_SCENE: a scene holding the skinned node's tree must also hold the joints' tree. */
+static bool ga__v_scene_misses_joints(const ga_vctx* v, int32_t mesh_root, int32_t joint_root) {
+    for (uint32_t s = 0; s < v->doc->scene_count; s++) {
+        const ga_scene* scene = &v->doc->scenes[s];
+        if (!scene->nodes) continue;
+        bool has_mesh = false, has_joints = false;
+        for (uint32_t k = 0; k < scene->node_count; k++) {
+            has_mesh |= (int32_t)scene->nodes[k] == mesh_root;
+            has_joints |= (int32_t)scene->nodes[k] == joint_root;
+        }
+        if (has_mesh && !has_joints) return true;
+    }
+    return false;
+}
+
+static void ga__v_check_skinned_node(ga_vctx* v, uint32_t i, const ga_node* node) {
+    ga_ptr ptr;
+    ga__ptr_set(&ptr, "/nodes/%u", i);
+    if (ga__v_has_transform(node))
+        ga__report(v->sink, GA_SEVERITY_WARNING, "NODE_SKINNED_MESH_LOCAL_TRANSFORMS", ptr.text,
+                   "Local transforms will not affect a skinned mesh.");
+    if (ga__v_parent(v, i) >= 0) {
+        if (v->ancestor_transform[i])
+            ga__report(v->sink, GA_SEVERITY_WARNING, "NODE_SKINNED_MESH_PARENT_TRANSFORMS", ptr.text,
+                       "Node with a skinned mesh has parent nodes with transforms. Parent transforms will not "
+                       "affect a skinned mesh.");
+        ga__report(v->sink, GA_SEVERITY_INFO, "NODE_SKINNED_MESH_NON_ROOT", ptr.text,
+                   "Node with a skinned mesh is not root. Parent transforms will not affect a skinned mesh.");
+    }
+    int32_t joint_root = v->skin_roots[node->skin];
+    int32_t mesh_root = v->roots[i];
+    if (joint_root < 0 || mesh_root < 0 || joint_root == mesh_root) return;
+    if (ga__v_scene_misses_joints(v, mesh_root, joint_root))
+        ga__report(v->sink, GA_SEVERITY_ERROR, "NODE_SKIN_NO_SCENE", ptr.text,
+                   "A node with a skinned mesh is used in a scene that does not contain joint nodes.");
+}
+
+static void ga__v_check_skinned_nodes(ga_vctx* v) {
+    for (uint32_t i = 0; i < v->doc->node_count; i++) {
+        const ga_node* node = &v->doc->nodes[i];
+        if (node->skin < 0 || (uint32_t)node->skin >= v->doc->skin_count) continue;
+        if (!v->doc->skins[node->skin].joints && v->doc->skins[node->skin].joint_count) continue;
+        ga__v_check_skinned_node(v, i, node);
+    }
+}
+
+/* ------------------------------------------------------------------------------------------------
+ * Entry point
+ * ---------------------------------------------------------------------------------------------- */
+
+static uint32_t ga__v_max_channels(const ga_document* d) {
+    uint32_t most = 0;
+    for (uint32_t a = 0; a < d->animation_count; a++)
+        if (d->animations[a].channel_count > most) most = d->animations[a].channel_count;
+    return most;
+}
+
+static void ga__v_free(ga_vctx* v) {
+    ga__free(&v->alloc, v->node_slots);
+    ga__free(&v->alloc, v->mesh_slots);
+    ga__free(&v->alloc, v->elems);
+    ga__free(&v->alloc, v->roots);
+    ga__free(&v->alloc, v->ancestor_transform);
+    ga__free(&v->alloc, v->stamp);
+    ga__free(&v->alloc, v->depth);
+    ga__free(&v->alloc, v->skin_roots);
+}
+
+/* Scratch arrays sized by what exists: nodes, meshes, channels. */
+static bool ga__v_alloc(ga_vctx* v) {
+    const ga_document* d = v->doc;
+    size_t nodes = d->node_count ? d->node_count : 1, meshes = d->mesh_count ? d->mesh_count : 1;
+    size_t channels = ga__v_max_channels(d);
+    v->node_slots = ga__alloc_array(&v->alloc, nodes * GA_NODE_SLOTS, sizeof(int32_t));
+    v->mesh_slots = ga__alloc_array(&v->alloc, meshes * GA_MESH_SLOTS, sizeof(int32_t));
+    v->elems = ga__alloc_array(&v->alloc, channels ? channels : 1, sizeof(ga_elem_target));
+    v->roots = ga__alloc_array(&v->alloc, nodes, sizeof(int32_t));
+    v->ancestor_transform = ga__calloc_array(&v->alloc, nodes, 1);
+    v->stamp = ga__calloc_array(&v->alloc, nodes, sizeof(uint32_t));
+    v->depth = ga__calloc_array(&v->alloc, nodes, sizeof(uint32_t));
+    v->skin_roots = ga__alloc_array(&v->alloc, d->skin_count ? d->skin_count : 1, sizeof(int32_t));
+    if (!v->node_slots || !v->mesh_slots || !v->elems || !v->roots || !v->ancestor_transform || !v->stamp ||
+        !v->depth || !v->skin_roots)
+        return false;
+    memset(v->node_slots, 0xff, nodes * GA_NODE_SLOTS * sizeof(int32_t));
+    memset(v->mesh_slots, 0xff, meshes * GA_MESH_SLOTS * sizeof(int32_t));
+    return true;
+}
+
+static ga_allocator ga__v_document_allocator(const ga_document* document) {
+    /* Documents come from ga_load_*: the impl carries the caller's allocator. */
+    const ga_document_impl* impl = (const ga_document_impl*)(const void*)document;
+    return ga__allocator_or_default(&impl->allocator);
+}
+
+/* A shallow copy in which every collection whose array is missing counts as empty, so the checks
+ * also run safely on a document that the parser could only partly build. */
+static ga_document ga__v_sanitized(const ga_document* d) {
+    ga_document safe = *d;
+    if (!safe.scenes) safe.scene_count = 0;
+    if (!safe.nodes) safe.node_count = 0;
+    if (!safe.meshes) safe.mesh_count = 0;
+    if (!safe.skins) safe.skin_count = 0;
+    if (!safe.accessors) safe.accessor_count = 0;
+    if (!safe.buffer_views) safe.buffer_view_count = 0;
+    if (!safe.animations) safe.animation_count = 0;
+    return safe;
+}
+
+GA_API ga_result ga_validate(const ga_document* document, const ga_limits* limits, ga_diagnostic_fn diagnostic,
+                             void* diagnostic_user) {
+    if (!document) return GA_ERROR_INVALID_ARGUMENT;
+    ga_diag_sink sink;
+    ga__sink_init(&sink, diagnostic, diagnostic_user, limits ? limits->max_diagnostics : 0);
+    ga_document safe = ga__v_sanitized(document);
+    ga_vctx v;
+    memset(&v, 0, sizeof v);
+    v.doc = &safe;
+    v.sink = &sink;
+    v.alloc = ga__v_document_allocator(document);
+    if (!ga__v_alloc(&v)) {
+        ga__v_free(&v);
+        return GA_ERROR_OUT_OF_MEMORY;
+    }
+    ga__v_compute_tree(&v);
+    for (uint32_t a = 0; a < safe.animation_count; a++) ga__v_check_animation(&v, a);
+    ga__v_check_nodes(&v);
+    ga__v_check_meshes(&v);
+    ga__v_check_unused_mesh_weights(&v);
+    ga__v_check_skins(&v);
+    ga__v_check_skinned_nodes(&v);
+    ga__v_free(&v);
+    return sink.errors ? GA_ERROR_INVALID_GLTF : GA_SUCCESS;
+}

@@ -1,0 +1,36 @@
+# A minimal application consuming gltfanim, in one of three modes (tests/consumers.sh runs all):
+#   -DGA_CONSUMER_MODE=subdirectory -DGLTFANIM_SOURCE_DIR=<repo>   add_subdirectory(<repo>)
+#   -DGA_CONSUMER_MODE=package      -DCMAKE_PREFIX_PATH=<prefix>   find_package(gltfanim CONFIG)
+#   -DGA_CONSUMER_MODE=pkgconfig    PKG_CONFIG_PATH=<prefix>/lib/pkgconfig   pkg-config gltfanim
+cmake_minimum_required(VERSION 3.21)
+project(gltfanim_consumer LANGUAGES C)
+
+set(GA_CONSUMER_MODE "package" CACHE STRING "subdirectory, package or pkgconfig")
+add_executable(consumer consumer.c)
+set_target_properties(consumer PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(consumer PRIVATE -Wall -Wextra -Wpedantic -Werror)
+
+if(GA_CONSUMER_MODE STREQUAL "subdirectory")
+  add_subdirectory(${GLTFANIM_SOURCE_DIR} gltfanim)
+  # As a sub-project gltfanim must not add its tests, tools, examples, benchmarks or install rules.
+  foreach(target gltfanim_cli example_hello)
+    if(TARGET ${target})
+      message(FATAL_ERROR "gltfanim built ${target} although it is not the top-level project")
+    endif()
+  endforeach()
+  target_link_libraries(consumer PRIVATE gltfanim::gltfanim)
+elseif(GA_CONSUMER_MODE STREQUAL "package")
+  find_package(gltfanim 0.1 CONFIG REQUIRED)
+  message(STATUS "gltfanim ${gltfanim_VERSION} from ${gltfanim_DIR}")
+  target_link_libraries(consumer PRIVATE gltfanim::gltfanim)
+elseif(GA_CONSUMER_MODE STREQUAL "pkgconfig")
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(GLTFANIM REQUIRED IMPORTED_TARGET gltfanim)
+  target_link_libraries(consumer PRIVATE PkgConfig::GLTFANIM)
+else()
+  message(FATAL_ERROR "unknown GA_CONSUMER_MODE '${GA_CONSUMER_MODE}'")
+endif()
+target_link_libraries(consumer PRIVATE m)
+
+enable_testing()
+add_test(NAME consumer COMMAND consumer)

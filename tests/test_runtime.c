@@ -1,0 +1,272 @@
+/* Runtime API behaviour: rig layout and accessors, poses, clip building (skipped channels,
+ * duration, allocations), argument checks. */
+#include "test_support.h"
+#include "rt_fixture.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- a counting allocator -------------------------------------------------------------------- */
+
+typedef struct counting {
+    int live, total;
+} counting;
+
+static void* counting_alloc(void* user, size_t size) {
+    counting* c = (counting*)user;
+    c->live++;
+    c->total++;
+    return aligned_alloc(16, (size + 15u) & ~(size_t)15u);
+}
+
+static void counting_free(void* user, void* ptr) {
+    counting* c = (counting*)user;
+    if (ptr) c->live--;
+    free(ptr);
+}
+
+/* ---- documents --------------------------------------------------------------------------------- */
+
+/* Node 0 -> children 2, 1; node 3 is a root. One valid translation channel on node 1 (keys 0..2)
+ * and a scale channel on node 3 with keys up to 4. */
+static ga_document* small_document(const char* more_channels, const char* more_samplers) {
+    rt_builder* b = calloc(1, sizeof *b);
+    const float times[] = {0.0f, 1.0f, 2.0f}, late[] = {0.5f, 4.0f};
+    const float values[] = {0, 0, 0, 1, 0, 0, 2, 0, 0}, scales[] = {1, 1, 1, 3, 3, 3};
+    int in = rt_floats(b, times, 3, "SCALAR"), out = rt_floats(b, values, 3, "VEC3");
+    int in2 = rt_floats(b, late, 2, "SCALAR"), out2 = rt_floats(b, scales, 2, "VEC3");
+    char* rest = ts_format("\"extensionsUsed\":[\"KHR_animation_pointer\"],"
+                           "\"nodes\":[{\"children\":[2,1]},{\"translation\":[7,8,9]},{},{}],\"scenes\":[{\"nodes\":[0,3]}],"
+                           "\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d}%s],"
+                           "\"channels\":[{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}},"
+                           "{\"sampler\":1,\"target\":{\"node\":3,\"path\":\"scale\"}}%s]}]",
+                           in, out, in2, out2, more_samplers, more_channels);
+    ga_document* doc = rt_load(b, rest);
+    free(rest);
+    free(b);
+    return doc;
+}
+
+/* ---- rig ---------------------------------------------------------------------------------------- */
+
+static void test_rig_slots_are_parent_first(void** state) {
+    (void)state;
+    rt_runtime r;
+    rt_start(&r, small_document("", ""));
+    assert_int_equal(ga_rig_node_count(r.rig), 4);
+    const int32_t* parents = ga_rig_parents(r.rig);
+    for (uint32_t slot = 0; slot < 4; slot++) {
+        uint32_t node = ga_rig_slot_node(r.rig, slot);
+        assert_int_equal(ga_rig_node_slot(r.rig, node), (int32_t)slot);
+        assert_true(parents[slot] < (int32_t)slot);
+        int32_t parent_node = r.doc->nodes[node].parent;
+        assert_int_equal(parents[slot], parent_node < 0 ? -1 : ga_rig_node_slot(r.rig, (uint32_t)parent_node));
+    }
+    assert_int_equal(ga_rig_node_slot(r.rig, 4), -1);
+    assert_int_equal(ga_rig_slot_node(r.rig, 4), UINT32_MAX);
+    assert_int_equal(ga_rig_total_weights(r.rig), 0);
+    assert_int_equal(ga_rig_skin_count(r.rig), 0);
+    assert_int_equal(ga_rig_skin_joint_count(r.rig, 0), 0);
+    rt_stop(&r);
+}
+
+static void test_pose_init_checks_memory(void** state) {
+    (void)state;
+    rt_runtime r;
+    rt_start(&r, small_document("", ""));
+    size_t bytes = ga_pose_bytes(r.rig);
+    assert_true(bytes >= 4 * 10 * sizeof(float) && bytes % 16 == 0);
+    unsigned char* memory = aligned_alloc(16, bytes + 16);
+    ga_pose pose;
+    assert_int_equal(ga_pose_init(r.rig, memory, bytes - 1, &pose), GA_ERROR_BUFFER_TOO_SMALL);
+    assert_int_equal(ga_pose_init(r.rig, memory + 4, bytes, &pose), GA_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(ga_pose_init(r.rig, memory, bytes, &pose), GA_SUCCESS);
+    assert_null(pose.weights); /* no morph targets */
+    assert_true(((uintptr_t)pose.rotations & 15u) == 0 && ((uintptr_t)pose.scales & 15u) == 0);
+    const float* t = pose.translations + 3 * ga_rig_node_slot(r.rig, 1);
+    assert_true(t[0] == 7.0f && t[1] == 8.0f && t[2] == 9.0f);
+    free(memory);
+    rt_stop(&r);
+}
+
+/* ---- clips -------------------------------------------------------------------------------------- */
+
+static void test_clip_duration_and_rest_for_unanimated_nodes(void** state) {
+    (void)state;
+    rt_runtime r;
+    rt_start(&r, small_document("", ""));
+    assert_int_equal(ga_clip_track_count(r.clip), 2);
+    assert_ptr_equal(ga_clip_rig(r.clip), r.rig);
+    assert_true(ga_clip_duration(r.clip) == 4.0f); /* the longest input */
+    r.pose.translations[0] = 123.0f;               /* garbage from earlier use is overwritten */
+    ga_sample(r.clip, 1.5f, NULL, &r.pose);
+    assert_true(rt_translation(&r, 1)[0] == 1.5f);
+    assert_true(rt_translation(&r, 0)[0] == 0.0f);
+    RT_ASSERT_NEAR(rt_scale(&r, 3)[0], 1.0 + 2.0 / 3.5, 1e-6);
+    ga_sample(r.clip, 3.0f, NULL, &r.pose); /* node 1's channel ended: holds its last key */
+    assert_true(rt_translation(&r, 1)[0] == 2.0f);
+    rt_stop(&r);
+}
+
+static void test_clip_skips_unusable_channels(void** state) {
+    (void)state;
+    const char* channels =
+        ",{\"sampler\":0,\"target\":{\"path\":\"translation\"}}"                              /* no node */
+        ",{\"sampler\":0,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":"
+        "{\"pointer\":\"/nodes/2/translation\"}}}}"                                              /* pointer */
+        ",{\"sampler\":2,\"target\":{\"node\":2,\"path\":\"weights\"}}"                        /* no morph targets */
+        ",{\"sampler\":3,\"target\":{\"node\":2,\"path\":\"rotation\"}}";                      /* VEC3 for rotation */
+    const char* samplers = ",{\"input\":0,\"output\":0},{\"input\":0,\"output\":1}";
+    ga_document* doc = small_document(channels, samplers);
+    ga_rig* rig = NULL;
+    assert_int_equal(ga_rig_create(doc, NULL, &rig), GA_SUCCESS);
+    ts_diags* diags = calloc(1, sizeof *diags);
+    ga_runtime_options options;
+    memset(&options, 0, sizeof options);
+    options.diagnostic = ts_collect;
+    options.diagnostic_user = diags;
+    ga_clip* clip = NULL;
+    assert_int_equal(ga_clip_create(doc, rig, 0, &options, &clip), GA_SUCCESS);
+    assert_int_equal(ga_clip_track_count(clip), 2);
+    assert_true(ts_has_at(diags, "RUNTIME_CHANNEL_NO_NODE", "/animations/0/channels/2"));
+    assert_true(ts_has_at(diags, "RUNTIME_CHANNEL_UNSUPPORTED_PATH", "/animations/0/channels/3"));
+    assert_true(ts_has_at(diags, "RUNTIME_CHANNEL_INVALID", "/animations/0/channels/4"));
+    assert_true(ts_has_at(diags, "RUNTIME_CHANNEL_INVALID", "/animations/0/channels/5"));
+    ga_clip_free(clip);
+    ga_rig_free(rig);
+    ga_document_free(doc);
+    free(diags);
+}
+
+/* Key times that are not increasing (only possible with skip_validation) drop the channel. */
+static void test_clip_skips_unordered_key_times(void** state) {
+    (void)state;
+    rt_builder* b = calloc(1, sizeof *b);
+    const float times[] = {0.0f, 2.0f, 1.0f}, values[] = {0, 0, 0, 1, 1, 1, 2, 2, 2};
+    int in = rt_floats(b, times, 3, "SCALAR"), out = rt_floats(b, values, 3, "VEC3");
+    char* rest = ts_format("\"nodes\":[{}],\"scenes\":[{\"nodes\":[0]}],\"animations\":[{\"samplers\":[{\"input\":%d,"
+                           "\"output\":%d}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"scale\"}}]}]",
+                           in, out);
+    ga_document* doc = rt_load(b, rest);
+    ga_rig* rig = NULL;
+    ga_clip* clip = NULL;
+    assert_int_equal(ga_rig_create(doc, NULL, &rig), GA_SUCCESS);
+    assert_int_equal(ga_clip_create(doc, rig, 0, NULL, &clip), GA_SUCCESS);
+    assert_int_equal(ga_clip_track_count(clip), 0);
+    assert_true(ga_clip_duration(clip) == 0.0f);
+    ga_clip_free(clip);
+    ga_rig_free(rig);
+    ga_document_free(doc);
+    free(rest);
+    free(b);
+}
+
+/* Two channels on the same target (invalid, but loadable without validation): the later one wins. */
+static void test_later_channel_wins(void** state) {
+    (void)state;
+    ga_document* doc = small_document(",{\"sampler\":2,\"target\":{\"node\":1,\"path\":\"translation\"}}",
+                                      ",{\"input\":2,\"output\":3}");
+    rt_runtime r;
+    rt_start(&r, doc);
+    ga_sample(r.clip, 0.0f, NULL, &r.pose);
+    assert_true(rt_translation(&r, 1)[0] == 1.0f); /* the later channel's first key (1,1,1), not 0 */
+    rt_stop(&r);
+}
+
+static void test_allocations_use_the_allocator(void** state) {
+    (void)state;
+    ga_document* doc = small_document("", "");
+    counting c = {0, 0};
+    ga_runtime_options options;
+    memset(&options, 0, sizeof options);
+    options.allocator.alloc = counting_alloc;
+    options.allocator.free = counting_free;
+    options.allocator.user = &c;
+    ga_rig* rig = NULL;
+    ga_clip* clip = NULL;
+    assert_int_equal(ga_rig_create(doc, &options, &rig), GA_SUCCESS);
+    assert_int_equal(c.live, 1); /* one block per rig */
+    assert_int_equal(ga_clip_create(doc, rig, 0, &options, &clip), GA_SUCCESS);
+    assert_int_equal(c.live, 2); /* one block per clip; temporaries are freed */
+    ga_clip_free(clip);
+    ga_rig_free(rig);
+    assert_int_equal(c.live, 0);
+    assert_true(c.total >= 2);
+    ga_document_free(doc);
+}
+
+static void test_invalid_arguments(void** state) {
+    (void)state;
+    ga_document* doc = small_document("", "");
+    ga_rig* rig = (ga_rig*)1;
+    assert_int_equal(ga_rig_create(NULL, NULL, &rig), GA_ERROR_INVALID_ARGUMENT);
+    assert_null(rig);
+    assert_int_equal(ga_rig_create(doc, NULL, &rig), GA_SUCCESS);
+    ga_clip* clip = (ga_clip*)1;
+    assert_int_equal(ga_clip_create(doc, rig, 1, NULL, &clip), GA_ERROR_INVALID_ARGUMENT);
+    assert_null(clip);
+    assert_int_equal(ga_clip_create(doc, NULL, 0, NULL, &clip), GA_ERROR_INVALID_ARGUMENT);
+    float world[64], joints[16];
+    memset(world, 0, sizeof world);
+    assert_int_equal(ga_skin_joint_matrices(rig, 0, world, -1, joints), GA_ERROR_INVALID_ARGUMENT);
+    ga_rig_free(NULL);
+    ga_clip_free(NULL);
+    assert_int_equal(ga_rig_node_count(NULL), 0);
+    assert_int_equal(ga_clip_track_count(NULL), 0);
+    assert_true(ga_clip_duration(NULL) == 0.0f);
+    ga_sample(NULL, 0.0f, NULL, NULL);
+    ga_rig_free(rig);
+    ga_document_free(doc);
+}
+
+/* A stale or garbage cursor is only a hint. */
+static void test_garbage_cursor(void** state) {
+    (void)state;
+    rt_runtime r;
+    rt_start(&r, small_document("", ""));
+    uint32_t cursor[2] = {UINT32_MAX, 77};
+    ga_sample(r.clip, 1.25f, cursor, &r.pose);
+    assert_true(rt_translation(&r, 1)[0] == 1.25f);
+    ga_sample(r.clip, 0.25f, cursor, &r.pose);
+    assert_true(rt_translation(&r, 1)[0] == 0.25f);
+    rt_stop(&r);
+}
+
+/* A skinned mesh node with a zero scale has no inverse. */
+static void test_singular_mesh_node(void** state) {
+    (void)state;
+    rt_builder* b = calloc(1, sizeof *b);
+    const float positions[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    int p = rt_floats(b, positions, 3, "VEC3");
+    char* rest = ts_format("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d}}]}],"
+                           "\"nodes\":[{\"mesh\":0,\"skin\":0,\"scale\":[0,0,0]},{}],\"skins\":[{\"joints\":[1]}],"
+                           "\"scenes\":[{\"nodes\":[0,1]}]",
+                           p);
+    rt_runtime r;
+    rt_start(&r, rt_load(b, rest));
+    float world[32], joints[16];
+    ga_pose_world(r.rig, &r.pose, world);
+    assert_int_equal(ga_skin_joint_matrices(r.rig, 0, world, 0, joints), GA_ERROR_INVALID_DATA);
+    assert_int_equal(ga_skin_joint_matrices(r.rig, 0, world, -1, joints), GA_SUCCESS);
+    assert_true(joints[0] == 1.0f && joints[15] == 1.0f && joints[12] == 0.0f); /* no IBMs: identity */
+    rt_stop(&r);
+    free(rest);
+    free(b);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rig_slots_are_parent_first),
+        cmocka_unit_test(test_pose_init_checks_memory),
+        cmocka_unit_test(test_clip_duration_and_rest_for_unanimated_nodes),
+        cmocka_unit_test(test_clip_skips_unusable_channels),
+        cmocka_unit_test(test_clip_skips_unordered_key_times),
+        cmocka_unit_test(test_later_channel_wins),
+        cmocka_unit_test(test_allocations_use_the_allocator),
+        cmocka_unit_test(test_invalid_arguments),
+        cmocka_unit_test(test_garbage_cursor),
+        cmocka_unit_test(test_singular_mesh_node),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,560 @@
+/* gltfanim demo: a sci-fi cargo ship takes off. Builds the asset with the library's writer, loads it
+ * back, samples the takeoff with the runtime, prints the thruster nozzles' world-space motion and
+ * draws their arcs as an SVG side view. See docs/DEMO.md. */
+#include "cli.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { NOZZLE_COUNT = 4, ARC_SAMPLES = 161, MAX_LIFT_KEYS = 2 };
+
+#define DEMO_DURATION 4.0f        /* seconds of takeoff */
+#define DEMO_LIFT 10.0f           /* metres the ship rises */
+#define DEMO_TILT 45.0f           /* degrees each nozzle tilts about X */
+#define DEMO_TIP_LENGTH 1.5f      /* exhaust tip below the nozzle pivot, metres */
+#define DEMO_TABLE_STEP 0.25f     /* seconds between table rows */
+#define DEMO_PI 3.14159265358979323846
+
+/* One thruster nozzle: a pivot node on Thruster_Parent with an exhaust tip child. */
+typedef struct nozzle_spec {
+    const char* label;            /* "Front" */
+    float mount[3];               /* pivot translation in Thruster_Parent space */
+    ga_interpolation interpolation;
+    ga_component_type storage;    /* output accessor component type */
+    uint32_t key_count;
+    float times[4];
+    float degrees[4];             /* tilt at each key */
+    const char* color;            /* SVG stroke */
+} nozzle_spec;
+
+static const nozzle_spec NOZZLES[NOZZLE_COUNT] = {
+    {"Front", {0.0f, -1.0f, 4.0f}, GA_INTERPOLATION_LINEAR, GA_COMPONENT_FLOAT, 2,
+     {0.0f, 4.0f}, {0.0f, 45.0f}, "#d62728"},
+    {"Back", {0.0f, -1.0f, -4.0f}, GA_INTERPOLATION_CUBICSPLINE, GA_COMPONENT_FLOAT, 2,
+     {0.0f, 4.0f}, {0.0f, 45.0f}, "#1f77b4"},
+    {"Left", {-2.5f, -1.0f, 1.2f}, GA_INTERPOLATION_STEP, GA_COMPONENT_FLOAT, 4,
+     {0.0f, 1.0f, 2.0f, 3.0f}, {0.0f, 15.0f, 30.0f, 45.0f}, "#2ca02c"},
+    {"Right", {2.5f, -1.0f, -1.2f}, GA_INTERPOLATION_LINEAR, GA_COMPONENT_SHORT, 3,
+     {0.0f, 2.0f, 4.0f}, {0.0f, 22.5f, 45.0f}, "#9467bd"},
+};
+
+/* Where one nozzle is at one time. */
+typedef struct nozzle_state {
+    float tip[3];                 /* exhaust tip, world space */
+    float tilt;                   /* degrees about X, world space */
+} nozzle_state;
+
+/* The loaded asset and what sampling it needs. */
+typedef struct ship_run {
+    ga_document* document;
+    ga_rig* rig;
+    ga_clip* clip;
+    void* pose_memory;
+    ga_pose pose;
+    float* world;                 /* 16 floats per rig slot */
+    uint32_t* cursor;             /* one per clip track */
+    uint32_t parent_slot;
+    uint32_t nozzle_slots[NOZZLE_COUNT], tip_slots[NOZZLE_COUNT];
+} ship_run;
+
+/* ================================================================================================
+ * Command line
+ * ============================================================================================== */
+
+static void print_help(void) {
+    fputs("Usage: gltfanim demo [--out DIR]\n"
+          "\n"
+          "Builds a sci-fi cargo ship with the gltfanim writer: Cargo_Ship > Thruster_Parent (lifts off\n"
+          "10 m in 4 s, CUBICSPLINE) > four Thruster_Nozzle_* pivots (tilt 45 degrees about X with STEP,\n"
+          "LINEAR and CUBICSPLINE rotations, one stored as normalized int16), each with an exhaust tip.\n"
+          "Writes DIR/cargo_ship.glb, loads it back, samples the takeoff every 0.25 s, prints each\n"
+          "nozzle's exhaust tip world position and tilt, and writes DIR/cargo_ship_arcs.svg, a side view\n"
+          "(z/y plane) of the tips' world-space arcs. Both files are written atomically.\n"
+          "\n"
+          "Options:\n"
+          "  --out DIR     folder for the files (default: the current folder; it must exist)\n"
+          "  -h, --help    show this help and exit\n"
+          "\n"
+          "Exit status: 0 success, 1 a file could not be written or read back, 2 usage error.\n", stdout);
+}
+
+static int usage_error(const char* message, const char* argument) {
+    fprintf(stderr, "error: demo: %s", message);
+    if (argument) fprintf(stderr, " '%s'", argument);
+    fputs("\nRun 'gltfanim demo --help' for usage.\n", stderr);
+    return CLI_USAGE;
+}
+
+/* Returns CLI_OK with *out_dir set, CLI_USAGE, or -1 after printing the help. */
+static int parse_arguments(int argc, char** argv, const char** out_dir) {
+    *out_dir = ".";
+    for (int i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+            print_help();
+            return -1;
+        }
+        if (strcmp(argv[i], "--out") == 0) {
+            if (i + 1 >= argc) return usage_error("missing folder after", argv[i]);
+            *out_dir = argv[++i];
+            if (!**out_dir) return usage_error("empty folder for", "--out");
+        } else {
+            return usage_error(argv[i][0] == '-' ? "unknown option" : "unexpected argument", argv[i]);
+        }
+    }
+    return CLI_OK;
+}
+
+/* DIR/NAME, malloc'ed; NULL when out of memory. */
+static char* join_path(const char* dir, const char* name) {
+    size_t dir_length = strlen(dir), name_length = strlen(name);
+    int needs_slash = dir_length > 0 && dir[dir_length - 1] != '/';
+    char* path = (char*)malloc(dir_length + (size_t)needs_slash + name_length + 1);
+    if (!path) return NULL;
+    memcpy(path, dir, dir_length);
+    if (needs_slash) path[dir_length] = '/';
+    memcpy(path + dir_length + (size_t)needs_slash, name, name_length + 1);
+    return path;
+}
+
+static int fail(const char* what, const char* path, ga_result result) {
+    fprintf(stderr, "error: demo: %s %s: %s\n", what, path, ga_result_string(result));
+    return CLI_INVALID_INPUT;
+}
+
+/* ================================================================================================
+ * Building the ship with the writer
+ * ============================================================================================== */
+
+static void tilt_quaternion(float degrees, float out[4]) {
+    double half = degrees * DEMO_PI / 360.0;
+    out[0] = (float)sin(half);
+    out[1] = 0.0f;
+    out[2] = 0.0f;
+    out[3] = (float)cos(half);
+}
+
+/* Thruster_Parent rises 0 -> DEMO_LIFT; zero tangents make the cubic ease in and out. */
+static ga_result add_lift_channel(ga_writer* writer, uint32_t animation, uint32_t parent) {
+    const float times[MAX_LIFT_KEYS] = {0.0f, DEMO_DURATION};
+    const float values[MAX_LIFT_KEYS * 9] = {
+        0, 0, 0, 0, 0, 0, 0, 0, 0,            /* key 0: in-tangent, value, out-tangent */
+        0, 0, 0, 0, DEMO_LIFT, 0, 0, 0, 0,    /* key 1 */
+    };
+    ga_writer_channel channel = {parent, GA_PATH_TRANSLATION, GA_INTERPOLATION_CUBICSPLINE, times, MAX_LIFT_KEYS,
+                                 values, GA_COMPONENT_FLOAT};
+    return ga_writer_add_channel(writer, animation, &channel, NULL);
+}
+
+/* The nozzle's rotation keys (with zero tangents for CUBICSPLINE). */
+static ga_result add_tilt_channel(ga_writer* writer, uint32_t animation, uint32_t node, const nozzle_spec* spec) {
+    float values[4 * 3 * 4];
+    int cubic = spec->interpolation == GA_INTERPOLATION_CUBICSPLINE;
+    size_t stride = cubic ? 12 : 4;
+    memset(values, 0, sizeof values);
+    for (uint32_t k = 0; k < spec->key_count; ++k) {
+        tilt_quaternion(spec->degrees[k], values + k * stride + (cubic ? 4 : 0));  /* the value, after in-tangent */
+    }
+    ga_writer_channel channel = {node, GA_PATH_ROTATION, spec->interpolation, spec->times, spec->key_count, values,
+                                 spec->storage};
+    return ga_writer_add_channel(writer, animation, &channel, NULL);
+}
+
+/* Thruster_Nozzle_<label> on `parent`, with its exhaust tip child; returns the pivot node. */
+static ga_result add_nozzle(ga_writer* writer, uint32_t parent, const nozzle_spec* spec, uint32_t* out_node) {
+    char name[64], tip_name[80];
+    const float tip[3] = {0.0f, -DEMO_TIP_LENGTH, 0.0f};
+    uint32_t tip_node;
+    snprintf(name, sizeof name, "Thruster_Nozzle_%s", spec->label);
+    snprintf(tip_name, sizeof tip_name, "%s_Exhaust", name);
+    ga_result result = ga_writer_add_node(writer, name, spec->mount, NULL, NULL, out_node);
+    if (result == GA_SUCCESS) result = ga_writer_add_node(writer, tip_name, tip, NULL, NULL, &tip_node);
+    if (result == GA_SUCCESS) result = ga_writer_add_child(writer, parent, *out_node);
+    if (result == GA_SUCCESS) result = ga_writer_add_child(writer, *out_node, tip_node);
+    return result;
+}
+
+static ga_result build_ship(ga_writer* writer) {
+    uint32_t ship, parent, animation, nozzle;
+    ga_result result = ga_writer_add_node(writer, "Cargo_Ship", NULL, NULL, NULL, &ship);
+    if (result == GA_SUCCESS) result = ga_writer_add_node(writer, "Thruster_Parent", NULL, NULL, NULL, &parent);
+    if (result == GA_SUCCESS) result = ga_writer_add_child(writer, ship, parent);
+    if (result == GA_SUCCESS) result = ga_writer_add_scene(writer, "Hangar", &ship, 1, NULL);
+    if (result == GA_SUCCESS) result = ga_writer_add_animation(writer, "Takeoff", &animation);
+    if (result == GA_SUCCESS) result = add_lift_channel(writer, animation, parent);
+    for (uint32_t i = 0; i < NOZZLE_COUNT && result == GA_SUCCESS; ++i) {
+        result = add_nozzle(writer, parent, &NOZZLES[i], &nozzle);
+        if (result == GA_SUCCESS) result = add_tilt_channel(writer, animation, nozzle, &NOZZLES[i]);
+    }
+    return result;
+}
+
+static ga_result write_ship(const char* path) {
+    ga_writer* writer = NULL;
+    ga_result result = ga_writer_create(NULL, &writer);
+    if (result == GA_SUCCESS) result = build_ship(writer);
+    if (result == GA_SUCCESS) result = ga_writer_write_glb(writer, path);
+    ga_writer_free(writer);
+    return result;
+}
+
+/* ================================================================================================
+ * Loading it back and sampling
+ * ============================================================================================== */
+
+static void close_run(ship_run* run) {
+    free(run->cursor);
+    free(run->world);
+    free(run->pose_memory);
+    ga_clip_free(run->clip);
+    ga_rig_free(run->rig);
+    ga_document_free(run->document);
+    memset(run, 0, sizeof *run);
+}
+
+/* Rig slot of the node called `name`; false when there is none. */
+static int find_slot(const ship_run* run, const char* name, uint32_t* out_slot) {
+    for (uint32_t i = 0; i < run->document->node_count; ++i) {
+        const char* node_name = run->document->nodes[i].name.data;
+        if (!node_name || strcmp(node_name, name) != 0) continue;
+        int32_t slot = ga_rig_node_slot(run->rig, i);
+        if (slot < 0) return 0;
+        *out_slot = (uint32_t)slot;
+        return 1;
+    }
+    return 0;
+}
+
+static ga_result find_slots(ship_run* run) {
+    char name[64], tip_name[80];
+    if (!find_slot(run, "Thruster_Parent", &run->parent_slot)) return GA_ERROR_INVALID_GLTF;
+    for (uint32_t i = 0; i < NOZZLE_COUNT; ++i) {
+        snprintf(name, sizeof name, "Thruster_Nozzle_%s", NOZZLES[i].label);
+        snprintf(tip_name, sizeof tip_name, "%s_Exhaust", name);
+        if (!find_slot(run, name, &run->nozzle_slots[i])) return GA_ERROR_INVALID_GLTF;
+        if (!find_slot(run, tip_name, &run->tip_slots[i])) return GA_ERROR_INVALID_GLTF;
+    }
+    return GA_SUCCESS;
+}
+
+static ga_result allocate_pose(ship_run* run) {
+    size_t bytes = (ga_pose_bytes(run->rig) + 15) & ~(size_t)15;
+    uint32_t slots = ga_rig_node_count(run->rig);
+    run->pose_memory = aligned_alloc(16, bytes ? bytes : 16);
+    run->world = (float*)malloc(sizeof(float) * 16 * (slots ? slots : 1));
+    run->cursor = (uint32_t*)calloc(ga_clip_track_count(run->clip) + 1, sizeof(uint32_t));
+    if (!run->pose_memory || !run->world || !run->cursor) return GA_ERROR_OUT_OF_MEMORY;
+    return ga_pose_init(run->rig, run->pose_memory, bytes, &run->pose);
+}
+
+static ga_result open_run(const char* path, ship_run* run) {
+    memset(run, 0, sizeof *run);
+    ga_result result = ga_load_file(NULL, path, &run->document);
+    if (result == GA_SUCCESS && run->document->animation_count != 1) result = GA_ERROR_INVALID_GLTF;
+    if (result == GA_SUCCESS) result = ga_rig_create(run->document, NULL, &run->rig);
+    if (result == GA_SUCCESS) result = ga_clip_create(run->document, run->rig, 0, NULL, &run->clip);
+    if (result == GA_SUCCESS) result = find_slots(run);
+    if (result == GA_SUCCESS) result = allocate_pose(run);
+    if (result != GA_SUCCESS) close_run(run);
+    return result;
+}
+
+/* Samples the clip at `time`: the ship's height and every nozzle's tip and tilt. */
+static void sample_ship(ship_run* run, float time, float* ship_height, nozzle_state states[NOZZLE_COUNT]) {
+    ga_sample(run->clip, time, run->cursor, &run->pose);
+    ga_pose_world(run->rig, &run->pose, run->world);
+    *ship_height = run->world[16 * run->parent_slot + 13];
+    for (uint32_t i = 0; i < NOZZLE_COUNT; ++i) {
+        const float* pivot = run->world + 16 * run->nozzle_slots[i];
+        const float* tip = run->world + 16 * run->tip_slots[i];
+        memcpy(states[i].tip, tip + 12, sizeof states[i].tip);
+        /* The pivot's local Y axis is column 1; a tilt t about X maps Y to (0, cos t, sin t). */
+        states[i].tilt = (float)(atan2(pivot[6], pivot[5]) * 180.0 / DEMO_PI);
+    }
+}
+
+/* ================================================================================================
+ * The table
+ * ============================================================================================== */
+
+static const char* storage_name(ga_component_type type) {
+    return type == GA_COMPONENT_SHORT ? "int16 normalized" : type == GA_COMPONENT_BYTE ? "int8 normalized" : "float";
+}
+
+static void print_legend(void) {
+    printf("Cargo_Ship > Thruster_Parent: translation CUBICSPLINE, 0 -> %.0f m up in %.0f s (ease in/out)\n",
+           (double)DEMO_LIFT, (double)DEMO_DURATION);
+    printf("Thruster_Parent > 4 nozzle pivots, each tilting %.0f deg about X; exhaust tip %.1f m below:\n",
+           (double)DEMO_TILT, (double)DEMO_TIP_LENGTH);
+    for (uint32_t i = 0; i < NOZZLE_COUNT; ++i) {
+        const nozzle_spec* n = &NOZZLES[i];
+        char name[64];
+        snprintf(name, sizeof name, "Thruster_Nozzle_%s", n->label);
+        printf("  %-22s mount (%5.2f, %5.2f, %5.2f)  rotation %-11s %u keys, %s\n", name, (double)n->mount[0],
+               (double)n->mount[1], (double)n->mount[2], ga_interpolation_name(n->interpolation), n->key_count,
+               storage_name(n->storage));
+    }
+}
+
+static void print_table_header(void) {
+    printf("\nExhaust tip world position (m; x stays at the mount x) and tilt (deg), every %.2f s:\n\n",
+           (double)DEMO_TABLE_STEP);
+    printf("%6s %7s", "", "ship");
+    for (uint32_t i = 0; i < NOZZLE_COUNT; ++i) {
+        char label[32];
+        snprintf(label, sizeof label, "%s (%s%s)", NOZZLES[i].label, ga_interpolation_name(NOZZLES[i].interpolation),
+                 NOZZLES[i].storage == GA_COMPONENT_SHORT ? " i16" : "");
+        printf(i + 1 < NOZZLE_COUNT ? "  %-19s" : "  %s", label);
+    }
+    printf("\n%6s %7s", "t (s)", "y");
+    for (uint32_t i = 0; i < NOZZLE_COUNT; ++i) printf("  %6s %6s %5s", "y", "z", "tilt");
+    printf("\n%.*s\n", 14 + NOZZLE_COUNT * 21, "--------------------------------------------------------------"
+                                               "------------------------------------------------------------");
+}
+
+static void print_table(ship_run* run) {
+    int rows = (int)lroundf(DEMO_DURATION / DEMO_TABLE_STEP);
+    print_legend();
+    print_table_header();
+    for (int row = 0; row <= rows; ++row) {
+        float time = (float)row * DEMO_TABLE_STEP, height;
+        nozzle_state states[NOZZLE_COUNT];
+        sample_ship(run, time, &height, states);
+        printf("%6.2f %7.3f", (double)time, (double)height);
+        for (uint32_t i = 0; i < NOZZLE_COUNT; ++i) {
+            printf("  %6.2f %6.2f %5.1f", (double)states[i].tip[1], (double)states[i].tip[2], (double)states[i].tilt);
+        }
+        printf("\n");
+    }
+}
+
+/* ================================================================================================
+ * The SVG side view
+ * ============================================================================================== */
+
+/* The plot's world window (z horizontal, y up) mapped with one scale onto the canvas. */
+typedef struct svg_view {
+    double z0, z1, y0, y1;        /* world window, whole metres */
+    double scale;                 /* pixels per metre */
+    double left, top;             /* canvas position of (z0, y1) */
+} svg_view;
+
+enum { SVG_WIDTH = 760, SVG_HEIGHT = 620, SVG_MARGIN = 56, SVG_LEGEND = 190 };
+
+static double svg_x(const svg_view* v, double z) { return v->left + (z - v->z0) * v->scale; }
+static double svg_y(const svg_view* v, double y) { return v->top + (v->y1 - y) * v->scale; }
+
+static void arc_time(int index, float* time) {
+    *time = DEMO_DURATION * (float)index / (float)(ARC_SAMPLES - 1);
+}
+
+/* The world-space point of curve `curve` (a nozzle tip, or the ship for NOZZLE_COUNT) at arc sample k. */
+static void arc_point(ship_run* run, uint32_t curve, int k, double* z, double* y) {
+    float time, height;
+    nozzle_state states[NOZZLE_COUNT];
+    arc_time(k, &time);
+    sample_ship(run, time, &height, states);
+    *z = curve == NOZZLE_COUNT ? 0.0 : states[curve].tip[2];
+    *y = curve == NOZZLE_COUNT ? height : states[curve].tip[1];
+}
+
+/* Samples every curve once to find the data bounds, then fits a window with even-metre edges. */
+static svg_view fit_view(ship_run* run) {
+    double z_min = 0.0, z_max = 0.0, y_min = 0.0, y_max = 0.0, z, y;
+    for (uint32_t curve = 0; curve <= NOZZLE_COUNT; ++curve) {
+        for (int k = 0; k < ARC_SAMPLES; ++k) {
+            arc_point(run, curve, k, &z, &y);
+            z_min = fmin(z_min, z), z_max = fmax(z_max, z);
+            y_min = fmin(y_min, y), y_max = fmax(y_max, y);
+        }
+    }
+    svg_view v;
+    v.z0 = 2.0 * floor((z_min - 0.5) / 2.0);
+    v.z1 = 2.0 * ceil((z_max + 0.5) / 2.0);
+    v.y0 = 2.0 * floor((y_min - 0.5) / 2.0);
+    v.y1 = 2.0 * ceil((y_max + 0.5) / 2.0);
+    double width = SVG_WIDTH - 2.0 * SVG_MARGIN - SVG_LEGEND, height = SVG_HEIGHT - 2.0 * SVG_MARGIN;
+    v.scale = fmin(width / (v.z1 - v.z0), height / (v.y1 - v.y0));
+    v.left = SVG_MARGIN + SVG_LEGEND + (width - (v.z1 - v.z0) * v.scale) / 2.0;
+    v.top = SVG_MARGIN + (height - (v.y1 - v.y0) * v.scale) / 2.0;
+    return v;
+}
+
+static void svg_line(FILE* out, double x1, double y1, double x2, double y2) {
+    fprintf(out, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\"/>\n", x1, y1, x2, y2);
+}
+
+/* A world-space segment from (za, ya) to (zb, yb). */
+static void svg_world_line(FILE* out, const svg_view* v, double za, double ya, double zb, double yb) {
+    svg_line(out, svg_x(v, za), svg_y(v, ya), svg_x(v, zb), svg_y(v, yb));
+}
+
+static void svg_grid(FILE* out, const svg_view* v) {
+    fprintf(out, "<g stroke=\"#e4e4e4\" stroke-width=\"1\">\n");
+    for (double z = v->z0; z <= v->z1 + 1e-9; z += 1.0) svg_world_line(out, v, z, v->y0, z, v->y1);
+    for (double y = v->y0; y <= v->y1 + 1e-9; y += 1.0) svg_world_line(out, v, v->z0, y, v->z1, y);
+    fprintf(out, "</g>\n<g stroke=\"#555\" stroke-width=\"1.5\">\n");
+    svg_world_line(out, v, v->z0, v->y0, v->z1, v->y0);
+    svg_world_line(out, v, v->z0, v->y0, v->z0, v->y1);
+    fprintf(out, "</g>\n");
+}
+
+static void svg_text(FILE* out, double x, double y, const char* attributes, const char* text) {
+    fprintf(out, "<text x=\"%.1f\" y=\"%.1f\"%s>%s</text>\n", x, y, attributes, text);
+}
+
+static void svg_axis_labels(FILE* out, const svg_view* v) {
+    char number[32], attributes[96];
+    double z_mid = svg_x(v, (v->z0 + v->z1) / 2), y_mid = svg_y(v, (v->y0 + v->y1) / 2);
+    double z_axis = svg_y(v, v->y0), y_axis = svg_x(v, v->z0);
+    fprintf(out, "<g font-family=\"sans-serif\" font-size=\"11\" fill=\"#444\">\n");
+    for (double z = v->z0; z <= v->z1 + 1e-9; z += 2.0) {
+        snprintf(number, sizeof number, "%g", z);
+        svg_text(out, svg_x(v, z), z_axis + 16, " text-anchor=\"middle\"", number);
+    }
+    for (double y = v->y0; y <= v->y1 + 1e-9; y += 2.0) {
+        snprintf(number, sizeof number, "%g", y);
+        svg_text(out, y_axis - 6, svg_y(v, y) + 4, " text-anchor=\"end\"", number);
+    }
+    svg_text(out, z_mid, z_axis + 34, " text-anchor=\"middle\" font-size=\"13\"", "z (m), forward");
+    snprintf(attributes, sizeof attributes,
+             " text-anchor=\"middle\" font-size=\"13\" transform=\"rotate(-90 %.1f %.1f)\"", y_axis - 34, y_mid);
+    svg_text(out, y_axis - 34, y_mid, attributes, "y (m), up");
+    fprintf(out, "</g>\n");
+}
+
+static const char* curve_color(uint32_t curve) {
+    return curve == NOZZLE_COUNT ? "#888" : NOZZLES[curve].color;
+}
+
+static const char* curve_dash(uint32_t curve) {
+    return curve == NOZZLE_COUNT ? " stroke-dasharray=\"6 4\"" : "";
+}
+
+/* "t = 0 s" and "t = 4 s" beside the ends of the first nozzle's arc. */
+static void svg_time_labels(FILE* out, ship_run* run, const svg_view* v) {
+    char label[32];
+    double z, y;
+    fprintf(out, "<g font-family=\"sans-serif\" font-size=\"11\" fill=\"#333\">\n");
+    arc_point(run, 0, 0, &z, &y);
+    svg_text(out, svg_x(v, z) + 8, svg_y(v, y) + 4, "", "t = 0 s");
+    arc_point(run, 0, ARC_SAMPLES - 1, &z, &y);
+    snprintf(label, sizeof label, "t = %.0f s, tilt %.0f\xc2\xb0", (double)DEMO_DURATION, (double)DEMO_TILT);
+    svg_text(out, svg_x(v, z) + 8, svg_y(v, y) + 4, "", label);
+    fprintf(out, "</g>\n");
+}
+
+/* One polyline per nozzle tip over ARC_SAMPLES times, dots every DEMO_TABLE_STEP, and the ship's path. */
+static void svg_arcs(FILE* out, ship_run* run, const svg_view* v) {
+    int dot_every = (ARC_SAMPLES - 1) / (int)lroundf(DEMO_DURATION / DEMO_TABLE_STEP);
+    double z, y;
+    for (uint32_t curve = 0; curve <= NOZZLE_COUNT; ++curve) {
+        fprintf(out, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"2\"%s points=\"", curve_color(curve),
+                curve_dash(curve));
+        for (int k = 0; k < ARC_SAMPLES; ++k) {
+            arc_point(run, curve, k, &z, &y);
+            fprintf(out, "%s%.2f,%.2f", k ? " " : "", svg_x(v, z), svg_y(v, y));
+        }
+        fprintf(out, "\"/>\n");
+        if (curve == NOZZLE_COUNT) continue;
+        fprintf(out, "<g fill=\"%s\">", curve_color(curve));
+        for (int k = 0; k < ARC_SAMPLES; k += dot_every) {
+            arc_point(run, curve, k, &z, &y);
+            fprintf(out, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"2.6\"/>", svg_x(v, z), svg_y(v, y));
+        }
+        fprintf(out, "</g>\n");
+    }
+    svg_time_labels(out, run, v);
+}
+
+static void svg_legend_entry(FILE* out, uint32_t curve, double x, double y) {
+    char name[64], detail[64];
+    if (curve == NOZZLE_COUNT) {
+        snprintf(name, sizeof name, "Thruster_Parent");
+        snprintf(detail, sizeof detail, "origin, CUBICSPLINE lift");
+    } else {
+        snprintf(name, sizeof name, "Nozzle_%s tip", NOZZLES[curve].label);
+        snprintf(detail, sizeof detail, "%s, %s", ga_interpolation_name(NOZZLES[curve].interpolation),
+                 storage_name(NOZZLES[curve].storage));
+    }
+    fprintf(out, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" stroke-width=\"3\"%s/>\n", x,
+            y - 4, x + 22, y - 4, curve_color(curve), curve_dash(curve));
+    svg_text(out, x + 30, y, "", name);
+    svg_text(out, x + 30, y + 15, " fill=\"#666\"", detail);
+}
+
+static void svg_legend(FILE* out) {
+    char note[64];
+    double x = SVG_MARGIN - 30, y = SVG_MARGIN + 34;
+    fprintf(out, "<g font-family=\"sans-serif\" font-size=\"12\" fill=\"#222\">\n");
+    svg_text(out, x, SVG_MARGIN + 10, " font-weight=\"bold\"", "Legend");
+    for (uint32_t curve = 0; curve <= NOZZLE_COUNT; ++curve, y += 38) svg_legend_entry(out, curve, x, y);
+    snprintf(note, sizeof note, "dots every %.2f s", (double)DEMO_TABLE_STEP);
+    svg_text(out, x, y, " fill=\"#666\"", note);
+    fprintf(out, "</g>\n");
+}
+
+static void svg_document(FILE* out, ship_run* run) {
+    svg_view view = fit_view(run);
+    fprintf(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+                 "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n"
+                 "<title>Cargo_Ship takeoff: thruster nozzle exhaust arcs (side view, z/y)</title>\n"
+                 "<rect width=\"100%%\" height=\"100%%\" fill=\"#fff\"/>\n",
+            SVG_WIDTH, SVG_HEIGHT, SVG_WIDTH, SVG_HEIGHT);
+    fprintf(out, "<text x=\"%d\" y=\"30\" font-family=\"sans-serif\" font-size=\"16\" font-weight=\"bold\">"
+                 "Cargo_Ship takeoff, %.0f s: nozzle exhaust tips in world space (side view)</text>\n",
+            SVG_MARGIN - 30, (double)DEMO_DURATION);
+    svg_grid(out, &view);
+    svg_axis_labels(out, &view);
+    svg_arcs(out, run, &view);
+    svg_legend(out);
+    fprintf(out, "</svg>\n");
+}
+
+static ga_result write_svg(ship_run* run, const char* path) {
+    char* text = NULL;
+    size_t size = 0;
+    FILE* out = open_memstream(&text, &size);
+    if (!out) return GA_ERROR_OUT_OF_MEMORY;
+    svg_document(out, run);
+    int failed = ferror(out) != 0;
+    if (fclose(out) != 0) failed = 1;
+    ga_result result = failed ? GA_ERROR_OUT_OF_MEMORY : ga_write_file_atomic(path, text, size);
+    free(text);
+    return result;
+}
+
+/* ================================================================================================
+ * The command
+ * ============================================================================================== */
+
+static int run_demo(const char* glb_path, const char* svg_path) {
+    ship_run run;
+    ga_result result = write_ship(glb_path);
+    if (result != GA_SUCCESS) return fail("cannot write", glb_path, result);
+    result = open_run(glb_path, &run);
+    if (result != GA_SUCCESS) return fail("cannot read back", glb_path, result);
+    print_table(&run);
+    result = write_svg(&run, svg_path);
+    close_run(&run);
+    if (result != GA_SUCCESS) return fail("cannot write", svg_path, result);
+    printf("\nWrote:\n  %s\n  %s\n", glb_path, svg_path);
+    return CLI_OK;
+}
+
+int cli_demo(int argc, char** argv) {
+    const char* dir;
+    int code = parse_arguments(argc, argv, &dir);
+    if (code != CLI_OK) return code < 0 ? CLI_OK : code;
+    char* glb_path = join_path(dir, "cargo_ship.glb");
+    char* svg_path = join_path(dir, "cargo_ship_arcs.svg");
+    if (!glb_path || !svg_path) {
+        fputs("error: demo: out of memory\n", stderr);
+        code = CLI_INVALID_INPUT;
+    } else {
+        code = run_demo(glb_path, svg_path);
+    }
+    free(glb_path);
+    free(svg_path);
+    return code;
+}
