@@ -224,18 +224,20 @@ static bool read_index(parser* p, uint32_t value, const char* leaf, uint32_t cou
     return true;
 }
 
+/* Reports VALUE_NOT_IN_RANGE quoting the number as written; returns false. */
+static bool value_out_of_range(parser* p, uint32_t value, const char* leaf) {
+    const ga_json_token* t = tok(p, value);
+    ERROR_AT(p, "VALUE_NOT_IN_RANGE", leaf, "Value %.*s is out of range.", (int)(t->end - t->start), p->json->text + t->start);
+    return false;
+}
+
 /* A non-negative integer >= minimum. Saturates at UINT64_MAX (later bound checks then fail). */
 static bool read_u64(parser* p, uint32_t value, const char* leaf, uint64_t minimum, uint64_t* out) {
     if (type_of(p, value) != GA_JSON_NUMBER) { type_mismatch(p, value, leaf, "integer"); return false; }
     uint64_t v = 0;
     int_status status = number_as_u64(p, value, &v);
     if (status == INT_NOT_INTEGER) { type_mismatch(p, value, leaf, "integer"); return false; }
-    if (status == INT_NEGATIVE || v < minimum) {
-        const ga_json_token* t = tok(p, value);
-        ERROR_AT(p, "VALUE_NOT_IN_RANGE", leaf, "Value %.*s is out of range.", (int)(t->end - t->start),
-                 p->json->text + t->start);
-        return false;
-    }
+    if (status == INT_NEGATIVE || v < minimum) return value_out_of_range(p, value, leaf);
     *out = v;
     return true;
 }
@@ -243,12 +245,7 @@ static bool read_u64(parser* p, uint32_t value, const char* leaf, uint64_t minim
 static bool read_number(parser* p, uint32_t value, const char* leaf, double* out) {
     if (type_of(p, value) != GA_JSON_NUMBER) { type_mismatch(p, value, leaf, "number"); return false; }
     ga__json_number(p->json, value, out);
-    if (!isfinite(*out)) {
-        const ga_json_token* t = tok(p, value);
-        ERROR_AT(p, "VALUE_NOT_IN_RANGE", leaf, "Value %.*s is out of range.", (int)(t->end - t->start),
-                 p->json->text + t->start);
-        return false;
-    }
+    if (!isfinite(*out)) return value_out_of_range(p, value, leaf);
     return true;
 }
 
@@ -297,40 +294,9 @@ static bool expect_object(parser* p, uint32_t value, const char* leaf) {
     return true;
 }
 
-/* A fixed-length float array (translation, rotation, scale, matrix). */
-static bool read_float_array(parser* p, uint32_t value, const char* leaf, uint32_t length, float* out) {
-    if (!expect_array(p, value, leaf, false)) return false;
-    if (tok(p, value)->size != length) {
-        ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", leaf, "Invalid array length %u. Valid lengths are: (%u).",
-                 tok(p, value)->size, length);
-        return false;
-    }
-    path_push(p, leaf);
-    bool ok = true;
-    element_iter it = elements(p, value);
-    while (elements_next(p, &it)) {
-        char index[16];
-        u32_text(index, it.index - 1);
-        double d = 0;
-        if (type_of(p, it.token) != GA_JSON_NUMBER) {
-            ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'number'.");
-            ok = false;
-        } else if (!read_number(p, it.token, index, &d)) {
-            ok = false;
-        } else {
-            out[it.index - 1] = (float)d;
-        }
-    }
-    path_pop(p);
-    return ok;
-}
-
-/* A variable-length float array (weights). */
-static bool read_float_list(parser* p, uint32_t value, const char* leaf, const float** out, uint32_t* count) {
-    if (!expect_array(p, value, leaf, true)) return false;
-    uint32_t n = tok(p, value)->size;
-    float* values = (float*)ga__arena_array(p->arena, n, sizeof(float));
-    if (!values) { p->out_of_memory = true; return false; }
+/* Reads every element of a number array into out[]; non-numbers and non-finite values are reported
+ * at their own index and leave their slot untouched. */
+static bool read_float_elements(parser* p, uint32_t value, const char* leaf, float* out) {
     path_push(p, leaf);
     bool ok = true;
     element_iter it = elements(p, value);
@@ -342,15 +308,35 @@ static bool read_float_list(parser* p, uint32_t value, const char* leaf, const f
             ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'number'.");
             ok = false;
         } else if (read_number(p, it.token, index, &d)) {
-            values[it.index - 1] = (float)d;
+            out[it.index - 1] = (float)d;
         } else {
             ok = false;
         }
     }
     path_pop(p);
+    return ok;
+}
+
+/* A fixed-length float array (translation, rotation, scale, matrix). */
+static bool read_float_array(parser* p, uint32_t value, const char* leaf, uint32_t length, float* out) {
+    if (!expect_array(p, value, leaf, false)) return false;
+    if (tok(p, value)->size != length) {
+        ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", leaf, "Invalid array length %u. Valid lengths are: (%u).",
+                 tok(p, value)->size, length);
+        return false;
+    }
+    return read_float_elements(p, value, leaf, out);
+}
+
+/* A variable-length float array (weights). */
+static bool read_float_list(parser* p, uint32_t value, const char* leaf, const float** out, uint32_t* count) {
+    if (!expect_array(p, value, leaf, true)) return false;
+    uint32_t n = tok(p, value)->size;
+    float* values = (float*)ga__arena_array(p->arena, n, sizeof(float));
+    if (!values) { p->out_of_memory = true; return false; }
     *out = values;
     *count = n;
-    return ok;
+    return read_float_elements(p, value, leaf, values);
 }
 
 /* An array of indices into a collection, optionally with unique elements (DUPLICATE_ELEMENTS).
