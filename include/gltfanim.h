@@ -78,7 +78,8 @@ typedef struct ga_diagnostic {
     const char* code;      /* Khronos validator code where one exists ("ACCESSOR_TOO_LONG"), else ours */
     ga_severity severity;
     const char* pointer;   /* RFC 6901 JSON pointer ("" = the root), or NULL when offset is used */
-    int64_t offset;        /* byte offset in the GLB / file for container issues, else -1 */
+    int64_t offset;        /* byte offset for GLB container issues (pointer NULL) and JSON syntax errors
+                              (pointer ""; offset into the JSON text), else -1 */
     const char* message;   /* one line, no trailing newline */
 } ga_diagnostic;
 
@@ -96,8 +97,10 @@ typedef struct ga_allocator {
 
 /* Reads a whole external file. `uri_path` is the percent-decoded relative URI, `base_dir` the asset's
  * folder ("" for memory loads without base). On success sets *data and *size (memory from `alloc`)
- * and returns GA_SUCCESS. The default reader opens base_dir/uri_path with stdio and refuses paths
- * that are absolute or escape base_dir (GA_ERROR_PATH_POLICY). A custom reader decides its own
+ * and returns GA_SUCCESS. `max_size` is how many bytes the loader needs (the buffer's byteLength,
+ * within the remaining ga_limits budget): a reader may return just the first max_size bytes.
+ * The default reader opens base_dir/uri_path with stdio, reads at most max_size bytes, and refuses
+ * paths that are absolute or escape base_dir (GA_ERROR_PATH_POLICY). A custom reader decides its own
  * policy; the library still rejects non-data URI schemes unless allow_any_uri is set. */
 typedef ga_result (*ga_read_file_fn)(void* user, const ga_allocator* alloc, const char* base_dir,
                                      const char* uri_path, uint64_t max_size, void** data, size_t* size);
@@ -180,7 +183,7 @@ typedef struct ga_asset {
 typedef struct ga_buffer {
     const uint8_t* data;     /* resolved bytes (GLB BIN, data: URI or external file); NULL if unloaded */
     uint64_t byte_length;    /* declared byteLength; data holds at least this many bytes when non-NULL */
-    ga_string uri;           /* empty for the GLB BIN buffer */
+    ga_string uri;           /* empty for the GLB BIN buffer; for a data: URI only its header up to the comma */
     ga_string name;
 } ga_buffer;
 
@@ -339,9 +342,11 @@ GA_API ga_result ga_load_file(const ga_load_options* options, const char* path, 
 GA_API void ga_document_free(ga_document* document);
 
 /* Runs the semantic (validator-level) checks on a loaded document: animation samplers and channels,
- * skins, nodes, accessor data. Reports every issue through `diagnostic` (may be NULL) and returns
- * GA_ERROR_INVALID_GLTF / GA_ERROR_INVALID_DATA when an error was found. ga_load_* calls it unless
- * skip_validation is set. `limits` may be NULL (defaults; only max_diagnostics is used). */
+ * skins, nodes, meshes (morph targets, joint and weight data), accessor data. Reports every issue
+ * through `diagnostic` (may be NULL) and returns GA_ERROR_INVALID_GLTF / GA_ERROR_INVALID_DATA when
+ * an error was found. ga_load_* calls it unless skip_validation is set; there, joint/weight vertex
+ * data errors (ACCESSOR_JOINTS_*, ACCESSOR_WEIGHTS_*) are reported as errors but do not fail the
+ * load, since animation never reads vertex data. `limits` may be NULL (defaults; only max_diagnostics is used). */
 GA_API ga_result ga_validate(const ga_document* document, const ga_limits* limits,
                              ga_diagnostic_fn diagnostic, void* diagnostic_user);
 

@@ -52,6 +52,14 @@ void ga__report_offset(ga_diag_sink* sink, ga_severity severity, const char* cod
     va_end(args);
 }
 
+void ga__report_pointer_offset(ga_diag_sink* sink, ga_severity severity, const char* code, const char* pointer,
+                               int64_t offset, const char* message_format, ...) {
+    va_list args;
+    va_start(args, message_format);
+    deliver(sink, severity, code, pointer ? pointer : "", offset, message_format, args);
+    va_end(args);
+}
+
 void ga__ptr_set(ga_ptr* p, const char* format, ...) {
     va_list args;
     va_start(args, format);

@@ -12,9 +12,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-/* Reads exactly `file_size` bytes of an open regular file into memory from `alloc`. */
+/* Reads `file_size` bytes of an open regular file into memory from `alloc`; a file larger than
+ * max_size is an error, or, with `prefix`, only its first max_size bytes are read. */
 static ga_result ga__read_open_file(FILE* file, const ga_allocator* alloc, uint64_t file_size, uint64_t max_size,
-                                    void** data, size_t* size) {
+                                    bool prefix, void** data, size_t* size) {
+    if (prefix && file_size > max_size) file_size = max_size;
     if (file_size > max_size || file_size > (uint64_t)SIZE_MAX - 1) return GA_ERROR_LIMIT_EXCEEDED;
     size_t length = (size_t)file_size;
     /* One spare byte: ga__alloc refuses size 0, and an empty file is still a successful read. */
@@ -60,7 +62,7 @@ ga_result ga__read_whole_file(const ga_allocator* alloc, const char* path, uint6
     struct stat info;
     ga_result result = ga__open_regular(path, &file, &info);
     if (result != GA_SUCCESS) return result;
-    result = ga__read_open_file(file, &allocator, (uint64_t)info.st_size, max_size, data, size);
+    result = ga__read_open_file(file, &allocator, (uint64_t)info.st_size, max_size, false, data, size);
     fclose(file);
     return result;
 }
@@ -152,7 +154,7 @@ ga_result ga__default_read_file(void* user, const ga_allocator* alloc, const cha
     struct stat info;
     ga_result result = ga__open_confined(joined, base_dir, &file, &info);
     if (result == GA_SUCCESS) {
-        result = ga__read_open_file(file, &allocator, (uint64_t)info.st_size, max_size, data, size);
+        result = ga__read_open_file(file, &allocator, (uint64_t)info.st_size, max_size, true, data, size);
         fclose(file);
     }
     ga__free(&allocator, joined);

@@ -57,6 +57,10 @@ void ga__report(ga_diag_sink* sink, ga_severity severity, const char* code, cons
 void ga__report_offset(ga_diag_sink* sink, ga_severity severity, const char* code, int64_t offset,
                        const char* message_format, ...) __attribute__((format(printf, 5, 6)));
 
+/* Both a JSON pointer and a byte offset (JSON syntax errors: pointer "" plus where in the text). */
+void ga__report_pointer_offset(ga_diag_sink* sink, ga_severity severity, const char* code, const char* pointer,
+                               int64_t offset, const char* message_format, ...) __attribute__((format(printf, 6, 7)));
+
 /* A small JSON pointer builder on the stack: "/a/0/b". Truncates silently past its capacity. */
 typedef struct ga_ptr {
     char text[256];
@@ -151,5 +155,19 @@ bool ga__matrix_decompose(const float m[16], float t[3], float r[4], float s[3])
 
 /* Checks accessor bounds/structure against buffer views; called by load.c. */
 ga_result ga__check_accessors(const ga_document* document, ga_diag_sink* sink);
+
+/* ---- mesh validation (validate_mesh.c) ------------------------------------------------------ */
+
+/* The validator's mesh checks, called by ga_validate: morph target attributes
+ * (MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR, _INVALID_ATTRIBUTE_COUNT), POSITION bounds
+ * (MESH_PRIMITIVE_POSITION_ACCESSOR_WITHOUT_BOUNDS), vertex/index bufferView usage
+ * (BUFFER_VIEW_TARGET_OVERRIDE) and the skinning influence data (ACCESSOR_JOINTS_*,
+ * ACCESSOR_WEIGHTS_*). Issues go to `sink` (its error count tells whether errors were found).
+ * Returns GA_SUCCESS, or GA_ERROR_OUT_OF_MEMORY. Safe on partly built documents. */
+ga_result ga__validate_mesh_data(const ga_document* document, ga_diag_sink* sink);
+
+/* True for the vertex-data codes (ACCESSOR_JOINTS_*, ACCESSOR_WEIGHTS_*): errors for the validator,
+ * but they do not affect animation, so ga_load_* reports them without failing. */
+bool ga__is_mesh_data_code(const char* code);
 
 #endif /* GA_INTERNAL_H */

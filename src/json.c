@@ -187,8 +187,9 @@ static const char* jsmn_error_text(int r) {
 }
 
 static ga_result report_invalid(checker* c, ga_result result) {
-    ga__report(c->sink, GA_SEVERITY_ERROR, result == GA_ERROR_LIMIT_EXCEEDED ? "LIMIT_JSON_DEPTH" : "INVALID_JSON", "",
-               "Invalid JSON data. Parser output: %s at byte %zu.", c->error, c->error_offset);
+    ga__report_pointer_offset(c->sink, GA_SEVERITY_ERROR, result == GA_ERROR_LIMIT_EXCEEDED ? "LIMIT_JSON_DEPTH" : "INVALID_JSON",
+                              "", (int64_t)c->error_offset, "Invalid JSON data. Parser output: %s at byte %zu.", c->error,
+                              c->error_offset);
     return result;
 }
 
@@ -331,8 +332,13 @@ ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allo
         ga__free(allocator, raw);
         if (r == 0) fail(&c, size, "no value");
         else {
-            /* jsmn stops at a NUL byte: point at it when that is the cause. */
+            /* jsmn stops at a NUL byte, and rewinds to the start of an unterminated string: an
+             * incomplete document is reported where it ends (at the NUL, or at the end of input). */
             size_t at = parser.pos < size ? parser.pos : size;
+            if (r == JSMN_ERROR_PART) {
+                const char* nul = (const char*)memchr(text, 0, size);
+                at = nul ? (size_t)(nul - text) : size;
+            }
             fail(&c, at, jsmn_error_text(r));
         }
         return report_invalid(&c, GA_ERROR_INVALID_JSON);

@@ -25,6 +25,8 @@ typedef struct loader {
     bool is_glb;
     ga_result result;              /* the first failure */
     uint64_t buffer_bytes;         /* total resolved external + data URI bytes */
+    uint32_t blocking_validation_errors;  /* ga_validate errors that fail the load */
+    uint64_t validation_delivered;        /* ga_validate diagnostics passed to the caller */
 } loader;
 
 static void fail_with(loader* l, ga_result result) {
@@ -94,6 +96,8 @@ static void set_buffer_data(loader* l, uint32_t index, ga_buffer* buffer, const 
 static void load_data_uri(loader* l, uint32_t index, ga_buffer* buffer) {
     char pointer[64];
     buffer_pointer(pointer, sizeof pointer, index, "uri");
+    /* The payload is read in place from the JSON text when the parser left it there. */
+    const ga_string* uri = l->parsed.data_uris[index].data ? &l->parsed.data_uris[index] : &buffer->uri;
     const char *media, *payload;
     size_t media_length, payload_length;
     bool is_base64;
@@ -101,7 +105,7 @@ static void load_data_uri(loader* l, uint32_t index, ga_buffer* buffer) {
         ga__report(&l->sink, GA_SEVERITY_INFO, "URI_GLB", pointer, "URI is used in GLB container.");
         ga__report(&l->sink, GA_SEVERITY_WARNING, "DATA_URI_GLB", pointer, "Data URI is used in GLB container.");
     }
-    if (!ga__data_uri_split(buffer->uri.data, buffer->uri.length, &media, &media_length, &is_base64, &payload, &payload_length)) {
+    if (!ga__data_uri_split(uri->data, uri->length, &media, &media_length, &is_base64, &payload, &payload_length)) {
         ga__report(&l->sink, GA_SEVERITY_ERROR, "INVALID_URI", pointer, "Invalid URI: malformed data URI.");
         fail_with(l, GA_ERROR_INVALID_GLTF);
         return;
@@ -157,6 +161,9 @@ static void report_read_failure(loader* l, uint32_t index, ga_result r, const ch
 static void read_external(loader* l, uint32_t index, ga_buffer* buffer, const char* path) {
     ga_read_file_fn reader = l->options.read_file ? l->options.read_file : ga__default_read_file;
     uint64_t remaining = l->limits.max_buffer_bytes - l->buffer_bytes;
+    /* Only byteLength bytes are ever used: a longer file is read no further. */
+    if (buffer->byte_length > remaining) { report_read_failure(l, index, GA_ERROR_LIMIT_EXCEEDED, path); return; }
+    remaining = buffer->byte_length;
     void* data = NULL;
     size_t size = 0;
     ga_result r;
@@ -317,6 +324,19 @@ static ga_result parse_json_and_document(loader* l, const char* json_text, size_
     return r;
 }
 
+/* Passes ga_validate's issues on and counts them. Mesh vertex-data errors (joint and weight values)
+ * are reported with the validator's severity but do not fail a load: gltfanim never reads vertex
+ * data, and real assets (old CesiumMan) have them while animating correctly. */
+static void forward_validation(void* user, const ga_diagnostic* d) {
+    loader* l = (loader*)user;
+    if (d->severity == GA_SEVERITY_ERROR && !ga__is_mesh_data_code(d->code)) l->blocking_validation_errors++;
+    else if (d->severity == GA_SEVERITY_WARNING) l->sink.warnings++;
+    else if (d->severity != GA_SEVERITY_ERROR) l->sink.infos++;
+    if (!l->options.diagnostic || l->validation_delivered >= l->limits.max_diagnostics) return;
+    l->validation_delivered++;
+    l->options.diagnostic(l->options.diagnostic_user, d);
+}
+
 static void run_checks(loader* l) {
     ga_document* doc = &l->impl->doc;
     load_buffers(l);
@@ -329,8 +349,10 @@ static void run_checks(loader* l) {
     /* ga_validate is safe on partial documents (every index and data range is checked again), so
      * it runs even after errors: one load reports as much as the Khronos validator does. */
     if (!l->options.skip_validation) {
-        r = ga_validate(doc, &l->limits, l->sink.fn, l->sink.user);
-        if (r != GA_SUCCESS) fail_with(l, r);
+        ga_limits limits = l->limits;
+        limits.max_diagnostics = UINT64_MAX;   /* forward_validation caps delivery; it must count every error */
+        r = ga_validate(doc, &limits, forward_validation, l);
+        if (r != GA_SUCCESS && l->blocking_validation_errors > 0) fail_with(l, r);
     }
 }
 

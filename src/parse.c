@@ -542,11 +542,29 @@ static void check_extensions(parser* p) {
 
 /* ---- buffers and buffer views ----------------------------------------------------------------- */
 
-static void parse_buffer(parser* p, uint32_t value, ga_buffer* buffer) {
+/* A data: URI without escapes is decoded straight from the JSON text (no copy of a payload that may
+ * be most of the file); the document keeps only its header up to the comma. */
+static void read_buffer_uri(parser* p, uint32_t value, uint32_t index, ga_buffer* buffer) {
+    const ga_json_token* t = tok(p, value);
+    const char* text = p->json->text + t->start;
+    size_t n = t->end - t->start;
+    const char* comma = t->type == GA_JSON_STRING && !t->escaped && n > 5 && memcmp(text, "data:", 5) == 0
+                            ? (const char*)memchr(text, ',', n) : NULL;
+    if (!comma) { read_string(p, value, "uri", &buffer->uri); return; }
+    size_t header = (size_t)(comma - text) + 1;
+    char* copy = ga__arena_strndup(p->arena, text, header);
+    if (!copy) { p->out_of_memory = true; return; }
+    buffer->uri.data = copy;
+    buffer->uri.length = header;
+    p->out->data_uris[index].data = text;
+    p->out->data_uris[index].length = n;
+}
+
+static void parse_buffer(parser* p, uint32_t value, uint32_t index, ga_buffer* buffer) {
     bool has_length = false;
     member_iter it = members(p, value);
     while (members_next(p, &it)) {
-        if (key_is(p, it.key, "uri")) read_string(p, it.value, "uri", &buffer->uri);
+        if (key_is(p, it.key, "uri")) read_buffer_uri(p, it.value, index, buffer);
         else if (key_is(p, it.key, "byteLength")) has_length = read_u64(p, it.value, "byteLength", 1, &buffer->byte_length);
         else if (!common_member(p, it.key, it.value, &buffer->name, NULL)) unexpected_property(p, it.key);
     }
@@ -1194,8 +1212,9 @@ static bool allocate_collections(parser* p, const root_tokens* root) {
     ga_node* nodes = (ga_node*)ga__arena_array(p->arena, doc->node_count ? doc->node_count : 1, sizeof(ga_node));
     out->accessor_usable = (bool*)ga__arena_array(p->arena, doc->accessor_count + 1u, sizeof(bool));
     out->meshopt = (ga_meshopt_view*)ga__arena_array(p->arena, doc->buffer_view_count + 1u, sizeof(ga_meshopt_view));
+    out->data_uris = (ga_string*)ga__arena_array(p->arena, doc->buffer_count + 1u, sizeof(ga_string));
     p->marks = (uint32_t*)ga__arena_array(p->arena, doc->node_count + 1u, sizeof(uint32_t));
-    if (!nodes || !out->accessor_usable || !out->meshopt || !p->marks) { p->out_of_memory = true; return false; }
+    if (!nodes || !out->accessor_usable || !out->meshopt || !out->data_uris || !p->marks) { p->out_of_memory = true; return false; }
     p->mark_size = doc->node_count;
     init_node_defaults(nodes, doc->node_count);
     out->nodes = nodes;
@@ -1239,7 +1258,7 @@ ga_result ga__parse_document(const ga_json* json, ga_arena* arena, const ga_limi
     parse_root_scalars(&p, &root);
 
     ga_document* doc = out->doc;
-    PARSE_COLLECTION(&p, &root, COL_BUFFERS, ga_buffer, buffers, buffer_count, parse_buffer(&p, e_.token, item_));
+    PARSE_COLLECTION(&p, &root, COL_BUFFERS, ga_buffer, buffers, buffer_count, parse_buffer(&p, e_.token, index_, item_));
     PARSE_COLLECTION(&p, &root, COL_BUFFER_VIEWS, ga_buffer_view, buffer_views, buffer_view_count,
                      parse_buffer_view(&p, e_.token, index_, item_));
     PARSE_COLLECTION(&p, &root, COL_ACCESSORS, ga_accessor, accessors, accessor_count,

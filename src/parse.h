@@ -19,6 +19,7 @@ typedef struct ga_parsed {
     ga_node* nodes;            /* = doc->nodes, writable */
     bool* accessor_usable;     /* per accessor: structure complete (type, component, count) */
     ga_meshopt_view* meshopt;  /* per buffer view */
+    ga_string* data_uris;      /* per buffer: a whole unescaped data: URI in the JSON text, or empty */
     uint32_t counts[13];       /* element counts of every top-level collection */
     bool unsupported;          /* an unsupported extension is required */
 } ga_parsed;

@@ -319,8 +319,12 @@ static void test_default_reader_errors(void** state) {
     assert_int_equal(read_in(f, f->base, "missing.bin", 100, content, 64), GA_ERROR_IO);
     assert_int_equal(read_in(f, f->base, "sub", 100, content, 64), GA_ERROR_IO);   /* a directory */
     assert_int_equal(read_in(f, f->base, "fifo", 100, content, 64), GA_ERROR_IO);  /* must not block */
-    assert_int_equal(read_in(f, f->base, "a.bin", 9, content, 64), GA_ERROR_LIMIT_EXCEEDED);
-    assert_int_equal(read_in(f, f->base, "a.bin", 10, content, 64), GA_SUCCESS);
+    /* The reader returns at most max_size bytes: the loader needs no more than byteLength. */
+    char whole[64];
+    assert_int_equal(read_in(f, f->base, "a.bin", 10, whole, 64), GA_SUCCESS);
+    assert_int_equal(read_in(f, f->base, "a.bin", 9, content, 64), GA_SUCCESS);
+    assert_int_equal(strlen(content), 9);
+    assert_memory_equal(content, whole, 9);
     char* missing_base = ts_format("%s/nope", f->root);
     assert_int_equal(read_in(f, missing_base, "a.bin", 100, content, 64), GA_ERROR_IO);
     free(missing_base);
