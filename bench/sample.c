@@ -1,8 +1,9 @@
 /* Sampling benchmark: ns per node per sample for ga_sample alone and ga_sample + ga_pose_world,
  * sequential playback (1/60 s steps, wrapping at the clip end) and random times, with 1 instance and
  * with 1000 instances sharing one clip (each with its own pose, cursor and world matrices).
- *   bench_sample [CORPUS_DIR]    (default ../shared/corpus, relative to the current directory)
- * Assets: the corpus' CesiumMan and pab run (when present), a generated 67-node character-like rig
+ *   bench_sample [--reps N] [--samples N] [--only TEXT] [CORPUS_DIR]
+ *   (CORPUS_DIR defaults to ../shared/corpus, relative to the current directory)
+ * Assets: the corpus' CesiumMan, pab run and the pab character's 15 s atlas clip (animation 0), a generated 67-node character-like rig
  * with a 60 s clip at 30 fps, and a generated 1000-node rig (10 s at 30 fps); every generated node
  * has LINEAR translation, rotation and scale tracks. Prints a table; it is not a test. */
 #include "gltfanim.h"
@@ -15,7 +16,13 @@
 #include <string.h>
 #include <time.h>
 
-enum { RANDOM_TIMES = 4096, REPEATS = 5, MANY = 1000 };
+enum { RANDOM_TIMES = 4096, MAX_REPEATS = 99, MANY = 1000 };
+
+/* Command-line settings: --reps N (median of N, default 5), --samples N (node samples per measurement,
+ * default 3e6; small values for callgrind), --only TEXT (rows whose label contains TEXT). */
+static int repeats = 5;
+static double node_samples = 3e6;
+static const char* only = NULL;
 
 typedef struct instance {
     ga_pose pose;
@@ -211,25 +218,25 @@ static void step(const bench_asset* a, instance* in, const run_config* c, uint32
     if (c->with_world) ga_pose_world(a->rig, &in->pose, in->world);
 }
 
-/* Median over REPEATS of ns per node per sample. */
+/* Median over `repeats` of ns per node per sample. */
 static double measure(const bench_asset* a, instance* instances, int count, const run_config* c) {
     const float duration = ga_clip_duration(a->clip);
     const double nodes = ga_rig_node_count(a->rig);
-    const uint32_t frames = (uint32_t)fmax(2.0, 3e6 / (nodes * count)); /* ~3 M node samples */
-    double results[REPEATS];
-    for (int r = 0; r < REPEATS; r++) {
+    const uint32_t frames = (uint32_t)fmax(2.0, node_samples / (nodes * count)); /* ~3 M node samples */
+    double results[MAX_REPEATS];
+    for (int r = 0; r < repeats; r++) {
         double start = now_seconds();
         for (uint32_t f = 0; f < frames; f++)
             for (int i = 0; i < count; i++) step(a, &instances[i], c, f * 131u + (uint32_t)i, duration);
         results[r] = (now_seconds() - start) * 1e9 / ((double)frames * count * nodes);
     }
-    for (int i = 1; i < REPEATS; i++) /* insertion sort for the median */
+    for (int i = 1; i < repeats; i++) /* insertion sort for the median */
         for (int j = i; j > 0 && results[j] < results[j - 1]; j--) {
             double x = results[j];
             results[j] = results[j - 1];
             results[j - 1] = x;
         }
-    return results[REPEATS / 2];
+    return results[repeats / 2];
 }
 
 static void bench_row(const bench_asset* a, const float* randoms) {
@@ -272,7 +279,10 @@ static void asset_close(bench_asset* a) {
     ga_document_free(a->doc);
 }
 
-static void run_asset(const char* label, ga_document* doc, float* randoms) {
+static void run_asset(const char* label, ga_document* (*open)(const char*, const char*), const char* corpus,
+                      const char* what, float* randoms) {
+    if (only && !strstr(label, only)) return;
+    ga_document* doc = open(corpus, what);
     bench_asset a;
     if (asset_open(&a, label, doc)) {
         float duration = ga_clip_duration(a.clip);
@@ -291,17 +301,40 @@ static ga_document* corpus_document(const char* corpus, const char* relative) {
     return doc;
 }
 
+/* "NODES SECONDS" -> a generated rig. */
+static ga_document* generated_open(const char* corpus, const char* what) {
+    (void)corpus;
+    int nodes = 0;
+    double seconds = 0.0;
+    if (sscanf(what, "%d %lf", &nodes, &seconds) != 2) return NULL;
+    return generated_document(nodes, seconds);
+}
+
 int main(int argc, char** argv) {
-    const char* corpus = argc > 1 ? argv[1] : "../shared/corpus";
+    const char* corpus = "../shared/corpus";
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--reps") && i + 1 < argc) {
+            repeats = atoi(argv[++i]);
+            if (repeats < 1) repeats = 1;
+            if (repeats > MAX_REPEATS) repeats = MAX_REPEATS;
+        } else if (!strcmp(argv[i], "--samples") && i + 1 < argc) {
+            node_samples = atof(argv[++i]);
+        } else if (!strcmp(argv[i], "--only") && i + 1 < argc) {
+            only = argv[++i];
+        } else {
+            corpus = argv[i];
+        }
+    }
     static float randoms[RANDOM_TIMES];
-    printf("gltfanim %s: ns per node per sample (median of %d), 1 core\n\n", ga_version(), REPEATS);
+    printf("gltfanim %s: ns per node per sample (median of %d), 1 core\n\n", ga_version(), repeats);
     printf("| %-24s | %5s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s |\n", "asset", "nodes", "tracks",
            "dur s", "1 seq", "1 seq+w", "1 rnd", "1 rnd+w", "1k seq", "1k sq+w", "1k rnd", "1k rd+w");
     printf("|%s|\n", "--------------------------|-------|--------|--------|--------|--------|--------|--------|--------|--------|--------|--------");
-    run_asset("cesium_man (corpus)", corpus_document(corpus, "real/ozz_cesium_man/cesium_man.gltf"), randoms);
-    run_asset("pab_run (corpus)", corpus_document(corpus, "real/pab/pab_run.glb"), randoms);
-    run_asset("generated 67 nodes, 60 s", generated_document(67, 60.0), randoms);
-    run_asset("generated 1000 nodes, 10 s", generated_document(1000, 10.0), randoms);
+    run_asset("cesium_man (corpus)", corpus_document, corpus, "real/ozz_cesium_man/cesium_man.gltf", randoms);
+    run_asset("pab_run (corpus)", corpus_document, corpus, "real/pab/pab_run.glb", randoms);
+    run_asset("pab_character atlas 15 s", corpus_document, corpus, "real/pab/pab_character.glb", randoms);
+    run_asset("generated 67 nodes, 60 s", generated_open, corpus, "67 60", randoms);
+    run_asset("generated 1000 nodes, 10 s", generated_open, corpus, "1000 10", randoms);
     printf("\nseq: t += 1/60 s with a per-instance cursor; rnd: uniform random times; +w: with ga_pose_world.\n"
            "1k: 1000 instances sharing the clip, each with its own pose, cursor and world matrices.\n");
     return 0;

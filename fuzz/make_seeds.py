@@ -83,6 +83,10 @@ class Asset:
             doc["buffers"] = [{"byteLength": len(self.blob), "uri": uri}]
         return json.dumps(doc, separators=(",", ":")).encode()
 
+    def external(self):
+        """The document as-is: buffers were set by the seed (external URIs)."""
+        return json.dumps(self.finish(), separators=(",", ":")).encode()
+
     def glb(self):
         doc = self.finish()
         bin_chunk = bytes(self.blob)
@@ -225,8 +229,39 @@ def fix_meshopt_buffers(a, data):
     return json.dumps(doc, separators=(",", ":")).encode()
 
 
+def seed_external_uri():
+    """External buffer: fuzz_load serves any URI from memory as 256 floats 0, 1, 2, ... (1024 bytes)."""
+    a = Asset()
+    scene(a, [0], [{"name": "n", "children": [1]}, {"name": "m"}])
+    a.doc["buffers"] = [{"byteLength": 1024, "uri": "sub%20dir/ext.bin"}]
+    a.doc["bufferViews"] = [{"buffer": 0, "byteOffset": 0, "byteLength": 16},
+                            {"buffer": 0, "byteOffset": 16, "byteLength": 48}]
+    a.doc["accessors"] = [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "SCALAR",
+                           "min": [0], "max": [3]},
+                          {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3"}]
+    a.animation([(1, "translation", 0, 1, "LINEAR"), (0, "scale", 0, 1, "STEP")], "external")
+    return a
+
+
+def seed_quantized():
+    """Quantized animation outputs the spec allows: normalized BYTE rotations, normalized UNSIGNED_BYTE
+    and UNSIGNED_SHORT morph weights (a mesh with two targets)."""
+    a = Asset()
+    pos = a.floats(QUAD, "VEC3", bounds=True)
+    delta = a.floats([0, 0, 1] * 4, "VEC3", bounds=True)
+    a.doc["meshes"] = [{"primitives": [{"attributes": {"POSITION": pos}, "targets": [{"POSITION": delta}, {"POSITION": delta}]}]}]
+    scene(a, [0], [{"children": [1], "mesh": 0}, {}])
+    t = a.times([0, 0.5, 1])
+    r = a.accessor("b", [0, 0, 0, 127, 0, 90, 0, 90, 0, 127, 0, 0], "VEC4", 5120, normalized=True)
+    w8 = a.accessor("B", [0, 255, 128, 128, 255, 0], "SCALAR", 5121, normalized=True)
+    w16 = a.accessor("H", [0, 65535, 32768, 32768, 65535, 0], "SCALAR", 5123, normalized=True)
+    a.animation([(1, "rotation", t, r, "STEP"), (0, "weights", t, w8, "LINEAR")], "quantized8")
+    a.animation([(0, "weights", t, w16, "LINEAR")], "quantized16")
+    return a
+
 SEEDS = [seed_minimal, seed_linear_translation, seed_step_rotation_scale, seed_cubic_spline,
-         seed_normalized_rotation, seed_sparse_and_matrix, seed_skin_morph, seed_animation_pointer, seed_meshopt]
+         seed_normalized_rotation, seed_sparse_and_matrix, seed_skin_morph, seed_animation_pointer, seed_meshopt,
+         seed_external_uri, seed_quantized]
 
 
 def main():
@@ -237,12 +272,12 @@ def main():
     for make in SEEDS:
         name = make.__name__[len("seed_"):]
         asset = make()
-        gltf = asset.gltf()
+        gltf = asset.external() if make is seed_external_uri else asset.gltf()
         if make is seed_meshopt:
             gltf = fix_meshopt_buffers(asset, gltf)
         with open(os.path.join(out, name + ".gltf"), "wb") as f:
             f.write(gltf)
-        if make is not seed_meshopt:
+        if make is not seed_meshopt and make is not seed_external_uri:
             with open(os.path.join(out, name + ".glb"), "wb") as f:
                 f.write(asset.glb())
     # A few raw strings for targets that take base64, URIs or JSON fragments.

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Builds the fuzz targets (fuzz/build.sh) and runs each one for FUZZ_SECONDS (default 30) on the
-# generated seeds plus its own growing corpus, with the gltf dictionary and tight resource limits.
+# Builds the fuzz targets (fuzz/build.sh), replays the seed corpus (and fuzz/corpus/<target>/ when
+# present) through every target, then runs each one for FUZZ_SECONDS (default 30) on the generated
+# seeds plus its own growing corpus, with the gltf dictionary and tight resource limits.
+# FUZZ_SECONDS_<target> overrides the time of one target (e.g. FUZZ_SECONDS_fuzz_load=60).
 # Crashes are written to OUT_DIR/artifacts/.
 #   FUZZ_SECONDS=30 fuzz/run.sh [OUT_DIR]    (default: build-fuzz)
 # The last line is "N passed, N failed"; the exit status is 1 when a target crashed.
@@ -19,14 +21,25 @@ for binary in "$out"/fuzz_*; do
     name=$(basename "$binary")
     mkdir -p "$out/corpus/$name"
     log="$out/$name.log"
-    echo "fuzzing $name for ${seconds}s"
-    if "$binary" -max_total_time="$seconds" -rss_limit_mb=1024 -malloc_limit_mb=256 -timeout=5 \
+    override="FUZZ_SECONDS_$name"
+    target_seconds=${!override:-$seconds}
+    replay=("$out/seeds")
+    [ -d "$repo/fuzz/corpus/$name" ] && replay+=("$repo/fuzz/corpus/$name")
+    if ! "$binary" -runs=0 -rss_limit_mb=1024 -malloc_limit_mb=256 -timeout=5 "${replay[@]}" >"$out/$name.replay.log" 2>&1; then
+        failed=$((failed + 1))
+        echo "FAIL  $name: replaying ${replay[*]} (log: $out/$name.replay.log)"
+        grep -m 1 -A 40 -E 'ERROR: |runtime error|SUMMARY' "$out/$name.replay.log" | head -n 60 | sed 's/^/      /' || true
+        continue
+    fi
+    echo "replayed $(grep -o 'files: [0-9]*' "$out/$name.replay.log" | head -n 1 | sed 's/files: //') inputs through $name; fuzzing for ${target_seconds}s"
+    if "$binary" -max_total_time="$target_seconds" -rss_limit_mb=1024 -malloc_limit_mb=256 -timeout=5 \
         -dict="$repo/fuzz/gltf.dict" -artifact_prefix="$out/artifacts/$name-" -print_final_stats=1 \
-        "$out/corpus/$name" "$out/seeds" >"$log" 2>&1; then
+        "$out/corpus/$name" "${replay[@]}" >"$log" 2>&1; then
         passed=$((passed + 1))
         runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
         cov=$(grep -o 'cov: [0-9]*' "$log" | tail -n 1)
-        echo "ok    $name: ${runs:-?} runs, ${cov:-cov: ?}, corpus $(ls "$out/corpus/$name" | wc -l) files"
+        speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log")
+        echo "ok    $name: ${runs:-?} runs (${speed:-?} exec/s), ${cov:-cov: ?}, corpus $(ls "$out/corpus/$name" | wc -l) files"
     else
         failed=$((failed + 1))
         echo "FAIL  $name (log: $log)"

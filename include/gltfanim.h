@@ -112,6 +112,8 @@ typedef struct ga_limits {
     uint64_t max_elements;         /* default: 2^26 array/object entries per collection */
     uint64_t max_buffer_bytes;     /* default: 4 GiB, total over all buffers */
     uint64_t max_diagnostics;      /* default: 1000; further ones are dropped (counted) */
+    uint64_t max_memory_ratio;     /* default: 8: the JSON tokens, and the node array, may each take at most
+                                      this many times the JSON size + 1 MiB (else LIMIT_MEMORY) */
 } ga_limits;
 
 typedef struct ga_load_options {
@@ -226,7 +228,7 @@ typedef struct ga_node {
     uint32_t children_count;
     int32_t mesh, skin, camera;
     int has_matrix;                       /* 1: `matrix` was given; translation/rotation/scale hold its decomposition */
-    float matrix[16];                     /* column-major; identity when absent */
+    const float* matrix;                  /* 16 floats, column-major, when has_matrix; else NULL */
     int has_translation, has_rotation, has_scale;
     float translation[3];                 /* default 0,0,0 */
     float rotation[4];                    /* x,y,z,w as stored (not renormalized); default 0,0,0,1 */

@@ -11,17 +11,70 @@ static inline float ga__quat_dot(const float* a, const float* b) {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
 }
 
-/* Writes q / |q| to out (may equal q); a zero (or non-finite length) quaternion becomes the identity.
- * Works on copies so that stores to `out` cannot slow down reads of `q`. */
-static inline void ga__quat_normalize_to(const float* q, float* out) {
-    const float x = q[0], y = q[1], z = q[2], w = q[3];
+/* SIMD paths: SSE2 (the x86-64 baseline) unless GA_NO_SIMD is defined. They perform exactly the
+ * operations of the scalar code, in the same order, so both give bit-identical results. */
+#if defined(__SSE2__) && !defined(GA_NO_SIMD)
+#define GA__SSE2 1
+#include <emmintrin.h>
+#endif
+
+/* Inner kernels that must be inlined into their loop. */
+#if defined(__GNUC__) || defined(__clang__)
+#define GA__ALWAYS_INLINE static inline __attribute__((always_inline))
+#else
+#define GA__ALWAYS_INLINE static inline
+#endif
+
+/* Slerp weights come from the series sin(u*a)/sin(a) = u * sum_i c_i(u) (d - 1)^i with d = cos(a),
+ * c_i = c_{i-1} (u^2 - i^2) / (i (2i + 1)), evaluated in Horner form:
+ * r = 1 + (d - 1) * k_i * r for i = 6 .. 1 with k_i = (u^2 - i^2) / (i (2i + 1)). The k_i depend on u
+ * only, so a sampler computes them once for all the tracks of a time group. It needs no acos/sin and
+ * is exact at u = 0 and u = 1. Six terms keep the error below 3e-7 for d >= 0.7 (angles between the
+ * quaternions up to ~45.6 degrees, i.e. rotations up to ~91 degrees apart); wider intervals take the
+ * libm path. */
+#define GA__SLERP_SERIES_MIN_DOT 0.7f
+
+typedef struct ga__slerp_coefficients {
+    float u0, u1;        /* 1 - u and u: the weights of the first and the second key */
+    float k0[6], k1[6];  /* k_i of u0 and of u1, i = 1 .. 6 at index i - 1 */
+} ga__slerp_coefficients;
+
+static inline void ga__slerp_coefficients_init(float u, ga__slerp_coefficients* c) {
+    static const float inverse_denominator[6] = {1.0f / 3.0f, 1.0f / 10.0f, 1.0f / 21.0f,
+                                                 1.0f / 36.0f, 1.0f / 55.0f, 1.0f / 78.0f};
+    c->u0 = 1.0f - u;
+    c->u1 = u;
+    const float u0_squared = c->u0 * c->u0, u1_squared = u * u;
+    for (int i = 0; i < 6; i++) {
+        const float i_squared = (float)((i + 1) * (i + 1));
+        c->k0[i] = (u0_squared - i_squared) * inverse_denominator[i];
+        c->k1[i] = (u1_squared - i_squared) * inverse_denominator[i];
+    }
+}
+
+static inline float ga__sin_ratio_series(float u, const float* k, float d_minus_one) {
+    float r = 1.0f;
+    for (int i = 5; i >= 0; i--) r = 1.0f + d_minus_one * k[i] * r;
+    return u * r;
+}
+
+/* The libm weights for |d| < GA__SLERP_SERIES_MIN_DOT. */
+static inline void ga__slerp_weights_libm(float d, float u0, float u1, float* w0, float* w1) {
+    const float angle = acosf(d);
+    const float inverse_sin = 1.0f / sinf(angle);
+    *w0 = sinf(angle * u0) * inverse_sin;
+    *w1 = sinf(angle * u1) * inverse_sin;
+}
+
+/* q / |q| into out[4]; a zero (or non-finite length) quaternion becomes the identity. Already-unit
+ * values stay bit-exact. Same operations as the SIMD normalization of the sampler. */
+static inline void ga__quat_normalize4(float x, float y, float z, float w, float* out) {
     const float length_squared = x * x + y * y + z * z + w * w;
-    if (!(length_squared > 0.0f) || !isfinite(length_squared)) {
+    if (!(length_squared > 0.0f) || !(length_squared <= 3.40282347e38f)) {
         out[0] = out[1] = out[2] = 0.0f;
         out[3] = 1.0f;
         return;
     }
-    /* Already-unit values stay bit-exact (exact keys are used as-is). */
     const float inverse = length_squared == 1.0f ? 1.0f : 1.0f / sqrtf(length_squared);
     out[0] = x * inverse;
     out[1] = y * inverse;
@@ -29,51 +82,36 @@ static inline void ga__quat_normalize_to(const float* q, float* out) {
     out[3] = w * inverse;
 }
 
+/* Writes q / |q| to out (may equal q); a zero (or non-finite length) quaternion becomes the identity. */
+static inline void ga__quat_normalize_to(const float* q, float* out) {
+    ga__quat_normalize4(q[0], q[1], q[2], q[3], out);
+}
+
 static inline void ga__quat_normalize(float* q) { ga__quat_normalize_to(q, q); }
 
-/* Slerp weights come from the series sin(u*a)/sin(a) = u * sum_i c_i(u) (d - 1)^i with d = cos(a),
- * c_i = c_{i-1} (u^2 - i^2) / (i (2i + 1)), evaluated in Horner form. It needs no acos/sin and is
- * exact at u = 0 and u = 1. Six terms keep the error below 3e-7 for d >= 0.7 (angles between the
- * quaternions up to ~45.6 degrees, i.e. rotations up to ~91 degrees apart); wider intervals take the
- * libm path. */
-#define GA__SLERP_SERIES_MIN_DOT 0.7f
-
-static inline float ga__sin_ratio_series(float u, float d_minus_one) {
-    const float u2 = u * u;
-    float r = 1.0f;
-    r = 1.0f + d_minus_one * (u2 - 36.0f) * (1.0f / 78.0f) * r;
-    r = 1.0f + d_minus_one * (u2 - 25.0f) * (1.0f / 55.0f) * r;
-    r = 1.0f + d_minus_one * (u2 - 16.0f) * (1.0f / 36.0f) * r;
-    r = 1.0f + d_minus_one * (u2 - 9.0f) * (1.0f / 21.0f) * r;
-    r = 1.0f + d_minus_one * (u2 - 4.0f) * (1.0f / 10.0f) * r;
-    r = 1.0f + d_minus_one * (u2 - 1.0f) * (1.0f / 3.0f) * r;
-    return u * r;
-}
-
-/* Weights with slerp(a, b, u) = w0 * a + w1 * b for unit a, b whose dot product is d >= 0. */
-static inline void ga__slerp_weights(float d, float u, float* w0, float* w1) {
-    if (d >= GA__SLERP_SERIES_MIN_DOT) {
-        *w0 = ga__sin_ratio_series(1.0f - u, d - 1.0f);
-        *w1 = ga__sin_ratio_series(u, d - 1.0f);
-        return;
-    }
-    const float angle = acosf(d);
-    const float inverse_sin = 1.0f / sinf(angle);
-    *w0 = sinf(angle * (1.0f - u)) * inverse_sin;
-    *w1 = sinf(angle * u) * inverse_sin;
-}
-
-/* Spec slerp (Appendix C) of two stored keys: short path by the sign of the dot product, result
- * renormalized (removes the residual error of the weights and of non-unit inputs). */
-static inline void ga__quat_slerp(const float* a, const float* b, float u, float* out) {
-    const float a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3], b0 = b[0], b1 = b[1], b2 = b[2], b3 = b[3];
+/* Spec slerp (Appendix C) of two stored keys a, b (x y z w) at the u of `c`: short path by the sign
+ * of the dot product, result renormalized (removes the residual error of the weights and of non-unit
+ * inputs). The scalar reference of the sampler's SIMD slerp. */
+static inline void ga__quat_slerp_lane(float a0, float a1, float a2, float a3, float b0, float b1, float b2, float b3,
+                                       const ga__slerp_coefficients* c, float* out) {
     const float d = a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3;
-    const float sign = d < 0.0f ? -1.0f : 1.0f;
+    const float sign = signbit(d) ? -1.0f : 1.0f;
+    const float abs_d = d * sign;
     float w0, w1;
-    ga__slerp_weights(d * sign, u, &w0, &w1);
+    if (abs_d < GA__SLERP_SERIES_MIN_DOT) {
+        ga__slerp_weights_libm(abs_d, c->u0, c->u1, &w0, &w1);
+    } else {
+        w0 = ga__sin_ratio_series(c->u0, c->k0, abs_d - 1.0f);
+        w1 = ga__sin_ratio_series(c->u1, c->k1, abs_d - 1.0f);
+    }
     w1 *= sign;
-    const float r[4] = {w0 * a0 + w1 * b0, w0 * a1 + w1 * b1, w0 * a2 + w1 * b2, w0 * a3 + w1 * b3};
-    ga__quat_normalize_to(r, out);
+    ga__quat_normalize4(w0 * a0 + w1 * b0, w0 * a1 + w1 * b1, w0 * a2 + w1 * b2, w0 * a3 + w1 * b3, out);
+}
+
+static inline void ga__quat_slerp(const float* a, const float* b, float u, float* out) {
+    ga__slerp_coefficients c;
+    ga__slerp_coefficients_init(u, &c);
+    ga__quat_slerp_lane(a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3], &c, out);
 }
 
 /* Hermite basis of Appendix C with the tangent terms already multiplied by t_d = t_{k+1} - t_k. */
@@ -125,19 +163,25 @@ static inline void ga__trs_to_matrix(const float* t, const float* q, const float
     m[15] = 1.0f;
 }
 
-/* out = a * b for affine matrices (last row 0 0 0 1). `out` must not alias a or b. Everything is read
- * into locals and written with scalar stores: mixing scalar stores with vector reloads of a scratch
- * array stalls store forwarding. */
+/* out = a * b for affine matrices (last row 0 0 0 1, written as constants). `out` must not alias a
+ * or b. Everything is read into locals and written with scalar stores: mixing scalar stores with
+ * vector reloads of a scratch array stalls store forwarding. The translation column adds a's
+ * translation; the others do not (same operations as the SIMD world pass). */
 static inline void ga__affine_mul(const float* a, const float* b, float* out) {
     const float a0 = a[0], a1 = a[1], a2 = a[2], a4 = a[4], a5 = a[5], a6 = a[6];
     const float a8 = a[8], a9 = a[9], a10 = a[10], a12 = a[12], a13 = a[13], a14 = a[14];
     for (int c = 0; c < 4; c++) {
         const float b0 = b[4 * c], b1 = b[4 * c + 1], b2 = b[4 * c + 2];
-        const float w = c == 3 ? 1.0f : 0.0f; /* the translation column adds a's translation */
-        out[4 * c] = a0 * b0 + a4 * b1 + a8 * b2 + w * a12;
-        out[4 * c + 1] = a1 * b0 + a5 * b1 + a9 * b2 + w * a13;
-        out[4 * c + 2] = a2 * b0 + a6 * b1 + a10 * b2 + w * a14;
-        out[4 * c + 3] = w;
+        float r0 = a0 * b0 + a4 * b1 + a8 * b2, r1 = a1 * b0 + a5 * b1 + a9 * b2, r2 = a2 * b0 + a6 * b1 + a10 * b2;
+        if (c == 3) {
+            r0 += a12;
+            r1 += a13;
+            r2 += a14;
+        }
+        out[4 * c] = r0;
+        out[4 * c + 1] = r1;
+        out[4 * c + 2] = r2;
+        out[4 * c + 3] = c == 3 ? 1.0f : 0.0f;
     }
 }
 

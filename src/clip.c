@@ -6,6 +6,7 @@
 #include "runtime.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 
 /* A channel that passed the structural checks, before its data is decoded. */
 typedef struct ga__track_plan {
@@ -18,6 +19,13 @@ typedef struct ga__track_plan {
     float* values;            /* decoded values */
     uint32_t group;           /* time group index */
 } ga__track_plan;
+
+/* Where a track goes inside its group: per-track kinds first (by kind, then channel order), then
+ * LINEAR translations and scales by (path, slot) so that consecutive slots form LERP3 runs, then
+ * LINEAR rotations by slot. */
+typedef struct ga__track_order {
+    uint32_t group, order_class, kind, path, target, channel, plan;
+} ga__track_order;
 
 /* Temporary state of one ga_clip_create call. */
 typedef struct ga__clip_builder {
@@ -34,6 +42,7 @@ typedef struct ga__clip_builder {
     uint32_t* target_plan;    /* per (slot, path): 1 + the plan writing it, 0 = none */
     uint32_t* group_table;    /* open addressing on key-time contents: 1 + group index, 0 = empty */
     uint32_t* placed_plan;    /* per placed track: its plan */
+    ga__track_order* order;   /* per usable track: its place (sorted) */
     uint32_t table_mask;
     uint64_t time_floats, value_floats;
     uint32_t planned;
@@ -283,30 +292,104 @@ static uint32_t ga__find_group(ga__clip_builder* b, const ga__track_plan* plan, 
     return b->input_group[plan->input] = *group_count - 1;
 }
 
-/* Pass 2c: stores the values of a group key-interleaved (key k of every track of the group, then key
- * k+1, ...), so one sample reads two short contiguous runs per group instead of two places per track.
- * A track's stride becomes the group's floats per key. */
-static void ga__interleave(ga__clip_builder* b, ga_clip* clip, ga__track* tracks, float* values) {
-    for (uint32_t g = 0; g < clip->group_count; g++) {
-        const ga__time_group* group = &clip->groups[g];
-        ga__track* first = tracks + group->first_track;
-        uint32_t key_floats = 0;
-        for (uint32_t t = 0; t < group->track_count; t++) key_floats += first[t].stride;
-        uint32_t offset = 0;
-        for (uint32_t t = 0; t < group->track_count; t++) {
-            const ga__track_plan* plan = &b->plans[b->placed_plan[group->first_track + t]];
-            const uint32_t per_key = first[t].stride;
-            for (uint32_t k = 0; k < group->key_count; k++)
-                memcpy(values + (size_t)k * key_floats + offset, plan->values + (size_t)k * per_key, per_key * sizeof(float));
-            first[t].values = values + offset;
-            first[t].stride = key_floats;
-            offset += per_key;
-        }
-        values += (size_t)group->key_count * key_floats;
-    }
+enum { GA__CLASS_TRACKS = 0, GA__CLASS_LERP3 = 1, GA__CLASS_SLERP = 2 };
+
+static uint32_t ga__order_class(uint8_t kind) {
+    if (kind == GA__KIND_LERP3) return GA__CLASS_LERP3;
+    return kind == GA__KIND_SLERP ? GA__CLASS_SLERP : GA__CLASS_TRACKS;
 }
 
-/* Pass 2b: groups the usable tracks by key times and, within a group, by kind (channel order kept). */
+static int ga__compare_u32(uint32_t a, uint32_t b) { return a < b ? -1 : a > b; }
+
+static int ga__compare_track_order(const void* left, const void* right) {
+    const ga__track_order* a = (const ga__track_order*)left;
+    const ga__track_order* b = (const ga__track_order*)right;
+    int c = ga__compare_u32(a->group, b->group);
+    if (!c) c = ga__compare_u32(a->order_class, b->order_class);
+    if (!c && a->order_class == GA__CLASS_TRACKS) c = ga__compare_u32(a->kind, b->kind);
+    if (!c) c = ga__compare_u32(a->path, b->path);
+    if (!c) c = ga__compare_u32(a->target, b->target);
+    if (!c) c = ga__compare_u32(a->channel, b->channel);
+    return c;
+}
+
+/* Pass 2c: stores the values of a group key by key (key k of every track of the group, then key k+1,
+ * ...), so one sample reads two short contiguous runs per group instead of two places per track.
+ * LINEAR rotations are stored component-major inside a key (x of every rotation, then y, z, w) for
+ * 4-wide evaluation. A track's stride becomes the group's floats per key. Also makes the batches. */
+static void ga__interleave(ga__clip_builder* b, ga_clip* clip, ga__track* tracks, ga__time_group* groups, float* values,
+                           ga__batch* batches, uint32_t* slerp_targets) {
+    uint32_t batch_count = 0, slerp_count = 0;
+    for (uint32_t g = 0; g < clip->group_count; g++) {
+        ga__time_group* group = &groups[g];
+        ga__track* first = tracks + group->first_track;
+        uint32_t key_floats = 0, slerps = 0, generic = 0;
+        for (uint32_t t = 0; t < group->track_count; t++) {
+            key_floats += first[t].stride;
+            if (first[t].kind == GA__KIND_SLERP) slerps++;
+            else if (first[t].kind != GA__KIND_LERP3) generic++;
+        }
+        group->values = values;
+        group->key_floats = key_floats;
+        group->first_batch = batch_count;
+        const uint32_t slerp_base = key_floats - 4 * slerps, slerp_first = slerp_count;
+        if (generic) {
+            ga__batch* batch = &batches[batch_count++];
+            memset(batch, 0, sizeof *batch);
+            batch->type = GA__BATCH_TRACKS;
+            batch->count = generic;
+            batch->offset = group->first_track;
+        }
+        if (slerps) {
+            ga__batch* batch = &batches[batch_count++];
+            memset(batch, 0, sizeof *batch);
+            batch->type = GA__BATCH_SLERP;
+            batch->count = slerps;
+            batch->offset = slerp_base;
+            batch->target = slerp_first;
+            batch->path = GA_PATH_ROTATION;
+        }
+        uint32_t offset = 0;
+        for (uint32_t t = 0; t < group->track_count; t++) {
+            ga__track* track = &first[t];
+            const ga__track_plan* plan = &b->plans[b->placed_plan[group->first_track + t]];
+            const uint32_t per_key = track->stride;
+            track->stride = key_floats;
+            if (track->kind == GA__KIND_SLERP) { /* component c of rotation j at slerp_base + c * slerps + j */
+                const uint32_t j = slerp_count - slerp_first;
+                for (uint32_t k = 0; k < group->key_count; k++)
+                    for (uint32_t c = 0; c < 4; c++)
+                        values[(size_t)k * key_floats + slerp_base + c * slerps + j] = plan->values[(size_t)k * 4 + c];
+                track->values = values + slerp_base + j; /* not contiguous per key: only the batch reads it */
+                slerp_targets[slerp_count++] = track->target;
+                continue;
+            }
+            for (uint32_t k = 0; k < group->key_count; k++)
+                memcpy(values + (size_t)k * key_floats + offset, plan->values + (size_t)k * per_key, per_key * sizeof(float));
+            track->values = values + offset;
+            if (track->kind == GA__KIND_LERP3) { /* extend the last run when the target follows it */
+                ga__batch* last = batch_count > group->first_batch ? &batches[batch_count - 1] : NULL;
+                if (last && last->type == GA__BATCH_LERP3 && last->path == track->path &&
+                    last->target + last->count == track->target && last->offset + last->count == offset) {
+                    last->count += 3;
+                } else {
+                    ga__batch* batch = &batches[batch_count++];
+                    batch->type = GA__BATCH_LERP3;
+                    batch->count = 3;
+                    batch->offset = offset;
+                    batch->target = track->target;
+                    batch->path = track->path;
+                }
+            }
+            offset += per_key;
+        }
+        group->batch_count = batch_count - group->first_batch;
+        values += (size_t)group->key_count * key_floats;
+    }
+    clip->batch_count = batch_count;
+}
+
+/* Pass 2b: groups the usable tracks by key times and orders them inside each group (ga__track_order). */
 static void ga__place_tracks(ga__clip_builder* b, ga_clip* clip, ga__track* tracks, ga__time_group* groups) {
     uint32_t group_count = 0, track_count = 0;
     float duration = 0.0f;
@@ -317,27 +400,60 @@ static void ga__place_tracks(ga__clip_builder* b, ga_clip* clip, ga__track* trac
         groups[plan->group].track_count++;
         float end = ga__track_end(b->document, plan);
         if (end > duration) duration = end;
+        ga__track_order* o = &b->order[track_count++];
+        o->group = plan->group;
+        o->kind = ga__kind_of(plan->path, plan->interpolation);
+        o->order_class = ga__order_class((uint8_t)o->kind);
+        o->path = (uint32_t)plan->path;
+        o->target = ga__track_target(b->rig, plan->path, plan->slot);
+        o->channel = plan->channel;
+        o->plan = i;
     }
+    qsort(b->order, track_count, sizeof *b->order, ga__compare_track_order);
+    uint32_t next = 0;
     for (uint32_t g = 0; g < group_count; g++) {
-        groups[g].first_track = track_count;
-        track_count += groups[g].track_count;
-        groups[g].track_count = 0; /* refilled below */
+        groups[g].first_track = next;
+        next += groups[g].track_count;
     }
-    for (int kind = GA__KIND_STEP; kind <= GA__KIND_CUBIC_ROTATION; kind++) {
-        for (uint32_t i = 0; i < b->planned; i++) {
-            const ga__track_plan* plan = &b->plans[i];
-            if (!plan->usable || ga__kind_of(plan->path, plan->interpolation) != kind) continue;
-            ga__time_group* g = &groups[plan->group];
-            uint32_t t = g->first_track + g->track_count++;
-            ga__init_track(b, plan, &tracks[t]);
-            b->placed_plan[t] = i;
-        }
+    for (uint32_t t = 0; t < track_count; t++) {
+        ga__init_track(b, &b->plans[b->order[t].plan], &tracks[t]);
+        b->placed_plan[t] = b->order[t].plan;
     }
     clip->track_count = track_count;
     clip->group_count = group_count;
     clip->duration = duration;
     clip->tracks = tracks;
     clip->groups = groups;
+}
+
+/* Pass 3: the spans of the pose no track writes (per path, consecutive uncovered slots merged): at
+ * most one more per path than there are tracks on that path. */
+static void ga__rest_spans(const ga__clip_builder* b, ga_clip* clip, ga__rest_span* spans) {
+    const ga_rig* rig = b->rig;
+    uint32_t count = 0;
+    for (uint32_t path = GA_PATH_TRANSLATION; path <= GA_PATH_WEIGHTS; path++) {
+        const uint32_t first_span = count;
+        for (uint32_t slot = 0; slot < rig->node_count; slot++) {
+            uint32_t offset = path == GA_PATH_ROTATION ? 4 * slot : 3 * slot;
+            uint32_t floats = path == GA_PATH_ROTATION ? 4 : 3;
+            if (path == GA_PATH_WEIGHTS) {
+                offset = rig->weights_offset[slot];
+                floats = rig->weights_count[slot];
+            }
+            if (floats == 0 || b->target_plan[4 * (size_t)slot + path]) continue;
+            ga__rest_span* last = count > first_span ? &spans[count - 1] : NULL;
+            if (last && last->offset + last->count == offset) {
+                last->count += floats;
+            } else {
+                spans[count].path = path;
+                spans[count].offset = offset;
+                spans[count].count = floats;
+                count++;
+            }
+        }
+    }
+    clip->rest_span_count = count;
+    clip->rest_spans = spans;
 }
 
 static ga_result ga__clip_builder_init(ga__clip_builder* b, const ga_document* document, const ga_rig* rig,
@@ -361,8 +477,9 @@ static ga_result ga__clip_builder_init(ga__clip_builder* b, const ga_document* d
     b->table_mask = table_size - 1;
     b->group_table = (uint32_t*)ga__calloc_array(&b->allocator, table_size, sizeof(uint32_t));
     b->placed_plan = (uint32_t*)ga__alloc_array(&b->allocator, channels, sizeof(uint32_t));
+    b->order = (ga__track_order*)ga__alloc_array(&b->allocator, channels, sizeof(ga__track_order));
     if (!b->plans || !b->input_offset || !b->input_state || !b->input_group || !b->target_plan || !b->group_table ||
-        !b->placed_plan)
+        !b->placed_plan || !b->order)
         return GA_ERROR_OUT_OF_MEMORY;
     for (size_t i = 0; i < accessors; i++) b->input_offset[i] = b->input_group[i] = UINT32_MAX;
     return GA_SUCCESS;
@@ -376,6 +493,7 @@ static void ga__clip_builder_free(ga__clip_builder* b) {
     ga__free(&b->allocator, b->target_plan);
     ga__free(&b->allocator, b->group_table);
     ga__free(&b->allocator, b->placed_plan);
+    ga__free(&b->allocator, b->order);
 }
 
 static ga_result ga__clip_build(ga__clip_builder* b, ga_clip** out_clip) {
@@ -384,6 +502,11 @@ static ga_result ga__clip_build(ga__clip_builder* b, ga_clip** out_clip) {
     ga__layout layout = {sizeof(ga_clip), false};
     uint64_t tracks_at = ga__layout_add(&layout, b->planned, sizeof(ga__track));
     uint64_t groups_at = ga__layout_add(&layout, b->planned, sizeof(ga__time_group));
+    /* At most one TRACKS and one SLERP batch per group plus one LERP3 run per track; at most one rest
+     * span per path more than tracks. */
+    uint64_t batches_at = ga__layout_add(&layout, 2 * (uint64_t)b->planned + 1, sizeof(ga__batch));
+    uint64_t slerp_targets_at = ga__layout_add(&layout, b->planned, sizeof(uint32_t));
+    uint64_t rest_spans_at = ga__layout_add(&layout, (uint64_t)b->planned + 4, sizeof(ga__rest_span));
     uint64_t times_at = ga__layout_add(&layout, b->time_floats, sizeof(float));
     uint64_t values_at = ga__layout_add(&layout, b->value_floats, sizeof(float));
     if (layout.overflow) return GA_ERROR_OUT_OF_MEMORY;
@@ -401,7 +524,11 @@ static ga_result ga__clip_build(ga__clip_builder* b, ga_clip** out_clip) {
     }
     ga__decode_plans(b, (float*)(block + times_at), scratch);
     ga__place_tracks(b, clip, (ga__track*)(block + tracks_at), (ga__time_group*)(block + groups_at));
-    ga__interleave(b, clip, (ga__track*)(block + tracks_at), (float*)(block + values_at));
+    ga__interleave(b, clip, (ga__track*)(block + tracks_at), (ga__time_group*)(block + groups_at),
+                   (float*)(block + values_at), (ga__batch*)(block + batches_at), (uint32_t*)(block + slerp_targets_at));
+    clip->batches = (const ga__batch*)(block + batches_at);
+    clip->slerp_targets = (const uint32_t*)(block + slerp_targets_at);
+    ga__rest_spans(b, clip, (ga__rest_span*)(block + rest_spans_at));
     ga__free(&b->allocator, scratch);
     *out_clip = clip;
     return GA_SUCCESS;

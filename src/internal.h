@@ -37,6 +37,15 @@ void* ga__arena_array(ga_arena* arena, size_t count, size_t size); /* overflow-c
 char* ga__arena_strndup(ga_arena* arena, const char* s, size_t n); /* NUL-terminated copy */
 void ga__arena_free(ga_arena* arena);
 
+/* Working memory allowed for an input of `input_bytes`: max_memory_ratio x input + 1 MiB. */
+static inline uint64_t ga__memory_budget(const ga_limits* limits, uint64_t input_bytes) {
+    uint64_t ratio = limits && limits->max_memory_ratio ? limits->max_memory_ratio : 8;
+    uint64_t budget;
+    if (__builtin_mul_overflow(input_bytes, ratio, &budget) || __builtin_add_overflow(budget, (uint64_t)1 << 20, &budget))
+        return UINT64_MAX;
+    return budget;
+}
+
 /* ---- diagnostics (diag.c) ------------------------------------------------------------------- */
 
 typedef struct ga_diag_sink {

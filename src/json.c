@@ -283,8 +283,9 @@ static ga_result check_and_convert(checker* c, void* raw, uint32_t count, uint64
     return result;
 }
 
-ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allocator, uint64_t max_depth,
+ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allocator, const ga_limits* limits,
                          ga_diag_sink* sink, ga_json* out) {
+    uint64_t max_depth = limits ? limits->max_json_depth : 0;
     memset(out, 0, sizeof *out);
     checker c = {text, size, sink, 0, NULL};
     if (max_depth == 0) max_depth = GA_DEFAULT_MAX_DEPTH;
@@ -323,6 +324,12 @@ ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allo
     }
     size_t capacity = scan.token_bound;
     if (capacity > 0xFFFFFFF0u) capacity = 0xFFFFFFF0u;
+    if ((uint64_t)capacity * sizeof(jsmntok_t) > ga__memory_budget(limits, size)) {
+        ga__report(sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "",
+                   "Up to %zu JSON values need more than %llu times the %zu JSON bytes (ga_limits.max_memory_ratio).",
+                   capacity, (unsigned long long)(limits && limits->max_memory_ratio ? limits->max_memory_ratio : 8), size);
+        return GA_ERROR_LIMIT_EXCEEDED;
+    }
     jsmntok_t* raw = (jsmntok_t*)ga__alloc_array(allocator, capacity, sizeof(jsmntok_t));
     if (!raw) return GA_ERROR_OUT_OF_MEMORY;
     jsmn_parser parser;

@@ -26,7 +26,7 @@ typedef struct ga_json {
 
 /* Tokenizes and checks `text`. Reports INVALID_JSON (pointer "") or LIMIT_JSON_DEPTH and returns
  * GA_ERROR_INVALID_JSON / GA_ERROR_LIMIT_EXCEEDED / GA_ERROR_OUT_OF_MEMORY on failure. */
-ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allocator, uint64_t max_depth,
+ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allocator, const ga_limits* limits,
                          ga_diag_sink* sink, ga_json* out);
 void ga__json_free(ga_json* json, const ga_allocator* allocator);
 

@@ -41,6 +41,7 @@ static ga_limits limits_with_defaults(const ga_limits* in) {
     if (!l.max_elements) l.max_elements = GA_DEFAULT_MAX_ELEMENTS;
     if (!l.max_buffer_bytes) l.max_buffer_bytes = GA_DEFAULT_MAX_BUFFER_BYTES;
     if (!l.max_diagnostics) l.max_diagnostics = 1000;
+    if (!l.max_memory_ratio) l.max_memory_ratio = 8;
     return l;
 }
 
@@ -315,7 +316,7 @@ static ga_result parse_json_and_document(loader* l, const char* json_text, size_
         return GA_ERROR_LIMIT_EXCEEDED;
     }
     ga_json json;
-    ga_result r = ga__json_parse(json_text, json_size, &l->allocator, l->limits.max_json_depth, &l->sink, &json);
+    ga_result r = ga__json_parse(json_text, json_size, &l->allocator, &l->limits, &l->sink, &json);
     if (r != GA_SUCCESS) return r;
     l->parsed.doc = &l->impl->doc;
     r = ga__parse_document(&json, &l->impl->arena, &l->limits, &l->sink, &l->parsed);
@@ -352,7 +353,7 @@ static void run_checks(loader* l) {
         ga_limits limits = l->limits;
         limits.max_diagnostics = UINT64_MAX;   /* forward_validation caps delivery; it must count every error */
         r = ga_validate(doc, &limits, forward_validation, l);
-        if (r != GA_SUCCESS && l->blocking_validation_errors > 0) fail_with(l, r);
+        if (r == GA_ERROR_OUT_OF_MEMORY || (r != GA_SUCCESS && l->blocking_validation_errors > 0)) fail_with(l, r);
     }
 }
 

@@ -917,7 +917,13 @@ static void parse_node(parser* p, uint32_t value, ga_node* node) {
         else if (key_is(p, it.key, "mesh")) read_index(p, it.value, "mesh", doc->mesh_count, &node->mesh);
         else if (key_is(p, it.key, "skin")) { has_skin = true; read_index(p, it.value, "skin", doc->skin_count, &node->skin); }
         else if (key_is(p, it.key, "camera")) read_index(p, it.value, "camera", p->out->counts[COL_CAMERAS], &node->camera);
-        else if (key_is(p, it.key, "matrix")) node->has_matrix = read_float_array(p, it.value, "matrix", 16, node->matrix);
+        else if (key_is(p, it.key, "matrix")) {
+            /* Stored apart: most nodes have none, and ga_node stays small for huge hierarchies. */
+            float* matrix = (float*)ga__arena_array(p->arena, 16, sizeof(float));
+            if (!matrix) { p->out_of_memory = true; continue; }
+            node->has_matrix = read_float_array(p, it.value, "matrix", 16, matrix);
+            if (node->has_matrix) node->matrix = matrix;
+        }
         else if (key_is(p, it.key, "translation")) node->has_translation = read_float_array(p, it.value, "translation", 3, node->translation);
         else if (key_is(p, it.key, "rotation")) {
             node->has_rotation = read_float_array(p, it.value, "rotation", 4, node->rotation);
@@ -1180,11 +1186,9 @@ static void check_collection(parser* p, root_tokens* root, int c) {
     } while (0)
 
 static void init_node_defaults(ga_node* nodes, uint32_t count) {
-    static const float identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     for (uint32_t i = 0; i < count; i++) {
         ga_node* n = &nodes[i];
         n->parent = n->mesh = n->skin = n->camera = -1;
-        memcpy(n->matrix, identity, sizeof identity);
         n->rotation[3] = 1;
         n->scale[0] = n->scale[1] = n->scale[2] = 1;
     }
@@ -1206,6 +1210,16 @@ static bool allocate_collections(parser* p, const root_tokens* root) {
     if (p->limits->max_nodes && doc->node_count > p->limits->max_nodes) {
         ga__report(p->sink, GA_SEVERITY_ERROR, "LIMIT_NODES", "/nodes", "%u nodes exceed the limit of %llu.",
                    doc->node_count, (unsigned long long)p->limits->max_nodes);
+        p->limit_hit = true;
+        return false;
+    }
+    /* Empty nodes cost a few JSON bytes but a full ga_node each: bound that amplification. */
+    uint64_t node_bytes = (uint64_t)doc->node_count * sizeof(ga_node);
+    if (node_bytes > ga__memory_budget(p->limits, p->json->size)) {
+        ga__report(p->sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "/nodes",
+                   "%u nodes need %llu bytes, more than %llu times the %zu JSON bytes (ga_limits.max_memory_ratio).",
+                   doc->node_count, (unsigned long long)node_bytes,
+                   (unsigned long long)p->limits->max_memory_ratio, p->json->size);
         p->limit_hit = true;
         return false;
     }
@@ -1279,10 +1293,6 @@ ga_result ga__parse_document(const ga_json* json, ga_arena* arena, const ga_limi
     PARSE_COLLECTION(&p, &root, COL_SCENES, ga_scene, scenes, scene_count, parse_scene(&p, e_.token, item_));
     PARSE_COLLECTION(&p, &root, COL_ANIMATIONS, ga_animation, animations, animation_count,
                      parse_animation(&p, e_.token, item_));
-    /* Buffer views of invalid buffers are not usable either. */
-    for (uint32_t i = 0; i < doc->buffer_view_count; i++) {
-        if (doc->buffer_views[i].buffer < 0 && !out->meshopt[i].present) out->meshopt[i].present = false;
-    }
     check_extensions(&p);
     if (p.out_of_memory) return GA_ERROR_OUT_OF_MEMORY;
     if (p.limit_hit) return GA_ERROR_LIMIT_EXCEEDED;

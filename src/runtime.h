@@ -53,16 +53,47 @@ typedef struct ga__track {
     uint32_t channel;        /* channel index in the document animation */
 } ga__track;
 
+/* How a batch of tracks of one time group is evaluated: one loop per batch, no per-track dispatch
+ * for the common kinds. */
+typedef enum ga__batch_type {
+    GA__BATCH_TRACKS = 0,    /* tracks[first .. first + count): per-track evaluation (STEP, weights, cubic) */
+    GA__BATCH_LERP3,         /* LINEAR translations or scales of consecutive slots: `count` floats, contiguous
+                              * both in each key and in the pose array (from `target`) */
+    GA__BATCH_SLERP          /* LINEAR rotations: `count` quaternions stored per key as x[count] y[count]
+                              * z[count] w[count]; quaternion i goes to pose.rotations + targets[i] */
+} ga__batch_type;
+
+typedef struct ga__batch {
+    uint32_t type;           /* ga__batch_type */
+    uint32_t count;          /* TRACKS: tracks; LERP3: floats; SLERP: quaternions */
+    uint32_t offset;         /* TRACKS: first track; else float offset of the values inside a key */
+    uint32_t target;         /* LERP3: float offset in the pose array of `path`; SLERP: first entry of
+                              * the clip's slerp_targets */
+    uint32_t path;           /* LERP3: ga_path (translation or scale) */
+} ga__batch;
+
 /* Tracks with identical key times (the same input accessor, or equal contents) share one key search
- * per sample; they are stored consecutively. */
+ * per sample; they are stored consecutively. The values of all tracks of a group are stored key by
+ * key: key k of the group is key_floats floats at values + k * key_floats. */
 typedef struct ga__time_group {
     const float* times;      /* key_count strictly increasing key times */
+    const float* values;     /* key_count * key_floats */
     uint32_t key_count;
+    uint32_t key_floats;
     uint32_t first_track;
     uint32_t track_count;
+    uint32_t first_batch;
+    uint32_t batch_count;
     uint32_t uniform;        /* 1: key k is found in O(1) from (time - first) * inverse_spacing */
     float inverse_spacing;   /* (key_count - 1) / (last - first), when uniform */
 } ga__time_group;
+
+/* Floats of the pose that no track writes: copied from the rest pose by ga_sample. */
+typedef struct ga__rest_span {
+    uint32_t path;           /* ga_path: selects the pose and rest arrays */
+    uint32_t offset;         /* first float */
+    uint32_t count;          /* floats */
+} ga__rest_span;
 
 struct ga_clip {
     ga_allocator allocator;
@@ -70,8 +101,14 @@ struct ga_clip {
     float duration;
     uint32_t track_count;
     uint32_t group_count;    /* <= track_count: the cursor needs one entry per group */
-    const ga__track* tracks; /* ordered by group, then by kind */
+    uint32_t batch_count;
+    uint32_t rest_span_count;
+    const ga__track* tracks; /* ordered by group; in a group: per-track kinds (by kind, channel order),
+                              * LINEAR translations and scales (by path, slot), LINEAR rotations (by slot) */
     const ga__time_group* groups;
+    const ga__batch* batches;   /* ordered by group */
+    const uint32_t* slerp_targets; /* per LINEAR rotation track: float offset in pose.rotations */
+    const ga__rest_span* rest_spans;
 };
 
 /* First guess of the interval of `time` (first <= time) in a uniformly spaced track, clamped to the last

@@ -1,6 +1,8 @@
-/* ga_sample: rest pose, then every track evaluated at one time exactly per glTF Appendix C.
- * Allocation-free. All decisions that depend on the data (component types, paths, key spacing) were
- * made when the clip was built; the key search runs once per time group, not per track. */
+/* ga_sample: the pose values no track writes from the rest pose, then every track evaluated at one time
+ * exactly per glTF Appendix C. Allocation-free. All decisions that depend on the data (component
+ * types, paths, key spacing) were made when the clip was built; the key search runs once per time
+ * group, not per track, and the common kinds run as batches: LINEAR translations/scales of
+ * consecutive slots as one lerp over contiguous floats, LINEAR rotations 4 at a time. */
 #include "anim_math.h"
 #include "runtime.h"
 
@@ -123,23 +125,194 @@ static void ga__eval_track(const ga__track* track, const ga__key_span* span, flo
     switch ((ga__track_kind)track->kind) {
     case GA__KIND_LERP3: ga__eval_lerp3(v0, v1, span->u, out); break;
     case GA__KIND_LERP: ga__eval_lerp(v0, v1, track->components, span->u, out); break;
-    case GA__KIND_SLERP: ga__quat_slerp(v0, v1, span->u, out); break;
+    case GA__KIND_SLERP: break; /* component-major keys: evaluated by the SLERP batch only */
     case GA__KIND_CUBIC:
     case GA__KIND_CUBIC_ROTATION: ga__eval_cubic(track, k, span, out); break;
     case GA__KIND_STEP: break;
     }
 }
 
+/* ---- batches ---- */
+
+/* LERP3 run: out[i] = v0[i] + u * (v1[i] - v0[i]) over `count` contiguous floats. */
+static void ga__lerp_run(const float* restrict v0, const float* restrict v1, uint32_t count, float u,
+                         float* restrict out) {
+    uint32_t i = 0;
+#ifdef GA__SSE2
+    const __m128 uu = _mm_set1_ps(u);
+    for (; i + 8 <= count; i += 8) {
+        const __m128 a = _mm_loadu_ps(v0 + i), b = _mm_loadu_ps(v0 + i + 4);
+        _mm_storeu_ps(out + i, _mm_add_ps(a, _mm_mul_ps(uu, _mm_sub_ps(_mm_loadu_ps(v1 + i), a))));
+        _mm_storeu_ps(out + i + 4, _mm_add_ps(b, _mm_mul_ps(uu, _mm_sub_ps(_mm_loadu_ps(v1 + i + 4), b))));
+    }
+    for (; i + 4 <= count; i += 4) {
+        const __m128 a = _mm_loadu_ps(v0 + i);
+        _mm_storeu_ps(out + i, _mm_add_ps(a, _mm_mul_ps(uu, _mm_sub_ps(_mm_loadu_ps(v1 + i), a))));
+    }
+#endif
+    for (; i < count; i++) out[i] = v0[i] + u * (v1[i] - v0[i]);
+}
+
+#ifdef GA__SSE2
+/* 4-lane normalization, the operations of ga__quat_normalize4. */
+GA__ALWAYS_INLINE void ga__normalize_x4(__m128* x, __m128* y, __m128* z, __m128* w) {
+    const __m128 one = _mm_set1_ps(1.0f);
+    const __m128 length_squared =
+        _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(*x, *x), _mm_mul_ps(*y, *y)), _mm_mul_ps(*z, *z)), _mm_mul_ps(*w, *w));
+    const __m128 valid = _mm_and_ps(_mm_cmpgt_ps(length_squared, _mm_setzero_ps()),
+                                    _mm_cmple_ps(length_squared, _mm_set1_ps(3.40282347e38f)));
+    const __m128 is_unit = _mm_cmpeq_ps(length_squared, one);
+    __m128 inverse = _mm_div_ps(one, _mm_sqrt_ps(length_squared));
+    inverse = _mm_or_ps(_mm_and_ps(is_unit, one), _mm_andnot_ps(is_unit, inverse));
+    *x = _mm_and_ps(valid, _mm_mul_ps(*x, inverse));
+    *y = _mm_and_ps(valid, _mm_mul_ps(*y, inverse));
+    *z = _mm_and_ps(valid, _mm_mul_ps(*z, inverse));
+    *w = _mm_or_ps(_mm_and_ps(valid, _mm_mul_ps(*w, inverse)), _mm_andnot_ps(valid, one));
+}
+
+/* ga__slerp_coefficients broadcast to 4 lanes, once per batch. */
+typedef struct ga__slerp_coefficients_x4 {
+    __m128 u0, u1, k0[6], k1[6];
+} ga__slerp_coefficients_x4;
+
+static void ga__slerp_coefficients_x4_init(const ga__slerp_coefficients* c, ga__slerp_coefficients_x4* v) {
+    v->u0 = _mm_set1_ps(c->u0);
+    v->u1 = _mm_set1_ps(c->u1);
+    for (int i = 0; i < 6; i++) {
+        v->k0[i] = _mm_set1_ps(c->k0[i]);
+        v->k1[i] = _mm_set1_ps(c->k1[i]);
+    }
+}
+
+/* Horner steps of ga__sin_ratio_series on 4 lanes. */
+GA__ALWAYS_INLINE __m128 ga__series_x4(__m128 u, const __m128* k, __m128 d_minus_one) {
+    const __m128 one = _mm_set1_ps(1.0f);
+    __m128 r = one;
+    for (int i = 5; i >= 0; i--) r = _mm_add_ps(one, _mm_mul_ps(_mm_mul_ps(d_minus_one, k[i]), r));
+    return _mm_mul_ps(u, r);
+}
+
+/* Stores 4 quaternions given as x, y, z, w lanes to rotations + targets[j] for j < lanes. */
+GA__ALWAYS_INLINE void ga__store_quats_x4(__m128 x, __m128 y, __m128 z, __m128 w, const uint32_t* targets, uint32_t lanes,
+                                      float* rotations) {
+    _MM_TRANSPOSE4_PS(x, y, z, w);
+    _mm_storeu_ps(rotations + targets[0], x);
+    if (lanes > 1) _mm_storeu_ps(rotations + targets[1], y);
+    if (lanes > 2) _mm_storeu_ps(rotations + targets[2], z);
+    if (lanes > 3) _mm_storeu_ps(rotations + targets[3], w);
+}
+
+/* Slerp (exact = 0) or normalized copy of key a (exact = 1) of 4 rotations: component c of lane j at
+ * a[c * stride + j], b[c * stride + j]. The operations of ga__quat_slerp_lane. */
+GA__ALWAYS_INLINE void ga__slerp_x4(const float* a, const float* b, size_t stride, const ga__slerp_coefficients* c,
+                                    const ga__slerp_coefficients_x4* v, int exact, const uint32_t* targets, uint32_t lanes,
+                                    float* rotations) {
+    const __m128 ax = _mm_loadu_ps(a), ay = _mm_loadu_ps(a + stride), az = _mm_loadu_ps(a + 2 * stride),
+                 aw = _mm_loadu_ps(a + 3 * stride);
+    __m128 x = ax, y = ay, z = az, w = aw;
+    if (!exact) {
+        const __m128 bx = _mm_loadu_ps(b), by = _mm_loadu_ps(b + stride), bz = _mm_loadu_ps(b + 2 * stride),
+                     bw = _mm_loadu_ps(b + 3 * stride);
+        const __m128 d =
+            _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz)), _mm_mul_ps(aw, bw));
+        const __m128 sign = _mm_and_ps(d, _mm_set1_ps(-0.0f));
+        const __m128 abs_d = _mm_xor_ps(d, sign);
+        const __m128 d_minus_one = _mm_sub_ps(abs_d, _mm_set1_ps(1.0f));
+        __m128 w0 = ga__series_x4(v->u0, v->k0, d_minus_one);
+        __m128 w1 = ga__series_x4(v->u1, v->k1, d_minus_one);
+        const int wide = _mm_movemask_ps(_mm_cmplt_ps(abs_d, _mm_set1_ps(GA__SLERP_SERIES_MIN_DOT)));
+        if (wide) { /* rare: keys more than ~91 degrees apart */
+            float dots[4], weights0[4], weights1[4];
+            _mm_storeu_ps(dots, abs_d);
+            _mm_storeu_ps(weights0, w0);
+            _mm_storeu_ps(weights1, w1);
+            for (int j = 0; j < 4; j++)
+                if (wide & (1 << j)) ga__slerp_weights_libm(dots[j], c->u0, c->u1, &weights0[j], &weights1[j]);
+            w0 = _mm_loadu_ps(weights0);
+            w1 = _mm_loadu_ps(weights1);
+        }
+        w1 = _mm_xor_ps(w1, sign);
+        x = _mm_add_ps(_mm_mul_ps(w0, ax), _mm_mul_ps(w1, bx));
+        y = _mm_add_ps(_mm_mul_ps(w0, ay), _mm_mul_ps(w1, by));
+        z = _mm_add_ps(_mm_mul_ps(w0, az), _mm_mul_ps(w1, bz));
+        w = _mm_add_ps(_mm_mul_ps(w0, aw), _mm_mul_ps(w1, bw));
+    }
+    ga__normalize_x4(&x, &y, &z, &w);
+    ga__store_quats_x4(x, y, z, w, targets, lanes, rotations);
+}
+#endif
+
+/* SLERP batch: `count` rotations, component-major keys a (key k) and b (key k+1). */
+static void ga__slerp_batch(const float* a, const float* b, uint32_t count, const ga__key_span* span,
+                            const uint32_t* targets, float* rotations) {
+    ga__slerp_coefficients c;
+    ga__slerp_coefficients_init(span->u, &c);
+    const int exact = span->exact;
+    uint32_t i = 0;
+#ifdef GA__SSE2
+    ga__slerp_coefficients_x4 v;
+    ga__slerp_coefficients_x4_init(&c, &v);
+    for (; i + 4 <= count; i += 4) ga__slerp_x4(a + i, b + i, count, &c, &v, exact, targets + i, 4, rotations);
+    if (i < count) { /* the last 1-3 rotations through a padded copy (identity lanes) */
+        float pa[16], pb[16];
+        for (uint32_t comp = 0; comp < 4; comp++)
+            for (uint32_t j = 0; j < 4; j++) {
+                const int used = i + j < count;
+                pa[4 * comp + j] = used ? a[comp * count + i + j] : (comp == 3 ? 1.0f : 0.0f);
+                pb[4 * comp + j] = used && !exact ? b[comp * count + i + j] : (comp == 3 ? 1.0f : 0.0f);
+            }
+        ga__slerp_x4(pa, pb, 4, &c, &v, exact, targets + i, count - i, rotations);
+    }
+#else
+    for (; i < count; i++) {
+        float* out = rotations + targets[i];
+        if (exact)
+            ga__quat_normalize4(a[i], a[count + i], a[2 * count + i], a[3 * count + i], out);
+        else
+            ga__quat_slerp_lane(a[i], a[count + i], a[2 * count + i], a[3 * count + i], b[i], b[count + i],
+                                b[2 * count + i], b[3 * count + i], &c, out);
+    }
+#endif
+}
+
 void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose) {
     if (!clip || !pose) return;
-    ga_pose_reset(clip->rig, pose);
-    const float t = ga__clamp_time(time, clip->duration);
+    const ga_rig* rig = clip->rig;
     float* const targets[4] = {pose->translations, pose->rotations, pose->scales, pose->weights};
+    const float* const rest[4] = {rig->rest_translations, rig->rest_rotations, rig->rest_scales, rig->rest_weights};
+    for (uint32_t r = 0; r < clip->rest_span_count; r++) { /* what no track writes */
+        const ga__rest_span* span = &clip->rest_spans[r];
+        if (targets[span->path]) memcpy(targets[span->path] + span->offset, rest[span->path] + span->offset,
+                                        span->count * sizeof(float));
+    }
+    const float t = ga__clamp_time(time, clip->duration);
     for (uint32_t g = 0; g < clip->group_count; g++) {
         const ga__time_group* group = &clip->groups[g];
         const ga__key_span span = ga__locate(group, t, cursor ? cursor + g : NULL);
-        const ga__track* track = clip->tracks + group->first_track;
-        const ga__track* end = track + group->track_count;
-        for (; track < end; track++) ga__eval_track(track, &span, targets[track->path] + track->target);
+        const float* key0 = group->values + (size_t)span.k * group->key_floats;
+        const float* key1 = span.exact ? key0 : key0 + group->key_floats; /* k + 1 exists unless exact */
+        const ga__batch* batch = clip->batches + group->first_batch;
+        const ga__batch* end = batch + group->batch_count;
+        for (; batch < end; batch++) {
+            switch ((ga__batch_type)batch->type) {
+            case GA__BATCH_LERP3:
+                if (span.exact)
+                    memcpy(targets[batch->path] + batch->target, key0 + batch->offset, batch->count * sizeof(float));
+                else
+                    ga__lerp_run(key0 + batch->offset, key1 + batch->offset, batch->count, span.u,
+                                 targets[batch->path] + batch->target);
+                break;
+            case GA__BATCH_SLERP:
+                ga__slerp_batch(key0 + batch->offset, key1 + batch->offset, batch->count, &span,
+                                clip->slerp_targets + batch->target, pose->rotations);
+                break;
+            case GA__BATCH_TRACKS: {
+                const ga__track* track = clip->tracks + batch->offset;
+                const ga__track* last = track + batch->count;
+                for (; track < last; track++) ga__eval_track(track, &span, targets[track->path] + track->target);
+                break;
+            }
+            }
+        }
     }
 }

@@ -8,21 +8,137 @@ void ga_pose_local_matrix(const ga_pose* pose, uint32_t slot, float* out) {
                       pose->scales + 3 * (size_t)slot, out);
 }
 
+/* The local matrix (T * R * S, column-major) of one slot as its 12 non-constant entries l[0..11]: the
+ * rotation and scale columns (matrix entries 0..2, 4..6, 8..10), then the translation. The operations
+ * of ga__trs_to_matrix. */
+GA__ALWAYS_INLINE void ga__local_of(const float* restrict t, const float* restrict q, const float* restrict s,
+                                    float* restrict l) {
+    const float x = q[0], y = q[1], z = q[2], w = q[3];
+    const float length_squared = x * x + y * y + z * z + w * w;
+    const float k = length_squared > 0.0f ? 2.0f / length_squared : 0.0f;
+    const float xx = k * x * x, yy = k * y * y, zz = k * z * z;
+    const float xy = k * x * y, xz = k * x * z, yz = k * y * z;
+    const float wx = k * w * x, wy = k * w * y, wz = k * w * z;
+    const float s0 = s[0], s1 = s[1], s2 = s[2];
+    l[0] = (1.0f - yy - zz) * s0;
+    l[1] = (xy + wz) * s0;
+    l[2] = (xz - wy) * s0;
+    l[3] = (xy - wz) * s1;
+    l[4] = (1.0f - xx - zz) * s1;
+    l[5] = (yz + wx) * s1;
+    l[6] = (xz + wy) * s2;
+    l[7] = (yz - wx) * s2;
+    l[8] = (1.0f - xx - yy) * s2;
+    l[9] = t[0];
+    l[10] = t[1];
+    l[11] = t[2];
+}
+
+/* out = parent * local (parent NULL: the local matrix). Column j of the product is
+ * P0 * L0j + P1 * L1j + P2 * L2j (+ P3 for the translation column), P the parent's columns: the
+ * operations of ga__affine_mul; the last row is written as the constants 0 0 0 1. */
+GA__ALWAYS_INLINE void ga__world_store(const float* m, size_t stride, const float* restrict parent, float* restrict out) {
+    /* m[e * stride], e = 0 .. 11: the entries of ga__local_of in order */
+    if (!parent) {
+        const float local[16] = {m[0],          m[stride],      m[2 * stride],  0.0f, m[3 * stride], m[4 * stride],
+                                 m[5 * stride], 0.0f,           m[6 * stride],  m[7 * stride],  m[8 * stride], 0.0f,
+                                 m[9 * stride], m[10 * stride], m[11 * stride], 1.0f};
+        memcpy(out, local, sizeof local);
+        return;
+    }
+#ifdef GA__SSE2
+    const __m128 p0 = _mm_loadu_ps(parent), p1 = _mm_loadu_ps(parent + 4), p2 = _mm_loadu_ps(parent + 8),
+                 p3 = _mm_loadu_ps(parent + 12);
+    const __m128 xyz = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1)), w_one = _mm_set_ps(1.0f, 0.0f, 0.0f, 0.0f);
+#define GA__COLUMN(e)                                                                                  \
+    _mm_add_ps(_mm_add_ps(_mm_mul_ps(p0, _mm_set1_ps(m[(e)*stride])), _mm_mul_ps(p1, _mm_set1_ps(m[((e) + 1) * stride]))), \
+               _mm_mul_ps(p2, _mm_set1_ps(m[((e) + 2) * stride])))
+    _mm_storeu_ps(out, _mm_and_ps(GA__COLUMN(0), xyz));
+    _mm_storeu_ps(out + 4, _mm_and_ps(GA__COLUMN(3), xyz));
+    _mm_storeu_ps(out + 8, _mm_and_ps(GA__COLUMN(6), xyz));
+    _mm_storeu_ps(out + 12, _mm_or_ps(_mm_and_ps(_mm_add_ps(GA__COLUMN(9), p3), xyz), w_one));
+#undef GA__COLUMN
+#else
+    const float local[16] = {m[0],          m[stride],      m[2 * stride],  0.0f, m[3 * stride], m[4 * stride],
+                             m[5 * stride], 0.0f,           m[6 * stride],  m[7 * stride],  m[8 * stride], 0.0f,
+                             m[9 * stride], m[10 * stride], m[11 * stride], 1.0f};
+    ga__affine_mul(parent, local, out);
+#endif
+}
+
+#ifdef GA__SSE2
+/* Lanes j = 0..3 of v[3 * j + c] for c = 0, 1, 2 (12 contiguous floats, 4 xyz triples). */
+GA__ALWAYS_INLINE void ga__load_xyz_x4(const float* v, __m128* x, __m128* y, __m128* z) {
+    const __m128 a = _mm_loadu_ps(v), b = _mm_loadu_ps(v + 4), c = _mm_loadu_ps(v + 8);
+    /* a = x0 y0 z0 x1, b = y1 z1 x2 y2, c = z2 x3 y3 z3 */
+    const __m128 bc_x = _mm_shuffle_ps(b, c, _MM_SHUFFLE(1, 1, 2, 2));  /* x2 x2 x3 x3 */
+    *x = _mm_shuffle_ps(a, bc_x, _MM_SHUFFLE(2, 0, 3, 0));               /* x0 x1 x2 x3 */
+    const __m128 ab_y = _mm_shuffle_ps(a, b, _MM_SHUFFLE(0, 0, 1, 1));  /* y0 y0 y1 y1 */
+    const __m128 bc_y = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 2, 3, 3));  /* y2 y2 y3 y3 */
+    *y = _mm_shuffle_ps(ab_y, bc_y, _MM_SHUFFLE(2, 0, 2, 0));           /* y0 y1 y2 y3 */
+    const __m128 ab_z = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 1, 2, 2));  /* z0 z0 z1 z1 */
+    *z = _mm_shuffle_ps(ab_z, c, _MM_SHUFFLE(3, 0, 2, 0));              /* z0 z1 z2 z3 */
+}
+
+/* The ga__local_of entries of 4 consecutive slots, 4 lanes each: out[4 * e + j] = entry e of slot j. */
+static inline void ga__local_x4(const float* t, const float* q, const float* s, float* out) {
+    __m128 x = _mm_loadu_ps(q), y = _mm_loadu_ps(q + 4), z = _mm_loadu_ps(q + 8), w = _mm_loadu_ps(q + 12);
+    _MM_TRANSPOSE4_PS(x, y, z, w);
+    const __m128 one = _mm_set1_ps(1.0f);
+    const __m128 length_squared = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z)),
+                                             _mm_mul_ps(w, w));
+    const __m128 k = _mm_and_ps(_mm_cmpgt_ps(length_squared, _mm_setzero_ps()),
+                                _mm_div_ps(_mm_set1_ps(2.0f), length_squared));
+    const __m128 kx = _mm_mul_ps(k, x), ky = _mm_mul_ps(k, y), kz = _mm_mul_ps(k, z), kw = _mm_mul_ps(k, w);
+    const __m128 xx = _mm_mul_ps(kx, x), yy = _mm_mul_ps(ky, y), zz = _mm_mul_ps(kz, z);
+    const __m128 xy = _mm_mul_ps(kx, y), xz = _mm_mul_ps(kx, z), yz = _mm_mul_ps(ky, z);
+    const __m128 wx = _mm_mul_ps(kw, x), wy = _mm_mul_ps(kw, y), wz = _mm_mul_ps(kw, z);
+    __m128 s0, s1, s2, t0, t1, t2;
+    ga__load_xyz_x4(s, &s0, &s1, &s2);
+    ga__load_xyz_x4(t, &t0, &t1, &t2);
+    _mm_storeu_ps(out, _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(one, yy), zz), s0));
+    _mm_storeu_ps(out + 4, _mm_mul_ps(_mm_add_ps(xy, wz), s0));
+    _mm_storeu_ps(out + 8, _mm_mul_ps(_mm_sub_ps(xz, wy), s0));
+    _mm_storeu_ps(out + 12, _mm_mul_ps(_mm_sub_ps(xy, wz), s1));
+    _mm_storeu_ps(out + 16, _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(one, xx), zz), s1));
+    _mm_storeu_ps(out + 20, _mm_mul_ps(_mm_add_ps(yz, wx), s1));
+    _mm_storeu_ps(out + 24, _mm_mul_ps(_mm_add_ps(xz, wy), s2));
+    _mm_storeu_ps(out + 28, _mm_mul_ps(_mm_sub_ps(yz, wx), s2));
+    _mm_storeu_ps(out + 32, _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(one, xx), yy), s2));
+    _mm_storeu_ps(out + 36, t0);
+    _mm_storeu_ps(out + 40, t1);
+    _mm_storeu_ps(out + 44, t2);
+}
+#endif
+
+/* Local matrices 4 slots at a time (SIMD across slots), then each slot times its parent in slot order
+ * (parent < slot: already final). */
 void ga_pose_world(const ga_rig* rig, const ga_pose* pose, float* out) {
     if (!rig || !pose || !out) return;
     const int32_t* parents = rig->parents;
     const float* translations = pose->translations;
     const float* rotations = pose->rotations;
     const float* scales = pose->scales;
-    for (uint32_t slot = 0; slot < rig->node_count; slot++) {
-        float local[16];
-        ga__trs_to_matrix(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, local);
-        float* world = out + 16 * (size_t)slot;
+    const uint32_t n = rig->node_count;
+    uint32_t slot = 0;
+#ifdef GA__SSE2
+    float block[48];
+    for (; slot + 4 <= n; slot += 4) {
+        ga__local_x4(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, block);
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 4
+#endif
+        for (uint32_t j = 0; j < 4; j++) {
+            const int32_t parent = parents[slot + j];
+            ga__world_store(block + j, 4, parent < 0 ? NULL : out + 16 * (size_t)parent, out + 16 * (size_t)(slot + j));
+        }
+    }
+#endif
+    for (; slot < n; slot++) {
+        float local[12];
+        ga__local_of(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, local);
         const int32_t parent = parents[slot];
-        if (parent < 0)
-            memcpy(world, local, sizeof local);
-        else
-            ga__affine_mul(out + 16 * (size_t)parent, local, world); /* parent < slot: already final */
+        ga__world_store(local, 1, parent < 0 ? NULL : out + 16 * (size_t)parent, out + 16 * (size_t)slot);
     }
 }
 

@@ -1489,12 +1489,15 @@ static void test_K2(void** state) {
     ga_result r = counted_load(json, len, NULL, &c, &d);
     printf("K2: 1e6 empty nodes, JSON %zu bytes: %s, peak %zu bytes (%.1f x JSON)\n", len, ga_result_string(r), c.peak,
            (double)c.peak / (double)len);
-    conform("K2:accept", r == GA_SUCCESS && c.peak < 256 * len);
+    /* "accept or E": refused up front by the memory budget (8x the JSON, ga_limits.max_memory_ratio),
+     * before anything proportional to the node count is allocated. */
+    conform("K2:accept", (r == GA_SUCCESS && c.peak < 256 * len) ||
+                             (r == GA_ERROR_LIMIT_EXCEEDED && ts_has(&d, "LIMIT_MEMORY") && c.peak < 8 * len + (1u << 20)));
     ga_limits limits;
     memset(&limits, 0, sizeof limits);
     limits.max_nodes = 1000;
     r = counted_load(json, len, &limits, &c, &d);
-    conform("K2:limit", r == GA_ERROR_LIMIT_EXCEEDED && ts_has(&d, "LIMIT_NODES"));
+    conform("K2:limit", r == GA_ERROR_LIMIT_EXCEEDED && (ts_has(&d, "LIMIT_NODES") || ts_has(&d, "LIMIT_MEMORY")));
     free(json);
     row_passed();
 }

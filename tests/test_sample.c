@@ -179,6 +179,162 @@ static void test_fast_slerp_matches_exact_slerp(void** state) {
     assert_true(worst < 1e-6);
 }
 
+/* Many rotation tracks on one input, evaluated as one batch (4 at a time, then a 1-3 rotation tail):
+ * every result within 1e-6 of the exact slerp, including wide intervals (the libm lanes), sign flips
+ * and non-unit keys; exact keys give the normalized key. Nodes 0..N-1 form a chain; the translation
+ * and scale tracks of every other node are LINEAR runs. */
+enum { BATCH_NODES = 11, BATCH_KEYS = 9 };
+
+static ga_document* batch_document(float (*keys)[BATCH_KEYS][4], float* times) {
+    rt_builder* b = calloc(1, sizeof *b);
+    srand(3);
+    for (int k = 0; k < BATCH_KEYS; k++) times[k] = 0.25f * (float)k + (k % 3 == 1 ? 0.05f : 0.0f);
+    for (int n = 0; n < BATCH_NODES; n++) {
+        double q[4];
+        random_unit_quaternion(q);
+        for (int k = 0; k < BATCH_KEYS; k++) {
+            double next[4];
+            random_unit_quaternion(next);
+            double spread = (n + k) % 3 == 0 ? 1.0 : 0.15; /* some intervals wide, most narrow */
+            for (int i = 0; i < 4; i++) q[i] += spread * (next[i] - q[i]);
+            double length = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+            for (int i = 0; i < 4; i++) q[i] /= length;
+            double sign = (n * 7 + k) % 5 == 0 ? -1.0 : 1.0, scale = n == 3 ? 1.01 : 1.0; /* flips, non-unit */
+            for (int i = 0; i < 4; i++) keys[n][k][i] = (float)(q[i] * sign * scale);
+        }
+    }
+    float moves[BATCH_KEYS * 3];
+    for (int k = 0; k < BATCH_KEYS * 3; k++) moves[k] = (float)k * 0.5f - 3.0f;
+    int in = rt_floats(b, times, BATCH_KEYS, "SCALAR");
+    int move = rt_floats(b, moves, BATCH_KEYS, "VEC3");
+    char samplers[8192] = "", channels[8192] = "", nodes[4096] = "";
+    int sampler = 0;
+    for (int n = 0; n < BATCH_NODES; n++) {
+        int out = rt_floats(b, &keys[n][0][0], BATCH_KEYS, "VEC4");
+        char item[256];
+        snprintf(item, sizeof item, "{\"input\":%d,\"output\":%d}", in, out);
+        rt_append(samplers, sizeof samplers, item);
+        snprintf(item, sizeof item, "{\"sampler\":%d,\"target\":{\"node\":%d,\"path\":\"rotation\"}}", sampler++, n);
+        rt_append(channels, sizeof channels, item);
+        if (n % 2 == 0) {
+            snprintf(item, sizeof item, "{\"sampler\":%d,\"target\":{\"node\":%d,\"path\":\"translation\"}},"
+                                        "{\"sampler\":%d,\"target\":{\"node\":%d,\"path\":\"scale\"}}",
+                     BATCH_NODES, n, BATCH_NODES, n);
+            rt_append(channels, sizeof channels, item);
+        }
+        if (n + 1 < BATCH_NODES) snprintf(item, sizeof item, "{\"children\":[%d],\"translation\":[0,1,0]}", n + 1);
+        else snprintf(item, sizeof item, "{\"translation\":[0,1,0],\"scale\":[1,2,3]}");
+        rt_append(nodes, sizeof nodes, item);
+    }
+    char item[128];
+    snprintf(item, sizeof item, "{\"input\":%d,\"output\":%d}", in, move);
+    rt_append(samplers, sizeof samplers, item);
+    char* rest = ts_format("\"nodes\":[%s],\"scenes\":[{\"nodes\":[0]}],\"animations\":[{\"samplers\":[%s],"
+                           "\"channels\":[%s]}]",
+                           nodes, samplers, channels);
+    ga_document* doc = rt_load(b, rest);
+    free(rest);
+    free(b);
+    return doc;
+}
+
+static void test_rotation_batch_matches_exact_slerp(void** state) {
+    (void)state;
+    static float keys[BATCH_NODES][BATCH_KEYS][4];
+    float times[BATCH_KEYS];
+    rt_runtime r;
+    rt_start(&r, batch_document(keys, times));
+    assert_int_equal(ga_clip_track_count(r.clip), BATCH_NODES + 2 * ((BATCH_NODES + 1) / 2));
+    double worst = 0.0;
+    for (int i = 0; i < 4000; i++) {
+        float time = i < 2000 ? times[BATCH_KEYS - 1] * (float)i / 2000.0f : times[i % BATCH_KEYS];
+        if (i == 3999) time = 100.0f;
+        ga_sample(r.clip, time, NULL, &r.pose);
+        int k = 0;
+        while (k + 1 < BATCH_KEYS && times[k + 1] <= time) k++;
+        for (int n = 0; n < BATCH_NODES; n++) {
+            double a[4], bq[4], expected[4];
+            for (int c = 0; c < 4; c++) {
+                a[c] = keys[n][k][c];
+                bq[c] = keys[n][k + 1 < BATCH_KEYS ? k + 1 : k][c];
+            }
+            double u = k + 1 < BATCH_KEYS ? ((double)time - times[k]) / ((double)times[k + 1] - times[k]) : 0.0;
+            if (time == times[k] || k + 1 == BATCH_KEYS) { /* exact: the key, normalized */
+                double length = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3]);
+                for (int c = 0; c < 4; c++) expected[c] = a[c] / length;
+            } else {
+                slerp_reference(a, bq, u, expected);
+            }
+            const float* q = rt_rotation(&r, (unsigned)n);
+            for (int c = 0; c < 4; c++) { /* node 3 has non-unit keys: the spec formula differs from the reference */
+                if (n == 3) RT_ASSERT_NEAR(q[c], expected[c], 1e-3);
+                else worst = fmax(worst, fabs(q[c] - expected[c]));
+            }
+            RT_ASSERT_NEAR(ga__quat_dot(q, q), 1.0, 1e-6);
+            if (n % 2 == 0) {
+                double v0 = times[0] <= time ? -3.0 + 1.5 * k : -3.0; /* x of the moves track */
+                double x = k + 1 < BATCH_KEYS ? v0 + u * 1.5 : v0;
+                RT_ASSERT_NEAR(rt_translation(&r, (unsigned)n)[0], x, 1e-5);
+                RT_ASSERT_NEAR(rt_scale(&r, (unsigned)n)[0], x, 1e-5);
+            } else {
+                assert_true(rt_translation(&r, (unsigned)n)[1] == 1.0f); /* rest */
+                assert_true(rt_scale(&r, (unsigned)n)[0] == 1.0f);
+            }
+        }
+    }
+    printf("rotation batch: worst error %.3g\n", worst);
+    assert_true(worst < 1e-6);
+    rt_stop(&r);
+}
+
+/* The world pass (4 slots at a time, then the tail) against the double-precision product of each
+ * parent's world matrix and the local matrix; also after garbage in the pose memory: ga_sample
+ * rewrites every value. */
+static void test_world_batch_matches_reference(void** state) {
+    (void)state;
+    static float keys[BATCH_NODES][BATCH_KEYS][4];
+    float times[BATCH_KEYS];
+    rt_runtime r;
+    rt_start(&r, batch_document(keys, times));
+    const uint32_t n = ga_rig_node_count(r.rig);
+    const int32_t* parents = ga_rig_parents(r.rig);
+    float world[16 * BATCH_NODES];
+    double expected[16];
+    for (int i = 0; i < 50; i++) {
+        memset(r.memory, 0xff, ga_pose_bytes(r.rig)); /* NaN everywhere */
+        ga_sample(r.clip, 0.043f * (float)i, NULL, &r.pose);
+        if (i == 7) r.pose.rotations[4] *= 3.0f; /* a non-unit quaternion: normalized by the world pass */
+        ga_pose_world(r.rig, &r.pose, world);
+        for (uint32_t slot = 0; slot < n; slot++) {
+            float local[16];
+            ga_pose_local_matrix(&r.pose, slot, local);
+            double* out = expected, magnitude[16];
+            for (int c = 0; c < 4; c++)
+                for (int row = 0; row < 4; row++) {
+                    double v = local[4 * c + row], m = fabs(v);
+                    if (parents[slot] >= 0) {
+                        const float* p = world + 16 * parents[slot];
+                        v = m = 0.0;
+                        for (int e = 0; e < 4; e++) {
+                            v += (double)p[4 * e + row] * local[4 * c + e];
+                            m += fabs((double)p[4 * e + row] * local[4 * c + e]);
+                        }
+                    }
+                    out[4 * c + row] = v;
+                    magnitude[4 * c + row] = m;
+                }
+            for (uint32_t e = 0; e < 16; e++) {
+                double tolerance = 1e-6 * (1.0 + magnitude[e]);
+                if (!(fabs(world[16 * slot + e] - out[e]) <= tolerance))
+                    fail_msg("slot %u entry %u: %.9g, expected %.9g", slot, e, (double)world[16 * slot + e], out[e]);
+            }
+            assert_true(world[16 * slot + 3] == 0.0f && world[16 * slot + 7] == 0.0f && world[16 * slot + 11] == 0.0f &&
+                        world[16 * slot + 15] == 1.0f);
+        }
+    }
+    rt_stop(&r);
+}
+
 /* ---- CUBICSPLINE -------------------------------------------------------------------------------- */
 
 /* Keys at 0 and 2 (t_d = 2): v0 = 1, b0 = 1, a1 = -1, v1 = 3 on x. */
@@ -562,6 +718,8 @@ int main(void) {
         cmocka_unit_test(test_single_key_is_constant),
         cmocka_unit_test(test_slerp_takes_the_short_path),
         cmocka_unit_test(test_fast_slerp_matches_exact_slerp),
+        cmocka_unit_test(test_rotation_batch_matches_exact_slerp),
+        cmocka_unit_test(test_world_batch_matches_reference),
         cmocka_unit_test(test_cubic_tangents_are_scaled_by_segment_duration),
         cmocka_unit_test(test_cubic_rotation_is_normalized),
         cmocka_unit_test(test_cubic_weights_layout),
