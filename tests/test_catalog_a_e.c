@@ -274,7 +274,7 @@ static char* deep_extras(size_t depth, const char* open, const char* close) {
     size_t o = strlen(open), c = strlen(close);
     const char* head = "{" ASSET ",\"extras\":";
     size_t h = strlen(head);
-    char* json = malloc(h + depth * (o + c) + 2);
+    char* json = malloc(h + depth * (o + c) + 3);   /* "1", "}" and the NUL */
     assert_non_null(json);
     char* p = json;
     memcpy(p, head, h);
