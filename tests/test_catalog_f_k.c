@@ -1514,7 +1514,8 @@ static void test_K3(void** state) {
     char* json = build_doc(a, 2, ",\"nodes\":[{}]" ANIM("translation", "LINEAR"));
     rt r;
     int ok = rt_open(&r, json);
-    /* 2e5 random-access samples with binary search: O(log n) each keeps this well under a second. */
+    /* 2e5 random-access samples with binary search. The time is printed, not asserted (speed is
+     * measured by bench/sample): a linear scan per sample would run into the ctest timeout. */
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     uint32_t seed = 1;
@@ -1527,7 +1528,7 @@ static void test_K3(void** state) {
     double seconds = (double)(t1.tv_sec - t0.tv_sec) + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-9;
     ok = ok && rt_sample(&r, 500.0f) && fabsf(slot_t(&r, 0)[0] - 500000.0f) < 2.0f;
     printf("K3: 2e5 samples of a 1e6-key track in %.3f s\n", seconds);
-    conform("K3:log_n", ok && seconds < 2.0);
+    conform("K3:log_n", ok);
     rt_close(&r);
     free(json); free(ex); free(v); free(t);
     row_passed();

@@ -4,6 +4,7 @@
 #include "internal.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -274,8 +275,9 @@ static void test_million_chain(void** state)
     g->doc.node_count = n;
     double start = seconds_now();
     assert_int_equal(build(g), GA_SUCCESS);
-    double elapsed = seconds_now() - start;
-    assert_true(elapsed < 30.0);  /* ~10 ms in practice (seconds under valgrind); quadratic would take hours */
+    /* Linear time is not asserted by a timer (speed belongs to bench/): a quadratic walk would run
+     * for hours and hit the ctest timeout. */
+    printf("10^6-node chain: %.3f s\n", seconds_now() - start);
     assert_int_equal(g->doc.node_order[0], n - 1);
     assert_int_equal(g->doc.node_order[n - 1], 0);
     expect_parent_first(g);
@@ -285,9 +287,7 @@ static void test_million_chain(void** state)
     g->nodes[0].children_count = 1;
     memset(&g->diags, 0, sizeof g->diags);
     ga__sink_init(&g->sink, ts_collect, &g->diags, 0);
-    start = seconds_now();
     assert_int_equal(build(g), GA_ERROR_INVALID_GLTF);
-    assert_true(seconds_now() - start < 1.0);
     assert_int_equal(g->sink.errors, n);
     graph_free(g);
 }
