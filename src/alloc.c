@@ -1,11 +1,33 @@
 /* Allocation: the caller's allocator with malloc/free defaults, and a bump arena for documents. */
+#define _DEFAULT_SOURCE 1   /* madvise / MADV_HUGEPAGE */
 #include "internal.h"
 
 #include <stdlib.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+/* Large blocks (JSON tokens, whole files, buffers) are asked to use transparent huge pages: on first
+ * touch the kernel then maps 2 MiB at a time instead of faulting every 4 KiB page, which dominates
+ * loading large files on virtual machines. Only a hint: nothing changes if THP is unavailable. */
+static void advise_huge_pages(void* p, size_t size) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const uintptr_t huge = (uintptr_t)2 << 20;
+    if (size < 4 * huge) return;
+    uintptr_t start = ((uintptr_t)p + huge - 1) & ~(huge - 1);
+    uintptr_t end = ((uintptr_t)p + size) & ~(huge - 1);
+    if (end > start) (void)madvise((void*)start, (size_t)(end - start), MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)size;
+#endif
+}
 
 static void* default_alloc(void* user, size_t size) {
     (void)user;
-    return malloc(size);
+    void* p = malloc(size);
+    if (p) advise_huge_pages(p, size);
+    return p;
 }
 
 static void default_free(void* user, void* ptr) {
