@@ -136,31 +136,42 @@ static inline void ga__hermite_eval(const float* v0, const float* b0, const floa
         out[i] = h.value0 * v0[i] + h.tangent0 * b0[i] + h.value1 * v1[i] + h.tangent1 * a1[i];
 }
 
-/* Column-major T * R * S. The quaternion need not be unit: 2 / |q|^2 makes the rotation part that of
- * the normalized quaternion (a zero quaternion counts as the identity). */
-static inline void ga__trs_to_matrix(const float* t, const float* q, const float* s, float* m) {
+/* T * R * S as its 12 non-constant entries l[0..11] (column-major: the rotation-scale columns, matrix
+ * entries 0..2, 4..6, 8..10, then the translation). The quaternion need not be unit: 2 / |q|^2 makes
+ * the rotation that of the normalized quaternion (a zero quaternion counts as the identity). */
+static inline void ga__trs_to_affine12(const float* restrict t, const float* restrict q, const float* restrict s,
+                                       float* restrict l) {
     const float x = q[0], y = q[1], z = q[2], w = q[3];
     const float length_squared = x * x + y * y + z * z + w * w;
     const float k = length_squared > 0.0f ? 2.0f / length_squared : 0.0f;
     const float xx = k * x * x, yy = k * y * y, zz = k * z * z;
     const float xy = k * x * y, xz = k * x * z, yz = k * y * z;
     const float wx = k * w * x, wy = k * w * y, wz = k * w * z;
-    m[0] = (1.0f - yy - zz) * s[0];
-    m[1] = (xy + wz) * s[0];
-    m[2] = (xz - wy) * s[0];
-    m[3] = 0.0f;
-    m[4] = (xy - wz) * s[1];
-    m[5] = (1.0f - xx - zz) * s[1];
-    m[6] = (yz + wx) * s[1];
-    m[7] = 0.0f;
-    m[8] = (xz + wy) * s[2];
-    m[9] = (yz - wx) * s[2];
-    m[10] = (1.0f - xx - yy) * s[2];
-    m[11] = 0.0f;
-    m[12] = t[0];
-    m[13] = t[1];
-    m[14] = t[2];
-    m[15] = 1.0f;
+    const float s0 = s[0], s1 = s[1], s2 = s[2];
+    l[0] = (1.0f - yy - zz) * s0;
+    l[1] = (xy + wz) * s0;
+    l[2] = (xz - wy) * s0;
+    l[3] = (xy - wz) * s1;
+    l[4] = (1.0f - xx - zz) * s1;
+    l[5] = (yz + wx) * s1;
+    l[6] = (xz + wy) * s2;
+    l[7] = (yz - wx) * s2;
+    l[8] = (1.0f - xx - yy) * s2;
+    l[9] = t[0];
+    l[10] = t[1];
+    l[11] = t[2];
+}
+
+/* Column-major 4x4 T * R * S (see ga__trs_to_affine12). */
+static inline void ga__trs_to_matrix(const float* t, const float* q, const float* s, float* m) {
+    float l[12];
+    ga__trs_to_affine12(t, q, s, l);
+    for (int column = 0; column < 4; column++) {
+        m[4 * column + 0] = l[3 * column + 0];
+        m[4 * column + 1] = l[3 * column + 1];
+        m[4 * column + 2] = l[3 * column + 2];
+        m[4 * column + 3] = column == 3 ? 1.0f : 0.0f;
+    }
 }
 
 /* out = a * b for affine matrices (last row 0 0 0 1, written as constants). `out` must not alias a

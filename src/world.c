@@ -8,37 +8,11 @@ void ga_pose_local_matrix(const ga_pose* pose, uint32_t slot, float* out) {
                       pose->scales + 3 * (size_t)slot, out);
 }
 
-/* The local matrix (T * R * S, column-major) of one slot as its 12 non-constant entries l[0..11]: the
- * rotation and scale columns (matrix entries 0..2, 4..6, 8..10), then the translation. The operations
- * of ga__trs_to_matrix. */
-GA__ALWAYS_INLINE void ga__local_of(const float* restrict t, const float* restrict q, const float* restrict s,
-                                    float* restrict l) {
-    const float x = q[0], y = q[1], z = q[2], w = q[3];
-    const float length_squared = x * x + y * y + z * z + w * w;
-    const float k = length_squared > 0.0f ? 2.0f / length_squared : 0.0f;
-    const float xx = k * x * x, yy = k * y * y, zz = k * z * z;
-    const float xy = k * x * y, xz = k * x * z, yz = k * y * z;
-    const float wx = k * w * x, wy = k * w * y, wz = k * w * z;
-    const float s0 = s[0], s1 = s[1], s2 = s[2];
-    l[0] = (1.0f - yy - zz) * s0;
-    l[1] = (xy + wz) * s0;
-    l[2] = (xz - wy) * s0;
-    l[3] = (xy - wz) * s1;
-    l[4] = (1.0f - xx - zz) * s1;
-    l[5] = (yz + wx) * s1;
-    l[6] = (xz + wy) * s2;
-    l[7] = (yz - wx) * s2;
-    l[8] = (1.0f - xx - yy) * s2;
-    l[9] = t[0];
-    l[10] = t[1];
-    l[11] = t[2];
-}
-
 /* out = parent * local (parent NULL: the local matrix). Column j of the product is
  * P0 * L0j + P1 * L1j + P2 * L2j (+ P3 for the translation column), P the parent's columns: the
  * operations of ga__affine_mul; the last row is written as the constants 0 0 0 1. */
 GA__ALWAYS_INLINE void ga__world_store(const float* m, size_t stride, const float* restrict parent, float* restrict out) {
-    /* m[e * stride], e = 0 .. 11: the entries of ga__local_of in order */
+    /* m[e * stride], e = 0 .. 11: the entries of ga__trs_to_affine12 in order */
     if (!parent) {
         const float local[16] = {m[0],          m[stride],      m[2 * stride],  0.0f, m[3 * stride], m[4 * stride],
                                  m[5 * stride], 0.0f,           m[6 * stride],  m[7 * stride],  m[8 * stride], 0.0f,
@@ -80,7 +54,7 @@ GA__ALWAYS_INLINE void ga__load_xyz_x4(const float* v, __m128* x, __m128* y, __m
     *z = _mm_shuffle_ps(ab_z, c, _MM_SHUFFLE(3, 0, 2, 0));              /* z0 z1 z2 z3 */
 }
 
-/* The ga__local_of entries of 4 consecutive slots, 4 lanes each: out[4 * e + j] = entry e of slot j. */
+/* The ga__trs_to_affine12 entries of 4 consecutive slots, 4 lanes each: out[4 * e + j] = entry e of slot j. */
 static inline void ga__local_x4(const float* t, const float* q, const float* s, float* out) {
     __m128 x = _mm_loadu_ps(q), y = _mm_loadu_ps(q + 4), z = _mm_loadu_ps(q + 8), w = _mm_loadu_ps(q + 12);
     _MM_TRANSPOSE4_PS(x, y, z, w);
@@ -136,7 +110,7 @@ void ga_pose_world(const ga_rig* rig, const ga_pose* pose, float* out) {
 #endif
     for (; slot < n; slot++) {
         float local[12];
-        ga__local_of(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, local);
+        ga__trs_to_affine12(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, local);
         const int32_t parent = parents[slot];
         ga__world_store(local, 1, parent < 0 ? NULL : out + 16 * (size_t)parent, out + 16 * (size_t)slot);
     }
