@@ -1,6 +1,10 @@
 /* Accessor metadata, component decoding, reads/unpacking and the accessor validation pass. */
 #include "internal.h"
 
+#if defined(__SSE2__) && !defined(GA_NO_SIMD)
+#include <emmintrin.h>
+#endif
+
 #include <inttypes.h>
 #include <math.h>
 
@@ -765,6 +769,30 @@ static void read_raw_element(const ga_layout* layout, ga_component_type type, ui
 /* Fast path for the common case: float data without sparse substitution. Returns true when every
  * value is finite and matches the declared min/max exactly, i.e. when check_elements would report
  * nothing; on any anomaly it returns false and the exact (slow) path below reports it. */
+/* True when some of the n packed floats at p is NaN or infinite (exponent bits all ones). Adding
+ * 1 << 23 to the masked exponent carries into bit 31 exactly for those, so one OR accumulates the
+ * answer: four floats per step with SSE2, with a scalar tail. */
+static bool any_non_finite(const uint8_t* p, size_t n) {
+    uint32_t carry = 0;
+    size_t i = 0;
+#if defined(__SSE2__) && !defined(GA_NO_SIMD)
+    const __m128i exponent = _mm_set1_epi32(0x7F800000);
+    const __m128i one = _mm_set1_epi32(0x00800000);
+    __m128i acc = _mm_setzero_si128();
+    for (; i + 4 <= n; i += 4) {
+        __m128i bits = _mm_loadu_si128((const __m128i*)(const void*)(p + 4u * i));
+        acc = _mm_or_si128(acc, _mm_add_epi32(_mm_and_si128(bits, exponent), one));
+    }
+    carry = (uint32_t)_mm_movemask_ps(_mm_castsi128_ps(acc));
+#endif
+    for (; i < n; i++) {
+        uint32_t bits;
+        memcpy(&bits, p + 4u * i, 4);
+        carry |= ((bits & 0x7F800000u) + 0x00800000u) >> 31;
+    }
+    return carry != 0;
+}
+
 static bool float_elements_clean(const ga_accessor* accessor, const ga_layout* layout, uint32_t components)
 {
     const ga_shape* shape = &layout->shape;
@@ -783,12 +811,7 @@ static bool float_elements_clean(const ga_accessor* accessor, const ga_layout* l
         /* Tightly packed: one flat pass, branch-free so the compiler can vectorize it. */
         size_t n = (size_t)layout->count * components;
         const uint8_t* p = layout->base;
-        for (size_t i = 0; i < n; i++) {
-            uint32_t bits;
-            memcpy(&bits, p + 4u * i, 4);
-            non_finite |= (bits & 0x7F800000u) == 0x7F800000u;
-        }
-        if (non_finite) return false;
+        if (any_non_finite(p, n)) return false;
         for (size_t i = 0; bounds && i < n; i += components) {
             for (uint32_t j = 0; j < components; j++) {
                 float v;

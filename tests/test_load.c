@@ -182,6 +182,35 @@ static void test_animation_schema(void** state) {
           "UNRESOLVED_REFERENCE", "/animations/0/channels/0/sampler");
 }
 
+/* NaN and infinities are found wherever they sit (the check reads four floats at a time). */
+static void test_non_finite_floats(void** state) {
+    (void)state;
+    const uint32_t patterns[3] = {0x7FC00000u, 0x7F800000u, 0xFF800000u};   /* NaN, +Inf, -Inf */
+    for (int k = 0; k < 3; k++) {
+        for (unsigned at = 0; at < 11; at++) {
+            float values[11];
+            for (unsigned i = 0; i < 11; i++) values[i] = (float)i - 5.0f;
+            memcpy(&values[at], &patterns[k], 4);
+            char* uri = ts_data_uri(values, sizeof values);
+            char* json = ts_format("{" ASSET ",\"buffers\":[{\"uri\":\"%s\",\"byteLength\":44}],"
+                                   "\"bufferViews\":[{\"buffer\":0,\"byteLength\":44}],"
+                                   "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":11,\"type\":\"SCALAR\"}]}", uri);
+            expect(json, GA_ERROR_INVALID_DATA, "ACCESSOR_INVALID_FLOAT", "/accessors/0");
+            free(json);
+            free(uri);
+        }
+    }
+    /* The largest finite values are not flagged. */
+    float edge[5] = {3.4028235e38f, -3.4028235e38f, 1e-45f, -0.0f, 0.0f};
+    char* uri = ts_data_uri(edge, sizeof edge);
+    char* json = ts_format("{" ASSET ",\"buffers\":[{\"uri\":\"%s\",\"byteLength\":20}],"
+                           "\"bufferViews\":[{\"buffer\":0,\"byteLength\":20}],"
+                           "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":5,\"type\":\"SCALAR\"}]}", uri);
+    expect(json, GA_SUCCESS, NULL, NULL);
+    free(json);
+    free(uri);
+}
+
 /* Every allocation failure gives a clean error and leaks nothing (checked by the sanitizer build). */
 typedef struct failing { int remaining; int allocations; } failing;
 static void* failing_alloc(void* user, size_t size) {
@@ -252,6 +281,7 @@ int main(void) {
         cmocka_unit_test(test_nodes), cmocka_unit_test(test_node_values), cmocka_unit_test(test_extensions),
         cmocka_unit_test(test_buffers), cmocka_unit_test(test_uri_policy), cmocka_unit_test(test_accessor_schema),
         cmocka_unit_test(test_animation_schema), cmocka_unit_test(test_allocation_failures), cmocka_unit_test(test_glb),
+        cmocka_unit_test(test_non_finite_floats),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
