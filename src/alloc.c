@@ -72,29 +72,59 @@ struct ga_arena_block {
     /* data follows, 16-byte aligned */
 };
 
-enum { GA_ARENA_HEADER = (sizeof(ga_arena_block) + 15) & ~(size_t)15, GA_ARENA_MIN_BLOCK = 64 * 1024 };
+enum {
+    GA_ARENA_HEADER = (sizeof(ga_arena_block) + 15) & ~(size_t)15,
+    GA_ARENA_MIN_BLOCK = 64 * 1024,
+    GA_ARENA_MAX_BLOCK = 1024 * 1024,      /* regular blocks stop growing here */
+    GA_ARENA_DEDICATED = 256 * 1024        /* requests this large (or over half a new block) get their own */
+};
 
 void ga__arena_init(ga_arena* arena, const ga_allocator* allocator) {
     memset(arena, 0, sizeof *arena);
     arena->allocator = ga__allocator_or_default(allocator);
 }
 
-/* Blocks grow geometrically so a document of n bytes costs O(log n) allocator calls. */
-static bool arena_grow(ga_arena* arena, size_t size) {
-    size_t capacity = arena->capacity ? arena->capacity * 2 : GA_ARENA_MIN_BLOCK;
-    if (capacity > ((size_t)64 << 20)) capacity = (size_t)64 << 20;
-    if (capacity < size) capacity = size;
+static ga_arena_block* arena_block(ga_arena* arena, size_t capacity) {
     size_t total;
-    if (__builtin_add_overflow(capacity, (size_t)GA_ARENA_HEADER, &total)) return false;
+    if (__builtin_add_overflow(capacity, (size_t)GA_ARENA_HEADER, &total)) return NULL;
     ga_arena_block* block = (ga_arena_block*)ga__alloc(&arena->allocator, total);
+    if (!block) return NULL;
+    block->capacity = capacity;
+    arena->total_bytes += total;
+    return block;
+}
+
+/* Regular blocks grow geometrically (64 KiB .. 1 MiB), so a document of n bytes costs O(log n + n / 1 MiB)
+ * allocator calls and wastes at most one partly used block. */
+static size_t next_regular_capacity(const ga_arena* arena) {
+    size_t capacity = arena->capacity ? arena->capacity * 2 : GA_ARENA_MIN_BLOCK;
+    return capacity > GA_ARENA_MAX_BLOCK ? GA_ARENA_MAX_BLOCK : capacity;
+}
+
+static bool arena_grow(ga_arena* arena, size_t capacity) {
+    ga_arena_block* block = arena_block(arena, capacity);
     if (!block) return false;
     block->next = arena->head;
-    block->capacity = capacity;
     arena->head = block;
     arena->used = 0;
     arena->capacity = capacity;
-    arena->total_bytes += total;
     return true;
+}
+
+/* A large array gets an exactly sized block, linked behind the current one, so the current block
+ * keeps serving small requests and no block is sized after a large one (which would waste as much again). */
+static void* arena_dedicated(ga_arena* arena, size_t size) {
+    ga_arena_block* block = arena_block(arena, size);
+    if (!block) return NULL;
+    if (arena->head) {
+        block->next = arena->head->next;
+        arena->head->next = block;
+    } else {
+        block->next = NULL;
+        arena->head = block;
+        arena->used = arena->capacity = size;   /* full: the next small request opens a regular block */
+    }
+    return (uint8_t*)block + GA_ARENA_HEADER;
 }
 
 void* ga__arena_alloc(ga_arena* arena, size_t size) {
@@ -102,11 +132,18 @@ void* ga__arena_alloc(ga_arena* arena, size_t size) {
     size_t rounded;
     if (__builtin_add_overflow(size, (size_t)15, &rounded)) return NULL;
     rounded &= ~(size_t)15;
-    if (!arena->head || arena->capacity - arena->used < rounded) {
-        if (!arena_grow(arena, rounded)) return NULL;
+    uint8_t* p;
+    if (arena->head && arena->capacity - arena->used >= rounded) {
+        p = (uint8_t*)arena->head + GA_ARENA_HEADER + arena->used;
+        arena->used += rounded;
+    } else if (rounded >= GA_ARENA_DEDICATED || rounded > next_regular_capacity(arena) / 2) {
+        p = (uint8_t*)arena_dedicated(arena, rounded);
+        if (!p) return NULL;
+    } else {
+        if (!arena_grow(arena, next_regular_capacity(arena))) return NULL;
+        p = (uint8_t*)arena->head + GA_ARENA_HEADER;
+        arena->used = rounded;
     }
-    uint8_t* p = (uint8_t*)arena->head + GA_ARENA_HEADER + arena->used;
-    arena->used += rounded;
     memset(p, 0, size);
     return p;
 }
