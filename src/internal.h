@@ -46,6 +46,14 @@ static inline uint64_t ga__memory_budget(const ga_limits* limits, uint64_t input
     return budget;
 }
 
+/* Value of a hexadecimal digit, or -1 (JSON \u escapes and URI percent escapes). */
+static inline int ga__hex_value(char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+
 /* ---- diagnostics (diag.c) ------------------------------------------------------------------- */
 
 typedef struct ga_diag_sink {

@@ -451,16 +451,9 @@ bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
     return true;
 }
 
-static int hex_value(char c) {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
-}
-
 static uint32_t read_hex4(const char* s) {
     uint32_t v = 0;
-    for (int i = 0; i < 4; i++) v = (v << 4) | (uint32_t)hex_value(s[i]);
+    for (int i = 0; i < 4; i++) v = (v << 4) | (uint32_t)ga__hex_value(s[i]);
     return v;
 }
 

@@ -121,13 +121,6 @@ bool ga__data_uri_split(const char* uri, size_t length, const char** media, size
 
 /* ---- relative paths ----------------------------------------------------------------------------- */
 
-static int ga__hex_value(char c) {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
-}
-
 /* Percent-decodes into out (NUL-terminated) with '\' -> '/'. Decoded text is never longer than uri. */
 static ga_result ga__percent_decode_path(const char* uri, size_t length, char* out, size_t* out_length) {
     size_t n = 0;
