@@ -18,6 +18,28 @@ static inline float ga__quat_dot(const float* a, const float* b) {
 #include <emmintrin.h>
 #endif
 
+/* AVX-512 (F and VL) kernels are compiled with target attributes and chosen at run time, so the
+ * library still runs on any x86-64. GA_NO_AVX512 leaves them out. */
+#if defined(GA__SSE2) && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(GA_NO_AVX512) && \
+    (defined(__clang__) ? __clang_major__ >= 8 : __GNUC__ >= 8)
+#define GA__AVX512 1
+#include <immintrin.h>
+#endif
+
+/* The instruction sets a kernel may use; the best one the CPU has is picked per call (a flag test). */
+typedef enum ga__simd { GA__SIMD_SCALAR = 0, GA__SIMD_SSE2 = 1, GA__SIMD_AVX512 = 2 } ga__simd;
+
+static inline ga__simd ga__simd_best(void) {
+#ifdef GA__AVX512
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")) return GA__SIMD_AVX512;
+#endif
+#ifdef GA__SSE2
+    return GA__SIMD_SSE2;
+#else
+    return GA__SIMD_SCALAR;
+#endif
+}
+
 /* Inner kernels that must be inlined into their loop. */
 #if defined(__GNUC__) || defined(__clang__)
 #define GA__ALWAYS_INLINE static inline __attribute__((always_inline))
@@ -176,24 +198,24 @@ static inline void ga__trs_to_matrix(const float* t, const float* q, const float
 
 /* out = a * b for affine matrices (last row 0 0 0 1, written as constants). `out` must not alias a
  * or b. Everything is read into locals and written with scalar stores: mixing scalar stores with
- * vector reloads of a scratch array stalls store forwarding. The translation column adds a's
- * translation; the others do not (same operations as the SIMD world pass). */
+ * vector reloads of a scratch array stalls store forwarding. Row r of column c is
+ * (a_r0 b_0c + a_r1 b_1c) + a_r2 b_2c, and of the translation column
+ * (a_r0 b_03 + a_r1 b_13) + (a_r2 b_23 + a_r3): the operations, in the order, of the SIMD world pass. */
 static inline void ga__affine_mul(const float* a, const float* b, float* out) {
     const float a0 = a[0], a1 = a[1], a2 = a[2], a4 = a[4], a5 = a[5], a6 = a[6];
     const float a8 = a[8], a9 = a[9], a10 = a[10], a12 = a[12], a13 = a[13], a14 = a[14];
-    for (int c = 0; c < 4; c++) {
+    for (int c = 0; c < 3; c++) {
         const float b0 = b[4 * c], b1 = b[4 * c + 1], b2 = b[4 * c + 2];
-        float r0 = a0 * b0 + a4 * b1 + a8 * b2, r1 = a1 * b0 + a5 * b1 + a9 * b2, r2 = a2 * b0 + a6 * b1 + a10 * b2;
-        if (c == 3) {
-            r0 += a12;
-            r1 += a13;
-            r2 += a14;
-        }
-        out[4 * c] = r0;
-        out[4 * c + 1] = r1;
-        out[4 * c + 2] = r2;
-        out[4 * c + 3] = c == 3 ? 1.0f : 0.0f;
+        out[4 * c] = (a0 * b0 + a4 * b1) + a8 * b2;
+        out[4 * c + 1] = (a1 * b0 + a5 * b1) + a9 * b2;
+        out[4 * c + 2] = (a2 * b0 + a6 * b1) + a10 * b2;
+        out[4 * c + 3] = 0.0f;
     }
+    const float b12 = b[12], b13 = b[13], b14 = b[14];
+    out[12] = (a0 * b12 + a4 * b13) + (a8 * b14 + a12);
+    out[13] = (a1 * b12 + a5 * b13) + (a9 * b14 + a13);
+    out[14] = (a2 * b12 + a6 * b13) + (a10 * b14 + a14);
+    out[15] = 1.0f;
 }
 
 /* out = a * b for general column-major 4x4 matrices. `out` must not alias a or b. */

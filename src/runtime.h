@@ -146,4 +146,7 @@ static inline ga_allocator ga__runtime_allocator(const ga_runtime_options* optio
     return ga__allocator_or_default(options ? &options->allocator : &none);
 }
 
+/* ga_pose_world with a given instruction set (a ga__simd from anim_math.h; tests compare them). */
+void ga__pose_world_using(const ga_rig* rig, const ga_pose* pose, float* out, int simd);
+
 #endif /* GA_RUNTIME_H */

@@ -8,39 +8,92 @@ void ga_pose_local_matrix(const ga_pose* pose, uint32_t slot, float* out) {
                       pose->scales + 3 * (size_t)slot, out);
 }
 
-/* out = parent * local (parent NULL: the local matrix). Column j of the product is
- * P0 * L0j + P1 * L1j + P2 * L2j (+ P3 for the translation column), P the parent's columns: the
- * operations of ga__affine_mul; the last row is written as the constants 0 0 0 1. */
-GA__ALWAYS_INLINE void ga__world_store(const float* m, size_t stride, const float* restrict parent, float* restrict out) {
-    /* m[e * stride], e = 0 .. 11: the entries of ga__trs_to_affine12 in order */
-    if (!parent) {
-        const float local[16] = {m[0],          m[stride],      m[2 * stride],  0.0f, m[3 * stride], m[4 * stride],
-                                 m[5 * stride], 0.0f,           m[6 * stride],  m[7 * stride],  m[8 * stride], 0.0f,
-                                 m[9 * stride], m[10 * stride], m[11 * stride], 1.0f};
-        memcpy(out, local, sizeof local);
-        return;
+/* ---- the pass ---------------------------------------------------------------------------------
+ * M_world(slot) = M_world(parent) x (T x R x S), in slot order (parents come first). Three versions
+ * give bit-identical results: the scalar reference (any compiler, GA_NO_SIMD), SSE2 (the x86-64
+ * baseline) and AVX-512 (chosen at run time when the CPU has AVX-512F and VL). They perform the same
+ * float operations in the same order: column j of the product is (P0 L0j + P1 L1j) + P2 L2j, and the
+ * translation column (P0 L03 + P1 L13) + (P2 L23 + P3), P the parent's columns; the last row is
+ * written as the constants 0 0 0 1.
+ *
+ * The pass is latency-bound: in parent-first order most slots are the child of the slot just before,
+ * so each product waits for its parent's. The SIMD versions keep the previous slot's world columns in
+ * registers (no store-to-load round trip) and mask the w row only in what they store (the x, y, z
+ * lanes of a product never read the w lanes of its inputs), so the chain from a parent to its child
+ * is one multiply and two adds. */
+
+static void ga__world_scalar(const int32_t* parents, const float* translations, const float* rotations,
+                             const float* scales, uint32_t n, float* out) {
+    for (uint32_t slot = 0; slot < n; slot++) {
+        float matrix[16];
+        ga__trs_to_matrix(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, matrix);
+        const int32_t parent = parents[slot];
+        if (parent < 0)
+            memcpy(out + 16 * (size_t)slot, matrix, sizeof matrix);
+        else
+            ga__affine_mul(out + 16 * (size_t)parent, matrix, out + 16 * (size_t)slot);
     }
-#ifdef GA__SSE2
-    const __m128 p0 = _mm_loadu_ps(parent), p1 = _mm_loadu_ps(parent + 4), p2 = _mm_loadu_ps(parent + 8),
-                 p3 = _mm_loadu_ps(parent + 12);
-    const __m128 xyz = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1)), w_one = _mm_set_ps(1.0f, 0.0f, 0.0f, 0.0f);
-#define GA__COLUMN(e)                                                                                  \
-    _mm_add_ps(_mm_add_ps(_mm_mul_ps(p0, _mm_set1_ps(m[(e)*stride])), _mm_mul_ps(p1, _mm_set1_ps(m[((e) + 1) * stride]))), \
-               _mm_mul_ps(p2, _mm_set1_ps(m[((e) + 2) * stride])))
-    _mm_storeu_ps(out, _mm_and_ps(GA__COLUMN(0), xyz));
-    _mm_storeu_ps(out + 4, _mm_and_ps(GA__COLUMN(3), xyz));
-    _mm_storeu_ps(out + 8, _mm_and_ps(GA__COLUMN(6), xyz));
-    _mm_storeu_ps(out + 12, _mm_or_ps(_mm_and_ps(_mm_add_ps(GA__COLUMN(9), p3), xyz), w_one));
-#undef GA__COLUMN
-#else
-    const float local[16] = {m[0],          m[stride],      m[2 * stride],  0.0f, m[3 * stride], m[4 * stride],
-                             m[5 * stride], 0.0f,           m[6 * stride],  m[7 * stride],  m[8 * stride], 0.0f,
-                             m[9 * stride], m[10 * stride], m[11 * stride], 1.0f};
-    ga__affine_mul(parent, local, out);
-#endif
 }
 
 #ifdef GA__SSE2
+typedef struct ga__columns {
+    __m128 c0, c1, c2, c3;
+} ga__columns;
+
+/* parent x local, local entry e (the ga__trs_to_affine12 order) at m[e * stride]; w lanes unmasked. */
+GA__ALWAYS_INLINE ga__columns ga__columns_mul(ga__columns p, const float* m, size_t stride) {
+#define GA__TERM(column, e) _mm_mul_ps(p.column, _mm_set1_ps(m[(e) * stride]))
+    ga__columns r;
+    r.c0 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 0), GA__TERM(c1, 1)), GA__TERM(c2, 2));
+    r.c1 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 3), GA__TERM(c1, 4)), GA__TERM(c2, 5));
+    r.c2 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 6), GA__TERM(c1, 7)), GA__TERM(c2, 8));
+    r.c3 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 9), GA__TERM(c1, 10)), _mm_add_ps(GA__TERM(c2, 11), p.c3));
+#undef GA__TERM
+    return r;
+}
+
+/* The local matrix itself (a root slot). */
+GA__ALWAYS_INLINE ga__columns ga__columns_local(const float* m, size_t stride) {
+    ga__columns r;
+    r.c0 = _mm_setr_ps(m[0], m[stride], m[2 * stride], 0.0f);
+    r.c1 = _mm_setr_ps(m[3 * stride], m[4 * stride], m[5 * stride], 0.0f);
+    r.c2 = _mm_setr_ps(m[6 * stride], m[7 * stride], m[8 * stride], 0.0f);
+    r.c3 = _mm_setr_ps(m[9 * stride], m[10 * stride], m[11 * stride], 1.0f);
+    return r;
+}
+
+GA__ALWAYS_INLINE ga__columns ga__columns_load(const float* m) {
+    ga__columns r;
+    r.c0 = _mm_loadu_ps(m);
+    r.c1 = _mm_loadu_ps(m + 4);
+    r.c2 = _mm_loadu_ps(m + 8);
+    r.c3 = _mm_loadu_ps(m + 12);
+    return r;
+}
+
+/* Stores with the last row forced to 0 0 0 1. */
+GA__ALWAYS_INLINE void ga__columns_store(ga__columns c, float* out) {
+    const __m128 xyz = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1)), w_one = _mm_set_ps(1.0f, 0.0f, 0.0f, 0.0f);
+    _mm_storeu_ps(out, _mm_and_ps(c.c0, xyz));
+    _mm_storeu_ps(out + 4, _mm_and_ps(c.c1, xyz));
+    _mm_storeu_ps(out + 8, _mm_and_ps(c.c2, xyz));
+    _mm_storeu_ps(out + 12, _mm_or_ps(_mm_and_ps(c.c3, xyz), w_one));
+}
+
+/* World of `slot` from its local entries; `previous` holds the world of slot - 1 and is replaced. */
+GA__ALWAYS_INLINE void ga__world_slot(ga__columns* previous, const float* m, size_t stride, uint32_t slot, int32_t parent,
+                                      float* out) {
+    ga__columns world;
+    if (parent < 0) {
+        world = ga__columns_local(m, stride);
+    } else {
+        const ga__columns p = parent == (int32_t)slot - 1 ? *previous : ga__columns_load(out + 16 * (size_t)parent);
+        world = ga__columns_mul(p, m, stride);
+    }
+    ga__columns_store(world, out + 16 * (size_t)slot);
+    *previous = world;
+}
+
 /* Lanes j = 0..3 of v[3 * j + c] for c = 0, 1, 2 (12 contiguous floats, 4 xyz triples). */
 GA__ALWAYS_INLINE void ga__load_xyz_x4(const float* v, __m128* x, __m128* y, __m128* z) {
     const __m128 a = _mm_loadu_ps(v), b = _mm_loadu_ps(v + 4), c = _mm_loadu_ps(v + 8);
@@ -83,37 +136,151 @@ static inline void ga__local_x4(const float* t, const float* q, const float* s, 
     _mm_storeu_ps(out + 40, t1);
     _mm_storeu_ps(out + 44, t2);
 }
-#endif
 
-/* Local matrices 4 slots at a time (SIMD across slots), then each slot times its parent in slot order
- * (parent < slot: already final). */
-void ga_pose_world(const ga_rig* rig, const ga_pose* pose, float* out) {
-    if (!rig || !pose || !out) return;
-    const int32_t* parents = rig->parents;
-    const float* translations = pose->translations;
-    const float* rotations = pose->rotations;
-    const float* scales = pose->scales;
-    const uint32_t n = rig->node_count;
-    uint32_t slot = 0;
-#ifdef GA__SSE2
+/* Local matrices 4 slots at a time (SIMD across slots), then each slot times its parent. */
+static void ga__world_sse2(const int32_t* parents, const float* translations, const float* rotations,
+                           const float* scales, uint32_t n, float* out) {
+    ga__columns previous = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
     float block[48];
+    uint32_t slot = 0;
     for (; slot + 4 <= n; slot += 4) {
         ga__local_x4(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, block);
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC unroll 4
-#endif
-        for (uint32_t j = 0; j < 4; j++) {
-            const int32_t parent = parents[slot + j];
-            ga__world_store(block + j, 4, parent < 0 ? NULL : out + 16 * (size_t)parent, out + 16 * (size_t)(slot + j));
-        }
+        for (uint32_t j = 0; j < 4; j++) ga__world_slot(&previous, block + j, 4, slot + j, parents[slot + j], out);
     }
-#endif
     for (; slot < n; slot++) {
         float local[12];
         ga__trs_to_affine12(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, local);
-        const int32_t parent = parents[slot];
-        ga__world_store(local, 1, parent < 0 ? NULL : out + 16 * (size_t)parent, out + 16 * (size_t)slot);
+        ga__world_slot(&previous, local, 1, slot, parents[slot], out);
     }
+}
+#endif
+
+#ifdef GA__AVX512
+/* 16 slots at a time: the local entries in SoA with 16-lane vectors (masked loads for the last
+ * chunk), then per slot the same products as ga__columns_mul with broadcasts from memory. */
+#define GA__AVX512_INLINE static inline __attribute__((always_inline, target("avx512f,avx512vl")))
+
+/* Lanes j = 0..count-1 of v[3 * j + c], c = 0, 1, 2 (count <= 16 xyz triples). */
+GA__AVX512_INLINE void ga__load_xyz_x16(const float* v, uint32_t count, __m512* x, __m512* y, __m512* z) {
+    const uint32_t floats = 3 * count;
+    const __mmask16 m0 = (__mmask16)(floats >= 16 ? 0xFFFFu : (1u << floats) - 1u);
+    const __mmask16 m1 = (__mmask16)(floats >= 32 ? 0xFFFFu : floats <= 16 ? 0u : (1u << (floats - 16)) - 1u);
+    const __mmask16 m2 = (__mmask16)(floats <= 32 ? 0u : (1u << (floats - 32)) - 1u);
+    const __m512 a = _mm512_maskz_loadu_ps(m0, v), b = _mm512_maskz_loadu_ps(m1, v + 16), c = _mm512_maskz_loadu_ps(m2, v + 32);
+    /* element 3j + k lies in a|b (permutex2var: index mod 32) or, from 32 on, in c (index mod 16) */
+    const __m512i three_j = _mm512_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21, 24, 27, 30, 33, 36, 39, 42, 45);
+    const __m512i index0 = three_j, index1 = _mm512_add_epi32(three_j, _mm512_set1_epi32(1)),
+                  index2 = _mm512_add_epi32(three_j, _mm512_set1_epi32(2));
+    *x = _mm512_mask_permutexvar_ps(_mm512_permutex2var_ps(a, index0, b), (__mmask16)0xF800u, index0, c);
+    *y = _mm512_mask_permutexvar_ps(_mm512_permutex2var_ps(a, index1, b), (__mmask16)0xF800u, index1, c);
+    *z = _mm512_mask_permutexvar_ps(_mm512_permutex2var_ps(a, index2, b), (__mmask16)0xFC00u, index2, c);
+}
+
+/* The ga__trs_to_affine12 entries of `count` (1..16) consecutive slots: out[16 * e + j] = entry e of slot j. */
+GA__AVX512_INLINE void ga__local_x16(const float* t, const float* q, const float* s, uint32_t count, float* out) {
+    const uint32_t floats = 4 * count;
+    __m512 quaternions[4];
+    for (uint32_t i = 0; i < 4; i++) {
+        const uint32_t available = floats > 16 * i ? floats - 16 * i : 0;
+        const __mmask16 mask = (__mmask16)(available >= 16 ? 0xFFFFu : (1u << available) - 1u);
+        quaternions[i] = _mm512_maskz_loadu_ps(mask, q + 16 * i);
+    }
+    const __m512i four_j = _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 32, 36, 40, 44, 48, 52, 56, 60);
+    __m512 component[4];
+    for (int c = 0; c < 4; c++) { /* slots 0..7 from quaternions 0|1, slots 8..15 from 2|3 (index mod 32) */
+        const __m512i index = _mm512_add_epi32(four_j, _mm512_set1_epi32(c));
+        component[c] = _mm512_mask_blend_ps((__mmask16)0xFF00u, _mm512_permutex2var_ps(quaternions[0], index, quaternions[1]),
+                                            _mm512_permutex2var_ps(quaternions[2], index, quaternions[3]));
+    }
+    const __m512 x = component[0], y = component[1], z = component[2], w = component[3];
+    const __m512 one = _mm512_set1_ps(1.0f);
+    const __m512 length_squared = _mm512_add_ps(_mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(x, x), _mm512_mul_ps(y, y)),
+                                                              _mm512_mul_ps(z, z)),
+                                                _mm512_mul_ps(w, w));
+    const __m512 k = _mm512_maskz_div_ps(_mm512_cmp_ps_mask(length_squared, _mm512_setzero_ps(), _CMP_GT_OQ),
+                                         _mm512_set1_ps(2.0f), length_squared);
+    const __m512 kx = _mm512_mul_ps(k, x), ky = _mm512_mul_ps(k, y), kz = _mm512_mul_ps(k, z), kw = _mm512_mul_ps(k, w);
+    const __m512 xx = _mm512_mul_ps(kx, x), yy = _mm512_mul_ps(ky, y), zz = _mm512_mul_ps(kz, z);
+    const __m512 xy = _mm512_mul_ps(kx, y), xz = _mm512_mul_ps(kx, z), yz = _mm512_mul_ps(ky, z);
+    const __m512 wx = _mm512_mul_ps(kw, x), wy = _mm512_mul_ps(kw, y), wz = _mm512_mul_ps(kw, z);
+    __m512 s0, s1, s2, t0, t1, t2;
+    ga__load_xyz_x16(s, count, &s0, &s1, &s2);
+    ga__load_xyz_x16(t, count, &t0, &t1, &t2);
+    _mm512_storeu_ps(out, _mm512_mul_ps(_mm512_sub_ps(_mm512_sub_ps(one, yy), zz), s0));
+    _mm512_storeu_ps(out + 16, _mm512_mul_ps(_mm512_add_ps(xy, wz), s0));
+    _mm512_storeu_ps(out + 32, _mm512_mul_ps(_mm512_sub_ps(xz, wy), s0));
+    _mm512_storeu_ps(out + 48, _mm512_mul_ps(_mm512_sub_ps(xy, wz), s1));
+    _mm512_storeu_ps(out + 64, _mm512_mul_ps(_mm512_sub_ps(_mm512_sub_ps(one, xx), zz), s1));
+    _mm512_storeu_ps(out + 80, _mm512_mul_ps(_mm512_add_ps(yz, wx), s1));
+    _mm512_storeu_ps(out + 96, _mm512_mul_ps(_mm512_add_ps(xz, wy), s2));
+    _mm512_storeu_ps(out + 112, _mm512_mul_ps(_mm512_sub_ps(yz, wx), s2));
+    _mm512_storeu_ps(out + 128, _mm512_mul_ps(_mm512_sub_ps(_mm512_sub_ps(one, xx), yy), s2));
+    _mm512_storeu_ps(out + 144, t0);
+    _mm512_storeu_ps(out + 160, t1);
+    _mm512_storeu_ps(out + 176, t2);
+}
+
+/* ga__columns_mul with the broadcasts as memory operands. */
+GA__AVX512_INLINE ga__columns ga__columns_mul_avx512(ga__columns p, const float* m) {
+#define GA__TERM(column, e) _mm_mul_ps(p.column, _mm_broadcast_ss(m + 16 * (e)))
+    ga__columns r;
+    r.c0 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 0), GA__TERM(c1, 1)), GA__TERM(c2, 2));
+    r.c1 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 3), GA__TERM(c1, 4)), GA__TERM(c2, 5));
+    r.c2 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 6), GA__TERM(c1, 7)), GA__TERM(c2, 8));
+    r.c3 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 9), GA__TERM(c1, 10)), _mm_add_ps(GA__TERM(c2, 11), p.c3));
+#undef GA__TERM
+    return r;
+}
+
+__attribute__((target("avx512f,avx512vl"))) static void ga__world_avx512(const int32_t* parents, const float* translations,
+                                                                         const float* rotations, const float* scales,
+                                                                         uint32_t n, float* out) {
+    ga__columns previous = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
+    float block[16 * 12];
+    for (uint32_t slot = 0; slot < n; slot += 16) {
+        const uint32_t count = n - slot < 16 ? n - slot : 16;
+        ga__local_x16(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, count, block);
+        for (uint32_t j = 0; j < count; j++) {
+            const int32_t parent = parents[slot + j];
+            ga__columns world;
+            if (parent < 0) {
+                world = ga__columns_local(block + j, 16);
+            } else {
+                const ga__columns p =
+                    parent == (int32_t)(slot + j) - 1 ? previous : ga__columns_load(out + 16 * (size_t)parent);
+                world = ga__columns_mul_avx512(p, block + j);
+            }
+            ga__columns_store(world, out + 16 * (size_t)(slot + j));
+            previous = world;
+        }
+    }
+}
+#undef GA__AVX512_INLINE
+#endif
+
+void ga__pose_world_using(const ga_rig* rig, const ga_pose* pose, float* out, int simd) {
+    const int32_t* parents = rig->parents;
+    const uint32_t n = rig->node_count;
+    switch (simd) {
+#ifdef GA__AVX512
+    case GA__SIMD_AVX512:
+        ga__world_avx512(parents, pose->translations, pose->rotations, pose->scales, n, out);
+        return;
+#endif
+#ifdef GA__SSE2
+    case GA__SIMD_SSE2:
+        ga__world_sse2(parents, pose->translations, pose->rotations, pose->scales, n, out);
+        return;
+#endif
+    default:
+        ga__world_scalar(parents, pose->translations, pose->rotations, pose->scales, n, out);
+        return;
+    }
+}
+
+void ga_pose_world(const ga_rig* rig, const ga_pose* pose, float* out) {
+    if (!rig || !pose || !out) return;
+    ga__pose_world_using(rig, pose, out, (int)ga__simd_best());
 }
 
 ga_result ga_skin_joint_matrices(const ga_rig* rig, uint32_t skin, const float* world, int32_t mesh_node, float* out) {

@@ -3,6 +3,9 @@
 #include "test_support.h"
 #include "rt_fixture.h"
 
+#include "anim_math.h"
+#include "runtime.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -255,6 +258,125 @@ static void test_singular_mesh_node(void** state) {
     free(b);
 }
 
+/* ---- world pass: every instruction-set path gives the scalar reference's bits ------------------ */
+
+static uint32_t next_random(uint32_t* state) {
+    *state = *state * 1664525u + 1013904223u;
+    return *state >> 8;
+}
+
+static float random_float(uint32_t* state, float low, float high) {
+    return low + (high - low) * (float)next_random(state) / 16777216.0f;
+}
+
+/* A hierarchy of `count` nodes mixing chains (parent = previous node), branches to any earlier
+ * node and extra roots; parents come first in glTF order so rig slots follow it. */
+static ga_document* random_hierarchy(uint32_t count, uint32_t seed) {
+    int32_t* parents = malloc(count * sizeof *parents);
+    uint32_t state = seed;
+    for (uint32_t i = 0; i < count; i++) {
+        uint32_t choice = next_random(&state) % 10;
+        parents[i] = i == 0 || choice == 0 ? -1 : choice < 7 ? (int32_t)i - 1 : (int32_t)(next_random(&state) % i);
+    }
+    size_t capacity = 64 + (size_t)count * 40, used = 0;
+    char* nodes = malloc(capacity);
+    for (uint32_t i = 0; i < count; i++) {
+        used += (size_t)snprintf(nodes + used, capacity - used, "%s{", i ? "," : "");
+        int first = 1;
+        for (uint32_t c = i + 1; c < count; c++)
+            if (parents[c] == (int32_t)i) {
+                used += (size_t)snprintf(nodes + used, capacity - used, first ? "\"children\":[%u" : ",%u", c);
+                first = 0;
+            }
+        used += (size_t)snprintf(nodes + used, capacity - used, first ? "}" : "]}");
+    }
+    char* rest = ts_format("\"nodes\":[%s],\"scenes\":[{\"nodes\":[0]}]", nodes);
+    rt_builder* b = calloc(1, sizeof *b);
+    ga_document* doc = rt_load(b, rest);
+    free(b);
+    free(rest);
+    free(nodes);
+    free(parents);
+    return doc;
+}
+
+static int same_float_bits(float a, float b) {
+    return memcmp(&a, &b, sizeof a) == 0 || (isnan(a) && isnan(b));
+}
+
+static void test_world_paths_agree_bit_for_bit(void** state) {
+    (void)state;
+    const uint32_t sizes[] = {1, 2, 3, 4, 5, 7, 15, 16, 17, 31, 33, 47, 64, 300};
+    const ga__simd best = ga__simd_best();
+    for (size_t size_index = 0; size_index < sizeof sizes / sizeof sizes[0]; size_index++) {
+        const uint32_t n = sizes[size_index];
+        rt_runtime r;
+        rt_start(&r, random_hierarchy(n, 77u + n));
+        assert_int_equal(ga_rig_node_count(r.rig), n);
+        uint32_t random = 5u * n + 1u;
+        for (uint32_t slot = 0; slot < n; slot++) {
+            float* t = r.pose.translations + 3 * slot;
+            float* q = r.pose.rotations + 4 * slot;
+            float* s = r.pose.scales + 3 * slot;
+            for (int c = 0; c < 3; c++) {
+                t[c] = random_float(&random, -10.0f, 10.0f);
+                s[c] = random_float(&random, -2.0f, 2.0f);
+            }
+            for (int c = 0; c < 4; c++) q[c] = random_float(&random, -1.5f, 1.5f); /* not unit on purpose */
+            if (slot % 13 == 5) memset(q, 0, 4 * sizeof(float));                /* zero: the identity */
+            if (slot % 29 == 11) t[1] = INFINITY;                                 /* non-finite: w row stays 0 0 0 1 */
+        }
+        float* expected = malloc(64 * (size_t)n);
+        float* actual = malloc(64 * (size_t)n);
+        ga__pose_world_using(r.rig, &r.pose, expected, GA__SIMD_SCALAR);
+        for (int simd = GA__SIMD_SSE2; simd <= (int)best; simd++) {
+            memset(actual, 0x55, 64 * (size_t)n);
+            ga__pose_world_using(r.rig, &r.pose, actual, simd);
+            for (uint32_t i = 0; i < 16 * n; i++) {
+                if (!same_float_bits(actual[i], expected[i]))
+                    fail_msg("nodes %u, simd %d: entry %u of slot %u is %.9g, scalar %.9g", n, simd, i % 16, i / 16,
+                             (double)actual[i], (double)expected[i]);
+            }
+        }
+        for (uint32_t slot = 0; slot < n; slot++) { /* the last row, whatever the inputs */
+            const float* m = expected + 16 * slot;
+            assert_true(m[3] == 0.0f && m[7] == 0.0f && m[11] == 0.0f && m[15] == 1.0f);
+        }
+        /* and the public entry point is the best path */
+        ga_pose_world(r.rig, &r.pose, actual);
+        for (uint32_t i = 0; i < 16 * n; i++) assert_true(same_float_bits(actual[i], expected[i]));
+        /* the scalar reference against double precision, on slots whose chain is finite */
+        const int32_t* parents = ga_rig_parents(r.rig);
+        double* world = malloc(16 * sizeof(double) * n);
+        for (uint32_t slot = 0; slot < n; slot++) {
+            float local[16];
+            ga__trs_to_matrix(r.pose.translations + 3 * slot, r.pose.rotations + 4 * slot, r.pose.scales + 3 * slot, local);
+            double* w = world + 16 * slot;
+            for (int c = 0; c < 4; c++)
+                for (int row = 0; row < 4; row++) {
+                    if (parents[slot] < 0) {
+                        w[4 * c + row] = local[4 * c + row];
+                        continue;
+                    }
+                    const double* p = world + 16 * parents[slot];
+                    double sum = 0.0;
+                    for (int k = 0; k < 4; k++) sum += p[4 * k + row] * (double)local[4 * c + k];
+                    w[4 * c + row] = sum;
+                }
+            for (int i = 0; i < 16; i++) {
+                if (!isfinite(w[i])) continue;
+                double scale = 1.0;
+                for (int k = 0; k < 16; k++) scale = fmax(scale, fabs(w[k]));
+                assert_true(fabs(expected[16 * slot + (uint32_t)i] - w[i]) <= 1e-5 * scale);
+            }
+        }
+        free(world);
+        free(expected);
+        free(actual);
+        rt_stop(&r);
+    }
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rig_slots_are_parent_first),
@@ -267,6 +389,7 @@ int main(void) {
         cmocka_unit_test(test_invalid_arguments),
         cmocka_unit_test(test_garbage_cursor),
         cmocka_unit_test(test_singular_mesh_node),
+        cmocka_unit_test(test_world_paths_agree_bit_for_bit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
