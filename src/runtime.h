@@ -148,5 +148,7 @@ static inline ga_allocator ga__runtime_allocator(const ga_runtime_options* optio
 
 /* ga_pose_world with a given instruction set (a ga__simd from anim_math.h; tests compare them). */
 void ga__pose_world_using(const ga_rig* rig, const ga_pose* pose, float* out, int simd);
+/* ga_sample with a given instruction set; clip and pose must not be NULL. */
+void ga__sample_using(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose, int simd);
 
 #endif /* GA_RUNTIME_H */

@@ -275,8 +275,127 @@ static void ga__slerp_batch(const float* a, const float* b, uint32_t count, cons
 #endif
 }
 
-void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose) {
-    if (!clip || !pose) return;
+#ifdef GA__AVX512
+/* AVX-512 versions of the two batch kernels, 16 lanes, chosen at run time. Same operations in the
+ * same order as the scalar and SSE2 code (identical bits); the last partial vector uses masked loads
+ * and stores instead of a scalar tail. */
+#define GA__AVX512_INLINE static inline __attribute__((always_inline, target("avx512f,avx512vl")))
+
+static __attribute__((target("avx512f,avx512vl"))) void ga__lerp_run_avx512(const float* restrict v0, const float* restrict v1,
+                                                                          uint32_t count, float u, float* restrict out) {
+    const __m512 uu = _mm512_set1_ps(u);
+    uint32_t i = 0;
+    for (; i + 16 <= count; i += 16) {
+        const __m512 a = _mm512_loadu_ps(v0 + i);
+        _mm512_storeu_ps(out + i, _mm512_add_ps(a, _mm512_mul_ps(uu, _mm512_sub_ps(_mm512_loadu_ps(v1 + i), a))));
+    }
+    if (i < count) {
+        const __mmask16 m = (__mmask16)((1u << (count - i)) - 1u);
+        const __m512 a = _mm512_maskz_loadu_ps(m, v0 + i);
+        _mm512_mask_storeu_ps(out + i, m, _mm512_add_ps(a, _mm512_mul_ps(uu, _mm512_sub_ps(_mm512_maskz_loadu_ps(m, v1 + i), a))));
+    }
+}
+
+GA__AVX512_INLINE __m512 ga__series_x16(__m512 u, const float* k, __m512 d_minus_one) {
+    const __m512 one = _mm512_set1_ps(1.0f);
+    __m512 r = one;
+    for (int i = 5; i >= 0; i--) r = _mm512_add_ps(one, _mm512_mul_ps(_mm512_mul_ps(d_minus_one, _mm512_set1_ps(k[i])), r));
+    return _mm512_mul_ps(u, r);
+}
+
+/* 16-lane ga__normalize_x4. */
+GA__AVX512_INLINE void ga__normalize_x16(__m512* x, __m512* y, __m512* z, __m512* w) {
+    const __m512 one = _mm512_set1_ps(1.0f);
+    const __m512 length_squared = _mm512_add_ps(
+        _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(*x, *x), _mm512_mul_ps(*y, *y)), _mm512_mul_ps(*z, *z)), _mm512_mul_ps(*w, *w));
+    const __mmask16 valid = _mm512_cmp_ps_mask(length_squared, _mm512_setzero_ps(), _CMP_GT_OQ) &
+                            _mm512_cmp_ps_mask(length_squared, _mm512_set1_ps(3.40282347e38f), _CMP_LE_OQ);
+    const __mmask16 is_unit = _mm512_cmp_ps_mask(length_squared, one, _CMP_EQ_OQ);
+    const __m512 inverse = _mm512_mask_blend_ps(is_unit, _mm512_div_ps(one, _mm512_sqrt_ps(length_squared)), one);
+    *x = _mm512_maskz_mul_ps(valid, *x, inverse);
+    *y = _mm512_maskz_mul_ps(valid, *y, inverse);
+    *z = _mm512_maskz_mul_ps(valid, *z, inverse);
+    *w = _mm512_mask_mul_ps(one, valid, *w, inverse);
+}
+
+/* Stores `lanes` (1..16) quaternions given as x, y, z, w lanes to rotations + targets[j]. */
+GA__AVX512_INLINE void ga__store_quats_x16(__m512 x, __m512 y, __m512 z, __m512 w, const uint32_t* targets, uint32_t lanes,
+                                           float* rotations) {
+    const __m512 xy_low = _mm512_unpacklo_ps(x, y), xy_high = _mm512_unpackhi_ps(x, y);
+    const __m512 zw_low = _mm512_unpacklo_ps(z, w), zw_high = _mm512_unpackhi_ps(z, w);
+    __m512 q[4]; /* q[i] holds the quaternions of lanes i, i + 4, i + 8, i + 12 in its 128-bit blocks */
+    q[0] = _mm512_castpd_ps(_mm512_unpacklo_pd(_mm512_castps_pd(xy_low), _mm512_castps_pd(zw_low)));
+    q[1] = _mm512_castpd_ps(_mm512_unpackhi_pd(_mm512_castps_pd(xy_low), _mm512_castps_pd(zw_low)));
+    q[2] = _mm512_castpd_ps(_mm512_unpacklo_pd(_mm512_castps_pd(xy_high), _mm512_castps_pd(zw_high)));
+    q[3] = _mm512_castpd_ps(_mm512_unpackhi_pd(_mm512_castps_pd(xy_high), _mm512_castps_pd(zw_high)));
+    for (uint32_t j = 0; j < lanes; j++) {
+        const __m512 v = q[j & 3];
+        __m128 quaternion;
+        switch (j >> 2) {
+        case 0: quaternion = _mm512_castps512_ps128(v); break;
+        case 1: quaternion = _mm512_extractf32x4_ps(v, 1); break;
+        case 2: quaternion = _mm512_extractf32x4_ps(v, 2); break;
+        default: quaternion = _mm512_extractf32x4_ps(v, 3); break;
+        }
+        _mm_storeu_ps(rotations + targets[j], quaternion);
+    }
+}
+
+static __attribute__((target("avx512f,avx512vl"))) void ga__slerp_batch_avx512(const float* a, const float* b, uint32_t count,
+                                                                             const ga__key_span* span, const uint32_t* targets,
+                                                                             float* rotations) {
+    ga__slerp_coefficients c;
+    ga__slerp_coefficients_init(span->u, &c);
+    const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f), u0 = _mm512_set1_ps(c.u0), u1 = _mm512_set1_ps(c.u1);
+    for (uint32_t i = 0; i < count; i += 16) {
+        const uint32_t lanes = count - i < 16 ? count - i : 16;
+        const __mmask16 used = (__mmask16)(lanes == 16 ? 0xFFFFu : (1u << lanes) - 1u);
+        /* unused lanes hold the identity, so they never take the libm path */
+        const __m512 ax = _mm512_mask_loadu_ps(zero, used, a + i), ay = _mm512_mask_loadu_ps(zero, used, a + count + i),
+                     az = _mm512_mask_loadu_ps(zero, used, a + 2 * (size_t)count + i),
+                     aw = _mm512_mask_loadu_ps(one, used, a + 3 * (size_t)count + i);
+        __m512 x = ax, y = ay, z = az, w = aw;
+        if (!span->exact) {
+            const __m512 bx = _mm512_mask_loadu_ps(zero, used, b + i), by = _mm512_mask_loadu_ps(zero, used, b + count + i),
+                         bz = _mm512_mask_loadu_ps(zero, used, b + 2 * (size_t)count + i),
+                         bw = _mm512_mask_loadu_ps(one, used, b + 3 * (size_t)count + i);
+            const __m512 d = _mm512_add_ps(
+                _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(ax, bx), _mm512_mul_ps(ay, by)), _mm512_mul_ps(az, bz)),
+                _mm512_mul_ps(aw, bw));
+            const __m512 sign = _mm512_castsi512_ps(
+                _mm512_and_si512(_mm512_castps_si512(d), _mm512_set1_epi32((int32_t)0x80000000u)));
+            const __m512 abs_d = _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(d), _mm512_castps_si512(sign)));
+            const __m512 d_minus_one = _mm512_sub_ps(abs_d, one);
+            __m512 w0 = ga__series_x16(u0, c.k0, d_minus_one);
+            __m512 w1 = ga__series_x16(u1, c.k1, d_minus_one);
+            const __mmask16 wide = _mm512_cmp_ps_mask(abs_d, _mm512_set1_ps(GA__SLERP_SERIES_MIN_DOT), _CMP_LT_OQ);
+            if (wide) { /* rare: keys more than ~91 degrees apart */
+                float dots[16], weights0[16], weights1[16];
+                _mm512_storeu_ps(dots, abs_d);
+                _mm512_storeu_ps(weights0, w0);
+                _mm512_storeu_ps(weights1, w1);
+                for (int j = 0; j < 16; j++)
+                    if (wide & (1u << j)) ga__slerp_weights_libm(dots[j], c.u0, c.u1, &weights0[j], &weights1[j]);
+                w0 = _mm512_loadu_ps(weights0);
+                w1 = _mm512_loadu_ps(weights1);
+            }
+            w1 = _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(w1), _mm512_castps_si512(sign)));
+            x = _mm512_add_ps(_mm512_mul_ps(w0, ax), _mm512_mul_ps(w1, bx));
+            y = _mm512_add_ps(_mm512_mul_ps(w0, ay), _mm512_mul_ps(w1, by));
+            z = _mm512_add_ps(_mm512_mul_ps(w0, az), _mm512_mul_ps(w1, bz));
+            w = _mm512_add_ps(_mm512_mul_ps(w0, aw), _mm512_mul_ps(w1, bw));
+        }
+        ga__normalize_x16(&x, &y, &z, &w);
+        ga__store_quats_x16(x, y, z, w, targets + i, lanes, rotations);
+    }
+}
+#undef GA__AVX512_INLINE
+#endif
+
+void ga__sample_using(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose, int simd) {
+#ifndef GA__AVX512
+    (void)simd;
+#endif
     const ga_rig* rig = clip->rig;
     float* const targets[4] = {pose->translations, pose->rotations, pose->scales, pose->weights};
     const float* const rest[4] = {rig->rest_translations, rig->rest_rotations, rig->rest_scales, rig->rest_weights};
@@ -298,11 +417,23 @@ void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose)
             case GA__BATCH_LERP3:
                 if (span.exact)
                     memcpy(targets[batch->path] + batch->target, key0 + batch->offset, batch->count * sizeof(float));
+#ifdef GA__AVX512
+                else if (simd == GA__SIMD_AVX512)
+                    ga__lerp_run_avx512(key0 + batch->offset, key1 + batch->offset, batch->count, span.u,
+                                        targets[batch->path] + batch->target);
+#endif
                 else
                     ga__lerp_run(key0 + batch->offset, key1 + batch->offset, batch->count, span.u,
                                  targets[batch->path] + batch->target);
                 break;
             case GA__BATCH_SLERP:
+#ifdef GA__AVX512
+                if (simd == GA__SIMD_AVX512) {
+                    ga__slerp_batch_avx512(key0 + batch->offset, key1 + batch->offset, batch->count, &span,
+                                           clip->slerp_targets + batch->target, pose->rotations);
+                    break;
+                }
+#endif
                 ga__slerp_batch(key0 + batch->offset, key1 + batch->offset, batch->count, &span,
                                 clip->slerp_targets + batch->target, pose->rotations);
                 break;
@@ -315,4 +446,9 @@ void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose)
             }
         }
     }
+}
+
+void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose) {
+    if (!clip || !pose) return;
+    ga__sample_using(clip, time, cursor, pose, (int)ga__simd_best());
 }

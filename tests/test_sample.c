@@ -4,6 +4,7 @@
 #include "rt_fixture.h"
 
 #include "anim_math.h"
+#include "runtime.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -183,7 +184,7 @@ static void test_fast_slerp_matches_exact_slerp(void** state) {
  * every result within 1e-6 of the exact slerp, including wide intervals (the libm lanes), sign flips
  * and non-unit keys; exact keys give the normalized key. Nodes 0..N-1 form a chain; the translation
  * and scale tracks of every other node are LINEAR runs. */
-enum { BATCH_NODES = 11, BATCH_KEYS = 9 };
+enum { BATCH_NODES = 37, BATCH_KEYS = 9 }; /* 37 rotations: full and partial vectors of 4 and of 16 */
 
 static ga_document* batch_document(float (*keys)[BATCH_KEYS][4], float* times) {
     rt_builder* b = calloc(1, sizeof *b);
@@ -284,6 +285,35 @@ static void test_rotation_batch_matches_exact_slerp(void** state) {
     }
     printf("rotation batch: worst error %.3g\n", worst);
     assert_true(worst < 1e-6);
+    rt_stop(&r);
+}
+
+/* ga_sample's instruction-set paths (SSE2 and, where the CPU has it, AVX-512) write identical bits,
+ * between keys, exactly on keys, outside the key range and on the wide (libm) intervals. */
+static void test_sample_paths_agree_bit_for_bit(void** state) {
+    (void)state;
+    static float keys[BATCH_NODES][BATCH_KEYS][4];
+    float times[BATCH_KEYS];
+    rt_runtime r;
+    rt_start(&r, batch_document(keys, times));
+    const size_t bytes = ga_pose_bytes(r.rig);
+    unsigned char* reference = malloc(bytes);
+    const int best = (int)ga__simd_best();
+    int compared = 0;
+    for (int i = 0; i < 600; i++) {
+        const float time = i < 500 ? -0.1f + times[BATCH_KEYS - 1] * (float)i / 450.0f : times[i % BATCH_KEYS];
+        memset(r.memory, 0xff, bytes);
+        ga__sample_using(r.clip, time, NULL, &r.pose, GA__SIMD_SCALAR);
+        memcpy(reference, r.memory, bytes);
+        for (int simd = GA__SIMD_SSE2; simd <= best; simd++) {
+            memset(r.memory, 0xff, bytes);
+            ga__sample_using(r.clip, time, NULL, &r.pose, simd);
+            if (memcmp(reference, r.memory, bytes) != 0) fail_msg("time %.9g: path %d differs", (double)time, simd);
+            compared++;
+        }
+    }
+    printf("sample paths: %d comparisons (best path %d)\n", compared, best);
+    free(reference);
     rt_stop(&r);
 }
 
@@ -720,6 +750,7 @@ int main(void) {
         cmocka_unit_test(test_fast_slerp_matches_exact_slerp),
         cmocka_unit_test(test_rotation_batch_matches_exact_slerp),
         cmocka_unit_test(test_world_batch_matches_reference),
+        cmocka_unit_test(test_sample_paths_agree_bit_for_bit),
         cmocka_unit_test(test_cubic_tangents_are_scaled_by_segment_duration),
         cmocka_unit_test(test_cubic_rotation_is_normalized),
         cmocka_unit_test(test_cubic_weights_layout),
