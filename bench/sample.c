@@ -187,9 +187,9 @@ static ga_document* generated_document(int nodes, double seconds) {
 
 static int instance_init(instance* in, const bench_asset* a, float time) {
     size_t bytes = ga_pose_bytes(a->rig);
-    in->memory = aligned_alloc(16, (bytes + 15u) & ~(size_t)15u);
+    in->memory = aligned_alloc(64, (bytes + 63u) & ~(size_t)63u);
     in->cursor = (uint32_t*)calloc(ga_clip_track_count(a->clip) + 1u, sizeof(uint32_t));
-    in->world = (float*)aligned_alloc(16, 64 * (size_t)ga_rig_node_count(a->rig) + 64);
+    in->world = (float*)aligned_alloc(64, 64 * (size_t)ga_rig_node_count(a->rig) + 64); /* one cache line per matrix */
     in->time = time;
     return in->memory && in->cursor && in->world && ga_pose_init(a->rig, in->memory, bytes, &in->pose) == GA_SUCCESS;
 }

@@ -59,23 +59,44 @@ static ga_result ga__rig_plan(const ga_document* document, ga__rig_layout* plan,
     return l->overflow ? GA_ERROR_OUT_OF_MEMORY : GA_SUCCESS;
 }
 
-/* Slot order and the node <-> slot maps; fails when node_order is missing or not parent-first. */
-static ga_result ga__rig_fill_hierarchy(ga_rig* rig, const ga_document* document, int32_t* parents,
-                                        uint32_t* slot_node, int32_t* node_slot) {
+/* Slot order and the node <-> slot maps; fails when node_order is missing or not parent-first.
+ * Slots are in level order: all roots, then all their children, and so on, each level in the
+ * document's depth-first order (siblings stay together). Consecutive slots are then rarely parent and
+ * child, so the world pass is not one long chain of dependent products. `depth` and `level_start`
+ * are n-entry scratch arrays. */
+static ga_result ga__rig_fill_hierarchy(ga_rig* rig, const ga_document* document, int32_t* parents, uint32_t* slot_node,
+                                        int32_t* node_slot, uint32_t* depth, uint32_t* level_start) {
     const uint32_t n = document->node_count;
     if (n > 0 && !document->node_order) return GA_ERROR_INVALID_GLTF;
-    for (uint32_t i = 0; i < n; i++) node_slot[i] = -1;
-    for (uint32_t slot = 0; slot < n; slot++) {
-        uint32_t node = document->node_order[slot];
+    for (uint32_t i = 0; i < n; i++) {
+        node_slot[i] = -1;
+        level_start[i] = 0;
+    }
+    for (uint32_t position = 0; position < n; position++) { /* depths along the depth-first order */
+        const uint32_t node = document->node_order[position];
         if (node >= n || node_slot[node] >= 0) return GA_ERROR_INVALID_GLTF;
+        const int32_t parent = document->nodes[node].parent;
+        if (parent >= (int32_t)n || (parent >= 0 && node_slot[parent] < 0)) return GA_ERROR_INVALID_GLTF; /* not parent-first */
+        node_slot[node] = (int32_t)position; /* marks the node as seen */
+        depth[node] = parent < 0 ? 0 : depth[parent] + 1;
+        level_start[depth[node]]++; /* a depth is below n */
+    }
+    uint32_t next = 0;
+    for (uint32_t level = 0; level < n; level++) { /* counts -> first slot of each level */
+        const uint32_t count = level_start[level];
+        level_start[level] = next;
+        next += count;
+    }
+    for (uint32_t position = 0; position < n; position++) {
+        const uint32_t node = document->node_order[position];
+        const uint32_t slot = level_start[depth[node]]++;
         slot_node[slot] = node;
         node_slot[node] = (int32_t)slot;
     }
     for (uint32_t slot = 0; slot < n; slot++) {
-        int32_t parent = document->nodes[slot_node[slot]].parent;
-        if (parent >= (int32_t)n) return GA_ERROR_INVALID_GLTF;
+        const int32_t parent = document->nodes[slot_node[slot]].parent;
         parents[slot] = parent < 0 ? -1 : node_slot[parent];
-        if (parents[slot] >= (int32_t)slot) return GA_ERROR_INVALID_GLTF; /* not parent-first */
+        if (parents[slot] >= (int32_t)slot) return GA_ERROR_INVALID_GLTF;
     }
     rig->node_count = n;
     return GA_SUCCESS;
@@ -168,7 +189,8 @@ static ga_result ga__rig_fill(ga_rig* rig, const ga_document* document, const ga
     float* rest_r = (float*)(block + plan->rest_r);
     float* rest_s = (float*)(block + plan->rest_s);
     float* rest_w = (float*)(block + plan->rest_w);
-    ga_result result = ga__rig_fill_hierarchy(rig, document, parents, slot_node, node_slot);
+    /* weights_offset and weights_count serve as scratch until the rest pose fills them */
+    ga_result result = ga__rig_fill_hierarchy(rig, document, parents, slot_node, node_slot, weights_offset, weights_count);
     if (result != GA_SUCCESS) return result;
     rig->parents = parents;
     rig->slot_node = slot_node;

@@ -220,38 +220,64 @@ GA__AVX512_INLINE void ga__local_x16(const float* t, const float* q, const float
     _mm512_storeu_ps(out + 176, t2);
 }
 
-/* ga__columns_mul with the broadcasts as memory operands. */
-GA__AVX512_INLINE ga__columns ga__columns_mul_avx512(ga__columns p, const float* m) {
-#define GA__TERM(column, e) _mm_mul_ps(p.column, _mm_broadcast_ss(m + 16 * (e)))
-    ga__columns r;
-    r.c0 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 0), GA__TERM(c1, 1)), GA__TERM(c2, 2));
-    r.c1 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 3), GA__TERM(c1, 4)), GA__TERM(c2, 5));
-    r.c2 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 6), GA__TERM(c1, 7)), GA__TERM(c2, 8));
-    r.c3 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 9), GA__TERM(c1, 10)), _mm_add_ps(GA__TERM(c2, 11), p.c3));
-#undef GA__TERM
-    return r;
+/* One slot's world matrix as a 16-lane vector (the 4 columns). E_k holds row k of the local matrix
+ * with each entry spread over the 4 lanes of its column: E_k[4c + r] = L(k, c); P_k is the parent's
+ * column k repeated in every column, P_k[4c + r] = P(r, k). The product is
+ * (P_0 E_0 + P_1 E_1) + (P_2 E_2 + [0 0 0 P_3]) on 16 lanes: the ga__affine_mul operations. */
+GA__AVX512_INLINE __m512 ga__world_x16(__m512 parent, __m512 e0, __m512 e1, __m512 e2) {
+    const __m512 p0 = _mm512_shuffle_f32x4(parent, parent, 0x00), p1 = _mm512_shuffle_f32x4(parent, parent, 0x55),
+                 p2 = _mm512_shuffle_f32x4(parent, parent, 0xAA);
+    const __m512 third = _mm512_mul_ps(p2, e2);
+    return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(p0, e0), _mm512_mul_ps(p1, e1)),
+                         _mm512_mask_add_ps(third, (__mmask16)0xF000u, third, parent));
+}
+
+/* Slot `slot` whose local rows are in 128-bit block `block` of g0, g1, g2 (entries L(k, 0..3) of row
+ * k, from ga__world_avx512's transpose); `spread` selects that block. `previous` is the unmasked
+ * world of slot - 1 (kept in a register for chains). */
+GA__AVX512_INLINE void ga__world_slot_x16(__m512* previous, __m512 g0, __m512 g1, __m512 g2, __m512i spread,
+                                          uint32_t slot, int32_t parent, float* out) {
+    const __m512 e0 = _mm512_permutexvar_ps(spread, g0), e1 = _mm512_permutexvar_ps(spread, g1),
+                 e2 = _mm512_permutexvar_ps(spread, g2);
+    __m512 world;
+    if (parent < 0) /* the local matrix itself: lane 4c + r is E_r's */
+        world = _mm512_mask_blend_ps((__mmask16)0x4444u, _mm512_mask_blend_ps((__mmask16)0x2222u, e0, e1), e2);
+    else
+        world = ga__world_x16(parent == (int32_t)slot - 1 ? *previous : _mm512_loadu_ps(out + 16 * (size_t)parent), e0, e1, e2);
+    const __m512 last_row = _mm512_setr_ps(0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1.0f);
+    _mm512_storeu_ps(out + 16 * (size_t)slot, _mm512_mask_blend_ps((__mmask16)0x8888u, world, last_row));
+    *previous = world;
 }
 
 __attribute__((target("avx512f,avx512vl"))) static void ga__world_avx512(const int32_t* parents, const float* translations,
                                                                          const float* rotations, const float* scales,
                                                                          uint32_t n, float* out) {
-    ga__columns previous = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
     float block[16 * 12];
+    __m512 previous = _mm512_setzero_ps();
+    const __m512i spread0 = _mm512_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
     for (uint32_t slot = 0; slot < n; slot += 16) {
         const uint32_t count = n - slot < 16 ? n - slot : 16;
         ga__local_x16(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, count, block);
-        for (uint32_t j = 0; j < count; j++) {
-            const int32_t parent = parents[slot + j];
-            ga__columns world;
-            if (parent < 0) {
-                world = ga__columns_local(block + j, 16);
-            } else {
-                const ga__columns p =
-                    parent == (int32_t)(slot + j) - 1 ? previous : ga__columns_load(out + 16 * (size_t)parent);
-                world = ga__columns_mul_avx512(p, block + j);
-            }
-            ga__columns_store(world, out + 16 * (size_t)(slot + j));
-            previous = world;
+        /* Row k of slot j's local matrix, L(k, 0..3) = entries k, 3 + k, 6 + k, 9 + k: a 4 x 16 transpose
+         * per k; g[k][i] holds the rows of slots 4b + i in its 128-bit blocks b. */
+        __m512 g[3][4];
+        for (int k = 0; k < 3; k++) {
+            const __m512 a = _mm512_loadu_ps(block + 16 * k), b = _mm512_loadu_ps(block + 16 * (3 + k)),
+                         c = _mm512_loadu_ps(block + 16 * (6 + k)), d = _mm512_loadu_ps(block + 16 * (9 + k));
+            const __m512d ab_low = _mm512_castps_pd(_mm512_unpacklo_ps(a, b)), ab_high = _mm512_castps_pd(_mm512_unpackhi_ps(a, b));
+            const __m512d cd_low = _mm512_castps_pd(_mm512_unpacklo_ps(c, d)), cd_high = _mm512_castps_pd(_mm512_unpackhi_ps(c, d));
+            g[k][0] = _mm512_castpd_ps(_mm512_unpacklo_pd(ab_low, cd_low));
+            g[k][1] = _mm512_castpd_ps(_mm512_unpackhi_pd(ab_low, cd_low));
+            g[k][2] = _mm512_castpd_ps(_mm512_unpacklo_pd(ab_high, cd_high));
+            g[k][3] = _mm512_castpd_ps(_mm512_unpackhi_pd(ab_high, cd_high));
+        }
+        for (uint32_t b = 0; 4 * b < count; b++) {
+            const __m512i spread = _mm512_add_epi32(spread0, _mm512_set1_epi32((int)(4 * b)));
+            const uint32_t first = slot + 4 * b, left = count - 4 * b;
+            ga__world_slot_x16(&previous, g[0][0], g[1][0], g[2][0], spread, first, parents[first], out);
+            if (left > 1) ga__world_slot_x16(&previous, g[0][1], g[1][1], g[2][1], spread, first + 1, parents[first + 1], out);
+            if (left > 2) ga__world_slot_x16(&previous, g[0][2], g[1][2], g[2][2], spread, first + 2, parents[first + 2], out);
+            if (left > 3) ga__world_slot_x16(&previous, g[0][3], g[1][3], g[2][3], spread, first + 3, parents[first + 3], out);
         }
     }
 }
