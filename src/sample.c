@@ -407,7 +407,15 @@ void ga__sample_using(const ga_clip* clip, float time, uint32_t* cursor, ga_pose
     const float t = ga__clamp_time(time, clip->duration);
     for (uint32_t g = 0; g < clip->group_count; g++) {
         const ga__time_group* group = &clip->groups[g];
+        const uint32_t cursor_before = cursor ? cursor[g] : 0;
         const ga__key_span span = ga__locate(group, t, cursor ? cursor + g : NULL);
+#if defined(__GNUC__) || defined(__clang__)
+        if (cursor && cursor[g] != cursor_before && span.k + 2 < group->key_count) {
+            /* sequential playback moved to a new interval: fetch the key after the next one early */
+            const char* ahead = (const char*)(group->values + (size_t)(span.k + 2) * group->key_floats);
+            for (size_t offset = 0; offset < (size_t)group->key_floats * sizeof(float); offset += 64) __builtin_prefetch(ahead + offset);
+        }
+#endif
         const float* key0 = group->values + (size_t)span.k * group->key_floats;
         const float* key1 = span.exact ? key0 : key0 + group->key_floats; /* k + 1 exists unless exact */
         const ga__batch* batch = clip->batches + group->first_batch;
