@@ -399,8 +399,9 @@ typedef struct ga_runtime_options {
     void* diagnostic_user;         /* (default: NULL) */
 } ga_runtime_options;
 
-/* Builds the rig of every node of the document: slots in parent-first order, rest pose (static TRS,
- * a static matrix decomposed), morph weight layout. `options` may be NULL. */
+/* Builds the rig of every node of the document: slots in level order (every root, then their
+ * children, and so on; parents always first), rest pose (static TRS, a static matrix decomposed),
+ * morph weight layout. `options` may be NULL. */
 GA_API ga_result ga_rig_create(const ga_document* document, const ga_runtime_options* options, ga_rig** out_rig);
 GA_API void ga_rig_free(ga_rig* rig);          /* rig may be NULL */
 
@@ -448,7 +449,9 @@ GA_API const ga_rig* ga_clip_rig(const ga_clip* clip);
 GA_API void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose);
 
 /* World matrices: out[16 * slot] = world(parent) * T * R * S, one forward pass. `out` holds
- * 16 * ga_rig_node_count floats. The quaternion is renormalized before building the matrix. */
+ * 16 * ga_rig_node_count floats (64-byte alignment is fastest: one cache line per matrix). The
+ * quaternion is renormalized before building the matrix. Uses AVX-512 when the CPU has it, else
+ * SSE2; every path gives the same bits. */
 GA_API void ga_pose_world(const ga_rig* rig, const ga_pose* pose, float* out);
 
 /* Local matrix of one slot (T * R * S) into out[16]. */
