@@ -112,8 +112,9 @@ typedef struct ga_limits {
     uint64_t max_elements;         /* default: 2^26 array/object entries per collection */
     uint64_t max_buffer_bytes;     /* default: 4 GiB, total over all buffers */
     uint64_t max_diagnostics;      /* default: 1000; further ones are dropped (counted) */
-    uint64_t max_memory_ratio;     /* default: 8: the JSON tokens, and the node array, may each take at most
-                                      this many times the JSON size + 1 MiB (else LIMIT_MEMORY) */
+    uint64_t max_memory_ratio;     /* default: 8: the JSON tokens, and the JSON tokens plus the node array,
+                                      may take at most this many times the JSON size + 1 MiB (else
+                                      LIMIT_MEMORY; a bare 10^6-node chain needs about 11) */
 } ga_limits;
 
 typedef struct ga_load_options {
@@ -222,19 +223,19 @@ typedef struct ga_accessor {
     ga_string name;
 } ga_accessor;
 
-typedef struct ga_node {
+typedef struct ga_node {                  /* 128 bytes on 64-bit targets */
     int32_t parent;                       /* computed from children; -1 for roots */
-    const uint32_t* children;
     uint32_t children_count;
+    const uint32_t* children;
     int32_t mesh, skin, camera;
-    int has_matrix;                       /* 1: `matrix` was given; translation/rotation/scale hold its decomposition */
+    uint32_t weights_count;
     const float* matrix;                  /* 16 floats, column-major, when has_matrix; else NULL */
-    int has_translation, has_rotation, has_scale;
+    const float* weights;                 /* node.weights, NULL when absent */
     float translation[3];                 /* default 0,0,0 */
     float rotation[4];                    /* x,y,z,w as stored (not renormalized); default 0,0,0,1 */
     float scale[3];                       /* default 1,1,1 */
-    const float* weights;                 /* node.weights, NULL when absent */
-    uint32_t weights_count;
+    uint8_t has_matrix;                   /* 1: `matrix` was given; translation/rotation/scale hold its decomposition */
+    uint8_t has_translation, has_rotation, has_scale;
     ga_string name;
     ga_string extras;                     /* raw JSON text of "extras", empty when absent */
 } ga_node;

@@ -75,7 +75,7 @@ struct ga_arena_block {
 enum {
     GA_ARENA_HEADER = (sizeof(ga_arena_block) + 15) & ~(size_t)15,
     GA_ARENA_MIN_BLOCK = 64 * 1024,
-    GA_ARENA_MAX_BLOCK = 1024 * 1024,      /* regular blocks stop growing here */
+    GA_ARENA_MAX_BLOCK = 256 * 1024,       /* regular blocks stop growing here: at most this much is wasted */
     GA_ARENA_DEDICATED = 256 * 1024        /* requests this large (or over half a new block) get their own */
 };
 
@@ -94,7 +94,7 @@ static ga_arena_block* arena_block(ga_arena* arena, size_t capacity) {
     return block;
 }
 
-/* Regular blocks grow geometrically (64 KiB .. 1 MiB), so a document of n bytes costs O(log n + n / 1 MiB)
+/* Regular blocks grow geometrically (64 KiB .. 256 KiB), so a document of n bytes costs O(log n + n / 256 KiB)
  * allocator calls and wastes at most one partly used block. */
 static size_t next_regular_capacity(const ga_arena* arena) {
     size_t capacity = arena->capacity ? arena->capacity * 2 : GA_ARENA_MIN_BLOCK;

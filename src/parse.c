@@ -1213,12 +1213,14 @@ static bool allocate_collections(parser* p, const root_tokens* root) {
         p->limit_hit = true;
         return false;
     }
-    /* Empty nodes cost a few JSON bytes but a full ga_node each: bound that amplification. */
-    uint64_t node_bytes = (uint64_t)doc->node_count * sizeof(ga_node);
+    /* Empty nodes cost a few JSON bytes but a full ga_node each, while the tokens are still alive:
+     * bound that amplification. */
+    uint64_t node_bytes = (uint64_t)doc->node_count * sizeof(ga_node) + (uint64_t)p->json->count * sizeof(ga_json_token);
     if (node_bytes > ga__memory_budget(p->limits, p->json->size)) {
         ga__report(p->sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "/nodes",
-                   "%u nodes need %llu bytes, more than %llu times the %zu JSON bytes (ga_limits.max_memory_ratio).",
-                   doc->node_count, (unsigned long long)node_bytes,
+                   "%u nodes and %u JSON tokens need %llu bytes, more than %llu times the %zu JSON bytes "
+                   "(ga_limits.max_memory_ratio).",
+                   doc->node_count, p->json->count, (unsigned long long)node_bytes,
                    (unsigned long long)p->limits->max_memory_ratio, p->json->size);
         p->limit_hit = true;
         return false;
@@ -1227,7 +1229,8 @@ static bool allocate_collections(parser* p, const root_tokens* root) {
     out->accessor_usable = (bool*)ga__arena_array(p->arena, doc->accessor_count + 1u, sizeof(bool));
     out->meshopt = (ga_meshopt_view*)ga__arena_array(p->arena, doc->buffer_view_count + 1u, sizeof(ga_meshopt_view));
     out->data_uris = (ga_string*)ga__arena_array(p->arena, doc->buffer_count + 1u, sizeof(ga_string));
-    p->marks = (uint32_t*)ga__arena_array(p->arena, doc->node_count + 1u, sizeof(uint32_t));
+    /* parse scratch, freed at the end of ga__parse_document: not kept in the document's arena */
+    p->marks = (uint32_t*)ga__calloc_array(&p->arena->allocator, doc->node_count + 1u, sizeof(uint32_t));
     if (!nodes || !out->accessor_usable || !out->meshopt || !out->data_uris || !p->marks) { p->out_of_memory = true; return false; }
     p->mark_size = doc->node_count;
     init_node_defaults(nodes, doc->node_count);
@@ -1248,6 +1251,50 @@ static void parse_root_scalars(parser* p, const root_tokens* root) {
     if (root->extensions) expect_object(p, root->extensions, "extensions");
 }
 
+static ga_result parse_document(parser* p, const ga_json* json, ga_diag_sink* sink, ga_parsed* out) {
+    uint32_t errors_before = sink->errors;
+    if (json->count == 0 || json->tokens[0].type != GA_JSON_OBJECT) {
+        ga__report(sink, GA_SEVERITY_ERROR, "TYPE_MISMATCH", "", "Type mismatch. The root is not a 'object'.");
+        return GA_ERROR_INVALID_GLTF;
+    }
+    root_tokens root;
+    memset(&root, 0, sizeof root);
+    find_root_members(p, &root);
+    if (!root.asset) missing_property(p, "asset");
+    else parse_asset(p, root.asset);
+    for (int c = 0; c < COL_COUNT; c++) check_collection(p, &root, c);
+    if (!allocate_collections(p, &root)) return p->out_of_memory ? GA_ERROR_OUT_OF_MEMORY : GA_ERROR_LIMIT_EXCEEDED;
+    parse_root_scalars(p, &root);
+
+    ga_document* doc = out->doc;
+    PARSE_COLLECTION(p, &root, COL_BUFFERS, ga_buffer, buffers, buffer_count, parse_buffer(p, e_.token, index_, item_));
+    PARSE_COLLECTION(p, &root, COL_BUFFER_VIEWS, ga_buffer_view, buffer_views, buffer_view_count,
+                     parse_buffer_view(p, e_.token, index_, item_));
+    PARSE_COLLECTION(p, &root, COL_ACCESSORS, ga_accessor, accessors, accessor_count,
+                     parse_accessor(p, e_.token, index_, item_));
+    PARSE_COLLECTION(p, &root, COL_MESHES, ga_mesh, meshes, mesh_count, parse_mesh(p, e_.token, item_));
+    PARSE_COLLECTION(p, &root, COL_SKINS, ga_skin, skins, skin_count, parse_skin(p, e_.token, item_));
+    if (doc->node_count) {
+        path_push(p, "nodes");
+        element_iter e = elements(p, root.collection[COL_NODES]);
+        while (elements_next(p, &e)) {
+            if (type_of(p, e.token) != GA_JSON_OBJECT) continue;
+            path_push_index(p, e.index - 1);
+            parse_node(p, e.token, &out->nodes[e.index - 1]);
+            path_pop(p);
+        }
+        path_pop(p);
+    }
+    PARSE_COLLECTION(p, &root, COL_SCENES, ga_scene, scenes, scene_count, parse_scene(p, e_.token, item_));
+    PARSE_COLLECTION(p, &root, COL_ANIMATIONS, ga_animation, animations, animation_count,
+                     parse_animation(p, e_.token, item_));
+    check_extensions(p);
+    if (p->out_of_memory) return GA_ERROR_OUT_OF_MEMORY;
+    if (p->limit_hit) return GA_ERROR_LIMIT_EXCEEDED;
+    if (out->unsupported) return GA_ERROR_UNSUPPORTED;
+    return sink->errors > errors_before ? GA_ERROR_INVALID_GLTF : GA_SUCCESS;
+}
+
 ga_result ga__parse_document(const ga_json* json, ga_arena* arena, const ga_limits* limits, ga_diag_sink* sink,
                              ga_parsed* out) {
     parser p;
@@ -1257,45 +1304,7 @@ ga_result ga__parse_document(const ga_json* json, ga_arena* arena, const ga_limi
     p.sink = sink;
     p.out = out;
     p.limits = limits;
-    uint32_t errors_before = sink->errors;
-    if (json->count == 0 || json->tokens[0].type != GA_JSON_OBJECT) {
-        ga__report(sink, GA_SEVERITY_ERROR, "TYPE_MISMATCH", "", "Type mismatch. The root is not a 'object'.");
-        return GA_ERROR_INVALID_GLTF;
-    }
-    root_tokens root;
-    memset(&root, 0, sizeof root);
-    find_root_members(&p, &root);
-    if (!root.asset) missing_property(&p, "asset");
-    else parse_asset(&p, root.asset);
-    for (int c = 0; c < COL_COUNT; c++) check_collection(&p, &root, c);
-    if (!allocate_collections(&p, &root)) return p.out_of_memory ? GA_ERROR_OUT_OF_MEMORY : GA_ERROR_LIMIT_EXCEEDED;
-    parse_root_scalars(&p, &root);
-
-    ga_document* doc = out->doc;
-    PARSE_COLLECTION(&p, &root, COL_BUFFERS, ga_buffer, buffers, buffer_count, parse_buffer(&p, e_.token, index_, item_));
-    PARSE_COLLECTION(&p, &root, COL_BUFFER_VIEWS, ga_buffer_view, buffer_views, buffer_view_count,
-                     parse_buffer_view(&p, e_.token, index_, item_));
-    PARSE_COLLECTION(&p, &root, COL_ACCESSORS, ga_accessor, accessors, accessor_count,
-                     parse_accessor(&p, e_.token, index_, item_));
-    PARSE_COLLECTION(&p, &root, COL_MESHES, ga_mesh, meshes, mesh_count, parse_mesh(&p, e_.token, item_));
-    PARSE_COLLECTION(&p, &root, COL_SKINS, ga_skin, skins, skin_count, parse_skin(&p, e_.token, item_));
-    if (doc->node_count) {
-        path_push(&p, "nodes");
-        element_iter e = elements(&p, root.collection[COL_NODES]);
-        while (elements_next(&p, &e)) {
-            if (type_of(&p, e.token) != GA_JSON_OBJECT) continue;
-            path_push_index(&p, e.index - 1);
-            parse_node(&p, e.token, &out->nodes[e.index - 1]);
-            path_pop(&p);
-        }
-        path_pop(&p);
-    }
-    PARSE_COLLECTION(&p, &root, COL_SCENES, ga_scene, scenes, scene_count, parse_scene(&p, e_.token, item_));
-    PARSE_COLLECTION(&p, &root, COL_ANIMATIONS, ga_animation, animations, animation_count,
-                     parse_animation(&p, e_.token, item_));
-    check_extensions(&p);
-    if (p.out_of_memory) return GA_ERROR_OUT_OF_MEMORY;
-    if (p.limit_hit) return GA_ERROR_LIMIT_EXCEEDED;
-    if (out->unsupported) return GA_ERROR_UNSUPPORTED;
-    return sink->errors > errors_before ? GA_ERROR_INVALID_GLTF : GA_SUCCESS;
+    ga_result result = parse_document(&p, json, sink, out);
+    ga__free(&arena->allocator, p.marks);
+    return result;
 }

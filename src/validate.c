@@ -896,7 +896,7 @@ static void ga__v_compute_tree(ga_vctx* v) {
             if (n >= d->node_count) continue;
             int32_t p = ga__v_parent(v, n);
             v->roots[n] = p < 0 ? (int32_t)n : v->roots[p];
-            v->depth[n] = p < 0 ? 0 : v->depth[p] + 1;
+            if (v->depth) v->depth[n] = p < 0 ? 0 : v->depth[p] + 1;
             v->ancestor_transform[n] = (uint8_t)(p >= 0 && (v->ancestor_transform[p] || ga__v_has_transform(&d->nodes[p])));
         }
         return;
@@ -905,7 +905,11 @@ static void ga__v_compute_tree(ga_vctx* v) {
         int32_t cur = (int32_t)n;
         for (uint32_t steps = 0; steps <= d->node_count; steps++) {
             int32_t p = ga__v_parent(v, (uint32_t)cur);
-            if (p < 0) { v->roots[n] = cur; v->depth[n] = steps; break; }
+            if (p < 0) {
+                v->roots[n] = cur;
+                if (v->depth) v->depth[n] = steps;
+                break;
+            }
             if (ga__v_has_transform(&d->nodes[p])) v->ancestor_transform[n] = 1;
             cur = p;
         }
@@ -1089,25 +1093,33 @@ static void ga__v_free(ga_vctx* v) {
     ga__free(&v->alloc, v->skin_roots);
 }
 
-/* Scratch arrays sized by what exists: nodes, meshes, channels. */
+/* Scratch arrays sized by what exists: nodes, meshes, channels. The per-(node, path) channel slots
+ * exist only when some animation has channels, and the skin walk's stamps and depths only when there
+ * are skins, so a flood of plain nodes costs 5 bytes of scratch per node. mesh_slots is also reused
+ * as per-mesh counters after the animations. */
 static bool ga__v_alloc(ga_vctx* v) {
     const ga_document* d = v->doc;
     size_t nodes = d->node_count ? d->node_count : 1, meshes = d->mesh_count ? d->mesh_count : 1;
     size_t channels = ga__v_max_channels(d);
-    v->node_slots = ga__alloc_array(&v->alloc, nodes * GA_NODE_SLOTS, sizeof(int32_t));
-    v->mesh_slots = ga__alloc_array(&v->alloc, meshes * GA_MESH_SLOTS, sizeof(int32_t));
-    v->elems = ga__alloc_array(&v->alloc, channels ? channels : 1, sizeof(ga_elem_target));
+    const bool skins = d->skin_count > 0;
+    v->mesh_slots = ga__alloc_array(&v->alloc, meshes * GA_MESH_SLOTS, sizeof(int32_t)); /* also per-mesh counters */
+    if (!v->mesh_slots) return false;
+    memset(v->mesh_slots, 0xff, meshes * GA_MESH_SLOTS * sizeof(int32_t));
+    if (channels) {
+        v->node_slots = ga__alloc_array(&v->alloc, nodes * GA_NODE_SLOTS, sizeof(int32_t));
+        v->elems = ga__alloc_array(&v->alloc, channels, sizeof(ga_elem_target));
+        if (!v->node_slots || !v->elems) return false;
+        memset(v->node_slots, 0xff, nodes * GA_NODE_SLOTS * sizeof(int32_t));
+    }
     v->roots = ga__alloc_array(&v->alloc, nodes, sizeof(int32_t));
     v->ancestor_transform = ga__calloc_array(&v->alloc, nodes, 1);
-    v->stamp = ga__calloc_array(&v->alloc, nodes, sizeof(uint32_t));
-    v->depth = ga__calloc_array(&v->alloc, nodes, sizeof(uint32_t));
-    v->skin_roots = ga__alloc_array(&v->alloc, d->skin_count ? d->skin_count : 1, sizeof(int32_t));
-    if (!v->node_slots || !v->mesh_slots || !v->elems || !v->roots || !v->ancestor_transform || !v->stamp ||
-        !v->depth || !v->skin_roots)
-        return false;
-    memset(v->node_slots, 0xff, nodes * GA_NODE_SLOTS * sizeof(int32_t));
-    memset(v->mesh_slots, 0xff, meshes * GA_MESH_SLOTS * sizeof(int32_t));
-    return true;
+    if (skins) {
+        v->stamp = ga__calloc_array(&v->alloc, nodes, sizeof(uint32_t));
+        v->depth = ga__calloc_array(&v->alloc, nodes, sizeof(uint32_t));
+        v->skin_roots = ga__alloc_array(&v->alloc, d->skin_count, sizeof(int32_t));
+        if (!v->stamp || !v->depth || !v->skin_roots) return false;
+    }
+    return v->roots && v->ancestor_transform;
 }
 
 static ga_allocator ga__v_document_allocator(const ga_document* document) {

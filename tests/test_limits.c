@@ -392,11 +392,11 @@ static void peak_memory_hostile(void** state) {
     printf("peak memory, hostile (untrusted counts and lengths): %zu inputs, all within 8x + 1 MiB\n", stats.files);
     assert_int_equal(stats.failures, 0);
 
-    /* Dense element lists: memory is linear in the input, but each parsed element costs more than 8x
-     * its few bytes of JSON ("{}," is 3 bytes; a JSON token is 20, a ga_node 200). Until the lead
-     * decides on the R6 bound for these, they are held to a ceiling just above the measured ratio
-     * (so a regression still fails) and reported as known deviations. */
-    stats.known_ceiling = 256.0;
+    /* Dense element lists: each parsed element costs far more than its few bytes of JSON ("{}," is 3
+     * bytes; a JSON token is 20, a ga_node 128). They are held to the same strict 8x + 1 MiB bound:
+     * the memory budget (ga_limits.max_memory_ratio, counting nodes and tokens) refuses the floods up
+     * front, and what loads (the escaped names: 7.95x) fits. */
+    stats.known_ceiling = 0.0;
 
     const uint32_t many = quick_mode() ? 10000u : 100000u;
     /* 10^5 empty nodes, accessors, animations, meshes, skins. */
@@ -447,6 +447,14 @@ static void peak_memory_hostile(void** state) {
     peak_check(&stats, "10^6 weights + 10^6 extras", NULL, t.data, t.length);
     free(t.data);
 
+    /* A bare parent chain ({"children":[i+1]} per node): valid, but 5 tokens and a ga_node per 21 bytes. */
+    memset(&t, 0, sizeof t);
+    text_add(&t, "{\"asset\":{\"version\":\"2.0\"},\"scenes\":[{\"nodes\":[0]}],\"nodes\":[");
+    for (uint32_t i = 1; i < many; i++) text_addf(&t, "{\"children\":[%u]},", i);
+    text_add(&t, "{}]}");
+    peak_check(&stats, "10^5-node bare chain", NULL, t.data, t.length);
+    free(t.data);
+
     /* Many short strings with escapes and a long key. */
     memset(&t, 0, sizeof t);
     text_add(&t, "{\"asset\":{\"version\":\"2.0\"},\"nodes\":[{\"name\":\"\\u0041\"}");
@@ -460,6 +468,43 @@ static void peak_memory_hostile(void** state) {
     printf("peak memory, hostile: %zu inputs (%zu loaded), %zu known deviations, worst (peak - 1 MiB) / input = %.2fx: %s\n",
            stats.files, stats.loaded, stats.known, stats.worst_ratio, stats.worst_name);
     assert_int_equal(stats.failures, 0);
+}
+
+/* The memory budget counts the JSON tokens and the nodes; a valid but dense file it refuses by default
+ * loads once ga_limits.max_memory_ratio is raised. */
+static void memory_budget_can_be_raised(void** state) {
+    (void)state;
+    const uint32_t nodes = quick_mode() ? 5000u : 100000u;
+    text t = {0};
+    text_add(&t, "{\"asset\":{\"version\":\"2.0\"},\"scenes\":[{\"nodes\":[0]}],\"nodes\":[");
+    for (uint32_t i = 1; i < nodes; i++) text_addf(&t, "{\"children\":[%u]},", i);
+    text_add(&t, "{}]}");
+    for (int raised = 0; raised < 2; raised++) {
+        counting c = {0};
+        ga_load_options options;
+        memset(&options, 0, sizeof options);
+        options.allocator = counting_allocator(&c);
+        options.limits.max_memory_ratio = raised ? 64 : 0; /* 0: the default, 8 */
+        ts_diags* diags = (ts_diags*)calloc(1, sizeof *diags);
+        options.diagnostic = ts_collect;
+        options.diagnostic_user = diags;
+        ga_document* doc = NULL;
+        ga_result r = ga_load_memory(&options, t.data, t.length, NULL, &doc);
+        if (raised) {
+            assert_int_equal(r, GA_SUCCESS);
+            assert_int_equal(doc->nodes[nodes - 1].parent, (int32_t)(nodes - 2));
+            ga_document_free(doc);
+        } else if (nodes >= 100000u) { /* small inputs fit the 1 MiB slack */
+            assert_int_equal(r, GA_ERROR_LIMIT_EXCEEDED);
+            assert_true(ts_has(diags, "LIMIT_MEMORY"));
+            assert_true(c.peak_bytes <= 8 * t.length + ((size_t)1 << 20));
+        } else {
+            ga_document_free(doc);
+        }
+        assert_int_equal(c.live_blocks, 0);
+        free(diags);
+    }
+    free(t.data);
 }
 
 /* ---- fault injection ------------------------------------------------------------------------------ */
@@ -772,6 +817,7 @@ static void fuzz_regression(void** state) {
 int main(int argc, char** argv) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(chain_million_nodes),
+        cmocka_unit_test(memory_budget_can_be_raised),
         cmocka_unit_test(deep_json_depth_limit),
         cmocka_unit_test(peak_memory_corpus),
         cmocka_unit_test(peak_memory_hostile),
