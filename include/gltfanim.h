@@ -112,9 +112,11 @@ typedef struct ga_limits {
     uint64_t max_elements;         /* default: 2^26 array/object entries per collection */
     uint64_t max_buffer_bytes;     /* default: 4 GiB, total over all buffers */
     uint64_t max_diagnostics;      /* default: 1000; further ones are dropped (counted) */
-    uint64_t max_memory_ratio;     /* default: 8: the JSON tokens, and the JSON tokens plus the node array,
-                                      may take at most this many times the JSON size + 1 MiB (else
-                                      LIMIT_MEMORY; a bare 10^6-node chain needs about 11) */
+    uint64_t max_memory_ratio;     /* default: 8: the JSON tokens may take at most this many times the
+                                      JSON size + 1 MiB, and the tokens plus every collection array
+                                      (nodes, accessors, ...) this many times + 64 KiB, else LIMIT_MEMORY.
+                                      Keeps peak memory within ratio x JSON + 1 MiB; very dense files
+                                      (a bare 10^6-node chain needs about 11) need a higher ratio. */
 } ga_limits;
 
 typedef struct ga_load_options {

@@ -1213,15 +1213,26 @@ static bool allocate_collections(parser* p, const root_tokens* root) {
         p->limit_hit = true;
         return false;
     }
-    /* Empty nodes cost a few JSON bytes but a full ga_node each, while the tokens are still alive:
-     * bound that amplification. */
-    uint64_t node_bytes = (uint64_t)doc->node_count * sizeof(ga_node) + (uint64_t)p->json->count * sizeof(ga_json_token);
-    if (node_bytes > ga__memory_budget(p->limits, p->json->size)) {
-        ga__report(p->sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "/nodes",
-                   "%u nodes and %u JSON tokens need %llu bytes, more than %llu times the %zu JSON bytes "
-                   "(ga_limits.max_memory_ratio).",
-                   doc->node_count, p->json->count, (unsigned long long)node_bytes,
-                   (unsigned long long)p->limits->max_memory_ratio, p->json->size);
+    /* An empty element costs a few JSON bytes but a full record (a ga_accessor is 344 bytes), while
+     * the tokens are still alive: bound that amplification up front. The estimate covers the tokens
+     * and every collection array; it gets only 64 KiB of slack, so the unestimated rest (strings,
+     * per-element arrays, hierarchy and validation scratch) fits in the remainder of the 1 MiB. */
+    const uint64_t estimate =
+        (uint64_t)p->json->count * sizeof(ga_json_token) + (uint64_t)doc->node_count * (sizeof(ga_node) + sizeof(uint32_t)) +
+        (uint64_t)doc->scene_count * sizeof(ga_scene) + (uint64_t)doc->mesh_count * sizeof(ga_mesh) +
+        (uint64_t)doc->skin_count * sizeof(ga_skin) + (uint64_t)doc->accessor_count * (sizeof(ga_accessor) + sizeof(bool)) +
+        (uint64_t)doc->buffer_view_count * (sizeof(ga_buffer_view) + sizeof(ga_meshopt_view)) +
+        (uint64_t)doc->buffer_count * (sizeof(ga_buffer) + sizeof(ga_string)) +
+        (uint64_t)doc->animation_count * sizeof(ga_animation);
+    const uint64_t budget = ga__memory_budget(p->limits, p->json->size);
+    const uint64_t up_front = budget == UINT64_MAX ? budget : budget - ((uint64_t)1 << 20) + ((uint64_t)64 << 10);
+    if (estimate > up_front) {
+        ga__report(p->sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "",
+                   "%u nodes, %u accessors, %u meshes, %u animations and %u JSON tokens need about %llu bytes, more "
+                   "than %llu times the %zu JSON bytes (ga_limits.max_memory_ratio).",
+                   doc->node_count, doc->accessor_count, doc->mesh_count, doc->animation_count, p->json->count,
+                   (unsigned long long)estimate, (unsigned long long)(p->limits->max_memory_ratio ? p->limits->max_memory_ratio : 8),
+                   p->json->size);
         p->limit_hit = true;
         return false;
     }

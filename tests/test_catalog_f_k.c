@@ -1585,6 +1585,9 @@ static void test_K5(void** state) {
         ga_limits limits;
         memset(&limits, 0, sizeof limits);
         limits.max_diagnostics = caps[k];
+        /* 22-byte nodes cost ~10x their JSON (tokens + ga_node): over the default memory budget
+         * (LIMIT_MEMORY), so this row, which is about the diagnostics cap, raises it */
+        limits.max_memory_ratio = 16;
         ga_result r = counted_load(json, strlen(json), &limits, &c, &d);
         size_t want = k ? 50 : 1000;
         printf("K5: max_diagnostics %llu: %s, %zu errors delivered\n", (unsigned long long)caps[k], ga_result_string(r), d.errors);
