@@ -2,13 +2,17 @@
  *   ga_load_memory (JSON or GLB; data URIs, GLB BIN, external URIs served from memory by a custom
  *   read_file callback, so nothing touches the disk) -> validation -> every accessor unpacked ->
  *   ga_rig_create -> ga_clip_create for every animation -> ga_sample at hostile times with and without
- *   a cursor -> ga_pose_world -> ga_skin_joint_matrices for every skin -> free.
+ *   a cursor -> ga_pose_world -> ga_skin_joint_matrices for every skin -> free. Every pose and
+ *   world matrix is also computed by each instruction-set path (scalar, SSE2, AVX-512) and must
+ *   match bit for bit; sampling with a cursor must match sampling without.
  * The pipeline runs twice: validated (the default) and with skip_validation = 1, because the runtime
  * has to stay memory-safe on documents that were never validated.
  * Properties checked (abort on violation): failure leaves *out NULL; the size query of
  * ga_accessor_unpack_floats agrees with count * components and with what is written; every
  * diagnostic has a non-NULL code and message; pose buffers are written inside their bounds (ASan). */
 #include "gltfanim.h"
+#include "anim_math.h" /* ga__simd: the instruction-set paths, compared against each other */
+#include "runtime.h"
 
 #include <math.h>
 #include <stdbool.h>
@@ -89,10 +93,35 @@ static void fuzz_accessors(const ga_document* doc) {
     }
 }
 
+/* Equal bits, or NaN on both sides (a NaN's payload may depend on operand order). */
+static bool fuzz_same_floats(const float* a, const float* b, size_t count);
+
+/* The written arrays of two poses (not the padding between them). */
+static bool fuzz_same_pose(const ga_rig* rig, const ga_pose* a, const ga_pose* b) {
+    const size_t n = ga_rig_node_count(rig), weights = ga_rig_total_weights(rig);
+    return fuzz_same_floats(a->translations, b->translations, 3 * n) && fuzz_same_floats(a->rotations, b->rotations, 4 * n) &&
+           fuzz_same_floats(a->scales, b->scales, 3 * n) && (!weights || fuzz_same_floats(a->weights, b->weights, weights));
+}
+
+static bool fuzz_same_floats(const float* a, const float* b, size_t count) {
+    for (size_t i = 0; i < count; i++)
+        if (memcmp(&a[i], &b[i], sizeof(float)) != 0 && !(isnan(a[i]) && isnan(b[i]))) return false;
+    return true;
+}
+
 static void fuzz_pose(const ga_rig* rig, const ga_document* doc, const ga_pose* pose, float* world) {
     uint32_t nodes = ga_rig_node_count(rig);
     ga_pose_world(rig, pose, world);
     fuzz_fold(world, 16 * (size_t)nodes);
+    /* every instruction-set path gives the bits of the one ga_pose_world picked */
+    float* other = (float*)malloc(16 * sizeof(float) * (nodes ? nodes : 1));
+    if (other) {
+        for (int simd = GA__SIMD_SCALAR; simd <= (int)ga__simd_best(); simd++) {
+            ga__pose_world_using(rig, pose, other, simd);
+            fuzz_require(fuzz_same_floats(world, other, 16 * (size_t)nodes));
+        }
+        free(other);
+    }
     for (uint32_t s = 0; s < ga_rig_skin_count(rig); s++) {
         uint32_t joints = ga_rig_skin_joint_count(rig, s);
         float* out = (float*)malloc(16 * sizeof(float) * (joints ? joints : 1));
@@ -156,17 +185,32 @@ static void fuzz_runtime(const ga_document* doc) {
         uint32_t* cursor = (uint32_t*)calloc(tracks ? tracks : 1, sizeof(uint32_t));
         const float times[] = {-1.0f, 0.0f, duration * 0.5f, duration, NAN, INFINITY, -INFINITY,
                                duration * 0.25f, nextafterf(duration, 0.0f), duration * 2.0f};
+        void* other_memory = bytes ? aligned_alloc(16, (bytes + 15) & ~(size_t)15) : NULL;
+        ga_pose other;
+        const bool compare = other_memory && ga_pose_init(rig, other_memory, bytes, &other) == GA_SUCCESS;
         for (size_t t = 0; t < sizeof times / sizeof times[0]; t++) {
             ga_sample(clip, times[t], NULL, &pose);
             fuzz_pose(rig, doc, &pose, world);
+            /* every instruction-set path samples the same bits */
+            for (int simd = GA__SIMD_SCALAR; compare && simd <= (int)ga__simd_best(); simd++) {
+                memset(other_memory, 0xA5, bytes);
+                ga__sample_using(clip, times[t], NULL, &other, simd);
+                fuzz_require(fuzz_same_pose(rig, &pose, &other));
+            }
             if (cursor) {
                 ga_sample(clip, times[t], cursor, &pose);
                 fuzz_fold(pose.translations, 3 * (size_t)nodes);
                 fuzz_fold(pose.rotations, 4 * (size_t)nodes);
                 fuzz_fold(pose.scales, 3 * (size_t)nodes);
                 if (pose.weights) fuzz_fold(pose.weights, ga_rig_total_weights(rig));
+                /* a cursor only caches the key search: same result as without */
+                if (compare) {
+                    ga__sample_using(clip, times[t], NULL, &other, (int)ga__simd_best());
+                    fuzz_require(fuzz_same_pose(rig, &pose, &other));
+                }
             }
         }
+        free(other_memory);
         /* Garbage cursor contents must be tolerated too (out-of-range key hints). */
         if (cursor) {
             for (uint32_t k = 0; k < tracks; k++) cursor[k] = 0xFFFFFFF0u + k;
