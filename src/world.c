@@ -1,4 +1,5 @@
-/* World matrices (one forward pass over the parent-first slots) and skin joint matrices. */
+/* World matrices (one forward pass over the slots, which are in level order: parents first) and skin
+ * joint matrices. */
 #include "anim_math.h"
 #include "runtime.h"
 
@@ -16,11 +17,11 @@ void ga_pose_local_matrix(const ga_pose* pose, uint32_t slot, float* out) {
  * translation column (P0 L03 + P1 L13) + (P2 L23 + P3), P the parent's columns; the last row is
  * written as the constants 0 0 0 1.
  *
- * The pass is latency-bound: in parent-first order most slots are the child of the slot just before,
- * so each product waits for its parent's. The SIMD versions keep the previous slot's world columns in
- * registers (no store-to-load round trip) and mask the w row only in what they store (the x, y, z
- * lanes of a product never read the w lanes of its inputs), so the chain from a parent to its child
- * is one multiply and two adds. */
+ * Each product waits for its parent's, so chains are latency-bound. Level order (rig.c) makes the
+ * products of one level independent of each other; where a slot still is the child of the slot just
+ * before, the SIMD versions take the parent from registers (no store-to-load round trip). They mask
+ * the w row only in what they store (the x, y, z lanes of a product never read the w lanes of its
+ * inputs), so the chain from a parent to its child is one multiply and two adds. */
 
 static void ga__world_scalar(const int32_t* parents, const float* translations, const float* rotations,
                              const float* scales, uint32_t n, float* out) {
@@ -157,7 +158,7 @@ static void ga__world_sse2(const int32_t* parents, const float* translations, co
 
 #ifdef GA__AVX512
 /* 16 slots at a time: the local entries in SoA with 16-lane vectors (masked loads for the last
- * chunk), then per slot the same products as ga__columns_mul with broadcasts from memory. */
+ * chunk), transposed to per-slot rows, then per slot one 16-lane product (all 4 columns). */
 #define GA__AVX512_INLINE static inline __attribute__((always_inline, target("avx512f,avx512vl")))
 
 /* Lanes j = 0..count-1 of v[3 * j + c], c = 0, 1, 2 (count <= 16 xyz triples). */
