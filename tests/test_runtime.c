@@ -377,6 +377,34 @@ static void test_world_paths_agree_bit_for_bit(void** state) {
     }
 }
 
+/* Slots are in level order: depth never decreases along the slots, and within a level the order is
+ * the document's depth-first order. */
+static void test_rig_slots_are_level_order(void** state) {
+    (void)state;
+    rt_runtime r;
+    rt_start(&r, random_hierarchy(200, 9u));
+    const uint32_t n = ga_rig_node_count(r.rig);
+    const int32_t* parents = ga_rig_parents(r.rig);
+    uint32_t* depth = calloc(n, sizeof *depth);
+    uint32_t* position = calloc(n, sizeof *position); /* of each node in the document's node_order */
+    for (uint32_t i = 0; i < n; i++) position[r.doc->node_order[i]] = i;
+    uint32_t levels = 0;
+    for (uint32_t slot = 0; slot < n; slot++) {
+        assert_true(parents[slot] < (int32_t)slot);
+        depth[slot] = parents[slot] < 0 ? 0 : depth[parents[slot]] + 1;
+        if (slot == 0) continue;
+        assert_true(depth[slot] >= depth[slot - 1]);
+        if (depth[slot] == depth[slot - 1])
+            assert_true(position[ga_rig_slot_node(r.rig, slot)] > position[ga_rig_slot_node(r.rig, slot - 1)]);
+        else
+            levels++;
+    }
+    assert_true(levels > 5); /* the generated tree is deep enough for this to mean something */
+    free(position);
+    free(depth);
+    rt_stop(&r);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rig_slots_are_parent_first),
@@ -390,6 +418,7 @@ int main(void) {
         cmocka_unit_test(test_garbage_cursor),
         cmocka_unit_test(test_singular_mesh_node),
         cmocka_unit_test(test_world_paths_agree_bit_for_bit),
+        cmocka_unit_test(test_rig_slots_are_level_order),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
