@@ -94,19 +94,17 @@ static void fuzz_accessors(const ga_document* doc) {
 }
 
 /* Equal bits, or NaN on both sides (a NaN's payload may depend on operand order). */
-static bool fuzz_same_floats(const float* a, const float* b, size_t count);
+static bool fuzz_same_floats(const float* a, const float* b, size_t count) {
+    for (size_t i = 0; i < count; i++)
+        if (memcmp(&a[i], &b[i], sizeof(float)) != 0 && !(isnan(a[i]) && isnan(b[i]))) return false;
+    return true;
+}
 
 /* The written arrays of two poses (not the padding between them). */
 static bool fuzz_same_pose(const ga_rig* rig, const ga_pose* a, const ga_pose* b) {
     const size_t n = ga_rig_node_count(rig), weights = ga_rig_total_weights(rig);
     return fuzz_same_floats(a->translations, b->translations, 3 * n) && fuzz_same_floats(a->rotations, b->rotations, 4 * n) &&
            fuzz_same_floats(a->scales, b->scales, 3 * n) && (!weights || fuzz_same_floats(a->weights, b->weights, weights));
-}
-
-static bool fuzz_same_floats(const float* a, const float* b, size_t count) {
-    for (size_t i = 0; i < count; i++)
-        if (memcmp(&a[i], &b[i], sizeof(float)) != 0 && !(isnan(a[i]) && isnan(b[i]))) return false;
-    return true;
 }
 
 static void fuzz_pose(const ga_rig* rig, const ga_document* doc, const ga_pose* pose, float* world) {
