@@ -19,7 +19,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES AND GA_TOP_LEVEL)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
-find_package(meshoptimizer CONFIG REQUIRED)
+option(GA_WITH_MESHOPT "Decode EXT/KHR_meshopt_compression buffer views with libmeshoptimizer" ON)
+if(GA_WITH_MESHOPT)
+  find_package(meshoptimizer CONFIG REQUIRED)
+endif()
 find_path(GA_JSMN_INCLUDE_DIR jsmn.h REQUIRED)
 
 set(GA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
@@ -36,26 +39,52 @@ function(ga_target_defaults target)
   endif()
 endfunction()
 
-file(GLOB GA_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.c)
-add_library(gltfanim ${GA_SOURCES})
-add_library(gltfanim::gltfanim ALIAS gltfanim)
-ga_target_defaults(gltfanim)
-target_include_directories(gltfanim
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${PROJECT_SOURCE_DIR}/src ${GA_JSMN_INCLUDE_DIR})
-target_compile_definitions(gltfanim PRIVATE GA_BUILDING_LIBRARY _POSIX_C_SOURCE=200809L)
-if(BUILD_SHARED_LIBS)
-  target_compile_definitions(gltfanim PUBLIC GA_SHARED_LIBRARY)
-  set_target_properties(gltfanim PROPERTIES C_VISIBILITY_PRESET hidden)
-endif()
-target_link_libraries(gltfanim PRIVATE meshoptimizer::meshoptimizer)
 # libm by name (not by absolute path) so the exported targets stay relocatable.
 find_library(GA_LIBM m)
-if(GA_LIBM)
-  target_link_libraries(gltfanim PRIVATE m)
+set(GA_PRIVATE_LIBS)
+if(GA_WITH_MESHOPT)
+  list(APPEND GA_PRIVATE_LIBS meshoptimizer::meshoptimizer)
 endif()
+if(GA_LIBM)
+  list(APPEND GA_PRIVATE_LIBS m)
+endif()
+
+# The sources, one folder per stage (see docs/ARCHITECTURE.md), compiled once into an object library.
+# `gltfanim` (static or shared, per BUILD_SHARED_LIBS) is the public library; `gltfanim_internal` is a
+# static archive of the same objects for the unit tests that call the library's hidden ga__ functions,
+# so those tests link in the shared build too.
+file(GLOB_RECURSE GA_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.c)
+add_library(gltfanim_objects OBJECT ${GA_SOURCES})
+ga_target_defaults(gltfanim_objects)
+target_include_directories(gltfanim_objects
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src ${GA_JSMN_INCLUDE_DIR})
+target_compile_definitions(gltfanim_objects PRIVATE GA_BUILDING_LIBRARY _POSIX_C_SOURCE=200809L)
+if(GA_WITH_MESHOPT)
+  target_compile_definitions(gltfanim_objects PRIVATE GA_WITH_MESHOPT=1)
+  target_include_directories(gltfanim_objects PRIVATE
+    $<TARGET_PROPERTY:meshoptimizer::meshoptimizer,INTERFACE_INCLUDE_DIRECTORIES>)
+endif()
+if(BUILD_SHARED_LIBS)
+  set_target_properties(gltfanim_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_definitions(gltfanim_objects PUBLIC GA_SHARED_LIBRARY)
+  set_target_properties(gltfanim_objects PROPERTIES C_VISIBILITY_PRESET hidden)
+endif()
+
+add_library(gltfanim $<TARGET_OBJECTS:gltfanim_objects>)
+add_library(gltfanim::gltfanim ALIAS gltfanim)
+target_include_directories(gltfanim
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+if(BUILD_SHARED_LIBS)
+  target_compile_definitions(gltfanim PUBLIC GA_SHARED_LIBRARY)
+endif()
+target_link_libraries(gltfanim PRIVATE ${GA_PRIVATE_LIBS})
 set_target_properties(gltfanim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   EXPORT_NAME gltfanim)
+
+add_library(gltfanim_internal STATIC EXCLUDE_FROM_ALL $<TARGET_OBJECTS:gltfanim_objects>)
+target_include_directories(gltfanim_internal PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(gltfanim_internal PUBLIC ${GA_PRIVATE_LIBS})
 
 if(GA_BUILD_TOOLS)
   add_subdirectory(tools)
@@ -84,8 +113,13 @@ install(EXPORT gltfanimTargets NAMESPACE gltfanim:: DESTINATION ${CMAKE_INSTALL_
 # A static libgltfanim.a carries its private dependencies: consumers need meshoptimizer and libm.
 get_target_property(GA_LIBRARY_TYPE gltfanim TYPE)
 if(GA_LIBRARY_TYPE STREQUAL "STATIC_LIBRARY")
-  set(GA_CONFIG_DEPENDENCIES "find_dependency(meshoptimizer CONFIG)")
-  set(GA_PC_LIBS "-lgltfanim -lmeshoptimizer -lm")
+  if(GA_WITH_MESHOPT)
+    set(GA_CONFIG_DEPENDENCIES "find_dependency(meshoptimizer CONFIG)")
+    set(GA_PC_LIBS "-lgltfanim -lmeshoptimizer -lm")
+  else()
+    set(GA_CONFIG_DEPENDENCIES "")
+    set(GA_PC_LIBS "-lgltfanim -lm")
+  endif()
   set(GA_PC_LIBS_PRIVATE "")
 else()
   set(GA_CONFIG_DEPENDENCIES "")

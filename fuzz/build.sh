@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds every fuzz/fuzz_*.c (each defines LLVMFuzzerTestOneInput) as a libFuzzer binary with ASan and
-# UBSan, linked with all of src/*.c, and writes the generated seed corpus.
+# UBSan, linked with every src/*/*.c, and writes the generated seed corpus.
 #   fuzz/build.sh [OUT_DIR]          (default: build-fuzz; FUZZ_CC overrides clang-14)
 # Produces OUT_DIR/fuzz_<name> and OUT_DIR/seeds/.
 set -euo pipefail
@@ -18,7 +18,7 @@ cflags=(-g -O1 -std=c11 -Wall -Wextra -D_POSIX_C_SOURCE=200809L -DGA_BUILDING_LI
 # The library once, with coverage instrumentation but without libFuzzer's main.
 rm -f "$out"/obj/*.o
 pids=()
-for source in "$repo"/src/*.c; do
+for source in "$repo"/src/*/*.c; do
     "$cc" "${cflags[@]}" -fsanitize=fuzzer-no-link -c "$source" -o "$out/obj/$(basename "$source" .c).o" &
     pids+=($!)
 done

@@ -1,7 +1,7 @@
 /* Fuzz target: strict base64 decoding (and data: URI splitting, which feeds it). Properties: the size
  * computed before decoding is exactly what is written, and accepted input re-encodes to itself except
  * for the ignored pad bits. */
-#include "internal.h"
+#include "core/internal.h"
 
 #include <stdlib.h>
 

@@ -1,6 +1,6 @@
 /* Fuzz target: the GLB container parser. Properties: no crash or out-of-bounds read, and every view it
  * hands out lies inside the input. */
-#include "internal.h"
+#include "core/internal.h"
 
 #include <stdlib.h>
 

@@ -11,8 +11,8 @@
  * ga_accessor_unpack_floats agrees with count * components and with what is written; every
  * diagnostic has a non-NULL code and message; pose buffers are written inside their bounds (ASan). */
 #include "gltfanim.h"
-#include "anim_math.h" /* ga__simd: the instruction-set paths, compared against each other */
-#include "runtime.h"
+#include "runtime/anim_math.h" /* ga__simd: the instruction-set paths, compared against each other */
+#include "runtime/runtime.h"
 
 #include <math.h>
 #include <stdbool.h>

@@ -1,6 +1,6 @@
 /* Fuzz target: URI classification and the relative-path policy. Property: any accepted path is
  * relative, NUL-free, has no "." / ".." / empty segment, and is no longer than the input. */
-#include "internal.h"
+#include "core/internal.h"
 
 #include <stdlib.h>
 

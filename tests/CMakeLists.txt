@@ -15,7 +15,17 @@ foreach(source ${GA_TEST_SOURCES})
     GA_CORPUS_DIR="${GA_CORPUS_DIR}" GA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     GA_BUILD_DIR="${PROJECT_BINARY_DIR}")
   target_include_directories(${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
-  target_link_libraries(${name} PRIVATE gltfanim ${CMOCKA_LIBRARIES})
+  # Tests that call hidden ga__ internals link the static archive of the library's objects; the others
+  # link the public library itself (static or shared).
+  file(READ ${source} test_text)
+  if(test_text MATCHES "ga__")
+    target_link_libraries(${name} PRIVATE gltfanim_internal ${CMOCKA_LIBRARIES})
+  else()
+    target_link_libraries(${name} PRIVATE gltfanim ${CMOCKA_LIBRARIES})
+  endif()
+  if(GA_LIBM)
+    target_link_libraries(${name} PRIVATE m)
+  endif()
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=STDOUT" TIMEOUT 600)
 endforeach()

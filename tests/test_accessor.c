@@ -1,7 +1,7 @@
 /* Accessor decoding, reading, unpacking and the accessor validation pass, on hand-built documents. */
 #include "test_support.h"
 
-#include "internal.h"
+#include "core/internal.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -1,6 +1,6 @@
 /* Strict RFC 4648 base64: ga__base64_decoded_size and ga__base64_decode. */
 #include "test_support.h"
-#include "internal.h"
+#include "core/internal.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,7 +1,7 @@
 /* GLB container parsing (ga__glb_parse) against hand-built containers and the validator's glb corpus,
  * plus the meshopt buffer-view decoder (ga__meshopt_decode), the other binary payload path. */
 #include "test_support.h"
-#include "internal.h"
+#include "core/internal.h"
 
 #include <dirent.h>
 #include <math.h>

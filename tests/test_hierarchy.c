@@ -1,7 +1,7 @@
 /* Node hierarchy (parents, loops, scene roots, parent-first order) and matrix decomposition. */
 #include "test_support.h"
 
-#include "internal.h"
+#include "core/internal.h"
 
 #include <math.h>
 #include <stdio.h>

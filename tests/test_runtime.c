@@ -3,8 +3,8 @@
 #include "test_support.h"
 #include "rt_fixture.h"
 
-#include "anim_math.h"
-#include "runtime.h"
+#include "runtime/anim_math.h"
+#include "runtime/runtime.h"
 
 #include <math.h>
 #include <stdlib.h>

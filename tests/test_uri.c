@@ -1,7 +1,7 @@
 /* URIs and external files: ga__uri_classify, ga__data_uri_split, ga__uri_to_relative_path, and the file
  * readers that enforce the same policy on disk (ga__default_read_file, ga__read_whole_file). */
 #include "test_support.h"
-#include "internal.h"
+#include "core/internal.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -5,7 +5,7 @@
  * count on the corpus CesiumMan against the Khronos validator's 210. */
 #include "test_support.h"
 
-#include "internal.h"
+#include "core/internal.h"
 
 #include <stdio.h>
 #include <stdlib.h>

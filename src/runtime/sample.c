@@ -3,8 +3,8 @@
  * types, paths, key spacing) were made when the clip was built; the key search runs once per time
  * group, not per track, and the common kinds run as batches: LINEAR translations/scales of
  * consecutive slots as one lerp over contiguous floats, LINEAR rotations 4 at a time. */
-#include "anim_math.h"
-#include "runtime.h"
+#include "runtime/anim_math.h"
+#include "runtime/runtime.h"
 
 /* Where a time falls in a group's keys: copy key k as-is, or interpolate k -> k+1 at u. */
 typedef struct ga__key_span {

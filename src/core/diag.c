@@ -1,5 +1,5 @@
 /* Diagnostics: formats issues and hands them to the caller's callback, with a cap. */
-#include "internal.h"
+#include "core/internal.h"
 
 #include <stdarg.h>
 #include <stdio.h>

@@ -1,7 +1,7 @@
 /* The loader: container -> JSON -> document -> buffers -> views -> hierarchy -> checks.
  * Every step reports what is wrong and the load fails if anything was an error; a failed load frees
  * everything it allocated. */
-#include "parse.h"
+#include "io/parse.h"
 
 #include <stdio.h>
 #include <stdlib.h>

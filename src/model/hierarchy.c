@@ -1,6 +1,6 @@
 /* Node hierarchy: parents from children, loop and scene-root checks, parent-first node order.
  * Everything is iterative and O(nodes + children): deep chains must not recurse or go quadratic. */
-#include "internal.h"
+#include "core/internal.h"
 
 /* Temporary per-node arrays in one block from the document's allocator (not kept in the arena):
  * 9 bytes per node, since page faults dominate for huge node counts. */

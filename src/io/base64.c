@@ -2,7 +2,7 @@
  * or two final padding characters, and nothing else (whitespace, line breaks, URL-safe '-' '_') is
  * accepted. This matches what the Khronos validator accepts in data: URIs. Non-zero pad bits are
  * accepted, as RFC 4648 section 3.5 allows decoders to. */
-#include "internal.h"
+#include "core/internal.h"
 
 #define GA__B64_INVALID 0xFF
 #define XX GA__B64_INVALID  /* short name so the table stays readable */

@@ -2,8 +2,8 @@
  * (normalized integers per the spec, sparse applied) so that sampling never looks at accessors.
  * Tracks with equal key times form a time group that shares one key search per sample (exporters
  * usually key every channel at the same times). The clip is one allocation. */
-#include "anim_math.h"
-#include "runtime.h"
+#include "runtime/anim_math.h"
+#include "runtime/runtime.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -2,7 +2,7 @@
 #ifndef GA_PARSE_H
 #define GA_PARSE_H
 
-#include "json.h"
+#include "io/json.h"
 
 /* EXT_meshopt_compression / KHR_meshopt_compression data of one buffer view. */
 typedef struct ga_meshopt_view {

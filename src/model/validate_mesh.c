@@ -3,7 +3,7 @@
  * WEIGHTS_n data, per vertex across all sets, against the smallest skin that uses the mesh).
  * Called by ga_validate. Run time is linear in attributes + influence elements; scratch memory is
  * proportional to buffer views, meshes, attributes and skin joints that exist. */
-#include "internal.h"
+#include "core/internal.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -1,5 +1,5 @@
 /* Version and result strings. */
-#include "internal.h"
+#include "core/internal.h"
 
 const char* ga_version(void) { return GA_VERSION_STRING; }
 

@@ -1,7 +1,7 @@
 /* JSON tokens -> ga_document. Schema checks (types, required properties, enums, ranges, references)
  * are reported with the Khronos validator's codes and JSON pointers. Parsing goes on after an error
  * so that one pass reports as much as possible; the loader fails if any error was reported. */
-#include "parse.h"
+#include "io/parse.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -6,7 +6,7 @@
 #define JSMN_STRICT
 #include <jsmn.h>
 
-#include "json.h"
+#include "io/json.h"
 
 #include <assert.h>
 #include <locale.h>

@@ -1,7 +1,7 @@
 /* The rig: every document node as a slot in parent-first order, its rest pose, morph weight layout
  * and skins. Built once, immutable afterwards; one allocation. */
-#include "anim_math.h"
-#include "runtime.h"
+#include "runtime/anim_math.h"
+#include "runtime/runtime.h"
 
 #include <stdio.h>
 

@@ -1,5 +1,5 @@
 /* The glTF writer: nodes, scenes and node animations into a GLB (memory, callback or atomic file). */
-#include "internal.h"
+#include "core/internal.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -3,7 +3,7 @@
  * Codes, pointers and conditions follow the Khronos glTF-Validator (see docs/VALIDATION.md).
  * Everything is linear in the document size; scratch memory is proportional to the number of
  * nodes, meshes and channels that exist, never to an untrusted count. */
-#include "internal.h"
+#include "core/internal.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -4,7 +4,7 @@
  * match its reports: a 12-byte header, then chunks (uint32 length, uint32 type, data). Every size is
  * compared in 64 bits against the bytes that are actually present, so no header value can cause a read
  * past the input or an allocation. Chunk data is referenced in place, never copied. */
-#include "internal.h"
+#include "core/internal.h"
 
 #include <stdarg.h>
 #include <stdio.h>

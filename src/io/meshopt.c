@@ -2,7 +2,7 @@
  *
  * Every mode/filter/stride rule of the extension is checked before the library is called: the library
  * only assert()s its preconditions, so an invalid combination must never reach it. */
-#include "internal.h"
+#include "core/internal.h"
 
 #include <meshoptimizer.h>
 

@@ -1,7 +1,7 @@
 /* World matrices (one forward pass over the slots, which are in level order: parents first) and skin
  * joint matrices. */
-#include "anim_math.h"
-#include "runtime.h"
+#include "runtime/anim_math.h"
+#include "runtime/runtime.h"
 
 void ga_pose_local_matrix(const ga_pose* pose, uint32_t slot, float* out) {
     if (!pose || !out) return;

@@ -1,5 +1,5 @@
 /* Matrix decomposition into translation, rotation (unit quaternion) and scale. */
-#include "internal.h"
+#include "core/internal.h"
 
 #include <math.h>
 

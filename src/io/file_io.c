@@ -4,7 +4,7 @@
 #define _XOPEN_SOURCE 700  /* realpath (XSI) and POSIX 2008 open/fstat/fdopen, also outside CMake */
 #endif
 
-#include "internal.h"
+#include "core/internal.h"
 
 #include <fcntl.h>
 #include <stdio.h>

@@ -1,6 +1,6 @@
 /* Allocation: the caller's allocator with malloc/free defaults, and a bump arena for documents. */
 #define _DEFAULT_SOURCE 1   /* madvise / MADV_HUGEPAGE */
-#include "internal.h"
+#include "core/internal.h"
 
 #include <stdlib.h>
 #if defined(__linux__)

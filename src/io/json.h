@@ -3,7 +3,7 @@
 #ifndef GA_JSON_H
 #define GA_JSON_H
 
-#include "internal.h"
+#include "core/internal.h"
 
 typedef enum ga_json_type { GA_JSON_OBJECT, GA_JSON_ARRAY, GA_JSON_STRING, GA_JSON_NUMBER, GA_JSON_TRUE,
                             GA_JSON_FALSE, GA_JSON_NULL } ga_json_type;

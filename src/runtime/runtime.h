@@ -2,7 +2,7 @@
 #ifndef GA_RUNTIME_H
 #define GA_RUNTIME_H
 
-#include "internal.h"
+#include "core/internal.h"
 
 /* One skin: joint slots and inverse bind matrices, decoded once at rig creation. */
 typedef struct ga__rig_skin {

@@ -4,7 +4,7 @@
  * a separator, then "." / ".." segments are collapsed; the result must stay inside the asset folder,
  * must not be absolute and must not contain NUL. "?query" and "#fragment" are not special: glTF URIs
  * name files, so they are kept literally (percent-decoded like the rest). */
-#include "internal.h"
+#include "core/internal.h"
 
 static bool ga__is_alpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
 static bool ga__is_digit(char c) { return c >= '0' && c <= '9'; }

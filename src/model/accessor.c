@@ -1,5 +1,5 @@
 /* Accessor metadata, component decoding, reads/unpacking and the accessor validation pass. */
-#include "internal.h"
+#include "core/internal.h"
 
 #if defined(__SSE2__) && !defined(GA_NO_SIMD)
 #include <emmintrin.h>
