@@ -330,6 +330,8 @@ typedef struct ga_document {
     uint64_t json_bytes;                  /* size of the JSON text */
     uint64_t binary_bytes;                /* total bytes of resolved buffers */
     uint32_t warning_count;               /* warnings reported while loading */
+    uint32_t error_count;                 /* errors reported while loading that did not block it
+                                             (docs/VALIDATION.md, load policy); 0 for a valid file */
     uint32_t info_count;                  /* infos + hints reported while loading */
 } ga_document;
 
@@ -349,11 +351,16 @@ GA_API void ga_document_free(ga_document* document);
 /* Runs the semantic (validator-level) checks on a loaded document: animation samplers and channels,
  * skins, nodes, meshes (morph targets, joint and weight data), accessor data. Reports every issue
  * through `diagnostic` (may be NULL) and returns GA_ERROR_INVALID_GLTF / GA_ERROR_INVALID_DATA when
- * an error was found. ga_load_* calls it unless skip_validation is set; there, joint/weight vertex
- * data errors (ACCESSOR_JOINTS_*, ACCESSOR_WEIGHTS_*) are reported as errors but do not fail the
- * load, since animation never reads vertex data. `limits` may be NULL (defaults; only max_diagnostics is used). */
+ * an error was found. ga_load_* calls it unless skip_validation is set; there, every issue is reported
+ * with its validator severity, but only errors that block loading fail the load (the load policy,
+ * ga_diagnostic_blocks_loading; e.g. vertex data or a byteStride on an animation accessor do not).
+ * `limits` may be NULL (defaults; only max_diagnostics is used). */
 GA_API ga_result ga_validate(const ga_document* document, const ga_limits* limits,
                              ga_diagnostic_fn diagnostic, void* diagnostic_user);
+
+/* 1 when this diagnostic is an error that makes ga_load_* fail, 0 when it is a warning/info/hint or
+ * an error that is only reported (the load policy of docs/VALIDATION.md). `diagnostic` may be NULL (0). */
+GA_API int ga_diagnostic_blocks_loading(const ga_diagnostic* diagnostic);
 
 /* ------------------------------------------------------------------------------------------------
  * Accessors

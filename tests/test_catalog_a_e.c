@@ -436,11 +436,13 @@ static void test_B3_collection_types(void** state) {
 static void test_B4_empty_arrays(void** state) {
     (void)state;
     row_begin("B4");
-    fails("{" ASSET ",\"animations\":[]}", "EMPTY_ENTITY", "/animations");
-    fails("{" ASSET ",\"nodes\":[]}", "EMPTY_ENTITY", "/nodes");
-    fails("{" ASSET ",\"nodes\":[{\"children\":[]}]}", "EMPTY_ENTITY", "/nodes/0/children");
-    fails("{" ASSET ",\"nodes\":[{}],\"skins\":[{\"joints\":[]}]}", "EMPTY_ENTITY", "/skins/0/joints");
-    fails("{" ASSET ",\"nodes\":[{}],\"animations\":[{\"samplers\":[],\"channels\":[]}]}", "EMPTY_ENTITY", "/animations/0/samplers");
+    /* Lenient loading: an empty array is an error for the validator (reported with its severity)
+     * but reads unambiguously as "none", so the load succeeds (docs/VALIDATION.md, load policy). */
+    warns("{" ASSET ",\"animations\":[]}", "EMPTY_ENTITY", "/animations");
+    warns("{" ASSET ",\"nodes\":[]}", "EMPTY_ENTITY", "/nodes");
+    warns("{" ASSET ",\"nodes\":[{\"children\":[]}]}", "EMPTY_ENTITY", "/nodes/0/children");
+    warns("{" ASSET ",\"nodes\":[{}],\"skins\":[{\"joints\":[]}]}", "EMPTY_ENTITY", "/skins/0/joints");
+    warns("{" ASSET ",\"nodes\":[{}],\"animations\":[{\"samplers\":[],\"channels\":[]}]}", "EMPTY_ENTITY", "/animations/0/samplers");
     row_end();
 }
 
@@ -1133,6 +1135,8 @@ static void test_E3_stride_bigger_than_view(void** state) {
 static void test_E4_stride_on_animation_and_ibm(void** state) {
     (void)state;
     row_begin("E4");
+    /* Lenient loading: reported as errors (as the validator does), but the data reads unambiguously
+     * through the stride, so the load succeeds (tests/test_lenient.c checks the sampled values). */
     float data[24];
     memset(data, 0, sizeof data);
     data[1] = 1.0f;   /* times 0, 1 with stride 8: floats 0 and 2 */
@@ -1143,20 +1147,20 @@ static void test_E4_stride_on_animation_and_ibm(void** state) {
                            "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"min\":[0],\"max\":[1]},"
                            "{\"bufferView\":1,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}",
                            ",\"nodes\":[{}],\"animations\":[{\"samplers\":[" SAMPLER "],\"channels\":[" CHANNEL "]}]");
-    expect_owned(json, GA_ERROR_INVALID_GLTF, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", "/animations/0/samplers/0/input");
+    expect_owned(json, GA_SUCCESS, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", "/animations/0/samplers/0/input");
     json = views_doc(sizeof data, data,
                      "{\"buffer\":0,\"byteLength\":8},{\"buffer\":0,\"byteOffset\":8,\"byteLength\":28,\"byteStride\":16}",
                      "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"min\":[0],\"max\":[1]},"
                      "{\"bufferView\":1,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}",
                      ",\"nodes\":[{}],\"animations\":[{\"samplers\":[" SAMPLER "],\"channels\":[" CHANNEL "]}]");
-    expect_owned(json, GA_ERROR_INVALID_GLTF, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", "/animations/0/samplers/0/output");
+    expect_owned(json, GA_SUCCESS, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", "/animations/0/samplers/0/output");
     float ibm[32];
     memset(ibm, 0, sizeof ibm);
     for (int k = 0; k < 4; k++) ibm[k * 5] = 1.0f;
     json = views_doc(sizeof ibm, ibm, "{\"buffer\":0,\"byteLength\":128,\"byteStride\":64}",
                      "{\"bufferView\":0,\"componentType\":5126,\"count\":1,\"type\":\"MAT4\"}",
                      ",\"nodes\":[{}],\"skins\":[{\"joints\":[0],\"inverseBindMatrices\":0}]");
-    expect_owned(json, GA_ERROR_INVALID_GLTF, "SKIN_IBM_ACCESSOR_WITH_BYTESTRIDE", "/skins/0/inverseBindMatrices");
+    expect_owned(json, GA_SUCCESS, "SKIN_IBM_ACCESSOR_WITH_BYTESTRIDE", "/skins/0/inverseBindMatrices");
     row_end();
 }
 

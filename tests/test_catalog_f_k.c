@@ -1026,8 +1026,9 @@ static void test_I6(void** state) {
     acc_spec one = {identity16, 64, F32, "MAT4", 1, ""};
     conform("I6:no_common_root", doc_case(&one, 0, ",\"nodes\":[{},{}],\"skins\":[{\"joints\":[0,1]}]", GA_ERROR_INVALID_GLTF,
                                           "SKIN_NO_COMMON_ROOT", "/skins/0/joints"));
+    /* Reported, not blocking: the runtime never uses skin.skeleton (load policy). */
     conform("I6:skeleton", doc_case(&one, 0, ",\"nodes\":[{\"children\":[1]},{},{}],\"skins\":[{\"joints\":[1],\"skeleton\":2}]",
-                                    GA_ERROR_INVALID_GLTF, "SKIN_SKELETON_INVALID", "/skins/0/skeleton"));
+                                    GA_SUCCESS, "SKIN_SKELETON_INVALID", "/skins/0/skeleton"));
     conform("I6:ibm_count", doc_case(&one, 1, ",\"nodes\":[{\"children\":[1]},{}],\"skins\":[{\"joints\":[0,1],\"inverseBindMatrices\":0}]",
                                      GA_ERROR_INVALID_GLTF, "INVALID_IBM_ACCESSOR_COUNT", "/skins/0/inverseBindMatrices"));
     acc_spec mat3 = {identity16, 36, F32, "MAT3", 1, ""};

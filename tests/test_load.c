@@ -24,6 +24,7 @@ static void expect(const char* json, ga_result expected, const char* code, const
 }
 
 static void fails(const char* json, const char* code, const char* pointer) { expect(json, GA_ERROR_INVALID_GLTF, code, pointer); }
+/* Loads, and reports `code` (a warning, or an error that does not block loading: EMPTY_ENTITY). */
 static void warns(const char* json, const char* code, const char* pointer) { expect(json, GA_SUCCESS, code, pointer); }
 
 static void test_asset(void** state) {
@@ -42,9 +43,9 @@ static void test_collections(void** state) {
     (void)state;
     fails("{" ASSET ",\"nodes\":{}}", "TYPE_MISMATCH", "/nodes");
     fails("{" ASSET ",\"nodes\":[1]}", "TYPE_MISMATCH", "/nodes/0");
-    fails("{" ASSET ",\"animations\":[]}", "EMPTY_ENTITY", "/animations");
-    fails("{" ASSET ",\"nodes\":[{\"children\":[]}]}", "EMPTY_ENTITY", "/nodes/0/children");
-    fails("{" ASSET ",\"nodes\":[{}],\"skins\":[{\"joints\":[]}]}", "EMPTY_ENTITY", "/skins/0/joints");
+    warns("{" ASSET ",\"animations\":[]}", "EMPTY_ENTITY", "/animations");
+    warns("{" ASSET ",\"nodes\":[{\"children\":[]}]}", "EMPTY_ENTITY", "/nodes/0/children");
+    warns("{" ASSET ",\"nodes\":[{}],\"skins\":[{\"joints\":[]}]}", "EMPTY_ENTITY", "/skins/0/joints");
     fails("{" ASSET ",\"nodes\":[{},{}],\"scenes\":[{\"nodes\":[0,0]}]}", "DUPLICATE_ELEMENTS", "/scenes/0/nodes/1");
 }
 
@@ -176,7 +177,7 @@ static void test_accessor_schema(void** state) {
 static void test_animation_schema(void** state) {
     (void)state;
     fails("{" ASSET ",\"animations\":[{}]}", "UNDEFINED_PROPERTY", "/animations/0");
-    fails("{" ASSET ",\"animations\":[{\"channels\":[],\"samplers\":[]}]}", "EMPTY_ENTITY", "/animations/0/channels");
+    warns("{" ASSET ",\"animations\":[{\"channels\":[],\"samplers\":[]}]}", "EMPTY_ENTITY", "/animations/0/channels");
     fails("{" ASSET ",\"animations\":[{\"channels\":[{}],\"samplers\":[{}]}]}", "UNDEFINED_PROPERTY", "/animations/0/channels/0");
     fails("{" ASSET ",\"animations\":[{\"channels\":[{\"sampler\":1,\"target\":{\"path\":\"rotation\"}}],\"samplers\":[{\"input\":0,\"output\":0}]}]}",
           "UNRESOLVED_REFERENCE", "/animations/0/channels/0/sampler");

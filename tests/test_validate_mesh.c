@@ -518,14 +518,14 @@ static void test_influences_skipped(void** state) {
 
 static void test_mesh_data_codes(void** state) {
     (void)state;
-    assert_true(ga__is_mesh_data_code("ACCESSOR_WEIGHTS_NON_NORMALIZED"));
-    assert_true(ga__is_mesh_data_code("ACCESSOR_WEIGHTS_NEGATIVE"));
-    assert_true(ga__is_mesh_data_code("ACCESSOR_JOINTS_INDEX_OOB"));
-    assert_true(ga__is_mesh_data_code("ACCESSOR_JOINTS_INDEX_DUPLICATE"));
-    assert_true(ga__is_mesh_data_code("ACCESSOR_JOINTS_USED_ZERO_WEIGHT"));
-    assert_false(ga__is_mesh_data_code("MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR"));
-    assert_false(ga__is_mesh_data_code("ACCESSOR_INVALID_FLOAT"));
-    assert_false(ga__is_mesh_data_code(NULL));
+    /* Vertex data: reported, never blocking (the load policy table in diag.c). */
+    assert_false(ga__code_blocks_loading("ACCESSOR_WEIGHTS_NON_NORMALIZED", "/meshes/0/primitives/0/attributes/WEIGHTS_0"));
+    assert_false(ga__code_blocks_loading("ACCESSOR_WEIGHTS_NEGATIVE", ""));
+    assert_false(ga__code_blocks_loading("ACCESSOR_JOINTS_INDEX_OOB", ""));
+    assert_false(ga__code_blocks_loading("ACCESSOR_JOINTS_INDEX_DUPLICATE", ""));
+    assert_false(ga__code_blocks_loading("ACCESSOR_JOINTS_USED_ZERO_WEIGHT", ""));
+    assert_true(ga__code_blocks_loading("ACCESSOR_INVALID_FLOAT", "/accessors/0"));
+    assert_true(ga__code_blocks_loading(NULL, NULL));
 }
 
 /* ---- load policy ------------------------------------------------------------------------------- */
@@ -553,8 +553,9 @@ static void test_load_keeps_mesh_data_errors(void** state) {
     builder_free(b);
 }
 
-/* Other mesh errors (morph targets) do fail the load. */
-static void test_load_fails_on_morph_errors(void** state) {
+/* Morph target attribute errors are geometry: reported with severity error, the load goes on (the
+ * morph target count, all animation needs, comes from the targets array), ga_validate fails. */
+static void test_load_reports_morph_errors(void** state) {
     (void)state;
     doc_builder* b = builder_new();
     int position = add_positions(b, 3, 1), normal = add_positions(b, 3, 0);
@@ -564,9 +565,13 @@ static void test_load_fails_on_morph_errors(void** state) {
     char* json = morph_doc(b, attributes, target);
     ts_diags d;
     ga_document* doc = NULL;
-    assert_int_equal(ts_load_json(json, &d, &doc), GA_ERROR_INVALID_GLTF);
-    assert_null(doc);
+    assert_int_equal(ts_load_json(json, &d, &doc), GA_SUCCESS);
+    assert_non_null(doc);
     expect_at(&d, "MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR", "/meshes/0/primitives/0/targets/0/NORMAL");
+    assert_int_equal(doc->error_count, d.errors);
+    assert_int_equal(doc->meshes[0].target_count, 1);
+    assert_int_equal(ga_validate(doc, NULL, NULL, NULL), GA_ERROR_INVALID_GLTF);
+    ga_document_free(doc);
     free(json);
     builder_free(b);
 }
@@ -678,7 +683,7 @@ int main(void) {
         cmocka_unit_test(test_influences_skipped),
         cmocka_unit_test(test_mesh_data_codes),
         cmocka_unit_test(test_load_keeps_mesh_data_errors),
-        cmocka_unit_test(test_load_fails_on_morph_errors),
+        cmocka_unit_test(test_load_reports_morph_errors),
         cmocka_unit_test(test_corpus_cesium_man),
         cmocka_unit_test(test_many_vertices),
     };

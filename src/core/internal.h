@@ -62,9 +62,16 @@ typedef struct ga_diag_sink {
     uint64_t max;             /* max diagnostics delivered (0 = default 1000) */
     uint64_t delivered;
     uint32_t errors, warnings, infos;  /* counts of everything reported, even dropped ones */
+    uint32_t blocking_errors;          /* errors that fail ga_load_* (ga__code_blocks_loading) */
 } ga_diag_sink;
 
 void ga__sink_init(ga_diag_sink* sink, ga_diagnostic_fn fn, void* user, uint64_t max);
+
+/* The load policy (one table in diag.c, documented in docs/VALIDATION.md): true when an error with
+ * this code at this JSON pointer (may be NULL) makes ga_load_* fail; false when it is only reported.
+ * Unknown codes block. */
+bool ga__code_blocks_loading(const char* code, const char* pointer);
+bool ga__code_policy_table_sorted(void);   /* for tests: the table is sorted for bsearch */
 
 /* Reports an issue at a JSON pointer given as printf format (e.g. "/animations/%u/samplers/%u/input").
  * `message` is a printf format applied to the trailing arguments after the pointer arguments:
@@ -182,9 +189,5 @@ ga_result ga__check_accessors(const ga_document* document, ga_diag_sink* sink);
  * ACCESSOR_WEIGHTS_*). Issues go to `sink` (its error count tells whether errors were found).
  * Returns GA_SUCCESS, or GA_ERROR_OUT_OF_MEMORY. Safe on partly built documents. */
 ga_result ga__validate_mesh_data(const ga_document* document, ga_diag_sink* sink);
-
-/* True for the vertex-data codes (ACCESSOR_JOINTS_*, ACCESSOR_WEIGHTS_*): errors for the validator,
- * but they do not affect animation, so ga_load_* reports them without failing. */
-bool ga__is_mesh_data_code(const char* code);
 
 #endif /* GA_INTERNAL_H */

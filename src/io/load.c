@@ -1,6 +1,7 @@
 /* The loader: container -> JSON -> document -> buffers -> views -> hierarchy -> checks.
- * Every step reports what is wrong and the load fails if anything was an error; a failed load frees
- * everything it allocated. */
+ * Every step reports what is wrong; the load fails if an error blocks loading (the policy table in
+ * diag.c: what cannot be read unambiguously or safely), other errors are only reported. A failed
+ * load frees everything it allocated. */
 #include "io/parse.h"
 
 #include <stdio.h>
@@ -24,6 +25,7 @@ typedef struct loader {
     ga_glb_view glb;
     bool is_glb;
     ga_result result;              /* the first failure */
+    ga_result deferred;            /* first INVALID_GLTF/INVALID_DATA of a stage: the result if an error blocks */
     uint64_t buffer_bytes;         /* total resolved external + data URI bytes */
     uint32_t blocking_validation_errors;  /* ga_validate errors that fail the load */
     uint64_t validation_delivered;        /* ga_validate diagnostics passed to the caller */
@@ -31,6 +33,19 @@ typedef struct loader {
 
 static void fail_with(loader* l, ga_result result) {
     if (l->result == GA_SUCCESS) l->result = result;
+}
+
+static uint32_t blocking_errors(const loader* l) { return l->sink.blocking_errors + l->blocking_validation_errors; }
+
+/* A stage's result: a failure caused by reported errors counts only if one of them blocks loading
+ * (the stage's result becomes the load's result at the end); any other failure (memory, limits,
+ * I/O, unsupported) fails the load. `blocking_before`: blocking_errors() when the stage began. */
+static void stage_result(loader* l, ga_result result, uint32_t blocking_before) {
+    if (result == GA_ERROR_INVALID_GLTF || result == GA_ERROR_INVALID_DATA) {
+        if (l->deferred == GA_SUCCESS && blocking_errors(l) > blocking_before) l->deferred = result;
+    } else if (result != GA_SUCCESS) {
+        fail_with(l, result);
+    }
 }
 
 static ga_limits limits_with_defaults(const ga_limits* in) {
@@ -325,14 +340,16 @@ static ga_result parse_json_and_document(loader* l, const char* json_text, size_
     return r;
 }
 
-/* Passes ga_validate's issues on and counts them. Mesh vertex-data errors (joint and weight values)
- * are reported with the validator's severity but do not fail a load: gltfanim never reads vertex
- * data, and real assets (old CesiumMan) have them while animating correctly. */
+/* Passes ga_validate's issues on and counts them. Errors keep the validator's severity; only those
+ * the load policy marks as blocking fail the load (e.g. not the vertex-data errors of old CesiumMan,
+ * which animation never reads). */
 static void forward_validation(void* user, const ga_diagnostic* d) {
     loader* l = (loader*)user;
-    if (d->severity == GA_SEVERITY_ERROR && !ga__is_mesh_data_code(d->code)) l->blocking_validation_errors++;
-    else if (d->severity == GA_SEVERITY_WARNING) l->sink.warnings++;
-    else if (d->severity != GA_SEVERITY_ERROR) l->sink.infos++;
+    if (d->severity == GA_SEVERITY_ERROR) {
+        l->sink.errors++;
+        if (ga__code_blocks_loading(d->code, d->pointer)) l->blocking_validation_errors++;
+    } else if (d->severity == GA_SEVERITY_WARNING) l->sink.warnings++;
+    else l->sink.infos++;
     if (!l->options.diagnostic || l->validation_delivered >= l->limits.max_diagnostics) return;
     l->validation_delivered++;
     l->options.diagnostic(l->options.diagnostic_user, d);
@@ -343,17 +360,20 @@ static void run_checks(loader* l) {
     load_buffers(l);
     resolve_buffer_views(l);
     decompose_matrices(l);
+    uint32_t before = blocking_errors(l);
     ga_result r = ga__build_hierarchy(doc, l->parsed.nodes, &l->impl->arena, &l->sink);
-    if (r != GA_SUCCESS) fail_with(l, r);
+    stage_result(l, r, before);
+    before = blocking_errors(l);
     r = ga__check_accessors(doc, &l->sink);
-    if (r != GA_SUCCESS) fail_with(l, r);
+    stage_result(l, r, before);
     /* ga_validate is safe on partial documents (every index and data range is checked again), so
      * it runs even after errors: one load reports as much as the Khronos validator does. */
     if (!l->options.skip_validation) {
         ga_limits limits = l->limits;
         limits.max_diagnostics = UINT64_MAX;   /* forward_validation caps delivery; it must count every error */
+        before = blocking_errors(l);
         r = ga_validate(doc, &limits, forward_validation, l);
-        if (r == GA_ERROR_OUT_OF_MEMORY || (r != GA_SUCCESS && l->blocking_validation_errors > 0)) fail_with(l, r);
+        stage_result(l, r, before);
     }
 }
 
@@ -396,14 +416,18 @@ static ga_result load_common(const ga_load_options* options, const void* data, s
     }
     if (json_text || !l.is_glb) {
         ga_result r = parse_json_and_document(&l, json_text ? json_text : "", json_text ? json_size : 0);
-        if (r != GA_SUCCESS) fail_with(&l, r);
+        /* A JSON syntax error leaves no document to check. */
+        if (r == GA_ERROR_INVALID_GLTF) stage_result(&l, r, 0);
+        else if (r != GA_SUCCESS) fail_with(&l, r);
         if (r == GA_SUCCESS || r == GA_ERROR_INVALID_GLTF) run_checks(&l);
     }
-    if (l.result == GA_SUCCESS && l.sink.errors > 0) l.result = GA_ERROR_INVALID_GLTF;
+    if (l.result == GA_SUCCESS && blocking_errors(&l) > 0)
+        l.result = l.deferred != GA_SUCCESS ? l.deferred : GA_ERROR_INVALID_GLTF;
     if (l.result != GA_SUCCESS) {
         free_impl(l.impl);
         return l.result;
     }
+    l.impl->doc.error_count = l.sink.errors;
     l.impl->doc.warning_count = l.sink.warnings;
     l.impl->doc.info_count = l.sink.infos;
     *out = &l.impl->doc;

@@ -585,14 +585,3 @@ ga_result ga__validate_mesh_data(const ga_document* document, ga_diag_sink* sink
     ga__m_free(&m);
     return GA_SUCCESS;
 }
-
-bool ga__is_mesh_data_code(const char* code) {
-    static const char* const codes[] = {
-        "ACCESSOR_JOINTS_INDEX_OOB",      "ACCESSOR_JOINTS_INDEX_DUPLICATE", "ACCESSOR_JOINTS_USED_ZERO_WEIGHT",
-        "ACCESSOR_WEIGHTS_NEGATIVE",      "ACCESSOR_WEIGHTS_NON_NORMALIZED",
-    };
-    if (!code) return false;
-    for (size_t i = 0; i < sizeof codes / sizeof codes[0]; i++)
-        if (strcmp(code, codes[i]) == 0) return true;
-    return false;
-}
