@@ -137,7 +137,8 @@ typedef struct ga_load_options {
  * ---------------------------------------------------------------------------------------------- */
 
 typedef struct ga_string {
-    const char* data;  /* UTF-8, NUL-terminated for convenience, may contain "\u0000" as 0 bytes */
+    const char* data;  /* UTF-8, NUL-terminated, may contain "\u0000" as 0 bytes; never NULL in a loaded
+                          document: an absent string is "" (length 0) */
     size_t length;     /* bytes, without the terminating NUL */
 } ga_string;
 

@@ -276,13 +276,69 @@ static void test_glb(void** state) {
     free(glb);
 }
 
+/* Every ga_string of a loaded document is a valid NUL-terminated string, "" when absent (the header's
+ * promise): strcmp on each must not crash. The document has every object kind and no optional string. */
+static void expect_empty(const ga_string* s, const char* what) {
+    if (!s->data) printf("%s: data is NULL\n", what);
+    assert_non_null(s->data);
+    assert_int_equal(s->length, 0);
+    assert_int_equal(strcmp(s->data, ""), 0);
+}
+
+static void test_absent_strings_are_empty(void** state) {
+    (void)state;
+    char* uri = ts_data_uri("\0\0\0\0\0\0\0\0\0\0\0\0", 12);
+    char* json = ts_format(
+        "{" ASSET ",\"scene\":0,\"scenes\":[{\"nodes\":[0,1]}],\"nodes\":[{\"mesh\":0,\"skin\":0},{}],"
+        "\"buffers\":[{\"byteLength\":12,\"uri\":\"%s\"},{\"byteLength\":4}],"
+        "\"bufferViews\":[{\"buffer\":0,\"byteLength\":12}],"
+        "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":1,\"type\":\"VEC3\",\"min\":[0,0,0],\"max\":[0,0,0]},"
+        "{\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\",\"min\":[0],\"max\":[0]}],"
+        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,\"JOINTS_0\":0}}]}],"
+        "\"skins\":[{\"joints\":[1]}],"
+        "\"animations\":[{\"samplers\":[{\"input\":1,\"output\":0}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}}]}]}",
+        uri);
+    ts_diags d;
+    ga_document* doc = NULL;
+    ga_result r = ts_load_json(json, &d, &doc);
+    if (r != GA_SUCCESS) ts_print(&d);
+    assert_int_equal(r, GA_SUCCESS);
+    assert_string_equal(doc->asset.version.data, "2.0");
+    expect_empty(&doc->asset.min_version, "asset.minVersion");
+    expect_empty(&doc->asset.generator, "asset.generator");
+    expect_empty(&doc->asset.copyright, "asset.copyright");
+    expect_empty(&doc->extras, "extras");
+    assert_int_equal(doc->buffer_count, 2);
+    expect_empty(&doc->buffers[0].name, "buffer name");
+    expect_empty(&doc->buffers[1].name, "buffer name");
+    expect_empty(&doc->buffers[1].uri, "buffer uri");
+    expect_empty(&doc->buffer_views[0].name, "bufferView name");
+    for (uint32_t i = 0; i < doc->accessor_count; i++) expect_empty(&doc->accessors[i].name, "accessor name");
+    for (uint32_t i = 0; i < doc->node_count; i++) {
+        expect_empty(&doc->nodes[i].name, "node name");
+        expect_empty(&doc->nodes[i].extras, "node extras");
+    }
+    expect_empty(&doc->meshes[0].name, "mesh name");
+    expect_empty(&doc->meshes[0].extras, "mesh extras");
+    assert_string_equal(doc->meshes[0].primitives[0].attributes[0].name.data, "POSITION");
+    expect_empty(&doc->skins[0].name, "skin name");
+    expect_empty(&doc->skins[0].extras, "skin extras");
+    expect_empty(&doc->scenes[0].name, "scene name");
+    expect_empty(&doc->animations[0].name, "animation name");
+    expect_empty(&doc->animations[0].extras, "animation extras");
+    expect_empty(&doc->animations[0].channels[0].pointer, "channel pointer");
+    ga_document_free(doc);
+    free(json);
+    free(uri);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_asset), cmocka_unit_test(test_collections), cmocka_unit_test(test_indices),
         cmocka_unit_test(test_nodes), cmocka_unit_test(test_node_values), cmocka_unit_test(test_extensions),
         cmocka_unit_test(test_buffers), cmocka_unit_test(test_uri_policy), cmocka_unit_test(test_accessor_schema),
         cmocka_unit_test(test_animation_schema), cmocka_unit_test(test_allocation_failures), cmocka_unit_test(test_glb),
-        cmocka_unit_test(test_non_finite_floats),
+        cmocka_unit_test(test_non_finite_floats), cmocka_unit_test(test_absent_strings_are_empty),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

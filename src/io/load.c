@@ -427,6 +427,7 @@ static ga_result load_common(const ga_load_options* options, const void* data, s
         free_impl(l.impl);
         return l.result;
     }
+    ga__parse_fill_absent_strings(&l.parsed);
     l.impl->doc.error_count = l.sink.errors;
     l.impl->doc.warning_count = l.sink.warnings;
     l.impl->doc.info_count = l.sink.infos;

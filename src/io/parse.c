@@ -1319,3 +1319,61 @@ ga_result ga__parse_document(const ga_json* json, ga_arena* arena, const ga_limi
     ga__free(&arena->allocator, p.marks);
     return result;
 }
+
+/* ---- absent strings -------------------------------------------------------------------------- */
+
+/* While parsing and loading, data == NULL marks an absent string (a buffer without "uri" differs
+ * from "uri": ""). The public document promises a valid NUL-terminated string that is empty when
+ * absent, so the loader calls this last. */
+static void fill_absent(ga_string* s) {
+    if (!s->data) {
+        s->data = "";
+        s->length = 0;
+    }
+}
+
+void ga__parse_fill_absent_strings(ga_parsed* parsed) {
+    ga_document* doc = parsed->doc;
+    fill_absent(&doc->asset.version);
+    fill_absent(&doc->asset.min_version);
+    fill_absent(&doc->asset.generator);
+    fill_absent(&doc->asset.copyright);
+    fill_absent(&doc->extras);
+    for (uint32_t i = 0; i < doc->buffer_count; i++) {
+        ga_buffer* b = (ga_buffer*)(uintptr_t)&doc->buffers[i];
+        fill_absent(&b->uri);
+        fill_absent(&b->name);
+    }
+    for (uint32_t i = 0; i < doc->buffer_view_count; i++) fill_absent(&((ga_buffer_view*)(uintptr_t)&doc->buffer_views[i])->name);
+    for (uint32_t i = 0; i < doc->accessor_count; i++) fill_absent(&((ga_accessor*)(uintptr_t)&doc->accessors[i])->name);
+    for (uint32_t i = 0; i < doc->node_count; i++) {
+        fill_absent(&parsed->nodes[i].name);
+        fill_absent(&parsed->nodes[i].extras);
+    }
+    for (uint32_t i = 0; i < doc->mesh_count; i++) {
+        ga_mesh* m = (ga_mesh*)(uintptr_t)&doc->meshes[i];
+        fill_absent(&m->name);
+        fill_absent(&m->extras);
+        for (uint32_t p = 0; p < m->primitive_count; p++) {
+            ga_primitive* prim = (ga_primitive*)(uintptr_t)&m->primitives[p];
+            for (uint32_t a = 0; a < prim->attribute_count; a++) fill_absent(&((ga_attribute*)(uintptr_t)&prim->attributes[a])->name);
+            for (uint32_t t = 0; t < prim->target_count; t++) {
+                const ga_morph_target* target = &prim->targets[t];
+                for (uint32_t a = 0; a < target->attribute_count; a++)
+                    fill_absent(&((ga_attribute*)(uintptr_t)&target->attributes[a])->name);
+            }
+        }
+    }
+    for (uint32_t i = 0; i < doc->skin_count; i++) {
+        ga_skin* k = (ga_skin*)(uintptr_t)&doc->skins[i];
+        fill_absent(&k->name);
+        fill_absent(&k->extras);
+    }
+    for (uint32_t i = 0; i < doc->scene_count; i++) fill_absent(&((ga_scene*)(uintptr_t)&doc->scenes[i])->name);
+    for (uint32_t i = 0; i < doc->animation_count; i++) {
+        ga_animation* a = (ga_animation*)(uintptr_t)&doc->animations[i];
+        fill_absent(&a->name);
+        fill_absent(&a->extras);
+        for (uint32_t c = 0; c < a->channel_count; c++) fill_absent(&((ga_animation_channel*)(uintptr_t)&a->channels[c])->pointer);
+    }
+}

@@ -30,4 +30,7 @@ typedef struct ga_parsed {
 ga_result ga__parse_document(const ga_json* json, ga_arena* arena, const ga_limits* limits, ga_diag_sink* sink,
                              ga_parsed* out);
 
+/* Gives every absent string of the document (data NULL during parsing and loading) the empty string. */
+void ga__parse_fill_absent_strings(ga_parsed* parsed);
+
 #endif
