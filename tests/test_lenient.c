@@ -241,6 +241,14 @@ static void test_blocks_loading(void** state) {
     assert_int_equal(ga_diagnostic_blocks_loading(&d), 0);
     d.pointer = "/extensions/KHR_x/y";
     assert_int_equal(ga_diagnostic_blocks_loading(&d), 1);
+    d.pointer = "/nodes/0/extensions/KHR_x";
+    assert_int_equal(ga_diagnostic_blocks_loading(&d), 0);
+    d.pointer = "/animations/0/channels/0/target/extensions/KHR_animation_pointer";
+    assert_int_equal(ga_diagnostic_blocks_loading(&d), 1);
+    d.pointer = "/bufferViews/0/extensions/EXT_meshopt_compression";
+    assert_int_equal(ga_diagnostic_blocks_loading(&d), 1);
+    d.pointer = "/extensions";
+    assert_int_equal(ga_diagnostic_blocks_loading(&d), 1);
     d.code = "BUFFER_VIEW_INVALID_BYTE_STRIDE";
     d.pointer = "/bufferViews/0/byteStride";
     assert_int_equal(ga_diagnostic_blocks_loading(&d), 0);

@@ -79,7 +79,7 @@ void ga__ptr_set(ga_ptr* p, const char* format, ...) {
 typedef enum ga_load_policy {
     GA_POLICY_BLOCKS = 0,
     GA_POLICY_CONTINUES,              /* data gltfanim reads the same either way, or never reads */
-    GA_POLICY_CONTINUES_AT_EXTENSION, /* continues at /extensions/NAME (an extension object at the root) */
+    GA_POLICY_CONTINUES_AT_EXTENSION, /* continues at .../extensions/NAME unless gltfanim reads NAME */
     GA_POLICY_CONTINUES_UNDER         /* continues when the pointer starts with `under`, else blocks */
 } ga_load_policy;
 
@@ -204,11 +204,17 @@ static int ga__policy_compare(const void* key, const void* entry) {
     return strcmp((const char*)key, ((const ga_code_policy*)entry)->code);
 }
 
-/* "/extensions/NAME" with no further segment. */
-static bool ga__is_root_extension_pointer(const char* pointer) {
-    static const char prefix[] = "/extensions/";
-    return pointer && strncmp(pointer, prefix, sizeof prefix - 1) == 0 && pointer[sizeof prefix - 1] &&
-           !strchr(pointer + sizeof prefix - 1, '/');
+/* ".../extensions/NAME": an extension object itself, of an extension gltfanim does not read. */
+static bool ga__is_unread_extension_pointer(const char* pointer) {
+    static const char* const read_by_gltfanim[] = {"KHR_animation_pointer", "EXT_meshopt_compression", "KHR_meshopt_compression"};
+    static const char segment[] = "/extensions/";
+    const char* name = pointer ? strrchr(pointer, '/') : NULL;
+    if (!name || !name[1]) return false;
+    size_t prefix = (size_t)(name - pointer) + 1;   /* up to and including the last '/' */
+    if (prefix < sizeof segment - 1 || memcmp(name + 1 - (sizeof segment - 1), segment, sizeof segment - 1) != 0) return false;
+    for (size_t i = 0; i < sizeof read_by_gltfanim / sizeof read_by_gltfanim[0]; i++)
+        if (strcmp(name + 1, read_by_gltfanim[i]) == 0) return false;
+    return true;
 }
 
 bool ga__code_blocks_loading(const char* code, const char* pointer) {
@@ -218,7 +224,7 @@ bool ga__code_blocks_loading(const char* code, const char* pointer) {
     if (!entry) return true;
     switch (entry->policy) {
     case GA_POLICY_CONTINUES: return false;
-    case GA_POLICY_CONTINUES_AT_EXTENSION: return !ga__is_root_extension_pointer(pointer);
+    case GA_POLICY_CONTINUES_AT_EXTENSION: return !ga__is_unread_extension_pointer(pointer);
     case GA_POLICY_CONTINUES_UNDER: return !(pointer && strncmp(pointer, entry->under, strlen(entry->under)) == 0);
     case GA_POLICY_BLOCKS: break;
     }

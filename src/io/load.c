@@ -191,9 +191,34 @@ static void read_external(loader* l, uint32_t index, ga_buffer* buffer, const ch
     set_buffer_data(l, index, buffer, (const uint8_t*)data, size);
 }
 
+/* RFC 3986 (and the validator's Dart Uri.parse): a ':' before the first '/', '?' or '#' ends a scheme,
+ * which must be non-empty, start with a letter and hold only letters, digits, '+', '-', '.'. So ":",
+ * ":x" and "1a:b" are not URIs (a relative reference spells "./1a:b"). */
+static bool scheme_syntax_ok(const char* uri, size_t length) {
+    for (size_t i = 0; i < length; i++) {
+        char c = uri[i];
+        if (c == '/' || c == '?' || c == '#') return true;
+        if (c != ':') continue;
+        if (i == 0) return false;
+        for (size_t k = 0; k < i; k++) {
+            char s = uri[k];
+            bool letter = (s >= 'a' && s <= 'z') || (s >= 'A' && s <= 'Z');
+            if (k == 0 ? !letter : !(letter || (s >= '0' && s <= '9') || s == '+' || s == '-' || s == '.')) return false;
+        }
+        return true;
+    }
+    return true;
+}
+
 static void load_external_uri(loader* l, uint32_t index, ga_buffer* buffer, ga_uri_kind kind) {
     char pointer[64];
     buffer_pointer(pointer, sizeof pointer, index, "uri");
+    if (!scheme_syntax_ok(buffer->uri.data, buffer->uri.length)) {
+        ga__report(&l->sink, GA_SEVERITY_ERROR, "INVALID_URI", pointer, "Invalid URI '%s': empty or malformed scheme.",
+                   buffer->uri.data);
+        fail_with(l, GA_ERROR_INVALID_GLTF);
+        return;
+    }
     if (l->is_glb) ga__report(&l->sink, GA_SEVERITY_INFO, "URI_GLB", pointer, "URI is used in GLB container.");
     if (l->options.skip_external_buffers) return;
     if (kind != GA_URI_RELATIVE) {

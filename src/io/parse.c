@@ -376,6 +376,40 @@ static bool read_index_list(parser* p, uint32_t value, const char* leaf, uint32_
     return ok;
 }
 
+static bool string_in(const ga_string* list, uint32_t count, const char* s);
+
+static bool key_in_list(const parser* p, uint32_t key, const ga_string* list, uint32_t count) {
+    const ga_json_token* t = tok(p, key);
+    size_t n = t->end - t->start;
+    if (t->escaped) return false;   /* extension names are plain ASCII */
+    for (uint32_t i = 0; i < count; i++)
+        if (list[i].length == n && memcmp(list[i].data, p->json->text + t->start, n) == 0) return true;
+    return false;
+}
+
+/* The validator's checks of an "extensions" object (at the current path): each extension must be
+ * declared in extensionsUsed (UNDECLARED_EXTENSION) and be an object (TYPE_MISMATCH; not for
+ * `parsed_here`, whose parser reports it); KHR_mesh_quantization defines no extension objects
+ * (UNEXPECTED_EXTENSION_OBJECT when it is declared). Returns false when `value` is not an object. */
+static bool check_extension_objects(parser* p, uint32_t value, const char* parsed_here_1, const char* parsed_here_2) {
+    if (!expect_object(p, value, "extensions")) return false;
+    const ga_document* doc = p->out->doc;
+    path_push(p, "extensions");
+    member_iter it = members(p, value);
+    while (members_next(p, &it)) {
+        char name[64];
+        key_text(p, it.key, name, sizeof name);
+        bool declared = key_in_list(p, it.key, doc->extensions_used, doc->extensions_used_count);
+        if (!declared) ERROR_AT(p, "UNDECLARED_EXTENSION", name, "Extension is not declared in extensionsUsed.");
+        bool parsed_here = (parsed_here_1 && key_is(p, it.key, parsed_here_1)) || (parsed_here_2 && key_is(p, it.key, parsed_here_2));
+        if (!parsed_here && type_of(p, it.value) != GA_JSON_OBJECT) type_mismatch(p, it.value, name, "object");
+        if (declared && key_is(p, it.key, "KHR_mesh_quantization"))
+            ERROR_AT(p, "UNEXPECTED_EXTENSION_OBJECT", name, "Unexpected location for this extension.");
+    }
+    path_pop(p);
+    return true;
+}
+
 /* Shared "name" / "extras" / "extensions" handling. Returns true when the key was consumed. */
 static bool common_member(parser* p, uint32_t key, uint32_t value, ga_string* name, ga_string* extras) {
     if (name && key_is(p, key, "name")) { read_string(p, value, "name", name); return true; }
@@ -383,7 +417,7 @@ static bool common_member(parser* p, uint32_t key, uint32_t value, ga_string* na
         if (extras) read_raw(p, value, extras);
         return true;
     }
-    if (key_is(p, key, "extensions")) { expect_object(p, value, "extensions"); return true; }
+    if (key_is(p, key, "extensions")) { check_extension_objects(p, value, NULL, NULL); return true; }
     return false;
 }
 
@@ -520,10 +554,12 @@ static void check_extensions(parser* p) {
         const ga_string* name = &doc->extensions_required[i];
         char leaf[32];
         snprintf(leaf, sizeof leaf, "extensionsRequired/%u", i);
-        if (!string_in(doc->extensions_used, doc->extensions_used_count, name->data)) {
-            ERROR_AT(p, "UNUSED_EXTENSION_REQUIRED", leaf, "Unused extension '%s' cannot be required.", name->data);
-        }
-        if (!extension_supported(name)) {
+        bool used = string_in(doc->extensions_used, doc->extensions_used_count, name->data);
+        if (!used) ERROR_AT(p, "UNUSED_EXTENSION_REQUIRED", leaf, "Unused extension '%s' cannot be required.", name->data);
+        /* An unused required extension is the validator's UNUSED_EXTENSION_REQUIRED alone; gltfanim
+         * still cannot honour it, so the load fails as unsupported all the same. */
+        if (!extension_supported(name) && !used) p->out->unsupported = true;
+        else if (!extension_supported(name)) {
             ERROR_AT(p, "UNSUPPORTED_EXTENSION_REQUIRED", leaf,
                      "Extension '%s' is required but not supported by gltfanim.", name->data);
             p->out->unsupported = true;
@@ -531,12 +567,15 @@ static void check_extensions(parser* p) {
     }
     for (uint32_t i = 0; i < doc->extensions_used_count; i++) {
         const ga_string* name = &doc->extensions_used[i];
-        if (!extension_supported(name)) {
-            char leaf[32];
-            snprintf(leaf, sizeof leaf, "extensionsUsed/%u", i);
+        char leaf[32];
+        snprintf(leaf, sizeof leaf, "extensionsUsed/%u", i);
+        if (!extension_supported(name))
             REPORT(p, GA_SEVERITY_INFO, "UNSUPPORTED_EXTENSION", leaf,
                    "Cannot validate an extension as it is not supported: '%s'.", name->data);
-        }
+        /* The validator's one extension that must be required (it changes how attributes are read). */
+        if (strcmp(name->data, "KHR_mesh_quantization") == 0 &&
+            !string_in(doc->extensions_required, doc->extensions_required_count, name->data))
+            ERROR_AT(p, "NON_REQUIRED_EXTENSION", leaf, "Extension '%s' cannot be optional.", name->data);
     }
 }
 
@@ -614,7 +653,7 @@ static void parse_meshopt_extension(parser* p, uint32_t value, uint32_t buffer_c
 }
 
 static void parse_buffer_view_extensions(parser* p, uint32_t value, uint32_t index) {
-    if (!expect_object(p, value, "extensions")) return;
+    if (!check_extension_objects(p, value, "EXT_meshopt_compression", "KHR_meshopt_compression")) return;
     path_push(p, "extensions");
     member_iter it = members(p, value);
     while (members_next(p, &it)) {
@@ -629,7 +668,8 @@ static void parse_buffer_view_extensions(parser* p, uint32_t value, uint32_t ind
 }
 
 static void parse_buffer_view(parser* p, uint32_t value, uint32_t index, ga_buffer_view* view) {
-    bool has_buffer = false, has_length = false;
+    bool has_buffer = false, has_length = false, has_stride = false;
+    uint64_t target = 0;
     view->buffer = -1;
     member_iter it = members(p, value);
     while (members_next(p, &it)) {
@@ -639,12 +679,12 @@ static void parse_buffer_view(parser* p, uint32_t value, uint32_t index, ga_buff
         else if (key_is(p, it.key, "byteStride")) {
             uint64_t stride = 0;
             if (read_u64(p, it.value, "byteStride", 0, &stride)) {
+                has_stride = stride >= 4 && stride <= 252;
                 if (stride < 4 || stride > 252) ERROR_AT(p, "VALUE_NOT_IN_RANGE", "byteStride", "Value %llu is out of range.", (unsigned long long)stride);
                 else if (stride % 4) ERROR_AT(p, "VALUE_MULTIPLE_OF", "byteStride", "Value %llu is not a multiple of 4.", (unsigned long long)stride);
                 else view->byte_stride = (uint32_t)stride;
             }
         } else if (key_is(p, it.key, "target")) {
-            uint64_t target = 0;
             if (read_u64(p, it.value, "target", 0, &target)) {
                 if (target != 34962 && target != 34963)
                     REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "target", "Invalid value '%llu'. Valid values are ('34962', '34963').", (unsigned long long)target);
@@ -658,6 +698,8 @@ static void parse_buffer_view(parser* p, uint32_t value, uint32_t index, ga_buff
     if (view->byte_stride && view->byte_length && view->byte_stride > view->byte_length)
         ERROR_AT(p, "BUFFER_VIEW_TOO_BIG_BYTE_STRIDE", "byteStride", "Buffer view's byteStride (%u) is greater than byteLength (%llu).",
                  view->byte_stride, (unsigned long long)view->byte_length);
+    if (has_stride && target == 34963)
+        ERROR_AT(p, "BUFFER_VIEW_INVALID_BYTE_STRIDE", "byteStride", "Only buffer views with raw vertex data can have byteStride.");
 }
 
 /* ---- accessors ------------------------------------------------------------------------------- */
@@ -809,6 +851,7 @@ static void parse_accessor(parser* p, uint32_t value, uint32_t index, ga_accesso
 static void parse_attributes(parser* p, uint32_t value, const char* leaf, const ga_attribute** out, uint32_t* count) {
     if (!expect_object(p, value, leaf)) return;
     uint32_t n = tok(p, value)->size;
+    if (n == 0) ERROR_AT(p, "EMPTY_ENTITY", leaf, "Entity cannot be empty.");
     ga_attribute* attributes = (ga_attribute*)ga__arena_array(p->arena, n ? n : 1, sizeof(ga_attribute));
     if (!attributes) { p->out_of_memory = true; return; }
     if (leaf) path_push(p, leaf);
@@ -826,20 +869,31 @@ static void parse_attributes(parser* p, uint32_t value, const char* leaf, const 
     *count = i;
 }
 
+/* Like the validator, a targets array with a non-object or empty element counts as no targets (each
+ * bad element is reported: ARRAY_TYPE_MISMATCH at the array, EMPTY_ENTITY at the element). */
 static void parse_targets(parser* p, uint32_t value, ga_primitive* primitive) {
     if (!expect_array(p, value, "targets", true)) return;
     uint32_t n = tok(p, value)->size;
     ga_morph_target* targets = (ga_morph_target*)ga__arena_array(p->arena, n, sizeof(ga_morph_target));
     if (!targets) { p->out_of_memory = true; return; }
+    bool valid = true;
     path_push(p, "targets");
     element_iter e = elements(p, value);
     while (elements_next(p, &e)) {
         char index_text[16];
         snprintf(index_text, sizeof index_text, "%u", e.index - 1);
+        if (type_of(p, e.token) != GA_JSON_OBJECT) {
+            ERROR_AT(p, "ARRAY_TYPE_MISMATCH", NULL, "Type mismatch. Array element of type '%s' is not a 'object'.",
+                     json_type_name(type_of(p, e.token)));
+            valid = false;
+            continue;
+        }
+        if (tok(p, e.token)->size == 0) valid = false;
         ga_morph_target* target = &targets[e.index - 1];
         parse_attributes(p, e.token, index_text, &target->attributes, &target->attribute_count);
     }
     path_pop(p);
+    if (!valid) return;
     primitive->targets = targets;
     primitive->target_count = n;
 }
@@ -890,7 +944,11 @@ static void parse_mesh(parser* p, uint32_t value, ga_mesh* mesh) {
                 ga_primitive* primitive = &primitives[e.index - 1];
                 primitive->indices = primitive->material = -1;
                 primitive->mode = 4;
-                if (!expect_object(p, e.token, index_text)) continue;
+                if (type_of(p, e.token) != GA_JSON_OBJECT) {
+                    ERROR_AT(p, "ARRAY_TYPE_MISMATCH", NULL, "Type mismatch. Array element of type '%s' is not a 'object'.",
+                             json_type_name(type_of(p, e.token)));
+                    continue;
+                }
                 path_push(p, index_text);
                 parse_primitive(p, e.token, mesh, primitive, e.index - 1);
                 path_pop(p);
@@ -1005,7 +1063,7 @@ static void parse_sampler(parser* p, uint32_t value, ga_animation_sampler* sampl
 }
 
 static void parse_target_extensions(parser* p, uint32_t value, ga_animation_channel* channel) {
-    if (!expect_object(p, value, "extensions")) return;
+    if (!check_extension_objects(p, value, "KHR_animation_pointer", NULL)) return;
     path_push(p, "extensions");
     member_iter it = members(p, value);
     while (members_next(p, &it)) {
@@ -1060,7 +1118,7 @@ static void parse_channel(parser* p, uint32_t value, uint32_t sampler_count, ga_
     while (members_next(p, &it)) {
         if (key_is(p, it.key, "sampler")) { has_sampler = true; read_index(p, it.value, "sampler", sampler_count, &channel->sampler); }
         else if (key_is(p, it.key, "target")) { has_target = true; parse_target(p, it.value, channel); }
-        else if (key_is(p, it.key, "extensions") && type_of(p, it.value) == GA_JSON_OBJECT) {
+        else if (key_is(p, it.key, "extensions") && check_extension_objects(p, it.value, NULL, NULL)) {
             /* KHR_animation_pointer belongs on the target, not on the channel. */
             if (find_member(p, it.value, "KHR_animation_pointer"))
                 ERROR_AT(p, "UNEXPECTED_EXTENSION_OBJECT", "extensions/KHR_animation_pointer", "Unexpected location for this extension.");
@@ -1259,7 +1317,10 @@ static void parse_root_scalars(parser* p, const root_tokens* root) {
     if (root->extensions_required)
         parse_extension_list(p, root->extensions_required, "extensionsRequired", &doc->extensions_required, &doc->extensions_required_count);
     if (root->extras) read_raw(p, root->extras, &doc->extras);
-    if (root->extensions) expect_object(p, root->extensions, "extensions");
+    if (root->extensions) check_extension_objects(p, root->extensions, NULL, NULL);
+    /* glTF PR 1025: extensionsRequired needs extensionsUsed (the validator's check). */
+    if (root->extensions_required && !root->extensions_used)
+        ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "extensionsRequired", "Dependency failed. 'extensionsUsed' must be defined.");
 }
 
 static ga_result parse_document(parser* p, const ga_json* json, ga_diag_sink* sink, ga_parsed* out) {
