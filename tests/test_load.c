@@ -332,6 +332,89 @@ static void test_absent_strings_are_empty(void** state) {
     free(uri);
 }
 
+/* Validator codes that gltfanim missed or named differently (issue 10), each as the Khronos
+ * validator reports it for its own test input (glTF-Validator test/base/data/..., rewritten). */
+static void test_validator_extension_and_uri_codes(void** state) {
+    (void)state;
+    /* buffer_view/invalid_stride_wrong_target.gltf: an index buffer view cannot have a stride. */
+    char* uri = ts_data_uri("\0\0\0\0", 4);
+    char* json = ts_format("{" ASSET ",\"buffers\":[{\"uri\":\"%s\",\"byteLength\":4}],"
+                           "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4,\"byteStride\":4,\"target\":34963}]}", uri);
+    warns(json, "BUFFER_VIEW_INVALID_BYTE_STRIDE", "/bufferViews/0/byteStride");
+    free(json);
+    json = ts_format("{" ASSET ",\"buffers\":[{\"uri\":\"%s\",\"byteLength\":4}],"
+                     "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4,\"target\":34963,\"byteStride\":4}]}", uri);
+    warns(json, "BUFFER_VIEW_INVALID_BYTE_STRIDE", "/bufferViews/0/byteStride");   /* either member order */
+    free(json);
+    free(uri);
+    /* root/extensions_non_objects.gltf */
+    warns("{" ASSET ",\"extensionsUsed\":[\"KHR_a\",\"KHR_b\"],\"extensions\":{\"KHR_a\":42,\"KHR_b\":[]}}",
+          "TYPE_MISMATCH", "/extensions/KHR_a");
+    warns("{" ASSET ",\"extensionsUsed\":[\"KHR_a\",\"KHR_b\"],\"extensions\":{\"KHR_a\":42,\"KHR_b\":null}}",
+          "TYPE_MISMATCH", "/extensions/KHR_b");
+    /* root/extensions_undeclared_wrong_pointer.gltf, and on a node */
+    warns("{" ASSET ",\"extensions\":{\"EXT_undeclared_extension\":{}}}", "UNDECLARED_EXTENSION",
+          "/extensions/EXT_undeclared_extension");
+    warns("{" ASSET ",\"nodes\":[{\"extensions\":{\"EXT_x\":{}}}]}", "UNDECLARED_EXTENSION", "/nodes/0/extensions/EXT_x");
+    /* KHR_mesh_quantization/primitive/non_required.gltf; it defines no extension objects */
+    warns("{" ASSET ",\"extensionsUsed\":[\"KHR_mesh_quantization\"]}", "NON_REQUIRED_EXTENSION", "/extensionsUsed/0");
+    warns("{" ASSET ",\"extensionsUsed\":[\"KHR_mesh_quantization\"],\"extensionsRequired\":[\"KHR_mesh_quantization\"],"
+          "\"nodes\":[{\"extensions\":{\"KHR_mesh_quantization\":{}}}]}",
+          "UNEXPECTED_EXTENSION_OBJECT", "/nodes/0/extensions/KHR_mesh_quantization");
+    /* buffer/invalid_uri_scheme.gltf */
+    fails("{" ASSET ",\"buffers\":[{\"uri\":\":\",\"byteLength\":1}]}", "INVALID_URI", "/buffers/0/uri");
+    fails("{" ASSET ",\"buffers\":[{\"uri\":\"1a:b\",\"byteLength\":1}]}", "INVALID_URI", "/buffers/0/uri");
+    /* mesh/empty_object.gltf */
+    fails("{" ASSET ",\"meshes\":[{}]}", "UNDEFINED_PROPERTY", "/meshes/0");
+    fails("{" ASSET ",\"meshes\":[{\"primitives\":[[]]}]}", "ARRAY_TYPE_MISMATCH", "/meshes/0/primitives");
+    warns("{" ASSET ",\"meshes\":[{\"primitives\":[{\"attributes\":{}}]}]}", "EMPTY_ENTITY", "/meshes/0/primitives/0/attributes");
+    warns("{" ASSET ",\"meshes\":[{\"primitives\":[{\"attributes\":{},\"targets\":[{}]}]}]}", "EMPTY_ENTITY",
+          "/meshes/0/primitives/0/targets/0");
+    /* root/undefined_used_extensions.gltf: the validator's code, not ours (UNSUPPORTED_EXTENSION_REQUIRED) */
+    expect("{" ASSET ",\"extensionsRequired\":[\"KHR_extension\"]}", GA_ERROR_UNSUPPORTED, "UNSATISFIED_DEPENDENCY",
+           "/extensionsRequired");
+    expect("{" ASSET ",\"extensionsRequired\":[\"KHR_extension\"]}", GA_ERROR_UNSUPPORTED, "UNUSED_EXTENSION_REQUIRED",
+           "/extensionsRequired/0");
+    ts_diags d;
+    ga_document* doc = NULL;
+    ts_load_json("{" ASSET ",\"extensionsRequired\":[\"KHR_extension\"]}", &d, &doc);
+    assert_false(ts_has(&d, "UNSUPPORTED_EXTENSION_REQUIRED"));
+    /* a used, required, unsupported extension keeps gltfanim's code */
+    expect("{" ASSET ",\"extensionsUsed\":[\"KHR_x\"],\"extensionsRequired\":[\"KHR_x\"]}", GA_ERROR_UNSUPPORTED,
+           "UNSUPPORTED_EXTENSION_REQUIRED", "/extensionsRequired/0");
+}
+
+/* Referenced images (base/data/image/not_found.gltf and friends): a missing file is IO_ERROR, a bad
+ * data: or scheme INVALID_URI, all at /images/i/uri and none blocking the load. */
+static void test_image_uris(void** state) {
+    (void)state;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/images.gltf", GA_TEST_DATA_DIR);
+    ts_diags d;
+    memset(&d, 0, sizeof d);
+    ga_load_options options;
+    memset(&options, 0, sizeof options);
+    options.diagnostic = ts_collect;
+    options.diagnostic_user = &d;
+    ga_document* doc = NULL;
+    assert_int_equal(ga_load_file(&options, path, &doc), GA_SUCCESS);
+    assert_true(ts_has_at(&d, "IO_ERROR", "/images/0/uri"));
+    assert_false(ts_has_at(&d, "IO_ERROR", "/images/1/uri"));   /* exists */
+    assert_false(ts_has_at(&d, "INVALID_URI", "/images/2/uri"));
+    assert_true(ts_has_at(&d, "INVALID_URI", "/images/3/uri"));
+    assert_int_equal(d.errors, 2);
+    assert_int_equal(doc->error_count, 2);
+    ga_document_free(doc);
+    /* Not checked when told not to touch external files. */
+    memset(&d, 0, sizeof d);
+    options.skip_external_buffers = 1;
+    assert_int_equal(ga_load_file(&options, path, &doc), GA_SUCCESS);
+    assert_false(ts_has(&d, "IO_ERROR"));
+    ga_document_free(doc);
+    fails("{" ASSET ",\"images\":[{\"uri\":\":\"}],\"buffers\":[{\"uri\":\":\",\"byteLength\":1}]}", "INVALID_URI", "/images/0/uri");
+    warns("{" ASSET ",\"images\":[{\"uri\":\":\"}]}", "INVALID_URI", "/images/0/uri");
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_asset), cmocka_unit_test(test_collections), cmocka_unit_test(test_indices),
@@ -339,6 +422,7 @@ int main(void) {
         cmocka_unit_test(test_buffers), cmocka_unit_test(test_uri_policy), cmocka_unit_test(test_accessor_schema),
         cmocka_unit_test(test_animation_schema), cmocka_unit_test(test_allocation_failures), cmocka_unit_test(test_glb),
         cmocka_unit_test(test_non_finite_floats), cmocka_unit_test(test_absent_strings_are_empty),
+        cmocka_unit_test(test_validator_extension_and_uri_codes), cmocka_unit_test(test_image_uris),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -270,6 +270,54 @@ static void load_buffers(loader* l) {
     }
 }
 
+/* ---- images ---------------------------------------------------------------------------------- */
+
+/* Like the validator, a referenced image must be readable: a data: URI must decode, a relative file
+ * must exist (opened with max_size 0: nothing is read). Problems are INVALID_URI / IO_ERROR at
+ * /images/i/uri, which never block loading (gltfanim does not use images). Non-relative URIs get
+ * the validator's NON_RELATIVE_URI warning and are not fetched; path-policy refusals are not checked. */
+static void check_image(loader* l, uint32_t index, const ga_string* uri) {
+    char pointer[64];
+    snprintf(pointer, sizeof pointer, "/images/%u/uri", index);
+    ga_uri_kind kind = ga__uri_classify(uri->data, uri->length);
+    if (kind == GA_URI_DATA) {
+        const char *media, *payload;
+        size_t media_length, payload_length, decoded;
+        bool is_base64;
+        if (!ga__data_uri_split(uri->data, uri->length, &media, &media_length, &is_base64, &payload, &payload_length) ||
+            (is_base64 && !ga__base64_decoded_size(payload, payload_length, &decoded)))
+            ga__report(&l->sink, GA_SEVERITY_ERROR, "INVALID_URI", pointer, "Invalid URI: malformed data URI.");
+        return;
+    }
+    if (!scheme_syntax_ok(uri->data, uri->length)) {
+        ga__report(&l->sink, GA_SEVERITY_ERROR, "INVALID_URI", pointer, "Invalid URI '%s': empty or malformed scheme.", uri->data);
+        return;
+    }
+    if (kind != GA_URI_RELATIVE) {
+        ga__report(&l->sink, GA_SEVERITY_WARNING, "NON_RELATIVE_URI", pointer, "Non-relative URI found: '%s'.", uri->data);
+        return;
+    }
+    char path[4096];
+    ga_result r = ga__uri_to_relative_path(uri->data, uri->length, path, sizeof path);
+    if (r == GA_ERROR_INVALID_GLTF) {
+        ga__report(&l->sink, GA_SEVERITY_ERROR, "INVALID_URI", pointer, "Invalid URI '%s'.", uri->data);
+        return;
+    }
+    if (r != GA_SUCCESS || (!l->base_dir && !l->options.read_file)) return;
+    ga_read_file_fn reader = l->options.read_file ? l->options.read_file : ga__default_read_file;
+    void* data = NULL;
+    size_t size = 0;
+    r = reader(l->options.read_file_user, &l->allocator, l->base_dir ? l->base_dir : "", path, 0, &data, &size);
+    ga__free(&l->allocator, data);
+    if (r == GA_ERROR_IO) ga__report(&l->sink, GA_SEVERITY_ERROR, "IO_ERROR", pointer, "Cannot read '%s'.", uri->data);
+}
+
+static void check_images(loader* l) {
+    if (l->options.skip_external_buffers) return;
+    for (uint32_t i = 0; i < l->parsed.image_count; i++)
+        if (l->parsed.image_uris[i].data) check_image(l, i, &l->parsed.image_uris[i]);
+}
+
 /* ---- buffer views ---------------------------------------------------------------------------- */
 
 static void decode_meshopt_view(loader* l, uint32_t index, ga_buffer_view* view, const ga_meshopt_view* m) {
@@ -383,6 +431,7 @@ static void forward_validation(void* user, const ga_diagnostic* d) {
 static void run_checks(loader* l) {
     ga_document* doc = &l->impl->doc;
     load_buffers(l);
+    check_images(l);
     resolve_buffer_views(l);
     decompose_matrices(l);
     uint32_t before = blocking_errors(l);

@@ -1177,6 +1177,25 @@ static void parse_animation(parser* p, uint32_t value, ga_animation* animation) 
     }
 }
 
+/* ---- images ---------------------------------------------------------------------------------- */
+
+/* Only the URIs: gltfanim never reads images, but the loader checks that a referenced file exists, as
+ * the validator does. */
+static void parse_image_uris(parser* p, const root_tokens* root) {
+    if (!p->out->image_count) return;
+    path_push(p, "images");
+    element_iter e = elements(p, root->collection[COL_IMAGES]);
+    while (elements_next(p, &e)) {
+        if (type_of(p, e.token) != GA_JSON_OBJECT) continue;
+        uint32_t uri = find_member(p, e.token, "uri");
+        if (!uri) continue;
+        path_push_index(p, e.index - 1);
+        read_string(p, uri, "uri", &p->out->image_uris[e.index - 1]);
+        path_pop(p);
+    }
+    path_pop(p);
+}
+
 /* ---- the root -------------------------------------------------------------------------------- */
 
 static void find_root_members(parser* p, root_tokens* root) {
@@ -1298,9 +1317,14 @@ static bool allocate_collections(parser* p, const root_tokens* root) {
     out->accessor_usable = (bool*)ga__arena_array(p->arena, doc->accessor_count + 1u, sizeof(bool));
     out->meshopt = (ga_meshopt_view*)ga__arena_array(p->arena, doc->buffer_view_count + 1u, sizeof(ga_meshopt_view));
     out->data_uris = (ga_string*)ga__arena_array(p->arena, doc->buffer_count + 1u, sizeof(ga_string));
+    out->image_uris = (ga_string*)ga__arena_array(p->arena, root->count[COL_IMAGES] + 1u, sizeof(ga_string));
+    out->image_count = root->count[COL_IMAGES];
     /* parse scratch, freed at the end of ga__parse_document: not kept in the document's arena */
     p->marks = (uint32_t*)ga__calloc_array(&p->arena->allocator, doc->node_count + 1u, sizeof(uint32_t));
-    if (!nodes || !out->accessor_usable || !out->meshopt || !out->data_uris || !p->marks) { p->out_of_memory = true; return false; }
+    if (!nodes || !out->accessor_usable || !out->meshopt || !out->data_uris || !out->image_uris || !p->marks) {
+        p->out_of_memory = true;
+        return false;
+    }
     p->mark_size = doc->node_count;
     init_node_defaults(nodes, doc->node_count);
     out->nodes = nodes;
@@ -1360,6 +1384,7 @@ static ga_result parse_document(parser* p, const ga_json* json, ga_diag_sink* si
     PARSE_COLLECTION(p, &root, COL_SCENES, ga_scene, scenes, scene_count, parse_scene(p, e_.token, item_));
     PARSE_COLLECTION(p, &root, COL_ANIMATIONS, ga_animation, animations, animation_count,
                      parse_animation(p, e_.token, item_));
+    parse_image_uris(p, &root);
     check_extensions(p);
     if (p->out_of_memory) return GA_ERROR_OUT_OF_MEMORY;
     if (p->limit_hit) return GA_ERROR_LIMIT_EXCEEDED;

@@ -20,6 +20,8 @@ typedef struct ga_parsed {
     bool* accessor_usable;     /* per accessor: structure complete (type, component, count) */
     ga_meshopt_view* meshopt;  /* per buffer view */
     ga_string* data_uris;      /* per buffer: a whole unescaped data: URI in the JSON text, or empty */
+    ga_string* image_uris;     /* per image: its "uri" (data NULL when absent), for the loader's checks */
+    uint32_t image_count;
     uint32_t counts[13];       /* element counts of every top-level collection */
     bool unsupported;          /* an unsupported extension is required */
 } ga_parsed;
