@@ -62,12 +62,34 @@ void ga__report_pointer_offset(ga_diag_sink* sink, ga_severity severity, const c
     va_end(args);
 }
 
+static void ga__ptr_set_length(ga_ptr* p, int n) {
+    p->length = n < 0 ? 0 : ((size_t)n < sizeof p->text ? (size_t)n : sizeof p->text - 1);
+}
+
 void ga__ptr_set(ga_ptr* p, const char* format, ...) {
     va_list args;
     va_start(args, format);
     int n = vsnprintf(p->text, sizeof p->text, format, args);
     va_end(args);
-    p->length = n < 0 ? 0 : ((size_t)n < sizeof p->text ? (size_t)n : sizeof p->text - 1);
+    ga__ptr_set_length(p, n);
+    p->deferred = NULL;
+}
+
+const char* ga__ptr_text(const ga_ptr* p) {
+    if (p->deferred) {
+        ga_ptr* m = (ga_ptr*)(uintptr_t)p;   /* a cache inside the caller's (non-const) object */
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+#endif
+        int n = snprintf(m->text, sizeof m->text, p->deferred, p->args[0], p->args[1]);
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+        ga__ptr_set_length(m, n);
+        m->deferred = NULL;
+    }
+    return p->text;
 }
 
 /* ---- load policy ----------------------------------------------------------------------------- */

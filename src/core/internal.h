@@ -85,12 +85,26 @@ void ga__report_offset(ga_diag_sink* sink, ga_severity severity, const char* cod
 void ga__report_pointer_offset(ga_diag_sink* sink, ga_severity severity, const char* code, const char* pointer,
                                int64_t offset, const char* message_format, ...) __attribute__((format(printf, 6, 7)));
 
-/* A small JSON pointer builder on the stack: "/a/0/b". Truncates silently past its capacity. */
+/* A small JSON pointer builder on the stack: "/a/0/b". Truncates silently past its capacity.
+ * ga__ptr_set formats at once; ga__ptr_defer only records a format with two %u arguments, and the
+ * text is made by the first ga__ptr_text: checks that run for every channel or sampler pay for a
+ * pointer only when they report something. */
 typedef struct ga_ptr {
     char text[256];
     size_t length;
+    const char* deferred;   /* format still to apply, or NULL when text is ready */
+    uint32_t args[2];
 } ga_ptr;
 void ga__ptr_set(ga_ptr* p, const char* format, ...) __attribute__((format(printf, 2, 3)));
+static inline void ga__ptr_defer(ga_ptr* p, const char* format_two_u, uint32_t a, uint32_t b) {
+    p->deferred = format_two_u;
+    p->args[0] = a;
+    p->args[1] = b;
+    p->text[0] = 0;
+    p->length = 0;
+}
+/* The pointer text (formatting a deferred pointer once; `p` is a non-const object of the caller). */
+const char* ga__ptr_text(const ga_ptr* p);
 
 /* ---- GLB container (glb.c) ------------------------------------------------------------------ */
 

@@ -195,7 +195,7 @@ static const uint8_t* ga__v_float_base(const ga_elem_reader* r) {
  * Animation samplers
  * ---------------------------------------------------------------------------------------------- */
 
-static void ga__v_check_input_data(ga_vctx* v, const ga_accessor* input, const char* ptr) {
+static void ga__v_check_input_data(ga_vctx* v, const ga_accessor* input, const ga_ptr* ptr) {
     ga_elem_reader r;
     if (!ga__v_reader_init(v, &r, input)) return;
     double last = 0.0;
@@ -205,12 +205,12 @@ static void ga__v_check_input_data(ga_vctx* v, const ga_accessor* input, const c
         if (floats) memcpy(&value, floats + (uint64_t)i * r.stride, sizeof value);
         else ga__v_reader_next(&r, &value, 0);
         if (value < 0.0f) {
-            ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_INPUT_NEGATIVE", ptr,
+            ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_INPUT_NEGATIVE", ga__ptr_text(ptr),
                        "Animation input accessor element at index %u is negative: %.9g.", i, (double)value);
             continue;
         }
         if (i != 0 && (double)value <= last)
-            ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_INPUT_NON_INCREASING", ptr,
+            ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_INPUT_NON_INCREASING", ga__ptr_text(ptr),
                        "Animation input accessor element at index %u is less than or equal to previous: "
                        "%.9g <= %.9g.", i, (double)value, last);
         last = (double)value;
@@ -218,25 +218,25 @@ static void ga__v_check_input_data(ga_vctx* v, const ga_accessor* input, const c
 }
 
 static void ga__v_check_input(ga_vctx* v, const ga_animation_sampler* s, const ga_accessor* input,
-                              const char* ptr) {
+                              const ga_ptr* ptr) {
     if (ga__v_has_stride(v, input))
-        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", ptr,
+        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", ga__ptr_text(ptr),
                    "bufferView.byteStride must not be defined for buffer views used by animation sampler "
                    "accessors.");
     if (input->type != GA_TYPE_SCALAR || !ga__v_is_float(input)) {
         char format[64];
         ga__v_accessor_format(format, sizeof format, input);
-        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_INPUT_ACCESSOR_INVALID_FORMAT", ptr,
+        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_INPUT_ACCESSOR_INVALID_FORMAT", ga__ptr_text(ptr),
                    "Invalid Animation sampler input accessor format '%s'. Must be one of ('{SCALAR, FLOAT}').",
                    format);
     } else {
         ga__v_check_input_data(v, input, ptr);
     }
     if (!input->has_min || !input->has_max)
-        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_INPUT_ACCESSOR_WITHOUT_BOUNDS", ptr,
+        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_INPUT_ACCESSOR_WITHOUT_BOUNDS", ga__ptr_text(ptr),
                    "accessor.min and accessor.max must be defined for animation input accessor.");
     if (s->interpolation == GA_INTERPOLATION_CUBICSPLINE && input->count < 2)
-        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_INPUT_ACCESSOR_TOO_FEW_ELEMENTS", ptr,
+        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_INPUT_ACCESSOR_TOO_FEW_ELEMENTS", ga__ptr_text(ptr),
                    "Animation sampler output accessor with 'CUBICSPLINE' interpolation must have at least 2 "
                    "elements. Got %u.", input->count);
 }
@@ -246,13 +246,13 @@ static void ga__v_check_sampler(ga_vctx* v, uint32_t a, uint32_t s) {
     ga_ptr ptr;
     const ga_accessor* input = ga__v_accessor(v, sampler->input);
     if (input) {
-        ga__ptr_set(&ptr, "/animations/%u/samplers/%u/input", a, s);
-        ga__v_check_input(v, sampler, input, ptr.text);
+        ga__ptr_defer(&ptr, "/animations/%u/samplers/%u/input", a, s);
+        ga__v_check_input(v, sampler, input, &ptr);
     }
     const ga_accessor* output = ga__v_accessor(v, sampler->output);
     if (output && ga__v_has_stride(v, output)) {
-        ga__ptr_set(&ptr, "/animations/%u/samplers/%u/output", a, s);
-        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", ptr.text,
+        ga__ptr_defer(&ptr, "/animations/%u/samplers/%u/output", a, s);
+        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", ga__ptr_text(&ptr),
                    "bufferView.byteStride must not be defined for buffer views used by animation sampler "
                    "accessors.");
     }
@@ -288,7 +288,7 @@ typedef struct ga_chan_ctx {
 } ga_chan_ctx;
 
 static void ga__v_pointer_unresolved(ga_vctx* v, const ga_chan_ctx* c, const char* reason) {
-    ga__report(v->sink, GA_SEVERITY_ERROR, "KHR_ANIMATION_POINTER_UNRESOLVED_TARGET", c->pointer_ptr.text,
+    ga__report(v->sink, GA_SEVERITY_ERROR, "KHR_ANIMATION_POINTER_UNRESOLVED_TARGET", ga__ptr_text(&c->pointer_ptr),
                "Animation pointer '%s' does not resolve to an animatable property: %s.", c->ch->pointer.data,
                reason);
 }
@@ -378,7 +378,7 @@ static int ga__v_resolve_node_pointer(ga_vctx* v, const ga_chan_ctx* c, const ga
         out->property = GA_PATH_WEIGHTS;
         if (targets == 0) {
             ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS",
-                       c->pointer_ptr.text,
+                       ga__ptr_text(&c->pointer_ptr),
                        "Animation channel cannot target WEIGHTS when mesh does not have morph targets.");
             return GA_RESOLVE_FAILED;
         }
@@ -440,7 +440,7 @@ static void ga__v_resolve_pointer(ga_vctx* v, const ga_chan_ctx* c, ga_target* o
     ga_ptr_tokens t;
     ga__v_tokenize(&c->ch->pointer, &t);
     if (t.bad || (c->ch->pointer.length > 0 && t.count == 0)) {
-        ga__report(v->sink, GA_SEVERITY_ERROR, "PATTERN_MISMATCH", c->pointer_ptr.text,
+        ga__report(v->sink, GA_SEVERITY_ERROR, "PATTERN_MISMATCH", ga__ptr_text(&c->pointer_ptr),
                    "Value '%s' does not match regexp pattern '^(?:\\/(?:[^/~]|~0|~1)*)*$'.", c->ch->pointer.data);
         out->resolved = 0;
         return;
@@ -469,7 +469,7 @@ static void ga__v_core_target(const ga_vctx* v, const ga_animation_channel* ch, 
 static void ga__v_check_pointer_channel_shape(ga_vctx* v, const ga_chan_ctx* c) {
     if (c->ch->pointer.length == 0) return;
     ga_ptr ext;
-    ga__ptr_set(&ext, "%s/extensions/KHR_animation_pointer", c->target_ptr.text);
+    ga__ptr_set(&ext, "%s/extensions/KHR_animation_pointer", ga__ptr_text(&c->target_ptr));
     if (c->ch->node >= 0)
         ga__report(v->sink, GA_SEVERITY_ERROR, "KHR_ANIMATION_POINTER_ANIMATION_CHANNEL_TARGET_NODE", ext.text,
                    "This extension requires the animation channel target node to be undefined.");
@@ -487,19 +487,19 @@ static void ga__v_check_target_node(ga_vctx* v, const ga_chan_ctx* c, const ga_t
         /* KHR_animation_pointer keeps translation defined on a matrix node (R30). */
         if (node->has_matrix && !(pointer && t->property == GA_PATH_TRANSLATION))
             ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_CHANNEL_TARGET_NODE_MATRIX",
-                       pointer ? c->pointer_ptr.text : c->target_ptr.text,
+                       pointer ? ga__ptr_text(&c->pointer_ptr) : ga__ptr_text(&c->target_ptr),
                        "Animation channel cannot target TRS properties of a node with defined matrix.");
         if (node->skin >= 0) {
             ga_ptr path;
-            ga__ptr_set(&path, "%s/path", c->target_ptr.text);
+            ga__ptr_set(&path, "%s/path", ga__ptr_text(&c->target_ptr));
             ga__report(v->sink, GA_SEVERITY_WARNING, "ANIMATION_CHANNEL_TARGET_NODE_SKIN",
-                       pointer ? c->pointer_ptr.text : path.text,
+                       pointer ? ga__ptr_text(&c->pointer_ptr) : path.text,
                        "Animated TRS properties will not affect a skinned mesh.");
         }
     } else if (t->kind == GA_TARGET_NODE_WEIGHTS && !pointer) {
         if (ga__v_node_targets(v, &v->doc->nodes[t->object]) == 0)
             ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS",
-                       c->target_ptr.text,
+                       ga__ptr_text(&c->target_ptr),
                        "Animation channel cannot target WEIGHTS when mesh does not have morph targets.");
     }
 }
@@ -545,14 +545,14 @@ static bool ga__v_pointer_output_ok(const ga_target* t, const ga_accessor* out, 
 }
 
 static void ga__v_check_output_format(ga_vctx* v, const ga_chan_ctx* c, const ga_target* t, const ga_accessor* out,
-                                      const char* sampler_ptr) {
+                                      const ga_ptr* sampler_ptr) {
     const char* list = "";
     bool pointer = c->ch->path == GA_PATH_POINTER;
     bool ok = pointer ? ga__v_pointer_output_ok(t, out, &list) : ga__v_core_output_ok(c->ch->path, out, &list);
     if (ok) return;
     char format[64];
     ga__v_accessor_format(format, sizeof format, out);
-    ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_FORMAT", sampler_ptr,
+    ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_FORMAT", ga__ptr_text(sampler_ptr),
                "Invalid animation sampler output accessor format '%s' for path '%s'. Must be one of (%s).", format,
                ga_path_name(c->ch->path), list);
 }
@@ -571,18 +571,18 @@ static uint64_t ga__v_values_per_key(const ga_vctx* v, const ga_chan_ctx* c, con
 }
 
 static void ga__v_check_output_count(ga_vctx* v, const ga_chan_ctx* c, const ga_target* t, const ga_accessor* in,
-                                     const ga_accessor* out, const char* sampler_ptr) {
+                                     const ga_accessor* out, const ga_ptr* sampler_ptr) {
     uint64_t expected = in->count;
     if (c->sampler->interpolation == GA_INTERPOLATION_CUBICSPLINE) expected *= 3u;
     expected *= ga__v_values_per_key(v, c, t);
     if (expected == 0 || expected == out->count) return;
-    ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_COUNT", sampler_ptr,
+    ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_COUNT", ga__ptr_text(sampler_ptr),
                "Animation sampler output accessor of count %llu expected. Found %u.", (unsigned long long)expected,
                out->count);
 }
 
 /* Unit length of rotation keys (values only for CUBICSPLINE). Indices are flat component indices. */
-static void ga__v_check_quaternions(ga_vctx* v, const ga_accessor* out, int cubic, const char* sampler_ptr) {
+static void ga__v_check_quaternions(ga_vctx* v, const ga_accessor* out, int cubic, const ga_ptr* sampler_ptr) {
     ga_elem_reader r;
     if (out->type != GA_TYPE_VEC4 || !ga__v_reader_init(v, &r, out)) return;
     int normalize = out->component_type != GA_COMPONENT_FLOAT;
@@ -602,7 +602,7 @@ static void ga__v_check_quaternions(ga_vctx* v, const ga_accessor* out, int cubi
         if (fabs(length - 1.0) > GA_UNIT_THRESHOLD_VEC4) {
             uint64_t first = (uint64_t)i * 4u;
             ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_SAMPLER_OUTPUT_NON_NORMALIZED_QUATERNION",
-                       sampler_ptr, "Animation sampler output accessor element at indices %llu..%llu is not of unit "
+                       ga__ptr_text(sampler_ptr), "Animation sampler output accessor element at indices %llu..%llu is not of unit "
                        "length: %.9g.", (unsigned long long)first, (unsigned long long)(first + 3u), length);
         }
     }
@@ -612,14 +612,14 @@ static void ga__v_check_channel_sampler(ga_vctx* v, const ga_chan_ctx* c, const 
     const ga_accessor* out = ga__v_accessor(v, c->sampler->output);
     if (!out) return;
     ga_ptr sampler_ptr;
-    ga__ptr_set(&sampler_ptr, "/animations/%u/channels/%u/sampler", c->animation, c->channel);
+    ga__ptr_defer(&sampler_ptr, "/animations/%u/channels/%u/sampler", c->animation, c->channel);
     bool rotation = c->ch->path == GA_PATH_ROTATION ||
                     (t->kind == GA_TARGET_NODE_TRS && t->property == GA_PATH_ROTATION);
     if (rotation)
-        ga__v_check_quaternions(v, out, c->sampler->interpolation == GA_INTERPOLATION_CUBICSPLINE, sampler_ptr.text);
-    ga__v_check_output_format(v, c, t, out, sampler_ptr.text);
+        ga__v_check_quaternions(v, out, c->sampler->interpolation == GA_INTERPOLATION_CUBICSPLINE, &sampler_ptr);
+    ga__v_check_output_format(v, c, t, out, &sampler_ptr);
     const ga_accessor* in = ga__v_accessor(v, c->sampler->input);
-    if (in) ga__v_check_output_count(v, c, t, in, out, sampler_ptr.text);
+    if (in) ga__v_check_output_count(v, c, t, in, out, &sampler_ptr);
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -707,8 +707,8 @@ static void ga__v_channel_init(const ga_vctx* v, ga_chan_ctx* c, uint32_t a, uin
     c->ch = &anim->channels[i];
     c->sampler = (c->ch->sampler >= 0 && (uint32_t)c->ch->sampler < anim->sampler_count)
                      ? &anim->samplers[c->ch->sampler] : NULL;
-    ga__ptr_set(&c->target_ptr, "/animations/%u/channels/%u/target", a, i);
-    ga__ptr_set(&c->pointer_ptr, "%s/extensions/KHR_animation_pointer/pointer", c->target_ptr.text);
+    ga__ptr_defer(&c->target_ptr, "/animations/%u/channels/%u/target", a, i);
+    ga__ptr_defer(&c->pointer_ptr, "/animations/%u/channels/%u/target/extensions/KHR_animation_pointer/pointer", a, i);
 }
 
 /* The target of a channel, reporting unresolvable pointers only when `report` is set. */
@@ -832,10 +832,10 @@ static void ga__v_check_node_mesh(ga_vctx* v, uint32_t i, const ga_node* node) {
     ga__ptr_set(&ptr, "/nodes/%u", i);
     bool has_skin = node->skin >= 0 && (uint32_t)node->skin < v->doc->skin_count;
     if (has_skin && !mesh->has_joints)
-        ga__report(v->sink, GA_SEVERITY_ERROR, "NODE_SKIN_WITH_NON_SKINNED_MESH", ptr.text,
+        ga__report(v->sink, GA_SEVERITY_ERROR, "NODE_SKIN_WITH_NON_SKINNED_MESH", ga__ptr_text(&ptr),
                    "Node has skin defined, but mesh has no joints data.");
     if (node->skin < 0 && mesh->has_joints)
-        ga__report(v->sink, GA_SEVERITY_WARNING, "NODE_SKINNED_MESH_WITHOUT_SKIN", ptr.text,
+        ga__report(v->sink, GA_SEVERITY_WARNING, "NODE_SKINNED_MESH_WITHOUT_SKIN", ga__ptr_text(&ptr),
                    "Node uses skinned mesh, but has no skin defined.");
 }
 
