@@ -9,11 +9,11 @@
 #include <stdint.h>
 #include <string.h>
 
-/* ---- allocation (alloc.c) ------------------------------------------------------------------- */
+/* ---- allocation (core/alloc.c) ------------------------------------------------------------------- */
 
 /* The caller's allocator with defaults filled in. */
 ga_allocator ga__allocator_or_default(const ga_allocator* allocator);
-void* ga__alloc(const ga_allocator* a, size_t size);             /* NULL on failure or size 0 overflow */
+void* ga__alloc(const ga_allocator* a, size_t size);             /* NULL on failure; size 0 asks for 1 byte */
 void* ga__alloc_array(const ga_allocator* a, size_t count, size_t size); /* overflow-checked */
 void* ga__calloc_array(const ga_allocator* a, size_t count, size_t size);
 void ga__free(const ga_allocator* a, void* ptr);                 /* ptr may be NULL */
@@ -54,7 +54,7 @@ static inline int ga__hex_value(char c) {
     return -1;
 }
 
-/* ---- diagnostics (diag.c) ------------------------------------------------------------------- */
+/* ---- diagnostics (core/diag.c) ------------------------------------------------------------------- */
 
 typedef struct ga_diag_sink {
     ga_diagnostic_fn fn;
@@ -85,7 +85,7 @@ typedef struct ga_ptr {
 } ga_ptr;
 void ga__ptr_set(ga_ptr* p, const char* format, ...) __attribute__((format(printf, 2, 3)));
 
-/* ---- GLB container (glb.c) ------------------------------------------------------------------ */
+/* ---- GLB container (io/glb.c) ------------------------------------------------------------------ */
 
 typedef struct ga_glb_view {
     const uint8_t* json;      /* JSON chunk */
@@ -100,7 +100,7 @@ bool ga__is_glb(const void* data, size_t size);   /* starts with the magic "glTF
  * when the container is unusable. */
 ga_result ga__glb_parse(const uint8_t* data, size_t size, ga_diag_sink* sink, ga_glb_view* out);
 
-/* ---- base64 and URIs (base64.c, uri.c) ------------------------------------------------------ */
+/* ---- base64 and URIs (io/base64.c, io/uri.c) ------------------------------------------------------ */
 
 /* Exact decoded size of a strict RFC 4648 base64 string (padding required when length % 4 != 0 is
  * not allowed: the length must be a multiple of 4). Returns false if `length` is not valid. */
@@ -129,7 +129,7 @@ bool ga__data_uri_split(const char* uri, size_t length, const char** media, size
  * (malformed percent escape). */
 ga_result ga__uri_to_relative_path(const char* uri, size_t length, char* out, size_t capacity);
 
-/* The default ga_read_file_fn (file_io.c). */
+/* The default ga_read_file_fn (io/file_io.c). */
 ga_result ga__default_read_file(void* user, const ga_allocator* alloc, const char* base_dir,
                                 const char* uri_path, uint64_t max_size, void** data, size_t* size);
 
@@ -137,7 +137,7 @@ ga_result ga__default_read_file(void* user, const ga_allocator* alloc, const cha
 ga_result ga__read_whole_file(const ga_allocator* alloc, const char* path, uint64_t max_size,
                               void** data, size_t* size);
 
-/* ---- meshopt (meshopt.c) -------------------------------------------------------------------- */
+/* ---- meshopt (io/meshopt.c) -------------------------------------------------------------------- */
 
 /* Decodes an EXT/KHR_meshopt_compression bufferView. `mode` "ATTRIBUTES"/"TRIANGLES"/"INDICES",
  * `filter` "NONE"/"OCTAHEDRAL"/"QUATERNION"/"EXPONENTIAL". out holds count * stride bytes.
@@ -145,7 +145,7 @@ ga_result ga__read_whole_file(const ga_allocator* alloc, const char* path, uint6
 bool ga__meshopt_decode(const char* mode, const char* filter, uint32_t count, uint32_t stride,
                         const uint8_t* source, size_t source_size, uint8_t* out);
 
-/* ---- the document (document.c, load.c) ------------------------------------------------------ */
+/* ---- the document (io/load.c, model/accessor.c, model/hierarchy.c, model/matrix.c) ----------- */
 
 /* The document with its owner data. Allocated as one struct; `public_doc` is what the user sees. */
 typedef struct ga_document_impl {
@@ -161,7 +161,7 @@ typedef struct ga_document_impl {
  * NULL when the accessor has no buffer view or its data is not loaded. */
 const uint8_t* ga__accessor_base(const ga_document* document, const ga_accessor* accessor, uint32_t* stride);
 
-/* Hierarchy (hierarchy.c): computes parents from children, checks one parent / no cycle / scene
+/* Hierarchy (model/hierarchy.c): computes parents from children, checks one parent / no cycle / scene
  * roots, and fills node_order (parents first) iteratively. Reports NODE_PARENT_OVERRIDE, NODE_LOOP,
  * SCENE_NON_ROOT_NODE. Returns GA_ERROR_INVALID_GLTF on any of them. */
 ga_result ga__build_hierarchy(ga_document* document, ga_node* nodes, ga_arena* arena, ga_diag_sink* sink);
@@ -173,7 +173,7 @@ bool ga__matrix_decompose(const float m[16], float t[3], float r[4], float s[3])
 /* Checks accessor bounds/structure against buffer views; called by load.c. */
 ga_result ga__check_accessors(const ga_document* document, ga_diag_sink* sink);
 
-/* ---- mesh validation (validate_mesh.c) ------------------------------------------------------ */
+/* ---- mesh validation (model/validate_mesh.c) ------------------------------------------------------ */
 
 /* The validator's mesh checks, called by ga_validate: morph target attributes
  * (MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR, _INVALID_ATTRIBUTE_COUNT), POSITION bounds
