@@ -310,6 +310,7 @@ static void check_image(loader* l, uint32_t index, const ga_string* uri) {
     r = reader(l->options.read_file_user, &l->allocator, l->base_dir ? l->base_dir : "", path, 0, &data, &size);
     ga__free(&l->allocator, data);
     if (r == GA_ERROR_IO) ga__report(&l->sink, GA_SEVERITY_ERROR, "IO_ERROR", pointer, "Cannot read '%s'.", uri->data);
+    else if (r == GA_ERROR_OUT_OF_MEMORY) fail_with(l, r);   /* never swallowed */
 }
 
 static void check_images(loader* l) {
