@@ -526,6 +526,7 @@ static void test_mesh_data_codes(void** state) {
     assert_false(ga__code_blocks_loading("ACCESSOR_JOINTS_USED_ZERO_WEIGHT", ""));
     assert_true(ga__code_blocks_loading("ACCESSOR_INVALID_FLOAT", "/accessors/0"));
     assert_true(ga__code_blocks_loading(NULL, NULL));
+    assert_true(ga__code_policy_table_sorted());   /* looked up with bsearch */
 }
 
 /* ---- load policy ------------------------------------------------------------------------------- */
