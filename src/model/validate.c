@@ -4,6 +4,7 @@
  * Everything is linear in the document size; scratch memory is proportional to the number of
  * nodes, meshes and channels that exist, never to an untrusted count. */
 #include "core/internal.h"
+#include "model/target.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -46,11 +47,6 @@ typedef struct ga_vctx {
 static const ga_accessor* ga__v_accessor(const ga_vctx* v, int32_t index) {
     if (index < 0 || (uint32_t)index >= v->doc->accessor_count) return NULL;
     return &v->doc->accessors[index];
-}
-
-static const ga_node* ga__v_node(const ga_vctx* v, int32_t index) {
-    if (index < 0 || (uint32_t)index >= v->doc->node_count) return NULL;
-    return &v->doc->nodes[index];
 }
 
 static const ga_mesh* ga__v_mesh(const ga_vctx* v, int32_t index) {
@@ -276,6 +272,7 @@ typedef struct ga_target {
     ga_path property;             /* translation/rotation/scale/weights */
     uint32_t object;              /* node or mesh */
     uint32_t element;             /* weight index for the *_WEIGHT kinds */
+    ga_accessor_type accessor_type; /* of a key value: VEC3, VEC4 (rotation), SCALAR (weights) */
     int resolved;                 /* 0: a pointer that must resolve but does not (already reported) */
 } ga_target;
 
@@ -287,179 +284,44 @@ typedef struct ga_chan_ctx {
     ga_ptr pointer_ptr;           /* .../target/extensions/KHR_animation_pointer/pointer */
 } ga_chan_ctx;
 
-static void ga__v_pointer_unresolved(ga_vctx* v, const ga_chan_ctx* c, const char* reason) {
-    ga__report(v->sink, GA_SEVERITY_ERROR, "KHR_ANIMATION_POINTER_UNRESOLVED_TARGET", c->pointer_ptr.text,
-               "Animation pointer '%s' does not resolve to an animatable property: %s.", c->ch->pointer.data,
-               reason);
-}
-
-/* Next RFC 6901 reference token of `*cursor` (within [*cursor, end)), unescaped into `out`.
- * Returns false when there is no further token or the escape is invalid. */
-static bool ga__v_next_token(const char** cursor, const char* end, char* out, size_t capacity, bool* bad) {
-    const char* p = *cursor;
-    if (p >= end || *p != '/') return false;
-    p++;
-    size_t n = 0;
-    while (p < end && *p != '/') {
-        char ch = *p++;
-        if (ch == '~') {
-            if (p >= end || (*p != '0' && *p != '1')) { *bad = true; return false; }
-            ch = *p++ == '0' ? '~' : '/';
-        }
-        if (n + 1 < capacity) out[n++] = ch;   /* longer tokens are truncated: they match nothing */
-    }
-    out[n] = 0;
-    *cursor = p;
-    return true;
-}
-
-/* Parses an array index token ("0" or [1-9][0-9]*). */
-static bool ga__v_parse_index(const char* token, uint32_t* out) {
-    if (!token[0] || (token[0] == '0' && token[1])) return false;
-    uint64_t value = 0;
-    for (const char* p = token; *p; p++) {
-        if (*p < '0' || *p > '9') return false;
-        value = value * 10u + (uint64_t)(*p - '0');
-        if (value > UINT32_MAX) return false;
-    }
-    *out = (uint32_t)value;
-    return true;
-}
-
-typedef struct ga_ptr_tokens {
-    char items[4][64];
-    uint32_t count;
-    bool more;                    /* more than 4 tokens */
-    bool bad;                     /* invalid syntax */
-} ga_ptr_tokens;
-
-static void ga__v_tokenize(const ga_string* pointer, ga_ptr_tokens* t) {
-    memset(t, 0, sizeof *t);
-    const char* p = pointer->data;
-    const char* end = p + pointer->length;
-    while (p < end && !t->bad) {
-        char scratch[64];
-        char* out = t->count < 4 ? t->items[t->count] : scratch;
-        if (!ga__v_next_token(&p, end, out, sizeof scratch, &t->bad)) { t->bad = true; break; }
-        if (t->count < 4) t->count++;
-        else t->more = true;
-    }
-}
-
-enum { GA_RESOLVE_FAILED = -1, GA_RESOLVE_IGNORED = 0, GA_RESOLVE_OK = 1 };
-
-static int ga__v_weights_element(ga_vctx* v, const ga_chan_ctx* c, const ga_ptr_tokens* t, uint32_t targets,
-                                 ga_target* out) {
-    if (t->count == 3) return GA_RESOLVE_OK;
-    if (t->count != 4 || t->more || !ga__v_parse_index(t->items[3], &out->element)) {
-        ga__v_pointer_unresolved(v, c, "invalid weights element");
-        return GA_RESOLVE_FAILED;
-    }
-    if (out->element >= targets) {
-        ga__v_pointer_unresolved(v, c, "weight index out of range");
-        return GA_RESOLVE_FAILED;
-    }
-    out->kind = out->kind == GA_TARGET_NODE_WEIGHTS ? GA_TARGET_NODE_WEIGHT : GA_TARGET_MESH_WEIGHT;
-    return GA_RESOLVE_OK;
-}
-
-static bool ga__v_is_unmodelled(const char* property) {
-    return strcmp(property, "extensions") == 0 || strcmp(property, "extras") == 0;
-}
-
-static int ga__v_resolve_node_pointer(ga_vctx* v, const ga_chan_ctx* c, const ga_ptr_tokens* t, uint32_t node,
-                                      ga_target* out) {
-    const char* prop = t->items[2];
-    out->object = node;
-    if (ga__v_is_unmodelled(prop)) return GA_RESOLVE_IGNORED;
-    uint32_t targets = ga__v_node_targets(v, &v->doc->nodes[node]);
-    if (strcmp(prop, "weights") == 0) {
-        out->kind = GA_TARGET_NODE_WEIGHTS;
-        out->property = GA_PATH_WEIGHTS;
-        if (targets == 0) {
-            ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS",
-                       c->pointer_ptr.text,
-                       "Animation channel cannot target WEIGHTS when mesh does not have morph targets.");
-            return GA_RESOLVE_FAILED;
-        }
-        return ga__v_weights_element(v, c, t, targets, out);
-    }
-    if (t->count != 3) {
-        ga__v_pointer_unresolved(v, c, "not a node property");
-        return GA_RESOLVE_FAILED;
-    }
-    if (strcmp(prop, "translation") == 0) out->property = GA_PATH_TRANSLATION;
-    else if (strcmp(prop, "rotation") == 0) out->property = GA_PATH_ROTATION;
-    else if (strcmp(prop, "scale") == 0) out->property = GA_PATH_SCALE;
-    else {
-        bool read_only = strcmp(prop, "matrix") == 0 || strcmp(prop, "globalMatrix") == 0;
-        ga__v_pointer_unresolved(v, c, read_only ? "read-only node property" : "not an animatable node property");
-        return GA_RESOLVE_FAILED;
-    }
-    out->kind = GA_TARGET_NODE_TRS;
-    return GA_RESOLVE_OK;
-}
-
-static int ga__v_resolve_mesh_pointer(ga_vctx* v, const ga_chan_ctx* c, const ga_ptr_tokens* t, uint32_t mesh,
-                                      ga_target* out) {
-    const char* prop = t->items[2];
-    out->object = mesh;
-    if (ga__v_is_unmodelled(prop)) return GA_RESOLVE_IGNORED;
-    if (strcmp(prop, "weights") != 0) {
-        ga__v_pointer_unresolved(v, c, "not an animatable mesh property");
-        return GA_RESOLVE_FAILED;
-    }
-    out->kind = GA_TARGET_MESH_WEIGHTS;
-    out->property = GA_PATH_WEIGHTS;
-    uint32_t targets = v->doc->meshes[mesh].target_count;
-    if (targets == 0) {
-        ga__v_pointer_unresolved(v, c, "the mesh has no morph targets");
-        return GA_RESOLVE_FAILED;
-    }
-    return ga__v_weights_element(v, c, t, targets, out);
-}
-
-static int ga__v_resolve_indexed(ga_vctx* v, const ga_chan_ctx* c, const ga_ptr_tokens* t, bool nodes,
-                                 ga_target* out) {
-    uint32_t index = 0;
-    uint32_t limit = nodes ? v->doc->node_count : v->doc->mesh_count;
-    if (t->count < 3 || !ga__v_parse_index(t->items[1], &index)) {
-        ga__v_pointer_unresolved(v, c, "not a property path");
-        return GA_RESOLVE_FAILED;
-    }
-    if (index >= limit) {
-        ga__v_pointer_unresolved(v, c, nodes ? "node index out of range" : "mesh index out of range");
-        return GA_RESOLVE_FAILED;
-    }
-    return nodes ? ga__v_resolve_node_pointer(v, c, t, index, out) : ga__v_resolve_mesh_pointer(v, c, t, index, out);
-}
-
-/* Resolves a KHR_animation_pointer target against nodes and meshes (R26-R30). Pointers into other
- * objects (materials, cameras, extensions) are not modelled and left alone. */
-static void ga__v_resolve_pointer(ga_vctx* v, const ga_chan_ctx* c, ga_target* out) {
-    ga_ptr_tokens t;
-    ga__v_tokenize(&c->ch->pointer, &t);
-    if (t.bad || (c->ch->pointer.length > 0 && t.count == 0)) {
+/* The validator's view of a resolved target (model/target.c), reporting why a pointer does not
+ * resolve at the pointer's JSON pointer (R26-R30). Pointers into objects that are not modelled
+ * (materials, cameras, extensions) are left alone. */
+static void ga__v_resolve(ga_vctx* v, const ga_chan_ctx* c, ga_target* out) {
+    ga_resolved_target r;
+    ga__target_resolve_channel(v->doc, c->ch, &r);
+    switch (r.status) {
+    case GA_TARGET_INVALID_SYNTAX:
         ga__report(v->sink, GA_SEVERITY_ERROR, "PATTERN_MISMATCH", c->pointer_ptr.text,
                    "Value '%s' does not match regexp pattern '^(?:\\/(?:[^/~]|~0|~1)*)*$'.", c->ch->pointer.data);
         out->resolved = 0;
         return;
+    case GA_TARGET_UNRESOLVED:
+        ga__report(v->sink, GA_SEVERITY_ERROR, "KHR_ANIMATION_POINTER_UNRESOLVED_TARGET", c->pointer_ptr.text,
+                   "Animation pointer '%s' does not resolve to an animatable property: %s.", c->ch->pointer.data,
+                   r.reason);
+        out->resolved = 0;
+        return;
+    case GA_TARGET_NO_MORPHS:
+        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS", c->pointer_ptr.text,
+                   "Animation channel cannot target WEIGHTS when mesh does not have morph targets.");
+        out->resolved = 0;
+        return;
+    case GA_TARGET_RESOLVED: break;
+    default: return;   /* absent or unmodelled: nothing to check */
     }
-    if (t.count < 1) return;
-    bool nodes = strcmp(t.items[0], "nodes") == 0;
-    if (!nodes && strcmp(t.items[0], "meshes") != 0) return;
-    int result = ga__v_resolve_indexed(v, c, &t, nodes, out);
-    if (result == GA_RESOLVE_OK) return;
-    out->kind = GA_TARGET_NONE;
-    out->resolved = result != GA_RESOLVE_FAILED;
-}
-
-static void ga__v_core_target(const ga_vctx* v, const ga_animation_channel* ch, ga_target* out) {
-    if (!ga__v_node(v, ch->node)) return;
-    out->object = (uint32_t)ch->node;
-    out->property = ch->path;
-    if (ch->path == GA_PATH_WEIGHTS) out->kind = GA_TARGET_NODE_WEIGHTS;
-    else if (ch->path <= GA_PATH_SCALE) out->kind = GA_TARGET_NODE_TRS;
+    out->object = r.index;
+    out->accessor_type = ga__target_accessor_type(&r);
+    bool mesh = r.object == GA_TARGET_OBJECT_MESH;
+    if (r.path == GA_PATH_WEIGHTS && (mesh || r.object == GA_TARGET_OBJECT_NODE)) {
+        out->property = GA_PATH_WEIGHTS;
+        out->element = r.element >= 0 ? (uint32_t)r.element : 0;
+        if (r.element >= 0) out->kind = mesh ? GA_TARGET_MESH_WEIGHT : GA_TARGET_NODE_WEIGHT;
+        else out->kind = mesh ? GA_TARGET_MESH_WEIGHTS : GA_TARGET_NODE_WEIGHTS;
+    } else if (r.object == GA_TARGET_OBJECT_NODE && r.path <= GA_PATH_SCALE) {
+        out->property = r.path;
+        out->kind = GA_TARGET_NODE_TRS;
+    }
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -530,25 +392,20 @@ static bool ga__v_core_output_ok(ga_path path, const ga_accessor* out, const cha
 }
 
 /* Pointer outputs: any component type converts to float (R29); only the element type matters. */
-static bool ga__v_pointer_output_ok(const ga_target* t, const ga_accessor* out, const char** list) {
+static bool ga__v_pointer_output_ok(const ga_target* t, const ga_accessor* out, char* list, size_t size) {
     if (t->kind == GA_TARGET_NONE) return true;
-    if (t->kind != GA_TARGET_NODE_TRS) {
-        *list = "'{SCALAR, *}'";
-        return out->type == GA_TYPE_SCALAR;
-    }
-    if (t->property == GA_PATH_ROTATION) {
-        *list = "'{VEC4, *}'";
-        return out->type == GA_TYPE_VEC4;
-    }
-    *list = "'{VEC3, *}'";
-    return out->type == GA_TYPE_VEC3;
+    snprintf(list, size, "'{%s, *}'", ga_accessor_type_name(t->accessor_type));
+    return out->type == t->accessor_type;
 }
 
 static void ga__v_check_output_format(ga_vctx* v, const ga_chan_ctx* c, const ga_target* t, const ga_accessor* out,
                                       const char* sampler_ptr) {
     const char* list = "";
+    char pointer_list[32];
     bool pointer = c->ch->path == GA_PATH_POINTER;
-    bool ok = pointer ? ga__v_pointer_output_ok(t, out, &list) : ga__v_core_output_ok(c->ch->path, out, &list);
+    bool ok = pointer ? ga__v_pointer_output_ok(t, out, pointer_list, sizeof pointer_list)
+                      : ga__v_core_output_ok(c->ch->path, out, &list);
+    if (pointer) list = pointer_list;
     if (ok) return;
     char format[64];
     ga__v_accessor_format(format, sizeof format, out);
@@ -715,15 +572,11 @@ static void ga__v_channel_init(const ga_vctx* v, ga_chan_ctx* c, uint32_t a, uin
 static void ga__v_channel_target(ga_vctx* v, const ga_chan_ctx* c, ga_target* t, int report) {
     memset(t, 0, sizeof *t);
     t->resolved = 1;
-    if (c->ch->path == GA_PATH_POINTER && c->ch->pointer.length > 0) {
-        ga_diag_sink* saved = v->sink;
-        ga_diag_sink quiet;
-        if (!report) { ga__sink_init(&quiet, NULL, NULL, 0); v->sink = &quiet; }
-        ga__v_resolve_pointer(v, c, t);
-        v->sink = saved;
-    } else if (c->ch->path != GA_PATH_POINTER) {
-        ga__v_core_target(v, c->ch, t);
-    }
+    ga_diag_sink* saved = v->sink;
+    ga_diag_sink quiet;
+    if (!report) { ga__sink_init(&quiet, NULL, NULL, 0); v->sink = &quiet; }
+    ga__v_resolve(v, c, t);
+    v->sink = saved;
 }
 
 static void ga__v_check_channel(ga_vctx* v, uint32_t a, uint32_t i) {
