@@ -1,5 +1,7 @@
-/* Accessor metadata, component decoding, reads/unpacking and the accessor validation pass. */
+/* Accessor metadata, the public reads (on the one reader of accessor_reader.c) and the loader's
+ * accessor validation pass. */
 #include "core/internal.h"
+#include "model/accessor_reader.h"
 
 #if defined(__SSE2__) && !defined(GA_NO_SIMD)
 #include <emmintrin.h>
@@ -86,365 +88,48 @@ const char* ga_interpolation_name(ga_interpolation interpolation)
     }
 }
 
-/* ---- element shape: matrices have every column padded to a multiple of 4 bytes ------------- */
-
-typedef struct ga_shape {
-    uint32_t columns;        /* 1 for scalars and vectors */
-    uint32_t rows;           /* components per column */
-    uint32_t column_stride;  /* bytes between columns */
-    uint32_t component_size;
-} ga_shape;
-
-static uint32_t align4(uint32_t value) { return (value + 3u) & ~3u; }
-
-static uint32_t matrix_dimension(ga_accessor_type type)
-{
-    switch (type) {
-    case GA_TYPE_MAT2: return 2;
-    case GA_TYPE_MAT3: return 3;
-    case GA_TYPE_MAT4: return 4;
-    default: return 0;
-    }
-}
-
-/* false for an unknown type or component type */
-static bool accessor_shape(ga_accessor_type type, ga_component_type component_type, ga_shape* shape)
-{
-    uint32_t size = ga_component_size(component_type);
-    uint32_t components = ga_accessor_components(type);
-    uint32_t dimension = matrix_dimension(type);
-    if (size == 0 || components == 0) return false;
-    shape->component_size = size;
-    if (dimension != 0) {
-        shape->columns = dimension;
-        shape->rows = dimension;
-        shape->column_stride = align4(dimension * size);
-    } else {
-        shape->columns = 1;
-        shape->rows = components;
-        shape->column_stride = components * size;
-    }
-    return true;
-}
-
-/* Padded size: the default stride between elements. */
-static uint32_t shape_size(const ga_shape* shape) { return shape->columns * shape->column_stride; }
-
-/* Unpadded size: the bytes the last element really needs (the last column has no padding). */
-static uint32_t shape_length(const ga_shape* shape)
-{
-    return (shape->columns - 1) * shape->column_stride + shape->rows * shape->component_size;
-}
-
 uint32_t ga_accessor_element_size(const ga_accessor* accessor)
 {
-    ga_shape shape;
-    if (!accessor || !accessor_shape(accessor->type, accessor->component_type, &shape)) return 0;
-    return shape_size(&shape);
-}
-
-/* ---- component decoding (little endian, byte-wise loads: no alignment requirement) --------- */
-
-static inline uint16_t load_u16(const uint8_t* p) { return (uint16_t)(p[0] | (p[1] << 8)); }
-
-static inline uint32_t load_u32(const uint8_t* p)
-{
-    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
-}
-
-static inline float load_f32(const uint8_t* p)
-{
-    uint32_t bits = load_u32(p);
-    float value;
-    memcpy(&value, &bits, sizeof value);
-    return value;
-}
-
-/* The spec's normalization table: signed values clamp at -1 so that -128 and -127 both give -1. */
-static inline float decode_i8(const uint8_t* p, bool normalized)
-{
-    float value = (float)(int8_t)p[0];
-    return normalized ? fmaxf(value / 127.0f, -1.0f) : value;
-}
-
-static inline float decode_u8(const uint8_t* p, bool normalized)
-{
-    float value = (float)p[0];
-    return normalized ? value / 255.0f : value;
-}
-
-static inline float decode_i16(const uint8_t* p, bool normalized)
-{
-    float value = (float)(int16_t)load_u16(p);
-    return normalized ? fmaxf(value / 32767.0f, -1.0f) : value;
-}
-
-static inline float decode_u16(const uint8_t* p, bool normalized)
-{
-    float value = (float)load_u16(p);
-    return normalized ? value / 65535.0f : value;
-}
-
-/* UNSIGNED_INT cannot be normalized (ACCESSOR_NORMALIZED_INVALID): always numeric. */
-static inline float decode_u32(const uint8_t* p, bool normalized)
-{
-    (void)normalized;
-    return (float)load_u32(p);
-}
-
-static inline float decode_f32(const uint8_t* p, bool normalized)
-{
-    (void)normalized;
-    return load_f32(p);
-}
-
-typedef float (*ga_decode_fn)(const uint8_t* p, bool normalized);
-
-static ga_decode_fn decoder_for(ga_component_type type)
-{
-    switch (type) {
-    case GA_COMPONENT_BYTE: return decode_i8;
-    case GA_COMPONENT_UNSIGNED_BYTE: return decode_u8;
-    case GA_COMPONENT_SHORT: return decode_i16;
-    case GA_COMPONENT_UNSIGNED_SHORT: return decode_u16;
-    case GA_COMPONENT_UNSIGNED_INT: return decode_u32;
-    case GA_COMPONENT_FLOAT: return decode_f32;
-    default: return NULL;
-    }
+    ga_accessor_shape shape;
+    if (!accessor || !ga__accessor_shape(accessor->type, accessor->component_type, &shape)) return 0;
+    return ga__shape_size(&shape);
 }
 
 float ga_decode_component(const void* component, ga_component_type type, int normalized)
 {
-    ga_decode_fn decode = decoder_for(type);
-    if (!component || !decode) return 0.0f;
-    return decode((const uint8_t*)component, normalized != 0);
-}
-
-/* ---- resolved layout of an accessor's bytes ------------------------------------------------- */
-
-typedef struct ga_layout {
-    ga_shape shape;
-    uint32_t count;
-    const uint8_t* base;            /* element 0; NULL: zeros (no buffer view) */
-    uint64_t stride;
-    uint32_t sparse_count;          /* 0: not sparse */
-    const uint8_t* sparse_indices;
-    uint32_t index_size;            /* 1, 2 or 4 */
-    const uint8_t* sparse_values;   /* tightly packed: components * component_size per value */
-} ga_layout;
-
-/* offset + length <= limit, overflow-safe */
-static bool range_fits(uint64_t offset, uint64_t length, uint64_t limit)
-{
-    uint64_t end;
-    return ga__add_u64(offset, length, &end) && end <= limit;
-}
-
-/* stride * (count - 1) + last element length; false on overflow */
-static bool strided_length(uint64_t stride, uint32_t count, uint32_t last_length, uint64_t* out)
-{
-    uint64_t body;
-    if (count == 0) {
-        *out = 0;
-        return true;
-    }
-    return ga__mul_u64(stride, (uint64_t)count - 1u, &body) && ga__add_u64(body, last_length, out);
-}
-
-static const ga_buffer_view* view_at(const ga_document* document, int32_t index)
-{
-    if (index < 0 || (uint32_t)index >= document->buffer_view_count) return NULL;
-    return &document->buffer_views[index];
-}
-
-/* Points at `length` readable bytes at `offset` of view `index`, or NULL. */
-static const uint8_t* view_range(const ga_document* document, int32_t index, uint64_t offset, uint64_t length)
-{
-    const ga_buffer_view* view = view_at(document, index);
-    if (!view || !view->data || !range_fits(offset, length, view->byte_length)) return NULL;
-    return view->data + offset;
-}
-
-static bool resolve_base(const ga_document* document, const ga_accessor* accessor, ga_layout* layout)
-{
-    const ga_buffer_view* view = view_at(document, accessor->buffer_view);
-    uint64_t length;
-    layout->base = NULL;
-    layout->stride = shape_size(&layout->shape);
-    if (accessor->buffer_view < 0) return true;
-    if (!view) return false;
-    if (view->byte_stride != 0) {
-        if (view->byte_stride < shape_length(&layout->shape)) return false;
-        layout->stride = view->byte_stride;
-    }
-    if (!strided_length(layout->stride, accessor->count, shape_length(&layout->shape), &length)) return false;
-    layout->base = view_range(document, accessor->buffer_view, accessor->byte_offset, length);
-    return layout->base != NULL;
-}
-
-static bool resolve_sparse(const ga_document* document, const ga_accessor* accessor, ga_layout* layout)
-{
-    const ga_accessor_sparse* sparse = &accessor->sparse;
-    uint64_t value_size = (uint64_t)ga_accessor_components(accessor->type) * layout->shape.component_size;
-    layout->sparse_count = sparse->count;
-    if (sparse->count == 0) return true;
-    if (sparse->count > accessor->count) return false;
-    switch (sparse->indices_component_type) {
-    case GA_COMPONENT_UNSIGNED_BYTE: layout->index_size = 1; break;
-    case GA_COMPONENT_UNSIGNED_SHORT: layout->index_size = 2; break;
-    case GA_COMPONENT_UNSIGNED_INT: layout->index_size = 4; break;
-    default: return false;
-    }
-    /* counts are 32-bit and sizes <= 64: these products cannot overflow 64 bits */
-    layout->sparse_indices = view_range(document, sparse->indices_buffer_view, sparse->indices_byte_offset,
-                                        (uint64_t)layout->index_size * sparse->count);
-    layout->sparse_values = view_range(document, sparse->values_buffer_view, sparse->values_byte_offset,
-                                       value_size * sparse->count);
-    return layout->sparse_indices && layout->sparse_values;
-}
-
-/* Everything a read needs, re-checked in O(1) so reads stay safe even without load validation. */
-static ga_result resolve_layout(const ga_document* document, const ga_accessor* accessor, ga_layout* layout)
-{
-    memset(layout, 0, sizeof *layout);
-    if (!accessor_shape(accessor->type, accessor->component_type, &layout->shape)) return GA_ERROR_INVALID_DATA;
-    layout->count = accessor->count;
-    if (!resolve_base(document, accessor, layout)) return GA_ERROR_INVALID_DATA;
-    if (!resolve_sparse(document, accessor, layout)) return GA_ERROR_INVALID_DATA;
-    return GA_SUCCESS;
-}
-
-static uint32_t load_index(const uint8_t* indices, uint32_t index_size, uint32_t position)
-{
-    const uint8_t* p = indices + (size_t)position * index_size;
-    switch (index_size) {
-    case 1: return p[0];
-    case 2: return load_u16(p);
-    default: return load_u32(p);
-    }
+    if (!component) return 0.0f;
+    return ga__component_float((const uint8_t*)component, type, normalized != 0);
 }
 
 const uint8_t* ga__accessor_base(const ga_document* document, const ga_accessor* accessor, uint32_t* stride)
 {
-    ga_layout layout;
-    memset(&layout, 0, sizeof layout);
-    if (!document || !accessor || !accessor_shape(accessor->type, accessor->component_type, &layout.shape))
-        return NULL;
-    if (!resolve_base(document, accessor, &layout) || !layout.base) return NULL;
-    if (stride) *stride = (uint32_t)layout.stride;  /* a view stride or an element size: fits */
-    return layout.base;
+    uint64_t element_stride = 0;
+    const uint8_t* base = ga__reader_base(document, accessor, &element_stride);
+    if (base && stride) *stride = (uint32_t)element_stride;  /* a view stride or an element size: fits */
+    return base;
 }
 
-/* ---- decoding loops: the component-type switch sits outside the per-element loops ----------- */
-
-static inline void decode_shaped(const uint8_t* base, uint64_t stride, uint32_t count, const ga_shape* shape,
-                                 ga_decode_fn decode, bool normalized, float* out)
-{
-    for (uint32_t e = 0; e < count; e++) {
-        const uint8_t* element = base + (size_t)e * stride;
-        for (uint32_t c = 0; c < shape->columns; c++) {
-            const uint8_t* p = element + (size_t)c * shape->column_stride;
-            for (uint32_t r = 0; r < shape->rows; r++) *out++ = decode(p + r * shape->component_size, normalized);
-        }
-    }
-}
-
-static bool host_is_little_endian(void)
-{
-    const uint16_t probe = 1;
-    uint8_t first;
-    memcpy(&first, &probe, 1);
-    return first == 1;
-}
-
-static void decode_elements(const uint8_t* base, uint64_t stride, uint32_t count, const ga_shape* shape,
-                            ga_component_type type, bool normalized, float* out)
-{
-    /* tightly packed floats are already the output format */
-    if (type == GA_COMPONENT_FLOAT && stride == shape_size(shape) && host_is_little_endian()) {
-        memcpy(out, base, (size_t)count * stride);
-        return;
-    }
-    switch (type) {
-    case GA_COMPONENT_BYTE: decode_shaped(base, stride, count, shape, decode_i8, normalized, out); break;
-    case GA_COMPONENT_UNSIGNED_BYTE: decode_shaped(base, stride, count, shape, decode_u8, normalized, out); break;
-    case GA_COMPONENT_SHORT: decode_shaped(base, stride, count, shape, decode_i16, normalized, out); break;
-    case GA_COMPONENT_UNSIGNED_SHORT: decode_shaped(base, stride, count, shape, decode_u16, normalized, out); break;
-    case GA_COMPONENT_UNSIGNED_INT: decode_shaped(base, stride, count, shape, decode_u32, normalized, out); break;
-    case GA_COMPONENT_FLOAT: decode_shaped(base, stride, count, shape, decode_f32, normalized, out); break;
-    default: break;
-    }
-}
-
-/* Sparse values are tightly packed: no matrix column padding. */
-static void decode_sparse_value(const ga_layout* layout, ga_component_type type, bool normalized, uint32_t position,
-                                float* out)
-{
-    ga_shape flat = layout->shape;
-    flat.rows = flat.columns * flat.rows;
-    flat.columns = 1;
-    flat.column_stride = flat.rows * flat.component_size;
-    decode_elements(layout->sparse_values + (size_t)position * flat.column_stride, flat.column_stride, 1, &flat, type,
-                    normalized, out);
-}
-
-/* Position of `index` in the (strictly increasing) sparse indices, or -1. Memory-safe even if the
- * indices are not sorted. */
-static int64_t sparse_find(const ga_layout* layout, uint32_t index)
-{
-    uint32_t low = 0, high = layout->sparse_count;
-    while (low < high) {
-        uint32_t middle = low + (high - low) / 2u;
-        uint32_t value = load_index(layout->sparse_indices, layout->index_size, middle);
-        if (value == index) return middle;
-        if (value < index) low = middle + 1u;
-        else high = middle;
-    }
-    return -1;
-}
+/* ---- public reads: through the one reader (model/accessor_reader.c) ------------------------- */
 
 ga_result ga_accessor_read_float(const ga_document* document, uint32_t accessor, uint32_t index, float* out,
                                  size_t out_count)
 {
     const ga_accessor* a;
-    ga_layout layout;
+    ga_accessor_reader reader;
     ga_result result;
-    uint32_t components;
-    int64_t position;
     if (!document || !out || accessor >= document->accessor_count) return GA_ERROR_INVALID_ARGUMENT;
     a = &document->accessors[accessor];
-    components = ga_accessor_components(a->type);
-    if (index >= a->count || out_count < components) return GA_ERROR_INVALID_ARGUMENT;
-    result = resolve_layout(document, a, &layout);
+    if (index >= a->count || out_count < ga_accessor_components(a->type)) return GA_ERROR_INVALID_ARGUMENT;
+    result = ga__reader_init(&reader, document, a);
     if (result != GA_SUCCESS) return result;
-    position = layout.sparse_count ? sparse_find(&layout, index) : -1;
-    if (position >= 0) {
-        decode_sparse_value(&layout, a->component_type, a->normalized != 0, (uint32_t)position, out);
-    } else if (layout.base) {
-        decode_elements(layout.base + (size_t)index * layout.stride, layout.stride, 1, &layout.shape,
-                        a->component_type, a->normalized != 0, out);
-    } else {
-        memset(out, 0, components * sizeof(float));
-    }
-    return GA_SUCCESS;
-}
-
-/* Overwrites the sparse elements; an index >= count is refused here even if load checked it. */
-static ga_result apply_sparse(const ga_layout* layout, const ga_accessor* accessor, uint32_t components, float* out)
-{
-    for (uint32_t k = 0; k < layout->sparse_count; k++) {
-        uint32_t index = load_index(layout->sparse_indices, layout->index_size, k);
-        if (index >= layout->count) return GA_ERROR_INVALID_DATA;
-        decode_sparse_value(layout, accessor->component_type, accessor->normalized != 0, k,
-                            out + (size_t)index * components);
-    }
+    ga__reader_read(&reader, index, out);
     return GA_SUCCESS;
 }
 
 ga_result ga_accessor_unpack_floats(const ga_document* document, uint32_t accessor, float* out, size_t* out_count)
 {
     const ga_accessor* a;
-    ga_layout layout;
+    ga_accessor_reader reader;
     ga_result result;
     uint32_t components;
     size_t needed;
@@ -461,17 +146,17 @@ ga_result ga_accessor_unpack_floats(const ga_document* document, uint32_t access
         *out_count = needed;  /* tell the caller what it takes */
         return GA_ERROR_BUFFER_TOO_SMALL;
     }
-    result = resolve_layout(document, a, &layout);
+    result = ga__reader_init(&reader, document, a);
     if (result != GA_SUCCESS) return result;
-    if (layout.base) {
-        decode_elements(layout.base, layout.stride, layout.count, &layout.shape, a->component_type,
-                        a->normalized != 0, out);
-    } else {
-        memset(out, 0, needed * sizeof(float));
-    }
-    result = apply_sparse(&layout, a, components, out);
+    result = ga__reader_unpack(&reader, out);
     *out_count = result == GA_SUCCESS ? needed : 0;
     return result;
+}
+
+static const ga_buffer_view* view_at(const ga_document* document, int32_t index)
+{
+    if (index < 0 || (uint32_t)index >= document->buffer_view_count) return NULL;
+    return &document->buffer_views[index];
 }
 
 /* ---- validation: structure (link errors) ---------------------------------------------------- */
@@ -522,7 +207,7 @@ static bool check_region(ga_check* check, const ga_region* region)
                    region->byte_offset, region->view_index, view->byte_length);
         check->link_errors++;
     } else if (region->length_overflow ||
-               !range_fits(region->byte_offset, region->byte_length, view->byte_length)) {
+               !ga__range_fits(region->byte_offset, region->byte_length, view->byte_length)) {
         ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOO_LONG", region->prefix,
                    "Accessor (offset: %" PRIu64 ", length: %s%" PRIu64
                    ") does not fit referenced bufferView [%d] length %" PRIu64 ".",
@@ -533,10 +218,10 @@ static bool check_region(ga_check* check, const ga_region* region)
     return check->link_errors == before;
 }
 
-static bool check_base_structure(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_shape* shape)
+static bool check_base_structure(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_shape* shape)
 {
     const ga_buffer_view* view = view_at(check->document, accessor->buffer_view);
-    uint32_t element_length = shape_length(shape);
+    uint32_t element_length = ga__shape_length(shape);
     bool ok = true;
     ga_ptr prefix;
     ga_region region;
@@ -552,7 +237,7 @@ static bool check_base_structure(ga_check* check, uint32_t index, const ga_acces
     region.prefix = prefix.text;
     region.byte_offset = accessor->byte_offset;
     region.component_size = shape->component_size;
-    region.length_overflow = !strided_length(view->byte_stride ? view->byte_stride : shape_size(shape),
+    region.length_overflow = !ga__strided_length(view->byte_stride ? view->byte_stride : ga__shape_size(shape),
                                              accessor->count, element_length, &region.byte_length);
     region.view_index = accessor->buffer_view;
     return check_region(check, &region) && ok;
@@ -584,7 +269,7 @@ static bool check_sparse_view(ga_check* check, uint32_t index, const char* membe
     return check_region(check, &region) && ok;
 }
 
-static bool check_sparse_structure(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_shape* shape)
+static bool check_sparse_structure(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_shape* shape)
 {
     const ga_accessor_sparse* sparse = &accessor->sparse;
     uint32_t index_size = ga_component_size(sparse->indices_component_type);
@@ -619,7 +304,7 @@ static void check_structure_flags(ga_check* check, uint32_t index, const ga_acce
                    "Only (u)byte and (u)short accessors can be normalized.");
         check->link_errors++;
     }
-    if (matrix_dimension(accessor->type) != 0 && (accessor->byte_offset & 3u) != 0) {
+    if (ga__matrix_dimension(accessor->type) != 0 && (accessor->byte_offset & 3u) != 0) {
         ga__ptr_set(&p, "/accessors/%u/byteOffset", index);
         ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_MATRIX_ALIGNMENT", p.text,
                    "Matrix accessors must be aligned to 4-byte boundaries.");
@@ -630,14 +315,14 @@ static void check_structure_flags(ga_check* check, uint32_t index, const ga_acce
 /* ---- validation: data ----------------------------------------------------------------------- */
 
 /* Sparse indices strictly increasing and < count. Returns true when they are usable. */
-static bool check_sparse_indices(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_layout* layout)
+static bool check_sparse_indices(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_reader* layout)
 {
     uint32_t before = check->data_errors;
     ga_ptr p;
     ga__ptr_set(&p, "/accessors/%u/sparse", index);
     for (uint32_t k = 0; k < layout->sparse_count; k++) {
-        uint32_t value = load_index(layout->sparse_indices, layout->index_size, k);
-        uint32_t previous = k ? load_index(layout->sparse_indices, layout->index_size, k - 1u) : 0;
+        uint32_t value = ga__read_index(layout->sparse_indices, layout->index_size, k);
+        uint32_t previous = k ? ga__read_index(layout->sparse_indices, layout->index_size, k - 1u) : 0;
         if (k > 0 && value <= previous) {
             ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_SPARSE_INDICES_NON_INCREASING", p.text,
                        "Accessor sparse indices element at index %u is less than or equal to previous: %u <= %u.",
@@ -653,19 +338,6 @@ static bool check_sparse_indices(ga_check* check, uint32_t index, const ga_acces
         }
     }
     return check->data_errors == before;
-}
-
-/* Raw component value in the accessor's own domain (integers unnormalized). */
-static double raw_component(const uint8_t* p, ga_component_type type)
-{
-    switch (type) {
-    case GA_COMPONENT_BYTE: return (double)(int8_t)p[0];
-    case GA_COMPONENT_UNSIGNED_BYTE: return (double)p[0];
-    case GA_COMPONENT_SHORT: return (double)(int16_t)load_u16(p);
-    case GA_COMPONENT_UNSIGNED_SHORT: return (double)load_u16(p);
-    case GA_COMPONENT_UNSIGNED_INT: return (double)load_u32(p);
-    default: return (double)load_f32(p);
-    }
 }
 
 typedef struct ga_bounds {
@@ -742,33 +414,6 @@ static void report_bounds(ga_check* check, uint32_t index, const ga_accessor* ac
     }
 }
 
-/* Reads element `e` (sparse applied, raw domain) into values[components]. `cursor` walks the
- * strictly increasing sparse indices alongside e. */
-static void read_raw_element(const ga_layout* layout, ga_component_type type, uint32_t e, uint32_t* cursor,
-                             double* values)
-{
-    const ga_shape* shape = &layout->shape;
-    uint32_t components = shape->columns * shape->rows;
-    if (*cursor < layout->sparse_count && load_index(layout->sparse_indices, layout->index_size, *cursor) == e) {
-        const uint8_t* p = layout->sparse_values + (size_t)*cursor * components * shape->component_size;
-        for (uint32_t j = 0; j < components; j++) values[j] = raw_component(p + j * shape->component_size, type);
-        (*cursor)++;
-        return;
-    }
-    if (!layout->base) {
-        memset(values, 0, components * sizeof(double));
-        return;
-    }
-    for (uint32_t c = 0; c < shape->columns; c++) {
-        const uint8_t* column = layout->base + (size_t)e * layout->stride + (size_t)c * shape->column_stride;
-        for (uint32_t r = 0; r < shape->rows; r++)
-            values[c * shape->rows + r] = raw_component(column + r * shape->component_size, type);
-    }
-}
-
-/* Fast path for the common case: float data without sparse substitution. Returns true when every
- * value is finite and matches the declared min/max exactly, i.e. when check_elements would report
- * nothing; on any anomaly it returns false and the exact (slow) path below reports it. */
 /* True when some of the n packed floats at p is NaN or infinite (exponent bits all ones). Adding
  * 1 << 23 to the masked exponent carries into bit 31 exactly for those, so one OR accumulates the
  * answer: four floats per step with SSE2, with a scalar tail. */
@@ -793,9 +438,12 @@ static bool any_non_finite(const uint8_t* p, size_t n) {
     return carry != 0;
 }
 
-static bool float_elements_clean(const ga_accessor* accessor, const ga_layout* layout, uint32_t components)
+/* Fast path for the common case: float data without sparse substitution. Returns true when every
+ * value is finite and matches the declared min/max exactly, i.e. when check_elements would report
+ * nothing; on any anomaly it returns false and the exact (slow) path below reports it. */
+static bool float_elements_clean(const ga_accessor* accessor, const ga_accessor_reader* layout, uint32_t components)
 {
-    const ga_shape* shape = &layout->shape;
+    const ga_accessor_shape* shape = &layout->shape;
     float lo[16], hi[16];
     uint32_t non_finite = 0;
     /* Float columns are never padded (4-byte components), so an element is `components` floats. */
@@ -842,18 +490,18 @@ static bool float_elements_clean(const ga_accessor* accessor, const ga_layout* l
     return true;
 }
 
-static void check_elements(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_layout* layout)
+static void check_elements(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_reader* layout)
 {
     bool is_float = accessor->component_type == GA_COMPONENT_FLOAT;
     uint32_t components = ga_accessor_components(accessor->type);
-    uint32_t cursor = 0;
+    ga_reader_cursor cursor = {0, 0};
     double values[16];
     ga_bounds bounds;
     if (!is_float && !accessor->has_min && !accessor->has_max) return;
     if (is_float && float_elements_clean(accessor, layout, components)) return;
     bounds_init(&bounds, accessor, components);
     for (uint32_t e = 0; e < layout->count; e++) {
-        read_raw_element(layout, accessor->component_type, e, &cursor, values);
+        ga__reader_next_double(layout, &cursor, GA_READ_RAW, values);
         for (uint32_t j = 0; j < components; j++) {
             if (!isfinite(values[j])) {
                 report_invalid_float(check, index, (uint64_t)e * components + j, values[j]);
@@ -867,11 +515,11 @@ static void check_elements(ga_check* check, uint32_t index, const ga_accessor* a
 
 static void check_accessor_data(ga_check* check, uint32_t index, const ga_accessor* accessor)
 {
-    ga_layout layout;
+    ga_accessor_reader layout;
     /* the validator skips accessors without any data (no view and no sparse): all zeros */
     if (accessor->buffer_view < 0 && accessor->sparse.count == 0) return;
     /* unloaded buffers make the layout unresolvable: nothing to read, nothing to check */
-    if (resolve_layout(check->document, accessor, &layout) != GA_SUCCESS) return;
+    if (ga__reader_init(&layout, check->document, accessor) != GA_SUCCESS) return;
     if (layout.sparse_count && !check_sparse_indices(check, index, accessor, &layout)) return;
     check_elements(check, index, accessor, &layout);
 }
@@ -880,8 +528,8 @@ static void check_accessor(ga_check* check, uint32_t index)
 {
     const ga_accessor* accessor = &check->document->accessors[index];
     uint32_t before = check->link_errors;
-    ga_shape shape;
-    if (accessor->count == 0 || !accessor_shape(accessor->type, accessor->component_type, &shape))
+    ga_accessor_shape shape;
+    if (accessor->count == 0 || !ga__accessor_shape(accessor->type, accessor->component_type, &shape))
         return;  /* schema errors, reported by the parser */
     check_structure_flags(check, index, accessor);
     bool ok = check->link_errors == before;

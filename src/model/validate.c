@@ -4,6 +4,7 @@
  * Everything is linear in the document size; scratch memory is proportional to the number of
  * nodes, meshes and channels that exist, never to an untrusted count. */
 #include "core/internal.h"
+#include "model/accessor_reader.h"
 #include "model/target.h"
 
 #include <math.h>
@@ -90,101 +91,12 @@ static int ga__v_is_float(const ga_accessor* a) {
     return a->component_type == GA_COMPONENT_FLOAT && !a->normalized;
 }
 
-/* ------------------------------------------------------------------------------------------------
- * Streaming element reader: base data plus sparse substitution, bounds-checked here again so a
- * broken accessor is skipped instead of read out of range. No allocation.
- * ---------------------------------------------------------------------------------------------- */
-
-typedef struct ga_elem_reader {
-    const ga_accessor* accessor;
-    const uint8_t* base;          /* element 0, or NULL: zeros */
-    uint64_t stride;
-    uint32_t component_size;
-    uint32_t components;
-    const uint8_t* sparse_indices;
-    uint32_t sparse_index_size;
-    const uint8_t* sparse_values;
-    uint64_t sparse_value_size;   /* bytes per sparse value element */
-    uint32_t sparse_cursor;
-    uint32_t next;
-} ga_elem_reader;
-
-/* Pointer to `count` elements of `element_size` bytes at `stride` from `offset` in a view, or NULL. */
-static const uint8_t* ga__v_view_span(const ga_vctx* v, int32_t view_index, uint64_t offset, uint32_t count,
-                                      uint64_t stride, uint64_t element_size) {
-    const ga_buffer_view* view = ga__v_view(v, view_index);
-    if (!view || !view->data || count == 0) return NULL;
-    uint64_t span = 0, end = 0;
-    if (!ga__mul_u64(stride, (uint64_t)count - 1, &span)) return NULL;
-    if (!ga__add_u64(span, element_size, &span) || !ga__add_u64(span, offset, &end)) return NULL;
-    if (end > view->byte_length) return NULL;
-    return view->data + offset;
-}
-
-static uint32_t ga__v_read_index(const uint8_t* p, uint32_t size) {
-    uint32_t value = 0;
-    for (uint32_t i = 0; i < size; i++) value |= (uint32_t)p[i] << (8u * i);
-    return value;
-}
-
-static bool ga__v_reader_sparse(const ga_vctx* v, ga_elem_reader* r) {
-    const ga_accessor_sparse* sp = &r->accessor->sparse;
-    r->sparse_index_size = ga_component_size(sp->indices_component_type);
-    r->sparse_value_size = (uint64_t)r->component_size * r->components;
-    if (r->sparse_index_size == 0) return false;
-    r->sparse_indices = ga__v_view_span(v, sp->indices_buffer_view, sp->indices_byte_offset, sp->count,
-                                        r->sparse_index_size, r->sparse_index_size);
-    r->sparse_values = ga__v_view_span(v, sp->values_buffer_view, sp->values_byte_offset, sp->count,
-                                       r->sparse_value_size, r->sparse_value_size);
-    return r->sparse_indices && r->sparse_values;
-}
-
-/* Prepares reading a SCALAR/VECn/MAT4 accessor (no column padding). Returns false when the accessor
- * has no data at all (no bufferView and no sparse, like the validator skips it) or is broken. */
-static bool ga__v_reader_init(const ga_vctx* v, ga_elem_reader* r, const ga_accessor* a) {
-    memset(r, 0, sizeof *r);
-    r->accessor = a;
-    r->component_size = ga_component_size(a->component_type);
-    r->components = ga_accessor_components(a->type);
-    if (r->component_size == 0 || r->components == 0 || a->count == 0) return false;
-    if (a->buffer_view < 0 && a->sparse.count == 0) return false;
-    uint64_t element_size = (uint64_t)r->component_size * r->components;
-    if (a->buffer_view >= 0) {
-        const ga_buffer_view* view = ga__v_view(v, a->buffer_view);
-        if (!view) return false;
-        r->stride = view->byte_stride ? view->byte_stride : element_size;
-        r->base = ga__v_view_span(v, a->buffer_view, a->byte_offset, a->count, r->stride, element_size);
-        if (!r->base) return false;
-    }
-    return a->sparse.count == 0 || ga__v_reader_sparse(v, r);
-}
-
-/* Decodes the next element into out[0 .. components-1]. `normalize` forces integer normalization. */
-static void ga__v_reader_next(ga_elem_reader* r, float* out, int normalize) {
-    const ga_accessor* a = r->accessor;
-    const uint8_t* src = r->base ? r->base + (uint64_t)r->next * r->stride : NULL;
-    const ga_accessor_sparse* sp = &a->sparse;
-    while (r->sparse_cursor < sp->count) {
-        uint32_t index = ga__v_read_index(r->sparse_indices + (uint64_t)r->sparse_cursor * r->sparse_index_size,
-                                          r->sparse_index_size);
-        if (index > r->next) break;
-        if (index == r->next) src = r->sparse_values + (uint64_t)r->sparse_cursor * r->sparse_value_size;
-        r->sparse_cursor++;
-        if (index == r->next) break;
-    }
-    int normalized = normalize || a->normalized;
-    for (uint32_t c = 0; c < r->components; c++)
-        out[c] = src ? ga_decode_component(src + (uint64_t)c * r->component_size, a->component_type, normalized)
-                     : 0.0f;
-    r->next++;
-}
-
-/* Element data to read directly as floats (float components, not normalized, no sparse), or NULL
- * when the generic reader must be used. Element i, component c is at base + i * stride + 4 * c. */
-static const uint8_t* ga__v_float_base(const ga_elem_reader* r) {
-    const ga_accessor* a = r->accessor;
-    if (!r->base || a->component_type != GA_COMPONENT_FLOAT || a->normalized || a->sparse.count) return NULL;
-    return r->base;
+/* Prepares reading an accessor with the one reader (model/accessor_reader.h). Returns false when
+ * the accessor has no data at all (no bufferView and no sparse: the validator skips it, like
+ * zeros) or its data cannot be read safely. */
+static bool ga__v_reader_init(const ga_vctx* v, ga_accessor_reader* r, const ga_accessor* a) {
+    if (a->count == 0 || (a->buffer_view < 0 && a->sparse.count == 0)) return false;
+    return ga__reader_init(r, v->doc, a) == GA_SUCCESS;
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -192,14 +104,15 @@ static const uint8_t* ga__v_float_base(const ga_elem_reader* r) {
  * ---------------------------------------------------------------------------------------------- */
 
 static void ga__v_check_input_data(ga_vctx* v, const ga_accessor* input, const char* ptr) {
-    ga_elem_reader r;
+    ga_accessor_reader r;
+    ga_reader_cursor cursor = {0, 0};
     if (!ga__v_reader_init(v, &r, input)) return;
     double last = 0.0;
-    const uint8_t* floats = ga__v_float_base(&r);
+    const uint8_t* floats = ga__reader_float_base(&r);
     for (uint32_t i = 0; i < input->count; i++) {
         float value = 0.0f;
         if (floats) memcpy(&value, floats + (uint64_t)i * r.stride, sizeof value);
-        else ga__v_reader_next(&r, &value, 0);
+        else ga__reader_next_float(&r, &cursor, 0, &value);
         if (value < 0.0f) {
             ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_INPUT_NEGATIVE", ptr,
                        "Animation input accessor element at index %u is negative: %.9g.", i, (double)value);
@@ -440,17 +353,18 @@ static void ga__v_check_output_count(ga_vctx* v, const ga_chan_ctx* c, const ga_
 
 /* Unit length of rotation keys (values only for CUBICSPLINE). Indices are flat component indices. */
 static void ga__v_check_quaternions(ga_vctx* v, const ga_accessor* out, int cubic, const char* sampler_ptr) {
-    ga_elem_reader r;
+    ga_accessor_reader r;
+    ga_reader_cursor cursor = {0, 0};
     if (out->type != GA_TYPE_VEC4 || !ga__v_reader_init(v, &r, out)) return;
     int normalize = out->component_type != GA_COMPONENT_FLOAT;
-    const uint8_t* floats = normalize ? NULL : ga__v_float_base(&r);
+    const uint8_t* floats = normalize ? NULL : ga__reader_float_base(&r);
     for (uint32_t i = 0; i < out->count; i++) {
         float q[4];
         if (floats) {
             if (cubic && i % 3u != 1u) continue;   /* tangents: no unit-length rule */
             memcpy(q, floats + (uint64_t)i * r.stride, sizeof q);
         } else {
-            ga__v_reader_next(&r, q, normalize);
+            ga__reader_next_float(&r, &cursor, normalize ? GA_READ_NORMALIZE : 0, q);
             if (cubic && i % 3u != 1u) continue;
         }
         double sum = 0.0;
@@ -783,12 +697,13 @@ static void ga__v_check_nodes(ga_vctx* v) {
  * ---------------------------------------------------------------------------------------------- */
 
 static void ga__v_check_ibm_data(ga_vctx* v, const ga_accessor* ibm, const char* ptr) {
-    ga_elem_reader r;
+    ga_accessor_reader r;
+    ga_reader_cursor cursor = {0, 0};
     if (!ga__v_reader_init(v, &r, ibm)) return;
     static const int rows[4] = {3, 7, 11, 15};
     for (uint32_t i = 0; i < ibm->count; i++) {
         float m[16];
-        ga__v_reader_next(&r, m, 0);
+        ga__reader_next_float(&r, &cursor, 0, m);
         for (int k = 0; k < 4; k++) {
             float want = k == 3 ? 1.0f : 0.0f;
             if (m[rows[k]] == want) continue;

@@ -4,6 +4,7 @@
  * Called by ga_validate. Run time is linear in attributes + influence elements; scratch memory is
  * proportional to buffer views, meshes, attributes and skin joints that exist. */
 #include "core/internal.h"
+#include "model/accessor_reader.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -14,17 +15,11 @@
 
 enum { GA_USAGE_NONE = 0, GA_USAGE_VERTEX = 1, GA_USAGE_INDEX = 2 };
 
-/* Sequential reader of a VEC4 accessor as doubles (sparse applied), bounds-checked. */
+/* A VEC4 influence accessor read in increasing vertex order with the one reader. */
 typedef struct ga_mreader {
-    const ga_accessor* accessor;
-    const uint8_t* base;            /* element 0, NULL = zeros */
-    uint32_t stride;
-    uint32_t component_size;
-    const uint8_t* sparse_indices;
-    const uint8_t* sparse_values;
-    uint32_t sparse_index_size;
-    uint32_t sparse_next;
-    int normalize;                  /* decode normalized integers (weights) */
+    ga_accessor_reader reader;
+    ga_reader_cursor cursor;
+    uint32_t flags;                 /* GA_READ_RAW for joints; weights follow accessor.normalized */
 } ga_mreader;
 
 /* Scratch of the influence pass, sized for the largest primitive and skin. */
@@ -239,83 +234,18 @@ static void ga__m_check_structure(ga_mctx* m) {
  * Influence reader: VEC4 elements in increasing order, base data plus sparse substitution
  * ---------------------------------------------------------------------------------------------- */
 
-static const uint8_t* ga__m_view_span(const ga_mctx* m, int32_t view, uint64_t offset, uint64_t count,
-                                      uint64_t size) {
-    if (view < 0 || (uint32_t)view >= m->doc.buffer_view_count) return NULL;
-    const ga_buffer_view* v = &m->doc.buffer_views[view];
-    uint64_t bytes = 0, end = 0;
-    if (!v->data || !ga__mul_u64(count, size, &bytes) || !ga__add_u64(bytes, offset, &end)) return NULL;
-    return end <= v->byte_length ? v->data + offset : NULL;
-}
-
-static bool ga__m_reader_sparse(const ga_mctx* m, ga_mreader* r) {
-    const ga_accessor_sparse* sp = &r->accessor->sparse;
-    ga_component_type type = sp->indices_component_type;
-    if (type != GA_COMPONENT_UNSIGNED_BYTE && type != GA_COMPONENT_UNSIGNED_SHORT && type != GA_COMPONENT_UNSIGNED_INT)
-        return false;
-    r->sparse_index_size = ga_component_size(type);
-    r->sparse_indices = ga__m_view_span(m, sp->indices_buffer_view, sp->indices_byte_offset, sp->count,
-                                        r->sparse_index_size);
-    r->sparse_values = ga__m_view_span(m, sp->values_buffer_view, sp->values_byte_offset, sp->count,
-                                       4u * (uint64_t)r->component_size);
-    return r->sparse_indices && r->sparse_values;
-}
-
 /* Like the validator's guard: a VEC4 accessor with data (a bufferView or sparse). */
 static bool ga__m_reader_init(const ga_mctx* m, ga_mreader* r, const ga_accessor* a, int normalize) {
     memset(r, 0, sizeof *r);
-    r->accessor = a;
-    r->normalize = normalize && a->normalized;
-    r->component_size = ga_component_size(a->component_type);
-    if (a->type != GA_TYPE_VEC4 || r->component_size == 0 || a->count == 0) return false;
+    r->flags = normalize ? 0u : (uint32_t)GA_READ_RAW;
+    if (a->type != GA_TYPE_VEC4 || a->count == 0) return false;
     if (a->buffer_view < 0 && a->sparse.count == 0) return false;
-    if (a->buffer_view >= 0) {
-        r->base = ga__accessor_base(&m->doc, a, &r->stride);
-        if (!r->base) return false;
-    }
-    return a->sparse.count == 0 || ga__m_reader_sparse(m, r);
+    return ga__reader_init(&r->reader, &m->doc, a) == GA_SUCCESS;
 }
 
-static uint32_t ga__m_read_uint(const uint8_t* p, uint32_t size) {
-    uint32_t value = 0;
-    for (uint32_t i = 0; i < size; i++) value |= (uint32_t)p[i] << (8u * i);
-    return value;
-}
-
-/* One component as the validator sees it: floats as-is, normalized integers divided in double. */
-static double ga__m_decode(const uint8_t* p, ga_component_type type, int normalize) {
-    switch (type) {
-    case GA_COMPONENT_FLOAT: { float f; memcpy(&f, p, sizeof f); return (double)f; }
-    case GA_COMPONENT_UNSIGNED_BYTE: return normalize ? p[0] / 255.0 : (double)p[0];
-    case GA_COMPONENT_UNSIGNED_SHORT: return normalize ? ga__m_read_uint(p, 2) / 65535.0 : (double)ga__m_read_uint(p, 2);
-    case GA_COMPONENT_UNSIGNED_INT: return (double)ga__m_read_uint(p, 4);
-    case GA_COMPONENT_BYTE: {
-        double c = (double)(int8_t)p[0];
-        return normalize ? (c / 127.0 < -1.0 ? -1.0 : c / 127.0) : c;
-    }
-    case GA_COMPONENT_SHORT: {
-        double c = (double)(int16_t)(uint16_t)ga__m_read_uint(p, 2);
-        return normalize ? (c / 32767.0 < -1.0 ? -1.0 : c / 32767.0) : c;
-    }
-    default: return 0.0;
-    }
-}
-
-/* Element `index` (called with increasing indices) into out[0..3]. */
-static void ga__m_reader_get(ga_mreader* r, uint32_t index, double* out) {
-    const ga_accessor_sparse* sp = &r->accessor->sparse;
-    const uint8_t* src = r->base ? r->base + (uint64_t)index * r->stride : NULL;
-    while (r->sparse_next < sp->count) {
-        uint32_t at = ga__m_read_uint(r->sparse_indices + (uint64_t)r->sparse_next * r->sparse_index_size,
-                                      r->sparse_index_size);
-        if (at > index) break;
-        if (at == index) src = r->sparse_values + (uint64_t)r->sparse_next * 4u * r->component_size;
-        r->sparse_next++;
-        if (at == index) break;
-    }
-    for (uint32_t c = 0; c < 4; c++)
-        out[c] = src ? ga__m_decode(src + (uint64_t)c * r->component_size, r->accessor->component_type, r->normalize)
-                     : 0.0;
+/* The next vertex's element (called for vertices 0, 1, 2, ...) into out[0..3]. */
+static void ga__m_reader_next(ga_mreader* r, double* out) {
+    ga__reader_next_double(&r->reader, &r->cursor, r->flags, out);
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -454,8 +384,8 @@ static void ga__m_check_sum(ga_mctx* m, uint64_t first) {
 static void ga__m_check_vertex(ga_mctx* m, uint32_t vertex) {
     ga_influences* inf = &m->inf;
     for (uint32_t s = 0; s < inf->sets; s++) {
-        ga__m_reader_get(&inf->joints[s], vertex, &inf->joint_values[4 * s]);
-        ga__m_reader_get(&inf->weights[s], vertex, &inf->weight_values[4 * s]);
+        ga__m_reader_next(&inf->joints[s], &inf->joint_values[4 * s]);
+        ga__m_reader_next(&inf->weights[s], &inf->weight_values[4 * s]);
     }
     inf->sum = inf->tolerance = 0.0;
     uint64_t first = (uint64_t)vertex * 4u;
