@@ -93,18 +93,6 @@ static inline float ga__r_float_f32(const uint8_t* p, bool n) {
     return ga__r_f32(p);
 }
 
-double ga__component_raw(const uint8_t* p, ga_component_type type) {
-    switch (type) {
-    case GA_COMPONENT_BYTE: return (double)(int8_t)p[0];
-    case GA_COMPONENT_UNSIGNED_BYTE: return (double)p[0];
-    case GA_COMPONENT_SHORT: return (double)(int16_t)ga__r_u16(p);
-    case GA_COMPONENT_UNSIGNED_SHORT: return (double)ga__r_u16(p);
-    case GA_COMPONENT_UNSIGNED_INT: return (double)ga__r_u32(p);
-    case GA_COMPONENT_FLOAT: return (double)ga__r_f32(p);
-    default: return 0.0;
-    }
-}
-
 float ga__component_float(const uint8_t* p, ga_component_type type, bool normalized) {
     switch (type) {
     case GA_COMPONENT_BYTE: return ga__r_float_i8(p, normalized);
@@ -117,17 +105,46 @@ float ga__component_float(const uint8_t* p, ga_component_type type, bool normali
     }
 }
 
+/* The same in double: raw values exactly, normalized ones divided in double (the validator's
+ * arithmetic). */
+static inline double ga__r_double_i8(const uint8_t* p, bool n) {
+    double value = (double)(int8_t)p[0];
+    return n ? fmax(value / 127.0, -1.0) : value;
+}
+static inline double ga__r_double_u8(const uint8_t* p, bool n) {
+    double value = (double)p[0];
+    return n ? value / 255.0 : value;
+}
+static inline double ga__r_double_i16(const uint8_t* p, bool n) {
+    double value = (double)(int16_t)ga__r_u16(p);
+    return n ? fmax(value / 32767.0, -1.0) : value;
+}
+static inline double ga__r_double_u16(const uint8_t* p, bool n) {
+    double value = (double)ga__r_u16(p);
+    return n ? value / 65535.0 : value;
+}
+static inline double ga__r_double_u32(const uint8_t* p, bool n) {
+    (void)n;
+    return (double)ga__r_u32(p);
+}
+static inline double ga__r_double_f32(const uint8_t* p, bool n) {
+    (void)n;
+    return (double)ga__r_f32(p);
+}
+
 double ga__component_double(const uint8_t* p, ga_component_type type, bool normalized) {
-    double value = ga__component_raw(p, type);
-    if (!normalized) return value;
     switch (type) {
-    case GA_COMPONENT_BYTE: return fmax(value / 127.0, -1.0);
-    case GA_COMPONENT_UNSIGNED_BYTE: return value / 255.0;
-    case GA_COMPONENT_SHORT: return fmax(value / 32767.0, -1.0);
-    case GA_COMPONENT_UNSIGNED_SHORT: return value / 65535.0;
-    default: return value;
+    case GA_COMPONENT_BYTE: return ga__r_double_i8(p, normalized);
+    case GA_COMPONENT_UNSIGNED_BYTE: return ga__r_double_u8(p, normalized);
+    case GA_COMPONENT_SHORT: return ga__r_double_i16(p, normalized);
+    case GA_COMPONENT_UNSIGNED_SHORT: return ga__r_double_u16(p, normalized);
+    case GA_COMPONENT_UNSIGNED_INT: return ga__r_double_u32(p, normalized);
+    case GA_COMPONENT_FLOAT: return ga__r_double_f32(p, normalized);
+    default: return 0.0;
     }
 }
+
+double ga__component_raw(const uint8_t* p, ga_component_type type) { return ga__component_double(p, type, false); }
 
 /* ---- resolving an accessor ------------------------------------------------------------------ */
 
@@ -293,7 +310,7 @@ ga_result ga__reader_unpack(const ga_accessor_reader* r, float* out) {
 /* ---- sequential reads ----------------------------------------------------------------------- */
 
 /* The sparse value replacing element cursor->next, or NULL; consumes the entries up to it. */
-static const uint8_t* ga__r_next_sparse(const ga_accessor_reader* r, ga_reader_cursor* cursor) {
+static inline const uint8_t* ga__r_next_sparse(const ga_accessor_reader* r, ga_reader_cursor* cursor) {
     while (cursor->sparse_next < r->sparse_count) {
         uint32_t at = ga__read_index(r->sparse_indices, r->index_size, cursor->sparse_next);
         if (at > cursor->next) break;
@@ -303,44 +320,69 @@ static const uint8_t* ga__r_next_sparse(const ga_accessor_reader* r, ga_reader_c
     return NULL;
 }
 
-static bool ga__r_normalize(const ga_accessor_reader* r, uint32_t flags) {
+static inline bool ga__r_normalize(const ga_accessor_reader* r, uint32_t flags) {
     if (flags & GA_READ_RAW) return false;
     return (flags & GA_READ_NORMALIZE) || r->normalized;
 }
 
+/* The element bytes the cursor reads next, NULL for zeros; *packed when they are a sparse value
+ * (one packed column). Advances the cursor. */
+static inline const uint8_t* ga__r_next_element(const ga_accessor_reader* r, ga_reader_cursor* cursor, bool* packed) {
+    const uint8_t* sparse = r->sparse_count ? ga__r_next_sparse(r, cursor) : NULL;
+    uint32_t index = cursor->next++;
+    *packed = sparse != NULL;
+    if (sparse) return sparse;
+    return r->base ? r->base + (size_t)index * r->stride : NULL;
+}
+
+/* One element's components, decoded by `decode(p, normalized)`; the caller switches on the type
+ * outside these loops. */
+#define GA_DECODE_ELEMENT(element, packed, shape, components, decode, normalized, out)                 \
+    do {                                                                                                \
+        uint32_t size_ = (shape).component_size;                                                        \
+        if (packed) {                                                                                   \
+            for (uint32_t j_ = 0; j_ < (components); j_++) (out)[j_] = decode((element) + j_ * size_, normalized); \
+            break;                                                                                      \
+        }                                                                                               \
+        for (uint32_t c_ = 0; c_ < (shape).columns; c_++) {                                             \
+            const uint8_t* column_ = (element) + (size_t)c_ * (shape).column_stride;                   \
+            for (uint32_t k_ = 0; k_ < (shape).rows; k_++)                                              \
+                (out)[c_ * (shape).rows + k_] = decode(column_ + k_ * size_, normalized);               \
+        }                                                                                               \
+    } while (0)
+
 void ga__reader_next_float(const ga_accessor_reader* r, ga_reader_cursor* cursor, uint32_t flags, float* out) {
-    const uint8_t* sparse = ga__r_next_sparse(r, cursor);
-    bool normalized = ga__r_normalize(r, flags);
-    uint32_t size = r->shape.component_size;
-    if (sparse) {
-        for (uint32_t j = 0; j < r->components; j++) out[j] = ga__component_float(sparse + j * size, r->component_type, normalized);
-    } else if (r->base) {
-        const uint8_t* element = r->base + (size_t)cursor->next * r->stride;
-        for (uint32_t c = 0; c < r->shape.columns; c++)
-            for (uint32_t k = 0; k < r->shape.rows; k++)
-                *out++ = ga__component_float(element + c * r->shape.column_stride + k * size, r->component_type,
-                                             normalized);
-    } else {
+    bool packed;
+    const uint8_t* element = ga__r_next_element(r, cursor, &packed);
+    bool n = ga__r_normalize(r, flags);
+    if (!element) {
         memset(out, 0, r->components * sizeof(float));
+        return;
     }
-    cursor->next++;
+    switch (r->component_type) {
+    case GA_COMPONENT_BYTE: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_i8, n, out); break;
+    case GA_COMPONENT_UNSIGNED_BYTE: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_u8, n, out); break;
+    case GA_COMPONENT_SHORT: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_i16, n, out); break;
+    case GA_COMPONENT_UNSIGNED_SHORT: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_u16, n, out); break;
+    case GA_COMPONENT_UNSIGNED_INT: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_u32, n, out); break;
+    default: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_f32, n, out); break;
+    }
 }
 
 void ga__reader_next_double(const ga_accessor_reader* r, ga_reader_cursor* cursor, uint32_t flags, double* out) {
-    const uint8_t* sparse = ga__r_next_sparse(r, cursor);
-    bool normalized = ga__r_normalize(r, flags);
-    uint32_t size = r->shape.component_size;
-    if (sparse) {
-        for (uint32_t j = 0; j < r->components; j++)
-            out[j] = ga__component_double(sparse + j * size, r->component_type, normalized);
-    } else if (r->base) {
-        const uint8_t* element = r->base + (size_t)cursor->next * r->stride;
-        for (uint32_t c = 0; c < r->shape.columns; c++)
-            for (uint32_t k = 0; k < r->shape.rows; k++)
-                *out++ = ga__component_double(element + c * r->shape.column_stride + k * size, r->component_type,
-                                              normalized);
-    } else {
+    bool packed;
+    const uint8_t* element = ga__r_next_element(r, cursor, &packed);
+    bool n = ga__r_normalize(r, flags);
+    if (!element) {
         for (uint32_t j = 0; j < r->components; j++) out[j] = 0.0;
+        return;
     }
-    cursor->next++;
+    switch (r->component_type) {
+    case GA_COMPONENT_BYTE: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_i8, n, out); break;
+    case GA_COMPONENT_UNSIGNED_BYTE: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_u8, n, out); break;
+    case GA_COMPONENT_SHORT: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_i16, n, out); break;
+    case GA_COMPONENT_UNSIGNED_SHORT: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_u16, n, out); break;
+    case GA_COMPONENT_UNSIGNED_INT: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_u32, n, out); break;
+    default: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_f32, n, out); break;
+    }
 }
