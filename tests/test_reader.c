@@ -69,7 +69,7 @@ static float* read_all_ways(const fixture* f, const ga_accessor* a) {
     float* bulk = calloc((size_t)r.count * r.components + 1, sizeof(float));
     assert_non_null(bulk);
     assert_int_equal(ga__reader_unpack(&r, bulk), GA_SUCCESS);
-    ga_reader_cursor cursor = {0, 0};
+    ga_reader_cursor cursor = { 0, 0 };
     for (uint32_t e = 0; e < r.count; e++) {
         float random_access[16], sequential[16];
         ga__reader_read(&r, e, random_access);
@@ -86,7 +86,7 @@ static float* read_all_ways(const fixture* f, const ga_accessor* a) {
 static void test_strided_float_vectors(void** state) {
     (void)state;
     fixture* f = fixture_new();
-    float data[12];                        /* 3 elements of VEC3 at stride 16, after 4 bytes */
+    float data[12]; /* 3 elements of VEC3 at stride 16, after 4 bytes */
     for (int i = 0; i < 12; i++) data[i] = (float)(i * 10);
     add_view(f, data, sizeof data, 16);
     const ga_accessor* a = add_accessor(f, 0, 4, 3, GA_COMPONENT_FLOAT, GA_TYPE_VEC3, 0);
@@ -97,7 +97,7 @@ static void test_strided_float_vectors(void** state) {
     assert_ptr_equal(r.base, f->bytes[0] + 4);
     assert_ptr_equal(ga__reader_float_base(&r), f->bytes[0] + 4);
     float* out = read_all_ways(f, a);
-    static const float expected[9] = {10, 20, 30, 50, 60, 70, 90, 100, 110};
+    static const float expected[9] = { 10, 20, 30, 50, 60, 70, 90, 100, 110 };
     assert_memory_equal(out, expected, sizeof expected);
     free(out);
     free(f);
@@ -108,7 +108,7 @@ static void test_padded_matrix_columns(void** state) {
     (void)state;
     fixture* f = fixture_new();
     uint8_t data[24];
-    memset(data, 0xEE, sizeof data);       /* padding bytes must never be read */
+    memset(data, 0xEE, sizeof data); /* padding bytes must never be read */
     for (int e = 0; e < 2; e++)
         for (int c = 0; c < 3; c++)
             for (int k = 0; k < 3; k++) data[12 * e + 4 * c + k] = (uint8_t)(100 * e + 10 * c + k);
@@ -125,18 +125,18 @@ static void test_padded_matrix_columns(void** state) {
 /* Sparse substitution with each index size, over data and over zeros (no bufferView). */
 static void test_sparse_every_index_size(void** state) {
     (void)state;
-    static const ga_component_type types[3] = {GA_COMPONENT_UNSIGNED_BYTE, GA_COMPONENT_UNSIGNED_SHORT,
-                                               GA_COMPONENT_UNSIGNED_INT};
+    static const ga_component_type types[3] = { GA_COMPONENT_UNSIGNED_BYTE, GA_COMPONENT_UNSIGNED_SHORT,
+                                                GA_COMPONENT_UNSIGNED_INT };
     for (int with_base = 0; with_base < 2; with_base++) {
         for (int t = 0; t < 3; t++) {
             fixture* f = fixture_new();
             int16_t base[10];
             for (int i = 0; i < 10; i++) base[i] = (int16_t)(1000 * i);
-            uint8_t indices[12] = {0};
+            uint8_t indices[12] = { 0 };
             uint32_t size = ga_component_size(types[t]);
-            static const uint32_t at[3] = {1, 4, 9};
-            for (uint32_t k = 0; k < 3; k++) memcpy(indices + k * size, &at[k], size);   /* little endian host */
-            int16_t values[3] = {-32768, -7, 32767};
+            static const uint32_t at[3] = { 1, 4, 9 };
+            for (uint32_t k = 0; k < 3; k++) memcpy(indices + k * size, &at[k], size); /* little endian host */
+            int16_t values[3] = { -32768, -7, 32767 };
             int32_t base_view = add_view(f, base, sizeof base, 0);
             int32_t index_view = add_view(f, indices, 3 * size, 0);
             int32_t value_view = add_view(f, values, sizeof values, 0);
@@ -148,8 +148,9 @@ static void test_sparse_every_index_size(void** state) {
                 if (i == 1) want = -1.0f;
                 if (i == 4) want = -7.0f / 32767.0f;
                 if (i == 9) want = 1.0f;
-                if (out[i] != want) fail_msg("base %d index type %d element %u: %.9g != %.9g", with_base, t, i,
-                                             (double)out[i], (double)want);
+                if (out[i] != want)
+                    fail_msg("base %d index type %d element %u: %.9g != %.9g", with_base, t, i, (double)out[i],
+                             (double)want);
             }
             free(out);
             free(f);
@@ -161,21 +162,21 @@ static void test_sparse_every_index_size(void** state) {
 static void test_double_decoding(void** state) {
     (void)state;
     fixture* f = fixture_new();
-    uint8_t data[4] = {51, 255, 0, 128};
+    uint8_t data[4] = { 51, 255, 0, 128 };
     add_view(f, data, sizeof data, 0);
     const ga_accessor* a = add_accessor(f, 0, 0, 1, GA_COMPONENT_UNSIGNED_BYTE, GA_TYPE_VEC4, 1);
     ga_accessor_reader r;
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_SUCCESS);
     double normalized[4], raw[4];
     float single[4];
-    ga_reader_cursor c1 = {0, 0}, c2 = {0, 0}, c3 = {0, 0};
+    ga_reader_cursor c1 = { 0, 0 }, c2 = { 0, 0 }, c3 = { 0, 0 };
     ga__reader_next_double(&r, &c1, 0, normalized);
     ga__reader_next_double(&r, &c2, GA_READ_RAW, raw);
     ga__reader_next_float(&r, &c3, 0, single);
     assert_true(normalized[0] == 51.0 / 255.0);
     assert_true(normalized[1] == 1.0 && normalized[2] == 0.0 && normalized[3] == 128.0 / 255.0);
     assert_true(single[0] == 51.0f / 255.0f);
-    assert_true((double)single[0] != normalized[0]);   /* float and double normalization differ */
+    assert_true((double)single[0] != normalized[0]); /* float and double normalization differ */
     assert_true(raw[0] == 51.0 && raw[1] == 255.0 && raw[3] == 128.0);
     int8_t s = -128;
     assert_true(ga__component_double((const uint8_t*)&s, GA_COMPONENT_BYTE, true) == -1.0);
@@ -190,13 +191,13 @@ static void test_double_decoding(void** state) {
 static void test_forced_normalization(void** state) {
     (void)state;
     fixture* f = fixture_new();
-    int16_t data[4] = {32767, -32767, 0, 16384};
+    int16_t data[4] = { 32767, -32767, 0, 16384 };
     add_view(f, data, sizeof data, 0);
     const ga_accessor* a = add_accessor(f, 0, 0, 1, GA_COMPONENT_SHORT, GA_TYPE_VEC4, 0);
     ga_accessor_reader r;
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_SUCCESS);
     float plain[4], forced[4];
-    ga_reader_cursor c1 = {0, 0}, c2 = {0, 0};
+    ga_reader_cursor c1 = { 0, 0 }, c2 = { 0, 0 };
     ga__reader_next_float(&r, &c1, 0, plain);
     ga__reader_next_float(&r, &c2, GA_READ_NORMALIZE, forced);
     assert_true(plain[0] == 32767.0f && plain[1] == -32767.0f);
@@ -208,9 +209,9 @@ static void test_forced_normalization(void** state) {
 static void test_cursor_unsorted_sparse(void** state) {
     (void)state;
     fixture* f = fixture_new();
-    float base[4] = {0, 1, 2, 3};
-    uint8_t indices[3] = {2, 0, 3};
-    float values[3] = {20, 100, 30};
+    float base[4] = { 0, 1, 2, 3 };
+    uint8_t indices[3] = { 2, 0, 3 };
+    float values[3] = { 20, 100, 30 };
     int32_t bv = add_view(f, base, sizeof base, 0);
     int32_t iv = add_view(f, indices, sizeof indices, 0);
     int32_t vv = add_view(f, values, sizeof values, 0);
@@ -218,8 +219,8 @@ static void test_cursor_unsorted_sparse(void** state) {
     set_sparse(a, 3, iv, GA_COMPONENT_UNSIGNED_BYTE, vv);
     ga_accessor_reader r;
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_SUCCESS);
-    assert_null(ga__reader_float_base(&r));        /* sparse: must be decoded */
-    ga_reader_cursor cursor = {0, 0};
+    assert_null(ga__reader_float_base(&r)); /* sparse: must be decoded */
+    ga_reader_cursor cursor = { 0, 0 };
     float got[4];
     for (int e = 0; e < 4; e++) ga__reader_next_float(&r, &cursor, 0, &got[e]);
     assert_true(got[0] == 0.0f && got[1] == 1.0f && got[2] == 20.0f && got[3] == 30.0f);
@@ -229,26 +230,26 @@ static void test_cursor_unsorted_sparse(void** state) {
 /* What init refuses, with the range and stride rules in one place. */
 static void test_refusals(void** state) {
     (void)state;
-    uint8_t data[64] = {0};
+    uint8_t data[64] = { 0 };
     ga_accessor_reader r;
 
     fixture* f = fixture_new();
-    add_view(f, data, 24, 8);                                   /* stride 8 < VEC3 float (12) */
+    add_view(f, data, 24, 8); /* stride 8 < VEC3 float (12) */
     ga_accessor* a = add_accessor(f, 0, 0, 2, GA_COMPONENT_FLOAT, GA_TYPE_VEC3, 0);
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_ERROR_INVALID_DATA);
     f->views[0].byte_stride = 12;
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_SUCCESS);
-    a->count = 3;                                               /* 36 bytes > 24 */
+    a->count = 3; /* 36 bytes > 24 */
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_ERROR_INVALID_DATA);
     a->count = 2;
-    a->byte_offset = UINT64_MAX - 4;                            /* offset + length overflows */
+    a->byte_offset = UINT64_MAX - 4; /* offset + length overflows */
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_ERROR_INVALID_DATA);
     a->byte_offset = 0;
-    f->views[0].data = NULL;                                    /* buffer not loaded */
+    f->views[0].data = NULL; /* buffer not loaded */
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_ERROR_INVALID_DATA);
     assert_null(ga__reader_base(&f->doc, a, NULL));
     f->views[0].data = f->bytes[0];
-    a->buffer_view = 5;                                         /* no such view */
+    a->buffer_view = 5; /* no such view */
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_ERROR_INVALID_DATA);
     a->buffer_view = 0;
     a->type = GA_TYPE_NONE;
@@ -259,13 +260,13 @@ static void test_refusals(void** state) {
     add_view(f, data, 16, 0);
     add_view(f, data, 16, 0);
     a = add_accessor(f, -1, 0, 2, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR, 0);
-    set_sparse(a, 3, 0, GA_COMPONENT_UNSIGNED_BYTE, 1);         /* more overrides than elements */
+    set_sparse(a, 3, 0, GA_COMPONENT_UNSIGNED_BYTE, 1); /* more overrides than elements */
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_ERROR_INVALID_DATA);
-    set_sparse(a, 2, 0, GA_COMPONENT_BYTE, 1);                  /* not an index type */
+    set_sparse(a, 2, 0, GA_COMPONENT_BYTE, 1); /* not an index type */
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_ERROR_INVALID_DATA);
     set_sparse(a, 2, 0, GA_COMPONENT_UNSIGNED_INT, 1);
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_SUCCESS);
-    f->views[1].byte_length = 7;                                /* values need 8 bytes */
+    f->views[1].byte_length = 7; /* values need 8 bytes */
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_ERROR_INVALID_DATA);
     free(f);
 
@@ -285,8 +286,8 @@ static void test_refusals(void** state) {
 static void test_unpack_sparse_index_out_of_range(void** state) {
     (void)state;
     fixture* f = fixture_new();
-    uint8_t indices[1] = {2};
-    float values[1] = {5};
+    uint8_t indices[1] = { 2 };
+    float values[1] = { 5 };
     int32_t iv = add_view(f, indices, 1, 0);
     int32_t vv = add_view(f, values, 4, 0);
     ga_accessor* a = add_accessor(f, -1, 0, 2, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR, 0);
@@ -305,7 +306,7 @@ static void test_unpack_sparse_index_out_of_range(void** state) {
 
 /* Times 0, 1 and a rotation output of two VEC4 floats of length 2 (not unit). */
 static char* rotation_document(uint32_t output_stride, const char* output_sparse) {
-    float data[2 + 8 + 2] = {0, 1, 2, 0, 0, 0, 0, 2, 0, 0, 0, 0};
+    float data[2 + 8 + 2] = { 0, 1, 2, 0, 0, 0, 0, 2, 0, 0, 0, 0 };
     char* uri = ts_data_uri(data, sizeof data);
     char stride[32] = "";
     if (output_stride) snprintf(stride, sizeof stride, ",\"byteStride\":%u", output_stride);
@@ -337,7 +338,7 @@ static void test_validator_reads_rotations(void** state) {
     ga_document* doc = NULL;
     char* json = rotation_document(0, "");
     ts_load_json(json, d, &doc);
-    assert_int_equal(count_code(d, NON_UNIT), 2);     /* control: both keys have length 2 */
+    assert_int_equal(count_code(d, NON_UNIT), 2); /* control: both keys have length 2 */
     ga_document_free(doc);
     free(json);
     free(d);

@@ -34,7 +34,7 @@ static void fixture_init(fixture* f) {
 
 static ga_resolved_target resolve(const fixture* f, const char* pointer) {
     ga_resolved_target t;
-    memset(&t, 0xA5, sizeof t);   /* every field must be written */
+    memset(&t, 0xA5, sizeof t); /* every field must be written */
     ga__target_resolve_pointer(&f->doc, pointer, strlen(pointer), &t);
     return t;
 }
@@ -98,7 +98,7 @@ static void test_classic_channels(void** state) {
     t = resolve_classic(&f, 0, GA_PATH_WEIGHTS);
     assert_int_equal(t.status, GA_TARGET_RESOLVED);
     assert_int_equal(t.value_type, GA_VALUE_TYPE_FLOAT_ARRAY);
-    assert_int_equal(t.components, 3);              /* mesh 0's morph targets */
+    assert_int_equal(t.components, 3); /* mesh 0's morph targets */
     assert_int_equal(ga__target_accessor_type(&t), GA_TYPE_SCALAR);
 
     /* classic weights without morph targets still resolve (the validator reports it on the channel) */
@@ -118,9 +118,15 @@ static void test_pointer_equals_classic(void** state) {
     (void)state;
     fixture f;
     fixture_init(&f);
-    static const struct { const char* pointer; int32_t node; ga_path path; } cases[] = {
-        {"/nodes/0/translation", 0, GA_PATH_TRANSLATION}, {"/nodes/1/rotation", 1, GA_PATH_ROTATION},
-        {"/nodes/2/scale", 2, GA_PATH_SCALE},             {"/nodes/0/weights", 0, GA_PATH_WEIGHTS},
+    static const struct {
+        const char* pointer;
+        int32_t node;
+        ga_path path;
+    } cases[] = {
+        { "/nodes/0/translation", 0, GA_PATH_TRANSLATION },
+        { "/nodes/1/rotation", 1, GA_PATH_ROTATION },
+        { "/nodes/2/scale", 2, GA_PATH_SCALE },
+        { "/nodes/0/weights", 0, GA_PATH_WEIGHTS },
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         ga_resolved_target p = resolve(&f, cases[i].pointer);
@@ -169,7 +175,7 @@ static void test_pointer_weights(void** state) {
     assert_unresolved(&f, "/nodes/0/weights/0/0", "invalid weights element");
     assert_unresolved(&f, "/meshes/1/weights", "the mesh has no morph targets");
     assert_unresolved(&f, "/meshes/1/weights/0", "the mesh has no morph targets");
-    t = resolve(&f, "/nodes/1/weights");   /* no mesh: the validator's own code, not a reason */
+    t = resolve(&f, "/nodes/1/weights"); /* no mesh: the validator's own code, not a reason */
     assert_int_equal(t.status, GA_TARGET_NO_MORPHS);
     assert_int_equal(resolve(&f, "/nodes/2/weights/0").status, GA_TARGET_NO_MORPHS);
 }
@@ -214,7 +220,7 @@ static void test_pointer_unmodelled(void** state) {
     assert_status(&f, "/nodes/0/extensions/KHR_node_visibility/visible", GA_TARGET_UNMODELLED);
     assert_status(&f, "/nodes/0/extras", GA_TARGET_UNMODELLED);
     assert_status(&f, "/meshes/0/extensions/x", GA_TARGET_UNMODELLED);
-    assert_status(&f, "/node~0s/0/translation", GA_TARGET_UNMODELLED);   /* "node~s" */
+    assert_status(&f, "/node~0s/0/translation", GA_TARGET_UNMODELLED); /* "node~s" */
     assert_status(&f, "/", GA_TARGET_UNMODELLED);
 }
 
@@ -230,8 +236,11 @@ static void test_template_table(void** state) {
         char pointer[128];
         size_t n = 0;
         for (const char* p = rows[i].pointer; *p && n + 2 < sizeof pointer; p++) {
-            if (p[0] == '{' && p[1] == '}') { pointer[n++] = '0'; p++; }
-            else pointer[n++] = *p;
+            if (p[0] == '{' && p[1] == '}') {
+                pointer[n++] = '0';
+                p++;
+            } else
+                pointer[n++] = *p;
         }
         pointer[n] = 0;
         ga_resolved_target t = resolve(&f, pointer);
@@ -262,9 +271,9 @@ static void test_interpolation_rules(void** state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_classic_channels),   cmocka_unit_test(test_pointer_equals_classic),
-        cmocka_unit_test(test_pointer_weights),    cmocka_unit_test(test_pointer_failures),
-        cmocka_unit_test(test_pointer_unmodelled), cmocka_unit_test(test_template_table),
+        cmocka_unit_test(test_classic_channels),    cmocka_unit_test(test_pointer_equals_classic),
+        cmocka_unit_test(test_pointer_weights),     cmocka_unit_test(test_pointer_failures),
+        cmocka_unit_test(test_pointer_unmodelled),  cmocka_unit_test(test_template_table),
         cmocka_unit_test(test_interpolation_rules),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -180,8 +180,8 @@ static bool ga__r_resolve_sparse(const ga_document* d, const ga_accessor* a, ga_
     /* counts are 32-bit and sizes <= 64: these products cannot overflow 64 bits */
     r->sparse_indices = ga__view_range(d, sparse->indices_buffer_view, sparse->indices_byte_offset,
                                        (uint64_t)r->index_size * sparse->count);
-    r->sparse_values = ga__view_range(d, sparse->values_buffer_view, sparse->values_byte_offset,
-                                      value_size * sparse->count);
+    r->sparse_values =
+        ga__view_range(d, sparse->values_buffer_view, sparse->values_byte_offset, value_size * sparse->count);
     return r->sparse_indices && r->sparse_values;
 }
 
@@ -277,8 +277,10 @@ static int64_t ga__r_sparse_find(const ga_accessor_reader* r, uint32_t index) {
         uint32_t middle = low + (high - low) / 2u;
         uint32_t value = ga__read_index(r->sparse_indices, r->index_size, middle);
         if (value == index) return middle;
-        if (value < index) low = middle + 1u;
-        else high = middle;
+        if (value < index)
+            low = middle + 1u;
+        else
+            high = middle;
     }
     return -1;
 }
@@ -296,8 +298,10 @@ void ga__reader_read(const ga_accessor_reader* r, uint32_t index, float* out) {
 }
 
 ga_result ga__reader_unpack(const ga_accessor_reader* r, float* out) {
-    if (r->base) ga__r_decode_elements(r->base, r->stride, r->count, &r->shape, r->component_type, r->normalized, out);
-    else memset(out, 0, (size_t)r->count * r->components * sizeof(float));
+    if (r->base)
+        ga__r_decode_elements(r->base, r->stride, r->count, &r->shape, r->component_type, r->normalized, out);
+    else
+        memset(out, 0, (size_t)r->count * r->components * sizeof(float));
     /* overwrite the sparse elements; an index >= count is refused here even if load checked it */
     for (uint32_t k = 0; k < r->sparse_count; k++) {
         uint32_t index = ga__read_index(r->sparse_indices, r->index_size, k);
@@ -337,18 +341,18 @@ static inline const uint8_t* ga__r_next_element(const ga_accessor_reader* r, ga_
 
 /* One element's components, decoded by `decode(p, normalized)`; the caller switches on the type
  * outside these loops. */
-#define GA_DECODE_ELEMENT(element, packed, shape, components, decode, normalized, out)                 \
-    do {                                                                                                \
-        uint32_t size_ = (shape).component_size;                                                        \
-        if (packed) {                                                                                   \
-            for (uint32_t j_ = 0; j_ < (components); j_++) (out)[j_] = decode((element) + j_ * size_, normalized); \
-            break;                                                                                      \
-        }                                                                                               \
-        for (uint32_t c_ = 0; c_ < (shape).columns; c_++) {                                             \
-            const uint8_t* column_ = (element) + (size_t)c_ * (shape).column_stride;                   \
-            for (uint32_t k_ = 0; k_ < (shape).rows; k_++)                                              \
-                (out)[c_ * (shape).rows + k_] = decode(column_ + k_ * size_, normalized);               \
-        }                                                                                               \
+#define GA_DECODE_ELEMENT(element, packed, shape, components, decode, normalized, out)                                 \
+    do {                                                                                                               \
+        uint32_t size_ = (shape).component_size;                                                                       \
+        if (packed) {                                                                                                  \
+            for (uint32_t j_ = 0; j_ < (components); j_++) (out)[j_] = decode((element) + j_ * size_, normalized);     \
+            break;                                                                                                     \
+        }                                                                                                              \
+        for (uint32_t c_ = 0; c_ < (shape).columns; c_++) {                                                            \
+            const uint8_t* column_ = (element) + (size_t)c_ * (shape).column_stride;                                   \
+            for (uint32_t k_ = 0; k_ < (shape).rows; k_++)                                                             \
+                (out)[c_ * (shape).rows + k_] = decode(column_ + k_ * size_, normalized);                              \
+        }                                                                                                              \
     } while (0)
 
 void ga__reader_next_float(const ga_accessor_reader* r, ga_reader_cursor* cursor, uint32_t flags, float* out) {
@@ -361,10 +365,18 @@ void ga__reader_next_float(const ga_accessor_reader* r, ga_reader_cursor* cursor
     }
     switch (r->component_type) {
     case GA_COMPONENT_BYTE: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_i8, n, out); break;
-    case GA_COMPONENT_UNSIGNED_BYTE: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_u8, n, out); break;
-    case GA_COMPONENT_SHORT: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_i16, n, out); break;
-    case GA_COMPONENT_UNSIGNED_SHORT: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_u16, n, out); break;
-    case GA_COMPONENT_UNSIGNED_INT: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_u32, n, out); break;
+    case GA_COMPONENT_UNSIGNED_BYTE:
+        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_u8, n, out);
+        break;
+    case GA_COMPONENT_SHORT:
+        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_i16, n, out);
+        break;
+    case GA_COMPONENT_UNSIGNED_SHORT:
+        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_u16, n, out);
+        break;
+    case GA_COMPONENT_UNSIGNED_INT:
+        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_u32, n, out);
+        break;
     default: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_f32, n, out); break;
     }
 }
@@ -379,10 +391,18 @@ void ga__reader_next_double(const ga_accessor_reader* r, ga_reader_cursor* curso
     }
     switch (r->component_type) {
     case GA_COMPONENT_BYTE: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_i8, n, out); break;
-    case GA_COMPONENT_UNSIGNED_BYTE: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_u8, n, out); break;
-    case GA_COMPONENT_SHORT: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_i16, n, out); break;
-    case GA_COMPONENT_UNSIGNED_SHORT: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_u16, n, out); break;
-    case GA_COMPONENT_UNSIGNED_INT: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_u32, n, out); break;
+    case GA_COMPONENT_UNSIGNED_BYTE:
+        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_u8, n, out);
+        break;
+    case GA_COMPONENT_SHORT:
+        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_i16, n, out);
+        break;
+    case GA_COMPONENT_UNSIGNED_SHORT:
+        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_u16, n, out);
+        break;
+    case GA_COMPONENT_UNSIGNED_INT:
+        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_u32, n, out);
+        break;
     default: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_f32, n, out); break;
     }
 }

@@ -10,9 +10,9 @@
 
 /* Element layout: matrices have every column padded to a multiple of 4 bytes. */
 typedef struct ga_accessor_shape {
-    uint32_t columns;           /* 1 for scalars and vectors */
-    uint32_t rows;              /* components per column */
-    uint32_t column_stride;     /* bytes between columns */
+    uint32_t columns;       /* 1 for scalars and vectors */
+    uint32_t rows;          /* components per column */
+    uint32_t column_stride; /* bytes between columns */
     uint32_t component_size;
 } ga_accessor_shape;
 
@@ -62,13 +62,13 @@ typedef struct ga_accessor_reader {
     ga_component_type component_type;
     bool normalized;
     ga_accessor_shape shape;
-    uint32_t count;             /* elements */
-    uint32_t components;        /* per element (columns * rows) */
-    const uint8_t* base;        /* element 0; NULL: no buffer view, every element is zero */
-    uint64_t stride;            /* bytes between elements (>= the unpadded element length) */
-    uint32_t sparse_count;      /* 0: not sparse */
+    uint32_t count;        /* elements */
+    uint32_t components;   /* per element (columns * rows) */
+    const uint8_t* base;   /* element 0; NULL: no buffer view, every element is zero */
+    uint64_t stride;       /* bytes between elements (>= the unpadded element length) */
+    uint32_t sparse_count; /* 0: not sparse */
     const uint8_t* sparse_indices;
-    uint32_t index_size;        /* 1, 2 or 4 */
+    uint32_t index_size;          /* 1, 2 or 4 */
     const uint8_t* sparse_values; /* tightly packed: components * component_size bytes per value */
 } ga_accessor_reader;
 
@@ -97,13 +97,13 @@ ga_result ga__reader_unpack(const ga_accessor_reader* reader, float* out);
  * Zero-initialise it. Sparse indices that are not strictly increasing are read safely (elements
  * they would replace out of order keep their base values). */
 typedef struct ga_reader_cursor {
-    uint32_t next;              /* the element the next call reads */
-    uint32_t sparse_next;       /* first sparse entry not consumed */
+    uint32_t next;        /* the element the next call reads */
+    uint32_t sparse_next; /* first sparse entry not consumed */
 } ga_reader_cursor;
 
 enum {
-    GA_READ_NORMALIZE = 1,      /* normalize integers even when the accessor does not say so */
-    GA_READ_RAW = 2             /* never normalize: stored values */
+    GA_READ_NORMALIZE = 1, /* normalize integers even when the accessor does not say so */
+    GA_READ_RAW = 2        /* never normalize: stored values */
 };
 
 /* The next element as floats (ga__component_float) / doubles (ga__component_double). `flags`

@@ -6,34 +6,34 @@
 /* ---- tables --------------------------------------------------------------------------------- */
 
 static const ga_target_template ga__templates[] = {
-    {"/nodes/{}/translation", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT3, GA_PATH_TRANSLATION, 0},
-    {"/nodes/{}/rotation", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_QUATERNION, GA_PATH_ROTATION, 0},
-    {"/nodes/{}/scale", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT3, GA_PATH_SCALE, 0},
-    {"/nodes/{}/weights", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT_ARRAY, GA_PATH_WEIGHTS, 0},
-    {"/nodes/{}/matrix", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_NONE, GA_PATH_POINTER, GA_TEMPLATE_READ_ONLY},
-    {"/nodes/{}/globalMatrix", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_NONE, GA_PATH_POINTER, GA_TEMPLATE_READ_ONLY},
-    {"/meshes/{}/weights", GA_TARGET_OBJECT_MESH, GA_VALUE_TYPE_FLOAT_ARRAY, GA_PATH_WEIGHTS, 0},
+    { "/nodes/{}/translation", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT3, GA_PATH_TRANSLATION, 0 },
+    { "/nodes/{}/rotation", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_QUATERNION, GA_PATH_ROTATION, 0 },
+    { "/nodes/{}/scale", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT3, GA_PATH_SCALE, 0 },
+    { "/nodes/{}/weights", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT_ARRAY, GA_PATH_WEIGHTS, 0 },
+    { "/nodes/{}/matrix", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_NONE, GA_PATH_POINTER, GA_TEMPLATE_READ_ONLY },
+    { "/nodes/{}/globalMatrix", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_NONE, GA_PATH_POINTER, GA_TEMPLATE_READ_ONLY },
+    { "/meshes/{}/weights", GA_TARGET_OBJECT_MESH, GA_VALUE_TYPE_FLOAT_ARRAY, GA_PATH_WEIGHTS, 0 },
 };
 
 /* How each kind of object is found and how failures are worded (the reasons of
  * KHR_ANIMATION_POINTER_UNRESOLVED_TARGET). Objects without template rows stay unmodelled. */
 typedef struct ga_target_object_info {
     ga_target_object object;
-    const char* collection;          /* "/nodes": the tokens before the object index */
-    const char* out_of_range;        /* the index names no object */
-    const char* not_property;        /* a property path of the wrong length */
-    const char* not_animatable;      /* an unknown single-token property */
-    const char* read_only;           /* a GA_TEMPLATE_READ_ONLY row */
-    const char* empty_array;         /* a FLOAT_ARRAY row of an object without elements */
-    ga_target_status empty_status;   /* UNRESOLVED (with empty_array) or NO_MORPHS */
+    const char* collection;        /* "/nodes": the tokens before the object index */
+    const char* out_of_range;      /* the index names no object */
+    const char* not_property;      /* a property path of the wrong length */
+    const char* not_animatable;    /* an unknown single-token property */
+    const char* read_only;         /* a GA_TEMPLATE_READ_ONLY row */
+    const char* empty_array;       /* a FLOAT_ARRAY row of an object without elements */
+    ga_target_status empty_status; /* UNRESOLVED (with empty_array) or NO_MORPHS */
 } ga_target_object_info;
 
 static const ga_target_object_info ga__objects[] = {
-    {GA_TARGET_OBJECT_NODE, "/nodes", "node index out of range", "not a node property",
-     "not an animatable node property", "read-only node property", NULL, GA_TARGET_NO_MORPHS},
-    {GA_TARGET_OBJECT_MESH, "/meshes", "mesh index out of range", "not an animatable mesh property",
-     "not an animatable mesh property", "not an animatable mesh property", "the mesh has no morph targets",
-     GA_TARGET_UNRESOLVED},
+    { GA_TARGET_OBJECT_NODE, "/nodes", "node index out of range", "not a node property",
+      "not an animatable node property", "read-only node property", NULL, GA_TARGET_NO_MORPHS },
+    { GA_TARGET_OBJECT_MESH, "/meshes", "mesh index out of range", "not an animatable mesh property",
+      "not an animatable mesh property", "not an animatable mesh property", "the mesh has no morph targets",
+      GA_TARGET_UNRESOLVED },
 };
 
 #define GA_COUNT_OF(array) ((uint32_t)(sizeof(array) / sizeof((array)[0])))
@@ -69,8 +69,8 @@ enum { GA_TARGET_MAX_TOKENS = 8, GA_TARGET_TOKEN_CAPACITY = 64 };
 
 typedef struct ga_tokens {
     char items[GA_TARGET_MAX_TOKENS][GA_TARGET_TOKEN_CAPACITY];
-    uint32_t count;             /* all tokens; only the first GA_TARGET_MAX_TOKENS are kept */
-    bool bad;                   /* not a JSON pointer */
+    uint32_t count; /* all tokens; only the first GA_TARGET_MAX_TOKENS are kept */
+    bool bad;       /* not a JSON pointer */
 } ga_tokens;
 
 /* Next reference token of [*cursor, end), unescaped into `out` (truncated past its capacity: a
@@ -83,7 +83,10 @@ static bool ga__t_next_token(const char** cursor, const char* end, char* out, si
     while (p < end && *p != '/') {
         char ch = *p++;
         if (ch == '~') {
-            if (p >= end || (*p != '0' && *p != '1')) { *bad = true; return false; }
+            if (p >= end || (*p != '0' && *p != '1')) {
+                *bad = true;
+                return false;
+            }
             ch = *p++ == '0' ? '~' : '/';
         }
         if (n + 1 < capacity) out[n++] = ch;
@@ -100,7 +103,10 @@ static void ga__t_tokenize(const char* pointer, size_t length, ga_tokens* t) {
     while (p < end) {
         char scratch[GA_TARGET_TOKEN_CAPACITY];
         char* out = t->count < GA_TARGET_MAX_TOKENS ? t->items[t->count] : scratch;
-        if (!ga__t_next_token(&p, end, out, sizeof scratch, &t->bad)) { t->bad = true; return; }
+        if (!ga__t_next_token(&p, end, out, sizeof scratch, &t->bad)) {
+            t->bad = true;
+            return;
+        }
         t->count++;
     }
 }
@@ -187,8 +193,10 @@ static void ga__t_fill(ga_resolved_target* out, const ga_target_template* row, u
     out->value_type = row->value_type;
     out->components = ga__t_value_components(row->value_type);
     if (row->value_type == GA_VALUE_TYPE_FLOAT_ARRAY) {
-        if (element >= 0) out->value_type = GA_VALUE_TYPE_FLOAT;
-        else out->components = array_length;
+        if (element >= 0)
+            out->value_type = GA_VALUE_TYPE_FLOAT;
+        else
+            out->components = array_length;
     }
     bool discrete = row->value_type == GA_VALUE_TYPE_INT || row->value_type == GA_VALUE_TYPE_BOOL;
     out->interpolations = discrete ? 1u << GA_INTERPOLATION_STEP
@@ -198,9 +206,8 @@ static void ga__t_fill(ga_resolved_target* out, const ga_target_template* row, u
 }
 
 /* A FLOAT_ARRAY row whose first property token matched: the whole array or one element. */
-static void ga__t_resolve_array(const ga_document* d, const ga_target_object_info* info,
-                                const ga_target_template* row, const ga_tokens* t, uint32_t property,
-                                uint32_t index, ga_resolved_target* out) {
+static void ga__t_resolve_array(const ga_document* d, const ga_target_object_info* info, const ga_target_template* row,
+                                const ga_tokens* t, uint32_t property, uint32_t index, ga_resolved_target* out) {
     uint32_t length = ga__t_array_length(d, info->object, index);
     if (length == 0) {
         ga__t_unresolved(out, info->empty_array);
@@ -222,7 +229,7 @@ static void ga__t_resolve_array(const ga_document* d, const ga_target_object_inf
 /* The property tokens (from `property`) of object `index` of `info`'s kind. */
 static void ga__t_resolve_property(const ga_document* d, const ga_target_object_info* info, const ga_tokens* t,
                                    uint32_t property, uint32_t index, ga_resolved_target* out) {
-    const ga_target_template* family = NULL;     /* a row sharing the first property token */
+    const ga_target_template* family = NULL; /* a row sharing the first property token */
     for (uint32_t i = 0; i < GA_COUNT_OF(ga__templates); i++) {
         const ga_target_template* row = &ga__templates[i];
         if (row->object != info->object) continue;
@@ -234,8 +241,10 @@ static void ga__t_resolve_property(const ga_document* d, const ga_target_object_
             return;
         }
         if (property + matched == t->count) {
-            if (row->flags & GA_TEMPLATE_READ_ONLY) ga__t_unresolved(out, info->read_only);
-            else ga__t_fill(out, row, index, -1, 0);
+            if (row->flags & GA_TEMPLATE_READ_ONLY)
+                ga__t_unresolved(out, info->read_only);
+            else
+                ga__t_fill(out, row, index, -1, 0);
             return;
         }
         if (matched >= 1) family = row;
@@ -282,7 +291,8 @@ void ga__target_resolve_channel(const ga_document* d, const ga_animation_channel
         return;
     }
     ga__t_clear(out, GA_TARGET_ABSENT);
-    if (channel->path > GA_PATH_WEIGHTS || channel->node < 0 || (uint32_t)channel->node >= ga__t_object_count(d, GA_TARGET_OBJECT_NODE))
+    if (channel->path > GA_PATH_WEIGHTS || channel->node < 0 ||
+        (uint32_t)channel->node >= ga__t_object_count(d, GA_TARGET_OBJECT_NODE))
         return;
     for (uint32_t i = 0; i < GA_COUNT_OF(ga__templates); i++) {
         const ga_target_template* row = &ga__templates[i];
@@ -303,7 +313,7 @@ ga_accessor_type ga__target_accessor_type(const ga_resolved_target* target) {
     case GA_VALUE_TYPE_FLOAT4:
     case GA_VALUE_TYPE_QUATERNION: return GA_TYPE_VEC4;
     case GA_VALUE_TYPE_NONE: return GA_TYPE_NONE;
-    default: return GA_TYPE_SCALAR;   /* float, int, bool, and arrays: one scalar per element */
+    default: return GA_TYPE_SCALAR; /* float, int, bool, and arrays: one scalar per element */
     }
 }
 

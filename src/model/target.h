@@ -27,49 +27,49 @@ typedef enum ga_value_type {
     GA_VALUE_TYPE_FLOAT2,
     GA_VALUE_TYPE_FLOAT3,
     GA_VALUE_TYPE_FLOAT4,
-    GA_VALUE_TYPE_QUATERNION,   /* float4 x y z w, interpolated by slerp */
-    GA_VALUE_TYPE_INT,          /* STEP only */
-    GA_VALUE_TYPE_BOOL,         /* STEP only */
+    GA_VALUE_TYPE_QUATERNION, /* float4 x y z w, interpolated by slerp */
+    GA_VALUE_TYPE_INT,        /* STEP only */
+    GA_VALUE_TYPE_BOOL,       /* STEP only */
     GA_VALUE_TYPE_FLOAT_ARRAY
 } ga_value_type;
 
 typedef enum ga_target_status {
-    GA_TARGET_RESOLVED = 0,     /* a modelled, animatable property: every field below is set */
-    GA_TARGET_ABSENT,           /* no target: a classic channel without a valid node or path, or no pointer */
-    GA_TARGET_UNMODELLED,       /* a well-formed pointer into objects or extensions not modelled yet */
-    GA_TARGET_INVALID_SYNTAX,   /* not an RFC 6901 JSON pointer (the validator's PATTERN_MISMATCH) */
-    GA_TARGET_UNRESOLVED,       /* does not resolve to an animatable property: `reason` says why */
-    GA_TARGET_NO_MORPHS         /* node weights when the node's mesh has no morph targets */
+    GA_TARGET_RESOLVED = 0,   /* a modelled, animatable property: every field below is set */
+    GA_TARGET_ABSENT,         /* no target: a classic channel without a valid node or path, or no pointer */
+    GA_TARGET_UNMODELLED,     /* a well-formed pointer into objects or extensions not modelled yet */
+    GA_TARGET_INVALID_SYNTAX, /* not an RFC 6901 JSON pointer (the validator's PATTERN_MISMATCH) */
+    GA_TARGET_UNRESOLVED,     /* does not resolve to an animatable property: `reason` says why */
+    GA_TARGET_NO_MORPHS       /* node weights when the node's mesh has no morph targets */
 } ga_target_status;
 
 /* Template rows of the Object Model subset that is modelled. "{}" stands for an array index; the
  * first "{}" is the index of `object`, which must exist. A FLOAT_ARRAY row also accepts one more
  * "{}" token: one element of the array. */
 enum {
-    GA_TEMPLATE_READ_ONLY = 1   /* exists but cannot be animated (node matrix, globalMatrix) */
+    GA_TEMPLATE_READ_ONLY = 1 /* exists but cannot be animated (node matrix, globalMatrix) */
 };
 
 typedef struct ga_target_template {
-    const char* pointer;        /* "/nodes/{}/translation" */
+    const char* pointer; /* "/nodes/{}/translation" */
     ga_target_object object;
     ga_value_type value_type;
-    ga_path path;               /* the classic path it equals, GA_PATH_POINTER for other properties */
-    uint32_t flags;             /* GA_TEMPLATE_* */
+    ga_path path;   /* the classic path it equals, GA_PATH_POINTER for other properties */
+    uint32_t flags; /* GA_TEMPLATE_* */
 } ga_target_template;
 
 typedef struct ga_resolved_target {
     ga_target_status status;
-    const char* reason;         /* GA_TARGET_UNRESOLVED: e.g. "node index out of range"; else NULL */
-    ga_target_object object;    /* GA_TARGET_OBJECT_NONE unless RESOLVED */
-    uint32_t index;             /* node / mesh / ... index */
-    int32_t element;            /* -1: the whole property; k: element k of a FLOAT_ARRAY (/weights/k) */
+    const char* reason;            /* GA_TARGET_UNRESOLVED: e.g. "node index out of range"; else NULL */
+    ga_target_object object;       /* GA_TARGET_OBJECT_NONE unless RESOLVED */
+    uint32_t index;                /* node / mesh / ... index */
+    int32_t element;               /* -1: the whole property; k: element k of a FLOAT_ARRAY (/weights/k) */
     const ga_target_template* row; /* the matched template; NULL for classic channels */
-    ga_path path;               /* TRANSLATION/ROTATION/SCALE/WEIGHTS for node and mesh TRS/weights
+    ga_path path;                  /* TRANSLATION/ROTATION/SCALE/WEIGHTS for node and mesh TRS/weights
                                    targets, GA_PATH_POINTER for other properties */
-    ga_value_type value_type;   /* of the element when `element` >= 0 (FLOAT) */
-    uint32_t components;        /* floats per key value: 3, 4, 1, or the morph target count (may be 0) */
-    uint32_t interpolations;    /* bit (1u << ga_interpolation) per allowed interpolation */
-    bool slerp;                 /* quaternions: spherical interpolation */
+    ga_value_type value_type;      /* of the element when `element` >= 0 (FLOAT) */
+    uint32_t components;           /* floats per key value: 3, 4, 1, or the morph target count (may be 0) */
+    uint32_t interpolations;       /* bit (1u << ga_interpolation) per allowed interpolation */
+    bool slerp;                    /* quaternions: spherical interpolation */
 } ga_resolved_target;
 
 /* Resolves a channel: its pointer when path is GA_PATH_POINTER, else node + path. `document` and
