@@ -66,83 +66,49 @@ static inline float ga__r_f32(const uint8_t* p) {
     return value;
 }
 
-/* Per type, so the type switch of a bulk read sits outside its loops. UNSIGNED_INT cannot be
- * normalized (ACCESSOR_NORMALIZED_INVALID): always numeric. */
-static inline float ga__r_float_i8(const uint8_t* p, bool n) {
-    float value = (float)(int8_t)p[0];
-    return n ? fmaxf(value / 127.0f, -1.0f) : value;
-}
-static inline float ga__r_float_u8(const uint8_t* p, bool n) {
-    float value = (float)p[0];
-    return n ? value / 255.0f : value;
-}
-static inline float ga__r_float_i16(const uint8_t* p, bool n) {
-    float value = (float)(int16_t)ga__r_u16(p);
-    return n ? fmaxf(value / 32767.0f, -1.0f) : value;
-}
-static inline float ga__r_float_u16(const uint8_t* p, bool n) {
-    float value = (float)ga__r_u16(p);
-    return n ? value / 65535.0f : value;
-}
-static inline float ga__r_float_u32(const uint8_t* p, bool n) {
-    (void)n;
-    return (float)ga__r_u32(p);
-}
-static inline float ga__r_float_f32(const uint8_t* p, bool n) {
-    (void)n;
-    return ga__r_f32(p);
-}
-
-float ga__component_float(const uint8_t* p, ga_component_type type, bool normalized) {
-    switch (type) {
-    case GA_COMPONENT_BYTE: return ga__r_float_i8(p, normalized);
-    case GA_COMPONENT_UNSIGNED_BYTE: return ga__r_float_u8(p, normalized);
-    case GA_COMPONENT_SHORT: return ga__r_float_i16(p, normalized);
-    case GA_COMPONENT_UNSIGNED_SHORT: return ga__r_float_u16(p, normalized);
-    case GA_COMPONENT_UNSIGNED_INT: return ga__r_float_u32(p, normalized);
-    case GA_COMPONENT_FLOAT: return ga__r_float_f32(p, normalized);
-    default: return 0.0f;
+/* The component decoder, one definition instantiated for float (the runtime's arithmetic) and
+ * double (the validator's: normalized values divided in double, raw values exact). Per type, so
+ * the type switch of a bulk read sits outside its loops. Signed normalized values clamp at -1;
+ * UNSIGNED_INT cannot be normalized (ACCESSOR_NORMALIZED_INVALID): always numeric. */
+#define GA_R_DECODERS(T, NAME, MAX)                                                                                    \
+    static inline T ga__r_##NAME##_i8(const uint8_t* p, bool n) {                                                      \
+        T value = (T)(int8_t)p[0];                                                                                     \
+        return n ? MAX(value / (T)127, (T)-1) : value;                                                                 \
+    }                                                                                                                  \
+    static inline T ga__r_##NAME##_u8(const uint8_t* p, bool n) {                                                      \
+        T value = (T)p[0];                                                                                             \
+        return n ? value / (T)255 : value;                                                                             \
+    }                                                                                                                  \
+    static inline T ga__r_##NAME##_i16(const uint8_t* p, bool n) {                                                     \
+        T value = (T)(int16_t)ga__r_u16(p);                                                                            \
+        return n ? MAX(value / (T)32767, (T)-1) : value;                                                               \
+    }                                                                                                                  \
+    static inline T ga__r_##NAME##_u16(const uint8_t* p, bool n) {                                                     \
+        T value = (T)ga__r_u16(p);                                                                                     \
+        return n ? value / (T)65535 : value;                                                                           \
+    }                                                                                                                  \
+    static inline T ga__r_##NAME##_u32(const uint8_t* p, bool n) {                                                     \
+        (void)n;                                                                                                       \
+        return (T)ga__r_u32(p);                                                                                        \
+    }                                                                                                                  \
+    static inline T ga__r_##NAME##_f32(const uint8_t* p, bool n) {                                                     \
+        (void)n;                                                                                                       \
+        return (T)ga__r_f32(p);                                                                                        \
+    }                                                                                                                  \
+    T ga__component_##NAME(const uint8_t* p, ga_component_type type, bool normalized) {                                \
+        switch (type) {                                                                                                \
+        case GA_COMPONENT_BYTE: return ga__r_##NAME##_i8(p, normalized);                                               \
+        case GA_COMPONENT_UNSIGNED_BYTE: return ga__r_##NAME##_u8(p, normalized);                                      \
+        case GA_COMPONENT_SHORT: return ga__r_##NAME##_i16(p, normalized);                                             \
+        case GA_COMPONENT_UNSIGNED_SHORT: return ga__r_##NAME##_u16(p, normalized);                                    \
+        case GA_COMPONENT_UNSIGNED_INT: return ga__r_##NAME##_u32(p, normalized);                                      \
+        case GA_COMPONENT_FLOAT: return ga__r_##NAME##_f32(p, normalized);                                             \
+        default: return (T)0;                                                                                          \
+        }                                                                                                              \
     }
-}
 
-/* The same in double: raw values exactly, normalized ones divided in double (the validator's
- * arithmetic). */
-static inline double ga__r_double_i8(const uint8_t* p, bool n) {
-    double value = (double)(int8_t)p[0];
-    return n ? fmax(value / 127.0, -1.0) : value;
-}
-static inline double ga__r_double_u8(const uint8_t* p, bool n) {
-    double value = (double)p[0];
-    return n ? value / 255.0 : value;
-}
-static inline double ga__r_double_i16(const uint8_t* p, bool n) {
-    double value = (double)(int16_t)ga__r_u16(p);
-    return n ? fmax(value / 32767.0, -1.0) : value;
-}
-static inline double ga__r_double_u16(const uint8_t* p, bool n) {
-    double value = (double)ga__r_u16(p);
-    return n ? value / 65535.0 : value;
-}
-static inline double ga__r_double_u32(const uint8_t* p, bool n) {
-    (void)n;
-    return (double)ga__r_u32(p);
-}
-static inline double ga__r_double_f32(const uint8_t* p, bool n) {
-    (void)n;
-    return (double)ga__r_f32(p);
-}
-
-double ga__component_double(const uint8_t* p, ga_component_type type, bool normalized) {
-    switch (type) {
-    case GA_COMPONENT_BYTE: return ga__r_double_i8(p, normalized);
-    case GA_COMPONENT_UNSIGNED_BYTE: return ga__r_double_u8(p, normalized);
-    case GA_COMPONENT_SHORT: return ga__r_double_i16(p, normalized);
-    case GA_COMPONENT_UNSIGNED_SHORT: return ga__r_double_u16(p, normalized);
-    case GA_COMPONENT_UNSIGNED_INT: return ga__r_double_u32(p, normalized);
-    case GA_COMPONENT_FLOAT: return ga__r_double_f32(p, normalized);
-    default: return 0.0;
-    }
-}
+GA_R_DECODERS(float, float, fmaxf)
+GA_R_DECODERS(double, double, fmax)
 
 double ga__component_raw(const uint8_t* p, ga_component_type type) { return ga__component_double(p, type, false); }
 
@@ -355,54 +321,37 @@ static inline const uint8_t* ga__r_next_element(const ga_accessor_reader* r, ga_
         }                                                                                                              \
     } while (0)
 
-void ga__reader_next_float(const ga_accessor_reader* r, ga_reader_cursor* cursor, uint32_t flags, float* out) {
-    bool packed;
-    const uint8_t* element = ga__r_next_element(r, cursor, &packed);
-    bool n = ga__r_normalize(r, flags);
-    if (!element) {
-        memset(out, 0, r->components * sizeof(float));
-        return;
+/* The sequential reads, for both decoder families. */
+#define GA_R_NEXT(T, NAME)                                                                                             \
+    void ga__reader_next_##NAME(const ga_accessor_reader* r, ga_reader_cursor* cursor, uint32_t flags, T* out) {       \
+        bool packed;                                                                                                   \
+        const uint8_t* element = ga__r_next_element(r, cursor, &packed);                                               \
+        bool n = ga__r_normalize(r, flags);                                                                            \
+        const ga_accessor_shape* shape = &r->shape;                                                                    \
+        uint32_t components = r->components;                                                                           \
+        if (!element) {                                                                                                \
+            for (uint32_t j = 0; j < components; j++) out[j] = (T)0;                                                   \
+            return;                                                                                                    \
+        }                                                                                                              \
+        switch (r->component_type) {                                                                                   \
+        case GA_COMPONENT_BYTE:                                                                                        \
+            GA_DECODE_ELEMENT(element, packed, *shape, components, ga__r_##NAME##_i8, n, out);                         \
+            break;                                                                                                     \
+        case GA_COMPONENT_UNSIGNED_BYTE:                                                                               \
+            GA_DECODE_ELEMENT(element, packed, *shape, components, ga__r_##NAME##_u8, n, out);                         \
+            break;                                                                                                     \
+        case GA_COMPONENT_SHORT:                                                                                       \
+            GA_DECODE_ELEMENT(element, packed, *shape, components, ga__r_##NAME##_i16, n, out);                        \
+            break;                                                                                                     \
+        case GA_COMPONENT_UNSIGNED_SHORT:                                                                              \
+            GA_DECODE_ELEMENT(element, packed, *shape, components, ga__r_##NAME##_u16, n, out);                        \
+            break;                                                                                                     \
+        case GA_COMPONENT_UNSIGNED_INT:                                                                                \
+            GA_DECODE_ELEMENT(element, packed, *shape, components, ga__r_##NAME##_u32, n, out);                        \
+            break;                                                                                                     \
+        default: GA_DECODE_ELEMENT(element, packed, *shape, components, ga__r_##NAME##_f32, n, out); break;            \
+        }                                                                                                              \
     }
-    switch (r->component_type) {
-    case GA_COMPONENT_BYTE: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_i8, n, out); break;
-    case GA_COMPONENT_UNSIGNED_BYTE:
-        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_u8, n, out);
-        break;
-    case GA_COMPONENT_SHORT:
-        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_i16, n, out);
-        break;
-    case GA_COMPONENT_UNSIGNED_SHORT:
-        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_u16, n, out);
-        break;
-    case GA_COMPONENT_UNSIGNED_INT:
-        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_u32, n, out);
-        break;
-    default: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_float_f32, n, out); break;
-    }
-}
 
-void ga__reader_next_double(const ga_accessor_reader* r, ga_reader_cursor* cursor, uint32_t flags, double* out) {
-    bool packed;
-    const uint8_t* element = ga__r_next_element(r, cursor, &packed);
-    bool n = ga__r_normalize(r, flags);
-    if (!element) {
-        for (uint32_t j = 0; j < r->components; j++) out[j] = 0.0;
-        return;
-    }
-    switch (r->component_type) {
-    case GA_COMPONENT_BYTE: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_i8, n, out); break;
-    case GA_COMPONENT_UNSIGNED_BYTE:
-        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_u8, n, out);
-        break;
-    case GA_COMPONENT_SHORT:
-        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_i16, n, out);
-        break;
-    case GA_COMPONENT_UNSIGNED_SHORT:
-        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_u16, n, out);
-        break;
-    case GA_COMPONENT_UNSIGNED_INT:
-        GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_u32, n, out);
-        break;
-    default: GA_DECODE_ELEMENT(element, packed, r->shape, r->components, ga__r_double_f32, n, out); break;
-    }
-}
+GA_R_NEXT(float, float)
+GA_R_NEXT(double, double)
