@@ -23,7 +23,6 @@ option(GA_WITH_MESHOPT "Decode EXT/KHR_meshopt_compression buffer views with lib
 if(GA_WITH_MESHOPT)
   find_package(meshoptimizer CONFIG REQUIRED)
 endif()
-find_path(GA_JSMN_INCLUDE_DIR jsmn.h REQUIRED)
 
 set(GA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
 if(GA_WERROR)
@@ -58,7 +57,7 @@ add_library(gltfanim_objects OBJECT ${GA_SOURCES})
 ga_target_defaults(gltfanim_objects)
 target_include_directories(gltfanim_objects
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  PRIVATE ${PROJECT_SOURCE_DIR}/src ${GA_JSMN_INCLUDE_DIR})
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(gltfanim_objects PRIVATE GA_BUILDING_LIBRARY _POSIX_C_SOURCE=200809L)
 if(GA_WITH_MESHOPT)
   target_compile_definitions(gltfanim_objects PRIVATE GA_WITH_MESHOPT=1)

@@ -29,7 +29,7 @@ CMAKE ?= cmake
 CTEST ?= ctest
 
 # Build and test dependencies (g++: the header's C++ compile check; python3: test scripts).
-DEPS := cmake make gcc g++ pkg-config libjsmn-dev libmeshoptimizer-dev libcmocka-dev python3
+DEPS := cmake make gcc g++ pkg-config libmeshoptimizer-dev libcmocka-dev python3
 FUZZ_DEPS := clang-14 libclang-rt-14-dev
 CI_DEPS := $(DEPS) $(FUZZ_DEPS) valgrind
 APT_UPDATE ?= apt-get update

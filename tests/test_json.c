@@ -1,5 +1,8 @@
-/* Strict JSON: everything jsmn lets through that RFC 8259 forbids must be INVALID_JSON. */
+/* Strict JSON: everything RFC 8259 forbids must be INVALID_JSON, reported at the first offending
+ * byte; the tokens of valid input carry exact extents, child counts and subtree ends. */
 #include "test_support.h"
+
+#include "io/json.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -116,10 +119,142 @@ static void test_deep_nesting(void** state) {
     assert_load_code(small, n + 201, GA_SUCCESS, NULL, NULL);
 }
 
+
+/* ga__json_parse directly: the result, the first diagnostic's code and its byte offset. */
+static ga_result parse_first_error(const char* json, size_t size, uint64_t max_depth, ts_diags* d) {
+    ga_allocator allocator = ga__allocator_or_default(NULL);
+    ga_limits limits;
+    memset(&limits, 0, sizeof limits);
+    limits.max_json_depth = max_depth;
+    ga_diag_sink sink;
+    memset(d, 0, sizeof *d);
+    ga__sink_init(&sink, ts_collect, d, 0);
+    ga_json out;
+    ga_result r = ga__json_parse(json, size, &allocator, &limits, &sink, &out);
+    if (r == GA_SUCCESS) ga__json_free(&out, &allocator);
+    return r;
+}
+
+typedef struct offset_case {
+    const char* json;
+    const char* needle;     /* the error is at the first occurrence of needle + delta ... */
+    int delta;              /* ... or, with needle NULL, at the end of the input */
+    ga_result result;
+} offset_case;
+
+/* One error per input, reported at the byte that makes the input invalid (the opening quote for a
+ * bad escape, the start for a bad number or literal, the end for a truncated input). */
+static void test_error_offsets(void** state) {
+    (void)state;
+    static const offset_case cases[] = {
+        {"[1,]", ",]", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":1,}", ",}", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\"}", "}", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":}", ":}", 1, GA_ERROR_INVALID_JSON},
+        {"[1 2]", "2", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\" 1}", "1", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":1 \"b\":2}", "\"b", 0, GA_ERROR_INVALID_JSON},
+        {"{1:2}", "1", 0, GA_ERROR_INVALID_JSON},
+        {"[1,,2]", ",2", 0, GA_ERROR_INVALID_JSON},
+        {"[1}", "}", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":1} x", "x", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":1} {}", "{}", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":01}", "01", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":1.}", "1.", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":-}", "-", 0, GA_ERROR_INVALID_JSON},
+        {"[1x]", "1x", 0, GA_ERROR_INVALID_JSON},
+        {"[nul]", "nul", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\\q\":1}", "\"a", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":\"\\u12G4\"}", "\"\\u", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":\"x\xffy\"}", "\xff", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":\"x\xed\xa0\x80\"}", "\xed", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":\"x\ty\"}", "\t", 0, GA_ERROR_INVALID_JSON},
+        /* the control character, not the end of the (now unterminated) string */
+        {"{\"a\x01:1}", "\x01", 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":[1,2", NULL, 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":\"xy", NULL, 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":tru", NULL, 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":\"\\u12", NULL, 0, GA_ERROR_INVALID_JSON},
+        {"{\"a\":\"x\\", NULL, 0, GA_ERROR_INVALID_JSON},
+        {" \n ", NULL, 0, GA_ERROR_INVALID_JSON},
+        /* depth limit 3 below: the fourth bracket */
+        {"[[[[1]]]]", "[1", 0, GA_ERROR_LIMIT_EXCEEDED},
+        {"{\"a\":{\"b\":[{\"c\":1}]}}", "{\"c", 0, GA_ERROR_LIMIT_EXCEEDED},
+        /* the first error in document order wins, even when deeper nesting follows */
+        {"[1 2,[[[[[[]]]]]]]", "2", 0, GA_ERROR_INVALID_JSON},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const offset_case* c = &cases[i];
+        size_t size = strlen(c->json);
+        int64_t expected = c->needle ? (int64_t)(strstr(c->json, c->needle) - c->json) + c->delta : (int64_t)size;
+        const char* code = c->result == GA_ERROR_LIMIT_EXCEEDED ? "LIMIT_JSON_DEPTH" : "INVALID_JSON";
+        ts_diags d;
+        ga_result r = parse_first_error(c->json, size, 3, &d);
+        if (r != c->result || !ts_has_offset(&d, code, expected)) {
+            printf("case %zu: %s\nresult %s, wanted %s at %lld\n", i, c->json, ga_result_string(r), code, (long long)expected);
+            ts_print(&d);
+        }
+        assert_int_equal(r, c->result);
+        assert_true(ts_has_offset(&d, code, expected));
+    }
+}
+
+/* Extents, child counts (an object counts its keys, a key has its value), subtree ends, escapes. */
+static void test_token_structure(void** state) {
+    (void)state;
+    const char* text = "{\"a\":[1,{\"b\":null}],\"c\":\"x\\n\"}";
+    ga_allocator allocator = ga__allocator_or_default(NULL);
+    ga_diag_sink sink;
+    ts_diags d;
+    memset(&d, 0, sizeof d);
+    ga__sink_init(&sink, ts_collect, &d, 0);
+    ga_json json;
+    assert_int_equal(ga__json_parse(text, strlen(text), &allocator, NULL, &sink, &json), GA_SUCCESS);
+    static const ga_json_token expected[] = {
+        /* start, end, size, next, type, escaped */
+        {0, 30, 2, 9, GA_JSON_OBJECT, 0},  {2, 3, 1, 2, GA_JSON_STRING, 0},   {5, 19, 2, 7, GA_JSON_ARRAY, 0},
+        {6, 7, 0, 4, GA_JSON_NUMBER, 0},   {8, 18, 1, 7, GA_JSON_OBJECT, 0},  {10, 11, 1, 6, GA_JSON_STRING, 0},
+        {13, 17, 0, 7, GA_JSON_NULL, 0},   {21, 22, 1, 8, GA_JSON_STRING, 0}, {25, 28, 0, 9, GA_JSON_STRING, 1},
+    };
+    assert_int_equal(json.count, 9);
+    for (uint32_t i = 0; i < 9; i++) {
+        const ga_json_token* t = &json.tokens[i];
+        const ga_json_token* e = &expected[i];
+        if (t->start != e->start || t->end != e->end || t->size != e->size || t->next != e->next || t->type != e->type ||
+            t->escaped != e->escaped)
+            printf("token %u: %u %u %u %u %u %u\n", i, t->start, t->end, t->size, t->next, t->type, t->escaped);
+        assert_int_equal(t->start, e->start);
+        assert_int_equal(t->end, e->end);
+        assert_int_equal(t->size, e->size);
+        assert_int_equal(t->next, e->next);
+        assert_int_equal(t->type, e->type);
+        assert_int_equal(t->escaped, e->escaped);
+    }
+    ga__json_free(&json, &allocator);
+}
+
+/* A string of 2^21 commas: counting ',' everywhere would bound 2^21 tokens (40 MiB, over the 8 x
+ * budget); the exact, string-aware bound is 5 tokens, so the document loads. */
+static void test_token_bound_ignores_strings(void** state) {
+    (void)state;
+    size_t commas = (size_t)1 << 21;
+    const char* head = "{" MINIMAL ",\"extras\":\"";
+    size_t n = strlen(head);
+    char* json = malloc(n + commas + 3);
+    assert_non_null(json);
+    memcpy(json, head, n);
+    memset(json + n, ',', commas);
+    memcpy(json + n + commas, "\"}", 2);
+    assert_load_code(json, n + commas + 2, GA_SUCCESS, NULL, NULL);
+    free(json);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_syntax_errors), cmocka_unit_test(test_nul_bytes), cmocka_unit_test(test_valid_json),
         cmocka_unit_test(test_string_decoding), cmocka_unit_test(test_root_not_object), cmocka_unit_test(test_deep_nesting),
+        cmocka_unit_test(test_error_offsets), cmocka_unit_test(test_token_structure),
+        cmocka_unit_test(test_token_bound_ignores_strings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

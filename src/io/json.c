@@ -1,26 +1,61 @@
-/* Strict JSON: jsmn tokenizes; we then check everything jsmn is lax about and convert its tokens in
- * place into ga_json_token (same size), computing each value's subtree end for O(1) skipping.
- * Everything is iterative: nesting depth costs heap (bounded by max_depth), never stack. */
-#define JSMN_STATIC
-#define JSMN_PARENT_LINKS
-#define JSMN_STRICT
-#include <jsmn.h>
-
+/* Strict JSON (RFC 8259) in one pass: a tokenizer that checks the grammar as it goes (separators,
+ * trailing commas, numbers, literals, escapes, control characters, UTF-8, nesting depth) and writes
+ * ga_json_token records in document order, each container's subtree end included for O(1) skipping.
+ * Everything is iterative: nesting costs heap (an explicit stack bounded by max_depth), never C stack,
+ * and no step costs more than O(1) per byte. The first error in document order is reported. */
 #include "io/json.h"
 
-#include <assert.h>
 #include <locale.h>
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
 
-_Static_assert(sizeof(jsmntok_t) == sizeof(ga_json_token), "tokens are converted in place");
+#if defined(__SSE2__) && !defined(GA_NO_SIMD)
+#include <emmintrin.h>
+#define GA_JSON_SSE2 1
+#endif
 
 enum { GA_DEFAULT_MAX_DEPTH = 512 };
 
-/* One pass before jsmn: an upper bound of the token count (every value but the root follows one of
- * [ { , : outside strings) and the deepest nesting. jsmn's closing-bracket search costs O(depth) per
- * bracket, so the depth limit must hold before jsmn runs. */
+static bool is_ws(unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+/* ---- token bound ------------------------------------------------------------------------------ */
+
+/* Every value but the root follows one of [ { , : outside strings, so 1 + their count bounds the
+ * token count. Counting them everywhere (strings included) is a looser bound that needs no string
+ * tracking, so it runs at vector speed; the exact count below is used only when the loose one
+ * does not fit the memory budget. */
+static size_t count_structural_bytes(const unsigned char* s, size_t n) {
+    size_t count = 0, i = 0;
+#ifdef GA_JSON_SSE2
+    const __m128i comma = _mm_set1_epi8(','), colon = _mm_set1_epi8(':'), bracket = _mm_set1_epi8('{');
+    const __m128i case_bit = _mm_set1_epi8(0x20);   /* '[' | 0x20 == '{'; ',' and ':' have the bit */
+    const __m128i zero = _mm_setzero_si128();
+    while (i + 16 <= n) {
+        /* Per-byte counters of at most 255 blocks, then summed with psadbw. */
+        __m128i acc = zero;
+        size_t blocks = (n - i) / 16;
+        if (blocks > 255) blocks = 255;
+        for (size_t b = 0; b < blocks; b++, i += 16) {
+            __m128i v = _mm_or_si128(_mm_loadu_si128((const __m128i*)(const void*)(s + i)), case_bit);
+            __m128i hit = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(v, comma), _mm_cmpeq_epi8(v, colon)),
+                                       _mm_cmpeq_epi8(v, bracket));
+            acc = _mm_sub_epi8(acc, hit);
+        }
+        __m128i sums = _mm_sad_epu8(acc, zero);
+        count += (size_t)_mm_cvtsi128_si32(sums) + (size_t)_mm_cvtsi128_si32(_mm_srli_si128(sums, 8));
+    }
+#endif
+    for (; i < n; i++) {
+        unsigned char c = s[i];
+        count += c == ',' || c == ':' || c == '[' || c == '{';
+    }
+    return count;
+}
+
+/* The exact bound (strings skipped) and the deepest nesting, for inputs whose loose bound is over
+ * the memory budget: the depth limit is then reported before the memory limit, as the depth is
+ * what makes such an input big. */
 typedef struct prescan_result {
     size_t token_bound;
     size_t max_depth;
@@ -60,74 +95,67 @@ static prescan_result prescan(const char* text, size_t size, size_t depth_limit)
     return r;
 }
 
-static bool is_ws(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+/* ---- scalar checks ---------------------------------------------------------------------------- */
 
-typedef struct checker {
-    const char* text;
-    size_t size;
-    ga_diag_sink* sink;
+typedef struct tokenizer {
+    const unsigned char* s;
+    size_t n;
+    ga_json_token* tokens;
+    uint32_t count, capacity;
+    uint32_t* stack;           /* token index of every open container */
+    size_t depth, stack_capacity;
+    uint64_t max_depth;
+    const ga_allocator* allocator;
     size_t error_offset;
     const char* error;
-} checker;
+} tokenizer;
 
-static bool fail(checker* c, size_t offset, const char* message) {
-    if (!c->error) {
-        c->error = message;
-        c->error_offset = offset;
+static bool fail(tokenizer* t, size_t offset, const char* message) {
+    if (!t->error) {
+        t->error = message;
+        t->error_offset = offset;
     }
     return false;
 }
 
-/* Between two tokens only whitespace and exactly one expected separator (or none) may appear. */
-static bool check_gap(checker* c, size_t from, size_t to, char separator) {
-    bool seen = separator == 0;
-    for (size_t i = from; i < to; i++) {
-        char ch = c->text[i];
-        if (is_ws(ch)) continue;
-        if (!seen && ch == separator) { seen = true; continue; }
-        return fail(c, i, "unexpected character between values");
-    }
-    if (!seen) return fail(c, to, separator == ',' ? "missing ','" : "missing ':'");
-    return true;
-}
+static bool is_digit(unsigned char c) { return (unsigned)(c - '0') < 10u; }
 
-/* RFC 8259 number grammar: -?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)? */
-static bool check_number(checker* c, size_t start, size_t end) {
-    const char* s = c->text;
-    size_t i = start;
-    if (i < end && s[i] == '-') i++;
-    if (i >= end) return fail(c, start, "invalid number");
+/* RFC 8259 number grammar: -?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?  Returns the end of the
+ * longest valid number at `i`, or `i` when none starts there. */
+static size_t scan_number(const unsigned char* s, size_t n, size_t i) {
+    size_t start = i;
+    if (i < n && s[i] == '-') i++;
+    if (i >= n) return start;
     if (s[i] == '0') i++;
-    else if (s[i] >= '1' && s[i] <= '9') { while (i < end && s[i] >= '0' && s[i] <= '9') i++; }
-    else return fail(c, start, "invalid number");
-    if (i < end && s[i] == '.') {
-        i++;
-        size_t digits = i;
-        while (i < end && s[i] >= '0' && s[i] <= '9') i++;
-        if (i == digits) return fail(c, start, "invalid number");
+    else if (s[i] >= '1' && s[i] <= '9') { while (i < n && is_digit(s[i])) i++; }
+    else return start;
+    if (i + 1 < n && s[i] == '.' && is_digit(s[i + 1])) {
+        i += 2;
+        while (i < n && is_digit(s[i])) i++;
     }
-    if (i < end && (s[i] == 'e' || s[i] == 'E')) {
-        i++;
-        if (i < end && (s[i] == '+' || s[i] == '-')) i++;
-        size_t digits = i;
-        while (i < end && s[i] >= '0' && s[i] <= '9') i++;
-        if (i == digits) return fail(c, start, "invalid number");
+    if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+        size_t j = i + 1;
+        if (j < n && (s[j] == '+' || s[j] == '-')) j++;
+        if (j < n && is_digit(s[j])) {
+            while (j < n && is_digit(s[j])) j++;
+            i = j;
+        }
     }
-    if (i != end) return fail(c, start, "invalid number");
-    return true;
+    return i;
 }
 
-static bool check_literal(checker* c, size_t start, size_t end, ga_json_type* type) {
+static bool check_literal(tokenizer* t, size_t start, size_t end, ga_json_type* type) {
     size_t n = end - start;
-    const char* s = c->text + start;
+    const char* s = (const char*)t->s + start;
     if (n == 4 && memcmp(s, "true", 4) == 0) { *type = GA_JSON_TRUE; return true; }
     if (n == 5 && memcmp(s, "false", 5) == 0) { *type = GA_JSON_FALSE; return true; }
     if (n == 4 && memcmp(s, "null", 4) == 0) { *type = GA_JSON_NULL; return true; }
     if (n > 0 && (s[0] == '-' || (s[0] >= '0' && s[0] <= '9'))) {
         *type = GA_JSON_NUMBER;
-        return check_number(c, start, end);
+        if (scan_number(t->s, end, start) != end) return fail(t, start, "invalid number");
+        return true;
     }
-    return fail(c, start, "invalid literal");
+    return fail(t, start, "invalid literal");
 }
 
 /* Length of a valid UTF-8 sequence at s (shortest form, no surrogates, <= U+10FFFF), or 0. */
@@ -150,136 +178,243 @@ static size_t utf8_sequence(const unsigned char* s, size_t available) {
     return n;
 }
 
-/* jsmn checked the escapes; we check control characters and UTF-8. */
-static bool check_string(checker* c, size_t start, size_t end, uint16_t* escaped) {
-    const unsigned char* s = (const unsigned char*)c->text;
-    size_t i = start;
-    while (i < end) {
-        unsigned char b = s[i];
-        if (b < 0x20) return fail(c, i, "control character in string");
-        if (b == '\\') { *escaped = 1; i += 2; continue; }
-        if (b < 0x80) { i++; continue; }
-        size_t n = utf8_sequence(s + i, end - i);
-        if (n == 0) return fail(c, i, "invalid UTF-8 in string");
-        i += n;
+static bool is_hex(unsigned char c) { return is_digit(c) || (unsigned)((c | 0x20) - 'a') < 6u; }
+
+/* Index of the first byte at or after i that is '"', '\\', a control character or non-ASCII. */
+static size_t skip_plain_string_bytes(const unsigned char* s, size_t n, size_t i) {
+#ifdef GA_JSON_SSE2
+    const __m128i quote = _mm_set1_epi8('"'), backslash = _mm_set1_epi8('\\'), space = _mm_set1_epi8(' ');
+    while (i + 16 <= n) {
+        __m128i v = _mm_loadu_si128((const __m128i*)(const void*)(s + i));
+        /* signed compare: bytes >= 0x80 are negative, so "< ' '" also catches non-ASCII */
+        __m128i stop = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(v, quote), _mm_cmpeq_epi8(v, backslash)),
+                                    _mm_cmplt_epi8(v, space));
+        int mask = _mm_movemask_epi8(stop);
+        if (mask) return i + (size_t)__builtin_ctz((unsigned)mask);
+        i += 16;
     }
-    return true;
+#endif
+    while (i < n && s[i] != '"' && s[i] != '\\' && s[i] >= 0x20 && s[i] < 0x80) i++;
+    return i;
 }
 
-typedef struct open_container {
-    uint32_t token;
-    uint32_t children;        /* tokens seen directly inside (keys and values) */
-    size_t last_end;          /* end of the last child, or just after the opening bracket */
-} open_container;
-
-/* Closes the container on top of the stack: only whitespace may precede its closing bracket. */
-static bool close_container(checker* c, ga_json_token* tokens, open_container* top, uint32_t next) {
-    ga_json_token* t = &tokens[top->token];
-    t->next = next;
-    if (t->type == GA_JSON_OBJECT && (top->children & 1)) return fail(c, (size_t)t->end - 1, "missing value after key");
-    return check_gap(c, top->last_end, (size_t)t->end - 1, 0);
-}
-
-static const char* jsmn_error_text(int r) {
-    if (r == JSMN_ERROR_PART) return "unexpected end of JSON";
-    if (r == JSMN_ERROR_NOMEM) return "malformed JSON (too many values)";
-    return "invalid JSON syntax";
-}
-
-static ga_result report_invalid(checker* c, ga_result result) {
-    ga__report_pointer_offset(c->sink, GA_SEVERITY_ERROR, result == GA_ERROR_LIMIT_EXCEEDED ? "LIMIT_JSON_DEPTH" : "INVALID_JSON",
-                              "", (int64_t)c->error_offset, "Invalid JSON data. Parser output: %s at byte %zu.", c->error,
-                              c->error_offset);
-    return result;
-}
-
-/* Walks the tokens in document order, checking separators with a stack of open containers, and
- * converts each jsmn token to a ga_json_token. */
-static ga_result check_and_convert(checker* c, void* raw, uint32_t count, uint64_t max_depth,
-                                   const ga_allocator* allocator) {
-    ga_json_token* tokens = (ga_json_token*)raw;
-    size_t stack_capacity = 64;
-    open_container* stack = (open_container*)ga__alloc_array(allocator, stack_capacity, sizeof *stack);
-    if (!stack) return GA_ERROR_OUT_OF_MEMORY;
-    size_t depth = 0;
-    ga_result result = GA_SUCCESS;
-    for (uint32_t i = 0; i < count && result == GA_SUCCESS; i++) {
-        jsmntok_t j;
-        memcpy(&j, (char*)raw + (size_t)i * sizeof j, sizeof j);
-        bool is_string = j.type == JSMN_STRING;
-        size_t real_start = (size_t)j.start - (is_string ? 1 : 0);
-        size_t real_end = (size_t)j.end + (is_string ? 1 : 0);
-        /* Containers that ended before this token are complete. */
-        while (depth > 0 && tokens[stack[depth - 1].token].end <= real_start) {
-            if (!close_container(c, tokens, &stack[depth - 1], i)) { result = GA_ERROR_INVALID_JSON; break; }
-            depth--;
-            if (depth > 0) stack[depth - 1].last_end = tokens[stack[depth].token].end;
-        }
-        if (result != GA_SUCCESS) break;
-        if (depth == 0) {
-            if (i != 0) { fail(c, real_start, "data after the root value"); result = GA_ERROR_INVALID_JSON; break; }
-            if (!check_gap(c, 0, real_start, 0)) { result = GA_ERROR_INVALID_JSON; break; }
-        } else {
-            open_container* parent = &stack[depth - 1];
-            ga_json_token* pt = &tokens[parent->token];
-            char separator;
-            if (pt->type == GA_JSON_OBJECT) {
-                bool is_key = (parent->children & 1) == 0;
-                if (is_key && !is_string) { fail(c, real_start, "object key is not a string"); result = GA_ERROR_INVALID_JSON; break; }
-                separator = is_key ? (parent->children ? ',' : 0) : ':';
+/* A string whose opening quote is at `quote`. Sets *end to the closing quote. Offsets of the errors:
+ * a bad escape at the opening quote, a control character or bad UTF-8 at that byte, an
+ * unterminated string where the input (or a NUL byte) ends. */
+static bool scan_string(tokenizer* t, size_t quote, size_t* end, uint16_t* escaped) {
+    const unsigned char* s = t->s;
+    size_t n = t->n;
+    size_t i = quote + 1;
+    for (;;) {
+        i = skip_plain_string_bytes(s, n, i);
+        if (i >= n) return fail(t, n, "unexpected end of JSON");
+        unsigned char c = s[i];
+        if (c == '"') { *end = i; return true; }
+        if (c == '\\') {
+            *escaped = 1;
+            if (i + 1 >= n) return fail(t, n, "unexpected end of JSON");
+            unsigned char e = s[i + 1];
+            if (e == 'u') {
+                for (size_t k = i + 2; k < i + 6; k++) {
+                    if (k >= n) return fail(t, n, "unexpected end of JSON");
+                    if (s[k] == 0) return fail(t, k, "unexpected end of JSON");
+                    if (!is_hex(s[k])) return fail(t, quote, "invalid escape in string");
+                }
+                i += 6;
+            } else if (e == '"' || e == '\\' || e == '/' || e == 'b' || e == 'f' || e == 'n' || e == 'r' || e == 't') {
+                i += 2;
             } else {
-                separator = parent->children ? ',' : 0;
+                return fail(t, quote, "invalid escape in string");
             }
-            if (!check_gap(c, parent->last_end, real_start, separator)) { result = GA_ERROR_INVALID_JSON; break; }
-            parent->children++;
-            parent->last_end = real_end;
+            continue;
         }
-        ga_json_token t;
-        memset(&t, 0, sizeof t);
-        t.start = (uint32_t)j.start;
-        t.end = (uint32_t)j.end;
-        t.size = (uint32_t)j.size;
-        t.next = i + 1;
-        ga_json_type type = GA_JSON_NULL;
-        if (j.type == JSMN_OBJECT) type = GA_JSON_OBJECT;
-        else if (j.type == JSMN_ARRAY) type = GA_JSON_ARRAY;
-        else if (is_string) {
-            type = GA_JSON_STRING;
-            if (!check_string(c, (size_t)j.start, (size_t)j.end, &t.escaped)) { result = GA_ERROR_INVALID_JSON; break; }
-        } else if (!check_literal(c, (size_t)j.start, (size_t)j.end, &type)) { result = GA_ERROR_INVALID_JSON; break; }
-        t.type = (uint16_t)type;
-        memcpy(&tokens[i], &t, sizeof t);
-        if (type == GA_JSON_OBJECT || type == GA_JSON_ARRAY) {
-            if (depth >= max_depth) {
-                fail(c, real_start, "nesting deeper than the limit");
-                result = GA_ERROR_LIMIT_EXCEEDED;
-                break;
-            }
-            if (depth == stack_capacity) {
-                open_container* grown = (open_container*)ga__alloc_array(allocator, stack_capacity * 2, sizeof *stack);
-                if (!grown) { result = GA_ERROR_OUT_OF_MEMORY; break; }
-                memcpy(grown, stack, depth * sizeof *stack);
-                ga__free(allocator, stack);
-                stack = grown;
-                stack_capacity *= 2;
-            }
-            stack[depth].token = i;
-            stack[depth].children = 0;
-            stack[depth].last_end = (size_t)j.start + 1;
-            depth++;
+        if (c == 0) return fail(t, i, "unexpected end of JSON");
+        if (c < 0x20) return fail(t, i, "control character in string");
+        size_t len = utf8_sequence(s + i, n - i);
+        if (len == 0) return fail(t, i, "invalid UTF-8 in string");
+        i += len;
+    }
+}
+
+/* A number or literal at `start`. Its extent runs to the next whitespace, ',', ']' or '}': bytes
+ * up to there that are not part of it make the whole value invalid (reported at its start). */
+static bool scan_primitive(tokenizer* t, size_t start, size_t* end, ga_json_type* type) {
+    const unsigned char* s = t->s;
+    size_t n = t->n;
+    unsigned char c = s[start];
+    size_t i;
+    if (c == '-' || is_digit(c)) {
+        i = scan_number(s, n, start);
+        if (i < n && (s[i] == ',' || s[i] == ']' || s[i] == '}' || is_ws(s[i])) && i > start) {
+            *end = i;
+            *type = GA_JSON_NUMBER;
+            return true;
         }
     }
-    while (result == GA_SUCCESS && depth > 0) {
-        if (!close_container(c, tokens, &stack[depth - 1], count)) { result = GA_ERROR_INVALID_JSON; break; }
-        depth--;
-        if (depth > 0) stack[depth - 1].last_end = tokens[stack[depth].token].end;
+    for (i = start; i < n; i++) {
+        unsigned char b = s[i];
+        if (b == ',' || b == ']' || b == '}' || is_ws(b)) break;
+        if (b == 0) return fail(t, i, "unexpected end of JSON");
+        if (b < 0x20 || b >= 0x7F) return fail(t, start, "invalid literal");
     }
-    if (result == GA_SUCCESS && count > 0) {
-        ga_json_token* root = &tokens[0];
-        size_t root_end = (size_t)root->end + (root->type == GA_JSON_STRING ? 1 : 0);
-        if (!check_gap(c, root_end, c->size, 0)) result = GA_ERROR_INVALID_JSON;
+    if (i >= n) return fail(t, n, "unexpected end of JSON");
+    *end = i;
+    return check_literal(t, start, i, type);
+}
+
+/* ---- structure -------------------------------------------------------------------------------- */
+
+static bool starts_value(unsigned char c) {
+    return c == '"' || c == '{' || c == '[' || c == '-' || is_digit(c) || c == 't' || c == 'f' || c == 'n';
+}
+
+static size_t skip_ws(const unsigned char* s, size_t n, size_t i) {
+    while (i < n && is_ws(s[i])) i++;
+    return i;
+}
+
+static ga_json_token* new_token(tokenizer* t, uint32_t type, size_t start, size_t end) {
+    if (t->count >= t->capacity) return NULL;   /* cannot happen: the capacity is an upper bound */
+    ga_json_token* tok = &t->tokens[t->count];
+    tok->start = (uint32_t)start;
+    tok->end = (uint32_t)end;
+    tok->size = 0;
+    tok->next = ++t->count;
+    tok->type = (uint16_t)type;
+    tok->escaped = 0;
+    return tok;
+}
+
+/* What an unexpected byte at i means: the input ended, or a syntax error. */
+static bool fail_at(tokenizer* t, size_t i, const char* message) {
+    if (i >= t->n) return fail(t, t->n, "unexpected end of JSON");
+    if (t->s[i] == 0) return fail(t, i, "unexpected end of JSON");
+    return fail(t, i, message);
+}
+
+static ga_result tokenize(tokenizer* t) {
+    const unsigned char* s = t->s;
+    const size_t n = t->n;
+    size_t i = 0;
+    size_t comma = 0;          /* offset of the last ',' (for a trailing comma error) */
+    /* State: a value is expected (at the root, after '[', ',' in an array, or ':'). */
+value:
+    i = skip_ws(s, n, i);
+    if (i >= n) return fail_at(t, i, ""), GA_ERROR_INVALID_JSON;
+    {
+        unsigned char c = s[i];
+        ga_json_token* parent = t->depth ? &t->tokens[t->stack[t->depth - 1]] : NULL;
+        if (c == '"') {
+            size_t end;
+            uint16_t escaped = 0;
+            if (!scan_string(t, i, &end, &escaped)) return GA_ERROR_INVALID_JSON;
+            ga_json_token* tok = new_token(t, GA_JSON_STRING, i + 1, end);
+            if (!tok) return fail(t, i, "malformed JSON (too many values)"), GA_ERROR_INVALID_JSON;
+            tok->escaped = escaped;
+            i = end + 1;
+        } else if (c == '{' || c == '[') {
+            if (t->depth >= t->max_depth) return fail(t, i, "nesting deeper than the limit"), GA_ERROR_LIMIT_EXCEEDED;
+            if (t->depth == t->stack_capacity) {
+                size_t grown_capacity = t->stack_capacity * 2;
+                uint32_t* grown = (uint32_t*)ga__alloc_array(t->allocator, grown_capacity, sizeof *grown);
+                if (!grown) return GA_ERROR_OUT_OF_MEMORY;
+                memcpy(grown, t->stack, t->depth * sizeof *grown);
+                ga__free(t->allocator, t->stack);
+                t->stack = grown;
+                t->stack_capacity = grown_capacity;
+            }
+            if (parent && parent->type == GA_JSON_ARRAY) parent->size++;
+            uint32_t index = t->count;
+            if (!new_token(t, c == '{' ? GA_JSON_OBJECT : GA_JSON_ARRAY, i, i + 1))
+                return fail(t, i, "malformed JSON (too many values)"), GA_ERROR_INVALID_JSON;
+            t->stack[t->depth++] = index;
+            i = skip_ws(s, n, i + 1);
+            if (i < n && s[i] == (c == '{' ? '}' : ']')) goto close;
+            if (c == '[') goto value;
+            goto key;
+        } else if (starts_value(c)) {
+            size_t end;
+            ga_json_type type;
+            if (!scan_primitive(t, i, &end, &type)) return GA_ERROR_INVALID_JSON;
+            if (!new_token(t, (uint32_t)type, i, end)) return fail(t, i, "malformed JSON (too many values)"), GA_ERROR_INVALID_JSON;
+            i = end;
+        } else if (parent && c == (parent->type == GA_JSON_OBJECT ? '}' : ']')) {
+            /* '[1,]' or '{"a":}' */
+            if (parent->type == GA_JSON_OBJECT) return fail(t, i, "missing value after key"), GA_ERROR_INVALID_JSON;
+            return fail(t, comma, "unexpected character between values"), GA_ERROR_INVALID_JSON;
+        } else {
+            return fail_at(t, i, c == ',' || c == ':' ? "unexpected character between values" : "invalid JSON syntax"),
+                   GA_ERROR_INVALID_JSON;
+        }
+        if (parent && parent->type == GA_JSON_ARRAY) parent->size++;   /* object members count keys */
     }
-    ga__free(allocator, stack);
+    /* State: a value ended at i. */
+after_value:
+    if (t->depth == 0) goto done;
+    i = skip_ws(s, n, i);
+    if (i >= n) return fail_at(t, i, ""), GA_ERROR_INVALID_JSON;
+    {
+        unsigned char c = s[i];
+        const ga_json_token* parent = &t->tokens[t->stack[t->depth - 1]];
+        bool in_object = parent->type == GA_JSON_OBJECT;
+        if (c == ',') {
+            comma = i++;
+            if (in_object) goto key;
+            goto value;
+        }
+        if (c == (in_object ? '}' : ']')) goto close;
+        return fail_at(t, i, starts_value(c) ? "missing ','" : c == ':' ? "unexpected character between values" : "invalid JSON syntax"),
+               GA_ERROR_INVALID_JSON;
+    }
+    /* State: the container on top of the stack closes at i. */
+close:
+    {
+        ga_json_token* container = &t->tokens[t->stack[--t->depth]];
+        container->end = (uint32_t)(i + 1);
+        container->next = t->count;
+        i++;
+        goto after_value;
+    }
+    /* State: an object member's key is expected (after '{' or ','). */
+key:
+    i = skip_ws(s, n, i);
+    if (i >= n) return fail_at(t, i, ""), GA_ERROR_INVALID_JSON;
+    {
+        unsigned char c = s[i];
+        ga_json_token* parent = &t->tokens[t->stack[t->depth - 1]];
+        if (c != '"') {
+            if (c == '}') return fail(t, comma, "unexpected character between values"), GA_ERROR_INVALID_JSON;
+            return fail_at(t, i, starts_value(c) ? "object key is not a string" : c == ',' || c == ':' ? "unexpected character between values" : "invalid JSON syntax"),
+                   GA_ERROR_INVALID_JSON;
+        }
+        size_t end;
+        uint16_t escaped = 0;
+        if (!scan_string(t, i, &end, &escaped)) return GA_ERROR_INVALID_JSON;
+        ga_json_token* tok = new_token(t, GA_JSON_STRING, i + 1, end);
+        if (!tok) return fail(t, i, "malformed JSON (too many values)"), GA_ERROR_INVALID_JSON;
+        tok->escaped = escaped;
+        tok->size = 1;          /* a key's child is its value */
+        parent->size++;
+        i = skip_ws(s, n, end + 1);
+        if (i < n && s[i] == ':') {
+            i = skip_ws(s, n, i + 1);
+            if (i < n && s[i] == '}') return fail(t, i, "missing value after key"), GA_ERROR_INVALID_JSON;
+            goto value;
+        }
+        if (i < n && s[i] == '}') return fail(t, i, "missing value after key"), GA_ERROR_INVALID_JSON;
+        return fail_at(t, i, i < n && starts_value(s[i]) ? "missing ':'" : "unexpected character between values"),
+               GA_ERROR_INVALID_JSON;
+    }
+done:
+    i = skip_ws(s, n, i);
+    if (i < n) return fail(t, i, starts_value(s[i]) ? "data after the root value" : "unexpected character between values"),
+                      GA_ERROR_INVALID_JSON;
+    return GA_SUCCESS;
+}
+
+static ga_result report_invalid(ga_diag_sink* sink, const char* error, size_t offset, ga_result result) {
+    ga__report_pointer_offset(sink, GA_SEVERITY_ERROR, result == GA_ERROR_LIMIT_EXCEEDED ? "LIMIT_JSON_DEPTH" : "INVALID_JSON", "",
+                              (int64_t)offset, "Invalid JSON data. Parser output: %s at byte %zu.", error, offset);
     return result;
 }
 
@@ -287,23 +422,25 @@ ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allo
                          ga_diag_sink* sink, ga_json* out) {
     uint64_t max_depth = limits ? limits->max_json_depth : 0;
     memset(out, 0, sizeof *out);
-    checker c = {text, size, sink, 0, NULL};
     if (max_depth == 0) max_depth = GA_DEFAULT_MAX_DEPTH;
-    if (size >= 3 && (unsigned char)text[0] == 0xEF && (unsigned char)text[1] == 0xBB && (unsigned char)text[2] == 0xBF) {
-        fail(&c, 0, "BOM found at the beginning of UTF-8 stream");
-        return report_invalid(&c, GA_ERROR_INVALID_JSON);
-    }
-    if (size > 0x7FFFFFF0u) {   /* jsmn offsets are int */
-        fail(&c, 0, "JSON larger than 2 GiB");
-        return report_invalid(&c, GA_ERROR_LIMIT_EXCEEDED);
-    }
-    /* jsmn's strict mode cannot take a primitive as the whole document ("1"): check it here. */
-    size_t first = 0, last = size;
-    while (first < size && is_ws(text[first])) first++;
-    while (last > first && is_ws(text[last - 1])) last--;
-    if (first < last && text[first] != '{' && text[first] != '[' && text[first] != '"') {
+    const unsigned char* s = (const unsigned char*)text;
+    if (size >= 3 && s[0] == 0xEF && s[1] == 0xBB && s[2] == 0xBF)
+        return report_invalid(sink, "BOM found at the beginning of UTF-8 stream", 0, GA_ERROR_INVALID_JSON);
+    if (size > 0x7FFFFFF0u) return report_invalid(sink, "JSON larger than 2 GiB", 0, GA_ERROR_LIMIT_EXCEEDED);
+    tokenizer t;
+    memset(&t, 0, sizeof t);
+    t.s = s;
+    t.n = size;
+    t.max_depth = max_depth;
+    t.allocator = allocator;
+    /* A number or literal as the whole document ("1", "1 2"): its extent is everything but the
+     * surrounding whitespace. */
+    size_t first = skip_ws(s, size, 0), last = size;
+    while (last > first && is_ws(s[last - 1])) last--;
+    if (first == last) return report_invalid(sink, "no value", size, GA_ERROR_INVALID_JSON);
+    if (s[first] != '{' && s[first] != '[' && s[first] != '"') {
         ga_json_type type;
-        if (!check_literal(&c, first, last, &type)) return report_invalid(&c, GA_ERROR_INVALID_JSON);
+        if (!check_literal(&t, first, last, &type)) return report_invalid(sink, t.error, t.error_offset, GA_ERROR_INVALID_JSON);
         ga_json_token* single = (ga_json_token*)ga__alloc(allocator, sizeof *single);
         if (!single) return GA_ERROR_OUT_OF_MEMORY;
         memset(single, 0, sizeof *single);
@@ -317,49 +454,42 @@ ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allo
         out->count = 1;
         return GA_SUCCESS;
     }
-    prescan_result scan = prescan(text, size, (size_t)max_depth);
-    if (scan.max_depth > max_depth) {
-        fail(&c, scan.deep_offset, "nesting deeper than the limit");
-        return report_invalid(&c, GA_ERROR_LIMIT_EXCEEDED);
-    }
-    size_t capacity = scan.token_bound;
-    if (capacity > 0xFFFFFFF0u) capacity = 0xFFFFFFF0u;
-    if ((uint64_t)capacity * sizeof(jsmntok_t) > ga__memory_budget(limits, size)) {
-        ga__report(sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "",
-                   "Up to %zu JSON values need more than %llu times the %zu JSON bytes (ga_limits.max_memory_ratio).",
-                   capacity, (unsigned long long)(limits && limits->max_memory_ratio ? limits->max_memory_ratio : 8), size);
-        return GA_ERROR_LIMIT_EXCEEDED;
-    }
-    jsmntok_t* raw = (jsmntok_t*)ga__alloc_array(allocator, capacity, sizeof(jsmntok_t));
-    if (!raw) return GA_ERROR_OUT_OF_MEMORY;
-    jsmn_parser parser;
-    jsmn_init(&parser);
-    int r = jsmn_parse(&parser, text, size, raw, (unsigned int)capacity);
-    if (r <= 0) {
-        ga__free(allocator, raw);
-        if (r == 0) fail(&c, size, "no value");
-        else {
-            /* jsmn stops at a NUL byte, and rewinds to the start of an unterminated string: an
-             * incomplete document is reported where it ends (at the NUL, or at the end of input). */
-            size_t at = parser.pos < size ? parser.pos : size;
-            if (r == JSMN_ERROR_PART) {
-                const char* nul = (const char*)memchr(text, 0, size);
-                at = nul ? (size_t)(nul - text) : size;
-            }
-            fail(&c, at, jsmn_error_text(r));
+    const uint64_t budget = ga__memory_budget(limits, size);
+    size_t capacity = count_structural_bytes(s, size) + 1;
+    if ((uint64_t)capacity * sizeof(ga_json_token) > budget) {
+        prescan_result scan = prescan(text, size, (size_t)max_depth);
+        if (scan.max_depth > max_depth)
+            return report_invalid(sink, "nesting deeper than the limit", scan.deep_offset, GA_ERROR_LIMIT_EXCEEDED);
+        capacity = scan.token_bound;
+        if (capacity > 0xFFFFFFF0u) capacity = 0xFFFFFFF0u;
+        if ((uint64_t)capacity * sizeof(ga_json_token) > budget) {
+            ga__report(sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "",
+                       "Up to %zu JSON values need more than %llu times the %zu JSON bytes (ga_limits.max_memory_ratio).",
+                       capacity, (unsigned long long)(limits && limits->max_memory_ratio ? limits->max_memory_ratio : 8), size);
+            return GA_ERROR_LIMIT_EXCEEDED;
         }
-        return report_invalid(&c, GA_ERROR_INVALID_JSON);
     }
-    ga_result result = check_and_convert(&c, raw, (uint32_t)r, max_depth, allocator);
+    if (capacity > 0xFFFFFFF0u) capacity = 0xFFFFFFF0u;
+    t.capacity = (uint32_t)capacity;
+    t.tokens = (ga_json_token*)ga__alloc_array(allocator, capacity, sizeof(ga_json_token));
+    t.stack_capacity = 64;
+    t.stack = (uint32_t*)ga__alloc_array(allocator, t.stack_capacity, sizeof(uint32_t));
+    if (!t.tokens || !t.stack) {
+        ga__free(allocator, t.tokens);
+        ga__free(allocator, t.stack);
+        return GA_ERROR_OUT_OF_MEMORY;
+    }
+    ga_result result = tokenize(&t);
+    ga__free(allocator, t.stack);
     if (result != GA_SUCCESS) {
-        ga__free(allocator, raw);
+        ga__free(allocator, t.tokens);
         if (result == GA_ERROR_OUT_OF_MEMORY) return result;
-        return report_invalid(&c, result);
+        return report_invalid(sink, t.error, t.error_offset, result);
     }
     out->text = text;
     out->size = size;
-    out->tokens = (ga_json_token*)(void*)raw;
-    out->count = (uint32_t)r;
+    out->tokens = t.tokens;
+    out->count = t.count;
     return GA_SUCCESS;
 }
 

@@ -1,5 +1,5 @@
-/* Strict JSON on top of jsmn: tokens plus our own checks of what jsmn lets through
- * (separators, trailing commas, numbers, literals, string escapes and UTF-8, nesting depth). */
+/* Strict JSON (RFC 8259): a one-pass tokenizer that checks separators, trailing commas, numbers,
+ * literals, string escapes, control characters, UTF-8 and nesting depth as it goes. */
 #ifndef GA_JSON_H
 #define GA_JSON_H
 
@@ -24,8 +24,10 @@ typedef struct ga_json {
     uint32_t count;
 } ga_json;
 
-/* Tokenizes and checks `text`. Reports INVALID_JSON (pointer "") or LIMIT_JSON_DEPTH and returns
- * GA_ERROR_INVALID_JSON / GA_ERROR_LIMIT_EXCEEDED / GA_ERROR_OUT_OF_MEMORY on failure. */
+/* Tokenizes and checks `text`. Reports the first error in document order as INVALID_JSON or
+ * LIMIT_JSON_DEPTH (pointer "", offset = the offending byte; the input's end when it is truncated),
+ * or LIMIT_MEMORY, and returns GA_ERROR_INVALID_JSON / GA_ERROR_LIMIT_EXCEEDED /
+ * GA_ERROR_OUT_OF_MEMORY on failure. The token array is sized up front by an upper bound. */
 ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allocator, const ga_limits* limits,
                          ga_diag_sink* sink, ga_json* out);
 void ga__json_free(ga_json* json, const ga_allocator* allocator);
