@@ -249,12 +249,62 @@ static void test_token_bound_ignores_strings(void** state) {
     free(json);
 }
 
+/* ga__json_number against strtod (the oracle, correctly rounded in glibc) on generated numbers of
+ * every shape the fast path handles or hands on: integers, 1-20 significant digits, leading zeros,
+ * exponents inside and outside +-22, negative zero. The bits must match. */
+static void test_number_conversion(void** state) {
+    (void)state;
+    enum { COUNT = 20000 };
+    char* text = malloc((size_t)COUNT * 48 + 16);
+    assert_non_null(text);
+    size_t n = 0;
+    uint64_t x = 0x9E3779B97F4A7C15u;
+    text[n++] = '[';
+    for (int i = 0; i < COUNT; i++) {
+        x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+        if (i) text[n++] = ',';
+        if (x & 1) text[n++] = '-';
+        unsigned int_digits = (unsigned)((x >> 1) % 4), frac_digits = (unsigned)((x >> 3) % 18), zeros = (unsigned)((x >> 8) % 4);
+        uint64_t y = x;
+        if (int_digits == 0) text[n++] = '0';
+        for (unsigned d = 0; d < int_digits; d++, y /= 10) text[n++] = (char)('0' + (d == 0 ? 1 + y % 9 : y % 10));
+        if (frac_digits) {
+            text[n++] = '.';
+            for (unsigned d = 0; d < zeros; d++) text[n++] = '0';
+            for (unsigned d = 0; d < frac_digits; d++) { x ^= x << 13; x ^= x >> 7; x ^= x << 17; text[n++] = (char)('0' + x % 10); }
+        }
+        if ((x >> 12) % 3 == 0) n += (size_t)sprintf(text + n, "e%s%d", (x >> 14) & 1 ? "-" : "", (int)((x >> 15) % 40));
+    }
+    text[n++] = ']';
+    text[n] = 0;
+    ga_allocator allocator = ga__allocator_or_default(NULL);
+    ga_diag_sink sink;
+    ts_diags d;
+    memset(&d, 0, sizeof d);
+    ga__sink_init(&sink, ts_collect, &d, 0);
+    ga_json json;
+    assert_int_equal(ga__json_parse(text, n, &allocator, NULL, &sink, &json), GA_SUCCESS);
+    assert_int_equal(json.count, COUNT + 1);
+    for (uint32_t i = 1; i < json.count; i++) {
+        char number[64];
+        size_t length = json.tokens[i].end - json.tokens[i].start;
+        memcpy(number, text + json.tokens[i].start, length);
+        number[length] = 0;
+        double expected = strtod(number, NULL), got = 0;
+        assert_true(ga__json_number(&json, i, &got));
+        if (memcmp(&expected, &got, sizeof got) != 0) printf("%s: %.17g, strtod %.17g\n", number, got, expected);
+        assert_memory_equal(&expected, &got, sizeof got);
+    }
+    ga__json_free(&json, &allocator);
+    free(text);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_syntax_errors), cmocka_unit_test(test_nul_bytes), cmocka_unit_test(test_valid_json),
         cmocka_unit_test(test_string_decoding), cmocka_unit_test(test_root_not_object), cmocka_unit_test(test_deep_nesting),
         cmocka_unit_test(test_error_offsets), cmocka_unit_test(test_token_structure),
-        cmocka_unit_test(test_token_bound_ignores_strings),
+        cmocka_unit_test(test_token_bound_ignores_strings), cmocka_unit_test(test_number_conversion),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -499,44 +499,68 @@ void ga__json_free(ga_json* json, const ga_allocator* allocator) {
     json->count = 0;
 }
 
-/* Exact fast path for the usual glTF numbers ("-0.123456789", "1.5e-3"): the value is w * 10^e with
- * an integer w <= 2^53 and |e| <= 22, so w and 10^e are exact doubles and one IEEE multiply or
- * divide gives the correctly rounded result, the same as strtod. Needs plain double evaluation
- * (FLT_EVAL_METHOD 0: SSE2, NEON; not x87). The token's grammar was checked by the tokenizer.
- * Returns false when the number needs the general (strtod) conversion. */
+/* Eight ASCII digits at p as a number, or false if any of the 8 bytes is not a digit: the bytes
+ * are checked and combined in a 64-bit register (little-endian byte order). */
+static bool eight_digits(const char* p, uint64_t* value) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    uint64_t x;
+    memcpy(&x, p, 8);
+    /* every byte 0x30..0x39: high nibble 3, and adding 6 does not carry out of the low nibble */
+    if (((x & 0xF0F0F0F0F0F0F0F0u) | (((x + 0x0606060606060606u) & 0xF0F0F0F0F0F0F0F0u) >> 4)) != 0x3333333333333333u)
+        return false;
+    x -= 0x3030303030303030u;
+    x = x * 10 + (x >> 8);                                   /* pairs: byte 2k holds digits 2k, 2k+1 */
+    x = ((x & 0x000000FF000000FFu) * (100 + (1000000ull << 32)) +
+         ((x >> 16) & 0x000000FF000000FFu) * (1 + (10000ull << 32))) >> 32;
+    *value = x;
+    return true;
+#else
+    (void)p; (void)value;
+    return false;
+#endif
+}
+
+/* Exact fast path for the usual glTF numbers ("12", "-0.123456789", "1.5e-3"): the value is
+ * w * 10^e with an integer w <= 2^53 and |e| <= 22, so w and 10^e are exact doubles and one IEEE
+ * multiply or divide gives the correctly rounded result, the same as strtod. Needs plain double
+ * evaluation (FLT_EVAL_METHOD 0: SSE2, NEON; not x87). The tokenizer checked the grammar, so
+ * digits are where the grammar puts them. Returns false when the number needs strtod (more than
+ * 19 digits, w > 2^53, |e| > 22). */
 static bool number_fast(const char* s, size_t n, double* out) {
 #if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
     static const double powers[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-    size_t i = 0;
-    bool negative = n > 0 && s[0] == '-';
+    const char* p = s;
+    const char* end = s + n;
+    bool negative = *p == '-';
+    p += negative;
+    const char* digits = p;
     uint64_t w = 0;
-    unsigned significant = 0;
+    while (p < end && is_digit((unsigned char)*p)) w = w * 10 + (uint64_t)(*p++ - '0');
     long e = 0;
-    if (negative) i++;
-    for (; i < n && s[i] >= '0' && s[i] <= '9'; i++) {
-        if (w == 0 && s[i] == '0') continue;
-        if (++significant > 19) return false;
-        w = w * 10 + (uint64_t)(s[i] - '0');
-    }
-    if (i < n && s[i] == '.') {
-        for (i++; i < n && s[i] >= '0' && s[i] <= '9'; i++) {
-            e--;
-            if (w == 0 && s[i] == '0') continue;
-            if (++significant > 19) return false;
-            w = w * 10 + (uint64_t)(s[i] - '0');
+    size_t digit_count = (size_t)(p - digits);
+    if (p < end && *p == '.') {
+        const char* fraction = ++p;
+        uint64_t eight;
+        while (end - p >= 8 && eight_digits(p, &eight)) {
+            w = w * 100000000u + eight;
+            p += 8;
         }
+        while (p < end && is_digit((unsigned char)*p)) w = w * 10 + (uint64_t)(*p++ - '0');
+        e = -(long)(p - fraction);
+        digit_count += (size_t)(p - fraction);
     }
-    if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+    if (digit_count > 19) return false;   /* w may have wrapped */
+    if (p < end) {   /* exponent: [eE][+-]?[0-9]+ */
         bool exp_negative = false;
         long x = 0;
-        i++;
-        if (i < n && (s[i] == '+' || s[i] == '-')) exp_negative = s[i++] == '-';
-        for (; i < n && s[i] >= '0' && s[i] <= '9'; i++)
-            if (x < 100000) x = x * 10 + (s[i] - '0');
+        p++;
+        if (*p == '+' || *p == '-') exp_negative = *p++ == '-';
+        for (; p < end; p++)
+            if (x < 100000) x = x * 10 + (*p - '0');
         e += exp_negative ? -x : x;
     }
-    if (i != n || w > ((uint64_t)1 << 53)) return false;
+    if (w > ((uint64_t)1 << 53)) return false;
     if (w == 0) { *out = negative ? -0.0 : 0.0; return true; }
     if (e < -22 || e > 22) return false;
     double v = (double)w;
@@ -554,13 +578,6 @@ bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
     if (t->type != GA_JSON_NUMBER) return false;
     const char* s = json->text + t->start;
     size_t n = t->end - t->start;
-    /* Fast path: small non-negative integers, the bulk of glTF numbers. */
-    if (n <= 15) {
-        uint64_t v = 0;
-        size_t i = 0;
-        while (i < n && s[i] >= '0' && s[i] <= '9') v = v * 10 + (uint64_t)(s[i++] - '0');
-        if (i == n) { *out = (double)v; return true; }
-    }
     if (number_fast(s, n, out)) return true;
     char buffer[512];
     if (n >= sizeof buffer) {
