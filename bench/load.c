@@ -1,6 +1,6 @@
 /* bench_load: load throughput and peak memory of ga_load_file.
  *
- *   bench_load [--runs N] [--generate DIR] [--no-linearity] [FILE...]
+ *   bench_load [--runs N] [--json] [--generate DIR] [--no-linearity] [FILE...]
  *
  * For every FILE (and, with --generate, for the generated assets) it prints the median (and min) of
  * N timed loads after one warm-up, in ms and MB/s, for three configurations:
@@ -18,7 +18,10 @@
  * structure at 1/4 and 1/2 size (nodes, joints and channels scaled; and, separately, keys scaled)
  * and prints CPU ms and MB/s per size: a linear loader keeps MB/s flat in the first series and the
  * cost per extra binary byte constant in the second. It also writes DIR/json_heavy.gltf (10 keys
- * per channel: almost all JSON), for the peak-memory ratio when tokens dominate. */
+ * per channel: almost all JSON), for the peak-memory ratio when tokens dominate.
+ *
+ * --json prints one JSON object on stdout instead (the text goes to stderr): the CPU model, the
+ * JSON stage's SIMD path, and per file the sizes, the peak and every configuration's times. */
 #include "gltfanim.h"
 
 #include <errno.h>
@@ -29,6 +32,9 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+
+/* Where the human-readable report goes: stdout, or stderr with --json. */
+static FILE* g_human;
 
 /* ---- timing ---------------------------------------------------------------------------------- */
 
@@ -162,9 +168,106 @@ static timing time_loads(const char* path, const ga_load_options* options, int r
 static double mbps(uint64_t bytes, double ms) { return ms > 0 ? (double)bytes / 1e6 / (ms / 1e3) : 0.0; }
 
 static void print_timing(const char* label, timing t, uint64_t bytes) {
-    if (!t.ok) { printf("  %-10s failed\n", label); return; }
-    printf("  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f)\n", label, t.median, t.min,
+    if (!t.ok) { fprintf(g_human, "  %-10s failed\n", label); return; }
+    fprintf(g_human, "  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f)\n", label, t.median, t.min,
            t.cpu, mbps(bytes, t.median), mbps(bytes, t.min), mbps(bytes, t.cpu));
+}
+
+/* ---- --json ---------------------------------------------------------------------------------- */
+
+typedef struct record {
+    const char* path;          /* argv or generated path, printed before it is freed */
+    char* path_copy;
+    uint64_t bytes, json_bytes, binary_bytes;
+    size_t peak;
+    timing config[3];          /* default, no-valid, json-only (json-only: .gltf only) */
+} record;
+
+typedef struct records {
+    record* items;
+    size_t count, capacity;
+} records;
+
+static records g_records;
+
+static record* add_record(const char* path) {
+    if (g_records.count == g_records.capacity) {
+        size_t capacity = g_records.capacity ? g_records.capacity * 2 : 8;
+        record* grown = (record*)realloc(g_records.items, capacity * sizeof *grown);
+        if (!grown) return NULL;
+        g_records.items = grown;
+        g_records.capacity = capacity;
+    }
+    record* r = &g_records.items[g_records.count++];
+    memset(r, 0, sizeof *r);
+    size_t n = strlen(path);
+    r->path_copy = (char*)malloc(n + 1);
+    if (r->path_copy) memcpy(r->path_copy, path, n + 1);
+    r->path = r->path_copy ? r->path_copy : "";
+    return r;
+}
+
+static void json_string(const char* s) {
+    putchar('"');
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') printf("\\%c", c);
+        else if (c < 0x20) printf("\\u%04x", c);
+        else putchar(c);
+    }
+    putchar('"');
+}
+
+/* "model name" from /proc/cpuinfo (x86, some ARM kernels), else "unknown". */
+static void cpu_model(char* out, size_t size) {
+    snprintf(out, size, "unknown");
+    FILE* f = fopen("/proc/cpuinfo", "r");
+    if (!f) return;
+    char line[512];
+    while (fgets(line, sizeof line, f)) {
+        if (strncmp(line, "model name", 10) != 0) continue;
+        const char* colon = strchr(line, ':');
+        if (!colon) break;
+        colon++;
+        while (*colon == ' ' || *colon == '\t') colon++;
+        snprintf(out, size, "%s", colon);
+        size_t n = strlen(out);
+        while (n && (out[n - 1] == '\n' || out[n - 1] == ' ')) out[--n] = 0;
+        break;
+    }
+    fclose(f);
+}
+
+static void print_json(int runs) {
+    static const char* const names[3] = {"default", "no_validation", "json_only"};
+    char model[256];
+    cpu_model(model, sizeof model);
+    printf("{\"bench\":\"load\",\"version\":");
+    json_string(ga_version());
+    printf(",\"cpu_model\":");
+    json_string(model);
+#if defined(__SSE2__) && !defined(GA_NO_SIMD)
+    printf(",\"json_simd\":\"sse2\"");
+#else
+    printf(",\"json_simd\":\"scalar\"");
+#endif
+    printf(",\"runs\":%d,\"clock\":\"CLOCK_THREAD_CPUTIME_ID for cpu_*, CLOCK_MONOTONIC for wall_*\",\"files\":[", runs);
+    for (size_t i = 0; i < g_records.count; i++) {
+        const record* r = &g_records.items[i];
+        printf("%s\n{\"path\":", i ? "," : "");
+        json_string(r->path);
+        printf(",\"bytes\":%llu,\"json_bytes\":%llu,\"binary_bytes\":%llu,\"peak_bytes\":%zu", (unsigned long long)r->bytes,
+               (unsigned long long)r->json_bytes, (unsigned long long)r->binary_bytes, r->peak);
+        for (int c = 0; c < 3; c++) {
+            const timing* t = &r->config[c];
+            if (!t->ok) continue;
+            uint64_t bytes = c == 2 ? r->json_bytes : r->bytes;
+            printf(",\"%s\":{\"wall_median_ms\":%.4f,\"wall_min_ms\":%.4f,\"cpu_median_ms\":%.4f,\"cpu_mb_per_s\":%.1f}",
+                   names[c], t->median, t->min, t->cpu, mbps(bytes, t->cpu));
+        }
+        printf("}");
+    }
+    printf("\n]}\n");
 }
 
 /* Returns 0 on success. Sets *out_cpu (median default-load CPU ms) and *out_bytes when not NULL. */
@@ -181,18 +284,24 @@ static int bench_file(const char* path, int runs, double* out_cpu, uint64_t* out
     ga_document* doc = NULL;
     ga_result r = ga_load_file(&options, path, &doc);
     if (r != GA_SUCCESS) {
-        printf("%s: load failed: %s\n", path, ga_result_string(r));
+        fprintf(g_human, "%s: load failed: %s\n", path, ga_result_string(r));
         return 1;
     }
     uint64_t bytes = input_bytes(path, doc);
     size_t document_bytes = count.live;
+    record* rec = add_record(path);
+    if (rec) {
+        rec->bytes = bytes;
+        rec->json_bytes = doc->json_bytes;
+        rec->binary_bytes = doc->binary_bytes;
+    }
     int is_glb = doc->is_glb;
-    printf("%s: %llu bytes (JSON %llu, binary %llu), %u nodes, %u accessors, %u animations, %u warnings\n", path,
+    fprintf(g_human, "%s: %llu bytes (JSON %llu, binary %llu), %u nodes, %u accessors, %u animations, %u warnings\n", path,
            (unsigned long long)bytes, (unsigned long long)doc->json_bytes, (unsigned long long)doc->binary_bytes,
            doc->node_count, doc->accessor_count, doc->animation_count, diag.warnings);
     ga_document_free(doc);
-    if (count.live != 0) printf("  LEAK: %zu bytes still live after ga_document_free\n", count.live);
-    printf("  peak     %9.2f MB live (%.2fx input; document after load %.2f MB; %zu allocator calls)\n",
+    if (count.live != 0) fprintf(g_human, "  LEAK: %zu bytes still live after ga_document_free\n", count.live);
+    fprintf(g_human, "  peak     %9.2f MB live (%.2fx input; document after load %.2f MB; %zu allocator calls)\n",
            (double)count.peak / 1e6, bytes ? (double)count.peak / (double)bytes : 0.0, (double)document_bytes / 1e6,
            count.calls);
 
@@ -203,13 +312,19 @@ static int bench_file(const char* path, int runs, double* out_cpu, uint64_t* out
     timing novalid = time_loads(path, &plain, runs);
     print_timing("default", full, bytes);
     print_timing("no-valid", novalid, bytes);
+    if (rec) {
+        rec->peak = count.peak;
+        rec->config[0] = full;
+        rec->config[1] = novalid;
+    }
     if (!is_glb) {
         plain.skip_external_buffers = 1;
         timing json = time_loads(path, &plain, runs);
         uint64_t text = file_size(path);
-        if (!json.ok) printf("  %-10s failed\n", "json-only");
+        if (rec) rec->config[2] = json;
+        if (!json.ok) fprintf(g_human, "  %-10s failed\n", "json-only");
         else
-            printf("  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f) of JSON\n", "json-only",
+            fprintf(g_human, "  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f) of JSON\n", "json-only",
                    json.median, json.min, json.cpu, mbps(text, json.median), mbps(text, json.min), mbps(text, json.cpu));
     }
     /* Linearity uses CPU time: wall time on a shared machine mostly measures the neighbours. */
@@ -522,19 +637,20 @@ static int run_linearity(const char* dir, int runs, double big_cpu, uint64_t big
         failed |= bench_file(path, runs, &cpu[i], &bytes[i]);
         free(path);
     }
-    printf("\nlinearity (default load, median thread CPU time):\n");
-    printf("  structure (nodes, joints, channels) x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms = %6.0f %6.0f %6.0f MB/s"
+    fprintf(g_human, "\nlinearity (default load, median thread CPU time):\n");
+    fprintf(g_human, "  structure (nodes, joints, channels) x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms = %6.0f %6.0f %6.0f MB/s"
            " (flat = linear)\n", cpu[0], cpu[1], cpu[2], mbps(bytes[0], cpu[0]), mbps(bytes[1], cpu[1]),
            mbps(bytes[2], cpu[2]));
     /* The JSON stays the same size here: the cost of the extra binary bytes is the slope. */
-    printf("  keys per channel                    x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms; extra bytes cost"
+    fprintf(g_human, "  keys per channel                    x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms; extra bytes cost"
            " %6.0f and %6.0f MB/s (equal = linear)\n", cpu[3], cpu[4], cpu[2],
            mbps(bytes[4] - bytes[3], cpu[4] - cpu[3]), mbps(bytes[2] - bytes[4], cpu[2] - cpu[4]));
     return failed;
 }
 
 int main(int argc, char** argv) {
-    int runs = 9, linearity = 1, failed = 0;
+    int runs = 9, linearity = 1, failed = 0, json = 0;
+    g_human = stdout;
     const char* generate_dir = NULL;
     int first_file = argc;
     for (int i = 1; i < argc; i++) {
@@ -545,8 +661,11 @@ int main(int argc, char** argv) {
             generate_dir = argv[++i];
         } else if (strcmp(argv[i], "--no-linearity") == 0) {
             linearity = 0;
+        } else if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
+            g_human = stderr;
         } else if (argv[i][0] == '-' && argv[i][1] != 0) {
-            fprintf(stderr, "usage: %s [--runs N] [--generate DIR] [--no-linearity] [FILE...]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--runs N] [--json] [--generate DIR] [--no-linearity] [FILE...]\n", argv[0]);
             return 2;
         } else {
             first_file = i;
@@ -554,10 +673,10 @@ int main(int argc, char** argv) {
         }
     }
     if (!generate_dir && first_file == argc) {
-        fprintf(stderr, "usage: %s [--runs N] [--generate DIR] [--no-linearity] [FILE...]\n", argv[0]);
+        fprintf(stderr, "usage: %s [--runs N] [--json] [--generate DIR] [--no-linearity] [FILE...]\n", argv[0]);
         return 2;
     }
-    printf("gltfanim %s, %d timed runs after 1 warm-up: median wall ms (min wall, median thread CPU)\n\n", ga_version(), runs);
+    fprintf(g_human, "gltfanim %s, %d timed runs after 1 warm-up: median wall ms (min wall, median thread CPU)\n\n", ga_version(), runs);
     if (generate_dir) {
         const shape big = {10000, 1000, 100, 10000};
         if (!generate(generate_dir, "big", &big, 1)) return 1;
@@ -573,5 +692,8 @@ int main(int argc, char** argv) {
         if (linearity) failed |= run_linearity(generate_dir, runs, big_cpu, big_bytes);
     }
     for (int i = first_file; i < argc; i++) failed |= bench_file(argv[i], runs, NULL, NULL);
+    if (json) print_json(runs);
+    for (size_t i = 0; i < g_records.count; i++) free(g_records.items[i].path_copy);
+    free(g_records.items);
     return failed;
 }
