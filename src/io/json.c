@@ -273,18 +273,6 @@ static size_t skip_ws(const unsigned char* s, size_t n, size_t i) {
     return i;
 }
 
-static ga_json_token* new_token(tokenizer* t, uint32_t type, size_t start, size_t end) {
-    if (t->count >= t->capacity) return NULL;   /* cannot happen: the capacity is an upper bound */
-    ga_json_token* tok = &t->tokens[t->count];
-    tok->start = (uint32_t)start;
-    tok->end = (uint32_t)end;
-    tok->size = 0;
-    tok->next = ++t->count;
-    tok->type = (uint16_t)type;
-    tok->escaped = 0;
-    return tok;
-}
-
 /* What an unexpected byte at i means: the input ended, or a syntax error. */
 static bool fail_at(tokenizer* t, size_t i, const char* message) {
     if (i >= t->n) return fail(t, t->n, "unexpected end of JSON");
@@ -292,124 +280,173 @@ static bool fail_at(tokenizer* t, size_t i, const char* message) {
     return fail(t, i, message);
 }
 
+static void put_token(ga_json_token* tok, uint32_t type, size_t start, size_t end, uint32_t next) {
+    tok->start = (uint32_t)start;
+    tok->end = (uint32_t)end;
+    tok->size = 0;
+    tok->next = next;
+    tok->type = (uint16_t)type;
+    tok->escaped = 0;
+}
+
+/* The state machine. The open container (`parent`, NULL at the root) and the token count live in
+ * locals; the stack holds the token index of every enclosing container. */
 static ga_result tokenize(tokenizer* t) {
     const unsigned char* s = t->s;
     const size_t n = t->n;
+    ga_json_token* const tokens = t->tokens;
+    const uint32_t capacity = t->capacity;
+    uint32_t count = 0;
+    ga_json_token* parent = NULL;
+    bool in_object = false;
     size_t i = 0;
     size_t comma = 0;          /* offset of the last ',' (for a trailing comma error) */
+    ga_result result = GA_SUCCESS;
     /* State: a value is expected (at the root, after '[', ',' in an array, or ':'). */
 value:
     i = skip_ws(s, n, i);
-    if (i >= n) return fail_at(t, i, ""), GA_ERROR_INVALID_JSON;
+    if (i >= n) { fail_at(t, i, ""); result = GA_ERROR_INVALID_JSON; goto out; }
+    if (count >= capacity) { fail(t, i, "malformed JSON (too many values)"); result = GA_ERROR_INVALID_JSON; goto out; }
     {
         unsigned char c = s[i];
-        ga_json_token* parent = t->depth ? &t->tokens[t->stack[t->depth - 1]] : NULL;
-        if (c == '"') {
+        if (c == '-' || is_digit(c)) {
+            size_t end = scan_number(s, n, i);
+            if (end < n && end > i && (s[end] == ',' || s[end] == ']' || s[end] == '}' || is_ws(s[end]))) {
+                put_token(&tokens[count], GA_JSON_NUMBER, i, end, count + 1);
+                count++;
+                i = end;
+            } else {
+                ga_json_type type;
+                if (!scan_primitive(t, i, &end, &type)) { result = GA_ERROR_INVALID_JSON; goto out; }
+                put_token(&tokens[count], (uint32_t)type, i, end, count + 1);
+                count++;
+                i = end;
+            }
+        } else if (c == '"') {
             size_t end;
             uint16_t escaped = 0;
-            if (!scan_string(t, i, &end, &escaped)) return GA_ERROR_INVALID_JSON;
-            ga_json_token* tok = new_token(t, GA_JSON_STRING, i + 1, end);
-            if (!tok) return fail(t, i, "malformed JSON (too many values)"), GA_ERROR_INVALID_JSON;
-            tok->escaped = escaped;
+            if (!scan_string(t, i, &end, &escaped)) { result = GA_ERROR_INVALID_JSON; goto out; }
+            put_token(&tokens[count], GA_JSON_STRING, i + 1, end, count + 1);
+            tokens[count].escaped = escaped;
+            count++;
             i = end + 1;
         } else if (c == '{' || c == '[') {
-            if (t->depth >= t->max_depth) return fail(t, i, "nesting deeper than the limit"), GA_ERROR_LIMIT_EXCEEDED;
+            if (t->depth >= t->max_depth) {
+                fail(t, i, "nesting deeper than the limit");
+                result = GA_ERROR_LIMIT_EXCEEDED;
+                goto out;
+            }
             if (t->depth == t->stack_capacity) {
                 size_t grown_capacity = t->stack_capacity * 2;
                 uint32_t* grown = (uint32_t*)ga__alloc_array(t->allocator, grown_capacity, sizeof *grown);
-                if (!grown) return GA_ERROR_OUT_OF_MEMORY;
+                if (!grown) { result = GA_ERROR_OUT_OF_MEMORY; goto out; }
                 memcpy(grown, t->stack, t->depth * sizeof *grown);
                 ga__free(t->allocator, t->stack);
                 t->stack = grown;
                 t->stack_capacity = grown_capacity;
             }
-            if (parent && parent->type == GA_JSON_ARRAY) parent->size++;
-            uint32_t index = t->count;
-            if (!new_token(t, c == '{' ? GA_JSON_OBJECT : GA_JSON_ARRAY, i, i + 1))
-                return fail(t, i, "malformed JSON (too many values)"), GA_ERROR_INVALID_JSON;
-            t->stack[t->depth++] = index;
+            if (parent && !in_object) parent->size++;
+            t->stack[t->depth++] = count;
+            parent = &tokens[count];
+            in_object = c == '{';
+            put_token(parent, in_object ? GA_JSON_OBJECT : GA_JSON_ARRAY, i, i + 1, count + 1);
+            count++;
             i = skip_ws(s, n, i + 1);
-            if (i < n && s[i] == (c == '{' ? '}' : ']')) goto close;
-            if (c == '[') goto value;
-            goto key;
-        } else if (starts_value(c)) {
+            if (i < n && s[i] == (in_object ? '}' : ']')) goto close;
+            if (in_object) goto key;
+            goto value;
+        } else if (starts_value(c)) {   /* true, false, null */
             size_t end;
             ga_json_type type;
-            if (!scan_primitive(t, i, &end, &type)) return GA_ERROR_INVALID_JSON;
-            if (!new_token(t, (uint32_t)type, i, end)) return fail(t, i, "malformed JSON (too many values)"), GA_ERROR_INVALID_JSON;
+            if (!scan_primitive(t, i, &end, &type)) { result = GA_ERROR_INVALID_JSON; goto out; }
+            put_token(&tokens[count], (uint32_t)type, i, end, count + 1);
+            count++;
             i = end;
-        } else if (parent && c == (parent->type == GA_JSON_OBJECT ? '}' : ']')) {
+        } else if (parent && c == (in_object ? '}' : ']')) {
             /* '[1,]' or '{"a":}' */
-            if (parent->type == GA_JSON_OBJECT) return fail(t, i, "missing value after key"), GA_ERROR_INVALID_JSON;
-            return fail(t, comma, "unexpected character between values"), GA_ERROR_INVALID_JSON;
+            if (in_object) fail(t, i, "missing value after key");
+            else fail(t, comma, "unexpected character between values");
+            result = GA_ERROR_INVALID_JSON;
+            goto out;
         } else {
-            return fail_at(t, i, c == ',' || c == ':' ? "unexpected character between values" : "invalid JSON syntax"),
-                   GA_ERROR_INVALID_JSON;
+            fail_at(t, i, c == ',' || c == ':' ? "unexpected character between values" : "invalid JSON syntax");
+            result = GA_ERROR_INVALID_JSON;
+            goto out;
         }
-        if (parent && parent->type == GA_JSON_ARRAY) parent->size++;   /* object members count keys */
+        if (parent && !in_object) parent->size++;   /* object members count keys */
     }
     /* State: a value ended at i. */
 after_value:
-    if (t->depth == 0) goto done;
+    if (!parent) goto done;
     i = skip_ws(s, n, i);
-    if (i >= n) return fail_at(t, i, ""), GA_ERROR_INVALID_JSON;
+    if (i >= n) { fail_at(t, i, ""); result = GA_ERROR_INVALID_JSON; goto out; }
     {
         unsigned char c = s[i];
-        const ga_json_token* parent = &t->tokens[t->stack[t->depth - 1]];
-        bool in_object = parent->type == GA_JSON_OBJECT;
         if (c == ',') {
             comma = i++;
             if (in_object) goto key;
             goto value;
         }
         if (c == (in_object ? '}' : ']')) goto close;
-        return fail_at(t, i, starts_value(c) ? "missing ','" : c == ':' ? "unexpected character between values" : "invalid JSON syntax"),
-               GA_ERROR_INVALID_JSON;
+        fail_at(t, i, starts_value(c) ? "missing ','" : c == ':' ? "unexpected character between values" : "invalid JSON syntax");
+        result = GA_ERROR_INVALID_JSON;
+        goto out;
     }
-    /* State: the container on top of the stack closes at i. */
+    /* State: the open container closes at i. */
 close:
-    {
-        ga_json_token* container = &t->tokens[t->stack[--t->depth]];
-        container->end = (uint32_t)(i + 1);
-        container->next = t->count;
-        i++;
-        goto after_value;
+    parent->end = (uint32_t)(i + 1);
+    parent->next = count;
+    i++;
+    t->depth--;
+    if (t->depth) {
+        parent = &tokens[t->stack[t->depth - 1]];
+        in_object = parent->type == GA_JSON_OBJECT;
+    } else {
+        parent = NULL;
+        in_object = false;
     }
+    goto after_value;
     /* State: an object member's key is expected (after '{' or ','). */
 key:
     i = skip_ws(s, n, i);
-    if (i >= n) return fail_at(t, i, ""), GA_ERROR_INVALID_JSON;
+    if (i >= n) { fail_at(t, i, ""); result = GA_ERROR_INVALID_JSON; goto out; }
+    if (count >= capacity) { fail(t, i, "malformed JSON (too many values)"); result = GA_ERROR_INVALID_JSON; goto out; }
     {
         unsigned char c = s[i];
-        ga_json_token* parent = &t->tokens[t->stack[t->depth - 1]];
         if (c != '"') {
-            if (c == '}') return fail(t, comma, "unexpected character between values"), GA_ERROR_INVALID_JSON;
-            return fail_at(t, i, starts_value(c) ? "object key is not a string" : c == ',' || c == ':' ? "unexpected character between values" : "invalid JSON syntax"),
-                   GA_ERROR_INVALID_JSON;
+            if (c == '}') fail(t, comma, "unexpected character between values");
+            else fail_at(t, i, starts_value(c) ? "object key is not a string" : c == ',' || c == ':' ? "unexpected character between values" : "invalid JSON syntax");
+            result = GA_ERROR_INVALID_JSON;
+            goto out;
         }
         size_t end;
         uint16_t escaped = 0;
-        if (!scan_string(t, i, &end, &escaped)) return GA_ERROR_INVALID_JSON;
-        ga_json_token* tok = new_token(t, GA_JSON_STRING, i + 1, end);
-        if (!tok) return fail(t, i, "malformed JSON (too many values)"), GA_ERROR_INVALID_JSON;
-        tok->escaped = escaped;
-        tok->size = 1;          /* a key's child is its value */
+        if (!scan_string(t, i, &end, &escaped)) { result = GA_ERROR_INVALID_JSON; goto out; }
+        put_token(&tokens[count], GA_JSON_STRING, i + 1, end, count + 1);
+        tokens[count].escaped = escaped;
+        tokens[count].size = 1;          /* a key's child is its value */
+        count++;
         parent->size++;
         i = skip_ws(s, n, end + 1);
         if (i < n && s[i] == ':') {
             i = skip_ws(s, n, i + 1);
-            if (i < n && s[i] == '}') return fail(t, i, "missing value after key"), GA_ERROR_INVALID_JSON;
+            if (i < n && s[i] == '}') { fail(t, i, "missing value after key"); result = GA_ERROR_INVALID_JSON; goto out; }
             goto value;
         }
-        if (i < n && s[i] == '}') return fail(t, i, "missing value after key"), GA_ERROR_INVALID_JSON;
-        return fail_at(t, i, i < n && starts_value(s[i]) ? "missing ':'" : "unexpected character between values"),
-               GA_ERROR_INVALID_JSON;
+        if (i < n && s[i] == '}') fail(t, i, "missing value after key");
+        else fail_at(t, i, i < n && starts_value(s[i]) ? "missing ':'" : "unexpected character between values");
+        result = GA_ERROR_INVALID_JSON;
+        goto out;
     }
 done:
     i = skip_ws(s, n, i);
-    if (i < n) return fail(t, i, starts_value(s[i]) ? "data after the root value" : "unexpected character between values"),
-                      GA_ERROR_INVALID_JSON;
-    return GA_SUCCESS;
+    if (i < n) {
+        fail(t, i, starts_value(s[i]) ? "data after the root value" : "unexpected character between values");
+        result = GA_ERROR_INVALID_JSON;
+    }
+out:
+    t->count = count;
+    return result;
 }
 
 static ga_result report_invalid(ga_diag_sink* sink, const char* error, size_t offset, ga_result result) {
