@@ -122,7 +122,7 @@ static bool is_digit(unsigned char c) { return (unsigned)(c - '0') < 10u; }
 
 /* RFC 8259 number grammar: -?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?  Returns the end of the
  * longest valid number at `i`, or `i` when none starts there. */
-static size_t scan_number(const unsigned char* s, size_t n, size_t i) {
+static inline __attribute__((always_inline)) size_t scan_number(const unsigned char* s, size_t n, size_t i) {
     size_t start = i;
     if (i < n && s[i] == '-') i++;
     if (i >= n) return start;
@@ -201,7 +201,7 @@ static size_t skip_plain_string_bytes(const unsigned char* s, size_t n, size_t i
 /* A string whose opening quote is at `quote`. Sets *end to the closing quote. Offsets of the errors:
  * a bad escape at the opening quote, a control character or bad UTF-8 at that byte, an
  * unterminated string where the input (or a NUL byte) ends. */
-static bool scan_string(tokenizer* t, size_t quote, size_t* end, uint16_t* escaped) {
+static inline __attribute__((always_inline)) bool scan_string(tokenizer* t, size_t quote, size_t* end, uint16_t* escaped) {
     const unsigned char* s = t->s;
     size_t n = t->n;
     size_t i = quote + 1;
@@ -268,7 +268,8 @@ static bool starts_value(unsigned char c) {
     return c == '"' || c == '{' || c == '[' || c == '-' || is_digit(c) || c == 't' || c == 'f' || c == 'n';
 }
 
-static size_t skip_ws(const unsigned char* s, size_t n, size_t i) {
+static inline __attribute__((always_inline)) size_t skip_ws(const unsigned char* s, size_t n, size_t i) {
+    if (i < n && s[i] > ' ') return i;   /* the common case: no whitespace */
     while (i < n && is_ws(s[i])) i++;
     return i;
 }
