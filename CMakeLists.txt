@@ -55,6 +55,12 @@ endif()
 # so those tests link in the shared build too.
 file(GLOB_RECURSE GA_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.c)
 add_library(gltfanim_objects OBJECT ${GA_SOURCES})
+# Every kernel path must give the scalar reference's bits: no fused multiply-adds (AVX-512 implies FMA).
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  file(GLOB GA_KERNEL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/runtime/kernels/*.c)
+  set_source_files_properties(${GA_KERNEL_SOURCES} ${PROJECT_SOURCE_DIR}/src/runtime/sample.c
+    ${PROJECT_SOURCE_DIR}/src/runtime/world.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()
 ga_target_defaults(gltfanim_objects)
 target_include_directories(gltfanim_objects
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

@@ -11,7 +11,7 @@
  * ga_accessor_unpack_floats agrees with count * components and with what is written; every
  * diagnostic has a non-NULL code and message; pose buffers are written inside their bounds (ASan). */
 #include "gltfanim.h"
-#include "runtime/anim_math.h" /* ga__simd: the instruction-set paths, compared against each other */
+#include "runtime/kernels/kernels.h" /* ga__simd: the instruction-set paths, compared against each other */
 #include "runtime/runtime.h"
 
 #include <math.h>

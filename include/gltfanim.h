@@ -396,10 +396,22 @@ GA_API uint32_t ga_accessor_element_size(const ga_accessor* accessor);
 typedef struct ga_rig ga_rig;
 typedef struct ga_clip ga_clip;
 
+/* The instruction set of a rig's inner loops (ga_sample's batches, ga_pose_world). Every path gives
+ * the same bits; forcing one is for benchmarks and for comparing paths. */
+typedef enum ga_kernel_path {
+    GA_KERNEL_PATH_AUTO = 0,   /* the best this build and CPU run */
+    GA_KERNEL_PATH_SCALAR = 1, /* portable C (the only path with GA_NO_SIMD or off x86-64) */
+    GA_KERNEL_PATH_SSE2 = 2,
+    GA_KERNEL_PATH_AVX2 = 3,
+    GA_KERNEL_PATH_AVX512 = 4  /* AVX-512 F and VL */
+} ga_kernel_path;
+
 typedef struct ga_runtime_options {
     ga_allocator allocator;        /* default: malloc/free */
     ga_diagnostic_fn diagnostic;   /* notes about ignored channels etc. (default: none) */
     void* diagnostic_user;         /* (default: NULL) */
+    uint32_t kernel_path;          /* ga_kernel_path of ga_rig_create (default: GA_KERNEL_PATH_AUTO); one the
+                                    * build or CPU lacks fails with GA_ERROR_UNSUPPORTED. Clips use their rig's. */
 } ga_runtime_options;
 
 /* Builds the rig of every node of the document: slots in level order (every root, then their
@@ -418,6 +430,8 @@ GA_API int32_t ga_rig_node_slot(const ga_rig* rig, uint32_t node);
 GA_API uint32_t ga_rig_weights_offset(const ga_rig* rig, uint32_t slot);
 GA_API uint32_t ga_rig_weights_count(const ga_rig* rig, uint32_t slot);
 GA_API uint32_t ga_rig_total_weights(const ga_rig* rig);
+/* The rig's kernel path as text: "scalar", "sse2", "avx2" or "avx512" (static storage; "" for NULL). */
+GA_API const char* ga_rig_kernel_path(const ga_rig* rig);
 
 /* A pose: local TRS per slot (structure of arrays) plus morph weights. The caller owns the memory. */
 typedef struct ga_pose {
@@ -453,8 +467,8 @@ GA_API void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose
 
 /* World matrices: out[16 * slot] = world(parent) * T * R * S, one forward pass. `out` holds
  * 16 * ga_rig_node_count floats (64-byte alignment is fastest: one cache line per matrix). The
- * quaternion is renormalized before building the matrix. Uses AVX-512 when the CPU has it, else
- * SSE2; every path gives the same bits. */
+ * quaternion is renormalized before building the matrix. Runs on the rig's kernel path (by default
+ * AVX-512, AVX2 or SSE2, the best the CPU has); every path gives the same bits. */
 GA_API void ga_pose_world(const ga_rig* rig, const ga_pose* pose, float* out);
 
 /* Local matrix of one slot (T * R * S) into out[16]. */

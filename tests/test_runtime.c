@@ -4,6 +4,7 @@
 #include "rt_fixture.h"
 
 #include "runtime/anim_math.h"
+#include "runtime/kernels/kernels.h"
 #include "runtime/runtime.h"
 
 #include <math.h>
@@ -307,7 +308,6 @@ static int same_float_bits(float a, float b) {
 static void test_world_paths_agree_bit_for_bit(void** state) {
     (void)state;
     const uint32_t sizes[] = {1, 2, 3, 4, 5, 7, 15, 16, 17, 31, 33, 47, 64, 300};
-    const ga__simd best = ga__simd_best();
     for (size_t size_index = 0; size_index < sizeof sizes / sizeof sizes[0]; size_index++) {
         const uint32_t n = sizes[size_index];
         rt_runtime r;
@@ -329,7 +329,8 @@ static void test_world_paths_agree_bit_for_bit(void** state) {
         float* expected = malloc(64 * (size_t)n);
         float* actual = malloc(64 * (size_t)n);
         ga__pose_world_using(r.rig, &r.pose, expected, GA__SIMD_SCALAR);
-        for (int simd = GA__SIMD_SSE2; simd <= (int)best; simd++) {
+        for (int simd = GA__SIMD_SSE2; simd < GA__SIMD_COUNT; simd++) {
+            if (!ga__kernels_get(simd)) continue; /* not in this build or on this CPU */
             memset(actual, 0x55, 64 * (size_t)n);
             ga__pose_world_using(r.rig, &r.pose, actual, simd);
             for (uint32_t i = 0; i < 16 * n; i++) {
@@ -377,6 +378,60 @@ static void test_world_paths_agree_bit_for_bit(void** state) {
     }
 }
 
+/* ga_runtime_options.kernel_path: each compiled-in path the CPU runs is taken and named, the others
+ * (and unknown values) fail with GA_ERROR_UNSUPPORTED and a diagnostic; every forced rig gives the
+ * world matrices of the automatic one. */
+static void test_forced_kernel_paths(void** state) {
+    (void)state;
+    static const char* const names[] = {"", "scalar", "sse2", "avx2", "avx512"};
+    ga_document* doc = random_hierarchy(37, 5u);
+    ga_rig* automatic = NULL;
+    assert_int_equal(ga_rig_create(doc, NULL, &automatic), GA_SUCCESS);
+    assert_string_equal(ga_rig_kernel_path(automatic), ga__kernels_best()->name);
+    assert_string_equal(ga_rig_kernel_path(NULL), "");
+    const uint32_t n = ga_rig_node_count(automatic);
+    const size_t bytes = ga_pose_bytes(automatic);
+    void* memory = aligned_alloc(16, (bytes + 15u) & ~(size_t)15u);
+    ga_pose pose;
+    assert_int_equal(ga_pose_init(automatic, memory, bytes, &pose), GA_SUCCESS);
+    for (uint32_t i = 0; i < 3 * n; i++) pose.translations[i] = (float)(i % 7) - 2.5f;
+    for (uint32_t i = 0; i < 4 * n; i++) pose.rotations[i] = (float)(i % 5) * 0.3f - 0.4f;
+    float* expected = malloc(64 * (size_t)n);
+    float* actual = malloc(64 * (size_t)n);
+    ga_pose_world(automatic, &pose, expected);
+    int taken = 0;
+    for (uint32_t path = GA_KERNEL_PATH_SCALAR; path <= GA_KERNEL_PATH_AVX512 + 1; path++) {
+        ga_runtime_options options;
+        memset(&options, 0, sizeof options);
+        options.kernel_path = path;
+        static ts_diags diags;
+        memset(&diags, 0, sizeof diags);
+        options.diagnostic = ts_collect;
+        options.diagnostic_user = &diags;
+        ga_rig* rig = NULL;
+        const int available = path <= GA_KERNEL_PATH_AVX512 && ga__kernels_get((int)path - 1) != NULL;
+        if (!available) {
+            assert_int_equal(ga_rig_create(doc, &options, &rig), GA_ERROR_UNSUPPORTED);
+            assert_null(rig);
+            assert_true(ts_has(&diags, "RUNTIME_KERNEL_PATH_UNSUPPORTED"));
+            continue;
+        }
+        assert_int_equal(ga_rig_create(doc, &options, &rig), GA_SUCCESS);
+        assert_string_equal(ga_rig_kernel_path(rig), names[path]);
+        memset(actual, 0x55, 64 * (size_t)n);
+        ga_pose_world(rig, &pose, actual);
+        assert_memory_equal(actual, expected, 64 * (size_t)n);
+        ga_rig_free(rig);
+        taken++;
+    }
+    assert_true(taken >= 1);
+    free(actual);
+    free(expected);
+    free(memory);
+    ga_rig_free(automatic);
+    ga_document_free(doc);
+}
+
 /* Slots are in level order: depth never decreases along the slots, and within a level the order is
  * the document's depth-first order. */
 static void test_rig_slots_are_level_order(void** state) {
@@ -418,6 +473,7 @@ int main(void) {
         cmocka_unit_test(test_garbage_cursor),
         cmocka_unit_test(test_singular_mesh_node),
         cmocka_unit_test(test_world_paths_agree_bit_for_bit),
+        cmocka_unit_test(test_forced_kernel_paths),
         cmocka_unit_test(test_rig_slots_are_level_order),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

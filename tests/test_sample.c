@@ -4,6 +4,7 @@
 #include "rt_fixture.h"
 
 #include "runtime/anim_math.h"
+#include "runtime/kernels/kernels.h"
 #include "runtime/runtime.h"
 
 #include <math.h>
@@ -305,7 +306,8 @@ static void test_sample_paths_agree_bit_for_bit(void** state) {
         memset(r.memory, 0xff, bytes);
         ga__sample_using(r.clip, time, NULL, &r.pose, GA__SIMD_SCALAR);
         memcpy(reference, r.memory, bytes);
-        for (int simd = GA__SIMD_SSE2; simd <= best; simd++) {
+        for (int simd = GA__SIMD_SSE2; simd < GA__SIMD_COUNT; simd++) {
+            if (!ga__kernels_get(simd)) continue; /* not in this build or on this CPU */
             memset(r.memory, 0xff, bytes);
             ga__sample_using(r.clip, time, NULL, &r.pose, simd);
             if (memcmp(reference, r.memory, bytes) != 0) fail_msg("time %.9g: path %d differs", (double)time, simd);

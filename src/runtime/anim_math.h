@@ -11,35 +11,6 @@ static inline float ga__quat_dot(const float* a, const float* b) {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
 }
 
-/* SIMD paths: SSE2 (the x86-64 baseline) unless GA_NO_SIMD is defined. They perform exactly the
- * operations of the scalar code, in the same order, so both give bit-identical results. */
-#if defined(__SSE2__) && !defined(GA_NO_SIMD)
-#define GA__SSE2 1
-#include <emmintrin.h>
-#endif
-
-/* AVX-512 (F and VL) kernels are compiled with target attributes and chosen at run time, so the
- * library still runs on any x86-64. GA_NO_AVX512 leaves them out. */
-#if defined(GA__SSE2) && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(GA_NO_AVX512) && \
-    (defined(__clang__) ? __clang_major__ >= 8 : __GNUC__ >= 8)
-#define GA__AVX512 1
-#include <immintrin.h>
-#endif
-
-/* The instruction sets a kernel may use; the best one the CPU has is picked per call (a flag test). */
-typedef enum ga__simd { GA__SIMD_SCALAR = 0, GA__SIMD_SSE2 = 1, GA__SIMD_AVX512 = 2 } ga__simd;
-
-static inline ga__simd ga__simd_best(void) {
-#ifdef GA__AVX512
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")) return GA__SIMD_AVX512;
-#endif
-#ifdef GA__SSE2
-    return GA__SIMD_SSE2;
-#else
-    return GA__SIMD_SCALAR;
-#endif
-}
-
 /* Inner kernels that must be inlined into their loop. */
 #if defined(__GNUC__) || defined(__clang__)
 #define GA__ALWAYS_INLINE static inline __attribute__((always_inline))

@@ -1,6 +1,7 @@
 /* The rig: every document node as a slot in parent-first order, its rest pose, morph weight layout
  * and skins. Built once, immutable afterwards; one allocation. */
 #include "runtime/anim_math.h"
+#include "runtime/kernels/kernels.h"
 #include "runtime/runtime.h"
 
 #include <stdio.h>
@@ -211,6 +212,15 @@ ga_result ga_rig_create(const ga_document* document, const ga_runtime_options* o
     if (!document) return GA_ERROR_INVALID_ARGUMENT;
     ga_diag_sink sink;
     ga__runtime_sink(&sink, options);
+    const uint32_t kernel_path = options ? options->kernel_path : GA_KERNEL_PATH_AUTO;
+    const ga__kernels* kernels = kernel_path == GA_KERNEL_PATH_AUTO ? ga__kernels_best()
+                                 : kernel_path <= GA__SIMD_COUNT   ? ga__kernels_get((int)kernel_path - 1)
+                                                                   : NULL;
+    if (!kernels) {
+        ga__report(&sink, GA_SEVERITY_ERROR, "RUNTIME_KERNEL_PATH_UNSUPPORTED", "",
+                   "kernel path %u is not compiled into this build or not supported by this CPU", kernel_path);
+        return GA_ERROR_UNSUPPORTED;
+    }
     ga_allocator allocator = ga__runtime_allocator(options);
     ga__rig_layout plan;
     uint32_t total_weights = 0;
@@ -221,6 +231,7 @@ ga_result ga_rig_create(const ga_document* document, const ga_runtime_options* o
     memset(rig, 0, (size_t)plan.layout.size);
     rig->allocator = allocator;
     rig->total_weights = total_weights;
+    rig->kernels = kernels;
     result = ga__rig_fill(rig, document, &plan, &sink);
     if (result != GA_SUCCESS) {
         ga__free(&allocator, rig);
@@ -256,6 +267,7 @@ uint32_t ga_rig_weights_count(const ga_rig* rig, uint32_t slot) {
 }
 
 uint32_t ga_rig_total_weights(const ga_rig* rig) { return rig ? rig->total_weights : 0; }
+const char* ga_rig_kernel_path(const ga_rig* rig) { return rig ? rig->kernels->name : ""; }
 uint32_t ga_rig_skin_count(const ga_rig* rig) { return rig ? rig->skin_count : 0; }
 
 uint32_t ga_rig_skin_joint_count(const ga_rig* rig, uint32_t skin) {

@@ -26,6 +26,7 @@ struct ga_rig {
     const float* rest_scales;      /* 3 per slot */
     const float* rest_weights;     /* total_weights */
     const ga__rig_skin* skins;
+    const struct ga__kernels* kernels; /* the instruction set's inner loops, chosen at creation */
 };
 
 /* How a track is evaluated between two keys; fixed at clip build so the sampler never looks at
@@ -146,7 +147,8 @@ static inline ga_allocator ga__runtime_allocator(const ga_runtime_options* optio
     return ga__allocator_or_default(options ? &options->allocator : &none);
 }
 
-/* ga_pose_world with a given instruction set (a ga__simd from anim_math.h; tests compare them). */
+/* ga_pose_world with a given instruction set (a ga__simd from kernels/kernels.h; tests compare them;
+ * one this build or CPU lacks runs the scalar kernels). */
 void ga__pose_world_using(const ga_rig* rig, const ga_pose* pose, float* out, int simd);
 /* ga_sample with a given instruction set; clip and pose must not be NULL. */
 void ga__sample_using(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose, int simd);

@@ -1,0 +1,260 @@
+/* SSE2 kernels (the x86-64 baseline): 4 lanes. The operations of kernels_scalar.c in the same order. */
+#include "runtime/kernels/kernels.h"
+
+#ifdef GA__KERNELS_SSE2
+#include "runtime/anim_math.h"
+
+#include <emmintrin.h>
+
+/* LERP3 run: out[i] = v0[i] + u * (v1[i] - v0[i]) over `count` contiguous floats. */
+static void ga__lerp_run_sse2(const float* restrict v0, const float* restrict v1, uint32_t count, float u,
+                              float* restrict out) {
+    uint32_t i = 0;
+    const __m128 uu = _mm_set1_ps(u);
+    for (; i + 8 <= count; i += 8) {
+        const __m128 a = _mm_loadu_ps(v0 + i), b = _mm_loadu_ps(v0 + i + 4);
+        _mm_storeu_ps(out + i, _mm_add_ps(a, _mm_mul_ps(uu, _mm_sub_ps(_mm_loadu_ps(v1 + i), a))));
+        _mm_storeu_ps(out + i + 4, _mm_add_ps(b, _mm_mul_ps(uu, _mm_sub_ps(_mm_loadu_ps(v1 + i + 4), b))));
+    }
+    for (; i + 4 <= count; i += 4) {
+        const __m128 a = _mm_loadu_ps(v0 + i);
+        _mm_storeu_ps(out + i, _mm_add_ps(a, _mm_mul_ps(uu, _mm_sub_ps(_mm_loadu_ps(v1 + i), a))));
+    }
+    for (; i < count; i++) out[i] = v0[i] + u * (v1[i] - v0[i]);
+}
+
+/* 4-lane normalization, the operations of ga__quat_normalize4. */
+GA__ALWAYS_INLINE void ga__normalize_x4(__m128* x, __m128* y, __m128* z, __m128* w) {
+    const __m128 one = _mm_set1_ps(1.0f);
+    const __m128 length_squared =
+        _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(*x, *x), _mm_mul_ps(*y, *y)), _mm_mul_ps(*z, *z)), _mm_mul_ps(*w, *w));
+    const __m128 valid = _mm_and_ps(_mm_cmpgt_ps(length_squared, _mm_setzero_ps()),
+                                    _mm_cmple_ps(length_squared, _mm_set1_ps(3.40282347e38f)));
+    const __m128 is_unit = _mm_cmpeq_ps(length_squared, one);
+    __m128 inverse = _mm_div_ps(one, _mm_sqrt_ps(length_squared));
+    inverse = _mm_or_ps(_mm_and_ps(is_unit, one), _mm_andnot_ps(is_unit, inverse));
+    *x = _mm_and_ps(valid, _mm_mul_ps(*x, inverse));
+    *y = _mm_and_ps(valid, _mm_mul_ps(*y, inverse));
+    *z = _mm_and_ps(valid, _mm_mul_ps(*z, inverse));
+    *w = _mm_or_ps(_mm_and_ps(valid, _mm_mul_ps(*w, inverse)), _mm_andnot_ps(valid, one));
+}
+
+/* ga__slerp_coefficients broadcast to 4 lanes, once per batch. */
+typedef struct ga__slerp_coefficients_x4 {
+    __m128 u0, u1, k0[6], k1[6];
+} ga__slerp_coefficients_x4;
+
+static void ga__slerp_coefficients_x4_init(const ga__slerp_coefficients* c, ga__slerp_coefficients_x4* v) {
+    v->u0 = _mm_set1_ps(c->u0);
+    v->u1 = _mm_set1_ps(c->u1);
+    for (int i = 0; i < 6; i++) {
+        v->k0[i] = _mm_set1_ps(c->k0[i]);
+        v->k1[i] = _mm_set1_ps(c->k1[i]);
+    }
+}
+
+/* Horner steps of ga__sin_ratio_series on 4 lanes. */
+GA__ALWAYS_INLINE __m128 ga__series_x4(__m128 u, const __m128* k, __m128 d_minus_one) {
+    const __m128 one = _mm_set1_ps(1.0f);
+    __m128 r = one;
+    for (int i = 5; i >= 0; i--) r = _mm_add_ps(one, _mm_mul_ps(_mm_mul_ps(d_minus_one, k[i]), r));
+    return _mm_mul_ps(u, r);
+}
+
+/* Stores 4 quaternions given as x, y, z, w lanes to rotations + targets[j] for j < lanes. */
+GA__ALWAYS_INLINE void ga__store_quats_x4(__m128 x, __m128 y, __m128 z, __m128 w, const uint32_t* targets, uint32_t lanes,
+                                      float* rotations) {
+    _MM_TRANSPOSE4_PS(x, y, z, w);
+    _mm_storeu_ps(rotations + targets[0], x);
+    if (lanes > 1) _mm_storeu_ps(rotations + targets[1], y);
+    if (lanes > 2) _mm_storeu_ps(rotations + targets[2], z);
+    if (lanes > 3) _mm_storeu_ps(rotations + targets[3], w);
+}
+
+/* Slerp (exact = 0) or normalized copy of key a (exact = 1) of 4 rotations: component c of lane j at
+ * a[c * stride + j], b[c * stride + j]. The operations of ga__quat_slerp_lane. */
+GA__ALWAYS_INLINE void ga__slerp_x4(const float* a, const float* b, size_t stride, const ga__slerp_coefficients* c,
+                                    const ga__slerp_coefficients_x4* v, int exact, const uint32_t* targets, uint32_t lanes,
+                                    float* rotations) {
+    const __m128 ax = _mm_loadu_ps(a), ay = _mm_loadu_ps(a + stride), az = _mm_loadu_ps(a + 2 * stride),
+                 aw = _mm_loadu_ps(a + 3 * stride);
+    __m128 x = ax, y = ay, z = az, w = aw;
+    if (!exact) {
+        const __m128 bx = _mm_loadu_ps(b), by = _mm_loadu_ps(b + stride), bz = _mm_loadu_ps(b + 2 * stride),
+                     bw = _mm_loadu_ps(b + 3 * stride);
+        const __m128 d =
+            _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz)), _mm_mul_ps(aw, bw));
+        const __m128 sign = _mm_and_ps(d, _mm_set1_ps(-0.0f));
+        const __m128 abs_d = _mm_xor_ps(d, sign);
+        const __m128 d_minus_one = _mm_sub_ps(abs_d, _mm_set1_ps(1.0f));
+        __m128 w0 = ga__series_x4(v->u0, v->k0, d_minus_one);
+        __m128 w1 = ga__series_x4(v->u1, v->k1, d_minus_one);
+        const int wide = _mm_movemask_ps(_mm_cmplt_ps(abs_d, _mm_set1_ps(GA__SLERP_SERIES_MIN_DOT)));
+        if (wide) { /* rare: keys more than ~91 degrees apart */
+            float dots[4], weights0[4], weights1[4];
+            _mm_storeu_ps(dots, abs_d);
+            _mm_storeu_ps(weights0, w0);
+            _mm_storeu_ps(weights1, w1);
+            for (int j = 0; j < 4; j++)
+                if (wide & (1 << j)) ga__slerp_weights_libm(dots[j], c->u0, c->u1, &weights0[j], &weights1[j]);
+            w0 = _mm_loadu_ps(weights0);
+            w1 = _mm_loadu_ps(weights1);
+        }
+        w1 = _mm_xor_ps(w1, sign);
+        x = _mm_add_ps(_mm_mul_ps(w0, ax), _mm_mul_ps(w1, bx));
+        y = _mm_add_ps(_mm_mul_ps(w0, ay), _mm_mul_ps(w1, by));
+        z = _mm_add_ps(_mm_mul_ps(w0, az), _mm_mul_ps(w1, bz));
+        w = _mm_add_ps(_mm_mul_ps(w0, aw), _mm_mul_ps(w1, bw));
+    }
+    ga__normalize_x4(&x, &y, &z, &w);
+    ga__store_quats_x4(x, y, z, w, targets, lanes, rotations);
+}
+
+/* SLERP batch: `count` rotations, component-major keys a (key k) and b (key k+1). */
+static void ga__slerp_batch_sse2(const float* a, const float* b, uint32_t count, float u, int exact,
+                                 const uint32_t* targets, float* rotations) {
+    ga__slerp_coefficients c;
+    ga__slerp_coefficients_init(u, &c);
+    uint32_t i = 0;
+    ga__slerp_coefficients_x4 v;
+    ga__slerp_coefficients_x4_init(&c, &v);
+    for (; i + 4 <= count; i += 4) ga__slerp_x4(a + i, b + i, count, &c, &v, exact, targets + i, 4, rotations);
+    if (i < count) { /* the last 1-3 rotations through a padded copy (identity lanes) */
+        float pa[16], pb[16];
+        for (uint32_t comp = 0; comp < 4; comp++)
+            for (uint32_t j = 0; j < 4; j++) {
+                const int used = i + j < count;
+                pa[4 * comp + j] = used ? a[comp * count + i + j] : (comp == 3 ? 1.0f : 0.0f);
+                pb[4 * comp + j] = used && !exact ? b[comp * count + i + j] : (comp == 3 ? 1.0f : 0.0f);
+            }
+        ga__slerp_x4(pa, pb, 4, &c, &v, exact, targets + i, count - i, rotations);
+    }
+}
+
+/* ---- world pass: local matrices 4 slots at a time (SIMD across slots), then each slot times its
+ * parent, one column per vector. Each product waits for its parent's, so chains are latency-bound.
+ * Level order (rig.c) makes the products of one level independent of each other; where a slot still
+ * is the child of the slot just before, the parent comes from registers (no store-to-load round
+ * trip). The w row is masked only in what is stored (the x, y, z lanes of a product never read the w
+ * lanes of its inputs), so the chain from a parent to its child is one multiply and two adds. */
+
+typedef struct ga__columns {
+    __m128 c0, c1, c2, c3;
+} ga__columns;
+
+/* parent x local, local entry e (the ga__trs_to_affine12 order) at m[e * stride]; w lanes unmasked. */
+GA__ALWAYS_INLINE ga__columns ga__columns_mul(ga__columns p, const float* m, size_t stride) {
+#define GA__TERM(column, e) _mm_mul_ps(p.column, _mm_set1_ps(m[(e) * stride]))
+    ga__columns r;
+    r.c0 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 0), GA__TERM(c1, 1)), GA__TERM(c2, 2));
+    r.c1 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 3), GA__TERM(c1, 4)), GA__TERM(c2, 5));
+    r.c2 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 6), GA__TERM(c1, 7)), GA__TERM(c2, 8));
+    r.c3 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 9), GA__TERM(c1, 10)), _mm_add_ps(GA__TERM(c2, 11), p.c3));
+#undef GA__TERM
+    return r;
+}
+
+/* The local matrix itself (a root slot). */
+GA__ALWAYS_INLINE ga__columns ga__columns_local(const float* m, size_t stride) {
+    ga__columns r;
+    r.c0 = _mm_setr_ps(m[0], m[stride], m[2 * stride], 0.0f);
+    r.c1 = _mm_setr_ps(m[3 * stride], m[4 * stride], m[5 * stride], 0.0f);
+    r.c2 = _mm_setr_ps(m[6 * stride], m[7 * stride], m[8 * stride], 0.0f);
+    r.c3 = _mm_setr_ps(m[9 * stride], m[10 * stride], m[11 * stride], 1.0f);
+    return r;
+}
+
+GA__ALWAYS_INLINE ga__columns ga__columns_load(const float* m) {
+    ga__columns r;
+    r.c0 = _mm_loadu_ps(m);
+    r.c1 = _mm_loadu_ps(m + 4);
+    r.c2 = _mm_loadu_ps(m + 8);
+    r.c3 = _mm_loadu_ps(m + 12);
+    return r;
+}
+
+/* Stores with the last row forced to 0 0 0 1. */
+GA__ALWAYS_INLINE void ga__columns_store(ga__columns c, float* out) {
+    const __m128 xyz = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1)), w_one = _mm_set_ps(1.0f, 0.0f, 0.0f, 0.0f);
+    _mm_storeu_ps(out, _mm_and_ps(c.c0, xyz));
+    _mm_storeu_ps(out + 4, _mm_and_ps(c.c1, xyz));
+    _mm_storeu_ps(out + 8, _mm_and_ps(c.c2, xyz));
+    _mm_storeu_ps(out + 12, _mm_or_ps(_mm_and_ps(c.c3, xyz), w_one));
+}
+
+/* World of `slot` from its local entries; `previous` holds the world of slot - 1 and is replaced. */
+GA__ALWAYS_INLINE void ga__world_slot(ga__columns* previous, const float* m, size_t stride, uint32_t slot, int32_t parent,
+                                      float* out) {
+    ga__columns world;
+    if (parent < 0) {
+        world = ga__columns_local(m, stride);
+    } else {
+        const ga__columns p = parent == (int32_t)slot - 1 ? *previous : ga__columns_load(out + 16 * (size_t)parent);
+        world = ga__columns_mul(p, m, stride);
+    }
+    ga__columns_store(world, out + 16 * (size_t)slot);
+    *previous = world;
+}
+
+/* Lanes j = 0..3 of v[3 * j + c] for c = 0, 1, 2 (12 contiguous floats, 4 xyz triples). */
+GA__ALWAYS_INLINE void ga__load_xyz_x4(const float* v, __m128* x, __m128* y, __m128* z) {
+    const __m128 a = _mm_loadu_ps(v), b = _mm_loadu_ps(v + 4), c = _mm_loadu_ps(v + 8);
+    /* a = x0 y0 z0 x1, b = y1 z1 x2 y2, c = z2 x3 y3 z3 */
+    const __m128 bc_x = _mm_shuffle_ps(b, c, _MM_SHUFFLE(1, 1, 2, 2));  /* x2 x2 x3 x3 */
+    *x = _mm_shuffle_ps(a, bc_x, _MM_SHUFFLE(2, 0, 3, 0));               /* x0 x1 x2 x3 */
+    const __m128 ab_y = _mm_shuffle_ps(a, b, _MM_SHUFFLE(0, 0, 1, 1));  /* y0 y0 y1 y1 */
+    const __m128 bc_y = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 2, 3, 3));  /* y2 y2 y3 y3 */
+    *y = _mm_shuffle_ps(ab_y, bc_y, _MM_SHUFFLE(2, 0, 2, 0));           /* y0 y1 y2 y3 */
+    const __m128 ab_z = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 1, 2, 2));  /* z0 z0 z1 z1 */
+    *z = _mm_shuffle_ps(ab_z, c, _MM_SHUFFLE(3, 0, 2, 0));              /* z0 z1 z2 z3 */
+}
+
+/* The ga__trs_to_affine12 entries of 4 consecutive slots, 4 lanes each: out[4 * e + j] = entry e of slot j. */
+static inline void ga__local_x4(const float* t, const float* q, const float* s, float* out) {
+    __m128 x = _mm_loadu_ps(q), y = _mm_loadu_ps(q + 4), z = _mm_loadu_ps(q + 8), w = _mm_loadu_ps(q + 12);
+    _MM_TRANSPOSE4_PS(x, y, z, w);
+    const __m128 one = _mm_set1_ps(1.0f);
+    const __m128 length_squared = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z)),
+                                             _mm_mul_ps(w, w));
+    const __m128 k = _mm_and_ps(_mm_cmpgt_ps(length_squared, _mm_setzero_ps()),
+                                _mm_div_ps(_mm_set1_ps(2.0f), length_squared));
+    const __m128 kx = _mm_mul_ps(k, x), ky = _mm_mul_ps(k, y), kz = _mm_mul_ps(k, z), kw = _mm_mul_ps(k, w);
+    const __m128 xx = _mm_mul_ps(kx, x), yy = _mm_mul_ps(ky, y), zz = _mm_mul_ps(kz, z);
+    const __m128 xy = _mm_mul_ps(kx, y), xz = _mm_mul_ps(kx, z), yz = _mm_mul_ps(ky, z);
+    const __m128 wx = _mm_mul_ps(kw, x), wy = _mm_mul_ps(kw, y), wz = _mm_mul_ps(kw, z);
+    __m128 s0, s1, s2, t0, t1, t2;
+    ga__load_xyz_x4(s, &s0, &s1, &s2);
+    ga__load_xyz_x4(t, &t0, &t1, &t2);
+    _mm_storeu_ps(out, _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(one, yy), zz), s0));
+    _mm_storeu_ps(out + 4, _mm_mul_ps(_mm_add_ps(xy, wz), s0));
+    _mm_storeu_ps(out + 8, _mm_mul_ps(_mm_sub_ps(xz, wy), s0));
+    _mm_storeu_ps(out + 12, _mm_mul_ps(_mm_sub_ps(xy, wz), s1));
+    _mm_storeu_ps(out + 16, _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(one, xx), zz), s1));
+    _mm_storeu_ps(out + 20, _mm_mul_ps(_mm_add_ps(yz, wx), s1));
+    _mm_storeu_ps(out + 24, _mm_mul_ps(_mm_add_ps(xz, wy), s2));
+    _mm_storeu_ps(out + 28, _mm_mul_ps(_mm_sub_ps(yz, wx), s2));
+    _mm_storeu_ps(out + 32, _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(one, xx), yy), s2));
+    _mm_storeu_ps(out + 36, t0);
+    _mm_storeu_ps(out + 40, t1);
+    _mm_storeu_ps(out + 44, t2);
+}
+
+/* Local matrices 4 slots at a time (SIMD across slots), then each slot times its parent. */
+static void ga__world_sse2(const int32_t* parents, const float* translations, const float* rotations,
+                           const float* scales, uint32_t n, float* out) {
+    ga__columns previous = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
+    float block[48];
+    uint32_t slot = 0;
+    for (; slot + 4 <= n; slot += 4) {
+        ga__local_x4(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, block);
+        for (uint32_t j = 0; j < 4; j++) ga__world_slot(&previous, block + j, 4, slot + j, parents[slot + j], out);
+    }
+    for (; slot < n; slot++) {
+        float local[12];
+        ga__trs_to_affine12(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, local);
+        ga__world_slot(&previous, local, 1, slot, parents[slot], out);
+    }
+}
+
+const ga__kernels ga__kernels_sse2 = {GA__SIMD_SSE2, "sse2", ga__lerp_run_sse2, ga__slerp_batch_sse2, ga__world_sse2};
+#endif /* GA__KERNELS_SSE2 */
