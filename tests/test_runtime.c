@@ -307,7 +307,7 @@ static int same_float_bits(float a, float b) {
 
 static void test_world_paths_agree_bit_for_bit(void** state) {
     (void)state;
-    const uint32_t sizes[] = {1, 2, 3, 4, 5, 7, 15, 16, 17, 31, 33, 47, 64, 300};
+    const uint32_t sizes[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 14, 15, 16, 17, 31, 33, 47, 64, 300};
     for (size_t size_index = 0; size_index < sizeof sizes / sizeof sizes[0]; size_index++) {
         const uint32_t n = sizes[size_index];
         rt_runtime r;

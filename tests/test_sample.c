@@ -185,7 +185,7 @@ static void test_fast_slerp_matches_exact_slerp(void** state) {
  * every result within 1e-6 of the exact slerp, including wide intervals (the libm lanes), sign flips
  * and non-unit keys; exact keys give the normalized key. Nodes 0..N-1 form a chain; the translation
  * and scale tracks of every other node are LINEAR runs. */
-enum { BATCH_NODES = 37, BATCH_KEYS = 9 }; /* 37 rotations: full and partial vectors of 4 and of 16 */
+enum { BATCH_NODES = 37, BATCH_KEYS = 9 }; /* 37 rotations: full and partial vectors of 4, 8 and 16 */
 
 static ga_document* batch_document(float (*keys)[BATCH_KEYS][4], float* times) {
     rt_builder* b = calloc(1, sizeof *b);
@@ -289,7 +289,7 @@ static void test_rotation_batch_matches_exact_slerp(void** state) {
     rt_stop(&r);
 }
 
-/* ga_sample's instruction-set paths (SSE2 and, where the CPU has it, AVX-512) write identical bits,
+/* ga_sample's instruction-set paths (SSE2 and, where the CPU has them, AVX2 and AVX-512) write identical bits,
  * between keys, exactly on keys, outside the key range and on the wide (libm) intervals. */
 static void test_sample_paths_agree_bit_for_bit(void** state) {
     (void)state;

@@ -21,6 +21,9 @@
 #endif
 #if defined(GA__KERNELS_SSE2) && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && \
     (defined(__clang__) ? __clang_major__ >= 8 : __GNUC__ >= 8)
+#if !defined(GA_NO_AVX2)
+#define GA__KERNELS_AVX2 1
+#endif
 #if !defined(GA_NO_AVX512)
 #define GA__KERNELS_AVX512 1
 #endif

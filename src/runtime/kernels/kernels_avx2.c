@@ -1,0 +1,212 @@
+/* AVX2 kernels, 8 lanes, compiled with target attributes and chosen at run time. The operations of
+ * kernels_scalar.c in the same order (identical bits): no FMA (the target is "avx2" alone, and the
+ * file is built with -ffp-contract=off). Partial vectors at the end go through zero-padded copies
+ * (identity quaternions, unit scales), never through masked loads past the caller's arrays. */
+#include "runtime/kernels/kernels.h"
+
+#ifdef GA__KERNELS_AVX2
+#include "runtime/anim_math.h"
+#include "runtime/kernels/columns_x4.h"
+
+#include <immintrin.h>
+
+#define GA__AVX2_INLINE static inline __attribute__((always_inline, target("avx2")))
+#define GA__AVX2_FUNCTION static __attribute__((target("avx2")))
+
+/* ---- LINEAR runs ---- */
+
+GA__AVX2_FUNCTION void ga__lerp_run_avx2(const float* restrict v0, const float* restrict v1, uint32_t count, float u,
+                                         float* restrict out) {
+    const __m256 uu = _mm256_set1_ps(u);
+    uint32_t i = 0;
+    for (; i + 16 <= count; i += 16) {
+        const __m256 a = _mm256_loadu_ps(v0 + i), b = _mm256_loadu_ps(v0 + i + 8);
+        _mm256_storeu_ps(out + i, _mm256_add_ps(a, _mm256_mul_ps(uu, _mm256_sub_ps(_mm256_loadu_ps(v1 + i), a))));
+        _mm256_storeu_ps(out + i + 8, _mm256_add_ps(b, _mm256_mul_ps(uu, _mm256_sub_ps(_mm256_loadu_ps(v1 + i + 8), b))));
+    }
+    if (i + 8 <= count) {
+        const __m256 a = _mm256_loadu_ps(v0 + i);
+        _mm256_storeu_ps(out + i, _mm256_add_ps(a, _mm256_mul_ps(uu, _mm256_sub_ps(_mm256_loadu_ps(v1 + i), a))));
+        i += 8;
+    }
+    if (i + 4 <= count) {
+        const __m128 a = _mm_loadu_ps(v0 + i), u4 = _mm256_castps256_ps128(uu);
+        _mm_storeu_ps(out + i, _mm_add_ps(a, _mm_mul_ps(u4, _mm_sub_ps(_mm_loadu_ps(v1 + i), a))));
+        i += 4;
+    }
+    for (; i < count; i++) out[i] = v0[i] + u * (v1[i] - v0[i]);
+}
+
+/* ---- LINEAR rotations ---- */
+
+/* 8-lane ga__quat_normalize4. */
+GA__AVX2_INLINE void ga__normalize_x8(__m256* x, __m256* y, __m256* z, __m256* w) {
+    const __m256 one = _mm256_set1_ps(1.0f);
+    const __m256 length_squared = _mm256_add_ps(
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(*x, *x), _mm256_mul_ps(*y, *y)), _mm256_mul_ps(*z, *z)), _mm256_mul_ps(*w, *w));
+    const __m256 valid = _mm256_and_ps(_mm256_cmp_ps(length_squared, _mm256_setzero_ps(), _CMP_GT_OQ),
+                                       _mm256_cmp_ps(length_squared, _mm256_set1_ps(3.40282347e38f), _CMP_LE_OQ));
+    const __m256 is_unit = _mm256_cmp_ps(length_squared, one, _CMP_EQ_OQ);
+    const __m256 inverse = _mm256_blendv_ps(_mm256_div_ps(one, _mm256_sqrt_ps(length_squared)), one, is_unit);
+    *x = _mm256_and_ps(valid, _mm256_mul_ps(*x, inverse));
+    *y = _mm256_and_ps(valid, _mm256_mul_ps(*y, inverse));
+    *z = _mm256_and_ps(valid, _mm256_mul_ps(*z, inverse));
+    *w = _mm256_blendv_ps(one, _mm256_mul_ps(*w, inverse), valid);
+}
+
+/* Horner steps of ga__sin_ratio_series on 8 lanes. */
+GA__AVX2_INLINE __m256 ga__series_x8(__m256 u, const float* k, __m256 d_minus_one) {
+    const __m256 one = _mm256_set1_ps(1.0f);
+    __m256 r = one;
+    for (int i = 5; i >= 0; i--) r = _mm256_add_ps(one, _mm256_mul_ps(_mm256_mul_ps(d_minus_one, _mm256_set1_ps(k[i])), r));
+    return _mm256_mul_ps(u, r);
+}
+
+/* Stores `lanes` (1..8) quaternions given as x, y, z, w lanes to rotations + targets[j]. */
+GA__AVX2_INLINE void ga__store_quats_x8(__m256 x, __m256 y, __m256 z, __m256 w, const uint32_t* targets, uint32_t lanes,
+                                        float* rotations) {
+    const __m256 xy_low = _mm256_unpacklo_ps(x, y), xy_high = _mm256_unpackhi_ps(x, y);
+    const __m256 zw_low = _mm256_unpacklo_ps(z, w), zw_high = _mm256_unpackhi_ps(z, w);
+    __m256 q[4]; /* q[i] holds the quaternions of lanes i and i + 4 in its 128-bit halves */
+    q[0] = _mm256_castpd_ps(_mm256_unpacklo_pd(_mm256_castps_pd(xy_low), _mm256_castps_pd(zw_low)));
+    q[1] = _mm256_castpd_ps(_mm256_unpackhi_pd(_mm256_castps_pd(xy_low), _mm256_castps_pd(zw_low)));
+    q[2] = _mm256_castpd_ps(_mm256_unpacklo_pd(_mm256_castps_pd(xy_high), _mm256_castps_pd(zw_high)));
+    q[3] = _mm256_castpd_ps(_mm256_unpackhi_pd(_mm256_castps_pd(xy_high), _mm256_castps_pd(zw_high)));
+    const uint32_t low = lanes < 4 ? lanes : 4;
+    for (uint32_t j = 0; j < low; j++) _mm_storeu_ps(rotations + targets[j], _mm256_castps256_ps128(q[j]));
+    for (uint32_t j = 4; j < lanes; j++) _mm_storeu_ps(rotations + targets[j], _mm256_extractf128_ps(q[j - 4], 1));
+}
+
+/* 8 rotations, component c of lane j at a[c * stride + j] (and b); see ga__slerp_batch_fn. */
+GA__AVX2_INLINE void ga__slerp_x8(const float* a, const float* b, size_t stride, const ga__slerp_coefficients* c,
+                                  int exact, const uint32_t* targets, uint32_t lanes, float* rotations) {
+    const __m256 one = _mm256_set1_ps(1.0f);
+    const __m256 ax = _mm256_loadu_ps(a), ay = _mm256_loadu_ps(a + stride), az = _mm256_loadu_ps(a + 2 * stride),
+                 aw = _mm256_loadu_ps(a + 3 * stride);
+    __m256 x = ax, y = ay, z = az, w = aw;
+    if (!exact) {
+        const __m256 bx = _mm256_loadu_ps(b), by = _mm256_loadu_ps(b + stride), bz = _mm256_loadu_ps(b + 2 * stride),
+                     bw = _mm256_loadu_ps(b + 3 * stride);
+        const __m256 d = _mm256_add_ps(
+            _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ax, bx), _mm256_mul_ps(ay, by)), _mm256_mul_ps(az, bz)), _mm256_mul_ps(aw, bw));
+        const __m256 sign = _mm256_and_ps(d, _mm256_set1_ps(-0.0f));
+        const __m256 abs_d = _mm256_xor_ps(d, sign);
+        const __m256 d_minus_one = _mm256_sub_ps(abs_d, one);
+        __m256 w0 = ga__series_x8(_mm256_set1_ps(c->u0), c->k0, d_minus_one);
+        __m256 w1 = ga__series_x8(_mm256_set1_ps(c->u1), c->k1, d_minus_one);
+        const int wide = _mm256_movemask_ps(_mm256_cmp_ps(abs_d, _mm256_set1_ps(GA__SLERP_SERIES_MIN_DOT), _CMP_LT_OQ));
+        if (wide) { /* rare: keys more than ~91 degrees apart */
+            float dots[8], weights0[8], weights1[8];
+            _mm256_storeu_ps(dots, abs_d);
+            _mm256_storeu_ps(weights0, w0);
+            _mm256_storeu_ps(weights1, w1);
+            for (int j = 0; j < 8; j++)
+                if (wide & (1 << j)) ga__slerp_weights_libm(dots[j], c->u0, c->u1, &weights0[j], &weights1[j]);
+            w0 = _mm256_loadu_ps(weights0);
+            w1 = _mm256_loadu_ps(weights1);
+        }
+        w1 = _mm256_xor_ps(w1, sign);
+        x = _mm256_add_ps(_mm256_mul_ps(w0, ax), _mm256_mul_ps(w1, bx));
+        y = _mm256_add_ps(_mm256_mul_ps(w0, ay), _mm256_mul_ps(w1, by));
+        z = _mm256_add_ps(_mm256_mul_ps(w0, az), _mm256_mul_ps(w1, bz));
+        w = _mm256_add_ps(_mm256_mul_ps(w0, aw), _mm256_mul_ps(w1, bw));
+    }
+    ga__normalize_x8(&x, &y, &z, &w);
+    ga__store_quats_x8(x, y, z, w, targets, lanes, rotations);
+}
+
+GA__AVX2_FUNCTION void ga__slerp_batch_avx2(const float* a, const float* b, uint32_t count, float u, int exact,
+                                            const uint32_t* targets, float* rotations) {
+    ga__slerp_coefficients c;
+    ga__slerp_coefficients_init(u, &c);
+    uint32_t i = 0;
+    for (; i + 8 <= count; i += 8) ga__slerp_x8(a + i, b + i, count, &c, exact, targets + i, 8, rotations);
+    if (i < count) { /* the last 1-7 rotations through a padded copy (identity lanes) */
+        float pa[32], pb[32];
+        for (uint32_t comp = 0; comp < 4; comp++)
+            for (uint32_t j = 0; j < 8; j++) {
+                const int used = i + j < count;
+                pa[8 * comp + j] = used ? a[comp * count + i + j] : (comp == 3 ? 1.0f : 0.0f);
+                pb[8 * comp + j] = used && !exact ? b[comp * count + i + j] : (comp == 3 ? 1.0f : 0.0f);
+            }
+        ga__slerp_x8(pa, pb, 8, &c, exact, targets + i, count - i, rotations);
+    }
+}
+
+/* ---- world pass: local matrices 8 slots at a time (SIMD across slots), then each slot times its
+ * parent (columns_x4.h, VEX-encoded here). */
+
+/* Lanes j = 0..7 of v[3 * j + c] for c = 0, 1, 2 (24 contiguous floats, 8 xyz triples). Each output
+ * takes its elements from disjoint positions of the three loads: one blend pair, one permute. */
+GA__AVX2_INLINE void ga__load_xyz_x8(const float* v, __m256* x, __m256* y, __m256* z) {
+    const __m256 a = _mm256_loadu_ps(v), b = _mm256_loadu_ps(v + 8), c = _mm256_loadu_ps(v + 16);
+    const __m256 x_mixed = _mm256_blend_ps(_mm256_blend_ps(a, b, 0x92), c, 0x24); /* a0 b1 c2 a3 b4 c5 a6 b7 */
+    const __m256 y_mixed = _mm256_blend_ps(_mm256_blend_ps(a, b, 0x24), c, 0x49); /* c0 a1 b2 c3 a4 b5 c6 a7 */
+    const __m256 z_mixed = _mm256_blend_ps(_mm256_blend_ps(a, b, 0x49), c, 0x92); /* b0 c1 a2 b3 c4 a5 b6 c7 */
+    *x = _mm256_permutevar8x32_ps(x_mixed, _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5));
+    *y = _mm256_permutevar8x32_ps(y_mixed, _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6));
+    *z = _mm256_permutevar8x32_ps(z_mixed, _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7));
+}
+
+/* The ga__trs_to_affine12 entries of 8 consecutive slots: out[8 * e + j] = entry e of slot j. */
+GA__AVX2_INLINE void ga__local_x8(const float* t, const float* q, const float* s, float* out) {
+    const __m256 q01 = _mm256_loadu_ps(q), q23 = _mm256_loadu_ps(q + 8), q45 = _mm256_loadu_ps(q + 16),
+                 q67 = _mm256_loadu_ps(q + 24);
+    /* quaternions j and j + 4 in the halves of one vector, then a 4 x 4 transpose per half */
+    const __m256 q04 = _mm256_permute2f128_ps(q01, q45, 0x20), q15 = _mm256_permute2f128_ps(q01, q45, 0x31);
+    const __m256 q26 = _mm256_permute2f128_ps(q23, q67, 0x20), q37 = _mm256_permute2f128_ps(q23, q67, 0x31);
+    const __m256d xy01 = _mm256_castps_pd(_mm256_unpacklo_ps(q04, q15)), xy23 = _mm256_castps_pd(_mm256_unpacklo_ps(q26, q37));
+    const __m256d zw01 = _mm256_castps_pd(_mm256_unpackhi_ps(q04, q15)), zw23 = _mm256_castps_pd(_mm256_unpackhi_ps(q26, q37));
+    const __m256 x = _mm256_castpd_ps(_mm256_unpacklo_pd(xy01, xy23)), y = _mm256_castpd_ps(_mm256_unpackhi_pd(xy01, xy23));
+    const __m256 z = _mm256_castpd_ps(_mm256_unpacklo_pd(zw01, zw23)), w = _mm256_castpd_ps(_mm256_unpackhi_pd(zw01, zw23));
+    const __m256 one = _mm256_set1_ps(1.0f);
+    const __m256 length_squared = _mm256_add_ps(
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y)), _mm256_mul_ps(z, z)), _mm256_mul_ps(w, w));
+    const __m256 k = _mm256_and_ps(_mm256_cmp_ps(length_squared, _mm256_setzero_ps(), _CMP_GT_OQ),
+                                   _mm256_div_ps(_mm256_set1_ps(2.0f), length_squared));
+    const __m256 kx = _mm256_mul_ps(k, x), ky = _mm256_mul_ps(k, y), kz = _mm256_mul_ps(k, z), kw = _mm256_mul_ps(k, w);
+    const __m256 xx = _mm256_mul_ps(kx, x), yy = _mm256_mul_ps(ky, y), zz = _mm256_mul_ps(kz, z);
+    const __m256 xy = _mm256_mul_ps(kx, y), xz = _mm256_mul_ps(kx, z), yz = _mm256_mul_ps(ky, z);
+    const __m256 wx = _mm256_mul_ps(kw, x), wy = _mm256_mul_ps(kw, y), wz = _mm256_mul_ps(kw, z);
+    __m256 s0, s1, s2, t0, t1, t2;
+    ga__load_xyz_x8(s, &s0, &s1, &s2);
+    ga__load_xyz_x8(t, &t0, &t1, &t2);
+    _mm256_storeu_ps(out, _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, yy), zz), s0));
+    _mm256_storeu_ps(out + 8, _mm256_mul_ps(_mm256_add_ps(xy, wz), s0));
+    _mm256_storeu_ps(out + 16, _mm256_mul_ps(_mm256_sub_ps(xz, wy), s0));
+    _mm256_storeu_ps(out + 24, _mm256_mul_ps(_mm256_sub_ps(xy, wz), s1));
+    _mm256_storeu_ps(out + 32, _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), zz), s1));
+    _mm256_storeu_ps(out + 40, _mm256_mul_ps(_mm256_add_ps(yz, wx), s1));
+    _mm256_storeu_ps(out + 48, _mm256_mul_ps(_mm256_add_ps(xz, wy), s2));
+    _mm256_storeu_ps(out + 56, _mm256_mul_ps(_mm256_sub_ps(yz, wx), s2));
+    _mm256_storeu_ps(out + 64, _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), yy), s2));
+    _mm256_storeu_ps(out + 72, t0);
+    _mm256_storeu_ps(out + 80, t1);
+    _mm256_storeu_ps(out + 88, t2);
+}
+
+GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* translations, const float* rotations,
+                                      const float* scales, uint32_t n, float* out) {
+    ga__columns previous = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
+    float block[96];
+    uint32_t slot = 0;
+    for (; slot + 8 <= n; slot += 8) {
+        ga__local_x8(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, block);
+        for (uint32_t j = 0; j < 8; j++) ga__world_slot(&previous, block + j, 8, slot + j, parents[slot + j], out);
+    }
+    if (slot < n) { /* the last 1-7 slots through a padded copy */
+        const uint32_t left = n - slot;
+        float t[24] = {0}, q[32] = {0}, s[24] = {0};
+        memcpy(t, translations + 3 * (size_t)slot, 3 * sizeof(float) * left);
+        memcpy(q, rotations + 4 * (size_t)slot, 4 * sizeof(float) * left);
+        memcpy(s, scales + 3 * (size_t)slot, 3 * sizeof(float) * left);
+        ga__local_x8(t, q, s, block);
+        for (uint32_t j = 0; j < left; j++) ga__world_slot(&previous, block + j, 8, slot + j, parents[slot + j], out);
+    }
+}
+
+#undef GA__AVX2_INLINE
+#undef GA__AVX2_FUNCTION
+
+const ga__kernels ga__kernels_avx2 = {GA__SIMD_AVX2, "avx2", ga__lerp_run_avx2, ga__slerp_batch_avx2, ga__world_avx2};
+#endif /* GA__KERNELS_AVX2 */
