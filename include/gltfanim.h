@@ -567,7 +567,9 @@ GA_API void ga_writer_free_memory(const ga_allocator* allocator, void* data);
 GA_API ga_result ga_writer_write_glb(const ga_writer* writer, const char* path);
 
 /* Writes size bytes to `path` with the same atomic procedure (for any file: SVG, JSON reports...).
- * `data` may be NULL when size is 0. */
+ * `data` may be NULL when size is 0. GA_ERROR_UNSUPPORTED without POSIX files. Public because the
+ * library holds the project's one implementation of the procedure (its platform layer), which the
+ * CLI and callers' tools need for their non-GLB outputs as well. */
 GA_API ga_result ga_write_file_atomic(const char* path, const void* data, size_t size);
 
 /* ---- end of public API ---- */

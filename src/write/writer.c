@@ -1,16 +1,9 @@
 /* The glTF writer: nodes, scenes and node animations into a GLB (memory, callback or atomic file). */
 #include "core/internal.h"
+#include "io/platform.h"
 
 #include <math.h>
 #include <stdio.h>
-
-#if !defined(_WIN32)
-#include <fcntl.h>
-#include <stdlib.h>
-#include <sys/stat.h>
-#include <unistd.h>
-#define GA_WRITER_POSIX 1
-#endif
 
 /* ---- the writer's model --------------------------------------------------------------------- */
 
@@ -884,71 +877,7 @@ ga_result ga_writer_write_glb_memory(const ga_writer* writer, void** out_data, s
 
 /* ---- atomic file output --------------------------------------------------------------------- */
 
-#if defined(GA_WRITER_POSIX)
-
-static ga_result w_file_write(void* user, const void* data, size_t size) {
-    return fwrite(data, 1, size, (FILE*)user) == size ? GA_SUCCESS : GA_ERROR_IO;
-}
-
-/* Mode of an existing target (kept when it is replaced), else 0644. */
-static mode_t w_target_mode(const char* path) {
-    struct stat st;
-    if (stat(path, &st) == 0 && S_ISREG(st.st_mode)) return st.st_mode & 07777;
-    return 0644;
-}
-
-/* Produces a file's bytes through `write`. */
-typedef ga_result (*w_produce_fn)(const void* source, ga_write_fn write, void* user);
-
-/* Writes the produced bytes into the open temporary file and closes it (always). */
-static ga_result w_write_temp(int fd, mode_t mode, w_produce_fn produce, const void* source) {
-    FILE* file = fdopen(fd, "wb");
-    if (!file) {
-        close(fd);
-        return GA_ERROR_IO;
-    }
-    ga_result result = produce(source, w_file_write, file);
-    if (result == GA_SUCCESS && (fflush(file) != 0 || fchmod(fd, mode) != 0 || fsync(fd) != 0)) result = GA_ERROR_IO;
-    if (fclose(file) != 0 && result == GA_SUCCESS) result = GA_ERROR_IO;
-    return result;
-}
-
-/* fsync of the folder holding `path`, so the rename itself is durable. Best effort. */
-static void w_sync_folder(const ga_allocator* a, const char* path) {
-    const char* slash = strrchr(path, '/');
-    size_t length = slash ? (size_t)(slash - path) : 0;
-    char* folder = (char*)ga__alloc(a, length + 2);
-    if (!folder) return;
-    if (slash && length == 0) length = 1;   /* "/file" */
-    if (slash) memcpy(folder, path, length);
-    else folder[length++] = '.';
-    folder[length] = 0;
-    int fd = open(folder, O_RDONLY);
-    if (fd >= 0) {
-        (void)fsync(fd);
-        close(fd);
-    }
-    ga__free(a, folder);
-}
-
-/* The atomic procedure: temporary file, fsync, rename; the temporary file is removed on failure. */
-static ga_result w_write_atomic(const ga_allocator* a, const char* path, w_produce_fn produce, const void* source) {
-    static const char suffix[] = ".tmp.XXXXXX";
-    size_t length = strlen(path);
-    char* temp = (char*)ga__alloc(a, length + sizeof suffix);
-    if (!temp) return GA_ERROR_OUT_OF_MEMORY;
-    memcpy(temp, path, length);
-    memcpy(temp + length, suffix, sizeof suffix);
-    mode_t mode = w_target_mode(path);
-    int fd = mkstemp(temp);
-    ga_result result = fd >= 0 ? w_write_temp(fd, mode, produce, source) : GA_ERROR_IO;
-    if (fd >= 0 && result == GA_SUCCESS && rename(temp, path) != 0) result = GA_ERROR_IO;
-    if (fd >= 0 && result != GA_SUCCESS) remove(temp);
-    if (result == GA_SUCCESS) w_sync_folder(a, path);
-    ga__free(a, temp);
-    return result;
-}
-
+/* The procedure itself (temporary file, fsync, rename) is the platform's: io/platform_posix.c. */
 static ga_result w_produce_glb(const void* source, ga_write_fn write, void* user) {
     return ga_writer_write_glb_to((const ga_writer*)source, write, user);
 }
@@ -965,26 +894,13 @@ static ga_result w_produce_block(const void* source, ga_write_fn write, void* us
 
 ga_result ga_writer_write_glb(const ga_writer* writer, const char* path) {
     if (!writer || !path || !*path) return GA_ERROR_INVALID_ARGUMENT;
-    return w_write_atomic(&writer->allocator, path, w_produce_glb, writer);
+    return ga__platform_write_atomic(&writer->allocator, path, w_produce_glb, writer);
 }
 
 ga_result ga_write_file_atomic(const char* path, const void* data, size_t size) {
     if (!path || !*path || (size && !data)) return GA_ERROR_INVALID_ARGUMENT;
     ga_allocator a = ga__allocator_or_default(NULL);
     ga_w_block block = {data, size};
-    return w_write_atomic(&a, path, w_produce_block, &block);
+    return ga__platform_write_atomic(&a, path, w_produce_block, &block);
 }
 
-#else
-
-ga_result ga_writer_write_glb(const ga_writer* writer, const char* path) {
-    if (!writer || !path || !*path) return GA_ERROR_INVALID_ARGUMENT;
-    return GA_ERROR_UNSUPPORTED;
-}
-
-ga_result ga_write_file_atomic(const char* path, const void* data, size_t size) {
-    if (!path || !*path || (size && !data)) return GA_ERROR_INVALID_ARGUMENT;
-    return GA_ERROR_UNSUPPORTED;
-}
-
-#endif
