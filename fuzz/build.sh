@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds every fuzz/fuzz_*.c (each defines LLVMFuzzerTestOneInput) as a libFuzzer binary with ASan and
-# UBSan, linked with every src/*/*.c, and writes the generated seed corpus.
+# UBSan, linked with every .c under src/, and writes the generated seed corpus.
 #   fuzz/build.sh [OUT_DIR]          (default: build-fuzz; FUZZ_CC overrides clang-14)
 # Produces OUT_DIR/fuzz_<name> and OUT_DIR/seeds/.
 set -euo pipefail
@@ -12,16 +12,17 @@ cc=${FUZZ_CC:-clang-14}
 command -v "$cc" >/dev/null || { echo "error: $cc not found (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 1; }
 
 sanitize=(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-cflags=(-g -O1 -std=c11 -Wall -Wextra -D_POSIX_C_SOURCE=200809L -DGA_BUILDING_LIBRARY -DGA_FUZZING
-        -I"$repo/include" -I"$repo/src" "${sanitize[@]}")
+# -ffp-contract=off: the kernel paths are compared bit for bit (as in CMakeLists.txt).
+cflags=(-g -O1 -std=c11 -Wall -Wextra -D_POSIX_C_SOURCE=200809L -DGA_BUILDING_LIBRARY -DGA_FUZZING -DGA_WITH_MESHOPT=1
+        -ffp-contract=off -I"$repo/include" -I"$repo/src" "${sanitize[@]}")
 
 # The library once, with coverage instrumentation but without libFuzzer's main.
 rm -f "$out"/obj/*.o
 pids=()
-for source in "$repo"/src/*/*.c; do
+while IFS= read -r source; do
     "$cc" "${cflags[@]}" -fsanitize=fuzzer-no-link -c "$source" -o "$out/obj/$(basename "$source" .c).o" &
     pids+=($!)
-done
+done < <(find "$repo/src" -name '*.c' | LC_ALL=C sort)
 for pid in "${pids[@]}"; do wait "$pid"; done
 count=0
 for source in "$repo"/fuzz/fuzz_*.c; do

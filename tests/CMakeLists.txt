@@ -13,7 +13,7 @@ foreach(source ${GA_TEST_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L
     GA_CORPUS_DIR="${GA_CORPUS_DIR}" GA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    GA_BUILD_DIR="${PROJECT_BINARY_DIR}")
+    GA_BUILD_DIR="${PROJECT_BINARY_DIR}" GA_TEST_WITH_MESHOPT=$<BOOL:${GA_WITH_MESHOPT}>)
   target_include_directories(${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
   # Tests that call hidden ga__ internals link the static archive of the library's objects; the others
   # link the public library itself (static or shared).

@@ -3,5 +3,6 @@
 if(TARGET gltfanim_cli)
   add_test(NAME cli_inspect
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_inspect.sh $<TARGET_FILE:gltfanim_cli> ${GA_CORPUS_DIR})
-  set_tests_properties(cli_inspect PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  set_tests_properties(cli_inspect PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+    ENVIRONMENT "GA_WITH_MESHOPT=$<BOOL:${GA_WITH_MESHOPT}>")
 endif()

@@ -138,6 +138,13 @@ json_index=0
 for file in "$corpus"/real/*/*.gltf "$corpus"/real/*/*.glb "$corpus"/variants/*/*.glb; do
     [ -f "$file" ] || continue
     short=${file#"$corpus"/}
+    case "$short" in *meshopt*|*.gp_c.*)
+        if [ "${GA_WITH_MESHOPT:-1}" = 0 ]; then # a build without libmeshoptimizer refuses them, clearly
+            expect_rc "meshopt refused: $short" 1 inspect "$file"
+            expect_grep "meshopt refusal names the code: $short" "$err" '^error: MESHOPT_UNSUPPORTED at /bufferViews/'
+            continue
+        fi ;;
+    esac
     expect_rc "table $short" 0 inspect "$file"
     for section in OVERVIEW SCENES MESHES SKINS ANIMATIONS; do
         grep -q "^$section\$" "$out" || fail "table $short: no $section section"

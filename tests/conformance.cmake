@@ -4,5 +4,6 @@
 if(TARGET gltfanim_cli)
   add_test(NAME conformance
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/conformance.sh $<TARGET_FILE:gltfanim_cli> ${GA_CORPUS_DIR})
-  set_tests_properties(conformance PROPERTIES TIMEOUT 900)
+  # Without the meshopt decoder, meshopt assets must be refused with MESHOPT_UNSUPPORTED.
+  set_tests_properties(conformance PROPERTIES TIMEOUT 900 ENVIRONMENT "GA_WITH_MESHOPT=$<BOOL:${GA_WITH_MESHOPT}>")
 endif()

@@ -43,10 +43,34 @@ d=json.load(gzip.open(sys.argv[1]))
 print(",".join(sorted({str(n["node"]) for r in d["runs"] for s in r["samples"] for n in s["nodes"] if n.get("inScene") is False})))' "$1"
 }
 
+# GA_WITH_MESHOPT=0 (a build without libmeshoptimizer): the EXT_meshopt_compression assets (gltfpack
+# -c, gltf-transform meshopt) must be refused with MESHOPT_UNSUPPORTED instead of sampled.
+uses_meshopt() { case "$1" in *meshopt*|*.gp_c.*) return 0 ;; esac; return 1; }
+
+check_refused() { # asset path relative to the corpus
+    local asset=$1
+    if "$cli" sample "$corpus/$asset" --animation all --times 0 --format json >/dev/null 2>"$out.err"; then
+        failed=$((failed + 1))
+        echo "FAIL $asset: sampled without a meshopt decoder"
+    elif grep -q MESHOPT_UNSUPPORTED "$out.err"; then
+        passed=$((passed + 1))
+        echo "PASS $asset: refused (MESHOPT_UNSUPPORTED)"
+    else
+        failed=$((failed + 1))
+        echo "FAIL $asset: failed without MESHOPT_UNSUPPORTED"
+        sed 's/^/    stderr: /' "$out.err" | head -n 5
+    fi
+    rm -f "$out.err"
+}
+
 check_asset() { # asset path relative to the corpus
     local asset=$1
     local expected="$corpus/expected/${asset//\//_}.json.gz"
     [ -f "$expected" ] || return 0
+    if [ "${GA_WITH_MESHOPT:-1}" = 0 ] && uses_meshopt "$asset"; then
+        check_refused "$asset"
+        return 0
+    fi
     local outside
     outside=$(out_of_scene_nodes "$expected")
     [ -n "$outside" ] && echo "NOTE $asset: nodes outside the scene ($outside) are animated by gltfanim, not by three"

@@ -47,6 +47,19 @@ static int load_all_under(const char* root) {
             snprintf(path, sizeof path, "%s/%s", folder, file->d_name);
             ts_diags d;
             ga_result r = load_path(path, &d);
+#if !GA_TEST_WITH_MESHOPT
+            /* a build without libmeshoptimizer refuses the meshopt assets (gltfpack -c, gltf-transform
+             * meshopt), with the code; everything else still loads */
+            if (strstr(file->d_name, "meshopt") || strstr(file->d_name, ".gp_c.")) {
+                if (r != GA_ERROR_UNSUPPORTED || !ts_has(&d, "MESHOPT_UNSUPPORTED")) {
+                    printf("FAIL %s: %s, expected GA_ERROR_UNSUPPORTED with MESHOPT_UNSUPPORTED\n", path, ga_result_string(r));
+                    ts_print(&d);
+                    fail();
+                }
+                files++;
+                continue;
+            }
+#endif
             if (r != GA_SUCCESS) {
                 printf("FAIL %s: %s\n", path, ga_result_string(r));
                 ts_print(&d);

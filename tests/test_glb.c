@@ -442,8 +442,10 @@ static const uint8_t exp_1x16[49] = {  /* {1.5, -2.25, 1000, 0.125}, exponential
     0xf4,
 };
 
+#if GA_TEST_WITH_MESHOPT
 static void test_meshopt_attributes(void** state) {
     (void)state;
+    assert_true(ga__meshopt_supported());
     uint16_t out[16];
     assert_true(ga__meshopt_decode("ATTRIBUTES", "NONE", 4, 8, attributes_4x8, sizeof attributes_4x8, (uint8_t*)out));
     for (int i = 0; i < 16; i++) assert_int_equal(out[i], i * 100);
@@ -507,6 +509,19 @@ static void test_meshopt_rejects(void** state) {
     assert_false(ga__meshopt_decode(NULL, "NONE", 4, 8, attributes_4x8, sizeof attributes_4x8, out));
     assert_false(ga__meshopt_decode("ATTRIBUTES", "NONE", 4, 8, NULL, 0, out));
 }
+#else
+/* Built without libmeshoptimizer: the decoder says so and decodes nothing, even a valid stream. */
+static void test_meshopt_unsupported(void** state) {
+    (void)state;
+    assert_false(ga__meshopt_supported());
+    uint8_t out[32];
+    assert_false(ga__meshopt_decode("ATTRIBUTES", "NONE", 4, 8, attributes_4x8, sizeof attributes_4x8, out));
+    assert_false(ga__meshopt_decode("TRIANGLES", "NONE", 6, 4, triangles_6, sizeof triangles_6, out));
+    assert_false(ga__meshopt_decode("INDICES", "NONE", 5, 4, indices_5, sizeof indices_5, out));
+    assert_false(ga__meshopt_decode("ATTRIBUTES", "QUATERNION", 2, 8, quat_2, sizeof quat_2, out));
+    assert_false(ga__meshopt_decode("ATTRIBUTES", "EXPONENTIAL", 1, 16, exp_1x16, sizeof exp_1x16, out));
+}
+#endif
 
 int main(void) {
     const struct CMUnitTest tests[] = {
@@ -526,10 +541,14 @@ int main(void) {
         cmocka_unit_test(test_unaligned_and_empty_chunks),
         cmocka_unit_test(test_chunk_order),
         cmocka_unit_test(test_validator_glb_corpus),
+#if GA_TEST_WITH_MESHOPT
         cmocka_unit_test(test_meshopt_attributes),
         cmocka_unit_test(test_meshopt_indices),
         cmocka_unit_test(test_meshopt_filters),
         cmocka_unit_test(test_meshopt_rejects),
+#else
+        cmocka_unit_test(test_meshopt_unsupported),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

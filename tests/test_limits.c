@@ -626,7 +626,12 @@ static void fault_corpus_files(void** state) {
     }
     /* .gltf files with an external .bin, a .glb with meshopt, skinned assets, a data-URI morph asset. */
     const char* picks[6][2] = {{"real", "AnimatedMorphCube.gltf"}, {"real", "interpolation_test.gltf"},
-                               {"variants", "gt_meshopt.glb"}, {"real", "rigged_simple.gltf"},
+#if GA_TEST_WITH_MESHOPT
+                               {"variants", "gt_meshopt.glb"},
+#else
+                               {"variants", "gp.glb"}, /* no meshopt decoder in this build */
+#endif
+                               {"real", "rigged_simple.gltf"},
                                {"real", "cesium_man.gltf"}, {"real", "SimpleMorph.gltf"}};
     int found = 0;
     uint64_t swallowed = 0;

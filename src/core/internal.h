@@ -144,6 +144,12 @@ ga_result ga__read_whole_file(const ga_allocator* alloc, const char* path, uint6
  * Returns false when the data is malformed. */
 bool ga__meshopt_decode(const char* mode, const char* filter, uint32_t count, uint32_t stride,
                         const uint8_t* source, size_t source_size, uint8_t* out);
+/* Whether this build decodes meshopt views (CMake GA_WITH_MESHOPT, default ON); without it every
+ * ga__meshopt_decode returns false. */
+bool ga__meshopt_supported(void);
+#ifndef GA_WITH_MESHOPT
+#define GA_WITH_MESHOPT 0
+#endif
 
 /* ---- the document (document.c, load.c) ------------------------------------------------------ */
 

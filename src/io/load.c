@@ -239,6 +239,18 @@ static void decode_meshopt_view(loader* l, uint32_t index, ga_buffer_view* view,
     const ga_buffer* source = m->buffer >= 0 && (uint32_t)m->buffer < doc->buffer_count ? &doc->buffers[m->buffer] : NULL;
     uint64_t end, decoded_size;
     if (!source || !source->data) return;   /* reported with the buffer */
+    if (!ga__meshopt_supported()) {
+        const ga_buffer* fallback = &doc->buffers[view->buffer];
+        if (fallback->data && view->buffer != m->buffer) { /* the uncompressed fallback the extension allows */
+            view->data = fallback->data + view->byte_offset;
+            return;
+        }
+        ga__report(&l->sink, GA_SEVERITY_ERROR, "MESHOPT_UNSUPPORTED", pointer,
+                   "This build of gltfanim has no meshopt decoder (GA_WITH_MESHOPT=OFF) and the buffer view has no "
+                   "uncompressed fallback.");
+        fail_with(l, GA_ERROR_UNSUPPORTED);
+        return;
+    }
     if (!ga__add_u64(m->byte_offset, m->byte_length, &end) || end > source->byte_length) {
         ga__report(&l->sink, GA_SEVERITY_ERROR, "BUFFER_VIEW_TOO_LONG", pointer,
                    "Compressed data does not fit buffer (%d) byteLength (%llu).", m->buffer, (unsigned long long)source->byte_length);

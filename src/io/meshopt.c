@@ -1,9 +1,13 @@
 /* EXT_meshopt_compression / KHR_meshopt_compression buffer view decoding through libmeshoptimizer.
  *
  * Every mode/filter/stride rule of the extension is checked before the library is called: the library
- * only assert()s its preconditions, so an invalid combination must never reach it. */
+ * only assert()s its preconditions, so an invalid combination must never reach it. Built without the
+ * library (CMake GA_WITH_MESHOPT=OFF), nothing decodes and the loader reports MESHOPT_UNSUPPORTED. */
 #include "core/internal.h"
 
+bool ga__meshopt_supported(void) { return GA_WITH_MESHOPT != 0; }
+
+#if GA_WITH_MESHOPT
 #include <meshoptimizer.h>
 
 typedef enum ga_meshopt_mode { GA_MESHOPT_ATTRIBUTES, GA_MESHOPT_TRIANGLES, GA_MESHOPT_INDICES, GA_MESHOPT_BAD_MODE } ga_meshopt_mode;
@@ -71,3 +75,19 @@ bool ga__meshopt_decode(const char* mode, const char* filter, uint32_t count, ui
     ga__meshopt_apply_filter(decode_filter, out, count, stride);
     return true;
 }
+
+#else
+
+bool ga__meshopt_decode(const char* mode, const char* filter, uint32_t count, uint32_t stride,
+                        const uint8_t* source, size_t source_size, uint8_t* out) {
+    (void)mode;
+    (void)filter;
+    (void)count;
+    (void)stride;
+    (void)source;
+    (void)source_size;
+    (void)out;
+    return false;
+}
+
+#endif /* GA_WITH_MESHOPT */
