@@ -1,6 +1,6 @@
 /* bench_load: load throughput and peak memory of ga_load_file.
  *
- *   bench_load [--runs N] [--generate DIR] [--no-linearity] [FILE...]
+ *   bench_load [--runs N] [--generate DIR] [--no-linearity] [--json] [FILE...]
  *
  * For every FILE (and, with --generate, for the generated assets) it prints the median (and min) of
  * N timed loads after one warm-up, in ms and MB/s, for three configurations:
@@ -18,8 +18,12 @@
  * structure at 1/4 and 1/2 size (nodes, joints and channels scaled; and, separately, keys scaled)
  * and prints CPU ms and MB/s per size: a linear loader keeps MB/s flat in the first series and the
  * cost per extra binary byte constant in the second. It also writes DIR/json_heavy.gltf (10 keys
- * per channel: almost all JSON), for the peak-memory ratio when tokens dominate. */
+ * per channel: almost all JSON), for the peak-memory ratio when tokens dominate.
+ *
+ * --json prints one JSON object on stdout instead (CPU model, kernel path, per file the timings in
+ * ms and MB/s of thread CPU time, peak memory; the linearity series); the text goes to stderr. */
 #include "gltfanim.h"
+#include "bench_common.h"
 
 #include <errno.h>
 #include <math.h>
@@ -29,6 +33,12 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+
+/* Human-readable output: stdout, or stderr with --json (stdout then carries only the JSON). */
+static FILE* text_out;
+static FILE* json_out; /* the JSON records of the files, or NULL without --json */
+static int json_records = 0;
+#define say(...) fprintf(text_out, __VA_ARGS__)
 
 /* ---- timing ---------------------------------------------------------------------------------- */
 
@@ -162,8 +172,8 @@ static timing time_loads(const char* path, const ga_load_options* options, int r
 static double mbps(uint64_t bytes, double ms) { return ms > 0 ? (double)bytes / 1e6 / (ms / 1e3) : 0.0; }
 
 static void print_timing(const char* label, timing t, uint64_t bytes) {
-    if (!t.ok) { printf("  %-10s failed\n", label); return; }
-    printf("  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f)\n", label, t.median, t.min,
+    if (!t.ok) { say("  %-10s failed\n", label); return; }
+    say("  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f)\n", label, t.median, t.min,
            t.cpu, mbps(bytes, t.median), mbps(bytes, t.min), mbps(bytes, t.cpu));
 }
 
@@ -181,18 +191,18 @@ static int bench_file(const char* path, int runs, double* out_cpu, uint64_t* out
     ga_document* doc = NULL;
     ga_result r = ga_load_file(&options, path, &doc);
     if (r != GA_SUCCESS) {
-        printf("%s: load failed: %s\n", path, ga_result_string(r));
+        say("%s: load failed: %s\n", path, ga_result_string(r));
         return 1;
     }
     uint64_t bytes = input_bytes(path, doc);
     size_t document_bytes = count.live;
     int is_glb = doc->is_glb;
-    printf("%s: %llu bytes (JSON %llu, binary %llu), %u nodes, %u accessors, %u animations, %u warnings\n", path,
+    say("%s: %llu bytes (JSON %llu, binary %llu), %u nodes, %u accessors, %u animations, %u warnings\n", path,
            (unsigned long long)bytes, (unsigned long long)doc->json_bytes, (unsigned long long)doc->binary_bytes,
            doc->node_count, doc->accessor_count, doc->animation_count, diag.warnings);
     ga_document_free(doc);
-    if (count.live != 0) printf("  LEAK: %zu bytes still live after ga_document_free\n", count.live);
-    printf("  peak     %9.2f MB live (%.2fx input; document after load %.2f MB; %zu allocator calls)\n",
+    if (count.live != 0) say("  LEAK: %zu bytes still live after ga_document_free\n", count.live);
+    say("  peak     %9.2f MB live (%.2fx input; document after load %.2f MB; %zu allocator calls)\n",
            (double)count.peak / 1e6, bytes ? (double)count.peak / (double)bytes : 0.0, (double)document_bytes / 1e6,
            count.calls);
 
@@ -207,10 +217,25 @@ static int bench_file(const char* path, int runs, double* out_cpu, uint64_t* out
         plain.skip_external_buffers = 1;
         timing json = time_loads(path, &plain, runs);
         uint64_t text = file_size(path);
-        if (!json.ok) printf("  %-10s failed\n", "json-only");
+        if (!json.ok) say("  %-10s failed\n", "json-only");
         else
-            printf("  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f) of JSON\n", "json-only",
+            say("  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f) of JSON\n", "json-only",
                    json.median, json.min, json.cpu, mbps(text, json.median), mbps(text, json.min), mbps(text, json.cpu));
+    }
+    if (json_out) {
+        fprintf(json_out, "%s\n    {\"file\":", json_records++ ? "," : "");
+        bench_json_string(json_out, path);
+        fprintf(json_out, ",\"bytes\":%llu,\"peak_bytes\":%zu,\"allocator_calls\":%zu", (unsigned long long)bytes,
+                count.peak, count.calls);
+        const struct { const char* name; timing t; } configs[2] = {{"default", full}, {"no_validation", novalid}};
+        for (int i = 0; i < 2; i++) {
+            fprintf(json_out, ",\"%s\":", configs[i].name);
+            if (!configs[i].t.ok) fprintf(json_out, "null");
+            else
+                fprintf(json_out, "{\"median_ms\":%.4f,\"min_ms\":%.4f,\"cpu_ms\":%.4f,\"mb_per_s_cpu\":%.1f}",
+                        configs[i].t.median, configs[i].t.min, configs[i].t.cpu, mbps(bytes, configs[i].t.cpu));
+        }
+        fprintf(json_out, "}");
     }
     /* Linearity uses CPU time: wall time on a shared machine mostly measures the neighbours. */
     if (out_cpu) *out_cpu = full.ok ? full.cpu : 0.0;
@@ -522,19 +547,25 @@ static int run_linearity(const char* dir, int runs, double big_cpu, uint64_t big
         failed |= bench_file(path, runs, &cpu[i], &bytes[i]);
         free(path);
     }
-    printf("\nlinearity (default load, median thread CPU time):\n");
-    printf("  structure (nodes, joints, channels) x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms = %6.0f %6.0f %6.0f MB/s"
+    say("\nlinearity (default load, median thread CPU time):\n");
+    say("  structure (nodes, joints, channels) x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms = %6.0f %6.0f %6.0f MB/s"
            " (flat = linear)\n", cpu[0], cpu[1], cpu[2], mbps(bytes[0], cpu[0]), mbps(bytes[1], cpu[1]),
            mbps(bytes[2], cpu[2]));
     /* The JSON stays the same size here: the cost of the extra binary bytes is the slope. */
-    printf("  keys per channel                    x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms; extra bytes cost"
+    say("  keys per channel                    x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms; extra bytes cost"
            " %6.0f and %6.0f MB/s (equal = linear)\n", cpu[3], cpu[4], cpu[2],
            mbps(bytes[4] - bytes[3], cpu[4] - cpu[3]), mbps(bytes[2] - bytes[4], cpu[2] - cpu[4]));
+    if (json_out) {
+        fprintf(json_out, "%s\n    {\"linearity_cpu_ms\":{\"structure_quarter\":%.4f,\"structure_half\":%.4f,"
+                "\"full\":%.4f,\"keys_quarter\":%.4f,\"keys_half\":%.4f}}", json_records++ ? "," : "", cpu[0], cpu[1],
+                cpu[2], cpu[3], cpu[4]);
+    }
     return failed;
 }
 
 int main(int argc, char** argv) {
-    int runs = 9, linearity = 1, failed = 0;
+    int runs = 9, linearity = 1, failed = 0, json = 0;
+    text_out = stdout;
     const char* generate_dir = NULL;
     int first_file = argc;
     for (int i = 1; i < argc; i++) {
@@ -545,8 +576,10 @@ int main(int argc, char** argv) {
             generate_dir = argv[++i];
         } else if (strcmp(argv[i], "--no-linearity") == 0) {
             linearity = 0;
+        } else if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
         } else if (argv[i][0] == '-' && argv[i][1] != 0) {
-            fprintf(stderr, "usage: %s [--runs N] [--generate DIR] [--no-linearity] [FILE...]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--runs N] [--generate DIR] [--no-linearity] [--json] [FILE...]\n", argv[0]);
             return 2;
         } else {
             first_file = i;
@@ -554,10 +587,21 @@ int main(int argc, char** argv) {
         }
     }
     if (!generate_dir && first_file == argc) {
-        fprintf(stderr, "usage: %s [--runs N] [--generate DIR] [--no-linearity] [FILE...]\n", argv[0]);
+        fprintf(stderr, "usage: %s [--runs N] [--generate DIR] [--no-linearity] [--json] [FILE...]\n", argv[0]);
         return 2;
     }
-    printf("gltfanim %s, %d timed runs after 1 warm-up: median wall ms (min wall, median thread CPU)\n\n", ga_version(), runs);
+    char cpu[256];
+    bench_cpu_model(cpu, sizeof cpu);
+    const char* kernel_path = bench_kernel_path_name(GA_KERNEL_PATH_AUTO);
+    char* records = NULL;
+    size_t records_size = 0;
+    if (json) {
+        text_out = stderr;
+        json_out = open_memstream(&records, &records_size);
+        if (!json_out) return 1;
+    }
+    say("gltfanim %s, %d timed runs after 1 warm-up: median wall ms (min wall, median thread CPU); %s, kernel path %s\n\n",
+        ga_version(), runs, cpu, kernel_path);
     if (generate_dir) {
         const shape big = {10000, 1000, 100, 10000};
         if (!generate(generate_dir, "big", &big, 1)) return 1;
@@ -573,5 +617,13 @@ int main(int argc, char** argv) {
         if (linearity) failed |= run_linearity(generate_dir, runs, big_cpu, big_bytes);
     }
     for (int i = first_file; i < argc; i++) failed |= bench_file(argv[i], runs, NULL, NULL);
+    if (json) {
+        fclose(json_out);
+        printf("{");
+        bench_json_header(stdout, "load", kernel_path);
+        printf(",\"runs\":%d,\"clock\":\"thread_cpu for mb_per_s_cpu, wall for median_ms/min_ms\",\"files\":[%s\n]}\n",
+               runs, records ? records : "");
+        free(records);
+    }
     return failed;
 }

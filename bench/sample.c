@@ -1,12 +1,13 @@
 /* Sampling benchmark: ns per node per sample for ga_sample alone and ga_sample + ga_pose_world,
  * sequential playback (1/60 s steps, wrapping at the clip end) and random times, with 1 instance and
  * with 1000 instances sharing one clip (each with its own pose, cursor and world matrices).
- *   bench_sample [--reps N] [--samples N] [--only TEXT] [CORPUS_DIR]
- *   (CORPUS_DIR defaults to ../shared/corpus, relative to the current directory)
+ *   bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--json] [CORPUS_DIR]
+ *   (CORPUS_DIR defaults to ../shared/corpus, relative to the current directory; --help explains)
  * Assets: the corpus' CesiumMan, pab run and the pab character's 15 s atlas clip (animation 0), a generated 67-node character-like rig
  * with a 60 s clip at 30 fps, and a generated 1000-node rig (10 s at 30 fps); every generated node
  * has LINEAR translation, rotation and scale tracks. Prints a table; it is not a test. */
 #include "gltfanim.h"
+#include "bench_common.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -18,11 +19,22 @@
 
 enum { RANDOM_TIMES = 4096, MAX_REPEATS = 99, MANY = 1000 };
 
-/* Command-line settings: --reps N (median of N, default 5), --samples N (node samples per measurement,
- * default 3e6; small values for callgrind), --only TEXT (rows whose label contains TEXT). */
+static const char usage[] =
+    "usage: bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--json] [CORPUS_DIR]\n"
+    "  --reps N       median of N measurements per cell (default 5)\n"
+    "  --samples N    node samples per measurement (default 3e6; small values for callgrind)\n"
+    "  --only TEXT    only the assets whose label contains TEXT\n"
+    "  --kernel PATH  auto (default), scalar, sse2, avx2 or avx512: the rigs' ga_runtime_options.kernel_path\n"
+    "  --json         one JSON object on stdout (CPU model, kernel path, ns per node per cell) instead of the table\n"
+    "  CORPUS_DIR     the shared corpus (default ../shared/corpus)\n";
+
+/* Command-line settings (see usage). */
 static int repeats = 5;
 static double node_samples = 3e6;
 static const char* only = NULL;
+static unsigned kernel_path = GA_KERNEL_PATH_AUTO;
+static int json_output = 0;
+static int json_rows = 0;
 
 typedef struct instance {
     ga_pose pose;
@@ -254,9 +266,20 @@ static void bench_row(const bench_asset* a, const float* randoms) {
         v[m] = measure(a, many, 1, &c);
         v[4 + m] = measure(a, many, MANY, &c);
     }
-    printf("| %-24s | %5u | %6u | %6.2f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f |\n", a->label,
-           ga_rig_node_count(a->rig), ga_clip_track_count(a->clip), (double)duration, v[0], v[1], v[2], v[3], v[4], v[5],
-           v[6], v[7]);
+    if (json_output) {
+        static const char* const cells[8] = {"1_seq", "1_seq_world", "1_rnd", "1_rnd_world",
+                                             "1k_seq", "1k_seq_world", "1k_rnd", "1k_rnd_world"};
+        printf("%s\n    {\"asset\":", json_rows++ ? "," : "");
+        bench_json_string(stdout, a->label);
+        printf(",\"nodes\":%u,\"tracks\":%u,\"duration_s\":%.3f,\"ns_per_node\":{", ga_rig_node_count(a->rig),
+               ga_clip_track_count(a->clip), (double)duration);
+        for (int m = 0; m < 8; m++) printf("%s\"%s\":%.3f", m ? "," : "", cells[m], v[m]);
+        printf("}}");
+    } else {
+        printf("| %-24s | %5u | %6u | %6.2f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f |\n", a->label,
+               ga_rig_node_count(a->rig), ga_clip_track_count(a->clip), (double)duration, v[0], v[1], v[2], v[3], v[4],
+               v[5], v[6], v[7]);
+    }
     fflush(stdout);
     for (int i = 0; i < MANY; i++) instance_free(&many[i]);
 }
@@ -265,7 +288,10 @@ static int asset_open(bench_asset* a, const char* label, ga_document* doc) {
     memset(a, 0, sizeof *a);
     a->label = label;
     a->doc = doc;
-    if (!doc || ga_rig_create(doc, NULL, &a->rig) != GA_SUCCESS || doc->animation_count == 0 ||
+    ga_runtime_options options;
+    memset(&options, 0, sizeof options);
+    options.kernel_path = kernel_path;
+    if (!doc || ga_rig_create(doc, &options, &a->rig) != GA_SUCCESS || doc->animation_count == 0 ||
         ga_clip_create(doc, a->rig, 0, NULL, &a->clip) != GA_SUCCESS) {
         fprintf(stderr, "skipping %s\n", label);
         return 0;
@@ -321,21 +347,54 @@ int main(int argc, char** argv) {
             node_samples = atof(argv[++i]);
         } else if (!strcmp(argv[i], "--only") && i + 1 < argc) {
             only = argv[++i];
+        } else if (!strcmp(argv[i], "--kernel") && i + 1 < argc) {
+            const int path = bench_kernel_path(argv[++i]);
+            if (path < 0) {
+                fprintf(stderr, "unknown kernel path '%s'\n%s", argv[i], usage);
+                return 2;
+            }
+            kernel_path = (unsigned)path;
+        } else if (!strcmp(argv[i], "--json")) {
+            json_output = 1;
+        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            fputs(usage, stdout);
+            return 0;
+        } else if (argv[i][0] == '-') {
+            fprintf(stderr, "unknown option '%s'\n%s", argv[i], usage);
+            return 2;
         } else {
             corpus = argv[i];
         }
     }
+    const char* path_name = bench_kernel_path_name(kernel_path);
+    if (!strcmp(path_name, "unsupported")) {
+        fprintf(stderr, "kernel path %u is not available in this build or on this CPU\n", kernel_path);
+        return 1;
+    }
     static float randoms[RANDOM_TIMES];
-    printf("gltfanim %s: ns per node per sample (median of %d), 1 core\n\n", ga_version(), repeats);
-    printf("| %-24s | %5s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s |\n", "asset", "nodes", "tracks",
-           "dur s", "1 seq", "1 seq+w", "1 rnd", "1 rnd+w", "1k seq", "1k sq+w", "1k rnd", "1k rd+w");
-    printf("|%s|\n", "--------------------------|-------|--------|--------|--------|--------|--------|--------|--------|--------|--------|--------");
+    if (json_output) {
+        printf("{");
+        bench_json_header(stdout, "sample", path_name);
+        printf(",\"reps\":%d,\"node_samples\":%.0f,\"clock\":\"thread_cpu\",\"rows\":[", repeats, node_samples);
+    } else {
+        char cpu[256];
+        bench_cpu_model(cpu, sizeof cpu);
+        printf("gltfanim %s: ns per node per sample (median of %d), 1 core, %s, kernel path %s\n\n", ga_version(), repeats,
+               cpu, path_name);
+        printf("| %-24s | %5s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s |\n", "asset", "nodes", "tracks",
+               "dur s", "1 seq", "1 seq+w", "1 rnd", "1 rnd+w", "1k seq", "1k sq+w", "1k rnd", "1k rd+w");
+        printf("|%s|\n", "--------------------------|-------|--------|--------|--------|--------|--------|--------|--------|--------|--------|--------");
+    }
     run_asset("cesium_man (corpus)", corpus_document, corpus, "real/ozz_cesium_man/cesium_man.gltf", randoms);
     run_asset("pab_run (corpus)", corpus_document, corpus, "real/pab/pab_run.glb", randoms);
     run_asset("pab_character atlas 15 s", corpus_document, corpus, "real/pab/pab_character.glb", randoms);
     run_asset("generated 67 nodes, 60 s", generated_open, corpus, "67 60", randoms);
     run_asset("generated 1000 nodes, 10 s", generated_open, corpus, "1000 10", randoms);
-    printf("\nseq: t += 1/60 s with a per-instance cursor; rnd: uniform random times; +w: with ga_pose_world.\n"
-           "1k: 1000 instances sharing the clip, each with its own pose, cursor and world matrices.\n");
+    if (json_output) {
+        printf("\n]}\n");
+    } else {
+        printf("\nseq: t += 1/60 s with a per-instance cursor; rnd: uniform random times; +w: with ga_pose_world.\n"
+               "1k: 1000 instances sharing the clip, each with its own pose, cursor and world matrices.\n");
+    }
     return 0;
 }

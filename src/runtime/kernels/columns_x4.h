@@ -30,8 +30,15 @@ GA__ALWAYS_INLINE ga__columns ga__columns_mul(ga__columns p, const float* m, siz
     return r;
 }
 
-/* The local matrix itself (a root slot). */
+/* The local matrix itself (a root slot: rare). With GA__COLUMNS_ROOT_OUT_OF_LINE (the AVX2 file) it
+ * is not inlined, so that the compiler does not load the entries once as scalars for both branches of
+ * ga__world_slot: the product then broadcasts straight from memory (one load each with AVX; -19 %
+ * instructions). Without AVX a broadcast is a load and a shuffle either way, and inlining is better. */
+#if defined(GA__COLUMNS_ROOT_OUT_OF_LINE) && (defined(__GNUC__) || defined(__clang__))
+static __attribute__((noinline)) ga__columns ga__columns_local(const float* m, size_t stride) {
+#else
 GA__ALWAYS_INLINE ga__columns ga__columns_local(const float* m, size_t stride) {
+#endif
     ga__columns r;
     r.c0 = _mm_setr_ps(m[0], m[stride], m[2 * stride], 0.0f);
     r.c1 = _mm_setr_ps(m[3 * stride], m[4 * stride], m[5 * stride], 0.0f);

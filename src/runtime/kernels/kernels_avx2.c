@@ -6,6 +6,7 @@
 
 #ifdef GA__KERNELS_AVX2
 #include "runtime/anim_math.h"
+#define GA__COLUMNS_ROOT_OUT_OF_LINE 1 /* see ga__columns_local */
 #include "runtime/kernels/columns_x4.h"
 
 #include <immintrin.h>
