@@ -155,10 +155,8 @@ static inline void ga__trs_to_affine12(const float* restrict t, const float* res
     l[11] = t[2];
 }
 
-/* Column-major 4x4 T * R * S (see ga__trs_to_affine12). */
-static inline void ga__trs_to_matrix(const float* t, const float* q, const float* s, float* m) {
-    float l[12];
-    ga__trs_to_affine12(t, q, s, l);
+/* The column-major 4x4 matrix of 12 affine entries (last row 0 0 0 1). */
+static inline void ga__affine12_to_matrix(const float* l, float* m) {
     for (int column = 0; column < 4; column++) {
         m[4 * column + 0] = l[3 * column + 0];
         m[4 * column + 1] = l[3 * column + 1];
@@ -167,22 +165,30 @@ static inline void ga__trs_to_matrix(const float* t, const float* q, const float
     }
 }
 
-/* out = a * b for affine matrices (last row 0 0 0 1, written as constants). `out` must not alias a
- * or b. Everything is read into locals and written with scalar stores: mixing scalar stores with
+/* Column-major 4x4 T * R * S (see ga__trs_to_affine12). */
+static inline void ga__trs_to_matrix(const float* t, const float* q, const float* s, float* m) {
+    float l[12];
+    ga__trs_to_affine12(t, q, s, l);
+    ga__affine12_to_matrix(l, m);
+}
+
+/* out = a * L for an affine 4x4 `a` (column-major) and the 12 affine entries `l` of L
+ * (ga__trs_to_affine12 order); out is 4x4 with the last row written as constants 0 0 0 1 and must not
+ * alias a. Everything is read into locals and written with scalar stores: mixing scalar stores with
  * vector reloads of a scratch array stalls store forwarding. Row r of column c is
- * (a_r0 b_0c + a_r1 b_1c) + a_r2 b_2c, and of the translation column
- * (a_r0 b_03 + a_r1 b_13) + (a_r2 b_23 + a_r3): the operations, in the order, of the SIMD world pass. */
-static inline void ga__affine_mul(const float* a, const float* b, float* out) {
+ * (a_r0 L_0c + a_r1 L_1c) + a_r2 L_2c, and of the translation column
+ * (a_r0 L_03 + a_r1 L_13) + (a_r2 L_23 + a_r3): the operations, in the order, of the SIMD world pass. */
+static inline void ga__affine_mul12(const float* a, const float* l, float* out) {
     const float a0 = a[0], a1 = a[1], a2 = a[2], a4 = a[4], a5 = a[5], a6 = a[6];
     const float a8 = a[8], a9 = a[9], a10 = a[10], a12 = a[12], a13 = a[13], a14 = a[14];
     for (int c = 0; c < 3; c++) {
-        const float b0 = b[4 * c], b1 = b[4 * c + 1], b2 = b[4 * c + 2];
+        const float b0 = l[3 * c], b1 = l[3 * c + 1], b2 = l[3 * c + 2];
         out[4 * c] = (a0 * b0 + a4 * b1) + a8 * b2;
         out[4 * c + 1] = (a1 * b0 + a5 * b1) + a9 * b2;
         out[4 * c + 2] = (a2 * b0 + a6 * b1) + a10 * b2;
         out[4 * c + 3] = 0.0f;
     }
-    const float b12 = b[12], b13 = b[13], b14 = b[14];
+    const float b12 = l[9], b13 = l[10], b14 = l[11];
     out[12] = (a0 * b12 + a4 * b13) + (a8 * b14 + a12);
     out[13] = (a1 * b12 + a5 * b13) + (a9 * b14 + a13);
     out[14] = (a2 * b12 + a6 * b13) + (a10 * b14 + a14);

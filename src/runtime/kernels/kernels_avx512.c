@@ -186,7 +186,7 @@ GA__AVX512_INLINE void ga__local_x16(const float* t, const float* q, const float
 /* One slot's world matrix as a 16-lane vector (the 4 columns). E_k holds row k of the local matrix
  * with each entry spread over the 4 lanes of its column: E_k[4c + r] = L(k, c); P_k is the parent's
  * column k repeated in every column, P_k[4c + r] = P(r, k). The product is
- * (P_0 E_0 + P_1 E_1) + (P_2 E_2 + [0 0 0 P_3]) on 16 lanes: the ga__affine_mul operations. */
+ * (P_0 E_0 + P_1 E_1) + (P_2 E_2 + [0 0 0 P_3]) on 16 lanes: the ga__affine_mul12 operations. */
 GA__AVX512_INLINE __m512 ga__world_x16(__m512 parent, __m512 e0, __m512 e1, __m512 e2) {
     const __m512 p0 = _mm512_shuffle_f32x4(parent, parent, 0x00), p1 = _mm512_shuffle_f32x4(parent, parent, 0x55),
                  p2 = _mm512_shuffle_f32x4(parent, parent, 0xAA);

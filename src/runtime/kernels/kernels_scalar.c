@@ -21,19 +21,20 @@ static void ga__slerp_batch_scalar(const float* a, const float* b, uint32_t coun
     }
 }
 
-/* M_world(slot) = M_world(parent) x (T x R x S), in slot order (parents come first). Column j of the
- * product is (P0 L0j + P1 L1j) + P2 L2j, the translation column (P0 L03 + P1 L13) + (P2 L23 + P3), P
- * the parent's columns (ga__affine_mul); the last row is written as the constants 0 0 0 1. */
+/* M_world(slot) = M_world(parent) x (T x R x S), in slot order (parents come first). The local matrix
+ * stays in its 12 affine entries. Column j of the product is (P0 L0j + P1 L1j) + P2 L2j, the
+ * translation column (P0 L03 + P1 L13) + (P2 L23 + P3), P the parent's columns (ga__affine_mul12);
+ * the last row is written as the constants 0 0 0 1. */
 static void ga__world_scalar(const int32_t* parents, const float* translations, const float* rotations,
                              const float* scales, uint32_t count, float* out) {
     for (uint32_t slot = 0; slot < count; slot++) {
-        float matrix[16];
-        ga__trs_to_matrix(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, matrix);
+        float local[12];
+        ga__trs_to_affine12(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, local);
         const int32_t parent = parents[slot];
         if (parent < 0)
-            memcpy(out + 16 * (size_t)slot, matrix, sizeof matrix);
+            ga__affine12_to_matrix(local, out + 16 * (size_t)slot);
         else
-            ga__affine_mul(out + 16 * (size_t)parent, matrix, out + 16 * (size_t)slot);
+            ga__affine_mul12(out + 16 * (size_t)parent, local, out + 16 * (size_t)slot);
     }
 }
 
