@@ -1,6 +1,6 @@
 /* bench_load: load throughput and peak memory of ga_load_file.
  *
- *   bench_load [--runs N] [--json] [--generate DIR] [--no-linearity] [FILE...]
+ *   bench_load [--runs N] [--generate DIR] [--no-linearity] [--json] [FILE...]
  *
  * For every FILE (and, with --generate, for the generated assets) it prints the median (and min) of
  * N timed loads after one warm-up, in ms and MB/s, for three configurations:
@@ -20,9 +20,10 @@
  * cost per extra binary byte constant in the second. It also writes DIR/json_heavy.gltf (10 keys
  * per channel: almost all JSON), for the peak-memory ratio when tokens dominate.
  *
- * --json prints one JSON object on stdout instead (the text goes to stderr): the CPU model, the
- * JSON stage's SIMD path, and per file the sizes, the peak and every configuration's times. */
+ * --json prints one JSON object on stdout instead (CPU model, kernel path, per file the timings in
+ * ms and MB/s of thread CPU time, peak memory; the linearity series); the text goes to stderr. */
 #include "gltfanim.h"
+#include "bench_common.h"
 
 #include <errno.h>
 #include <math.h>
@@ -33,8 +34,11 @@
 #include <sys/stat.h>
 #include <time.h>
 
-/* Where the human-readable report goes: stdout, or stderr with --json. */
-static FILE* g_human;
+/* Human-readable output: stdout, or stderr with --json (stdout then carries only the JSON). */
+static FILE* text_out;
+static FILE* json_out; /* the JSON records of the files, or NULL without --json */
+static int json_records = 0;
+#define say(...) fprintf(text_out, __VA_ARGS__)
 
 /* ---- timing ---------------------------------------------------------------------------------- */
 
@@ -168,106 +172,9 @@ static timing time_loads(const char* path, const ga_load_options* options, int r
 static double mbps(uint64_t bytes, double ms) { return ms > 0 ? (double)bytes / 1e6 / (ms / 1e3) : 0.0; }
 
 static void print_timing(const char* label, timing t, uint64_t bytes) {
-    if (!t.ok) { fprintf(g_human, "  %-10s failed\n", label); return; }
-    fprintf(g_human, "  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f)\n", label, t.median, t.min,
+    if (!t.ok) { say("  %-10s failed\n", label); return; }
+    say("  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f)\n", label, t.median, t.min,
            t.cpu, mbps(bytes, t.median), mbps(bytes, t.min), mbps(bytes, t.cpu));
-}
-
-/* ---- --json ---------------------------------------------------------------------------------- */
-
-typedef struct record {
-    const char* path;          /* argv or generated path, printed before it is freed */
-    char* path_copy;
-    uint64_t bytes, json_bytes, binary_bytes;
-    size_t peak;
-    timing config[3];          /* default, no-valid, json-only (json-only: .gltf only) */
-} record;
-
-typedef struct records {
-    record* items;
-    size_t count, capacity;
-} records;
-
-static records g_records;
-
-static record* add_record(const char* path) {
-    if (g_records.count == g_records.capacity) {
-        size_t capacity = g_records.capacity ? g_records.capacity * 2 : 8;
-        record* grown = (record*)realloc(g_records.items, capacity * sizeof *grown);
-        if (!grown) return NULL;
-        g_records.items = grown;
-        g_records.capacity = capacity;
-    }
-    record* r = &g_records.items[g_records.count++];
-    memset(r, 0, sizeof *r);
-    size_t n = strlen(path);
-    r->path_copy = (char*)malloc(n + 1);
-    if (r->path_copy) memcpy(r->path_copy, path, n + 1);
-    r->path = r->path_copy ? r->path_copy : "";
-    return r;
-}
-
-static void json_string(const char* s) {
-    putchar('"');
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') printf("\\%c", c);
-        else if (c < 0x20) printf("\\u%04x", c);
-        else putchar(c);
-    }
-    putchar('"');
-}
-
-/* "model name" from /proc/cpuinfo (x86, some ARM kernels), else "unknown". */
-static void cpu_model(char* out, size_t size) {
-    snprintf(out, size, "unknown");
-    FILE* f = fopen("/proc/cpuinfo", "r");
-    if (!f) return;
-    char line[512];
-    while (fgets(line, sizeof line, f)) {
-        if (strncmp(line, "model name", 10) != 0) continue;
-        const char* colon = strchr(line, ':');
-        if (!colon) break;
-        colon++;
-        while (*colon == ' ' || *colon == '\t') colon++;
-        snprintf(out, size, "%s", colon);
-        size_t n = strlen(out);
-        while (n && (out[n - 1] == '\n' || out[n - 1] == ' ')) out[--n] = 0;
-        break;
-    }
-    fclose(f);
-}
-
-static void print_json(int runs) {
-    static const char* const names[3] = {"default", "no_validation", "json_only"};
-    char model[256];
-    cpu_model(model, sizeof model);
-    printf("{\"bench\":\"load\",\"version\":");
-    json_string(ga_version());
-    printf(",\"cpu_model\":");
-    json_string(model);
-#if defined(__SSE2__) && !defined(GA_NO_SIMD)
-    printf(",\"json_simd\":\"sse2\"");
-#else
-    printf(",\"json_simd\":\"scalar\"");
-#endif
-    printf(",\"runs\":%d,\"clock\":\"CLOCK_THREAD_CPUTIME_ID for cpu_*, CLOCK_MONOTONIC for wall_*\",\"files\":[", runs);
-    for (size_t i = 0; i < g_records.count; i++) {
-        const record* r = &g_records.items[i];
-        printf("%s\n{\"path\":", i ? "," : "");
-        json_string(r->path);
-        printf(",\"bytes\":%llu,\"json_bytes\":%llu,\"binary_bytes\":%llu,\"peak_bytes\":%zu", (unsigned long long)r->bytes,
-               (unsigned long long)r->json_bytes, (unsigned long long)r->binary_bytes, r->peak);
-        for (int c = 0; c < 3; c++) {
-            const timing* t = &r->config[c];
-            if (!t->ok) continue;
-            uint64_t bytes = c == 2 ? r->json_bytes : r->bytes;
-            printf(",\"%s\":{\"wall_median_ms\":%.4f,\"wall_min_ms\":%.4f,\"cpu_median_ms\":%.4f,\"cpu_mb_per_s\":%.1f}",
-                   names[c], t->median, t->min, t->cpu, mbps(bytes, t->cpu));
-        }
-        printf("}");
-    }
-    printf("\n]}\n");
 }
 
 /* Returns 0 on success. Sets *out_cpu (median default-load CPU ms) and *out_bytes when not NULL. */
@@ -284,24 +191,18 @@ static int bench_file(const char* path, int runs, double* out_cpu, uint64_t* out
     ga_document* doc = NULL;
     ga_result r = ga_load_file(&options, path, &doc);
     if (r != GA_SUCCESS) {
-        fprintf(g_human, "%s: load failed: %s\n", path, ga_result_string(r));
+        say("%s: load failed: %s\n", path, ga_result_string(r));
         return 1;
     }
     uint64_t bytes = input_bytes(path, doc);
     size_t document_bytes = count.live;
-    record* rec = add_record(path);
-    if (rec) {
-        rec->bytes = bytes;
-        rec->json_bytes = doc->json_bytes;
-        rec->binary_bytes = doc->binary_bytes;
-    }
     int is_glb = doc->is_glb;
-    fprintf(g_human, "%s: %llu bytes (JSON %llu, binary %llu), %u nodes, %u accessors, %u animations, %u warnings\n", path,
+    say("%s: %llu bytes (JSON %llu, binary %llu), %u nodes, %u accessors, %u animations, %u warnings\n", path,
            (unsigned long long)bytes, (unsigned long long)doc->json_bytes, (unsigned long long)doc->binary_bytes,
            doc->node_count, doc->accessor_count, doc->animation_count, diag.warnings);
     ga_document_free(doc);
-    if (count.live != 0) fprintf(g_human, "  LEAK: %zu bytes still live after ga_document_free\n", count.live);
-    fprintf(g_human, "  peak     %9.2f MB live (%.2fx input; document after load %.2f MB; %zu allocator calls)\n",
+    if (count.live != 0) say("  LEAK: %zu bytes still live after ga_document_free\n", count.live);
+    say("  peak     %9.2f MB live (%.2fx input; document after load %.2f MB; %zu allocator calls)\n",
            (double)count.peak / 1e6, bytes ? (double)count.peak / (double)bytes : 0.0, (double)document_bytes / 1e6,
            count.calls);
 
@@ -312,20 +213,29 @@ static int bench_file(const char* path, int runs, double* out_cpu, uint64_t* out
     timing novalid = time_loads(path, &plain, runs);
     print_timing("default", full, bytes);
     print_timing("no-valid", novalid, bytes);
-    if (rec) {
-        rec->peak = count.peak;
-        rec->config[0] = full;
-        rec->config[1] = novalid;
-    }
     if (!is_glb) {
         plain.skip_external_buffers = 1;
         timing json = time_loads(path, &plain, runs);
         uint64_t text = file_size(path);
-        if (rec) rec->config[2] = json;
-        if (!json.ok) fprintf(g_human, "  %-10s failed\n", "json-only");
+        if (!json.ok) say("  %-10s failed\n", "json-only");
         else
-            fprintf(g_human, "  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f) of JSON\n", "json-only",
+            say("  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f) of JSON\n", "json-only",
                    json.median, json.min, json.cpu, mbps(text, json.median), mbps(text, json.min), mbps(text, json.cpu));
+    }
+    if (json_out) {
+        fprintf(json_out, "%s\n    {\"file\":", json_records++ ? "," : "");
+        bench_json_string(json_out, path);
+        fprintf(json_out, ",\"bytes\":%llu,\"peak_bytes\":%zu,\"allocator_calls\":%zu", (unsigned long long)bytes,
+                count.peak, count.calls);
+        const struct { const char* name; timing t; } configs[2] = {{"default", full}, {"no_validation", novalid}};
+        for (int i = 0; i < 2; i++) {
+            fprintf(json_out, ",\"%s\":", configs[i].name);
+            if (!configs[i].t.ok) fprintf(json_out, "null");
+            else
+                fprintf(json_out, "{\"median_ms\":%.4f,\"min_ms\":%.4f,\"cpu_ms\":%.4f,\"mb_per_s_cpu\":%.1f}",
+                        configs[i].t.median, configs[i].t.min, configs[i].t.cpu, mbps(bytes, configs[i].t.cpu));
+        }
+        fprintf(json_out, "}");
     }
     /* Linearity uses CPU time: wall time on a shared machine mostly measures the neighbours. */
     if (out_cpu) *out_cpu = full.ok ? full.cpu : 0.0;
@@ -637,20 +547,25 @@ static int run_linearity(const char* dir, int runs, double big_cpu, uint64_t big
         failed |= bench_file(path, runs, &cpu[i], &bytes[i]);
         free(path);
     }
-    fprintf(g_human, "\nlinearity (default load, median thread CPU time):\n");
-    fprintf(g_human, "  structure (nodes, joints, channels) x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms = %6.0f %6.0f %6.0f MB/s"
+    say("\nlinearity (default load, median thread CPU time):\n");
+    say("  structure (nodes, joints, channels) x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms = %6.0f %6.0f %6.0f MB/s"
            " (flat = linear)\n", cpu[0], cpu[1], cpu[2], mbps(bytes[0], cpu[0]), mbps(bytes[1], cpu[1]),
            mbps(bytes[2], cpu[2]));
     /* The JSON stays the same size here: the cost of the extra binary bytes is the slope. */
-    fprintf(g_human, "  keys per channel                    x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms; extra bytes cost"
+    say("  keys per channel                    x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms; extra bytes cost"
            " %6.0f and %6.0f MB/s (equal = linear)\n", cpu[3], cpu[4], cpu[2],
            mbps(bytes[4] - bytes[3], cpu[4] - cpu[3]), mbps(bytes[2] - bytes[4], cpu[2] - cpu[4]));
+    if (json_out) {
+        fprintf(json_out, "%s\n    {\"linearity_cpu_ms\":{\"structure_quarter\":%.4f,\"structure_half\":%.4f,"
+                "\"full\":%.4f,\"keys_quarter\":%.4f,\"keys_half\":%.4f}}", json_records++ ? "," : "", cpu[0], cpu[1],
+                cpu[2], cpu[3], cpu[4]);
+    }
     return failed;
 }
 
 int main(int argc, char** argv) {
     int runs = 9, linearity = 1, failed = 0, json = 0;
-    g_human = stdout;
+    text_out = stdout;
     const char* generate_dir = NULL;
     int first_file = argc;
     for (int i = 1; i < argc; i++) {
@@ -663,9 +578,8 @@ int main(int argc, char** argv) {
             linearity = 0;
         } else if (strcmp(argv[i], "--json") == 0) {
             json = 1;
-            g_human = stderr;
         } else if (argv[i][0] == '-' && argv[i][1] != 0) {
-            fprintf(stderr, "usage: %s [--runs N] [--json] [--generate DIR] [--no-linearity] [FILE...]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--runs N] [--generate DIR] [--no-linearity] [--json] [FILE...]\n", argv[0]);
             return 2;
         } else {
             first_file = i;
@@ -673,10 +587,21 @@ int main(int argc, char** argv) {
         }
     }
     if (!generate_dir && first_file == argc) {
-        fprintf(stderr, "usage: %s [--runs N] [--json] [--generate DIR] [--no-linearity] [FILE...]\n", argv[0]);
+        fprintf(stderr, "usage: %s [--runs N] [--generate DIR] [--no-linearity] [--json] [FILE...]\n", argv[0]);
         return 2;
     }
-    fprintf(g_human, "gltfanim %s, %d timed runs after 1 warm-up: median wall ms (min wall, median thread CPU)\n\n", ga_version(), runs);
+    char cpu[256];
+    bench_cpu_model(cpu, sizeof cpu);
+    const char* kernel_path = bench_kernel_path_name(GA_KERNEL_PATH_AUTO);
+    char* records = NULL;
+    size_t records_size = 0;
+    if (json) {
+        text_out = stderr;
+        json_out = open_memstream(&records, &records_size);
+        if (!json_out) return 1;
+    }
+    say("gltfanim %s, %d timed runs after 1 warm-up: median wall ms (min wall, median thread CPU); %s, kernel path %s\n\n",
+        ga_version(), runs, cpu, kernel_path);
     if (generate_dir) {
         const shape big = {10000, 1000, 100, 10000};
         if (!generate(generate_dir, "big", &big, 1)) return 1;
@@ -692,8 +617,13 @@ int main(int argc, char** argv) {
         if (linearity) failed |= run_linearity(generate_dir, runs, big_cpu, big_bytes);
     }
     for (int i = first_file; i < argc; i++) failed |= bench_file(argv[i], runs, NULL, NULL);
-    if (json) print_json(runs);
-    for (size_t i = 0; i < g_records.count; i++) free(g_records.items[i].path_copy);
-    free(g_records.items);
+    if (json) {
+        fclose(json_out);
+        printf("{");
+        bench_json_header(stdout, "load", kernel_path);
+        printf(",\"runs\":%d,\"clock\":\"thread_cpu for mb_per_s_cpu, wall for median_ms/min_ms\",\"files\":[%s\n]}\n",
+               runs, records ? records : "");
+        free(records);
+    }
     return failed;
 }
