@@ -27,7 +27,9 @@ foreach(source ${GA_TEST_SOURCES})
     target_link_libraries(${name} PRIVATE m)
   endif()
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=STDOUT" TIMEOUT 600)
+  # Exit 77 = skipped (tests/support/test_support.h: the corpus is absent).
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=STDOUT" TIMEOUT 600
+    SKIP_RETURN_CODE 77)
 endforeach()
 
 # ---- Added by the build/CI helper: checks that are not cmocka executables ----

@@ -5,3 +5,8 @@ if(TARGET gltfanim_cli)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_inspect.sh $<TARGET_FILE:gltfanim_cli> ${GA_CORPUS_DIR})
   set_tests_properties(cli_inspect PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
+if(TARGET gltfanim_cli)
+  add_test(NAME cli_sample
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_sample.sh $<TARGET_FILE:gltfanim_cli> ${GA_CORPUS_DIR})
+  set_tests_properties(cli_sample PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

@@ -2,7 +2,7 @@
 # Tests of the gltfanim CLI entry point and `gltfanim inspect`, run on the built executable.
 # Usage: cli_inspect.sh GLTFANIM CORPUS_DIR
 # Prints one line per check and a final "N passed, N failed" line; exits 1 on any failure and
-# 77 (ctest SKIP_RETURN_CODE) when the corpus or python3 is missing.
+# 77 (ctest SKIP_RETURN_CODE) when the corpus is missing (with the corpus, a missing python3 fails).
 
 cli=$1
 corpus=$2
@@ -15,8 +15,8 @@ if [ ! -d "$corpus/real" ]; then
     exit 77
 fi
 if ! command -v python3 >/dev/null 2>&1; then
-    echo "SKIP: python3 is needed to parse the JSON output"
-    exit 77
+    echo "FAILED: the corpus is present but python3, needed to parse the JSON output, is not"
+    exit 1
 fi
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/cli_inspect.XXXXXX") || exit 1
@@ -46,6 +46,12 @@ expect_rc() {
 # expect_grep NAME FILE PATTERN: an extended regex must match a line of FILE.
 expect_grep() {
     if grep -E -q -- "$3" "$2"; then pass "$1"; else fail "$1: no line matches '$3'"; fi
+}
+
+# expect_lines NAME FILE N: FILE has exactly N lines.
+expect_lines() {
+    n=$(wc -l <"$2")
+    if [ "$n" -eq "$3" ]; then pass "$1"; else fail "$1: $n lines, expected $3"; fi
 }
 
 expect_empty() {
@@ -106,7 +112,8 @@ expect_rc "-V" 0 -V
 expect_rc "no arguments" 2
 expect_rc "unknown command" 2 frobnicate
 expect_empty "unknown command writes nothing to stdout" "$out"
-expect_grep "unknown command prints usage on stderr" "$err" '^Usage: gltfanim'
+expect_grep "unknown command: one line naming it" "$err" "^gltfanim: unknown command 'frobnicate'; try 'gltfanim --help'\$"
+expect_lines "unknown command: exactly one line on stderr" "$err" 1
 expect_rc "unknown global option" 2 --frobnicate
 expect_rc "help inspect" 0 help inspect
 expect_grep "help inspect is the inspect help" "$out" '^Usage: gltfanim inspect'
@@ -122,7 +129,8 @@ expect_rc "inspect with an unknown format" 2 inspect "$cesium" --format xml
 expect_rc "inspect with --format missing its value" 2 inspect "$cesium" --format
 expect_rc "inspect with two files" 2 inspect "$cesium" "$cesium"
 expect_empty "usage error writes nothing to stdout" "$out"
-expect_grep "usage error says error:" "$err" '^error: '
+expect_grep "usage error: one line 'gltfanim inspect: ...; try ...'" "$err" "^gltfanim inspect: .*; try 'gltfanim inspect --help'\$"
+expect_lines "usage error: exactly one line on stderr" "$err" 1
 
 # ---- inspect: invalid input ----------------------------------------------------------------------
 expect_rc "inspect of a missing file" 1 inspect "$work/missing.gltf"

@@ -21,9 +21,13 @@ corpus=${2:?usage: conformance.sh GLTFANIM CORPUS_DIR [FILTER]}
 filter=${3:-}
 compare="$corpus/../tools/compare_ga.py"
 
+if [ ! -d "$corpus" ]; then
+    echo "SKIP: corpus absent ($corpus not found)"
+    exit 77   # ctest SKIP_RETURN_CODE
+fi
 if [ ! -d "$corpus/expected" ]; then
-    echo "corpus absent: $corpus/expected not found; skipping"
-    exit 0
+    echo "FAIL: the corpus is present but $corpus/expected is missing"
+    exit 1
 fi
 if [ ! -f "$compare" ]; then
     echo "FAIL: $compare not found"

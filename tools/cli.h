@@ -2,6 +2,7 @@
 #ifndef GA_CLI_H
 #define GA_CLI_H
 
+#include <stdint.h>
 #include <stdio.h>
 #include "gltfanim.h"
 
@@ -30,5 +31,55 @@ void cli_json_float(FILE* out, double value);
 
 /* Parses a whole string as a number; returns 0 on failure. */
 int cli_parse_double(const char* text, double* out);
+
+/* ---- argument parsing shared by every verb (getopt_long) ---------------------------------------
+ * A verb declares its options as a `struct option` table and a short-option string that starts with
+ * ':' (so a missing value is told apart from an unknown option), calls cli_getopt in a loop and hands
+ * '?' and ':' results to cli_getopt_error. Every usage error is one line on stderr:
+ *   gltfanim VERB: MESSAGE; try 'gltfanim VERB --help'
+ * and exit status CLI_USAGE. */
+struct option;
+
+/* getopt_long over argv[0..argc) (argv[0] is the verb); the first call of a verb resets the parser.
+ * Returns the option's value, -1 at the end of the options (then argv[cli_optind()...] are the
+ * operands). Messages of getopt itself are off. */
+int cli_getopt(int argc, char** argv, const char* short_options, const struct option* long_options, int* first_call);
+int cli_optind(void);
+const char* cli_optarg(void);
+
+/* The one-line usage error above (printf-style message); returns CLI_USAGE. */
+int cli_usage(const char* verb, const char* format, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+/* The usage error of a '?' (unknown option) or ':' (missing value) result of cli_getopt. */
+int cli_getopt_error(const char* verb, int result, char** argv);
+
+/* Exactly one operand (FILE) after the options: sets *out, else a usage error. */
+int cli_one_operand(const char* verb, int argc, char** argv, const char** out);
+
+/* A decimal number within [min, max] (finite; no hex, inf or nan). Else the usage error
+ * "OPTION needs a number in [min, max], got 'TEXT'". */
+int cli_number_option(const char* verb, const char* option, const char* text, double min, double max, double* out);
+/* A non-negative decimal integer <= max. Else a usage error. */
+int cli_count_option(const char* verb, const char* option, const char* text, unsigned long long max,
+                     unsigned long long* out);
+
+/* ---- -o FILE: the output written atomically -----------------------------------------------------
+ * cli_output_begin points stdout at a new temporary file beside `path`; cli_output_end(code) makes it
+ * `path` (rename, after a flush and fsync) when code is CLI_OK and every write succeeded, else removes
+ * it and leaves `path` as it was. Returns the final code. With path NULL both do nothing. */
+typedef struct cli_output {
+    const char* path;
+    char* temporary;     /* malloc'ed temporary name */
+    int saved_stdout;    /* dup of the original stdout, -1 when unused */
+} cli_output;
+int cli_output_begin(const char* verb, const char* path, cli_output* output);
+int cli_output_end(const char* verb, cli_output* output, int code);
+
+/* "0 'walk', 1 'run', 2 (unnamed)": the names of `count` objects (up to 20, then "... and N more"),
+ * for "no such animation" errors. name(i) gives object i's name. */
+void cli_print_names(FILE* out, uint32_t count, ga_string (*name)(const ga_document*, uint32_t), const ga_document* doc);
 
 #endif

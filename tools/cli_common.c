@@ -2,6 +2,8 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <getopt.h>
+#include <stdarg.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -133,4 +135,149 @@ int cli_parse_double(const char* text, double* out) {
     if (!isfinite(value) || (errno == ERANGE && fabs(value) > 1.0)) return 0;   /* overflow */
     *out = value;
     return 1;
+}
+
+/* ---- argument parsing ------------------------------------------------------------------------ */
+
+int cli_getopt(int argc, char** argv, const char* short_options, const struct option* long_options, int* first_call) {
+    if (*first_call) {
+        optind = 0;   /* glibc: 0 re-initialises the scanner (each verb parses its own argv) */
+        opterr = 0;
+        *first_call = 0;
+    }
+    return getopt_long(argc, argv, short_options, long_options, NULL);
+}
+
+int cli_optind(void) { return optind; }
+
+const char* cli_optarg(void) { return optarg; }
+
+int cli_usage(const char* verb, const char* format, ...) {
+    fprintf(stderr, "gltfanim %s: ", verb);
+    va_list args;
+    va_start(args, format);
+    vfprintf(stderr, format, args);
+    va_end(args);
+    fprintf(stderr, "; try 'gltfanim %s --help'\n", verb);
+    return CLI_USAGE;
+}
+
+int cli_getopt_error(const char* verb, int result, char** argv) {
+    /* getopt leaves the offending argument just before optind (also for "--name=value"). */
+    const char* argument = optind > 0 ? argv[optind - 1] : "";
+    if (result == ':') {
+        if (optopt && !(argument[0] == '-' && argument[1] == '-'))
+            return cli_usage(verb, "option '-%c' needs a value", optopt);
+        return cli_usage(verb, "option '%s' needs a value", argument);
+    }
+    if (optopt && !(argument[0] == '-' && argument[1] == '-')) return cli_usage(verb, "unknown option '-%c'", optopt);
+    return cli_usage(verb, "unknown option '%s'", argument);
+}
+
+int cli_one_operand(const char* verb, int argc, char** argv, const char** out) {
+    if (optind >= argc) return cli_usage(verb, "missing FILE");
+    if (optind + 1 < argc) return cli_usage(verb, "unexpected argument '%s'", argv[optind + 1]);
+    *out = argv[optind];
+    return CLI_OK;
+}
+
+int cli_number_option(const char* verb, const char* option, const char* text, double min, double max, double* out) {
+    double value = 0.0;
+    if (!cli_parse_double(text, &value) || !(value >= min && value <= max))
+        return cli_usage(verb, "%s needs a number in [%g, %g], got '%s'", option, min, max, text);
+    *out = value;
+    return CLI_OK;
+}
+
+int cli_count_option(const char* verb, const char* option, const char* text, unsigned long long max,
+                     unsigned long long* out) {
+    size_t length = strlen(text);
+    if (length == 0 || length > 19 || strspn(text, "0123456789") != length)
+        return cli_usage(verb, "%s needs a whole number, got '%s'", option, text);
+    unsigned long long value = strtoull(text, NULL, 10);
+    if (value > max) return cli_usage(verb, "%s must be at most %llu, got '%s'", option, max, text);
+    *out = value;
+    return CLI_OK;
+}
+
+/* ---- -o FILE ---------------------------------------------------------------------------------- */
+
+int cli_output_begin(const char* verb, const char* path, cli_output* output) {
+    output->path = path;
+    output->temporary = NULL;
+    output->saved_stdout = -1;
+    if (!path) return CLI_OK;
+    if (!path[0]) return cli_usage(verb, "-o needs a file name");
+    size_t length = strlen(path);
+    output->temporary = malloc(length + sizeof ".tmp.XXXXXX");
+    if (!output->temporary) {
+        fprintf(stderr, "gltfanim %s: out of memory\n", verb);
+        return CLI_INVALID_INPUT;
+    }
+    memcpy(output->temporary, path, length);
+    memcpy(output->temporary + length, ".tmp.XXXXXX", sizeof ".tmp.XXXXXX");
+    int fd = mkstemp(output->temporary);   /* beside the target: the rename stays on one file system */
+    if (fd < 0) {
+        fprintf(stderr, "gltfanim %s: cannot create %s: %s\n", verb, output->temporary, strerror(errno));
+        free(output->temporary);
+        output->temporary = NULL;
+        return CLI_INVALID_INPUT;
+    }
+    fflush(stdout);
+    output->saved_stdout = dup(STDOUT_FILENO);
+    if (output->saved_stdout < 0 || dup2(fd, STDOUT_FILENO) < 0) {
+        fprintf(stderr, "gltfanim %s: cannot redirect the output: %s\n", verb, strerror(errno));
+        close(fd);
+        unlink(output->temporary);
+        free(output->temporary);
+        output->temporary = NULL;
+        return CLI_INVALID_INPUT;
+    }
+    close(fd);
+    return CLI_OK;
+}
+
+int cli_output_end(const char* verb, cli_output* output, int code) {
+    if (!output->temporary) return code;
+    int written = fflush(stdout) == 0 && !ferror(stdout) && fsync(STDOUT_FILENO) == 0;
+    dup2(output->saved_stdout, STDOUT_FILENO);   /* back to the original stdout */
+    close(output->saved_stdout);
+    clearerr(stdout);
+    if (code == CLI_OK && !written) {
+        fprintf(stderr, "gltfanim %s: cannot write %s: %s\n", verb, output->path, strerror(errno));
+        code = CLI_INVALID_INPUT;
+    }
+    if (code == CLI_OK && rename(output->temporary, output->path) != 0) {
+        fprintf(stderr, "gltfanim %s: cannot write %s: %s\n", verb, output->path, strerror(errno));
+        code = CLI_INVALID_INPUT;
+    }
+    if (code != CLI_OK) unlink(output->temporary);
+    free(output->temporary);
+    output->temporary = NULL;
+    return code;
+}
+
+/* ---- names ------------------------------------------------------------------------------------ */
+
+void cli_print_names(FILE* out, uint32_t count, ga_string (*name)(const ga_document*, uint32_t), const ga_document* doc) {
+    enum { MAX_LISTED = 20 };
+    if (count == 0) {
+        fputs("none", out);
+        return;
+    }
+    for (uint32_t i = 0; i < count && i < MAX_LISTED; i++) {
+        ga_string s = name(doc, i);
+        fprintf(out, "%s%u ", i ? ", " : "", i);
+        if (s.length == 0) {
+            fputs("(unnamed)", out);
+            continue;
+        }
+        fputc('\'', out);
+        for (size_t c = 0; c < s.length; c++) {
+            unsigned char ch = (unsigned char)s.data[c];
+            fputc(ch < 0x20 || ch == 0x7f ? '?' : (int)ch, out);
+        }
+        fputc('\'', out);
+    }
+    if (count > MAX_LISTED) fprintf(out, " ... and %u more", count - MAX_LISTED);
 }

@@ -3,6 +3,8 @@
  * draws their arcs as an SVG side view. See docs/DEMO.md. */
 #include "cli.h"
 
+#include <getopt.h>
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -79,29 +81,23 @@ static void print_help(void) {
           "Exit status: 0 success, 1 a file could not be written or read back, 2 usage error.\n", stdout);
 }
 
-static int usage_error(const char* message, const char* argument) {
-    fprintf(stderr, "error: demo: %s", message);
-    if (argument) fprintf(stderr, " '%s'", argument);
-    fputs("\nRun 'gltfanim demo --help' for usage.\n", stderr);
-    return CLI_USAGE;
-}
-
-/* Returns CLI_OK with *out_dir set, CLI_USAGE, or -1 after printing the help. */
+/* Returns CLI_OK with *out_dir set, CLI_USAGE, or -1 after printing the help. Parsed with the
+ * getopt_long helpers every verb uses (tools/cli_common.c). */
 static int parse_arguments(int argc, char** argv, const char** out_dir) {
+    static const struct option long_options[] = {
+        {"out", required_argument, NULL, 'd'}, {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
     *out_dir = ".";
-    for (int i = 1; i < argc; ++i) {
-        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+    int first = 1, c;
+    while ((c = cli_getopt(argc, argv, ":h", long_options, &first)) != -1) {
+        if (c == 'h') {
             print_help();
             return -1;
         }
-        if (strcmp(argv[i], "--out") == 0) {
-            if (i + 1 >= argc) return usage_error("missing folder after", argv[i]);
-            *out_dir = argv[++i];
-            if (!**out_dir) return usage_error("empty folder for", "--out");
-        } else {
-            return usage_error(argv[i][0] == '-' ? "unknown option" : "unexpected argument", argv[i]);
-        }
+        if (c != 'd') return cli_getopt_error("demo", c, argv);
+        *out_dir = cli_optarg();
+        if (!**out_dir) return cli_usage("demo", "--out needs a folder, got ''");
     }
+    if (cli_optind() < argc) return cli_usage("demo", "unexpected argument '%s'", argv[cli_optind()]);
     return CLI_OK;
 }
 

@@ -1,6 +1,7 @@
 /* gltfanim inspect: a summary of a glTF file as aligned tables (like gltf-transform inspect) or JSON. */
 #include "cli.h"
 
+#include <getopt.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -19,14 +20,18 @@ typedef enum output_format { FORMAT_TABLE, FORMAT_JSON } output_format;
 typedef struct inspect_options {
     const char* path;
     output_format format;
+    const char* output;   /* -o FILE */
+    int quiet;            /* -q: no warnings */
 } inspect_options;
 
 /* ================================================================================================
  * Command line
  * ============================================================================================== */
 
+static const char verb[] = "inspect";
+
 static void print_help(void) {
-    fputs("Usage: gltfanim inspect FILE [--format table|json]\n"
+    fputs("Usage: gltfanim inspect FILE [-f table|json] [-o OUT] [-q]\n"
           "\n"
           "Prints a summary of a glTF 2.0 file (.gltf or .glb): an overview, the scenes with their\n"
           "node tree, meshes, skins and animations (channels, samplers, duration, keys, interpolations,\n"
@@ -35,20 +40,18 @@ static void print_help(void) {
           "not run, so files with validation errors can still be inspected.\n"
           "\n"
           "Arguments:\n"
-          "  FILE               a .gltf or .glb file\n"
+          "  FILE                 a .gltf or .glb file\n"
           "\n"
           "Options:\n"
-          "  --format FORMAT    table (default) or json (one JSON document, see docs/CLI.md)\n"
-          "  -h, --help         show this help and exit\n"
+          "  -f, --format FORMAT  table (default) or json (one JSON document, see docs/CLI.md)\n"
+          "  -o, --output OUT     write the output to OUT (replaced atomically, only on success)\n"
+          "  -q, --quiet          no loader warnings on stderr (errors are still printed)\n"
+          "  -h, --help           show this help and exit\n"
+          "\n"
+          "Absent names print as '-' in tables and \"\" in JSON; absent indices (a root's parent, a\n"
+          "node without mesh) as '-' in tables and -1 in JSON, as in 'gltfanim sample'.\n"
           "\n"
           "Exit status: 0 success, 1 the file could not be loaded, 2 usage error.\n", stdout);
-}
-
-static int usage_error(const char* message, const char* argument) {
-    fprintf(stderr, "error: inspect: %s", message);
-    if (argument) fprintf(stderr, " '%s'", argument);
-    fputs("\nRun 'gltfanim inspect --help' for usage.\n", stderr);
-    return CLI_USAGE;
 }
 
 static int parse_format(const char* text, output_format* format) {
@@ -60,40 +63,29 @@ static int parse_format(const char* text, output_format* format) {
         *format = FORMAT_JSON;
         return CLI_OK;
     }
-    return usage_error("unknown format (expected table or json):", text);
-}
-
-static int set_path(inspect_options* options, const char* path) {
-    if (options->path) return usage_error("unexpected argument", path);
-    options->path = path;
-    return CLI_OK;
+    return cli_usage(verb, "unknown format '%s' (expected table or json)", text);
 }
 
 /* Returns -1 to go on, or the exit code to stop with. */
 static int parse_arguments(int argc, char** argv, inspect_options* options) {
-    int only_paths = 0;
-    for (int i = 1; i < argc; i++) {
-        const char* arg = argv[i];
+    static const struct option long_options[] = {
+        {"format", required_argument, NULL, 'f'}, {"output", required_argument, NULL, 'o'},
+        {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    int first = 1, c;
+    while ((c = cli_getopt(argc, argv, ":f:o:qh", long_options, &first)) != -1) {
         int code = CLI_OK;
-        if (only_paths || arg[0] != '-' || arg[1] == '\0') {
-            code = set_path(options, arg);
-        } else if (strcmp(arg, "--") == 0) {
-            only_paths = 1;
-        } else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            print_help();
-            return CLI_OK;
-        } else if (strcmp(arg, "--format") == 0) {
-            if (i + 1 >= argc) return usage_error("missing value after", arg);
-            code = parse_format(argv[++i], &options->format);
-        } else if (strncmp(arg, "--format=", 9) == 0) {
-            code = parse_format(arg + 9, &options->format);
-        } else {
-            code = usage_error("unknown option", arg);
+        switch (c) {
+        case 'h': print_help(); return CLI_OK;
+        case 'f': code = parse_format(cli_optarg(), &options->format); break;
+        case 'o': options->output = cli_optarg(); break;
+        case 'q': options->quiet = 1; break;
+        default: return cli_getopt_error(verb, c, argv);
         }
         if (code != CLI_OK) return code;
     }
-    if (!options->path) return usage_error("missing FILE", NULL);
-    return -1;
+    int code = cli_one_operand(verb, argc, argv, &options->path);
+    return code == CLI_OK ? -1 : code;
 }
 
 /* ================================================================================================
@@ -357,6 +349,10 @@ static void table_cell(table* t, size_t column, const char* format, ...) {
 
 /* A name for the terminal: control characters (and NUL) become '?'. */
 static void table_cell_name(table* t, size_t column, ga_string name) {
+    if (name.length == 0) {   /* absent: "-", as `gltfanim sample` prints it */
+        table_cell(t, column, "-");
+        return;
+    }
     char* text = malloc(name.length + 1);
     if (!text) {
         t->failed = 1;
@@ -739,12 +735,8 @@ static void json_gstring(ga_string s) { cli_json_string(stdout, s.data, s.length
 
 static void json_cstring(const char* s) { cli_json_string(stdout, s, strlen(s)); }
 
-static void json_index(int32_t index) {
-    if (index >= 0)
-        printf("%d", (int)index);
-    else
-        fputs("null", stdout);
-}
+/* An index, -1 when absent (as `gltfanim sample` prints a root's parent). */
+static void json_index(int32_t index) { printf("%d", index >= 0 ? (int)index : -1); }
 
 static void json_string_array(const ga_string* strings, uint32_t count) {
     putchar('[');
@@ -933,12 +925,12 @@ static int describe(const ga_document* doc, const inspect_options* options) {
     if (ok) ok = options->format == FORMAT_JSON ? print_json(doc, options->path, stats) : print_tables(doc, stats);
     free(stats);
     if (ok) return CLI_OK;
-    fputs("error: inspect: out of memory\n", stderr);
+    fprintf(stderr, "gltfanim %s: out of memory\n", verb);
     return CLI_INVALID_INPUT;
 }
 
 int cli_inspect(int argc, char** argv) {
-    inspect_options options = {NULL, FORMAT_TABLE};
+    inspect_options options = {NULL, FORMAT_TABLE, NULL, 0};
     int code = parse_arguments(argc, argv, &options);
     if (code >= 0) return code;
 
@@ -946,8 +938,13 @@ int cli_inspect(int argc, char** argv) {
     memset(&load_options, 0, sizeof load_options);
     load_options.skip_validation = 1;   /* describe what is there; `validate` judges it */
     ga_document* doc = NULL;
-    code = cli_load(options.path, &load_options, 1, &doc);
-    if (code == CLI_OK) code = describe(doc, &options);
+    code = cli_load(options.path, &load_options, !options.quiet, &doc);
+    cli_output output;
+    if (code == CLI_OK) code = cli_output_begin(verb, options.output, &output);
+    if (code == CLI_OK) {
+        code = describe(doc, &options);
+        code = cli_output_end(verb, &output, code);
+    }
     ga_document_free(doc);
     return code;
 }

@@ -44,12 +44,12 @@ static const subcommand* find_subcommand(const char* name) {
     return NULL;
 }
 
-/* "error: MESSAGE 'ARGUMENT'" then the usage, on stderr. `argument` may be NULL. */
+/* One line on stderr, as the verbs' usage errors: "gltfanim: MESSAGE 'ARGUMENT'; try 'gltfanim --help'".
+ * `argument` may be NULL. */
 static int usage_error(const char* message, const char* argument) {
-    fprintf(stderr, "error: %s", message);
+    fprintf(stderr, "gltfanim: %s", message);
     if (argument) fprintf(stderr, " '%s'", argument);
-    fputs("\n\n", stderr);
-    print_usage(stderr);
+    fputs("; try 'gltfanim --help'\n", stderr);
     return CLI_USAGE;
 }
 

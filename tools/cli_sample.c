@@ -1,182 +1,131 @@
 /* gltfanim sample: evaluates animations at given times and prints local TRS, world matrices, morph
  * weights and skin joint matrices of every node (table, JSON or CSV). The JSON format is described
- * in docs/SAMPLE_FORMAT.md. */
+ * in docs/SAMPLE_FORMAT.md. World and joint matrices are composed in double from the sampled (float)
+ * local values by default (ga_pose_world_f64); --float32 prints the runtime's float pass instead.
+ *
+ * The work is bounded before it starts: the keys the selected animations decode (--max-keys) and the
+ * node samples (times x nodes, --max-samples) are counted first, and a run over a limit is refused
+ * with an error naming the option, so nothing is silently cut short. */
 #include "cli.h"
 
+#include <float.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
+static const char verb[] = "sample";
+
 typedef enum output_format { FORMAT_TABLE, FORMAT_JSON, FORMAT_CSV } output_format;
 typedef enum times_mode { TIMES_KEYS, TIMES_LIST, TIMES_FPS } times_mode;
 enum { ANIMATION_ALL = -2, ANIMATION_NONE = -1 };
 
+#define DEFAULT_MAX_SAMPLES 10000000ull  /* node samples: sample times x nodes, summed over the runs */
+#define DEFAULT_MAX_KEYS 10000000ull     /* keys over the channels of the selected animations */
+#define MAX_FPS 1e9
+
 typedef struct sample_options {
     const char* path;
     const char* animation;   /* as given: N, NAME, all, none; NULL = all */
-    long scene;              /* -1 = the document's default scene */
+    long long scene;         /* -1 = the document's default scene */
     times_mode times;
     const char* time_list;   /* --time / --times text */
     double fps;
     output_format format;
+    unsigned long long max_samples;
+    unsigned long long max_keys;
+    int float32;             /* world and joint matrices from the float pass */
+    int quiet;
+    const char* output;      /* -o FILE */
 } sample_options;
-
-/* Everything one run needs; buffers are sized for the whole document once. */
-typedef struct sampler_state {
-    const ga_document* doc;
-    const ga_rig* rig;
-    ga_pose pose;
-    void* pose_memory;
-    float* world;
-    float* joints;
-    int32_t scene;
-    output_format format;
-    int first_run;
-} sampler_state;
 
 typedef struct time_list {
     float* values;
     size_t count, capacity;
 } time_list;
 
+/* One run: an animation (or the rest pose) and its times, planned before any output. */
+typedef struct run_plan {
+    int animation;           /* -1: rest pose */
+    ga_clip* clip;
+    float duration;
+    time_list times;
+} run_plan;
+
+/* Everything the output needs; buffers are sized for the whole document once. */
+typedef struct sampler_state {
+    const ga_document* doc;
+    const ga_rig* rig;
+    ga_pose pose;
+    void* pose_memory;
+    float* world32;
+    double* world;           /* what is printed: the double pass, or world32 widened (--float32) */
+    float* joints32;
+    double* joints;          /* per skin, 16 * joint_count */
+    int32_t scene;
+    output_format format;
+    int float32;
+    int first_run;
+} sampler_state;
+
 /* ================================================================================================
  * Command line
  * ============================================================================================== */
 
 static void print_help(void) {
-    fputs("Usage: gltfanim sample FILE [--animation N|NAME|all|none] [--scene N]\n"
-          "                       [--time T | --times T1,T2,... | --times keys | --fps F]\n"
-          "                       [--format table|json|csv]\n"
+    fputs("Usage: gltfanim sample FILE [-a N|NAME|all|none] [--scene N]\n"
+          "                       [-t T | --times T1,T2,... | --times keys | --fps F]\n"
+          "                       [-f table|json|csv] [--float32] [-o OUT] [-q]\n"
+          "                       [--max-samples N] [--max-keys N]\n"
           "\n"
           "Samples animations of a glTF 2.0 file and prints, for every node in glTF index order, the\n"
           "local translation, rotation (x, y, z, w; unit length), scale, the world matrix\n"
           "(column-major), the morph weights of nodes whose mesh has morph targets, and the joint\n"
           "matrices world(joint) * inverseBindMatrix of every skin (not premultiplied by the inverse\n"
           "world matrix of the skinned mesh node). Each animation is sampled alone over the rest pose.\n"
-          "Interpolation follows glTF 2.0 Appendix C: times are clamped to [0, duration].\n"
+          "Interpolation follows glTF 2.0 Appendix C: times are clamped to [0, duration]. World and\n"
+          "joint matrices are composed in double precision from the sampled local values (see\n"
+          "docs/SAMPLE_FORMAT.md, \"Precision\").\n"
           "\n"
           "Options:\n"
-          "  --animation SEL   an animation index, an animation name, 'all' (default) or 'none'\n"
-          "                    (the rest pose, sampled once at time 0)\n"
-          "  --scene N         the scene reported in the output (default: the file's scene, else 0);\n"
-          "                    every node is evaluated, nodes outside the scene along their glTF\n"
-          "                    parent chain\n"
-          "  --time T          one time in seconds\n"
-          "  --times LIST      comma-separated times in seconds, or 'keys' (default): every distinct\n"
-          "                    key time of the animation, the midpoint between successive keys, the\n"
-          "                    last key + 0.25 s, and 0 when the first key is later than 0\n"
-          "  --fps F           times 0, 1/F, 2/F, ... up to the animation's duration\n"
-          "  --format FORMAT   table (default), json (docs/SAMPLE_FORMAT.md) or csv\n"
-          "  -h, --help        show this help and exit\n"
+          "  -a, --animation SEL  an animation index, an animation name, 'all' (default) or 'none'\n"
+          "                       (the rest pose, sampled once at time 0)\n"
+          "  --scene N            the scene reported in the output (default: the file's scene, else 0);\n"
+          "                       every node is evaluated, nodes outside the scene along their glTF\n"
+          "                       parent chain\n"
+          "  -t, --time T         one time in seconds\n"
+          "  --times LIST         comma-separated times in seconds, or 'keys' (default): every distinct\n"
+          "                       key time of the animation, the midpoint between successive keys, the\n"
+          "                       last key + 0.25 s, and 0 when the first key is later than 0\n"
+          "  --fps F              times 0, 1/F, 2/F, ... up to the animation's duration (0 < F <= 1e9)\n"
+          "  -f, --format FORMAT  table (default: aligned columns, 6 significant digits, with world and\n"
+          "                       joint matrices), json (docs/SAMPLE_FORMAT.md) or csv\n"
+          "  --float32            world and joint matrices from the runtime's float32 pass (what\n"
+          "                       ga_pose_world / ga_skin_joint_matrices return) instead of double\n"
+          "  -o, --output OUT     write the output to OUT (replaced atomically, only on success)\n"
+          "  -q, --quiet          no notes on stderr (errors are still printed)\n"
+          "  --max-samples N      refuse runs of more than N node samples (sample times x nodes,\n"
+          "                       summed over the runs; default 10000000)\n"
+          "  --max-keys N         refuse animations with more than N keys in all over their channels\n"
+          "                       (default 10000000)\n"
+          "  -h, --help           show this help and exit\n"
           "\n"
           "Times are parsed as decimal numbers (double) and then rounded to float32, the precision\n"
           "of glTF key times: --time 0.1 samples at 0.100000001490116, which is exactly a key stored\n"
           "as 0.1 in the file. Times are printed as the float32 value with 9 significant digits.\n"
           "\n"
-          "Exit status: 0 success, 1 the file could not be loaded or sampled, 2 usage error.\n", stdout);
-}
-
-static int usage_error(const char* message, const char* argument) {
-    fprintf(stderr, "error: sample: %s", message);
-    if (argument) fprintf(stderr, " '%s'", argument);
-    fputs("\nRun 'gltfanim sample --help' for usage.\n", stderr);
-    return CLI_USAGE;
+          "Exit status: 0 success, 1 the file could not be loaded or sampled, 2 usage error (also a\n"
+          "run over --max-samples or --max-keys).\n", stdout);
 }
 
 static int parse_format(const char* text, output_format* format) {
     if (strcmp(text, "table") == 0) *format = FORMAT_TABLE;
     else if (strcmp(text, "json") == 0) *format = FORMAT_JSON;
     else if (strcmp(text, "csv") == 0) *format = FORMAT_CSV;
-    else return usage_error("unknown format (expected table, json or csv):", text);
+    else return cli_usage(verb, "unknown format '%s' (expected table, json or csv)", text);
     return CLI_OK;
 }
-
-/* A non-negative decimal integer that fits in a long. */
-static int parse_index(const char* text, long* out) {
-    if (!text[0] || strspn(text, "0123456789") != strlen(text) || strlen(text) > 9) return 0;
-    *out = strtol(text, NULL, 10);
-    return 1;
-}
-
-static int list_times(const char* text, time_list* out);
-
-/* 1 when `text` is a valid comma-separated list of decimal times. */
-static int valid_time_list(const char* text) {
-    time_list scratch = {NULL, 0, 0};
-    int ok = list_times(text, &scratch);
-    free(scratch.values);
-    return ok;
-}
-
-static int set_times(sample_options* o, times_mode mode, const char* text, int* times_given) {
-    if (*times_given) return usage_error("only one of --time, --times and --fps may be given", NULL);
-    *times_given = 1;
-    o->times = mode;
-    o->time_list = text;
-    if (mode == TIMES_FPS && (!cli_parse_double(text, &o->fps) || !(o->fps > 0.0)))
-        return usage_error("--fps needs a positive number, got", text);
-    if (mode == TIMES_LIST && strcmp(text, "keys") == 0) o->times = TIMES_KEYS;
-    else if (mode == TIMES_LIST && !valid_time_list(text))
-        return usage_error("times must be decimal numbers separated by commas, got", text);
-    return CLI_OK;
-}
-
-/* Handles one option with a value (argv[*i] is the option). Returns CLI_OK, an exit code, or -1 when
- * the option is not one of ours. */
-static int parse_valued_option(int argc, char** argv, int* i, sample_options* o, int* times_given) {
-    static const char* const names[] = {"--animation", "--scene", "--time", "--times", "--fps", "--format"};
-    const char* arg = argv[*i];
-    for (size_t n = 0; n < sizeof names / sizeof names[0]; n++) {
-        size_t length = strlen(names[n]);
-        const char* value = NULL;
-        if (strcmp(arg, names[n]) == 0) {
-            if (*i + 1 >= argc) return usage_error("missing value after", arg);
-            value = argv[++*i];
-        } else if (strncmp(arg, names[n], length) == 0 && arg[length] == '=') {
-            value = arg + length + 1;
-        } else {
-            continue;
-        }
-        switch (n) {
-        case 0: o->animation = value; return CLI_OK;
-        case 1: return parse_index(value, &o->scene) ? CLI_OK : usage_error("--scene needs an index, got", value);
-        case 2: return set_times(o, TIMES_LIST, value, times_given);
-        case 3: return set_times(o, TIMES_LIST, value, times_given);
-        case 4: return set_times(o, TIMES_FPS, value, times_given);
-        default: return parse_format(value, &o->format);
-        }
-    }
-    return -1;
-}
-
-/* Returns -1 to go on, or the exit code to stop with. */
-static int parse_arguments(int argc, char** argv, sample_options* o) {
-    int only_paths = 0, times_given = 0;
-    for (int i = 1; i < argc; i++) {
-        const char* arg = argv[i];
-        int code = CLI_OK;
-        if (only_paths || arg[0] != '-' || arg[1] == '\0') {
-            if (o->path) return usage_error("unexpected argument", arg);
-            o->path = arg;
-        } else if (strcmp(arg, "--") == 0) {
-            only_paths = 1;
-        } else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            print_help();
-            return CLI_OK;
-        } else {
-            code = parse_valued_option(argc, argv, &i, o, &times_given);
-            if (code == -1) code = usage_error("unknown option", arg);
-        }
-        if (code != CLI_OK) return code;
-    }
-    if (!o->path) return usage_error("missing FILE", NULL);
-    return -1;
-}
-
-/* ================================================================================================
- * Times
- * ============================================================================================== */
 
 static int times_push(time_list* list, float value) {
     if (list->count == list->capacity) {
@@ -190,34 +139,148 @@ static int times_push(time_list* list, float value) {
     return 1;
 }
 
+/* "T1,T2,...": finite decimal numbers whose float32 value is finite. Returns CLI_OK or a usage error
+ * (out == NULL: only checks). */
+static int list_times(const char* text, time_list* out) {
+    char number[64];
+    for (const char* p = text;;) {
+        size_t length = strcspn(p, ",");
+        double value = 0.0;
+        if (length >= sizeof number) return cli_usage(verb, "time '%.20s...' is too long", p);
+        memcpy(number, p, length);
+        number[length] = '\0';
+        if (!cli_parse_double(number, &value) || fabs(value) > FLT_MAX)
+            return cli_usage(verb, "times must be finite decimal numbers separated by commas, got '%s' in '%s'",
+                             number, text);
+        if (out && !times_push(out, (float)value)) {
+            fprintf(stderr, "gltfanim %s: out of memory\n", verb);
+            return CLI_INVALID_INPUT;
+        }
+        if (p[length] == '\0') return CLI_OK;
+        p += length + 1;
+    }
+}
+
+static int set_times(sample_options* o, times_mode mode, const char* text, int* times_given) {
+    if (*times_given) return cli_usage(verb, "only one of --time, --times and --fps may be given");
+    *times_given = 1;
+    o->times = mode;
+    o->time_list = text;
+    if (mode == TIMES_FPS) return cli_number_option(verb, "--fps", text, DBL_MIN, MAX_FPS, &o->fps);
+    if (strcmp(text, "keys") == 0) {
+        o->times = TIMES_KEYS;
+        return CLI_OK;
+    }
+    return list_times(text, NULL);
+}
+
+enum { OPT_SCENE = 256, OPT_TIMES, OPT_FPS, OPT_FLOAT32, OPT_MAX_SAMPLES, OPT_MAX_KEYS };
+
+/* Returns -1 to go on, or the exit code to stop with. */
+static int parse_arguments(int argc, char** argv, sample_options* o) {
+    static const struct option options[] = {
+        {"animation", required_argument, NULL, 'a'}, {"scene", required_argument, NULL, OPT_SCENE},
+        {"time", required_argument, NULL, 't'},      {"times", required_argument, NULL, OPT_TIMES},
+        {"fps", required_argument, NULL, OPT_FPS},   {"format", required_argument, NULL, 'f'},
+        {"float32", no_argument, NULL, OPT_FLOAT32}, {"output", required_argument, NULL, 'o'},
+        {"quiet", no_argument, NULL, 'q'},           {"max-samples", required_argument, NULL, OPT_MAX_SAMPLES},
+        {"max-keys", required_argument, NULL, OPT_MAX_KEYS}, {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    int first = 1, times_given = 0, c;
+    while ((c = cli_getopt(argc, argv, ":a:t:f:o:qh", options, &first)) != -1) {
+        const char* value = cli_optarg();
+        int code = CLI_OK;
+        unsigned long long count = 0;
+        switch (c) {
+        case 'h': print_help(); return CLI_OK;
+        case 'a': o->animation = value; break;
+        case OPT_SCENE:
+            code = cli_count_option(verb, "--scene", value, 0x7fffffffull, &count);
+            o->scene = (long long)count;
+            break;
+        case 't':
+            if (strchr(value, ',')) return cli_usage(verb, "--time takes one time, got '%s' (use --times)", value);
+            code = set_times(o, TIMES_LIST, value, &times_given);
+            if (code == CLI_OK && o->times == TIMES_KEYS) code = cli_usage(verb, "--time needs a number, got 'keys'");
+            break;
+        case OPT_TIMES: code = set_times(o, TIMES_LIST, value, &times_given); break;
+        case OPT_FPS: code = set_times(o, TIMES_FPS, value, &times_given); break;
+        case 'f': code = parse_format(value, &o->format); break;
+        case OPT_FLOAT32: o->float32 = 1; break;
+        case 'o': o->output = value; break;
+        case 'q': o->quiet = 1; break;
+        case OPT_MAX_SAMPLES:
+            code = cli_count_option(verb, "--max-samples", value, UINT64_MAX / 2, &o->max_samples);
+            break;
+        case OPT_MAX_KEYS: code = cli_count_option(verb, "--max-keys", value, UINT64_MAX / 2, &o->max_keys); break;
+        default: return cli_getopt_error(verb, c, argv);
+        }
+        if (code != CLI_OK) return code;
+    }
+    int code = cli_one_operand(verb, argc, argv, &o->path);
+    return code == CLI_OK ? -1 : code;
+}
+
+/* ================================================================================================
+ * Times
+ * ============================================================================================== */
+
 static int compare_floats(const void* a, const void* b) {
     float x = *(const float*)a, y = *(const float*)b;
     return (x > y) - (x < y);
 }
 
-/* Sorts and removes duplicates. */
+/* Sorts (unless already sorted, the common case: key times increase) and removes duplicates. */
 static void times_unique(time_list* list) {
     if (list->count == 0) return;
-    qsort(list->values, list->count, sizeof(float), compare_floats);
+    int sorted = 1;
+    for (size_t i = 1; i < list->count && sorted; i++) sorted = list->values[i - 1] <= list->values[i];
+    if (!sorted) qsort(list->values, list->count, sizeof(float), compare_floats);
     size_t kept = 1;
     for (size_t i = 1; i < list->count; i++)
         if (list->values[i] != list->values[kept - 1]) list->values[kept++] = list->values[i];
     list->count = kept;
 }
 
-/* Every key time of the animation's channels (the samplers' inputs). */
+/* The sampler input accessor of channel c, or -1. */
+static int32_t channel_input(const ga_animation* a, uint32_t c) {
+    int32_t s = a->channels[c].sampler;
+    if (s < 0 || (uint32_t)s >= a->sampler_count) return -1;
+    return a->samplers[s].input;
+}
+
+/* Keys over the channels of animation `a` (a channel's keys: its input accessor's count). */
+static uint64_t animation_keys(const ga_document* doc, uint32_t animation) {
+    const ga_animation* a = &doc->animations[animation];
+    uint64_t keys = 0;
+    for (uint32_t c = 0; c < a->channel_count; c++) {
+        int32_t input = channel_input(a, c);
+        if (input >= 0 && (uint32_t)input < doc->accessor_count) keys += doc->accessors[input].count;
+    }
+    return keys;
+}
+
+/* Every key time of the animation's channels (the samplers' inputs, each accessor read once). */
 static int collect_key_times(const ga_document* doc, uint32_t animation, time_list* keys) {
     const ga_animation* a = &doc->animations[animation];
     for (uint32_t c = 0; c < a->channel_count; c++) {
-        int32_t s = a->channels[c].sampler;
-        if (s < 0 || (uint32_t)s >= a->sampler_count || a->samplers[s].input < 0) continue;
-        uint32_t input = (uint32_t)a->samplers[s].input;
+        int32_t input = channel_input(a, c);
+        if (input < 0) continue;
+        int seen = 0;   /* channels often share an input accessor */
+        for (uint32_t before = 0; before < c && !seen; before++) seen = channel_input(a, before) == input;
         size_t count = 0;
-        if (ga_accessor_unpack_floats(doc, input, NULL, &count) != GA_SUCCESS) continue;
-        for (size_t k = 0; k < count; k++) {
-            float t[16] = {0};
-            if (ga_accessor_read_float(doc, input, (uint32_t)k, t, 16) == GA_SUCCESS && !times_push(keys, t[0])) return 0;
+        if (seen || ga_accessor_unpack_floats(doc, (uint32_t)input, NULL, &count) != GA_SUCCESS || count == 0) continue;
+        while (keys->capacity < keys->count + count) {
+            size_t capacity = keys->capacity ? 2 * keys->capacity : 64;
+            float* values = (float*)realloc(keys->values, capacity * sizeof(float));
+            if (!values) return 0;
+            keys->values = values;
+            keys->capacity = capacity;
         }
+        size_t written = count;
+        if (ga_accessor_unpack_floats(doc, (uint32_t)input, keys->values + keys->count, &written) != GA_SUCCESS)
+            continue;
+        keys->count += written;
     }
     times_unique(keys);
     return 1;
@@ -239,31 +302,22 @@ static int key_times(const ga_document* doc, int animation, time_list* out) {
     return ok;
 }
 
-static int list_times(const char* text, time_list* out) {
-    char number[64];
-    for (const char* p = text;;) {
-        size_t length = strcspn(p, ",");
-        double value = 0.0;
-        if (length == 0 || length >= sizeof number) return 0;
-        memcpy(number, p, length);
-        number[length] = '\0';
-        if (!cli_parse_double(number, &value) || !times_push(out, (float)value)) return 0;
-        if (p[length] == '\0') return 1;
-        p += length + 1;
-    }
-}
-
-static int fps_times(double fps, float duration, time_list* out) {
-    for (uint64_t i = 0;; i++) {
+/* --fps: 0, 1/F, ... while not beyond the duration; `count` is at most floor(duration * F) + 1. */
+static int fps_times(double fps, float duration, size_t count, time_list* out) {
+    for (size_t i = 0; i < count; i++) {
         float t = (float)((double)i / fps);
-        if (t > duration || i > 10000000u) return i > 0;
+        if (t > duration) break;
         if (!times_push(out, t)) return 0;
     }
+    return 1;
 }
 
 /* ================================================================================================
- * Output
+ * Number formatting
  * ============================================================================================== */
+
+/* -0 prints as 0 in tables and CSV. */
+static double no_negative_zero(double value) { return value == 0.0 ? 0.0 : value; }
 
 static void json_floats(FILE* out, const float* values, size_t count) {
     fputc('[', out);
@@ -274,9 +328,23 @@ static void json_floats(FILE* out, const float* values, size_t count) {
     fputc(']', out);
 }
 
-static void json_name(FILE* out, ga_string name) {
-    if (name.data && name.length) cli_json_string(out, name.data, name.length);
-    else fputs("null", out);
+static void json_doubles(FILE* out, const double* values, size_t count) {
+    fputc('[', out);
+    for (size_t i = 0; i < count; i++) {
+        if (i) fputc(',', out);
+        cli_json_float(out, values[i]);
+    }
+    fputc(']', out);
+}
+
+static void json_name(FILE* out, ga_string name) { cli_json_string(out, name.length ? name.data : "", name.length); }
+
+/* ================================================================================================
+ * JSON and CSV
+ * ============================================================================================== */
+
+static const double* node_world(const sampler_state* s, uint32_t node) {
+    return s->world + 16 * (size_t)ga_rig_node_slot(s->rig, node);
 }
 
 static void json_node(const sampler_state* s, uint32_t node) {
@@ -291,13 +359,21 @@ static void json_node(const sampler_state* s, uint32_t node) {
     fputs(",\"scale\":", stdout);
     json_floats(stdout, s->pose.scales + 3 * (size_t)slot, 3);
     fputs(",\"world\":", stdout);
-    json_floats(stdout, s->world + 16 * (size_t)slot, 16);
+    json_doubles(stdout, node_world(s, node), 16);
     uint32_t weights = ga_rig_weights_count(s->rig, slot);
     if (weights) {
         fputs(",\"weights\":", stdout);
         json_floats(stdout, s->pose.weights + ga_rig_weights_offset(s->rig, slot), weights);
     }
     fputc('}', stdout);
+}
+
+/* The joint matrices of skin `skin` into s->joints: double pass, or the float pass widened. */
+static int compute_joints(sampler_state* s, uint32_t skin) {
+    if (!s->float32) return ga_skin_joint_matrices_f64(s->rig, skin, s->world, -1, s->joints) == GA_SUCCESS;
+    if (ga_skin_joint_matrices(s->rig, skin, s->world32, -1, s->joints32) != GA_SUCCESS) return 0;
+    for (size_t e = 0; e < 16 * (size_t)ga_rig_skin_joint_count(s->rig, skin); e++) s->joints[e] = s->joints32[e];
+    return 1;
 }
 
 static void json_skin(const sampler_state* s, uint32_t skin) {
@@ -307,12 +383,12 @@ static void json_skin(const sampler_state* s, uint32_t skin) {
     fputs("],\"joint_matrices\":[", stdout);
     for (uint32_t j = 0; j < k->joint_count; j++) {
         if (j) fputc(',', stdout);
-        json_floats(stdout, s->joints + 16 * (size_t)j, 16);
+        json_doubles(stdout, s->joints + 16 * (size_t)j, 16);
     }
     fputs("]}", stdout);
 }
 
-static void json_sample(const sampler_state* s, float time, int first) {
+static void json_sample(sampler_state* s, float time, int first) {
     fputs(first ? "{\"time\":" : ",{\"time\":", stdout);
     cli_json_float(stdout, time);
     fputs(",\"nodes\":[", stdout);
@@ -321,15 +397,18 @@ static void json_sample(const sampler_state* s, float time, int first) {
         json_node(s, node);
     }
     fputs("],\"skins\":[", stdout);
+    int printed = 0;
     for (uint32_t skin = 0; skin < s->doc->skin_count; skin++) {
-        if (skin) fputc(',', stdout);
-        if (ga_skin_joint_matrices(s->rig, skin, s->world, -1, s->joints) == GA_SUCCESS) json_skin(s, skin);
+        if (!compute_joints(s, skin)) continue;
+        if (printed++) fputc(',', stdout);
+        json_skin(s, skin);
     }
     fputs("]}", stdout);
 }
 
-static void text_floats(const float* values, size_t count, const char* separator) {
-    for (size_t i = 0; i < count; i++) fprintf(stdout, "%s%.9g", i ? separator : "", (double)values[i]);
+static void csv_floats(const float* values, size_t count, const char* separator) {
+    for (size_t i = 0; i < count; i++)
+        fprintf(stdout, "%s%.9g", i ? separator : "", no_negative_zero((double)values[i]));
 }
 
 static void csv_name(ga_string name) {
@@ -344,43 +423,206 @@ static void csv_name(ga_string name) {
 static void csv_sample(const sampler_state* s, int animation, float time) {
     for (uint32_t node = 0; node < s->doc->node_count; node++) {
         uint32_t slot = (uint32_t)ga_rig_node_slot(s->rig, node);
-        fprintf(stdout, "%d,%.9g,%u,", animation, (double)time, node);
+        fprintf(stdout, "%d,%.9g,%u,", animation, no_negative_zero((double)time), node);
         csv_name(s->doc->nodes[node].name);
         fprintf(stdout, ",%d,", (int)s->doc->nodes[node].parent);
-        text_floats(s->pose.translations + 3 * (size_t)slot, 3, ",");
+        csv_floats(s->pose.translations + 3 * (size_t)slot, 3, ",");
         fputc(',', stdout);
-        text_floats(s->pose.rotations + 4 * (size_t)slot, 4, ",");
+        csv_floats(s->pose.rotations + 4 * (size_t)slot, 4, ",");
         fputc(',', stdout);
-        text_floats(s->pose.scales + 3 * (size_t)slot, 3, ",");
+        csv_floats(s->pose.scales + 3 * (size_t)slot, 3, ",");
+        const double* world = node_world(s, node);
+        for (int e = 0; e < 16; e++) fprintf(stdout, ",%.9g", no_negative_zero(world[e]));
         fputc(',', stdout);
-        text_floats(s->world + 16 * (size_t)slot, 16, ",");
-        fputc(',', stdout);
-        text_floats(s->pose.weights + ga_rig_weights_offset(s->rig, slot), ga_rig_weights_count(s->rig, slot), " ");
+        csv_floats(s->pose.weights + ga_rig_weights_offset(s->rig, slot), ga_rig_weights_count(s->rig, slot), " ");
         fputc('\n', stdout);
     }
 }
 
-static void table_sample(const sampler_state* s, float time) {
-    fprintf(stdout, "  t = %.9g s\n", (double)time);
-    fprintf(stdout, "    %5s  %-24s  %-32s  %-44s  %s\n", "node", "name", "translation", "rotation (x y z w)", "scale");
-    for (uint32_t node = 0; node < s->doc->node_count; node++) {
-        uint32_t slot = (uint32_t)ga_rig_node_slot(s->rig, node);
-        const ga_string name = s->doc->nodes[node].name;
-        fprintf(stdout, "    %5u  %-24.24s  ", node, name.length ? name.data : "-");
-        const float* t = s->pose.translations + 3 * (size_t)slot;
-        const float* r = s->pose.rotations + 4 * (size_t)slot;
-        const float* sc = s->pose.scales + 3 * (size_t)slot;
-        fprintf(stdout, "%10.5g %10.5g %10.5g  %10.5g %10.5g %10.5g %10.5g  %10.5g %10.5g %10.5g",
-                (double)t[0], (double)t[1], (double)t[2], (double)r[0], (double)r[1], (double)r[2], (double)r[3],
-                (double)sc[0], (double)sc[1], (double)sc[2]);
-        uint32_t weights = ga_rig_weights_count(s->rig, slot);
-        if (weights) {
-            fputs("  weights ", stdout);
-            text_floats(s->pose.weights + ga_rig_weights_offset(s->rig, slot), weights, " ");
+/* ================================================================================================
+ * Table: aligned columns (numbers right-aligned, text left-aligned), 6 significant digits
+ * ============================================================================================== */
+
+enum { CELL_BYTES = 40, MAX_COLUMNS = 16 };
+
+typedef struct text_table {
+    size_t columns, rows, capacity;
+    const char* const* headers;
+    const char* align;          /* per column: 'l' or 'r' */
+    char (*cells)[CELL_BYTES];  /* rows * columns */
+    int optional_last;          /* leave the last column out when all its cells are empty */
+    int failed;
+} text_table;
+
+static void table_begin(text_table* t, size_t columns, const char* const* headers, const char* align) {
+    memset(t, 0, sizeof *t);
+    t->columns = columns;
+    t->headers = headers;
+    t->align = align;
+}
+
+static char* table_cell(text_table* t, size_t row, size_t column) { return t->cells[row * t->columns + column]; }
+
+/* Appends a row; returns its index, or SIZE_MAX when out of memory. */
+static size_t table_row(text_table* t) {
+    if (t->failed) return SIZE_MAX;
+    if (t->rows == t->capacity) {
+        size_t capacity = t->capacity ? 2 * t->capacity : 32;
+        void* cells = realloc(t->cells, capacity * t->columns * CELL_BYTES);
+        if (!cells) {
+            t->failed = 1;
+            return SIZE_MAX;
+        }
+        t->cells = (char(*)[CELL_BYTES])cells;
+        t->capacity = capacity;
+    }
+    memset(t->cells[t->rows * t->columns], 0, t->columns * CELL_BYTES);
+    return t->rows++;
+}
+
+static void cell_number(text_table* t, size_t row, size_t column, double value) {
+    snprintf(table_cell(t, row, column), CELL_BYTES, "%.6g", no_negative_zero(value));
+}
+
+static void cell_text(text_table* t, size_t row, size_t column, const char* text, size_t length) {
+    char* cell = table_cell(t, row, column);
+    size_t n = length < CELL_BYTES - 1 ? length : CELL_BYTES - 1;
+    for (size_t i = 0; i < n; i++) {
+        unsigned char c = (unsigned char)text[i];
+        cell[i] = c < 0x20 || c == 0x7f ? '?' : (char)c;   /* control characters do not reach the terminal */
+    }
+    cell[n] = '\0';
+}
+
+/* A node name, "-" when absent (as `gltfanim inspect` prints it). */
+static void cell_name(text_table* t, size_t row, size_t column, ga_string name) {
+    if (name.length) cell_text(t, row, column, name.data, name.length);
+    else cell_text(t, row, column, "-", 1);
+}
+
+/* Display width of UTF-8 text: one column per code point. */
+static size_t text_width(const char* text) {
+    size_t width = 0;
+    for (const unsigned char* p = (const unsigned char*)text; *p; p++) width += (*p & 0xc0) != 0x80;
+    return width;
+}
+
+static void table_end(text_table* t, const char* indent) {
+    size_t widths[MAX_COLUMNS], shown = t->columns;
+    int last_used = 0;   /* an optional last column (weights) is left out when empty */
+    for (size_t r = 0; r < t->rows && !last_used; r++) last_used = table_cell(t, r, t->columns - 1)[0] != '\0';
+    if (!last_used && t->optional_last) shown--;
+    for (size_t c = 0; c < shown; c++) {
+        widths[c] = text_width(t->headers[c]);
+        for (size_t r = 0; r < t->rows; r++) {
+            size_t w = text_width(table_cell(t, r, c));
+            if (w > widths[c]) widths[c] = w;
+        }
+    }
+    for (size_t r = 0; r <= t->rows && !t->failed; r++) {
+        fputs(indent, stdout);
+        for (size_t c = 0; c < shown; c++) {
+            const char* text = r == 0 ? t->headers[c] : table_cell(t, r - 1, c);
+            size_t pad = widths[c] - text_width(text);
+            if (c) fputs("  ", stdout);
+            if (t->align[c] == 'r') fprintf(stdout, "%*s%s", (int)pad, "", text);
+            else if (c + 1 == shown) fputs(text, stdout);   /* no trailing blanks */
+            else fprintf(stdout, "%s%*s", text, (int)pad, "");
         }
         fputc('\n', stdout);
     }
+    if (t->failed) fputs("(out of memory: table not printed)\n", stdout);
+    free(t->cells);
 }
+
+/* Local values: node, name, parent, tx ty tz, rx ry rz rw, sx sy sz, weights. */
+static void table_locals(const sampler_state* s) {
+    static const char* const headers[] = {"node", "name", "parent", "tx", "ty", "tz", "rx", "ry",
+                                          "rz",   "rw",   "sx",     "sy", "sz", "weights"};
+    text_table t;
+    table_begin(&t, 14, headers, "rlrrrrrrrrrrrl");
+    t.optional_last = 1;
+    for (uint32_t node = 0; node < s->doc->node_count; node++) {
+        size_t row = table_row(&t);
+        if (row == SIZE_MAX) break;
+        const ga_node* n = &s->doc->nodes[node];
+        uint32_t slot = (uint32_t)ga_rig_node_slot(s->rig, node);
+        snprintf(table_cell(&t, row, 0), CELL_BYTES, "%u", node);
+        cell_name(&t, row, 1, n->name);
+        snprintf(table_cell(&t, row, 2), CELL_BYTES, "%d", (int)n->parent);
+        for (int i = 0; i < 3; i++) cell_number(&t, row, 3 + (size_t)i, s->pose.translations[3 * (size_t)slot + (size_t)i]);
+        for (int i = 0; i < 4; i++) cell_number(&t, row, 6 + (size_t)i, s->pose.rotations[4 * (size_t)slot + (size_t)i]);
+        for (int i = 0; i < 3; i++) cell_number(&t, row, 10 + (size_t)i, s->pose.scales[3 * (size_t)slot + (size_t)i]);
+        uint32_t weights = ga_rig_weights_count(s->rig, slot);
+        char* cell = table_cell(&t, row, 13);
+        const float* w = s->pose.weights + ga_rig_weights_offset(s->rig, slot);
+        size_t used = 0;
+        for (uint32_t i = 0; i < weights && used + 16 < CELL_BYTES; i++)
+            used += (size_t)snprintf(cell + used, CELL_BYTES - used, "%s%.4g", i ? " " : "", no_negative_zero(w[i]));
+        if (weights && used + 16 >= CELL_BYTES) snprintf(cell + used, CELL_BYTES - used, " ...");
+    }
+    table_end(&t, "    ");
+}
+
+/* The 12 entries of an affine column-major matrix (the last row is 0 0 0 1), in matrix order. */
+static const int affine_entries[12] = {0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14};
+static const char* const matrix_headers[] = {"m0", "m1", "m2", "m4", "m5", "m6", "m8", "m9", "m10", "m12", "m13", "m14"};
+
+static void table_worlds(const sampler_state* s) {
+    static const char* headers[14];
+    headers[0] = "node";
+    headers[1] = "name";
+    for (int i = 0; i < 12; i++) headers[2 + i] = matrix_headers[i];
+    text_table t;
+    table_begin(&t, 14, headers, "rlrrrrrrrrrrrr");
+    for (uint32_t node = 0; node < s->doc->node_count; node++) {
+        size_t row = table_row(&t);
+        if (row == SIZE_MAX) break;
+        snprintf(table_cell(&t, row, 0), CELL_BYTES, "%u", node);
+        cell_name(&t, row, 1, s->doc->nodes[node].name);
+        const double* m = node_world(s, node);
+        for (int i = 0; i < 12; i++) cell_number(&t, row, 2 + (size_t)i, m[affine_entries[i]]);
+    }
+    table_end(&t, "    ");
+}
+
+static void table_joints(sampler_state* s) {
+    static const char* headers[15];
+    headers[0] = "skin";
+    headers[1] = "joint";
+    headers[2] = "node";
+    for (int i = 0; i < 12; i++) headers[3 + i] = matrix_headers[i];
+    text_table t;
+    table_begin(&t, 15, headers, "rrrrrrrrrrrrrrr");
+    for (uint32_t skin = 0; skin < s->doc->skin_count; skin++) {
+        if (!compute_joints(s, skin)) continue;
+        const ga_skin* k = &s->doc->skins[skin];
+        for (uint32_t j = 0; j < k->joint_count; j++) {
+            size_t row = table_row(&t);
+            if (row == SIZE_MAX) break;
+            snprintf(table_cell(&t, row, 0), CELL_BYTES, "%u", skin);
+            snprintf(table_cell(&t, row, 1), CELL_BYTES, "%u", j);
+            snprintf(table_cell(&t, row, 2), CELL_BYTES, "%u", k->joints[j]);
+            for (int i = 0; i < 12; i++) cell_number(&t, row, 3 + (size_t)i, s->joints[16 * (size_t)j + (size_t)affine_entries[i]]);
+        }
+    }
+    table_end(&t, "    ");
+}
+
+static void table_sample(sampler_state* s, float time) {
+    fprintf(stdout, "  t = %.9g s\n  local\n", no_negative_zero((double)time));
+    table_locals(s);
+    fprintf(stdout, "  world%s\n", s->float32 ? " (float32)" : "");
+    table_worlds(s);
+    if (s->doc->skin_count) {
+        fprintf(stdout, "  joint matrices%s\n", s->float32 ? " (float32)" : "");
+        table_joints(s);
+    }
+}
+
+/* ================================================================================================
+ * Runs
+ * ============================================================================================== */
 
 static void begin_output(const sampler_state* s, const char* path) {
     if (s->format == FORMAT_JSON) {
@@ -391,6 +633,9 @@ static void begin_output(const sampler_state* s, const char* path) {
         fputs("animation,time,node,name,parent,tx,ty,tz,rx,ry,rz,rw,sx,sy,sz", stdout);
         for (int i = 0; i < 16; i++) fprintf(stdout, ",m%d", i);
         fputs(",weights\n", stdout);
+    } else {
+        fputs("Columns: t* r* s* local translation, rotation (x y z w), scale; m0..m14 the column-major\n"
+              "matrix entries (m3 m7 m11 m15 are 0 0 0 1); names '-' and parent -1 when absent.\n", stdout);
     }
 }
 
@@ -400,18 +645,29 @@ static void end_output(const sampler_state* s) {
 
 static void begin_run(sampler_state* s, int animation, float duration) {
     if (s->format == FORMAT_CSV) return;
-    ga_string name = {NULL, 0};
+    ga_string name = {"", 0};
     if (animation >= 0) name = s->doc->animations[animation].name;
     if (s->format == FORMAT_TABLE) {
-        if (animation >= 0)
-            fprintf(stdout, "%sanimation %d %s (duration %.9g s)\n", s->first_run ? "" : "\n", animation,
-                    name.length ? name.data : "-", (double)duration);
-        else
-            fprintf(stdout, "%srest pose\n", s->first_run ? "" : "\n");
+        fputc('\n', stdout);
+        if (animation >= 0) {
+            fprintf(stdout, "animation %d ", animation);
+            if (name.length) {
+                fputc('\'', stdout);
+                for (size_t i = 0; i < name.length; i++) {
+                    unsigned char c = (unsigned char)name.data[i];
+                    fputc(c < 0x20 || c == 0x7f ? '?' : (int)c, stdout);
+                }
+                fputc('\'', stdout);
+            } else {
+                fputc('-', stdout);
+            }
+            fprintf(stdout, " (duration %.9g s)\n", (double)duration);
+        } else {
+            fputs("rest pose\n", stdout);
+        }
     } else {
         fputs(s->first_run ? "{\"animation\":" : ",{\"animation\":", stdout);
-        if (animation >= 0) fprintf(stdout, "%d", animation);
-        else fputs("-1", stdout);
+        fprintf(stdout, "%d", animation >= 0 ? animation : -1);
         fputs(",\"name\":", stdout);
         json_name(stdout, name);
         fputs(",\"duration\":", stdout);
@@ -425,86 +681,79 @@ static void end_run(const sampler_state* s) {
     if (s->format == FORMAT_JSON) fputs("]}", stdout);
 }
 
-/* ================================================================================================
- * Sampling
- * ============================================================================================== */
-
-static int run_times(const sample_options* o, const ga_document* doc, int animation, float duration, time_list* out) {
-    if (animation < 0 && o->times != TIMES_LIST) return times_push(out, 0.0f); /* rest pose: one sample */
-    switch (o->times) {
-    case TIMES_LIST: return list_times(o->time_list, out);
-    case TIMES_FPS: return fps_times(o->fps, duration, out);
-    default: return key_times(doc, animation, out);
-    }
-}
-
 static void emit_sample(sampler_state* s, int animation, float time, int first) {
-    ga_pose_world(s->rig, &s->pose, s->world);
+    const uint32_t n = ga_rig_node_count(s->rig);
+    ga_pose_world(s->rig, &s->pose, s->world32);
+    if (s->float32)
+        for (size_t e = 0; e < 16 * (size_t)n; e++) s->world[e] = s->world32[e];
+    else
+        ga_pose_world_f64(s->rig, &s->pose, s->world);
     if (s->format == FORMAT_JSON) json_sample(s, time, first);
     else if (s->format == FORMAT_CSV) csv_sample(s, animation, time);
     else table_sample(s, time);
 }
 
-/* One animation (or the rest pose when animation < 0) at every requested time. */
-static int sample_run(sampler_state* s, const sample_options* o, int animation) {
-    ga_clip* clip = NULL;
-    if (animation >= 0 && ga_clip_create(s->doc, s->rig, (uint32_t)animation, NULL, &clip) != GA_SUCCESS) {
-        fprintf(stderr, "error: sample: cannot build animation %d\n", animation);
-        return CLI_INVALID_INPUT;
+static void output_run(sampler_state* s, const run_plan* run) {
+    uint32_t* cursor = NULL;
+    if (run->clip) cursor = (uint32_t*)calloc(ga_clip_track_count(run->clip) + 1u, sizeof(uint32_t));
+    begin_run(s, run->animation, run->duration);
+    for (size_t i = 0; i < run->times.count; i++) {
+        if (run->clip) ga_sample(run->clip, run->times.values[i], cursor, &s->pose);
+        else ga_pose_reset(s->rig, &s->pose);
+        emit_sample(s, run->animation, run->times.values[i], i == 0);
     }
-    uint32_t* cursor = clip ? (uint32_t*)calloc(ga_clip_track_count(clip) + 1u, sizeof(uint32_t)) : NULL;
-    time_list times = {NULL, 0, 0};
-    float duration = clip ? ga_clip_duration(clip) : 0.0f;
-    int code = (!clip || cursor) && run_times(o, s->doc, animation, duration, &times) ? CLI_OK : CLI_INVALID_INPUT;
-    if (code == CLI_OK) {
-        begin_run(s, animation, duration);
-        for (size_t i = 0; i < times.count; i++) {
-            if (clip) ga_sample(clip, times.values[i], cursor, &s->pose);
-            else ga_pose_reset(s->rig, &s->pose);
-            emit_sample(s, animation, times.values[i], i == 0);
-        }
-        end_run(s);
-    } else {
-        fputs("error: sample: out of memory\n", stderr);
-    }
-    free(times.values);
+    end_run(s);
     free(cursor);
-    ga_clip_free(clip);
-    return code;
 }
+
+/* ================================================================================================
+ * Planning: the runs, their times and the limits, before any output
+ * ============================================================================================== */
+
+static ga_string animation_name(const ga_document* doc, uint32_t index) { return doc->animations[index].name; }
+static ga_string scene_name(const ga_document* doc, uint32_t index) { return doc->scenes[index].name; }
 
 /* The animations to run: all, none (-1), an index or a name. */
 static int select_animation(const ga_document* doc, const char* text, int* out) {
-    long index = 0;
-    if (!text || strcmp(text, "all") == 0) *out = ANIMATION_ALL;
-    else if (strcmp(text, "none") == 0) *out = ANIMATION_NONE;
-    else if (parse_index(text, &index) && index < (long)doc->animation_count) *out = (int)index;
-    else {
-        for (uint32_t a = 0; a < doc->animation_count; a++) {
-            ga_string name = doc->animations[a].name;
-            if (name.data && strlen(text) == name.length && memcmp(name.data, text, name.length) == 0) {
-                *out = (int)a;
-                return CLI_OK;
-            }
+    unsigned long long index = 0;
+    size_t length = text ? strlen(text) : 0;
+    if (!text || strcmp(text, "all") == 0) {
+        *out = ANIMATION_ALL;
+        return CLI_OK;
+    }
+    if (strcmp(text, "none") == 0) {
+        *out = ANIMATION_NONE;
+        return CLI_OK;
+    }
+    for (uint32_t a = 0; a < doc->animation_count; a++) {   /* a name first: "2" may be a name */
+        ga_string name = doc->animations[a].name;
+        if (name.length == length && length && memcmp(name.data, text, length) == 0) {
+            *out = (int)a;
+            return CLI_OK;
         }
-        return usage_error("no such animation (index or name):", text);
     }
-    return CLI_OK;
+    if (length && length <= 9 && strspn(text, "0123456789") == length) {
+        index = strtoull(text, NULL, 10);
+        if (index < doc->animation_count) {
+            *out = (int)index;
+            return CLI_OK;
+        }
+    }
+    fprintf(stderr, "gltfanim %s: no animation '%s' (by index or name); the file has %u: ", verb, text,
+            doc->animation_count);
+    cli_print_names(stderr, doc->animation_count, animation_name, doc);
+    fprintf(stderr, "; try 'gltfanim %s --help'\n", verb);
+    return CLI_USAGE;
 }
 
-static int sample_all(sampler_state* s, const sample_options* o, int selection) {
-    if (selection != ANIMATION_ALL || s->doc->animation_count == 0)
-        return sample_run(s, o, selection == ANIMATION_ALL ? ANIMATION_NONE : selection);
-    for (uint32_t a = 0; a < s->doc->animation_count; a++) {
-        int code = sample_run(s, o, (int)a);
-        if (code != CLI_OK) return code;
-    }
-    return CLI_OK;
-}
-
-static int choose_scene(const ga_document* doc, long requested, int32_t* out) {
+static int choose_scene(const ga_document* doc, long long requested, int32_t* out) {
     if (requested >= 0) {
-        if (requested >= (long)doc->scene_count) return usage_error("no such scene", NULL);
+        if (requested >= (long long)doc->scene_count) {
+            fprintf(stderr, "gltfanim %s: no scene %lld; the file has %u: ", verb, requested, doc->scene_count);
+            cli_print_names(stderr, doc->scene_count, scene_name, doc);
+            fprintf(stderr, "; try 'gltfanim %s --help'\n", verb);
+            return CLI_USAGE;
+        }
         *out = (int32_t)requested;
     } else {
         *out = doc->scene >= 0 ? doc->scene : (doc->scene_count > 0 ? 0 : -1);
@@ -512,15 +761,101 @@ static int choose_scene(const ga_document* doc, long requested, int32_t* out) {
     return CLI_OK;
 }
 
+typedef struct plan {
+    run_plan* runs;
+    size_t count;
+    uint64_t node_samples;
+} plan;
+
+static void free_plan(plan* p) {
+    for (size_t i = 0; i < p->count; i++) {
+        ga_clip_free(p->runs[i].clip);
+        free(p->runs[i].times.values);
+    }
+    free(p->runs);
+}
+
+/* Times of one run, refusing more than `budget` sample times (before generating them for --fps). */
+static int run_times(const sample_options* o, const ga_document* doc, run_plan* run, uint64_t budget, unsigned nodes) {
+    if (run->animation < 0 && o->times != TIMES_LIST) return times_push(&run->times, 0.0f) ? CLI_OK : CLI_INVALID_INPUT;
+    int ok = 1;
+    if (o->times == TIMES_FPS) {
+        double count = floor((double)run->duration * o->fps) + 1.0;
+        if (count > (double)budget) {
+            return cli_usage(verb,
+                             "--fps %g over animation %d (%.9g s) needs %.0f sample times x %u nodes, more than "
+                             "--max-samples %llu; raise --max-samples or lower --fps",
+                             o->fps, run->animation, (double)run->duration, count, nodes, o->max_samples);
+        }
+        ok = fps_times(o->fps, run->duration, (size_t)count, &run->times);
+    } else if (o->times == TIMES_LIST) {
+        int code = list_times(o->time_list, &run->times);
+        if (code != CLI_OK) return code;
+    } else {
+        ok = key_times(doc, run->animation, &run->times);
+    }
+    if (ok) return CLI_OK;
+    fprintf(stderr, "gltfanim %s: out of memory\n", verb);
+    return CLI_INVALID_INPUT;
+}
+
+static int make_plan(const sample_options* o, const ga_document* doc, const ga_rig* rig, int selection, plan* p) {
+    const uint32_t first = selection >= 0 ? (uint32_t)selection : 0;
+    const uint32_t last = selection >= 0 ? first + 1 : (selection == ANIMATION_ALL ? doc->animation_count : 0);
+    /* Keys first: they are known from the accessor counts without decoding anything. */
+    uint64_t keys = 0;
+    for (uint32_t a = first; a < last; a++) keys += animation_keys(doc, a);
+    if (keys > o->max_keys) {
+        return cli_usage(verb,
+                         "%u selected animation%s %s %llu keys in all over the channels, more than --max-keys %llu; "
+                         "raise --max-keys or select fewer with --animation",
+                         last - first, last - first == 1 ? "" : "s", last - first == 1 ? "has" : "have",
+                         (unsigned long long)keys, o->max_keys);
+    }
+    size_t count = last > first ? last - first : 1;   /* no animation: one rest-pose run */
+    p->runs = (run_plan*)calloc(count, sizeof *p->runs);
+    if (!p->runs) {
+        fprintf(stderr, "gltfanim %s: out of memory\n", verb);
+        return CLI_INVALID_INPUT;
+    }
+    const uint64_t nodes = ga_rig_node_count(rig) ? ga_rig_node_count(rig) : 1;
+    for (size_t i = 0; i < count; i++) {
+        run_plan* run = &p->runs[p->count++];
+        run->animation = last > first ? (int)(first + i) : ANIMATION_NONE;
+        if (run->animation >= 0) {
+            if (ga_clip_create(doc, rig, (uint32_t)run->animation, NULL, &run->clip) != GA_SUCCESS) {
+                fprintf(stderr, "gltfanim %s: cannot build animation %d\n", verb, run->animation);
+                return CLI_INVALID_INPUT;
+            }
+            run->duration = ga_clip_duration(run->clip);
+        }
+        uint64_t budget = (o->max_samples - p->node_samples) / nodes;
+        int code = run_times(o, doc, run, budget, (unsigned)nodes);
+        if (code != CLI_OK) return code;
+        p->node_samples += (uint64_t)run->times.count * nodes;
+        if (p->node_samples > o->max_samples) {
+            return cli_usage(verb,
+                             "%llu node samples (sample times x %llu nodes) up to animation %d, more than "
+                             "--max-samples %llu; raise --max-samples or sample fewer times or animations",
+                             (unsigned long long)p->node_samples, (unsigned long long)nodes, run->animation,
+                             o->max_samples);
+        }
+    }
+    return CLI_OK;
+}
+
 static int allocate_state(sampler_state* s) {
     size_t nodes = ga_rig_node_count(s->rig), joints = 1;
+    if (!nodes) nodes = 1;
     for (uint32_t k = 0; k < ga_rig_skin_count(s->rig); k++)
         if (ga_rig_skin_joint_count(s->rig, k) > joints) joints = ga_rig_skin_joint_count(s->rig, k);
     size_t bytes = ga_pose_bytes(s->rig);
-    s->pose_memory = aligned_alloc(16, bytes ? bytes : 16);
-    s->world = (float*)malloc(16 * sizeof(float) * (nodes ? nodes : 1));
-    s->joints = (float*)malloc(16 * sizeof(float) * joints);
-    if (!s->pose_memory || !s->world || !s->joints) return 0;
+    s->pose_memory = aligned_alloc(16, bytes ? (bytes + 15u) & ~(size_t)15u : 16);
+    s->world32 = (float*)malloc(16 * sizeof(float) * nodes);
+    s->world = (double*)malloc(16 * sizeof(double) * nodes);
+    s->joints32 = (float*)malloc(16 * sizeof(float) * joints);
+    s->joints = (double*)malloc(16 * sizeof(double) * joints);
+    if (!s->pose_memory || !s->world32 || !s->world || !s->joints32 || !s->joints) return 0;
     return ga_pose_init(s->rig, s->pose_memory, bytes, &s->pose) == GA_SUCCESS;
 }
 
@@ -529,6 +864,7 @@ static int run(const sample_options* o, const ga_document* doc) {
     memset(&s, 0, sizeof s);
     s.doc = doc;
     s.format = o->format;
+    s.float32 = o->float32;
     s.first_run = 1;
     int selection = ANIMATION_ALL;
     int code = select_animation(doc, o->animation, &selection);
@@ -536,20 +872,30 @@ static int run(const sample_options* o, const ga_document* doc) {
     if (code != CLI_OK) return code;
     ga_rig* rig = NULL;
     if (ga_rig_create(doc, NULL, &rig) != GA_SUCCESS) {
-        fputs("error: sample: cannot build the node hierarchy\n", stderr);
+        fprintf(stderr, "gltfanim %s: cannot build the node hierarchy\n", verb);
         return CLI_INVALID_INPUT;
     }
     s.rig = rig;
-    if (allocate_state(&s)) {
-        begin_output(&s, o->path);
-        code = sample_all(&s, o, selection);
-        end_output(&s);
-    } else {
-        fputs("error: sample: out of memory\n", stderr);
+    plan p;
+    memset(&p, 0, sizeof p);
+    code = make_plan(o, doc, rig, selection, &p);
+    if (code == CLI_OK && !allocate_state(&s)) {
+        fprintf(stderr, "gltfanim %s: out of memory\n", verb);
         code = CLI_INVALID_INPUT;
     }
+    cli_output output;
+    if (code == CLI_OK) code = cli_output_begin(verb, o->output, &output);
+    if (code == CLI_OK) {
+        begin_output(&s, o->path);
+        for (size_t i = 0; i < p.count; i++) output_run(&s, &p.runs[i]);
+        end_output(&s);
+        code = cli_output_end(verb, &output, code);
+    }
+    free_plan(&p);
     free(s.pose_memory);
+    free(s.world32);
     free(s.world);
+    free(s.joints32);
     free(s.joints);
     ga_rig_free(rig);
     return code;
@@ -559,10 +905,12 @@ int cli_sample(int argc, char** argv) {
     sample_options o;
     memset(&o, 0, sizeof o);
     o.scene = -1;
+    o.max_samples = DEFAULT_MAX_SAMPLES;
+    o.max_keys = DEFAULT_MAX_KEYS;
     int code = parse_arguments(argc, argv, &o);
     if (code >= 0) return code;
     ga_document* doc = NULL;
-    code = cli_load(o.path, NULL, 0, &doc);
+    code = cli_load(o.path, NULL, 0, &doc);   /* sample prints errors only; -q is accepted for consistency */
     if (code == CLI_OK) code = run(&o, doc);
     ga_document_free(doc);
     return code;

@@ -2,6 +2,7 @@
  * collects every issue (errors, warnings, infos, hints; load failures too) and prints a report. */
 #include "cli.h"
 
+#include <getopt.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -81,32 +82,31 @@ static void free_issues(issue_list* list) {
 
 /* ---- options ---------------------------------------------------------------------------------- */
 
+static const char verb[] = "validate";
+
 typedef struct validate_args {
     const char* path;
     int json;
     int help;
+    int quiet;
+    const char* output;   /* -o FILE */
 } validate_args;
 
 static void print_help(FILE* out) {
-    fputs("Usage: gltfanim validate FILE [--format table|json] [--ignore CODE,...]\n"
+    fputs("Usage: gltfanim validate FILE [-f table|json] [--ignore CODE,...] [-o OUT] [-q]\n"
           "\n"
           "Loads FILE (.gltf or .glb) with every check enabled and reports every issue found:\n"
           "errors, warnings, infos and hints, with the Khronos glTF-Validator codes where one exists.\n"
           "\n"
           "Options:\n"
-          "  --format table|json  table (default) or a JSON report shaped like the validator's\n"
-          "  --ignore CODE,...    drop these codes from the report and the exit status (repeatable)\n"
-          "  -h, --help           show this help and exit\n"
+          "  -f, --format table|json  table (default) or a JSON report shaped like the validator's\n"
+          "                           (uri, mimeType, validatorVersion, issues, info)\n"
+          "  --ignore CODE,...        drop these codes from the report and the exit status (repeatable)\n"
+          "  -o, --output OUT         write the report to OUT (replaced atomically)\n"
+          "  -q, --quiet              no notes on stderr (errors of the tool itself are still printed)\n"
+          "  -h, --help               show this help and exit\n"
           "\n"
           "Exit status: 0 no errors (warnings allowed), 1 errors, 2 usage error.\n", out);
-}
-
-static int usage(const char* message, const char* argument) {
-    fprintf(stderr, "error: %s", message);
-    if (argument) fprintf(stderr, " '%s'", argument);
-    fputs("\n\n", stderr);
-    print_help(stderr);
-    return CLI_USAGE;
 }
 
 /* Splits "A,B,C" into the ignore list. Returns 0 on allocation failure. */
@@ -130,52 +130,37 @@ static int add_ignored(issue_list* list, const char* text) {
     return 1;
 }
 
-/* Value of "--name VALUE" or "--name=VALUE" at argv[*i]; NULL when argv[*i] is not that option. */
-static const char* option_value(int argc, char** argv, int* i, const char* name, int* missing) {
-    size_t n = strlen(name);
-    const char* arg = argv[*i];
-    if (strncmp(arg, name, n) != 0) return NULL;
-    if (arg[n] == '=') return arg + n + 1;
-    if (arg[n] != 0) return NULL;
-    if (*i + 1 >= argc) { *missing = 1; return NULL; }
-    return argv[++*i];
-}
-
-static int parse_option(int argc, char** argv, int* i, validate_args* args, issue_list* list) {
-    int missing = 0;
-    const char* value = option_value(argc, argv, i, "--format", &missing);
-    if (value) {
-        if (strcmp(value, "json") == 0) args->json = 1;
-        else if (strcmp(value, "table") == 0) args->json = 0;
-        else return usage("unknown format", value);
-        return CLI_OK;
-    }
-    if (missing) return usage("missing value for", argv[*i]);
-    value = option_value(argc, argv, i, "--ignore", &missing);
-    if (value) {
-        if (!add_ignored(list, value)) { fputs("error: out of memory\n", stderr); return CLI_INVALID_INPUT; }
-        return CLI_OK;
-    }
-    if (missing) return usage("missing value for", argv[*i]);
-    return usage("unknown option", argv[*i]);
-}
+enum { OPT_IGNORE = 256 };
 
 static int parse_args(int argc, char** argv, validate_args* args, issue_list* list) {
-    int options_done = 0;
-    for (int i = 1; i < argc; i++) {
-        const char* arg = argv[i];
-        if (!options_done && (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0)) { args->help = 1; return CLI_OK; }
-        if (!options_done && strcmp(arg, "--") == 0) { options_done = 1; continue; }
-        if (!options_done && arg[0] == '-' && arg[1] != 0) {
-            int r = parse_option(argc, argv, &i, args, list);
-            if (r != CLI_OK) return r;
-            continue;
+    static const struct option long_options[] = {
+        {"format", required_argument, NULL, 'f'}, {"ignore", required_argument, NULL, OPT_IGNORE},
+        {"output", required_argument, NULL, 'o'}, {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
+    int first = 1, c;
+    while ((c = cli_getopt(argc, argv, ":f:o:qh", long_options, &first)) != -1) {
+        const char* value = cli_optarg();
+        switch (c) {
+        case 'h': args->help = 1; return CLI_OK;
+        case 'f':
+            if (strcmp(value, "json") == 0) args->json = 1;
+            else if (strcmp(value, "table") == 0) args->json = 0;
+            else return cli_usage(verb, "unknown format '%s' (expected table or json)", value);
+            break;
+        case OPT_IGNORE:
+            if (!value[0] || strspn(value, ",") == strlen(value))
+                return cli_usage(verb, "--ignore needs one or more codes, got '%s'", value);
+            if (!add_ignored(list, value)) {
+                fprintf(stderr, "gltfanim %s: out of memory\n", verb);
+                return CLI_INVALID_INPUT;
+            }
+            break;
+        case 'o': args->output = value; break;
+        case 'q': args->quiet = 1; break;
+        default: return cli_getopt_error(verb, c, argv);
         }
-        if (args->path) return usage("unexpected argument", arg);
-        args->path = arg;
     }
-    if (!args->path) return usage("missing FILE", NULL);
-    return CLI_OK;
+    return cli_one_operand(verb, argc, argv, &args->path);
 }
 
 /* ---- output ----------------------------------------------------------------------------------- */
@@ -227,18 +212,94 @@ static void print_json_issue(FILE* out, const issue* it) {
     fputc('}', out);
 }
 
-static void print_json(FILE* out, const char* path, const issue_list* list) {
+static void print_json_gstring(FILE* out, ga_string s) { cli_json_string(out, s.length ? s.data : "", s.length); }
+
+static void print_json_strings(FILE* out, const ga_string* strings, uint32_t count) {
+    fputc('[', out);
+    for (uint32_t i = 0; i < count; i++) {
+        if (i) fputc(',', out);
+        print_json_gstring(out, strings[i]);
+    }
+    fputc(']', out);
+}
+
+/* The buffers as the validator's info.resources (images are not read by gltfanim). */
+static void print_json_resources(FILE* out, const ga_document* doc) {
+    fputs(",\"resources\":[", out);
+    for (uint32_t b = 0; b < doc->buffer_count; b++) {
+        const ga_buffer* buffer = &doc->buffers[b];
+        const int data_uri = buffer->uri.length >= 5 && memcmp(buffer->uri.data, "data:", 5) == 0;
+        const char* storage = buffer->uri.length == 0 ? (doc->is_glb && b == 0 ? "glb" : NULL)
+                              : data_uri            ? "data-uri"
+                                                    : "external";
+        fprintf(out, "%s{\"pointer\":\"/buffers/%u\",\"mimeType\":\"application/gltf-buffer\"", b ? "," : "", b);
+        if (storage) fprintf(out, ",\"storage\":\"%s\"", storage);
+        if (storage && strcmp(storage, "external") == 0) {
+            fputs(",\"uri\":", out);
+            print_json_gstring(out, buffer->uri);
+        }
+        if (buffer->data) fprintf(out, ",\"byteLength\":%llu", (unsigned long long)buffer->byte_length);
+        fputc('}', out);
+    }
+    fputc(']', out);
+}
+
+/* The validator's "info" object, with the fields gltfanim's document model has: version, minVersion
+ * and generator when present, extensionsUsed / extensionsRequired when not empty, resources (buffers),
+ * animationCount, hasMorphTargets, hasSkins, hasDefaultScene. Material, texture and draw-call
+ * statistics are not computed (gltfanim does not model materials or images). */
+static void print_json_info(FILE* out, const ga_document* doc) {
+    fputs(",\"info\":{\"version\":", out);
+    print_json_gstring(out, doc->asset.version);
+    if (doc->asset.min_version.length) {
+        fputs(",\"minVersion\":", out);
+        print_json_gstring(out, doc->asset.min_version);
+    }
+    if (doc->asset.generator.length) {
+        fputs(",\"generator\":", out);
+        print_json_gstring(out, doc->asset.generator);
+    }
+    if (doc->extensions_used_count) {
+        fputs(",\"extensionsUsed\":", out);
+        print_json_strings(out, doc->extensions_used, doc->extensions_used_count);
+    }
+    if (doc->extensions_required_count) {
+        fputs(",\"extensionsRequired\":", out);
+        print_json_strings(out, doc->extensions_required, doc->extensions_required_count);
+    }
+    if (doc->buffer_count) print_json_resources(out, doc);
+    int morph = 0;
+    for (uint32_t m = 0; m < doc->mesh_count && !morph; m++) morph = doc->meshes[m].target_count > 0;
+    fprintf(out, ",\"animationCount\":%u,\"hasMorphTargets\":%s,\"hasSkins\":%s,\"hasDefaultScene\":%s}",
+            doc->animation_count, morph ? "true" : "false", doc->skin_count ? "true" : "false",
+            doc->scene >= 0 ? "true" : "false");
+}
+
+/* model/gltf-binary for a .glb name or the GLB magic (as the validator decides), else model/gltf+json. */
+static const char* mime_type(const char* path) {
+    unsigned char magic[4] = {0, 0, 0, 0};
+    FILE* f = fopen(path, "rb");
+    size_t n = f ? fread(magic, 1, sizeof magic, f) : 0;
+    if (f) fclose(f);
+    size_t length = strlen(path);
+    int glb_name = length >= 4 && (strcmp(path + length - 4, ".glb") == 0 || strcmp(path + length - 4, ".GLB") == 0);
+    return glb_name || (n == 4 && memcmp(magic, "glTF", 4) == 0) ? "model/gltf-binary" : "model/gltf+json";
+}
+
+static void print_json(FILE* out, const char* path, const issue_list* list, const ga_document* doc) {
     fputs("{\"uri\":", out);
     print_json_string(out, path);
-    fputs(",\"generator\":", out);
-    fprintf(out, "\"gltfanim %s\"", ga_version());
+    fprintf(out, ",\"mimeType\":\"%s\",\"validatorVersion\":\"gltfanim %s\",\"generator\":\"gltfanim %s\"",
+            doc ? (doc->is_glb ? "model/gltf-binary" : "model/gltf+json") : mime_type(path), ga_version(), ga_version());
     fprintf(out, ",\"issues\":{\"numErrors\":%zu,\"numWarnings\":%zu,\"numInfos\":%zu,\"numHints\":%zu,\"messages\":[",
             list->counts[0], list->counts[1], list->counts[2], list->counts[3]);
     for (size_t i = 0; i < list->count; i++) {
         if (i) fputc(',', out);
         print_json_issue(out, &list->items[i]);
     }
-    fputs("],\"truncated\":false}}\n", out);
+    fputs("],\"truncated\":false}", out);
+    if (doc) print_json_info(out, doc);
+    fputs("}\n", out);
 }
 
 /* The code of a failed load that produced no error of its own (e.g. an unreadable file). */
@@ -252,7 +313,10 @@ static const char* result_code(ga_result r) {
     }
 }
 
-static void run_validation(const char* path, issue_list* list) {
+/* Collects the issues; returns the document for the report's info (NULL when it cannot be read). When
+ * only the semantic checks made the load fail, the document is read again without them, for the info
+ * (the validator reports info for such files too). */
+static ga_document* run_validation(const char* path, issue_list* list) {
     ga_load_options options;
     memset(&options, 0, sizeof options);
     options.diagnostic = collect_issue;
@@ -260,9 +324,14 @@ static void run_validation(const char* path, issue_list* list) {
     options.limits.max_diagnostics = UINT64_MAX;
     ga_document* doc = NULL;
     ga_result r = ga_load_file(&options, path, &doc);
-    ga_document_free(doc);
     if (r != GA_SUCCESS && list->raw_errors == 0)
         add_issue(list, result_code(r), GA_SEVERITY_ERROR, "", -1, ga_result_string(r));
+    if (r != GA_SUCCESS) {
+        memset(&options, 0, sizeof options);
+        options.skip_validation = 1;
+        if (ga_load_file(&options, path, &doc) != GA_SUCCESS) doc = NULL;
+    }
+    return doc;
 }
 
 int cli_validate(int argc, char** argv) {
@@ -273,12 +342,19 @@ int cli_validate(int argc, char** argv) {
     int r = parse_args(argc, argv, &args, &list);
     if (r == CLI_OK && args.help) print_help(stdout);
     if (r != CLI_OK || args.help) { free_issues(&list); return r; }
-    run_validation(args.path, &list);
-    if (list.out_of_memory) fputs("error: out of memory while collecting issues\n", stderr);
-    if (args.json) print_json(stdout, args.path, &list);
-    else print_table(stdout, args.path, &list);
-    int failed = fflush(stdout) != 0 || ferror(stdout);
-    int status = (list.counts[0] > 0 || failed || list.out_of_memory) ? CLI_INVALID_INPUT : CLI_OK;
+    ga_document* doc = run_validation(args.path, &list);
+    if (list.out_of_memory) fprintf(stderr, "gltfanim %s: out of memory while collecting issues\n", verb);
+    cli_output output;
+    int status = cli_output_begin(verb, args.output, &output);
+    if (status == CLI_OK) {
+        if (args.json) print_json(stdout, args.path, &list, doc);
+        else print_table(stdout, args.path, &list);
+        int failed = fflush(stdout) != 0 || ferror(stdout);
+        /* The report is written even when it lists errors: exit 1 then, but OUT is kept. */
+        status = cli_output_end(verb, &output, failed ? CLI_INVALID_INPUT : CLI_OK);
+        if (status == CLI_OK && (list.counts[0] > 0 || list.out_of_memory)) status = CLI_INVALID_INPUT;
+    }
+    ga_document_free(doc);
     free_issues(&list);
     return status;
 }

@@ -103,6 +103,24 @@ int ts_corpus_available(void) {
     return stat(path, &st) == 0;
 }
 
+static int ts_skipped;   /* some test was skipped (only without the corpus) */
+
+void ts_skip(const char* file, int line) {
+    if (ts_corpus_available()) {
+        print_error("a test skipped although the corpus is present at %s: counted as a failure\n", ts_corpus_dir());
+        _fail(file, line);
+        return;
+    }
+    ts_skipped = 1;
+    _skip(file, line);
+}
+
+int ts_exit_code(int failures) {
+    if (failures > 0) return failures < TS_EXIT_SKIPPED ? failures : TS_EXIT_SKIPPED - 1;
+    if (failures < 0) return 1;
+    return ts_skipped ? TS_EXIT_SKIPPED : 0;
+}
+
 void* ts_read_file(const char* path, size_t* size) {
     FILE* f = fopen(path, "rb");
     if (!f) return NULL;

@@ -34,10 +34,32 @@ char* ts_data_uri(const void* data, size_t size);
 /* malloc'ed printf. */
 char* ts_format(const char* format, ...);
 
-/* Path under ../shared/corpus (static buffer per call site is not used: returns malloc'ed). NULL and
- * a skip message when the corpus is absent is handled by ts_corpus_available. */
+/* The corpus folder (GA_CORPUS_DIR from the environment, else the one CMake was given). */
 const char* ts_corpus_dir(void);
+/* 1 when the corpus is there. When it is not, the test executable ends with TS_EXIT_SKIPPED (ctest
+ * SKIP_RETURN_CODE) unless a test failed. */
 int ts_corpus_available(void);
+
+/* Honest skips. ctest reports an executable as skipped only through its exit code, and cmocka's
+ * skip() is per test and counts as passed, so:
+ * - skip() is replaced by ts_skip: without the corpus it skips the test and marks the executable
+ *   skipped; with the corpus present a skip is a failure (nothing the tests need may be missing);
+ * - cmocka_run_group_tests(_name) return ts_exit_code(failures): the failure count (1..76), else
+ *   TS_EXIT_SKIPPED when some test was skipped, else 0. */
+enum { TS_EXIT_SKIPPED = 77 };
+void ts_skip(const char* file, int line);
+int ts_exit_code(int failures);
+
+#undef skip
+#define skip() ts_skip(__FILE__, __LINE__)
+#undef cmocka_run_group_tests
+#define cmocka_run_group_tests(group_tests, group_setup, group_teardown)                                      \
+    ts_exit_code(_cmocka_run_group_tests(#group_tests, group_tests, sizeof(group_tests) / sizeof((group_tests)[0]), \
+                                         group_setup, group_teardown))
+#undef cmocka_run_group_tests_name
+#define cmocka_run_group_tests_name(group_name, group_tests, group_setup, group_teardown)                \
+    ts_exit_code(_cmocka_run_group_tests(group_name, group_tests, sizeof(group_tests) / sizeof((group_tests)[0]), \
+                                         group_setup, group_teardown))
 
 /* Reads a whole file (malloc'ed); NULL on failure. */
 void* ts_read_file(const char* path, size_t* size);
