@@ -469,9 +469,9 @@ GA_API uint32_t ga_rig_skin_count(const ga_rig* rig);
 GA_API uint32_t ga_rig_skin_joint_count(const ga_rig* rig, uint32_t skin);
 
 /* Double-precision reference of ga_pose_world: the pose's float values composed in double,
- * out[16 * slot] = world(parent) * T * R * S. `out` holds 16 * ga_rig_node_count doubles. Scalar and
- * several times slower than the float pass; meant for tools and checks, not per frame. The float pass
- * stays within about 16 * 2^-24 * depth * extent of it (docs/SAMPLE_FORMAT.md, "Precision"). */
+ * out[16 * slot] = world(parent) * T * R * S. `out` holds 16 * ga_rig_node_count doubles. Scalar,
+ * about 4x the time of the float pass; meant for tools and checks, not per frame. The float pass stays
+ * within 16 * 2^-24 * depth * extent of it per entry (docs/SAMPLE_FORMAT.md, "Precision"). */
 GA_API void ga_pose_world_f64(const ga_rig* rig, const ga_pose* pose, double* out);
 /* Joint matrices in double, as ga_skin_joint_matrices: out[16 * j] = world(joint j) * inverseBind(j),
  * premultiplied by inverse(world(mesh_node)) when mesh_node >= 0. `world` is ga_pose_world_f64

@@ -166,7 +166,10 @@ static int set_times(sample_options* o, times_mode mode, const char* text, int* 
     *times_given = 1;
     o->times = mode;
     o->time_list = text;
-    if (mode == TIMES_FPS) return cli_number_option(verb, "--fps", text, DBL_MIN, MAX_FPS, &o->fps);
+    if (mode == TIMES_FPS) {
+        if (cli_parse_double(text, &o->fps) && o->fps > 0.0 && o->fps <= MAX_FPS) return CLI_OK;
+        return cli_usage(verb, "--fps needs a number > 0 and <= %g, got '%s'", MAX_FPS, text);
+    }
     if (strcmp(text, "keys") == 0) {
         o->times = TIMES_KEYS;
         return CLI_OK;
@@ -280,7 +283,11 @@ static int collect_key_times(const ga_document* doc, uint32_t animation, time_li
         size_t written = count;
         if (ga_accessor_unpack_floats(doc, (uint32_t)input, keys->values + keys->count, &written) != GA_SUCCESS)
             continue;
-        keys->count += written;
+        /* An input is SCALAR once validated; for any other type take the first component. */
+        const size_t elements = doc->accessors[input].count, components = elements ? written / elements : 1;
+        if (components > 1)
+            for (size_t k = 0; k < elements; k++) keys->values[keys->count + k] = keys->values[keys->count + k * components];
+        keys->count += components > 1 ? elements : written;
     }
     times_unique(keys);
     return 1;
@@ -487,6 +494,8 @@ static void cell_number(text_table* t, size_t row, size_t column, double value) 
 static void cell_text(text_table* t, size_t row, size_t column, const char* text, size_t length) {
     char* cell = table_cell(t, row, column);
     size_t n = length < CELL_BYTES - 1 ? length : CELL_BYTES - 1;
+    if (n < length)
+        while (n > 0 && ((unsigned char)text[n] & 0xc0) == 0x80) n--;   /* cut at a UTF-8 character boundary */
     for (size_t i = 0; i < n; i++) {
         unsigned char c = (unsigned char)text[i];
         cell[i] = c < 0x20 || c == 0x7f ? '?' : (char)c;   /* control characters do not reach the terminal */
