@@ -29,6 +29,21 @@ void cli_json_string(FILE* out, const char* s, size_t length);
 /* Prints a float with %.9g, writing non-finite values as null (JSON has no NaN). */
 void cli_json_float(FILE* out, double value);
 
+/* [v0,v1,...] with cli_json_float. */
+void cli_json_floats(FILE* out, const float* values, size_t count);
+void cli_json_doubles(FILE* out, const double* values, size_t count);
+/* A name as a JSON string, "" when absent (the CLI's convention for absent names). */
+void cli_json_name(FILE* out, ga_string name);
+
+/* The pose output of docs/SAMPLE_FORMAT.md, shared by `sample` and `play`:
+ * cli_json_nodes writes the "nodes" array: every glTF node in index order with node, name, parent
+ * (-1 for roots), translation, rotation, scale from `pose`, world (16 numbers per rig slot in `world`:
+ * ga_pose_world_f64 output, or the float pass widened) and weights when its mesh has morph targets.
+ * cli_json_skin writes one "skins" entry: skin, joints and joint_matrices (16 per joint in `joints`,
+ * e.g. ga_skin_joint_matrices_f64 output). */
+void cli_json_nodes(FILE* out, const ga_document* doc, const ga_rig* rig, const ga_pose* pose, const double* world);
+void cli_json_skin(FILE* out, const ga_document* doc, uint32_t skin, const double* joints);
+
 /* Parses a whole string as a number; returns 0 on failure. */
 int cli_parse_double(const char* text, double* out);
 

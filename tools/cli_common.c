@@ -116,6 +116,63 @@ void cli_json_float(FILE* out, double value) {
         fputs("null", out);
 }
 
+void cli_json_floats(FILE* out, const float* values, size_t count) {
+    fputc('[', out);
+    for (size_t i = 0; i < count; i++) {
+        if (i) fputc(',', out);
+        cli_json_float(out, values[i]);
+    }
+    fputc(']', out);
+}
+
+void cli_json_doubles(FILE* out, const double* values, size_t count) {
+    fputc('[', out);
+    for (size_t i = 0; i < count; i++) {
+        if (i) fputc(',', out);
+        cli_json_float(out, values[i]);
+    }
+    fputc(']', out);
+}
+
+void cli_json_name(FILE* out, ga_string name) { cli_json_string(out, name.length ? name.data : "", name.length); }
+
+void cli_json_nodes(FILE* out, const ga_document* doc, const ga_rig* rig, const ga_pose* pose, const double* world) {
+    fputc('[', out);
+    for (uint32_t node = 0; node < doc->node_count; node++) {
+        const ga_node* n = &doc->nodes[node];
+        const size_t slot = (size_t)ga_rig_node_slot(rig, node);
+        fprintf(out, "%s{\"node\":%u,\"name\":", node ? "," : "", node);
+        cli_json_name(out, n->name);
+        fprintf(out, ",\"parent\":%d,\"translation\":", n->parent >= 0 ? (int)n->parent : -1);
+        cli_json_floats(out, pose->translations + 3 * slot, 3);
+        fputs(",\"rotation\":", out);
+        cli_json_floats(out, pose->rotations + 4 * slot, 4);
+        fputs(",\"scale\":", out);
+        cli_json_floats(out, pose->scales + 3 * slot, 3);
+        fputs(",\"world\":", out);
+        cli_json_doubles(out, world + 16 * slot, 16);
+        const uint32_t weights = ga_rig_weights_count(rig, (uint32_t)slot);
+        if (weights) {
+            fputs(",\"weights\":", out);
+            cli_json_floats(out, pose->weights + ga_rig_weights_offset(rig, (uint32_t)slot), weights);
+        }
+        fputc('}', out);
+    }
+    fputc(']', out);
+}
+
+void cli_json_skin(FILE* out, const ga_document* doc, uint32_t skin, const double* joints) {
+    const ga_skin* k = &doc->skins[skin];
+    fprintf(out, "{\"skin\":%u,\"joints\":[", skin);
+    for (uint32_t j = 0; j < k->joint_count; j++) fprintf(out, j ? ",%u" : "%u", k->joints[j]);
+    fputs("],\"joint_matrices\":[", out);
+    for (uint32_t j = 0; j < k->joint_count; j++) {
+        if (j) fputc(',', out);
+        cli_json_doubles(out, joints + 16 * (size_t)j, 16);
+    }
+    fputs("]}", out);
+}
+
 /* ---- number parsing ------------------------------------------------------------------------- */
 
 /* Only decimal notation: no whitespace, hex, "inf" or "nan" (all of which strtod would accept). */

@@ -326,53 +326,12 @@ static int fps_times(double fps, float duration, size_t count, time_list* out) {
 /* -0 prints as 0 in tables and CSV. */
 static double no_negative_zero(double value) { return value == 0.0 ? 0.0 : value; }
 
-static void json_floats(FILE* out, const float* values, size_t count) {
-    fputc('[', out);
-    for (size_t i = 0; i < count; i++) {
-        if (i) fputc(',', out);
-        cli_json_float(out, values[i]);
-    }
-    fputc(']', out);
-}
-
-static void json_doubles(FILE* out, const double* values, size_t count) {
-    fputc('[', out);
-    for (size_t i = 0; i < count; i++) {
-        if (i) fputc(',', out);
-        cli_json_float(out, values[i]);
-    }
-    fputc(']', out);
-}
-
-static void json_name(FILE* out, ga_string name) { cli_json_string(out, name.length ? name.data : "", name.length); }
-
 /* ================================================================================================
  * JSON and CSV
  * ============================================================================================== */
 
 static const double* node_world(const sampler_state* s, uint32_t node) {
     return s->world + 16 * (size_t)ga_rig_node_slot(s->rig, node);
-}
-
-static void json_node(const sampler_state* s, uint32_t node) {
-    const ga_node* n = &s->doc->nodes[node];
-    uint32_t slot = (uint32_t)ga_rig_node_slot(s->rig, node);
-    fprintf(stdout, "{\"node\":%u,\"name\":", node);
-    json_name(stdout, n->name);
-    fprintf(stdout, ",\"parent\":%d,\"translation\":", (int)n->parent);
-    json_floats(stdout, s->pose.translations + 3 * (size_t)slot, 3);
-    fputs(",\"rotation\":", stdout);
-    json_floats(stdout, s->pose.rotations + 4 * (size_t)slot, 4);
-    fputs(",\"scale\":", stdout);
-    json_floats(stdout, s->pose.scales + 3 * (size_t)slot, 3);
-    fputs(",\"world\":", stdout);
-    json_doubles(stdout, node_world(s, node), 16);
-    uint32_t weights = ga_rig_weights_count(s->rig, slot);
-    if (weights) {
-        fputs(",\"weights\":", stdout);
-        json_floats(stdout, s->pose.weights + ga_rig_weights_offset(s->rig, slot), weights);
-    }
-    fputc('}', stdout);
 }
 
 /* The joint matrices of skin `skin` into s->joints: double pass, or the float pass widened. */
@@ -383,32 +342,17 @@ static int compute_joints(sampler_state* s, uint32_t skin) {
     return 1;
 }
 
-static void json_skin(const sampler_state* s, uint32_t skin) {
-    const ga_skin* k = &s->doc->skins[skin];
-    fprintf(stdout, "{\"skin\":%u,\"joints\":[", skin);
-    for (uint32_t j = 0; j < k->joint_count; j++) fprintf(stdout, j ? ",%u" : "%u", k->joints[j]);
-    fputs("],\"joint_matrices\":[", stdout);
-    for (uint32_t j = 0; j < k->joint_count; j++) {
-        if (j) fputc(',', stdout);
-        json_doubles(stdout, s->joints + 16 * (size_t)j, 16);
-    }
-    fputs("]}", stdout);
-}
-
 static void json_sample(sampler_state* s, float time, int first) {
     fputs(first ? "{\"time\":" : ",{\"time\":", stdout);
     cli_json_float(stdout, time);
-    fputs(",\"nodes\":[", stdout);
-    for (uint32_t node = 0; node < s->doc->node_count; node++) {
-        if (node) fputc(',', stdout);
-        json_node(s, node);
-    }
-    fputs("],\"skins\":[", stdout);
+    fputs(",\"nodes\":", stdout);
+    cli_json_nodes(stdout, s->doc, s->rig, &s->pose, s->world);
+    fputs(",\"skins\":[", stdout);
     int printed = 0;
     for (uint32_t skin = 0; skin < s->doc->skin_count; skin++) {
         if (!compute_joints(s, skin)) continue;
         if (printed++) fputc(',', stdout);
-        json_skin(s, skin);
+        cli_json_skin(stdout, s->doc, skin, s->joints);
     }
     fputs("]}", stdout);
 }
@@ -678,7 +622,7 @@ static void begin_run(sampler_state* s, int animation, float duration) {
         fputs(s->first_run ? "{\"animation\":" : ",{\"animation\":", stdout);
         fprintf(stdout, "%d", animation >= 0 ? animation : -1);
         fputs(",\"name\":", stdout);
-        json_name(stdout, name);
+        cli_json_name(stdout, name);
         fputs(",\"duration\":", stdout);
         cli_json_float(stdout, duration);
         fputs(",\"samples\":[", stdout);
