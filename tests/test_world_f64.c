@@ -49,9 +49,9 @@ static void test_far_chain_is_exact_in_double(void** state) {
     const double step = (double)0.1f;
     for (unsigned node = 0; node < 4; node++) {
         const double* w = world + 16 * ga_rig_node_slot(r.rig, node);
-        assert_true(w[12] == 1e6 + node * step);   /* exact: 1e6 + 0.3 needs 47 bits */
+        assert_true(w[12] == 1e6 + node * step); /* exact: 1e6 + 0.3 needs 47 bits */
         assert_true(w[0] == 1.0 && w[5] == 1.0 && w[10] == 1.0 && w[15] == 1.0 && w[13] == 0.0);
-        const double* j = joints + 16 * node;       /* joint j is node j */
+        const double* j = joints + 16 * node; /* joint j is node j */
         assert_true(j[12] == node * step);
         /* The float pass is off by up to 0.0625 (float spacing at 1e6): the reason for the double pass. */
         if (node) assert_true(fabs((double)joints32[16 * node + 12] - node * step) > 1e-3);
@@ -63,7 +63,7 @@ static void test_far_chain_is_exact_in_double(void** state) {
     assert_int_equal(ga_skin_joint_matrices_f64(r.rig, 1, world, -1, joints), GA_ERROR_INVALID_ARGUMENT);
     assert_int_equal(ga_skin_joint_matrices_f64(r.rig, 0, world, 4, joints), GA_ERROR_INVALID_ARGUMENT);
     assert_int_equal(ga_skin_joint_matrices_f64(NULL, 0, world, -1, joints), GA_ERROR_INVALID_ARGUMENT);
-    ga_pose_world_f64(NULL, &r.pose, world);   /* no crash */
+    ga_pose_world_f64(NULL, &r.pose, world); /* no crash */
     rt_stop(&r);
     free(b);
 }
@@ -77,7 +77,7 @@ static void test_quaternion_normalization_matches_float(void** state) {
     memset(b, 0, sizeof *b);
     rt_runtime r;
     rt_start(&r, rt_load(b, "\"nodes\":[{\"children\":[1]},{}],\"scenes\":[{\"nodes\":[0]}]"));
-    const float q[4] = {0.0f, 0.0f, 2.0f, 2.0f}; /* 90 degrees about z, length 2.83 */
+    const float q[4] = { 0.0f, 0.0f, 2.0f, 2.0f }; /* 90 degrees about z, length 2.83 */
     memcpy(r.pose.rotations, q, sizeof q);
     memset(r.pose.rotations + 4, 0, 4 * sizeof(float));
     double world[32];
@@ -93,7 +93,7 @@ static void test_quaternion_normalization_matches_float(void** state) {
 /* ---- the float pass's bound on the corpus rigs ------------------------------------------------ */
 
 typedef struct bound_stats {
-    double worst_world;   /* max over entries of err / (u * depth * extent) */
+    double worst_world; /* max over entries of err / (u * depth * extent) */
     double worst_joint;
     double largest_error; /* absolute, joint matrices */
     unsigned files, samples, failures;
@@ -103,9 +103,9 @@ typedef struct bound_stats {
 static void absolute_local(const float* t, const float* q, const float* s, double* m) {
     const double x = q[0], y = q[1], z = q[2], w = q[3];
     const double n = x * x + y * y + z * z + w * w, k = n > 0.0 ? 2.0 / n : 0.0;
-    const double r[9] = {1.0 - k * (y * y + z * z), k * (x * y + w * z), k * (x * z - w * y),
-                         k * (x * y - w * z), 1.0 - k * (x * x + z * z), k * (y * z + w * x),
-                         k * (x * z + w * y), k * (y * z - w * x), 1.0 - k * (x * x + y * y)};
+    const double r[9] = { 1.0 - k * (y * y + z * z), k * (x * y + w * z),       k * (x * z - w * y),
+                          k * (x * y - w * z),       1.0 - k * (x * x + z * z), k * (y * z + w * x),
+                          k * (x * z + w * y),       k * (y * z - w * x),       1.0 - k * (x * x + y * y) };
     for (int c = 0; c < 3; c++)
         for (int row = 0; row < 3; row++) m[4 * c + row] = fabs(r[3 * c + row] * s[c]);
     for (int row = 0; row < 3; row++) m[12 + row] = fabs((double)t[row]);
@@ -116,8 +116,8 @@ static void absolute_local(const float* t, const float* q, const float* s, doubl
 static void mul_abs(const double* a, const double* b, double* out) {
     for (int c = 0; c < 4; c++)
         for (int row = 0; row < 4; row++)
-            out[4 * c + row] = a[row] * b[4 * c] + a[4 + row] * b[4 * c + 1] + a[8 + row] * b[4 * c + 2] +
-                               a[12 + row] * b[4 * c + 3];
+            out[4 * c + row] =
+                a[row] * b[4 * c] + a[4 + row] * b[4 * c + 1] + a[8 + row] * b[4 * c + 2] + a[12 + row] * b[4 * c + 3];
 }
 
 /* Largest entry of the top three rows: the extent of one matrix. */
@@ -131,11 +131,11 @@ static double extent_of(const double* m) {
 typedef struct rig_buffers {
     float* world32;
     double* world64;
-    double* absolute;   /* |L_root| ... |L_slot| per slot */
-    uint32_t* depth;    /* matrices in the chain, root = 1 */
+    double* absolute; /* |L_root| ... |L_slot| per slot */
+    uint32_t* depth;  /* matrices in the chain, root = 1 */
     float* joints32;
     double* joints64;
-    double* binds;      /* |inverse bind| per joint */
+    double* binds; /* |inverse bind| per joint */
 } rig_buffers;
 
 static void check_sample(const ga_document* doc, const ga_rig* rig, const ga_pose* pose, rig_buffers* k,
@@ -198,7 +198,7 @@ static void check_file(const char* path, bound_stats* st) {
     ga_load_options options;
     memset(&options, 0, sizeof options);
     options.skip_validation = 1;
-    if (ga_load_file(&options, path, &doc) != GA_SUCCESS) return;   /* loading is test_corpus_load's job */
+    if (ga_load_file(&options, path, &doc) != GA_SUCCESS) return; /* loading is test_corpus_load's job */
     ga_rig* rig = NULL;
     assert_int_equal(ga_rig_create(doc, NULL, &rig), GA_SUCCESS);
     const uint32_t n = ga_rig_node_count(rig) ? ga_rig_node_count(rig) : 1;
@@ -218,7 +218,7 @@ static void check_file(const char* path, bound_stats* st) {
     ga_pose pose;
     assert_true(memory && k.world32 && k.world64 && k.absolute && k.depth && k.joints32 && k.joints64);
     assert_int_equal(ga_pose_init(rig, memory, bytes, &pose), GA_SUCCESS);
-    check_sample(doc, rig, &pose, &k, st, path);   /* rest pose */
+    check_sample(doc, rig, &pose, &k, st, path); /* rest pose */
     for (uint32_t a = 0; a < doc->animation_count; a++) {
         ga_clip* clip = NULL;
         if (ga_clip_create(doc, rig, a, NULL, &clip) != GA_SUCCESS) continue;

@@ -39,7 +39,8 @@ static void ga__trs_to_matrix_f64(const float* t, const float* q, const float* s
 static void ga__mat4_mul_f64(const double* a, const double* b, double* out) {
     for (int c = 0; c < 4; c++)
         for (int r = 0; r < 4; r++)
-            out[4 * c + r] = a[r] * b[4 * c] + a[4 + r] * b[4 * c + 1] + a[8 + r] * b[4 * c + 2] + a[12 + r] * b[4 * c + 3];
+            out[4 * c + r] =
+                a[r] * b[4 * c] + a[4 + r] * b[4 * c + 1] + a[8 + r] * b[4 * c + 2] + a[12 + r] * b[4 * c + 3];
 }
 
 /* Inverse of an affine matrix (last row 0 0 0 1). Returns 0 when singular or not finite. */
@@ -50,9 +51,15 @@ static int ga__affine_inverse_f64(const double* m, double* out) {
     if (!(det != 0.0) || !isfinite(det)) return 0;
     const double k = 1.0 / det;
     double r[9]; /* row-major inverse of the 3x3 part */
-    r[0] = co00 * k; r[1] = (c * h - b * i) * k; r[2] = (b * f - c * e) * k;
-    r[3] = co01 * k; r[4] = (a * i - c * g) * k; r[5] = (c * d - a * f) * k;
-    r[6] = co02 * k; r[7] = (b * g - a * h) * k; r[8] = (a * e - b * d) * k;
+    r[0] = co00 * k;
+    r[1] = (c * h - b * i) * k;
+    r[2] = (b * f - c * e) * k;
+    r[3] = co01 * k;
+    r[4] = (a * i - c * g) * k;
+    r[5] = (c * d - a * f) * k;
+    r[6] = co02 * k;
+    r[7] = (b * g - a * h) * k;
+    r[8] = (a * e - b * d) * k;
     for (int row = 0; row < 3; row++) {
         for (int col = 0; col < 3; col++) out[4 * col + row] = r[3 * row + col];
         out[12 + row] = -(r[3 * row] * m[12] + r[3 * row + 1] * m[13] + r[3 * row + 2] * m[14]);
@@ -68,7 +75,7 @@ void ga_pose_world_f64(const ga_rig* rig, const ga_pose* pose, double* out) {
         double local[16];
         ga__trs_to_matrix_f64(pose->translations + 3 * (size_t)slot, pose->rotations + 4 * (size_t)slot,
                               pose->scales + 3 * (size_t)slot, local);
-        const int32_t parent = rig->parents[slot];   /* < slot: already composed */
+        const int32_t parent = rig->parents[slot]; /* < slot: already composed */
         if (parent < 0)
             memcpy(out + 16 * (size_t)slot, local, sizeof local);
         else
