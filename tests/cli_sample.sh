@@ -146,8 +146,25 @@ json.dump({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], 
 EOF
 usage_error "sample of 200 x 2^20 keys is refused up front" sample "$work/many_keys.gltf"
 expect_grep "the keys error names --max-keys and the count" "$err" "209715200 keys .*--max-keys 10000000"
-expect_rc "one of those animations is within the limit" 0 sample "$work/many_keys.gltf" -a 7 --format json
-expect_py "its key times: 0 and 0.25" '[s["time"] for s in d[0]["runs"][0]["samples"]] == [0, 0.25]' "$out"
+# The same shape, small: 4 animations of 2^14 keys. All of them exceed --max-keys 30000, one does not.
+python3 - "$work/few_keys.gltf" <<'EOF'
+import json, sys
+n = 1 << 14
+accessors, animations = [], []
+for a in range(4):
+    accessors.append({"componentType": 5126, "count": n, "type": "SCALAR", "min": [0], "max": [0]})
+    accessors.append({"componentType": 5126, "count": n, "type": "VEC3"})
+    animations.append({"channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}],
+                       "samplers": [{"input": 2 * a, "output": 2 * a + 1}]})
+json.dump({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{}],
+           "accessors": accessors, "animations": animations}, open(sys.argv[1], "w"), separators=(",", ":"))
+EOF
+usage_error "4 animations of 2^14 keys over --max-keys 30000" sample "$work/few_keys.gltf" --max-keys 30000
+expect_grep "the keys error counts 65536 keys" "$err" "4 selected animations have 65536 keys .*--max-keys 30000"
+expect_rc "one of them is within the limit" 0 sample "$work/few_keys.gltf" -a 2 --max-keys 30000 --format json
+# Zero-filled key times (all 0) give the times 0 and 0.25, or just 0 when the runtime drops the
+# channel for its non-increasing keys.
+expect_py "it is sampled (zero-filled keys: time 0, maybe 0.25)" '[s["time"] for s in d[0]["runs"][0]["samples"]] in ([0, 0.25], [0])' "$out"
 end=$(date +%s)
 if [ $((end - start)) -le 15 ]; then pass "the limit checks take seconds, not minutes ($((end - start)) s)"
 else fail "the limit checks took $((end - start)) s"; fi
