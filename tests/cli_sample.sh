@@ -69,6 +69,19 @@ usage_error() {
     else fail "$name: stderr is '$(cat "$err")'"; fi
 }
 
+# limit_error NAME OPTION ARGS...: exit 1, nothing on stdout, ONE line
+# "gltfanim sample: LIMIT_EXCEEDED: ... OPTION ...".
+limit_error() {
+    name=$1 option=$2
+    shift 2
+    run sample "$@"
+    if [ "$rc" -ne 1 ]; then fail "$name: exit $rc, expected 1"; return; fi
+    if [ -s "$out" ]; then fail "$name: wrote to stdout"; return; fi
+    if [ "$(wc -l <"$err")" -ne 1 ]; then fail "$name: $(wc -l <"$err") lines on stderr, expected 1"; return; fi
+    if grep -q "^gltfanim sample: LIMIT_EXCEEDED: .*more than $option" "$err"; then pass "$name: one-line limit error naming $option"
+    else fail "$name: stderr is '$(cat "$err")'"; fi
+}
+
 box=$corpus/real/ozz_box_animated/box_animated.gltf
 cesium=$corpus/real/ozz_cesium_man/cesium_man.gltf
 interp=$corpus/real/ozz_interpolation_test/interpolation_test.gltf
@@ -121,13 +134,13 @@ expect_py "the named animation is the one sampled" 'd[0]["runs"][0]["animation"]
 
 # ---- bounded work: explicit limits, checked before the work, never a silent cut -------------------
 start=$(date +%s)
-usage_error "sample --fps 1e9 is refused up front" sample "$box" --fps 1e9
+limit_error "sample --fps 1e9 is refused up front" --max-samples "$box" --fps 1e9
 expect_grep "--fps 1e9 names --max-samples" "$err" "max-samples"
 expect_rc "sample --fps 1000 within the default limit" 0 sample "$box" --fps 1000 --format csv
 expect_lines "sample --fps 1000: every frame of 3.708 s (3709 times x 4 nodes + header)" "$out" $((3709 * 4 + 1))
-usage_error "sample --max-samples below the need" sample "$box" --max-samples 20
+limit_error "sample --max-samples below the need" "--max-samples 20" "$box" --max-samples 20
 expect_grep "--max-samples error names the option" "$err" "more than --max-samples 20"
-usage_error "sample --fps 1e4 over --max-samples 100000" sample "$box" --fps 1e4 --max-samples 100000 --format csv
+limit_error "sample --fps 1e4 over --max-samples 100000" "--max-samples 100000" "$box" --fps 1e4 --max-samples 100000 --format csv
 expect_rc "sample --max-samples raised" 0 sample "$box" --fps 1e4 --max-samples 200000 --format csv
 expect_lines "sample --fps 1e4: 37084 times x 4 nodes + header" "$out" $((37084 * 4 + 1))
 
@@ -144,7 +157,7 @@ for a in range(200):
 json.dump({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{}],
            "accessors": accessors, "animations": animations}, open(sys.argv[1], "w"), separators=(",", ":"))
 EOF
-usage_error "sample of 200 x 2^20 keys is refused up front" sample "$work/many_keys.gltf"
+limit_error "sample of 200 x 2^20 keys is refused up front" "--max-keys 10000000" "$work/many_keys.gltf"
 expect_grep "the keys error names --max-keys and the count" "$err" "209715200 keys .*--max-keys 10000000"
 # The same shape, small: 4 animations of 2^14 keys. All of them exceed --max-keys 30000, one does not.
 python3 - "$work/few_keys.gltf" <<'EOF'
@@ -159,7 +172,7 @@ for a in range(4):
 json.dump({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{}],
            "accessors": accessors, "animations": animations}, open(sys.argv[1], "w"), separators=(",", ":"))
 EOF
-usage_error "4 animations of 2^14 keys over --max-keys 30000" sample "$work/few_keys.gltf" --max-keys 30000
+limit_error "4 animations of 2^14 keys over --max-keys 30000" "--max-keys 30000" "$work/few_keys.gltf" --max-keys 30000
 expect_grep "the keys error counts 65536 keys" "$err" "4 selected animations have 65536 keys .*--max-keys 30000"
 expect_rc "one of them is within the limit" 0 sample "$work/few_keys.gltf" -a 2 --max-keys 30000 --format json
 # Zero-filled key times (all 0) give the times 0 and 0.25, or just 0 when the runtime drops the

@@ -5,12 +5,13 @@
  *
  * The work is bounded before it starts: the keys the selected animations decode (--max-keys) and the
  * node samples (times x nodes, --max-samples) are counted first, and a run over a limit is refused
- * with an error naming the option, so nothing is silently cut short. */
+ * (exit 1, LIMIT_EXCEEDED) with an error naming the option, so nothing is silently cut short. */
 #include "cli.h"
 
 #include <float.h>
 #include <getopt.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -115,8 +116,8 @@ static void print_help(void) {
           "of glTF key times: --time 0.1 samples at 0.100000001490116, which is exactly a key stored\n"
           "as 0.1 in the file. Times are printed as the float32 value with 9 significant digits.\n"
           "\n"
-          "Exit status: 0 success, 1 the file could not be loaded or sampled, 2 usage error (also a\n"
-          "run over --max-samples or --max-keys).\n", stdout);
+          "Exit status: 0 success, 1 the file could not be loaded or sampled (also a run over\n"
+          "--max-samples or --max-keys: LIMIT_EXCEEDED), 2 usage error.\n", stdout);
 }
 
 static int parse_format(const char* text, output_format* format) {
@@ -125,6 +126,23 @@ static int parse_format(const char* text, output_format* format) {
     else if (strcmp(text, "csv") == 0) *format = FORMAT_CSV;
     else return cli_usage(verb, "unknown format '%s' (expected table, json or csv)", text);
     return CLI_OK;
+}
+
+/* A run over --max-keys / --max-samples: one line naming the option to raise, exit 1 (the file cannot
+ * be sampled within the limits; the code is the runtime's name for it). */
+static int limit_error(const char* format, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+static int limit_error(const char* format, ...) {
+    fprintf(stderr, "gltfanim %s: LIMIT_EXCEEDED: ", verb);
+    va_list args;
+    va_start(args, format);
+    vfprintf(stderr, format, args);
+    va_end(args);
+    fputc('\n', stderr);
+    return CLI_INVALID_INPUT;
 }
 
 static int times_push(time_list* list, float value) {
@@ -735,10 +753,9 @@ static int run_times(const sample_options* o, const ga_document* doc, run_plan* 
     if (o->times == TIMES_FPS) {
         double count = floor((double)run->duration * o->fps) + 1.0;
         if (count > (double)budget) {
-            return cli_usage(verb,
-                             "--fps %g over animation %d (%.9g s) needs %.0f sample times x %u nodes, more than "
-                             "--max-samples %llu; raise --max-samples or lower --fps",
-                             o->fps, run->animation, (double)run->duration, count, nodes, o->max_samples);
+            return limit_error("--fps %g over animation %d (%.9g s) needs %.0f sample times x %u nodes, more than "
+                               "--max-samples %llu; raise --max-samples or lower --fps",
+                               o->fps, run->animation, (double)run->duration, count, nodes, o->max_samples);
         }
         ok = fps_times(o->fps, run->duration, (size_t)count, &run->times);
     } else if (o->times == TIMES_LIST) {
@@ -759,9 +776,8 @@ static int make_plan(const sample_options* o, const ga_document* doc, const ga_r
     uint64_t keys = 0;
     for (uint32_t a = first; a < last; a++) keys += animation_keys(doc, a);
     if (keys > o->max_keys) {
-        return cli_usage(verb,
-                         "%u selected animation%s %s %llu keys in all over the channels, more than --max-keys %llu; "
-                         "raise --max-keys or select fewer with --animation",
+        return limit_error("%u selected animation%s %s %llu keys in all over the channels, more than --max-keys %llu; "
+                           "raise --max-keys or select fewer with --animation",
                          last - first, last - first == 1 ? "" : "s", last - first == 1 ? "has" : "have",
                          (unsigned long long)keys, o->max_keys);
     }
@@ -787,9 +803,8 @@ static int make_plan(const sample_options* o, const ga_document* doc, const ga_r
         if (code != CLI_OK) return code;
         p->node_samples += (uint64_t)run->times.count * nodes;
         if (p->node_samples > o->max_samples) {
-            return cli_usage(verb,
-                             "%llu node samples (sample times x %llu nodes) up to animation %d, more than "
-                             "--max-samples %llu; raise --max-samples or sample fewer times or animations",
+            return limit_error("%llu node samples (sample times x %llu nodes) up to animation %d, more than "
+                               "--max-samples %llu; raise --max-samples or sample fewer times or animations",
                              (unsigned long long)p->node_samples, (unsigned long long)nodes, run->animation,
                              o->max_samples);
         }
