@@ -4,6 +4,8 @@
  * Everything is linear in the document size; scratch memory is proportional to the number of
  * nodes, meshes and channels that exist, never to an untrusted count. */
 #include "core/internal.h"
+#include "model/accessor_reader.h"
+#include "model/target.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -48,11 +50,6 @@ static const ga_accessor* ga__v_accessor(const ga_vctx* v, int32_t index) {
     return &v->doc->accessors[index];
 }
 
-static const ga_node* ga__v_node(const ga_vctx* v, int32_t index) {
-    if (index < 0 || (uint32_t)index >= v->doc->node_count) return NULL;
-    return &v->doc->nodes[index];
-}
-
 static const ga_mesh* ga__v_mesh(const ga_vctx* v, int32_t index) {
     if (index < 0 || (uint32_t)index >= v->doc->mesh_count) return NULL;
     return &v->doc->meshes[index];
@@ -94,101 +91,12 @@ static int ga__v_is_float(const ga_accessor* a) {
     return a->component_type == GA_COMPONENT_FLOAT && !a->normalized;
 }
 
-/* ------------------------------------------------------------------------------------------------
- * Streaming element reader: base data plus sparse substitution, bounds-checked here again so a
- * broken accessor is skipped instead of read out of range. No allocation.
- * ---------------------------------------------------------------------------------------------- */
-
-typedef struct ga_elem_reader {
-    const ga_accessor* accessor;
-    const uint8_t* base;          /* element 0, or NULL: zeros */
-    uint64_t stride;
-    uint32_t component_size;
-    uint32_t components;
-    const uint8_t* sparse_indices;
-    uint32_t sparse_index_size;
-    const uint8_t* sparse_values;
-    uint64_t sparse_value_size;   /* bytes per sparse value element */
-    uint32_t sparse_cursor;
-    uint32_t next;
-} ga_elem_reader;
-
-/* Pointer to `count` elements of `element_size` bytes at `stride` from `offset` in a view, or NULL. */
-static const uint8_t* ga__v_view_span(const ga_vctx* v, int32_t view_index, uint64_t offset, uint32_t count,
-                                      uint64_t stride, uint64_t element_size) {
-    const ga_buffer_view* view = ga__v_view(v, view_index);
-    if (!view || !view->data || count == 0) return NULL;
-    uint64_t span = 0, end = 0;
-    if (!ga__mul_u64(stride, (uint64_t)count - 1, &span)) return NULL;
-    if (!ga__add_u64(span, element_size, &span) || !ga__add_u64(span, offset, &end)) return NULL;
-    if (end > view->byte_length) return NULL;
-    return view->data + offset;
-}
-
-static uint32_t ga__v_read_index(const uint8_t* p, uint32_t size) {
-    uint32_t value = 0;
-    for (uint32_t i = 0; i < size; i++) value |= (uint32_t)p[i] << (8u * i);
-    return value;
-}
-
-static bool ga__v_reader_sparse(const ga_vctx* v, ga_elem_reader* r) {
-    const ga_accessor_sparse* sp = &r->accessor->sparse;
-    r->sparse_index_size = ga_component_size(sp->indices_component_type);
-    r->sparse_value_size = (uint64_t)r->component_size * r->components;
-    if (r->sparse_index_size == 0) return false;
-    r->sparse_indices = ga__v_view_span(v, sp->indices_buffer_view, sp->indices_byte_offset, sp->count,
-                                        r->sparse_index_size, r->sparse_index_size);
-    r->sparse_values = ga__v_view_span(v, sp->values_buffer_view, sp->values_byte_offset, sp->count,
-                                       r->sparse_value_size, r->sparse_value_size);
-    return r->sparse_indices && r->sparse_values;
-}
-
-/* Prepares reading a SCALAR/VECn/MAT4 accessor (no column padding). Returns false when the accessor
- * has no data at all (no bufferView and no sparse, like the validator skips it) or is broken. */
-static bool ga__v_reader_init(const ga_vctx* v, ga_elem_reader* r, const ga_accessor* a) {
-    memset(r, 0, sizeof *r);
-    r->accessor = a;
-    r->component_size = ga_component_size(a->component_type);
-    r->components = ga_accessor_components(a->type);
-    if (r->component_size == 0 || r->components == 0 || a->count == 0) return false;
-    if (a->buffer_view < 0 && a->sparse.count == 0) return false;
-    uint64_t element_size = (uint64_t)r->component_size * r->components;
-    if (a->buffer_view >= 0) {
-        const ga_buffer_view* view = ga__v_view(v, a->buffer_view);
-        if (!view) return false;
-        r->stride = view->byte_stride ? view->byte_stride : element_size;
-        r->base = ga__v_view_span(v, a->buffer_view, a->byte_offset, a->count, r->stride, element_size);
-        if (!r->base) return false;
-    }
-    return a->sparse.count == 0 || ga__v_reader_sparse(v, r);
-}
-
-/* Decodes the next element into out[0 .. components-1]. `normalize` forces integer normalization. */
-static void ga__v_reader_next(ga_elem_reader* r, float* out, int normalize) {
-    const ga_accessor* a = r->accessor;
-    const uint8_t* src = r->base ? r->base + (uint64_t)r->next * r->stride : NULL;
-    const ga_accessor_sparse* sp = &a->sparse;
-    while (r->sparse_cursor < sp->count) {
-        uint32_t index = ga__v_read_index(r->sparse_indices + (uint64_t)r->sparse_cursor * r->sparse_index_size,
-                                          r->sparse_index_size);
-        if (index > r->next) break;
-        if (index == r->next) src = r->sparse_values + (uint64_t)r->sparse_cursor * r->sparse_value_size;
-        r->sparse_cursor++;
-        if (index == r->next) break;
-    }
-    int normalized = normalize || a->normalized;
-    for (uint32_t c = 0; c < r->components; c++)
-        out[c] = src ? ga_decode_component(src + (uint64_t)c * r->component_size, a->component_type, normalized)
-                     : 0.0f;
-    r->next++;
-}
-
-/* Element data to read directly as floats (float components, not normalized, no sparse), or NULL
- * when the generic reader must be used. Element i, component c is at base + i * stride + 4 * c. */
-static const uint8_t* ga__v_float_base(const ga_elem_reader* r) {
-    const ga_accessor* a = r->accessor;
-    if (!r->base || a->component_type != GA_COMPONENT_FLOAT || a->normalized || a->sparse.count) return NULL;
-    return r->base;
+/* Prepares reading an accessor with the one reader (model/accessor_reader.h). Returns false when
+ * the accessor has no data at all (no bufferView and no sparse: the validator skips it, like
+ * zeros) or its data cannot be read safely. */
+static bool ga__v_reader_init(const ga_vctx* v, ga_accessor_reader* r, const ga_accessor* a) {
+    if (a->count == 0 || (a->buffer_view < 0 && a->sparse.count == 0)) return false;
+    return ga__reader_init(r, v->doc, a) == GA_SUCCESS;
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -196,14 +104,15 @@ static const uint8_t* ga__v_float_base(const ga_elem_reader* r) {
  * ---------------------------------------------------------------------------------------------- */
 
 static void ga__v_check_input_data(ga_vctx* v, const ga_accessor* input, const char* ptr) {
-    ga_elem_reader r;
+    ga_accessor_reader r;
+    ga_reader_cursor cursor = {0, 0};
     if (!ga__v_reader_init(v, &r, input)) return;
     double last = 0.0;
-    const uint8_t* floats = ga__v_float_base(&r);
+    const uint8_t* floats = ga__reader_float_base(&r);
     for (uint32_t i = 0; i < input->count; i++) {
         float value = 0.0f;
         if (floats) memcpy(&value, floats + (uint64_t)i * r.stride, sizeof value);
-        else ga__v_reader_next(&r, &value, 0);
+        else ga__reader_next_float(&r, &cursor, 0, &value);
         if (value < 0.0f) {
             ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_INPUT_NEGATIVE", ptr,
                        "Animation input accessor element at index %u is negative: %.9g.", i, (double)value);
@@ -276,6 +185,7 @@ typedef struct ga_target {
     ga_path property;             /* translation/rotation/scale/weights */
     uint32_t object;              /* node or mesh */
     uint32_t element;             /* weight index for the *_WEIGHT kinds */
+    ga_accessor_type accessor_type; /* of a key value: VEC3, VEC4 (rotation), SCALAR (weights) */
     int resolved;                 /* 0: a pointer that must resolve but does not (already reported) */
 } ga_target;
 
@@ -287,179 +197,44 @@ typedef struct ga_chan_ctx {
     ga_ptr pointer_ptr;           /* .../target/extensions/KHR_animation_pointer/pointer */
 } ga_chan_ctx;
 
-static void ga__v_pointer_unresolved(ga_vctx* v, const ga_chan_ctx* c, const char* reason) {
-    ga__report(v->sink, GA_SEVERITY_ERROR, "KHR_ANIMATION_POINTER_UNRESOLVED_TARGET", c->pointer_ptr.text,
-               "Animation pointer '%s' does not resolve to an animatable property: %s.", c->ch->pointer.data,
-               reason);
-}
-
-/* Next RFC 6901 reference token of `*cursor` (within [*cursor, end)), unescaped into `out`.
- * Returns false when there is no further token or the escape is invalid. */
-static bool ga__v_next_token(const char** cursor, const char* end, char* out, size_t capacity, bool* bad) {
-    const char* p = *cursor;
-    if (p >= end || *p != '/') return false;
-    p++;
-    size_t n = 0;
-    while (p < end && *p != '/') {
-        char ch = *p++;
-        if (ch == '~') {
-            if (p >= end || (*p != '0' && *p != '1')) { *bad = true; return false; }
-            ch = *p++ == '0' ? '~' : '/';
-        }
-        if (n + 1 < capacity) out[n++] = ch;   /* longer tokens are truncated: they match nothing */
-    }
-    out[n] = 0;
-    *cursor = p;
-    return true;
-}
-
-/* Parses an array index token ("0" or [1-9][0-9]*). */
-static bool ga__v_parse_index(const char* token, uint32_t* out) {
-    if (!token[0] || (token[0] == '0' && token[1])) return false;
-    uint64_t value = 0;
-    for (const char* p = token; *p; p++) {
-        if (*p < '0' || *p > '9') return false;
-        value = value * 10u + (uint64_t)(*p - '0');
-        if (value > UINT32_MAX) return false;
-    }
-    *out = (uint32_t)value;
-    return true;
-}
-
-typedef struct ga_ptr_tokens {
-    char items[4][64];
-    uint32_t count;
-    bool more;                    /* more than 4 tokens */
-    bool bad;                     /* invalid syntax */
-} ga_ptr_tokens;
-
-static void ga__v_tokenize(const ga_string* pointer, ga_ptr_tokens* t) {
-    memset(t, 0, sizeof *t);
-    const char* p = pointer->data;
-    const char* end = p + pointer->length;
-    while (p < end && !t->bad) {
-        char scratch[64];
-        char* out = t->count < 4 ? t->items[t->count] : scratch;
-        if (!ga__v_next_token(&p, end, out, sizeof scratch, &t->bad)) { t->bad = true; break; }
-        if (t->count < 4) t->count++;
-        else t->more = true;
-    }
-}
-
-enum { GA_RESOLVE_FAILED = -1, GA_RESOLVE_IGNORED = 0, GA_RESOLVE_OK = 1 };
-
-static int ga__v_weights_element(ga_vctx* v, const ga_chan_ctx* c, const ga_ptr_tokens* t, uint32_t targets,
-                                 ga_target* out) {
-    if (t->count == 3) return GA_RESOLVE_OK;
-    if (t->count != 4 || t->more || !ga__v_parse_index(t->items[3], &out->element)) {
-        ga__v_pointer_unresolved(v, c, "invalid weights element");
-        return GA_RESOLVE_FAILED;
-    }
-    if (out->element >= targets) {
-        ga__v_pointer_unresolved(v, c, "weight index out of range");
-        return GA_RESOLVE_FAILED;
-    }
-    out->kind = out->kind == GA_TARGET_NODE_WEIGHTS ? GA_TARGET_NODE_WEIGHT : GA_TARGET_MESH_WEIGHT;
-    return GA_RESOLVE_OK;
-}
-
-static bool ga__v_is_unmodelled(const char* property) {
-    return strcmp(property, "extensions") == 0 || strcmp(property, "extras") == 0;
-}
-
-static int ga__v_resolve_node_pointer(ga_vctx* v, const ga_chan_ctx* c, const ga_ptr_tokens* t, uint32_t node,
-                                      ga_target* out) {
-    const char* prop = t->items[2];
-    out->object = node;
-    if (ga__v_is_unmodelled(prop)) return GA_RESOLVE_IGNORED;
-    uint32_t targets = ga__v_node_targets(v, &v->doc->nodes[node]);
-    if (strcmp(prop, "weights") == 0) {
-        out->kind = GA_TARGET_NODE_WEIGHTS;
-        out->property = GA_PATH_WEIGHTS;
-        if (targets == 0) {
-            ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS",
-                       c->pointer_ptr.text,
-                       "Animation channel cannot target WEIGHTS when mesh does not have morph targets.");
-            return GA_RESOLVE_FAILED;
-        }
-        return ga__v_weights_element(v, c, t, targets, out);
-    }
-    if (t->count != 3) {
-        ga__v_pointer_unresolved(v, c, "not a node property");
-        return GA_RESOLVE_FAILED;
-    }
-    if (strcmp(prop, "translation") == 0) out->property = GA_PATH_TRANSLATION;
-    else if (strcmp(prop, "rotation") == 0) out->property = GA_PATH_ROTATION;
-    else if (strcmp(prop, "scale") == 0) out->property = GA_PATH_SCALE;
-    else {
-        bool read_only = strcmp(prop, "matrix") == 0 || strcmp(prop, "globalMatrix") == 0;
-        ga__v_pointer_unresolved(v, c, read_only ? "read-only node property" : "not an animatable node property");
-        return GA_RESOLVE_FAILED;
-    }
-    out->kind = GA_TARGET_NODE_TRS;
-    return GA_RESOLVE_OK;
-}
-
-static int ga__v_resolve_mesh_pointer(ga_vctx* v, const ga_chan_ctx* c, const ga_ptr_tokens* t, uint32_t mesh,
-                                      ga_target* out) {
-    const char* prop = t->items[2];
-    out->object = mesh;
-    if (ga__v_is_unmodelled(prop)) return GA_RESOLVE_IGNORED;
-    if (strcmp(prop, "weights") != 0) {
-        ga__v_pointer_unresolved(v, c, "not an animatable mesh property");
-        return GA_RESOLVE_FAILED;
-    }
-    out->kind = GA_TARGET_MESH_WEIGHTS;
-    out->property = GA_PATH_WEIGHTS;
-    uint32_t targets = v->doc->meshes[mesh].target_count;
-    if (targets == 0) {
-        ga__v_pointer_unresolved(v, c, "the mesh has no morph targets");
-        return GA_RESOLVE_FAILED;
-    }
-    return ga__v_weights_element(v, c, t, targets, out);
-}
-
-static int ga__v_resolve_indexed(ga_vctx* v, const ga_chan_ctx* c, const ga_ptr_tokens* t, bool nodes,
-                                 ga_target* out) {
-    uint32_t index = 0;
-    uint32_t limit = nodes ? v->doc->node_count : v->doc->mesh_count;
-    if (t->count < 3 || !ga__v_parse_index(t->items[1], &index)) {
-        ga__v_pointer_unresolved(v, c, "not a property path");
-        return GA_RESOLVE_FAILED;
-    }
-    if (index >= limit) {
-        ga__v_pointer_unresolved(v, c, nodes ? "node index out of range" : "mesh index out of range");
-        return GA_RESOLVE_FAILED;
-    }
-    return nodes ? ga__v_resolve_node_pointer(v, c, t, index, out) : ga__v_resolve_mesh_pointer(v, c, t, index, out);
-}
-
-/* Resolves a KHR_animation_pointer target against nodes and meshes (R26-R30). Pointers into other
- * objects (materials, cameras, extensions) are not modelled and left alone. */
-static void ga__v_resolve_pointer(ga_vctx* v, const ga_chan_ctx* c, ga_target* out) {
-    ga_ptr_tokens t;
-    ga__v_tokenize(&c->ch->pointer, &t);
-    if (t.bad || (c->ch->pointer.length > 0 && t.count == 0)) {
+/* The validator's view of a resolved target (model/target.c), reporting why a pointer does not
+ * resolve at the pointer's JSON pointer (R26-R30). Pointers into objects that are not modelled
+ * (materials, cameras, extensions) are left alone. */
+static void ga__v_resolve(ga_vctx* v, const ga_chan_ctx* c, ga_target* out) {
+    ga_resolved_target r;
+    ga__target_resolve_channel(v->doc, c->ch, &r);
+    switch (r.status) {
+    case GA_TARGET_INVALID_SYNTAX:
         ga__report(v->sink, GA_SEVERITY_ERROR, "PATTERN_MISMATCH", c->pointer_ptr.text,
                    "Value '%s' does not match regexp pattern '^(?:\\/(?:[^/~]|~0|~1)*)*$'.", c->ch->pointer.data);
         out->resolved = 0;
         return;
+    case GA_TARGET_UNRESOLVED:
+        ga__report(v->sink, GA_SEVERITY_ERROR, "KHR_ANIMATION_POINTER_UNRESOLVED_TARGET", c->pointer_ptr.text,
+                   "Animation pointer '%s' does not resolve to an animatable property: %s.", c->ch->pointer.data,
+                   r.reason);
+        out->resolved = 0;
+        return;
+    case GA_TARGET_NO_MORPHS:
+        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS", c->pointer_ptr.text,
+                   "Animation channel cannot target WEIGHTS when mesh does not have morph targets.");
+        out->resolved = 0;
+        return;
+    case GA_TARGET_RESOLVED: break;
+    default: return;   /* absent or unmodelled: nothing to check */
     }
-    if (t.count < 1) return;
-    bool nodes = strcmp(t.items[0], "nodes") == 0;
-    if (!nodes && strcmp(t.items[0], "meshes") != 0) return;
-    int result = ga__v_resolve_indexed(v, c, &t, nodes, out);
-    if (result == GA_RESOLVE_OK) return;
-    out->kind = GA_TARGET_NONE;
-    out->resolved = result != GA_RESOLVE_FAILED;
-}
-
-static void ga__v_core_target(const ga_vctx* v, const ga_animation_channel* ch, ga_target* out) {
-    if (!ga__v_node(v, ch->node)) return;
-    out->object = (uint32_t)ch->node;
-    out->property = ch->path;
-    if (ch->path == GA_PATH_WEIGHTS) out->kind = GA_TARGET_NODE_WEIGHTS;
-    else if (ch->path <= GA_PATH_SCALE) out->kind = GA_TARGET_NODE_TRS;
+    out->object = r.index;
+    out->accessor_type = ga__target_accessor_type(&r);
+    bool mesh = r.object == GA_TARGET_OBJECT_MESH;
+    if (r.path == GA_PATH_WEIGHTS && (mesh || r.object == GA_TARGET_OBJECT_NODE)) {
+        out->property = GA_PATH_WEIGHTS;
+        out->element = r.element >= 0 ? (uint32_t)r.element : 0;
+        if (r.element >= 0) out->kind = mesh ? GA_TARGET_MESH_WEIGHT : GA_TARGET_NODE_WEIGHT;
+        else out->kind = mesh ? GA_TARGET_MESH_WEIGHTS : GA_TARGET_NODE_WEIGHTS;
+    } else if (r.object == GA_TARGET_OBJECT_NODE && r.path <= GA_PATH_SCALE) {
+        out->property = r.path;
+        out->kind = GA_TARGET_NODE_TRS;
+    }
 }
 
 /* ------------------------------------------------------------------------------------------------
@@ -530,25 +305,20 @@ static bool ga__v_core_output_ok(ga_path path, const ga_accessor* out, const cha
 }
 
 /* Pointer outputs: any component type converts to float (R29); only the element type matters. */
-static bool ga__v_pointer_output_ok(const ga_target* t, const ga_accessor* out, const char** list) {
+static bool ga__v_pointer_output_ok(const ga_target* t, const ga_accessor* out, char* list, size_t size) {
     if (t->kind == GA_TARGET_NONE) return true;
-    if (t->kind != GA_TARGET_NODE_TRS) {
-        *list = "'{SCALAR, *}'";
-        return out->type == GA_TYPE_SCALAR;
-    }
-    if (t->property == GA_PATH_ROTATION) {
-        *list = "'{VEC4, *}'";
-        return out->type == GA_TYPE_VEC4;
-    }
-    *list = "'{VEC3, *}'";
-    return out->type == GA_TYPE_VEC3;
+    snprintf(list, size, "'{%s, *}'", ga_accessor_type_name(t->accessor_type));
+    return out->type == t->accessor_type;
 }
 
 static void ga__v_check_output_format(ga_vctx* v, const ga_chan_ctx* c, const ga_target* t, const ga_accessor* out,
                                       const char* sampler_ptr) {
     const char* list = "";
+    char pointer_list[32];
     bool pointer = c->ch->path == GA_PATH_POINTER;
-    bool ok = pointer ? ga__v_pointer_output_ok(t, out, &list) : ga__v_core_output_ok(c->ch->path, out, &list);
+    bool ok = pointer ? ga__v_pointer_output_ok(t, out, pointer_list, sizeof pointer_list)
+                      : ga__v_core_output_ok(c->ch->path, out, &list);
+    if (pointer) list = pointer_list;
     if (ok) return;
     char format[64];
     ga__v_accessor_format(format, sizeof format, out);
@@ -583,17 +353,18 @@ static void ga__v_check_output_count(ga_vctx* v, const ga_chan_ctx* c, const ga_
 
 /* Unit length of rotation keys (values only for CUBICSPLINE). Indices are flat component indices. */
 static void ga__v_check_quaternions(ga_vctx* v, const ga_accessor* out, int cubic, const char* sampler_ptr) {
-    ga_elem_reader r;
+    ga_accessor_reader r;
+    ga_reader_cursor cursor = {0, 0};
     if (out->type != GA_TYPE_VEC4 || !ga__v_reader_init(v, &r, out)) return;
     int normalize = out->component_type != GA_COMPONENT_FLOAT;
-    const uint8_t* floats = normalize ? NULL : ga__v_float_base(&r);
+    const uint8_t* floats = normalize ? NULL : ga__reader_float_base(&r);
     for (uint32_t i = 0; i < out->count; i++) {
         float q[4];
         if (floats) {
             if (cubic && i % 3u != 1u) continue;   /* tangents: no unit-length rule */
             memcpy(q, floats + (uint64_t)i * r.stride, sizeof q);
         } else {
-            ga__v_reader_next(&r, q, normalize);
+            ga__reader_next_float(&r, &cursor, normalize ? GA_READ_NORMALIZE : 0, q);
             if (cubic && i % 3u != 1u) continue;
         }
         double sum = 0.0;
@@ -715,15 +486,11 @@ static void ga__v_channel_init(const ga_vctx* v, ga_chan_ctx* c, uint32_t a, uin
 static void ga__v_channel_target(ga_vctx* v, const ga_chan_ctx* c, ga_target* t, int report) {
     memset(t, 0, sizeof *t);
     t->resolved = 1;
-    if (c->ch->path == GA_PATH_POINTER && c->ch->pointer.length > 0) {
-        ga_diag_sink* saved = v->sink;
-        ga_diag_sink quiet;
-        if (!report) { ga__sink_init(&quiet, NULL, NULL, 0); v->sink = &quiet; }
-        ga__v_resolve_pointer(v, c, t);
-        v->sink = saved;
-    } else if (c->ch->path != GA_PATH_POINTER) {
-        ga__v_core_target(v, c->ch, t);
-    }
+    ga_diag_sink* saved = v->sink;
+    ga_diag_sink quiet;
+    if (!report) { ga__sink_init(&quiet, NULL, NULL, 0); v->sink = &quiet; }
+    ga__v_resolve(v, c, t);
+    v->sink = saved;
 }
 
 static void ga__v_check_channel(ga_vctx* v, uint32_t a, uint32_t i) {
@@ -930,12 +697,13 @@ static void ga__v_check_nodes(ga_vctx* v) {
  * ---------------------------------------------------------------------------------------------- */
 
 static void ga__v_check_ibm_data(ga_vctx* v, const ga_accessor* ibm, const char* ptr) {
-    ga_elem_reader r;
+    ga_accessor_reader r;
+    ga_reader_cursor cursor = {0, 0};
     if (!ga__v_reader_init(v, &r, ibm)) return;
     static const int rows[4] = {3, 7, 11, 15};
     for (uint32_t i = 0; i < ibm->count; i++) {
         float m[16];
-        ga__v_reader_next(&r, m, 0);
+        ga__reader_next_float(&r, &cursor, 0, m);
         for (int k = 0; k < 4; k++) {
             float want = k == 3 ? 1.0f : 0.0f;
             if (m[rows[k]] == want) continue;
