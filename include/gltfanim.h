@@ -129,6 +129,10 @@ typedef struct ga_load_options {
     int skip_validation;           /* 1: skip ga_validate's semantic checks (default: 0 = validate) */
     int allow_any_uri;             /* 1: hand absolute / escaping URIs to read_file (default: 0) */
     int skip_external_buffers;     /* 1: do not load external buffer files (default: 0) */
+    int check_images;              /* 1: check, as the Khronos validator does, that every image URI is a
+                                      valid data: URI or an existing file (IO_ERROR / INVALID_URI at
+                                      /images/i/uri, never failing the load; default: 0, images are not
+                                      looked at) */
 } ga_load_options;
 
 /* ------------------------------------------------------------------------------------------------

@@ -397,6 +397,12 @@ static void test_image_uris(void** state) {
     options.diagnostic = ts_collect;
     options.diagnostic_user = &d;
     ga_document* doc = NULL;
+    /* Off by default: a runtime load does not look at images. */
+    assert_int_equal(ga_load_file(&options, path, &doc), GA_SUCCESS);
+    assert_int_equal(d.errors, 0);
+    ga_document_free(doc);
+    memset(&d, 0, sizeof d);
+    options.check_images = 1;
     assert_int_equal(ga_load_file(&options, path, &doc), GA_SUCCESS);
     assert_true(ts_has_at(&d, "IO_ERROR", "/images/0/uri"));
     assert_false(ts_has_at(&d, "IO_ERROR", "/images/1/uri"));   /* exists */
@@ -411,8 +417,13 @@ static void test_image_uris(void** state) {
     assert_int_equal(ga_load_file(&options, path, &doc), GA_SUCCESS);
     assert_false(ts_has(&d, "IO_ERROR"));
     ga_document_free(doc);
-    fails("{" ASSET ",\"images\":[{\"uri\":\":\"}],\"buffers\":[{\"uri\":\":\",\"byteLength\":1}]}", "INVALID_URI", "/images/0/uri");
-    warns("{" ASSET ",\"images\":[{\"uri\":\":\"}]}", "INVALID_URI", "/images/0/uri");
+    /* From memory (no base folder): data: and scheme checks still run. */
+    const char* bad_scheme = "{" ASSET ",\"images\":[{\"uri\":\":\"}]}";
+    memset(&d, 0, sizeof d);
+    options.skip_external_buffers = 0;
+    assert_int_equal(ga_load_memory(&options, bad_scheme, strlen(bad_scheme), NULL, &doc), GA_SUCCESS);
+    assert_true(ts_has_at(&d, "INVALID_URI", "/images/0/uri"));
+    ga_document_free(doc);
 }
 
 int main(void) {

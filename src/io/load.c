@@ -314,7 +314,7 @@ static void check_image(loader* l, uint32_t index, const ga_string* uri) {
 }
 
 static void check_images(loader* l) {
-    if (l->options.skip_external_buffers) return;
+    if (!l->options.check_images || l->options.skip_external_buffers) return;
     for (uint32_t i = 0; i < l->parsed.image_count; i++)
         if (l->parsed.image_uris[i].data) check_image(l, i, &l->parsed.image_uris[i]);
 }
