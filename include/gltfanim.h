@@ -556,6 +556,125 @@ GA_API ga_result ga_writer_write_glb(const ga_writer* writer, const char* path);
  * `data` may be NULL when size is 0. */
 GA_API ga_result ga_write_file_atomic(const char* path, const void* data, size_t size);
 
+/* ---- gltfanim-mixer (section owned by src/runtime/mixer.c) ---- */
+
+/* ------------------------------------------------------------------------------------------------
+ * Mixer: plays actions (a clip plus its playback state) and blends them into one pose with the
+ * semantics of three.js r187's AnimationMixer / AnimationAction / PropertyMixer (docs/PLAYBACK.md).
+ * Per property, normal actions accumulate in activation order (a running weighted slerp / lerp);
+ * a weight sum below 1 is filled with the property's original value; additive actions are applied
+ * on top; a property no active action uses any more gets its original value back.
+ * Setup (ga_mixer_create, ga_mixer_add_action) allocates; ga_mixer_update and every ga_action_*
+ * call allocate nothing. A mixer is not thread-safe, but distinct mixers may update concurrently on
+ * shared (const) rigs and clips. Actions are numbered 0, 1, ... in ga_mixer_add_action order; an
+ * out-of-range action index makes the ga_action_* calls do nothing (getters return 0).
+ * Times are seconds in double precision; fade and warp interpolants are float32 as in three.js.
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef struct ga_mixer ga_mixer;
+
+typedef enum ga_loop_mode {
+    GA_LOOP_REPEAT = 0,    /* three.js LoopRepeat (the default) */
+    GA_LOOP_ONCE = 1,      /* LoopOnce */
+    GA_LOOP_PINGPONG = 2   /* LoopPingPong */
+} ga_loop_mode;
+
+typedef enum ga_blend_mode {
+    GA_BLEND_NORMAL = 0,   /* NormalAnimationBlendMode */
+    GA_BLEND_ADDITIVE = 1  /* AdditiveAnimationBlendMode on the clip made additive against reference_time */
+} ga_blend_mode;
+
+/* Repetitions value meaning "loop forever" (three.js: Infinity, the default). */
+#define GA_REPEAT_FOREVER 0xFFFFFFFFu
+
+typedef struct ga_mixer_options {
+    ga_allocator allocator;  /* default: malloc/free */
+    uint32_t max_actions;    /* default: 16 */
+    uint32_t max_events;     /* events kept per update; default: 64 (more are counted, not kept) */
+} ga_mixer_options;
+
+typedef struct ga_action_desc {
+    const ga_clip* clip;     /* required, built for the mixer's rig; must outlive the mixer */
+    ga_blend_mode blend;     /* default: GA_BLEND_NORMAL */
+    float reference_time;    /* GA_BLEND_ADDITIVE: clip time of the subtracted reference pose (default 0) */
+    const float* mask;       /* may be NULL (every slot 1): ga_rig_node_count weights in [0, 1] per rig
+                                slot, copied; tracks of slots with weight 0 are not bound at all (as a
+                                three.js clip without those tracks), others blend with weight * mask */
+} ga_action_desc;
+
+typedef enum ga_mixer_event_type {
+    GA_MIXER_EVENT_LOOP = 0,     /* three.js "loop": loop_delta = floor(time / duration) (can be 2 or -1) */
+    GA_MIXER_EVENT_FINISHED = 1  /* "finished": direction 1 or -1 */
+} ga_mixer_event_type;
+
+typedef struct ga_mixer_event {
+    uint32_t type;           /* ga_mixer_event_type */
+    uint32_t action;         /* action index */
+    int32_t loop_delta;      /* LOOP only, else 0 */
+    int32_t direction;       /* FINISHED only, else 0 */
+} ga_mixer_event;
+
+/* Creates a mixer for `rig` (which must outlive it). Its pose starts at the rest pose. `options` may
+ * be NULL (defaults). */
+GA_API ga_result ga_mixer_create(const ga_rig* rig, const ga_mixer_options* options, ga_mixer** out_mixer);
+GA_API void ga_mixer_free(ga_mixer* mixer);   /* mixer may be NULL */
+
+/* Adds an inactive action (three.js mixer.clipAction on a clone of the clip): weight 1, time scale 1,
+ * repeat forever, time 0. Additive actions sample their reference pose once here.
+ * GA_ERROR_LIMIT_EXCEEDED past max_actions. `out_action` may be NULL. */
+GA_API ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint32_t* out_action);
+GA_API uint32_t ga_mixer_action_count(const ga_mixer* mixer);
+
+/* Advances the mixer by delta * time scale seconds (three.js mixer.update), updates every active
+ * action in activation order, dispatches events and writes the blended pose. Allocation-free. */
+GA_API void ga_mixer_update(ga_mixer* mixer, double delta);
+/* The blended pose, valid until the next update; feed it to ga_pose_world. Never NULL for a mixer. */
+GA_API const ga_pose* ga_mixer_pose(const ga_mixer* mixer);
+/* Events of the last update in dispatch order (*out_count of them; out_count may be NULL);
+ * *out_dropped (may be NULL) counts those beyond max_events. */
+GA_API const ga_mixer_event* ga_mixer_events(const ga_mixer* mixer, uint32_t* out_count, uint32_t* out_dropped);
+GA_API double ga_mixer_time(const ga_mixer* mixer);
+GA_API double ga_mixer_time_scale(const ga_mixer* mixer);
+GA_API void ga_mixer_set_time_scale(ga_mixer* mixer, double time_scale);   /* mixer.timeScale */
+
+/* Playback control, as the three.js AnimationAction methods of the same names. */
+GA_API void ga_action_play(ga_mixer* mixer, uint32_t action);     /* activate (appended to the blend order) */
+GA_API void ga_action_stop(ga_mixer* mixer, uint32_t action);     /* deactivate + reset */
+GA_API void ga_action_reset(ga_mixer* mixer, uint32_t action);    /* enabled, unpaused, time 0, no fades/warps */
+GA_API void ga_action_set_paused(ga_mixer* mixer, uint32_t action, int paused);
+GA_API void ga_action_set_enabled(ga_mixer* mixer, uint32_t action, int enabled);
+GA_API void ga_action_set_time(ga_mixer* mixer, uint32_t action, double time);      /* action.time = */
+GA_API void ga_action_set_weight(ga_mixer* mixer, uint32_t action, double weight);  /* setEffectiveWeight */
+GA_API void ga_action_set_time_scale(ga_mixer* mixer, uint32_t action, double time_scale); /* setEffectiveTimeScale */
+/* setLoop(mode, repetitions); repetitions GA_REPEAT_FOREVER = Infinity. */
+GA_API void ga_action_set_loop(ga_mixer* mixer, uint32_t action, ga_loop_mode mode, uint32_t repetitions);
+GA_API void ga_action_set_clamp_when_finished(ga_mixer* mixer, uint32_t action, int clamp);
+GA_API void ga_action_start_at(ga_mixer* mixer, uint32_t action, double mixer_time);
+GA_API void ga_action_fade_in(ga_mixer* mixer, uint32_t action, double duration);
+GA_API void ga_action_fade_out(ga_mixer* mixer, uint32_t action, double duration);
+/* from.crossFadeTo(to, duration, warp): fades `from` out and `to` in; warp also warps both time scales. */
+GA_API void ga_action_cross_fade(ga_mixer* mixer, uint32_t from, uint32_t to, double duration, int warp);
+GA_API void ga_action_warp(ga_mixer* mixer, uint32_t action, double start_time_scale, double end_time_scale,
+                           double duration);
+GA_API void ga_action_halt(ga_mixer* mixer, uint32_t action, double duration);
+GA_API void ga_action_sync_with(ga_mixer* mixer, uint32_t action, uint32_t other); /* copies time, time scale */
+
+GA_API double ga_action_time(const ga_mixer* mixer, uint32_t action);
+GA_API double ga_action_effective_weight(const ga_mixer* mixer, uint32_t action);
+GA_API double ga_action_effective_time_scale(const ga_mixer* mixer, uint32_t action);
+GA_API int ga_action_is_running(const ga_mixer* mixer, uint32_t action);   /* three.js isRunning() */
+GA_API int ga_action_is_active(const ga_mixer* mixer, uint32_t action);    /* isScheduled() */
+GA_API int ga_action_is_enabled(const ga_mixer* mixer, uint32_t action);
+GA_API int ga_action_is_paused(const ga_mixer* mixer, uint32_t action);
+
+/* A mask for ga_action_desc.mask: out_weights[slot] = 1 for the slots of the glTF nodes `nodes` and
+ * their descendants (node_count 0: every slot), minus `exclude` and their descendants, else 0.
+ * `nodes` / `exclude` may be NULL when their count is 0. `out_weights` holds ga_rig_node_count
+ * floats. GA_ERROR_INVALID_ARGUMENT for a node index out of range. Fractional weights may be
+ * written on top by the caller. */
+GA_API ga_result ga_mask_subtrees(const ga_rig* rig, const uint32_t* nodes, uint32_t node_count,
+                                  const uint32_t* exclude, uint32_t exclude_count, float* out_weights);
+
 /* ---- end of public API ---- */
 
 #ifdef __cplusplus

@@ -1,0 +1,812 @@
+/* The mixer: actions (a clip plus playback state) blended into one pose with the semantics of three.js
+ * r187 (AnimationMixer, AnimationAction, PropertyMixer). A "binding" is one animated property of the
+ * rig: (slot, path), the three.js PropertyMixer of a track name. The mixer's own pose is the
+ * accumulator three calls accu; `original` holds the values saved when a binding's first user was
+ * activated; `additive` the additive accumulator. Sampling reuses ga_sample into a per-action pose.
+ * Everything is sized at setup; ga_mixer_update allocates nothing. */
+#include <math.h>
+
+#include "runtime/runtime.h"
+
+enum { GA__DEFAULT_MAX_ACTIONS = 16, GA__DEFAULT_MAX_EVENTS = 64 };
+
+/* three's control interpolant: a LinearInterpolant over two float32 positions and values whose result
+ * is stored in a Float32Array. */
+typedef struct ga__ramp {
+    int active;
+    float t0, t1, v0, v1;
+} ga__ramp;
+
+/* One property an action drives. */
+typedef struct ga__action_target {
+    uint32_t binding;
+    float mask;                /* per-slot mask weight, > 0 */
+    const float* incoming;     /* the value in the action's sample pose */
+    const float* reference;    /* additive: the reference value (quaternions conjugated, normalized) */
+} ga__action_target;
+
+typedef struct ga__action {
+    const ga_clip* clip;
+    double duration;
+    uint32_t blend;
+    void* sample_memory;
+    ga_pose sample;
+    void* reference_memory;
+    ga_pose reference;
+    uint32_t* cursor;
+    uint32_t target_count;
+    ga__action_target* targets;
+    /* playback state, named as in three.js */
+    uint32_t loop;
+    double repetitions;        /* INFINITY = forever */
+    int clamp_when_finished;
+    int64_t loop_count;        /* -1: not started */
+    int has_start_time;
+    double start_time;
+    double time, time_scale, effective_time_scale, weight, effective_weight;
+    int paused, enabled;
+    ga__ramp weight_ramp, time_scale_ramp;
+    int has_restore_time_scale;
+    double restore_time_scale;
+    int32_t active_index;      /* position in the mixer's active list, -1 when inactive */
+} ga__action;
+
+typedef struct ga__binding {
+    uint32_t use_count;
+    uint32_t width;            /* floats: 3, 4 or the slot's morph target count */
+    uint32_t quaternion;       /* 1: slerp */
+    uint32_t path;             /* ga_path: the pose array */
+    uint32_t offset;           /* first float in that array */
+    float* value;              /* in the mixer's pose */
+    float* original;
+    float* additive;
+    double cumulative_weight;
+    double cumulative_additive;
+} ga__binding;
+
+struct ga_mixer {
+    ga_allocator allocator;
+    const ga_rig* rig;
+    double time, time_scale;
+    void* pose_memory;         /* pose, original, additive: three poses in one block */
+    size_t pose_bytes;
+    ga_pose pose, original, additive;
+    uint32_t binding_count;    /* 4 per slot: translation, rotation, scale, weights */
+    ga__binding* bindings;
+    uint32_t max_actions, action_count;
+    ga__action* actions;
+    uint32_t active_count;
+    uint32_t* active;          /* action indices in activation order */
+    uint32_t max_events, event_count, events_dropped;
+    ga_mixer_event* events;
+};
+
+/* ---- quaternion helpers in double, as three computes in Float64Array buffers ---- */
+
+/* three's Quaternion.slerpFlat: shortest path; slerp below dot 0.9995, else lerp + normalize. */
+static void ga__slerp_flat(double* q0, const double* q1_in, double t) {
+    double x1 = q1_in[0], y1 = q1_in[1], z1 = q1_in[2], w1 = q1_in[3];
+    double x0 = q0[0], y0 = q0[1], z0 = q0[2], w0 = q0[3];
+    if (w0 == w1 && x0 == x1 && y0 == y1 && z0 == z1) return;
+    double dot = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1;
+    if (dot < 0) {
+        x1 = -x1, y1 = -y1, z1 = -z1, w1 = -w1;
+        dot = -dot;
+    }
+    double s = 1 - t;
+    if (dot < 0.9995) {
+        const double theta = acos(dot), sine = sin(theta);
+        s = sin(s * theta) / sine;
+        t = sin(t * theta) / sine;
+        q0[0] = x0 * s + x1 * t, q0[1] = y0 * s + y1 * t, q0[2] = z0 * s + z1 * t, q0[3] = w0 * s + w1 * t;
+    } else {
+        x0 = x0 * s + x1 * t, y0 = y0 * s + y1 * t, z0 = z0 * s + z1 * t, w0 = w0 * s + w1 * t;
+        const double f = 1 / sqrt(x0 * x0 + y0 * y0 + z0 * z0 + w0 * w0);
+        q0[0] = x0 * f, q0[1] = y0 * f, q0[2] = z0 * f, q0[3] = w0 * f;
+    }
+}
+
+/* out = a * b (Hamilton product); out may alias neither. */
+static void ga__quat_multiply(const double* a, const double* b, double* out) {
+    out[0] = a[0] * b[3] + a[3] * b[0] + a[1] * b[2] - a[2] * b[1];
+    out[1] = a[1] * b[3] + a[3] * b[1] + a[2] * b[0] - a[0] * b[2];
+    out[2] = a[2] * b[3] + a[3] * b[2] + a[0] * b[1] - a[1] * b[0];
+    out[3] = a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2];
+}
+
+static void ga__load4(const float* f, double* d) { d[0] = f[0], d[1] = f[1], d[2] = f[2], d[3] = f[3]; }
+static void ga__store4(const double* d, float* f) {
+    f[0] = (float)d[0], f[1] = (float)d[1], f[2] = (float)d[2], f[3] = (float)d[3];
+}
+
+/* PropertyMixer._slerp / _lerp: value := mix(value, source, t). */
+static void ga__mix(const ga__binding* b, float* value, const double* source, double t) {
+    if (b->quaternion) {
+        double q[4];
+        ga__load4(value, q);
+        ga__slerp_flat(q, source, t);
+        ga__store4(q, value);
+        return;
+    }
+    const double s = 1 - t;
+    for (uint32_t i = 0; i < b->width; i++) value[i] = (float)((double)value[i] * s + source[i] * t);
+}
+
+/* PropertyMixer._slerpAdditive / _lerpAdditive: value := value (+) source * t. */
+static void ga__mix_additive(const ga__binding* b, float* value, const double* source, double t) {
+    if (b->quaternion) {
+        double q[4], work[4];
+        ga__load4(value, q);
+        ga__quat_multiply(q, source, work);
+        ga__slerp_flat(q, work, t);
+        ga__store4(q, value);
+        return;
+    }
+    for (uint32_t i = 0; i < b->width; i++) value[i] = (float)((double)value[i] + source[i] * t);
+}
+
+/* Widest binding: weights of one mesh can be many; values are converted in chunks of this size. */
+enum { GA__CHUNK = 64 };
+
+/* value := mix(value, float source, t) for any width, via double chunks. */
+static void ga__mix_floats(const ga__binding* b, float* value, const float* source, double t, int additive) {
+    double chunk[GA__CHUNK];
+    if (b->quaternion) {
+        ga__load4(source, chunk);
+        if (additive) ga__mix_additive(b, value, chunk, t);
+        else ga__mix(b, value, chunk, t);
+        return;
+    }
+    for (uint32_t first = 0; first < b->width; first += GA__CHUNK) {
+        uint32_t n = b->width - first < GA__CHUNK ? b->width - first : GA__CHUNK;
+        for (uint32_t i = 0; i < n; i++) chunk[i] = source[first + i];
+        ga__binding part = *b;
+        part.width = n;
+        if (additive) ga__mix_additive(&part, value + first, chunk, t);
+        else ga__mix(&part, value + first, chunk, t);
+    }
+}
+
+/* ---- ramps (fades and warps) ---- */
+
+static void ga__ramp_set(ga__ramp* ramp, double now, double duration, double from, double to) {
+    ramp->active = 1;
+    ramp->t0 = (float)now;
+    ramp->t1 = (float)(now + duration);
+    ramp->v0 = (float)from;
+    ramp->v1 = (float)to;
+}
+
+/* Interpolant.evaluate on two keys: before the first the first value, from the last on the last. */
+static float ga__ramp_eval(const ga__ramp* ramp, double t) {
+    const double t0 = ramp->t0, t1 = ramp->t1;
+    if (t < t0) return ramp->v0;
+    if (!(t < t1)) return ramp->v1;
+    const double w1 = (t - t0) / (t1 - t0), w0 = 1 - w1;
+    return (float)((double)ramp->v0 * w0 + (double)ramp->v1 * w1);
+}
+
+/* ---- lookup ---- */
+
+static ga__action* ga__get(const ga_mixer* mixer, uint32_t action) {
+    return mixer && action < mixer->action_count ? &mixer->actions[action] : NULL;
+}
+
+static void ga__push_event(ga_mixer* mixer, uint32_t type, uint32_t action, int32_t loop_delta, int32_t direction) {
+    if (mixer->event_count >= mixer->max_events) {
+        mixer->events_dropped++;
+        return;
+    }
+    ga_mixer_event* e = &mixer->events[mixer->event_count++];
+    e->type = type;
+    e->action = action;
+    e->loop_delta = loop_delta;
+    e->direction = direction;
+}
+
+static int32_t ga__clamp_i32(double value) {
+    if (!(value > -2147483648.0)) return INT32_MIN;
+    if (!(value < 2147483647.0)) return INT32_MAX;
+    return (int32_t)value;
+}
+
+/* The binding's value in another pose of the same rig. */
+static float* ga__pose_value(const ga_pose* pose, const ga__binding* b) {
+    switch ((ga_path)b->path) {
+    case GA_PATH_TRANSLATION: return pose->translations + b->offset;
+    case GA_PATH_ROTATION: return pose->rotations + b->offset;
+    case GA_PATH_SCALE: return pose->scales + b->offset;
+    default: return pose->weights + b->offset;
+    }
+}
+
+/* ---- creation ---- */
+
+ga_result ga_mixer_create(const ga_rig* rig, const ga_mixer_options* options, ga_mixer** out_mixer) {
+    if (!out_mixer) return GA_ERROR_INVALID_ARGUMENT;
+    *out_mixer = NULL;
+    if (!rig) return GA_ERROR_INVALID_ARGUMENT;
+    ga_allocator none;
+    memset(&none, 0, sizeof none);
+    ga_allocator allocator = ga__allocator_or_default(options ? &options->allocator : &none);
+    uint32_t max_actions = options && options->max_actions ? options->max_actions : GA__DEFAULT_MAX_ACTIONS;
+    uint32_t max_events = options && options->max_events ? options->max_events : GA__DEFAULT_MAX_EVENTS;
+    ga_mixer* m = (ga_mixer*)ga__alloc(&allocator, sizeof *m);
+    if (!m) return GA_ERROR_OUT_OF_MEMORY;
+    memset(m, 0, sizeof *m);
+    m->allocator = allocator;
+    m->rig = rig;
+    m->time_scale = 1;
+    m->max_actions = max_actions;
+    m->max_events = max_events;
+    m->pose_bytes = (ga_pose_bytes(rig) + 15u) & ~(size_t)15u;
+    m->binding_count = 4u * rig->node_count;
+    m->pose_memory = m->pose_bytes ? ga__alloc_array(&allocator, 3, m->pose_bytes) : NULL;
+    m->bindings = m->binding_count ? (ga__binding*)ga__alloc_array(&allocator, m->binding_count, sizeof(ga__binding)) : NULL;
+    m->actions = (ga__action*)ga__alloc_array(&allocator, max_actions, sizeof(ga__action));
+    m->active = (uint32_t*)ga__alloc_array(&allocator, max_actions, sizeof(uint32_t));
+    m->events = (ga_mixer_event*)ga__alloc_array(&allocator, max_events, sizeof(ga_mixer_event));
+    if ((m->pose_bytes && !m->pose_memory) || (m->binding_count && !m->bindings) || !m->actions || !m->active ||
+        !m->events) {
+        ga_mixer_free(m);
+        return GA_ERROR_OUT_OF_MEMORY;
+    }
+    uint8_t* block = (uint8_t*)m->pose_memory;
+    if (ga_pose_init(rig, block, m->pose_bytes, &m->pose) != GA_SUCCESS ||
+        ga_pose_init(rig, block ? block + m->pose_bytes : NULL, m->pose_bytes, &m->original) != GA_SUCCESS ||
+        ga_pose_init(rig, block ? block + 2 * m->pose_bytes : NULL, m->pose_bytes, &m->additive) != GA_SUCCESS) {
+        ga_mixer_free(m);
+        return GA_ERROR_INVALID_ARGUMENT;
+    }
+    for (uint32_t slot = 0; slot < rig->node_count; slot++) {
+        for (uint32_t path = 0; path < 4; path++) {
+            ga__binding* b = &m->bindings[4 * slot + path];
+            memset(b, 0, sizeof *b);
+            b->path = path;
+            switch (path) {
+            case GA_PATH_TRANSLATION:
+            case GA_PATH_SCALE: b->width = 3, b->offset = 3 * slot; break;
+            case GA_PATH_ROTATION: b->width = 4, b->quaternion = 1, b->offset = 4 * slot; break;
+            default: b->width = rig->weights_count[slot], b->offset = rig->weights_offset[slot]; break;
+            }
+            if (!b->width) continue;
+            b->value = ga__pose_value(&m->pose, b);
+            b->original = ga__pose_value(&m->original, b);
+            b->additive = ga__pose_value(&m->additive, b);
+        }
+    }
+    *out_mixer = m;
+    return GA_SUCCESS;
+}
+
+static void ga__action_release(const ga_allocator* allocator, ga__action* a) {
+    ga__free(allocator, a->sample_memory);
+    ga__free(allocator, a->reference_memory);
+    ga__free(allocator, a->cursor);
+    ga__free(allocator, a->targets);
+}
+
+void ga_mixer_free(ga_mixer* mixer) {
+    if (!mixer) return;
+    ga_allocator allocator = mixer->allocator;
+    if (mixer->actions)
+        for (uint32_t i = 0; i < mixer->action_count; i++) ga__action_release(&allocator, &mixer->actions[i]);
+    ga__free(&allocator, mixer->pose_memory);
+    ga__free(&allocator, mixer->bindings);
+    ga__free(&allocator, mixer->actions);
+    ga__free(&allocator, mixer->active);
+    ga__free(&allocator, mixer->events);
+    ga__free(&allocator, mixer);
+}
+
+/* Slot and binding of a clip track; -1 when the track targets nothing in this rig. */
+static int64_t ga__track_binding(const ga_rig* rig, const ga__track* track) {
+    uint32_t slot;
+    switch ((ga_path)track->path) {
+    case GA_PATH_TRANSLATION:
+    case GA_PATH_SCALE: slot = track->target / 3; break;
+    case GA_PATH_ROTATION: slot = track->target / 4; break;
+    case GA_PATH_WEIGHTS:
+        for (slot = 0; slot < rig->node_count; slot++)
+            if (rig->weights_count[slot] && rig->weights_offset[slot] == track->target) break;
+        break;
+    default: return -1;
+    }
+    if (slot >= rig->node_count) return -1;
+    return (int64_t)4 * slot + track->path;
+}
+
+static void ga__action_defaults(ga__action* a) {
+    a->loop = GA_LOOP_REPEAT;
+    a->repetitions = INFINITY;
+    a->loop_count = -1;
+    a->time_scale = a->effective_time_scale = 1;
+    a->weight = a->effective_weight = 1;
+    a->enabled = 1;
+    a->active_index = -1;
+}
+
+ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint32_t* out_action) {
+    if (!mixer || !desc || !desc->clip || desc->clip->rig != mixer->rig) return GA_ERROR_INVALID_ARGUMENT;
+    if (desc->blend != GA_BLEND_NORMAL && desc->blend != GA_BLEND_ADDITIVE) return GA_ERROR_INVALID_ARGUMENT;
+    const ga_rig* rig = mixer->rig;
+    if (desc->mask)
+        for (uint32_t slot = 0; slot < rig->node_count; slot++)
+            if (!(desc->mask[slot] >= 0.0f && desc->mask[slot] <= 1.0f)) return GA_ERROR_INVALID_ARGUMENT;
+    if (mixer->action_count >= mixer->max_actions) return GA_ERROR_LIMIT_EXCEEDED;
+    const ga_clip* clip = desc->clip;
+    const ga_allocator* allocator = &mixer->allocator;
+    ga__action a;
+    memset(&a, 0, sizeof a);
+    ga__action_defaults(&a);
+    a.clip = clip;
+    a.duration = clip->duration;
+    a.blend = (uint32_t)desc->blend;
+    ga_result result = GA_ERROR_OUT_OF_MEMORY;
+    const int additive = desc->blend == GA_BLEND_ADDITIVE;
+    if (mixer->pose_bytes) {
+        a.sample_memory = ga__alloc(allocator, mixer->pose_bytes);
+        if (!a.sample_memory) goto fail;
+        ga_pose_init(rig, a.sample_memory, mixer->pose_bytes, &a.sample);
+        if (additive) {
+            a.reference_memory = ga__alloc(allocator, mixer->pose_bytes);
+            if (!a.reference_memory) goto fail;
+            ga_pose_init(rig, a.reference_memory, mixer->pose_bytes, &a.reference);
+        }
+    }
+    if (clip->track_count) {
+        a.cursor = (uint32_t*)ga__alloc_array(allocator, clip->track_count, sizeof(uint32_t));
+        a.targets = (ga__action_target*)ga__alloc_array(allocator, clip->track_count, sizeof(ga__action_target));
+        if (!a.cursor || !a.targets) goto fail;
+        memset(a.cursor, 0, clip->track_count * sizeof(uint32_t));
+    }
+    if (additive) ga_sample(clip, desc->reference_time, NULL, &a.reference);
+    for (uint32_t i = 0; i < clip->track_count; i++) {
+        int64_t binding = ga__track_binding(rig, &clip->tracks[i]);
+        if (binding < 0) continue;
+        const uint32_t slot = (uint32_t)binding / 4;
+        const float mask = desc->mask ? desc->mask[slot] : 1.0f;
+        if (mask <= 0.0f) continue; /* masked out: as a clip without the track */
+        ga__action_target* t = &a.targets[a.target_count++];
+        t->binding = (uint32_t)binding;
+        t->mask = mask;
+        t->incoming = ga__pose_value(&a.sample, &mixer->bindings[binding]);
+        t->reference = additive ? ga__pose_value(&a.reference, &mixer->bindings[binding]) : NULL;
+    }
+    if (additive) {
+        /* makeClipAdditive subtracts conj(normalize(reference)) * q: keep the conjugate ready */
+        for (uint32_t i = 0; i < a.target_count; i++) {
+            if (!mixer->bindings[a.targets[i].binding].quaternion) continue;
+            float* r = ga__pose_value(&a.reference, &mixer->bindings[a.targets[i].binding]);
+            double q[4];
+            ga__load4(r, q);
+            double length = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+            if (length == 0) q[0] = q[1] = q[2] = 0, q[3] = 1, length = 1;
+            r[0] = (float)(-q[0] / length), r[1] = (float)(-q[1] / length), r[2] = (float)(-q[2] / length);
+            r[3] = (float)(q[3] / length);
+        }
+    }
+    uint32_t index = mixer->action_count++;
+    mixer->actions[index] = a;
+    if (out_action) *out_action = index;
+    return GA_SUCCESS;
+fail:
+    ga__action_release(allocator, &a);
+    return result;
+}
+
+uint32_t ga_mixer_action_count(const ga_mixer* mixer) { return mixer ? mixer->action_count : 0; }
+
+/* ---- the action state machine (AnimationAction) ---- */
+
+static void ga__stop_fading(ga__action* a) { a->weight_ramp.active = 0; }
+static void ga__stop_warping(ga__action* a) {
+    a->time_scale_ramp.active = 0;
+    a->has_restore_time_scale = 0;
+}
+
+static double ga__update_weight(ga__action* a, double time) {
+    double weight = 0;
+    if (a->enabled) {
+        weight = a->weight;
+        if (a->weight_ramp.active) {
+            const float value = ga__ramp_eval(&a->weight_ramp, time);
+            weight *= value;
+            if (time > (double)a->weight_ramp.t1) {
+                ga__stop_fading(a);
+                if (value == 0.0f) a->enabled = 0; /* faded out: disable */
+            }
+        }
+    }
+    a->effective_weight = weight;
+    return weight;
+}
+
+static double ga__update_time_scale(ga__action* a, double time) {
+    double time_scale = 0;
+    if (!a->paused) {
+        time_scale = a->time_scale;
+        if (a->time_scale_ramp.active) {
+            time_scale *= ga__ramp_eval(&a->time_scale_ramp, time);
+            if (time > (double)a->time_scale_ramp.t1) {
+                if (time_scale == 0) {
+                    a->paused = 1; /* halted */
+                } else {
+                    if (a->has_restore_time_scale) time_scale = a->restore_time_scale;
+                    a->time_scale = time_scale;
+                }
+                ga__stop_warping(a);
+            }
+        }
+    }
+    a->effective_time_scale = time_scale;
+    return time_scale;
+}
+
+/* The end of the last round: paused with clamp, else disabled; a "finished" event. */
+static void ga__finish(ga_mixer* m, uint32_t index, ga__action* a, double time, int32_t direction) {
+    if (a->clamp_when_finished) a->paused = 1;
+    else a->enabled = 0;
+    a->time = time;
+    ga__push_event(m, GA_MIXER_EVENT_FINISHED, index, 0, direction);
+}
+
+/* AnimationAction._updateTime: advances the action's time, handles loops; returns the clip time to
+ * evaluate (mirrored in the odd rounds of a ping-pong). */
+static double ga__update_time(ga_mixer* m, uint32_t index, ga__action* a, double delta) {
+    const double duration = a->duration;
+    double time = a->time + delta;
+    int64_t loop_count = a->loop_count;
+    const int ping_pong = a->loop == GA_LOOP_PINGPONG;
+    if (delta == 0) {
+        if (loop_count == -1) return time;
+        return ping_pong && (loop_count & 1) == 1 ? duration - time : time;
+    }
+    if (a->loop == GA_LOOP_ONCE) {
+        if (loop_count == -1) a->loop_count = 0;
+        if (time >= duration) time = duration;
+        else if (time < 0) time = 0;
+        else {
+            a->time = time;
+            return time;
+        }
+        ga__finish(m, index, a, time, delta < 0 ? -1 : 1);
+        return time;
+    }
+    if (loop_count == -1 && delta >= 0) loop_count = 0; /* backwards, the first pass through 0 is no round */
+    if (!(duration > 0)) {
+        /* a clip without duration has no rounds: hold time 0 */
+        a->loop_count = loop_count;
+        a->time = 0;
+        return 0;
+    }
+    if (time >= duration || time < 0) {
+        const double loop_delta = floor(time / duration);
+        time -= duration * loop_delta;
+        loop_count += (int64_t)fabs(loop_delta);
+        const double pending = a->repetitions - (double)loop_count;
+        if (pending <= 0) {
+            time = delta > 0 ? duration : 0;
+            ga__finish(m, index, a, time, delta > 0 ? 1 : -1);
+        } else {
+            a->loop_count = loop_count;
+            a->time = time;
+            ga__push_event(m, GA_MIXER_EVENT_LOOP, index, ga__clamp_i32(loop_delta), 0);
+        }
+    } else {
+        a->loop_count = loop_count;
+        a->time = time;
+    }
+    if (ping_pong && (loop_count & 1) == 1) return duration - time; /* the "pong" round */
+    return time;
+}
+
+/* PropertyMixer.accumulate / accumulateAdditive of every target of the action. */
+static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
+    for (uint32_t i = 0; i < a->target_count; i++) {
+        const ga__action_target* t = &a->targets[i];
+        ga__binding* b = &m->bindings[t->binding];
+        const double w = weight * (double)t->mask;
+        if (a->blend == GA_BLEND_ADDITIVE) {
+            if (b->cumulative_additive == 0) { /* add := identity */
+                for (uint32_t k = 0; k < b->width; k++) b->additive[k] = 0.0f;
+                if (b->quaternion) b->additive[3] = 1.0f;
+            }
+            double delta[GA__CHUNK];
+            if (b->quaternion) {
+                double q[4], r[4];
+                ga__load4(t->incoming, q);
+                ga__load4(t->reference, r);
+                ga__quat_multiply(r, q, delta);
+                ga__mix_additive(b, b->additive, delta, w);
+            } else {
+                for (uint32_t first = 0; first < b->width; first += GA__CHUNK) {
+                    uint32_t n = b->width - first < GA__CHUNK ? b->width - first : GA__CHUNK;
+                    for (uint32_t k = 0; k < n; k++)
+                        delta[k] = (double)t->incoming[first + k] - (double)t->reference[first + k];
+                    ga__binding part = *b;
+                    part.width = n;
+                    ga__mix_additive(&part, b->additive + first, delta, w);
+                }
+            }
+            b->cumulative_additive += w;
+            continue;
+        }
+        if (b->cumulative_weight == 0) {
+            memcpy(b->value, t->incoming, b->width * sizeof(float));
+            b->cumulative_weight = w;
+        } else {
+            b->cumulative_weight += w;
+            ga__mix_floats(b, b->value, t->incoming, w / b->cumulative_weight, 0);
+        }
+    }
+}
+
+static void ga__action_update(ga_mixer* m, uint32_t index, double time, double delta, double direction) {
+    ga__action* a = &m->actions[index];
+    if (!a->enabled) {
+        ga__update_weight(a, time);
+        return;
+    }
+    if (a->has_start_time) {
+        const double running = (time - a->start_time) * direction;
+        if (running < 0 || direction == 0) {
+            delta = 0;
+        } else {
+            a->has_start_time = 0;
+            delta = direction * running;
+        }
+    }
+    delta *= ga__update_time_scale(a, time);
+    const double clip_time = ga__update_time(m, index, a, delta);
+    const double weight = ga__update_weight(a, time);
+    if (weight > 0 && a->target_count) {
+        ga_sample(a->clip, (float)clip_time, a->cursor, &a->sample);
+        ga__accumulate(m, a, weight);
+    }
+}
+
+/* PropertyMixer.apply: rest fill below weight 1, then the additive layers. */
+static void ga__apply(ga_mixer* m) {
+    for (uint32_t i = 0; i < m->binding_count; i++) {
+        ga__binding* b = &m->bindings[i];
+        if (!b->use_count) continue;
+        const double weight = b->cumulative_weight, additive = b->cumulative_additive;
+        b->cumulative_weight = 0;
+        b->cumulative_additive = 0;
+        if (weight < 1) ga__mix_floats(b, b->value, b->original, 1 - weight, 0);
+        if (additive > 0) ga__mix_floats(b, b->value, b->additive, 1, 1);
+    }
+}
+
+void ga_mixer_update(ga_mixer* mixer, double delta) {
+    if (!mixer) return;
+    if (!isfinite(delta)) delta = 0;
+    delta *= mixer->time_scale;
+    const double time = mixer->time += delta;
+    const double direction = delta > 0 ? 1 : delta < 0 ? -1 : 0;
+    mixer->event_count = 0;
+    mixer->events_dropped = 0;
+    for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_update(mixer, mixer->active[i], time, delta, direction);
+    ga__apply(mixer);
+}
+
+const ga_pose* ga_mixer_pose(const ga_mixer* mixer) { return mixer ? &mixer->pose : NULL; }
+
+const ga_mixer_event* ga_mixer_events(const ga_mixer* mixer, uint32_t* out_count, uint32_t* out_dropped) {
+    if (out_count) *out_count = mixer ? mixer->event_count : 0;
+    if (out_dropped) *out_dropped = mixer ? mixer->events_dropped : 0;
+    return mixer ? mixer->events : NULL;
+}
+
+double ga_mixer_time(const ga_mixer* mixer) { return mixer ? mixer->time : 0; }
+double ga_mixer_time_scale(const ga_mixer* mixer) { return mixer ? mixer->time_scale : 0; }
+void ga_mixer_set_time_scale(ga_mixer* mixer, double time_scale) {
+    if (mixer) mixer->time_scale = time_scale;
+}
+
+/* ---- activation (AnimationMixer._activateAction / _deactivateAction) ---- */
+
+void ga_action_play(ga_mixer* mixer, uint32_t action) {
+    ga__action* a = ga__get(mixer, action);
+    if (!a || a->active_index >= 0) return;
+    for (uint32_t i = 0; i < a->target_count; i++) {
+        ga__binding* b = &mixer->bindings[a->targets[i].binding];
+        if (b->use_count++ == 0) { /* saveOriginalState */
+            memcpy(b->original, b->value, b->width * sizeof(float));
+            b->cumulative_weight = 0;
+            b->cumulative_additive = 0;
+        }
+    }
+    a->active_index = (int32_t)mixer->active_count;
+    mixer->active[mixer->active_count++] = action;
+}
+
+void ga_action_reset(ga_mixer* mixer, uint32_t action) {
+    ga__action* a = ga__get(mixer, action);
+    if (!a) return;
+    a->paused = 0;
+    a->enabled = 1;
+    a->time = 0;
+    a->loop_count = -1;
+    a->has_start_time = 0;
+    ga__stop_fading(a);
+    ga__stop_warping(a);
+}
+
+void ga_action_stop(ga_mixer* mixer, uint32_t action) {
+    ga__action* a = ga__get(mixer, action);
+    if (!a) return;
+    if (a->active_index >= 0) {
+        for (uint32_t i = 0; i < a->target_count; i++) {
+            ga__binding* b = &mixer->bindings[a->targets[i].binding];
+            if (--b->use_count == 0) memcpy(b->value, b->original, b->width * sizeof(float)); /* restoreOriginalState */
+        }
+        /* the last active action takes the stopped one's place */
+        uint32_t hole = (uint32_t)a->active_index, last = mixer->active[--mixer->active_count];
+        mixer->active[hole] = last;
+        mixer->actions[last].active_index = (int32_t)hole;
+        a->active_index = -1;
+    }
+    ga_action_reset(mixer, action);
+}
+
+/* ---- setters and getters ---- */
+
+void ga_action_set_paused(ga_mixer* mixer, uint32_t action, int paused) {
+    ga__action* a = ga__get(mixer, action);
+    if (a) a->paused = paused != 0;
+}
+
+void ga_action_set_enabled(ga_mixer* mixer, uint32_t action, int enabled) {
+    ga__action* a = ga__get(mixer, action);
+    if (a) a->enabled = enabled != 0;
+}
+
+void ga_action_set_time(ga_mixer* mixer, uint32_t action, double time) {
+    ga__action* a = ga__get(mixer, action);
+    if (a) a->time = time;
+}
+
+void ga_action_set_weight(ga_mixer* mixer, uint32_t action, double weight) {
+    ga__action* a = ga__get(mixer, action);
+    if (!a) return;
+    a->weight = weight;
+    a->effective_weight = a->enabled ? weight : 0;
+    ga__stop_fading(a);
+}
+
+void ga_action_set_time_scale(ga_mixer* mixer, uint32_t action, double time_scale) {
+    ga__action* a = ga__get(mixer, action);
+    if (!a) return;
+    a->time_scale = time_scale;
+    a->effective_time_scale = a->paused ? 0 : time_scale;
+    ga__stop_warping(a);
+}
+
+void ga_action_set_loop(ga_mixer* mixer, uint32_t action, ga_loop_mode mode, uint32_t repetitions) {
+    ga__action* a = ga__get(mixer, action);
+    if (!a || (mode != GA_LOOP_REPEAT && mode != GA_LOOP_ONCE && mode != GA_LOOP_PINGPONG)) return;
+    a->loop = (uint32_t)mode;
+    a->repetitions = repetitions == GA_REPEAT_FOREVER ? INFINITY : (double)repetitions;
+}
+
+void ga_action_set_clamp_when_finished(ga_mixer* mixer, uint32_t action, int clamp) {
+    ga__action* a = ga__get(mixer, action);
+    if (a) a->clamp_when_finished = clamp != 0;
+}
+
+void ga_action_start_at(ga_mixer* mixer, uint32_t action, double mixer_time) {
+    ga__action* a = ga__get(mixer, action);
+    if (!a) return;
+    a->has_start_time = 1;
+    a->start_time = mixer_time;
+}
+
+void ga_action_fade_in(ga_mixer* mixer, uint32_t action, double duration) {
+    ga__action* a = ga__get(mixer, action);
+    if (a) ga__ramp_set(&a->weight_ramp, mixer->time, duration, 0, 1);
+}
+
+void ga_action_fade_out(ga_mixer* mixer, uint32_t action, double duration) {
+    ga__action* a = ga__get(mixer, action);
+    if (a) ga__ramp_set(&a->weight_ramp, mixer->time, duration, 1, 0);
+}
+
+void ga_action_warp(ga_mixer* mixer, uint32_t action, double start_time_scale, double end_time_scale, double duration) {
+    ga__action* a = ga__get(mixer, action);
+    if (!a) return;
+    ga__ramp_set(&a->time_scale_ramp, mixer->time, duration, start_time_scale / a->time_scale,
+                 end_time_scale / a->time_scale);
+}
+
+void ga_action_halt(ga_mixer* mixer, uint32_t action, double duration) {
+    ga__action* a = ga__get(mixer, action);
+    if (a) ga_action_warp(mixer, action, a->effective_time_scale, 0, duration);
+}
+
+void ga_action_cross_fade(ga_mixer* mixer, uint32_t from, uint32_t to, double duration, int warp) {
+    ga__action* out = ga__get(mixer, from);
+    ga__action* in = ga__get(mixer, to);
+    if (!out || !in) return;
+    ga_action_fade_out(mixer, from, duration);
+    ga_action_fade_in(mixer, to, duration);
+    if (warp) {
+        const double in_duration = in->duration, out_duration = out->duration;
+        out->restore_time_scale = out->time_scale;
+        out->has_restore_time_scale = 1;
+        in->restore_time_scale = in->time_scale;
+        in->has_restore_time_scale = 1;
+        ga_action_warp(mixer, from, 1.0, out_duration / in_duration, duration);
+        ga_action_warp(mixer, to, in_duration / out_duration, 1.0, duration);
+    }
+}
+
+void ga_action_sync_with(ga_mixer* mixer, uint32_t action, uint32_t other) {
+    ga__action* a = ga__get(mixer, action);
+    ga__action* b = ga__get(mixer, other);
+    if (!a || !b) return;
+    a->time = b->time;
+    a->time_scale = b->time_scale;
+    ga__stop_warping(a);
+}
+
+double ga_action_time(const ga_mixer* mixer, uint32_t action) {
+    const ga__action* a = ga__get(mixer, action);
+    return a ? a->time : 0;
+}
+
+double ga_action_effective_weight(const ga_mixer* mixer, uint32_t action) {
+    const ga__action* a = ga__get(mixer, action);
+    return a ? a->effective_weight : 0;
+}
+
+double ga_action_effective_time_scale(const ga_mixer* mixer, uint32_t action) {
+    const ga__action* a = ga__get(mixer, action);
+    return a ? a->effective_time_scale : 0;
+}
+
+int ga_action_is_running(const ga_mixer* mixer, uint32_t action) {
+    const ga__action* a = ga__get(mixer, action);
+    return a && a->enabled && !a->paused && a->time_scale != 0 && !a->has_start_time && a->active_index >= 0;
+}
+
+int ga_action_is_active(const ga_mixer* mixer, uint32_t action) {
+    const ga__action* a = ga__get(mixer, action);
+    return a && a->active_index >= 0;
+}
+
+int ga_action_is_enabled(const ga_mixer* mixer, uint32_t action) {
+    const ga__action* a = ga__get(mixer, action);
+    return a && a->enabled;
+}
+
+int ga_action_is_paused(const ga_mixer* mixer, uint32_t action) {
+    const ga__action* a = ga__get(mixer, action);
+    return a && a->paused;
+}
+
+/* ---- masks ---- */
+
+ga_result ga_mask_subtrees(const ga_rig* rig, const uint32_t* nodes, uint32_t node_count, const uint32_t* exclude,
+                           uint32_t exclude_count, float* out_weights) {
+    if (!rig || !out_weights || (node_count && !nodes) || (exclude_count && !exclude)) return GA_ERROR_INVALID_ARGUMENT;
+    const uint32_t n = rig->node_count;
+    for (uint32_t i = 0; i < node_count; i++)
+        if (nodes[i] >= n) return GA_ERROR_INVALID_ARGUMENT;
+    for (uint32_t i = 0; i < exclude_count; i++)
+        if (exclude[i] >= n) return GA_ERROR_INVALID_ARGUMENT;
+    /* 1 = included, 2 = excluded (wins), 0 = neither; then inherited parent-first */
+    for (uint32_t slot = 0; slot < n; slot++) out_weights[slot] = node_count ? 0.0f : 1.0f;
+    for (uint32_t i = 0; i < node_count; i++) out_weights[rig->node_slot[nodes[i]]] = 1.0f;
+    for (uint32_t i = 0; i < exclude_count; i++) out_weights[rig->node_slot[exclude[i]]] = 2.0f;
+    for (uint32_t slot = 0; slot < n; slot++) {
+        const int32_t parent = rig->parents[slot];
+        if (parent < 0) continue;
+        const float inherited = out_weights[parent];
+        if (inherited == 2.0f || (inherited == 1.0f && out_weights[slot] == 0.0f)) out_weights[slot] = inherited;
+    }
+    for (uint32_t slot = 0; slot < n; slot++)
+        if (out_weights[slot] == 2.0f) out_weights[slot] = 0.0f;
+    return GA_SUCCESS;
+}
