@@ -41,4 +41,5 @@ endif()
 # Tests that drive the built CLI (shell scripts ending with an "N passed, N failed" line).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/conformance.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/play.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/limits.cmake)

@@ -1,0 +1,374 @@
+/* The mixer (ga_mixer, ga_action_*): blending against values computed here by hand from ga_sample,
+ * fractional masks, subtree masks, events at every loop boundary for any dt, no allocation per
+ * update. The three.js parity itself is checked by tests/play.sh over the shared scenarios. */
+#include "rt_fixture.h"
+
+#include <math.h>
+
+/* Three nodes: 0 -> 1 -> 2, rest translations (5,5,5), (6,6,6), (7,7,7).
+ * Animation 0 ("slide", 1 s): translations of all three from 0 to (1,2,3) (LINEAR), node 1 rotation.
+ * Animation 1 ("lift", 2 s): translation of node 0 from (0,0,0) to (0,4,0). */
+static ga_document* mixer_document(void) {
+    rt_builder* b = calloc(1, sizeof *b);
+    assert_non_null(b);
+    const float t1[] = {0.0f, 1.0f}, t2[] = {0.0f, 2.0f};
+    const float slide[] = {0, 0, 0, 1, 2, 3};
+    const float lift[] = {0, 0, 0, 0, 4, 0};
+    const float turn[] = {0, 0, 0, 1, 0, 0.70710678f, 0, 0.70710678f};
+    int in1 = rt_floats(b, t1, 2, "SCALAR");
+    int in2 = rt_floats(b, t2, 2, "SCALAR");
+    int out_slide = rt_floats(b, slide, 2, "VEC3");
+    int out_lift = rt_floats(b, lift, 2, "VEC3");
+    int out_turn = rt_floats(b, turn, 2, "VEC4");
+    char* rest = ts_format(
+        "\"scene\":0,\"scenes\":[{\"nodes\":[0]}],"
+        "\"nodes\":[{\"name\":\"root\",\"children\":[1],\"translation\":[5,5,5]},"
+        "{\"name\":\"mid\",\"children\":[2],\"translation\":[6,6,6]},{\"name\":\"tip\",\"translation\":[7,7,7]}],"
+        "\"animations\":[{\"name\":\"slide\",\"samplers\":[{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d}],"
+        "\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}},"
+        "{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}},"
+        "{\"sampler\":0,\"target\":{\"node\":2,\"path\":\"translation\"}},"
+        "{\"sampler\":1,\"target\":{\"node\":1,\"path\":\"rotation\"}}]},"
+        "{\"name\":\"lift\",\"samplers\":[{\"input\":%d,\"output\":%d}],"
+        "\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}}]}]",
+        in1, out_slide, in1, out_turn, in2, out_lift);
+    ga_document* doc = rt_load(b, rest);
+    free(rest);
+    free(b);
+    return doc;
+}
+
+typedef struct fixture {
+    rt_runtime rt;       /* rig, clip of animation 0 ("slide"), a scratch pose for ga_sample */
+    ga_clip* lift;
+    ga_mixer* mixer;
+} fixture;
+
+static void fixture_start(fixture* f) {
+    rt_start(&f->rt, mixer_document());
+    assert_int_equal(ga_clip_create(f->rt.doc, f->rt.rig, 1, NULL, &f->lift), GA_SUCCESS);
+    assert_int_equal(ga_mixer_create(f->rt.rig, NULL, &f->mixer), GA_SUCCESS);
+}
+
+static void fixture_stop(fixture* f) {
+    ga_mixer_free(f->mixer);
+    ga_clip_free(f->lift);
+    rt_stop(&f->rt);
+}
+
+static uint32_t add(fixture* f, const ga_clip* clip, ga_blend_mode blend, const float* mask) {
+    ga_action_desc desc;
+    memset(&desc, 0, sizeof desc);
+    desc.clip = clip;
+    desc.blend = blend;
+    desc.mask = mask;
+    uint32_t index = 99;
+    assert_int_equal(ga_mixer_add_action(f->mixer, &desc, &index), GA_SUCCESS);
+    return index;
+}
+
+static const float* mixed_translation(const fixture* f, unsigned node) {
+    return ga_mixer_pose(f->mixer)->translations + 3 * ga_rig_node_slot(f->rt.rig, node);
+}
+
+static void test_one_action_equals_sample(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    uint32_t a = add(&f, f.rt.clip, GA_BLEND_NORMAL, NULL);
+    ga_action_play(f.mixer, a);
+    ga_mixer_update(f.mixer, 0.25);
+    ga_sample(f.rt.clip, 0.25f, NULL, &f.rt.pose);
+    for (unsigned node = 0; node < 3; node++)
+        for (int c = 0; c < 3; c++) RT_ASSERT_NEAR(mixed_translation(&f, node)[c], rt_translation(&f.rt, node)[c], 1e-6);
+    const float* q = ga_mixer_pose(f.mixer)->rotations + 4 * ga_rig_node_slot(f.rt.rig, 1);
+    for (int c = 0; c < 4; c++) RT_ASSERT_NEAR(q[c], rt_rotation(&f.rt, 1)[c], 1e-6);
+    RT_ASSERT_NEAR(ga_action_time(f.mixer, a), 0.25, 1e-12);
+    assert_true(ga_action_is_running(f.mixer, a));
+    fixture_stop(&f);
+}
+
+/* Weight 0.3: 0.3 x clip + 0.7 x the original (rest) value. */
+static void test_rest_fill_below_one(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    uint32_t a = add(&f, f.rt.clip, GA_BLEND_NORMAL, NULL);
+    ga_action_set_weight(f.mixer, a, 0.3);
+    ga_action_play(f.mixer, a);
+    ga_mixer_update(f.mixer, 0.5);
+    /* the clip at 0.5 s: (0.5, 1, 1.5) */
+    const float expected_root[3] = {0.3f * 0.5f + 0.7f * 5, 0.3f * 1.0f + 0.7f * 5, 0.3f * 1.5f + 0.7f * 5};
+    for (int c = 0; c < 3; c++) RT_ASSERT_NEAR(mixed_translation(&f, 0)[c], expected_root[c], 1e-5);
+    /* stop: the original comes back */
+    ga_action_stop(f.mixer, a);
+    for (int c = 0; c < 3; c++) RT_ASSERT_NEAR(mixed_translation(&f, 2)[c], 7.0, 0);
+    fixture_stop(&f);
+}
+
+/* Two layers 0.5 + 1.5 (sum 2): the weighted average, no rest. */
+static void test_two_layers_weighted_average(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    uint32_t a = add(&f, f.rt.clip, GA_BLEND_NORMAL, NULL);
+    uint32_t b = add(&f, f.lift, GA_BLEND_NORMAL, NULL);
+    ga_action_set_weight(f.mixer, a, 0.5);
+    ga_action_set_weight(f.mixer, b, 1.5);
+    ga_action_play(f.mixer, a);
+    ga_action_play(f.mixer, b);
+    ga_mixer_update(f.mixer, 0.5);
+    /* root: slide (0.5, 1, 1.5), lift (0, 1, 0) */
+    RT_ASSERT_NEAR(mixed_translation(&f, 0)[0], (0.5 * 0.5 + 1.5 * 0) / 2, 1e-6);
+    RT_ASSERT_NEAR(mixed_translation(&f, 0)[1], (0.5 * 1 + 1.5 * 1) / 2, 1e-6);
+    RT_ASSERT_NEAR(mixed_translation(&f, 0)[2], (0.5 * 1.5 + 1.5 * 0) / 2, 1e-6);
+    /* node 1 is driven by slide alone at weight 0.5: rest fill */
+    RT_ASSERT_NEAR(mixed_translation(&f, 1)[0], 0.5 * 0.5 + 0.5 * 6, 1e-6);
+    fixture_stop(&f);
+}
+
+/* Fractional masks: per-node weight multiplies the action's weight; 0 leaves the node undriven. */
+static void test_fractional_mask(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    float mask[3];
+    const uint32_t mid = 1, tip = 2;
+    assert_int_equal(ga_mask_subtrees(f.rt.rig, &mid, 1, &tip, 1, mask), GA_SUCCESS);
+    assert_true(mask[ga_rig_node_slot(f.rt.rig, 0)] == 0.0f);
+    assert_true(mask[ga_rig_node_slot(f.rt.rig, 1)] == 1.0f);
+    assert_true(mask[ga_rig_node_slot(f.rt.rig, 2)] == 0.0f);
+    assert_int_equal(ga_mask_subtrees(f.rt.rig, NULL, 0, &mid, 1, mask), GA_SUCCESS); /* all minus mid's subtree */
+    assert_true(mask[ga_rig_node_slot(f.rt.rig, 0)] == 1.0f && mask[ga_rig_node_slot(f.rt.rig, 2)] == 0.0f);
+    const uint32_t bad = 3;
+    assert_int_equal(ga_mask_subtrees(f.rt.rig, &bad, 1, NULL, 0, mask), GA_ERROR_INVALID_ARGUMENT);
+
+    mask[ga_rig_node_slot(f.rt.rig, 0)] = 1.0f;
+    mask[ga_rig_node_slot(f.rt.rig, 1)] = 0.0f;
+    mask[ga_rig_node_slot(f.rt.rig, 2)] = 0.25f;
+    uint32_t a = add(&f, f.rt.clip, GA_BLEND_NORMAL, mask);
+    ga_action_set_weight(f.mixer, a, 0.8);
+    ga_action_play(f.mixer, a);
+    ga_mixer_update(f.mixer, 1.0 / 3.0);
+    const double t = 1.0 / 3.0;
+    RT_ASSERT_NEAR(mixed_translation(&f, 0)[1], 0.8 * 2 * t + 0.2 * 5, 1e-5);
+    for (int c = 0; c < 3; c++) RT_ASSERT_NEAR(mixed_translation(&f, 1)[c], 6.0, 0); /* weight 0: not driven */
+    RT_ASSERT_NEAR(mixed_translation(&f, 2)[2], 0.2 * 3 * t + 0.8 * 7, 1e-5);    /* 0.8 x 0.25 */
+    /* the masked-out rotation of node 1 stays at rest too */
+    const float* q = ga_mixer_pose(f.mixer)->rotations + 4 * ga_rig_node_slot(f.rt.rig, 1);
+    RT_ASSERT_NEAR(q[3], 1.0, 0);
+
+    float out_of_range[3] = {1.0f, 1.5f, 0.0f};
+    ga_action_desc desc;
+    memset(&desc, 0, sizeof desc);
+    desc.clip = f.rt.clip;
+    desc.mask = out_of_range;
+    assert_int_equal(ga_mixer_add_action(f.mixer, &desc, NULL), GA_ERROR_INVALID_ARGUMENT);
+    fixture_stop(&f);
+}
+
+/* Additive against reference time 0: rest + weight x (clip(t) - clip(0)) for vectors. */
+static void test_additive_on_rest(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    uint32_t a = add(&f, f.rt.clip, GA_BLEND_ADDITIVE, NULL);
+    ga_action_set_weight(f.mixer, a, 0.5);
+    ga_action_play(f.mixer, a);
+    ga_mixer_update(f.mixer, 0.5);
+    RT_ASSERT_NEAR(mixed_translation(&f, 2)[0], 7 + 0.5 * 0.5, 1e-6);
+    RT_ASSERT_NEAR(mixed_translation(&f, 2)[2], 7 + 0.5 * 1.5, 1e-6);
+    fixture_stop(&f);
+}
+
+/* Every loop boundary crossed gives exactly one "loop" unit: per update, the sum of loop_delta equals
+ * floor(t_after / d) - floor(t_before / d) of the unwrapped clip time, for any dt (also longer than
+ * the clip), forwards, backwards and ping-pong. */
+static void check_loop_events(fixture* f, ga_loop_mode mode, double time_scale, double dt) {
+    ga_mixer_free(f->mixer);
+    assert_int_equal(ga_mixer_create(f->rt.rig, NULL, &f->mixer), GA_SUCCESS);
+    uint32_t a = add(f, f->lift, GA_BLEND_NORMAL, NULL); /* duration 2 */
+    ga_action_set_loop(f->mixer, a, mode, GA_REPEAT_FOREVER);
+    ga_action_set_time_scale(f->mixer, a, time_scale);
+    ga_action_set_time(f->mixer, a, 0.3137); /* no update lands within 1e-3 of a boundary */
+    ga_action_play(f->mixer, a);
+    double unwrapped = 0.3137, total_delta = 0;
+    for (int u = 0; u < 400; u++) {
+        const double before = unwrapped;
+        unwrapped += dt * time_scale;
+        ga_mixer_update(f->mixer, dt);
+        uint32_t count = 0, dropped = 0;
+        const ga_mixer_event* events = ga_mixer_events(f->mixer, &count, &dropped);
+        assert_int_equal(dropped, 0);
+        long expected = (long)floor(unwrapped / 2.0) - (long)floor(before / 2.0);
+        long sum = 0;
+        for (uint32_t e = 0; e < count; e++) {
+            assert_int_equal(events[e].type, GA_MIXER_EVENT_LOOP);
+            assert_int_equal(events[e].action, a);
+            assert_true(events[e].loop_delta != 0);
+            sum += events[e].loop_delta;
+        }
+        assert_true(count <= 1);
+        if (sum != expected) fail_msg("dt %g scale %g update %d: loop_delta %ld, expected %ld", dt, time_scale, u, sum, expected);
+        total_delta += (double)sum;
+        /* the clip time stays in range */
+        const double t = ga_action_time(f->mixer, a);
+        assert_true(t >= 0 && t < 2.0);
+    }
+    RT_ASSERT_NEAR(total_delta, floor(unwrapped / 2.0) - floor(0.3137 / 2.0), 0);
+}
+
+static void test_loop_events_every_boundary(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    const double dts[] = {1.0 / 60.0, 0.013, 0.1, 0.7, 2.0 / 3.0, 2.5, 4.1, 9.9};
+    const double scales[] = {1.0, -1.0, 1.7, -0.35};
+    for (size_t i = 0; i < sizeof dts / sizeof dts[0]; i++)
+        for (size_t k = 0; k < sizeof scales / sizeof scales[0]; k++) {
+            check_loop_events(&f, GA_LOOP_REPEAT, scales[k], dts[i]);
+            check_loop_events(&f, GA_LOOP_PINGPONG, scales[k], dts[i]);
+        }
+    fixture_stop(&f);
+}
+
+/* LoopOnce + clamp: one "finished" (direction 1), then held at the end, paused, not running. */
+static void test_once_clamp_finishes_once(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    uint32_t a = add(&f, f.lift, GA_BLEND_NORMAL, NULL);
+    ga_action_set_loop(f.mixer, a, GA_LOOP_ONCE, GA_REPEAT_FOREVER);
+    ga_action_set_clamp_when_finished(f.mixer, a, 1);
+    ga_action_play(f.mixer, a);
+    int finished = 0;
+    for (int u = 0; u < 50; u++) {
+        ga_mixer_update(f.mixer, 0.1);
+        uint32_t count = 0;
+        const ga_mixer_event* events = ga_mixer_events(f.mixer, &count, NULL);
+        for (uint32_t e = 0; e < count; e++) {
+            assert_int_equal(events[e].type, GA_MIXER_EVENT_FINISHED);
+            assert_int_equal(events[e].direction, 1);
+            finished++;
+        }
+    }
+    assert_int_equal(finished, 1);
+    assert_false(ga_action_is_running(f.mixer, a));
+    assert_true(ga_action_is_paused(f.mixer, a));
+    RT_ASSERT_NEAR(ga_action_effective_time_scale(f.mixer, a), 0, 0);
+    RT_ASSERT_NEAR(mixed_translation(&f, 0)[1], 4.0, 1e-6);
+    fixture_stop(&f);
+}
+
+/* Cross-fade: weights follow the float32 ramps; at the end the faded-out action is disabled. */
+static void test_cross_fade(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    uint32_t a = add(&f, f.rt.clip, GA_BLEND_NORMAL, NULL);
+    uint32_t b = add(&f, f.lift, GA_BLEND_NORMAL, NULL);
+    ga_action_play(f.mixer, a);
+    ga_action_play(f.mixer, b);
+    ga_action_cross_fade(f.mixer, a, b, 1.0, 0);
+    ga_mixer_update(f.mixer, 0.25);
+    RT_ASSERT_NEAR(ga_action_effective_weight(f.mixer, a), 0.75, 1e-7);
+    RT_ASSERT_NEAR(ga_action_effective_weight(f.mixer, b), 0.25, 1e-7);
+    for (int u = 0; u < 4; u++) ga_mixer_update(f.mixer, 0.25);
+    assert_false(ga_action_is_enabled(f.mixer, a));
+    RT_ASSERT_NEAR(ga_action_effective_weight(f.mixer, a), 0, 0);
+    RT_ASSERT_NEAR(ga_action_effective_weight(f.mixer, b), 1, 0);
+    fixture_stop(&f);
+}
+
+/* ---- allocation: setup only ---- */
+
+typedef struct counting {
+    size_t allocations;
+} counting;
+
+static void* counting_alloc(void* user, size_t size) {
+    ((counting*)user)->allocations++;
+    return aligned_alloc(16, (size + 15u) & ~(size_t)15u);
+}
+
+static void counting_free(void* user, void* ptr) {
+    (void)user;
+    free(ptr);
+}
+
+static void test_update_allocates_nothing(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    counting c = {0};
+    ga_mixer_options options;
+    memset(&options, 0, sizeof options);
+    options.allocator.alloc = counting_alloc;
+    options.allocator.free = counting_free;
+    options.allocator.user = &c;
+    options.max_actions = 2;
+    ga_mixer* m = NULL;
+    assert_int_equal(ga_mixer_create(f.rt.rig, &options, &m), GA_SUCCESS);
+    ga_action_desc desc;
+    memset(&desc, 0, sizeof desc);
+    desc.clip = f.rt.clip;
+    assert_int_equal(ga_mixer_add_action(m, &desc, NULL), GA_SUCCESS);
+    desc.clip = f.lift;
+    desc.blend = GA_BLEND_ADDITIVE;
+    assert_int_equal(ga_mixer_add_action(m, &desc, NULL), GA_SUCCESS);
+    assert_int_equal(ga_mixer_add_action(m, &desc, NULL), GA_ERROR_LIMIT_EXCEEDED);
+    const size_t after_setup = c.allocations;
+    ga_action_play(m, 0);
+    ga_action_play(m, 1);
+    ga_action_cross_fade(m, 0, 1, 0.5, 1);
+    for (int u = 0; u < 100; u++) ga_mixer_update(m, 0.037);
+    ga_action_stop(m, 0);
+    ga_mixer_update(m, 0.037);
+    assert_int_equal(c.allocations, after_setup);
+    ga_mixer_free(m);
+    fixture_stop(&f);
+}
+
+static void test_bad_arguments(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    ga_mixer* m = NULL;
+    assert_int_equal(ga_mixer_create(NULL, NULL, &m), GA_ERROR_INVALID_ARGUMENT);
+    assert_null(m);
+    ga_action_desc desc;
+    memset(&desc, 0, sizeof desc);
+    assert_int_equal(ga_mixer_add_action(f.mixer, &desc, NULL), GA_ERROR_INVALID_ARGUMENT); /* no clip */
+    /* a clip of another rig */
+    ga_rig* other = NULL;
+    assert_int_equal(ga_rig_create(f.rt.doc, NULL, &other), GA_SUCCESS);
+    ga_clip* foreign = NULL;
+    assert_int_equal(ga_clip_create(f.rt.doc, other, 0, NULL, &foreign), GA_SUCCESS);
+    desc.clip = foreign;
+    assert_int_equal(ga_mixer_add_action(f.mixer, &desc, NULL), GA_ERROR_INVALID_ARGUMENT);
+    ga_clip_free(foreign);
+    ga_rig_free(other);
+    /* out-of-range actions are ignored */
+    ga_action_play(f.mixer, 7);
+    ga_mixer_update(f.mixer, 0.1);
+    assert_false(ga_action_is_active(f.mixer, 7));
+    RT_ASSERT_NEAR(mixed_translation(&f, 0)[0], 5.0, 0);
+    ga_mixer_free(NULL);
+    fixture_stop(&f);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_one_action_equals_sample),
+        cmocka_unit_test(test_rest_fill_below_one),
+        cmocka_unit_test(test_two_layers_weighted_average),
+        cmocka_unit_test(test_fractional_mask),
+        cmocka_unit_test(test_additive_on_rest),
+        cmocka_unit_test(test_loop_events_every_boundary),
+        cmocka_unit_test(test_once_clamp_finishes_once),
+        cmocka_unit_test(test_cross_fade),
+        cmocka_unit_test(test_update_allocates_nothing),
+        cmocka_unit_test(test_bad_arguments),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
