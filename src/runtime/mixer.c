@@ -6,6 +6,7 @@
  * Everything is sized at setup; ga_mixer_update allocates nothing. */
 #include <math.h>
 
+#include "runtime/anim_math.h"
 #include "runtime/runtime.h"
 
 enum { GA__DEFAULT_MAX_ACTIONS = 16, GA__DEFAULT_MAX_EVENTS = 64 };
@@ -36,6 +37,7 @@ typedef struct ga__action {
     uint32_t* cursor;
     uint32_t target_count;
     ga__action_target* targets;
+    int unmasked;              /* every track bound with mask 1: may sample straight into the mixer pose */
     /* playback state, named as in three.js */
     uint32_t loop;
     double repetitions;        /* INFINITY = forever */
@@ -77,94 +79,46 @@ struct ga_mixer {
     ga__action* actions;
     uint32_t active_count;
     uint32_t* active;          /* action indices in activation order */
+    int normal_accumulated;    /* some normal action accumulated in this update */
     uint32_t max_events, event_count, events_dropped;
     ga_mixer_event* events;
 };
 
-/* ---- quaternion helpers in double, as three computes in Float64Array buffers ---- */
-
-/* three's Quaternion.slerpFlat: shortest path; slerp below dot 0.9995, else lerp + normalize. */
-static void ga__slerp_flat(double* q0, const double* q1_in, double t) {
-    double x1 = q1_in[0], y1 = q1_in[1], z1 = q1_in[2], w1 = q1_in[3];
-    double x0 = q0[0], y0 = q0[1], z0 = q0[2], w0 = q0[3];
-    if (w0 == w1 && x0 == x1 && y0 == y1 && z0 == z1) return;
-    double dot = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1;
-    if (dot < 0) {
-        x1 = -x1, y1 = -y1, z1 = -z1, w1 = -w1;
-        dot = -dot;
-    }
-    double s = 1 - t;
-    if (dot < 0.9995) {
-        const double theta = acos(dot), sine = sin(theta);
-        s = sin(s * theta) / sine;
-        t = sin(t * theta) / sine;
-        q0[0] = x0 * s + x1 * t, q0[1] = y0 * s + y1 * t, q0[2] = z0 * s + z1 * t, q0[3] = w0 * s + w1 * t;
-    } else {
-        x0 = x0 * s + x1 * t, y0 = y0 * s + y1 * t, z0 = z0 * s + z1 * t, w0 = w0 * s + w1 * t;
-        const double f = 1 / sqrt(x0 * x0 + y0 * y0 + z0 * z0 + w0 * w0);
-        q0[0] = x0 * f, q0[1] = y0 * f, q0[2] = z0 * f, q0[3] = w0 * f;
-    }
-}
+/* ---- mixing kernels (float, the pose's precision; weights stay double) ---- */
 
 /* out = a * b (Hamilton product); out may alias neither. */
-static void ga__quat_multiply(const double* a, const double* b, double* out) {
+static void ga__quat_multiply(const float* a, const float* b, float* out) {
     out[0] = a[0] * b[3] + a[3] * b[0] + a[1] * b[2] - a[2] * b[1];
     out[1] = a[1] * b[3] + a[3] * b[1] + a[2] * b[0] - a[0] * b[2];
     out[2] = a[2] * b[3] + a[3] * b[2] + a[0] * b[1] - a[1] * b[0];
     out[3] = a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2];
 }
 
-static void ga__load4(const float* f, double* d) { d[0] = f[0], d[1] = f[1], d[2] = f[2], d[3] = f[3]; }
-static void ga__store4(const double* d, float* f) {
-    f[0] = (float)d[0], f[1] = (float)d[1], f[2] = (float)d[2], f[3] = (float)d[3];
-}
-
-/* PropertyMixer._slerp / _lerp: value := mix(value, source, t). */
-static void ga__mix(const ga__binding* b, float* value, const double* source, double t) {
+/* PropertyMixer._slerp / _lerp: value := mix(value, source, t). three's slerpFlat (shortest path;
+ * slerp, or lerp + normalize when nearly equal) is replaced by the runtime's slerp, which agrees with it
+ * within 3e-7; t = 1 gives the source exactly, as slerpFlat does up to rounding. */
+static void ga__mix(const ga__binding* b, float* value, const float* source, double t) {
     if (b->quaternion) {
-        double q[4];
-        ga__load4(value, q);
-        ga__slerp_flat(q, source, t);
-        ga__store4(q, value);
+        if (t == 1.0) memcpy(value, source, 4 * sizeof(float));
+        else if (value[0] != source[0] || value[1] != source[1] || value[2] != source[2] || value[3] != source[3])
+            ga__quat_slerp(value, source, (float)t, value);
         return;
     }
-    const double s = 1 - t;
-    for (uint32_t i = 0; i < b->width; i++) value[i] = (float)((double)value[i] * s + source[i] * t);
+    const float u = (float)t, s = (float)(1 - t);
+    for (uint32_t i = 0; i < b->width; i++) value[i] = value[i] * s + source[i] * u;
 }
 
 /* PropertyMixer._slerpAdditive / _lerpAdditive: value := value (+) source * t. */
-static void ga__mix_additive(const ga__binding* b, float* value, const double* source, double t) {
+static void ga__mix_additive(const ga__binding* b, float* value, const float* source, double t) {
     if (b->quaternion) {
-        double q[4], work[4];
-        ga__load4(value, q);
-        ga__quat_multiply(q, source, work);
-        ga__slerp_flat(q, work, t);
-        ga__store4(q, value);
+        float work[4];
+        ga__quat_multiply(value, source, work);
+        if (t == 1.0) memcpy(value, work, sizeof work);
+        else ga__quat_slerp(value, work, (float)t, value);
         return;
     }
-    for (uint32_t i = 0; i < b->width; i++) value[i] = (float)((double)value[i] + source[i] * t);
-}
-
-/* Widest binding: weights of one mesh can be many; values are converted in chunks of this size. */
-enum { GA__CHUNK = 64 };
-
-/* value := mix(value, float source, t) for any width, via double chunks. */
-static void ga__mix_floats(const ga__binding* b, float* value, const float* source, double t, int additive) {
-    double chunk[GA__CHUNK];
-    if (b->quaternion) {
-        ga__load4(source, chunk);
-        if (additive) ga__mix_additive(b, value, chunk, t);
-        else ga__mix(b, value, chunk, t);
-        return;
-    }
-    for (uint32_t first = 0; first < b->width; first += GA__CHUNK) {
-        uint32_t n = b->width - first < GA__CHUNK ? b->width - first : GA__CHUNK;
-        for (uint32_t i = 0; i < n; i++) chunk[i] = source[first + i];
-        ga__binding part = *b;
-        part.width = n;
-        if (additive) ga__mix_additive(&part, value + first, chunk, t);
-        else ga__mix(&part, value + first, chunk, t);
-    }
+    const float u = (float)t;
+    for (uint32_t i = 0; i < b->width; i++) value[i] += source[i] * u;
 }
 
 /* ---- ramps (fades and warps) ---- */
@@ -373,13 +327,15 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
         t->incoming = ga__pose_value(&a.sample, &mixer->bindings[binding]);
         t->reference = additive ? ga__pose_value(&a.reference, &mixer->bindings[binding]) : NULL;
     }
+    a.unmasked = !additive && a.target_count == clip->track_count;
+    for (uint32_t i = 0; i < a.target_count; i++)
+        if (a.targets[i].mask != 1.0f) a.unmasked = 0;
     if (additive) {
         /* makeClipAdditive subtracts conj(normalize(reference)) * q: keep the conjugate ready */
         for (uint32_t i = 0; i < a.target_count; i++) {
             if (!mixer->bindings[a.targets[i].binding].quaternion) continue;
             float* r = ga__pose_value(&a.reference, &mixer->bindings[a.targets[i].binding]);
-            double q[4];
-            ga__load4(r, q);
+            double q[4] = {r[0], r[1], r[2], r[3]};
             double length = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
             if (length == 0) q[0] = q[1] = q[2] = 0, q[3] = 1, length = 1;
             r[0] = (float)(-q[0] / length), r[1] = (float)(-q[1] / length), r[2] = (float)(-q[2] / length);
@@ -512,22 +468,13 @@ static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
                 for (uint32_t k = 0; k < b->width; k++) b->additive[k] = 0.0f;
                 if (b->quaternion) b->additive[3] = 1.0f;
             }
-            double delta[GA__CHUNK];
             if (b->quaternion) {
-                double q[4], r[4];
-                ga__load4(t->incoming, q);
-                ga__load4(t->reference, r);
-                ga__quat_multiply(r, q, delta);
+                float delta[4];
+                ga__quat_multiply(t->reference, t->incoming, delta);
                 ga__mix_additive(b, b->additive, delta, w);
             } else {
-                for (uint32_t first = 0; first < b->width; first += GA__CHUNK) {
-                    uint32_t n = b->width - first < GA__CHUNK ? b->width - first : GA__CHUNK;
-                    for (uint32_t k = 0; k < n; k++)
-                        delta[k] = (double)t->incoming[first + k] - (double)t->reference[first + k];
-                    ga__binding part = *b;
-                    part.width = n;
-                    ga__mix_additive(&part, b->additive + first, delta, w);
-                }
+                const float u = (float)w;
+                for (uint32_t k = 0; k < b->width; k++) b->additive[k] += (t->incoming[k] - t->reference[k]) * u;
             }
             b->cumulative_additive += w;
             continue;
@@ -537,7 +484,7 @@ static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
             b->cumulative_weight = w;
         } else {
             b->cumulative_weight += w;
-            ga__mix_floats(b, b->value, t->incoming, w / b->cumulative_weight, 0);
+            ga__mix(b, b->value, t->incoming, w / b->cumulative_weight);
         }
     }
 }
@@ -561,8 +508,18 @@ static void ga__action_update(ga_mixer* m, uint32_t index, double time, double d
     const double clip_time = ga__update_time(m, index, a, delta);
     const double weight = ga__update_weight(a, time);
     if (weight > 0 && a->target_count) {
-        ga_sample(a->clip, (float)clip_time, a->cursor, &a->sample);
-        ga__accumulate(m, a, weight);
+        if (a->unmasked && !m->normal_accumulated) {
+            /* The first normal layer of the update copies its values (accumulate with a zero cumulative
+             * weight): sample straight into the mixer pose. The rest values ga_sample writes elsewhere
+             * are what those floats hold (unused properties keep their original values), or are
+             * overwritten by the later layers and apply(). */
+            ga_sample(a->clip, (float)clip_time, a->cursor, &m->pose);
+            for (uint32_t i = 0; i < a->target_count; i++) m->bindings[a->targets[i].binding].cumulative_weight = weight;
+        } else {
+            ga_sample(a->clip, (float)clip_time, a->cursor, &a->sample);
+            ga__accumulate(m, a, weight);
+        }
+        if (a->blend == GA_BLEND_NORMAL) m->normal_accumulated = 1;
     }
 }
 
@@ -574,8 +531,8 @@ static void ga__apply(ga_mixer* m) {
         const double weight = b->cumulative_weight, additive = b->cumulative_additive;
         b->cumulative_weight = 0;
         b->cumulative_additive = 0;
-        if (weight < 1) ga__mix_floats(b, b->value, b->original, 1 - weight, 0);
-        if (additive > 0) ga__mix_floats(b, b->value, b->additive, 1, 1);
+        if (weight < 1) ga__mix(b, b->value, b->original, 1 - weight);
+        if (additive > 0) ga__mix_additive(b, b->value, b->additive, 1);
     }
 }
 
@@ -587,6 +544,7 @@ void ga_mixer_update(ga_mixer* mixer, double delta) {
     const double direction = delta > 0 ? 1 : delta < 0 ? -1 : 0;
     mixer->event_count = 0;
     mixer->events_dropped = 0;
+    mixer->normal_accumulated = 0;
     for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_update(mixer, mixer->active[i], time, delta, direction);
     ga__apply(mixer);
 }
