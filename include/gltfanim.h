@@ -2,8 +2,10 @@
  * gltfanim: a glTF 2.0 animation runtime.
  *
  * Data flow:  file/memory --ga_load_*--> ga_document (immutable, parsed, validated)
- *             ga_document --ga_rig_create / ga_clip_create--> runtime rig + clips (immutable)
- *             ga_clip --ga_sample--> ga_pose (caller-owned local TRS + weights)
+ *             ga_document --ga_rig_create--> runtime rig (immutable)
+ *             ga_document --ga_raw_clip_create--> ga_raw_clip (decoded keys, plain editable data)
+ *             ga_raw_clip --ga_clip_create_from_raw--> runtime clip (immutable; ga_clip_create does both)
+ *             ga_clip --ga_sample--> ga_pose (caller-owned banks: local TRS, weights, properties)
  *             ga_pose --ga_pose_world--> world matrices --ga_skin_joint_matrices--> joint matrices
  *
  * Conventions: every function returning ga_result returns GA_SUCCESS (0) on success. Pointers marked
@@ -400,6 +402,12 @@ typedef struct ga_runtime_options {
     ga_allocator allocator;        /* default: malloc/free */
     ga_diagnostic_fn diagnostic;   /* notes about ignored channels etc. (default: none) */
     void* diagnostic_user;         /* (default: NULL) */
+    uint64_t max_bytes;            /* default: 0 = max_memory_ratio x (the document's JSON + binary
+                                      bytes) + 1 MiB: the most a rig or raw clip made from a document
+                                      may allocate (decoded keys and inverse bind matrices), checked
+                                      before allocating (GA_ERROR_LIMIT_EXCEEDED with a diagnostic at
+                                      the accessor). Also bounds ga_clip_create_from_raw when set. */
+    uint64_t max_memory_ratio;     /* default: 8, as ga_limits.max_memory_ratio (used when max_bytes is 0) */
 } ga_runtime_options;
 
 /* Builds the rig of every node of the document: slots in level order (every root, then their
@@ -411,21 +419,44 @@ GA_API void ga_rig_free(ga_rig* rig);          /* rig may be NULL */
 GA_API uint32_t ga_rig_node_count(const ga_rig* rig);
 /* parents[slot] = parent slot or -1; parent slot < slot always. Array of ga_rig_node_count entries. */
 GA_API const int32_t* ga_rig_parents(const ga_rig* rig);
-/* glTF node index of a slot / slot of a glTF node index (-1 if out of range). */
-GA_API uint32_t ga_rig_slot_node(const ga_rig* rig, uint32_t slot);
+/* glTF node index of a slot / slot of a glTF node index; -1 when out of range. */
+GA_API int32_t ga_rig_slot_node(const ga_rig* rig, uint32_t slot);
 GA_API int32_t ga_rig_node_slot(const ga_rig* rig, uint32_t node);
 /* Morph weights of a slot live at pose.weights[offset .. offset + count - 1]; count 0 = none. */
 GA_API uint32_t ga_rig_weights_offset(const ga_rig* rig, uint32_t slot);
 GA_API uint32_t ga_rig_weights_count(const ga_rig* rig, uint32_t slot);
 GA_API uint32_t ga_rig_total_weights(const ga_rig* rig);
 
-/* A pose: local TRS per slot (structure of arrays) plus morph weights. The caller owns the memory. */
+/* First index of `name` (byte-exact) among the document's animations / nodes; -1 if none. */
+GA_API int32_t ga_document_find_animation(const ga_document* document, const char* name);
+GA_API int32_t ga_document_find_node(const ga_document* document, const char* name);
+
+/* A pose is a table of float banks; a track writes `width` floats at `offset` of one bank. */
+typedef enum ga_bank {
+    GA_BANK_TRANSLATION = 0,  /* 3 floats per slot */
+    GA_BANK_ROTATION = 1,     /* 4 floats per slot, x y z w */
+    GA_BANK_SCALE = 2,        /* 3 floats per slot */
+    GA_BANK_WEIGHTS = 3,      /* ga_rig_total_weights floats (ga_rig_weights_offset per slot) */
+    GA_BANK_PROPERTY = 4,     /* property values (KHR_animation_pointer, later); empty today */
+    GA_BANK_COUNT = 5
+} ga_bank;
+
+/* Floats in `bank` of a pose of this rig (0 for an unknown bank or a NULL rig). */
+GA_API uint32_t ga_rig_bank_floats(const ga_rig* rig, ga_bank bank);
+
+/* A pose: local TRS per slot (structure of arrays), morph weights and property values, one array per
+ * bank. The caller owns the memory. */
 typedef struct ga_pose {
-    float* translations;   /* 3 * node_count */
-    float* rotations;      /* 4 * node_count, x y z w, unit length after ga_sample / ga_pose_reset */
-    float* scales;         /* 3 * node_count */
-    float* weights;        /* ga_rig_total_weights floats (may be NULL when that is 0) */
+    float* translations;   /* bank GA_BANK_TRANSLATION: 3 * node_count */
+    float* rotations;      /* bank GA_BANK_ROTATION: 4 * node_count, x y z w, unit length after
+                              ga_sample / ga_pose_reset */
+    float* scales;         /* bank GA_BANK_SCALE: 3 * node_count */
+    float* weights;        /* bank GA_BANK_WEIGHTS: ga_rig_total_weights floats (NULL when that is 0) */
+    float* properties;     /* bank GA_BANK_PROPERTY (NULL when empty) */
 } ga_pose;
+
+/* The array of `bank` (NULL for an empty or unknown bank). */
+GA_API float* ga_pose_bank(const ga_pose* pose, ga_bank bank);
 
 /* Bytes needed by ga_pose_init for this rig. */
 GA_API size_t ga_pose_bytes(const ga_rig* rig);
@@ -433,9 +464,62 @@ GA_API size_t ga_pose_bytes(const ga_rig* rig);
 GA_API ga_result ga_pose_init(const ga_rig* rig, void* memory, size_t bytes, ga_pose* out_pose);
 /* Writes the rest pose (static node values; weights: node.weights, else mesh.weights, else 0). */
 GA_API void ga_pose_reset(const ga_rig* rig, ga_pose* pose);
+/* ga_pose_bytes from `allocator` (may be NULL: malloc/free) + ga_pose_init, in one call. On failure
+ * *out_pose is all NULL. Free with ga_pose_destroy and the same allocator. */
+GA_API ga_result ga_pose_create(const ga_rig* rig, const ga_allocator* allocator, ga_pose* out_pose);
+/* Frees a pose of ga_pose_create and zeroes it. `pose` may be NULL or zeroed. */
+GA_API void ga_pose_destroy(const ga_allocator* allocator, ga_pose* pose);
+/* Copies every bank of `from` to `to` (poses of the same rig). */
+GA_API void ga_pose_copy(const ga_rig* rig, const ga_pose* from, ga_pose* to);
+
+/* ------------------------------------------------------------------------------------------------
+ * Raw clips: the decoded keys of one animation, plain data that callers may read, edit or build
+ * themselves; ga_clip_create_from_raw turns one into a runtime clip.
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef struct ga_raw_track {
+    uint32_t channel;                 /* channel index in the document animation */
+    int32_t node;                     /* target node, -1 for non-node targets (none yet) */
+    ga_path path;                     /* GA_PATH_TRANSLATION / ROTATION / SCALE / WEIGHTS */
+    ga_interpolation interpolation;   /* LINEAR, STEP or CUBICSPLINE */
+    uint32_t key_count;               /* >= 1 (>= 2 for CUBICSPLINE) */
+    uint32_t components;              /* floats per value: 3 (T, S), 4 (R), the morph target count (W) */
+    float* times;                     /* key_count seconds, finite, strictly increasing */
+    float* values;                    /* key_count * components floats (CUBICSPLINE: 3 * key_count *
+                                         components, per key in-tangent, value, out-tangent); normalized
+                                         integers decoded, sparse applied */
+} ga_raw_track;
+
+typedef struct ga_raw_clip {
+    ga_string name;                   /* the animation's name; always a valid NUL-terminated string */
+    float duration;                   /* the clip length: the largest last key time (or input accessor
+                                         max, when larger) over the tracks; 0 without tracks */
+    uint32_t track_count;
+    ga_raw_track* tracks;             /* track_count entries, in channel order */
+} ga_raw_clip;
+
+/* Decodes the usable channels of document animation `animation` into one allocation (`options`
+ * may be NULL). Channels without a node, with an unknown or pointer path, unreadable or
+ * inconsistent data, or overridden by a later channel with the same target are left out and
+ * reported, as ga_clip_create does. GA_ERROR_LIMIT_EXCEEDED (before allocating) when the decoded
+ * keys exceed options->max_bytes (default: the document's memory budget). */
+GA_API ga_result ga_raw_clip_create(const ga_document* document, uint32_t animation,
+                                    const ga_runtime_options* options, ga_raw_clip** out_raw);
+/* A deep copy of any raw clip (also one the caller built) in one allocation, to edit. */
+GA_API ga_result ga_raw_clip_copy(const ga_raw_clip* raw, const ga_runtime_options* options, ga_raw_clip** out_raw);
+/* Frees a raw clip from ga_raw_clip_create / ga_raw_clip_copy (only those). `raw` may be NULL. */
+GA_API void ga_raw_clip_free(ga_raw_clip* raw);
+
+/* Builds the runtime clip of `raw` for `rig` (the raw clip may be freed afterwards). Every track is
+ * checked against the rig (node, path, interpolation, component count, key count, times finite and
+ * strictly increasing); a track that fails is left out and reported, and of two tracks with the same
+ * target the later one wins. Duration: the larger of raw->duration and every last key time. */
+GA_API ga_result ga_clip_create_from_raw(const ga_rig* rig, const ga_raw_clip* raw,
+                                         const ga_runtime_options* options, ga_clip** out_clip);
 
 /* Builds the runtime clip of document animation `animation` for `rig`: per-track key times and
- * values decoded once. Channels without a node or with an unknown path are ignored (reported). */
+ * values decoded once. Channels without a node or with an unknown path are ignored (reported).
+ * Same as ga_raw_clip_create + ga_clip_create_from_raw + ga_raw_clip_free. */
 GA_API ga_result ga_clip_create(const ga_document* document, const ga_rig* rig, uint32_t animation,
                                 const ga_runtime_options* options, ga_clip** out_clip);
 GA_API void ga_clip_free(ga_clip* clip);       /* clip may be NULL */
@@ -444,12 +528,41 @@ GA_API float ga_clip_duration(const ga_clip* clip);
 GA_API uint32_t ga_clip_track_count(const ga_clip* clip);
 GA_API const ga_rig* ga_clip_rig(const ga_clip* clip);
 
+/* How a target's values combine (for mixing). */
+typedef enum ga_value_kind {
+    GA_VALUE_VECTOR = 0,      /* width floats, blended per component (translation, scale, weights) */
+    GA_VALUE_QUATERNION = 1,  /* 4 floats x y z w, blended by slerp, renormalized */
+    GA_VALUE_DISCRETE = 2     /* int / bool values: never interpolated (later, pointers) */
+} ga_value_kind;
+
+/* What one track of a clip writes: `width` floats at `offset` of pose bank `bank`. */
+typedef struct ga_clip_target {
+    uint32_t bank;            /* ga_bank */
+    uint32_t offset;          /* first float in the bank */
+    uint32_t width;           /* floats */
+    uint32_t kind;            /* ga_value_kind */
+    int32_t slot;             /* rig slot of the node, -1 for non-node targets */
+    uint32_t channel;         /* channel index in the animation (ga_raw_track.channel) */
+} ga_clip_target;
+
+/* The targets of the clip, one per track, in channel order; no two overlap. */
+GA_API uint32_t ga_clip_target_count(const ga_clip* clip);          /* == ga_clip_track_count */
+GA_API const ga_clip_target* ga_clip_targets(const ga_clip* clip);  /* NULL when there are none */
+
 /* Samples the clip at `time` (seconds, clamped to [0, duration]; NaN is treated as 0) into `pose`:
  * every slot is written: animated tracks from the clip, everything else from the rest pose.
  * `cursor` may be NULL (binary search), or an array of ga_clip_track_count uint32_t, zeroed before
  * first use, kept per playing instance: sequential playback then finds keys in amortized O(1).
  * Rotations are renormalized. No allocation, thread-safe for distinct poses/cursors. */
 GA_API void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose);
+
+/* ga_sample_ex flags. */
+enum {
+    GA_SAMPLE_TARGETS_ONLY = 1   /* write only the clip's targets (ga_clip_targets); leave every
+                                    other float of the pose as it is (no rest pose fill) */
+};
+/* ga_sample with `flags` (0 = ga_sample). */
+GA_API void ga_sample_ex(const ga_clip* clip, float time, uint32_t* cursor, uint32_t flags, ga_pose* pose);
 
 /* World matrices: out[16 * slot] = world(parent) * T * R * S, one forward pass. `out` holds
  * 16 * ga_rig_node_count floats (64-byte alignment is fastest: one cache line per matrix). The

@@ -60,14 +60,16 @@ static void test_rig_slots_are_parent_first(void** state) {
     assert_int_equal(ga_rig_node_count(r.rig), 4);
     const int32_t* parents = ga_rig_parents(r.rig);
     for (uint32_t slot = 0; slot < 4; slot++) {
-        uint32_t node = ga_rig_slot_node(r.rig, slot);
+        const int32_t node_index = ga_rig_slot_node(r.rig, slot);
+        assert_true(node_index >= 0);
+        const uint32_t node = (uint32_t)node_index;
         assert_int_equal(ga_rig_node_slot(r.rig, node), (int32_t)slot);
         assert_true(parents[slot] < (int32_t)slot);
         int32_t parent_node = r.doc->nodes[node].parent;
         assert_int_equal(parents[slot], parent_node < 0 ? -1 : ga_rig_node_slot(r.rig, (uint32_t)parent_node));
     }
     assert_int_equal(ga_rig_node_slot(r.rig, 4), -1);
-    assert_int_equal(ga_rig_slot_node(r.rig, 4), UINT32_MAX);
+    assert_int_equal(ga_rig_slot_node(r.rig, 4), -1);
     assert_int_equal(ga_rig_total_weights(r.rig), 0);
     assert_int_equal(ga_rig_skin_count(r.rig), 0);
     assert_int_equal(ga_rig_skin_joint_count(r.rig, 0), 0);

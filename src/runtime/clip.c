@@ -1,22 +1,22 @@
-/* Clip building: one track per usable animation channel, key times and values decoded to float once
- * (normalized integers per the spec, sparse applied) so that sampling never looks at accessors.
- * Tracks with equal key times form a time group that shares one key search per sample (exporters
- * usually key every channel at the same times). The clip is one allocation. */
+/* Clip building from a raw clip (src/offline/raw_clip.c: key times and values decoded to float once)
+ * so that sampling never looks at accessors. Tracks with equal key times form a time group that shares
+ * one key search per sample (exporters usually key every channel at the same times). The clip is one
+ * allocation. */
 #include "runtime/anim_math.h"
 #include "runtime/runtime.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 
-/* A channel that passed the structural checks, before its data is decoded. */
+/* A raw track that passed the checks against the rig. */
 typedef struct ga__track_plan {
-    uint32_t channel, slot, components, key_count, input, output;
+    uint32_t channel, slot, components, key_count;
     uint64_t value_floats;
     ga_path path;
     ga_interpolation interpolation;
-    bool usable;              /* false: dropped (bad data, or a later channel has the same target) */
-    const float* times;       /* decoded key times */
-    float* values;            /* decoded values */
+    bool usable;              /* false: dropped (bad data, or a later track has the same target) */
+    const float* times;       /* the raw track's key times */
+    const float* values;      /* the raw track's values */
     uint32_t group;           /* time group index */
 } ga__track_plan;
 
@@ -27,34 +27,27 @@ typedef struct ga__track_order {
     uint32_t group, order_class, kind, path, target, channel, plan;
 } ga__track_order;
 
-/* Temporary state of one ga_clip_create call. */
+/* Temporary state of one ga_clip_create_from_raw call. */
 typedef struct ga__clip_builder {
-    const ga_document* document;
     const ga_rig* rig;
-    const ga_animation* animation;
-    uint32_t animation_index;
+    const ga_raw_clip* raw;
     ga_diag_sink sink;
     ga_allocator allocator;
     ga__track_plan* plans;
-    uint32_t* input_offset;   /* per accessor: float offset of its decoded times, UINT32_MAX = unused */
-    uint8_t* input_state;     /* per accessor: 0 = not decoded yet, 1 = valid times, 2 = unusable */
-    uint32_t* input_group;    /* per accessor: time group of its times, UINT32_MAX = none yet */
     uint32_t* target_plan;    /* per (slot, path): 1 + the plan writing it, 0 = none */
     uint32_t* group_table;    /* open addressing on key-time contents: 1 + group index, 0 = empty */
+    ga__time_group* groups;   /* scratch groups (times point into the raw clip until copied) */
     uint32_t* placed_plan;    /* per placed track: its plan */
     ga__track_order* order;   /* per usable track: its place (sorted) */
     uint32_t table_mask;
+    uint32_t group_count;
     uint64_t time_floats, value_floats;
     uint32_t planned;
 } ga__clip_builder;
 
-enum { GA__INPUT_PENDING = 0, GA__INPUT_VALID = 1, GA__INPUT_INVALID = 2 };
-
-static void ga__skip_channel(ga__clip_builder* b, uint32_t channel, ga_severity severity, const char* code,
-                             const char* why) {
-    char pointer[96];
-    snprintf(pointer, sizeof pointer, "/animations/%u/channels/%u", b->animation_index, channel);
-    ga__report(&b->sink, severity, code, pointer, "channel ignored: %s", why);
+static void ga__skip_track(ga__clip_builder* b, uint32_t track, const char* code, const char* why) {
+    ga__report(&b->sink, GA_SEVERITY_WARNING, code, "", "raw track %u (channel %u) ignored: %s", track,
+               b->raw->tracks[track].channel, why);
 }
 
 static uint32_t ga__path_components(const ga_rig* rig, ga_path path, uint32_t slot) {
@@ -67,90 +60,6 @@ static uint32_t ga__path_components(const ga_rig* rig, ga_path path, uint32_t sl
     }
 }
 
-static ga_accessor_type ga__path_accessor_type(ga_path path) {
-    if (path == GA_PATH_ROTATION) return GA_TYPE_VEC4;
-    return path == GA_PATH_WEIGHTS ? GA_TYPE_SCALAR : GA_TYPE_VEC3;
-}
-
-/* Target checks: a node, a core path, a morph target count for weights. */
-static bool ga__plan_target(ga__clip_builder* b, uint32_t c, ga__track_plan* plan) {
-    const ga_animation_channel* channel = &b->animation->channels[c];
-    if (channel->path == GA_PATH_POINTER || channel->path == GA_PATH_UNKNOWN) {
-        ga__skip_channel(b, c, GA_SEVERITY_INFO, "RUNTIME_CHANNEL_UNSUPPORTED_PATH",
-                         "the target path is not translation, rotation, scale or weights");
-        return false;
-    }
-    if (channel->node < 0) {
-        ga__skip_channel(b, c, GA_SEVERITY_INFO, "RUNTIME_CHANNEL_NO_NODE", "the channel has no target node");
-        return false;
-    }
-    if ((uint32_t)channel->node >= b->rig->node_count) {
-        ga__skip_channel(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID", "the target node does not exist");
-        return false;
-    }
-    plan->slot = (uint32_t)b->rig->node_slot[channel->node];
-    plan->path = channel->path;
-    plan->components = ga__path_components(b->rig, channel->path, plan->slot);
-    if (plan->components == 0) {
-        ga__skip_channel(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID",
-                         "weights target a node without a mesh with morph targets");
-        return false;
-    }
-    return true;
-}
-
-/* Sampler checks: accessor indices, SCALAR input, output type and count matching the keys. */
-static bool ga__plan_sampler(ga__clip_builder* b, uint32_t c, ga__track_plan* plan) {
-    const ga_animation_channel* channel = &b->animation->channels[c];
-    const ga_document* d = b->document;
-    if (channel->sampler < 0 || (uint32_t)channel->sampler >= b->animation->sampler_count) {
-        ga__skip_channel(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID", "the sampler does not exist");
-        return false;
-    }
-    const ga_animation_sampler* sampler = &b->animation->samplers[channel->sampler];
-    if (sampler->input < 0 || (uint32_t)sampler->input >= d->accessor_count || sampler->output < 0 ||
-        (uint32_t)sampler->output >= d->accessor_count || (uint32_t)sampler->interpolation > GA_INTERPOLATION_CUBICSPLINE) {
-        ga__skip_channel(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID", "the sampler is incomplete");
-        return false;
-    }
-    const ga_accessor* input = &d->accessors[sampler->input];
-    const ga_accessor* output = &d->accessors[sampler->output];
-    plan->interpolation = sampler->interpolation;
-    plan->input = (uint32_t)sampler->input;
-    plan->output = (uint32_t)sampler->output;
-    plan->key_count = input->count;
-    uint64_t per_key = (uint64_t)plan->components * (plan->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
-    uint64_t output_floats = (uint64_t)output->count * ga_accessor_components(output->type);
-    plan->value_floats = per_key * plan->key_count;
-    if (input->type != GA_TYPE_SCALAR || input->count == 0) {
-        ga__skip_channel(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID", "the input is not SCALAR key times");
-        return false;
-    }
-    if (output->type != ga__path_accessor_type(plan->path) || output_floats != plan->value_floats) {
-        ga__skip_channel(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID",
-                         "the output type or count does not match the path and the key count");
-        return false;
-    }
-    return true;
-}
-
-/* Pass 1: checks every channel and sizes the decoded data (shared inputs are decoded once). */
-static void ga__plan_channels(ga__clip_builder* b) {
-    for (uint32_t c = 0; c < b->animation->channel_count; c++) {
-        ga__track_plan* plan = &b->plans[b->planned];
-        memset(plan, 0, sizeof *plan);
-        plan->channel = c;
-        if (!ga__plan_target(b, c, plan) || !ga__plan_sampler(b, c, plan)) continue;
-        if (b->input_offset[plan->input] == UINT32_MAX) {
-            b->input_offset[plan->input] = (uint32_t)b->time_floats;
-            b->time_floats += plan->key_count;
-        }
-        b->value_floats += plan->value_floats;
-        plan->usable = true;
-        b->planned++;
-    }
-}
-
 static bool ga__times_valid(const float* times, uint32_t count) {
     for (uint32_t i = 0; i < count; i++) {
         if (!isfinite(times[i])) return false;
@@ -159,28 +68,57 @@ static bool ga__times_valid(const float* times, uint32_t count) {
     return true;
 }
 
-/* Decodes an input accessor once into the clip's time array; false when it is unusable. */
-static bool ga__decode_times(ga__clip_builder* b, const ga__track_plan* plan, float* times) {
-    uint8_t* state = &b->input_state[plan->input];
-    if (*state == GA__INPUT_PENDING) {
-        size_t capacity = plan->key_count;
-        bool ok = ga_accessor_unpack_floats(b->document, plan->input, times, &capacity) == GA_SUCCESS &&
-                  capacity == plan->key_count && ga__times_valid(times, plan->key_count);
-        *state = ok ? GA__INPUT_VALID : GA__INPUT_INVALID;
+/* Checks a raw track against the rig (callers may have built or edited it). */
+static bool ga__plan_track(ga__clip_builder* b, uint32_t t, ga__track_plan* plan) {
+    const ga_raw_track* track = &b->raw->tracks[t];
+    if ((uint32_t)track->path > GA_PATH_WEIGHTS || track->node < 0 || (uint32_t)track->node >= b->rig->node_count) {
+        ga__skip_track(b, t, "RUNTIME_TRACK_INVALID", "the target is not translation, rotation, scale or weights of a rig node");
+        return false;
     }
-    if (*state == GA__INPUT_VALID) return true;
-    ga__skip_channel(b, plan->channel, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID",
-                     "the key times are unreadable, not finite or not strictly increasing");
-    return false;
+    plan->channel = track->channel;
+    plan->slot = (uint32_t)b->rig->node_slot[track->node];
+    plan->path = track->path;
+    plan->interpolation = track->interpolation;
+    plan->components = ga__path_components(b->rig, track->path, plan->slot);
+    plan->key_count = track->key_count;
+    plan->times = track->times;
+    plan->values = track->values;
+    if (plan->components == 0 || track->components != plan->components ||
+        (uint32_t)track->interpolation > GA_INTERPOLATION_CUBICSPLINE) {
+        ga__skip_track(b, t, "RUNTIME_TRACK_INVALID", "the component count or interpolation does not fit the target");
+        return false;
+    }
+    const uint64_t per_key = (uint64_t)plan->components * (plan->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
+    plan->value_floats = per_key * plan->key_count;
+    if (track->key_count == 0 || !track->times || !track->values || !ga__times_valid(track->times, track->key_count)) {
+        ga__skip_track(b, t, "RUNTIME_TRACK_INVALID", "no keys, or key times not finite and strictly increasing");
+        return false;
+    }
+    return true;
 }
 
-static bool ga__decode_values(ga__clip_builder* b, const ga__track_plan* plan, float* values) {
-    size_t capacity = (size_t)plan->value_floats;
-    if (ga_accessor_unpack_floats(b->document, plan->output, values, &capacity) == GA_SUCCESS &&
-        capacity == plan->value_floats)
-        return true;
-    ga__skip_channel(b, plan->channel, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID", "the output values are unreadable");
-    return false;
+/* Of two tracks with the same target the later one wins, as if applied in order. */
+static void ga__drop_overridden_target(ga__clip_builder* b, uint32_t plan_index) {
+    const ga__track_plan* plan = &b->plans[plan_index];
+    uint32_t* entry = &b->target_plan[4 * (size_t)plan->slot + (uint32_t)plan->path];
+    if (*entry) {
+        b->plans[*entry - 1].usable = false;
+        ga__report(&b->sink, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_DUPLICATE_TARGET", "",
+                   "raw track of channel %u ignored: a later track has the same target", b->plans[*entry - 1].channel);
+    }
+    *entry = plan_index + 1;
+}
+
+/* Pass 1: checks every raw track and drops overridden ones. */
+static void ga__plan_tracks(ga__clip_builder* b) {
+    for (uint32_t t = 0; t < b->raw->track_count; t++) {
+        ga__track_plan* plan = &b->plans[b->planned];
+        memset(plan, 0, sizeof *plan);
+        if (!ga__plan_track(b, t, plan)) continue;
+        plan->usable = true;
+        ga__drop_overridden_target(b, b->planned);
+        b->planned++;
+    }
 }
 
 /* Uniform spacing is accepted only when the O(1) guess of every key's interval is that interval or the
@@ -207,6 +145,10 @@ static uint8_t ga__kind_of(ga_path path, ga_interpolation interpolation) {
     return path == GA_PATH_WEIGHTS ? GA__KIND_LERP : GA__KIND_LERP3;
 }
 
+/* The pose bank of a node path: the same numbering for the four node paths. */
+static ga_bank ga__path_bank(ga_path path) { return (ga_bank)path; }
+
+/* Float offset of a node path's value in its bank. */
 static uint32_t ga__track_target(const ga_rig* rig, ga_path path, uint32_t slot) {
     if (path == GA_PATH_ROTATION) return 4 * slot;
     return path == GA_PATH_WEIGHTS ? rig->weights_offset[slot] : 3 * slot;
@@ -220,44 +162,10 @@ static void ga__init_track(const ga__clip_builder* b, const ga__track_plan* plan
     track->stride = (uint32_t)(plan->value_floats / plan->key_count); /* floats per key, until ga__interleave */
     track->value_offset = plan->interpolation == GA_INTERPOLATION_CUBICSPLINE ? plan->components : 0;
     track->target = ga__track_target(b->rig, plan->path, plan->slot);
-    track->path = (uint8_t)plan->path;
+    track->bank = (uint8_t)ga__path_bank(plan->path);
     track->kind = ga__kind_of(plan->path, plan->interpolation);
     track->normalize = plan->path == GA_PATH_ROTATION ? 1 : 0;
     track->channel = plan->channel;
-}
-
-/* Largest key time of a track: the input accessor's max when given (the spec's duration), else its last key. */
-static float ga__track_end(const ga_document* document, const ga__track_plan* plan) {
-    float end = plan->times[plan->key_count - 1];
-    const ga_accessor* input = &document->accessors[plan->input];
-    if (input->has_max && isfinite(input->max[0]) && (float)input->max[0] > end) end = (float)input->max[0];
-    return end;
-}
-
-/* Of two channels with the same target (invalid, possible without validation) the later one wins,
- * as if applied in document order. */
-static void ga__drop_overridden_target(ga__clip_builder* b, uint32_t plan_index) {
-    const ga__track_plan* plan = &b->plans[plan_index];
-    uint32_t* entry = &b->target_plan[4 * (size_t)plan->slot + (uint32_t)plan->path];
-    if (*entry) {
-        b->plans[*entry - 1].usable = false;
-        ga__skip_channel(b, b->plans[*entry - 1].channel, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_DUPLICATE_TARGET",
-                         "a later channel of the animation has the same target");
-    }
-    *entry = plan_index + 1;
-}
-
-/* Pass 2a: decodes times and values of every planned channel. */
-static void ga__decode_plans(ga__clip_builder* b, float* times, float* values) {
-    for (uint32_t i = 0; i < b->planned; i++) {
-        ga__track_plan* plan = &b->plans[i];
-        float* track_times = times + b->input_offset[plan->input];
-        plan->usable = ga__decode_times(b, plan, track_times) && ga__decode_values(b, plan, values);
-        plan->times = track_times;
-        plan->values = values;
-        values += plan->value_floats;
-        if (plan->usable) ga__drop_overridden_target(b, i);
-    }
 }
 
 static uint32_t ga__hash_times(const float* times, uint32_t count) {
@@ -270,26 +178,31 @@ static uint32_t ga__hash_times(const float* times, uint32_t count) {
     return hash;
 }
 
-/* The group of a track's key times: by input accessor first, else by equal contents; new groups are
- * appended to `groups`. */
-static uint32_t ga__find_group(ga__clip_builder* b, const ga__track_plan* plan, ga__time_group* groups,
-                               uint32_t* group_count) {
-    if (b->input_group[plan->input] != UINT32_MAX) return b->input_group[plan->input];
-    uint32_t slot = ga__hash_times(plan->times, plan->key_count) & b->table_mask;
-    for (;; slot = (slot + 1) & b->table_mask) {
-        uint32_t entry = b->group_table[slot];
-        if (entry == 0) break;
-        const ga__time_group* g = &groups[entry - 1];
-        if (g->key_count == plan->key_count && memcmp(g->times, plan->times, plan->key_count * sizeof(float)) == 0)
-            return b->input_group[plan->input] = entry - 1;
+/* Pass 2: the time group of every usable track by equal key-time contents, in first-use order (the
+ * groups' times still point into the raw clip); sizes the clip's times and values. */
+static void ga__group_tracks(ga__clip_builder* b) {
+    for (uint32_t i = 0; i < b->planned; i++) {
+        ga__track_plan* plan = &b->plans[i];
+        if (!plan->usable) continue;
+        b->value_floats += plan->value_floats;
+        uint32_t slot = ga__hash_times(plan->times, plan->key_count) & b->table_mask;
+        for (;; slot = (slot + 1) & b->table_mask) {
+            const uint32_t entry = b->group_table[slot];
+            if (entry == 0) break;
+            const ga__time_group* g = &b->groups[entry - 1];
+            if (g->key_count == plan->key_count && memcmp(g->times, plan->times, plan->key_count * sizeof(float)) == 0) break;
+        }
+        if (b->group_table[slot] == 0) {
+            ga__time_group* g = &b->groups[b->group_count];
+            memset(g, 0, sizeof *g);
+            g->times = plan->times;
+            g->key_count = plan->key_count;
+            b->group_table[slot] = ++b->group_count;
+            b->time_floats += plan->key_count;
+        }
+        plan->group = b->group_table[slot] - 1;
+        b->groups[plan->group].track_count++;
     }
-    ga__time_group* g = &groups[*group_count];
-    memset(g, 0, sizeof *g);
-    g->times = plan->times;
-    g->key_count = plan->key_count;
-    g->uniform = ga__detect_uniform(plan->times, plan->key_count, &g->inverse_spacing) ? 1 : 0;
-    b->group_table[slot] = ++*group_count;
-    return b->input_group[plan->input] = *group_count - 1;
 }
 
 enum { GA__CLASS_TRACKS = 0, GA__CLASS_LERP3 = 1, GA__CLASS_SLERP = 2 };
@@ -317,7 +230,7 @@ static int ga__compare_track_order(const void* left, const void* right) {
  * ...), so one sample reads two short contiguous runs per group instead of two places per track.
  * LINEAR rotations are stored component-major inside a key (x of every rotation, then y, z, w) for
  * 4-wide evaluation. A track's stride becomes the group's floats per key. Also makes the batches. */
-static void ga__interleave(ga__clip_builder* b, ga_clip* clip, ga__track* tracks, ga__time_group* groups, float* values,
+static void ga__interleave(const ga__clip_builder* b, ga_clip* clip, ga__track* tracks, ga__time_group* groups, float* values,
                            ga__batch* batches, uint32_t* slerp_targets) {
     uint32_t batch_count = 0, slerp_count = 0;
     for (uint32_t g = 0; g < clip->group_count; g++) {
@@ -347,7 +260,7 @@ static void ga__interleave(ga__clip_builder* b, ga_clip* clip, ga__track* tracks
             batch->count = slerps;
             batch->offset = slerp_base;
             batch->target = slerp_first;
-            batch->path = GA_PATH_ROTATION;
+            batch->bank = GA_BANK_ROTATION;
         }
         uint32_t offset = 0;
         for (uint32_t t = 0; t < group->track_count; t++) {
@@ -369,7 +282,7 @@ static void ga__interleave(ga__clip_builder* b, ga_clip* clip, ga__track* tracks
             track->values = values + offset;
             if (track->kind == GA__KIND_LERP3) { /* extend the last run when the target follows it */
                 ga__batch* last = batch_count > group->first_batch ? &batches[batch_count - 1] : NULL;
-                if (last && last->type == GA__BATCH_LERP3 && last->path == track->path &&
+                if (last && last->type == GA__BATCH_LERP3 && last->bank == track->bank &&
                     last->target + last->count == track->target && last->offset + last->count == offset) {
                     last->count += 3;
                 } else {
@@ -378,7 +291,7 @@ static void ga__interleave(ga__clip_builder* b, ga_clip* clip, ga__track* tracks
                     batch->count = 3;
                     batch->offset = offset;
                     batch->target = track->target;
-                    batch->path = track->path;
+                    batch->bank = track->bank;
                 }
             }
             offset += per_key;
@@ -389,16 +302,22 @@ static void ga__interleave(ga__clip_builder* b, ga_clip* clip, ga__track* tracks
     clip->batch_count = batch_count;
 }
 
-/* Pass 2b: groups the usable tracks by key times and orders them inside each group (ga__track_order). */
-static void ga__place_tracks(ga__clip_builder* b, ga_clip* clip, ga__track* tracks, ga__time_group* groups) {
-    uint32_t group_count = 0, track_count = 0;
-    float duration = 0.0f;
+/* Pass 3: copies the groups and their key times into the clip and orders the tracks inside each group
+ * (ga__track_order). */
+static void ga__place_tracks(ga__clip_builder* b, ga_clip* clip, ga__track* tracks, ga__time_group* groups, float* times) {
+    for (uint32_t g = 0; g < b->group_count; g++) {
+        groups[g] = b->groups[g];
+        memcpy(times, groups[g].times, (size_t)groups[g].key_count * sizeof(float));
+        groups[g].times = times;
+        groups[g].uniform = ga__detect_uniform(times, groups[g].key_count, &groups[g].inverse_spacing) ? 1 : 0;
+        times += groups[g].key_count;
+    }
+    uint32_t track_count = 0;
+    float duration = b->raw->duration > 0.0f ? b->raw->duration : 0.0f; /* NaN or negative: 0 */
     for (uint32_t i = 0; i < b->planned; i++) {
-        ga__track_plan* plan = &b->plans[i];
+        const ga__track_plan* plan = &b->plans[i];
         if (!plan->usable) continue;
-        plan->group = ga__find_group(b, plan, groups, &group_count);
-        groups[plan->group].track_count++;
-        float end = ga__track_end(b->document, plan);
+        const float end = plan->times[plan->key_count - 1];
         if (end > duration) duration = end;
         ga__track_order* o = &b->order[track_count++];
         o->group = plan->group;
@@ -411,7 +330,7 @@ static void ga__place_tracks(ga__clip_builder* b, ga_clip* clip, ga__track* trac
     }
     qsort(b->order, track_count, sizeof *b->order, ga__compare_track_order);
     uint32_t next = 0;
-    for (uint32_t g = 0; g < group_count; g++) {
+    for (uint32_t g = 0; g < b->group_count; g++) {
         groups[g].first_track = next;
         next += groups[g].track_count;
     }
@@ -420,14 +339,31 @@ static void ga__place_tracks(ga__clip_builder* b, ga_clip* clip, ga__track* trac
         b->placed_plan[t] = b->order[t].plan;
     }
     clip->track_count = track_count;
-    clip->group_count = group_count;
+    clip->group_count = b->group_count;
     clip->duration = duration;
     clip->tracks = tracks;
     clip->groups = groups;
 }
 
-/* Pass 3: the spans of the pose no track writes (per path, consecutive uncovered slots merged): at
- * most one more per path than there are tracks on that path. */
+/* Pass 4: the public targets, one per usable track in raw track order. */
+static void ga__clip_targets(const ga__clip_builder* b, ga_clip* clip, ga_clip_target* targets) {
+    uint32_t count = 0;
+    for (uint32_t i = 0; i < b->planned; i++) {
+        const ga__track_plan* plan = &b->plans[i];
+        if (!plan->usable) continue;
+        ga_clip_target* target = &targets[count++];
+        target->bank = (uint32_t)ga__path_bank(plan->path);
+        target->offset = ga__track_target(b->rig, plan->path, plan->slot);
+        target->width = plan->components;
+        target->kind = plan->path == GA_PATH_ROTATION ? GA_VALUE_QUATERNION : GA_VALUE_VECTOR;
+        target->slot = (int32_t)plan->slot;
+        target->channel = plan->channel;
+    }
+    clip->targets = count ? targets : NULL;
+}
+
+/* Pass 5: the spans of the pose no track writes (per bank, consecutive uncovered slots merged): at
+ * most one more per bank than there are tracks on that bank. */
 static void ga__rest_spans(const ga__clip_builder* b, ga_clip* clip, ga__rest_span* spans) {
     const ga_rig* rig = b->rig;
     uint32_t count = 0;
@@ -445,7 +381,7 @@ static void ga__rest_spans(const ga__clip_builder* b, ga_clip* clip, ga__rest_sp
             if (last && last->offset + last->count == offset) {
                 last->count += floats;
             } else {
-                spans[count].path = path;
+                spans[count].bank = (uint32_t)ga__path_bank((ga_path)path);
                 spans[count].offset = offset;
                 spans[count].count = floats;
                 count++;
@@ -456,82 +392,86 @@ static void ga__rest_spans(const ga__clip_builder* b, ga_clip* clip, ga__rest_sp
     clip->rest_spans = spans;
 }
 
-static ga_result ga__clip_builder_init(ga__clip_builder* b, const ga_document* document, const ga_rig* rig,
-                                       uint32_t animation, const ga_runtime_options* options) {
+static ga_result ga__clip_builder_init(ga__clip_builder* b, const ga_rig* rig, const ga_raw_clip* raw,
+                                       const ga_runtime_options* options) {
     memset(b, 0, sizeof *b);
-    b->document = document;
     b->rig = rig;
-    b->animation = &document->animations[animation];
-    b->animation_index = animation;
+    b->raw = raw;
     ga__runtime_sink(&b->sink, options);
     b->allocator = ga__runtime_allocator(options);
-    size_t channels = b->animation->channel_count ? b->animation->channel_count : 1;
-    size_t accessors = document->accessor_count ? document->accessor_count : 1;
-    b->plans = (ga__track_plan*)ga__alloc_array(&b->allocator, channels, sizeof(ga__track_plan));
-    b->input_offset = (uint32_t*)ga__alloc_array(&b->allocator, accessors, sizeof(uint32_t));
-    b->input_state = (uint8_t*)ga__calloc_array(&b->allocator, accessors, 1);
-    b->input_group = (uint32_t*)ga__alloc_array(&b->allocator, accessors, sizeof(uint32_t));
+    size_t tracks = raw->track_count ? raw->track_count : 1;
+    b->plans = (ga__track_plan*)ga__alloc_array(&b->allocator, tracks, sizeof(ga__track_plan));
     b->target_plan = (uint32_t*)ga__calloc_array(&b->allocator, (size_t)rig->node_count * 4 + 1, sizeof(uint32_t));
     uint32_t table_size = 16;
-    while (table_size < 2 * channels && table_size < (1u << 31)) table_size *= 2;
+    while (table_size < 2 * tracks && table_size < (1u << 31)) table_size *= 2;
     b->table_mask = table_size - 1;
     b->group_table = (uint32_t*)ga__calloc_array(&b->allocator, table_size, sizeof(uint32_t));
-    b->placed_plan = (uint32_t*)ga__alloc_array(&b->allocator, channels, sizeof(uint32_t));
-    b->order = (ga__track_order*)ga__alloc_array(&b->allocator, channels, sizeof(ga__track_order));
-    if (!b->plans || !b->input_offset || !b->input_state || !b->input_group || !b->target_plan || !b->group_table ||
-        !b->placed_plan || !b->order)
+    b->groups = (ga__time_group*)ga__alloc_array(&b->allocator, tracks, sizeof(ga__time_group));
+    b->placed_plan = (uint32_t*)ga__alloc_array(&b->allocator, tracks, sizeof(uint32_t));
+    b->order = (ga__track_order*)ga__alloc_array(&b->allocator, tracks, sizeof(ga__track_order));
+    if (!b->plans || !b->target_plan || !b->group_table || !b->groups || !b->placed_plan || !b->order)
         return GA_ERROR_OUT_OF_MEMORY;
-    for (size_t i = 0; i < accessors; i++) b->input_offset[i] = b->input_group[i] = UINT32_MAX;
     return GA_SUCCESS;
 }
 
 static void ga__clip_builder_free(ga__clip_builder* b) {
     ga__free(&b->allocator, b->plans);
-    ga__free(&b->allocator, b->input_offset);
-    ga__free(&b->allocator, b->input_state);
-    ga__free(&b->allocator, b->input_group);
     ga__free(&b->allocator, b->target_plan);
     ga__free(&b->allocator, b->group_table);
+    ga__free(&b->allocator, b->groups);
     ga__free(&b->allocator, b->placed_plan);
     ga__free(&b->allocator, b->order);
 }
 
-static ga_result ga__clip_build(ga__clip_builder* b, ga_clip** out_clip) {
-    ga__plan_channels(b);
+static ga_result ga__clip_build(ga__clip_builder* b, uint64_t max_bytes, ga_clip** out_clip) {
+    ga__plan_tracks(b);
+    ga__group_tracks(b);
     if (b->time_floats > UINT32_MAX) return GA_ERROR_LIMIT_EXCEEDED; /* offsets are 32-bit */
     ga__layout layout = {sizeof(ga_clip), false};
     uint64_t tracks_at = ga__layout_add(&layout, b->planned, sizeof(ga__track));
-    uint64_t groups_at = ga__layout_add(&layout, b->planned, sizeof(ga__time_group));
+    uint64_t groups_at = ga__layout_add(&layout, b->group_count, sizeof(ga__time_group));
     /* At most one TRACKS and one SLERP batch per group plus one LERP3 run per track; at most one rest
-     * span per path more than tracks. */
+     * span per bank more than tracks. */
     uint64_t batches_at = ga__layout_add(&layout, 2 * (uint64_t)b->planned + 1, sizeof(ga__batch));
     uint64_t slerp_targets_at = ga__layout_add(&layout, b->planned, sizeof(uint32_t));
     uint64_t rest_spans_at = ga__layout_add(&layout, (uint64_t)b->planned + 4, sizeof(ga__rest_span));
+    uint64_t targets_at = ga__layout_add(&layout, b->planned, sizeof(ga_clip_target));
     uint64_t times_at = ga__layout_add(&layout, b->time_floats, sizeof(float));
     uint64_t values_at = ga__layout_add(&layout, b->value_floats, sizeof(float));
     if (layout.overflow) return GA_ERROR_OUT_OF_MEMORY;
+    if (max_bytes && layout.size > max_bytes) {
+        ga__report(&b->sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "", "the clip needs %llu bytes, more than %llu "
+                   "(ga_runtime_options.max_bytes)", (unsigned long long)layout.size, (unsigned long long)max_bytes);
+        return GA_ERROR_LIMIT_EXCEEDED;
+    }
     uint8_t* block = (uint8_t*)ga__alloc(&b->allocator, (size_t)layout.size);
     if (!block) return GA_ERROR_OUT_OF_MEMORY;
     ga_clip* clip = (ga_clip*)block;
     memset(clip, 0, sizeof *clip);
     clip->allocator = b->allocator;
     clip->rig = b->rig;
-    /* Values are decoded in channel order into scratch memory, then interleaved per group into the clip. */
-    float* scratch = (float*)ga__alloc_array(&b->allocator, b->value_floats ? (size_t)b->value_floats : 1, sizeof(float));
-    if (!scratch) {
-        ga__free(&b->allocator, block);
-        return GA_ERROR_OUT_OF_MEMORY;
-    }
-    ga__decode_plans(b, (float*)(block + times_at), scratch);
-    ga__place_tracks(b, clip, (ga__track*)(block + tracks_at), (ga__time_group*)(block + groups_at));
+    ga__place_tracks(b, clip, (ga__track*)(block + tracks_at), (ga__time_group*)(block + groups_at),
+                     (float*)(block + times_at));
     ga__interleave(b, clip, (ga__track*)(block + tracks_at), (ga__time_group*)(block + groups_at),
                    (float*)(block + values_at), (ga__batch*)(block + batches_at), (uint32_t*)(block + slerp_targets_at));
     clip->batches = (const ga__batch*)(block + batches_at);
     clip->slerp_targets = (const uint32_t*)(block + slerp_targets_at);
+    ga__clip_targets(b, clip, (ga_clip_target*)(block + targets_at));
     ga__rest_spans(b, clip, (ga__rest_span*)(block + rest_spans_at));
-    ga__free(&b->allocator, scratch);
     *out_clip = clip;
     return GA_SUCCESS;
+}
+
+ga_result ga_clip_create_from_raw(const ga_rig* rig, const ga_raw_clip* raw, const ga_runtime_options* options,
+                                  ga_clip** out_clip) {
+    if (!out_clip) return GA_ERROR_INVALID_ARGUMENT;
+    *out_clip = NULL;
+    if (!rig || !raw || (raw->track_count && !raw->tracks)) return GA_ERROR_INVALID_ARGUMENT;
+    ga__clip_builder builder;
+    ga_result result = ga__clip_builder_init(&builder, rig, raw, options);
+    if (result == GA_SUCCESS) result = ga__clip_build(&builder, options ? options->max_bytes : 0, out_clip);
+    ga__clip_builder_free(&builder);
+    return result;
 }
 
 ga_result ga_clip_create(const ga_document* document, const ga_rig* rig, uint32_t animation,
@@ -540,10 +480,16 @@ ga_result ga_clip_create(const ga_document* document, const ga_rig* rig, uint32_
     *out_clip = NULL;
     if (!document || !rig || animation >= document->animation_count || rig->node_count != document->node_count)
         return GA_ERROR_INVALID_ARGUMENT;
-    ga__clip_builder builder;
-    ga_result result = ga__clip_builder_init(&builder, document, rig, animation, options);
-    if (result == GA_SUCCESS) result = ga__clip_build(&builder, out_clip);
-    ga__clip_builder_free(&builder);
+    ga_raw_clip* raw = NULL;
+    ga_result result = ga_raw_clip_create(document, animation, options, &raw);
+    if (result != GA_SUCCESS) return result;
+    /* the raw clip was sized within the document's budget; the clip is about its size */
+    ga_runtime_options from_raw;
+    memset(&from_raw, 0, sizeof from_raw);
+    if (options) from_raw = *options;
+    from_raw.max_bytes = 0;
+    result = ga_clip_create_from_raw(rig, raw, &from_raw, out_clip);
+    ga_raw_clip_free(raw);
     return result;
 }
 
@@ -556,3 +502,5 @@ void ga_clip_free(ga_clip* clip) {
 float ga_clip_duration(const ga_clip* clip) { return clip ? clip->duration : 0.0f; }
 uint32_t ga_clip_track_count(const ga_clip* clip) { return clip ? clip->track_count : 0; }
 const ga_rig* ga_clip_rig(const ga_clip* clip) { return clip ? clip->rig : NULL; }
+uint32_t ga_clip_target_count(const ga_clip* clip) { return clip ? clip->track_count : 0; }
+const ga_clip_target* ga_clip_targets(const ga_clip* clip) { return clip ? clip->targets : NULL; }

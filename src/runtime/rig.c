@@ -32,9 +32,39 @@ static uint64_t ga__skin_ibm_floats(const ga_document* document, const ga_skin* 
     return 16u * count;
 }
 
-static ga_result ga__rig_plan(const ga_document* document, ga__rig_layout* plan, uint32_t* total_weights) {
+/* The rig's data that grows with accessor counts rather than with the document's arrays (inverse bind
+ * matrices, rest weights) must fit the runtime budget; checked before anything is allocated. */
+static ga_result ga__rig_check_budget(const ga_document* document, uint64_t weights, uint64_t budget, ga_diag_sink* sink) {
+    uint64_t bytes = weights * sizeof(float);
+    if (bytes > budget) {
+        ga__report(sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "/meshes",
+                   "%llu morph weights exceed the runtime memory budget of %llu bytes (ga_runtime_options.max_bytes)",
+                   (unsigned long long)weights, (unsigned long long)budget);
+        return GA_ERROR_LIMIT_EXCEEDED;
+    }
+    for (uint32_t s = 0; s < document->skin_count; s++) {
+        bytes += ga__skin_ibm_floats(document, &document->skins[s]) * sizeof(float); /* < 2^32 * 64: no overflow */
+        if (bytes <= budget) continue;
+        char pointer[48];
+        if (ga__skin_has_usable_ibm(document, &document->skins[s]))
+            snprintf(pointer, sizeof pointer, "/accessors/%d", document->skins[s].inverse_bind_matrices);
+        else
+            snprintf(pointer, sizeof pointer, "/skins/%u/joints", s);
+        ga__report(sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", pointer,
+                   "the inverse bind matrices of skin %u exceed the runtime memory budget of %llu bytes "
+                   "(ga_runtime_options.max_bytes, default max_memory_ratio x the document's bytes + 1 MiB)",
+                   s, (unsigned long long)budget);
+        return GA_ERROR_LIMIT_EXCEEDED;
+    }
+    return GA_SUCCESS;
+}
+
+static ga_result ga__rig_plan(const ga_document* document, uint64_t budget, ga_diag_sink* sink, ga__rig_layout* plan,
+                              uint32_t* total_weights) {
     uint64_t n = document->node_count, weights = 0, joints = 0, ibm_floats = 0;
     for (uint32_t i = 0; i < document->node_count; i++) weights += ga__node_weights_count(document, &document->nodes[i]);
+    ga_result result = ga__rig_check_budget(document, weights, budget, sink);
+    if (result != GA_SUCCESS) return result;
     for (uint32_t s = 0; s < document->skin_count; s++) {
         joints += document->skins[s].joint_count;
         ibm_floats += ga__skin_ibm_floats(document, &document->skins[s]);
@@ -202,6 +232,16 @@ static ga_result ga__rig_fill(ga_rig* rig, const ga_document* document, const ga
     rig->rest_rotations = rest_r;
     rig->rest_scales = rest_s;
     rig->rest_weights = rest_w;
+    rig->bank_floats[GA_BANK_TRANSLATION] = 3 * rig->node_count;
+    rig->bank_floats[GA_BANK_ROTATION] = 4 * rig->node_count;
+    rig->bank_floats[GA_BANK_SCALE] = 3 * rig->node_count;
+    rig->bank_floats[GA_BANK_WEIGHTS] = rig->total_weights;
+    rig->bank_floats[GA_BANK_PROPERTY] = 0; /* KHR_animation_pointer values, later */
+    rig->rest_banks[GA_BANK_TRANSLATION] = rest_t;
+    rig->rest_banks[GA_BANK_ROTATION] = rest_r;
+    rig->rest_banks[GA_BANK_SCALE] = rest_s;
+    rig->rest_banks[GA_BANK_WEIGHTS] = rig->total_weights ? rest_w : NULL;
+    rig->rest_banks[GA_BANK_PROPERTY] = NULL;
     return ga__rig_fill_skins(rig, document, block, plan, sink);
 }
 
@@ -214,7 +254,7 @@ ga_result ga_rig_create(const ga_document* document, const ga_runtime_options* o
     ga_allocator allocator = ga__runtime_allocator(options);
     ga__rig_layout plan;
     uint32_t total_weights = 0;
-    ga_result result = ga__rig_plan(document, &plan, &total_weights);
+    ga_result result = ga__rig_plan(document, ga__runtime_budget(options, document), &sink, &plan, &total_weights);
     if (result != GA_SUCCESS) return result;
     ga_rig* rig = (ga_rig*)ga__alloc(&allocator, (size_t)plan.layout.size);
     if (!rig) return GA_ERROR_OUT_OF_MEMORY;
@@ -239,8 +279,8 @@ void ga_rig_free(ga_rig* rig) {
 uint32_t ga_rig_node_count(const ga_rig* rig) { return rig ? rig->node_count : 0; }
 const int32_t* ga_rig_parents(const ga_rig* rig) { return rig ? rig->parents : NULL; }
 
-uint32_t ga_rig_slot_node(const ga_rig* rig, uint32_t slot) {
-    return rig && slot < rig->node_count ? rig->slot_node[slot] : UINT32_MAX;
+int32_t ga_rig_slot_node(const ga_rig* rig, uint32_t slot) {
+    return rig && slot < rig->node_count ? (int32_t)rig->slot_node[slot] : -1;
 }
 
 int32_t ga_rig_node_slot(const ga_rig* rig, uint32_t node) {
@@ -260,55 +300,4 @@ uint32_t ga_rig_skin_count(const ga_rig* rig) { return rig ? rig->skin_count : 0
 
 uint32_t ga_rig_skin_joint_count(const ga_rig* rig, uint32_t skin) {
     return rig && skin < rig->skin_count ? rig->skins[skin].joint_count : 0;
-}
-
-/* ---- poses: four 16-byte aligned arrays in caller memory ---- */
-
-typedef struct ga__pose_layout {
-    size_t translations, rotations, scales, weights, total;
-} ga__pose_layout;
-
-static size_t ga__align16(size_t bytes) { return (bytes + 15u) & ~(size_t)15u; }
-
-static ga__pose_layout ga__pose_layout_of(const ga_rig* rig) {
-    ga__pose_layout l;
-    size_t n = rig->node_count;
-    l.translations = 0;
-    l.rotations = ga__align16(3 * n * sizeof(float));
-    l.scales = l.rotations + ga__align16(4 * n * sizeof(float));
-    l.weights = l.scales + ga__align16(3 * n * sizeof(float));
-    l.total = l.weights + ga__align16((size_t)rig->total_weights * sizeof(float));
-    return l;
-}
-
-size_t ga_pose_bytes(const ga_rig* rig) { return rig ? ga__pose_layout_of(rig).total : 0; }
-
-ga_result ga_pose_init(const ga_rig* rig, void* memory, size_t bytes, ga_pose* out_pose) {
-    if (!rig || !out_pose || (!memory && bytes)) return GA_ERROR_INVALID_ARGUMENT;
-    ga__pose_layout l = ga__pose_layout_of(rig);
-    if (bytes < l.total) return GA_ERROR_BUFFER_TOO_SMALL;
-    if (((uintptr_t)memory & 15u) != 0) return GA_ERROR_INVALID_ARGUMENT;
-    if (!memory) { /* an empty rig: nothing to lay out */
-        memset(out_pose, 0, sizeof *out_pose);
-        return GA_SUCCESS;
-    }
-    uint8_t* base = (uint8_t*)memory;
-    out_pose->translations = (float*)(base + l.translations);
-    out_pose->rotations = (float*)(base + l.rotations);
-    out_pose->scales = (float*)(base + l.scales);
-    out_pose->weights = rig->total_weights ? (float*)(base + l.weights) : NULL;
-    ga_pose_reset(rig, out_pose);
-    return GA_SUCCESS;
-}
-
-void ga_pose_reset(const ga_rig* rig, ga_pose* pose) {
-    if (!rig || !pose) return;
-    size_t n = rig->node_count;
-    if (n) {
-        memcpy(pose->translations, rig->rest_translations, 3 * n * sizeof(float));
-        memcpy(pose->rotations, rig->rest_rotations, 4 * n * sizeof(float));
-        memcpy(pose->scales, rig->rest_scales, 3 * n * sizeof(float));
-    }
-    if (rig->total_weights && pose->weights)
-        memcpy(pose->weights, rig->rest_weights, (size_t)rig->total_weights * sizeof(float));
 }

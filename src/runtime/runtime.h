@@ -1,4 +1,5 @@
-/* Internal layout of the runtime objects (ga_rig, ga_clip), shared by rig.c, clip.c, sample.c and world.c. */
+/* Internal layout of the runtime objects (ga_rig, ga_clip), shared by rig.c, pose.c, clip.c, sample.c
+ * and world.c. */
 #ifndef GA_RUNTIME_H
 #define GA_RUNTIME_H
 
@@ -26,6 +27,8 @@ struct ga_rig {
     const float* rest_scales;      /* 3 per slot */
     const float* rest_weights;     /* total_weights */
     const ga__rig_skin* skins;
+    uint32_t bank_floats[GA_BANK_COUNT]; /* floats per pose bank */
+    const float* rest_banks[GA_BANK_COUNT]; /* the rest pose per bank (NULL when empty) */
 };
 
 /* How a track is evaluated between two keys; fixed at clip build so the sampler never looks at
@@ -45,8 +48,8 @@ typedef struct ga__track {
     uint32_t components;     /* floats per value: 3, 4 or the morph target count */
     uint32_t stride;         /* floats from one key to the next: the keys of a time group are interleaved */
     uint32_t value_offset;   /* components for cubic (the value follows the in-tangent), else 0 */
-    uint32_t target;         /* float offset of the target in its pose array */
-    uint8_t path;            /* ga_path: selects the pose array */
+    uint32_t target;         /* float offset of the target in its pose bank */
+    uint8_t bank;            /* ga_bank: selects the pose array */
     uint8_t kind;            /* ga__track_kind */
     uint8_t normalize;       /* 1 for rotations: results are renormalized */
     uint8_t padding;
@@ -58,7 +61,7 @@ typedef struct ga__track {
 typedef enum ga__batch_type {
     GA__BATCH_TRACKS = 0,    /* tracks[first .. first + count): per-track evaluation (STEP, weights, cubic) */
     GA__BATCH_LERP3,         /* LINEAR translations or scales of consecutive slots: `count` floats, contiguous
-                              * both in each key and in the pose array (from `target`) */
+                              * both in each key and in the pose bank (from `target`) */
     GA__BATCH_SLERP          /* LINEAR rotations: `count` quaternions stored per key as x[count] y[count]
                               * z[count] w[count]; quaternion i goes to pose.rotations + targets[i] */
 } ga__batch_type;
@@ -67,9 +70,9 @@ typedef struct ga__batch {
     uint32_t type;           /* ga__batch_type */
     uint32_t count;          /* TRACKS: tracks; LERP3: floats; SLERP: quaternions */
     uint32_t offset;         /* TRACKS: first track; else float offset of the values inside a key */
-    uint32_t target;         /* LERP3: float offset in the pose array of `path`; SLERP: first entry of
-                              * the clip's slerp_targets */
-    uint32_t path;           /* LERP3: ga_path (translation or scale) */
+    uint32_t target;         /* LERP3: float offset in pose bank `bank`; SLERP: first entry of the
+                              * clip's slerp_targets */
+    uint32_t bank;           /* LERP3: ga_bank (translation or scale) */
 } ga__batch;
 
 /* Tracks with identical key times (the same input accessor, or equal contents) share one key search
@@ -90,7 +93,7 @@ typedef struct ga__time_group {
 
 /* Floats of the pose that no track writes: copied from the rest pose by ga_sample. */
 typedef struct ga__rest_span {
-    uint32_t path;           /* ga_path: selects the pose and rest arrays */
+    uint32_t bank;           /* ga_bank: selects the pose and rest arrays */
     uint32_t offset;         /* first float */
     uint32_t count;          /* floats */
 } ga__rest_span;
@@ -109,7 +112,28 @@ struct ga_clip {
     const ga__batch* batches;   /* ordered by group */
     const uint32_t* slerp_targets; /* per LINEAR rotation track: float offset in pose.rotations */
     const ga__rest_span* rest_spans;
+    const ga_clip_target* targets; /* track_count, the public list (ga_clip_targets) */
 };
+
+/* The arrays of a pose by bank. */
+static inline void ga__pose_banks(const ga_pose* pose, float* banks[GA_BANK_COUNT]) {
+    banks[GA_BANK_TRANSLATION] = pose->translations;
+    banks[GA_BANK_ROTATION] = pose->rotations;
+    banks[GA_BANK_SCALE] = pose->scales;
+    banks[GA_BANK_WEIGHTS] = pose->weights;
+    banks[GA_BANK_PROPERTY] = pose->properties;
+}
+
+/* Working memory a rig or raw clip made from `document` may allocate (ga_runtime_options.max_bytes). */
+static inline uint64_t ga__runtime_budget(const ga_runtime_options* options, const ga_document* document) {
+    if (options && options->max_bytes) return options->max_bytes;
+    ga_limits limits;
+    memset(&limits, 0, sizeof limits);
+    limits.max_memory_ratio = options ? options->max_memory_ratio : 0;
+    uint64_t input = 0;
+    if (!ga__add_u64(document->json_bytes, document->binary_bytes, &input)) input = UINT64_MAX;
+    return ga__memory_budget(&limits, input);
+}
 
 /* First guess of the interval of `time` (first <= time) in a uniformly spaced track, clamped to the last
  * interval. Shared by the clip builder, which verifies that the guess is off by at most one interval
@@ -148,7 +172,8 @@ static inline ga_allocator ga__runtime_allocator(const ga_runtime_options* optio
 
 /* ga_pose_world with a given instruction set (a ga__simd from anim_math.h; tests compare them). */
 void ga__pose_world_using(const ga_rig* rig, const ga_pose* pose, float* out, int simd);
-/* ga_sample with a given instruction set; clip and pose must not be NULL. */
+/* ga_sample_ex / ga_sample with a given instruction set; clip and pose must not be NULL. */
+void ga__sample_ex_using(const ga_clip* clip, float time, uint32_t* cursor, uint32_t flags, ga_pose* pose, int simd);
 void ga__sample_using(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose, int simd);
 
 #endif /* GA_RUNTIME_H */

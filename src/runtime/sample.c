@@ -392,16 +392,16 @@ static __attribute__((target("avx512f,avx512vl"))) void ga__slerp_batch_avx512(c
 #undef GA__AVX512_INLINE
 #endif
 
-void ga__sample_using(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose, int simd) {
+void ga__sample_ex_using(const ga_clip* clip, float time, uint32_t* cursor, uint32_t flags, ga_pose* pose, int simd) {
 #ifndef GA__AVX512
     (void)simd;
 #endif
     const ga_rig* rig = clip->rig;
-    float* const targets[4] = {pose->translations, pose->rotations, pose->scales, pose->weights};
-    const float* const rest[4] = {rig->rest_translations, rig->rest_rotations, rig->rest_scales, rig->rest_weights};
-    for (uint32_t r = 0; r < clip->rest_span_count; r++) { /* what no track writes */
+    float* targets[GA_BANK_COUNT];
+    ga__pose_banks(pose, targets);
+    for (uint32_t r = 0; !(flags & GA_SAMPLE_TARGETS_ONLY) && r < clip->rest_span_count; r++) { /* what no track writes */
         const ga__rest_span* span = &clip->rest_spans[r];
-        if (targets[span->path]) memcpy(targets[span->path] + span->offset, rest[span->path] + span->offset,
+        if (targets[span->bank]) memcpy(targets[span->bank] + span->offset, rig->rest_banks[span->bank] + span->offset,
                                         span->count * sizeof(float));
     }
     const float t = ga__clamp_time(time, clip->duration);
@@ -424,15 +424,15 @@ void ga__sample_using(const ga_clip* clip, float time, uint32_t* cursor, ga_pose
             switch ((ga__batch_type)batch->type) {
             case GA__BATCH_LERP3:
                 if (span.exact)
-                    memcpy(targets[batch->path] + batch->target, key0 + batch->offset, batch->count * sizeof(float));
+                    memcpy(targets[batch->bank] + batch->target, key0 + batch->offset, batch->count * sizeof(float));
 #ifdef GA__AVX512
                 else if (simd == GA__SIMD_AVX512)
                     ga__lerp_run_avx512(key0 + batch->offset, key1 + batch->offset, batch->count, span.u,
-                                        targets[batch->path] + batch->target);
+                                        targets[batch->bank] + batch->target);
 #endif
                 else
                     ga__lerp_run(key0 + batch->offset, key1 + batch->offset, batch->count, span.u,
-                                 targets[batch->path] + batch->target);
+                                 targets[batch->bank] + batch->target);
                 break;
             case GA__BATCH_SLERP:
 #ifdef GA__AVX512
@@ -448,7 +448,7 @@ void ga__sample_using(const ga_clip* clip, float time, uint32_t* cursor, ga_pose
             case GA__BATCH_TRACKS: {
                 const ga__track* track = clip->tracks + batch->offset;
                 const ga__track* last = track + batch->count;
-                for (; track < last; track++) ga__eval_track(track, &span, targets[track->path] + track->target);
+                for (; track < last; track++) ga__eval_track(track, &span, targets[track->bank] + track->target);
                 break;
             }
             }
@@ -456,7 +456,16 @@ void ga__sample_using(const ga_clip* clip, float time, uint32_t* cursor, ga_pose
     }
 }
 
+void ga__sample_using(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose, int simd) {
+    ga__sample_ex_using(clip, time, cursor, 0, pose, simd);
+}
+
+void ga_sample_ex(const ga_clip* clip, float time, uint32_t* cursor, uint32_t flags, ga_pose* pose) {
+    if (!clip || !pose) return;
+    ga__sample_ex_using(clip, time, cursor, flags, pose, (int)ga__simd_best());
+}
+
 void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose) {
     if (!clip || !pose) return;
-    ga__sample_using(clip, time, cursor, pose, (int)ga__simd_best());
+    ga__sample_ex_using(clip, time, cursor, 0, pose, (int)ga__simd_best());
 }
