@@ -4,7 +4,8 @@
 # Generates a 10^6-node parent chain and a 10^6-deep JSON nesting in a temp folder, then runs the CLI
 # (`inspect`, `sample`, `validate`) and the chain/depth cases of the test_limits executable with a
 # 256 KiB stack. Expects success on the chain (and the exact world translation of the deepest node)
-# and exit 1 (not a crash) on the deep JSON. Ends with "N passed, N failed"; exit 77 = skipped.
+# and exit 1 (not a crash) on the deep JSON; `sample` refuses 2^28 zero-filled keys with a limit error
+# (within 1 GB of address space). Ends with "N passed, N failed"; exit 77 = skipped.
 
 cli=$1
 tests=$2
@@ -69,6 +70,14 @@ for cmd in inspect validate sample; do
 done
 if grep -q "LIMIT_JSON_DEPTH\|nesting" "$work/out" "$work/err"; then pass "deep JSON reports the depth limit"
 else fail "deep JSON: no LIMIT_JSON_DEPTH / nesting message"; fi
+
+# 333 bytes: accessors without a bufferView (zero-filled, valid) and a count of 2^28. Decoding the keys
+# would take 1 GiB (the clip reserved 7.5 GiB before the runtime limits): refused before allocating.
+printf '%s' '{"asset":{"version":"2.0"},"nodes":[{}],"scenes":[{"nodes":[0]}],"accessors":[{"componentType":5126,"count":268435456,"type":"SCALAR","min":[0],"max":[0]},{"componentType":5126,"count":268435456,"type":"VEC3"}],"animations":[{"samplers":[{"input":0,"output":1}],"channels":[{"sampler":0,"target":{"node":0,"path":"translation"}}]}]}' >"$work/huge_keys.gltf"
+(ulimit -v 1000000 && exec "$cli" sample "$work/huge_keys.gltf") >"$work/out" 2>"$work/err"
+rc=$?
+if [ "$rc" -eq 1 ] && grep -q "LIMIT" "$work/err"; then pass "sample on 2^28 zero-filled keys exits 1 with a limit error"
+else fail "sample on 2^28 zero-filled keys: exit $rc, expected 1 and a LIMIT error"; fi
 
 for case in chain_million_nodes deep_json_depth_limit; do
     small env CMOCKA_MESSAGE_OUTPUT=STDOUT "$tests" "$case"

@@ -205,28 +205,19 @@ static void times_unique(time_list* list) {
     list->count = kept;
 }
 
-/* Every key time of the animation's channels (the samplers' inputs). */
-static int collect_key_times(const ga_document* doc, uint32_t animation, time_list* keys) {
-    const ga_animation* a = &doc->animations[animation];
-    for (uint32_t c = 0; c < a->channel_count; c++) {
-        int32_t s = a->channels[c].sampler;
-        if (s < 0 || (uint32_t)s >= a->sampler_count || a->samplers[s].input < 0) continue;
-        uint32_t input = (uint32_t)a->samplers[s].input;
-        size_t count = 0;
-        if (ga_accessor_unpack_floats(doc, input, NULL, &count) != GA_SUCCESS) continue;
-        for (size_t k = 0; k < count; k++) {
-            float t[16] = {0};
-            if (ga_accessor_read_float(doc, input, (uint32_t)k, t, 16) == GA_SUCCESS && !times_push(keys, t[0])) return 0;
-        }
-    }
+/* Every key time of the raw clip's tracks (the channels the runtime plays). */
+static int collect_key_times(const ga_raw_clip* raw, time_list* keys) {
+    for (uint32_t t = 0; t < raw->track_count; t++)
+        for (uint32_t k = 0; k < raw->tracks[t].key_count; k++)
+            if (!times_push(keys, raw->tracks[t].times[k])) return 0;
     times_unique(keys);
     return 1;
 }
 
 /* --times keys: distinct keys, midpoints, last + 0.25 and 0 when the first key is later. */
-static int key_times(const ga_document* doc, int animation, time_list* out) {
+static int key_times(const ga_raw_clip* raw, time_list* out) {
     time_list keys = {NULL, 0, 0};
-    int ok = animation < 0 || collect_key_times(doc, (uint32_t)animation, &keys);
+    int ok = !raw || collect_key_times(raw, &keys);
     for (size_t i = 0; ok && i < keys.count; i++) {
         ok = times_push(out, keys.values[i]);
         if (ok && i + 1 < keys.count)
@@ -429,12 +420,13 @@ static void end_run(const sampler_state* s) {
  * Sampling
  * ============================================================================================== */
 
-static int run_times(const sample_options* o, const ga_document* doc, int animation, float duration, time_list* out) {
-    if (animation < 0 && o->times != TIMES_LIST) return times_push(out, 0.0f); /* rest pose: one sample */
+/* `raw` is the animation's raw clip, NULL for the rest pose. */
+static int run_times(const sample_options* o, const ga_raw_clip* raw, float duration, time_list* out) {
+    if (!raw && o->times != TIMES_LIST) return times_push(out, 0.0f); /* rest pose: one sample */
     switch (o->times) {
     case TIMES_LIST: return list_times(o->time_list, out);
     case TIMES_FPS: return fps_times(o->fps, duration, out);
-    default: return key_times(doc, animation, out);
+    default: return key_times(raw, out);
     }
 }
 
@@ -447,15 +439,22 @@ static void emit_sample(sampler_state* s, int animation, float time, int first) 
 
 /* One animation (or the rest pose when animation < 0) at every requested time. */
 static int sample_run(sampler_state* s, const sample_options* o, int animation) {
+    ga_raw_clip* raw = NULL;
     ga_clip* clip = NULL;
-    if (animation >= 0 && ga_clip_create(s->doc, s->rig, (uint32_t)animation, NULL, &clip) != GA_SUCCESS) {
-        fprintf(stderr, "error: sample: cannot build animation %d\n", animation);
-        return CLI_INVALID_INPUT;
+    if (animation >= 0) { /* the decoded keys (bounded by the runtime's memory limit), then the clip */
+        ga_result result = ga_raw_clip_create(s->doc, (uint32_t)animation, NULL, &raw);
+        if (result == GA_SUCCESS) result = ga_clip_create_from_raw(s->rig, raw, NULL, &clip);
+        if (result != GA_SUCCESS) {
+            fprintf(stderr, "error: sample: cannot build animation %d: %s\n", animation, ga_result_string(result));
+            ga_raw_clip_free(raw);
+            return CLI_INVALID_INPUT;
+        }
     }
     uint32_t* cursor = clip ? (uint32_t*)calloc(ga_clip_track_count(clip) + 1u, sizeof(uint32_t)) : NULL;
     time_list times = {NULL, 0, 0};
     float duration = clip ? ga_clip_duration(clip) : 0.0f;
-    int code = (!clip || cursor) && run_times(o, s->doc, animation, duration, &times) ? CLI_OK : CLI_INVALID_INPUT;
+    int code = (!clip || cursor) && run_times(o, raw, duration, &times) ? CLI_OK : CLI_INVALID_INPUT;
+    ga_raw_clip_free(raw);
     if (code == CLI_OK) {
         begin_run(s, animation, duration);
         for (size_t i = 0; i < times.count; i++) {
