@@ -253,21 +253,10 @@ void ga_mixer_free(ga_mixer* mixer) {
     ga__free(&allocator, mixer);
 }
 
-/* Slot and binding of a clip track; -1 when the track targets nothing in this rig. */
-static int64_t ga__track_binding(const ga_rig* rig, const ga__track* track) {
-    uint32_t slot;
-    switch ((ga_path)track->path) {
-    case GA_PATH_TRANSLATION:
-    case GA_PATH_SCALE: slot = track->target / 3; break;
-    case GA_PATH_ROTATION: slot = track->target / 4; break;
-    case GA_PATH_WEIGHTS:
-        for (slot = 0; slot < rig->node_count; slot++)
-            if (rig->weights_count[slot] && rig->weights_offset[slot] == track->target) break;
-        break;
-    default: return -1;
-    }
-    if (slot >= rig->node_count) return -1;
-    return (int64_t)4 * slot + track->path;
+/* Binding of a clip target; -1 when it targets no node property of this rig. */
+static int64_t ga__target_binding(const ga_rig* rig, const ga_clip_target* target) {
+    if (target->slot < 0 || (uint32_t)target->slot >= rig->node_count || target->bank > GA_BANK_WEIGHTS) return -1;
+    return (int64_t)4 * target->slot + target->bank;
 }
 
 static void ga__action_defaults(ga__action* a) {
@@ -315,8 +304,9 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
         memset(a.cursor, 0, clip->track_count * sizeof(uint32_t));
     }
     if (additive) ga_sample(clip, desc->reference_time, NULL, &a.reference);
+    const ga_clip_target* clip_targets = ga_clip_targets(clip);
     for (uint32_t i = 0; i < clip->track_count; i++) {
-        int64_t binding = ga__track_binding(rig, &clip->tracks[i]);
+        int64_t binding = ga__target_binding(rig, &clip_targets[i]);
         if (binding < 0) continue;
         const uint32_t slot = (uint32_t)binding / 4;
         const float mask = desc->mask ? desc->mask[slot] : 1.0f;
@@ -510,13 +500,11 @@ static void ga__action_update(ga_mixer* m, uint32_t index, double time, double d
     if (weight > 0 && a->target_count) {
         if (a->unmasked && !m->normal_accumulated) {
             /* The first normal layer of the update copies its values (accumulate with a zero cumulative
-             * weight): sample straight into the mixer pose. The rest values ga_sample writes elsewhere
-             * are what those floats hold (unused properties keep their original values), or are
-             * overwritten by the later layers and apply(). */
-            ga_sample(a->clip, (float)clip_time, a->cursor, &m->pose);
+             * weight): sample its targets straight into the mixer pose. */
+            ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->pose);
             for (uint32_t i = 0; i < a->target_count; i++) m->bindings[a->targets[i].binding].cumulative_weight = weight;
         } else {
-            ga_sample(a->clip, (float)clip_time, a->cursor, &a->sample);
+            ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &a->sample);
             ga__accumulate(m, a, weight);
         }
         if (a->blend == GA_BLEND_NORMAL) m->normal_accumulated = 1;
