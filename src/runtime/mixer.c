@@ -59,12 +59,17 @@ typedef struct ga__binding {
     uint32_t quaternion;       /* 1: slerp */
     uint32_t path;             /* ga_path: the pose array */
     uint32_t offset;           /* first float in that array */
+    uint32_t used_index;       /* position in the mixer's used list while use_count > 0 */
     float* value;              /* in the mixer's pose */
     float* original;
     float* additive;
-    double cumulative_weight;
-    double cumulative_additive;
 } ga__binding;
+
+/* The per-update accumulation state of a binding, kept dense (the hot data of an update). */
+typedef struct ga__cumulative {
+    double weight;             /* normal layers so far */
+    double additive;           /* additive layers so far */
+} ga__cumulative;
 
 struct ga_mixer {
     ga_allocator allocator;
@@ -75,6 +80,9 @@ struct ga_mixer {
     ga_pose pose, original, additive;
     uint32_t binding_count;    /* 4 per slot: translation, rotation, scale, weights */
     ga__binding* bindings;
+    ga__cumulative* cumulative;   /* per binding */
+    uint32_t used_count;
+    uint32_t* used;            /* bindings with use_count > 0 */
     uint32_t max_actions, action_count;
     ga__action* actions;
     uint32_t active_count;
@@ -94,14 +102,25 @@ static void ga__quat_multiply(const float* a, const float* b, float* out) {
     out[3] = a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2];
 }
 
-/* PropertyMixer._slerp / _lerp: value := mix(value, source, t). three's slerpFlat (shortest path;
- * slerp, or lerp + normalize when nearly equal) is replaced by the runtime's slerp, which agrees with it
- * within 3e-7; t = 1 gives the source exactly, as slerpFlat does up to rounding. */
+/* three's slerpFlat in float: shortest path; lerp + normalize at dot >= 0.9995 as three does, else the
+ * runtime's slerp (within 3e-7 of sin-based slerp). Writes into q0. */
+static void ga__slerp_flat(float* q0, const float* q1, float t) {
+    if (q0[0] == q1[0] && q0[1] == q1[1] && q0[2] == q1[2] && q0[3] == q1[3]) return;
+    const float dot = q0[0] * q1[0] + q0[1] * q1[1] + q0[2] * q1[2] + q0[3] * q1[3];
+    if (fabsf(dot) < 0.9995f) {
+        ga__quat_slerp(q0, q1, t, q0);
+        return;
+    }
+    const float s = 1.0f - t, u = dot < 0 ? -t : t;
+    ga__quat_normalize4(q0[0] * s + q1[0] * u, q0[1] * s + q1[1] * u, q0[2] * s + q1[2] * u, q0[3] * s + q1[3] * u, q0);
+}
+
+/* PropertyMixer._slerp / _lerp: value := mix(value, source, t); t = 1 gives the source exactly, as
+ * slerpFlat does up to rounding. */
 static void ga__mix(const ga__binding* b, float* value, const float* source, double t) {
     if (b->quaternion) {
         if (t == 1.0) memcpy(value, source, 4 * sizeof(float));
-        else if (value[0] != source[0] || value[1] != source[1] || value[2] != source[2] || value[3] != source[3])
-            ga__quat_slerp(value, source, (float)t, value);
+        else ga__slerp_flat(value, source, (float)t);
         return;
     }
     const float u = (float)t, s = (float)(1 - t);
@@ -114,7 +133,7 @@ static void ga__mix_additive(const ga__binding* b, float* value, const float* so
         float work[4];
         ga__quat_multiply(value, source, work);
         if (t == 1.0) memcpy(value, work, sizeof work);
-        else ga__quat_slerp(value, work, (float)t, value);
+        else ga__slerp_flat(value, work, (float)t);
         return;
     }
     const float u = (float)t;
@@ -197,14 +216,18 @@ ga_result ga_mixer_create(const ga_rig* rig, const ga_mixer_options* options, ga
     m->binding_count = 4u * rig->node_count;
     m->pose_memory = m->pose_bytes ? ga__alloc_array(&allocator, 3, m->pose_bytes) : NULL;
     m->bindings = m->binding_count ? (ga__binding*)ga__alloc_array(&allocator, m->binding_count, sizeof(ga__binding)) : NULL;
+    m->cumulative = m->binding_count ? (ga__cumulative*)ga__alloc_array(&allocator, m->binding_count, sizeof(ga__cumulative)) : NULL;
+    m->used = m->binding_count ? (uint32_t*)ga__alloc_array(&allocator, m->binding_count, sizeof(uint32_t)) : NULL;
     m->actions = (ga__action*)ga__alloc_array(&allocator, max_actions, sizeof(ga__action));
     m->active = (uint32_t*)ga__alloc_array(&allocator, max_actions, sizeof(uint32_t));
     m->events = (ga_mixer_event*)ga__alloc_array(&allocator, max_events, sizeof(ga_mixer_event));
-    if ((m->pose_bytes && !m->pose_memory) || (m->binding_count && !m->bindings) || !m->actions || !m->active ||
+    if ((m->pose_bytes && !m->pose_memory) || (m->binding_count && (!m->bindings || !m->cumulative || !m->used)) ||
+        !m->actions || !m->active ||
         !m->events) {
         ga_mixer_free(m);
         return GA_ERROR_OUT_OF_MEMORY;
     }
+    if (m->binding_count) memset(m->cumulative, 0, m->binding_count * sizeof(ga__cumulative));
     uint8_t* block = (uint8_t*)m->pose_memory;
     if (ga_pose_init(rig, block, m->pose_bytes, &m->pose) != GA_SUCCESS ||
         ga_pose_init(rig, block ? block + m->pose_bytes : NULL, m->pose_bytes, &m->original) != GA_SUCCESS ||
@@ -247,6 +270,8 @@ void ga_mixer_free(ga_mixer* mixer) {
         for (uint32_t i = 0; i < mixer->action_count; i++) ga__action_release(&allocator, &mixer->actions[i]);
     ga__free(&allocator, mixer->pose_memory);
     ga__free(&allocator, mixer->bindings);
+    ga__free(&allocator, mixer->cumulative);
+    ga__free(&allocator, mixer->used);
     ga__free(&allocator, mixer->actions);
     ga__free(&allocator, mixer->active);
     ga__free(&allocator, mixer->events);
@@ -452,9 +477,10 @@ static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
     for (uint32_t i = 0; i < a->target_count; i++) {
         const ga__action_target* t = &a->targets[i];
         ga__binding* b = &m->bindings[t->binding];
+        ga__cumulative* c = &m->cumulative[t->binding];
         const double w = weight * (double)t->mask;
         if (a->blend == GA_BLEND_ADDITIVE) {
-            if (b->cumulative_additive == 0) { /* add := identity */
+            if (c->additive == 0) { /* add := identity */
                 for (uint32_t k = 0; k < b->width; k++) b->additive[k] = 0.0f;
                 if (b->quaternion) b->additive[3] = 1.0f;
             }
@@ -466,15 +492,15 @@ static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
                 const float u = (float)w;
                 for (uint32_t k = 0; k < b->width; k++) b->additive[k] += (t->incoming[k] - t->reference[k]) * u;
             }
-            b->cumulative_additive += w;
+            c->additive += w;
             continue;
         }
-        if (b->cumulative_weight == 0) {
+        if (c->weight == 0) {
             memcpy(b->value, t->incoming, b->width * sizeof(float));
-            b->cumulative_weight = w;
+            c->weight = w;
         } else {
-            b->cumulative_weight += w;
-            ga__mix(b, b->value, t->incoming, w / b->cumulative_weight);
+            c->weight += w;
+            ga__mix(b, b->value, t->incoming, w / c->weight);
         }
     }
 }
@@ -502,7 +528,7 @@ static void ga__action_update(ga_mixer* m, uint32_t index, double time, double d
             /* The first normal layer of the update copies its values (accumulate with a zero cumulative
              * weight): sample its targets straight into the mixer pose. */
             ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->pose);
-            for (uint32_t i = 0; i < a->target_count; i++) m->bindings[a->targets[i].binding].cumulative_weight = weight;
+            for (uint32_t i = 0; i < a->target_count; i++) m->cumulative[a->targets[i].binding].weight = weight;
         } else {
             ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &a->sample);
             ga__accumulate(m, a, weight);
@@ -511,15 +537,21 @@ static void ga__action_update(ga_mixer* m, uint32_t index, double time, double d
     }
 }
 
-/* PropertyMixer.apply: rest fill below weight 1, then the additive layers. */
+/* Below this, 1 - weight changes no float of the result: the rest fill of a cross-fade whose float32
+ * weights sum to 1 within rounding is skipped. */
+#define GA__REST_FILL_EPSILON 6e-8
+
+/* PropertyMixer.apply over the used bindings: rest fill below weight 1, then the additive layers. */
 static void ga__apply(ga_mixer* m) {
-    for (uint32_t i = 0; i < m->binding_count; i++) {
-        ga__binding* b = &m->bindings[i];
-        if (!b->use_count) continue;
-        const double weight = b->cumulative_weight, additive = b->cumulative_additive;
-        b->cumulative_weight = 0;
-        b->cumulative_additive = 0;
-        if (weight < 1) ga__mix(b, b->value, b->original, 1 - weight);
+    for (uint32_t i = 0; i < m->used_count; i++) {
+        const uint32_t id = m->used[i];
+        ga__cumulative* c = &m->cumulative[id];
+        const double weight = c->weight, additive = c->additive;
+        c->weight = 0;
+        c->additive = 0;
+        if (weight >= 1 - GA__REST_FILL_EPSILON && !(additive > 0)) continue;
+        const ga__binding* b = &m->bindings[id];
+        if (weight < 1 - GA__REST_FILL_EPSILON) ga__mix(b, b->value, b->original, 1 - weight);
         if (additive > 0) ga__mix_additive(b, b->value, b->additive, 1);
     }
 }
@@ -560,8 +592,10 @@ void ga_action_play(ga_mixer* mixer, uint32_t action) {
         ga__binding* b = &mixer->bindings[a->targets[i].binding];
         if (b->use_count++ == 0) { /* saveOriginalState */
             memcpy(b->original, b->value, b->width * sizeof(float));
-            b->cumulative_weight = 0;
-            b->cumulative_additive = 0;
+            mixer->cumulative[a->targets[i].binding].weight = 0;
+            mixer->cumulative[a->targets[i].binding].additive = 0;
+            b->used_index = mixer->used_count;
+            mixer->used[mixer->used_count++] = a->targets[i].binding;
         }
     }
     a->active_index = (int32_t)mixer->active_count;
@@ -586,7 +620,12 @@ void ga_action_stop(ga_mixer* mixer, uint32_t action) {
     if (a->active_index >= 0) {
         for (uint32_t i = 0; i < a->target_count; i++) {
             ga__binding* b = &mixer->bindings[a->targets[i].binding];
-            if (--b->use_count == 0) memcpy(b->value, b->original, b->width * sizeof(float)); /* restoreOriginalState */
+            if (--b->use_count == 0) { /* restoreOriginalState */
+                memcpy(b->value, b->original, b->width * sizeof(float));
+                const uint32_t moved = mixer->used[--mixer->used_count];
+                mixer->used[b->used_index] = moved;
+                mixer->bindings[moved].used_index = b->used_index;
+            }
         }
         /* the last active action takes the stopped one's place */
         uint32_t hole = (uint32_t)a->active_index, last = mixer->active[--mixer->active_count];
