@@ -22,6 +22,10 @@ typedef struct ga__ramp {
 typedef struct ga__action_target {
     uint32_t binding;
     float mask;                /* per-slot mask weight, > 0 */
+    uint32_t width;            /* copies of the binding's fields: the update touches only targets */
+    uint32_t quaternion;
+    float* value;
+    float* additive;
     const float* incoming;     /* the value in the action's sample pose */
     const float* reference;    /* additive: the reference value (quaternions conjugated, normalized) */
 } ga__action_target;
@@ -117,19 +121,19 @@ static void ga__slerp_flat(float* q0, const float* q1, float t) {
 
 /* PropertyMixer._slerp / _lerp: value := mix(value, source, t); t = 1 gives the source exactly, as
  * slerpFlat does up to rounding. */
-static void ga__mix(const ga__binding* b, float* value, const float* source, double t) {
-    if (b->quaternion) {
+static void ga__mix(uint32_t width, uint32_t quaternion, float* value, const float* source, double t) {
+    if (quaternion) {
         if (t == 1.0) memcpy(value, source, 4 * sizeof(float));
         else ga__slerp_flat(value, source, (float)t);
         return;
     }
     const float u = (float)t, s = (float)(1 - t);
-    for (uint32_t i = 0; i < b->width; i++) value[i] = value[i] * s + source[i] * u;
+    for (uint32_t i = 0; i < width; i++) value[i] = value[i] * s + source[i] * u;
 }
 
 /* PropertyMixer._slerpAdditive / _lerpAdditive: value := value (+) source * t. */
-static void ga__mix_additive(const ga__binding* b, float* value, const float* source, double t) {
-    if (b->quaternion) {
+static void ga__mix_additive(uint32_t width, uint32_t quaternion, float* value, const float* source, double t) {
+    if (quaternion) {
         float work[4];
         ga__quat_multiply(value, source, work);
         if (t == 1.0) memcpy(value, work, sizeof work);
@@ -137,7 +141,7 @@ static void ga__mix_additive(const ga__binding* b, float* value, const float* so
         return;
     }
     const float u = (float)t;
-    for (uint32_t i = 0; i < b->width; i++) value[i] += source[i] * u;
+    for (uint32_t i = 0; i < width; i++) value[i] += source[i] * u;
 }
 
 /* ---- ramps (fades and warps) ---- */
@@ -339,6 +343,10 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
         ga__action_target* t = &a.targets[a.target_count++];
         t->binding = (uint32_t)binding;
         t->mask = mask;
+        t->width = mixer->bindings[binding].width;
+        t->quaternion = mixer->bindings[binding].quaternion;
+        t->value = mixer->bindings[binding].value;
+        t->additive = mixer->bindings[binding].additive;
         t->incoming = ga__pose_value(&a.sample, &mixer->bindings[binding]);
         t->reference = additive ? ga__pose_value(&a.reference, &mixer->bindings[binding]) : NULL;
     }
@@ -476,31 +484,30 @@ static double ga__update_time(ga_mixer* m, uint32_t index, ga__action* a, double
 static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
     for (uint32_t i = 0; i < a->target_count; i++) {
         const ga__action_target* t = &a->targets[i];
-        ga__binding* b = &m->bindings[t->binding];
         ga__cumulative* c = &m->cumulative[t->binding];
         const double w = weight * (double)t->mask;
         if (a->blend == GA_BLEND_ADDITIVE) {
             if (c->additive == 0) { /* add := identity */
-                for (uint32_t k = 0; k < b->width; k++) b->additive[k] = 0.0f;
-                if (b->quaternion) b->additive[3] = 1.0f;
+                for (uint32_t k = 0; k < t->width; k++) t->additive[k] = 0.0f;
+                if (t->quaternion) t->additive[3] = 1.0f;
             }
-            if (b->quaternion) {
+            if (t->quaternion) {
                 float delta[4];
                 ga__quat_multiply(t->reference, t->incoming, delta);
-                ga__mix_additive(b, b->additive, delta, w);
+                ga__mix_additive(4, 1, t->additive, delta, w);
             } else {
                 const float u = (float)w;
-                for (uint32_t k = 0; k < b->width; k++) b->additive[k] += (t->incoming[k] - t->reference[k]) * u;
+                for (uint32_t k = 0; k < t->width; k++) t->additive[k] += (t->incoming[k] - t->reference[k]) * u;
             }
             c->additive += w;
             continue;
         }
         if (c->weight == 0) {
-            memcpy(b->value, t->incoming, b->width * sizeof(float));
+            memcpy(t->value, t->incoming, t->width * sizeof(float));
             c->weight = w;
         } else {
             c->weight += w;
-            ga__mix(b, b->value, t->incoming, w / c->weight);
+            ga__mix(t->width, t->quaternion, t->value, t->incoming, w / c->weight);
         }
     }
 }
@@ -551,8 +558,8 @@ static void ga__apply(ga_mixer* m) {
         c->additive = 0;
         if (weight >= 1 - GA__REST_FILL_EPSILON && !(additive > 0)) continue;
         const ga__binding* b = &m->bindings[id];
-        if (weight < 1 - GA__REST_FILL_EPSILON) ga__mix(b, b->value, b->original, 1 - weight);
-        if (additive > 0) ga__mix_additive(b, b->value, b->additive, 1);
+        if (weight < 1 - GA__REST_FILL_EPSILON) ga__mix(b->width, b->quaternion, b->value, b->original, 1 - weight);
+        if (additive > 0) ga__mix_additive(b->width, b->quaternion, b->value, b->additive, 1);
     }
 }
 
