@@ -780,6 +780,24 @@ GA_API int ga_action_is_active(const ga_mixer* mixer, uint32_t action);    /* is
 GA_API int ga_action_is_enabled(const ga_mixer* mixer, uint32_t action);
 GA_API int ga_action_is_paused(const ga_mixer* mixer, uint32_t action);
 
+/* Root motion (beyond three.js). For rig slot `slot` (-1: off) the mixer extracts the translation
+ * components in `axes` (GA_AXIS_* bits) and, with `yaw` set, the rotation about the parent's +Y: each
+ * update's pose keeps the root at its rest value on those components, and ga_mixer_root_motion gives
+ * the motion the blended normal layers made during the update, in the root's parent space: per layer
+ * the change of its root value plus, for every loop boundary of a repeat it passed, end - start of
+ * its clip (negative backwards); a ping-pong follows the shown clip time (it moves back in the "pong"
+ * rounds). Layers combine with their weights (x mask), normalized when they sum above 1. Additive
+ * layers add no motion. Call at setup time (it samples each clip's ends); GA_ERROR_INVALID_ARGUMENT
+ * for a slot out of range or unknown axis bits. */
+enum { GA_AXIS_X = 1, GA_AXIS_Y = 2, GA_AXIS_Z = 4 };
+typedef struct ga_root_motion {
+    float translation[3];    /* delta in the root's parent space (0 on axes not extracted) */
+    float yaw;               /* radians about the parent's +Y (0 when yaw is not extracted) */
+} ga_root_motion;
+GA_API ga_result ga_mixer_set_root_motion(ga_mixer* mixer, int32_t slot, uint32_t axes, int yaw);
+/* The root motion of the last update (zero without root motion). */
+GA_API void ga_mixer_root_motion(const ga_mixer* mixer, ga_root_motion* out);
+
 /* A mask for ga_action_desc.mask: out_weights[slot] = 1 for the slots of the glTF nodes `nodes` and
  * their descendants (node_count 0: every slot), minus `exclude` and their descendants, else 0.
  * `nodes` / `exclude` may be NULL when their count is 0. `out_weights` holds ga_rig_node_count

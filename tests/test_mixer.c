@@ -280,6 +280,117 @@ static void test_cross_fade(void** state) {
     fixture_stop(&f);
 }
 
+
+/* ---- root motion ---- */
+
+/* A fresh mixer with one "lift" action (node 0 y: 0 -> 4 over 2 s, so the root's motion is 2 per
+ * second of clip time) and root motion on node 0's y axis. */
+static uint32_t root_motion_mixer(fixture* f, ga_loop_mode mode, double time_scale, double start) {
+    ga_mixer_free(f->mixer);
+    assert_int_equal(ga_mixer_create(f->rt.rig, NULL, &f->mixer), GA_SUCCESS);
+    uint32_t a = add(f, f->lift, GA_BLEND_NORMAL, NULL);
+    assert_int_equal(ga_mixer_set_root_motion(f->mixer, ga_rig_node_slot(f->rt.rig, 0), GA_AXIS_Y, 0), GA_SUCCESS);
+    ga_action_set_loop(f->mixer, a, mode, GA_REPEAT_FOREVER);
+    ga_action_set_time_scale(f->mixer, a, time_scale);
+    ga_action_set_time(f->mixer, a, start);
+    ga_action_play(f->mixer, a);
+    return a;
+}
+
+/* Repeat: the summed deltas are 2 x the clip time played, whatever dt (also longer than the clip:
+ * several loops in one update) and sign; so over k whole loops k x (end - start) = 4k. */
+static void test_root_motion_repeat_any_dt(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    const double dts[] = {1.0 / 60.0, 0.013, 0.7, 2.0, 2.5, 4.1, 9.9};
+    const double scales[] = {1.0, -1.0, 1.7, -0.35};
+    for (size_t i = 0; i < sizeof dts / sizeof dts[0]; i++)
+        for (size_t k = 0; k < sizeof scales / sizeof scales[0]; k++) {
+            root_motion_mixer(&f, GA_LOOP_REPEAT, scales[k], 0.3137);
+            double sum = 0, played = 0;
+            const int updates = 150;
+            for (int u = 0; u < updates; u++) {
+                ga_mixer_update(f.mixer, dts[i]);
+                played += dts[i] * scales[k];
+                ga_root_motion motion;
+                ga_mixer_root_motion(f.mixer, &motion);
+                assert_true(motion.translation[0] == 0.0f && motion.translation[2] == 0.0f && motion.yaw == 0.0f);
+                sum += motion.translation[1];
+                /* the pose keeps the root in place on y (the rest value), x and z are animated (0 here) */
+                RT_ASSERT_NEAR(mixed_translation(&f, 0)[1], 5.0, 0);
+                RT_ASSERT_NEAR(mixed_translation(&f, 0)[0], 0.0, 0);
+            }
+            const double expected = 2.0 * played;
+            if (!(fabs(sum - expected) <= 1e-5 * fmax(1.0, fabs(expected))))
+                fail_msg("dt %g scale %g: summed %.9g, expected %.9g", dts[i], scales[k], sum, expected);
+        }
+    /* exactly k whole loops: 30 updates of 1/15 s = 1 loop at scale 1 -> 4 */
+    root_motion_mixer(&f, GA_LOOP_REPEAT, 1.0, 0.0);
+    double sum = 0;
+    for (int u = 0; u < 90; u++) {
+        ga_mixer_update(f.mixer, 1.0 / 15.0);
+        ga_root_motion motion;
+        ga_mixer_root_motion(f.mixer, &motion);
+        sum += motion.translation[1];
+    }
+    RT_ASSERT_NEAR(sum, 3 * 4.0, 1e-5 * 12);
+    fixture_stop(&f);
+}
+
+/* Ping-pong: the motion follows the shown clip time (a triangle wave): back to the start after two
+ * rounds; also after switching to a negative time scale. */
+static double triangle(double unwrapped) {
+    double x = fmod(unwrapped, 4.0);
+    return x < 2.0 ? x : 4.0 - x;
+}
+
+static void test_root_motion_pingpong(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    const double dts[] = {1.0 / 60.0, 0.013, 0.7, 2.5, 4.1};
+    for (size_t i = 0; i < sizeof dts / sizeof dts[0]; i++) {
+        uint32_t a = root_motion_mixer(&f, GA_LOOP_PINGPONG, 1.3, 0.3137);
+        double sum = 0, unwrapped = 0.3137, scale = 1.3;
+        for (int u = 0; u < 200; u++) {
+            if (u == 120) {
+                scale = -0.4;
+                ga_action_set_time_scale(f.mixer, a, scale);
+            }
+            ga_mixer_update(f.mixer, dts[i]);
+            unwrapped += dts[i] * scale;
+            ga_root_motion motion;
+            ga_mixer_root_motion(f.mixer, &motion);
+            sum += motion.translation[1];
+        }
+        const double expected = 2.0 * (triangle(unwrapped) - triangle(0.3137));
+        if (!(fabs(sum - expected) <= 1e-5 * fmax(1.0, fabs(expected))))
+            fail_msg("ping-pong dt %g: summed %.9g, expected %.9g", dts[i], sum, expected);
+    }
+    fixture_stop(&f);
+}
+
+/* Two layers: the weighted mean of their motions (weights summing above 1 are normalized). */
+static void test_root_motion_blend(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    uint32_t a = root_motion_mixer(&f, GA_LOOP_REPEAT, 1.0, 0.0);
+    uint32_t b = add(&f, f.lift, GA_BLEND_NORMAL, NULL);
+    ga_action_set_time_scale(f.mixer, b, 3.0);
+    ga_action_set_weight(f.mixer, a, 1.0);
+    ga_action_set_weight(f.mixer, b, 3.0);
+    ga_action_play(f.mixer, b);
+    ga_mixer_update(f.mixer, 0.1); /* a moves 0.2, b 0.6 */
+    ga_root_motion motion;
+    ga_mixer_root_motion(f.mixer, &motion);
+    RT_ASSERT_NEAR(motion.translation[1], (1.0 * 0.2 + 3.0 * 0.6) / 4.0, 1e-6);
+    assert_int_equal(ga_mixer_set_root_motion(f.mixer, 3, GA_AXIS_X, 0), GA_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(ga_mixer_set_root_motion(f.mixer, 0, 8, 0), GA_ERROR_INVALID_ARGUMENT);
+    fixture_stop(&f);
+}
+
 /* ---- allocation: setup only ---- */
 
 typedef struct counting {
@@ -367,6 +478,9 @@ int main(void) {
         cmocka_unit_test(test_loop_events_every_boundary),
         cmocka_unit_test(test_once_clamp_finishes_once),
         cmocka_unit_test(test_cross_fade),
+        cmocka_unit_test(test_root_motion_repeat_any_dt),
+        cmocka_unit_test(test_root_motion_pingpong),
+        cmocka_unit_test(test_root_motion_blend),
         cmocka_unit_test(test_update_allocates_nothing),
         cmocka_unit_test(test_bad_arguments),
     };

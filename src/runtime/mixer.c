@@ -55,6 +55,13 @@ typedef struct ga__action {
     int has_restore_time_scale;
     double restore_time_scale;
     int32_t active_index;      /* position in the mixer's active list, -1 when inactive */
+    /* root motion (ga_mixer_set_root_motion) */
+    int root_bound;            /* the clip drives the root's translation or rotation (mask > 0) */
+    float root_mask;
+    double root_loops;         /* whole loops this update adds: end - start each (signed) */
+    int root_previous_valid;
+    float root_previous[4];    /* translation x y z, yaw of the last evaluated time */
+    float root_start[4], root_end[4];
 } ga__action;
 
 typedef struct ga__binding {
@@ -92,6 +99,12 @@ struct ga_mixer {
     uint32_t active_count;
     uint32_t* active;          /* action indices in activation order */
     int normal_accumulated;    /* some normal action accumulated in this update */
+    int32_t root_slot;         /* -1: no root motion */
+    uint32_t root_axes;        /* GA_AXIS_* bits */
+    int root_yaw;
+    double root_weight;        /* per update: sum of weights, sum of weighted deltas */
+    double root_sum[4];
+    ga_root_motion root_motion;
     uint32_t max_events, event_count, events_dropped;
     ga_mixer_event* events;
 };
@@ -214,6 +227,7 @@ ga_result ga_mixer_create(const ga_rig* rig, const ga_mixer_options* options, ga
     m->allocator = allocator;
     m->rig = rig;
     m->time_scale = 1;
+    m->root_slot = -1;
     m->max_actions = max_actions;
     m->max_events = max_events;
     m->pose_bytes = (ga_pose_bytes(rig) + 15u) & ~(size_t)15u;
@@ -298,6 +312,8 @@ static void ga__action_defaults(ga__action* a) {
     a->active_index = -1;
 }
 
+static void ga__root_prepare(ga_mixer* m, ga__action* a);
+
 ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint32_t* out_action) {
     if (!mixer || !desc || !desc->clip || desc->clip->rig != mixer->rig) return GA_ERROR_INVALID_ARGUMENT;
     if (desc->blend != GA_BLEND_NORMAL && desc->blend != GA_BLEND_ADDITIVE) return GA_ERROR_INVALID_ARGUMENT;
@@ -367,6 +383,7 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
     }
     uint32_t index = mixer->action_count++;
     mixer->actions[index] = a;
+    ga__root_prepare(mixer, &mixer->actions[index]);
     if (out_action) *out_action = index;
     return GA_SUCCESS;
 fail:
@@ -375,6 +392,112 @@ fail:
 }
 
 uint32_t ga_mixer_action_count(const ga_mixer* mixer) { return mixer ? mixer->action_count : 0; }
+
+/* ---- root motion ---- */
+
+/* Rotation about +Y of q (the twist of a swing-twist split), radians in (-pi, pi]. */
+static float ga__yaw_of(const float* q) {
+    return 2.0f * atan2f(q[1], q[3]);
+}
+
+static float ga__wrap_angle(float a) {
+    const float pi = 3.14159265f;
+    while (a > pi) a -= 2.0f * pi;
+    while (a <= -pi) a += 2.0f * pi;
+    return a;
+}
+
+/* Root translation and yaw in a pose sampled from the action's clip. */
+static void ga__root_read(const ga_mixer* m, const ga_pose* pose, float* out) {
+    const uint32_t slot = (uint32_t)m->root_slot;
+    memcpy(out, pose->translations + 3 * (size_t)slot, 3 * sizeof(float));
+    out[3] = ga__yaw_of(pose->rotations + 4 * (size_t)slot);
+}
+
+/* Clip time an action shows for its current state (what _updateTime returns for a zero delta). */
+static double ga__shown_time(const ga__action* a) {
+    if (a->loop_count == -1) return a->time;
+    return a->loop == GA_LOOP_PINGPONG && (a->loop_count & 1) == 1 ? a->duration - a->time : a->time;
+}
+
+/* Start and end values of the root in the action's clip (setup time). */
+static void ga__root_prepare(ga_mixer* m, ga__action* a) {
+    a->root_bound = 0;
+    a->root_previous_valid = 0;
+    if (m->root_slot < 0 || a->blend != GA_BLEND_NORMAL) return;
+    for (uint32_t i = 0; i < a->target_count; i++) {
+        const uint32_t binding = a->targets[i].binding;
+        if (binding / 4 != (uint32_t)m->root_slot) continue;
+        if (binding % 4 == GA_PATH_TRANSLATION || binding % 4 == GA_PATH_ROTATION) {
+            a->root_bound = 1;
+            a->root_mask = a->targets[i].mask;
+        }
+    }
+    if (!a->root_bound) return;
+    ga_sample(a->clip, 0.0f, NULL, &a->sample);
+    ga__root_read(m, &a->sample, a->root_start);
+    ga_sample(a->clip, (float)a->duration, NULL, &a->sample);
+    ga__root_read(m, &a->sample, a->root_end);
+}
+
+/* After the action sampled `pose` at its new time with `weight`: its weighted root delta. */
+static void ga__root_accumulate(ga_mixer* m, ga__action* a, const ga_pose* pose, double weight) {
+    float current[4];
+    ga__root_read(m, pose, current);
+    if (a->root_previous_valid) {
+        const double w = weight * (double)a->root_mask;
+        for (int c = 0; c < 3; c++) {
+            const double d = (double)current[c] - a->root_previous[c] + a->root_loops * (a->root_end[c] - a->root_start[c]);
+            m->root_sum[c] += w * d;
+        }
+        const double yaw = ga__wrap_angle(current[3] - a->root_previous[3]) +
+                           a->root_loops * ga__wrap_angle(a->root_end[3] - a->root_start[3]);
+        m->root_sum[3] += w * yaw;
+        m->root_weight += w;
+    }
+    memcpy(a->root_previous, current, sizeof current);
+    a->root_previous_valid = 1;
+}
+
+/* The update's delta, and the root kept in place on the extracted components. */
+static void ga__root_finish(ga_mixer* m) {
+    memset(&m->root_motion, 0, sizeof m->root_motion);
+    if (m->root_slot < 0) return;
+    const double scale = m->root_weight >= 1 ? 1 / m->root_weight : 1; /* below 1 the rest adds no motion */
+    for (int c = 0; c < 3; c++)
+        if (m->root_axes & (1u << c)) m->root_motion.translation[c] = (float)(m->root_sum[c] * scale);
+    if (m->root_yaw) m->root_motion.yaw = (float)(m->root_sum[3] * scale);
+    const uint32_t slot = (uint32_t)m->root_slot;
+    float* t = m->pose.translations + 3 * (size_t)slot;
+    for (int c = 0; c < 3; c++)
+        if (m->root_axes & (1u << c)) t[c] = m->rig->rest_translations[3 * (size_t)slot + (size_t)c];
+    if (m->root_yaw) {
+        /* q' = twist(rest) * conj(twist(q)) * q: the rest yaw instead of the animated one */
+        float* q = m->pose.rotations + 4 * (size_t)slot;
+        const float yaw = ga__yaw_of(q) - ga__yaw_of(m->rig->rest_rotations + 4 * (size_t)slot);
+        const float turn[4] = {0.0f, -sinf(0.5f * yaw), 0.0f, cosf(0.5f * yaw)};
+        float out[4];
+        ga__quat_multiply(turn, q, out);
+        memcpy(q, out, sizeof out);
+    }
+    m->root_weight = 0;
+    memset(m->root_sum, 0, sizeof m->root_sum);
+}
+
+ga_result ga_mixer_set_root_motion(ga_mixer* mixer, int32_t slot, uint32_t axes, int yaw) {
+    if (!mixer || slot >= (int32_t)mixer->rig->node_count || (axes & ~7u)) return GA_ERROR_INVALID_ARGUMENT;
+    mixer->root_slot = slot < 0 ? -1 : slot;
+    mixer->root_axes = axes;
+    mixer->root_yaw = yaw != 0;
+    for (uint32_t i = 0; i < mixer->action_count; i++) ga__root_prepare(mixer, &mixer->actions[i]);
+    return GA_SUCCESS;
+}
+
+void ga_mixer_root_motion(const ga_mixer* mixer, ga_root_motion* out) {
+    if (!out) return;
+    if (mixer) *out = mixer->root_motion;
+    else memset(out, 0, sizeof *out);
+}
 
 /* ---- the action state machine (AnimationAction) ---- */
 
@@ -437,6 +560,7 @@ static double ga__update_time(ga_mixer* m, uint32_t index, ga__action* a, double
     double time = a->time + delta;
     int64_t loop_count = a->loop_count;
     const int ping_pong = a->loop == GA_LOOP_PINGPONG;
+    a->root_loops = 0;
     if (delta == 0) {
         if (loop_count == -1) return time;
         return ping_pong && (loop_count & 1) == 1 ? duration - time : time;
@@ -465,11 +589,15 @@ static double ga__update_time(ga_mixer* m, uint32_t index, ga__action* a, double
         loop_count += (int64_t)fabs(loop_delta);
         const double pending = a->repetitions - (double)loop_count;
         if (pending <= 0) {
+            /* whole loops played before the finishing boundary (ping-pong motion follows the shown time) */
+            const double before = a->repetitions - (double)a->loop_count - 1;
+            if (!ping_pong) a->root_loops = (delta > 0 ? 1 : -1) * (before > 0 ? before : 0);
             time = delta > 0 ? duration : 0;
             ga__finish(m, index, a, time, delta > 0 ? 1 : -1);
         } else {
             a->loop_count = loop_count;
             a->time = time;
+            if (!ping_pong) a->root_loops = loop_delta;
             ga__push_event(m, GA_MIXER_EVENT_LOOP, index, ga__clamp_i32(loop_delta), 0);
         }
     } else {
@@ -528,18 +656,26 @@ static void ga__action_update(ga_mixer* m, uint32_t index, double time, double d
         }
     }
     delta *= ga__update_time_scale(a, time);
+    if (a->root_bound && !a->root_previous_valid) { /* the root where this update starts */
+        ga_sample_ex(a->clip, (float)ga__shown_time(a), NULL, GA_SAMPLE_TARGETS_ONLY, &a->sample);
+        ga__root_read(m, &a->sample, a->root_previous);
+        a->root_previous_valid = 1;
+    }
     const double clip_time = ga__update_time(m, index, a, delta);
     const double weight = ga__update_weight(a, time);
+    if (!(weight > 0)) a->root_previous_valid = 0;
     if (weight > 0 && a->target_count) {
-        if (a->unmasked && !m->normal_accumulated) {
+        const int direct = a->unmasked && !m->normal_accumulated;
+        if (direct) {
             /* The first normal layer of the update copies its values (accumulate with a zero cumulative
              * weight): sample its targets straight into the mixer pose. */
             ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->pose);
             for (uint32_t i = 0; i < a->target_count; i++) m->cumulative[a->targets[i].binding].weight = weight;
         } else {
             ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &a->sample);
-            ga__accumulate(m, a, weight);
         }
+        if (a->root_bound) ga__root_accumulate(m, a, direct ? &m->pose : &a->sample, weight);
+        if (!direct) ga__accumulate(m, a, weight);
         if (a->blend == GA_BLEND_NORMAL) m->normal_accumulated = 1;
     }
 }
@@ -574,6 +710,7 @@ void ga_mixer_update(ga_mixer* mixer, double delta) {
     mixer->normal_accumulated = 0;
     for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_update(mixer, mixer->active[i], time, delta, direction);
     ga__apply(mixer);
+    ga__root_finish(mixer);
 }
 
 const ga_pose* ga_mixer_pose(const ga_mixer* mixer) { return mixer ? &mixer->pose : NULL; }
@@ -607,6 +744,7 @@ void ga_action_play(ga_mixer* mixer, uint32_t action) {
     }
     a->active_index = (int32_t)mixer->active_count;
     mixer->active[mixer->active_count++] = action;
+    a->root_previous_valid = 0;
 }
 
 void ga_action_reset(ga_mixer* mixer, uint32_t action) {
@@ -615,6 +753,7 @@ void ga_action_reset(ga_mixer* mixer, uint32_t action) {
     a->paused = 0;
     a->enabled = 1;
     a->time = 0;
+    a->root_previous_valid = 0;
     a->loop_count = -1;
     a->has_start_time = 0;
     ga__stop_fading(a);
@@ -657,7 +796,9 @@ void ga_action_set_enabled(ga_mixer* mixer, uint32_t action, int enabled) {
 
 void ga_action_set_time(ga_mixer* mixer, uint32_t action, double time) {
     ga__action* a = ga__get(mixer, action);
-    if (a) a->time = time;
+    if (!a) return;
+    a->time = time;
+    a->root_previous_valid = 0;
 }
 
 void ga_action_set_weight(ga_mixer* mixer, uint32_t action, double weight) {
@@ -740,6 +881,7 @@ void ga_action_sync_with(ga_mixer* mixer, uint32_t action, uint32_t other) {
     if (!a || !b) return;
     a->time = b->time;
     a->time_scale = b->time_scale;
+    a->root_previous_valid = 0;
     ga__stop_warping(a);
 }
 
