@@ -772,6 +772,12 @@ GA_API void ga_action_warp(ga_mixer* mixer, uint32_t action, double start_time_s
 GA_API void ga_action_halt(ga_mixer* mixer, uint32_t action, double duration);
 GA_API void ga_action_sync_with(ga_mixer* mixer, uint32_t action, uint32_t other); /* copies time, time scale */
 
+/* Phase-synced groups (beyond three.js): actions with the same non-zero `group` play at one normalized
+ * phase. Each update the enabled active member with the largest effective weight leads (advances as
+ * usual and fires the group's loop / finished events); the others show the leader's phase
+ * (leader clip time / leader duration) x their own duration and fire no events. 0 leaves the group. */
+GA_API void ga_action_set_sync_group(ga_mixer* mixer, uint32_t action, uint32_t group);
+
 GA_API double ga_action_time(const ga_mixer* mixer, uint32_t action);
 GA_API double ga_action_effective_weight(const ga_mixer* mixer, uint32_t action);
 GA_API double ga_action_effective_time_scale(const ga_mixer* mixer, uint32_t action);

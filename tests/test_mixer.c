@@ -391,6 +391,62 @@ static void test_root_motion_blend(void** state) {
     fixture_stop(&f);
 }
 
+
+/* ---- sync groups ---- */
+
+/* slide (1 s) and lift (2 s) in one group at weights w and 1 - w: one normalized phase after every
+ * update, for every weight and dt; the heavier action leads (its time advances by dt, it alone fires
+ * the loop events: one unit per phase boundary); switching weights hands over the lead in phase. */
+static void test_sync_group_phase(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    const double weights[] = {0.1, 0.3, 0.7, 0.9};
+    const double dts[] = {1.0 / 60.0, 0.013, 0.7, 2.5};
+    for (size_t wi = 0; wi < sizeof weights / sizeof weights[0]; wi++)
+        for (size_t di = 0; di < sizeof dts / sizeof dts[0]; di++) {
+            ga_mixer_free(f.mixer);
+            assert_int_equal(ga_mixer_create(f.rt.rig, NULL, &f.mixer), GA_SUCCESS);
+            uint32_t slide = add(&f, f.rt.clip, GA_BLEND_NORMAL, NULL), lift = add(&f, f.lift, GA_BLEND_NORMAL, NULL);
+            ga_action_set_sync_group(f.mixer, slide, 1);
+            ga_action_set_sync_group(f.mixer, lift, 1);
+            ga_action_set_weight(f.mixer, slide, weights[wi]);
+            ga_action_set_weight(f.mixer, lift, 1 - weights[wi]);
+            ga_action_set_time(f.mixer, slide, 0.1234);
+            ga_action_set_time(f.mixer, lift, 0.2468); /* same phase */
+            ga_action_play(f.mixer, slide);
+            ga_action_play(f.mixer, lift);
+            double leader_unwrapped = weights[wi] > 0.5 ? 0.1234 : 0.2468 / 2.0; /* in phase units */
+            long boundaries = 0, loop_units = 0;
+            for (int u = 0; u < 120; u++) {
+                if (u == 60) { /* hand over the lead */
+                    ga_action_set_weight(f.mixer, slide, 1 - weights[wi]);
+                    ga_action_set_weight(f.mixer, lift, weights[wi]);
+                }
+                /* the leader of this update: the heavier one (weights are set before the update) */
+                const int slide_leads = ga_action_effective_weight(f.mixer, slide) > ga_action_effective_weight(f.mixer, lift);
+                const double before = leader_unwrapped;
+                leader_unwrapped += dts[di] / (slide_leads ? 1.0 : 2.0);
+                boundaries += (long)floor(leader_unwrapped) - (long)floor(before);
+                ga_mixer_update(f.mixer, dts[di]);
+                const double phase_slide = ga_action_time(f.mixer, slide) / 1.0;
+                const double phase_lift = ga_action_time(f.mixer, lift) / 2.0;
+                if (!(fabs(phase_slide - phase_lift) <= 1e-9))
+                    fail_msg("w %g dt %g update %d: phases %.12g and %.12g", weights[wi], dts[di], u, phase_slide, phase_lift);
+                RT_ASSERT_NEAR(phase_slide, leader_unwrapped - floor(leader_unwrapped), 1e-9);
+                uint32_t count = 0;
+                const ga_mixer_event* events = ga_mixer_events(f.mixer, &count, NULL);
+                assert_true(count <= 1);
+                for (uint32_t e = 0; e < count; e++) {
+                    assert_int_equal(events[e].action, slide_leads ? slide : lift);
+                    loop_units += events[e].loop_delta;
+                }
+            }
+            assert_int_equal(loop_units, boundaries);
+        }
+    fixture_stop(&f);
+}
+
 /* ---- allocation: setup only ---- */
 
 typedef struct counting {
@@ -481,6 +537,7 @@ int main(void) {
         cmocka_unit_test(test_root_motion_repeat_any_dt),
         cmocka_unit_test(test_root_motion_pingpong),
         cmocka_unit_test(test_root_motion_blend),
+        cmocka_unit_test(test_sync_group_phase),
         cmocka_unit_test(test_update_allocates_nothing),
         cmocka_unit_test(test_bad_arguments),
     };

@@ -55,6 +55,10 @@ typedef struct ga__action {
     int has_restore_time_scale;
     double restore_time_scale;
     int32_t active_index;      /* position in the mixer's active list, -1 when inactive */
+    double clip_time;          /* this update: the clip time to show */
+    double update_weight;      /* this update: the effective weight */
+    uint32_t sync_group;       /* 0: none */
+    int32_t sync_leader;       /* this update: the action whose phase it follows, -1: none (or leads) */
     /* root motion (ga_mixer_set_root_motion) */
     int root_bound;            /* the clip drives the root's translation or rotation (mask > 0) */
     float root_mask;
@@ -99,6 +103,7 @@ struct ga_mixer {
     uint32_t active_count;
     uint32_t* active;          /* action indices in activation order */
     int normal_accumulated;    /* some normal action accumulated in this update */
+    uint32_t sync_groups;      /* actions with a sync group */
     int32_t root_slot;         /* -1: no root motion */
     uint32_t root_axes;        /* GA_AXIS_* bits */
     int root_yaw;
@@ -310,6 +315,7 @@ static void ga__action_defaults(ga__action* a) {
     a->weight = a->effective_weight = 1;
     a->enabled = 1;
     a->active_index = -1;
+    a->sync_leader = -1;
 }
 
 static void ga__root_prepare(ga_mixer* m, ga__action* a);
@@ -640,8 +646,11 @@ static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
     }
 }
 
-static void ga__action_update(ga_mixer* m, uint32_t index, double time, double delta, double direction) {
+/* First half of AnimationAction._update: start time, time scale, time (loops, events), weight.
+ * Followers of a sync group do not advance here (their time comes from the leader). */
+static void ga__action_advance(ga_mixer* m, uint32_t index, double time, double delta, double direction) {
     ga__action* a = &m->actions[index];
+    a->update_weight = 0;
     if (!a->enabled) {
         ga__update_weight(a, time);
         return;
@@ -656,14 +665,21 @@ static void ga__action_update(ga_mixer* m, uint32_t index, double time, double d
         }
     }
     delta *= ga__update_time_scale(a, time);
+    if (a->sync_leader >= 0) delta = 0;
     if (a->root_bound && !a->root_previous_valid) { /* the root where this update starts */
         ga_sample_ex(a->clip, (float)ga__shown_time(a), NULL, GA_SAMPLE_TARGETS_ONLY, &a->sample);
         ga__root_read(m, &a->sample, a->root_previous);
         a->root_previous_valid = 1;
     }
-    const double clip_time = ga__update_time(m, index, a, delta);
-    const double weight = ga__update_weight(a, time);
-    if (!(weight > 0)) a->root_previous_valid = 0;
+    a->clip_time = ga__update_time(m, index, a, delta);
+    a->update_weight = ga__update_weight(a, time);
+    if (!(a->update_weight > 0)) a->root_previous_valid = 0;
+}
+
+/* Second half: sample at the clip time and accumulate (in activation order). */
+static void ga__action_blend(ga_mixer* m, uint32_t index) {
+    ga__action* a = &m->actions[index];
+    const double weight = a->update_weight, clip_time = a->clip_time;
     if (weight > 0 && a->target_count) {
         const int direct = a->unmasked && !m->normal_accumulated;
         if (direct) {
@@ -677,6 +693,37 @@ static void ga__action_update(ga_mixer* m, uint32_t index, double time, double d
         if (a->root_bound) ga__root_accumulate(m, a, direct ? &m->pose : &a->sample, weight);
         if (!direct) ga__accumulate(m, a, weight);
         if (a->blend == GA_BLEND_NORMAL) m->normal_accumulated = 1;
+    }
+}
+
+/* Sync groups (beyond three.js): per group the enabled active member with the largest effective
+ * weight leads (the first in activation order on ties); the others follow its phase. */
+static void ga__choose_leaders(ga_mixer* m) {
+    for (uint32_t i = 0; i < m->active_count; i++) {
+        ga__action* a = &m->actions[m->active[i]];
+        a->sync_leader = -1;
+        if (!a->sync_group || !a->enabled) continue;
+        uint32_t best = i;
+        for (uint32_t k = 0; k < m->active_count; k++) {
+            const ga__action* b = &m->actions[m->active[k]];
+            if (b->sync_group != a->sync_group || !b->enabled || !(b->duration > 0)) continue;
+            const ga__action* current = &m->actions[m->active[best]];
+            if (b->effective_weight > current->effective_weight || (b->effective_weight == current->effective_weight && k < best))
+                best = k;
+        }
+        if (best != i) a->sync_leader = (int32_t)m->active[best];
+    }
+}
+
+/* Followers take the leader's shown phase (and its loop boundaries, for root motion). */
+static void ga__follow_leaders(ga_mixer* m) {
+    for (uint32_t i = 0; i < m->active_count; i++) {
+        ga__action* a = &m->actions[m->active[i]];
+        if (a->sync_leader < 0) continue;
+        const ga__action* leader = &m->actions[a->sync_leader];
+        const double phase = leader->clip_time / leader->duration;
+        a->time = a->clip_time = phase * a->duration;
+        a->root_loops = leader->root_loops;
     }
 }
 
@@ -708,7 +755,10 @@ void ga_mixer_update(ga_mixer* mixer, double delta) {
     mixer->event_count = 0;
     mixer->events_dropped = 0;
     mixer->normal_accumulated = 0;
-    for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_update(mixer, mixer->active[i], time, delta, direction);
+    if (mixer->sync_groups) ga__choose_leaders(mixer);
+    for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_advance(mixer, mixer->active[i], time, delta, direction);
+    if (mixer->sync_groups) ga__follow_leaders(mixer);
+    for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_blend(mixer, mixer->active[i]);
     ga__apply(mixer);
     ga__root_finish(mixer);
 }
@@ -883,6 +933,15 @@ void ga_action_sync_with(ga_mixer* mixer, uint32_t action, uint32_t other) {
     a->time_scale = b->time_scale;
     a->root_previous_valid = 0;
     ga__stop_warping(a);
+}
+
+void ga_action_set_sync_group(ga_mixer* mixer, uint32_t action, uint32_t group) {
+    ga__action* a = ga__get(mixer, action);
+    if (!a) return;
+    mixer->sync_groups -= a->sync_group != 0;
+    a->sync_group = group;
+    mixer->sync_groups += group != 0;
+    a->sync_leader = -1;
 }
 
 double ga_action_time(const ga_mixer* mixer, uint32_t action) {
