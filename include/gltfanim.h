@@ -694,7 +694,11 @@ typedef enum ga_loop_mode {
 
 typedef enum ga_blend_mode {
     GA_BLEND_NORMAL = 0,   /* NormalAnimationBlendMode */
-    GA_BLEND_ADDITIVE = 1  /* AdditiveAnimationBlendMode on the clip made additive against reference_time */
+    GA_BLEND_ADDITIVE = 1, /* AdditiveAnimationBlendMode on the clip made additive against reference_time
+                              (the difference is taken after sampling: exact for STEP and LINEAR
+                              channels and CUBICSPLINE vectors) */
+    GA_BLEND_ADDITIVE_CLIP = 2 /* AdditiveAnimationBlendMode on a clip that already holds differences
+                              (ga_raw_clip_make_additive): three.js's makeClipAdditive exactly */
 } ga_blend_mode;
 
 /* Repetitions value meaning "loop forever" (three.js: Infinity, the default). */
@@ -785,6 +789,14 @@ GA_API int ga_action_is_running(const ga_mixer* mixer, uint32_t action);   /* th
 GA_API int ga_action_is_active(const ga_mixer* mixer, uint32_t action);    /* isScheduled() */
 GA_API int ga_action_is_enabled(const ga_mixer* mixer, uint32_t action);
 GA_API int ga_action_is_paused(const ga_mixer* mixer, uint32_t action);
+
+/* Makes `raw` (a copy to edit: ga_raw_clip_copy) additive once, as three.js's
+ * AnimationUtils.makeClipAdditive(clip, reference_time, clip, 1): each key value becomes
+ * conj(normalize(q_ref)) * q (rotations) or v - v_ref (translation, scale, weights), with the reference
+ * the clip's pose at `reference_time` on `rig`; CUBICSPLINE tangents stay as they are (as in three).
+ * Build the runtime clip with ga_clip_create_from_raw and play it with GA_BLEND_ADDITIVE_CLIP. */
+GA_API ga_result ga_raw_clip_make_additive(const ga_rig* rig, ga_raw_clip* raw, float reference_time,
+                                           const ga_runtime_options* options);
 
 /* Root motion (beyond three.js). For rig slot `slot` (-1: off) the mixer extracts the translation
  * components in `axes` (GA_AXIS_* bits) and, with `yaw` set, the rotation about the parent's +Y: each

@@ -181,6 +181,59 @@ static void test_additive_on_rest(void** state) {
     fixture_stop(&f);
 }
 
+
+/* An additive clip built once from a raw clip (makeClipAdditive) blends as the sampled difference
+ * for LINEAR channels; its keys hold v - v_ref and conj(q_ref) * q. */
+static void test_additive_clip_built_once(void** state) {
+    (void)state;
+    fixture f;
+    fixture_start(&f);
+    ga_raw_clip* raw = NULL;
+    assert_int_equal(ga_raw_clip_create(f.rt.doc, 0, NULL, &raw), GA_SUCCESS);
+    assert_int_equal(ga_raw_clip_make_additive(f.rt.rig, raw, 0.25f, NULL), GA_SUCCESS);
+    for (uint32_t i = 0; i < raw->track_count; i++) {
+        const ga_raw_track* t = &raw->tracks[i];
+        if (t->path == GA_PATH_TRANSLATION) { /* keys 0 and (1,2,3) minus the value at 0.25 s */
+            RT_ASSERT_NEAR(t->values[0], -0.25, 1e-6);
+            RT_ASSERT_NEAR(t->values[5], 3 - 0.75, 1e-6);
+        }
+        if (t->path == GA_PATH_ROTATION) { /* first key identity: conj(q_ref), w of q_ref > 0 */
+            assert_true(t->values[1] < 0.0f);
+            RT_ASSERT_NEAR(t->values[0] * t->values[0] + t->values[1] * t->values[1] + t->values[3] * t->values[3], 1, 1e-6);
+        }
+    }
+    ga_clip* additive = NULL;
+    assert_int_equal(ga_clip_create_from_raw(f.rt.rig, raw, NULL, &additive), GA_SUCCESS);
+    ga_raw_clip_free(raw);
+    ga_mixer* other = NULL;
+    assert_int_equal(ga_mixer_create(f.rt.rig, NULL, &other), GA_SUCCESS);
+    ga_action_desc desc;
+    memset(&desc, 0, sizeof desc);
+    desc.clip = additive;
+    desc.blend = GA_BLEND_ADDITIVE_CLIP;
+    uint32_t a = 0, b = 0;
+    assert_int_equal(ga_mixer_add_action(other, &desc, &a), GA_SUCCESS);
+    desc.clip = f.rt.clip;
+    desc.blend = GA_BLEND_ADDITIVE;
+    desc.reference_time = 0.25f;
+    assert_int_equal(ga_mixer_add_action(f.mixer, &desc, &b), GA_SUCCESS);
+    ga_action_set_weight(other, a, 0.7);
+    ga_action_set_weight(f.mixer, b, 0.7);
+    ga_action_play(other, a);
+    ga_action_play(f.mixer, b);
+    for (int u = 0; u < 20; u++) {
+        ga_mixer_update(other, 0.09);
+        ga_mixer_update(f.mixer, 0.09);
+        const ga_pose* p = ga_mixer_pose(other);
+        const ga_pose* q = ga_mixer_pose(f.mixer);
+        for (uint32_t i = 0; i < 9; i++) RT_ASSERT_NEAR(p->translations[i], q->translations[i], 1e-5);
+        for (uint32_t i = 0; i < 12; i++) RT_ASSERT_NEAR(p->rotations[i], q->rotations[i], 1e-5);
+    }
+    ga_mixer_free(other);
+    ga_clip_free(additive);
+    fixture_stop(&f);
+}
+
 /* Every loop boundary crossed gives exactly one "loop" unit: per update, the sum of loop_delta equals
  * floor(t_after / d) - floor(t_before / d) of the unwrapped clip time, for any dt (also longer than
  * the clip), forwards, backwards and ping-pong. */
@@ -531,6 +584,7 @@ int main(void) {
         cmocka_unit_test(test_two_layers_weighted_average),
         cmocka_unit_test(test_fractional_mask),
         cmocka_unit_test(test_additive_on_rest),
+        cmocka_unit_test(test_additive_clip_built_once),
         cmocka_unit_test(test_loop_events_every_boundary),
         cmocka_unit_test(test_once_clamp_finishes_once),
         cmocka_unit_test(test_cross_fade),

@@ -807,6 +807,8 @@ typedef struct play_state {
     const ga_document* doc;
     ga_rig* rig;
     ga_clip** clips;          /* per animation, built on first use */
+    ga_clip** additive_clips; /* per action: its own additive clip (makeClipAdditive on a copy) */
+    size_t additive_count;    /* entries of additive_clips */
     ga_mixer* mixer;
     float* world;
     float* joints;
@@ -980,10 +982,12 @@ static int setup(play_state* st, const play_scenario* s) {
     for (uint32_t k = 0; k < st->doc->skin_count; k++)
         if (st->doc->skins[k].joint_count > max_joints) max_joints = st->doc->skins[k].joint_count;
     st->clips = (ga_clip**)calloc(st->doc->animation_count + 1u, sizeof(ga_clip*));
+    st->additive_clips = (ga_clip**)calloc(s->action_count + 1u, sizeof(ga_clip*));
+    st->additive_count = s->action_count;
     st->world = (float*)calloc(16 * (size_t)slots + 16, sizeof(float));
     st->joints = (float*)calloc(16 * (size_t)max_joints, sizeof(float));
     float* mask = (float*)calloc((size_t)slots + 1, sizeof(float));
-    if (!st->clips || !st->world || !st->joints || !mask) {
+    if (!st->clips || !st->additive_clips || !st->world || !st->joints || !mask) {
         free(mask);
         return report("setup", GA_ERROR_OUT_OF_MEMORY);
     }
@@ -994,13 +998,21 @@ static int setup(play_state* st, const play_scenario* s) {
     r = ga_mixer_create(st->rig, &options, &st->mixer);
     for (size_t i = 0; i < s->action_count && r == GA_SUCCESS; i++) {
         const play_action* a = &s->actions[i];
-        if (!st->clips[a->animation]) r = ga_clip_create(st->doc, st->rig, a->animation, NULL, &st->clips[a->animation]);
-        if (r != GA_SUCCESS) break;
         ga_action_desc desc;
         memset(&desc, 0, sizeof desc);
-        desc.clip = st->clips[a->animation];
-        desc.blend = a->additive ? GA_BLEND_ADDITIVE : GA_BLEND_NORMAL;
-        desc.reference_time = (float)a->reference_time;
+        if (a->additive) { /* the action's own copy made additive once */
+            ga_raw_clip* raw = NULL;
+            r = ga_raw_clip_create(st->doc, a->animation, NULL, &raw);
+            if (r == GA_SUCCESS) r = ga_raw_clip_make_additive(st->rig, raw, (float)a->reference_time, NULL);
+            if (r == GA_SUCCESS) r = ga_clip_create_from_raw(st->rig, raw, NULL, &st->additive_clips[i]);
+            ga_raw_clip_free(raw);
+            desc.clip = st->additive_clips[i];
+            desc.blend = GA_BLEND_ADDITIVE_CLIP;
+        } else {
+            if (!st->clips[a->animation]) r = ga_clip_create(st->doc, st->rig, a->animation, NULL, &st->clips[a->animation]);
+            desc.clip = st->clips[a->animation];
+        }
+        if (r != GA_SUCCESS) break;
         if (a->has_mask) {
             r = ga_mask_subtrees(st->rig, a->mask_nodes, a->mask_node_count, a->mask_exclude, a->mask_exclude_count, mask);
             desc.mask = mask;
@@ -1028,6 +1040,9 @@ static void teardown(play_state* st) {
     if (st->clips)
         for (uint32_t i = 0; i < st->doc->animation_count; i++) ga_clip_free(st->clips[i]);
     free(st->clips);
+    if (st->additive_clips)
+        for (size_t i = 0; i < st->additive_count; i++) ga_clip_free(st->additive_clips[i]);
+    free(st->additive_clips);
     ga_rig_free(st->rig);
     free(st->world);
     free(st->joints);

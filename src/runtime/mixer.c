@@ -322,7 +322,8 @@ static void ga__root_prepare(ga_mixer* m, ga__action* a);
 
 ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint32_t* out_action) {
     if (!mixer || !desc || !desc->clip || desc->clip->rig != mixer->rig) return GA_ERROR_INVALID_ARGUMENT;
-    if (desc->blend != GA_BLEND_NORMAL && desc->blend != GA_BLEND_ADDITIVE) return GA_ERROR_INVALID_ARGUMENT;
+    if (desc->blend != GA_BLEND_NORMAL && desc->blend != GA_BLEND_ADDITIVE && desc->blend != GA_BLEND_ADDITIVE_CLIP)
+        return GA_ERROR_INVALID_ARGUMENT;
     const ga_rig* rig = mixer->rig;
     if (desc->mask)
         for (uint32_t slot = 0; slot < rig->node_count; slot++)
@@ -335,9 +336,10 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
     ga__action_defaults(&a);
     a.clip = clip;
     a.duration = clip->duration;
-    a.blend = (uint32_t)desc->blend;
+    /* both additive kinds blend as additive; a prepared clip is compared with the identity */
+    a.blend = desc->blend == GA_BLEND_NORMAL ? GA_BLEND_NORMAL : GA_BLEND_ADDITIVE;
     ga_result result = GA_ERROR_OUT_OF_MEMORY;
-    const int additive = desc->blend == GA_BLEND_ADDITIVE;
+    const int additive = desc->blend != GA_BLEND_NORMAL;
     if (mixer->pose_bytes) {
         a.sample_memory = ga__alloc(allocator, mixer->pose_bytes);
         if (!a.sample_memory) goto fail;
@@ -354,7 +356,19 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
         if (!a.cursor || !a.targets) goto fail;
         memset(a.cursor, 0, clip->track_count * sizeof(uint32_t));
     }
-    if (additive) ga_sample(clip, desc->reference_time, NULL, &a.reference);
+    if (desc->blend == GA_BLEND_ADDITIVE) {
+        ga_sample(clip, desc->reference_time, NULL, &a.reference);
+    } else if (additive) { /* differences already in the clip: reference = identity */
+        const uint32_t n = rig->node_count;
+        memset(a.reference.translations, 0, 3 * (size_t)n * sizeof(float));
+        memset(a.reference.scales, 0, 3 * (size_t)n * sizeof(float));
+        for (uint32_t slot = 0; slot < n; slot++) {
+            float* q = a.reference.rotations + 4 * (size_t)slot;
+            q[0] = q[1] = q[2] = 0.0f;
+            q[3] = 1.0f;
+        }
+        if (rig->total_weights) memset(a.reference.weights, 0, rig->total_weights * sizeof(float));
+    }
     const ga_clip_target* clip_targets = ga_clip_targets(clip);
     for (uint32_t i = 0; i < clip->track_count; i++) {
         int64_t binding = ga__target_binding(rig, &clip_targets[i]);
