@@ -1,15 +1,22 @@
-/* gltfanim demo: a sci-fi cargo ship takes off. Builds the asset with the library's writer, loads it
- * back, samples the takeoff with the runtime, prints the thruster nozzles' world-space motion and
- * draws their arcs as an SVG side view. See docs/DEMO.md. */
+/* gltfanim demo: a sci-fi cargo ship takes off and hovers. Builds the asset (two clips, Takeoff and
+ * Hover) with the library's writer, loads it back, plays it on the mixer (Takeoff, then a cross-fade
+ * to Hover), prints the thruster nozzles' world-space motion and draws their arcs as an SVG side view.
+ * See docs/DEMO.md. */
 #include "cli.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-enum { NOZZLE_COUNT = 4, ARC_SAMPLES = 161, MAX_LIFT_KEYS = 2 };
+enum { NOZZLE_COUNT = 4, ARC_SAMPLES = 241, MAX_LIFT_KEYS = 2 };
 
 #define DEMO_DURATION 4.0f        /* seconds of takeoff */
+#define DEMO_FADE_START 3.0f      /* the mixer cross-fades from Takeoff to Hover ... */
+#define DEMO_FADE 1.0f            /* ... over this many seconds */
+#define DEMO_TOTAL 6.0f           /* seconds shown */
+#define DEMO_HOVER_PERIOD 2.0f    /* the Hover clip: the ship bobs up and back down */
+#define DEMO_HOVER_BOB 0.6f       /* metres above DEMO_LIFT at mid-period */
+#define DEMO_HOVER_TILT 10.0f     /* degrees every nozzle holds while hovering */
 #define DEMO_LIFT 10.0f           /* metres the ship rises */
 #define DEMO_TILT 45.0f           /* degrees each nozzle tilts about X */
 #define DEMO_TIP_LENGTH 1.5f      /* exhaust tip below the nozzle pivot, metres */
@@ -50,6 +57,10 @@ typedef struct ship_run {
     ga_document* document;
     ga_rig* rig;
     ga_clip* clip;
+    ga_clip* hover;
+    ga_mixer* mixer;
+    uint32_t takeoff_action, hover_action;
+    double weights[2];            /* effective weights of Takeoff and Hover at the last sample */
     void* pose_memory;
     ga_pose pose;
     float* world;                 /* 16 floats per rig slot */
@@ -174,8 +185,28 @@ static ga_result add_nozzle(ga_writer* writer, uint32_t parent, const nozzle_spe
     return result;
 }
 
+/* Hover: Thruster_Parent bobs DEMO_LIFT -> +DEMO_HOVER_BOB -> DEMO_LIFT; every nozzle holds
+ * DEMO_HOVER_TILT. LINEAR keys; the clip loops. */
+static ga_result add_hover(ga_writer* writer, uint32_t parent, const uint32_t nozzles[NOZZLE_COUNT]) {
+    uint32_t animation;
+    const float times[3] = {0.0f, 0.5f * DEMO_HOVER_PERIOD, DEMO_HOVER_PERIOD};
+    const float bob[9] = {0, DEMO_LIFT, 0, 0, DEMO_LIFT + DEMO_HOVER_BOB, 0, 0, DEMO_LIFT, 0};
+    ga_result result = ga_writer_add_animation(writer, "Hover", &animation);
+    ga_writer_channel lift = {parent, GA_PATH_TRANSLATION, GA_INTERPOLATION_LINEAR, times, 3, bob, GA_COMPONENT_FLOAT};
+    if (result == GA_SUCCESS) result = ga_writer_add_channel(writer, animation, &lift, NULL);
+    float hold[8];
+    tilt_quaternion(DEMO_HOVER_TILT, hold);
+    memcpy(hold + 4, hold, 4 * sizeof(float));
+    const float ends[2] = {0.0f, DEMO_HOVER_PERIOD};
+    for (uint32_t i = 0; i < NOZZLE_COUNT && result == GA_SUCCESS; ++i) {
+        ga_writer_channel tilt = {nozzles[i], GA_PATH_ROTATION, GA_INTERPOLATION_LINEAR, ends, 2, hold, GA_COMPONENT_FLOAT};
+        result = ga_writer_add_channel(writer, animation, &tilt, NULL);
+    }
+    return result;
+}
+
 static ga_result build_ship(ga_writer* writer) {
-    uint32_t ship, parent, animation, nozzle;
+    uint32_t ship, parent, animation, nozzle, nozzles[NOZZLE_COUNT];
     ga_result result = ga_writer_add_node(writer, "Cargo_Ship", NULL, NULL, NULL, &ship);
     if (result == GA_SUCCESS) result = ga_writer_add_node(writer, "Thruster_Parent", NULL, NULL, NULL, &parent);
     if (result == GA_SUCCESS) result = ga_writer_add_child(writer, ship, parent);
@@ -184,8 +215,10 @@ static ga_result build_ship(ga_writer* writer) {
     if (result == GA_SUCCESS) result = add_lift_channel(writer, animation, parent);
     for (uint32_t i = 0; i < NOZZLE_COUNT && result == GA_SUCCESS; ++i) {
         result = add_nozzle(writer, parent, &NOZZLES[i], &nozzle);
+        nozzles[i] = nozzle;
         if (result == GA_SUCCESS) result = add_tilt_channel(writer, animation, nozzle, &NOZZLES[i]);
     }
+    if (result == GA_SUCCESS) result = add_hover(writer, parent, nozzles);
     return result;
 }
 
@@ -206,6 +239,8 @@ static void close_run(ship_run* run) {
     free(run->cursor);
     free(run->world);
     free(run->pose_memory);
+    ga_mixer_free(run->mixer);
+    ga_clip_free(run->hover);
     ga_clip_free(run->clip);
     ga_rig_free(run->rig);
     ga_document_free(run->document);
@@ -250,19 +285,55 @@ static ga_result allocate_pose(ship_run* run) {
 static ga_result open_run(const char* path, ship_run* run) {
     memset(run, 0, sizeof *run);
     ga_result result = ga_load_file(NULL, path, &run->document);
-    if (result == GA_SUCCESS && run->document->animation_count != 1) result = GA_ERROR_INVALID_GLTF;
+    if (result == GA_SUCCESS && run->document->animation_count != 2) result = GA_ERROR_INVALID_GLTF;
     if (result == GA_SUCCESS) result = ga_rig_create(run->document, NULL, &run->rig);
     if (result == GA_SUCCESS) result = ga_clip_create(run->document, run->rig, 0, NULL, &run->clip);
+    if (result == GA_SUCCESS) result = ga_clip_create(run->document, run->rig, 1, NULL, &run->hover);
+    if (result == GA_SUCCESS) result = ga_mixer_create(run->rig, NULL, &run->mixer);
+    ga_action_desc desc;
+    memset(&desc, 0, sizeof desc);
+    desc.clip = run->clip;
+    if (result == GA_SUCCESS) result = ga_mixer_add_action(run->mixer, &desc, &run->takeoff_action);
+    desc.clip = run->hover;
+    if (result == GA_SUCCESS) result = ga_mixer_add_action(run->mixer, &desc, &run->hover_action);
+    if (result == GA_SUCCESS) {
+        ga_action_set_loop(run->mixer, run->takeoff_action, GA_LOOP_ONCE, GA_REPEAT_FOREVER);
+        ga_action_set_clamp_when_finished(run->mixer, run->takeoff_action, 1);
+    }
     if (result == GA_SUCCESS) result = find_slots(run);
     if (result == GA_SUCCESS) result = allocate_pose(run);
     if (result != GA_SUCCESS) close_run(run);
     return result;
 }
 
-/* Samples the clip at `time`: the ship's height and every nozzle's tip and tilt. */
+/* The mixer's pose at `time`: Takeoff plays (once, held at its end); at DEMO_FADE_START Hover (weight 1)
+ * cross-fades in over DEMO_FADE, as three.js's crossFadeTo. The mixer is replayed from 0 (stop + play)
+ * so any time can be asked for. */
+static const ga_pose* mix_ship(ship_run* run, float time) {
+    ga_mixer* m = run->mixer;
+    ga_action_stop(m, run->takeoff_action);
+    ga_action_stop(m, run->hover_action);
+    ga_action_set_weight(m, run->takeoff_action, 1.0);
+    ga_action_set_weight(m, run->hover_action, 0.0);
+    ga_action_play(m, run->takeoff_action);
+    ga_action_play(m, run->hover_action);
+    const double start = ga_mixer_time(m);   /* the mixer's clock keeps running between replays */
+    if (time <= DEMO_FADE_START) {
+        ga_mixer_update(m, time);
+    } else {
+        ga_mixer_update(m, DEMO_FADE_START);
+        ga_action_set_weight(m, run->hover_action, 1.0);
+        ga_action_cross_fade(m, run->takeoff_action, run->hover_action, DEMO_FADE, 0);
+        ga_mixer_update(m, (double)time - (ga_mixer_time(m) - start));
+    }
+    run->weights[0] = ga_action_effective_weight(m, run->takeoff_action);
+    run->weights[1] = ga_action_effective_weight(m, run->hover_action);
+    return ga_mixer_pose(m);
+}
+
+/* The ship at `time`: its height and every nozzle's tip and tilt. */
 static void sample_ship(ship_run* run, float time, float* ship_height, nozzle_state states[NOZZLE_COUNT]) {
-    ga_sample(run->clip, time, run->cursor, &run->pose);
-    ga_pose_world(run->rig, &run->pose, run->world);
+    ga_pose_world(run->rig, mix_ship(run, time), run->world);
     *ship_height = run->world[16 * run->parent_slot + 13];
     for (uint32_t i = 0; i < NOZZLE_COUNT; ++i) {
         const float* pivot = run->world + 16 * run->nozzle_slots[i];
@@ -294,33 +365,37 @@ static void print_legend(void) {
                (double)n->mount[1], (double)n->mount[2], ga_interpolation_name(n->interpolation), n->key_count,
                storage_name(n->storage));
     }
+    printf("Hover (loops every %.0f s): the ship bobs %.1f m above %.0f m, every nozzle holds %.0f deg (LINEAR).\n",
+           (double)DEMO_HOVER_PERIOD, (double)DEMO_HOVER_BOB, (double)DEMO_LIFT, (double)DEMO_HOVER_TILT);
+    printf("Mixer: Takeoff (once, held at its end); at %.0f s cross-fade to Hover over %.0f s.\n",
+           (double)DEMO_FADE_START, (double)DEMO_FADE);
 }
 
 static void print_table_header(void) {
     printf("\nExhaust tip world position (m; x stays at the mount x) and tilt (deg), every %.2f s:\n\n",
            (double)DEMO_TABLE_STEP);
-    printf("%6s %7s", "", "ship");
+    printf("%6s %11s %7s", "", "weights", "ship");
     for (uint32_t i = 0; i < NOZZLE_COUNT; ++i) {
         char label[32];
         snprintf(label, sizeof label, "%s (%s%s)", NOZZLES[i].label, ga_interpolation_name(NOZZLES[i].interpolation),
                  NOZZLES[i].storage == GA_COMPONENT_SHORT ? " i16" : "");
         printf(i + 1 < NOZZLE_COUNT ? "  %-19s" : "  %s", label);
     }
-    printf("\n%6s %7s", "t (s)", "y");
+    printf("\n%6s %5s %5s %7s", "t (s)", "take", "hover", "y");
     for (uint32_t i = 0; i < NOZZLE_COUNT; ++i) printf("  %6s %6s %5s", "y", "z", "tilt");
-    printf("\n%.*s\n", 14 + NOZZLE_COUNT * 21, "--------------------------------------------------------------"
+    printf("\n%.*s\n", 26 + NOZZLE_COUNT * 21, "--------------------------------------------------------------"
                                                "------------------------------------------------------------");
 }
 
 static void print_table(ship_run* run) {
-    int rows = (int)lroundf(DEMO_DURATION / DEMO_TABLE_STEP);
+    int rows = (int)lroundf(DEMO_TOTAL / DEMO_TABLE_STEP);
     print_legend();
     print_table_header();
     for (int row = 0; row <= rows; ++row) {
         float time = (float)row * DEMO_TABLE_STEP, height;
         nozzle_state states[NOZZLE_COUNT];
         sample_ship(run, time, &height, states);
-        printf("%6.2f %7.3f", (double)time, (double)height);
+        printf("%6.2f %5.2f %5.2f %7.3f", (double)time, run->weights[0], run->weights[1], (double)height);
         for (uint32_t i = 0; i < NOZZLE_COUNT; ++i) {
             printf("  %6.2f %6.2f %5.1f", (double)states[i].tip[1], (double)states[i].tip[2], (double)states[i].tilt);
         }
@@ -345,7 +420,7 @@ static double svg_x(const svg_view* v, double z) { return v->left + (z - v->z0) 
 static double svg_y(const svg_view* v, double y) { return v->top + (v->y1 - y) * v->scale; }
 
 static void arc_time(int index, float* time) {
-    *time = DEMO_DURATION * (float)index / (float)(ARC_SAMPLES - 1);
+    *time = DEMO_TOTAL * (float)index / (float)(ARC_SAMPLES - 1);
 }
 
 /* The world-space point of curve `curve` (a nozzle tip, or the ship for NOZZLE_COUNT) at arc sample k. */
@@ -439,14 +514,31 @@ static void svg_time_labels(FILE* out, ship_run* run, const svg_view* v) {
     arc_point(run, 0, 0, &z, &y);
     svg_text(out, svg_x(v, z) + 8, svg_y(v, y) + 4, "", "t = 0 s");
     arc_point(run, 0, ARC_SAMPLES - 1, &z, &y);
-    snprintf(label, sizeof label, "t = %.0f s, tilt %.0f\xc2\xb0", (double)DEMO_DURATION, (double)DEMO_TILT);
+    snprintf(label, sizeof label, "t = %.0f s, hovering", (double)DEMO_TOTAL);
     svg_text(out, svg_x(v, z) + 8, svg_y(v, y) + 4, "", label);
     fprintf(out, "</g>\n");
 }
 
+/* The stretch of a curve drawn during the cross-fade (a wide translucent band under the line). */
+static void svg_blend_window(FILE* out, ship_run* run, const svg_view* v, uint32_t curve) {
+    double z, y;
+    int first = 1;
+    fprintf(out, "<path fill=\"none\" stroke=\"%s\" stroke-opacity=\"0.25\" stroke-width=\"9\" "
+                 "stroke-linecap=\"round\" d=\"", curve_color(curve));
+    for (int k = 0; k < ARC_SAMPLES; ++k) {
+        float time;
+        arc_time(k, &time);
+        if (time < DEMO_FADE_START || time > DEMO_FADE_START + DEMO_FADE) continue;
+        arc_point(run, curve, k, &z, &y);
+        fprintf(out, "%s%.2f,%.2f", first ? "M" : " L", svg_x(v, z), svg_y(v, y));
+        first = 0;
+    }
+    fprintf(out, "\"/>\n");
+}
+
 /* One polyline per nozzle tip over ARC_SAMPLES times, dots every DEMO_TABLE_STEP, and the ship's path. */
 static void svg_arcs(FILE* out, ship_run* run, const svg_view* v) {
-    int dot_every = (ARC_SAMPLES - 1) / (int)lroundf(DEMO_DURATION / DEMO_TABLE_STEP);
+    int dot_every = (ARC_SAMPLES - 1) / (int)lroundf(DEMO_TOTAL / DEMO_TABLE_STEP);
     double z, y;
     for (uint32_t curve = 0; curve <= NOZZLE_COUNT; ++curve) {
         fprintf(out, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"2\"%s points=\"", curve_color(curve),
@@ -456,6 +548,7 @@ static void svg_arcs(FILE* out, ship_run* run, const svg_view* v) {
             fprintf(out, "%s%.2f,%.2f", k ? " " : "", svg_x(v, z), svg_y(v, y));
         }
         fprintf(out, "\"/>\n");
+        svg_blend_window(out, run, v, curve);
         if (curve == NOZZLE_COUNT) continue;
         fprintf(out, "<g fill=\"%s\">", curve_color(curve));
         for (int k = 0; k < ARC_SAMPLES; k += dot_every) {
@@ -491,6 +584,11 @@ static void svg_legend(FILE* out) {
     for (uint32_t curve = 0; curve <= NOZZLE_COUNT; ++curve, y += 38) svg_legend_entry(out, curve, x, y);
     snprintf(note, sizeof note, "dots every %.2f s", (double)DEMO_TABLE_STEP);
     svg_text(out, x, y, " fill=\"#666\"", note);
+    fprintf(out, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#888\" stroke-opacity=\"0.35\" "
+                 "stroke-width=\"9\" stroke-linecap=\"round\"/>\n", x + 4, y + 18, x + 18, y + 18);
+    snprintf(note, sizeof note, "cross-fade %.0f-%.0f s", (double)DEMO_FADE_START, (double)(DEMO_FADE_START + DEMO_FADE));
+    svg_text(out, x + 30, y + 22, "", note);
+    svg_text(out, x + 30, y + 37, " fill=\"#666\"", "Takeoff -> Hover (mixer)");
     fprintf(out, "</g>\n");
 }
 
@@ -498,12 +596,12 @@ static void svg_document(FILE* out, ship_run* run) {
     svg_view view = fit_view(run);
     fprintf(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
                  "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n"
-                 "<title>Cargo_Ship takeoff: thruster nozzle exhaust arcs (side view, z/y)</title>\n"
+                 "<title>Cargo_Ship takeoff and hover: thruster nozzle exhaust arcs (side view, z/y)</title>\n"
                  "<rect width=\"100%%\" height=\"100%%\" fill=\"#fff\"/>\n",
             SVG_WIDTH, SVG_HEIGHT, SVG_WIDTH, SVG_HEIGHT);
     fprintf(out, "<text x=\"%d\" y=\"30\" font-family=\"sans-serif\" font-size=\"16\" font-weight=\"bold\">"
-                 "Cargo_Ship takeoff, %.0f s: nozzle exhaust tips in world space (side view)</text>\n",
-            SVG_MARGIN - 30, (double)DEMO_DURATION);
+                 "Cargo_Ship takeoff, cross-fade to hover, %.0f s: nozzle exhaust tips (side view)</text>\n",
+            SVG_MARGIN - 30, (double)DEMO_TOTAL);
     svg_grid(out, &view);
     svg_axis_labels(out, &view);
     svg_arcs(out, run, &view);
