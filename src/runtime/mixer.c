@@ -41,6 +41,7 @@ typedef struct ga__action {
     uint32_t* cursor;
     uint32_t target_count;
     ga__action_target* targets;
+    uint32_t* target_bindings; /* targets[i].binding, dense: what the direct first layer touches */
     int unmasked;              /* every track bound with mask 1: may sample straight into the mixer pose */
     /* playback state, named as in three.js */
     uint32_t loop;
@@ -126,11 +127,22 @@ static void ga__quat_multiply(const float* a, const float* b, float* out) {
 
 /* three's slerpFlat in float: shortest path; lerp + normalize at dot >= 0.9995 as three does, else the
  * runtime's slerp (within 3e-7 of sin-based slerp). Writes into q0. */
-static void ga__slerp_flat(float* q0, const float* q1, float t) {
+/* Slerp coefficients of the last mix factor: the layers of one action mostly mix every property with the
+ * same factor, so they are computed once per factor, not per property. Lives on the update's stack. */
+typedef struct ga__slerp_cache {
+    float t;
+    ga__slerp_coefficients coefficients;
+} ga__slerp_cache;
+
+static void ga__slerp_flat(float* q0, const float* q1, float t, ga__slerp_cache* cache) {
     if (q0[0] == q1[0] && q0[1] == q1[1] && q0[2] == q1[2] && q0[3] == q1[3]) return;
     const float dot = q0[0] * q1[0] + q0[1] * q1[1] + q0[2] * q1[2] + q0[3] * q1[3];
     if (fabsf(dot) < 0.9995f) {
-        ga__quat_slerp(q0, q1, t, q0);
+        if (cache->t != t) {
+            cache->t = t;
+            ga__slerp_coefficients_init(t, &cache->coefficients);
+        }
+        ga__quat_slerp_lane(q0[0], q0[1], q0[2], q0[3], q1[0], q1[1], q1[2], q1[3], &cache->coefficients, q0);
         return;
     }
     const float s = 1.0f - t, u = dot < 0 ? -t : t;
@@ -139,10 +151,11 @@ static void ga__slerp_flat(float* q0, const float* q1, float t) {
 
 /* PropertyMixer._slerp / _lerp: value := mix(value, source, t); t = 1 gives the source exactly, as
  * slerpFlat does up to rounding. */
-static void ga__mix(uint32_t width, uint32_t quaternion, float* value, const float* source, double t) {
+static void ga__mix(uint32_t width, uint32_t quaternion, float* value, const float* source, double t,
+                    ga__slerp_cache* cache) {
     if (quaternion) {
         if (t == 1.0) memcpy(value, source, 4 * sizeof(float));
-        else ga__slerp_flat(value, source, (float)t);
+        else ga__slerp_flat(value, source, (float)t, cache);
         return;
     }
     const float u = (float)t, s = (float)(1 - t);
@@ -150,12 +163,13 @@ static void ga__mix(uint32_t width, uint32_t quaternion, float* value, const flo
 }
 
 /* PropertyMixer._slerpAdditive / _lerpAdditive: value := value (+) source * t. */
-static void ga__mix_additive(uint32_t width, uint32_t quaternion, float* value, const float* source, double t) {
+static void ga__mix_additive(uint32_t width, uint32_t quaternion, float* value, const float* source, double t,
+                             ga__slerp_cache* cache) {
     if (quaternion) {
         float work[4];
         ga__quat_multiply(value, source, work);
         if (t == 1.0) memcpy(value, work, sizeof work);
-        else ga__slerp_flat(value, work, (float)t);
+        else ga__slerp_flat(value, work, (float)t, cache);
         return;
     }
     const float u = (float)t;
@@ -284,6 +298,7 @@ static void ga__action_release(const ga_allocator* allocator, ga__action* a) {
     ga__free(allocator, a->reference_memory);
     ga__free(allocator, a->cursor);
     ga__free(allocator, a->targets);
+    ga__free(allocator, a->target_bindings);
 }
 
 void ga_mixer_free(ga_mixer* mixer) {
@@ -353,7 +368,8 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
     if (clip->track_count) {
         a.cursor = (uint32_t*)ga__alloc_array(allocator, clip->track_count, sizeof(uint32_t));
         a.targets = (ga__action_target*)ga__alloc_array(allocator, clip->track_count, sizeof(ga__action_target));
-        if (!a.cursor || !a.targets) goto fail;
+        a.target_bindings = (uint32_t*)ga__alloc_array(allocator, clip->track_count, sizeof(uint32_t));
+        if (!a.cursor || !a.targets || !a.target_bindings) goto fail;
         memset(a.cursor, 0, clip->track_count * sizeof(uint32_t));
     }
     if (desc->blend == GA_BLEND_ADDITIVE) {
@@ -376,6 +392,7 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
         const uint32_t slot = (uint32_t)binding / 4;
         const float mask = desc->mask ? desc->mask[slot] : 1.0f;
         if (mask <= 0.0f) continue; /* masked out: as a clip without the track */
+        a.target_bindings[a.target_count] = (uint32_t)binding;
         ga__action_target* t = &a.targets[a.target_count++];
         t->binding = (uint32_t)binding;
         t->mask = mask;
@@ -630,6 +647,8 @@ static double ga__update_time(ga_mixer* m, uint32_t index, ga__action* a, double
 
 /* PropertyMixer.accumulate / accumulateAdditive of every target of the action. */
 static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
+    ga__slerp_cache cache;
+    cache.t = -1.0f;
     for (uint32_t i = 0; i < a->target_count; i++) {
         const ga__action_target* t = &a->targets[i];
         ga__cumulative* c = &m->cumulative[t->binding];
@@ -642,7 +661,7 @@ static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
             if (t->quaternion) {
                 float delta[4];
                 ga__quat_multiply(t->reference, t->incoming, delta);
-                ga__mix_additive(4, 1, t->additive, delta, w);
+                ga__mix_additive(4, 1, t->additive, delta, w, &cache);
             } else {
                 const float u = (float)w;
                 for (uint32_t k = 0; k < t->width; k++) t->additive[k] += (t->incoming[k] - t->reference[k]) * u;
@@ -655,7 +674,7 @@ static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
             c->weight = w;
         } else {
             c->weight += w;
-            ga__mix(t->width, t->quaternion, t->value, t->incoming, w / c->weight);
+            ga__mix(t->width, t->quaternion, t->value, t->incoming, w / c->weight, &cache);
         }
     }
 }
@@ -700,7 +719,7 @@ static void ga__action_blend(ga_mixer* m, uint32_t index) {
             /* The first normal layer of the update copies its values (accumulate with a zero cumulative
              * weight): sample its targets straight into the mixer pose. */
             ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->pose);
-            for (uint32_t i = 0; i < a->target_count; i++) m->cumulative[a->targets[i].binding].weight = weight;
+            for (uint32_t i = 0; i < a->target_count; i++) m->cumulative[a->target_bindings[i]].weight = weight;
         } else {
             ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &a->sample);
         }
@@ -747,6 +766,8 @@ static void ga__follow_leaders(ga_mixer* m) {
 
 /* PropertyMixer.apply over the used bindings: rest fill below weight 1, then the additive layers. */
 static void ga__apply(ga_mixer* m) {
+    ga__slerp_cache cache;
+    cache.t = -1.0f;
     for (uint32_t i = 0; i < m->used_count; i++) {
         const uint32_t id = m->used[i];
         ga__cumulative* c = &m->cumulative[id];
@@ -755,8 +776,8 @@ static void ga__apply(ga_mixer* m) {
         c->additive = 0;
         if (weight >= 1 - GA__REST_FILL_EPSILON && !(additive > 0)) continue;
         const ga__binding* b = &m->bindings[id];
-        if (weight < 1 - GA__REST_FILL_EPSILON) ga__mix(b->width, b->quaternion, b->value, b->original, 1 - weight);
-        if (additive > 0) ga__mix_additive(b->width, b->quaternion, b->value, b->additive, 1);
+        if (weight < 1 - GA__REST_FILL_EPSILON) ga__mix(b->width, b->quaternion, b->value, b->original, 1 - weight, &cache);
+        if (additive > 0) ga__mix_additive(b->width, b->quaternion, b->value, b->additive, 1, &cache);
     }
 }
 
