@@ -2,6 +2,7 @@
  * values with tangents), plain public data in one allocation. Offline data: the runtime clip is built
  * from it (ga_clip_create_from_raw), and tools read or edit it. Keys are decoded through the public
  * accessor reader (normalized integers per the spec, sparse applied). */
+#include "model/target.h"
 #include "runtime/runtime.h"
 
 #include <math.h>
@@ -20,6 +21,7 @@ typedef struct ga__raw_plan {
     uint64_t value_floats;
     ga_path path;
     ga_interpolation interpolation;
+    ga_accessor_type value_type; /* the output accessor type the target needs */
     bool usable;              /* false: dropped (bad data, or a later channel has the same target) */
 } ga__raw_plan;
 
@@ -46,25 +48,8 @@ static void ga__raw_skip(ga__raw_builder* b, uint32_t channel, ga_severity sever
     ga__report(&b->sink, severity, code, pointer, "channel ignored: %s", why);
 }
 
-static uint32_t ga__raw_components(const ga_document* document, ga_path path, uint32_t node) {
-    switch (path) {
-    case GA_PATH_TRANSLATION:
-    case GA_PATH_SCALE: return 3;
-    case GA_PATH_ROTATION: return 4;
-    case GA_PATH_WEIGHTS: {
-        const int32_t mesh = document->nodes[node].mesh;
-        return mesh >= 0 && (uint32_t)mesh < document->mesh_count ? document->meshes[mesh].target_count : 0;
-    }
-    default: return 0;
-    }
-}
-
-static ga_accessor_type ga__raw_accessor_type(ga_path path) {
-    if (path == GA_PATH_ROTATION) return GA_TYPE_VEC4;
-    return path == GA_PATH_WEIGHTS ? GA_TYPE_SCALAR : GA_TYPE_VEC3;
-}
-
-/* Target checks: a node, a core path, a morph target count for weights. */
+/* Target checks through the shared resolver (model/target.c): a node, a core path, a morph target
+ * count for weights. Pointer channels are not played yet, even those naming a node's TRS. */
 static bool ga__raw_plan_target(ga__raw_builder* b, uint32_t c, ga__raw_plan* plan) {
     const ga_animation_channel* channel = &b->animation->channels[c];
     if (channel->path == GA_PATH_POINTER || channel->path == GA_PATH_UNKNOWN) {
@@ -76,13 +61,16 @@ static bool ga__raw_plan_target(ga__raw_builder* b, uint32_t c, ga__raw_plan* pl
         ga__raw_skip(b, c, GA_SEVERITY_INFO, "RUNTIME_CHANNEL_NO_NODE", "the channel has no target node");
         return false;
     }
-    if ((uint32_t)channel->node >= b->document->node_count || (uint32_t)channel->path > GA_PATH_WEIGHTS) {
+    ga_resolved_target target;
+    ga__target_resolve_channel(b->document, channel, &target);
+    if (target.status != GA_TARGET_RESOLVED || target.object != GA_TARGET_OBJECT_NODE) {
         ga__raw_skip(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID", "the target node does not exist");
         return false;
     }
     plan->node = channel->node;
-    plan->path = channel->path;
-    plan->components = ga__raw_components(b->document, channel->path, (uint32_t)channel->node);
+    plan->path = target.path;
+    plan->components = target.components;
+    plan->value_type = ga__target_accessor_type(&target);
     if (plan->components == 0) {
         ga__raw_skip(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID",
                      "weights target a node without a mesh with morph targets");
@@ -118,7 +106,7 @@ static bool ga__raw_plan_sampler(ga__raw_builder* b, uint32_t c, ga__raw_plan* p
         ga__raw_skip(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID", "the input is not SCALAR key times");
         return false;
     }
-    if (output->type != ga__raw_accessor_type(plan->path) || output_floats != plan->value_floats) {
+    if (output->type != plan->value_type || output_floats != plan->value_floats) {
         ga__raw_skip(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID",
                      "the output type or count does not match the path and the key count");
         return false;
