@@ -403,10 +403,12 @@ typedef struct ga_runtime_options {
     ga_diagnostic_fn diagnostic;   /* notes about ignored channels etc. (default: none) */
     void* diagnostic_user;         /* (default: NULL) */
     uint64_t max_bytes;            /* default: 0 = max_memory_ratio x (the document's JSON + binary
-                                      bytes) + 1 MiB: the most a rig or raw clip made from a document
-                                      may allocate (decoded keys and inverse bind matrices), checked
-                                      before allocating (GA_ERROR_LIMIT_EXCEEDED with a diagnostic at
-                                      the accessor). Also bounds ga_clip_create_from_raw when set. */
+                                      bytes) + 1 MiB: the most the data decoded from accessors may take
+                                      in ga_rig_create (inverse bind matrices, rest weights) and
+                                      ga_raw_clip_create / ga_clip_create (key times and values), checked
+                                      before allocating: GA_ERROR_LIMIT_EXCEEDED with a LIMIT_MEMORY
+                                      diagnostic at the accessor. When set, it also bounds the clip
+                                      ga_clip_create_from_raw allocates (its input is in memory already). */
     uint64_t max_memory_ratio;     /* default: 8, as ga_limits.max_memory_ratio (used when max_bytes is 0) */
 } ga_runtime_options;
 
@@ -427,7 +429,8 @@ GA_API uint32_t ga_rig_weights_offset(const ga_rig* rig, uint32_t slot);
 GA_API uint32_t ga_rig_weights_count(const ga_rig* rig, uint32_t slot);
 GA_API uint32_t ga_rig_total_weights(const ga_rig* rig);
 
-/* First index of `name` (byte-exact) among the document's animations / nodes; -1 if none. */
+/* First index of `name` (byte-exact; "" finds the first one without a name) among the document's
+ * animations / nodes; -1 if none or when an argument is NULL. */
 GA_API int32_t ga_document_find_animation(const ga_document* document, const char* name);
 GA_API int32_t ga_document_find_node(const ga_document* document, const char* name);
 
