@@ -39,6 +39,8 @@ typedef struct ga__clip_builder {
     ga__time_group* groups;   /* scratch groups (times point into the raw clip until copied) */
     uint32_t* placed_plan;    /* per placed track: its plan */
     ga__track_order* order;   /* per usable track: its place (sorted) */
+    const float* valid_times; /* the last key times found valid, valid_count of them */
+    uint32_t valid_count;
     uint32_t table_mask;
     uint32_t group_count;
     uint64_t time_floats, value_floats;
@@ -68,6 +70,17 @@ static bool ga__times_valid(const float* times, uint32_t count) {
     return true;
 }
 
+/* ga__times_valid, skipped when the times equal the last valid ones (tracks usually share them). */
+static bool ga__track_times_valid(ga__clip_builder* b, const float* times, uint32_t count) {
+    if (b->valid_times && b->valid_count == count &&
+        (b->valid_times == times || memcmp(b->valid_times, times, count * sizeof(float)) == 0))
+        return true;
+    if (!ga__times_valid(times, count)) return false;
+    b->valid_times = times;
+    b->valid_count = count;
+    return true;
+}
+
 /* Checks a raw track against the rig (callers may have built or edited it). */
 static bool ga__plan_track(ga__clip_builder* b, uint32_t t, ga__track_plan* plan) {
     const ga_raw_track* track = &b->raw->tracks[t];
@@ -90,7 +103,7 @@ static bool ga__plan_track(ga__clip_builder* b, uint32_t t, ga__track_plan* plan
     }
     const uint64_t per_key = (uint64_t)plan->components * (plan->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
     plan->value_floats = per_key * plan->key_count;
-    if (track->key_count == 0 || !track->times || !track->values || !ga__times_valid(track->times, track->key_count)) {
+    if (track->key_count == 0 || !track->times || !track->values || !ga__track_times_valid(b, track->times, track->key_count)) {
         ga__skip_track(b, t, "RUNTIME_TRACK_INVALID", "no keys, or key times not finite and strictly increasing");
         return false;
     }
@@ -181,10 +194,20 @@ static uint32_t ga__hash_times(const float* times, uint32_t count) {
 /* Pass 2: the time group of every usable track by equal key-time contents, in first-use order (the
  * groups' times still point into the raw clip); sizes the clip's times and values. */
 static void ga__group_tracks(ga__clip_builder* b) {
+    uint32_t previous_group = 0;
     for (uint32_t i = 0; i < b->planned; i++) {
         ga__track_plan* plan = &b->plans[i];
         if (!plan->usable) continue;
         b->value_floats += plan->value_floats;
+        if (b->group_count) { /* exporters key most tracks at the same times: try the last group first */
+            const uint32_t last = previous_group;
+            const ga__time_group* g = &b->groups[last];
+            if (g->key_count == plan->key_count && memcmp(g->times, plan->times, plan->key_count * sizeof(float)) == 0) {
+                plan->group = last;
+                b->groups[last].track_count++;
+                continue;
+            }
+        }
         uint32_t slot = ga__hash_times(plan->times, plan->key_count) & b->table_mask;
         for (;; slot = (slot + 1) & b->table_mask) {
             const uint32_t entry = b->group_table[slot];
@@ -202,6 +225,7 @@ static void ga__group_tracks(ga__clip_builder* b) {
         }
         plan->group = b->group_table[slot] - 1;
         b->groups[plan->group].track_count++;
+        previous_group = plan->group;
     }
 }
 
