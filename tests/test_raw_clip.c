@@ -489,6 +489,10 @@ static void test_limits_refuse_huge_accessors_before_allocating(void** state) {
     options.max_bytes = 0;
     assert_int_equal(ga_raw_clip_create(doc, 0, &options, &raw), GA_SUCCESS);
     assert_int_equal(ga_rig_create(doc, &options, &rig), GA_SUCCESS);
+    ga_raw_clip* copy = NULL;
+    options.max_bytes = 16; /* a copy is bounded the same way */
+    assert_int_equal(ga_raw_clip_copy(raw, &options, &copy), GA_ERROR_LIMIT_EXCEEDED);
+    assert_null(copy);
     options.max_bytes = 64; /* from_raw: the clip block is larger */
     assert_int_equal(ga_clip_create_from_raw(rig, raw, &options, &clip), GA_ERROR_LIMIT_EXCEEDED);
     assert_true(ts_has(diags, "LIMIT_MEMORY"));
