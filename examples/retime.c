@@ -6,13 +6,18 @@
 #include <stdlib.h>
 
 int main(int argc, char** argv) {
-    ga_document* doc = NULL; ga_rig* rig = NULL; ga_raw_clip* raw = NULL; ga_clip* clip = NULL; ga_pose pose;
+    ga_document* doc = NULL;
+    ga_rig* rig = NULL;
+    ga_raw_clip* raw = NULL;
+    ga_clip* clip = NULL;
+    ga_pose pose;
     const float speed = argc > 2 ? strtof(argv[2], NULL) : 2.0f;
     if (argc < 2 || !(speed > 0.0f) || ga_load_file(NULL, argv[1], &doc) != GA_SUCCESS) return 1;
     int32_t animation = argc > 3 ? ga_document_find_animation(doc, argv[3]) : 0;
     if (animation < 0 || (uint32_t)animation >= doc->animation_count || doc->node_count == 0 ||
         ga_rig_create(doc, NULL, &rig) != GA_SUCCESS ||
-        ga_raw_clip_create(doc, (uint32_t)animation, NULL, &raw) != GA_SUCCESS) return 1;  /* (exits: no cleanup) */
+        ga_raw_clip_create(doc, (uint32_t)animation, NULL, &raw) != GA_SUCCESS)
+        return 1; /* (exits: no cleanup) */
     for (uint32_t t = 0; t < raw->track_count; t++) {
         ga_raw_track* track = &raw->tracks[t];
         for (uint32_t k = 0; k < track->key_count; k++) track->times[k] /= speed;
@@ -35,6 +40,9 @@ int main(int argc, char** argv) {
         ga_sample(clip, time, NULL, &pose);
         printf("t = %-8g node 0 translation: %g %g %g\n", (double)time, (double)t[0], (double)t[1], (double)t[2]);
     }
-    ga_pose_destroy(NULL, &pose); ga_clip_free(clip); ga_rig_free(rig); ga_document_free(doc);
+    ga_pose_destroy(NULL, &pose);
+    ga_clip_free(clip);
+    ga_rig_free(rig);
+    ga_document_free(doc);
     return 0;
 }

@@ -29,13 +29,14 @@ static void counting_free(void* user, void* ptr) {
  * animated), 2 "leg" (static, with rest TRS), 3 "lone" (weights-free root, scale animated). */
 static ga_document* pose_document(void) {
     rt_builder* b = calloc(1, sizeof *b);
-    const float times[] = {0.0f, 1.0f};
-    const float translations[] = {0, 0, 0, 2, 4, 6};
-    const float rotations[] = {0, 0, 0, 1, 0, 0.70710678f, 0, 0.70710678f};
-    const float weights[] = {0, 0, 0, 1, 0.5f, 0.25f};
-    const float scales[] = {1, 1, 1, 3, 3, 3};
+    const float times[] = { 0.0f, 1.0f };
+    const float translations[] = { 0, 0, 0, 2, 4, 6 };
+    const float rotations[] = { 0, 0, 0, 1, 0, 0.70710678f, 0, 0.70710678f };
+    const float weights[] = { 0, 0, 0, 1, 0.5f, 0.25f };
+    const float scales[] = { 1, 1, 1, 3, 3, 3 };
     int in = rt_floats(b, times, 2, "SCALAR"), t = rt_floats(b, translations, 2, "VEC3");
-    int r = rt_floats(b, rotations, 2, "VEC4"), w = rt_floats(b, weights, 6, "SCALAR"), s = rt_floats(b, scales, 2, "VEC3");
+    int r = rt_floats(b, rotations, 2, "VEC4"), w = rt_floats(b, weights, 6, "SCALAR"),
+        s = rt_floats(b, scales, 2, "VEC3");
     char* rest = ts_format(
         "\"meshes\":[{\"primitives\":[{\"attributes\":{},\"targets\":[{},{},{}]}],\"weights\":[0.1,0.2,0.3]}],"
         "\"nodes\":[{\"name\":\"root\",\"mesh\":0,\"children\":[1,2]},{\"name\":\"arm\"},"
@@ -93,7 +94,7 @@ static void test_create_reset_copy_destroy(void** state) {
     (void)state;
     rt_runtime r;
     rt_start(&r, pose_document());
-    counting c = {0, 0};
+    counting c = { 0, 0 };
     ga_allocator allocator;
     memset(&allocator, 0, sizeof allocator);
     allocator.alloc = counting_alloc;
@@ -106,7 +107,9 @@ static void test_create_reset_copy_destroy(void** state) {
     /* created at rest: the same floats as ga_pose_init's pose */
     for (uint32_t bank = 0; bank < GA_BANK_COUNT; bank++) {
         const uint32_t n = ga_rig_bank_floats(r.rig, (ga_bank)bank);
-        if (n) assert_memory_equal(ga_pose_bank(&a, (ga_bank)bank), ga_pose_bank(&r.pose, (ga_bank)bank), n * sizeof(float));
+        if (n)
+            assert_memory_equal(ga_pose_bank(&a, (ga_bank)bank), ga_pose_bank(&r.pose, (ga_bank)bank),
+                                n * sizeof(float));
     }
     const uint32_t leg = (uint32_t)ga_rig_node_slot(r.rig, 2);
     assert_true(a.translations[3 * leg + 2] == 3.0f);
@@ -142,7 +145,7 @@ static void test_create_empty(void** state) {
     assert_int_equal(ts_load_json("{\"asset\":{\"version\":\"2.0\"}}", NULL, &doc), GA_SUCCESS);
     ga_rig* rig = NULL;
     assert_int_equal(ga_rig_create(doc, NULL, &rig), GA_SUCCESS);
-    counting c = {0, 0};
+    counting c = { 0, 0 };
     ga_allocator allocator;
     memset(&allocator, 0, sizeof allocator);
     allocator.alloc = counting_alloc;
@@ -193,7 +196,8 @@ static void test_sample_ex(void** state) {
             for (uint32_t i = 0; i < n; i++) {
                 int targeted = 0;
                 for (uint32_t t = 0; t < target_count; t++)
-                    if (targets[t].bank == bank && i >= targets[t].offset && i < targets[t].offset + targets[t].width) targeted = 1;
+                    if (targets[t].bank == bank && i >= targets[t].offset && i < targets[t].offset + targets[t].width)
+                        targeted = 1;
                 if (targeted)
                     assert_true(memcmp(&o[i], &f[i], sizeof(float)) == 0);
                 else
@@ -202,7 +206,7 @@ static void test_sample_ex(void** state) {
         }
     }
     /* with a cursor, sequentially: the same */
-    uint32_t cursor[8] = {0};
+    uint32_t cursor[8] = { 0 };
     fill(&only, r.rig, sentinel);
     ga_sample_ex(r.clip, 0.25f, cursor, GA_SAMPLE_TARGETS_ONLY, &only);
     ga_sample(r.clip, 0.25f, NULL, &full);
@@ -246,7 +250,7 @@ static void test_find_by_name(void** state) {
     assert_int_equal(ga_document_find_animation(doc, "walk"), 0); /* the first of two */
     assert_int_equal(ga_document_find_animation(doc, "run"), -1);
     assert_int_equal(ga_document_find_animation(doc, ""), 2); /* the unnamed one */
-    assert_int_equal(ga_document_find_node(doc, ""), -1);   /* every node is named */
+    assert_int_equal(ga_document_find_node(doc, ""), -1);     /* every node is named */
     assert_int_equal(ga_document_find_node(doc, NULL), -1);
     assert_int_equal(ga_document_find_node(NULL, "root"), -1);
     assert_int_equal(ga_document_find_animation(NULL, "walk"), -1);
@@ -255,12 +259,9 @@ static void test_find_by_name(void** state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_banks),
-        cmocka_unit_test(test_create_reset_copy_destroy),
-        cmocka_unit_test(test_create_empty),
-        cmocka_unit_test(test_sample_ex),
-        cmocka_unit_test(test_slot_node_maps),
-        cmocka_unit_test(test_find_by_name),
+        cmocka_unit_test(test_banks),          cmocka_unit_test(test_create_reset_copy_destroy),
+        cmocka_unit_test(test_create_empty),   cmocka_unit_test(test_sample_ex),
+        cmocka_unit_test(test_slot_node_maps), cmocka_unit_test(test_find_by_name),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -22,7 +22,7 @@ typedef struct ga__raw_plan {
     ga_path path;
     ga_interpolation interpolation;
     ga_accessor_type value_type; /* the output accessor type the target needs */
-    bool usable;              /* false: dropped (bad data, or a later channel has the same target) */
+    bool usable;                 /* false: dropped (bad data, or a later channel has the same target) */
 } ga__raw_plan;
 
 /* Temporary state of one ga_raw_clip_create call. */
@@ -37,12 +37,13 @@ typedef struct ga__raw_builder {
     uint8_t* input_state;      /* per accessor: 0 = not decoded yet, 1 = valid times, 2 = unusable */
     uint32_t* target_plan;     /* per (node, path): 1 + the plan writing it, 0 = none */
     uint32_t planned;
-    uint64_t floats;           /* times + values of every planned channel */
+    uint64_t floats; /* times + values of every planned channel */
 } ga__raw_builder;
 
 enum { GA__INPUT_PENDING = 0, GA__INPUT_VALID = 1, GA__INPUT_INVALID = 2 };
 
-static void ga__raw_skip(ga__raw_builder* b, uint32_t channel, ga_severity severity, const char* code, const char* why) {
+static void ga__raw_skip(ga__raw_builder* b, uint32_t channel, ga_severity severity, const char* code,
+                         const char* why) {
     char pointer[96];
     snprintf(pointer, sizeof pointer, "/animations/%u/channels/%u", b->animation_index, channel);
     ga__report(&b->sink, severity, code, pointer, "channel ignored: %s", why);
@@ -89,7 +90,8 @@ static bool ga__raw_plan_sampler(ga__raw_builder* b, uint32_t c, ga__raw_plan* p
     }
     const ga_animation_sampler* sampler = &b->animation->samplers[channel->sampler];
     if (sampler->input < 0 || (uint32_t)sampler->input >= d->accessor_count || sampler->output < 0 ||
-        (uint32_t)sampler->output >= d->accessor_count || (uint32_t)sampler->interpolation > GA_INTERPOLATION_CUBICSPLINE) {
+        (uint32_t)sampler->output >= d->accessor_count ||
+        (uint32_t)sampler->interpolation > GA_INTERPOLATION_CUBICSPLINE) {
         ga__raw_skip(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID", "the sampler is incomplete");
         return false;
     }
@@ -231,7 +233,7 @@ static ga_result ga__raw_builder_init(ga__raw_builder* b, const ga_document* doc
 /* One block: owner, tracks, name, then the floats. */
 static ga__raw_owner* ga__raw_allocate(const ga_allocator* allocator, uint32_t track_count, size_t name_length,
                                        uint64_t floats, uint64_t* floats_at, uint64_t* name_at) {
-    ga__layout layout = {sizeof(ga__raw_owner), false};
+    ga__layout layout = { sizeof(ga__raw_owner), false };
     uint64_t tracks_at = ga__layout_add(&layout, track_count, sizeof(ga_raw_track));
     *name_at = ga__layout_add(&layout, (uint64_t)name_length + 1, 1);
     *floats_at = ga__layout_add(&layout, floats, sizeof(float));
@@ -302,8 +304,8 @@ ga_result ga_raw_clip_create(const ga_document* document, uint32_t animation, co
         const ga_string* name = &builder.animation->name;
         const size_t name_length = name->data ? name->length : 0;
         uint64_t floats_at = 0, name_at = 0;
-        ga__raw_owner* owner = ga__raw_allocate(&builder.allocator, builder.planned, name_length, builder.floats,
-                                                &floats_at, &name_at);
+        ga__raw_owner* owner =
+            ga__raw_allocate(&builder.allocator, builder.planned, name_length, builder.floats, &floats_at, &name_at);
         if (!owner) {
             result = GA_ERROR_OUT_OF_MEMORY;
         } else {
@@ -318,7 +320,8 @@ ga_result ga_raw_clip_create(const ga_document* document, uint32_t animation, co
 
 /* Floats of one track's values: key_count * components, three times that for CUBICSPLINE. */
 static bool ga__raw_value_floats(const ga_raw_track* track, uint64_t* out) {
-    const uint64_t per_key = (uint64_t)track->components * (track->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
+    const uint64_t per_key =
+        (uint64_t)track->components * (track->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
     return ga__mul_u64(per_key, track->key_count, out);
 }
 
@@ -330,8 +333,9 @@ ga_result ga_raw_clip_copy(const ga_raw_clip* raw, const ga_runtime_options* opt
     for (uint32_t t = 0; t < raw->track_count; t++) {
         const ga_raw_track* track = &raw->tracks[t];
         uint64_t values = 0;
-        if ((track->key_count && !track->times) || !ga__raw_value_floats(track, &values) || (values && !track->values) ||
-            !ga__add_u64(floats, track->key_count, &floats) || !ga__add_u64(floats, values, &floats))
+        if ((track->key_count && !track->times) || !ga__raw_value_floats(track, &values) ||
+            (values && !track->values) || !ga__add_u64(floats, track->key_count, &floats) ||
+            !ga__add_u64(floats, values, &floats))
             return GA_ERROR_INVALID_ARGUMENT;
     }
     if (options && options->max_bytes && floats > options->max_bytes / sizeof(float)) return GA_ERROR_LIMIT_EXCEEDED;
