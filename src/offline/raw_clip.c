@@ -2,6 +2,7 @@
  * values with tangents), plain public data in one allocation. Offline data: the runtime clip is built
  * from it (ga_clip_create_from_raw), and tools read or edit it. Keys are decoded through the public
  * accessor reader (normalized integers per the spec, sparse applied). */
+#include "model/target.h"
 #include "runtime/runtime.h"
 
 #include <math.h>
@@ -20,7 +21,8 @@ typedef struct ga__raw_plan {
     uint64_t value_floats;
     ga_path path;
     ga_interpolation interpolation;
-    bool usable;              /* false: dropped (bad data, or a later channel has the same target) */
+    ga_accessor_type value_type; /* the output accessor type the target needs */
+    bool usable;                 /* false: dropped (bad data, or a later channel has the same target) */
 } ga__raw_plan;
 
 /* Temporary state of one ga_raw_clip_create call. */
@@ -35,36 +37,20 @@ typedef struct ga__raw_builder {
     uint8_t* input_state;      /* per accessor: 0 = not decoded yet, 1 = valid times, 2 = unusable */
     uint32_t* target_plan;     /* per (node, path): 1 + the plan writing it, 0 = none */
     uint32_t planned;
-    uint64_t floats;           /* times + values of every planned channel */
+    uint64_t floats; /* times + values of every planned channel */
 } ga__raw_builder;
 
 enum { GA__INPUT_PENDING = 0, GA__INPUT_VALID = 1, GA__INPUT_INVALID = 2 };
 
-static void ga__raw_skip(ga__raw_builder* b, uint32_t channel, ga_severity severity, const char* code, const char* why) {
+static void ga__raw_skip(ga__raw_builder* b, uint32_t channel, ga_severity severity, const char* code,
+                         const char* why) {
     char pointer[96];
     snprintf(pointer, sizeof pointer, "/animations/%u/channels/%u", b->animation_index, channel);
     ga__report(&b->sink, severity, code, pointer, "channel ignored: %s", why);
 }
 
-static uint32_t ga__raw_components(const ga_document* document, ga_path path, uint32_t node) {
-    switch (path) {
-    case GA_PATH_TRANSLATION:
-    case GA_PATH_SCALE: return 3;
-    case GA_PATH_ROTATION: return 4;
-    case GA_PATH_WEIGHTS: {
-        const int32_t mesh = document->nodes[node].mesh;
-        return mesh >= 0 && (uint32_t)mesh < document->mesh_count ? document->meshes[mesh].target_count : 0;
-    }
-    default: return 0;
-    }
-}
-
-static ga_accessor_type ga__raw_accessor_type(ga_path path) {
-    if (path == GA_PATH_ROTATION) return GA_TYPE_VEC4;
-    return path == GA_PATH_WEIGHTS ? GA_TYPE_SCALAR : GA_TYPE_VEC3;
-}
-
-/* Target checks: a node, a core path, a morph target count for weights. */
+/* Target checks through the shared resolver (model/target.c): a node, a core path, a morph target
+ * count for weights. Pointer channels are not played yet, even those naming a node's TRS. */
 static bool ga__raw_plan_target(ga__raw_builder* b, uint32_t c, ga__raw_plan* plan) {
     const ga_animation_channel* channel = &b->animation->channels[c];
     if (channel->path == GA_PATH_POINTER || channel->path == GA_PATH_UNKNOWN) {
@@ -76,13 +62,16 @@ static bool ga__raw_plan_target(ga__raw_builder* b, uint32_t c, ga__raw_plan* pl
         ga__raw_skip(b, c, GA_SEVERITY_INFO, "RUNTIME_CHANNEL_NO_NODE", "the channel has no target node");
         return false;
     }
-    if ((uint32_t)channel->node >= b->document->node_count || (uint32_t)channel->path > GA_PATH_WEIGHTS) {
+    ga_resolved_target target;
+    ga__target_resolve_channel(b->document, channel, &target);
+    if (target.status != GA_TARGET_RESOLVED || target.object != GA_TARGET_OBJECT_NODE) {
         ga__raw_skip(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID", "the target node does not exist");
         return false;
     }
     plan->node = channel->node;
-    plan->path = channel->path;
-    plan->components = ga__raw_components(b->document, channel->path, (uint32_t)channel->node);
+    plan->path = target.path;
+    plan->components = target.components;
+    plan->value_type = ga__target_accessor_type(&target);
     if (plan->components == 0) {
         ga__raw_skip(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID",
                      "weights target a node without a mesh with morph targets");
@@ -101,7 +90,8 @@ static bool ga__raw_plan_sampler(ga__raw_builder* b, uint32_t c, ga__raw_plan* p
     }
     const ga_animation_sampler* sampler = &b->animation->samplers[channel->sampler];
     if (sampler->input < 0 || (uint32_t)sampler->input >= d->accessor_count || sampler->output < 0 ||
-        (uint32_t)sampler->output >= d->accessor_count || (uint32_t)sampler->interpolation > GA_INTERPOLATION_CUBICSPLINE) {
+        (uint32_t)sampler->output >= d->accessor_count ||
+        (uint32_t)sampler->interpolation > GA_INTERPOLATION_CUBICSPLINE) {
         ga__raw_skip(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID", "the sampler is incomplete");
         return false;
     }
@@ -118,7 +108,7 @@ static bool ga__raw_plan_sampler(ga__raw_builder* b, uint32_t c, ga__raw_plan* p
         ga__raw_skip(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID", "the input is not SCALAR key times");
         return false;
     }
-    if (output->type != ga__raw_accessor_type(plan->path) || output_floats != plan->value_floats) {
+    if (output->type != plan->value_type || output_floats != plan->value_floats) {
         ga__raw_skip(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID",
                      "the output type or count does not match the path and the key count");
         return false;
@@ -243,7 +233,7 @@ static ga_result ga__raw_builder_init(ga__raw_builder* b, const ga_document* doc
 /* One block: owner, tracks, name, then the floats. */
 static ga__raw_owner* ga__raw_allocate(const ga_allocator* allocator, uint32_t track_count, size_t name_length,
                                        uint64_t floats, uint64_t* floats_at, uint64_t* name_at) {
-    ga__layout layout = {sizeof(ga__raw_owner), false};
+    ga__layout layout = { sizeof(ga__raw_owner), false };
     uint64_t tracks_at = ga__layout_add(&layout, track_count, sizeof(ga_raw_track));
     *name_at = ga__layout_add(&layout, (uint64_t)name_length + 1, 1);
     *floats_at = ga__layout_add(&layout, floats, sizeof(float));
@@ -314,8 +304,8 @@ ga_result ga_raw_clip_create(const ga_document* document, uint32_t animation, co
         const ga_string* name = &builder.animation->name;
         const size_t name_length = name->data ? name->length : 0;
         uint64_t floats_at = 0, name_at = 0;
-        ga__raw_owner* owner = ga__raw_allocate(&builder.allocator, builder.planned, name_length, builder.floats,
-                                                &floats_at, &name_at);
+        ga__raw_owner* owner =
+            ga__raw_allocate(&builder.allocator, builder.planned, name_length, builder.floats, &floats_at, &name_at);
         if (!owner) {
             result = GA_ERROR_OUT_OF_MEMORY;
         } else {
@@ -330,7 +320,8 @@ ga_result ga_raw_clip_create(const ga_document* document, uint32_t animation, co
 
 /* Floats of one track's values: key_count * components, three times that for CUBICSPLINE. */
 static bool ga__raw_value_floats(const ga_raw_track* track, uint64_t* out) {
-    const uint64_t per_key = (uint64_t)track->components * (track->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
+    const uint64_t per_key =
+        (uint64_t)track->components * (track->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
     return ga__mul_u64(per_key, track->key_count, out);
 }
 
@@ -342,8 +333,9 @@ ga_result ga_raw_clip_copy(const ga_raw_clip* raw, const ga_runtime_options* opt
     for (uint32_t t = 0; t < raw->track_count; t++) {
         const ga_raw_track* track = &raw->tracks[t];
         uint64_t values = 0;
-        if ((track->key_count && !track->times) || !ga__raw_value_floats(track, &values) || (values && !track->values) ||
-            !ga__add_u64(floats, track->key_count, &floats) || !ga__add_u64(floats, values, &floats))
+        if ((track->key_count && !track->times) || !ga__raw_value_floats(track, &values) ||
+            (values && !track->values) || !ga__add_u64(floats, track->key_count, &floats) ||
+            !ga__add_u64(floats, values, &floats))
             return GA_ERROR_INVALID_ARGUMENT;
     }
     if (options && options->max_bytes && floats > options->max_bytes / sizeof(float)) return GA_ERROR_LIMIT_EXCEEDED;
