@@ -7,7 +7,7 @@
  *   (c)   three normal layers (walk 0.5, jog 0.3, crossarms 0.6) plus an additive run (0.4) masked to
  *         the upper body (the Spine1 subtree)
  *   bench_mix [--json] [--reps N] [--frames N] [CORPUS_DIR]   (default ../shared/corpus)
- * Prints the CPU model and the world-matrix kernel path. A benchmark, never a test. */
+ * Prints the CPU model and the rig's kernel path (ga_rig_kernel_path). A benchmark, never a test. */
 #include "gltfanim.h"
 
 #include <math.h>
@@ -64,16 +64,6 @@ static void cpu_model(char* out, size_t size) {
         break;
     }
     fclose(f);
-}
-
-static const char* kernel_path(void) {
-#if defined(GA_NO_SIMD)
-    return "scalar (GA_NO_SIMD build)";
-#elif defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-    return __builtin_cpu_supports("avx512f") ? "AVX-512 (ga_pose_world), SSE2 (ga_sample)" : "SSE2";
-#else
-    return "portable C";
-#endif
 }
 
 static int find_animation(const ga_document* doc, const char* name) {
@@ -257,7 +247,7 @@ int main(int argc, char** argv) {
     if (json) {
         printf("{\"benchmark\":\"mix\",\"cpu\":\"%s\",\"kernel\":\"%s\",\"asset\":\"real/pab/pab_character.glb\","
                "\"nodes\":%u,\"unit\":\"ns per node per frame (update + world matrices)\",\"results\":{",
-               cpu, kernel_path(), nodes);
+               cpu, ga_rig_kernel_path(a.rig), nodes);
         for (int c = 0; c < CASE_COUNT; c++)
             printf("%s\"%s\":{\"instances_1\":%.3f,\"instances_1000\":%.3f}", c ? "," : "", case_keys[c], ns[c][0],
                    ns[c][1]);
@@ -265,7 +255,7 @@ int main(int argc, char** argv) {
                ns[CASE_ONE][0] / ns[CASE_BASE][0], ns[CASE_ONE][1] / ns[CASE_BASE][1], ns[CASE_LAYERS][0] / ns[CASE_ONE][0],
                ns[CASE_LAYERS][1] / ns[CASE_ONE][1]);
     } else {
-        printf("bench_mix: Pab character, %u nodes; CPU %s; kernels %s\n", nodes, cpu, kernel_path());
+        printf("bench_mix: Pab character, %u nodes; CPU %s; kernels %s\n", nodes, cpu, ga_rig_kernel_path(a.rig));
         printf("ns per node per frame (mixer update + ga_pose_world; median of %d)\n", reps);
         printf("  %-34s %12s %14s\n", "case", "1 instance", "1000 instances");
         for (int c = 0; c < CASE_COUNT; c++) printf("  %-34s %12.2f %14.2f\n", case_names[c], ns[c][0], ns[c][1]);

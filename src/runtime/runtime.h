@@ -29,6 +29,7 @@ struct ga_rig {
     const ga__rig_skin* skins;
     uint32_t bank_floats[GA_BANK_COUNT]; /* floats per pose bank */
     const float* rest_banks[GA_BANK_COUNT]; /* the rest pose per bank (NULL when empty) */
+    const struct ga__kernels* kernels; /* the instruction set's inner loops, chosen at creation */
 };
 
 /* How a track is evaluated between two keys; fixed at clip build so the sampler never looks at
@@ -170,7 +171,8 @@ static inline ga_allocator ga__runtime_allocator(const ga_runtime_options* optio
     return ga__allocator_or_default(options ? &options->allocator : &none);
 }
 
-/* ga_pose_world with a given instruction set (a ga__simd from anim_math.h; tests compare them). */
+/* ga_pose_world with a given instruction set (a ga__simd from kernels/kernels.h; tests compare them;
+ * one this build or CPU lacks runs the scalar kernels). */
 void ga__pose_world_using(const ga_rig* rig, const ga_pose* pose, float* out, int simd);
 /* ga_sample_ex / ga_sample with a given instruction set; clip and pose must not be NULL. */
 void ga__sample_ex_using(const ga_clip* clip, float time, uint32_t* cursor, uint32_t flags, ga_pose* pose, int simd);
