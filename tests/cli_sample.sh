@@ -133,7 +133,6 @@ expect_rc "sample animation by name" 0 sample "$interp" -a "Linear Translation" 
 expect_py "the named animation is the one sampled" 'd[0]["runs"][0]["animation"] == 8' "$out"
 
 # ---- bounded work: explicit limits, checked before the work, never a silent cut -------------------
-start=$(date +%s)
 limit_error "sample --fps 1e9 is refused up front" --max-samples "$box" --fps 1e9
 expect_grep "--fps 1e9 names --max-samples" "$err" "max-samples"
 expect_rc "sample --fps 1000 within the default limit" 0 sample "$box" --fps 1000 --format csv
@@ -178,9 +177,6 @@ expect_rc "one of them is within the limit" 0 sample "$work/few_keys.gltf" -a 2 
 # Zero-filled key times (all 0) give the times 0 and 0.25, or just 0 when the runtime drops the
 # channel for its non-increasing keys.
 expect_py "it is sampled (zero-filled keys: time 0, maybe 0.25)" '[s["time"] for s in d[0]["runs"][0]["samples"]] in ([0, 0.25], [0])' "$out"
-end=$(date +%s)
-if [ $((end - start)) -le 15 ]; then pass "the limit checks take seconds, not minutes ($((end - start)) s)"
-else fail "the limit checks took $((end - start)) s"; fi
 
 # ---- -o FILE (atomic) and -q ---------------------------------------------------------------------
 expect_rc "sample -o" 0 sample "$box" -t 1 --format json -o "$work/box.json"

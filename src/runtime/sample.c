@@ -135,13 +135,14 @@ static void ga__eval_track(const ga__track* track, const ga__key_span* span, flo
 }
 
 /* The batches run on `kernels`, everything else is shared by every instruction set. */
-static void ga__sample_with(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose, const ga__kernels* kernels) {
+static void ga__sample_with(const ga_clip* clip, float time, uint32_t* cursor, uint32_t flags, ga_pose* pose,
+                            const ga__kernels* kernels) {
     const ga_rig* rig = clip->rig;
-    float* const targets[4] = {pose->translations, pose->rotations, pose->scales, pose->weights};
-    const float* const rest[4] = {rig->rest_translations, rig->rest_rotations, rig->rest_scales, rig->rest_weights};
-    for (uint32_t r = 0; r < clip->rest_span_count; r++) { /* what no track writes */
+    float* targets[GA_BANK_COUNT];
+    ga__pose_banks(pose, targets);
+    for (uint32_t r = 0; !(flags & GA_SAMPLE_TARGETS_ONLY) && r < clip->rest_span_count; r++) { /* what no track writes */
         const ga__rest_span* span = &clip->rest_spans[r];
-        if (targets[span->path]) memcpy(targets[span->path] + span->offset, rest[span->path] + span->offset,
+        if (targets[span->bank]) memcpy(targets[span->bank] + span->offset, rig->rest_banks[span->bank] + span->offset,
                                         span->count * sizeof(float));
     }
     const float t = ga__clamp_time(time, clip->duration);
@@ -164,10 +165,10 @@ static void ga__sample_with(const ga_clip* clip, float time, uint32_t* cursor, g
             switch ((ga__batch_type)batch->type) {
             case GA__BATCH_LERP3:
                 if (span.exact)
-                    memcpy(targets[batch->path] + batch->target, key0 + batch->offset, batch->count * sizeof(float));
+                    memcpy(targets[batch->bank] + batch->target, key0 + batch->offset, batch->count * sizeof(float));
                 else
                     kernels->lerp_run(key0 + batch->offset, key1 + batch->offset, batch->count, span.u,
-                                      targets[batch->path] + batch->target);
+                                      targets[batch->bank] + batch->target);
                 break;
             case GA__BATCH_SLERP:
                 kernels->slerp_batch(key0 + batch->offset, key1 + batch->offset, batch->count, span.u, span.exact,
@@ -176,7 +177,7 @@ static void ga__sample_with(const ga_clip* clip, float time, uint32_t* cursor, g
             case GA__BATCH_TRACKS: {
                 const ga__track* track = clip->tracks + batch->offset;
                 const ga__track* last = track + batch->count;
-                for (; track < last; track++) ga__eval_track(track, &span, targets[track->path] + track->target);
+                for (; track < last; track++) ga__eval_track(track, &span, targets[track->bank] + track->target);
                 break;
             }
             }
@@ -185,11 +186,20 @@ static void ga__sample_with(const ga_clip* clip, float time, uint32_t* cursor, g
 }
 
 void ga__sample_using(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose, int simd) {
+    ga__sample_ex_using(clip, time, cursor, 0, pose, simd);
+}
+
+void ga__sample_ex_using(const ga_clip* clip, float time, uint32_t* cursor, uint32_t flags, ga_pose* pose, int simd) {
     const ga__kernels* kernels = ga__kernels_get(simd);
-    ga__sample_with(clip, time, cursor, pose, kernels ? kernels : &ga__kernels_scalar);
+    ga__sample_with(clip, time, cursor, flags, pose, kernels ? kernels : &ga__kernels_scalar);
+}
+
+void ga_sample_ex(const ga_clip* clip, float time, uint32_t* cursor, uint32_t flags, ga_pose* pose) {
+    if (!clip || !pose) return;
+    ga__sample_with(clip, time, cursor, flags, pose, clip->rig->kernels);
 }
 
 void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose) {
     if (!clip || !pose) return;
-    ga__sample_with(clip, time, cursor, pose, clip->rig->kernels);
+    ga__sample_with(clip, time, cursor, 0, pose, clip->rig->kernels);
 }
