@@ -28,8 +28,9 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE ?= cmake
 CTEST ?= ctest
 
-# Build and test dependencies (g++: the header's C++ compile check; python3: test scripts).
-DEPS := cmake make gcc g++ pkg-config libmeshoptimizer-dev libcmocka-dev python3
+# Build and test dependencies (libjsmn-dev: the CLI's scenario reader in tools/cli_play.c; g++: the
+# header's C++ compile check; python3: test scripts).
+DEPS := cmake make gcc g++ pkg-config libjsmn-dev libmeshoptimizer-dev libcmocka-dev python3
 FUZZ_DEPS := clang-14 libclang-rt-14-dev
 CI_DEPS := $(DEPS) $(FUZZ_DEPS) valgrind
 APT_UPDATE ?= apt-get update
