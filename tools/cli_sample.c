@@ -281,40 +281,19 @@ static uint64_t animation_keys(const ga_document* doc, uint32_t animation) {
     return keys;
 }
 
-/* Every key time of the animation's channels (the samplers' inputs, each accessor read once). */
-static int collect_key_times(const ga_document* doc, uint32_t animation, time_list* keys) {
-    const ga_animation* a = &doc->animations[animation];
-    for (uint32_t c = 0; c < a->channel_count; c++) {
-        int32_t input = channel_input(a, c);
-        if (input < 0) continue;
-        int seen = 0;   /* channels often share an input accessor */
-        for (uint32_t before = 0; before < c && !seen; before++) seen = channel_input(a, before) == input;
-        size_t count = 0;
-        if (seen || ga_accessor_unpack_floats(doc, (uint32_t)input, NULL, &count) != GA_SUCCESS || count == 0) continue;
-        while (keys->capacity < keys->count + count) {
-            size_t capacity = keys->capacity ? 2 * keys->capacity : 64;
-            float* values = (float*)realloc(keys->values, capacity * sizeof(float));
-            if (!values) return 0;
-            keys->values = values;
-            keys->capacity = capacity;
-        }
-        size_t written = count;
-        if (ga_accessor_unpack_floats(doc, (uint32_t)input, keys->values + keys->count, &written) != GA_SUCCESS)
-            continue;
-        /* An input is SCALAR once validated; for any other type take the first component. */
-        const size_t elements = doc->accessors[input].count, components = elements ? written / elements : 1;
-        if (components > 1)
-            for (size_t k = 0; k < elements; k++) keys->values[keys->count + k] = keys->values[keys->count + k * components];
-        keys->count += components > 1 ? elements : written;
-    }
+/* Every key time of the raw clip's tracks (the channels the runtime plays). */
+static int collect_key_times(const ga_raw_clip* raw, time_list* keys) {
+    for (uint32_t t = 0; t < raw->track_count; t++)
+        for (uint32_t k = 0; k < raw->tracks[t].key_count; k++)
+            if (!times_push(keys, raw->tracks[t].times[k])) return 0;
     times_unique(keys);
     return 1;
 }
 
 /* --times keys: distinct keys, midpoints, last + 0.25 and 0 when the first key is later. */
-static int key_times(const ga_document* doc, int animation, time_list* out) {
+static int key_times(const ga_raw_clip* raw, time_list* out) {
     time_list keys = {NULL, 0, 0};
-    int ok = animation < 0 || collect_key_times(doc, (uint32_t)animation, &keys);
+    int ok = !raw || collect_key_times(raw, &keys);
     for (size_t i = 0; ok && i < keys.count; i++) {
         ok = times_push(out, keys.values[i]);
         if (ok && i + 1 < keys.count)
@@ -746,8 +725,9 @@ static void free_plan(plan* p) {
     free(p->runs);
 }
 
-/* Times of one run, refusing more than `budget` sample times (before generating them for --fps). */
-static int run_times(const sample_options* o, const ga_document* doc, run_plan* run, uint64_t budget, unsigned nodes) {
+/* Times of one run, refusing more than `budget` sample times (before generating them for --fps).
+ * `raw` is the animation's raw clip, NULL for the rest pose. */
+static int run_times(const sample_options* o, const ga_raw_clip* raw, run_plan* run, uint64_t budget, unsigned nodes) {
     if (run->animation < 0 && o->times != TIMES_LIST) return times_push(&run->times, 0.0f) ? CLI_OK : CLI_INVALID_INPUT;
     int ok = 1;
     if (o->times == TIMES_FPS) {
@@ -762,7 +742,7 @@ static int run_times(const sample_options* o, const ga_document* doc, run_plan* 
         int code = list_times(o->time_list, &run->times);
         if (code != CLI_OK) return code;
     } else {
-        ok = key_times(doc, run->animation, &run->times);
+        ok = key_times(raw, &run->times);
     }
     if (ok) return CLI_OK;
     fprintf(stderr, "gltfanim %s: out of memory\n", verb);
@@ -791,15 +771,21 @@ static int make_plan(const sample_options* o, const ga_document* doc, const ga_r
     for (size_t i = 0; i < count; i++) {
         run_plan* run = &p->runs[p->count++];
         run->animation = last > first ? (int)(first + i) : ANIMATION_NONE;
-        if (run->animation >= 0) {
-            if (ga_clip_create(doc, rig, (uint32_t)run->animation, NULL, &run->clip) != GA_SUCCESS) {
-                fprintf(stderr, "gltfanim %s: cannot build animation %d\n", verb, run->animation);
+        ga_raw_clip* raw = NULL;
+        if (run->animation >= 0) { /* the decoded keys (bounded by the runtime's memory limit), then the clip */
+            ga_result result = ga_raw_clip_create(doc, (uint32_t)run->animation, NULL, &raw);
+            if (result == GA_SUCCESS) result = ga_clip_create_from_raw(rig, raw, NULL, &run->clip);
+            if (result != GA_SUCCESS) {
+                fprintf(stderr, "gltfanim %s: cannot build animation %d: %s\n", verb, run->animation,
+                        ga_result_string(result));
+                ga_raw_clip_free(raw);
                 return CLI_INVALID_INPUT;
             }
             run->duration = ga_clip_duration(run->clip);
         }
         uint64_t budget = (o->max_samples - p->node_samples) / nodes;
-        int code = run_times(o, doc, run, budget, (unsigned)nodes);
+        int code = run_times(o, raw, run, budget, (unsigned)nodes);
+        ga_raw_clip_free(raw);
         if (code != CLI_OK) return code;
         p->node_samples += (uint64_t)run->times.count * nodes;
         if (p->node_samples > o->max_samples) {
