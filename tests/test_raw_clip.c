@@ -59,9 +59,12 @@ static ga_document* mixed_document(void) {
     int r = rt_accessor(b, rotations, sizeof rotations, 5122, 3, "VEC4", "\"normalized\":true");
     int w = rt_floats(b, weights, 18, "SCALAR"), in2 = rt_floats(b, step_times, 2, "SCALAR");
     int s = rt_floats(b, scales, 2, "VEC3");
+    /* A morph target needs an attribute to count (an empty one is EMPTY_ENTITY and no target). */
+    int p = rt_floats(b, translations, 3, "VEC3");
     char* rest = ts_format(
         "\"extensionsUsed\":[\"KHR_animation_pointer\"],"
-        "\"meshes\":[{\"primitives\":[{\"attributes\":{},\"targets\":[{},{}]}]}],"
+        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d},\"targets\":[{\"POSITION\":%d},"
+        "{\"POSITION\":%d}]}]}],"
         "\"nodes\":[{\"mesh\":0,\"children\":[1]},{\"translation\":[7,8,9]}],\"scenes\":[{\"nodes\":[0]}],"
         "\"animations\":[{\"name\":\"mixed\",\"samplers\":[{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d},"
         "{\"input\":%d,\"output\":%d,\"interpolation\":\"CUBICSPLINE\"},{\"input\":%d,\"output\":%d,\"interpolation\":"
@@ -75,7 +78,7 @@ static ga_document* mixed_document(void) {
         "translation\"}}}}]},{\"samplers\":[{\"input\":%d,\"output\":%d}],\"channels\":[{\"sampler\":0,\"target\":{"
         "\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":"
         "{\"pointer\":\"/nodes/0/translation\"}}}}]}]",
-        in, t, in, r, in, w, in2, s, in, t);
+        p, p, p, in, t, in, r, in, w, in2, s, in, t);
     ga_document* doc = rt_load(b, rest);
     free(rest);
     free(b);

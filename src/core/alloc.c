@@ -10,7 +10,7 @@
 /* Large blocks (JSON tokens, whole files, buffers) are asked to use transparent huge pages: on first
  * touch the kernel then maps 2 MiB at a time instead of faulting every 4 KiB page, which dominates
  * loading large files on virtual machines. Only a hint: nothing changes if THP is unavailable. */
-static void advise_huge_pages(void* p, size_t size) {
+static void ga__advise_huge_pages(void* p, size_t size) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     const uintptr_t huge = (uintptr_t)2 << 20;
     if (size < 4 * huge) return;
@@ -23,20 +23,20 @@ static void advise_huge_pages(void* p, size_t size) {
 #endif
 }
 
-static void* default_alloc(void* user, size_t size) {
+static void* ga__default_alloc(void* user, size_t size) {
     (void)user;
     void* p = malloc(size);
-    if (p) advise_huge_pages(p, size);
+    if (p) ga__advise_huge_pages(p, size);
     return p;
 }
 
-static void default_free(void* user, void* ptr) {
+static void ga__default_free(void* user, void* ptr) {
     (void)user;
     free(ptr);
 }
 
 ga_allocator ga__allocator_or_default(const ga_allocator* allocator) {
-    ga_allocator result = {default_alloc, default_free, NULL};
+    ga_allocator result = {ga__default_alloc, ga__default_free, NULL};
     if (allocator && allocator->alloc && allocator->free) result = *allocator;
     return result;
 }
@@ -84,7 +84,7 @@ void ga__arena_init(ga_arena* arena, const ga_allocator* allocator) {
     arena->allocator = ga__allocator_or_default(allocator);
 }
 
-static ga_arena_block* arena_block(ga_arena* arena, size_t capacity) {
+static ga_arena_block* ga__arena_block(ga_arena* arena, size_t capacity) {
     size_t total;
     if (__builtin_add_overflow(capacity, (size_t)GA_ARENA_HEADER, &total)) return NULL;
     ga_arena_block* block = (ga_arena_block*)ga__alloc(&arena->allocator, total);
@@ -96,13 +96,13 @@ static ga_arena_block* arena_block(ga_arena* arena, size_t capacity) {
 
 /* Regular blocks grow geometrically (64 KiB .. 256 KiB), so a document of n bytes costs O(log n + n / 256 KiB)
  * allocator calls and wastes at most one partly used block. */
-static size_t next_regular_capacity(const ga_arena* arena) {
+static size_t ga__next_regular_capacity(const ga_arena* arena) {
     size_t capacity = arena->capacity ? arena->capacity * 2 : GA_ARENA_MIN_BLOCK;
     return capacity > GA_ARENA_MAX_BLOCK ? GA_ARENA_MAX_BLOCK : capacity;
 }
 
-static bool arena_grow(ga_arena* arena, size_t capacity) {
-    ga_arena_block* block = arena_block(arena, capacity);
+static bool ga__arena_grow(ga_arena* arena, size_t capacity) {
+    ga_arena_block* block = ga__arena_block(arena, capacity);
     if (!block) return false;
     block->next = arena->head;
     arena->head = block;
@@ -113,8 +113,8 @@ static bool arena_grow(ga_arena* arena, size_t capacity) {
 
 /* A large array gets an exactly sized block, linked behind the current one, so the current block
  * keeps serving small requests and no block is sized after a large one (which would waste as much again). */
-static void* arena_dedicated(ga_arena* arena, size_t size) {
-    ga_arena_block* block = arena_block(arena, size);
+static void* ga__arena_dedicated(ga_arena* arena, size_t size) {
+    ga_arena_block* block = ga__arena_block(arena, size);
     if (!block) return NULL;
     if (arena->head) {
         block->next = arena->head->next;
@@ -136,11 +136,11 @@ void* ga__arena_alloc(ga_arena* arena, size_t size) {
     if (arena->head && arena->capacity - arena->used >= rounded) {
         p = (uint8_t*)arena->head + GA_ARENA_HEADER + arena->used;
         arena->used += rounded;
-    } else if (rounded >= GA_ARENA_DEDICATED || rounded > next_regular_capacity(arena) / 2) {
-        p = (uint8_t*)arena_dedicated(arena, rounded);
+    } else if (rounded >= GA_ARENA_DEDICATED || rounded > ga__next_regular_capacity(arena) / 2) {
+        p = (uint8_t*)ga__arena_dedicated(arena, rounded);
         if (!p) return NULL;
     } else {
-        if (!arena_grow(arena, next_regular_capacity(arena))) return NULL;
+        if (!ga__arena_grow(arena, ga__next_regular_capacity(arena))) return NULL;
         p = (uint8_t*)arena->head + GA_ARENA_HEADER;
         arena->used = rounded;
     }

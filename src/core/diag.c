@@ -14,17 +14,17 @@ void ga__sink_init(ga_diag_sink* sink, ga_diagnostic_fn fn, void* user, uint64_t
     sink->max = max ? max : GA_DEFAULT_MAX_DIAGNOSTICS;
 }
 
-static void count_severity(ga_diag_sink* sink, ga_severity severity, const char* code, const char* pointer) {
+static void ga__count_severity(ga_diag_sink* sink, ga_severity severity, const char* code, const char* pointer) {
     if (severity == GA_SEVERITY_ERROR && ga__code_blocks_loading(code, pointer)) sink->blocking_errors++;
     if (severity == GA_SEVERITY_ERROR) sink->errors++;
     else if (severity == GA_SEVERITY_WARNING) sink->warnings++;
     else sink->infos++;
 }
 
-static void deliver(ga_diag_sink* sink, ga_severity severity, const char* code, const char* pointer,
+static void ga__deliver(ga_diag_sink* sink, ga_severity severity, const char* code, const char* pointer,
                     int64_t offset, const char* format, va_list args) {
     if (!sink) return;
-    count_severity(sink, severity, code, pointer);
+    ga__count_severity(sink, severity, code, pointer);
     if (!sink->fn || sink->delivered >= sink->max) return;
     sink->delivered++;
     char message[512];
@@ -42,7 +42,7 @@ void ga__report(ga_diag_sink* sink, ga_severity severity, const char* code, cons
                 const char* message_format, ...) {
     va_list args;
     va_start(args, message_format);
-    deliver(sink, severity, code, pointer ? pointer : "", -1, message_format, args);
+    ga__deliver(sink, severity, code, pointer ? pointer : "", -1, message_format, args);
     va_end(args);
 }
 
@@ -50,7 +50,7 @@ void ga__report_offset(ga_diag_sink* sink, ga_severity severity, const char* cod
                        const char* message_format, ...) {
     va_list args;
     va_start(args, message_format);
-    deliver(sink, severity, code, NULL, offset, message_format, args);
+    ga__deliver(sink, severity, code, NULL, offset, message_format, args);
     va_end(args);
 }
 
@@ -58,7 +58,7 @@ void ga__report_pointer_offset(ga_diag_sink* sink, ga_severity severity, const c
                                int64_t offset, const char* message_format, ...) {
     va_list args;
     va_start(args, message_format);
-    deliver(sink, severity, code, pointer ? pointer : "", offset, message_format, args);
+    ga__deliver(sink, severity, code, pointer ? pointer : "", offset, message_format, args);
     va_end(args);
 }
 

@@ -17,7 +17,7 @@
 
 enum { GA_DEFAULT_MAX_DEPTH = 512 };
 
-static bool is_ws(unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+static bool ga__is_ws(unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 
 /* ---- token bound ------------------------------------------------------------------------------ */
 
@@ -25,7 +25,7 @@ static bool is_ws(unsigned char c) { return c == ' ' || c == '\t' || c == '\n' |
  * token count. Counting them everywhere (strings included) is a looser bound that needs no string
  * tracking, so it runs at vector speed; the exact count below is used only when the loose one
  * does not fit the memory budget. */
-static size_t count_structural_bytes(const unsigned char* s, size_t n) {
+static size_t ga__count_structural_bytes(const unsigned char* s, size_t n) {
     size_t count = 0, i = 0;
 #ifdef GA_JSON_SSE2
     const __m128i comma = _mm_set1_epi8(','), colon = _mm_set1_epi8(':'), bracket = _mm_set1_epi8('{');
@@ -62,7 +62,7 @@ typedef struct prescan_result {
     size_t deep_offset;        /* where max_depth + 1 was first reached */
 } prescan_result;
 
-static prescan_result prescan(const char* text, size_t size, size_t depth_limit) {
+static prescan_result ga__prescan(const char* text, size_t size, size_t depth_limit) {
     prescan_result r = {1, 0, 0};
     size_t depth = 0;
     bool in_string = false;
@@ -110,7 +110,7 @@ typedef struct tokenizer {
     const char* error;
 } tokenizer;
 
-static bool fail(tokenizer* t, size_t offset, const char* message) {
+static bool ga__fail(tokenizer* t, size_t offset, const char* message) {
     if (!t->error) {
         t->error = message;
         t->error_offset = offset;
@@ -118,33 +118,33 @@ static bool fail(tokenizer* t, size_t offset, const char* message) {
     return false;
 }
 
-static bool is_digit(unsigned char c) { return (unsigned)(c - '0') < 10u; }
+static bool ga__is_digit(unsigned char c) { return (unsigned)(c - '0') < 10u; }
 
 /* RFC 8259 number grammar: -?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?  Returns the end of the
  * longest valid number at `i`, or `i` when none starts there. */
-static inline __attribute__((always_inline)) size_t scan_number(const unsigned char* s, size_t n, size_t i) {
+static inline __attribute__((always_inline)) size_t ga__scan_number(const unsigned char* s, size_t n, size_t i) {
     size_t start = i;
     if (i < n && s[i] == '-') i++;
     if (i >= n) return start;
     if (s[i] == '0') i++;
-    else if (s[i] >= '1' && s[i] <= '9') { while (i < n && is_digit(s[i])) i++; }
+    else if (s[i] >= '1' && s[i] <= '9') { while (i < n && ga__is_digit(s[i])) i++; }
     else return start;
-    if (i + 1 < n && s[i] == '.' && is_digit(s[i + 1])) {
+    if (i + 1 < n && s[i] == '.' && ga__is_digit(s[i + 1])) {
         i += 2;
-        while (i < n && is_digit(s[i])) i++;
+        while (i < n && ga__is_digit(s[i])) i++;
     }
     if (i < n && (s[i] == 'e' || s[i] == 'E')) {
         size_t j = i + 1;
         if (j < n && (s[j] == '+' || s[j] == '-')) j++;
-        if (j < n && is_digit(s[j])) {
-            while (j < n && is_digit(s[j])) j++;
+        if (j < n && ga__is_digit(s[j])) {
+            while (j < n && ga__is_digit(s[j])) j++;
             i = j;
         }
     }
     return i;
 }
 
-static bool check_literal(tokenizer* t, size_t start, size_t end, ga_json_type* type) {
+static bool ga__check_literal(tokenizer* t, size_t start, size_t end, ga_json_type* type) {
     size_t n = end - start;
     const char* s = (const char*)t->s + start;
     if (n == 4 && memcmp(s, "true", 4) == 0) { *type = GA_JSON_TRUE; return true; }
@@ -152,14 +152,14 @@ static bool check_literal(tokenizer* t, size_t start, size_t end, ga_json_type* 
     if (n == 4 && memcmp(s, "null", 4) == 0) { *type = GA_JSON_NULL; return true; }
     if (n > 0 && (s[0] == '-' || (s[0] >= '0' && s[0] <= '9'))) {
         *type = GA_JSON_NUMBER;
-        if (scan_number(t->s, end, start) != end) return fail(t, start, "invalid number");
+        if (ga__scan_number(t->s, end, start) != end) return ga__fail(t, start, "invalid number");
         return true;
     }
-    return fail(t, start, "invalid literal");
+    return ga__fail(t, start, "invalid literal");
 }
 
 /* Length of a valid UTF-8 sequence at s (shortest form, no surrogates, <= U+10FFFF), or 0. */
-static size_t utf8_sequence(const unsigned char* s, size_t available) {
+static size_t ga__utf8_sequence(const unsigned char* s, size_t available) {
     unsigned char b = s[0];
     if (b < 0x80) return 1;
     size_t n;
@@ -178,10 +178,10 @@ static size_t utf8_sequence(const unsigned char* s, size_t available) {
     return n;
 }
 
-static bool is_hex(unsigned char c) { return is_digit(c) || (unsigned)((c | 0x20) - 'a') < 6u; }
+static bool ga__is_hex(unsigned char c) { return ga__is_digit(c) || (unsigned)((c | 0x20) - 'a') < 6u; }
 
 /* Index of the first byte at or after i that is '"', '\\', a control character or non-ASCII. */
-static size_t skip_plain_string_bytes(const unsigned char* s, size_t n, size_t i) {
+static size_t ga__skip_plain_string_bytes(const unsigned char* s, size_t n, size_t i) {
 #ifdef GA_JSON_SSE2
     const __m128i quote = _mm_set1_epi8('"'), backslash = _mm_set1_epi8('\\'), space = _mm_set1_epi8(' ');
     while (i + 16 <= n) {
@@ -201,51 +201,51 @@ static size_t skip_plain_string_bytes(const unsigned char* s, size_t n, size_t i
 /* A string whose opening quote is at `quote`. Sets *end to the closing quote. Offsets of the errors:
  * a bad escape at the opening quote, a control character or bad UTF-8 at that byte, an
  * unterminated string where the input (or a NUL byte) ends. */
-static inline __attribute__((always_inline)) bool scan_string(tokenizer* t, size_t quote, size_t* end, uint16_t* escaped) {
+static inline __attribute__((always_inline)) bool ga__scan_string(tokenizer* t, size_t quote, size_t* end, uint16_t* escaped) {
     const unsigned char* s = t->s;
     size_t n = t->n;
     size_t i = quote + 1;
     for (;;) {
-        i = skip_plain_string_bytes(s, n, i);
-        if (i >= n) return fail(t, n, "unexpected end of JSON");
+        i = ga__skip_plain_string_bytes(s, n, i);
+        if (i >= n) return ga__fail(t, n, "unexpected end of JSON");
         unsigned char c = s[i];
         if (c == '"') { *end = i; return true; }
         if (c == '\\') {
             *escaped = 1;
-            if (i + 1 >= n) return fail(t, n, "unexpected end of JSON");
+            if (i + 1 >= n) return ga__fail(t, n, "unexpected end of JSON");
             unsigned char e = s[i + 1];
             if (e == 'u') {
                 for (size_t k = i + 2; k < i + 6; k++) {
-                    if (k >= n) return fail(t, n, "unexpected end of JSON");
-                    if (s[k] == 0) return fail(t, k, "unexpected end of JSON");
-                    if (!is_hex(s[k])) return fail(t, quote, "invalid escape in string");
+                    if (k >= n) return ga__fail(t, n, "unexpected end of JSON");
+                    if (s[k] == 0) return ga__fail(t, k, "unexpected end of JSON");
+                    if (!ga__is_hex(s[k])) return ga__fail(t, quote, "invalid escape in string");
                 }
                 i += 6;
             } else if (e == '"' || e == '\\' || e == '/' || e == 'b' || e == 'f' || e == 'n' || e == 'r' || e == 't') {
                 i += 2;
             } else {
-                return fail(t, quote, "invalid escape in string");
+                return ga__fail(t, quote, "invalid escape in string");
             }
             continue;
         }
-        if (c == 0) return fail(t, i, "unexpected end of JSON");
-        if (c < 0x20) return fail(t, i, "control character in string");
-        size_t len = utf8_sequence(s + i, n - i);
-        if (len == 0) return fail(t, i, "invalid UTF-8 in string");
+        if (c == 0) return ga__fail(t, i, "unexpected end of JSON");
+        if (c < 0x20) return ga__fail(t, i, "control character in string");
+        size_t len = ga__utf8_sequence(s + i, n - i);
+        if (len == 0) return ga__fail(t, i, "invalid UTF-8 in string");
         i += len;
     }
 }
 
 /* A number or literal at `start`. Its extent runs to the next whitespace, ',', ']' or '}': bytes
  * up to there that are not part of it make the whole value invalid (reported at its start). */
-static bool scan_primitive(tokenizer* t, size_t start, size_t* end, ga_json_type* type) {
+static bool ga__scan_primitive(tokenizer* t, size_t start, size_t* end, ga_json_type* type) {
     const unsigned char* s = t->s;
     size_t n = t->n;
     unsigned char c = s[start];
     size_t i;
-    if (c == '-' || is_digit(c)) {
-        i = scan_number(s, n, start);
-        if (i < n && (s[i] == ',' || s[i] == ']' || s[i] == '}' || is_ws(s[i])) && i > start) {
+    if (c == '-' || ga__is_digit(c)) {
+        i = ga__scan_number(s, n, start);
+        if (i < n && (s[i] == ',' || s[i] == ']' || s[i] == '}' || ga__is_ws(s[i])) && i > start) {
             *end = i;
             *type = GA_JSON_NUMBER;
             return true;
@@ -253,35 +253,35 @@ static bool scan_primitive(tokenizer* t, size_t start, size_t* end, ga_json_type
     }
     for (i = start; i < n; i++) {
         unsigned char b = s[i];
-        if (b == ',' || b == ']' || b == '}' || is_ws(b)) break;
-        if (b == 0) return fail(t, i, "unexpected end of JSON");
-        if (b < 0x20 || b >= 0x7F) return fail(t, start, "invalid literal");
+        if (b == ',' || b == ']' || b == '}' || ga__is_ws(b)) break;
+        if (b == 0) return ga__fail(t, i, "unexpected end of JSON");
+        if (b < 0x20 || b >= 0x7F) return ga__fail(t, start, "invalid literal");
     }
-    if (i >= n) return fail(t, n, "unexpected end of JSON");
+    if (i >= n) return ga__fail(t, n, "unexpected end of JSON");
     *end = i;
-    return check_literal(t, start, i, type);
+    return ga__check_literal(t, start, i, type);
 }
 
 /* ---- structure -------------------------------------------------------------------------------- */
 
-static bool starts_value(unsigned char c) {
-    return c == '"' || c == '{' || c == '[' || c == '-' || is_digit(c) || c == 't' || c == 'f' || c == 'n';
+static bool ga__starts_value(unsigned char c) {
+    return c == '"' || c == '{' || c == '[' || c == '-' || ga__is_digit(c) || c == 't' || c == 'f' || c == 'n';
 }
 
-static inline __attribute__((always_inline)) size_t skip_ws(const unsigned char* s, size_t n, size_t i) {
+static inline __attribute__((always_inline)) size_t ga__skip_ws(const unsigned char* s, size_t n, size_t i) {
     if (i < n && s[i] > ' ') return i;   /* the common case: no whitespace */
-    while (i < n && is_ws(s[i])) i++;
+    while (i < n && ga__is_ws(s[i])) i++;
     return i;
 }
 
 /* What an unexpected byte at i means: the input ended, or a syntax error. */
-static bool fail_at(tokenizer* t, size_t i, const char* message) {
-    if (i >= t->n) return fail(t, t->n, "unexpected end of JSON");
-    if (t->s[i] == 0) return fail(t, i, "unexpected end of JSON");
-    return fail(t, i, message);
+static bool ga__fail_at(tokenizer* t, size_t i, const char* message) {
+    if (i >= t->n) return ga__fail(t, t->n, "unexpected end of JSON");
+    if (t->s[i] == 0) return ga__fail(t, i, "unexpected end of JSON");
+    return ga__fail(t, i, message);
 }
 
-static void put_token(ga_json_token* tok, uint32_t type, size_t start, size_t end, uint32_t next) {
+static void ga__put_token(ga_json_token* tok, uint32_t type, size_t start, size_t end, uint32_t next) {
     tok->start = (uint32_t)start;
     tok->end = (uint32_t)end;
     tok->size = 0;
@@ -292,7 +292,7 @@ static void put_token(ga_json_token* tok, uint32_t type, size_t start, size_t en
 
 /* The state machine. The open container (`parent`, NULL at the root) and the token count live in
  * locals; the stack holds the token index of every enclosing container. */
-static ga_result tokenize(tokenizer* t) {
+static ga_result ga__tokenize(tokenizer* t) {
     const unsigned char* s = t->s;
     const size_t n = t->n;
     ga_json_token* const tokens = t->tokens;
@@ -305,35 +305,35 @@ static ga_result tokenize(tokenizer* t) {
     ga_result result = GA_SUCCESS;
     /* State: a value is expected (at the root, after '[', ',' in an array, or ':'). */
 value:
-    i = skip_ws(s, n, i);
-    if (i >= n) { fail_at(t, i, ""); result = GA_ERROR_INVALID_JSON; goto out; }
-    if (count >= capacity) { fail(t, i, "malformed JSON (too many values)"); result = GA_ERROR_INVALID_JSON; goto out; }
+    i = ga__skip_ws(s, n, i);
+    if (i >= n) { ga__fail_at(t, i, ""); result = GA_ERROR_INVALID_JSON; goto out; }
+    if (count >= capacity) { ga__fail(t, i, "malformed JSON (too many values)"); result = GA_ERROR_INVALID_JSON; goto out; }
     {
         unsigned char c = s[i];
-        if (c == '-' || is_digit(c)) {
-            size_t end = scan_number(s, n, i);
-            if (end < n && end > i && (s[end] == ',' || s[end] == ']' || s[end] == '}' || is_ws(s[end]))) {
-                put_token(&tokens[count], GA_JSON_NUMBER, i, end, count + 1);
+        if (c == '-' || ga__is_digit(c)) {
+            size_t end = ga__scan_number(s, n, i);
+            if (end < n && end > i && (s[end] == ',' || s[end] == ']' || s[end] == '}' || ga__is_ws(s[end]))) {
+                ga__put_token(&tokens[count], GA_JSON_NUMBER, i, end, count + 1);
                 count++;
                 i = end;
             } else {
                 ga_json_type type;
-                if (!scan_primitive(t, i, &end, &type)) { result = GA_ERROR_INVALID_JSON; goto out; }
-                put_token(&tokens[count], (uint32_t)type, i, end, count + 1);
+                if (!ga__scan_primitive(t, i, &end, &type)) { result = GA_ERROR_INVALID_JSON; goto out; }
+                ga__put_token(&tokens[count], (uint32_t)type, i, end, count + 1);
                 count++;
                 i = end;
             }
         } else if (c == '"') {
             size_t end;
             uint16_t escaped = 0;
-            if (!scan_string(t, i, &end, &escaped)) { result = GA_ERROR_INVALID_JSON; goto out; }
-            put_token(&tokens[count], GA_JSON_STRING, i + 1, end, count + 1);
+            if (!ga__scan_string(t, i, &end, &escaped)) { result = GA_ERROR_INVALID_JSON; goto out; }
+            ga__put_token(&tokens[count], GA_JSON_STRING, i + 1, end, count + 1);
             tokens[count].escaped = escaped;
             count++;
             i = end + 1;
         } else if (c == '{' || c == '[') {
             if (t->depth >= t->max_depth) {
-                fail(t, i, "nesting deeper than the limit");
+                ga__fail(t, i, "nesting deeper than the limit");
                 result = GA_ERROR_LIMIT_EXCEEDED;
                 goto out;
             }
@@ -350,27 +350,27 @@ value:
             t->stack[t->depth++] = count;
             parent = &tokens[count];
             in_object = c == '{';
-            put_token(parent, in_object ? GA_JSON_OBJECT : GA_JSON_ARRAY, i, i + 1, count + 1);
+            ga__put_token(parent, in_object ? GA_JSON_OBJECT : GA_JSON_ARRAY, i, i + 1, count + 1);
             count++;
-            i = skip_ws(s, n, i + 1);
+            i = ga__skip_ws(s, n, i + 1);
             if (i < n && s[i] == (in_object ? '}' : ']')) goto close;
             if (in_object) goto key;
             goto value;
-        } else if (starts_value(c)) {   /* true, false, null */
+        } else if (ga__starts_value(c)) {   /* true, false, null */
             size_t end;
             ga_json_type type;
-            if (!scan_primitive(t, i, &end, &type)) { result = GA_ERROR_INVALID_JSON; goto out; }
-            put_token(&tokens[count], (uint32_t)type, i, end, count + 1);
+            if (!ga__scan_primitive(t, i, &end, &type)) { result = GA_ERROR_INVALID_JSON; goto out; }
+            ga__put_token(&tokens[count], (uint32_t)type, i, end, count + 1);
             count++;
             i = end;
         } else if (parent && c == (in_object ? '}' : ']')) {
             /* '[1,]' or '{"a":}' */
-            if (in_object) fail(t, i, "missing value after key");
-            else fail(t, comma, "unexpected character between values");
+            if (in_object) ga__fail(t, i, "missing value after key");
+            else ga__fail(t, comma, "unexpected character between values");
             result = GA_ERROR_INVALID_JSON;
             goto out;
         } else {
-            fail_at(t, i, c == ',' || c == ':' ? "unexpected character between values" : "invalid JSON syntax");
+            ga__fail_at(t, i, c == ',' || c == ':' ? "unexpected character between values" : "invalid JSON syntax");
             result = GA_ERROR_INVALID_JSON;
             goto out;
         }
@@ -379,8 +379,8 @@ value:
     /* State: a value ended at i. */
 after_value:
     if (!parent) goto done;
-    i = skip_ws(s, n, i);
-    if (i >= n) { fail_at(t, i, ""); result = GA_ERROR_INVALID_JSON; goto out; }
+    i = ga__skip_ws(s, n, i);
+    if (i >= n) { ga__fail_at(t, i, ""); result = GA_ERROR_INVALID_JSON; goto out; }
     {
         unsigned char c = s[i];
         if (c == ',') {
@@ -389,7 +389,7 @@ after_value:
             goto value;
         }
         if (c == (in_object ? '}' : ']')) goto close;
-        fail_at(t, i, starts_value(c) ? "missing ','" : c == ':' ? "unexpected character between values" : "invalid JSON syntax");
+        ga__fail_at(t, i, ga__starts_value(c) ? "missing ','" : c == ':' ? "unexpected character between values" : "invalid JSON syntax");
         result = GA_ERROR_INVALID_JSON;
         goto out;
     }
@@ -409,40 +409,40 @@ close:
     goto after_value;
     /* State: an object member's key is expected (after '{' or ','). */
 key:
-    i = skip_ws(s, n, i);
-    if (i >= n) { fail_at(t, i, ""); result = GA_ERROR_INVALID_JSON; goto out; }
-    if (count >= capacity) { fail(t, i, "malformed JSON (too many values)"); result = GA_ERROR_INVALID_JSON; goto out; }
+    i = ga__skip_ws(s, n, i);
+    if (i >= n) { ga__fail_at(t, i, ""); result = GA_ERROR_INVALID_JSON; goto out; }
+    if (count >= capacity) { ga__fail(t, i, "malformed JSON (too many values)"); result = GA_ERROR_INVALID_JSON; goto out; }
     {
         unsigned char c = s[i];
         if (c != '"') {
-            if (c == '}') fail(t, comma, "unexpected character between values");
-            else fail_at(t, i, starts_value(c) ? "object key is not a string" : c == ',' || c == ':' ? "unexpected character between values" : "invalid JSON syntax");
+            if (c == '}') ga__fail(t, comma, "unexpected character between values");
+            else ga__fail_at(t, i, ga__starts_value(c) ? "object key is not a string" : c == ',' || c == ':' ? "unexpected character between values" : "invalid JSON syntax");
             result = GA_ERROR_INVALID_JSON;
             goto out;
         }
         size_t end;
         uint16_t escaped = 0;
-        if (!scan_string(t, i, &end, &escaped)) { result = GA_ERROR_INVALID_JSON; goto out; }
-        put_token(&tokens[count], GA_JSON_STRING, i + 1, end, count + 1);
+        if (!ga__scan_string(t, i, &end, &escaped)) { result = GA_ERROR_INVALID_JSON; goto out; }
+        ga__put_token(&tokens[count], GA_JSON_STRING, i + 1, end, count + 1);
         tokens[count].escaped = escaped;
         tokens[count].size = 1;          /* a key's child is its value */
         count++;
         parent->size++;
-        i = skip_ws(s, n, end + 1);
+        i = ga__skip_ws(s, n, end + 1);
         if (i < n && s[i] == ':') {
-            i = skip_ws(s, n, i + 1);
-            if (i < n && s[i] == '}') { fail(t, i, "missing value after key"); result = GA_ERROR_INVALID_JSON; goto out; }
+            i = ga__skip_ws(s, n, i + 1);
+            if (i < n && s[i] == '}') { ga__fail(t, i, "missing value after key"); result = GA_ERROR_INVALID_JSON; goto out; }
             goto value;
         }
-        if (i < n && s[i] == '}') fail(t, i, "missing value after key");
-        else fail_at(t, i, i < n && starts_value(s[i]) ? "missing ':'" : "unexpected character between values");
+        if (i < n && s[i] == '}') ga__fail(t, i, "missing value after key");
+        else ga__fail_at(t, i, i < n && ga__starts_value(s[i]) ? "missing ':'" : "unexpected character between values");
         result = GA_ERROR_INVALID_JSON;
         goto out;
     }
 done:
-    i = skip_ws(s, n, i);
+    i = ga__skip_ws(s, n, i);
     if (i < n) {
-        fail(t, i, starts_value(s[i]) ? "data after the root value" : "unexpected character between values");
+        ga__fail(t, i, ga__starts_value(s[i]) ? "data after the root value" : "unexpected character between values");
         result = GA_ERROR_INVALID_JSON;
     }
 out:
@@ -450,7 +450,7 @@ out:
     return result;
 }
 
-static ga_result report_invalid(ga_diag_sink* sink, const char* error, size_t offset, ga_result result) {
+static ga_result ga__report_invalid(ga_diag_sink* sink, const char* error, size_t offset, ga_result result) {
     ga__report_pointer_offset(sink, GA_SEVERITY_ERROR, result == GA_ERROR_LIMIT_EXCEEDED ? "LIMIT_JSON_DEPTH" : "INVALID_JSON", "",
                               (int64_t)offset, "Invalid JSON data. Parser output: %s at byte %zu.", error, offset);
     return result;
@@ -463,8 +463,8 @@ ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allo
     if (max_depth == 0) max_depth = GA_DEFAULT_MAX_DEPTH;
     const unsigned char* s = (const unsigned char*)text;
     if (size >= 3 && s[0] == 0xEF && s[1] == 0xBB && s[2] == 0xBF)
-        return report_invalid(sink, "BOM found at the beginning of UTF-8 stream", 0, GA_ERROR_INVALID_JSON);
-    if (size > 0x7FFFFFF0u) return report_invalid(sink, "JSON larger than 2 GiB", 0, GA_ERROR_LIMIT_EXCEEDED);
+        return ga__report_invalid(sink, "BOM found at the beginning of UTF-8 stream", 0, GA_ERROR_INVALID_JSON);
+    if (size > 0x7FFFFFF0u) return ga__report_invalid(sink, "JSON larger than 2 GiB", 0, GA_ERROR_LIMIT_EXCEEDED);
     tokenizer t;
     memset(&t, 0, sizeof t);
     t.s = s;
@@ -473,12 +473,12 @@ ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allo
     t.allocator = allocator;
     /* A number or literal as the whole document ("1", "1 2"): its extent is everything but the
      * surrounding whitespace. */
-    size_t first = skip_ws(s, size, 0), last = size;
-    while (last > first && is_ws(s[last - 1])) last--;
-    if (first == last) return report_invalid(sink, "no value", size, GA_ERROR_INVALID_JSON);
+    size_t first = ga__skip_ws(s, size, 0), last = size;
+    while (last > first && ga__is_ws(s[last - 1])) last--;
+    if (first == last) return ga__report_invalid(sink, "no value", size, GA_ERROR_INVALID_JSON);
     if (s[first] != '{' && s[first] != '[' && s[first] != '"') {
         ga_json_type type;
-        if (!check_literal(&t, first, last, &type)) return report_invalid(sink, t.error, t.error_offset, GA_ERROR_INVALID_JSON);
+        if (!ga__check_literal(&t, first, last, &type)) return ga__report_invalid(sink, t.error, t.error_offset, GA_ERROR_INVALID_JSON);
         ga_json_token* single = (ga_json_token*)ga__alloc(allocator, sizeof *single);
         if (!single) return GA_ERROR_OUT_OF_MEMORY;
         memset(single, 0, sizeof *single);
@@ -493,11 +493,11 @@ ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allo
         return GA_SUCCESS;
     }
     const uint64_t budget = ga__memory_budget(limits, size);
-    size_t capacity = count_structural_bytes(s, size) + 1;
+    size_t capacity = ga__count_structural_bytes(s, size) + 1;
     if ((uint64_t)capacity * sizeof(ga_json_token) > budget) {
-        prescan_result scan = prescan(text, size, (size_t)max_depth);
+        prescan_result scan = ga__prescan(text, size, (size_t)max_depth);
         if (scan.max_depth > max_depth)
-            return report_invalid(sink, "nesting deeper than the limit", scan.deep_offset, GA_ERROR_LIMIT_EXCEEDED);
+            return ga__report_invalid(sink, "nesting deeper than the limit", scan.deep_offset, GA_ERROR_LIMIT_EXCEEDED);
         capacity = scan.token_bound;
         if (capacity > 0xFFFFFFF0u) capacity = 0xFFFFFFF0u;
         if ((uint64_t)capacity * sizeof(ga_json_token) > budget) {
@@ -517,12 +517,12 @@ ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allo
         ga__free(allocator, t.stack);
         return GA_ERROR_OUT_OF_MEMORY;
     }
-    ga_result result = tokenize(&t);
+    ga_result result = ga__tokenize(&t);
     ga__free(allocator, t.stack);
     if (result != GA_SUCCESS) {
         ga__free(allocator, t.tokens);
         if (result == GA_ERROR_OUT_OF_MEMORY) return result;
-        return report_invalid(sink, t.error, t.error_offset, result);
+        return ga__report_invalid(sink, t.error, t.error_offset, result);
     }
     out->text = text;
     out->size = size;
@@ -539,7 +539,7 @@ void ga__json_free(ga_json* json, const ga_allocator* allocator) {
 
 /* Eight ASCII digits at p as a number, or false if any of the 8 bytes is not a digit: the bytes
  * are checked and combined in a 64-bit register (little-endian byte order). */
-static bool eight_digits(const char* p, uint64_t* value) {
+static bool ga__eight_digits(const char* p, uint64_t* value) {
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
     uint64_t x;
     memcpy(&x, p, 8);
@@ -564,7 +564,7 @@ static bool eight_digits(const char* p, uint64_t* value) {
  * evaluation (FLT_EVAL_METHOD 0: SSE2, NEON; not x87). The tokenizer checked the grammar, so
  * digits are where the grammar puts them. Returns false when the number needs strtod (more than
  * 19 digits, w > 2^53, |e| > 22). */
-static bool number_fast(const char* s, size_t n, double* out) {
+static bool ga__number_fast(const char* s, size_t n, double* out) {
 #if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
     static const double powers[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
@@ -574,17 +574,17 @@ static bool number_fast(const char* s, size_t n, double* out) {
     p += negative;
     const char* digits = p;
     uint64_t w = 0;
-    while (p < end && is_digit((unsigned char)*p)) w = w * 10 + (uint64_t)(*p++ - '0');
+    while (p < end && ga__is_digit((unsigned char)*p)) w = w * 10 + (uint64_t)(*p++ - '0');
     long e = 0;
     size_t digit_count = (size_t)(p - digits);
     if (p < end && *p == '.') {
         const char* fraction = ++p;
         uint64_t eight;
-        while (end - p >= 8 && eight_digits(p, &eight)) {
+        while (end - p >= 8 && ga__eight_digits(p, &eight)) {
             w = w * 100000000u + eight;
             p += 8;
         }
-        while (p < end && is_digit((unsigned char)*p)) w = w * 10 + (uint64_t)(*p++ - '0');
+        while (p < end && ga__is_digit((unsigned char)*p)) w = w * 10 + (uint64_t)(*p++ - '0');
         e = -(long)(p - fraction);
         digit_count += (size_t)(p - fraction);
     }
@@ -616,7 +616,7 @@ bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
     if (t->type != GA_JSON_NUMBER) return false;
     const char* s = json->text + t->start;
     size_t n = t->end - t->start;
-    if (number_fast(s, n, out)) return true;
+    if (ga__number_fast(s, n, out)) return true;
     char buffer[512];
     if (n >= sizeof buffer) {
         /* Valid but absurdly long numbers: keep the significant prefix semantics of strtod by
@@ -636,13 +636,13 @@ bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
     return true;
 }
 
-static uint32_t read_hex4(const char* s) {
+static uint32_t ga__read_hex4(const char* s) {
     uint32_t v = 0;
     for (int i = 0; i < 4; i++) v = (v << 4) | (uint32_t)ga__hex_value(s[i]);
     return v;
 }
 
-static size_t put_utf8(char* out, uint32_t cp) {
+static size_t ga__put_utf8(char* out, uint32_t cp) {
     if (cp < 0x80) { out[0] = (char)cp; return 1; }
     if (cp < 0x800) { out[0] = (char)(0xC0 | (cp >> 6)); out[1] = (char)(0x80 | (cp & 0x3F)); return 2; }
     if (cp < 0x10000) {
@@ -681,17 +681,17 @@ bool ga__json_string(const ga_json* json, uint32_t token, ga_arena* arena, ga_st
         case 'r': buffer[o++] = '\r'; break;
         case 't': buffer[o++] = '\t'; break;
         case 'u': {
-            uint32_t cp = read_hex4(s + i);
+            uint32_t cp = ga__read_hex4(s + i);
             i += 4;
             if (cp >= 0xD800 && cp <= 0xDBFF && i + 6 <= n && s[i] == '\\' && s[i + 1] == 'u') {
-                uint32_t low = read_hex4(s + i + 2);
+                uint32_t low = ga__read_hex4(s + i + 2);
                 if (low >= 0xDC00 && low <= 0xDFFF) {
                     cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
                     i += 6;
                 }
             }
             if (cp >= 0xD800 && cp <= 0xDFFF) cp = 0xFFFD;   /* lone surrogate */
-            o += put_utf8(buffer + o, cp);
+            o += ga__put_utf8(buffer + o, cp);
             break;
         }
         default: buffer[o++] = e; break;   /* " \ / */

@@ -26,12 +26,12 @@ typedef struct parser {
     bool limit_hit;
 } parser;
 
-static const ga_json_token* tok(const parser* p, uint32_t i) { return &p->json->tokens[i]; }
-static ga_json_type type_of(const parser* p, uint32_t i) { return (ga_json_type)tok(p, i)->type; }
+static const ga_json_token* ga__tok(const parser* p, uint32_t i) { return &p->json->tokens[i]; }
+static ga_json_type ga__type_of(const parser* p, uint32_t i) { return (ga_json_type)ga__tok(p, i)->type; }
 
 /* Decimal text of v into out (>= 11 bytes, NUL-terminated); far cheaper than snprintf, which ran
  * for every element of every array. */
-static void u32_text(char* out, uint32_t v) {
+static void ga__u32_text(char* out, uint32_t v) {
     char digits[10];
     size_t n = 0;
     do { digits[n++] = (char)('0' + v % 10u); v /= 10u; } while (v);
@@ -39,7 +39,7 @@ static void u32_text(char* out, uint32_t v) {
     out[n] = 0;
 }
 
-static void path_push(parser* p, const char* segment) {
+static void ga__path_push(parser* p, const char* segment) {
     if (p->depth < 64) p->saved[p->depth] = p->path_length;
     p->depth++;
     /* "/" + segment, truncated to the buffer as snprintf did. */
@@ -54,13 +54,13 @@ static void path_push(parser* p, const char* segment) {
     p->path[p->path_length] = 0;
 }
 
-static void path_push_index(parser* p, uint32_t index) {
+static void ga__path_push_index(parser* p, uint32_t index) {
     char buffer[16];
-    u32_text(buffer, index);
-    path_push(p, buffer);
+    ga__u32_text(buffer, index);
+    ga__path_push(p, buffer);
 }
 
-static void path_pop(parser* p) {
+static void ga__path_pop(parser* p) {
     if (p->depth == 0) return;
     p->depth--;
     if (p->depth < 64) p->path_length = p->saved[p->depth];
@@ -68,7 +68,7 @@ static void path_pop(parser* p) {
 }
 
 /* The current path with an optional extra segment. */
-static const char* pointer_at(parser* p, const char* leaf, char* buffer, size_t size) {
+static const char* ga__pointer_at(parser* p, const char* leaf, char* buffer, size_t size) {
     if (leaf) snprintf(buffer, size, "%s/%s", p->path, leaf);
     else snprintf(buffer, size, "%s", p->path);
     return buffer;
@@ -77,7 +77,7 @@ static const char* pointer_at(parser* p, const char* leaf, char* buffer, size_t 
 #define REPORT(p, severity, code, leaf, ...)                                                  \
     do {                                                                                       \
         char report_pointer_[640];                                                             \
-        ga__report((p)->sink, severity, code, pointer_at(p, leaf, report_pointer_, sizeof report_pointer_), __VA_ARGS__); \
+        ga__report((p)->sink, severity, code, ga__pointer_at(p, leaf, report_pointer_, sizeof report_pointer_), __VA_ARGS__); \
     } while (0)
 #define ERROR_AT(p, code, leaf, ...) REPORT(p, GA_SEVERITY_ERROR, code, leaf, __VA_ARGS__)
 
@@ -87,17 +87,17 @@ typedef struct member_iter {
     uint32_t key, value, next_key, remaining;
 } member_iter;
 
-static member_iter members(const parser* p, uint32_t object) {
-    member_iter it = {0, 0, object + 1, tok(p, object)->size};
+static member_iter ga__members(const parser* p, uint32_t object) {
+    member_iter it = {0, 0, object + 1, ga__tok(p, object)->size};
     return it;
 }
 
-static bool members_next(const parser* p, member_iter* it) {
+static bool ga__members_next(const parser* p, member_iter* it) {
     if (it->remaining == 0) return false;
     it->remaining--;
     it->key = it->next_key;
     it->value = it->key + 1;
-    it->next_key = tok(p, it->value)->next;
+    it->next_key = ga__tok(p, it->value)->next;
     return true;
 }
 
@@ -105,24 +105,24 @@ typedef struct element_iter {
     uint32_t token, next, index, count;
 } element_iter;
 
-static element_iter elements(const parser* p, uint32_t array) {
-    element_iter it = {0, array + 1, 0, tok(p, array)->size};
+static element_iter ga__elements(const parser* p, uint32_t array) {
+    element_iter it = {0, array + 1, 0, ga__tok(p, array)->size};
     return it;
 }
 
-static bool elements_next(const parser* p, element_iter* it) {
+static bool ga__elements_next(const parser* p, element_iter* it) {
     if (it->index >= it->count) return false;
     it->token = it->next;
-    it->next = tok(p, it->token)->next;
+    it->next = ga__tok(p, it->token)->next;
     it->index++;
     return true;
 }
 
-static bool key_is(const parser* p, uint32_t key, const char* name) { return ga__json_equals(p->json, key, name); }
+static bool ga__key_is(const parser* p, uint32_t key, const char* name) { return ga__json_equals(p->json, key, name); }
 
 /* Key text for messages (keys are short; truncated at 63 bytes). */
-static const char* key_text(const parser* p, uint32_t key, char* buffer, size_t size) {
-    const ga_json_token* t = tok(p, key);
+static const char* ga__key_text(const parser* p, uint32_t key, char* buffer, size_t size) {
+    const ga_json_token* t = ga__tok(p, key);
     size_t n = t->end - t->start;
     if (n >= size) n = size - 1;
     memcpy(buffer, p->json->text + t->start, n);
@@ -131,25 +131,25 @@ static const char* key_text(const parser* p, uint32_t key, char* buffer, size_t 
 }
 
 /* Value token of member `name` of an object (0 when absent). */
-static uint32_t find_member(const parser* p, uint32_t object, const char* name) {
-    member_iter it = members(p, object);
+static uint32_t ga__find_member(const parser* p, uint32_t object, const char* name) {
+    member_iter it = ga__members(p, object);
     uint32_t found = 0;
-    while (members_next(p, &it))
-        if (key_is(p, it.key, name)) found = it.value;   /* last one wins, like the spec says */
+    while (ga__members_next(p, &it))
+        if (ga__key_is(p, it.key, name)) found = it.value;   /* last one wins, like the spec says */
     return found;
 }
 
-static void unexpected_property(parser* p, uint32_t key) {
+static void ga__unexpected_property(parser* p, uint32_t key) {
     char name[64];
-    key_text(p, key, name, sizeof name);
+    ga__key_text(p, key, name, sizeof name);
     REPORT(p, GA_SEVERITY_WARNING, "UNEXPECTED_PROPERTY", name, "Unexpected property.");
 }
 
-static void missing_property(parser* p, const char* name) {
+static void ga__missing_property(parser* p, const char* name) {
     ERROR_AT(p, "UNDEFINED_PROPERTY", NULL, "Property '%s' must be defined.", name);
 }
 
-static const char* json_type_name(ga_json_type type) {
+static const char* ga__json_type_name(ga_json_type type) {
     switch (type) {
     case GA_JSON_OBJECT: return "object";
     case GA_JSON_ARRAY: return "array";
@@ -162,9 +162,9 @@ static const char* json_type_name(ga_json_type type) {
     return "value";
 }
 
-static void type_mismatch(parser* p, uint32_t value, const char* leaf, const char* expected) {
+static void ga__type_mismatch(parser* p, uint32_t value, const char* leaf, const char* expected) {
     ERROR_AT(p, "TYPE_MISMATCH", leaf, "Type mismatch. Property value of type '%s' is not a '%s'.",
-             json_type_name(type_of(p, value)), expected);
+             ga__json_type_name(ga__type_of(p, value)), expected);
 }
 
 /* ---- scalar readers -------------------------------------------------------------------------- */
@@ -173,8 +173,8 @@ static void type_mismatch(parser* p, uint32_t value, const char* leaf, const cha
  * fraction or exponent accepted when integral (spec: "1e0" and "2.0" are integers). */
 typedef enum int_status { INT_OK, INT_NOT_INTEGER, INT_NEGATIVE, INT_TOO_BIG } int_status;
 
-static int_status number_as_u64(const parser* p, uint32_t token, uint64_t* out) {
-    const ga_json_token* t = tok(p, token);
+static int_status ga__number_as_u64(const parser* p, uint32_t token, uint64_t* out) {
+    const ga_json_token* t = ga__tok(p, token);
     const char* s = p->json->text + t->start;
     size_t n = t->end - t->start;
     size_t i = 0;
@@ -205,17 +205,17 @@ static int_status number_as_u64(const parser* p, uint32_t token, uint64_t* out) 
 }
 
 /* An index into a collection of `count` objects. Reports and returns false when invalid. */
-static bool read_index(parser* p, uint32_t value, const char* leaf, uint32_t count, int32_t* out) {
+static bool ga__read_index(parser* p, uint32_t value, const char* leaf, uint32_t count, int32_t* out) {
     *out = -1;
-    if (type_of(p, value) != GA_JSON_NUMBER) { type_mismatch(p, value, leaf, "integer"); return false; }
+    if (ga__type_of(p, value) != GA_JSON_NUMBER) { ga__type_mismatch(p, value, leaf, "integer"); return false; }
     uint64_t v;
-    int_status status = number_as_u64(p, value, &v);
+    int_status status = ga__number_as_u64(p, value, &v);
     if (status == INT_NOT_INTEGER || status == INT_NEGATIVE) {
         ERROR_AT(p, "INVALID_INDEX", leaf, "Index must be a non-negative integer.");
         return false;
     }
     if (status == INT_TOO_BIG || v >= count) {
-        const ga_json_token* t = tok(p, value);
+        const ga_json_token* t = ga__tok(p, value);
         ERROR_AT(p, "UNRESOLVED_REFERENCE", leaf, "Unresolved reference: %.*s.", (int)(t->end - t->start),
                  p->json->text + t->start);
         return false;
@@ -225,46 +225,46 @@ static bool read_index(parser* p, uint32_t value, const char* leaf, uint32_t cou
 }
 
 /* Reports VALUE_NOT_IN_RANGE quoting the number as written; returns false. */
-static bool value_out_of_range(parser* p, uint32_t value, const char* leaf) {
-    const ga_json_token* t = tok(p, value);
+static bool ga__value_out_of_range(parser* p, uint32_t value, const char* leaf) {
+    const ga_json_token* t = ga__tok(p, value);
     ERROR_AT(p, "VALUE_NOT_IN_RANGE", leaf, "Value %.*s is out of range.", (int)(t->end - t->start), p->json->text + t->start);
     return false;
 }
 
 /* A non-negative integer >= minimum. Saturates at UINT64_MAX (later bound checks then fail). */
-static bool read_u64(parser* p, uint32_t value, const char* leaf, uint64_t minimum, uint64_t* out) {
-    if (type_of(p, value) != GA_JSON_NUMBER) { type_mismatch(p, value, leaf, "integer"); return false; }
+static bool ga__read_u64(parser* p, uint32_t value, const char* leaf, uint64_t minimum, uint64_t* out) {
+    if (ga__type_of(p, value) != GA_JSON_NUMBER) { ga__type_mismatch(p, value, leaf, "integer"); return false; }
     uint64_t v = 0;
-    int_status status = number_as_u64(p, value, &v);
-    if (status == INT_NOT_INTEGER) { type_mismatch(p, value, leaf, "integer"); return false; }
-    if (status == INT_NEGATIVE || v < minimum) return value_out_of_range(p, value, leaf);
+    int_status status = ga__number_as_u64(p, value, &v);
+    if (status == INT_NOT_INTEGER) { ga__type_mismatch(p, value, leaf, "integer"); return false; }
+    if (status == INT_NEGATIVE || v < minimum) return ga__value_out_of_range(p, value, leaf);
     *out = v;
     return true;
 }
 
-static bool read_number(parser* p, uint32_t value, const char* leaf, double* out) {
-    if (type_of(p, value) != GA_JSON_NUMBER) { type_mismatch(p, value, leaf, "number"); return false; }
+static bool ga__read_number(parser* p, uint32_t value, const char* leaf, double* out) {
+    if (ga__type_of(p, value) != GA_JSON_NUMBER) { ga__type_mismatch(p, value, leaf, "number"); return false; }
     ga__json_number(p->json, value, out);
-    if (!isfinite(*out)) return value_out_of_range(p, value, leaf);
+    if (!isfinite(*out)) return ga__value_out_of_range(p, value, leaf);
     return true;
 }
 
-static bool read_bool(parser* p, uint32_t value, const char* leaf, int* out) {
-    ga_json_type type = type_of(p, value);
-    if (type != GA_JSON_TRUE && type != GA_JSON_FALSE) { type_mismatch(p, value, leaf, "boolean"); return false; }
+static bool ga__read_bool(parser* p, uint32_t value, const char* leaf, int* out) {
+    ga_json_type type = ga__type_of(p, value);
+    if (type != GA_JSON_TRUE && type != GA_JSON_FALSE) { ga__type_mismatch(p, value, leaf, "boolean"); return false; }
     *out = type == GA_JSON_TRUE;
     return true;
 }
 
-static bool read_string(parser* p, uint32_t value, const char* leaf, ga_string* out) {
-    if (type_of(p, value) != GA_JSON_STRING) { type_mismatch(p, value, leaf, "string"); return false; }
+static bool ga__read_string(parser* p, uint32_t value, const char* leaf, ga_string* out) {
+    if (ga__type_of(p, value) != GA_JSON_STRING) { ga__type_mismatch(p, value, leaf, "string"); return false; }
     if (!ga__json_string(p->json, value, p->arena, out)) { p->out_of_memory = true; return false; }
     return true;
 }
 
 /* Raw JSON text of any value (for extras). */
-static bool read_raw(parser* p, uint32_t value, ga_string* out) {
-    const ga_json_token* t = tok(p, value);
+static bool ga__read_raw(parser* p, uint32_t value, ga_string* out) {
+    const ga_json_token* t = ga__tok(p, value);
     size_t start = t->start, end = t->end;
     if (t->type == GA_JSON_STRING) { start--; end++; }
     char* copy = ga__arena_strndup(p->arena, p->json->text + start, end - start);
@@ -274,14 +274,14 @@ static bool read_raw(parser* p, uint32_t value, ga_string* out) {
     return true;
 }
 
-static bool expect_array(parser* p, uint32_t value, const char* leaf, bool non_empty) {
-    if (type_of(p, value) != GA_JSON_ARRAY) { type_mismatch(p, value, leaf, "array"); return false; }
-    if (non_empty && tok(p, value)->size == 0) {
+static bool ga__expect_array(parser* p, uint32_t value, const char* leaf, bool non_empty) {
+    if (ga__type_of(p, value) != GA_JSON_ARRAY) { ga__type_mismatch(p, value, leaf, "array"); return false; }
+    if (non_empty && ga__tok(p, value)->size == 0) {
         ERROR_AT(p, "EMPTY_ENTITY", leaf, "Entity cannot be empty.");
         return false;
     }
-    if (p->limits->max_elements && tok(p, value)->size > p->limits->max_elements) {
-        ERROR_AT(p, "LIMIT_ELEMENTS", leaf, "Array of %u elements exceeds the limit of %llu.", tok(p, value)->size,
+    if (p->limits->max_elements && ga__tok(p, value)->size > p->limits->max_elements) {
+        ERROR_AT(p, "LIMIT_ELEMENTS", leaf, "Array of %u elements exceeds the limit of %llu.", ga__tok(p, value)->size,
                  (unsigned long long)p->limits->max_elements);
         p->limit_hit = true;
         return false;
@@ -289,77 +289,77 @@ static bool expect_array(parser* p, uint32_t value, const char* leaf, bool non_e
     return true;
 }
 
-static bool expect_object(parser* p, uint32_t value, const char* leaf) {
-    if (type_of(p, value) != GA_JSON_OBJECT) { type_mismatch(p, value, leaf, "object"); return false; }
+static bool ga__expect_object(parser* p, uint32_t value, const char* leaf) {
+    if (ga__type_of(p, value) != GA_JSON_OBJECT) { ga__type_mismatch(p, value, leaf, "object"); return false; }
     return true;
 }
 
 /* Reads every element of a number array into out[]; non-numbers and non-finite values are reported
  * at their own index and leave their slot untouched. */
-static bool read_float_elements(parser* p, uint32_t value, const char* leaf, float* out) {
-    path_push(p, leaf);
+static bool ga__read_float_elements(parser* p, uint32_t value, const char* leaf, float* out) {
+    ga__path_push(p, leaf);
     bool ok = true;
-    element_iter it = elements(p, value);
-    while (elements_next(p, &it)) {
+    element_iter it = ga__elements(p, value);
+    while (ga__elements_next(p, &it)) {
         char index[16];
-        u32_text(index, it.index - 1);
+        ga__u32_text(index, it.index - 1);
         double d = 0;
-        if (type_of(p, it.token) != GA_JSON_NUMBER) {
+        if (ga__type_of(p, it.token) != GA_JSON_NUMBER) {
             ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'number'.");
             ok = false;
-        } else if (read_number(p, it.token, index, &d)) {
+        } else if (ga__read_number(p, it.token, index, &d)) {
             out[it.index - 1] = (float)d;
         } else {
             ok = false;
         }
     }
-    path_pop(p);
+    ga__path_pop(p);
     return ok;
 }
 
 /* A fixed-length float array (translation, rotation, scale, matrix). */
-static bool read_float_array(parser* p, uint32_t value, const char* leaf, uint32_t length, float* out) {
-    if (!expect_array(p, value, leaf, false)) return false;
-    if (tok(p, value)->size != length) {
+static bool ga__read_float_array(parser* p, uint32_t value, const char* leaf, uint32_t length, float* out) {
+    if (!ga__expect_array(p, value, leaf, false)) return false;
+    if (ga__tok(p, value)->size != length) {
         ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", leaf, "Invalid array length %u. Valid lengths are: (%u).",
-                 tok(p, value)->size, length);
+                 ga__tok(p, value)->size, length);
         return false;
     }
-    return read_float_elements(p, value, leaf, out);
+    return ga__read_float_elements(p, value, leaf, out);
 }
 
 /* A variable-length float array (weights). */
-static bool read_float_list(parser* p, uint32_t value, const char* leaf, const float** out, uint32_t* count) {
-    if (!expect_array(p, value, leaf, true)) return false;
-    uint32_t n = tok(p, value)->size;
+static bool ga__read_float_list(parser* p, uint32_t value, const char* leaf, const float** out, uint32_t* count) {
+    if (!ga__expect_array(p, value, leaf, true)) return false;
+    uint32_t n = ga__tok(p, value)->size;
     float* values = (float*)ga__arena_array(p->arena, n, sizeof(float));
     if (!values) { p->out_of_memory = true; return false; }
     *out = values;
     *count = n;
-    return read_float_elements(p, value, leaf, values);
+    return ga__read_float_elements(p, value, leaf, values);
 }
 
 /* An array of indices into a collection, optionally with unique elements (DUPLICATE_ELEMENTS).
  * Invalid entries are dropped (and reported). */
-static bool read_index_list(parser* p, uint32_t value, const char* leaf, uint32_t limit, bool unique,
+static bool ga__read_index_list(parser* p, uint32_t value, const char* leaf, uint32_t limit, bool unique,
                             const uint32_t** out, uint32_t* count) {
     *out = NULL;
     *count = 0;
-    if (!expect_array(p, value, leaf, true)) return false;
-    uint32_t n = tok(p, value)->size;
+    if (!ga__expect_array(p, value, leaf, true)) return false;
+    uint32_t n = ga__tok(p, value)->size;
     uint32_t* indices = (uint32_t*)ga__arena_array(p->arena, n, sizeof(uint32_t));
     if (!indices) { p->out_of_memory = true; return false; }
     bool ok = true;
     uint32_t stamp = 0;
     if (unique && p->marks) stamp = ++p->mark_stamp;
-    path_push(p, leaf);
+    ga__path_push(p, leaf);
     uint32_t kept = 0;
-    element_iter it = elements(p, value);
-    while (elements_next(p, &it)) {
+    element_iter it = ga__elements(p, value);
+    while (ga__elements_next(p, &it)) {
         char index[16];
-        u32_text(index, it.index - 1);
+        ga__u32_text(index, it.index - 1);
         int32_t v;
-        if (!read_index(p, it.token, index, limit, &v)) { ok = false; continue; }
+        if (!ga__read_index(p, it.token, index, limit, &v)) { ok = false; continue; }
         if (unique && p->marks && (uint32_t)v < p->mark_size) {
             if (p->marks[v] == stamp) {
                 ERROR_AT(p, "DUPLICATE_ELEMENTS", index, "Duplicate element.");
@@ -370,16 +370,16 @@ static bool read_index_list(parser* p, uint32_t value, const char* leaf, uint32_
         }
         indices[kept++] = (uint32_t)v;
     }
-    path_pop(p);
+    ga__path_pop(p);
     *out = indices;
     *count = kept;
     return ok;
 }
 
-static bool string_in(const ga_string* list, uint32_t count, const char* s);
+static bool ga__string_in(const ga_string* list, uint32_t count, const char* s);
 
-static bool key_in_list(const parser* p, uint32_t key, const ga_string* list, uint32_t count) {
-    const ga_json_token* t = tok(p, key);
+static bool ga__key_in_list(const parser* p, uint32_t key, const ga_string* list, uint32_t count) {
+    const ga_json_token* t = ga__tok(p, key);
     size_t n = t->end - t->start;
     if (t->escaped) return false;   /* extension names are plain ASCII */
     for (uint32_t i = 0; i < count; i++)
@@ -391,33 +391,33 @@ static bool key_in_list(const parser* p, uint32_t key, const ga_string* list, ui
  * declared in extensionsUsed (UNDECLARED_EXTENSION) and be an object (TYPE_MISMATCH; not for
  * `parsed_here`, whose parser reports it); KHR_mesh_quantization defines no extension objects
  * (UNEXPECTED_EXTENSION_OBJECT when it is declared). Returns false when `value` is not an object. */
-static bool check_extension_objects(parser* p, uint32_t value, const char* parsed_here_1, const char* parsed_here_2) {
-    if (!expect_object(p, value, "extensions")) return false;
+static bool ga__check_extension_objects(parser* p, uint32_t value, const char* parsed_here_1, const char* parsed_here_2) {
+    if (!ga__expect_object(p, value, "extensions")) return false;
     const ga_document* doc = p->out->doc;
-    path_push(p, "extensions");
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
+    ga__path_push(p, "extensions");
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
         char name[64];
-        key_text(p, it.key, name, sizeof name);
-        bool declared = key_in_list(p, it.key, doc->extensions_used, doc->extensions_used_count);
+        ga__key_text(p, it.key, name, sizeof name);
+        bool declared = ga__key_in_list(p, it.key, doc->extensions_used, doc->extensions_used_count);
         if (!declared) ERROR_AT(p, "UNDECLARED_EXTENSION", name, "Extension is not declared in extensionsUsed.");
-        bool parsed_here = (parsed_here_1 && key_is(p, it.key, parsed_here_1)) || (parsed_here_2 && key_is(p, it.key, parsed_here_2));
-        if (!parsed_here && type_of(p, it.value) != GA_JSON_OBJECT) type_mismatch(p, it.value, name, "object");
-        if (declared && key_is(p, it.key, "KHR_mesh_quantization"))
+        bool parsed_here = (parsed_here_1 && ga__key_is(p, it.key, parsed_here_1)) || (parsed_here_2 && ga__key_is(p, it.key, parsed_here_2));
+        if (!parsed_here && ga__type_of(p, it.value) != GA_JSON_OBJECT) ga__type_mismatch(p, it.value, name, "object");
+        if (declared && ga__key_is(p, it.key, "KHR_mesh_quantization"))
             ERROR_AT(p, "UNEXPECTED_EXTENSION_OBJECT", name, "Unexpected location for this extension.");
     }
-    path_pop(p);
+    ga__path_pop(p);
     return true;
 }
 
 /* Shared "name" / "extras" / "extensions" handling. Returns true when the key was consumed. */
-static bool common_member(parser* p, uint32_t key, uint32_t value, ga_string* name, ga_string* extras) {
-    if (name && key_is(p, key, "name")) { read_string(p, value, "name", name); return true; }
-    if (key_is(p, key, "extras")) {
-        if (extras) read_raw(p, value, extras);
+static bool ga__common_member(parser* p, uint32_t key, uint32_t value, ga_string* name, ga_string* extras) {
+    if (name && ga__key_is(p, key, "name")) { ga__read_string(p, value, "name", name); return true; }
+    if (ga__key_is(p, key, "extras")) {
+        if (extras) ga__read_raw(p, value, extras);
         return true;
     }
-    if (key_is(p, key, "extensions")) { check_extension_objects(p, value, NULL, NULL); return true; }
+    if (ga__key_is(p, key, "extensions")) { ga__check_extension_objects(p, value, NULL, NULL); return true; }
     return false;
 }
 
@@ -440,7 +440,7 @@ typedef struct root_tokens {
 
 /* ---- asset ------------------------------------------------------------------------------------ */
 
-static bool parse_version(const ga_string* s, unsigned* major, unsigned* minor) {
+static bool ga__parse_version(const ga_string* s, unsigned* major, unsigned* minor) {
     /* ^[0-9]+\.[0-9]+$ */
     const char* c = s->data;
     size_t i = 0, n = s->length;
@@ -457,26 +457,26 @@ static bool parse_version(const ga_string* s, unsigned* major, unsigned* minor) 
     return true;
 }
 
-static void parse_asset(parser* p, uint32_t value) {
+static void ga__parse_asset(parser* p, uint32_t value) {
     ga_asset* asset = &p->out->doc->asset;
-    path_push(p, "asset");
-    if (!expect_object(p, value, NULL)) { path_pop(p); return; }
+    ga__path_push(p, "asset");
+    if (!ga__expect_object(p, value, NULL)) { ga__path_pop(p); return; }
     bool has_version = false;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "version")) has_version = read_string(p, it.value, "version", &asset->version);
-        else if (key_is(p, it.key, "minVersion")) read_string(p, it.value, "minVersion", &asset->min_version);
-        else if (key_is(p, it.key, "generator")) read_string(p, it.value, "generator", &asset->generator);
-        else if (key_is(p, it.key, "copyright")) read_string(p, it.value, "copyright", &asset->copyright);
-        else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "version")) has_version = ga__read_string(p, it.value, "version", &asset->version);
+        else if (ga__key_is(p, it.key, "minVersion")) ga__read_string(p, it.value, "minVersion", &asset->min_version);
+        else if (ga__key_is(p, it.key, "generator")) ga__read_string(p, it.value, "generator", &asset->generator);
+        else if (ga__key_is(p, it.key, "copyright")) ga__read_string(p, it.value, "copyright", &asset->copyright);
+        else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
     }
     if (!has_version) {
-        if (!asset->version.data) missing_property(p, "version");
-        path_pop(p);
+        if (!asset->version.data) ga__missing_property(p, "version");
+        ga__path_pop(p);
         return;
     }
     unsigned major = 0, minor = 0;
-    if (!parse_version(&asset->version, &major, &minor)) {
+    if (!ga__parse_version(&asset->version, &major, &minor)) {
         ERROR_AT(p, "PATTERN_MISMATCH", "version", "Value '%s' does not match regexp pattern '^[0-9]+\\.[0-9]+$'.",
                  asset->version.data);
     } else if (major != 2) {
@@ -486,7 +486,7 @@ static void parse_asset(parser* p, uint32_t value) {
     }
     if (asset->min_version.data) {
         unsigned min_major = 0, min_minor = 0;
-        if (!parse_version(&asset->min_version, &min_major, &min_minor)) {
+        if (!ga__parse_version(&asset->min_version, &min_major, &min_minor)) {
             ERROR_AT(p, "PATTERN_MISMATCH", "minVersion", "Value '%s' does not match regexp pattern '^[0-9]+\\.[0-9]+$'.",
                      asset->min_version.data);
         } else if (min_major > major || (min_major == major && min_minor > minor)) {
@@ -494,28 +494,28 @@ static void parse_asset(parser* p, uint32_t value) {
                      "Asset minVersion '%s' is greater than version '%s'.", asset->min_version.data, asset->version.data);
         }
     }
-    path_pop(p);
+    ga__path_pop(p);
 }
 
 /* ---- extensions bookkeeping ------------------------------------------------------------------ */
 
-static void parse_extension_list(parser* p, uint32_t value, const char* leaf, const ga_string** out, uint32_t* count) {
-    path_push(p, leaf);
-    if (!expect_array(p, value, NULL, false)) { path_pop(p); return; }
-    uint32_t n = tok(p, value)->size;
+static void ga__parse_extension_list(parser* p, uint32_t value, const char* leaf, const ga_string** out, uint32_t* count) {
+    ga__path_push(p, leaf);
+    if (!ga__expect_array(p, value, NULL, false)) { ga__path_pop(p); return; }
+    uint32_t n = ga__tok(p, value)->size;
     ga_string* names = (ga_string*)ga__arena_array(p->arena, n, sizeof(ga_string));
-    if (!names) { p->out_of_memory = true; path_pop(p); return; }
+    if (!names) { p->out_of_memory = true; ga__path_pop(p); return; }
     uint32_t kept = 0;
-    element_iter it = elements(p, value);
-    while (elements_next(p, &it)) {
+    element_iter it = ga__elements(p, value);
+    while (ga__elements_next(p, &it)) {
         char index[16];
-        u32_text(index, it.index - 1);
-        if (type_of(p, it.token) != GA_JSON_STRING) {
+        ga__u32_text(index, it.index - 1);
+        if (ga__type_of(p, it.token) != GA_JSON_STRING) {
             ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'string'.");
             continue;
         }
         ga_string name;
-        if (!read_string(p, it.token, index, &name)) continue;
+        if (!ga__read_string(p, it.token, index, &name)) continue;
         bool duplicate = false;
         for (uint32_t k = 0; k < kept && !duplicate; k++)
             duplicate = names[k].length == name.length && memcmp(names[k].data, name.data, name.length) == 0;
@@ -524,10 +524,10 @@ static void parse_extension_list(parser* p, uint32_t value, const char* leaf, co
     }
     *out = names;
     *count = kept;
-    path_pop(p);
+    ga__path_pop(p);
 }
 
-static bool string_in(const ga_string* list, uint32_t count, const char* s) {
+static bool ga__string_in(const ga_string* list, uint32_t count, const char* s) {
     size_t n = strlen(s);
     for (uint32_t i = 0; i < count; i++)
         if (list[i].length == n && memcmp(list[i].data, s, n) == 0) return true;
@@ -536,7 +536,7 @@ static bool string_in(const ga_string* list, uint32_t count, const char* s) {
 
 /* Extensions gltfanim implements, and ones that cannot change animation results (materials,
  * textures, lights, mesh geometry compression: gltfanim never reads those parts). */
-static bool extension_supported(const ga_string* name) {
+static bool ga__extension_supported(const ga_string* name) {
     static const char* const supported[] = {
         "KHR_mesh_quantization", "EXT_meshopt_compression", "KHR_meshopt_compression", "KHR_animation_pointer",
         "KHR_texture_transform", "KHR_texture_basisu", "EXT_texture_webp", "EXT_texture_avif",
@@ -548,18 +548,18 @@ static bool extension_supported(const ga_string* name) {
     return name->length > 14 && memcmp(name->data, "KHR_materials_", 14) == 0;
 }
 
-static void check_extensions(parser* p) {
+static void ga__check_extensions(parser* p) {
     ga_document* doc = p->out->doc;
     for (uint32_t i = 0; i < doc->extensions_required_count; i++) {
         const ga_string* name = &doc->extensions_required[i];
         char leaf[32];
         snprintf(leaf, sizeof leaf, "extensionsRequired/%u", i);
-        bool used = string_in(doc->extensions_used, doc->extensions_used_count, name->data);
+        bool used = ga__string_in(doc->extensions_used, doc->extensions_used_count, name->data);
         if (!used) ERROR_AT(p, "UNUSED_EXTENSION_REQUIRED", leaf, "Unused extension '%s' cannot be required.", name->data);
         /* An unused required extension is the validator's UNUSED_EXTENSION_REQUIRED alone; gltfanim
          * still cannot honour it, so the load fails as unsupported all the same. */
-        if (!extension_supported(name) && !used) p->out->unsupported = true;
-        else if (!extension_supported(name)) {
+        if (!ga__extension_supported(name) && !used) p->out->unsupported = true;
+        else if (!ga__extension_supported(name)) {
             ERROR_AT(p, "UNSUPPORTED_EXTENSION_REQUIRED", leaf,
                      "Extension '%s' is required but not supported by gltfanim.", name->data);
             p->out->unsupported = true;
@@ -569,12 +569,12 @@ static void check_extensions(parser* p) {
         const ga_string* name = &doc->extensions_used[i];
         char leaf[32];
         snprintf(leaf, sizeof leaf, "extensionsUsed/%u", i);
-        if (!extension_supported(name))
+        if (!ga__extension_supported(name))
             REPORT(p, GA_SEVERITY_INFO, "UNSUPPORTED_EXTENSION", leaf,
                    "Cannot validate an extension as it is not supported: '%s'.", name->data);
         /* The validator's one extension that must be required (it changes how attributes are read). */
         if (strcmp(name->data, "KHR_mesh_quantization") == 0 &&
-            !string_in(doc->extensions_required, doc->extensions_required_count, name->data))
+            !ga__string_in(doc->extensions_required, doc->extensions_required_count, name->data))
             ERROR_AT(p, "NON_REQUIRED_EXTENSION", leaf, "Extension '%s' cannot be optional.", name->data);
     }
 }
@@ -583,13 +583,13 @@ static void check_extensions(parser* p) {
 
 /* A data: URI without escapes is decoded straight from the JSON text (no copy of a payload that may
  * be most of the file); the document keeps only its header up to the comma. */
-static void read_buffer_uri(parser* p, uint32_t value, uint32_t index, ga_buffer* buffer) {
-    const ga_json_token* t = tok(p, value);
+static void ga__read_buffer_uri(parser* p, uint32_t value, uint32_t index, ga_buffer* buffer) {
+    const ga_json_token* t = ga__tok(p, value);
     const char* text = p->json->text + t->start;
     size_t n = t->end - t->start;
     const char* comma = t->type == GA_JSON_STRING && !t->escaped && n > 5 && memcmp(text, "data:", 5) == 0
                             ? (const char*)memchr(text, ',', n) : NULL;
-    if (!comma) { read_string(p, value, "uri", &buffer->uri); return; }
+    if (!comma) { ga__read_string(p, value, "uri", &buffer->uri); return; }
     size_t header = (size_t)(comma - text) + 1;
     char* copy = ga__arena_strndup(p->arena, text, header);
     if (!copy) { p->out_of_memory = true; return; }
@@ -599,102 +599,102 @@ static void read_buffer_uri(parser* p, uint32_t value, uint32_t index, ga_buffer
     p->out->data_uris[index].length = n;
 }
 
-static void parse_buffer(parser* p, uint32_t value, uint32_t index, ga_buffer* buffer) {
+static void ga__parse_buffer(parser* p, uint32_t value, uint32_t index, ga_buffer* buffer) {
     bool has_length = false;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "uri")) read_buffer_uri(p, it.value, index, buffer);
-        else if (key_is(p, it.key, "byteLength")) has_length = read_u64(p, it.value, "byteLength", 1, &buffer->byte_length);
-        else if (!common_member(p, it.key, it.value, &buffer->name, NULL)) unexpected_property(p, it.key);
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "uri")) ga__read_buffer_uri(p, it.value, index, buffer);
+        else if (ga__key_is(p, it.key, "byteLength")) has_length = ga__read_u64(p, it.value, "byteLength", 1, &buffer->byte_length);
+        else if (!ga__common_member(p, it.key, it.value, &buffer->name, NULL)) ga__unexpected_property(p, it.key);
     }
     if (!has_length && !buffer->byte_length) {
         bool present = false;
-        member_iter again = members(p, value);
-        while (members_next(p, &again)) present |= key_is(p, again.key, "byteLength");
-        if (!present) missing_property(p, "byteLength");
+        member_iter again = ga__members(p, value);
+        while (ga__members_next(p, &again)) present |= ga__key_is(p, again.key, "byteLength");
+        if (!present) ga__missing_property(p, "byteLength");
     }
 }
 
-static void parse_meshopt_extension(parser* p, uint32_t value, uint32_t buffer_count, ga_meshopt_view* m) {
-    if (!expect_object(p, value, NULL)) return;
+static void ga__parse_meshopt_extension(parser* p, uint32_t value, uint32_t buffer_count, ga_meshopt_view* m) {
+    if (!ga__expect_object(p, value, NULL)) return;
     bool has_buffer = false, has_length = false, has_stride = false, has_count = false, has_mode = false;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "buffer")) has_buffer = read_index(p, it.value, "buffer", buffer_count, &m->buffer);
-        else if (key_is(p, it.key, "byteOffset")) read_u64(p, it.value, "byteOffset", 0, &m->byte_offset);
-        else if (key_is(p, it.key, "byteLength")) has_length = read_u64(p, it.value, "byteLength", 1, &m->byte_length);
-        else if (key_is(p, it.key, "byteStride")) {
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "buffer")) has_buffer = ga__read_index(p, it.value, "buffer", buffer_count, &m->buffer);
+        else if (ga__key_is(p, it.key, "byteOffset")) ga__read_u64(p, it.value, "byteOffset", 0, &m->byte_offset);
+        else if (ga__key_is(p, it.key, "byteLength")) has_length = ga__read_u64(p, it.value, "byteLength", 1, &m->byte_length);
+        else if (ga__key_is(p, it.key, "byteStride")) {
             uint64_t v = 0;
-            has_stride = read_u64(p, it.value, "byteStride", 1, &v);
+            has_stride = ga__read_u64(p, it.value, "byteStride", 1, &v);
             m->byte_stride = v > 256 ? 0 : (uint32_t)v;
-        } else if (key_is(p, it.key, "count")) {
+        } else if (ga__key_is(p, it.key, "count")) {
             uint64_t v = 0;
-            has_count = read_u64(p, it.value, "count", 1, &v);
+            has_count = ga__read_u64(p, it.value, "count", 1, &v);
             if (v > UINT32_MAX) { ERROR_AT(p, "VALUE_NOT_IN_RANGE", "count", "Value is out of range."); has_count = false; }
             m->count = (uint32_t)v;
-        } else if (key_is(p, it.key, "mode")) {
+        } else if (ga__key_is(p, it.key, "mode")) {
             ga_string mode;
-            if (read_string(p, it.value, "mode", &mode)) {
+            if (ga__read_string(p, it.value, "mode", &mode)) {
                 has_mode = true;
                 snprintf(m->mode, sizeof m->mode, "%s", mode.data);
             }
-        } else if (key_is(p, it.key, "filter")) {
+        } else if (ga__key_is(p, it.key, "filter")) {
             ga_string filter;
-            if (read_string(p, it.value, "filter", &filter)) snprintf(m->filter, sizeof m->filter, "%s", filter.data);
-        } else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+            if (ga__read_string(p, it.value, "filter", &filter)) snprintf(m->filter, sizeof m->filter, "%s", filter.data);
+        } else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
     }
     if (!m->filter[0]) snprintf(m->filter, sizeof m->filter, "NONE");
-    if (!has_buffer) missing_property(p, "buffer");
-    if (!has_length) missing_property(p, "byteLength");
-    if (!has_stride) missing_property(p, "byteStride");
-    if (!has_count) missing_property(p, "count");
-    if (!has_mode) missing_property(p, "mode");
+    if (!has_buffer) ga__missing_property(p, "buffer");
+    if (!has_length) ga__missing_property(p, "byteLength");
+    if (!has_stride) ga__missing_property(p, "byteStride");
+    if (!has_count) ga__missing_property(p, "count");
+    if (!has_mode) ga__missing_property(p, "mode");
     m->present = has_buffer && has_length && has_stride && has_count && has_mode && m->byte_stride > 0;
 }
 
-static void parse_buffer_view_extensions(parser* p, uint32_t value, uint32_t index) {
-    if (!check_extension_objects(p, value, "EXT_meshopt_compression", "KHR_meshopt_compression")) return;
-    path_push(p, "extensions");
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "EXT_meshopt_compression") || key_is(p, it.key, "KHR_meshopt_compression")) {
+static void ga__parse_buffer_view_extensions(parser* p, uint32_t value, uint32_t index) {
+    if (!ga__check_extension_objects(p, value, "EXT_meshopt_compression", "KHR_meshopt_compression")) return;
+    ga__path_push(p, "extensions");
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "EXT_meshopt_compression") || ga__key_is(p, it.key, "KHR_meshopt_compression")) {
             char name[64];
-            path_push(p, key_text(p, it.key, name, sizeof name));
-            parse_meshopt_extension(p, it.value, p->out->doc->buffer_count, &p->out->meshopt[index]);
-            path_pop(p);
+            ga__path_push(p, ga__key_text(p, it.key, name, sizeof name));
+            ga__parse_meshopt_extension(p, it.value, p->out->doc->buffer_count, &p->out->meshopt[index]);
+            ga__path_pop(p);
         }
     }
-    path_pop(p);
+    ga__path_pop(p);
 }
 
-static void parse_buffer_view(parser* p, uint32_t value, uint32_t index, ga_buffer_view* view) {
+static void ga__parse_buffer_view(parser* p, uint32_t value, uint32_t index, ga_buffer_view* view) {
     bool has_buffer = false, has_length = false, has_stride = false;
     uint64_t target = 0;
     view->buffer = -1;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "buffer")) has_buffer = read_index(p, it.value, "buffer", p->out->doc->buffer_count, &view->buffer) || true;
-        else if (key_is(p, it.key, "byteOffset")) read_u64(p, it.value, "byteOffset", 0, &view->byte_offset);
-        else if (key_is(p, it.key, "byteLength")) has_length = read_u64(p, it.value, "byteLength", 1, &view->byte_length) || true;
-        else if (key_is(p, it.key, "byteStride")) {
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "buffer")) has_buffer = ga__read_index(p, it.value, "buffer", p->out->doc->buffer_count, &view->buffer) || true;
+        else if (ga__key_is(p, it.key, "byteOffset")) ga__read_u64(p, it.value, "byteOffset", 0, &view->byte_offset);
+        else if (ga__key_is(p, it.key, "byteLength")) has_length = ga__read_u64(p, it.value, "byteLength", 1, &view->byte_length) || true;
+        else if (ga__key_is(p, it.key, "byteStride")) {
             uint64_t stride = 0;
-            if (read_u64(p, it.value, "byteStride", 0, &stride)) {
+            if (ga__read_u64(p, it.value, "byteStride", 0, &stride)) {
                 has_stride = stride >= 4 && stride <= 252;
                 if (stride < 4 || stride > 252) ERROR_AT(p, "VALUE_NOT_IN_RANGE", "byteStride", "Value %llu is out of range.", (unsigned long long)stride);
                 else if (stride % 4) ERROR_AT(p, "VALUE_MULTIPLE_OF", "byteStride", "Value %llu is not a multiple of 4.", (unsigned long long)stride);
                 else view->byte_stride = (uint32_t)stride;
             }
-        } else if (key_is(p, it.key, "target")) {
-            if (read_u64(p, it.value, "target", 0, &target)) {
+        } else if (ga__key_is(p, it.key, "target")) {
+            if (ga__read_u64(p, it.value, "target", 0, &target)) {
                 if (target != 34962 && target != 34963)
                     REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "target", "Invalid value '%llu'. Valid values are ('34962', '34963').", (unsigned long long)target);
                 else view->target = (uint32_t)target;
             }
-        } else if (key_is(p, it.key, "extensions")) parse_buffer_view_extensions(p, it.value, index);
-        else if (!common_member(p, it.key, it.value, &view->name, NULL)) unexpected_property(p, it.key);
+        } else if (ga__key_is(p, it.key, "extensions")) ga__parse_buffer_view_extensions(p, it.value, index);
+        else if (!ga__common_member(p, it.key, it.value, &view->name, NULL)) ga__unexpected_property(p, it.key);
     }
-    if (!has_buffer) missing_property(p, "buffer");
-    if (!has_length) missing_property(p, "byteLength");
+    if (!has_buffer) ga__missing_property(p, "buffer");
+    if (!has_length) ga__missing_property(p, "byteLength");
     if (view->byte_stride && view->byte_length && view->byte_stride > view->byte_length)
         ERROR_AT(p, "BUFFER_VIEW_TOO_BIG_BYTE_STRIDE", "byteStride", "Buffer view's byteStride (%u) is greater than byteLength (%llu).",
                  view->byte_stride, (unsigned long long)view->byte_length);
@@ -704,126 +704,126 @@ static void parse_buffer_view(parser* p, uint32_t value, uint32_t index, ga_buff
 
 /* ---- accessors ------------------------------------------------------------------------------- */
 
-static ga_accessor_type accessor_type_from(const ga_string* s) {
+static ga_accessor_type ga__accessor_type_from(const ga_string* s) {
     static const char* const names[] = {"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"};
     for (int i = 0; i < 7; i++)
         if (strcmp(s->data, names[i]) == 0) return (ga_accessor_type)(i + 1);
     return GA_TYPE_NONE;
 }
 
-static bool valid_component_type(uint64_t v) {
+static bool ga__valid_component_type(uint64_t v) {
     return v == 5120 || v == 5121 || v == 5122 || v == 5123 || v == 5125 || v == 5126;
 }
 
-static void read_min_max(parser* p, uint32_t value, const char* leaf, double* out, int* present) {
-    if (!expect_array(p, value, leaf, false)) return;
-    uint32_t n = tok(p, value)->size;
+static void ga__read_min_max(parser* p, uint32_t value, const char* leaf, double* out, int* present) {
+    if (!ga__expect_array(p, value, leaf, false)) return;
+    uint32_t n = ga__tok(p, value)->size;
     if (n < 1 || n > 16) {
         ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", leaf, "Invalid array length %u.", n);
         return;
     }
-    path_push(p, leaf);
+    ga__path_push(p, leaf);
     bool ok = true;
-    element_iter it = elements(p, value);
-    while (elements_next(p, &it)) {
+    element_iter it = ga__elements(p, value);
+    while (ga__elements_next(p, &it)) {
         char index[16];
-        u32_text(index, it.index - 1);
-        if (type_of(p, it.token) != GA_JSON_NUMBER) {
+        ga__u32_text(index, it.index - 1);
+        if (ga__type_of(p, it.token) != GA_JSON_NUMBER) {
             ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'number'.");
             ok = false;
-        } else if (!read_number(p, it.token, index, &out[it.index - 1])) ok = false;
+        } else if (!ga__read_number(p, it.token, index, &out[it.index - 1])) ok = false;
     }
-    path_pop(p);
+    ga__path_pop(p);
     *present = ok ? (int)n : 0;
 }
 
-static void parse_sparse_part(parser* p, uint32_t value, const char* leaf, bool indices, ga_accessor_sparse* s) {
-    path_push(p, leaf);
-    if (!expect_object(p, value, NULL)) { path_pop(p); return; }
+static void ga__parse_sparse_part(parser* p, uint32_t value, const char* leaf, bool indices, ga_accessor_sparse* s) {
+    ga__path_push(p, leaf);
+    if (!ga__expect_object(p, value, NULL)) { ga__path_pop(p); return; }
     bool has_view = false, has_component = !indices;
     int32_t* view = indices ? &s->indices_buffer_view : &s->values_buffer_view;
     uint64_t* offset = indices ? &s->indices_byte_offset : &s->values_byte_offset;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "bufferView")) has_view = read_index(p, it.value, "bufferView", p->out->doc->buffer_view_count, view) || true;
-        else if (key_is(p, it.key, "byteOffset")) read_u64(p, it.value, "byteOffset", 0, offset);
-        else if (indices && key_is(p, it.key, "componentType")) {
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "bufferView")) has_view = ga__read_index(p, it.value, "bufferView", p->out->doc->buffer_view_count, view) || true;
+        else if (ga__key_is(p, it.key, "byteOffset")) ga__read_u64(p, it.value, "byteOffset", 0, offset);
+        else if (indices && ga__key_is(p, it.key, "componentType")) {
             uint64_t v = 0;
             has_component = true;
-            if (read_u64(p, it.value, "componentType", 0, &v)) {
+            if (ga__read_u64(p, it.value, "componentType", 0, &v)) {
                 if (v != 5121 && v != 5123 && v != 5125)
                     ERROR_AT(p, "VALUE_NOT_IN_LIST", "componentType", "Invalid value '%llu'. Valid values are ('5121', '5123', '5125').", (unsigned long long)v);
                 else s->indices_component_type = (ga_component_type)v;
             }
-        } else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+        } else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
     }
-    if (!has_view) missing_property(p, "bufferView");
-    if (!has_component) missing_property(p, "componentType");
-    path_pop(p);
+    if (!has_view) ga__missing_property(p, "bufferView");
+    if (!has_component) ga__missing_property(p, "componentType");
+    ga__path_pop(p);
 }
 
-static void parse_sparse(parser* p, uint32_t value, ga_accessor* accessor, bool* sparse_ok) {
-    path_push(p, "sparse");
+static void ga__parse_sparse(parser* p, uint32_t value, ga_accessor* accessor, bool* sparse_ok) {
+    ga__path_push(p, "sparse");
     *sparse_ok = false;
-    if (!expect_object(p, value, NULL)) { path_pop(p); return; }
+    if (!ga__expect_object(p, value, NULL)) { ga__path_pop(p); return; }
     ga_accessor_sparse* s = &accessor->sparse;
     s->indices_buffer_view = s->values_buffer_view = -1;
     bool has_count = false, has_indices = false, has_values = false;
     uint64_t count = 0;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "count")) has_count = read_u64(p, it.value, "count", 1, &count);
-        else if (key_is(p, it.key, "indices")) { has_indices = true; parse_sparse_part(p, it.value, "indices", true, s); }
-        else if (key_is(p, it.key, "values")) { has_values = true; parse_sparse_part(p, it.value, "values", false, s); }
-        else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "count")) has_count = ga__read_u64(p, it.value, "count", 1, &count);
+        else if (ga__key_is(p, it.key, "indices")) { has_indices = true; ga__parse_sparse_part(p, it.value, "indices", true, s); }
+        else if (ga__key_is(p, it.key, "values")) { has_values = true; ga__parse_sparse_part(p, it.value, "values", false, s); }
+        else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
     }
-    if (!has_count) missing_property(p, "count");
-    if (!has_indices) missing_property(p, "indices");
-    if (!has_values) missing_property(p, "values");
+    if (!has_count) ga__missing_property(p, "count");
+    if (!has_indices) ga__missing_property(p, "indices");
+    if (!has_values) ga__missing_property(p, "values");
     s->count = count > UINT32_MAX ? UINT32_MAX : (uint32_t)count;
     *sparse_ok = has_count && has_indices && has_values && s->indices_buffer_view >= 0 && s->values_buffer_view >= 0 &&
                  s->indices_component_type != GA_COMPONENT_NONE;
     if (!*sparse_ok) s->count = 0;
-    path_pop(p);
+    ga__path_pop(p);
 }
 
-static void parse_accessor(parser* p, uint32_t value, uint32_t index, ga_accessor* accessor) {
+static void ga__parse_accessor(parser* p, uint32_t value, uint32_t index, ga_accessor* accessor) {
     bool has_component = false, has_count = false, has_type = false, has_offset = false, sparse_ok = true;
     bool type_known = false, has_view_key = false;
     uint64_t count = 0, component = 0;
     accessor->buffer_view = -1;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "bufferView")) {
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "bufferView")) {
             has_view_key = true;
-            read_index(p, it.value, "bufferView", p->out->doc->buffer_view_count, &accessor->buffer_view);
-        } else if (key_is(p, it.key, "byteOffset")) has_offset = read_u64(p, it.value, "byteOffset", 0, &accessor->byte_offset) || true;
-        else if (key_is(p, it.key, "componentType")) {
+            ga__read_index(p, it.value, "bufferView", p->out->doc->buffer_view_count, &accessor->buffer_view);
+        } else if (ga__key_is(p, it.key, "byteOffset")) has_offset = ga__read_u64(p, it.value, "byteOffset", 0, &accessor->byte_offset) || true;
+        else if (ga__key_is(p, it.key, "componentType")) {
             has_component = true;
-            if (read_u64(p, it.value, "componentType", 0, &component)) {
-                if (!valid_component_type(component))
+            if (ga__read_u64(p, it.value, "componentType", 0, &component)) {
+                if (!ga__valid_component_type(component))
                     REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "componentType", "Invalid value '%llu'. Valid values are ('5120', '5121', '5122', '5123', '5125', '5126').", (unsigned long long)component);
                 else accessor->component_type = (ga_component_type)component;
             }
-        } else if (key_is(p, it.key, "normalized")) read_bool(p, it.value, "normalized", &accessor->normalized);
-        else if (key_is(p, it.key, "count")) has_count = read_u64(p, it.value, "count", 1, &count) || true;
-        else if (key_is(p, it.key, "type")) {
+        } else if (ga__key_is(p, it.key, "normalized")) ga__read_bool(p, it.value, "normalized", &accessor->normalized);
+        else if (ga__key_is(p, it.key, "count")) has_count = ga__read_u64(p, it.value, "count", 1, &count) || true;
+        else if (ga__key_is(p, it.key, "type")) {
             ga_string type;
             has_type = true;
-            if (read_string(p, it.value, "type", &type)) {
-                accessor->type = accessor_type_from(&type);
+            if (ga__read_string(p, it.value, "type", &type)) {
+                accessor->type = ga__accessor_type_from(&type);
                 type_known = accessor->type != GA_TYPE_NONE;
                 if (!type_known)
                     REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "type", "Invalid value '%s'. Valid values are ('SCALAR', 'VEC2', 'VEC3', 'VEC4', 'MAT2', 'MAT3', 'MAT4').", type.data);
             }
-        } else if (key_is(p, it.key, "min")) read_min_max(p, it.value, "min", accessor->min, &accessor->has_min);
-        else if (key_is(p, it.key, "max")) read_min_max(p, it.value, "max", accessor->max, &accessor->has_max);
-        else if (key_is(p, it.key, "sparse")) parse_sparse(p, it.value, accessor, &sparse_ok);
-        else if (!common_member(p, it.key, it.value, &accessor->name, NULL)) unexpected_property(p, it.key);
+        } else if (ga__key_is(p, it.key, "min")) ga__read_min_max(p, it.value, "min", accessor->min, &accessor->has_min);
+        else if (ga__key_is(p, it.key, "max")) ga__read_min_max(p, it.value, "max", accessor->max, &accessor->has_max);
+        else if (ga__key_is(p, it.key, "sparse")) ga__parse_sparse(p, it.value, accessor, &sparse_ok);
+        else if (!ga__common_member(p, it.key, it.value, &accessor->name, NULL)) ga__unexpected_property(p, it.key);
     }
-    if (!has_component) missing_property(p, "componentType");
-    if (!has_count) missing_property(p, "count");
-    if (!has_type) missing_property(p, "type");
+    if (!has_component) ga__missing_property(p, "componentType");
+    if (!has_count) ga__missing_property(p, "count");
+    if (!has_type) ga__missing_property(p, "type");
     if (has_offset && !has_view_key)
         ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "byteOffset", "Dependency failed. 'bufferView' must be defined.");
     if (count > UINT32_MAX) {
@@ -848,77 +848,77 @@ static void parse_accessor(parser* p, uint32_t value, uint32_t index, ga_accesso
 /* ---- meshes ---------------------------------------------------------------------------------- */
 
 /* An attribute map {"NAME": accessor, ...} of a primitive or morph target. */
-static void parse_attributes(parser* p, uint32_t value, const char* leaf, const ga_attribute** out, uint32_t* count) {
-    if (!expect_object(p, value, leaf)) return;
-    uint32_t n = tok(p, value)->size;
+static void ga__parse_attributes(parser* p, uint32_t value, const char* leaf, const ga_attribute** out, uint32_t* count) {
+    if (!ga__expect_object(p, value, leaf)) return;
+    uint32_t n = ga__tok(p, value)->size;
     if (n == 0) ERROR_AT(p, "EMPTY_ENTITY", leaf, "Entity cannot be empty.");
     ga_attribute* attributes = (ga_attribute*)ga__arena_array(p->arena, n ? n : 1, sizeof(ga_attribute));
     if (!attributes) { p->out_of_memory = true; return; }
-    if (leaf) path_push(p, leaf);
-    member_iter a = members(p, value);
+    if (leaf) ga__path_push(p, leaf);
+    member_iter a = ga__members(p, value);
     uint32_t i = 0;
-    while (members_next(p, &a)) {
+    while (ga__members_next(p, &a)) {
         ga_attribute* attribute = &attributes[i++];
         char name[64];
-        key_text(p, a.key, name, sizeof name);
+        ga__key_text(p, a.key, name, sizeof name);
         if (!ga__json_string(p->json, a.key, p->arena, &attribute->name)) { p->out_of_memory = true; break; }
-        read_index(p, a.value, name, p->out->doc->accessor_count, &attribute->accessor);
+        ga__read_index(p, a.value, name, p->out->doc->accessor_count, &attribute->accessor);
     }
-    if (leaf) path_pop(p);
+    if (leaf) ga__path_pop(p);
     *out = attributes;
     *count = i;
 }
 
 /* Like the validator, a targets array with a non-object or empty element counts as no targets (each
  * bad element is reported: ARRAY_TYPE_MISMATCH at the array, EMPTY_ENTITY at the element). */
-static void parse_targets(parser* p, uint32_t value, ga_primitive* primitive) {
-    if (!expect_array(p, value, "targets", true)) return;
-    uint32_t n = tok(p, value)->size;
+static void ga__parse_targets(parser* p, uint32_t value, ga_primitive* primitive) {
+    if (!ga__expect_array(p, value, "targets", true)) return;
+    uint32_t n = ga__tok(p, value)->size;
     ga_morph_target* targets = (ga_morph_target*)ga__arena_array(p->arena, n, sizeof(ga_morph_target));
     if (!targets) { p->out_of_memory = true; return; }
     bool valid = true;
-    path_push(p, "targets");
-    element_iter e = elements(p, value);
-    while (elements_next(p, &e)) {
+    ga__path_push(p, "targets");
+    element_iter e = ga__elements(p, value);
+    while (ga__elements_next(p, &e)) {
         char index_text[16];
         snprintf(index_text, sizeof index_text, "%u", e.index - 1);
-        if (type_of(p, e.token) != GA_JSON_OBJECT) {
+        if (ga__type_of(p, e.token) != GA_JSON_OBJECT) {
             ERROR_AT(p, "ARRAY_TYPE_MISMATCH", NULL, "Type mismatch. Array element of type '%s' is not a 'object'.",
-                     json_type_name(type_of(p, e.token)));
+                     ga__json_type_name(ga__type_of(p, e.token)));
             valid = false;
             continue;
         }
-        if (tok(p, e.token)->size == 0) valid = false;
+        if (ga__tok(p, e.token)->size == 0) valid = false;
         ga_morph_target* target = &targets[e.index - 1];
-        parse_attributes(p, e.token, index_text, &target->attributes, &target->attribute_count);
+        ga__parse_attributes(p, e.token, index_text, &target->attributes, &target->attribute_count);
     }
-    path_pop(p);
+    ga__path_pop(p);
     if (!valid) return;
     primitive->targets = targets;
     primitive->target_count = n;
 }
 
-static void parse_primitive(parser* p, uint32_t value, ga_mesh* mesh, ga_primitive* primitive, uint32_t index) {
+static void ga__parse_primitive(parser* p, uint32_t value, ga_mesh* mesh, ga_primitive* primitive, uint32_t index) {
     bool has_attributes = false;
     primitive->indices = primitive->material = -1;
     primitive->mode = 4;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "attributes")) {
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "attributes")) {
             has_attributes = true;
-            parse_attributes(p, it.value, "attributes", &primitive->attributes, &primitive->attribute_count);
-        } else if (key_is(p, it.key, "targets")) parse_targets(p, it.value, primitive);
-        else if (key_is(p, it.key, "indices")) read_index(p, it.value, "indices", p->out->doc->accessor_count, &primitive->indices);
-        else if (key_is(p, it.key, "material")) read_index(p, it.value, "material", p->out->counts[COL_MATERIALS], &primitive->material);
-        else if (key_is(p, it.key, "mode")) {
+            ga__parse_attributes(p, it.value, "attributes", &primitive->attributes, &primitive->attribute_count);
+        } else if (ga__key_is(p, it.key, "targets")) ga__parse_targets(p, it.value, primitive);
+        else if (ga__key_is(p, it.key, "indices")) ga__read_index(p, it.value, "indices", p->out->doc->accessor_count, &primitive->indices);
+        else if (ga__key_is(p, it.key, "material")) ga__read_index(p, it.value, "material", p->out->counts[COL_MATERIALS], &primitive->material);
+        else if (ga__key_is(p, it.key, "mode")) {
             uint64_t mode;
-            if (read_u64(p, it.value, "mode", 0, &mode)) {
+            if (ga__read_u64(p, it.value, "mode", 0, &mode)) {
                 if (mode > 6) REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "mode", "Invalid value '%llu'.", (unsigned long long)mode);
                 else primitive->mode = (uint32_t)mode;
             }
-        } else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+        } else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
     }
-    if (!has_attributes) missing_property(p, "attributes");
+    if (!has_attributes) ga__missing_property(p, "attributes");
     for (uint32_t a = 0; a < primitive->attribute_count; a++)
         if (strcmp(primitive->attributes[a].name.data, "JOINTS_0") == 0) mesh->has_joints = 1;
     if (index == 0) mesh->target_count = primitive->target_count;
@@ -926,77 +926,77 @@ static void parse_primitive(parser* p, uint32_t value, ga_mesh* mesh, ga_primiti
         ERROR_AT(p, "MESH_PRIMITIVES_UNEQUAL_TARGETS_COUNT", NULL, "All primitives must have the same number of morph targets.");
 }
 
-static void parse_mesh(parser* p, uint32_t value, ga_mesh* mesh) {
+static void ga__parse_mesh(parser* p, uint32_t value, ga_mesh* mesh) {
     bool has_primitives = false;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "primitives")) {
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "primitives")) {
             has_primitives = true;
-            if (!expect_array(p, it.value, "primitives", true)) continue;
-            uint32_t n = tok(p, it.value)->size;
+            if (!ga__expect_array(p, it.value, "primitives", true)) continue;
+            uint32_t n = ga__tok(p, it.value)->size;
             ga_primitive* primitives = (ga_primitive*)ga__arena_array(p->arena, n, sizeof(ga_primitive));
             if (!primitives) { p->out_of_memory = true; return; }
-            path_push(p, "primitives");
-            element_iter e = elements(p, it.value);
-            while (elements_next(p, &e)) {
+            ga__path_push(p, "primitives");
+            element_iter e = ga__elements(p, it.value);
+            while (ga__elements_next(p, &e)) {
                 char index_text[16];
                 snprintf(index_text, sizeof index_text, "%u", e.index - 1);
                 ga_primitive* primitive = &primitives[e.index - 1];
                 primitive->indices = primitive->material = -1;
                 primitive->mode = 4;
-                if (type_of(p, e.token) != GA_JSON_OBJECT) {
+                if (ga__type_of(p, e.token) != GA_JSON_OBJECT) {
                     ERROR_AT(p, "ARRAY_TYPE_MISMATCH", NULL, "Type mismatch. Array element of type '%s' is not a 'object'.",
-                             json_type_name(type_of(p, e.token)));
+                             ga__json_type_name(ga__type_of(p, e.token)));
                     continue;
                 }
-                path_push(p, index_text);
-                parse_primitive(p, e.token, mesh, primitive, e.index - 1);
-                path_pop(p);
+                ga__path_push(p, index_text);
+                ga__parse_primitive(p, e.token, mesh, primitive, e.index - 1);
+                ga__path_pop(p);
             }
-            path_pop(p);
+            ga__path_pop(p);
             mesh->primitives = primitives;
             mesh->primitive_count = n;
-        } else if (key_is(p, it.key, "weights")) read_float_list(p, it.value, "weights", &mesh->weights, &mesh->weights_count);
-        else if (!common_member(p, it.key, it.value, &mesh->name, &mesh->extras)) unexpected_property(p, it.key);
+        } else if (ga__key_is(p, it.key, "weights")) ga__read_float_list(p, it.value, "weights", &mesh->weights, &mesh->weights_count);
+        else if (!ga__common_member(p, it.key, it.value, &mesh->name, &mesh->extras)) ga__unexpected_property(p, it.key);
     }
-    if (!has_primitives) missing_property(p, "primitives");
+    if (!has_primitives) ga__missing_property(p, "primitives");
 }
 
 /* ---- nodes ----------------------------------------------------------------------------------- */
 
-static void parse_node(parser* p, uint32_t value, ga_node* node) {
+static void ga__parse_node(parser* p, uint32_t value, ga_node* node) {
     const ga_document* doc = p->out->doc;
     uint32_t node_count = doc->node_count;
     node->parent = node->mesh = node->skin = node->camera = -1;
     bool has_skin = false, has_weights = false;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "children")) read_index_list(p, it.value, "children", node_count, true, &node->children, &node->children_count);
-        else if (key_is(p, it.key, "mesh")) read_index(p, it.value, "mesh", doc->mesh_count, &node->mesh);
-        else if (key_is(p, it.key, "skin")) { has_skin = true; read_index(p, it.value, "skin", doc->skin_count, &node->skin); }
-        else if (key_is(p, it.key, "camera")) read_index(p, it.value, "camera", p->out->counts[COL_CAMERAS], &node->camera);
-        else if (key_is(p, it.key, "matrix")) {
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "children")) ga__read_index_list(p, it.value, "children", node_count, true, &node->children, &node->children_count);
+        else if (ga__key_is(p, it.key, "mesh")) ga__read_index(p, it.value, "mesh", doc->mesh_count, &node->mesh);
+        else if (ga__key_is(p, it.key, "skin")) { has_skin = true; ga__read_index(p, it.value, "skin", doc->skin_count, &node->skin); }
+        else if (ga__key_is(p, it.key, "camera")) ga__read_index(p, it.value, "camera", p->out->counts[COL_CAMERAS], &node->camera);
+        else if (ga__key_is(p, it.key, "matrix")) {
             /* Stored apart: most nodes have none, and ga_node stays small for huge hierarchies. */
             float* matrix = (float*)ga__arena_array(p->arena, 16, sizeof(float));
             if (!matrix) { p->out_of_memory = true; continue; }
-            node->has_matrix = read_float_array(p, it.value, "matrix", 16, matrix);
+            node->has_matrix = ga__read_float_array(p, it.value, "matrix", 16, matrix);
             if (node->has_matrix) node->matrix = matrix;
         }
-        else if (key_is(p, it.key, "translation")) node->has_translation = read_float_array(p, it.value, "translation", 3, node->translation);
-        else if (key_is(p, it.key, "rotation")) {
-            node->has_rotation = read_float_array(p, it.value, "rotation", 4, node->rotation);
+        else if (ga__key_is(p, it.key, "translation")) node->has_translation = ga__read_float_array(p, it.value, "translation", 3, node->translation);
+        else if (ga__key_is(p, it.key, "rotation")) {
+            node->has_rotation = ga__read_float_array(p, it.value, "rotation", 4, node->rotation);
             if (!node->has_rotation) { node->rotation[0] = node->rotation[1] = node->rotation[2] = 0; node->rotation[3] = 1; }
-        } else if (key_is(p, it.key, "scale")) {
-            node->has_scale = read_float_array(p, it.value, "scale", 3, node->scale);
+        } else if (ga__key_is(p, it.key, "scale")) {
+            node->has_scale = ga__read_float_array(p, it.value, "scale", 3, node->scale);
             if (!node->has_scale) node->scale[0] = node->scale[1] = node->scale[2] = 1;
-        } else if (key_is(p, it.key, "weights")) { has_weights = true; read_float_list(p, it.value, "weights", &node->weights, &node->weights_count); }
-        else if (!common_member(p, it.key, it.value, &node->name, &node->extras)) unexpected_property(p, it.key);
+        } else if (ga__key_is(p, it.key, "weights")) { has_weights = true; ga__read_float_list(p, it.value, "weights", &node->weights, &node->weights_count); }
+        else if (!ga__common_member(p, it.key, it.value, &node->name, &node->extras)) ga__unexpected_property(p, it.key);
     }
     bool has_mesh_key = node->mesh >= 0;
     if (!has_mesh_key) {
         /* A present but invalid mesh index was already reported as such. */
-        member_iter again = members(p, value);
-        while (members_next(p, &again)) has_mesh_key |= key_is(p, again.key, "mesh");
+        member_iter again = ga__members(p, value);
+        while (ga__members_next(p, &again)) has_mesh_key |= ga__key_is(p, again.key, "mesh");
     }
     if (has_skin && !has_mesh_key) ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "skin", "Dependency failed. 'mesh' must be defined.");
     if (has_weights && !has_mesh_key) ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "weights", "Dependency failed. 'mesh' must be defined.");
@@ -1006,49 +1006,49 @@ static void parse_node(parser* p, uint32_t value, ga_node* node) {
 
 /* ---- skins, scenes --------------------------------------------------------------------------- */
 
-static void parse_skin(parser* p, uint32_t value, ga_skin* skin) {
+static void ga__parse_skin(parser* p, uint32_t value, ga_skin* skin) {
     const ga_document* doc = p->out->doc;
     skin->inverse_bind_matrices = skin->skeleton = -1;
     bool has_joints = false;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "joints")) {
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "joints")) {
             has_joints = true;
-            uint32_t listed = type_of(p, it.value) == GA_JSON_ARRAY ? tok(p, it.value)->size : 0;
-            read_index_list(p, it.value, "joints", doc->node_count, true, &skin->joints, &skin->joint_count);
+            uint32_t listed = ga__type_of(p, it.value) == GA_JSON_ARRAY ? ga__tok(p, it.value)->size : 0;
+            ga__read_index_list(p, it.value, "joints", doc->node_count, true, &skin->joints, &skin->joint_count);
             /* A joint that is not a node cannot share a root with the others (as the validator says). */
-            if (listed && skin->joint_count < listed && tok(p, it.value)->size == listed && skin->joints)
+            if (listed && skin->joint_count < listed && ga__tok(p, it.value)->size == listed && skin->joints)
                 ERROR_AT(p, "SKIN_NO_COMMON_ROOT", "joints", "Joints do not have a common root.");
         }
-        else if (key_is(p, it.key, "inverseBindMatrices")) read_index(p, it.value, "inverseBindMatrices", doc->accessor_count, &skin->inverse_bind_matrices);
-        else if (key_is(p, it.key, "skeleton")) read_index(p, it.value, "skeleton", doc->node_count, &skin->skeleton);
-        else if (!common_member(p, it.key, it.value, &skin->name, &skin->extras)) unexpected_property(p, it.key);
+        else if (ga__key_is(p, it.key, "inverseBindMatrices")) ga__read_index(p, it.value, "inverseBindMatrices", doc->accessor_count, &skin->inverse_bind_matrices);
+        else if (ga__key_is(p, it.key, "skeleton")) ga__read_index(p, it.value, "skeleton", doc->node_count, &skin->skeleton);
+        else if (!ga__common_member(p, it.key, it.value, &skin->name, &skin->extras)) ga__unexpected_property(p, it.key);
     }
-    if (!has_joints) missing_property(p, "joints");
+    if (!has_joints) ga__missing_property(p, "joints");
 }
 
-static void parse_scene(parser* p, uint32_t value, ga_scene* scene) {
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "nodes")) read_index_list(p, it.value, "nodes", p->out->doc->node_count, true, &scene->nodes, &scene->node_count);
-        else if (!common_member(p, it.key, it.value, &scene->name, NULL)) unexpected_property(p, it.key);
+static void ga__parse_scene(parser* p, uint32_t value, ga_scene* scene) {
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "nodes")) ga__read_index_list(p, it.value, "nodes", p->out->doc->node_count, true, &scene->nodes, &scene->node_count);
+        else if (!ga__common_member(p, it.key, it.value, &scene->name, NULL)) ga__unexpected_property(p, it.key);
     }
 }
 
 /* ---- animations ------------------------------------------------------------------------------ */
 
-static void parse_sampler(parser* p, uint32_t value, ga_animation_sampler* sampler) {
+static void ga__parse_sampler(parser* p, uint32_t value, ga_animation_sampler* sampler) {
     uint32_t accessor_count = p->out->doc->accessor_count;
     bool has_input = false, has_output = false;
     sampler->input = sampler->output = -1;
     sampler->interpolation = GA_INTERPOLATION_LINEAR;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "input")) { has_input = true; read_index(p, it.value, "input", accessor_count, &sampler->input); }
-        else if (key_is(p, it.key, "output")) { has_output = true; read_index(p, it.value, "output", accessor_count, &sampler->output); }
-        else if (key_is(p, it.key, "interpolation")) {
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "input")) { has_input = true; ga__read_index(p, it.value, "input", accessor_count, &sampler->input); }
+        else if (ga__key_is(p, it.key, "output")) { has_output = true; ga__read_index(p, it.value, "output", accessor_count, &sampler->output); }
+        else if (ga__key_is(p, it.key, "interpolation")) {
             ga_string mode;
-            if (!read_string(p, it.value, "interpolation", &mode)) continue;
+            if (!ga__read_string(p, it.value, "interpolation", &mode)) continue;
             if (strcmp(mode.data, "LINEAR") == 0) sampler->interpolation = GA_INTERPOLATION_LINEAR;
             else if (strcmp(mode.data, "STEP") == 0) sampler->interpolation = GA_INTERPOLATION_STEP;
             else if (strcmp(mode.data, "CUBICSPLINE") == 0) sampler->interpolation = GA_INTERPOLATION_CUBICSPLINE;
@@ -1056,44 +1056,44 @@ static void parse_sampler(parser* p, uint32_t value, ga_animation_sampler* sampl
                 sampler->interpolation = GA_INTERPOLATION_UNKNOWN;
                 REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "interpolation", "Invalid value '%s'. Valid values are ('CUBICSPLINE', 'LINEAR', 'STEP').", mode.data);
             }
-        } else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+        } else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
     }
-    if (!has_input) missing_property(p, "input");
-    if (!has_output) missing_property(p, "output");
+    if (!has_input) ga__missing_property(p, "input");
+    if (!has_output) ga__missing_property(p, "output");
 }
 
-static void parse_target_extensions(parser* p, uint32_t value, ga_animation_channel* channel) {
-    if (!check_extension_objects(p, value, "KHR_animation_pointer", NULL)) return;
-    path_push(p, "extensions");
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (!key_is(p, it.key, "KHR_animation_pointer")) continue;
-        path_push(p, "KHR_animation_pointer");
-        if (expect_object(p, it.value, NULL)) {
+static void ga__parse_target_extensions(parser* p, uint32_t value, ga_animation_channel* channel) {
+    if (!ga__check_extension_objects(p, value, "KHR_animation_pointer", NULL)) return;
+    ga__path_push(p, "extensions");
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (!ga__key_is(p, it.key, "KHR_animation_pointer")) continue;
+        ga__path_push(p, "KHR_animation_pointer");
+        if (ga__expect_object(p, it.value, NULL)) {
             bool has_pointer = false;
-            member_iter e = members(p, it.value);
-            while (members_next(p, &e)) {
-                if (key_is(p, e.key, "pointer")) has_pointer = read_string(p, e.value, "pointer", &channel->pointer) || true;
-                else if (!common_member(p, e.key, e.value, NULL, NULL)) unexpected_property(p, e.key);
+            member_iter e = ga__members(p, it.value);
+            while (ga__members_next(p, &e)) {
+                if (ga__key_is(p, e.key, "pointer")) has_pointer = ga__read_string(p, e.value, "pointer", &channel->pointer) || true;
+                else if (!ga__common_member(p, e.key, e.value, NULL, NULL)) ga__unexpected_property(p, e.key);
             }
-            if (!has_pointer) missing_property(p, "pointer");
+            if (!has_pointer) ga__missing_property(p, "pointer");
         }
-        path_pop(p);
+        ga__path_pop(p);
     }
-    path_pop(p);
+    ga__path_pop(p);
 }
 
-static void parse_target(parser* p, uint32_t value, ga_animation_channel* channel) {
-    path_push(p, "target");
-    if (!expect_object(p, value, NULL)) { path_pop(p); return; }
+static void ga__parse_target(parser* p, uint32_t value, ga_animation_channel* channel) {
+    ga__path_push(p, "target");
+    if (!ga__expect_object(p, value, NULL)) { ga__path_pop(p); return; }
     bool has_path = false;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "node")) read_index(p, it.value, "node", p->out->doc->node_count, &channel->node);
-        else if (key_is(p, it.key, "path")) {
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "node")) ga__read_index(p, it.value, "node", p->out->doc->node_count, &channel->node);
+        else if (ga__key_is(p, it.key, "path")) {
             ga_string path;
             has_path = true;
-            if (!read_string(p, it.value, "path", &path)) continue;
+            if (!ga__read_string(p, it.value, "path", &path)) continue;
             if (strcmp(path.data, "translation") == 0) channel->path = GA_PATH_TRANSLATION;
             else if (strcmp(path.data, "rotation") == 0) channel->path = GA_PATH_ROTATION;
             else if (strcmp(path.data, "scale") == 0) channel->path = GA_PATH_SCALE;
@@ -1103,75 +1103,75 @@ static void parse_target(parser* p, uint32_t value, ga_animation_channel* channe
                 channel->path = GA_PATH_UNKNOWN;
                 REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "path", "Invalid value '%s'. Valid values are ('translation', 'rotation', 'scale', 'weights').", path.data);
             }
-        } else if (key_is(p, it.key, "extensions")) parse_target_extensions(p, it.value, channel);
-        else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+        } else if (ga__key_is(p, it.key, "extensions")) ga__parse_target_extensions(p, it.value, channel);
+        else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
     }
-    if (!has_path) { missing_property(p, "path"); channel->path = GA_PATH_UNKNOWN; }
-    path_pop(p);
+    if (!has_path) { ga__missing_property(p, "path"); channel->path = GA_PATH_UNKNOWN; }
+    ga__path_pop(p);
 }
 
-static void parse_channel(parser* p, uint32_t value, uint32_t sampler_count, ga_animation_channel* channel) {
+static void ga__parse_channel(parser* p, uint32_t value, uint32_t sampler_count, ga_animation_channel* channel) {
     bool has_sampler = false, has_target = false;
     channel->sampler = channel->node = -1;
     channel->path = GA_PATH_UNKNOWN;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "sampler")) { has_sampler = true; read_index(p, it.value, "sampler", sampler_count, &channel->sampler); }
-        else if (key_is(p, it.key, "target")) { has_target = true; parse_target(p, it.value, channel); }
-        else if (key_is(p, it.key, "extensions") && check_extension_objects(p, it.value, NULL, NULL)) {
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "sampler")) { has_sampler = true; ga__read_index(p, it.value, "sampler", sampler_count, &channel->sampler); }
+        else if (ga__key_is(p, it.key, "target")) { has_target = true; ga__parse_target(p, it.value, channel); }
+        else if (ga__key_is(p, it.key, "extensions") && ga__check_extension_objects(p, it.value, NULL, NULL)) {
             /* KHR_animation_pointer belongs on the target, not on the channel. */
-            if (find_member(p, it.value, "KHR_animation_pointer"))
+            if (ga__find_member(p, it.value, "KHR_animation_pointer"))
                 ERROR_AT(p, "UNEXPECTED_EXTENSION_OBJECT", "extensions/KHR_animation_pointer", "Unexpected location for this extension.");
-        } else if (!common_member(p, it.key, it.value, NULL, NULL)) unexpected_property(p, it.key);
+        } else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
     }
-    if (!has_sampler) missing_property(p, "sampler");
-    if (!has_target) missing_property(p, "target");
+    if (!has_sampler) ga__missing_property(p, "sampler");
+    if (!has_target) ga__missing_property(p, "target");
 }
 
 
-static void parse_animation(parser* p, uint32_t value, ga_animation* animation) {
-    uint32_t samplers_token = find_member(p, value, "samplers");
-    uint32_t channels_token = find_member(p, value, "channels");
+static void ga__parse_animation(parser* p, uint32_t value, ga_animation* animation) {
+    uint32_t samplers_token = ga__find_member(p, value, "samplers");
+    uint32_t channels_token = ga__find_member(p, value, "channels");
     uint32_t sampler_count = 0;
-    member_iter it = members(p, value);
-    while (members_next(p, &it)) {
-        if (key_is(p, it.key, "samplers") || key_is(p, it.key, "channels")) continue;
-        if (!common_member(p, it.key, it.value, &animation->name, &animation->extras)) unexpected_property(p, it.key);
+    member_iter it = ga__members(p, value);
+    while (ga__members_next(p, &it)) {
+        if (ga__key_is(p, it.key, "samplers") || ga__key_is(p, it.key, "channels")) continue;
+        if (!ga__common_member(p, it.key, it.value, &animation->name, &animation->extras)) ga__unexpected_property(p, it.key);
     }
-    if (!samplers_token) missing_property(p, "samplers");
-    else if (expect_array(p, samplers_token, "samplers", true)) {
-        sampler_count = tok(p, samplers_token)->size;
+    if (!samplers_token) ga__missing_property(p, "samplers");
+    else if (ga__expect_array(p, samplers_token, "samplers", true)) {
+        sampler_count = ga__tok(p, samplers_token)->size;
         ga_animation_sampler* samplers = (ga_animation_sampler*)ga__arena_array(p->arena, sampler_count, sizeof *samplers);
         if (!samplers) { p->out_of_memory = true; return; }
-        path_push(p, "samplers");
-        element_iter e = elements(p, samplers_token);
-        while (elements_next(p, &e)) {
+        ga__path_push(p, "samplers");
+        element_iter e = ga__elements(p, samplers_token);
+        while (ga__elements_next(p, &e)) {
             ga_animation_sampler* s = &samplers[e.index - 1];
             s->input = s->output = -1;
-            path_push_index(p, e.index - 1);
-            if (expect_object(p, e.token, NULL)) parse_sampler(p, e.token, s);
-            path_pop(p);
+            ga__path_push_index(p, e.index - 1);
+            if (ga__expect_object(p, e.token, NULL)) ga__parse_sampler(p, e.token, s);
+            ga__path_pop(p);
         }
-        path_pop(p);
+        ga__path_pop(p);
         animation->samplers = samplers;
         animation->sampler_count = sampler_count;
     }
-    if (!channels_token) missing_property(p, "channels");
-    else if (expect_array(p, channels_token, "channels", true)) {
-        uint32_t n = tok(p, channels_token)->size;
+    if (!channels_token) ga__missing_property(p, "channels");
+    else if (ga__expect_array(p, channels_token, "channels", true)) {
+        uint32_t n = ga__tok(p, channels_token)->size;
         ga_animation_channel* channels = (ga_animation_channel*)ga__arena_array(p->arena, n, sizeof *channels);
         if (!channels) { p->out_of_memory = true; return; }
-        path_push(p, "channels");
-        element_iter e = elements(p, channels_token);
-        while (elements_next(p, &e)) {
+        ga__path_push(p, "channels");
+        element_iter e = ga__elements(p, channels_token);
+        while (ga__elements_next(p, &e)) {
             ga_animation_channel* c = &channels[e.index - 1];
             c->sampler = c->node = -1;
             c->path = GA_PATH_UNKNOWN;
-            path_push_index(p, e.index - 1);
-            if (expect_object(p, e.token, NULL)) parse_channel(p, e.token, sampler_count, c);
-            path_pop(p);
+            ga__path_push_index(p, e.index - 1);
+            if (ga__expect_object(p, e.token, NULL)) ga__parse_channel(p, e.token, sampler_count, c);
+            ga__path_pop(p);
         }
-        path_pop(p);
+        ga__path_pop(p);
         animation->channels = channels;
         animation->channel_count = n;
     }
@@ -1181,63 +1181,63 @@ static void parse_animation(parser* p, uint32_t value, ga_animation* animation) 
 
 /* Only the URIs: gltfanim never reads images, but the loader checks that a referenced file exists, as
  * the validator does. */
-static void parse_image_uris(parser* p, const root_tokens* root) {
+static void ga__parse_image_uris(parser* p, const root_tokens* root) {
     if (!p->out->image_count) return;
-    path_push(p, "images");
-    element_iter e = elements(p, root->collection[COL_IMAGES]);
-    while (elements_next(p, &e)) {
-        if (type_of(p, e.token) != GA_JSON_OBJECT) continue;
-        uint32_t uri = find_member(p, e.token, "uri");
+    ga__path_push(p, "images");
+    element_iter e = ga__elements(p, root->collection[COL_IMAGES]);
+    while (ga__elements_next(p, &e)) {
+        if (ga__type_of(p, e.token) != GA_JSON_OBJECT) continue;
+        uint32_t uri = ga__find_member(p, e.token, "uri");
         if (!uri) continue;
-        path_push_index(p, e.index - 1);
-        read_string(p, uri, "uri", &p->out->image_uris[e.index - 1]);
-        path_pop(p);
+        ga__path_push_index(p, e.index - 1);
+        ga__read_string(p, uri, "uri", &p->out->image_uris[e.index - 1]);
+        ga__path_pop(p);
     }
-    path_pop(p);
+    ga__path_pop(p);
 }
 
 /* ---- the root -------------------------------------------------------------------------------- */
 
-static void find_root_members(parser* p, root_tokens* root) {
-    member_iter it = members(p, 0);
-    while (members_next(p, &it)) {
+static void ga__find_root_members(parser* p, root_tokens* root) {
+    member_iter it = ga__members(p, 0);
+    while (ga__members_next(p, &it)) {
         bool known = false;
         for (int c = 0; c < COL_COUNT; c++) {
-            if (key_is(p, it.key, collection_names[c])) { root->collection[c] = it.value; known = true; }
+            if (ga__key_is(p, it.key, collection_names[c])) { root->collection[c] = it.value; known = true; }
         }
         if (known) continue;
-        if (key_is(p, it.key, "asset")) root->asset = it.value;
-        else if (key_is(p, it.key, "scene")) root->scene = it.value;
-        else if (key_is(p, it.key, "extensionsUsed")) root->extensions_used = it.value;
-        else if (key_is(p, it.key, "extensionsRequired")) root->extensions_required = it.value;
-        else if (key_is(p, it.key, "extensions")) root->extensions = it.value;
-        else if (key_is(p, it.key, "extras")) root->extras = it.value;
-        else unexpected_property(p, it.key);
+        if (ga__key_is(p, it.key, "asset")) root->asset = it.value;
+        else if (ga__key_is(p, it.key, "scene")) root->scene = it.value;
+        else if (ga__key_is(p, it.key, "extensionsUsed")) root->extensions_used = it.value;
+        else if (ga__key_is(p, it.key, "extensionsRequired")) root->extensions_required = it.value;
+        else if (ga__key_is(p, it.key, "extensions")) root->extensions = it.value;
+        else if (ga__key_is(p, it.key, "extras")) root->extras = it.value;
+        else ga__unexpected_property(p, it.key);
     }
 }
 
 /* Type-checks a top-level collection: an array of objects. Sets its usable count. */
-static void check_collection(parser* p, root_tokens* root, int c) {
+static void ga__check_collection(parser* p, root_tokens* root, int c) {
     uint32_t value = root->collection[c];
     if (!value) return;
     const char* name = collection_names[c];
-    if (!expect_array(p, value, name, true)) return;
-    path_push(p, name);
+    if (!ga__expect_array(p, value, name, true)) return;
+    ga__path_push(p, name);
     bool ok = true;
-    element_iter it = elements(p, value);
-    while (elements_next(p, &it)) {
-        if (type_of(p, it.token) != GA_JSON_OBJECT) {
+    element_iter it = ga__elements(p, value);
+    while (ga__elements_next(p, &it)) {
+        if (ga__type_of(p, it.token) != GA_JSON_OBJECT) {
             char index[16];
-            u32_text(index, it.index - 1);
-            type_mismatch(p, it.token, index, "object");
+            ga__u32_text(index, it.index - 1);
+            ga__type_mismatch(p, it.token, index, "object");
             ok = false;
         }
     }
-    path_pop(p);
+    ga__path_pop(p);
     /* Elements that are not objects are reported; the collection keeps its size so indices stay
      * meaningful, and each non-object element is parsed as an empty object (its fields default). */
     (void)ok;
-    root->count[c] = tok(p, value)->size;
+    root->count[c] = ga__tok(p, value)->size;
 }
 
 #define PARSE_COLLECTION(p, root, col, type, array_field, count_field, parse_call)                 \
@@ -1248,21 +1248,21 @@ static void check_collection(parser* p, root_tokens* root, int c) {
         if (!items_) { (p)->out_of_memory = true; break; }                                          \
         (p)->out->doc->array_field = items_;                                                         \
         (p)->out->doc->count_field = count_;                                                         \
-        path_push(p, collection_names[col]);                                                         \
-        element_iter e_ = elements(p, (root)->collection[col]);                                      \
-        while (elements_next(p, &e_)) {                                                              \
+        ga__path_push(p, collection_names[col]);                                                         \
+        element_iter e_ = ga__elements(p, (root)->collection[col]);                                      \
+        while (ga__elements_next(p, &e_)) {                                                              \
             uint32_t index_ = e_.index - 1;                                                          \
             type* item_ = &items_[index_];                                                           \
             (void)index_; (void)item_;                                                               \
-            if (type_of(p, e_.token) != GA_JSON_OBJECT) continue;                                    \
-            path_push_index(p, index_);                                                              \
+            if (ga__type_of(p, e_.token) != GA_JSON_OBJECT) continue;                                    \
+            ga__path_push_index(p, index_);                                                              \
             parse_call;                                                                              \
-            path_pop(p);                                                                             \
+            ga__path_pop(p);                                                                             \
         }                                                                                            \
-        path_pop(p);                                                                                 \
+        ga__path_pop(p);                                                                                 \
     } while (0)
 
-static void init_node_defaults(ga_node* nodes, uint32_t count) {
+static void ga__init_node_defaults(ga_node* nodes, uint32_t count) {
     for (uint32_t i = 0; i < count; i++) {
         ga_node* n = &nodes[i];
         n->parent = n->mesh = n->skin = n->camera = -1;
@@ -1271,7 +1271,7 @@ static void init_node_defaults(ga_node* nodes, uint32_t count) {
     }
 }
 
-static bool allocate_collections(parser* p, const root_tokens* root) {
+static bool ga__allocate_collections(parser* p, const root_tokens* root) {
     ga_document* doc = p->out->doc;
     ga_parsed* out = p->out;
     /* Counts first: every reference check needs the size of the collection it points into. */
@@ -1326,28 +1326,28 @@ static bool allocate_collections(parser* p, const root_tokens* root) {
         return false;
     }
     p->mark_size = doc->node_count;
-    init_node_defaults(nodes, doc->node_count);
+    ga__init_node_defaults(nodes, doc->node_count);
     out->nodes = nodes;
     doc->nodes = nodes;
     return true;
 }
 
-static void parse_root_scalars(parser* p, const root_tokens* root) {
+static void ga__parse_root_scalars(parser* p, const root_tokens* root) {
     ga_document* doc = p->out->doc;
     doc->scene = -1;
-    if (root->scene) read_index(p, root->scene, "scene", doc->scene_count, &doc->scene);
+    if (root->scene) ga__read_index(p, root->scene, "scene", doc->scene_count, &doc->scene);
     if (root->extensions_used)
-        parse_extension_list(p, root->extensions_used, "extensionsUsed", &doc->extensions_used, &doc->extensions_used_count);
+        ga__parse_extension_list(p, root->extensions_used, "extensionsUsed", &doc->extensions_used, &doc->extensions_used_count);
     if (root->extensions_required)
-        parse_extension_list(p, root->extensions_required, "extensionsRequired", &doc->extensions_required, &doc->extensions_required_count);
-    if (root->extras) read_raw(p, root->extras, &doc->extras);
-    if (root->extensions) check_extension_objects(p, root->extensions, NULL, NULL);
+        ga__parse_extension_list(p, root->extensions_required, "extensionsRequired", &doc->extensions_required, &doc->extensions_required_count);
+    if (root->extras) ga__read_raw(p, root->extras, &doc->extras);
+    if (root->extensions) ga__check_extension_objects(p, root->extensions, NULL, NULL);
     /* glTF PR 1025: extensionsRequired needs extensionsUsed (the validator's check). */
     if (root->extensions_required && !root->extensions_used)
         ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "extensionsRequired", "Dependency failed. 'extensionsUsed' must be defined.");
 }
 
-static ga_result parse_document(parser* p, const ga_json* json, ga_diag_sink* sink, ga_parsed* out) {
+static ga_result ga__parse_document_tokens(parser* p, const ga_json* json, ga_diag_sink* sink, ga_parsed* out) {
     uint32_t errors_before = sink->errors;
     if (json->count == 0 || json->tokens[0].type != GA_JSON_OBJECT) {
         ga__report(sink, GA_SEVERITY_ERROR, "TYPE_MISMATCH", "", "Type mismatch. The root is not a 'object'.");
@@ -1355,37 +1355,37 @@ static ga_result parse_document(parser* p, const ga_json* json, ga_diag_sink* si
     }
     root_tokens root;
     memset(&root, 0, sizeof root);
-    find_root_members(p, &root);
-    if (!root.asset) missing_property(p, "asset");
-    else parse_asset(p, root.asset);
-    for (int c = 0; c < COL_COUNT; c++) check_collection(p, &root, c);
-    if (!allocate_collections(p, &root)) return p->out_of_memory ? GA_ERROR_OUT_OF_MEMORY : GA_ERROR_LIMIT_EXCEEDED;
-    parse_root_scalars(p, &root);
+    ga__find_root_members(p, &root);
+    if (!root.asset) ga__missing_property(p, "asset");
+    else ga__parse_asset(p, root.asset);
+    for (int c = 0; c < COL_COUNT; c++) ga__check_collection(p, &root, c);
+    if (!ga__allocate_collections(p, &root)) return p->out_of_memory ? GA_ERROR_OUT_OF_MEMORY : GA_ERROR_LIMIT_EXCEEDED;
+    ga__parse_root_scalars(p, &root);
 
     ga_document* doc = out->doc;
-    PARSE_COLLECTION(p, &root, COL_BUFFERS, ga_buffer, buffers, buffer_count, parse_buffer(p, e_.token, index_, item_));
+    PARSE_COLLECTION(p, &root, COL_BUFFERS, ga_buffer, buffers, buffer_count, ga__parse_buffer(p, e_.token, index_, item_));
     PARSE_COLLECTION(p, &root, COL_BUFFER_VIEWS, ga_buffer_view, buffer_views, buffer_view_count,
-                     parse_buffer_view(p, e_.token, index_, item_));
+                     ga__parse_buffer_view(p, e_.token, index_, item_));
     PARSE_COLLECTION(p, &root, COL_ACCESSORS, ga_accessor, accessors, accessor_count,
-                     parse_accessor(p, e_.token, index_, item_));
-    PARSE_COLLECTION(p, &root, COL_MESHES, ga_mesh, meshes, mesh_count, parse_mesh(p, e_.token, item_));
-    PARSE_COLLECTION(p, &root, COL_SKINS, ga_skin, skins, skin_count, parse_skin(p, e_.token, item_));
+                     ga__parse_accessor(p, e_.token, index_, item_));
+    PARSE_COLLECTION(p, &root, COL_MESHES, ga_mesh, meshes, mesh_count, ga__parse_mesh(p, e_.token, item_));
+    PARSE_COLLECTION(p, &root, COL_SKINS, ga_skin, skins, skin_count, ga__parse_skin(p, e_.token, item_));
     if (doc->node_count) {
-        path_push(p, "nodes");
-        element_iter e = elements(p, root.collection[COL_NODES]);
-        while (elements_next(p, &e)) {
-            if (type_of(p, e.token) != GA_JSON_OBJECT) continue;
-            path_push_index(p, e.index - 1);
-            parse_node(p, e.token, &out->nodes[e.index - 1]);
-            path_pop(p);
+        ga__path_push(p, "nodes");
+        element_iter e = ga__elements(p, root.collection[COL_NODES]);
+        while (ga__elements_next(p, &e)) {
+            if (ga__type_of(p, e.token) != GA_JSON_OBJECT) continue;
+            ga__path_push_index(p, e.index - 1);
+            ga__parse_node(p, e.token, &out->nodes[e.index - 1]);
+            ga__path_pop(p);
         }
-        path_pop(p);
+        ga__path_pop(p);
     }
-    PARSE_COLLECTION(p, &root, COL_SCENES, ga_scene, scenes, scene_count, parse_scene(p, e_.token, item_));
+    PARSE_COLLECTION(p, &root, COL_SCENES, ga_scene, scenes, scene_count, ga__parse_scene(p, e_.token, item_));
     PARSE_COLLECTION(p, &root, COL_ANIMATIONS, ga_animation, animations, animation_count,
-                     parse_animation(p, e_.token, item_));
-    parse_image_uris(p, &root);
-    check_extensions(p);
+                     ga__parse_animation(p, e_.token, item_));
+    ga__parse_image_uris(p, &root);
+    ga__check_extensions(p);
     if (p->out_of_memory) return GA_ERROR_OUT_OF_MEMORY;
     if (p->limit_hit) return GA_ERROR_LIMIT_EXCEEDED;
     if (out->unsupported) return GA_ERROR_UNSUPPORTED;
@@ -1401,7 +1401,7 @@ ga_result ga__parse_document(const ga_json* json, ga_arena* arena, const ga_limi
     p.sink = sink;
     p.out = out;
     p.limits = limits;
-    ga_result result = parse_document(&p, json, sink, out);
+    ga_result result = ga__parse_document_tokens(&p, json, sink, out);
     ga__free(&arena->allocator, p.marks);
     return result;
 }
@@ -1411,7 +1411,7 @@ ga_result ga__parse_document(const ga_json* json, ga_arena* arena, const ga_limi
 /* While parsing and loading, data == NULL marks an absent string (a buffer without "uri" differs
  * from "uri": ""). The public document promises a valid NUL-terminated string that is empty when
  * absent, so the loader calls this last. */
-static void fill_absent(ga_string* s) {
+static void ga__fill_absent(ga_string* s) {
     if (!s->data) {
         s->data = "";
         s->length = 0;
@@ -1420,46 +1420,46 @@ static void fill_absent(ga_string* s) {
 
 void ga__parse_fill_absent_strings(ga_parsed* parsed) {
     ga_document* doc = parsed->doc;
-    fill_absent(&doc->asset.version);
-    fill_absent(&doc->asset.min_version);
-    fill_absent(&doc->asset.generator);
-    fill_absent(&doc->asset.copyright);
-    fill_absent(&doc->extras);
+    ga__fill_absent(&doc->asset.version);
+    ga__fill_absent(&doc->asset.min_version);
+    ga__fill_absent(&doc->asset.generator);
+    ga__fill_absent(&doc->asset.copyright);
+    ga__fill_absent(&doc->extras);
     for (uint32_t i = 0; i < doc->buffer_count; i++) {
         ga_buffer* b = (ga_buffer*)(uintptr_t)&doc->buffers[i];
-        fill_absent(&b->uri);
-        fill_absent(&b->name);
+        ga__fill_absent(&b->uri);
+        ga__fill_absent(&b->name);
     }
-    for (uint32_t i = 0; i < doc->buffer_view_count; i++) fill_absent(&((ga_buffer_view*)(uintptr_t)&doc->buffer_views[i])->name);
-    for (uint32_t i = 0; i < doc->accessor_count; i++) fill_absent(&((ga_accessor*)(uintptr_t)&doc->accessors[i])->name);
+    for (uint32_t i = 0; i < doc->buffer_view_count; i++) ga__fill_absent(&((ga_buffer_view*)(uintptr_t)&doc->buffer_views[i])->name);
+    for (uint32_t i = 0; i < doc->accessor_count; i++) ga__fill_absent(&((ga_accessor*)(uintptr_t)&doc->accessors[i])->name);
     for (uint32_t i = 0; i < doc->node_count; i++) {
-        fill_absent(&parsed->nodes[i].name);
-        fill_absent(&parsed->nodes[i].extras);
+        ga__fill_absent(&parsed->nodes[i].name);
+        ga__fill_absent(&parsed->nodes[i].extras);
     }
     for (uint32_t i = 0; i < doc->mesh_count; i++) {
         ga_mesh* m = (ga_mesh*)(uintptr_t)&doc->meshes[i];
-        fill_absent(&m->name);
-        fill_absent(&m->extras);
+        ga__fill_absent(&m->name);
+        ga__fill_absent(&m->extras);
         for (uint32_t p = 0; p < m->primitive_count; p++) {
             ga_primitive* prim = (ga_primitive*)(uintptr_t)&m->primitives[p];
-            for (uint32_t a = 0; a < prim->attribute_count; a++) fill_absent(&((ga_attribute*)(uintptr_t)&prim->attributes[a])->name);
+            for (uint32_t a = 0; a < prim->attribute_count; a++) ga__fill_absent(&((ga_attribute*)(uintptr_t)&prim->attributes[a])->name);
             for (uint32_t t = 0; t < prim->target_count; t++) {
                 const ga_morph_target* target = &prim->targets[t];
                 for (uint32_t a = 0; a < target->attribute_count; a++)
-                    fill_absent(&((ga_attribute*)(uintptr_t)&target->attributes[a])->name);
+                    ga__fill_absent(&((ga_attribute*)(uintptr_t)&target->attributes[a])->name);
             }
         }
     }
     for (uint32_t i = 0; i < doc->skin_count; i++) {
         ga_skin* k = (ga_skin*)(uintptr_t)&doc->skins[i];
-        fill_absent(&k->name);
-        fill_absent(&k->extras);
+        ga__fill_absent(&k->name);
+        ga__fill_absent(&k->extras);
     }
-    for (uint32_t i = 0; i < doc->scene_count; i++) fill_absent(&((ga_scene*)(uintptr_t)&doc->scenes[i])->name);
+    for (uint32_t i = 0; i < doc->scene_count; i++) ga__fill_absent(&((ga_scene*)(uintptr_t)&doc->scenes[i])->name);
     for (uint32_t i = 0; i < doc->animation_count; i++) {
         ga_animation* a = (ga_animation*)(uintptr_t)&doc->animations[i];
-        fill_absent(&a->name);
-        fill_absent(&a->extras);
-        for (uint32_t c = 0; c < a->channel_count; c++) fill_absent(&((ga_animation_channel*)(uintptr_t)&a->channels[c])->pointer);
+        ga__fill_absent(&a->name);
+        ga__fill_absent(&a->extras);
+        for (uint32_t c = 0; c < a->channel_count; c++) ga__fill_absent(&((ga_animation_channel*)(uintptr_t)&a->channels[c])->pointer);
     }
 }

@@ -13,7 +13,7 @@ typedef struct ga_hierarchy_scratch {
     uint8_t* on_loop;     /* 1 for nodes on a parent cycle */
 } ga_hierarchy_scratch;
 
-static bool scratch_alloc(ga_hierarchy_scratch* scratch, const ga_arena* arena, uint32_t count)
+static bool ga__scratch_alloc(ga_hierarchy_scratch* scratch, const ga_arena* arena, uint32_t count)
 {
     uint8_t* bytes;
     scratch->allocator = ga__allocator_or_default(&arena->allocator);
@@ -29,7 +29,7 @@ static bool scratch_alloc(ga_hierarchy_scratch* scratch, const ga_arena* arena, 
 
 /* Like the Khronos validator, a later parent overrides an earlier one (and is reported), so the
  * loop report matches its output. A child listed twice by the same parent is reported the same way. */
-static uint32_t assign_parents(const ga_node* nodes, uint32_t count, int32_t* parents, ga_diag_sink* sink)
+static uint32_t ga__assign_parents(const ga_node* nodes, uint32_t count, int32_t* parents, ga_diag_sink* sink)
 {
     uint32_t errors = 0;
     ga_ptr p;
@@ -51,7 +51,7 @@ static uint32_t assign_parents(const ga_node* nodes, uint32_t count, int32_t* pa
     return errors;
 }
 
-static void store_parents(ga_node* nodes, uint32_t count, const int32_t* parents)
+static void ga__store_parents(ga_node* nodes, uint32_t count, const int32_t* parents)
 {
     for (uint32_t i = 0; i < count; i++) nodes[i].parent = parents[i];
 }
@@ -59,7 +59,7 @@ static void store_parents(ga_node* nodes, uint32_t count, const int32_t* parents
 /* Every node has at most one parent, so the parent links form a functional graph: each walk up
  * stops at a root, at a node some earlier walk already settled, or at a node of its own walk,
  * which closes a cycle. Each node is walked once: O(n). */
-static void mark_loops(uint32_t count, ga_hierarchy_scratch* scratch)
+static void ga__mark_loops(uint32_t count, ga_hierarchy_scratch* scratch)
 {
     for (uint32_t start = 0; start < count; start++) {
         uint32_t stamp = start + 1u;
@@ -77,7 +77,7 @@ static void mark_loops(uint32_t count, ga_hierarchy_scratch* scratch)
     }
 }
 
-static uint32_t report_loops(uint32_t count, const ga_hierarchy_scratch* scratch, ga_diag_sink* sink)
+static uint32_t ga__report_loops(uint32_t count, const ga_hierarchy_scratch* scratch, ga_diag_sink* sink)
 {
     uint32_t errors = 0;
     ga_ptr p;
@@ -90,7 +90,7 @@ static uint32_t report_loops(uint32_t count, const ga_hierarchy_scratch* scratch
     return errors;
 }
 
-static uint32_t check_scene_roots(const ga_document* document, const int32_t* parents, ga_diag_sink* sink)
+static uint32_t ga__check_scene_roots(const ga_document* document, const int32_t* parents, ga_diag_sink* sink)
 {
     uint32_t errors = 0;
     ga_ptr p;
@@ -114,19 +114,19 @@ typedef struct ga_dfs {
     uint32_t count, written, top;
 } ga_dfs;
 
-static void dfs_push(ga_dfs* dfs, uint32_t node) { dfs->order[dfs->count - 1u - dfs->top++] = node; }
-static uint32_t dfs_pop(ga_dfs* dfs) { return dfs->order[dfs->count - 1u - --dfs->top]; }
+static void ga__dfs_push(ga_dfs* dfs, uint32_t node) { dfs->order[dfs->count - 1u - dfs->top++] = node; }
+static uint32_t ga__dfs_pop(ga_dfs* dfs) { return dfs->order[dfs->count - 1u - --dfs->top]; }
 
 /* Pushes the children that really have `parent` as parent (the last listing wins), in reverse so
  * that they pop in listed order; walk[] == 0 marks pushed nodes, against a child listed twice. */
-static void push_children(const ga_node* nodes, uint32_t parent, ga_hierarchy_scratch* scratch, ga_dfs* dfs)
+static void ga__push_children(const ga_node* nodes, uint32_t parent, ga_hierarchy_scratch* scratch, ga_dfs* dfs)
 {
     const ga_node* node = &nodes[parent];
     for (uint32_t k = node->children_count; k-- > 0;) {
         uint32_t child = node->children[k];
         if (child >= dfs->count || scratch->parent[child] != (int32_t)parent || !scratch->walk[child]) continue;
         scratch->walk[child] = 0;
-        dfs_push(dfs, child);
+        ga__dfs_push(dfs, child);
     }
 }
 
@@ -134,17 +134,17 @@ static void push_children(const ga_node* nodes, uint32_t parent, ga_hierarchy_sc
  * children and subtrees stay contiguous. Nodes on or below a loop are never reached; they are
  * appended in index order so the array stays a permutation (the load fails anyway then).
  * Needs walk[] all non-zero on entry, as mark_loops leaves it. */
-static void build_order(const ga_node* nodes, uint32_t count, ga_hierarchy_scratch* scratch, uint32_t* order)
+static void ga__build_order(const ga_node* nodes, uint32_t count, ga_hierarchy_scratch* scratch, uint32_t* order)
 {
     ga_dfs dfs = {order, count, 0, 0};
     for (uint32_t root = 0; root < count; root++) {
         if (scratch->parent[root] >= 0) continue;
         scratch->walk[root] = 0;
-        dfs_push(&dfs, root);
+        ga__dfs_push(&dfs, root);
         while (dfs.top > 0) {
-            uint32_t node = dfs_pop(&dfs);
+            uint32_t node = ga__dfs_pop(&dfs);
             order[dfs.written++] = node;
-            push_children(nodes, node, scratch, &dfs);
+            ga__push_children(nodes, node, scratch, &dfs);
         }
     }
     for (uint32_t i = 0; i < count && dfs.written < count; i++)
@@ -158,15 +158,15 @@ ga_result ga__build_hierarchy(ga_document* document, ga_node* nodes, ga_arena* a
     uint32_t* order;
     ga_hierarchy_scratch scratch;
     document->node_order = NULL;
-    if (count == 0) return check_scene_roots(document, NULL, sink) ? GA_ERROR_INVALID_GLTF : GA_SUCCESS;
+    if (count == 0) return ga__check_scene_roots(document, NULL, sink) ? GA_ERROR_INVALID_GLTF : GA_SUCCESS;
     order = ga__arena_array(arena, count, sizeof(uint32_t));
-    if (!order || !scratch_alloc(&scratch, arena, count)) return GA_ERROR_OUT_OF_MEMORY;
-    errors = assign_parents(nodes, count, scratch.parent, sink);
-    store_parents(nodes, count, scratch.parent);
-    errors += check_scene_roots(document, scratch.parent, sink);
-    mark_loops(count, &scratch);
-    errors += report_loops(count, &scratch, sink);
-    build_order(nodes, count, &scratch, order);
+    if (!order || !ga__scratch_alloc(&scratch, arena, count)) return GA_ERROR_OUT_OF_MEMORY;
+    errors = ga__assign_parents(nodes, count, scratch.parent, sink);
+    ga__store_parents(nodes, count, scratch.parent);
+    errors += ga__check_scene_roots(document, scratch.parent, sink);
+    ga__mark_loops(count, &scratch);
+    errors += ga__report_loops(count, &scratch, sink);
+    ga__build_order(nodes, count, &scratch, order);
     document->node_order = order;
     ga__free(&scratch.allocator, scratch.block);
     return errors ? GA_ERROR_INVALID_GLTF : GA_SUCCESS;
