@@ -224,35 +224,153 @@ static void test_pointer_unmodelled(void** state) {
     assert_status(&f, "/", GA_TARGET_UNMODELLED);
 }
 
-/* Every template row is reachable: its pointer with indices 0 resolves to that row. */
+/* Template `pattern` with every "{}" replaced by "0". */
+static void instantiate(const char* pattern, char* out, size_t capacity) {
+    size_t n = 0;
+    for (const char* p = pattern; *p && n + 2 < capacity; p++) {
+        if (p[0] == '{' && p[1] == '}') {
+            out[n++] = '0';
+            p++;
+        } else
+            out[n++] = *p;
+    }
+    out[n] = 0;
+}
+
+/* Every template row is reachable: its pointer with indices 0 resolves to that row (an element row
+ * to the array row before it), with the status its flags promise. */
 static void test_template_table(void** state) {
     (void)state;
     fixture f;
     fixture_init(&f);
     uint32_t count = 0;
     const ga_target_template* rows = ga__target_templates(&count);
-    assert_true(count >= 7);
+    assert_true(count >= 100);
     for (uint32_t i = 0; i < count; i++) {
-        char pointer[128];
-        size_t n = 0;
-        for (const char* p = rows[i].pointer; *p && n + 2 < sizeof pointer; p++) {
-            if (p[0] == '{' && p[1] == '}') {
-                pointer[n++] = '0';
-                p++;
-            } else
-                pointer[n++] = *p;
-        }
-        pointer[n] = 0;
+        const ga_target_template* row = &rows[i];
+        char pointer[160];
+        instantiate(row->pointer, pointer, sizeof pointer);
+        assert_true(strlen(pointer) + 1 < sizeof pointer);
         ga_resolved_target t = resolve(&f, pointer);
-        if (rows[i].flags & GA_TEMPLATE_READ_ONLY) {
-            assert_int_equal(t.status, GA_TARGET_UNRESOLVED);
+        if (row->flags & GA_TEMPLATE_UNMODELLED) {
+            if (t.status != GA_TARGET_UNMODELLED || t.row != row) fail_msg("row %s not matched", row->pointer);
+            assert_int_equal(t.object, GA_TARGET_OBJECT_NONE);
             continue;
         }
-        if (t.status != GA_TARGET_RESOLVED || t.row != &rows[i]) fail_msg("row %s not resolved", rows[i].pointer);
-        assert_int_equal(t.object, rows[i].object);
-        assert_int_equal(t.path, rows[i].path);
+        if (row->flags & GA_TEMPLATE_READ_ONLY) {
+            if (t.status != GA_TARGET_UNRESOLVED) fail_msg("read-only row %s resolved", row->pointer);
+            continue;
+        }
+        if (row->flags & GA_TEMPLATE_ARRAY_ELEMENT) {
+            assert_true(i > 0 && rows[i - 1].value_type == GA_VALUE_TYPE_FLOAT_ARRAY);
+            if (t.status != GA_TARGET_RESOLVED || t.row != &rows[i - 1] || t.element != 0)
+                fail_msg("element row %s not resolved through its array", row->pointer);
+            assert_int_equal(t.value_type, row->value_type);
+            continue;
+        }
+        if (t.status != GA_TARGET_RESOLVED || t.row != row) fail_msg("row %s not resolved", row->pointer);
+        assert_int_equal(t.object, row->object);
+        assert_int_equal(t.path, row->path);
         assert_true(ga__target_accessor_type(&t) != GA_TYPE_NONE);
     }
+}
+
+/* Each row names its source, the object that must exist (a template prefix of its own pointer) and
+ * a default consistent with its type; read-only rows, and only they, are runtime-derived. */
+static void test_template_metadata(void** state) {
+    (void)state;
+    uint32_t count = 0;
+    const ga_target_template* rows = ga__target_templates(&count);
+    for (uint32_t i = 0; i < count; i++) {
+        const ga_target_template* row = &rows[i];
+        assert_non_null(row->source);
+        assert_non_null(row->parent);
+        size_t parent = strlen(row->parent);
+        if (strncmp(row->pointer, row->parent, parent) != 0 || row->pointer[parent] != '/')
+            fail_msg("%s: parent %s is not its prefix", row->pointer, row->parent);
+        if (row->object == GA_TARGET_OBJECT_ROOT) assert_int_equal(parent, 0);
+        else assert_true(parent > 0);
+        for (uint32_t j = 0; j < i; j++)
+            if (strcmp(rows[j].pointer, row->pointer) == 0) fail_msg("%s listed twice", row->pointer);
+        bool read_only = (row->flags & GA_TEMPLATE_READ_ONLY) != 0;
+        if (read_only != (row->default_kind == GA_DEFAULT_RUNTIME)) fail_msg("%s: default kind", row->pointer);
+        if (row->default_kind == GA_DEFAULT_TEXCOORD) assert_int_equal(row->value_type, GA_VALUE_TYPE_INT);
+        if (row->default_kind == GA_DEFAULT_MESH_WEIGHTS) assert_int_equal(row->path, GA_PATH_WEIGHTS);
+        if (row->default_kind != GA_DEFAULT_CONSTANT) {
+            for (int k = 0; k < 4; k++) assert_true(row->default_value[k] == 0.0f);
+            continue;
+        }
+        uint32_t components = row->value_type == GA_VALUE_TYPE_FLOAT2   ? 2u
+                              : row->value_type == GA_VALUE_TYPE_FLOAT3 ? 3u
+                              : row->value_type == GA_VALUE_TYPE_FLOAT4 || row->value_type == GA_VALUE_TYPE_QUATERNION
+                                  ? 4u
+                                  : 1u;
+        for (uint32_t k = components; k < 4; k++)
+            if (row->default_value[k] != 0.0f) fail_msg("%s: default has extra components", row->pointer);
+        if (row->value_type == GA_VALUE_TYPE_BOOL)
+            assert_true(row->default_value[0] == 0.0f || row->default_value[0] == 1.0f);
+    }
+}
+
+/* Pointers into objects the document does not model yet carry their row's type and default, and
+ * are never rejected, whatever their index. */
+static void test_unmodelled_rows_typed(void** state) {
+    (void)state;
+    fixture f;
+    fixture_init(&f);
+    ga_resolved_target t = resolve(&f, "/materials/7/pbrMetallicRoughness/baseColorFactor");
+    assert_int_equal(t.status, GA_TARGET_UNMODELLED);
+    assert_non_null(t.row);
+    assert_int_equal(t.value_type, GA_VALUE_TYPE_FLOAT4);
+    assert_int_equal(t.components, 4);
+    assert_int_equal(ga__target_accessor_type(&t), GA_TYPE_VEC4);
+    assert_string_equal(t.row->parent, "/materials/{}/pbrMetallicRoughness");
+    assert_true(t.row->default_value[0] == 1.0f && t.row->default_value[3] == 1.0f);
+
+    t = resolve(&f, "/materials/0/normalTexture/extensions/KHR_texture_transform/texCoord");
+    assert_int_equal(t.status, GA_TARGET_UNMODELLED);
+    assert_int_equal(t.value_type, GA_VALUE_TYPE_INT);
+    assert_int_equal(t.row->default_kind, GA_DEFAULT_TEXCOORD);
+    assert_true(t.interpolations == 1u << GA_INTERPOLATION_STEP);
+    assert_string_equal(t.row->parent, "/materials/{}/normalTexture/extensions/KHR_texture_transform");
+
+    t = resolve(&f, "/extensions/KHR_lights_punctual/lights/3/spot/outerConeAngle");
+    assert_int_equal(t.status, GA_TARGET_UNMODELLED);
+    assert_string_equal(t.row->parent, "/extensions/KHR_lights_punctual/lights/{}/spot");
+    assert_float_equal(t.row->default_value[0], 0.785398163f, 1e-7f);
+    t = resolve(&f, "/cameras/0/perspective/zfar");
+    assert_int_equal(t.row->default_kind, GA_DEFAULT_NONE);
+    t = resolve(&f, "/nodes/1/extensions/KHR_node_visibility/visible");
+    assert_int_equal(t.status, GA_TARGET_UNMODELLED);
+    assert_int_equal(t.value_type, GA_VALUE_TYPE_BOOL);
+    assert_true(t.row->default_value[0] == 1.0f);
+    t = resolve(&f, "/nodes.length");
+    assert_int_equal(t.status, GA_TARGET_UNMODELLED);
+    assert_int_equal(t.row->object, GA_TARGET_OBJECT_ROOT);
+    assert_true(t.row->flags & GA_TEMPLATE_READ_ONLY);
+
+    /* no row, or not an index: unmodelled without a row */
+    assert_null(resolve(&f, "/materials/0/pbrMetallicRoughness/colour").row);
+    assert_null(resolve(&f, "/materials/x/alphaCutoff").row);
+    assert_int_equal(resolve(&f, "/materials/x/alphaCutoff").status, GA_TARGET_UNMODELLED);
+    assert_int_equal(resolve(&f, "/materials").status, GA_TARGET_UNMODELLED);
+    assert_null(resolve(&f, "/scene/0").row);
+    /* node extensions stay unchecked, the node index is */
+    assert_unresolved(&f, "/nodes/3/extensions/KHR_node_visibility/visible", "node index out of range");
+}
+
+/* Node properties the Object Model lists as read-only are rejected as such. */
+static void test_read_only_node_rows(void** state) {
+    (void)state;
+    fixture f;
+    fixture_init(&f);
+    assert_unresolved(&f, "/nodes/0/camera", "read-only node property");
+    assert_unresolved(&f, "/nodes/0/children/0", "read-only node property");
+    assert_unresolved(&f, "/nodes/0/children.length", "read-only node property");
+    assert_unresolved(&f, "/nodes/0/weights.length", "read-only node property");
+    assert_unresolved(&f, "/nodes/0/parent", "read-only node property");
+    assert_unresolved(&f, "/nodes/0/camera/0", "not a node property");
+    assert_unresolved(&f, "/meshes/0/primitives/0/material", "not an animatable mesh property");
 }
 
 static void test_interpolation_rules(void** state) {
@@ -274,7 +392,8 @@ int main(void) {
         cmocka_unit_test(test_classic_channels),    cmocka_unit_test(test_pointer_equals_classic),
         cmocka_unit_test(test_pointer_weights),     cmocka_unit_test(test_pointer_failures),
         cmocka_unit_test(test_pointer_unmodelled),  cmocka_unit_test(test_template_table),
-        cmocka_unit_test(test_interpolation_rules),
+        cmocka_unit_test(test_interpolation_rules), cmocka_unit_test(test_template_metadata),
+        cmocka_unit_test(test_unmodelled_rows_typed), cmocka_unit_test(test_read_only_node_rows),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -7,15 +7,20 @@
 
 #include "core/internal.h"
 
-/* The kinds of object a pointer can address. Only those with rows in target.c's template table
- * are resolved; pointers into the others are "unmodelled" (accepted, not checked). */
+/* The kinds of object a pointer can address (the first "{}" of a template is its index). Only nodes
+ * and meshes are checked against the document today; pointers into the others are "unmodelled"
+ * (accepted, not checked) even when a template row describes them. */
 typedef enum ga_target_object {
     GA_TARGET_OBJECT_NONE = 0,
     GA_TARGET_OBJECT_NODE,
     GA_TARGET_OBJECT_MESH,
     GA_TARGET_OBJECT_MATERIAL,
     GA_TARGET_OBJECT_CAMERA,
-    GA_TARGET_OBJECT_LIGHT,
+    GA_TARGET_OBJECT_LIGHT,             /* /extensions/KHR_lights_punctual/lights/{} */
+    GA_TARGET_OBJECT_SCENE,
+    GA_TARGET_OBJECT_SKIN,
+    GA_TARGET_OBJECT_IMAGE_BASED_LIGHT, /* /extensions/EXT_lights_image_based/lights/{} */
+    GA_TARGET_OBJECT_ROOT,              /* the document itself, no index: /scene, /nodes.length */
     GA_TARGET_OBJECT_COUNT
 } ga_target_object;
 
@@ -30,7 +35,8 @@ typedef enum ga_value_type {
     GA_VALUE_TYPE_QUATERNION, /* float4 x y z w, interpolated by slerp */
     GA_VALUE_TYPE_INT,        /* STEP only */
     GA_VALUE_TYPE_BOOL,       /* STEP only */
-    GA_VALUE_TYPE_FLOAT_ARRAY
+    GA_VALUE_TYPE_FLOAT_ARRAY,
+    GA_VALUE_TYPE_FLOAT4X4 /* read-only matrices (node matrix, globalMatrix) */
 } ga_value_type;
 
 typedef enum ga_target_status {
@@ -42,28 +48,50 @@ typedef enum ga_target_status {
     GA_TARGET_NO_MORPHS       /* node weights when the node's mesh has no morph targets */
 } ga_target_status;
 
-/* Template rows of the Object Model subset that is modelled. "{}" stands for an array index; the
- * first "{}" is the index of `object`, which must exist. A FLOAT_ARRAY row also accepts one more
- * "{}" token: one element of the array. */
+/* One row per pointer template of the glTF Object Model (ObjectModel.adoc, core and extension
+ * tables, mutable and read-only) and of the extension specs that add pointers (KHR_node_visibility).
+ * "{}" stands for an array index; the first "{}" is the index of `object`, which must exist. A
+ * FLOAT_ARRAY row also accepts one more "{}" token: one element of the array (its element row,
+ * flagged GA_TEMPLATE_ARRAY_ELEMENT, documents it and is not matched itself). */
 enum {
-    GA_TEMPLATE_READ_ONLY = 1 /* exists but cannot be animated (node matrix, globalMatrix) */
+    GA_TEMPLATE_READ_ONLY = 1u,      /* exists but cannot be animated (matrices, indices, lengths) */
+    GA_TEMPLATE_ARRAY_ELEMENT = 2u,  /* "/nodes/{}/weights/{}": resolved through the array row before it */
+    GA_TEMPLATE_UNMODELLED = 4u,     /* the document does not model the object yet: GA_TARGET_UNMODELLED */
+    GA_TEMPLATE_NOT_IN_OBJECT_MODEL = 8u /* not in ObjectModel.adoc's tables; `source` says why it exists */
 };
+
+/* Where a property's value comes from when the JSON does not define it. */
+typedef enum ga_default_kind {
+    GA_DEFAULT_NONE = 0,     /* no default: valid only when defined (camera zfar, aspectRatio, light range) */
+    GA_DEFAULT_CONSTANT,     /* `default_value` (the spec's / schema's default) */
+    GA_DEFAULT_MESH_WEIGHTS, /* the mesh's `weights`, zeros when it has none */
+    GA_DEFAULT_TEXCOORD,     /* the enclosing textureInfo's texCoord (itself 0 by default) */
+    GA_DEFAULT_RUNTIME       /* read-only: derived from the document (lengths, indices, matrices) */
+} ga_default_kind;
 
 typedef struct ga_target_template {
     const char* pointer; /* "/nodes/{}/translation" */
     ga_target_object object;
     ga_value_type value_type;
-    ga_path path;   /* the classic path it equals, GA_PATH_POINTER for other properties */
-    uint32_t flags; /* GA_TEMPLATE_* */
+    ga_path path;             /* the classic path it equals, GA_PATH_POINTER for other properties */
+    uint32_t flags;           /* GA_TEMPLATE_* */
+    const char* parent;       /* template of the object that must exist for the pointer to be valid when
+                                 the property is not defined: "/materials/{}/pbrMetallicRoughness"; ""
+                                 for the document root */
+    ga_default_kind default_kind;
+    float default_value[4];   /* GA_DEFAULT_CONSTANT: components in order (bool: 0 or 1), rest 0 */
+    const char* source;       /* the spec that lists it: "core" or the extension's name */
 } ga_target_template;
 
+/* `row` and the type fields are also set for GA_TARGET_UNMODELLED when a template row matched
+ * (the object itself is not checked), else `row` is NULL. */
 typedef struct ga_resolved_target {
     ga_target_status status;
     const char* reason;            /* GA_TARGET_UNRESOLVED: e.g. "node index out of range"; else NULL */
     ga_target_object object;       /* GA_TARGET_OBJECT_NONE unless RESOLVED */
     uint32_t index;                /* node / mesh / ... index */
     int32_t element;               /* -1: the whole property; k: element k of a FLOAT_ARRAY (/weights/k) */
-    const ga_target_template* row; /* the matched template; NULL for classic channels */
+    const ga_target_template* row; /* the matched template (RESOLVED, or UNMODELLED); NULL for classic channels */
     ga_path path;                  /* TRANSLATION/ROTATION/SCALE/WEIGHTS for node and mesh TRS/weights
                                    targets, GA_PATH_POINTER for other properties */
     ga_value_type value_type;      /* of the element when `element` >= 0 (FLOAT) */
@@ -81,13 +109,14 @@ void ga__target_resolve_channel(const ga_document* document, const ga_animation_
 void ga__target_resolve_pointer(const ga_document* document, const char* pointer, size_t length,
                                 ga_resolved_target* out);
 
-/* The accessor type a key value of this target has ("{VEC3, *}"), GA_TYPE_NONE when unknown. */
+/* The accessor type a key value of this target has ("{VEC3, *}"), GA_TYPE_NONE when unknown. Also
+ * answers for GA_TARGET_UNMODELLED targets with a row (as does ga__target_allows). */
 ga_accessor_type ga__target_accessor_type(const ga_resolved_target* target);
 
 /* True when `interpolation` may animate the target (int and bool: STEP only). */
 bool ga__target_allows(const ga_resolved_target* target, ga_interpolation interpolation);
 
-/* The modelled templates (for tests and tools). */
+/* Every template row (for tests and tools). */
 const ga_target_template* ga__target_templates(uint32_t* count);
 
 #endif
