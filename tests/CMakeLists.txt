@@ -28,6 +28,10 @@ foreach(source ${GA_TEST_SOURCES})
   endif()
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=STDOUT" TIMEOUT 600)
+  # a test that exits 77 when its input (the shared spec or corpus) is absent says so in its source
+  if(test_text MATCHES "GA_TEST_SKIP_EXIT_77")
+    set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
 endforeach()
 
 # ---- Added by the build/CI helper: checks that are not cmocka executables ----

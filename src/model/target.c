@@ -24,15 +24,15 @@
     { pointer, GA_TARGET_OBJECT_##object, GA_VALUE_TYPE_##type, GA_PATH_POINTER, (flags) | GA_RO, parent, GA_DEFAULT_RUNTIME, \
       { 0 }, source }
 /* KHR_texture_transform on the textureInfo `info`: offset, rotation, scale (the Object Model's
- * rows; `scale_flags` marks the one slot whose table omits scale) and texCoord (a property of the
- * extension that the Object Model does not list; int, so STEP only). */
-#define GA_TEXTURE_TRANSFORM(info, source, scale_flags)                                                                \
+ * rows) and texCoord (a property of the extension that the Object Model does not list; int, so
+ * STEP only). */
+#define GA_TEXTURE_TRANSFORM(info, source)                                                                \
     GA_PROP(info "/extensions/KHR_texture_transform/offset", MATERIAL, FLOAT2, GA_U,                                  \
             info "/extensions/KHR_texture_transform", source, 0.0f, 0.0f),                                            \
         GA_PROP(info "/extensions/KHR_texture_transform/rotation", MATERIAL, FLOAT, GA_U,                             \
                 info "/extensions/KHR_texture_transform", source, 0.0f),                                              \
-        GA_PROP(info "/extensions/KHR_texture_transform/scale", MATERIAL, FLOAT2, GA_U | (scale_flags),               \
-                info "/extensions/KHR_texture_transform", (scale_flags) ? "KHR_texture_transform" : source, 1.0f, 1.0f), \
+        GA_PROP(info "/extensions/KHR_texture_transform/scale", MATERIAL, FLOAT2, GA_U,                               \
+                info "/extensions/KHR_texture_transform", source, 1.0f, 1.0f),                                        \
     {                                                                                                                   \
         info "/extensions/KHR_texture_transform/texCoord", GA_TARGET_OBJECT_MATERIAL, GA_VALUE_TYPE_INT, GA_PATH_POINTER, \
             GA_U | GA_EXTRA, info "/extensions/KHR_texture_transform", GA_DEFAULT_TEXCOORD, { 0 },                    \
@@ -107,29 +107,27 @@ static const ga_target_template ga__templates[] = {
     GA_PROP(GA_PBR "/metallicFactor", MATERIAL, FLOAT, GA_U, GA_PBR, "core", 1.0f),
     GA_PROP(GA_PBR "/roughnessFactor", MATERIAL, FLOAT, GA_U, GA_PBR, "core", 1.0f),
     GA_READ_ONLY(GA_MAT "/doubleSided", MATERIAL, BOOL, GA_U, GA_MAT, "core"),
-    GA_TEXTURE_TRANSFORM(GA_MAT "/normalTexture", "KHR_texture_transform", 0),
-    GA_TEXTURE_TRANSFORM(GA_MAT "/occlusionTexture", "KHR_texture_transform", 0),
-    GA_TEXTURE_TRANSFORM(GA_MAT "/emissiveTexture", "KHR_texture_transform", 0),
-    GA_TEXTURE_TRANSFORM(GA_PBR "/baseColorTexture", "KHR_texture_transform", 0),
-    GA_TEXTURE_TRANSFORM(GA_PBR "/metallicRoughnessTexture", "KHR_texture_transform", 0),
+    GA_TEXTURE_TRANSFORM(GA_MAT "/normalTexture", "KHR_texture_transform"),
+    GA_TEXTURE_TRANSFORM(GA_MAT "/occlusionTexture", "KHR_texture_transform"),
+    GA_TEXTURE_TRANSFORM(GA_MAT "/emissiveTexture", "KHR_texture_transform"),
+    GA_TEXTURE_TRANSFORM(GA_PBR "/baseColorTexture", "KHR_texture_transform"),
+    GA_TEXTURE_TRANSFORM(GA_PBR "/metallicRoughnessTexture", "KHR_texture_transform"),
 
     /* KHR_materials_* (defaults from the extensions' schemas) */
     GA_PROP(GA_MEXT("KHR_materials_anisotropy") "/anisotropyStrength", MATERIAL, FLOAT, GA_U,
             GA_MEXT("KHR_materials_anisotropy"), "KHR_materials_anisotropy", 0.0f),
     GA_PROP(GA_MEXT("KHR_materials_anisotropy") "/anisotropyRotation", MATERIAL, FLOAT, GA_U,
             GA_MEXT("KHR_materials_anisotropy"), "KHR_materials_anisotropy", 0.0f),
-    /* the Object Model's table omits this slot's scale; KHR_texture_transform applies to every
-       textureInfo (the Object Model says so), and corpus assets animate it */
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_anisotropy") "/anisotropyTexture", "KHR_materials_anisotropy", GA_EXTRA),
+    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_anisotropy") "/anisotropyTexture", "KHR_materials_anisotropy"),
     GA_PROP(GA_MEXT("KHR_materials_clearcoat") "/clearcoatFactor", MATERIAL, FLOAT, GA_U,
             GA_MEXT("KHR_materials_clearcoat"), "KHR_materials_clearcoat", 0.0f),
     GA_PROP(GA_MEXT("KHR_materials_clearcoat") "/clearcoatRoughnessFactor", MATERIAL, FLOAT, GA_U,
             GA_MEXT("KHR_materials_clearcoat"), "KHR_materials_clearcoat", 0.0f),
     GA_PROP(GA_MEXT("KHR_materials_clearcoat") "/clearcoatNormalTexture/scale", MATERIAL, FLOAT, GA_U,
             GA_MEXT("KHR_materials_clearcoat") "/clearcoatNormalTexture", "KHR_materials_clearcoat", 1.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_clearcoat") "/clearcoatTexture", "KHR_materials_clearcoat", 0),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_clearcoat") "/clearcoatRoughnessTexture", "KHR_materials_clearcoat", 0),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_clearcoat") "/clearcoatNormalTexture", "KHR_materials_clearcoat", 0),
+    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_clearcoat") "/clearcoatTexture", "KHR_materials_clearcoat"),
+    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_clearcoat") "/clearcoatRoughnessTexture", "KHR_materials_clearcoat"),
+    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_clearcoat") "/clearcoatNormalTexture", "KHR_materials_clearcoat"),
     GA_PROP(GA_MEXT("KHR_materials_dispersion") "/dispersion", MATERIAL, FLOAT, GA_U,
             GA_MEXT("KHR_materials_dispersion"), "KHR_materials_dispersion", 0.0f),
     GA_PROP(GA_MEXT("KHR_materials_emissive_strength") "/emissiveStrength", MATERIAL, FLOAT, GA_U,
@@ -144,24 +142,23 @@ static const ga_target_template ga__templates[] = {
             GA_MEXT("KHR_materials_iridescence"), "KHR_materials_iridescence", 100.0f),
     GA_PROP(GA_MEXT("KHR_materials_iridescence") "/iridescenceThicknessMaximum", MATERIAL, FLOAT, GA_U,
             GA_MEXT("KHR_materials_iridescence"), "KHR_materials_iridescence", 400.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_iridescence") "/iridescenceTexture", "KHR_materials_iridescence", 0),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_iridescence") "/iridescenceThicknessTexture", "KHR_materials_iridescence",
-                         0),
+    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_iridescence") "/iridescenceTexture", "KHR_materials_iridescence"),
+    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_iridescence") "/iridescenceThicknessTexture", "KHR_materials_iridescence"),
     GA_PROP(GA_MEXT("KHR_materials_sheen") "/sheenColorFactor", MATERIAL, FLOAT3, GA_U, GA_MEXT("KHR_materials_sheen"),
             "KHR_materials_sheen", 0.0f, 0.0f, 0.0f),
     GA_PROP(GA_MEXT("KHR_materials_sheen") "/sheenRoughnessFactor", MATERIAL, FLOAT, GA_U,
             GA_MEXT("KHR_materials_sheen"), "KHR_materials_sheen", 0.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_sheen") "/sheenColorTexture", "KHR_materials_sheen", 0),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_sheen") "/sheenRoughnessTexture", "KHR_materials_sheen", 0),
+    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_sheen") "/sheenColorTexture", "KHR_materials_sheen"),
+    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_sheen") "/sheenRoughnessTexture", "KHR_materials_sheen"),
     GA_PROP(GA_MEXT("KHR_materials_specular") "/specularFactor", MATERIAL, FLOAT, GA_U,
             GA_MEXT("KHR_materials_specular"), "KHR_materials_specular", 1.0f),
     GA_PROP(GA_MEXT("KHR_materials_specular") "/specularColorFactor", MATERIAL, FLOAT3, GA_U,
             GA_MEXT("KHR_materials_specular"), "KHR_materials_specular", 1.0f, 1.0f, 1.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_specular") "/specularTexture", "KHR_materials_specular", 0),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_specular") "/specularColorTexture", "KHR_materials_specular", 0),
+    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_specular") "/specularTexture", "KHR_materials_specular"),
+    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_specular") "/specularColorTexture", "KHR_materials_specular"),
     GA_PROP(GA_MEXT("KHR_materials_transmission") "/transmissionFactor", MATERIAL, FLOAT, GA_U,
             GA_MEXT("KHR_materials_transmission"), "KHR_materials_transmission", 0.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_transmission") "/transmissionTexture", "KHR_materials_transmission", 0),
+    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_transmission") "/transmissionTexture", "KHR_materials_transmission"),
     GA_PROP(GA_MEXT("KHR_materials_volume") "/thicknessFactor", MATERIAL, FLOAT, GA_U, GA_MEXT("KHR_materials_volume"),
             "KHR_materials_volume", 0.0f),
     /* +Infinity: no attenuation */
@@ -169,17 +166,17 @@ static const ga_target_template ga__templates[] = {
             GA_MEXT("KHR_materials_volume"), "KHR_materials_volume", INFINITY),
     GA_PROP(GA_MEXT("KHR_materials_volume") "/attenuationColor", MATERIAL, FLOAT3, GA_U,
             GA_MEXT("KHR_materials_volume"), "KHR_materials_volume", 1.0f, 1.0f, 1.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_volume") "/thicknessTexture", "KHR_materials_volume", 0),
+    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_volume") "/thicknessTexture", "KHR_materials_volume"),
     GA_PROP(GA_MEXT("ADOBE_materials_clearcoat_specular") "/clearcoatIor", MATERIAL, FLOAT, GA_U,
             GA_MEXT("ADOBE_materials_clearcoat_specular"), "ADOBE_materials_clearcoat_specular", 1.5f),
     GA_PROP(GA_MEXT("ADOBE_materials_clearcoat_specular") "/clearcoatSpecularFactor", MATERIAL, FLOAT, GA_U,
             GA_MEXT("ADOBE_materials_clearcoat_specular"), "ADOBE_materials_clearcoat_specular", 1.0f),
     GA_TEXTURE_TRANSFORM(GA_MEXT("ADOBE_materials_clearcoat_specular") "/clearcoatSpecularTexture",
-                         "ADOBE_materials_clearcoat_specular", 0),
+                         "ADOBE_materials_clearcoat_specular"),
     GA_PROP(GA_MEXT("ADOBE_materials_clearcoat_tint") "/clearcoatTintFactor", MATERIAL, FLOAT3, GA_U,
             GA_MEXT("ADOBE_materials_clearcoat_tint"), "ADOBE_materials_clearcoat_tint", 1.0f, 1.0f, 1.0f),
     GA_TEXTURE_TRANSFORM(GA_MEXT("ADOBE_materials_clearcoat_tint") "/clearcoatTintTexture",
-                         "ADOBE_materials_clearcoat_tint", 0),
+                         "ADOBE_materials_clearcoat_tint"),
 
     /* KHR_lights_punctual: range has no default (undefined means infinite) */
     GA_PROP(GA_LIGHT "/color", LIGHT, FLOAT3, GA_U, GA_LIGHT, "KHR_lights_punctual", 1.0f, 1.0f, 1.0f),
