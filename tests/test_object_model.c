@@ -3,7 +3,7 @@
  * pointers. Every template there must be a row with the same type, the same read-only-ness and the
  * spec section as its source; every row must be in a spec table or be flagged
  * GA_TEMPLATE_NOT_IN_OBJECT_MODEL with a justified source. Exits 77 (ctest SKIP_RETURN_CODE, see
- * GA_TEST_SKIP_EXIT_77 in tests/CMakeLists.txt) when the spec is absent. */
+ * TS_EXIT_SKIPPED) when the spec is absent. */
 #include "test_support.h"
 
 #include "core/internal.h"
@@ -261,7 +261,7 @@ int main(void) {
     FILE* f = fopen(path, "rb");
     if (!f) {
         printf("SKIP: %s not found (GA_CORPUS_DIR/../spec)\n", path);
-        return 77; /* GA_TEST_SKIP_EXIT_77 */
+        return TS_EXIT_SKIPPED;
     }
     fclose(f);
     const struct CMUnitTest tests[] = {
