@@ -18,8 +18,8 @@ enum { MAX_ENTRIES = 512, MAX_TEXT = 192, MAX_PATH_TEXT = 1400 };
 
 typedef struct spec_entry {
     char pointer[MAX_TEXT];
-    char type[32];      /* "float4", "float[]", ... */
-    char section[64];   /* "core", "KHR_texture_transform", ... */
+    char type[32];            /* "float4", "float[]", ... */
+    char section[64];         /* "core", "KHR_texture_transform", ... */
     char file[MAX_PATH_TEXT]; /* where it is listed */
     bool read_only;
 } spec_entry;
@@ -80,7 +80,8 @@ static void parse_tables(const char* path, const char* fixed_section, spec_list*
         spec_entry* e = &list->items[list->count];
         memset(e, 0, sizeof *e);
         const char* cursor = p;
-        if (!next_backticked(&cursor, e->pointer, sizeof e->pointer) || !next_backticked(&cursor, e->type, sizeof e->type))
+        if (!next_backticked(&cursor, e->pointer, sizeof e->pointer) ||
+            !next_backticked(&cursor, e->type, sizeof e->type))
             fail_msg("%s: cannot read the pointer row '%s'", path, line);
         if (section[0] == 0) fail_msg("%s: pointer %s outside a section", path, e->pointer);
         snprintf(e->section, sizeof e->section, "%s", section);
@@ -159,8 +160,10 @@ static void test_spec_tables_parsed(void** state) {
     (void)state;
     uint32_t mutable_core = 0, read_only = 0;
     for (uint32_t i = 0; i < g_spec.count; i++) {
-        if (g_spec.items[i].read_only) read_only++;
-        else if (strcmp(g_spec.items[i].section, "core") == 0) mutable_core++;
+        if (g_spec.items[i].read_only)
+            read_only++;
+        else if (strcmp(g_spec.items[i].section, "core") == 0)
+            mutable_core++;
         if (find_entry(&g_spec, g_spec.items[i].pointer) != &g_spec.items[i])
             fail_msg("%s listed twice", g_spec.items[i].pointer);
     }
@@ -215,8 +218,7 @@ static bool readme_documents(const char* extension, const char* property) {
     char needle[96];
     snprintf(needle, sizeof needle, "`%s`", property);
     bool found = false;
-    for (size_t i = 0; !found && i + strlen(needle) <= size; i++)
-        found = memcmp(text + i, needle, strlen(needle)) == 0;
+    for (size_t i = 0; !found && i + strlen(needle) <= size; i++) found = memcmp(text + i, needle, strlen(needle)) == 0;
     free(text);
     return found;
 }
@@ -227,8 +229,10 @@ static void test_table_rows_in_spec(void** state) {
     const ga_target_template* rows = ga__target_templates(&count);
     for (uint32_t i = 0; i < count; i++) {
         const ga_target_template* row = &rows[i];
-        if (row->flags & GA_TEMPLATE_READ_ONLY) read_only++;
-        else animatable++;
+        if (row->flags & GA_TEMPLATE_READ_ONLY)
+            read_only++;
+        else
+            animatable++;
         if (find_entry(&g_spec, row->pointer)) {
             in_spec++;
             continue;

@@ -288,8 +288,10 @@ static void test_template_metadata(void** state) {
         size_t parent = strlen(row->parent);
         if (strncmp(row->pointer, row->parent, parent) != 0 || row->pointer[parent] != '/')
             fail_msg("%s: parent %s is not its prefix", row->pointer, row->parent);
-        if (row->object == GA_TARGET_OBJECT_ROOT) assert_int_equal(parent, 0);
-        else assert_true(parent > 0);
+        if (row->object == GA_TARGET_OBJECT_ROOT)
+            assert_int_equal(parent, 0);
+        else
+            assert_true(parent > 0);
         for (uint32_t j = 0; j < i; j++)
             if (strcmp(rows[j].pointer, row->pointer) == 0) fail_msg("%s listed twice", row->pointer);
         bool read_only = (row->flags & GA_TEMPLATE_READ_ONLY) != 0;
@@ -389,10 +391,10 @@ static void test_interpolation_rules(void** state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_classic_channels),    cmocka_unit_test(test_pointer_equals_classic),
-        cmocka_unit_test(test_pointer_weights),     cmocka_unit_test(test_pointer_failures),
-        cmocka_unit_test(test_pointer_unmodelled),  cmocka_unit_test(test_template_table),
-        cmocka_unit_test(test_interpolation_rules), cmocka_unit_test(test_template_metadata),
+        cmocka_unit_test(test_classic_channels),      cmocka_unit_test(test_pointer_equals_classic),
+        cmocka_unit_test(test_pointer_weights),       cmocka_unit_test(test_pointer_failures),
+        cmocka_unit_test(test_pointer_unmodelled),    cmocka_unit_test(test_template_table),
+        cmocka_unit_test(test_interpolation_rules),   cmocka_unit_test(test_template_metadata),
         cmocka_unit_test(test_unmodelled_rows_typed), cmocka_unit_test(test_read_only_node_rows),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

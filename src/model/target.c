@@ -7,37 +7,37 @@
 
 /* ---- tables --------------------------------------------------------------------------------- */
 
+/* clang-format off */
+/* (one table row per template reads better than one field per line) */
 /* Row builders. U: the document does not model the object yet (GA_TEMPLATE_UNMODELLED). */
 #define GA_U GA_TEMPLATE_UNMODELLED
 #define GA_RO GA_TEMPLATE_READ_ONLY
 #define GA_EXTRA GA_TEMPLATE_NOT_IN_OBJECT_MODEL
 /* An animatable property with a constant default. */
-#define GA_PROP(pointer, object, type, flags, parent, source, ...)                                                 \
-    { pointer, GA_TARGET_OBJECT_##object, GA_VALUE_TYPE_##type, GA_PATH_POINTER, flags, parent, GA_DEFAULT_CONSTANT, \
+#define GA_PROP(pointer, object, type, flags, parent, source, ...)                                                     \
+    { pointer, GA_TARGET_OBJECT_##object, GA_VALUE_TYPE_##type, GA_PATH_POINTER, flags, parent, GA_DEFAULT_CONSTANT,   \
       { __VA_ARGS__ }, source }
 /* An animatable property without a default: valid only when the JSON defines it. */
-#define GA_REQUIRED(pointer, object, type, flags, parent, source)                                                \
-    { pointer, GA_TARGET_OBJECT_##object, GA_VALUE_TYPE_##type, GA_PATH_POINTER, flags, parent, GA_DEFAULT_NONE, \
+#define GA_REQUIRED(pointer, object, type, flags, parent, source)                                                      \
+    { pointer, GA_TARGET_OBJECT_##object, GA_VALUE_TYPE_##type, GA_PATH_POINTER, flags, parent, GA_DEFAULT_NONE,       \
       { 0 }, source }
 /* A read-only runtime property. */
-#define GA_READ_ONLY(pointer, object, type, flags, parent, source)                                                         \
-    { pointer, GA_TARGET_OBJECT_##object, GA_VALUE_TYPE_##type, GA_PATH_POINTER, (flags) | GA_RO, parent, GA_DEFAULT_RUNTIME, \
-      { 0 }, source }
+#define GA_READ_ONLY(pointer, object, type, flags, parent, source)                                                     \
+    { pointer, GA_TARGET_OBJECT_##object, GA_VALUE_TYPE_##type, GA_PATH_POINTER, (flags) | GA_RO, parent,              \
+      GA_DEFAULT_RUNTIME, { 0 }, source }
 /* KHR_texture_transform on the textureInfo `info`: offset, rotation, scale (the Object Model's
  * rows) and texCoord (a property of the extension that the Object Model does not list; int, so
  * STEP only). */
-#define GA_TEXTURE_TRANSFORM(info, source)                                                                \
-    GA_PROP(info "/extensions/KHR_texture_transform/offset", MATERIAL, FLOAT2, GA_U,                                  \
-            info "/extensions/KHR_texture_transform", source, 0.0f, 0.0f),                                            \
-        GA_PROP(info "/extensions/KHR_texture_transform/rotation", MATERIAL, FLOAT, GA_U,                             \
-                info "/extensions/KHR_texture_transform", source, 0.0f),                                              \
-        GA_PROP(info "/extensions/KHR_texture_transform/scale", MATERIAL, FLOAT2, GA_U,                               \
-                info "/extensions/KHR_texture_transform", source, 1.0f, 1.0f),                                        \
-    {                                                                                                                   \
-        info "/extensions/KHR_texture_transform/texCoord", GA_TARGET_OBJECT_MATERIAL, GA_VALUE_TYPE_INT, GA_PATH_POINTER, \
-            GA_U | GA_EXTRA, info "/extensions/KHR_texture_transform", GA_DEFAULT_TEXCOORD, { 0 },                    \
-            "KHR_texture_transform"                                                                                   \
-    }
+#define GA_TEXTURE_TRANSFORM(info, source)                                                                             \
+    GA_PROP(info "/extensions/KHR_texture_transform/offset", MATERIAL, FLOAT2, GA_U,                                   \
+            info "/extensions/KHR_texture_transform", source, 0.0f, 0.0f),                                             \
+        GA_PROP(info "/extensions/KHR_texture_transform/rotation", MATERIAL, FLOAT, GA_U,                              \
+                info "/extensions/KHR_texture_transform", source, 0.0f),                                               \
+        GA_PROP(info "/extensions/KHR_texture_transform/scale", MATERIAL, FLOAT2, GA_U,                                \
+                info "/extensions/KHR_texture_transform", source, 1.0f, 1.0f),                                         \
+    { info "/extensions/KHR_texture_transform/texCoord", GA_TARGET_OBJECT_MATERIAL, GA_VALUE_TYPE_INT,                 \
+      GA_PATH_POINTER, GA_U | GA_EXTRA, info "/extensions/KHR_texture_transform", GA_DEFAULT_TEXCOORD, { 0 },          \
+      "KHR_texture_transform" }
 
 #define GA_MAT "/materials/{}"
 #define GA_PBR GA_MAT "/pbrMetallicRoughness"
@@ -53,8 +53,8 @@ static const ga_target_template ga__templates[] = {
       GA_DEFAULT_CONSTANT, { 0.0f, 0.0f, 0.0f }, "core" },
     { "/nodes/{}/rotation", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_QUATERNION, GA_PATH_ROTATION, 0, "/nodes/{}",
       GA_DEFAULT_CONSTANT, { 0.0f, 0.0f, 0.0f, 1.0f }, "core" },
-    { "/nodes/{}/scale", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT3, GA_PATH_SCALE, 0, "/nodes/{}", GA_DEFAULT_CONSTANT,
-      { 1.0f, 1.0f, 1.0f }, "core" },
+    { "/nodes/{}/scale", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT3, GA_PATH_SCALE, 0, "/nodes/{}",
+      GA_DEFAULT_CONSTANT, { 1.0f, 1.0f, 1.0f }, "core" },
     { "/nodes/{}/weights", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT_ARRAY, GA_PATH_WEIGHTS, 0, "/nodes/{}",
       GA_DEFAULT_MESH_WEIGHTS, { 0 }, "core" },
     { "/nodes/{}/weights/{}", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT, GA_PATH_WEIGHTS, GA_TEMPLATE_ARRAY_ELEMENT,
@@ -143,7 +143,8 @@ static const ga_target_template ga__templates[] = {
     GA_PROP(GA_MEXT("KHR_materials_iridescence") "/iridescenceThicknessMaximum", MATERIAL, FLOAT, GA_U,
             GA_MEXT("KHR_materials_iridescence"), "KHR_materials_iridescence", 400.0f),
     GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_iridescence") "/iridescenceTexture", "KHR_materials_iridescence"),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_iridescence") "/iridescenceThicknessTexture", "KHR_materials_iridescence"),
+    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_iridescence") "/iridescenceThicknessTexture",
+                         "KHR_materials_iridescence"),
     GA_PROP(GA_MEXT("KHR_materials_sheen") "/sheenColorFactor", MATERIAL, FLOAT3, GA_U, GA_MEXT("KHR_materials_sheen"),
             "KHR_materials_sheen", 0.0f, 0.0f, 0.0f),
     GA_PROP(GA_MEXT("KHR_materials_sheen") "/sheenRoughnessFactor", MATERIAL, FLOAT, GA_U,
@@ -211,6 +212,7 @@ static const ga_target_template ga__templates[] = {
     GA_READ_ONLY("/extensions/EXT_lights_ies/lights.length", ROOT, INT, GA_U, "", "EXT_lights_ies"),
     GA_READ_ONLY("/extensions/EXT_lights_image_based/lights.length", ROOT, INT, GA_U, "", "EXT_lights_image_based"),
 };
+/* clang-format on */
 
 /* How each kind of object is found and how failures are worded (the reasons of
  * KHR_ANIMATION_POINTER_UNRESOLVED_TARGET). Objects that are not `modelled` are never checked:

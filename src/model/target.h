@@ -16,7 +16,7 @@ typedef enum ga_target_object {
     GA_TARGET_OBJECT_MESH,
     GA_TARGET_OBJECT_MATERIAL,
     GA_TARGET_OBJECT_CAMERA,
-    GA_TARGET_OBJECT_LIGHT,             /* /extensions/KHR_lights_punctual/lights/{} */
+    GA_TARGET_OBJECT_LIGHT, /* /extensions/KHR_lights_punctual/lights/{} */
     GA_TARGET_OBJECT_SCENE,
     GA_TARGET_OBJECT_SKIN,
     GA_TARGET_OBJECT_IMAGE_BASED_LIGHT, /* /extensions/EXT_lights_image_based/lights/{} */
@@ -54,10 +54,10 @@ typedef enum ga_target_status {
  * FLOAT_ARRAY row also accepts one more "{}" token: one element of the array (its element row,
  * flagged GA_TEMPLATE_ARRAY_ELEMENT, documents it and is not matched itself). */
 enum {
-    GA_TEMPLATE_READ_ONLY = 1u,      /* exists but cannot be animated (matrices, indices, lengths) */
-    GA_TEMPLATE_ARRAY_ELEMENT = 2u,  /* "/nodes/{}/weights/{}": resolved through the array row before it */
-    GA_TEMPLATE_UNMODELLED = 4u,     /* the document does not model the object yet: GA_TARGET_UNMODELLED */
-    GA_TEMPLATE_NOT_IN_OBJECT_MODEL = 8u /* not in ObjectModel.adoc's tables; `source` says why it exists */
+    GA_TEMPLATE_READ_ONLY = 1u,          /* exists but cannot be animated (matrices, indices, lengths) */
+    GA_TEMPLATE_ARRAY_ELEMENT = 2u,      /* "/nodes/{}/weights/{}": resolved through the array row before it */
+    GA_TEMPLATE_UNMODELLED = 4u,         /* the document does not model the object yet: GA_TARGET_UNMODELLED */
+    GA_TEMPLATE_NOT_IN_OBJECT_MODEL = 8u /* in no spec's pointer table: `source` says where it comes from */
 };
 
 /* Where a property's value comes from when the JSON does not define it. */
@@ -73,14 +73,14 @@ typedef struct ga_target_template {
     const char* pointer; /* "/nodes/{}/translation" */
     ga_target_object object;
     ga_value_type value_type;
-    ga_path path;             /* the classic path it equals, GA_PATH_POINTER for other properties */
-    uint32_t flags;           /* GA_TEMPLATE_* */
-    const char* parent;       /* template of the object that must exist for the pointer to be valid when
-                                 the property is not defined: "/materials/{}/pbrMetallicRoughness"; ""
-                                 for the document root */
+    ga_path path;   /* the classic path it equals, GA_PATH_POINTER for other properties */
+    uint32_t flags; /* GA_TEMPLATE_* */
+    /* template of the object that must exist for the pointer to be valid when the property is not
+       defined: "/materials/{}/pbrMetallicRoughness"; "" for the document root */
+    const char* parent;
     ga_default_kind default_kind;
-    float default_value[4];   /* GA_DEFAULT_CONSTANT: components in order (bool: 0 or 1), rest 0 */
-    const char* source;       /* the spec that lists it: "core" or the extension's name */
+    float default_value[4]; /* GA_DEFAULT_CONSTANT: components in order (bool: 0 or 1), rest 0 */
+    const char* source;     /* the spec section that lists it: "core" or an extension's name */
 } ga_target_template;
 
 /* `row` and the type fields are also set for GA_TARGET_UNMODELLED when a template row matched
