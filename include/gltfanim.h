@@ -2,8 +2,10 @@
  * gltfanim: a glTF 2.0 animation runtime.
  *
  * Data flow:  file/memory --ga_load_*--> ga_document (immutable, parsed, validated)
- *             ga_document --ga_rig_create / ga_clip_create--> runtime rig + clips (immutable)
- *             ga_clip --ga_sample--> ga_pose (caller-owned local TRS + weights)
+ *             ga_document --ga_rig_create--> runtime rig (immutable)
+ *             ga_document --ga_raw_clip_create--> ga_raw_clip (decoded keys, plain editable data)
+ *             ga_raw_clip --ga_clip_create_from_raw--> runtime clip (immutable; ga_clip_create does both)
+ *             ga_clip --ga_sample--> ga_pose (caller-owned banks: local TRS, weights, properties)
  *             ga_pose --ga_pose_world--> world matrices --ga_skin_joint_matrices--> joint matrices
  *
  * Conventions: every function returning ga_result returns GA_SUCCESS (0) on success. Pointers marked
@@ -129,6 +131,10 @@ typedef struct ga_load_options {
     int skip_validation;           /* 1: skip ga_validate's semantic checks (default: 0 = validate) */
     int allow_any_uri;             /* 1: hand absolute / escaping URIs to read_file (default: 0) */
     int skip_external_buffers;     /* 1: do not load external buffer files (default: 0) */
+    int check_images;              /* 1: check, as the Khronos validator does, that every image URI is a
+                                      valid data: URI or an existing file (IO_ERROR / INVALID_URI at
+                                      /images/i/uri, never failing the load; default: 0, images are not
+                                      looked at) */
 } ga_load_options;
 
 /* ------------------------------------------------------------------------------------------------
@@ -137,7 +143,8 @@ typedef struct ga_load_options {
  * ---------------------------------------------------------------------------------------------- */
 
 typedef struct ga_string {
-    const char* data;  /* UTF-8, NUL-terminated for convenience, may contain "\u0000" as 0 bytes */
+    const char* data;  /* UTF-8, NUL-terminated, may contain "\u0000" as 0 bytes; never NULL in a loaded
+                          document: an absent string is "" (length 0) */
     size_t length;     /* bytes, without the terminating NUL */
 } ga_string;
 
@@ -330,6 +337,8 @@ typedef struct ga_document {
     uint64_t json_bytes;                  /* size of the JSON text */
     uint64_t binary_bytes;                /* total bytes of resolved buffers */
     uint32_t warning_count;               /* warnings reported while loading */
+    uint32_t error_count;                 /* errors reported while loading that did not block it
+                                             (docs/VALIDATION.md, load policy); 0 for a valid file */
     uint32_t info_count;                  /* infos + hints reported while loading */
 } ga_document;
 
@@ -349,11 +358,16 @@ GA_API void ga_document_free(ga_document* document);
 /* Runs the semantic (validator-level) checks on a loaded document: animation samplers and channels,
  * skins, nodes, meshes (morph targets, joint and weight data), accessor data. Reports every issue
  * through `diagnostic` (may be NULL) and returns GA_ERROR_INVALID_GLTF / GA_ERROR_INVALID_DATA when
- * an error was found. ga_load_* calls it unless skip_validation is set; there, joint/weight vertex
- * data errors (ACCESSOR_JOINTS_*, ACCESSOR_WEIGHTS_*) are reported as errors but do not fail the
- * load, since animation never reads vertex data. `limits` may be NULL (defaults; only max_diagnostics is used). */
+ * an error was found. ga_load_* calls it unless skip_validation is set; there, every issue is reported
+ * with its validator severity, but only errors that block loading fail the load (the load policy,
+ * ga_diagnostic_blocks_loading; e.g. vertex data or a byteStride on an animation accessor do not).
+ * `limits` may be NULL (defaults; only max_diagnostics is used). */
 GA_API ga_result ga_validate(const ga_document* document, const ga_limits* limits,
                              ga_diagnostic_fn diagnostic, void* diagnostic_user);
+
+/* 1 when this diagnostic is an error that makes ga_load_* fail, 0 when it is a warning/info/hint or
+ * an error that is only reported (the load policy of docs/VALIDATION.md). `diagnostic` may be NULL (0). */
+GA_API int ga_diagnostic_blocks_loading(const ga_diagnostic* diagnostic);
 
 /* ------------------------------------------------------------------------------------------------
  * Accessors
@@ -410,6 +424,14 @@ typedef struct ga_runtime_options {
     ga_allocator allocator;        /* default: malloc/free */
     ga_diagnostic_fn diagnostic;   /* notes about ignored channels etc. (default: none) */
     void* diagnostic_user;         /* (default: NULL) */
+    uint64_t max_bytes;            /* default: 0 = max_memory_ratio x (the document's JSON + binary
+                                      bytes) + 1 MiB: the most the data decoded from accessors may take
+                                      in ga_rig_create (inverse bind matrices, rest weights) and
+                                      ga_raw_clip_create / ga_clip_create (key times and values), checked
+                                      before allocating: GA_ERROR_LIMIT_EXCEEDED with a LIMIT_MEMORY
+                                      diagnostic at the accessor. When set, it also bounds the clip
+                                      ga_clip_create_from_raw allocates (its input is in memory already). */
+    uint64_t max_memory_ratio;     /* default: 8, as ga_limits.max_memory_ratio (used when max_bytes is 0) */
     uint32_t kernel_path;          /* ga_kernel_path of ga_rig_create (default: GA_KERNEL_PATH_AUTO); one the
                                     * build or CPU lacks fails with GA_ERROR_UNSUPPORTED. Clips use their rig's. */
 } ga_runtime_options;
@@ -423,8 +445,8 @@ GA_API void ga_rig_free(ga_rig* rig);          /* rig may be NULL */
 GA_API uint32_t ga_rig_node_count(const ga_rig* rig);
 /* parents[slot] = parent slot or -1; parent slot < slot always. Array of ga_rig_node_count entries. */
 GA_API const int32_t* ga_rig_parents(const ga_rig* rig);
-/* glTF node index of a slot / slot of a glTF node index (-1 if out of range). */
-GA_API uint32_t ga_rig_slot_node(const ga_rig* rig, uint32_t slot);
+/* glTF node index of a slot / slot of a glTF node index; -1 when out of range. */
+GA_API int32_t ga_rig_slot_node(const ga_rig* rig, uint32_t slot);
 GA_API int32_t ga_rig_node_slot(const ga_rig* rig, uint32_t node);
 /* Morph weights of a slot live at pose.weights[offset .. offset + count - 1]; count 0 = none. */
 GA_API uint32_t ga_rig_weights_offset(const ga_rig* rig, uint32_t slot);
@@ -433,13 +455,37 @@ GA_API uint32_t ga_rig_total_weights(const ga_rig* rig);
 /* The rig's kernel path as text: "scalar", "sse2", "avx2" or "avx512" (static storage; "" for NULL). */
 GA_API const char* ga_rig_kernel_path(const ga_rig* rig);
 
-/* A pose: local TRS per slot (structure of arrays) plus morph weights. The caller owns the memory. */
+/* First index of `name` (byte-exact; "" finds the first one without a name) among the document's
+ * animations / nodes; -1 if none or when an argument is NULL. */
+GA_API int32_t ga_document_find_animation(const ga_document* document, const char* name);
+GA_API int32_t ga_document_find_node(const ga_document* document, const char* name);
+
+/* A pose is a table of float banks; a track writes `width` floats at `offset` of one bank. */
+typedef enum ga_bank {
+    GA_BANK_TRANSLATION = 0,  /* 3 floats per slot */
+    GA_BANK_ROTATION = 1,     /* 4 floats per slot, x y z w */
+    GA_BANK_SCALE = 2,        /* 3 floats per slot */
+    GA_BANK_WEIGHTS = 3,      /* ga_rig_total_weights floats (ga_rig_weights_offset per slot) */
+    GA_BANK_PROPERTY = 4,     /* property values (KHR_animation_pointer, later); empty today */
+    GA_BANK_COUNT = 5
+} ga_bank;
+
+/* Floats in `bank` of a pose of this rig (0 for an unknown bank or a NULL rig). */
+GA_API uint32_t ga_rig_bank_floats(const ga_rig* rig, ga_bank bank);
+
+/* A pose: local TRS per slot (structure of arrays), morph weights and property values, one array per
+ * bank. The caller owns the memory. */
 typedef struct ga_pose {
-    float* translations;   /* 3 * node_count */
-    float* rotations;      /* 4 * node_count, x y z w, unit length after ga_sample / ga_pose_reset */
-    float* scales;         /* 3 * node_count */
-    float* weights;        /* ga_rig_total_weights floats (may be NULL when that is 0) */
+    float* translations;   /* bank GA_BANK_TRANSLATION: 3 * node_count */
+    float* rotations;      /* bank GA_BANK_ROTATION: 4 * node_count, x y z w, unit length after
+                              ga_sample / ga_pose_reset */
+    float* scales;         /* bank GA_BANK_SCALE: 3 * node_count */
+    float* weights;        /* bank GA_BANK_WEIGHTS: ga_rig_total_weights floats (NULL when that is 0) */
+    float* properties;     /* bank GA_BANK_PROPERTY (NULL when empty) */
 } ga_pose;
+
+/* The array of `bank` (NULL for an empty or unknown bank). */
+GA_API float* ga_pose_bank(const ga_pose* pose, ga_bank bank);
 
 /* Bytes needed by ga_pose_init for this rig. */
 GA_API size_t ga_pose_bytes(const ga_rig* rig);
@@ -447,9 +493,62 @@ GA_API size_t ga_pose_bytes(const ga_rig* rig);
 GA_API ga_result ga_pose_init(const ga_rig* rig, void* memory, size_t bytes, ga_pose* out_pose);
 /* Writes the rest pose (static node values; weights: node.weights, else mesh.weights, else 0). */
 GA_API void ga_pose_reset(const ga_rig* rig, ga_pose* pose);
+/* ga_pose_bytes from `allocator` (may be NULL: malloc/free) + ga_pose_init, in one call. On failure
+ * *out_pose is all NULL. Free with ga_pose_destroy and the same allocator. */
+GA_API ga_result ga_pose_create(const ga_rig* rig, const ga_allocator* allocator, ga_pose* out_pose);
+/* Frees a pose of ga_pose_create and zeroes it. `pose` may be NULL or zeroed. */
+GA_API void ga_pose_destroy(const ga_allocator* allocator, ga_pose* pose);
+/* Copies every bank of `from` to `to` (poses of the same rig). */
+GA_API void ga_pose_copy(const ga_rig* rig, const ga_pose* from, ga_pose* to);
+
+/* ------------------------------------------------------------------------------------------------
+ * Raw clips: the decoded keys of one animation, plain data that callers may read, edit or build
+ * themselves; ga_clip_create_from_raw turns one into a runtime clip.
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef struct ga_raw_track {
+    uint32_t channel;                 /* channel index in the document animation */
+    int32_t node;                     /* target node, -1 for non-node targets (none yet) */
+    ga_path path;                     /* GA_PATH_TRANSLATION / ROTATION / SCALE / WEIGHTS */
+    ga_interpolation interpolation;   /* LINEAR, STEP or CUBICSPLINE */
+    uint32_t key_count;               /* >= 1 (>= 2 for CUBICSPLINE) */
+    uint32_t components;              /* floats per value: 3 (T, S), 4 (R), the morph target count (W) */
+    float* times;                     /* key_count seconds, finite, strictly increasing */
+    float* values;                    /* key_count * components floats (CUBICSPLINE: 3 * key_count *
+                                         components, per key in-tangent, value, out-tangent); normalized
+                                         integers decoded, sparse applied */
+} ga_raw_track;
+
+typedef struct ga_raw_clip {
+    ga_string name;                   /* the animation's name; always a valid NUL-terminated string */
+    float duration;                   /* the clip length: the largest last key time (or input accessor
+                                         max, when larger) over the tracks; 0 without tracks */
+    uint32_t track_count;
+    ga_raw_track* tracks;             /* track_count entries, in channel order */
+} ga_raw_clip;
+
+/* Decodes the usable channels of document animation `animation` into one allocation (`options`
+ * may be NULL). Channels without a node, with an unknown or pointer path, unreadable or
+ * inconsistent data, or overridden by a later channel with the same target are left out and
+ * reported, as ga_clip_create does. GA_ERROR_LIMIT_EXCEEDED (before allocating) when the decoded
+ * keys exceed options->max_bytes (default: the document's memory budget). */
+GA_API ga_result ga_raw_clip_create(const ga_document* document, uint32_t animation,
+                                    const ga_runtime_options* options, ga_raw_clip** out_raw);
+/* A deep copy of any raw clip (also one the caller built) in one allocation, to edit. */
+GA_API ga_result ga_raw_clip_copy(const ga_raw_clip* raw, const ga_runtime_options* options, ga_raw_clip** out_raw);
+/* Frees a raw clip from ga_raw_clip_create / ga_raw_clip_copy (only those). `raw` may be NULL. */
+GA_API void ga_raw_clip_free(ga_raw_clip* raw);
+
+/* Builds the runtime clip of `raw` for `rig` (the raw clip may be freed afterwards). Every track is
+ * checked against the rig (node, path, interpolation, component count, key count, times finite and
+ * strictly increasing); a track that fails is left out and reported, and of two tracks with the same
+ * target the later one wins. Duration: the larger of raw->duration and every last key time. */
+GA_API ga_result ga_clip_create_from_raw(const ga_rig* rig, const ga_raw_clip* raw,
+                                         const ga_runtime_options* options, ga_clip** out_clip);
 
 /* Builds the runtime clip of document animation `animation` for `rig`: per-track key times and
- * values decoded once. Channels without a node or with an unknown path are ignored (reported). */
+ * values decoded once. Channels without a node or with an unknown path are ignored (reported).
+ * Same as ga_raw_clip_create + ga_clip_create_from_raw + ga_raw_clip_free. */
 GA_API ga_result ga_clip_create(const ga_document* document, const ga_rig* rig, uint32_t animation,
                                 const ga_runtime_options* options, ga_clip** out_clip);
 GA_API void ga_clip_free(ga_clip* clip);       /* clip may be NULL */
@@ -458,12 +557,41 @@ GA_API float ga_clip_duration(const ga_clip* clip);
 GA_API uint32_t ga_clip_track_count(const ga_clip* clip);
 GA_API const ga_rig* ga_clip_rig(const ga_clip* clip);
 
+/* How a target's values combine (for mixing). */
+typedef enum ga_value_kind {
+    GA_VALUE_VECTOR = 0,      /* width floats, blended per component (translation, scale, weights) */
+    GA_VALUE_QUATERNION = 1,  /* 4 floats x y z w, blended by slerp, renormalized */
+    GA_VALUE_DISCRETE = 2     /* int / bool values: never interpolated (later, pointers) */
+} ga_value_kind;
+
+/* What one track of a clip writes: `width` floats at `offset` of pose bank `bank`. */
+typedef struct ga_clip_target {
+    uint32_t bank;            /* ga_bank */
+    uint32_t offset;          /* first float in the bank */
+    uint32_t width;           /* floats */
+    uint32_t kind;            /* ga_value_kind */
+    int32_t slot;             /* rig slot of the node, -1 for non-node targets */
+    uint32_t channel;         /* channel index in the animation (ga_raw_track.channel) */
+} ga_clip_target;
+
+/* The targets of the clip, one per track, in channel order; no two overlap. */
+GA_API uint32_t ga_clip_target_count(const ga_clip* clip);          /* == ga_clip_track_count */
+GA_API const ga_clip_target* ga_clip_targets(const ga_clip* clip);  /* NULL when there are none */
+
 /* Samples the clip at `time` (seconds, clamped to [0, duration]; NaN is treated as 0) into `pose`:
  * every slot is written: animated tracks from the clip, everything else from the rest pose.
  * `cursor` may be NULL (binary search), or an array of ga_clip_track_count uint32_t, zeroed before
  * first use, kept per playing instance: sequential playback then finds keys in amortized O(1).
  * Rotations are renormalized. No allocation, thread-safe for distinct poses/cursors. */
 GA_API void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose);
+
+/* ga_sample_ex flags. */
+enum {
+    GA_SAMPLE_TARGETS_ONLY = 1   /* write only the clip's targets (ga_clip_targets); leave every
+                                    other float of the pose as it is (no rest pose fill) */
+};
+/* ga_sample with `flags` (0 = ga_sample). */
+GA_API void ga_sample_ex(const ga_clip* clip, float time, uint32_t* cursor, uint32_t flags, ga_pose* pose);
 
 /* World matrices: out[16 * slot] = world(parent) * T * R * S, one forward pass. `out` holds
  * 16 * ga_rig_node_count floats (64-byte alignment is fastest: one cache line per matrix). The
@@ -582,6 +710,161 @@ GA_API ga_result ga_writer_write_glb(const ga_writer* writer, const char* path);
  * library holds the project's one implementation of the procedure (its platform layer), which the
  * CLI and callers' tools need for their non-GLB outputs as well. */
 GA_API ga_result ga_write_file_atomic(const char* path, const void* data, size_t size);
+
+/* ---- gltfanim-mixer (section owned by src/runtime/mixer.c) ---- */
+
+/* ------------------------------------------------------------------------------------------------
+ * Mixer: plays actions (a clip plus its playback state) and blends them into one pose with the
+ * semantics of three.js r187's AnimationMixer / AnimationAction / PropertyMixer (docs/PLAYBACK.md).
+ * Per property, normal actions accumulate in activation order (a running weighted slerp / lerp);
+ * a weight sum below 1 is filled with the property's original value; additive actions are applied
+ * on top; a property no active action uses any more gets its original value back.
+ * Setup (ga_mixer_create, ga_mixer_add_action) allocates; ga_mixer_update and every ga_action_*
+ * call allocate nothing. A mixer is not thread-safe, but distinct mixers may update concurrently on
+ * shared (const) rigs and clips. Actions are numbered 0, 1, ... in ga_mixer_add_action order; an
+ * out-of-range action index makes the ga_action_* calls do nothing (getters return 0).
+ * Times are seconds in double precision; fade and warp interpolants are float32 as in three.js.
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef struct ga_mixer ga_mixer;
+
+typedef enum ga_loop_mode {
+    GA_LOOP_REPEAT = 0,    /* three.js LoopRepeat (the default) */
+    GA_LOOP_ONCE = 1,      /* LoopOnce */
+    GA_LOOP_PINGPONG = 2   /* LoopPingPong */
+} ga_loop_mode;
+
+typedef enum ga_blend_mode {
+    GA_BLEND_NORMAL = 0,   /* NormalAnimationBlendMode */
+    GA_BLEND_ADDITIVE = 1, /* AdditiveAnimationBlendMode on the clip made additive against reference_time
+                              (the difference is taken after sampling: exact for STEP and LINEAR
+                              channels and CUBICSPLINE vectors) */
+    GA_BLEND_ADDITIVE_CLIP = 2 /* AdditiveAnimationBlendMode on a clip that already holds differences
+                              (ga_raw_clip_make_additive): three.js's makeClipAdditive exactly */
+} ga_blend_mode;
+
+/* Repetitions value meaning "loop forever" (three.js: Infinity, the default). */
+#define GA_REPEAT_FOREVER 0xFFFFFFFFu
+
+typedef struct ga_mixer_options {
+    ga_allocator allocator;  /* default: malloc/free */
+    uint32_t max_actions;    /* default: 16 */
+    uint32_t max_events;     /* events kept per update; default: 64 (more are counted, not kept) */
+} ga_mixer_options;
+
+typedef struct ga_action_desc {
+    const ga_clip* clip;     /* required, built for the mixer's rig; must outlive the mixer */
+    ga_blend_mode blend;     /* default: GA_BLEND_NORMAL */
+    float reference_time;    /* GA_BLEND_ADDITIVE: clip time of the subtracted reference pose (default 0) */
+    const float* mask;       /* may be NULL (every slot 1): ga_rig_node_count weights in [0, 1] per rig
+                                slot, copied; tracks of slots with weight 0 are not bound at all (as a
+                                three.js clip without those tracks), others blend with weight * mask */
+} ga_action_desc;
+
+typedef enum ga_mixer_event_type {
+    GA_MIXER_EVENT_LOOP = 0,     /* three.js "loop": loop_delta = floor(time / duration) (can be 2 or -1) */
+    GA_MIXER_EVENT_FINISHED = 1  /* "finished": direction 1 or -1 */
+} ga_mixer_event_type;
+
+typedef struct ga_mixer_event {
+    uint32_t type;           /* ga_mixer_event_type */
+    uint32_t action;         /* action index */
+    int32_t loop_delta;      /* LOOP only, else 0 */
+    int32_t direction;       /* FINISHED only, else 0 */
+} ga_mixer_event;
+
+/* Creates a mixer for `rig` (which must outlive it). Its pose starts at the rest pose. `options` may
+ * be NULL (defaults). */
+GA_API ga_result ga_mixer_create(const ga_rig* rig, const ga_mixer_options* options, ga_mixer** out_mixer);
+GA_API void ga_mixer_free(ga_mixer* mixer);   /* mixer may be NULL */
+
+/* Adds an inactive action (three.js mixer.clipAction on a clone of the clip): weight 1, time scale 1,
+ * repeat forever, time 0. Additive actions sample their reference pose once here.
+ * GA_ERROR_LIMIT_EXCEEDED past max_actions. `out_action` may be NULL. */
+GA_API ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint32_t* out_action);
+GA_API uint32_t ga_mixer_action_count(const ga_mixer* mixer);
+
+/* Advances the mixer by delta * time scale seconds (three.js mixer.update), updates every active
+ * action in activation order, dispatches events and writes the blended pose. Allocation-free. */
+GA_API void ga_mixer_update(ga_mixer* mixer, double delta);
+/* The blended pose, valid until the next update; feed it to ga_pose_world. Never NULL for a mixer. */
+GA_API const ga_pose* ga_mixer_pose(const ga_mixer* mixer);
+/* Events of the last update in dispatch order (*out_count of them; out_count may be NULL);
+ * *out_dropped (may be NULL) counts those beyond max_events. */
+GA_API const ga_mixer_event* ga_mixer_events(const ga_mixer* mixer, uint32_t* out_count, uint32_t* out_dropped);
+GA_API double ga_mixer_time(const ga_mixer* mixer);
+GA_API double ga_mixer_time_scale(const ga_mixer* mixer);
+GA_API void ga_mixer_set_time_scale(ga_mixer* mixer, double time_scale);   /* mixer.timeScale */
+
+/* Playback control, as the three.js AnimationAction methods of the same names. */
+GA_API void ga_action_play(ga_mixer* mixer, uint32_t action);     /* activate (appended to the blend order) */
+GA_API void ga_action_stop(ga_mixer* mixer, uint32_t action);     /* deactivate + reset */
+GA_API void ga_action_reset(ga_mixer* mixer, uint32_t action);    /* enabled, unpaused, time 0, no fades/warps */
+GA_API void ga_action_set_paused(ga_mixer* mixer, uint32_t action, int paused);
+GA_API void ga_action_set_enabled(ga_mixer* mixer, uint32_t action, int enabled);
+GA_API void ga_action_set_time(ga_mixer* mixer, uint32_t action, double time);      /* action.time = */
+GA_API void ga_action_set_weight(ga_mixer* mixer, uint32_t action, double weight);  /* setEffectiveWeight */
+GA_API void ga_action_set_time_scale(ga_mixer* mixer, uint32_t action, double time_scale); /* setEffectiveTimeScale */
+/* setLoop(mode, repetitions); repetitions GA_REPEAT_FOREVER = Infinity. */
+GA_API void ga_action_set_loop(ga_mixer* mixer, uint32_t action, ga_loop_mode mode, uint32_t repetitions);
+GA_API void ga_action_set_clamp_when_finished(ga_mixer* mixer, uint32_t action, int clamp);
+GA_API void ga_action_start_at(ga_mixer* mixer, uint32_t action, double mixer_time);
+GA_API void ga_action_fade_in(ga_mixer* mixer, uint32_t action, double duration);
+GA_API void ga_action_fade_out(ga_mixer* mixer, uint32_t action, double duration);
+/* from.crossFadeTo(to, duration, warp): fades `from` out and `to` in; warp also warps both time scales. */
+GA_API void ga_action_cross_fade(ga_mixer* mixer, uint32_t from, uint32_t to, double duration, int warp);
+GA_API void ga_action_warp(ga_mixer* mixer, uint32_t action, double start_time_scale, double end_time_scale,
+                           double duration);
+GA_API void ga_action_halt(ga_mixer* mixer, uint32_t action, double duration);
+GA_API void ga_action_sync_with(ga_mixer* mixer, uint32_t action, uint32_t other); /* copies time, time scale */
+
+/* Phase-synced groups (beyond three.js): actions with the same non-zero `group` play at one normalized
+ * phase. Each update the enabled active member with the largest effective weight leads (advances as
+ * usual and fires the group's loop / finished events); the others show the leader's phase
+ * (leader clip time / leader duration) x their own duration and fire no events. 0 leaves the group. */
+GA_API void ga_action_set_sync_group(ga_mixer* mixer, uint32_t action, uint32_t group);
+
+GA_API double ga_action_time(const ga_mixer* mixer, uint32_t action);
+GA_API double ga_action_effective_weight(const ga_mixer* mixer, uint32_t action);
+GA_API double ga_action_effective_time_scale(const ga_mixer* mixer, uint32_t action);
+GA_API int ga_action_is_running(const ga_mixer* mixer, uint32_t action);   /* three.js isRunning() */
+GA_API int ga_action_is_active(const ga_mixer* mixer, uint32_t action);    /* isScheduled() */
+GA_API int ga_action_is_enabled(const ga_mixer* mixer, uint32_t action);
+GA_API int ga_action_is_paused(const ga_mixer* mixer, uint32_t action);
+
+/* Makes `raw` (a copy to edit: ga_raw_clip_copy) additive once, as three.js's
+ * AnimationUtils.makeClipAdditive(clip, reference_time, clip, 1): each key value becomes
+ * conj(normalize(q_ref)) * q (rotations) or v - v_ref (translation, scale, weights), with the reference
+ * the clip's pose at `reference_time` on `rig`; CUBICSPLINE tangents stay as they are (as in three).
+ * Build the runtime clip with ga_clip_create_from_raw and play it with GA_BLEND_ADDITIVE_CLIP. */
+GA_API ga_result ga_raw_clip_make_additive(const ga_rig* rig, ga_raw_clip* raw, float reference_time,
+                                           const ga_runtime_options* options);
+
+/* Root motion (beyond three.js). For rig slot `slot` (-1: off) the mixer extracts the translation
+ * components in `axes` (GA_AXIS_* bits) and, with `yaw` set, the rotation about the parent's +Y: each
+ * update's pose keeps the root at its rest value on those components, and ga_mixer_root_motion gives
+ * the motion the blended normal layers made during the update, in the root's parent space: per layer
+ * the change of its root value plus, for every loop boundary of a repeat it passed, end - start of
+ * its clip (negative backwards); a ping-pong follows the shown clip time (it moves back in the "pong"
+ * rounds). Layers combine with their weights (x mask), normalized when they sum above 1. Additive
+ * layers add no motion. Call at setup time (it samples each clip's ends); GA_ERROR_INVALID_ARGUMENT
+ * for a slot out of range or unknown axis bits. */
+enum { GA_AXIS_X = 1, GA_AXIS_Y = 2, GA_AXIS_Z = 4 };
+typedef struct ga_root_motion {
+    float translation[3];    /* delta in the root's parent space (0 on axes not extracted) */
+    float yaw;               /* radians about the parent's +Y (0 when yaw is not extracted) */
+} ga_root_motion;
+GA_API ga_result ga_mixer_set_root_motion(ga_mixer* mixer, int32_t slot, uint32_t axes, int yaw);
+/* The root motion of the last update (zero without root motion). */
+GA_API void ga_mixer_root_motion(const ga_mixer* mixer, ga_root_motion* out);
+
+/* A mask for ga_action_desc.mask: out_weights[slot] = 1 for the slots of the glTF nodes `nodes` and
+ * their descendants (node_count 0: every slot), minus `exclude` and their descendants, else 0.
+ * `nodes` / `exclude` may be NULL when their count is 0. `out_weights` holds ga_rig_node_count
+ * floats. GA_ERROR_INVALID_ARGUMENT for a node index out of range. Fractional weights may be
+ * written on top by the caller. */
+GA_API ga_result ga_mask_subtrees(const ga_rig* rig, const uint32_t* nodes, uint32_t node_count,
+                                  const uint32_t* exclude, uint32_t exclude_count, float* out_weights);
 
 /* ---- end of public API ---- */
 

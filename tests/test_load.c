@@ -24,6 +24,7 @@ static void expect(const char* json, ga_result expected, const char* code, const
 }
 
 static void fails(const char* json, const char* code, const char* pointer) { expect(json, GA_ERROR_INVALID_GLTF, code, pointer); }
+/* Loads, and reports `code` (a warning, or an error that does not block loading: EMPTY_ENTITY). */
 static void warns(const char* json, const char* code, const char* pointer) { expect(json, GA_SUCCESS, code, pointer); }
 
 static void test_asset(void** state) {
@@ -42,9 +43,9 @@ static void test_collections(void** state) {
     (void)state;
     fails("{" ASSET ",\"nodes\":{}}", "TYPE_MISMATCH", "/nodes");
     fails("{" ASSET ",\"nodes\":[1]}", "TYPE_MISMATCH", "/nodes/0");
-    fails("{" ASSET ",\"animations\":[]}", "EMPTY_ENTITY", "/animations");
-    fails("{" ASSET ",\"nodes\":[{\"children\":[]}]}", "EMPTY_ENTITY", "/nodes/0/children");
-    fails("{" ASSET ",\"nodes\":[{}],\"skins\":[{\"joints\":[]}]}", "EMPTY_ENTITY", "/skins/0/joints");
+    warns("{" ASSET ",\"animations\":[]}", "EMPTY_ENTITY", "/animations");
+    warns("{" ASSET ",\"nodes\":[{\"children\":[]}]}", "EMPTY_ENTITY", "/nodes/0/children");
+    warns("{" ASSET ",\"nodes\":[{}],\"skins\":[{\"joints\":[]}]}", "EMPTY_ENTITY", "/skins/0/joints");
     fails("{" ASSET ",\"nodes\":[{},{}],\"scenes\":[{\"nodes\":[0,0]}]}", "DUPLICATE_ELEMENTS", "/scenes/0/nodes/1");
 }
 
@@ -176,7 +177,7 @@ static void test_accessor_schema(void** state) {
 static void test_animation_schema(void** state) {
     (void)state;
     fails("{" ASSET ",\"animations\":[{}]}", "UNDEFINED_PROPERTY", "/animations/0");
-    fails("{" ASSET ",\"animations\":[{\"channels\":[],\"samplers\":[]}]}", "EMPTY_ENTITY", "/animations/0/channels");
+    warns("{" ASSET ",\"animations\":[{\"channels\":[],\"samplers\":[]}]}", "EMPTY_ENTITY", "/animations/0/channels");
     fails("{" ASSET ",\"animations\":[{\"channels\":[{}],\"samplers\":[{}]}]}", "UNDEFINED_PROPERTY", "/animations/0/channels/0");
     fails("{" ASSET ",\"animations\":[{\"channels\":[{\"sampler\":1,\"target\":{\"path\":\"rotation\"}}],\"samplers\":[{\"input\":0,\"output\":0}]}]}",
           "UNRESOLVED_REFERENCE", "/animations/0/channels/0/sampler");
@@ -275,13 +276,164 @@ static void test_glb(void** state) {
     free(glb);
 }
 
+/* Every ga_string of a loaded document is a valid NUL-terminated string, "" when absent (the header's
+ * promise): strcmp on each must not crash. The document has every object kind and no optional string. */
+static void expect_empty(const ga_string* s, const char* what) {
+    if (!s->data) printf("%s: data is NULL\n", what);
+    assert_non_null(s->data);
+    assert_int_equal(s->length, 0);
+    assert_int_equal(strcmp(s->data, ""), 0);
+}
+
+static void test_absent_strings_are_empty(void** state) {
+    (void)state;
+    char* uri = ts_data_uri("\0\0\0\0\0\0\0\0\0\0\0\0", 12);
+    char* json = ts_format(
+        "{" ASSET ",\"scene\":0,\"scenes\":[{\"nodes\":[0,1]}],\"nodes\":[{\"mesh\":0,\"skin\":0},{}],"
+        "\"buffers\":[{\"byteLength\":12,\"uri\":\"%s\"},{\"byteLength\":4}],"
+        "\"bufferViews\":[{\"buffer\":0,\"byteLength\":12}],"
+        "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":1,\"type\":\"VEC3\",\"min\":[0,0,0],\"max\":[0,0,0]},"
+        "{\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\",\"min\":[0],\"max\":[0]}],"
+        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,\"JOINTS_0\":0}}]}],"
+        "\"skins\":[{\"joints\":[1]}],"
+        "\"animations\":[{\"samplers\":[{\"input\":1,\"output\":0}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}}]}]}",
+        uri);
+    ts_diags d;
+    ga_document* doc = NULL;
+    ga_result r = ts_load_json(json, &d, &doc);
+    if (r != GA_SUCCESS) ts_print(&d);
+    assert_int_equal(r, GA_SUCCESS);
+    assert_string_equal(doc->asset.version.data, "2.0");
+    expect_empty(&doc->asset.min_version, "asset.minVersion");
+    expect_empty(&doc->asset.generator, "asset.generator");
+    expect_empty(&doc->asset.copyright, "asset.copyright");
+    expect_empty(&doc->extras, "extras");
+    assert_int_equal(doc->buffer_count, 2);
+    expect_empty(&doc->buffers[0].name, "buffer name");
+    expect_empty(&doc->buffers[1].name, "buffer name");
+    expect_empty(&doc->buffers[1].uri, "buffer uri");
+    expect_empty(&doc->buffer_views[0].name, "bufferView name");
+    for (uint32_t i = 0; i < doc->accessor_count; i++) expect_empty(&doc->accessors[i].name, "accessor name");
+    for (uint32_t i = 0; i < doc->node_count; i++) {
+        expect_empty(&doc->nodes[i].name, "node name");
+        expect_empty(&doc->nodes[i].extras, "node extras");
+    }
+    expect_empty(&doc->meshes[0].name, "mesh name");
+    expect_empty(&doc->meshes[0].extras, "mesh extras");
+    assert_string_equal(doc->meshes[0].primitives[0].attributes[0].name.data, "POSITION");
+    expect_empty(&doc->skins[0].name, "skin name");
+    expect_empty(&doc->skins[0].extras, "skin extras");
+    expect_empty(&doc->scenes[0].name, "scene name");
+    expect_empty(&doc->animations[0].name, "animation name");
+    expect_empty(&doc->animations[0].extras, "animation extras");
+    expect_empty(&doc->animations[0].channels[0].pointer, "channel pointer");
+    ga_document_free(doc);
+    free(json);
+    free(uri);
+}
+
+/* Validator codes that gltfanim missed or named differently (issue 10), each as the Khronos
+ * validator reports it for its own test input (glTF-Validator test/base/data/..., rewritten). */
+static void test_validator_extension_and_uri_codes(void** state) {
+    (void)state;
+    /* buffer_view/invalid_stride_wrong_target.gltf: an index buffer view cannot have a stride. */
+    char* uri = ts_data_uri("\0\0\0\0", 4);
+    char* json = ts_format("{" ASSET ",\"buffers\":[{\"uri\":\"%s\",\"byteLength\":4}],"
+                           "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4,\"byteStride\":4,\"target\":34963}]}", uri);
+    warns(json, "BUFFER_VIEW_INVALID_BYTE_STRIDE", "/bufferViews/0/byteStride");
+    free(json);
+    json = ts_format("{" ASSET ",\"buffers\":[{\"uri\":\"%s\",\"byteLength\":4}],"
+                     "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4,\"target\":34963,\"byteStride\":4}]}", uri);
+    warns(json, "BUFFER_VIEW_INVALID_BYTE_STRIDE", "/bufferViews/0/byteStride");   /* either member order */
+    free(json);
+    free(uri);
+    /* root/extensions_non_objects.gltf */
+    warns("{" ASSET ",\"extensionsUsed\":[\"KHR_a\",\"KHR_b\"],\"extensions\":{\"KHR_a\":42,\"KHR_b\":[]}}",
+          "TYPE_MISMATCH", "/extensions/KHR_a");
+    warns("{" ASSET ",\"extensionsUsed\":[\"KHR_a\",\"KHR_b\"],\"extensions\":{\"KHR_a\":42,\"KHR_b\":null}}",
+          "TYPE_MISMATCH", "/extensions/KHR_b");
+    /* root/extensions_undeclared_wrong_pointer.gltf, and on a node */
+    warns("{" ASSET ",\"extensions\":{\"EXT_undeclared_extension\":{}}}", "UNDECLARED_EXTENSION",
+          "/extensions/EXT_undeclared_extension");
+    warns("{" ASSET ",\"nodes\":[{\"extensions\":{\"EXT_x\":{}}}]}", "UNDECLARED_EXTENSION", "/nodes/0/extensions/EXT_x");
+    /* KHR_mesh_quantization/primitive/non_required.gltf; it defines no extension objects */
+    warns("{" ASSET ",\"extensionsUsed\":[\"KHR_mesh_quantization\"]}", "NON_REQUIRED_EXTENSION", "/extensionsUsed/0");
+    warns("{" ASSET ",\"extensionsUsed\":[\"KHR_mesh_quantization\"],\"extensionsRequired\":[\"KHR_mesh_quantization\"],"
+          "\"nodes\":[{\"extensions\":{\"KHR_mesh_quantization\":{}}}]}",
+          "UNEXPECTED_EXTENSION_OBJECT", "/nodes/0/extensions/KHR_mesh_quantization");
+    /* buffer/invalid_uri_scheme.gltf */
+    fails("{" ASSET ",\"buffers\":[{\"uri\":\":\",\"byteLength\":1}]}", "INVALID_URI", "/buffers/0/uri");
+    fails("{" ASSET ",\"buffers\":[{\"uri\":\"1a:b\",\"byteLength\":1}]}", "INVALID_URI", "/buffers/0/uri");
+    /* mesh/empty_object.gltf */
+    fails("{" ASSET ",\"meshes\":[{}]}", "UNDEFINED_PROPERTY", "/meshes/0");
+    fails("{" ASSET ",\"meshes\":[{\"primitives\":[[]]}]}", "ARRAY_TYPE_MISMATCH", "/meshes/0/primitives");
+    warns("{" ASSET ",\"meshes\":[{\"primitives\":[{\"attributes\":{}}]}]}", "EMPTY_ENTITY", "/meshes/0/primitives/0/attributes");
+    warns("{" ASSET ",\"meshes\":[{\"primitives\":[{\"attributes\":{},\"targets\":[{}]}]}]}", "EMPTY_ENTITY",
+          "/meshes/0/primitives/0/targets/0");
+    /* root/undefined_used_extensions.gltf: the validator's code, not ours (UNSUPPORTED_EXTENSION_REQUIRED) */
+    expect("{" ASSET ",\"extensionsRequired\":[\"KHR_extension\"]}", GA_ERROR_UNSUPPORTED, "UNSATISFIED_DEPENDENCY",
+           "/extensionsRequired");
+    expect("{" ASSET ",\"extensionsRequired\":[\"KHR_extension\"]}", GA_ERROR_UNSUPPORTED, "UNUSED_EXTENSION_REQUIRED",
+           "/extensionsRequired/0");
+    ts_diags d;
+    ga_document* doc = NULL;
+    ts_load_json("{" ASSET ",\"extensionsRequired\":[\"KHR_extension\"]}", &d, &doc);
+    assert_false(ts_has(&d, "UNSUPPORTED_EXTENSION_REQUIRED"));
+    /* a used, required, unsupported extension keeps gltfanim's code */
+    expect("{" ASSET ",\"extensionsUsed\":[\"KHR_x\"],\"extensionsRequired\":[\"KHR_x\"]}", GA_ERROR_UNSUPPORTED,
+           "UNSUPPORTED_EXTENSION_REQUIRED", "/extensionsRequired/0");
+}
+
+/* Referenced images (base/data/image/not_found.gltf and friends): a missing file is IO_ERROR, a bad
+ * data: or scheme INVALID_URI, all at /images/i/uri and none blocking the load. */
+static void test_image_uris(void** state) {
+    (void)state;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/images.gltf", GA_TEST_DATA_DIR);
+    ts_diags d;
+    memset(&d, 0, sizeof d);
+    ga_load_options options;
+    memset(&options, 0, sizeof options);
+    options.diagnostic = ts_collect;
+    options.diagnostic_user = &d;
+    ga_document* doc = NULL;
+    /* Off by default: a runtime load does not look at images. */
+    assert_int_equal(ga_load_file(&options, path, &doc), GA_SUCCESS);
+    assert_int_equal(d.errors, 0);
+    ga_document_free(doc);
+    memset(&d, 0, sizeof d);
+    options.check_images = 1;
+    assert_int_equal(ga_load_file(&options, path, &doc), GA_SUCCESS);
+    assert_true(ts_has_at(&d, "IO_ERROR", "/images/0/uri"));
+    assert_false(ts_has_at(&d, "IO_ERROR", "/images/1/uri"));   /* exists */
+    assert_false(ts_has_at(&d, "INVALID_URI", "/images/2/uri"));
+    assert_true(ts_has_at(&d, "INVALID_URI", "/images/3/uri"));
+    assert_int_equal(d.errors, 2);
+    assert_int_equal(doc->error_count, 2);
+    ga_document_free(doc);
+    /* Not checked when told not to touch external files. */
+    memset(&d, 0, sizeof d);
+    options.skip_external_buffers = 1;
+    assert_int_equal(ga_load_file(&options, path, &doc), GA_SUCCESS);
+    assert_false(ts_has(&d, "IO_ERROR"));
+    ga_document_free(doc);
+    /* From memory (no base folder): data: and scheme checks still run. */
+    const char* bad_scheme = "{" ASSET ",\"images\":[{\"uri\":\":\"}]}";
+    memset(&d, 0, sizeof d);
+    options.skip_external_buffers = 0;
+    assert_int_equal(ga_load_memory(&options, bad_scheme, strlen(bad_scheme), NULL, &doc), GA_SUCCESS);
+    assert_true(ts_has_at(&d, "INVALID_URI", "/images/0/uri"));
+    ga_document_free(doc);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_asset), cmocka_unit_test(test_collections), cmocka_unit_test(test_indices),
         cmocka_unit_test(test_nodes), cmocka_unit_test(test_node_values), cmocka_unit_test(test_extensions),
         cmocka_unit_test(test_buffers), cmocka_unit_test(test_uri_policy), cmocka_unit_test(test_accessor_schema),
         cmocka_unit_test(test_animation_schema), cmocka_unit_test(test_allocation_failures), cmocka_unit_test(test_glb),
-        cmocka_unit_test(test_non_finite_floats),
+        cmocka_unit_test(test_non_finite_floats), cmocka_unit_test(test_absent_strings_are_empty),
+        cmocka_unit_test(test_validator_extension_and_uri_codes), cmocka_unit_test(test_image_uris),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -62,9 +62,16 @@ typedef struct ga_diag_sink {
     uint64_t max;             /* max diagnostics delivered (0 = default 1000) */
     uint64_t delivered;
     uint32_t errors, warnings, infos;  /* counts of everything reported, even dropped ones */
+    uint32_t blocking_errors;          /* errors that fail ga_load_* (ga__code_blocks_loading) */
 } ga_diag_sink;
 
 void ga__sink_init(ga_diag_sink* sink, ga_diagnostic_fn fn, void* user, uint64_t max);
+
+/* The load policy (one table in diag.c, documented in docs/VALIDATION.md): true when an error with
+ * this code at this JSON pointer (may be NULL) makes ga_load_* fail; false when it is only reported.
+ * Unknown codes block. */
+bool ga__code_blocks_loading(const char* code, const char* pointer);
+bool ga__code_policy_table_sorted(void);   /* for tests: the table is sorted for bsearch */
 
 /* Reports an issue at a JSON pointer given as printf format (e.g. "/animations/%u/samplers/%u/input").
  * `message` is a printf format applied to the trailing arguments after the pointer arguments:
@@ -78,12 +85,26 @@ void ga__report_offset(ga_diag_sink* sink, ga_severity severity, const char* cod
 void ga__report_pointer_offset(ga_diag_sink* sink, ga_severity severity, const char* code, const char* pointer,
                                int64_t offset, const char* message_format, ...) __attribute__((format(printf, 6, 7)));
 
-/* A small JSON pointer builder on the stack: "/a/0/b". Truncates silently past its capacity. */
+/* A small JSON pointer builder on the stack: "/a/0/b". Truncates silently past its capacity.
+ * ga__ptr_set formats at once; ga__ptr_defer only records a format with two %u arguments, and the
+ * text is made by the first ga__ptr_text: checks that run for every channel or sampler pay for a
+ * pointer only when they report something. */
 typedef struct ga_ptr {
     char text[256];
     size_t length;
+    const char* deferred;   /* format still to apply, or NULL when text is ready */
+    uint32_t args[2];
 } ga_ptr;
 void ga__ptr_set(ga_ptr* p, const char* format, ...) __attribute__((format(printf, 2, 3)));
+static inline void ga__ptr_defer(ga_ptr* p, const char* format_two_u, uint32_t a, uint32_t b) {
+    p->deferred = format_two_u;
+    p->args[0] = a;
+    p->args[1] = b;
+    p->text[0] = 0;
+    p->length = 0;
+}
+/* The pointer text (formatting a deferred pointer once; `p` is a non-const object of the caller). */
+const char* ga__ptr_text(const ga_ptr* p);
 
 /* ---- GLB container (io/glb.c) ------------------------------------------------------------------ */
 
@@ -188,9 +209,5 @@ ga_result ga__check_accessors(const ga_document* document, ga_diag_sink* sink);
  * ACCESSOR_WEIGHTS_*). Issues go to `sink` (its error count tells whether errors were found).
  * Returns GA_SUCCESS, or GA_ERROR_OUT_OF_MEMORY. Safe on partly built documents. */
 ga_result ga__validate_mesh_data(const ga_document* document, ga_diag_sink* sink);
-
-/* True for the vertex-data codes (ACCESSOR_JOINTS_*, ACCESSOR_WEIGHTS_*): errors for the validator,
- * but they do not affect animation, so ga_load_* reports them without failing. */
-bool ga__is_mesh_data_code(const char* code);
 
 #endif /* GA_INTERNAL_H */

@@ -20,6 +20,8 @@ typedef struct ga_parsed {
     bool* accessor_usable;     /* per accessor: structure complete (type, component, count) */
     ga_meshopt_view* meshopt;  /* per buffer view */
     ga_string* data_uris;      /* per buffer: a whole unescaped data: URI in the JSON text, or empty */
+    ga_string* image_uris;     /* per image: its "uri" (data NULL when absent), for the loader's checks */
+    uint32_t image_count;
     uint32_t counts[13];       /* element counts of every top-level collection */
     bool unsupported;          /* an unsupported extension is required */
 } ga_parsed;
@@ -29,5 +31,8 @@ typedef struct ga_parsed {
  * GA_ERROR_LIMIT_EXCEEDED or GA_ERROR_UNSUPPORTED. */
 ga_result ga__parse_document(const ga_json* json, ga_arena* arena, const ga_limits* limits, ga_diag_sink* sink,
                              ga_parsed* out);
+
+/* Gives every absent string of the document (data NULL during parsing and loading) the empty string. */
+void ga__parse_fill_absent_strings(ga_parsed* parsed);
 
 #endif
