@@ -869,13 +869,15 @@ static void parse_attributes(parser* p, uint32_t value, const char* leaf, const 
     *count = i;
 }
 
-/* Like the validator, a targets array with a non-object or empty element counts as no targets (each
- * bad element is reported: ARRAY_TYPE_MISMATCH at the array, EMPTY_ENTITY at the element). */
-static void parse_targets(parser* p, uint32_t value, ga_primitive* primitive) {
-    if (!expect_array(p, value, "targets", true)) return;
+/* Reads the morph targets; every bad element is reported (ARRAY_TYPE_MISMATCH at the array,
+ * EMPTY_ENTITY at an empty one). Returns the target count the validator compares between primitives
+ * (MESH_PRIMITIVES_UNEQUAL_TARGETS_COUNT): 0 when an element is bad, as its getIndicesMapsList gives
+ * none. The document keeps every element as a target (an empty one still has a weight). */
+static uint32_t parse_targets(parser* p, uint32_t value, ga_primitive* primitive) {
+    if (!expect_array(p, value, "targets", true)) return 0;
     uint32_t n = tok(p, value)->size;
     ga_morph_target* targets = (ga_morph_target*)ga__arena_array(p->arena, n, sizeof(ga_morph_target));
-    if (!targets) { p->out_of_memory = true; return; }
+    if (!targets) { p->out_of_memory = true; return 0; }
     bool valid = true;
     path_push(p, "targets");
     element_iter e = elements(p, value);
@@ -893,13 +895,16 @@ static void parse_targets(parser* p, uint32_t value, ga_primitive* primitive) {
         parse_attributes(p, e.token, index_text, &target->attributes, &target->attribute_count);
     }
     path_pop(p);
-    if (!valid) return;
     primitive->targets = targets;
     primitive->target_count = n;
+    return valid ? n : 0;
 }
 
-static void parse_primitive(parser* p, uint32_t value, ga_mesh* mesh, ga_primitive* primitive, uint32_t index) {
+/* `first_targets`: the validator's target count of primitive 0, compared with the others. */
+static void parse_primitive(parser* p, uint32_t value, ga_mesh* mesh, ga_primitive* primitive, uint32_t index,
+                            uint32_t* first_targets) {
     bool has_attributes = false;
+    uint32_t validator_targets = 0;
     primitive->indices = primitive->material = -1;
     primitive->mode = 4;
     member_iter it = members(p, value);
@@ -907,7 +912,7 @@ static void parse_primitive(parser* p, uint32_t value, ga_mesh* mesh, ga_primiti
         if (key_is(p, it.key, "attributes")) {
             has_attributes = true;
             parse_attributes(p, it.value, "attributes", &primitive->attributes, &primitive->attribute_count);
-        } else if (key_is(p, it.key, "targets")) parse_targets(p, it.value, primitive);
+        } else if (key_is(p, it.key, "targets")) validator_targets = parse_targets(p, it.value, primitive);
         else if (key_is(p, it.key, "indices")) read_index(p, it.value, "indices", p->out->doc->accessor_count, &primitive->indices);
         else if (key_is(p, it.key, "material")) read_index(p, it.value, "material", p->out->counts[COL_MATERIALS], &primitive->material);
         else if (key_is(p, it.key, "mode")) {
@@ -921,13 +926,16 @@ static void parse_primitive(parser* p, uint32_t value, ga_mesh* mesh, ga_primiti
     if (!has_attributes) missing_property(p, "attributes");
     for (uint32_t a = 0; a < primitive->attribute_count; a++)
         if (strcmp(primitive->attributes[a].name.data, "JOINTS_0") == 0) mesh->has_joints = 1;
-    if (index == 0) mesh->target_count = primitive->target_count;
-    else if (mesh->target_count != primitive->target_count)
+    if (index == 0) {
+        mesh->target_count = primitive->target_count;
+        *first_targets = validator_targets;
+    } else if (*first_targets != validator_targets)
         ERROR_AT(p, "MESH_PRIMITIVES_UNEQUAL_TARGETS_COUNT", NULL, "All primitives must have the same number of morph targets.");
 }
 
 static void parse_mesh(parser* p, uint32_t value, ga_mesh* mesh) {
     bool has_primitives = false;
+    uint32_t first_targets = 0;
     member_iter it = members(p, value);
     while (members_next(p, &it)) {
         if (key_is(p, it.key, "primitives")) {
@@ -950,7 +958,7 @@ static void parse_mesh(parser* p, uint32_t value, ga_mesh* mesh) {
                     continue;
                 }
                 path_push(p, index_text);
-                parse_primitive(p, e.token, mesh, primitive, e.index - 1);
+                parse_primitive(p, e.token, mesh, primitive, e.index - 1, &first_targets);
                 path_pop(p);
             }
             path_pop(p);
