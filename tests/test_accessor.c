@@ -4,6 +4,7 @@
 #include "core/internal.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -661,6 +662,241 @@ static void test_check_min_max_with_sparse(void** state)
     free(f);
 }
 
+/* ---- the float scan: every path, every position and lane ----------------------------------- */
+
+#include "model/accessor_reader.h"
+
+static const uint32_t scan_components[] = {1, 2, 3, 4, 9, 16};
+
+/* Up to 104 floats: past three blocks of the widest path (32 floats) plus a tail, for every count. */
+#define SCAN_FLOATS 104
+
+/* Deterministic finite values with a per-component spread, so min and max sit at varied positions. */
+static float scan_value(uint32_t flat)
+{
+    uint32_t h = flat * 2654435761u;
+    return (float)((int32_t)(h >> 8) % 2001 - 1000) * 0.125f;
+}
+
+static uint32_t scan_count_for(uint32_t components) { return SCAN_FLOATS / components; }
+
+/* Each path's verdict on NaN, +Inf and -Inf at every flat position (every element and lane), with
+ * and without bounds, tightly packed and strided; and on clean data the min/max of a naive loop. */
+static void test_float_scan_every_position_every_path(void** state)
+{
+    (void)state;
+    static const float bad[3] = {NAN, INFINITY, -INFINITY};
+    const int best = ga__float_scan_best();
+    float data[SCAN_FLOATS + 2 * SCAN_FLOATS];
+    unsigned verdicts = 0;
+    printf("float scan: best path %d\n", best);
+    for (size_t ci = 0; ci < sizeof scan_components / sizeof scan_components[0]; ci++) {
+        const uint32_t c = scan_components[ci];
+        for (uint32_t count = 1; count <= scan_count_for(c); count++) {
+            for (uint32_t padding = 0; padding <= 2; padding += 2) {  /* 0: packed; 2 floats: strided */
+                const uint32_t stride = (c + padding) * 4u;
+                float expect_lo[16], expect_hi[16];
+                for (uint32_t e = 0; e < count; e++)
+                    for (uint32_t j = 0; j < c + padding; j++) data[e * (c + padding) + j] = scan_value(e * c + j);
+                for (uint32_t j = 0; j < c; j++) {
+                    expect_lo[j] = expect_hi[j] = data[j];
+                    for (uint32_t e = 1; e < count; e++) {
+                        float v = data[e * (c + padding) + j];
+                        if (v < expect_lo[j]) expect_lo[j] = v;
+                        if (v > expect_hi[j]) expect_hi[j] = v;
+                    }
+                }
+                for (int simd = GA__SCAN_SCALAR_PATH; simd <= best; simd++) {
+                    float lo[16], hi[16];
+                    assert_true(ga__float_scan_using((const uint8_t*)data, count, stride, c, false, lo, hi, simd));
+                    assert_true(ga__float_scan_using((const uint8_t*)data, count, stride, c, true, lo, hi, simd));
+                    for (uint32_t j = 0; j < c; j++) {
+                        if (lo[j] != expect_lo[j] || hi[j] != expect_hi[j])
+                            fail_msg("path %d, %u components, count %u, stride %u: component %u min/max %g %g, "
+                                     "expected %g %g",
+                                     simd, c, count, stride, j, (double)lo[j], (double)hi[j], (double)expect_lo[j],
+                                     (double)expect_hi[j]);
+                    }
+                }
+                for (uint32_t e = 0; e < count; e++) {
+                    for (uint32_t j = 0; j < c; j++) {
+                        float* slot = &data[e * (c + padding) + j];
+                        const float saved = *slot;
+                        for (int k = 0; k < 3; k++) {
+                            *slot = bad[k];
+                            for (int simd = GA__SCAN_SCALAR_PATH; simd <= best; simd++) {
+                                for (int bounds = 0; bounds <= 1; bounds++) {
+                                    float lo[16], hi[16];
+                                    if (ga__float_scan_using((const uint8_t*)data, count, stride, c, bounds != 0, lo,
+                                                             hi, simd))
+                                        fail_msg("path %d missed %g at element %u lane %u (%u components, count %u, "
+                                                 "stride %u, bounds %d)",
+                                                 simd, (double)bad[k], e, j, c, count, stride, bounds);
+                                    verdicts++;
+                                }
+                            }
+                        }
+                        *slot = saved;
+                    }
+                }
+                /* the padding between strided elements is never read */
+                if (padding) {
+                    for (uint32_t e = 0; e < count; e++) data[e * (c + padding) + c] = NAN;
+                    for (int simd = GA__SCAN_SCALAR_PATH; simd <= best; simd++) {
+                        float lo[16], hi[16];
+                        assert_true(ga__float_scan_using((const uint8_t*)data, count, stride, c, true, lo, hi, simd));
+                    }
+                }
+            }
+        }
+    }
+    printf("float scan: %u non-finite verdicts\n", verdicts);
+}
+
+static void copy_diags(ts_diags* to, const ts_diags* from)
+{
+    memcpy(to, from, sizeof *to);
+}
+
+static void expect_same_diags(const ts_diags* expected, const ts_diags* actual, int simd, const char* what)
+{
+    if (actual->count != expected->count) {
+        ts_print(expected);
+        ts_print(actual);
+        fail_msg("%s: path %d gives %zu diagnostics, the scalar path %zu", what, simd, actual->count, expected->count);
+    }
+    for (size_t i = 0; i < expected->count; i++) {
+        if (strcmp(expected->items[i].code, actual->items[i].code) != 0 ||
+            strcmp(expected->items[i].pointer, actual->items[i].pointer) != 0 ||
+            strcmp(expected->items[i].message, actual->items[i].message) != 0)
+            fail_msg("%s: path %d, diagnostic %zu: %s %s \"%s\", scalar: %s %s \"%s\"", what, simd, i,
+                     actual->items[i].code, actual->items[i].pointer, actual->items[i].message,
+                     expected->items[i].code, expected->items[i].pointer, expected->items[i].message);
+    }
+}
+
+/* Runs the check on every path: the same result and the same diagnostics as the scalar path,
+ * which stay in f->diags. */
+static ga_result check_every_path(fixture* f, ts_diags* scalar, const char* what)
+{
+    const int best = ga__float_scan_best();
+    ga_result expected;
+    memset(&f->diags, 0, sizeof f->diags);
+    ga__sink_init(&f->sink, ts_collect, &f->diags, 0);
+    expected = ga__check_accessors_using(&f->doc, &f->sink, GA__SCAN_SCALAR_PATH);
+    copy_diags(scalar, &f->diags);
+    for (int simd = GA__SCAN_SSE2_PATH; simd <= best; simd++) {
+        memset(&f->diags, 0, sizeof f->diags);
+        ga__sink_init(&f->sink, ts_collect, &f->diags, 0);
+        assert_int_equal(ga__check_accessors_using(&f->doc, &f->sink, simd), expected);
+        expect_same_diags(scalar, &f->diags, simd, what);
+    }
+    return expected;
+}
+
+/* Through the whole check, on every path: clean float data with exact bounds passes; a NaN/Inf at
+ * any position is reported at its flat index; a value past the declared max (min) at any position
+ * is a MAX (MIN) mismatch of its component, plus one out-of-bound element. */
+static void test_check_float_every_position_every_path(void** state)
+{
+    (void)state;
+    static const float bad[3] = {NAN, INFINITY, -INFINITY};
+    static const char* const bad_names[3] = {"NaN", "Infinity", "-Infinity"};
+    static const ga_accessor_type types[] = {GA_TYPE_SCALAR, GA_TYPE_VEC2, GA_TYPE_VEC3, GA_TYPE_VEC4, GA_TYPE_MAT3,
+                                             GA_TYPE_MAT4};
+    static float data[SCAN_FLOATS];
+    fixture* f = fixture_new();
+    ts_diags* scalar = malloc(sizeof *scalar);
+    assert_non_null(scalar);
+    for (size_t ti = 0; ti < sizeof types / sizeof types[0]; ti++) {
+        const uint32_t c = ga_accessor_components(types[ti]);
+        for (uint32_t count = 1; count <= scan_count_for(c); count += (count < 12 ? 1 : 5)) {
+            const uint32_t n = count * c;
+            double min[16], max[16];
+            char message[128];
+            ga_ptr p;
+            f->doc.buffer_view_count = 0;
+            f->doc.accessor_count = 0;
+            add_view(f, data, (uint64_t)n * 4u, 0);
+            ga_accessor* a = add_accessor(f, 0, 0, count, GA_COMPONENT_FLOAT, types[ti]);
+            for (uint32_t i = 0; i < n; i++) data[i] = scan_value(i);
+            for (uint32_t j = 0; j < c; j++) {
+                min[j] = max[j] = data[j];
+                for (uint32_t e = 1; e < count; e++) {
+                    if (data[e * c + j] < min[j]) min[j] = data[e * c + j];
+                    if (data[e * c + j] > max[j]) max[j] = data[e * c + j];
+                }
+            }
+            for (int bounded = 0; bounded <= 1; bounded++) {
+                a->has_min = a->has_max = 0;
+                if (bounded) set_bounds(a, min, max, c);
+                assert_int_equal(check_every_path(f, scalar, "clean"), GA_SUCCESS);
+                assert_int_equal(f->diags.count, 0);
+                for (uint32_t i = 0; i < n; i++) {
+                    const float saved = data[i];
+                    for (int k = 0; k < 3; k++) {
+                        data[i] = bad[k];
+                        assert_int_equal(check_every_path(f, scalar, "non-finite"), GA_ERROR_INVALID_DATA);
+                        assert_true(ts_has_at(&f->diags, "ACCESSOR_INVALID_FLOAT", "/accessors/0"));
+                        snprintf(message, sizeof message, "index %u is %s.", i, bad_names[k]);
+                        assert_non_null(strstr(f->diags.items[0].message, message));
+                    }
+                    data[i] = saved;
+                }
+            }
+            /* bounds: one value past max (min) at every position */
+            for (uint32_t i = 0; i < n; i++) {
+                const float saved = data[i];
+                data[i] = (float)max[i % c] + 1.0f;
+                assert_int_equal(check_every_path(f, scalar, "above max"), GA_ERROR_INVALID_DATA);
+                ga__ptr_set(&p, "/accessors/0/max/%u", i % c);
+                expect_at(f, "ACCESSOR_MAX_MISMATCH", p.text);
+                expect_at(f, "ACCESSOR_ELEMENT_OUT_OF_MAX_BOUND", p.text);
+                assert_non_null(strstr(f->diags.items[f->diags.count - 1].message, "contains 1 element(s)"));
+                data[i] = (float)min[i % c] - 1.0f;
+                assert_int_equal(check_every_path(f, scalar, "below min"), GA_ERROR_INVALID_DATA);
+                ga__ptr_set(&p, "/accessors/0/min/%u", i % c);
+                expect_at(f, "ACCESSOR_MIN_MISMATCH", p.text);
+                expect_at(f, "ACCESSOR_ELEMENT_OUT_OF_MIN_BOUND", p.text);
+                data[i] = saved;
+                if (i >= c) continue;  /* the declared side: once per component */
+                /* a declared bound that the data never reaches: a mismatch without out-of-bound */
+                a->max[i] = max[i] + 0.5;
+                assert_int_equal(check_every_path(f, scalar, "loose max"), GA_ERROR_INVALID_DATA);
+                assert_int_equal(f->diags.count, 1);
+                assert_string_equal(f->diags.items[0].code, "ACCESSOR_MAX_MISMATCH");
+                a->max[i] = max[i];
+            }
+        }
+    }
+    free(scalar);
+    free(f);
+}
+
+/* The validator's float32 rounding of a declared bound: a double that rounds to the data's float
+ * matches; the next float up does not. On every path. */
+static void test_check_float_bounds_rounding_every_path(void** state)
+{
+    (void)state;
+    fixture* f = fixture_new();
+    ts_diags* scalar = malloc(sizeof *scalar);
+    float data[40];
+    assert_non_null(scalar);
+    for (uint32_t i = 0; i < 40; i++) data[i] = (float)(i % 7) / 10.0f;  /* correctly rounded: 0.6f == (float)0.6 */
+    add_view(f, data, sizeof data, 0);
+    ga_accessor* a = add_accessor(f, 0, 0, 40, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR);
+    a->has_min = a->has_max = 1;
+    a->min[0] = 0.0;
+    a->max[0] = 0.6;  /* not a float: matches once rounded to float32 */
+    assert_int_equal(check_every_path(f, scalar, "rounded max"), GA_SUCCESS);
+    a->max[0] = (double)nextafterf(0.6f, 1.0f);
+    assert_int_equal(check_every_path(f, scalar, "next float"), GA_ERROR_INVALID_DATA);
+    expect_at(f, "ACCESSOR_MAX_MISMATCH", "/accessors/0/max/0");
+    assert_int_equal(f->diags.count, 1);
+    free(scalar);
+    free(f);
+}
+
 /* A big tightly packed float accessor unpacks fast (memcpy path) and checks in linear time. */
 static void test_large_unpack(void** state)
 {
@@ -711,6 +947,9 @@ int main(void)
         cmocka_unit_test(test_check_min_max_mismatch),
         cmocka_unit_test(test_check_min_max_exact),
         cmocka_unit_test(test_check_min_max_with_sparse),
+        cmocka_unit_test(test_float_scan_every_position_every_path),
+        cmocka_unit_test(test_check_float_every_position_every_path),
+        cmocka_unit_test(test_check_float_bounds_rounding_every_path),
         cmocka_unit_test(test_large_unpack),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

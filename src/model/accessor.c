@@ -166,6 +166,7 @@ typedef struct ga_check {
     ga_diag_sink* sink;
     uint32_t link_errors;    /* structure: GA_ERROR_INVALID_GLTF */
     uint32_t data_errors;    /* binary content: GA_ERROR_INVALID_DATA */
+    int simd;                /* GA__SCAN_*_PATH of the float scan */
 } ga_check;
 
 /* A region of `byte_length` bytes at `byte_offset` of a view; `prefix` is the JSON pointer of the
@@ -414,75 +415,245 @@ static void report_bounds(ga_check* check, uint32_t index, const ga_accessor* ac
     }
 }
 
-/* True when some of the n packed floats at p is NaN or infinite (exponent bits all ones). Adding
- * 1 << 23 to the masked exponent carries into bit 31 exactly for those, so one OR accumulates the
- * answer: four floats per step with SSE2, with a scalar tail. */
-static bool any_non_finite(const uint8_t* p, size_t n) {
-    uint32_t carry = 0;
-    size_t i = 0;
+/* ---- validation: the float scan ------------------------------------------------------------ */
+
+/* One pass over float data that finds whether every value is finite and, when asked, each
+ * component's min and max. The SIMD paths keep B vectors of running min/max per block (B = 3 for
+ * VEC3, else 4), so every lane always holds the same component (a block is a multiple of the
+ * element size for 1, 2, 3, 4 and 16 components) and the lanes are folded per component at the
+ * end. NaN is tracked with an unordered compare; an infinity ends up in a min or a max. Without
+ * bounds, a value is non-finite exactly when its exponent byte (bits << 1, top byte) is 0xFF, so a
+ * bytewise max of bits + bits over the data answers for all of it. Every path returns the same
+ * verdict and the same min/max values (only the sign of a zero min/max may differ, which compares
+ * equal). */
+
 #if defined(__SSE2__) && !defined(GA_NO_SIMD)
-    const __m128i exponent = _mm_set1_epi32(0x7F800000);
-    const __m128i one = _mm_set1_epi32(0x00800000);
-    __m128i acc = _mm_setzero_si128();
-    for (; i + 4 <= n; i += 4) {
-        __m128i bits = _mm_loadu_si128((const __m128i*)(const void*)(p + 4u * i));
-        acc = _mm_or_si128(acc, _mm_add_epi32(_mm_and_si128(bits, exponent), one));
-    }
-    carry = (uint32_t)_mm_movemask_ps(_mm_castsi128_ps(acc));
+#define GA__SCAN_SSE2 1
 #endif
-    for (; i < n; i++) {
-        uint32_t bits;
-        memcpy(&bits, p + 4u * i, 4);
-        carry |= ((bits & 0x7F800000u) + 0x00800000u) >> 31;
+#if defined(GA__SCAN_SSE2) && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && \
+    !defined(GA_NO_AVX2) && (defined(__clang__) ? __clang_major__ >= 8 : __GNUC__ >= 8)
+#define GA__SCAN_AVX2 1
+#include <immintrin.h>
+#endif
+
+int ga__float_scan_best(void)
+{
+#ifdef GA__SCAN_AVX2
+    if (__builtin_cpu_supports("avx2")) return GA__SCAN_AVX2_PATH;
+#endif
+#ifdef GA__SCAN_SSE2
+    return GA__SCAN_SSE2_PATH;
+#else
+    return GA__SCAN_SCALAR_PATH;
+#endif
+}
+
+static inline bool ga__float_bits_finite(const uint8_t* p)
+{
+    uint32_t bits;
+    memcpy(&bits, p, 4);
+    return (bits & 0x7F800000u) != 0x7F800000u;
+}
+
+/* Elements [first, count) of `components` floats each, `stride` bytes apart; inlined with a
+ * constant component count for the common shapes. */
+static inline bool ga__scan_elements(const uint8_t* base, uint32_t first, uint32_t count, uint64_t stride,
+                                     uint32_t components, bool bounds, float* lo, float* hi)
+{
+    uint32_t finite = 1;
+    for (uint32_t e = first; e < count; e++) {
+        const uint8_t* p = base + (size_t)e * stride;
+        for (uint32_t j = 0; j < components; j++) {
+            float v;
+            memcpy(&v, p + 4u * j, 4);
+            finite &= (uint32_t)ga__float_bits_finite(p + 4u * j);
+            if (bounds) {
+                lo[j] = v < lo[j] ? v : lo[j];
+                hi[j] = v > hi[j] ? v : hi[j];
+            }
+        }
     }
-    return carry != 0;
+    return finite != 0;
+}
+
+static bool ga__scan_elements_scalar(const uint8_t* base, uint32_t first, uint32_t count, uint64_t stride,
+                                     uint32_t components, bool bounds, float* lo, float* hi)
+{
+    switch (components) {
+    case 1: return ga__scan_elements(base, first, count, stride, 1, bounds, lo, hi);
+    case 3: return ga__scan_elements(base, first, count, stride, 3, bounds, lo, hi);
+    case 4: return ga__scan_elements(base, first, count, stride, 4, bounds, lo, hi);
+    case 16: return ga__scan_elements(base, first, count, stride, 16, bounds, lo, hi);
+    default: return ga__scan_elements(base, first, count, stride, components, bounds, lo, hi);
+    }
+}
+
+/* Vectors per block for a component count (its lanes repeat the components), 0: no SIMD path. */
+static uint32_t ga__scan_block_vectors(uint32_t components)
+{
+    switch (components) {
+    case 1:
+    case 2:
+    case 4:
+    case 16: return 4;
+    case 3: return 3;
+    default: return 0;
+    }
+}
+
+/* Folds a block of lane minima/maxima (`floats` of them) into lo/hi per component. */
+static void ga__scan_fold(const float* block_lo, const float* block_hi, uint32_t floats, uint32_t components,
+                          float* lo, float* hi)
+{
+    for (uint32_t f = 0; f < floats; f++) {
+        uint32_t j = f % components;
+        lo[j] = block_lo[f] < lo[j] ? block_lo[f] : lo[j];
+        hi[j] = block_hi[f] > hi[j] ? block_hi[f] : hi[j];
+    }
+}
+
+/* The kernels for one vector width. FINITE(p, n): true when the n floats at p are finite.
+ * BOUNDS(p, blocks, B, lo, hi): min/max lanes of `blocks` blocks of B vectors into lo/hi (B * width
+ * floats each, seeded from block 0); true when no value is NaN. */
+#define GA__SCAN_KERNELS(NAME, ATTR, WIDTH, VF, VI, LOADF, LOADI, MINF, MAXF, UNORD, ORF, ADDI, MAXU8, ALLONES, \
+                         CMPEQ8, MOVEMASK8, TOPBYTES, STOREF, ZEROF, MOVEMASKF, ZEROI)                       \
+    ATTR static bool ga__scan_finite_##NAME(const uint8_t* p, size_t n)                                       \
+    {                                                                                                          \
+        VI acc0 = ZEROI, acc1 = ZEROI;                                                                         \
+        size_t i = 0;                                                                                          \
+        for (; i + 4 * (WIDTH) <= n; i += 4 * (WIDTH)) {                                                       \
+            VI a = LOADI(p + 4u * i), b = LOADI(p + 4u * (i + (WIDTH)));                                       \
+            VI c = LOADI(p + 4u * (i + 2 * (WIDTH))), d = LOADI(p + 4u * (i + 3 * (WIDTH)));                   \
+            acc0 = MAXU8(acc0, MAXU8(ADDI(a, a), ADDI(b, b)));                                                 \
+            acc1 = MAXU8(acc1, MAXU8(ADDI(c, c), ADDI(d, d)));                                                 \
+        }                                                                                                      \
+        for (; i + (WIDTH) <= n; i += (WIDTH)) {                                                               \
+            VI a = LOADI(p + 4u * i);                                                                          \
+            acc0 = MAXU8(acc0, ADDI(a, a));                                                                    \
+        }                                                                                                      \
+        if (((uint32_t)MOVEMASK8(CMPEQ8(MAXU8(acc0, acc1), ALLONES)) & (TOPBYTES)) != 0) return false;         \
+        for (; i < n; i++)                                                                                     \
+            if (!ga__float_bits_finite(p + 4u * i)) return false;                                              \
+        return true;                                                                                           \
+    }                                                                                                          \
+    ATTR static bool ga__scan_bounds_##NAME(const uint8_t* p, size_t blocks, uint32_t vectors, float* out_lo,  \
+                                            float* out_hi)                                                     \
+    {                                                                                                          \
+        VF lo0 = LOADF(p), lo1 = LOADF(p + 4u * (WIDTH)), lo2 = LOADF(p + 8u * (WIDTH));                       \
+        VF hi0 = lo0, hi1 = lo1, hi2 = lo2, nan = ZEROF;                                                       \
+        const size_t block_bytes = 4u * (WIDTH) * (size_t)vectors;                                             \
+        if (vectors == 3) {                                                                                    \
+            for (size_t b = 0; b < blocks; b++, p += block_bytes) {                                            \
+                VF x = LOADF(p), y = LOADF(p + 4u * (WIDTH)), z = LOADF(p + 8u * (WIDTH));                     \
+                lo0 = MINF(lo0, x), hi0 = MAXF(hi0, x);                                                        \
+                lo1 = MINF(lo1, y), hi1 = MAXF(hi1, y);                                                        \
+                lo2 = MINF(lo2, z), hi2 = MAXF(hi2, z);                                                        \
+                nan = ORF(nan, ORF(UNORD(x, y), UNORD(z, z)));                                                 \
+            }                                                                                                  \
+            STOREF(out_lo, lo0), STOREF(out_lo + (WIDTH), lo1), STOREF(out_lo + 2 * (WIDTH), lo2);             \
+            STOREF(out_hi, hi0), STOREF(out_hi + (WIDTH), hi1), STOREF(out_hi + 2 * (WIDTH), hi2);             \
+        } else {                                                                                               \
+            VF lo3 = LOADF(p + 12u * (WIDTH)), hi3 = lo3;                                                      \
+            for (size_t b = 0; b < blocks; b++, p += block_bytes) {                                            \
+                VF x = LOADF(p), y = LOADF(p + 4u * (WIDTH));                                                  \
+                VF z = LOADF(p + 8u * (WIDTH)), w = LOADF(p + 12u * (WIDTH));                                  \
+                lo0 = MINF(lo0, x), hi0 = MAXF(hi0, x);                                                        \
+                lo1 = MINF(lo1, y), hi1 = MAXF(hi1, y);                                                        \
+                lo2 = MINF(lo2, z), hi2 = MAXF(hi2, z);                                                        \
+                lo3 = MINF(lo3, w), hi3 = MAXF(hi3, w);                                                        \
+                nan = ORF(nan, ORF(UNORD(x, y), UNORD(z, w)));                                                 \
+            }                                                                                                  \
+            STOREF(out_lo, lo0), STOREF(out_lo + (WIDTH), lo1), STOREF(out_lo + 2 * (WIDTH), lo2);             \
+            STOREF(out_lo + 3 * (WIDTH), lo3);                                                                 \
+            STOREF(out_hi, hi0), STOREF(out_hi + (WIDTH), hi1), STOREF(out_hi + 2 * (WIDTH), hi2);             \
+            STOREF(out_hi + 3 * (WIDTH), hi3);                                                                 \
+        }                                                                                                      \
+        return MOVEMASKF(nan) == 0;                                                                            \
+    }
+
+#ifdef GA__SCAN_SSE2
+#define GA__SSE2_LOADF(p) _mm_loadu_ps((const float*)(const void*)(p))
+#define GA__SSE2_LOADI(p) _mm_loadu_si128((const __m128i*)(const void*)(p))
+GA__SCAN_KERNELS(sse2, , 4, __m128, __m128i, GA__SSE2_LOADF, GA__SSE2_LOADI, _mm_min_ps, _mm_max_ps, _mm_cmpunord_ps,
+                 _mm_or_ps, _mm_add_epi32, _mm_max_epu8, _mm_set1_epi32(-1), _mm_cmpeq_epi8, _mm_movemask_epi8,
+                 0x8888u, _mm_storeu_ps, _mm_setzero_ps(), _mm_movemask_ps, _mm_setzero_si128())
+#endif
+#ifdef GA__SCAN_AVX2
+#define GA__AVX2_LOADF(p) _mm256_loadu_ps((const float*)(const void*)(p))
+#define GA__AVX2_LOADI(p) _mm256_loadu_si256((const __m256i*)(const void*)(p))
+#define GA__AVX2_UNORD(a, b) _mm256_cmp_ps(a, b, _CMP_UNORD_Q)
+GA__SCAN_KERNELS(avx2, __attribute__((target("avx2"))), 8, __m256, __m256i, GA__AVX2_LOADF, GA__AVX2_LOADI,
+                 _mm256_min_ps, _mm256_max_ps, GA__AVX2_UNORD, _mm256_or_ps, _mm256_add_epi32, _mm256_max_epu8,
+                 _mm256_set1_epi32(-1), _mm256_cmpeq_epi8, _mm256_movemask_epi8, 0x88888888u, _mm256_storeu_ps,
+                 _mm256_setzero_ps(), _mm256_movemask_ps, _mm256_setzero_si256())
+#endif
+
+bool ga__float_scan_using(const uint8_t* base, uint32_t count, uint64_t stride, uint32_t components, bool bounds,
+                          float* lo, float* hi, int simd)
+{
+    uint32_t done = 0;
+    bool finite = true;
+#ifndef GA__SCAN_AVX2
+    if (simd == GA__SCAN_AVX2_PATH) simd = GA__SCAN_SSE2_PATH; /* not in this build */
+#endif
+#ifndef GA__SCAN_SSE2
+    simd = GA__SCAN_SCALAR_PATH;
+#endif
+    if (count == 0 || components == 0 || components > 16) return true;
+    for (uint32_t j = 0; j < components; j++) {
+        memcpy(&lo[j], base + 4u * j, 4);
+        hi[j] = lo[j];
+    }
+    if (stride == (uint64_t)components * 4u && simd != GA__SCAN_SCALAR_PATH) {
+        size_t n = (size_t)count * components;
+        uint32_t vectors = ga__scan_block_vectors(components);
+        uint32_t width = simd == GA__SCAN_AVX2_PATH ? 8u : 4u;
+        size_t blocks = vectors ? n / ((size_t)vectors * width) : 0;
+        float block_lo[32], block_hi[32];
+        if (!bounds) {
+#ifdef GA__SCAN_AVX2
+            if (simd == GA__SCAN_AVX2_PATH) return ga__scan_finite_avx2(base, n);
+#endif
+#ifdef GA__SCAN_SSE2
+            return ga__scan_finite_sse2(base, n);
+#endif
+        } else if (blocks > 0) {
+#ifdef GA__SCAN_AVX2
+            if (simd == GA__SCAN_AVX2_PATH) finite = ga__scan_bounds_avx2(base, blocks, vectors, block_lo, block_hi);
+            else
+#endif
+            {
+#ifdef GA__SCAN_SSE2
+                finite = ga__scan_bounds_sse2(base, blocks, vectors, block_lo, block_hi);
+#else
+                blocks = 0;
+#endif
+            }
+            ga__scan_fold(block_lo, block_hi, (uint32_t)(blocks ? vectors * width : 0), components, lo, hi);
+            done = (uint32_t)(blocks * vectors * width / components);
+        }
+    }
+    finite = ga__scan_elements_scalar(base, done, count, stride, components, bounds, lo, hi) && finite;
+    for (uint32_t j = 0; bounds && j < components; j++)
+        finite = finite && isfinite(lo[j]) && isfinite(hi[j]);  /* an infinity in the SIMD part */
+    return finite;
 }
 
 /* Fast path for the common case: float data without sparse substitution. Returns true when every
  * value is finite and matches the declared min/max exactly, i.e. when check_elements would report
  * nothing; on any anomaly it returns false and the exact (slow) path below reports it. */
-static bool float_elements_clean(const ga_accessor* accessor, const ga_accessor_reader* layout, uint32_t components)
+static bool float_elements_clean(const ga_accessor* accessor, const ga_accessor_reader* layout, uint32_t components,
+                                 int simd)
 {
     const ga_accessor_shape* shape = &layout->shape;
     float lo[16], hi[16];
-    uint32_t non_finite = 0;
+    bool bounds = accessor->has_min || accessor->has_max;
     /* Float columns are never padded (4-byte components), so an element is `components` floats. */
     if (layout->sparse_count || !layout->base || layout->count == 0 || shape->columns * shape->rows != components ||
         shape->column_stride != shape->rows * 4u)
         return false;
-    for (uint32_t j = 0; j < components; j++) {
-        memcpy(&lo[j], layout->base + 4u * j, 4);
-        hi[j] = lo[j];
-    }
-    bool bounds = accessor->has_min || accessor->has_max;
-    if (layout->stride == (uint64_t)components * 4u) {
-        /* Tightly packed: one flat pass, branch-free so the compiler can vectorize it. */
-        size_t n = (size_t)layout->count * components;
-        const uint8_t* p = layout->base;
-        if (any_non_finite(p, n)) return false;
-        for (size_t i = 0; bounds && i < n; i += components) {
-            for (uint32_t j = 0; j < components; j++) {
-                float v;
-                memcpy(&v, p + 4u * (i + j), 4);
-                lo[j] = v < lo[j] ? v : lo[j];
-                hi[j] = v > hi[j] ? v : hi[j];
-            }
-        }
-    } else {
-        for (uint32_t e = 0; e < layout->count; e++) {
-            const uint8_t* p = layout->base + (size_t)e * layout->stride;
-            for (uint32_t j = 0; j < components; j++) {
-                uint32_t bits;
-                float v;
-                memcpy(&bits, p + 4u * j, 4);
-                memcpy(&v, p + 4u * j, 4);
-                non_finite |= (bits & 0x7F800000u) == 0x7F800000u;
-                lo[j] = v < lo[j] ? v : lo[j];
-                hi[j] = v > hi[j] ? v : hi[j];
-            }
-        }
-        if (non_finite) return false;
-    }
+    if (!ga__float_scan_using(layout->base, layout->count, layout->stride, components, bounds, lo, hi, simd))
+        return false;
     for (uint32_t j = 0; j < components; j++) {
         if (accessor->has_min && (double)lo[j] != declared_bound(accessor->min[j], GA_COMPONENT_FLOAT)) return false;
         if (accessor->has_max && (double)hi[j] != declared_bound(accessor->max[j], GA_COMPONENT_FLOAT)) return false;
@@ -498,7 +669,7 @@ static void check_elements(ga_check* check, uint32_t index, const ga_accessor* a
     double values[16];
     ga_bounds bounds;
     if (!is_float && !accessor->has_min && !accessor->has_max) return;
-    if (is_float && float_elements_clean(accessor, layout, components)) return;
+    if (is_float && float_elements_clean(accessor, layout, components, check->simd)) return;
     bounds_init(&bounds, accessor, components);
     for (uint32_t e = 0; e < layout->count; e++) {
         ga__reader_next_double(layout, &cursor, GA_READ_RAW, values);
@@ -538,9 +709,10 @@ static void check_accessor(ga_check* check, uint32_t index)
     if (ok) check_accessor_data(check, index, accessor);
 }
 
-ga_result ga__check_accessors(const ga_document* document, ga_diag_sink* sink)
+ga_result ga__check_accessors_using(const ga_document* document, ga_diag_sink* sink, int simd)
 {
     ga_check check;
+    check.simd = simd;
     check.document = document;
     check.sink = sink;
     check.link_errors = 0;
@@ -548,4 +720,9 @@ ga_result ga__check_accessors(const ga_document* document, ga_diag_sink* sink)
     for (uint32_t i = 0; i < document->accessor_count; i++) check_accessor(&check, i);
     if (check.link_errors) return GA_ERROR_INVALID_GLTF;
     return check.data_errors ? GA_ERROR_INVALID_DATA : GA_SUCCESS;
+}
+
+ga_result ga__check_accessors(const ga_document* document, ga_diag_sink* sink)
+{
+    return ga__check_accessors_using(document, sink, ga__float_scan_best());
 }

@@ -111,4 +111,17 @@ enum {
 void ga__reader_next_float(const ga_accessor_reader* reader, ga_reader_cursor* cursor, uint32_t flags, float* out);
 void ga__reader_next_double(const ga_accessor_reader* reader, ga_reader_cursor* cursor, uint32_t flags, double* out);
 
+/* The loader's float scan (model/accessor.c), exposed for the tests. Paths: */
+enum { GA__SCAN_SCALAR_PATH = 0, GA__SCAN_SSE2_PATH = 1, GA__SCAN_AVX2_PATH = 2 };
+/* The best path this build and CPU have (a flag test). */
+int ga__float_scan_best(void);
+/* One pass over `count` elements of `components` (1..16) floats, `stride` bytes apart: true when
+ * every value is finite; when `bounds`, lo/hi (components floats each) get each component's
+ * min/max (meaningful only when it returns true). Every path (<= ga__float_scan_best()) gives the
+ * same verdict and the same values. */
+bool ga__float_scan_using(const uint8_t* base, uint32_t count, uint64_t stride, uint32_t components, bool bounds,
+                          float* lo, float* hi, int simd);
+/* ga__check_accessors with the float scan on path `simd`. */
+ga_result ga__check_accessors_using(const ga_document* document, ga_diag_sink* sink, int simd);
+
 #endif
