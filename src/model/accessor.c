@@ -169,16 +169,28 @@ typedef struct ga_check {
     int simd;                /* GA__SCAN_*_PATH of the float scan */
 } ga_check;
 
-/* A region of `byte_length` bytes at `byte_offset` of a view; `prefix` is the JSON pointer of the
- * object holding byteOffset ("/accessors/3" or "/accessors/3/sparse/indices"). */
+/* A region of `byte_length` bytes at `byte_offset` of a view, of accessor `accessor`: its base data
+ * (`sparse_member` NULL) or its sparse "indices" / "values". The JSON pointer of the object holding
+ * byteOffset ("/accessors/3" or "/accessors/3/sparse/indices") is formatted only for a report. */
 typedef struct ga_region {
-    const char* prefix;
+    uint32_t accessor;
+    const char* sparse_member;
     uint64_t byte_offset;
     uint32_t component_size;
     bool length_overflow;
     uint64_t byte_length;
     int32_t view_index;
 } ga_region;
+
+/* The region's object pointer followed by `suffix` ("" or "/byteOffset", "/bufferView"). */
+static const char* region_pointer(ga_ptr* p, const ga_region* region, const char* suffix)
+{
+    if (region->sparse_member)
+        ga__ptr_set(p, "/accessors/%u/sparse/%s%s", region->accessor, region->sparse_member, suffix);
+    else
+        ga__ptr_set(p, "/accessors/%u%s", region->accessor, suffix);
+    return p->text;
+}
 
 static bool check_region(ga_check* check, const ga_region* region)
 {
@@ -188,28 +200,26 @@ static bool check_region(ga_check* check, const ga_region* region)
     uint32_t before = check->link_errors;
     ga_ptr p;
     if (region->byte_offset % size != 0) {
-        ga__ptr_set(&p, "%s/byteOffset", region->prefix);
-        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_OFFSET_ALIGNMENT", p.text,
+        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_OFFSET_ALIGNMENT", region_pointer(&p, region, "/byteOffset"),
                    "Offset %" PRIu64 " is not a multiple of componentType length %" PRIu64 ".", region->byte_offset,
                    size);
         check->link_errors++;
     }
     if (total_remainder != 0) {
-        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOTAL_OFFSET_ALIGNMENT", region->prefix,
+        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOTAL_OFFSET_ALIGNMENT", region_pointer(&p, region, ""),
                    "Accessor's total byteOffset (bufferView %" PRIu64 " + %" PRIu64
                    ") isn't a multiple of componentType length %" PRIu64 ".",
                    view->byte_offset, region->byte_offset, size);
         check->link_errors++;
     }
     if (region->byte_offset > view->byte_length) {
-        ga__ptr_set(&p, "%s/byteOffset", region->prefix);
-        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOO_LONG", p.text,
+        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOO_LONG", region_pointer(&p, region, "/byteOffset"),
                    "Accessor (offset: %" PRIu64 ") does not fit referenced bufferView [%d] length %" PRIu64 ".",
                    region->byte_offset, region->view_index, view->byte_length);
         check->link_errors++;
     } else if (region->length_overflow ||
                !ga__range_fits(region->byte_offset, region->byte_length, view->byte_length)) {
-        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOO_LONG", region->prefix,
+        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOO_LONG", region_pointer(&p, region, ""),
                    "Accessor (offset: %" PRIu64 ", length: %s%" PRIu64
                    ") does not fit referenced bufferView [%d] length %" PRIu64 ".",
                    region->byte_offset, region->length_overflow ? "overflowing " : "", region->byte_length,
@@ -227,15 +237,16 @@ static bool check_base_structure(ga_check* check, uint32_t index, const ga_acces
     ga_ptr prefix;
     ga_region region;
     if (!view) return false;  /* unresolved reference: the parser reports it */
-    ga__ptr_set(&prefix, "/accessors/%u", index);
     if (view->byte_stride != 0 && view->byte_stride < element_length) {
+        ga__ptr_set(&prefix, "/accessors/%u", index);
         ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_SMALL_BYTESTRIDE", prefix.text,
                    "Referenced bufferView's byteStride value %u is less than accessor element's length %u.",
                    view->byte_stride, element_length);
         check->link_errors++;
         ok = false;
     }
-    region.prefix = prefix.text;
+    region.accessor = index;
+    region.sparse_member = NULL;
     region.byte_offset = accessor->byte_offset;
     region.component_size = shape->component_size;
     region.length_overflow = !ga__strided_length(view->byte_stride ? view->byte_stride : ga__shape_size(shape),
@@ -250,18 +261,18 @@ static bool check_sparse_view(ga_check* check, uint32_t index, const char* membe
 {
     const ga_buffer_view* view = view_at(check->document, view_index);
     bool ok = true;
-    ga_ptr prefix, p;
+    ga_ptr p;
     ga_region region;
     if (!view || component_size == 0) return false;  /* reported by the parser */
-    ga__ptr_set(&prefix, "/accessors/%u/sparse/%s", index, member);
+    region.accessor = index;
+    region.sparse_member = member;
     if (view->byte_stride != 0) {
-        ga__ptr_set(&p, "%s/bufferView", prefix.text);
-        ga__report(check->sink, GA_SEVERITY_ERROR, "BUFFER_VIEW_INVALID_BYTE_STRIDE", p.text,
+        ga__report(check->sink, GA_SEVERITY_ERROR, "BUFFER_VIEW_INVALID_BYTE_STRIDE",
+                   region_pointer(&p, &region, "/bufferView"),
                    "Only buffer views with raw vertex data can have byteStride.");
         check->link_errors++;
         ok = false;
     }
-    region.prefix = prefix.text;
     region.byte_offset = byte_offset;
     region.component_size = component_size;
     region.length_overflow = false;
@@ -320,10 +331,13 @@ static bool check_sparse_indices(ga_check* check, uint32_t index, const ga_acces
 {
     uint32_t before = check->data_errors;
     ga_ptr p;
-    ga__ptr_set(&p, "/accessors/%u/sparse", index);
+    p.length = 0;
     for (uint32_t k = 0; k < layout->sparse_count; k++) {
         uint32_t value = ga__read_index(layout->sparse_indices, layout->index_size, k);
         uint32_t previous = k ? ga__read_index(layout->sparse_indices, layout->index_size, k - 1u) : 0;
+        if ((k > 0 && value <= previous) || value >= accessor->count) {
+            if (p.length == 0) ga__ptr_set(&p, "/accessors/%u/sparse", index);  /* only once something is reported */
+        }
         if (k > 0 && value <= previous) {
             ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_SPARSE_INDICES_NON_INCREASING", p.text,
                        "Accessor sparse indices element at index %u is less than or equal to previous: %u <= %u.",
