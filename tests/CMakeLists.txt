@@ -13,7 +13,7 @@ foreach(source ${GA_TEST_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L
     GA_CORPUS_DIR="${GA_CORPUS_DIR}" GA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    GA_BUILD_DIR="${PROJECT_BINARY_DIR}")
+    GA_BUILD_DIR="${PROJECT_BINARY_DIR}" GA_TEST_WITH_MESHOPT=$<BOOL:${GA_WITH_MESHOPT}>)
   target_include_directories(${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
   # Tests that call hidden ga__ internals link the static archive of the library's objects; the others
   # link the public library itself (static or shared).
@@ -27,7 +27,9 @@ foreach(source ${GA_TEST_SOURCES})
     target_link_libraries(${name} PRIVATE m)
   endif()
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=STDOUT" TIMEOUT 600)
+  # Exit 77 = skipped (tests/support/test_support.h: the corpus is absent).
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=STDOUT" TIMEOUT 600
+    SKIP_RETURN_CODE 77)
 endforeach()
 
 # ---- Added by the build/CI helper: checks that are not cmocka executables ----
@@ -42,3 +44,4 @@ endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/conformance.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/limits.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/skips.cmake)
