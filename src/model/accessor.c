@@ -474,7 +474,12 @@ static inline bool ga__float_bits_finite(const uint8_t* p)
 static inline bool ga__scan_elements(const uint8_t* base, uint32_t first, uint32_t count, uint64_t stride,
                                      uint32_t components, bool bounds, float* lo, float* hi)
 {
+    /* Local copies: lo/hi may alias the byte data as far as the compiler knows, which would keep
+     * them in memory. */
+    float min[16], max[16];
     uint32_t finite = 1;
+    memcpy(min, lo, components * sizeof(float));
+    memcpy(max, hi, components * sizeof(float));
     for (uint32_t e = first; e < count; e++) {
         const uint8_t* p = base + (size_t)e * stride;
         for (uint32_t j = 0; j < components; j++) {
@@ -482,11 +487,13 @@ static inline bool ga__scan_elements(const uint8_t* base, uint32_t first, uint32
             memcpy(&v, p + 4u * j, 4);
             finite &= (uint32_t)ga__float_bits_finite(p + 4u * j);
             if (bounds) {
-                lo[j] = v < lo[j] ? v : lo[j];
-                hi[j] = v > hi[j] ? v : hi[j];
+                min[j] = v < min[j] ? v : min[j];
+                max[j] = v > max[j] ? v : max[j];
             }
         }
     }
+    memcpy(lo, min, components * sizeof(float));
+    memcpy(hi, max, components * sizeof(float));
     return finite != 0;
 }
 
