@@ -753,9 +753,19 @@ static void test_float_scan_every_position_every_path(void** state)
     printf("float scan: %u non-finite verdicts\n", verdicts);
 }
 
+/* Only the used items: the whole struct is 150 KB and this runs tens of thousands of times. */
 static void copy_diags(ts_diags* to, const ts_diags* from)
 {
-    memcpy(to, from, sizeof *to);
+    to->count = from->count;
+    to->errors = from->errors;
+    memcpy(to->items, from->items, from->count * sizeof from->items[0]);
+}
+
+static void reset_diags(fixture* f)
+{
+    f->diags.count = 0;
+    f->diags.errors = 0;
+    ga__sink_init(&f->sink, ts_collect, &f->diags, 0);
 }
 
 static void expect_same_diags(const ts_diags* expected, const ts_diags* actual, int simd, const char* what)
@@ -781,13 +791,11 @@ static ga_result check_every_path(fixture* f, ts_diags* scalar, const char* what
 {
     const int best = ga__float_scan_best();
     ga_result expected;
-    memset(&f->diags, 0, sizeof f->diags);
-    ga__sink_init(&f->sink, ts_collect, &f->diags, 0);
+    reset_diags(f);
     expected = ga__check_accessors_using(&f->doc, &f->sink, GA__SCAN_SCALAR_PATH);
     copy_diags(scalar, &f->diags);
     for (int simd = GA__SCAN_SSE2_PATH; simd <= best; simd++) {
-        memset(&f->diags, 0, sizeof f->diags);
-        ga__sink_init(&f->sink, ts_collect, &f->diags, 0);
+        reset_diags(f);
         assert_int_equal(ga__check_accessors_using(&f->doc, &f->sink, simd), expected);
         expect_same_diags(scalar, &f->diags, simd, what);
     }
