@@ -153,7 +153,7 @@ ga_result ga_accessor_unpack_floats(const ga_document* document, uint32_t access
     return result;
 }
 
-static const ga_buffer_view* view_at(const ga_document* document, int32_t index)
+static const ga_buffer_view* ga__view_at(const ga_document* document, int32_t index)
 {
     if (index < 0 || (uint32_t)index >= document->buffer_view_count) return NULL;
     return &document->buffer_views[index];
@@ -183,7 +183,7 @@ typedef struct ga_region {
 } ga_region;
 
 /* The region's object pointer followed by `suffix` ("" or "/byteOffset", "/bufferView"). */
-static const char* region_pointer(ga_ptr* p, const ga_region* region, const char* suffix)
+static const char* ga__region_pointer(ga_ptr* p, const ga_region* region, const char* suffix)
 {
     if (region->sparse_member)
         ga__ptr_set(p, "/accessors/%u/sparse/%s%s", region->accessor, region->sparse_member, suffix);
@@ -192,7 +192,7 @@ static const char* region_pointer(ga_ptr* p, const ga_region* region, const char
     return p->text;
 }
 
-static bool check_region(ga_check* check, const ga_region* region)
+static bool ga__check_region(ga_check* check, const ga_region* region)
 {
     const ga_buffer_view* view = &check->document->buffer_views[region->view_index];
     uint64_t size = region->component_size;
@@ -200,26 +200,26 @@ static bool check_region(ga_check* check, const ga_region* region)
     uint32_t before = check->link_errors;
     ga_ptr p;
     if (region->byte_offset % size != 0) {
-        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_OFFSET_ALIGNMENT", region_pointer(&p, region, "/byteOffset"),
+        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_OFFSET_ALIGNMENT", ga__region_pointer(&p, region, "/byteOffset"),
                    "Offset %" PRIu64 " is not a multiple of componentType length %" PRIu64 ".", region->byte_offset,
                    size);
         check->link_errors++;
     }
     if (total_remainder != 0) {
-        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOTAL_OFFSET_ALIGNMENT", region_pointer(&p, region, ""),
+        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOTAL_OFFSET_ALIGNMENT", ga__region_pointer(&p, region, ""),
                    "Accessor's total byteOffset (bufferView %" PRIu64 " + %" PRIu64
                    ") isn't a multiple of componentType length %" PRIu64 ".",
                    view->byte_offset, region->byte_offset, size);
         check->link_errors++;
     }
     if (region->byte_offset > view->byte_length) {
-        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOO_LONG", region_pointer(&p, region, "/byteOffset"),
+        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOO_LONG", ga__region_pointer(&p, region, "/byteOffset"),
                    "Accessor (offset: %" PRIu64 ") does not fit referenced bufferView [%d] length %" PRIu64 ".",
                    region->byte_offset, region->view_index, view->byte_length);
         check->link_errors++;
     } else if (region->length_overflow ||
                !ga__range_fits(region->byte_offset, region->byte_length, view->byte_length)) {
-        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOO_LONG", region_pointer(&p, region, ""),
+        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOO_LONG", ga__region_pointer(&p, region, ""),
                    "Accessor (offset: %" PRIu64 ", length: %s%" PRIu64
                    ") does not fit referenced bufferView [%d] length %" PRIu64 ".",
                    region->byte_offset, region->length_overflow ? "overflowing " : "", region->byte_length,
@@ -229,9 +229,9 @@ static bool check_region(ga_check* check, const ga_region* region)
     return check->link_errors == before;
 }
 
-static bool check_base_structure(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_shape* shape)
+static bool ga__check_base_structure(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_shape* shape)
 {
-    const ga_buffer_view* view = view_at(check->document, accessor->buffer_view);
+    const ga_buffer_view* view = ga__view_at(check->document, accessor->buffer_view);
     uint32_t element_length = ga__shape_length(shape);
     bool ok = true;
     ga_ptr prefix;
@@ -252,14 +252,14 @@ static bool check_base_structure(ga_check* check, uint32_t index, const ga_acces
     region.length_overflow = !ga__strided_length(view->byte_stride ? view->byte_stride : ga__shape_size(shape),
                                              accessor->count, element_length, &region.byte_length);
     region.view_index = accessor->buffer_view;
-    return check_region(check, &region) && ok;
+    return ga__check_region(check, &region) && ok;
 }
 
 /* Sparse indices/values views: no byteStride, and the region must fit. */
-static bool check_sparse_view(ga_check* check, uint32_t index, const char* member, int32_t view_index,
+static bool ga__check_sparse_view(ga_check* check, uint32_t index, const char* member, int32_t view_index,
                               uint64_t byte_offset, uint32_t component_size, uint64_t byte_length)
 {
-    const ga_buffer_view* view = view_at(check->document, view_index);
+    const ga_buffer_view* view = ga__view_at(check->document, view_index);
     bool ok = true;
     ga_ptr p;
     ga_region region;
@@ -268,7 +268,7 @@ static bool check_sparse_view(ga_check* check, uint32_t index, const char* membe
     region.sparse_member = member;
     if (view->byte_stride != 0) {
         ga__report(check->sink, GA_SEVERITY_ERROR, "BUFFER_VIEW_INVALID_BYTE_STRIDE",
-                   region_pointer(&p, &region, "/bufferView"),
+                   ga__region_pointer(&p, &region, "/bufferView"),
                    "Only buffer views with raw vertex data can have byteStride.");
         check->link_errors++;
         ok = false;
@@ -278,10 +278,10 @@ static bool check_sparse_view(ga_check* check, uint32_t index, const char* membe
     region.length_overflow = false;
     region.byte_length = byte_length;
     region.view_index = view_index;
-    return check_region(check, &region) && ok;
+    return ga__check_region(check, &region) && ok;
 }
 
-static bool check_sparse_structure(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_shape* shape)
+static bool ga__check_sparse_structure(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_shape* shape)
 {
     const ga_accessor_sparse* sparse = &accessor->sparse;
     uint32_t index_size = ga_component_size(sparse->indices_component_type);
@@ -299,14 +299,14 @@ static bool check_sparse_structure(ga_check* check, uint32_t index, const ga_acc
     if (sparse->indices_component_type == GA_COMPONENT_BYTE || sparse->indices_component_type == GA_COMPONENT_SHORT ||
         sparse->indices_component_type == GA_COMPONENT_FLOAT)
         index_size = 0;  /* not an index type: the parser reports it */
-    ok = check_sparse_view(check, index, "indices", sparse->indices_buffer_view, sparse->indices_byte_offset,
+    ok = ga__check_sparse_view(check, index, "indices", sparse->indices_buffer_view, sparse->indices_byte_offset,
                            index_size, (uint64_t)index_size * sparse->count) && ok;
-    ok = check_sparse_view(check, index, "values", sparse->values_buffer_view, sparse->values_byte_offset,
+    ok = ga__check_sparse_view(check, index, "values", sparse->values_buffer_view, sparse->values_byte_offset,
                            shape->component_size, value_size * sparse->count) && ok;
     return ok;
 }
 
-static void check_structure_flags(ga_check* check, uint32_t index, const ga_accessor* accessor)
+static void ga__check_structure_flags(ga_check* check, uint32_t index, const ga_accessor* accessor)
 {
     ga_ptr p;
     if (accessor->normalized &&
@@ -327,7 +327,7 @@ static void check_structure_flags(ga_check* check, uint32_t index, const ga_acce
 /* ---- validation: data ----------------------------------------------------------------------- */
 
 /* Sparse indices strictly increasing and < count. Returns true when they are usable. */
-static bool check_sparse_indices(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_reader* layout)
+static bool ga__check_sparse_indices(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_reader* layout)
 {
     uint32_t before = check->data_errors;
     ga_ptr p;
@@ -364,22 +364,22 @@ typedef struct ga_bounds {
 } ga_bounds;
 
 /* Float min/max SHOULD be float32-rounded: compare against the rounded declaration. */
-static double declared_bound(double value, ga_component_type type)
+static double ga__declared_bound(double value, ga_component_type type)
 {
     return type == GA_COMPONENT_FLOAT ? (double)(float)value : value;
 }
 
-static void bounds_init(ga_bounds* bounds, const ga_accessor* accessor, uint32_t components)
+static void ga__bounds_init(ga_bounds* bounds, const ga_accessor* accessor, uint32_t components)
 {
     memset(bounds, 0, sizeof *bounds);
     bounds->components = components;
     for (uint32_t c = 0; c < components; c++) {
-        bounds->declared_min[c] = declared_bound(accessor->min[c], accessor->component_type);
-        bounds->declared_max[c] = declared_bound(accessor->max[c], accessor->component_type);
+        bounds->declared_min[c] = ga__declared_bound(accessor->min[c], accessor->component_type);
+        bounds->declared_max[c] = ga__declared_bound(accessor->max[c], accessor->component_type);
     }
 }
 
-static void bounds_add(ga_bounds* bounds, uint32_t c, double value)
+static void ga__bounds_add(ga_bounds* bounds, uint32_t c, double value)
 {
     if (!bounds->seen[c] || value < bounds->actual_min[c]) bounds->actual_min[c] = value;
     if (!bounds->seen[c] || value > bounds->actual_max[c]) bounds->actual_max[c] = value;
@@ -388,7 +388,7 @@ static void bounds_add(ga_bounds* bounds, uint32_t c, double value)
     if (value > bounds->declared_max[c]) bounds->above[c]++;
 }
 
-static void report_invalid_float(ga_check* check, uint32_t index, uint64_t flat_index, double value)
+static void ga__report_invalid_float(ga_check* check, uint32_t index, uint64_t flat_index, double value)
 {
     ga_ptr p;
     ga__ptr_set(&p, "/accessors/%u", index);
@@ -398,7 +398,7 @@ static void report_invalid_float(ga_check* check, uint32_t index, uint64_t flat_
     check->data_errors++;
 }
 
-static void report_bounds(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_bounds* bounds)
+static void ga__report_bounds(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_bounds* bounds)
 {
     ga_ptr p;
     for (uint32_t c = 0; accessor->has_min && c < bounds->components; c++) {
@@ -663,7 +663,7 @@ bool ga__float_scan_using(const uint8_t* base, uint32_t count, uint64_t stride, 
 /* Fast path for the common case: float data without sparse substitution. Returns true when every
  * value is finite and matches the declared min/max exactly, i.e. when check_elements would report
  * nothing; on any anomaly it returns false and the exact (slow) path below reports it. */
-static bool float_elements_clean(const ga_accessor* accessor, const ga_accessor_reader* layout, uint32_t components,
+static bool ga__float_elements_clean(const ga_accessor* accessor, const ga_accessor_reader* layout, uint32_t components,
                                  int simd)
 {
     const ga_accessor_shape* shape = &layout->shape;
@@ -676,13 +676,13 @@ static bool float_elements_clean(const ga_accessor* accessor, const ga_accessor_
     if (!ga__float_scan_using(layout->base, layout->count, layout->stride, components, bounds, lo, hi, simd))
         return false;
     for (uint32_t j = 0; j < components; j++) {
-        if (accessor->has_min && (double)lo[j] != declared_bound(accessor->min[j], GA_COMPONENT_FLOAT)) return false;
-        if (accessor->has_max && (double)hi[j] != declared_bound(accessor->max[j], GA_COMPONENT_FLOAT)) return false;
+        if (accessor->has_min && (double)lo[j] != ga__declared_bound(accessor->min[j], GA_COMPONENT_FLOAT)) return false;
+        if (accessor->has_max && (double)hi[j] != ga__declared_bound(accessor->max[j], GA_COMPONENT_FLOAT)) return false;
     }
     return true;
 }
 
-static void check_elements(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_reader* layout)
+static void ga__check_elements(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_reader* layout)
 {
     bool is_float = accessor->component_type == GA_COMPONENT_FLOAT;
     uint32_t components = ga_accessor_components(accessor->type);
@@ -690,44 +690,44 @@ static void check_elements(ga_check* check, uint32_t index, const ga_accessor* a
     double values[16];
     ga_bounds bounds;
     if (!is_float && !accessor->has_min && !accessor->has_max) return;
-    if (is_float && float_elements_clean(accessor, layout, components, check->simd)) return;
-    bounds_init(&bounds, accessor, components);
+    if (is_float && ga__float_elements_clean(accessor, layout, components, check->simd)) return;
+    ga__bounds_init(&bounds, accessor, components);
     for (uint32_t e = 0; e < layout->count; e++) {
         ga__reader_next_double(layout, &cursor, GA_READ_RAW, values);
         for (uint32_t j = 0; j < components; j++) {
             if (!isfinite(values[j])) {
-                report_invalid_float(check, index, (uint64_t)e * components + j, values[j]);
+                ga__report_invalid_float(check, index, (uint64_t)e * components + j, values[j]);
                 continue;
             }
-            bounds_add(&bounds, j, values[j]);
+            ga__bounds_add(&bounds, j, values[j]);
         }
     }
-    report_bounds(check, index, accessor, &bounds);
+    ga__report_bounds(check, index, accessor, &bounds);
 }
 
-static void check_accessor_data(ga_check* check, uint32_t index, const ga_accessor* accessor)
+static void ga__check_accessor_data(ga_check* check, uint32_t index, const ga_accessor* accessor)
 {
     ga_accessor_reader layout;
     /* the validator skips accessors without any data (no view and no sparse): all zeros */
     if (accessor->buffer_view < 0 && accessor->sparse.count == 0) return;
     /* unloaded buffers make the layout unresolvable: nothing to read, nothing to check */
     if (ga__reader_init(&layout, check->document, accessor) != GA_SUCCESS) return;
-    if (layout.sparse_count && !check_sparse_indices(check, index, accessor, &layout)) return;
-    check_elements(check, index, accessor, &layout);
+    if (layout.sparse_count && !ga__check_sparse_indices(check, index, accessor, &layout)) return;
+    ga__check_elements(check, index, accessor, &layout);
 }
 
-static void check_accessor(ga_check* check, uint32_t index)
+static void ga__check_accessor(ga_check* check, uint32_t index)
 {
     const ga_accessor* accessor = &check->document->accessors[index];
     uint32_t before = check->link_errors;
     ga_accessor_shape shape;
     if (accessor->count == 0 || !ga__accessor_shape(accessor->type, accessor->component_type, &shape))
         return;  /* schema errors, reported by the parser */
-    check_structure_flags(check, index, accessor);
+    ga__check_structure_flags(check, index, accessor);
     bool ok = check->link_errors == before;
-    if (accessor->buffer_view >= 0) ok = check_base_structure(check, index, accessor, &shape) && ok;
-    if (accessor->sparse.count > 0) ok = check_sparse_structure(check, index, accessor, &shape) && ok;
-    if (ok) check_accessor_data(check, index, accessor);
+    if (accessor->buffer_view >= 0) ok = ga__check_base_structure(check, index, accessor, &shape) && ok;
+    if (accessor->sparse.count > 0) ok = ga__check_sparse_structure(check, index, accessor, &shape) && ok;
+    if (ok) ga__check_accessor_data(check, index, accessor);
 }
 
 ga_result ga__check_accessors_using(const ga_document* document, ga_diag_sink* sink, int simd)
@@ -738,7 +738,7 @@ ga_result ga__check_accessors_using(const ga_document* document, ga_diag_sink* s
     check.sink = sink;
     check.link_errors = 0;
     check.data_errors = 0;
-    for (uint32_t i = 0; i < document->accessor_count; i++) check_accessor(&check, i);
+    for (uint32_t i = 0; i < document->accessor_count; i++) ga__check_accessor(&check, i);
     if (check.link_errors) return GA_ERROR_INVALID_GLTF;
     return check.data_errors ? GA_ERROR_INVALID_DATA : GA_SUCCESS;
 }
