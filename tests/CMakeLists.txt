@@ -27,7 +27,9 @@ foreach(source ${GA_TEST_SOURCES})
     target_link_libraries(${name} PRIVATE m)
   endif()
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=STDOUT" TIMEOUT 600)
+  # Exit 77 = skipped (tests/support/test_support.h: the corpus is absent).
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=STDOUT" TIMEOUT 600
+    SKIP_RETURN_CODE 77)
 endforeach()
 
 # ---- Added by the build/CI helper: checks that are not cmocka executables ----
@@ -41,4 +43,6 @@ endif()
 # Tests that drive the built CLI (shell scripts ending with an "N passed, N failed" line).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/conformance.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/play.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/limits.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/skips.cmake)

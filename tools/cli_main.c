@@ -13,6 +13,7 @@ static const subcommand subcommands[] = {
     {"inspect", cli_inspect, "Summarise a .gltf/.glb: scenes, node tree, meshes, skins, animations"},
     {"sample", cli_sample, "Sample animations at given times: local TRS, world/joint matrices, weights"},
     {"validate", cli_validate, "Check a file against the glTF 2.0 rules; exit 1 on errors"},
+    {"play", cli_play, "Play and blend animations on the mixer (a scenario or --action layers)"},
     {"demo", cli_demo, "Write, reload and sample an animated cargo ship (a worked example)"},
 };
 
@@ -44,12 +45,12 @@ static const subcommand* find_subcommand(const char* name) {
     return NULL;
 }
 
-/* "error: MESSAGE 'ARGUMENT'" then the usage, on stderr. `argument` may be NULL. */
+/* One line on stderr, as the verbs' usage errors: "gltfanim: MESSAGE 'ARGUMENT'; try 'gltfanim --help'".
+ * `argument` may be NULL. */
 static int usage_error(const char* message, const char* argument) {
-    fprintf(stderr, "error: %s", message);
+    fprintf(stderr, "gltfanim: %s", message);
     if (argument) fprintf(stderr, " '%s'", argument);
-    fputs("\n\n", stderr);
-    print_usage(stderr);
+    fputs("; try 'gltfanim --help'\n", stderr);
     return CLI_USAGE;
 }
 

@@ -194,6 +194,11 @@ void ga__sample_using(const ga_clip* clip, float time, uint32_t* cursor, ga_pose
     ga__sample_ex_using(clip, time, cursor, 0, pose, simd);
 }
 
+void ga__sample_ex_using(const ga_clip* clip, float time, uint32_t* cursor, uint32_t flags, ga_pose* pose, int simd) {
+    const ga__kernels* kernels = ga__kernels_get(simd);
+    ga__sample_with(clip, time, cursor, flags, pose, kernels ? kernels : &ga__kernels_scalar);
+}
+
 void ga_sample_ex(const ga_clip* clip, float time, uint32_t* cursor, uint32_t flags, ga_pose* pose) {
     if (!clip || !pose) return;
     ga__sample_with(clip, time, cursor, flags, pose, clip->rig->kernels);
