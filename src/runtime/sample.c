@@ -185,11 +185,6 @@ static void ga__sample_with(const ga_clip* clip, float time, uint32_t* cursor, u
     }
 }
 
-void ga__sample_ex_using(const ga_clip* clip, float time, uint32_t* cursor, uint32_t flags, ga_pose* pose, int simd) {
-    const ga__kernels* kernels = ga__kernels_get(simd);
-    ga__sample_with(clip, time, cursor, flags, pose, kernels ? kernels : &ga__kernels_scalar);
-}
-
 void ga__sample_using(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose, int simd) {
     ga__sample_ex_using(clip, time, cursor, 0, pose, simd);
 }
