@@ -61,7 +61,7 @@ static ga_document* mixed_document(void) {
     int s = rt_floats(b, scales, 2, "VEC3");
     char* rest = ts_format(
         "\"extensionsUsed\":[\"KHR_animation_pointer\"],"
-        "\"meshes\":[{\"primitives\":[{\"attributes\":{},\"targets\":[{},{}]}]}],"
+        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d},\"targets\":[{\"POSITION\":%d},{\"POSITION\":%d}]}]}],"
         "\"nodes\":[{\"mesh\":0,\"children\":[1]},{\"translation\":[7,8,9]}],\"scenes\":[{\"nodes\":[0]}],"
         "\"animations\":[{\"name\":\"mixed\",\"samplers\":[{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d},"
         "{\"input\":%d,\"output\":%d,\"interpolation\":\"CUBICSPLINE\"},{\"input\":%d,\"output\":%d,\"interpolation\":"
@@ -75,7 +75,7 @@ static ga_document* mixed_document(void) {
         "translation\"}}}}]},{\"samplers\":[{\"input\":%d,\"output\":%d}],\"channels\":[{\"sampler\":0,\"target\":{"
         "\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":"
         "{\"pointer\":\"/nodes/0/translation\"}}}}]}]",
-        in, t, in, r, in, w, in2, s, in, t);
+        t, t, t, in, t, in, r, in, w, in2, s, in, t);
     ga_document* doc = rt_load(b, rest);
     free(rest);
     free(b);
