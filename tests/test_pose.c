@@ -38,7 +38,7 @@ static ga_document* pose_document(void) {
     int r = rt_floats(b, rotations, 2, "VEC4"), w = rt_floats(b, weights, 6, "SCALAR"),
         s = rt_floats(b, scales, 2, "VEC3");
     char* rest = ts_format(
-        "\"meshes\":[{\"primitives\":[{\"attributes\":{},\"targets\":[{},{},{}]}],\"weights\":[0.1,0.2,0.3]}],"
+        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d},\"targets\":[{\"POSITION\":%d},{\"POSITION\":%d},{\"POSITION\":%d}]}],\"weights\":[0.1,0.2,0.3]}],"
         "\"nodes\":[{\"name\":\"root\",\"mesh\":0,\"children\":[1,2]},{\"name\":\"arm\"},"
         "{\"name\":\"leg\",\"translation\":[1,2,3],\"scale\":[2,2,2]},{\"name\":\"lone\"}],"
         "\"scenes\":[{\"nodes\":[0,3]}],"
@@ -52,7 +52,7 @@ static ga_document* pose_document(void) {
         "\"channels\":[{\"sampler\":0,\"target\":{\"node\":2,\"path\":\"scale\"}}]},"
         "{\"samplers\":[{\"input\":%d,\"output\":%d}],"
         "\"channels\":[{\"sampler\":0,\"target\":{\"node\":2,\"path\":\"scale\"}}]}]",
-        in, t, in, r, in, w, in, s, in, s, in, s);
+        t, t, t, t, in, t, in, r, in, w, in, s, in, s, in, s);
     ga_document* doc = rt_load(b, rest);
     free(rest);
     free(b);
