@@ -64,7 +64,7 @@ typedef struct counter {
     size_t live, peak, calls;
 } counter;
 
-enum { HEADER = 16 };   /* keeps the 16-byte alignment the library requires */
+enum { HEADER = 16 }; /* keeps the 16-byte alignment the library requires */
 
 static void* counting_alloc(void* user, size_t size) {
     counter* c = (counter*)user;
@@ -137,8 +137,8 @@ static uint64_t input_bytes(const char* path, const ga_document* doc) {
 /* ---- one benchmark --------------------------------------------------------------------------- */
 
 typedef struct timing {
-    double median, min;   /* wall ms */
-    double cpu;           /* median thread CPU ms */
+    double median, min; /* wall ms */
+    double cpu;         /* median thread CPU ms */
     int ok;
 } timing;
 
@@ -152,14 +152,20 @@ static timing time_loads(const char* path, const ga_load_options* options, int r
     double* ms = (double*)malloc(sizeof(double) * 2 * (size_t)runs);
     if (!ms) return t;
     double* cpu = ms + runs;
-    for (int i = -1; i < runs; i++) {   /* i = -1: warm-up */
+    for (int i = -1; i < runs; i++) { /* i = -1: warm-up */
         ga_document* doc = NULL;
         double start = now_ms(), start_cpu = cpu_ms();
         ga_result r = ga_load_file(options, path, &doc);
         double elapsed = now_ms() - start, elapsed_cpu = cpu_ms() - start_cpu;
         ga_document_free(doc);
-        if (r != GA_SUCCESS) { free(ms); return t; }
-        if (i >= 0) { ms[i] = elapsed; cpu[i] = elapsed_cpu; }
+        if (r != GA_SUCCESS) {
+            free(ms);
+            return t;
+        }
+        if (i >= 0) {
+            ms[i] = elapsed;
+            cpu[i] = elapsed_cpu;
+        }
     }
     t.median = median_of(ms, runs);
     t.min = ms[0];
@@ -172,9 +178,12 @@ static timing time_loads(const char* path, const ga_load_options* options, int r
 static double mbps(uint64_t bytes, double ms) { return ms > 0 ? (double)bytes / 1e6 / (ms / 1e3) : 0.0; }
 
 static void print_timing(const char* label, timing t, uint64_t bytes) {
-    if (!t.ok) { say("  %-10s failed\n", label); return; }
-    say("  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f)\n", label, t.median, t.min,
-           t.cpu, mbps(bytes, t.median), mbps(bytes, t.min), mbps(bytes, t.cpu));
+    if (!t.ok) {
+        say("  %-10s failed\n", label);
+        return;
+    }
+    say("  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f)\n", label, t.median, t.min, t.cpu,
+        mbps(bytes, t.median), mbps(bytes, t.min), mbps(bytes, t.cpu));
 }
 
 /* Returns 0 on success. Sets *out_cpu (median default-load CPU ms) and *out_bytes when not NULL. */
@@ -198,13 +207,13 @@ static int bench_file(const char* path, int runs, double* out_cpu, uint64_t* out
     size_t document_bytes = count.live;
     int is_glb = doc->is_glb;
     say("%s: %llu bytes (JSON %llu, binary %llu), %u nodes, %u accessors, %u animations, %u warnings\n", path,
-           (unsigned long long)bytes, (unsigned long long)doc->json_bytes, (unsigned long long)doc->binary_bytes,
-           doc->node_count, doc->accessor_count, doc->animation_count, diag.warnings);
+        (unsigned long long)bytes, (unsigned long long)doc->json_bytes, (unsigned long long)doc->binary_bytes,
+        doc->node_count, doc->accessor_count, doc->animation_count, diag.warnings);
     ga_document_free(doc);
     if (count.live != 0) say("  LEAK: %zu bytes still live after ga_document_free\n", count.live);
     say("  peak     %9.2f MB live (%.2fx input; document after load %.2f MB; %zu allocator calls)\n",
-           (double)count.peak / 1e6, bytes ? (double)count.peak / (double)bytes : 0.0, (double)document_bytes / 1e6,
-           count.calls);
+        (double)count.peak / 1e6, bytes ? (double)count.peak / (double)bytes : 0.0, (double)document_bytes / 1e6,
+        count.calls);
 
     ga_load_options plain;
     memset(&plain, 0, sizeof plain);
@@ -220,14 +229,17 @@ static int bench_file(const char* path, int runs, double* out_cpu, uint64_t* out
         if (!json.ok) say("  %-10s failed\n", "json-only");
         else
             say("  %-10s %8.2f ms (min %7.2f, cpu %7.2f)  %6.0f MB/s (min %6.0f, cpu %6.0f) of JSON\n", "json-only",
-                   json.median, json.min, json.cpu, mbps(text, json.median), mbps(text, json.min), mbps(text, json.cpu));
+                json.median, json.min, json.cpu, mbps(text, json.median), mbps(text, json.min), mbps(text, json.cpu));
     }
     if (json_out) {
         fprintf(json_out, "%s\n    {\"file\":", json_records++ ? "," : "");
         bench_json_string(json_out, path);
         fprintf(json_out, ",\"bytes\":%llu,\"peak_bytes\":%zu,\"allocator_calls\":%zu", (unsigned long long)bytes,
                 count.peak, count.calls);
-        const struct { const char* name; timing t; } configs[2] = {{"default", full}, {"no_validation", novalid}};
+        const struct {
+            const char* name;
+            timing t;
+        } configs[2] = {{"default", full}, {"no_validation", novalid}};
         for (int i = 0; i < 2; i++) {
             fprintf(json_out, ",\"%s\":", configs[i].name);
             if (!configs[i].t.ok) fprintf(json_out, "null");
@@ -266,10 +278,16 @@ static float rng_float(rng* r, float lo, float hi) {
 static void random_quaternion(rng* r, float q[4]) {
     double x, y, z, w, n;
     do {
-        x = rng_float(r, -1, 1); y = rng_float(r, -1, 1); z = rng_float(r, -1, 1); w = rng_float(r, -1, 1);
+        x = rng_float(r, -1, 1);
+        y = rng_float(r, -1, 1);
+        z = rng_float(r, -1, 1);
+        w = rng_float(r, -1, 1);
         n = sqrt(x * x + y * y + z * z + w * w);
     } while (n < 0.1 || n > 1.0);
-    q[0] = (float)(x / n); q[1] = (float)(y / n); q[2] = (float)(z / n); q[3] = (float)(w / n);
+    q[0] = (float)(x / n);
+    q[1] = (float)(y / n);
+    q[2] = (float)(z / n);
+    q[3] = (float)(w / n);
 }
 
 typedef struct bytes_out {
@@ -327,8 +345,9 @@ static void write_json(FILE* f, const shape* s, const view_rec* views, uint32_t 
     fprintf(f, "\"scenes\":[{\"nodes\":[0]}],\n\"nodes\":[\n");
     for (uint32_t i = 0; i < s->nodes; i++) {
         const float* t = node_trs + (size_t)i * 10;
-        fprintf(f, "{\"name\":\"node_%u\",\"translation\":[%.9g,%.9g,%.9g],\"rotation\":[%.9g,%.9g,%.9g,%.9g],"
-                   "\"scale\":[%.9g,%.9g,%.9g]",
+        fprintf(f,
+                "{\"name\":\"node_%u\",\"translation\":[%.9g,%.9g,%.9g],\"rotation\":[%.9g,%.9g,%.9g,%.9g],"
+                "\"scale\":[%.9g,%.9g,%.9g]",
                 i, (double)t[0], (double)t[1], (double)t[2], (double)t[3], (double)t[4], (double)t[5], (double)t[6],
                 (double)t[7], (double)t[8], (double)t[9]);
         uint32_t first = 4 * i + 1;
@@ -379,7 +398,10 @@ static void write_json(FILE* f, const shape* s, const view_rec* views, uint32_t 
 
 static int write_file(const char* path, const void* a, size_t an, const void* b, size_t bn) {
     FILE* f = fopen(path, "wb");
-    if (!f) { fprintf(stderr, "cannot write %s: %s\n", path, strerror(errno)); return 0; }
+    if (!f) {
+        fprintf(stderr, "cannot write %s: %s\n", path, strerror(errno));
+        return 0;
+    }
     int ok = fwrite(a, 1, an, f) == an && (bn == 0 || fwrite(b, 1, bn, f) == bn);
     ok = fclose(f) == 0 && ok;
     if (!ok) fprintf(stderr, "cannot write %s\n", path);
@@ -387,7 +409,9 @@ static int write_file(const char* path, const void* a, size_t an, const void* b,
 }
 
 static void put_u32le(unsigned char* out, uint32_t v) {
-    out[0] = (unsigned char)v; out[1] = (unsigned char)(v >> 8); out[2] = (unsigned char)(v >> 16);
+    out[0] = (unsigned char)v;
+    out[1] = (unsigned char)(v >> 8);
+    out[2] = (unsigned char)(v >> 16);
     out[3] = (unsigned char)(v >> 24);
 }
 
@@ -399,7 +423,8 @@ static int generate(const char* dir, const char* stem, const shape* s, int with_
     view_rec* views = (view_rec*)calloc(view_count, sizeof *views);
     float* node_trs = (float*)malloc(sizeof(float) * 10 * (size_t)s->nodes);
     size_t max_values = (size_t)s->keys * 3 * 4;
-    float* values = (float*)malloc(sizeof(float) * (max_values > 16 * (size_t)s->joints ? max_values : 16 * (size_t)s->joints));
+    float* values =
+        (float*)malloc(sizeof(float) * (max_values > 16 * (size_t)s->joints ? max_values : 16 * (size_t)s->joints));
     int ok = views && node_trs && values;
 
     for (uint32_t i = 0; ok && i < s->nodes; i++) {
@@ -440,10 +465,14 @@ static int generate(const char* dir, const char* stem, const shape* s, int with_
                 float* o = values + n;
                 int is_value = !cubic || e == 1;
                 if (components == 4 && is_value) random_quaternion(&r, o);
-                else if (components == 4) for (int q = 0; q < 4; q++) o[q] = rng_float(&r, -0.1f, 0.1f);
-                else if (!is_value) for (int q = 0; q < 3; q++) o[q] = rng_float(&r, -0.1f, 0.1f);
-                else if (strcmp(path, "scale") == 0) for (int q = 0; q < 3; q++) o[q] = rng_float(&r, 0.5f, 1.5f);
-                else for (int q = 0; q < 3; q++) o[q] = rng_float(&r, -2, 2);
+                else if (components == 4)
+                    for (int q = 0; q < 4; q++) o[q] = rng_float(&r, -0.1f, 0.1f);
+                else if (!is_value)
+                    for (int q = 0; q < 3; q++) o[q] = rng_float(&r, -0.1f, 0.1f);
+                else if (strcmp(path, "scale") == 0)
+                    for (int q = 0; q < 3; q++) o[q] = rng_float(&r, 0.5f, 1.5f);
+                else
+                    for (int q = 0; q < 3; q++) o[q] = rng_float(&r, -2, 2);
                 n += components;
             }
         }
@@ -485,14 +514,14 @@ static int generate(const char* dir, const char* stem, const shape* s, int with_
         /* The BIN payload is float data: its size is already a multiple of 4. */
         size_t total = 12 + 8 + json_size + 8 + bin.size;
         unsigned char header[20];
-        put_u32le(header, 0x46546C67u);   /* "glTF" */
+        put_u32le(header, 0x46546C67u); /* "glTF" */
         put_u32le(header + 4, 2);
         put_u32le(header + 8, (uint32_t)total);
         put_u32le(header + 12, (uint32_t)json_size);
-        put_u32le(header + 16, 0x4E4F534Au);   /* "JSON" */
+        put_u32le(header + 16, 0x4E4F534Au); /* "JSON" */
         unsigned char bin_header[8];
         put_u32le(bin_header, (uint32_t)bin.size);
-        put_u32le(bin_header + 4, 0x004E4942u);   /* "BIN\0" */
+        put_u32le(bin_header + 4, 0x004E4942u); /* "BIN\0" */
         snprintf(path, path_size, "%s/%s.glb", dir, stem);
         FILE* g = ok ? fopen(path, "wb") : NULL;
         ok = g != NULL;
@@ -526,11 +555,13 @@ static char* join(const char* dir, const char* name) {
  * (the x1 point of both series). Also a JSON-dominated asset (10 keys per channel) for the peak
  * memory ratio when the token array, not the binary data, dominates. */
 static int run_linearity(const char* dir, int runs, double big_cpu, uint64_t big_bytes) {
-    static const struct { const char* stem; shape s; } series[] = {
-        {"lin_s25", {2500, 250, 25, 10000}},  {"lin_s50", {5000, 500, 50, 10000}},
-        {"big", {10000, 1000, 100, 10000}},
-        {"lin_k25", {10000, 1000, 100, 2500}}, {"lin_k50", {10000, 1000, 100, 5000}},
-        {"json_heavy", {10000, 1000, 100, 10}},
+    static const struct {
+        const char* stem;
+        shape s;
+    } series[] = {
+        {"lin_s25", {2500, 250, 25, 10000}},   {"lin_s50", {5000, 500, 50, 10000}},
+        {"big", {10000, 1000, 100, 10000}},    {"lin_k25", {10000, 1000, 100, 2500}},
+        {"lin_k50", {10000, 1000, 100, 5000}}, {"json_heavy", {10000, 1000, 100, 10}},
     };
     int failed = 0;
     double cpu[6] = {0};
@@ -549,16 +580,17 @@ static int run_linearity(const char* dir, int runs, double big_cpu, uint64_t big
     }
     say("\nlinearity (default load, median thread CPU time):\n");
     say("  structure (nodes, joints, channels) x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms = %6.0f %6.0f %6.0f MB/s"
-           " (flat = linear)\n", cpu[0], cpu[1], cpu[2], mbps(bytes[0], cpu[0]), mbps(bytes[1], cpu[1]),
-           mbps(bytes[2], cpu[2]));
+        " (flat = linear)\n",
+        cpu[0], cpu[1], cpu[2], mbps(bytes[0], cpu[0]), mbps(bytes[1], cpu[1]), mbps(bytes[2], cpu[2]));
     /* The JSON stays the same size here: the cost of the extra binary bytes is the slope. */
     say("  keys per channel                    x1/4 x1/2 x1: %7.2f %7.2f %7.2f ms; extra bytes cost"
-           " %6.0f and %6.0f MB/s (equal = linear)\n", cpu[3], cpu[4], cpu[2],
-           mbps(bytes[4] - bytes[3], cpu[4] - cpu[3]), mbps(bytes[2] - bytes[4], cpu[2] - cpu[4]));
+        " %6.0f and %6.0f MB/s (equal = linear)\n",
+        cpu[3], cpu[4], cpu[2], mbps(bytes[4] - bytes[3], cpu[4] - cpu[3]), mbps(bytes[2] - bytes[4], cpu[2] - cpu[4]));
     if (json_out) {
-        fprintf(json_out, "%s\n    {\"linearity_cpu_ms\":{\"structure_quarter\":%.4f,\"structure_half\":%.4f,"
-                "\"full\":%.4f,\"keys_quarter\":%.4f,\"keys_half\":%.4f}}", json_records++ ? "," : "", cpu[0], cpu[1],
-                cpu[2], cpu[3], cpu[4]);
+        fprintf(json_out,
+                "%s\n    {\"linearity_cpu_ms\":{\"structure_quarter\":%.4f,\"structure_half\":%.4f,"
+                "\"full\":%.4f,\"keys_quarter\":%.4f,\"keys_half\":%.4f}}",
+                json_records++ ? "," : "", cpu[0], cpu[1], cpu[2], cpu[3], cpu[4]);
     }
     return failed;
 }
@@ -600,7 +632,8 @@ int main(int argc, char** argv) {
         json_out = open_memstream(&records, &records_size);
         if (!json_out) return 1;
     }
-    say("gltfanim %s, %d timed runs after 1 warm-up: median wall ms (min wall, median thread CPU); %s, kernel path %s\n\n",
+    say("gltfanim %s, %d timed runs after 1 warm-up: median wall ms (min wall, median thread CPU); %s, kernel path "
+        "%s\n\n",
         ga_version(), runs, cpu, kernel_path);
     if (generate_dir) {
         const shape big = {10000, 1000, 100, 10000};

@@ -59,7 +59,8 @@ static double now_seconds(void) {
 
 static void print_error(void* user, const ga_diagnostic* d) {
     (void)user;
-    if (d->severity == GA_SEVERITY_ERROR) fprintf(stderr, "  %s at %s: %s\n", d->code, d->pointer ? d->pointer : "", d->message);
+    if (d->severity == GA_SEVERITY_ERROR)
+        fprintf(stderr, "  %s at %s: %s\n", d->code, d->pointer ? d->pointer : "", d->message);
 }
 
 /* Benchmarks measure sampling: validator-level findings (e.g. CesiumMan's old skin weights) are ignored. */
@@ -83,7 +84,10 @@ static void grow_append(growing* g, const void* bytes, size_t n) {
         size_t capacity = g->capacity ? g->capacity : 4096;
         while (capacity < g->size + n) capacity *= 2;
         char* data = (char*)realloc(g->data, capacity);
-        if (!data) { fputs("out of memory\n", stderr); exit(1); }
+        if (!data) {
+            fputs("out of memory\n", stderr);
+            exit(1);
+        }
         g->data = data;
         g->capacity = capacity;
     }
@@ -104,7 +108,7 @@ static void grow_printf(growing* g, const char* format, ...) {
 /* Parent of node i in a character-like tree: a spine, then limbs as chains of 4 to 8 bones. */
 static int generated_parent(int i) {
     if (i == 0) return -1;
-    if (i < 6) return i - 1;                 /* hips -> spine -> neck -> head */
+    if (i < 6) return i - 1; /* hips -> spine -> neck -> head */
     int chain = (i - 6) % 6;
     return chain == 0 ? (i * 7) % 6 : i - 1; /* a new limb starts on a spine bone */
 }
@@ -137,23 +141,30 @@ static void write_keys(growing* bin, int nodes, int keys) {
 
 static void write_json(growing* json, int nodes, int keys, size_t bin_size) {
     const size_t time_bytes = (size_t)keys * 4, vec3_bytes = (size_t)keys * 12, vec4_bytes = (size_t)keys * 16;
-    grow_printf(json, "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":%zu}],\"bufferViews\":[", bin_size);
+    grow_printf(json, "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":%zu}],\"bufferViews\":[",
+                bin_size);
     grow_printf(json, "{\"buffer\":0,\"byteOffset\":0,\"byteLength\":%zu}", bin_size);
-    grow_printf(json, "],\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":%d,\"type\":\"SCALAR\","
-                      "\"min\":[0],\"max\":[%.9g]}", keys, (double)(float)((keys - 1) / 30.0));
+    grow_printf(json,
+                "],\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":%d,\"type\":\"SCALAR\","
+                "\"min\":[0],\"max\":[%.9g]}",
+                keys, (double)(float)((keys - 1) / 30.0));
     size_t offset = time_bytes;
     const char* types[3] = {"VEC3", "VEC4", "VEC3"};
     const size_t sizes[3] = {vec3_bytes, vec4_bytes, vec3_bytes};
     for (int path = 0; path < 3; path++)
         for (int n = 0; n < nodes; n++, offset += sizes[path])
-            grow_printf(json, ",{\"bufferView\":0,\"byteOffset\":%zu,\"componentType\":5126,\"count\":%d,\"type\":\"%s\"}",
+            grow_printf(json,
+                        ",{\"bufferView\":0,\"byteOffset\":%zu,\"componentType\":5126,\"count\":%d,\"type\":\"%s\"}",
                         offset, keys, types[path]);
     grow_printf(json, "],\"nodes\":[");
     for (int n = 0; n < nodes; n++) {
         grow_printf(json, "%s{", n ? "," : "");
         int first = 1;
         for (int c = n + 1; c < nodes; c++)
-            if (generated_parent(c) == n) { grow_printf(json, first ? "\"children\":[%d" : ",%d", c); first = 0; }
+            if (generated_parent(c) == n) {
+                grow_printf(json, first ? "\"children\":[%d" : ",%d", c);
+                first = 0;
+            }
         grow_printf(json, first ? "}" : "]}");
     }
     grow_printf(json, "],\"scenes\":[{\"nodes\":[0]}],\"animations\":[{\"samplers\":[");
@@ -267,7 +278,7 @@ static void bench_row(const bench_asset* a, const float* randoms) {
         v[4 + m] = measure(a, many, MANY, &c);
     }
     if (json_output) {
-        static const char* const cells[8] = {"1_seq", "1_seq_world", "1_rnd", "1_rnd_world",
+        static const char* const cells[8] = {"1_seq",  "1_seq_world",  "1_rnd",  "1_rnd_world",
                                              "1k_seq", "1k_seq_world", "1k_rnd", "1k_rnd_world"};
         printf("%s\n    {\"asset\":", json_rows++ ? "," : "");
         bench_json_string(stdout, a->label);
@@ -276,9 +287,9 @@ static void bench_row(const bench_asset* a, const float* randoms) {
         for (int m = 0; m < 8; m++) printf("%s\"%s\":%.3f", m ? "," : "", cells[m], v[m]);
         printf("}}");
     } else {
-        printf("| %-24s | %5u | %6u | %6.2f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f |\n", a->label,
-               ga_rig_node_count(a->rig), ga_clip_track_count(a->clip), (double)duration, v[0], v[1], v[2], v[3], v[4],
-               v[5], v[6], v[7]);
+        printf("| %-24s | %5u | %6u | %6.2f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f |\n",
+               a->label, ga_rig_node_count(a->rig), ga_clip_track_count(a->clip), (double)duration, v[0], v[1], v[2],
+               v[3], v[4], v[5], v[6], v[7]);
     }
     fflush(stdout);
     for (int i = 0; i < MANY; i++) instance_free(&many[i]);
@@ -379,11 +390,12 @@ int main(int argc, char** argv) {
     } else {
         char cpu[256];
         bench_cpu_model(cpu, sizeof cpu);
-        printf("gltfanim %s: ns per node per sample (median of %d), 1 core, %s, kernel path %s\n\n", ga_version(), repeats,
-               cpu, path_name);
-        printf("| %-24s | %5s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s |\n", "asset", "nodes", "tracks",
-               "dur s", "1 seq", "1 seq+w", "1 rnd", "1 rnd+w", "1k seq", "1k sq+w", "1k rnd", "1k rd+w");
-        printf("|%s|\n", "--------------------------|-------|--------|--------|--------|--------|--------|--------|--------|--------|--------|--------");
+        printf("gltfanim %s: ns per node per sample (median of %d), 1 core, %s, kernel path %s\n\n", ga_version(),
+               repeats, cpu, path_name);
+        printf("| %-24s | %5s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s |\n", "asset", "nodes",
+               "tracks", "dur s", "1 seq", "1 seq+w", "1 rnd", "1 rnd+w", "1k seq", "1k sq+w", "1k rnd", "1k rd+w");
+        printf("|%s|\n", "--------------------------|-------|--------|--------|--------|--------|--------|--------|----"
+                         "----|--------|--------|--------");
     }
     run_asset("cesium_man (corpus)", corpus_document, corpus, "real/ozz_cesium_man/cesium_man.gltf", randoms);
     run_asset("pab_run (corpus)", corpus_document, corpus, "real/pab/pab_run.glb", randoms);

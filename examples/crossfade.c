@@ -12,7 +12,8 @@ int main(int argc, char** argv) {
         fprintf(stderr, "usage: example_crossfade FILE.glb [A] [B]\n");
         return 2;
     }
-    const uint32_t from_index = argc > 2 ? (uint32_t)atoi(argv[2]) : 0, to_index = argc > 3 ? (uint32_t)atoi(argv[3]) : 1;
+    const uint32_t from_index = argc > 2 ? (uint32_t)atoi(argv[2]) : 0,
+                   to_index = argc > 3 ? (uint32_t)atoi(argv[3]) : 1;
     ga_document* doc = NULL;
     ga_rig* rig = NULL;
     ga_clip* clips[2] = {NULL, NULL};
@@ -21,8 +22,10 @@ int main(int argc, char** argv) {
     if (ga_load_file(NULL, argv[1], &doc) != GA_SUCCESS || ga_rig_create(doc, NULL, &rig) != GA_SUCCESS ||
         from_index >= doc->animation_count || to_index >= doc->animation_count ||
         ga_clip_create(doc, rig, from_index, NULL, &clips[0]) != GA_SUCCESS ||
-        ga_clip_create(doc, rig, to_index, NULL, &clips[1]) != GA_SUCCESS || ga_mixer_create(rig, NULL, &mixer) != GA_SUCCESS) {
-        fprintf(stderr, "example_crossfade: cannot load %s or its animations %u and %u\n", argv[1], from_index, to_index);
+        ga_clip_create(doc, rig, to_index, NULL, &clips[1]) != GA_SUCCESS ||
+        ga_mixer_create(rig, NULL, &mixer) != GA_SUCCESS) {
+        fprintf(stderr, "example_crossfade: cannot load %s or its animations %u and %u\n", argv[1], from_index,
+                to_index);
         goto done;
     }
     uint32_t actions[2];
@@ -34,8 +37,8 @@ int main(int argc, char** argv) {
         ga_action_play(mixer, actions[i]);
     }
     ga_action_set_weight(mixer, actions[1], 0.0);
-    const uint32_t root_slot = (uint32_t)ga_rig_node_slot(rig, doc->scene >= 0 && doc->scenes[doc->scene].node_count
-                                                                   ? doc->scenes[doc->scene].nodes[0] : 0);
+    const uint32_t root_slot = (uint32_t)ga_rig_node_slot(
+        rig, doc->scene >= 0 && doc->scenes[doc->scene].node_count ? doc->scenes[doc->scene].nodes[0] : 0);
     for (int frame = 0; frame <= 20; frame++) {
         if (frame == 5) { /* at 0.5 s: weight 1 for B, then the cross-fade as in three.js */
             ga_action_set_weight(mixer, actions[1], 1.0);

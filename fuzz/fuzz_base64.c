@@ -58,7 +58,8 @@ static void ga__fuzz_check_data_uri(const char* text, size_t length) {
     size_t media_length, payload_length;
     bool is_base64;
     if (!ga__data_uri_split(text, length, &media, &media_length, &is_base64, &payload, &payload_length)) return;
-    ga__fuzz_require(payload >= text && payload_length <= length && (size_t)(payload - text) == length - payload_length);
+    ga__fuzz_require(payload >= text && payload_length <= length &&
+                     (size_t)(payload - text) == length - payload_length);
     ga__fuzz_require(media_length > 0);
     if (is_base64) ga__fuzz_check_decode(payload, payload_length);
 }

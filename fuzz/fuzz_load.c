@@ -20,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define FUZZ_MAX_FLOATS ((size_t)1 << 20)  /* cap on one accessor's unpacked floats (4 MiB) */
+#define FUZZ_MAX_FLOATS ((size_t)1 << 20) /* cap on one accessor's unpacked floats (4 MiB) */
 #define FUZZ_MAX_POSE_BYTES ((size_t)64 << 20)
 #define FUZZ_EXTERNAL_BYTES 1024u
 
@@ -53,8 +53,8 @@ static ga_result fuzz_read_file(void* user, const ga_allocator* alloc, const cha
     *data = NULL;
     *size = 0;
     if (max_size < FUZZ_EXTERNAL_BYTES) return GA_ERROR_LIMIT_EXCEEDED;
-    uint8_t* bytes = alloc->alloc ? (uint8_t*)alloc->alloc(alloc->user, FUZZ_EXTERNAL_BYTES)
-                                  : (uint8_t*)malloc(FUZZ_EXTERNAL_BYTES);
+    uint8_t* bytes =
+        alloc->alloc ? (uint8_t*)alloc->alloc(alloc->user, FUZZ_EXTERNAL_BYTES) : (uint8_t*)malloc(FUZZ_EXTERNAL_BYTES);
     if (!bytes) return GA_ERROR_OUT_OF_MEMORY;
     for (uint32_t i = 0; i < FUZZ_EXTERNAL_BYTES / 4; i++) {
         float f = (float)i;
@@ -103,8 +103,9 @@ static bool fuzz_same_floats(const float* a, const float* b, size_t count) {
 /* The written arrays of two poses (not the padding between them). */
 static bool fuzz_same_pose(const ga_rig* rig, const ga_pose* a, const ga_pose* b) {
     const size_t n = ga_rig_node_count(rig), weights = ga_rig_total_weights(rig);
-    return fuzz_same_floats(a->translations, b->translations, 3 * n) && fuzz_same_floats(a->rotations, b->rotations, 4 * n) &&
-           fuzz_same_floats(a->scales, b->scales, 3 * n) && (!weights || fuzz_same_floats(a->weights, b->weights, weights));
+    return fuzz_same_floats(a->translations, b->translations, 3 * n) &&
+           fuzz_same_floats(a->rotations, b->rotations, 4 * n) && fuzz_same_floats(a->scales, b->scales, 3 * n) &&
+           (!weights || fuzz_same_floats(a->weights, b->weights, weights));
 }
 
 static void fuzz_pose(const ga_rig* rig, const ga_document* doc, const ga_pose* pose, float* world) {
@@ -126,7 +127,10 @@ static void fuzz_pose(const ga_rig* rig, const ga_document* doc, const ga_pose* 
         if (!out) continue;
         int32_t mesh_node = -1;
         for (uint32_t n = 0; n < doc->node_count; n++)
-            if (doc->nodes[n].skin == (int32_t)s) { mesh_node = (int32_t)n; break; }
+            if (doc->nodes[n].skin == (int32_t)s) {
+                mesh_node = (int32_t)n;
+                break;
+            }
         if (ga_skin_joint_matrices(rig, s, world, -1, out) == GA_SUCCESS) fuzz_fold(out, 16 * (size_t)joints);
         if (mesh_node >= 0 && ga_skin_joint_matrices(rig, s, world, mesh_node, out) == GA_SUCCESS)
             fuzz_fold(out, 16 * (size_t)joints);
@@ -181,8 +185,16 @@ static void fuzz_runtime(const ga_document* doc) {
         float duration = ga_clip_duration(clip);
         uint32_t tracks = ga_clip_track_count(clip);
         uint32_t* cursor = (uint32_t*)calloc(tracks ? tracks : 1, sizeof(uint32_t));
-        const float times[] = {-1.0f, 0.0f, duration * 0.5f, duration, NAN, INFINITY, -INFINITY,
-                               duration * 0.25f, nextafterf(duration, 0.0f), duration * 2.0f};
+        const float times[] = {-1.0f,
+                               0.0f,
+                               duration * 0.5f,
+                               duration,
+                               NAN,
+                               INFINITY,
+                               -INFINITY,
+                               duration * 0.25f,
+                               nextafterf(duration, 0.0f),
+                               duration * 2.0f};
         void* other_memory = bytes ? aligned_alloc(16, (bytes + 15) & ~(size_t)15) : NULL;
         ga_pose other;
         const bool compare = other_memory && ga_pose_init(rig, other_memory, bytes, &other) == GA_SUCCESS;

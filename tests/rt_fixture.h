@@ -43,7 +43,7 @@ static inline int rt_raw_accessor(rt_builder* b, const char* json) {
 /* Appends bytes as a buffer view and an accessor over it. `extra` is more accessor JSON (e.g.
  * "\"normalized\":true") or "". Returns the accessor index. */
 static inline int rt_accessor(rt_builder* b, const void* data, size_t bytes, int component_type, unsigned count,
-                       const char* type, const char* extra) {
+                              const char* type, const char* extra) {
     int view = rt_view(b, data, bytes);
     char item[2048];
     snprintf(item, sizeof item, "{\"bufferView\":%d,\"componentType\":%d,\"count\":%u,\"type\":\"%s\"%s%s}", view,
@@ -148,10 +148,10 @@ static inline const float* rt_weights(const rt_runtime* r, unsigned node) {
     return r->pose.weights + ga_rig_weights_offset(r->rig, (uint32_t)ga_rig_node_slot(r->rig, node));
 }
 
-#define RT_ASSERT_NEAR(actual, expected, tolerance)                                                         \
-    do {                                                                                                     \
-        double rt_a = (double)(actual), rt_e = (double)(expected);                                           \
-        if (!(fabs(rt_a - rt_e) <= (tolerance))) fail_msg("%s = %.9g, expected %.9g", #actual, rt_a, rt_e); \
+#define RT_ASSERT_NEAR(actual, expected, tolerance)                                                                    \
+    do {                                                                                                               \
+        double rt_a = (double)(actual), rt_e = (double)(expected);                                                     \
+        if (!(fabs(rt_a - rt_e) <= (tolerance))) fail_msg("%s = %.9g, expected %.9g", #actual, rt_a, rt_e);            \
     } while (0)
 
 #endif

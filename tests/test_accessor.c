@@ -18,8 +18,7 @@ typedef struct fixture {
     ga_diag_sink sink;
 } fixture;
 
-static fixture* fixture_new(void)
-{
+static fixture* fixture_new(void) {
     fixture* f = calloc(1, sizeof *f);
     assert_non_null(f);
     f->doc.buffer_views = f->views;
@@ -29,8 +28,7 @@ static fixture* fixture_new(void)
     return f;
 }
 
-static ga_buffer_view* add_view(fixture* f, const void* data, uint64_t length, uint32_t stride)
-{
+static ga_buffer_view* add_view(fixture* f, const void* data, uint64_t length, uint32_t stride) {
     ga_buffer_view* v = &f->views[f->doc.buffer_view_count++];
     v->buffer = 0;
     v->byte_length = length;
@@ -40,8 +38,7 @@ static ga_buffer_view* add_view(fixture* f, const void* data, uint64_t length, u
 }
 
 static ga_accessor* add_accessor(fixture* f, int32_t view, uint64_t offset, uint32_t count, ga_component_type ct,
-                                 ga_accessor_type type)
-{
+                                 ga_accessor_type type) {
     ga_accessor* a = &f->accessors[f->doc.accessor_count++];
     a->buffer_view = view;
     a->byte_offset = offset;
@@ -54,8 +51,7 @@ static ga_accessor* add_accessor(fixture* f, int32_t view, uint64_t offset, uint
 }
 
 static void set_sparse(ga_accessor* a, uint32_t count, int32_t indices_view, uint64_t indices_offset,
-                       ga_component_type indices_type, int32_t values_view, uint64_t values_offset)
-{
+                       ga_component_type indices_type, int32_t values_view, uint64_t values_offset) {
     a->sparse.count = count;
     a->sparse.indices_buffer_view = indices_view;
     a->sparse.indices_byte_offset = indices_offset;
@@ -64,27 +60,24 @@ static void set_sparse(ga_accessor* a, uint32_t count, int32_t indices_view, uin
     a->sparse.values_byte_offset = values_offset;
 }
 
-static ga_result check(fixture* f)
-{
+static ga_result check(fixture* f) {
     memset(&f->diags, 0, sizeof f->diags);
     ga__sink_init(&f->sink, ts_collect, &f->diags, 0);
     return ga__check_accessors(&f->doc, &f->sink);
 }
 
-static void expect_at(const fixture* f, const char* code, const char* pointer)
-{
+static void expect_at(const fixture* f, const char* code, const char* pointer) {
     if (!ts_has_at(&f->diags, code, pointer)) {
         ts_print(&f->diags);
         fail_msg("missing %s at %s", code, pointer);
     }
 }
 
-static void put_f32(uint8_t* p, float v) { memcpy(p, &v, 4); }  /* tests run on little-endian hosts */
+static void put_f32(uint8_t* p, float v) { memcpy(p, &v, 4); } /* tests run on little-endian hosts */
 
 /* ---- metadata ------------------------------------------------------------------------------- */
 
-static void test_names_and_sizes(void** state)
-{
+static void test_names_and_sizes(void** state) {
     (void)state;
     assert_int_equal(ga_accessor_components(GA_TYPE_SCALAR), 1);
     assert_int_equal(ga_accessor_components(GA_TYPE_VEC3), 3);
@@ -109,18 +102,21 @@ static void test_names_and_sizes(void** state)
     assert_string_equal(ga_interpolation_name(GA_INTERPOLATION_STEP), "STEP");
 }
 
-static void test_element_size_with_matrix_padding(void** state)
-{
+static void test_element_size_with_matrix_padding(void** state) {
     ga_accessor a;
     (void)state;
     memset(&a, 0, sizeof a);
-    struct { ga_component_type ct; ga_accessor_type type; uint32_t size; } cases[] = {
-        {GA_COMPONENT_BYTE, GA_TYPE_MAT2, 8},           {GA_COMPONENT_UNSIGNED_BYTE, GA_TYPE_MAT3, 12},
-        {GA_COMPONENT_BYTE, GA_TYPE_MAT4, 16},          {GA_COMPONENT_SHORT, GA_TYPE_MAT2, 8},
-        {GA_COMPONENT_SHORT, GA_TYPE_MAT3, 24},         {GA_COMPONENT_UNSIGNED_SHORT, GA_TYPE_MAT4, 32},
-        {GA_COMPONENT_FLOAT, GA_TYPE_MAT3, 36},         {GA_COMPONENT_FLOAT, GA_TYPE_MAT4, 64},
-        {GA_COMPONENT_UNSIGNED_BYTE, GA_TYPE_VEC3, 3},  {GA_COMPONENT_SHORT, GA_TYPE_VEC3, 6},
-        {GA_COMPONENT_FLOAT, GA_TYPE_VEC4, 16},         {GA_COMPONENT_NONE, GA_TYPE_VEC4, 0},
+    struct {
+        ga_component_type ct;
+        ga_accessor_type type;
+        uint32_t size;
+    } cases[] = {
+        {GA_COMPONENT_BYTE, GA_TYPE_MAT2, 8},          {GA_COMPONENT_UNSIGNED_BYTE, GA_TYPE_MAT3, 12},
+        {GA_COMPONENT_BYTE, GA_TYPE_MAT4, 16},         {GA_COMPONENT_SHORT, GA_TYPE_MAT2, 8},
+        {GA_COMPONENT_SHORT, GA_TYPE_MAT3, 24},        {GA_COMPONENT_UNSIGNED_SHORT, GA_TYPE_MAT4, 32},
+        {GA_COMPONENT_FLOAT, GA_TYPE_MAT3, 36},        {GA_COMPONENT_FLOAT, GA_TYPE_MAT4, 64},
+        {GA_COMPONENT_UNSIGNED_BYTE, GA_TYPE_VEC3, 3}, {GA_COMPONENT_SHORT, GA_TYPE_VEC3, 6},
+        {GA_COMPONENT_FLOAT, GA_TYPE_VEC4, 16},        {GA_COMPONENT_NONE, GA_TYPE_VEC4, 0},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         a.component_type = cases[i].ct;
@@ -131,8 +127,7 @@ static void test_element_size_with_matrix_padding(void** state)
 
 /* ---- decoding ------------------------------------------------------------------------------- */
 
-static void test_decode_normalized_table(void** state)
-{
+static void test_decode_normalized_table(void** state) {
     (void)state;
     int8_t b[] = {-128, -127, 0, 127, 64};
     assert_true(ga_decode_component(&b[0], GA_COMPONENT_BYTE, 1) == -1.0f);
@@ -144,7 +139,7 @@ static void test_decode_normalized_table(void** state)
     assert_true(ga_decode_component(&ub[0], GA_COMPONENT_UNSIGNED_BYTE, 1) == 0.0f);
     assert_true(ga_decode_component(&ub[1], GA_COMPONENT_UNSIGNED_BYTE, 1) == 1.0f);
     assert_true(ga_decode_component(&ub[2], GA_COMPONENT_UNSIGNED_BYTE, 1) == 0.2f);
-    uint8_t s_min[] = {0x00, 0x80}, s_min1[] = {0x01, 0x80}, s_max[] = {0xff, 0x7f};  /* little endian */
+    uint8_t s_min[] = {0x00, 0x80}, s_min1[] = {0x01, 0x80}, s_max[] = {0xff, 0x7f}; /* little endian */
     assert_true(ga_decode_component(s_min, GA_COMPONENT_SHORT, 1) == -1.0f);
     assert_true(ga_decode_component(s_min1, GA_COMPONENT_SHORT, 1) == -1.0f);
     assert_true(ga_decode_component(s_max, GA_COMPONENT_SHORT, 1) == 1.0f);
@@ -153,8 +148,7 @@ static void test_decode_normalized_table(void** state)
     assert_true(ga_decode_component(us_mid, GA_COMPONENT_UNSIGNED_SHORT, 1) == 32768.0f / 65535.0f);
 }
 
-static void test_decode_numeric(void** state)
-{
+static void test_decode_numeric(void** state) {
     (void)state;
     int8_t b = -128;
     uint8_t ub = 200;
@@ -174,8 +168,7 @@ static void test_decode_numeric(void** state)
 
 /* ---- reading and unpacking ------------------------------------------------------------------ */
 
-static void test_unpack_float_vec3_tight(void** state)
-{
+static void test_unpack_float_vec3_tight(void** state) {
     (void)state;
     fixture* f = fixture_new();
     float data[6] = {1, 2, 3, 4, 5, 6};
@@ -191,8 +184,7 @@ static void test_unpack_float_vec3_tight(void** state)
     free(f);
 }
 
-static void test_unpack_strided_and_offset(void** state)
-{
+static void test_unpack_strided_and_offset(void** state) {
     (void)state;
     fixture* f = fixture_new();
     uint8_t bytes[64];
@@ -216,8 +208,7 @@ static void test_unpack_strided_and_offset(void** state)
     free(f);
 }
 
-static void test_unpack_every_component_type(void** state)
-{
+static void test_unpack_every_component_type(void** state) {
     (void)state;
     fixture* f = fixture_new();
     int8_t i8[] = {-128, 127};
@@ -241,7 +232,7 @@ static void test_unpack_every_component_type(void** state)
         assert_int_equal(ga_accessor_unpack_floats(&f->doc, i, out, &n), GA_SUCCESS);
         assert_true(out[0] == expected[i][0] && out[1] == expected[i][1]);
     }
-    f->views[0].data = (const uint8_t*)u32;  /* reuse view 0 for UNSIGNED_INT */
+    f->views[0].data = (const uint8_t*)u32; /* reuse view 0 for UNSIGNED_INT */
     f->views[0].byte_length = 8;
     f->accessors[0].component_type = GA_COMPONENT_UNSIGNED_INT;
     f->accessors[0].normalized = 0;
@@ -253,8 +244,7 @@ static void test_unpack_every_component_type(void** state)
     free(f);
 }
 
-static void test_unpack_matrix_padding(void** state)
-{
+static void test_unpack_matrix_padding(void** state) {
     (void)state;
     fixture* f = fixture_new();
     /* byte MAT2: 2 columns of 2 bytes, each padded to 4 */
@@ -285,8 +275,7 @@ static void test_unpack_matrix_padding(void** state)
     free(f);
 }
 
-static void test_unpack_size_query_and_too_small(void** state)
-{
+static void test_unpack_size_query_and_too_small(void** state) {
     (void)state;
     fixture* f = fixture_new();
     float data[8] = {0};
@@ -304,8 +293,7 @@ static void test_unpack_size_query_and_too_small(void** state)
     free(f);
 }
 
-static void test_read_float_arguments_and_unloaded(void** state)
-{
+static void test_read_float_arguments_and_unloaded(void** state) {
     (void)state;
     fixture* f = fixture_new();
     float data[3] = {1, 2, 3};
@@ -315,17 +303,16 @@ static void test_read_float_arguments_and_unloaded(void** state)
     assert_int_equal(ga_accessor_read_float(&f->doc, 0, 1, out, 3), GA_ERROR_INVALID_ARGUMENT);
     assert_int_equal(ga_accessor_read_float(&f->doc, 0, 0, out, 2), GA_ERROR_INVALID_ARGUMENT);
     assert_int_equal(ga_accessor_read_float(&f->doc, 5, 0, out, 3), GA_ERROR_INVALID_ARGUMENT);
-    f->views[0].data = NULL;  /* buffer not loaded */
+    f->views[0].data = NULL; /* buffer not loaded */
     assert_int_equal(ga_accessor_read_float(&f->doc, 0, 0, out, 3), GA_ERROR_INVALID_DATA);
     size_t n = 3;
     assert_int_equal(ga_accessor_unpack_floats(&f->doc, 0, out, &n), GA_ERROR_INVALID_DATA);
     assert_null(ga__accessor_base(&f->doc, &f->accessors[0], NULL));
-    assert_int_equal(check(f), GA_SUCCESS);  /* no data: structure only */
+    assert_int_equal(check(f), GA_SUCCESS); /* no data: structure only */
     free(f);
 }
 
-static void test_no_buffer_view_is_zeros(void** state)
-{
+static void test_no_buffer_view_is_zeros(void** state) {
     (void)state;
     fixture* f = fixture_new();
     add_accessor(f, -1, 0, 3, GA_COMPONENT_FLOAT, GA_TYPE_VEC2);
@@ -339,8 +326,7 @@ static void test_no_buffer_view_is_zeros(void** state)
 }
 
 /* The validator's get_elements_sparse.gltf data, inline. */
-static void test_sparse_substitution(void** state)
-{
+static void test_sparse_substitution(void** state) {
     (void)state;
     fixture* f = fixture_new();
     static const uint8_t b0[10] = {0, 0, 0, 62, 0, 0, 128, 68, 0, 1};
@@ -350,10 +336,10 @@ static void test_sparse_substitution(void** state)
     add_view(f, b1, 16, 0);
     add_view(f, b2, 16, 0);
     add_accessor(f, -1, 0, 2, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR);
-    set_sparse(add_accessor(f, -1, 0, 2, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR), 2, 0, 8,
-               GA_COMPONENT_UNSIGNED_BYTE, 0, 0);
-    set_sparse(add_accessor(f, 1, 0, 4, GA_COMPONENT_UNSIGNED_INT, GA_TYPE_SCALAR), 2, 2, 0,
-               GA_COMPONENT_UNSIGNED_INT, 2, 8);
+    set_sparse(add_accessor(f, -1, 0, 2, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR), 2, 0, 8, GA_COMPONENT_UNSIGNED_BYTE, 0,
+               0);
+    set_sparse(add_accessor(f, 1, 0, 4, GA_COMPONENT_UNSIGNED_INT, GA_TYPE_SCALAR), 2, 2, 0, GA_COMPONENT_UNSIGNED_INT,
+               2, 8);
     float out[4];
     size_t n = 2;
     assert_int_equal(ga_accessor_unpack_floats(&f->doc, 0, out, &n), GA_SUCCESS);
@@ -375,18 +361,17 @@ static void test_sparse_substitution(void** state)
     free(f);
 }
 
-static void test_sparse_index_oob_never_written(void** state)
-{
+static void test_sparse_index_oob_never_written(void** state) {
     (void)state;
     fixture* f = fixture_new();
     uint8_t indices[2] = {1, 7};
     float values[2] = {10, 70};
     add_view(f, indices, 2, 0);
     add_view(f, values, sizeof values, 0);
-    set_sparse(add_accessor(f, -1, 0, 4, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR), 2, 0, 0,
-               GA_COMPONENT_UNSIGNED_BYTE, 1, 0);
+    set_sparse(add_accessor(f, -1, 0, 4, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR), 2, 0, 0, GA_COMPONENT_UNSIGNED_BYTE, 1,
+               0);
     float out[8];
-    for (int i = 0; i < 8; i++) out[i] = -5.0f;  /* canaries after the 4 outputs */
+    for (int i = 0; i < 8; i++) out[i] = -5.0f; /* canaries after the 4 outputs */
     size_t n = 4;
     assert_int_equal(ga_accessor_unpack_floats(&f->doc, 0, out, &n), GA_ERROR_INVALID_DATA);
     for (int i = 4; i < 8; i++) assert_true(out[i] == -5.0f);
@@ -395,13 +380,12 @@ static void test_sparse_index_oob_never_written(void** state)
     free(f);
 }
 
-static void test_sparse_matrix_values_tightly_packed(void** state)
-{
+static void test_sparse_matrix_values_tightly_packed(void** state) {
     (void)state;
     fixture* f = fixture_new();
-    int8_t base[8] = {1, 1, 0, 0, 1, 1, 0, 0};   /* one padded byte MAT2 element */
+    int8_t base[8] = {1, 1, 0, 0, 1, 1, 0, 0}; /* one padded byte MAT2 element */
     uint8_t index = 0;
-    int8_t values[4] = {5, 6, 7, 8};             /* sparse values: no column padding */
+    int8_t values[4] = {5, 6, 7, 8}; /* sparse values: no column padding */
     add_view(f, base, sizeof base, 0);
     add_view(f, &index, 1, 0);
     add_view(f, values, sizeof values, 0);
@@ -416,8 +400,7 @@ static void test_sparse_matrix_values_tightly_packed(void** state)
 
 /* ---- validation: structure (the validator's accessor tests, inline) ------------------------ */
 
-static void test_check_alignment_like_validator(void** state)
-{
+static void test_check_alignment_like_validator(void** state) {
     (void)state;
     fixture* f = fixture_new();
     ga_buffer_view* v = add_view(f, NULL, 16, 0);
@@ -437,8 +420,7 @@ static void test_check_alignment_like_validator(void** state)
     free(f);
 }
 
-static void test_check_matrix_alignment_like_validator(void** state)
-{
+static void test_check_matrix_alignment_like_validator(void** state) {
     (void)state;
     fixture* f = fixture_new();
     add_view(f, NULL, 14, 0);
@@ -463,8 +445,7 @@ static void test_check_matrix_alignment_like_validator(void** state)
     free(f);
 }
 
-static void test_check_small_stride_and_normalized(void** state)
-{
+static void test_check_small_stride_and_normalized(void** state) {
     (void)state;
     fixture* f = fixture_new();
     add_view(f, NULL, 16, 4);
@@ -480,15 +461,14 @@ static void test_check_small_stride_and_normalized(void** state)
     free(f);
 }
 
-static void test_check_sparse_count_and_stride_like_validator(void** state)
-{
+static void test_check_sparse_count_and_stride_like_validator(void** state) {
     (void)state;
     fixture* f = fixture_new();
     uint8_t bytes[12] = {0};
     ga_buffer_view* v = add_view(f, bytes, 12, 4);
     v->byte_offset = 16;
-    set_sparse(add_accessor(f, -1, 0, 1, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR), 2, 0, 4,
-               GA_COMPONENT_UNSIGNED_SHORT, 0, 0);
+    set_sparse(add_accessor(f, -1, 0, 1, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR), 2, 0, 4, GA_COMPONENT_UNSIGNED_SHORT, 0,
+               0);
     assert_int_equal(check(f), GA_ERROR_INVALID_GLTF);
     expect_at(f, "ACCESSOR_SPARSE_COUNT_OUT_OF_RANGE", "/accessors/0/sparse/count");
     expect_at(f, "BUFFER_VIEW_INVALID_BYTE_STRIDE", "/accessors/0/sparse/indices/bufferView");
@@ -500,35 +480,33 @@ static void test_check_sparse_count_and_stride_like_validator(void** state)
     free(f);
 }
 
-static void test_check_sparse_regions_too_long(void** state)
-{
+static void test_check_sparse_regions_too_long(void** state) {
     (void)state;
     fixture* f = fixture_new();
     uint8_t bytes[8] = {0};
     add_view(f, bytes, 8, 0);
-    set_sparse(add_accessor(f, -1, 0, 4, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR), 3, 0, 4,
-               GA_COMPONENT_UNSIGNED_SHORT, 0, 0);
-    set_sparse(add_accessor(f, -1, 0, 4, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR), 1, 0, 12,
-               GA_COMPONENT_UNSIGNED_BYTE, 0, 1);
+    set_sparse(add_accessor(f, -1, 0, 4, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR), 3, 0, 4, GA_COMPONENT_UNSIGNED_SHORT, 0,
+               0);
+    set_sparse(add_accessor(f, -1, 0, 4, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR), 1, 0, 12, GA_COMPONENT_UNSIGNED_BYTE, 0,
+               1);
     assert_int_equal(check(f), GA_ERROR_INVALID_GLTF);
-    expect_at(f, "ACCESSOR_TOO_LONG", "/accessors/0/sparse/indices");  /* 4 + 6 > 8 */
-    expect_at(f, "ACCESSOR_TOO_LONG", "/accessors/0/sparse/values");   /* 12 > 8 */
+    expect_at(f, "ACCESSOR_TOO_LONG", "/accessors/0/sparse/indices"); /* 4 + 6 > 8 */
+    expect_at(f, "ACCESSOR_TOO_LONG", "/accessors/0/sparse/values");  /* 12 > 8 */
     expect_at(f, "ACCESSOR_TOO_LONG", "/accessors/1/sparse/indices/byteOffset");
     expect_at(f, "ACCESSOR_OFFSET_ALIGNMENT", "/accessors/1/sparse/values/byteOffset");
     expect_at(f, "ACCESSOR_TOTAL_OFFSET_ALIGNMENT", "/accessors/1/sparse/values");
     free(f);
 }
 
-static void test_check_overflow(void** state)
-{
+static void test_check_overflow(void** state) {
     (void)state;
     fixture* f = fixture_new();
     add_view(f, NULL, 1024, 252);
     ga_buffer_view* huge = add_view(f, NULL, UINT64_MAX - 7, 252);
     add_accessor(f, 0, 0, 1u << 31, GA_COMPONENT_FLOAT, GA_TYPE_VEC4);
-    add_accessor(f, 1, UINT64_MAX - 15, 1u << 31, GA_COMPONENT_FLOAT, GA_TYPE_VEC4);  /* offset + length wraps */
+    add_accessor(f, 1, UINT64_MAX - 15, 1u << 31, GA_COMPONENT_FLOAT, GA_TYPE_VEC4); /* offset + length wraps */
     add_accessor(f, 0, UINT64_MAX - 3, 1, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR);
-    add_accessor(f, 1, 0, UINT32_MAX, GA_COMPONENT_FLOAT, GA_TYPE_MAT4);  /* fits: 252 * (2^32 - 2) + 64 */
+    add_accessor(f, 1, 0, UINT32_MAX, GA_COMPONENT_FLOAT, GA_TYPE_MAT4); /* fits: 252 * (2^32 - 2) + 64 */
     (void)huge;
     assert_int_equal(check(f), GA_ERROR_INVALID_GLTF);
     expect_at(f, "ACCESSOR_TOO_LONG", "/accessors/0");
@@ -541,16 +519,15 @@ static void test_check_overflow(void** state)
 
 /* ---- validation: data ----------------------------------------------------------------------- */
 
-static void test_check_sparse_indices_order(void** state)
-{
+static void test_check_sparse_indices_order(void** state) {
     (void)state;
     fixture* f = fixture_new();
     uint8_t indices[3] = {2, 2, 9};
     float values[3] = {1, 2, 3};
     add_view(f, indices, 3, 0);
     add_view(f, values, sizeof values, 0);
-    set_sparse(add_accessor(f, -1, 0, 5, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR), 3, 0, 0,
-               GA_COMPONENT_UNSIGNED_BYTE, 1, 0);
+    set_sparse(add_accessor(f, -1, 0, 5, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR), 3, 0, 0, GA_COMPONENT_UNSIGNED_BYTE, 1,
+               0);
     assert_int_equal(check(f), GA_ERROR_INVALID_DATA);
     expect_at(f, "ACCESSOR_SPARSE_INDICES_NON_INCREASING", "/accessors/0/sparse");
     expect_at(f, "ACCESSOR_SPARSE_INDEX_OOB", "/accessors/0/sparse");
@@ -558,8 +535,7 @@ static void test_check_sparse_indices_order(void** state)
     free(f);
 }
 
-static void test_check_invalid_float(void** state)
-{
+static void test_check_invalid_float(void** state) {
     (void)state;
     fixture* f = fixture_new();
     float data[4] = {-INFINITY, NAN, INFINITY, 1.0f};
@@ -577,14 +553,12 @@ static void test_check_invalid_float(void** state)
     free(f);
 }
 
-static void set_bounds(ga_accessor* a, const double* min, const double* max, uint32_t n)
-{
+static void set_bounds(ga_accessor* a, const double* min, const double* max, uint32_t n) {
     a->has_min = a->has_max = 1;
     for (uint32_t i = 0; i < n; i++) a->min[i] = min[i], a->max[i] = max[i];
 }
 
-static void expect_bounds_reports(const fixture* f)
-{
+static void expect_bounds_reports(const fixture* f) {
     ga_ptr p;
     for (unsigned c = 0; c < 3; c++) {
         ga__ptr_set(&p, "/accessors/0/min/%u", c);
@@ -601,8 +575,7 @@ static void expect_bounds_reports(const fixture* f)
 }
 
 /* out_of_range_elements_float.gltf / _sint8.gltf, inline. */
-static void test_check_min_max_mismatch(void** state)
-{
+static void test_check_min_max_mismatch(void** state) {
     (void)state;
     fixture* f = fixture_new();
     float data[6] = {-1, -2, -3, 2, 3, 4};
@@ -616,18 +589,17 @@ static void test_check_min_max_mismatch(void** state)
     f->views[0].data = sint8;
     f->views[0].byte_length = 6;
     f->accessors[0].component_type = GA_COMPONENT_BYTE;
-    f->accessors[0].normalized = 1;  /* compared as raw integers all the same */
+    f->accessors[0].normalized = 1; /* compared as raw integers all the same */
     assert_int_equal(check(f), GA_ERROR_INVALID_DATA);
     expect_bounds_reports(f);
     free(f);
 }
 
-static void test_check_min_max_exact(void** state)
-{
+static void test_check_min_max_exact(void** state) {
     (void)state;
     fixture* f = fixture_new();
     float data[4] = {0.1f, 0.7f, -0.3f, 0.25f};
-    const double min[2] = {-0.3, 0.25}, max[2] = {0.1, 0.7};  /* float32-rounded on comparison */
+    const double min[2] = {-0.3, 0.25}, max[2] = {0.1, 0.7}; /* float32-rounded on comparison */
     add_view(f, data, sizeof data, 0);
     set_bounds(add_accessor(f, 0, 0, 2, GA_COMPONENT_FLOAT, GA_TYPE_VEC2), min, max, 2);
     int8_t bytes[2] = {-128, 127};
@@ -641,14 +613,13 @@ static void test_check_min_max_exact(void** state)
     free(f);
 }
 
-static void test_check_min_max_with_sparse(void** state)
-{
+static void test_check_min_max_with_sparse(void** state) {
     (void)state;
     fixture* f = fixture_new();
     float base[3] = {1, 2, 3};
     uint16_t index = 1;
     float value = 50;
-    const double min[1] = {1}, max[1] = {3};  /* the sparse value 50 makes max wrong */
+    const double min[1] = {1}, max[1] = {3}; /* the sparse value 50 makes max wrong */
     add_view(f, base, sizeof base, 0);
     add_view(f, &index, 2, 0);
     add_view(f, &value, 4, 0);
@@ -672,8 +643,7 @@ static const uint32_t scan_components[] = {1, 2, 3, 4, 9, 16};
 #define SCAN_FLOATS 104
 
 /* Deterministic finite values with a per-component spread, so min and max sit at varied positions. */
-static float scan_value(uint32_t flat)
-{
+static float scan_value(uint32_t flat) {
     uint32_t h = flat * 2654435761u;
     return (float)((int32_t)(h >> 8) % 2001 - 1000) * 0.125f;
 }
@@ -682,8 +652,7 @@ static uint32_t scan_count_for(uint32_t components) { return SCAN_FLOATS / compo
 
 /* Each path's verdict on NaN, +Inf and -Inf at every flat position (every element and lane), with
  * and without bounds, tightly packed and strided; and on clean data the min/max of a naive loop. */
-static void test_float_scan_every_position_every_path(void** state)
-{
+static void test_float_scan_every_position_every_path(void** state) {
     (void)state;
     static const float bad[3] = {NAN, INFINITY, -INFINITY};
     const int best = ga__float_scan_best();
@@ -693,7 +662,7 @@ static void test_float_scan_every_position_every_path(void** state)
     for (size_t ci = 0; ci < sizeof scan_components / sizeof scan_components[0]; ci++) {
         const uint32_t c = scan_components[ci];
         for (uint32_t count = 1; count <= scan_count_for(c); count++) {
-            for (uint32_t padding = 0; padding <= 2; padding += 2) {  /* 0: packed; 2 floats: strided */
+            for (uint32_t padding = 0; padding <= 2; padding += 2) { /* 0: packed; 2 floats: strided */
                 const uint32_t stride = (c + padding) * 4u;
                 float expect_lo[16], expect_hi[16];
                 for (uint32_t e = 0; e < count; e++)
@@ -754,22 +723,19 @@ static void test_float_scan_every_position_every_path(void** state)
 }
 
 /* Only the used items: the whole struct is 150 KB and this runs tens of thousands of times. */
-static void copy_diags(ts_diags* to, const ts_diags* from)
-{
+static void copy_diags(ts_diags* to, const ts_diags* from) {
     to->count = from->count;
     to->errors = from->errors;
     memcpy(to->items, from->items, from->count * sizeof from->items[0]);
 }
 
-static void reset_diags(fixture* f)
-{
+static void reset_diags(fixture* f) {
     f->diags.count = 0;
     f->diags.errors = 0;
     ga__sink_init(&f->sink, ts_collect, &f->diags, 0);
 }
 
-static void expect_same_diags(const ts_diags* expected, const ts_diags* actual, int simd, const char* what)
-{
+static void expect_same_diags(const ts_diags* expected, const ts_diags* actual, int simd, const char* what) {
     if (actual->count != expected->count) {
         ts_print(expected);
         ts_print(actual);
@@ -780,15 +746,14 @@ static void expect_same_diags(const ts_diags* expected, const ts_diags* actual, 
             strcmp(expected->items[i].pointer, actual->items[i].pointer) != 0 ||
             strcmp(expected->items[i].message, actual->items[i].message) != 0)
             fail_msg("%s: path %d, diagnostic %zu: %s %s \"%s\", scalar: %s %s \"%s\"", what, simd, i,
-                     actual->items[i].code, actual->items[i].pointer, actual->items[i].message,
-                     expected->items[i].code, expected->items[i].pointer, expected->items[i].message);
+                     actual->items[i].code, actual->items[i].pointer, actual->items[i].message, expected->items[i].code,
+                     expected->items[i].pointer, expected->items[i].message);
     }
 }
 
 /* Runs the check on every path: the same result and the same diagnostics as the scalar path,
  * which stay in f->diags. */
-static ga_result check_every_path(fixture* f, ts_diags* scalar, const char* what)
-{
+static ga_result check_every_path(fixture* f, ts_diags* scalar, const char* what) {
     const int best = ga__float_scan_best();
     ga_result expected;
     reset_diags(f);
@@ -805,13 +770,12 @@ static ga_result check_every_path(fixture* f, ts_diags* scalar, const char* what
 /* Through the whole check, on every path: clean float data with exact bounds passes; a NaN/Inf at
  * any position is reported at its flat index; a value past the declared max (min) at any position
  * is a MAX (MIN) mismatch of its component, plus one out-of-bound element. */
-static void test_check_float_every_position_every_path(void** state)
-{
+static void test_check_float_every_position_every_path(void** state) {
     (void)state;
     static const float bad[3] = {NAN, INFINITY, -INFINITY};
     static const char* const bad_names[3] = {"NaN", "Infinity", "-Infinity"};
-    static const ga_accessor_type types[] = {GA_TYPE_SCALAR, GA_TYPE_VEC2, GA_TYPE_VEC3, GA_TYPE_VEC4, GA_TYPE_MAT3,
-                                             GA_TYPE_MAT4};
+    static const ga_accessor_type types[] = {GA_TYPE_SCALAR, GA_TYPE_VEC2, GA_TYPE_VEC3,
+                                             GA_TYPE_VEC4,   GA_TYPE_MAT3, GA_TYPE_MAT4};
     static float data[SCAN_FLOATS];
     fixture* f = fixture_new();
     ts_diags* scalar = malloc(sizeof *scalar);
@@ -867,7 +831,7 @@ static void test_check_float_every_position_every_path(void** state)
                 expect_at(f, "ACCESSOR_MIN_MISMATCH", p.text);
                 expect_at(f, "ACCESSOR_ELEMENT_OUT_OF_MIN_BOUND", p.text);
                 data[i] = saved;
-                if (i >= c) continue;  /* the declared side: once per component */
+                if (i >= c) continue; /* the declared side: once per component */
                 /* a declared bound that the data never reaches: a mismatch without out-of-bound */
                 a->max[i] = max[i] + 0.5;
                 assert_int_equal(check_every_path(f, scalar, "loose max"), GA_ERROR_INVALID_DATA);
@@ -883,19 +847,18 @@ static void test_check_float_every_position_every_path(void** state)
 
 /* The validator's float32 rounding of a declared bound: a double that rounds to the data's float
  * matches; the next float up does not. On every path. */
-static void test_check_float_bounds_rounding_every_path(void** state)
-{
+static void test_check_float_bounds_rounding_every_path(void** state) {
     (void)state;
     fixture* f = fixture_new();
     ts_diags* scalar = malloc(sizeof *scalar);
     float data[40];
     assert_non_null(scalar);
-    for (uint32_t i = 0; i < 40; i++) data[i] = (float)(i % 7) / 10.0f;  /* correctly rounded: 0.6f == (float)0.6 */
+    for (uint32_t i = 0; i < 40; i++) data[i] = (float)(i % 7) / 10.0f; /* correctly rounded: 0.6f == (float)0.6 */
     add_view(f, data, sizeof data, 0);
     ga_accessor* a = add_accessor(f, 0, 0, 40, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR);
     a->has_min = a->has_max = 1;
     a->min[0] = 0.0;
-    a->max[0] = 0.6;  /* not a float: matches once rounded to float32 */
+    a->max[0] = 0.6; /* not a float: matches once rounded to float32 */
     assert_int_equal(check_every_path(f, scalar, "rounded max"), GA_SUCCESS);
     a->max[0] = (double)nextafterf(0.6f, 1.0f);
     assert_int_equal(check_every_path(f, scalar, "next float"), GA_ERROR_INVALID_DATA);
@@ -906,8 +869,7 @@ static void test_check_float_bounds_rounding_every_path(void** state)
 }
 
 /* A big tightly packed float accessor unpacks fast (memcpy path) and checks in linear time. */
-static void test_large_unpack(void** state)
-{
+static void test_large_unpack(void** state) {
     (void)state;
     fixture* f = fixture_new();
     uint32_t count = 1u << 20;
@@ -927,8 +889,7 @@ static void test_large_unpack(void** state)
     free(f);
 }
 
-int main(void)
-{
+int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_names_and_sizes),
         cmocka_unit_test(test_element_size_with_matrix_padding),

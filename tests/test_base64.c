@@ -45,7 +45,7 @@ static void test_decoded_size(void** state) {
     assert_int_equal(size, 7);
     assert_false(ga__base64_decoded_size("A===", 4, &size));
     assert_false(ga__base64_decoded_size("====", 4, &size));
-    assert_false(ga__base64_decoded_size("AAA", 3, &size));   /* unpadded input is not accepted */
+    assert_false(ga__base64_decoded_size("AAA", 3, &size)); /* unpadded input is not accepted */
     assert_false(ga__base64_decoded_size("AAAAA", 5, &size));
     assert_false(ga__base64_decoded_size("AAAA", 4, NULL));
 }
@@ -60,7 +60,7 @@ static void test_rfc4648_vectors(void** state) {
     assert_true(decodes_to("Zm9vYmE=", "fooba"));
     assert_true(decodes_to("Zm9vYmFy", "foobar"));
     assert_true(decodes_to("+/+/", "\xfb\xff\xbf"));
-    assert_true(decodes_to("Zh==", "f"));  /* non-zero pad bits: accepted (RFC 4648 3.5 allows it) */
+    assert_true(decodes_to("Zh==", "f")); /* non-zero pad bits: accepted (RFC 4648 3.5 allows it) */
 }
 
 static void test_rejects_malformed(void** state) {
@@ -71,14 +71,14 @@ static void test_rejects_malformed(void** state) {
     assert_true(rejected("=AAA", 4));
     assert_true(rejected("A=AA", 4));
     assert_true(rejected("A=A=", 4));
-    assert_true(rejected("Zg==Zg==", 8));  /* padding in the middle */
+    assert_true(rejected("Zg==Zg==", 8)); /* padding in the middle */
     assert_true(rejected("Zm9vY", 5));
     assert_true(rejected("Zm9", 3));
     assert_true(rejected("Zm9v\n", 5));
     assert_true(rejected("Zm9v\nZm9v", 9));
     assert_true(rejected(" Zm9", 4));
     assert_true(rejected("Zm 9", 4));
-    assert_true(rejected("Zm9-", 4));      /* URL-safe alphabet is not base64 */
+    assert_true(rejected("Zm9-", 4)); /* URL-safe alphabet is not base64 */
     assert_true(rejected("Zm9_", 4));
     assert_true(rejected("Zm\0v", 4));
     assert_true(rejected("Zm9\xc3", 4));
@@ -98,7 +98,7 @@ static void test_all_byte_values_round_trip(void** state) {
         assert_int_equal(size, length);
         uint8_t out[256];
         size_t written = 0;
-        assert_true(ga__base64_decode(text, strlen(text), out, length, &written));  /* exact capacity */
+        assert_true(ga__base64_decode(text, strlen(text), out, length, &written)); /* exact capacity */
         assert_int_equal(written, length);
         assert_memory_equal(out, bytes, length);
         free(text);
@@ -126,13 +126,13 @@ static void test_capacity(void** state) {
     uint8_t out[8];
     memset(out, 0xEE, sizeof out);
     size_t size = 77;
-    assert_false(ga__base64_decode("Zm9vYmFy", 8, out, 5, &size));  /* 6 bytes needed */
-    assert_int_equal(out[0], 0xEE);                                   /* nothing written */
+    assert_false(ga__base64_decode("Zm9vYmFy", 8, out, 5, &size)); /* 6 bytes needed */
+    assert_int_equal(out[0], 0xEE);                                /* nothing written */
     assert_int_equal(size, 77);
     assert_false(ga__base64_decode("Zm9v", 4, NULL, 3, &size));
     assert_true(ga__base64_decode("", 0, NULL, 0, &size));
     assert_int_equal(size, 0);
-    assert_true(ga__base64_decode("Zm9vYmFy", 8, out, 6, NULL));     /* out_size may be NULL */
+    assert_true(ga__base64_decode("Zm9vYmFy", 8, out, 6, NULL)); /* out_size may be NULL */
     assert_memory_equal(out, "foobar", 6);
 }
 

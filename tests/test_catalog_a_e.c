@@ -34,10 +34,10 @@ static const known_gap* find_gap(const char* row) {
 
 /* ---- one row: several inputs, each checked without aborting, verdict at the end ---------------- */
 
-static const char* g_row;   /* current row id */
-static int g_row_ok;        /* all inputs of the row behaved as the catalog says */
-static int g_row_clean;     /* every result was a valid ga_result; every failure had an error diagnostic */
-static ts_diags g_d;        /* diagnostics of the last load */
+static const char* g_row; /* current row id */
+static int g_row_ok;      /* all inputs of the row behaved as the catalog says */
+static int g_row_clean;   /* every result was a valid ga_result; every failure had an error diagnostic */
+static ts_diags g_d;      /* diagnostics of the last load */
 
 static void row_begin(const char* row) {
     g_row = row;
@@ -67,14 +67,15 @@ static void note(int ok, const char* input, size_t input_length, ga_result r, ga
     if (r != GA_SUCCESS && g_d.errors == 0) g_row_clean = 0;
     if (ok) return;
     g_row_ok = 0;
-    if (find_gap(g_row)) {   /* expected: one line per deviating input */
+    if (find_gap(g_row)) { /* expected: one line per deviating input */
         printf("%s [known gap] input %.*s\n  result %s, catalog wants %s with %s at %s\n", g_row,
                (int)(input_length > 160 ? 160 : input_length), input, ga_result_string(r), ga_result_string(want),
                code ? code : "-", pointer ? pointer : "-");
         return;
     }
-    printf("%s: input %.*s\n  result %s, wanted %s with %s at %s\n", g_row, (int)(input_length > 300 ? 300 : input_length),
-           input, ga_result_string(r), ga_result_string(want), code ? code : "-", pointer ? pointer : "-");
+    printf("%s: input %.*s\n  result %s, wanted %s with %s at %s\n", g_row,
+           (int)(input_length > 300 ? 300 : input_length), input, ga_result_string(r), ga_result_string(want),
+           code ? code : "-", pointer ? pointer : "-");
     ts_print(&g_d);
 }
 
@@ -87,7 +88,7 @@ static ga_result load_with(const void* data, size_t size, const ga_limits* limit
     memset(&g_d, 0, sizeof g_d);
     ga_document* doc = NULL;
     ga_result r = ga_load_memory(&options, data, size, NULL, &doc);
-    if (r != GA_SUCCESS && doc) g_row_clean = 0;   /* on failure *out_document must be NULL */
+    if (r != GA_SUCCESS && doc) g_row_clean = 0; /* on failure *out_document must be NULL */
     ga_document_free(doc);
     return r;
 }
@@ -108,7 +109,9 @@ static void expect(const char* json, ga_result want, const char* code, const cha
     bytes_expect(json, strlen(json), NULL, want, code, pointer);
 }
 
-static void fails(const char* json, const char* code, const char* pointer) { expect(json, GA_ERROR_INVALID_GLTF, code, pointer); }
+static void fails(const char* json, const char* code, const char* pointer) {
+    expect(json, GA_ERROR_INVALID_GLTF, code, pointer);
+}
 static void warns(const char* json, const char* code, const char* pointer) { expect(json, GA_SUCCESS, code, pointer); }
 static void json_fails(const char* json) { expect(json, GA_ERROR_INVALID_JSON, "INVALID_JSON", ""); }
 static void accepts(const char* json) { expect(json, GA_SUCCESS, NULL, NULL); }
@@ -144,7 +147,8 @@ static char* views_doc(size_t bytes, const void* data, const char* views, const 
     char* uri = ts_data_uri(data ? data : pattern, bytes);
     assert_non_null(uri);
     char* json = ts_format("{" ASSET ",\"buffers\":[{\"byteLength\":%zu,\"uri\":\"%s\"}],\"bufferViews\":[%s],"
-                           "\"accessors\":[%s]%s}", bytes, uri, views, accessors, extra);
+                           "\"accessors\":[%s]%s}",
+                           bytes, uri, views, accessors, extra);
     free(uri);
     return json;
 }
@@ -227,8 +231,8 @@ static void test_A6_nul_and_invalid_utf8(void** state) {
     static const char nul_key[] = "{" ASSET ",\"no\0des\":[]}";
     bytes_expect(nul_key, sizeof nul_key - 1, NULL, GA_ERROR_INVALID_JSON, "INVALID_JSON", "");
     json_fails("{" ASSET ",\"nodes\":[{\"name\":\"\xff\xfe\"}]}");
-    json_fails("{" ASSET ",\"nodes\":[{\"name\":\"\xc0\xaf\"}]}");   /* overlong '/' */
-    json_fails("{" ASSET ",\"nodes\":[{\"name\":\"\xed\xa0\x80\"}]}");   /* encoded surrogate */
+    json_fails("{" ASSET ",\"nodes\":[{\"name\":\"\xc0\xaf\"}]}");     /* overlong '/' */
+    json_fails("{" ASSET ",\"nodes\":[{\"name\":\"\xed\xa0\x80\"}]}"); /* encoded surrogate */
     row_end();
 }
 
@@ -274,7 +278,7 @@ static char* deep_extras(size_t depth, const char* open, const char* close) {
     size_t o = strlen(open), c = strlen(close);
     const char* head = "{" ASSET ",\"extras\":";
     size_t h = strlen(head);
-    char* json = malloc(h + depth * (o + c) + 3);   /* "1", "}" and the NUL */
+    char* json = malloc(h + depth * (o + c) + 3); /* "1", "}" and the NUL */
     assert_non_null(json);
     char* p = json;
     memcpy(p, head, h);
@@ -353,8 +357,10 @@ static void test_A13_infinite_numbers(void** state) {
     row_begin("A13");
     fails("{" ASSET ",\"nodes\":[{\"translation\":[1e309,0,0]}]}", "VALUE_NOT_IN_RANGE", "/nodes/0/translation/0");
     fails("{" ASSET ",\"nodes\":[{\"translation\":[0,-1e309,0]}]}", "VALUE_NOT_IN_RANGE", "/nodes/0/translation/1");
-    char* json = accessor_doc(12, "", "{\"bufferView\":0,\"componentType\":5126,\"count\":1,\"type\":\"VEC3\","
-                                      "\"min\":[0,0,0],\"max\":[1e400,0,0]}", "");
+    char* json = accessor_doc(12, "",
+                              "{\"bufferView\":0,\"componentType\":5126,\"count\":1,\"type\":\"VEC3\","
+                              "\"min\":[0,0,0],\"max\":[1e400,0,0]}",
+                              "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "VALUE_NOT_IN_RANGE", "/accessors/0/max/0");
     row_end();
 }
@@ -366,15 +372,18 @@ static void test_A14_huge_integers(void** state) {
     static const char* const counts[] = {"18446744073709551616", "18446744073709551617", "9007199254740993",
                                          "4294967297", "1e30"};
     for (size_t i = 0; i < sizeof counts / sizeof counts[0]; i++) {
-        char* accessor = ts_format("{\"bufferView\":0,\"componentType\":5126,\"count\":%s,\"type\":\"SCALAR\"}", counts[i]);
+        char* accessor =
+            ts_format("{\"bufferView\":0,\"componentType\":5126,\"count\":%s,\"type\":\"SCALAR\"}", counts[i]);
         char* json = accessor_doc(16, "", accessor, "");
         fails_any(json, codes, NULL);
         free(json);
         free(accessor);
     }
     /* without a bufferView too: the count must not wrap to a small value */
-    fails_any("{" ASSET ",\"accessors\":[{\"componentType\":5126,\"count\":18446744073709551617,\"type\":\"SCALAR\"}]}", codes, NULL);
-    fails_any("{" ASSET ",\"accessors\":[{\"componentType\":5126,\"count\":4294967297,\"type\":\"SCALAR\"}]}", codes, NULL);
+    fails_any("{" ASSET ",\"accessors\":[{\"componentType\":5126,\"count\":18446744073709551617,\"type\":\"SCALAR\"}]}",
+              codes, NULL);
+    fails_any("{" ASSET ",\"accessors\":[{\"componentType\":5126,\"count\":4294967297,\"type\":\"SCALAR\"}]}", codes,
+              NULL);
     row_end();
 }
 
@@ -386,12 +395,14 @@ static char* anim_doc(const char* output, const char* samplers, const char* chan
     static const float data[8] = {0.0f, 1.0f, 0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f};
     char* uri = ts_data_uri(data, sizeof data);
     assert_non_null(uri);
-    char* json = ts_format(
-        "{" ASSET ",\"nodes\":[{}],\"buffers\":[{\"byteLength\":32,\"uri\":\"%s\"}],"
-        "\"bufferViews\":[{\"buffer\":0,\"byteLength\":8},{\"buffer\":0,\"byteOffset\":8,\"byteLength\":24}],"
-        "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"min\":[0],\"max\":[1]},%s],"
-        "\"animations\":[{\"samplers\":[%s],\"channels\":[%s]}]}",
-        uri, output ? output : "{\"bufferView\":1,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}", samplers, channels);
+    char* json =
+        ts_format("{" ASSET ",\"nodes\":[{}],\"buffers\":[{\"byteLength\":32,\"uri\":\"%s\"}],"
+                  "\"bufferViews\":[{\"buffer\":0,\"byteLength\":8},{\"buffer\":0,\"byteOffset\":8,\"byteLength\":24}],"
+                  "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"min\":[0],"
+                  "\"max\":[1]},%s],"
+                  "\"animations\":[{\"samplers\":[%s],\"channels\":[%s]}]}",
+                  uri, output ? output : "{\"bufferView\":1,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}",
+                  samplers, channels);
     free(uri);
     return json;
 }
@@ -417,7 +428,8 @@ static void test_B2_asset_version(void** state) {
     fails("{\"asset\":{\"version\":\"3.0\"}}", "UNKNOWN_ASSET_MAJOR_VERSION", "/asset/version");
     warns("{\"asset\":{\"version\":\"2.1\"}}", "UNKNOWN_ASSET_MINOR_VERSION", "/asset/version");
     fails("{\"asset\":{\"version\":\"x\"}}", "PATTERN_MISMATCH", "/asset/version");
-    fails("{\"asset\":{\"version\":\"2.0\",\"minVersion\":\"2.1\"}}", "ASSET_MIN_VERSION_GREATER_THAN_VERSION", "/asset/minVersion");
+    fails("{\"asset\":{\"version\":\"2.0\",\"minVersion\":\"2.1\"}}", "ASSET_MIN_VERSION_GREATER_THAN_VERSION",
+          "/asset/minVersion");
     accepts("{\"asset\":{\"version\":\"2.0\",\"minVersion\":\"2.0\"}}");
     row_end();
 }
@@ -442,7 +454,8 @@ static void test_B4_empty_arrays(void** state) {
     warns("{" ASSET ",\"nodes\":[]}", "EMPTY_ENTITY", "/nodes");
     warns("{" ASSET ",\"nodes\":[{\"children\":[]}]}", "EMPTY_ENTITY", "/nodes/0/children");
     warns("{" ASSET ",\"nodes\":[{}],\"skins\":[{\"joints\":[]}]}", "EMPTY_ENTITY", "/skins/0/joints");
-    warns("{" ASSET ",\"nodes\":[{}],\"animations\":[{\"samplers\":[],\"channels\":[]}]}", "EMPTY_ENTITY", "/animations/0/samplers");
+    warns("{" ASSET ",\"nodes\":[{}],\"animations\":[{\"samplers\":[],\"channels\":[]}]}", "EMPTY_ENTITY",
+          "/animations/0/samplers");
     row_end();
 }
 
@@ -494,7 +507,8 @@ static void test_B6_unknown_enums(void** state) {
             ga_clip_free(clip);
             ga_rig_free(rig);
         }
-        note(sampler_refused, json, strlen(json), r, GA_SUCCESS, "VALUE_NOT_IN_LIST", "/animations/0/samplers/0/interpolation");
+        note(sampler_refused, json, strlen(json), r, GA_SUCCESS, "VALUE_NOT_IN_LIST",
+             "/animations/0/samplers/0/interpolation");
         ga_document_free(doc);
         free(json);
     }
@@ -509,7 +523,8 @@ static void test_B7_bad_indices(void** state) {
     row_begin("B7");
     fails("{" ASSET ",\"nodes\":[{}],\"scenes\":[{\"nodes\":[1.5]}]}", "INVALID_INDEX", "/scenes/0/nodes/0");
     fails("{" ASSET ",\"nodes\":[{}],\"scenes\":[{\"nodes\":[-1]}]}", "INVALID_INDEX", "/scenes/0/nodes/0");
-    fails("{" ASSET ",\"nodes\":[{}],\"scenes\":[{\"nodes\":[4294967296]}]}", "UNRESOLVED_REFERENCE", "/scenes/0/nodes/0");
+    fails("{" ASSET ",\"nodes\":[{}],\"scenes\":[{\"nodes\":[4294967296]}]}", "UNRESOLVED_REFERENCE",
+          "/scenes/0/nodes/0");
     fails("{" ASSET ",\"nodes\":[{}],\"scene\":1.5,\"scenes\":[{}]}", "INVALID_INDEX", "/scene");
     fails("{" ASSET ",\"nodes\":[{\"children\":[-1]},{}]}", "INVALID_INDEX", "/nodes/0/children/0");
     fails("{" ASSET ",\"nodes\":[{\"mesh\":\"0\"}]}", "TYPE_MISMATCH", "/nodes/0/mesh");
@@ -519,8 +534,10 @@ static void test_B7_bad_indices(void** state) {
 static void test_B8_array_lengths(void** state) {
     (void)state;
     row_begin("B8");
-    fails("{" ASSET ",\"nodes\":[{\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0]}]}", "ARRAY_LENGTH_NOT_IN_LIST", "/nodes/0/matrix");
-    fails("{" ASSET ",\"nodes\":[{\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1,0]}]}", "ARRAY_LENGTH_NOT_IN_LIST", "/nodes/0/matrix");
+    fails("{" ASSET ",\"nodes\":[{\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0]}]}", "ARRAY_LENGTH_NOT_IN_LIST",
+          "/nodes/0/matrix");
+    fails("{" ASSET ",\"nodes\":[{\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1,0]}]}", "ARRAY_LENGTH_NOT_IN_LIST",
+          "/nodes/0/matrix");
     fails("{" ASSET ",\"nodes\":[{\"translation\":[1,2]}]}", "ARRAY_LENGTH_NOT_IN_LIST", "/nodes/0/translation");
     fails("{" ASSET ",\"nodes\":[{\"rotation\":[0,0,0,1,0]}]}", "ARRAY_LENGTH_NOT_IN_LIST", "/nodes/0/rotation");
     fails("{" ASSET ",\"nodes\":[{\"scale\":[]}]}", "ARRAY_LENGTH_NOT_IN_LIST", "/nodes/0/scale");
@@ -530,9 +547,12 @@ static void test_B8_array_lengths(void** state) {
 static void test_B9_matrix_and_trs(void** state) {
     (void)state;
     row_begin("B9");
-    fails("{" ASSET ",\"nodes\":[{\"matrix\":[2,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],\"translation\":[1,0,0]}]}", "NODE_MATRIX_TRS", "/nodes/0/matrix");
-    fails("{" ASSET ",\"nodes\":[{\"matrix\":[2,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],\"rotation\":[0,0,0,1]}]}", "NODE_MATRIX_TRS", "/nodes/0/matrix");
-    fails("{" ASSET ",\"nodes\":[{\"scale\":[2,2,2],\"matrix\":[2,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1]}]}", "NODE_MATRIX_TRS", "/nodes/0/matrix");
+    fails("{" ASSET ",\"nodes\":[{\"matrix\":[2,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],\"translation\":[1,0,0]}]}",
+          "NODE_MATRIX_TRS", "/nodes/0/matrix");
+    fails("{" ASSET ",\"nodes\":[{\"matrix\":[2,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],\"rotation\":[0,0,0,1]}]}",
+          "NODE_MATRIX_TRS", "/nodes/0/matrix");
+    fails("{" ASSET ",\"nodes\":[{\"scale\":[2,2,2],\"matrix\":[2,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1]}]}", "NODE_MATRIX_TRS",
+          "/nodes/0/matrix");
     row_end();
 }
 
@@ -540,10 +560,10 @@ static void test_B10_matrix_not_trs(void** state) {
     (void)state;
     row_begin("B10");
     static const char* const matrices[] = {
-        "[1,0,0,0,1,1,0,0,0,0,1,0,0,0,0,1]",   /* shear */
-        "[0,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1]",   /* zero scale */
-        "[0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0]",   /* all zero */
-        "[1,0,0,1,0,1,0,0,0,0,1,0,0,0,0,1]",   /* projective row */
+        "[1,0,0,0,1,1,0,0,0,0,1,0,0,0,0,1]", /* shear */
+        "[0,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1]", /* zero scale */
+        "[0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0]", /* all zero */
+        "[1,0,0,1,0,1,0,0,0,0,1,0,0,0,0,1]", /* projective row */
     };
     for (size_t i = 0; i < sizeof matrices / sizeof matrices[0]; i++) {
         char* json = ts_format("{" ASSET ",\"nodes\":[{\"matrix\":%s}]}", matrices[i]);
@@ -634,8 +654,8 @@ static void test_B11_rotation_not_unit(void** state) {
 static void test_B12_unsupported_required_extension(void** state) {
     (void)state;
     row_begin("B12");
-    expect("{" ASSET ",\"extensionsUsed\":[\"EXT_unknown\"],\"extensionsRequired\":[\"EXT_unknown\"]}", GA_ERROR_UNSUPPORTED,
-           "UNSUPPORTED_EXTENSION_REQUIRED", "/extensionsRequired/0");
+    expect("{" ASSET ",\"extensionsUsed\":[\"EXT_unknown\"],\"extensionsRequired\":[\"EXT_unknown\"]}",
+           GA_ERROR_UNSUPPORTED, "UNSUPPORTED_EXTENSION_REQUIRED", "/extensionsRequired/0");
     expect("{" ASSET ",\"extensionsUsed\":[\"KHR_texture_transform\",\"EXT_x\"],\"extensionsRequired\":[\"EXT_x\"]}",
            GA_ERROR_UNSUPPORTED, "UNSUPPORTED_EXTENSION_REQUIRED", "/extensionsRequired/0");
     row_end();
@@ -644,7 +664,8 @@ static void test_B12_unsupported_required_extension(void** state) {
 static void test_B13_skin_weights_without_mesh(void** state) {
     (void)state;
     row_begin("B13");
-    fails("{" ASSET ",\"nodes\":[{\"skin\":0},{}],\"skins\":[{\"joints\":[1]}]}", "UNSATISFIED_DEPENDENCY", "/nodes/0/skin");
+    fails("{" ASSET ",\"nodes\":[{\"skin\":0},{}],\"skins\":[{\"joints\":[1]}]}", "UNSATISFIED_DEPENDENCY",
+          "/nodes/0/skin");
     fails("{" ASSET ",\"nodes\":[{\"weights\":[1]}]}", "UNSATISFIED_DEPENDENCY", "/nodes/0/weights");
     row_end();
 }
@@ -675,12 +696,19 @@ static void test_C3_buffer_indices(void** state) {
     char* json = accessor_doc(16, "", "{\"bufferView\":5,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "UNRESOLVED_REFERENCE", "/accessors/0/bufferView");
     fails("{" ASSET ",\"buffers\":[{\"byteLength\":4,\"uri\":\"data:application/octet-stream;base64,AAAAAA==\"}],"
-          "\"bufferViews\":[{\"buffer\":3,\"byteLength\":4}]}", "UNRESOLVED_REFERENCE", "/bufferViews/0/buffer");
-    json = accessor_doc(16, "", "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"sparse\":{\"count\":1,"
-                                "\"indices\":{\"bufferView\":9,\"componentType\":5121},\"values\":{\"bufferView\":0}}}", "");
+          "\"bufferViews\":[{\"buffer\":3,\"byteLength\":4}]}",
+          "UNRESOLVED_REFERENCE", "/bufferViews/0/buffer");
+    json =
+        accessor_doc(16, "",
+                     "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"sparse\":{\"count\":1,"
+                     "\"indices\":{\"bufferView\":9,\"componentType\":5121},\"values\":{\"bufferView\":0}}}",
+                     "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "UNRESOLVED_REFERENCE", "/accessors/0/sparse/indices/bufferView");
-    json = accessor_doc(16, "", "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"sparse\":{\"count\":1,"
-                                "\"indices\":{\"bufferView\":0,\"componentType\":5121},\"values\":{\"bufferView\":9}}}", "");
+    json =
+        accessor_doc(16, "",
+                     "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"sparse\":{\"count\":1,"
+                     "\"indices\":{\"bufferView\":0,\"componentType\":5121},\"values\":{\"bufferView\":9}}}",
+                     "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "UNRESOLVED_REFERENCE", "/accessors/0/sparse/values/bufferView");
     row_end();
 }
@@ -703,7 +731,8 @@ static void test_C5_skin_indices(void** state) {
     (void)state;
     row_begin("C5");
     fails("{" ASSET ",\"nodes\":[{}],\"skins\":[{\"joints\":[5]}]}", "UNRESOLVED_REFERENCE", "/skins/0/joints/0");
-    fails("{" ASSET ",\"nodes\":[{}],\"skins\":[{\"joints\":[0],\"skeleton\":5}]}", "UNRESOLVED_REFERENCE", "/skins/0/skeleton");
+    fails("{" ASSET ",\"nodes\":[{}],\"skins\":[{\"joints\":[0],\"skeleton\":5}]}", "UNRESOLVED_REFERENCE",
+          "/skins/0/skeleton");
     fails("{" ASSET ",\"nodes\":[{}],\"skins\":[{\"joints\":[0],\"inverseBindMatrices\":5}]}", "UNRESOLVED_REFERENCE",
           "/skins/0/inverseBindMatrices");
     row_end();
@@ -712,14 +741,19 @@ static void test_C5_skin_indices(void** state) {
 static void test_C6_index_truncation(void** state) {
     (void)state;
     row_begin("C6");
-    fails("{" ASSET ",\"nodes\":[{},{}],\"scenes\":[{\"nodes\":[4294967297]}]}", "UNRESOLVED_REFERENCE", "/scenes/0/nodes/0");
+    fails("{" ASSET ",\"nodes\":[{},{}],\"scenes\":[{\"nodes\":[4294967297]}]}", "UNRESOLVED_REFERENCE",
+          "/scenes/0/nodes/0");
     fails("{" ASSET ",\"nodes\":[{\"children\":[4294967297]},{}]}", "UNRESOLVED_REFERENCE", "/nodes/0/children/0");
     fails("{" ASSET ",\"scene\":4294967296,\"scenes\":[{}]}", "UNRESOLVED_REFERENCE", "/scene");
-    fails("{" ASSET ",\"nodes\":[{},{}],\"skins\":[{\"joints\":[4294967297]}]}", "UNRESOLVED_REFERENCE", "/skins/0/joints/0");
-    fails("{" ASSET ",\"nodes\":[{},{}],\"scenes\":[{\"nodes\":[18446744073709551617]}]}", "UNRESOLVED_REFERENCE", "/scenes/0/nodes/0");
-    char* json = accessor_doc(16, "", "{\"bufferView\":4294967296,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\"}", "");
+    fails("{" ASSET ",\"nodes\":[{},{}],\"skins\":[{\"joints\":[4294967297]}]}", "UNRESOLVED_REFERENCE",
+          "/skins/0/joints/0");
+    fails("{" ASSET ",\"nodes\":[{},{}],\"scenes\":[{\"nodes\":[18446744073709551617]}]}", "UNRESOLVED_REFERENCE",
+          "/scenes/0/nodes/0");
+    char* json =
+        accessor_doc(16, "", "{\"bufferView\":4294967296,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "UNRESOLVED_REFERENCE", "/accessors/0/bufferView");
-    json = anim_doc(NULL, SAMPLER, "{\"sampler\":4294967296,\"target\":{\"node\":4294967296,\"path\":\"translation\"}}");
+    json =
+        anim_doc(NULL, SAMPLER, "{\"sampler\":4294967296,\"target\":{\"node\":4294967296,\"path\":\"translation\"}}");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "UNRESOLVED_REFERENCE", "/animations/0/channels/0/target/node");
     row_end();
 }
@@ -774,12 +808,15 @@ static void test_D1_accessor_too_long(void** state) {
     row_begin("D1");
     char* json = accessor_doc(16, "", FLOATS(5), "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_TOO_LONG", "/accessors/0");
-    json = accessor_doc(24, ",\"byteStride\":16", "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}", "");
+    json = accessor_doc(24, ",\"byteStride\":16",
+                        "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_TOO_LONG", "/accessors/0");
-    json = accessor_doc(16, "", "{\"bufferView\":0,\"byteOffset\":4,\"componentType\":5126,\"count\":4,\"type\":\"SCALAR\"}", "");
+    json = accessor_doc(
+        16, "", "{\"bufferView\":0,\"byteOffset\":4,\"componentType\":5126,\"count\":4,\"type\":\"SCALAR\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_TOO_LONG", "/accessors/0");
     /* exactly fitting: fine */
-    json = accessor_doc(28, ",\"byteStride\":16", "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}", "");
+    json = accessor_doc(28, ",\"byteStride\":16",
+                        "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}", "");
     expect_owned(json, GA_SUCCESS, NULL, NULL);
     row_end();
 }
@@ -787,9 +824,11 @@ static void test_D1_accessor_too_long(void** state) {
 static void test_D2_accessor_offset_past_view(void** state) {
     (void)state;
     row_begin("D2");
-    char* json = accessor_doc(16, "", "{\"bufferView\":0,\"byteOffset\":20,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\"}", "");
+    char* json = accessor_doc(
+        16, "", "{\"bufferView\":0,\"byteOffset\":20,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_TOO_LONG", "/accessors/0/byteOffset");
-    json = accessor_doc(16, "", "{\"bufferView\":0,\"byteOffset\":17,\"componentType\":5121,\"count\":1,\"type\":\"SCALAR\"}", "");
+    json = accessor_doc(
+        16, "", "{\"bufferView\":0,\"byteOffset\":17,\"componentType\":5121,\"count\":1,\"type\":\"SCALAR\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_TOO_LONG", "/accessors/0/byteOffset");
     row_end();
 }
@@ -809,12 +848,13 @@ static void test_D3_view_past_buffer(void** state) {
 
 /* A GLB of `json` (padded with spaces) and a BIN chunk of `bin_size` bytes (pattern 0,1,2,...); malloc'ed. */
 static unsigned char* make_glb(const char* json, size_t bin_size, size_t* out_size) {
-    size_t json_size = strlen(json), json_padded = (json_size + 3) & ~(size_t)3, bin_padded = (bin_size + 3) & ~(size_t)3;
+    size_t json_size = strlen(json), json_padded = (json_size + 3) & ~(size_t)3,
+           bin_padded = (bin_size + 3) & ~(size_t)3;
     size_t total = 12 + 8 + json_padded + (bin_size ? 8 + bin_padded : 0);
     unsigned char* glb = calloc(1, total);
     assert_non_null(glb);
     uint32_t words[5] = {0x46546C67u, 2u, (uint32_t)total, (uint32_t)json_padded, 0x4E4F534Au};
-    memcpy(glb, words, sizeof words);   /* little-endian hosts only, as the GLB layout */
+    memcpy(glb, words, sizeof words); /* little-endian hosts only, as the GLB layout */
     memcpy(glb + 20, json, json_size);
     memset(glb + 20 + json_size, ' ', json_padded - json_size);
     if (bin_size) {
@@ -833,15 +873,17 @@ static void test_D4_buffer_shorter_than_declared(void** state) {
     unsigned char bytes[16] = {0};
     char* uri = ts_data_uri(bytes, sizeof bytes);
     char* json = ts_format("{" ASSET ",\"buffers\":[{\"byteLength\":32,\"uri\":\"%s\"}],"
-                           "\"bufferViews\":[{\"buffer\":0,\"byteLength\":32}],\"accessors\":[" FLOATS(8) "]}", uri);
+                           "\"bufferViews\":[{\"buffer\":0,\"byteLength\":32}],\"accessors\":[" FLOATS(8) "]}",
+                           uri);
     static const char* const codes[] = {"BUFFER_BYTE_LENGTH_MISMATCH", NULL};
     assert_non_null(json);
     fails_any(json, codes, "/buffers/0");
     free(json);
     free(uri);
     /* a BIN chunk of 16 bytes declared as 32 */
-    const char* glb_json = "{" ASSET ",\"buffers\":[{\"byteLength\":32}],\"bufferViews\":[{\"buffer\":0,\"byteLength\":32}],"
-                           "\"accessors\":[" FLOATS(8) "]}";
+    const char* glb_json =
+        "{" ASSET ",\"buffers\":[{\"byteLength\":32}],\"bufferViews\":[{\"buffer\":0,\"byteLength\":32}],"
+        "\"accessors\":[" FLOATS(8) "]}";
     size_t glb_size = 0;
     unsigned char* glb = make_glb(glb_json, 16, &glb_size);
     ga_result r = load_with(glb, glb_size, NULL);
@@ -856,7 +898,8 @@ static void test_D5_count_zero(void** state) {
     row_begin("D5");
     char* json = accessor_doc(16, "", FLOATS(0), "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "VALUE_NOT_IN_RANGE", "/accessors/0/count");
-    fails("{" ASSET ",\"accessors\":[{\"componentType\":5126,\"count\":0,\"type\":\"MAT4\"}]}", "VALUE_NOT_IN_RANGE", "/accessors/0/count");
+    fails("{" ASSET ",\"accessors\":[{\"componentType\":5126,\"count\":0,\"type\":\"MAT4\"}]}", "VALUE_NOT_IN_RANGE",
+          "/accessors/0/count");
     row_end();
 }
 
@@ -867,11 +910,13 @@ static void test_D6_count_overflow(void** state) {
     char* json = accessor_doc(16, ",\"byteStride\":4", FLOATS(4611686018427387904), "");
     fails_any(json, codes, NULL);
     free(json);
-    json = accessor_doc(16, "", "{\"bufferView\":0,\"componentType\":5126,\"count\":4611686018427387904,\"type\":\"MAT4\"}", "");
+    json = accessor_doc(
+        16, "", "{\"bufferView\":0,\"componentType\":5126,\"count\":4611686018427387904,\"type\":\"MAT4\"}", "");
     fails_any(json, codes, NULL);
     free(json);
     /* count * 64 wraps to 0 modulo 2^64 for count = 2^58 */
-    json = accessor_doc(16, "", "{\"bufferView\":0,\"componentType\":5126,\"count\":288230376151711744,\"type\":\"MAT4\"}", "");
+    json = accessor_doc(16, "",
+                        "{\"bufferView\":0,\"componentType\":5126,\"count\":288230376151711744,\"type\":\"MAT4\"}", "");
     fails_any(json, codes, NULL);
     free(json);
     row_end();
@@ -880,9 +925,15 @@ static void test_D6_count_overflow(void** state) {
 static void test_D7_offset_overflow(void** state) {
     (void)state;
     row_begin("D7");
-    char* json = accessor_doc(16, "", "{\"bufferView\":0,\"byteOffset\":18446744073709551608,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\"}", "");
+    char* json = accessor_doc(
+        16, "",
+        "{\"bufferView\":0,\"byteOffset\":18446744073709551608,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\"}",
+        "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_TOO_LONG", "/accessors/0/byteOffset");
-    json = accessor_doc(16, "", "{\"bufferView\":0,\"byteOffset\":18446744073709551612,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\"}", "");
+    json = accessor_doc(
+        16, "",
+        "{\"bufferView\":0,\"byteOffset\":18446744073709551612,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\"}",
+        "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_TOO_LONG", "/accessors/0/byteOffset");
     row_end();
 }
@@ -940,11 +991,14 @@ static void test_D10_offset_without_view(void** state) {
 static void test_D11_normalized_invalid(void** state) {
     (void)state;
     row_begin("D11");
-    char* json = accessor_doc(16, "", "{\"bufferView\":0,\"componentType\":5126,\"normalized\":true,\"count\":1,\"type\":\"SCALAR\"}", "");
+    char* json = accessor_doc(
+        16, "", "{\"bufferView\":0,\"componentType\":5126,\"normalized\":true,\"count\":1,\"type\":\"SCALAR\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_NORMALIZED_INVALID", "/accessors/0/normalized");
-    json = accessor_doc(16, "", "{\"bufferView\":0,\"componentType\":5125,\"normalized\":true,\"count\":1,\"type\":\"SCALAR\"}", "");
+    json = accessor_doc(
+        16, "", "{\"bufferView\":0,\"componentType\":5125,\"normalized\":true,\"count\":1,\"type\":\"SCALAR\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_NORMALIZED_INVALID", "/accessors/0/normalized");
-    json = accessor_doc(16, "", "{\"bufferView\":0,\"componentType\":5121,\"normalized\":true,\"count\":4,\"type\":\"SCALAR\"}", "");
+    json = accessor_doc(
+        16, "", "{\"bufferView\":0,\"componentType\":5121,\"normalized\":true,\"count\":4,\"type\":\"SCALAR\"}", "");
     expect_owned(json, GA_SUCCESS, NULL, NULL);
     row_end();
 }
@@ -960,10 +1014,12 @@ static char* sparse_doc(const uint32_t indices[4], unsigned count, unsigned spar
     memcpy(data + 16, indices, 4 * sizeof(uint32_t));
     memcpy(data + 32, values, sizeof values);
     char* views = ts_format("{\"buffer\":0,\"byteLength\":16},{\"buffer\":0,\"byteOffset\":16,\"byteLength\":16%s},"
-                            "{\"buffer\":0,\"byteOffset\":32,\"byteLength\":16}%s", index_view_extra, views_tail);
-    char* accessor = ts_format("{\"bufferView\":0,\"componentType\":5126,\"count\":%u,\"type\":\"SCALAR\",\"sparse\":{\"count\":%u,"
-                               "\"indices\":{\"bufferView\":1,\"componentType\":%u},\"values\":{\"bufferView\":2}}}",
-                               count, sparse_count, index_type);
+                            "{\"buffer\":0,\"byteOffset\":32,\"byteLength\":16}%s",
+                            index_view_extra, views_tail);
+    char* accessor =
+        ts_format("{\"bufferView\":0,\"componentType\":5126,\"count\":%u,\"type\":\"SCALAR\",\"sparse\":{\"count\":%u,"
+                  "\"indices\":{\"bufferView\":1,\"componentType\":%u},\"values\":{\"bufferView\":2}}}",
+                  count, sparse_count, index_type);
     assert_non_null(views);
     assert_non_null(accessor);
     char* json = views_doc(sizeof data, data, views, accessor, "");
@@ -990,7 +1046,7 @@ static int unpack_in_bounds(const char* json) {
     memset(&options, 0, sizeof options);
     options.skip_validation = 1;
     ga_document* doc = NULL;
-    if (ga_load_memory(&options, json, strlen(json), NULL, &doc) != GA_SUCCESS) return 1;   /* refused: fine */
+    if (ga_load_memory(&options, json, strlen(json), NULL, &doc) != GA_SUCCESS) return 1; /* refused: fine */
     size_t needed = 0;
     int ok = 1;
     if (ga_accessor_unpack_floats(doc, 0, NULL, &needed) == GA_SUCCESS && needed < 1024) {
@@ -1012,12 +1068,14 @@ static void test_D13_sparse_index_oob(void** state) {
     char* json = sparse_doc(big, 4, 2, 5125, "", "");
     assert_non_null(json);
     bytes_expect(json, strlen(json), NULL, GA_ERROR_INVALID_DATA, "ACCESSOR_SPARSE_INDEX_OOB", "/accessors/0/sparse");
-    note(unpack_in_bounds(json), json, strlen(json), GA_SUCCESS, GA_SUCCESS, "(unpack with skip_validation writes in bounds)", NULL);
+    note(unpack_in_bounds(json), json, strlen(json), GA_SUCCESS, GA_SUCCESS,
+         "(unpack with skip_validation writes in bounds)", NULL);
     free(json);
     json = sparse_doc(edge, 4, 2, 5125, "", "");
     assert_non_null(json);
     bytes_expect(json, strlen(json), NULL, GA_ERROR_INVALID_DATA, "ACCESSOR_SPARSE_INDEX_OOB", "/accessors/0/sparse");
-    note(unpack_in_bounds(json), json, strlen(json), GA_SUCCESS, GA_SUCCESS, "(unpack with skip_validation writes in bounds)", NULL);
+    note(unpack_in_bounds(json), json, strlen(json), GA_SUCCESS, GA_SUCCESS,
+         "(unpack with skip_validation writes in bounds)", NULL);
     free(json);
     row_end();
 }
@@ -1058,10 +1116,13 @@ static void test_D15_sparse_regions(void** state) {
     memcpy(data, base, sizeof base);
     memcpy(data + 16, idx, sizeof idx);
     memcpy(data + 32, values, sizeof values);
-    json = views_doc(48, data, "{\"buffer\":0,\"byteLength\":16,\"byteStride\":8},{\"buffer\":0,\"byteOffset\":16,\"byteLength\":8},"
-                               "{\"buffer\":0,\"byteOffset\":32,\"byteLength\":8}",
-                     "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"sparse\":{\"count\":2,"
-                     "\"indices\":{\"bufferView\":1,\"componentType\":5125},\"values\":{\"bufferView\":2}}}", "");
+    json =
+        views_doc(48, data,
+                  "{\"buffer\":0,\"byteLength\":16,\"byteStride\":8},{\"buffer\":0,\"byteOffset\":16,\"byteLength\":8},"
+                  "{\"buffer\":0,\"byteOffset\":32,\"byteLength\":8}",
+                  "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"sparse\":{\"count\":2,"
+                  "\"indices\":{\"bufferView\":1,\"componentType\":5125},\"values\":{\"bufferView\":2}}}",
+                  "");
     assert_non_null(json);
     ga_document* doc = NULL;
     memset(&g_d, 0, sizeof g_d);
@@ -1080,14 +1141,18 @@ static void test_D16_sparse_view_stride(void** state) {
     row_begin("D16");
     static const uint32_t indices[4] = {0, 1, 2, 3};
     char* json = sparse_doc(indices, 4, 2, 5125, ",\"byteStride\":4", "");
-    expect_owned(json, GA_ERROR_INVALID_GLTF, "BUFFER_VIEW_INVALID_BYTE_STRIDE", "/accessors/0/sparse/indices/bufferView");
+    expect_owned(json, GA_ERROR_INVALID_GLTF, "BUFFER_VIEW_INVALID_BYTE_STRIDE",
+                 "/accessors/0/sparse/indices/bufferView");
     /* a strided values view */
     unsigned char data[48] = {0};
-    json = views_doc(48, data, "{\"buffer\":0,\"byteLength\":16},{\"buffer\":0,\"byteOffset\":16,\"byteLength\":8},"
-                               "{\"buffer\":0,\"byteOffset\":32,\"byteLength\":16,\"byteStride\":8}",
+    json = views_doc(48, data,
+                     "{\"buffer\":0,\"byteLength\":16},{\"buffer\":0,\"byteOffset\":16,\"byteLength\":8},"
+                     "{\"buffer\":0,\"byteOffset\":32,\"byteLength\":16,\"byteStride\":8}",
                      "{\"bufferView\":0,\"componentType\":5126,\"count\":4,\"type\":\"SCALAR\",\"sparse\":{\"count\":2,"
-                     "\"indices\":{\"bufferView\":1,\"componentType\":5125},\"values\":{\"bufferView\":2}}}", "");
-    expect_owned(json, GA_ERROR_INVALID_GLTF, "BUFFER_VIEW_INVALID_BYTE_STRIDE", "/accessors/0/sparse/values/bufferView");
+                     "\"indices\":{\"bufferView\":1,\"componentType\":5125},\"values\":{\"bufferView\":2}}}",
+                     "");
+    expect_owned(json, GA_ERROR_INVALID_GLTF, "BUFFER_VIEW_INVALID_BYTE_STRIDE",
+                 "/accessors/0/sparse/values/bufferView");
     row_end();
 }
 
@@ -1096,9 +1161,11 @@ static void test_D16_sparse_view_stride(void** state) {
 static void test_E1_small_stride(void** state) {
     (void)state;
     row_begin("E1");
-    char* json = accessor_doc(32, ",\"byteStride\":8", "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}", "");
+    char* json = accessor_doc(32, ",\"byteStride\":8",
+                              "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_SMALL_BYTESTRIDE", "/accessors/0");
-    json = accessor_doc(64, ",\"byteStride\":60", "{\"bufferView\":0,\"componentType\":5126,\"count\":1,\"type\":\"MAT4\"}", "");
+    json = accessor_doc(64, ",\"byteStride\":60",
+                        "{\"bufferView\":0,\"componentType\":5126,\"count\":1,\"type\":\"MAT4\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_SMALL_BYTESTRIDE", "/accessors/0");
     row_end();
 }
@@ -1139,20 +1206,22 @@ static void test_E4_stride_on_animation_and_ibm(void** state) {
      * through the stride, so the load succeeds (tests/test_lenient.c checks the sampled values). */
     float data[24];
     memset(data, 0, sizeof data);
-    data[1] = 1.0f;   /* times 0, 1 with stride 8: floats 0 and 2 */
+    data[1] = 1.0f; /* times 0, 1 with stride 8: floats 0 and 2 */
     data[0] = 0.0f;
     data[2] = 1.0f;
-    char* json = views_doc(sizeof data, data,
-                           "{\"buffer\":0,\"byteLength\":16,\"byteStride\":8},{\"buffer\":0,\"byteOffset\":16,\"byteLength\":24}",
-                           "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"min\":[0],\"max\":[1]},"
-                           "{\"bufferView\":1,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}",
-                           ",\"nodes\":[{}],\"animations\":[{\"samplers\":[" SAMPLER "],\"channels\":[" CHANNEL "]}]");
+    char* json = views_doc(
+        sizeof data, data,
+        "{\"buffer\":0,\"byteLength\":16,\"byteStride\":8},{\"buffer\":0,\"byteOffset\":16,\"byteLength\":24}",
+        "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"min\":[0],\"max\":[1]},"
+        "{\"bufferView\":1,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}",
+        ",\"nodes\":[{}],\"animations\":[{\"samplers\":[" SAMPLER "],\"channels\":[" CHANNEL "]}]");
     expect_owned(json, GA_SUCCESS, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", "/animations/0/samplers/0/input");
-    json = views_doc(sizeof data, data,
-                     "{\"buffer\":0,\"byteLength\":8},{\"buffer\":0,\"byteOffset\":8,\"byteLength\":28,\"byteStride\":16}",
-                     "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"min\":[0],\"max\":[1]},"
-                     "{\"bufferView\":1,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}",
-                     ",\"nodes\":[{}],\"animations\":[{\"samplers\":[" SAMPLER "],\"channels\":[" CHANNEL "]}]");
+    json =
+        views_doc(sizeof data, data,
+                  "{\"buffer\":0,\"byteLength\":8},{\"buffer\":0,\"byteOffset\":8,\"byteLength\":28,\"byteStride\":16}",
+                  "{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"min\":[0],\"max\":[1]},"
+                  "{\"bufferView\":1,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}",
+                  ",\"nodes\":[{}],\"animations\":[{\"samplers\":[" SAMPLER "],\"channels\":[" CHANNEL "]}]");
     expect_owned(json, GA_SUCCESS, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", "/animations/0/samplers/0/output");
     float ibm[32];
     memset(ibm, 0, sizeof ibm);
@@ -1171,8 +1240,9 @@ static void test_E5_offset_alignment(void** state) {
     float one = 1.0f;
     memset(data, 0, sizeof data);
     memcpy(data + 5, &one, sizeof one);
-    char* json = views_doc(16, data, "{\"buffer\":0,\"byteLength\":16}",
-                           "{\"bufferView\":0,\"byteOffset\":1,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\"}", "");
+    char* json =
+        views_doc(16, data, "{\"buffer\":0,\"byteLength\":16}",
+                  "{\"bufferView\":0,\"byteOffset\":1,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_OFFSET_ALIGNMENT", "/accessors/0/byteOffset");
     json = views_doc(16, data, "{\"buffer\":0,\"byteOffset\":2,\"byteLength\":12}",
                      "{\"bufferView\":0,\"byteOffset\":1,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\"}", "");
@@ -1181,8 +1251,9 @@ static void test_E5_offset_alignment(void** state) {
                      "{\"bufferView\":0,\"byteOffset\":4,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_TOTAL_OFFSET_ALIGNMENT", "/accessors/0");
     /* element reads use memcpy: a valid GLB placed at an odd address makes every float misaligned in memory */
-    const char* glb_json = "{" ASSET ",\"buffers\":[{\"byteLength\":8}],\"bufferViews\":[{\"buffer\":0,\"byteLength\":8}],"
-                           "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\"}]}";
+    const char* glb_json =
+        "{" ASSET ",\"buffers\":[{\"byteLength\":8}],\"bufferViews\":[{\"buffer\":0,\"byteLength\":8}],"
+        "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\"}]}";
     size_t glb_size = 0;
     unsigned char* glb = make_glb(glb_json, 8, &glb_size);
     float pair[2] = {1.0f, -2.5f};
@@ -1206,9 +1277,11 @@ static void test_E6_matrix_column_padding(void** state) {
     (void)state;
     row_begin("E6");
     /* validator accessor/matrix_alignment: a byte MAT2 at byteOffset 1 */
-    char* json = accessor_doc(16, "", "{\"bufferView\":0,\"byteOffset\":1,\"componentType\":5121,\"count\":1,\"type\":\"MAT2\"}", "");
+    char* json = accessor_doc(
+        16, "", "{\"bufferView\":0,\"byteOffset\":1,\"componentType\":5121,\"count\":1,\"type\":\"MAT2\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_MATRIX_ALIGNMENT", "/accessors/0/byteOffset");
-    json = accessor_doc(64, "", "{\"bufferView\":0,\"byteOffset\":2,\"componentType\":5123,\"count\":1,\"type\":\"MAT3\"}", "");
+    json = accessor_doc(64, "",
+                        "{\"bufferView\":0,\"byteOffset\":2,\"componentType\":5123,\"count\":1,\"type\":\"MAT3\"}", "");
     expect_owned(json, GA_ERROR_INVALID_GLTF, "ACCESSOR_MATRIX_ALIGNMENT", "/accessors/0/byteOffset");
     /* tightly packed (unpadded) MAT2 bytes: two elements need 8 + 6 = 14 bytes with padding, not 8 */
     json = accessor_doc(8, "", "{\"bufferView\":0,\"componentType\":5121,\"count\":2,\"type\":\"MAT2\"}", "");
@@ -1305,6 +1378,7 @@ int main(void) {
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
     printf("catalog A-E: %zu rows, %zu passed, %zu known gaps\n", g_rows, g_passed, g_gaps);
     for (size_t i = 0; i < sizeof known_gaps / sizeof known_gaps[0]; i++)
-        if (strcmp(known_gaps[i].row, "-") != 0) printf("  known gap %s: %s\n", known_gaps[i].row, known_gaps[i].reason);
+        if (strcmp(known_gaps[i].row, "-") != 0)
+            printf("  known gap %s: %s\n", known_gaps[i].row, known_gaps[i].reason);
     return failed;
 }

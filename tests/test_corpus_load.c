@@ -52,7 +52,8 @@ static int load_all_under(const char* root) {
              * meshopt), with the code; everything else still loads */
             if (strstr(file->d_name, "meshopt") || strstr(file->d_name, ".gp_c.")) {
                 if (r != GA_ERROR_UNSUPPORTED || !ts_has(&d, "MESHOPT_UNSUPPORTED")) {
-                    printf("FAIL %s: %s, expected GA_ERROR_UNSUPPORTED with MESHOPT_UNSUPPORTED\n", path, ga_result_string(r));
+                    printf("FAIL %s: %s, expected GA_ERROR_UNSUPPORTED with MESHOPT_UNSUPPORTED\n", path,
+                           ga_result_string(r));
                     ts_print(&d);
                     fail();
                 }
@@ -75,7 +76,10 @@ static int load_all_under(const char* root) {
 
 static void test_real_and_variants_load(void** state) {
     (void)state;
-    if (!ts_corpus_available()) { printf("corpus absent: %s (skipped)\n", ts_corpus_dir()); skip(); }
+    if (!ts_corpus_available()) {
+        printf("corpus absent: %s (skipped)\n", ts_corpus_dir());
+        skip();
+    }
     char path[4096];
     snprintf(path, sizeof path, "%s/real", ts_corpus_dir());
     int real = load_all_under(path);
@@ -101,7 +105,10 @@ static void expect_rejected(const char* relative, const char* code) {
 
 static void test_negative_hierarchies(void** state) {
     (void)state;
-    if (!ts_corpus_available()) { printf("corpus absent (skipped)\n"); skip(); }
+    if (!ts_corpus_available()) {
+        printf("corpus absent (skipped)\n");
+        skip();
+    }
     expect_rejected("negative/assimp/RecursiveNodes/RecursiveNodes.gltf", "NODE_LOOP");
     expect_rejected("negative/assimp/TestNoRootNode/NoScene.gltf", "UNRESOLVED_REFERENCE");
     /* A scene without nodes is valid glTF (scene.nodes is optional): it loads, empty. */

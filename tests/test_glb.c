@@ -33,7 +33,7 @@ static void put_chunk(glb_bytes* b, uint32_t type, const void* bytes, uint32_t l
 
 #define JSON_TYPE 0x4E4F534Au
 #define BIN_TYPE 0x004E4942u
-#define MINIMAL_JSON "{\"asset\":{\"version\":\"2.0\"}}"  /* 28 bytes: already 4-aligned */
+#define MINIMAL_JSON "{\"asset\":{\"version\":\"2.0\"}}" /* 28 bytes: already 4-aligned */
 
 /* Header with a placeholder length that finish_length() patches to the real size. */
 static void put_header(glb_bytes* b, uint32_t declared_length) {
@@ -101,7 +101,7 @@ static void test_bin_referenced_in_place(void** state) {
     ga_glb_view view;
     assert_int_equal(parse(&b, &d, &view), GA_SUCCESS);
     assert_int_equal(d.count, 0);
-    assert_ptr_equal(view.bin, b.data + 56);  /* a pointer into the input, not a copy */
+    assert_ptr_equal(view.bin, b.data + 56); /* a pointer into the input, not a copy */
     assert_int_equal(view.bin_size, 8);
     assert_int_equal(view.bin_offset, 56);
 }
@@ -116,7 +116,7 @@ static void test_unknown_chunk_after_bin_is_skipped(void** state) {
     finish_length(&b);
     ts_diags d;
     ga_glb_view view;
-    assert_int_equal(parse(&b, &d, &view), GA_SUCCESS);  /* spec: unknown chunks MUST be ignored */
+    assert_int_equal(parse(&b, &d, &view), GA_SUCCESS); /* spec: unknown chunks MUST be ignored */
     assert_only(&d, "GLB_UNKNOWN_CHUNK_TYPE", 60);
     assert_int_equal(d.items[0].severity, GA_SEVERITY_WARNING);
     assert_ptr_equal(view.bin, b.data + 56);
@@ -142,7 +142,7 @@ static void test_extra_data_is_warning(void** state) {
     put_header(&b, 0);
     put_chunk(&b, JSON_TYPE, MINIMAL_JSON, 28);
     finish_length(&b);
-    put_raw(&b, "\0\0\0\0\0\0\0\0\0", 9);  /* after the declared end: even a full chunk header is ignored */
+    put_raw(&b, "\0\0\0\0\0\0\0\0\0", 9); /* after the declared end: even a full chunk header is ignored */
     ts_diags d;
     ga_glb_view view;
     assert_int_equal(parse(&b, &d, &view), GA_SUCCESS);
@@ -200,13 +200,13 @@ static void test_bad_magic_and_version(void** state) {
 static void test_declared_length_mismatch(void** state) {
     (void)state;
     glb_bytes b;
-    put_header(&b, 0xFFFFFFF0u);  /* never trusted for allocation or reading */
+    put_header(&b, 0xFFFFFFF0u); /* never trusted for allocation or reading */
     put_chunk(&b, JSON_TYPE, MINIMAL_JSON, 28);
     ts_diags d;
     ga_glb_view view;
     assert_int_equal(parse(&b, &d, &view), GA_ERROR_INVALID_GLB);
     assert_only(&d, "GLB_LENGTH_MISMATCH", 48);
-    assert_ptr_equal(view.json, b.data + 20);  /* still handed out for JSON diagnostics */
+    assert_ptr_equal(view.json, b.data + 20); /* still handed out for JSON diagnostics */
 }
 
 static void test_declared_length_too_small(void** state) {
@@ -225,7 +225,7 @@ static void test_huge_chunk_length(void** state) {
     (void)state;
     glb_bytes b;
     put_header(&b, 0);
-    put_u32(&b, 0xFFFFFFFCu);  /* aligned, so only the size errors fire */
+    put_u32(&b, 0xFFFFFFFCu); /* aligned, so only the size errors fire */
     put_u32(&b, JSON_TYPE);
     put_raw(&b, "{}  ", 4);
     finish_length(&b);
@@ -235,7 +235,7 @@ static void test_huge_chunk_length(void** state) {
     assert_true(ts_has_offset(&d, "GLB_CHUNK_TOO_BIG", 12));
     assert_true(ts_has_offset(&d, "GLB_UNEXPECTED_END_OF_CHUNK_DATA", 24));
     assert_int_equal(d.count, 2);
-    assert_null(view.json);  /* an incomplete chunk is never handed out */
+    assert_null(view.json); /* an incomplete chunk is never handed out */
 }
 
 static void test_truncated_chunk_header(void** state) {
@@ -243,13 +243,13 @@ static void test_truncated_chunk_header(void** state) {
     glb_bytes b;
     put_header(&b, 0);
     put_chunk(&b, JSON_TYPE, MINIMAL_JSON, 28);
-    put_u32(&b, 4);  /* half a chunk header */
+    put_u32(&b, 4); /* half a chunk header */
     finish_length(&b);
     ts_diags d;
     ga_glb_view view;
     assert_int_equal(parse(&b, &d, &view), GA_ERROR_INVALID_GLB);
     assert_only(&d, "GLB_UNEXPECTED_END_OF_CHUNK_HEADER", 52);
-    assert_ptr_equal(view.json, b.data + 20);  /* the complete JSON chunk stays available */
+    assert_ptr_equal(view.json, b.data + 20); /* the complete JSON chunk stays available */
 }
 
 static void test_unaligned_and_empty_chunks(void** state) {
@@ -275,22 +275,22 @@ static void test_chunk_order(void** state) {
     glb_bytes b;
     ts_diags d;
     ga_glb_view view;
-    put_header(&b, 0);  /* BIN first */
+    put_header(&b, 0); /* BIN first */
     put_chunk(&b, BIN_TYPE, "abcd", 4);
     put_chunk(&b, JSON_TYPE, "{}  ", 4);
     finish_length(&b);
     assert_int_equal(parse(&b, &d, &view), GA_ERROR_INVALID_GLB);
     assert_only(&d, "GLB_UNEXPECTED_FIRST_CHUNK", 12);
 
-    put_header(&b, 0);  /* two JSON chunks */
+    put_header(&b, 0); /* two JSON chunks */
     put_chunk(&b, JSON_TYPE, "{}  ", 4);
     put_chunk(&b, JSON_TYPE, "{}  ", 4);
     finish_length(&b);
     assert_int_equal(parse(&b, &d, &view), GA_ERROR_INVALID_GLB);
     assert_only(&d, "GLB_DUPLICATE_CHUNK", 24);
-    assert_ptr_equal(view.json, b.data + 20);  /* the first one wins */
+    assert_ptr_equal(view.json, b.data + 20); /* the first one wins */
 
-    put_header(&b, 0);  /* JSON, BIN, BIN */
+    put_header(&b, 0); /* JSON, BIN, BIN */
     put_chunk(&b, JSON_TYPE, "{}  ", 4);
     put_chunk(&b, BIN_TYPE, "abcd", 4);
     put_chunk(&b, BIN_TYPE, "efgh", 4);
@@ -299,7 +299,7 @@ static void test_chunk_order(void** state) {
     assert_only(&d, "GLB_DUPLICATE_CHUNK", 36);
     assert_ptr_equal(view.bin, b.data + 32);
 
-    put_header(&b, 0);  /* JSON, unknown, BIN */
+    put_header(&b, 0); /* JSON, unknown, BIN */
     put_chunk(&b, JSON_TYPE, "{}  ", 4);
     put_chunk(&b, 0x4B4E55u, "abcd", 4);
     put_chunk(&b, BIN_TYPE, "efgh", 4);
@@ -366,7 +366,8 @@ static int check_corpus_file(const char* folder, const char* name) {
             for (size_t j = 0; j < d.count; j++)
                 found |= strcmp(d.items[j].code, expected[i].code) == 0 && d.items[j].offset == expected[i].offset &&
                          d.items[j].severity == expected[i].severity;
-            if (!found) printf("%s: missing %s at %lld\n", name, expected[i].code, (long long)expected[i].offset), ok = 0;
+            if (!found)
+                printf("%s: missing %s at %lld\n", name, expected[i].code, (long long)expected[i].offset), ok = 0;
         }
         for (size_t j = 0; j < d.count; j++)
             if (!expected_has(expected, expected_count, d.items[j].code, d.items[j].offset))
@@ -410,36 +411,33 @@ static void test_validator_glb_corpus(void** state) {
 /* Streams below were produced once with meshoptimizer 0.18's encoders (meshopt_encodeVertexBuffer etc.)
  * from the values given in each test. */
 
-static const uint8_t attributes_4x8[91] = {  /* 4 vertices of 4 uint16: value i*100 for i = 0..15 */
-    0xa0, 0x01, 0x3f, 0x00, 0x00, 0x00, 0xdf, 0xdf, 0xdf, 0x01, 0x2e, 0x00,
-    0x00, 0x00, 0x04, 0x01, 0x3f, 0x00, 0x00, 0x00, 0xdf, 0xdf, 0xdf, 0x01,
-    0x2f, 0x00, 0x00, 0x00, 0x04, 0x04, 0x01, 0x3f, 0x00, 0x00, 0x00, 0xdf,
-    0xdf, 0xdf, 0x01, 0x3b, 0x00, 0x00, 0x00, 0x04, 0x04, 0x01, 0x3f, 0x00,
-    0x00, 0x00, 0xdf, 0xdf, 0xdf, 0x01, 0x2e, 0x00, 0x00, 0x00, 0x04, 0x00,
-    0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
-    0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
-    0x00, 0x64, 0x00, 0xc8, 0x00, 0x2c, 0x01,
+static const uint8_t attributes_4x8[91] = {
+    /* 4 vertices of 4 uint16: value i*100 for i = 0..15 */
+    0xa0, 0x01, 0x3f, 0x00, 0x00, 0x00, 0xdf, 0xdf, 0xdf, 0x01, 0x2e, 0x00, 0x00, 0x00, 0x04, 0x01, 0x3f, 0x00, 0x00,
+    0x00, 0xdf, 0xdf, 0xdf, 0x01, 0x2f, 0x00, 0x00, 0x00, 0x04, 0x04, 0x01, 0x3f, 0x00, 0x00, 0x00, 0xdf, 0xdf, 0xdf,
+    0x01, 0x3b, 0x00, 0x00, 0x00, 0x04, 0x04, 0x01, 0x3f, 0x00, 0x00, 0x00, 0xdf, 0xdf, 0xdf, 0x01, 0x2e, 0x00, 0x00,
+    0x00, 0x04, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+    0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x64, 0x00, 0xc8, 0x00, 0x2c, 0x01,
 };
-static const uint8_t triangles_6[19] = {  /* {0,1,2, 2,1,3} */
-    0xe0, 0xf0, 0x10, 0x00, 0x76, 0x87, 0x56, 0x67, 0x78, 0xa9, 0x86, 0x65,
-    0x89, 0x68, 0x98, 0x01, 0x69, 0x00, 0x00,
+static const uint8_t triangles_6[19] = {
+    /* {0,1,2, 2,1,3} */
+    0xe0, 0xf0, 0x10, 0x00, 0x76, 0x87, 0x56, 0x67, 0x78, 0xa9, 0x86, 0x65, 0x89, 0x68, 0x98, 0x01, 0x69, 0x00, 0x00,
 };
-static const uint8_t indices_5[10] = {  /* {0,1,2,3,7} */
+static const uint8_t indices_5[10] = {
+    /* {0,1,2,3,7} */
     0xd0, 0x00, 0x04, 0x04, 0x04, 0x10, 0x00, 0x00, 0x00, 0x00,
 };
-static const uint8_t quat_2[55] = {  /* (0,0,0,1) and (0,0.7071,0,0.7071), 12-bit quaternion filter */
-    0xa0, 0x00, 0x00, 0x01, 0x10, 0x00, 0x00, 0x00, 0x01, 0x30, 0x00, 0x00,
-    0x00, 0x0e, 0x00, 0x00, 0x01, 0x30, 0x00, 0x00, 0x00, 0x03, 0x00, 0x00,
-    0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
-    0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
-    0x00, 0x00, 0x00, 0x00, 0x00, 0xff, 0x07,
+static const uint8_t quat_2[55] = {
+    /* (0,0,0,1) and (0,0.7071,0,0.7071), 12-bit quaternion filter */
+    0xa0, 0x00, 0x00, 0x01, 0x10, 0x00, 0x00, 0x00, 0x01, 0x30, 0x00, 0x00, 0x00, 0x0e, 0x00, 0x00, 0x01, 0x30, 0x00,
+    0x00, 0x00, 0x03, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+    0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xff, 0x07,
 };
-static const uint8_t exp_1x16[49] = {  /* {1.5, -2.25, 1000, 0.125}, exponential filter, 23-bit mantissa */
-    0xa0, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
-    0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
-    0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x18, 0x00,
-    0xf4, 0x00, 0xdc, 0xff, 0xf4, 0x00, 0x80, 0x3e, 0xf4, 0x00, 0x02, 0x00,
-    0xf4,
+static const uint8_t exp_1x16[49] = {
+    /* {1.5, -2.25, 1000, 0.125}, exponential filter, 23-bit mantissa */
+    0xa0, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+    0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+    0x18, 0x00, 0xf4, 0x00, 0xdc, 0xff, 0xf4, 0x00, 0x80, 0x3e, 0xf4, 0x00, 0x02, 0x00, 0xf4,
 };
 
 #if GA_TEST_WITH_MESHOPT
@@ -473,8 +471,8 @@ static void test_meshopt_filters(void** state) {
     (void)state;
     int16_t q[8];
     assert_true(ga__meshopt_decode("ATTRIBUTES", "QUATERNION", 2, 8, quat_2, sizeof quat_2, (uint8_t*)q));
-    assert_true(abs(q[3] - 32767) <= 8);               /* identity: w = 1 */
-    assert_true(abs(q[5] - 23170) <= 16 && abs(q[7] - 23170) <= 16);  /* 0.7071 in snorm16 */
+    assert_true(abs(q[3] - 32767) <= 8);                             /* identity: w = 1 */
+    assert_true(abs(q[5] - 23170) <= 16 && abs(q[7] - 23170) <= 16); /* 0.7071 in snorm16 */
     float e[4];
     assert_true(ga__meshopt_decode("ATTRIBUTES", "EXPONENTIAL", 1, 16, exp_1x16, sizeof exp_1x16, (uint8_t*)e));
     assert_true(fabsf(e[0] - 1.5f) < 1e-6f && fabsf(e[1] + 2.25f) < 1e-6f);

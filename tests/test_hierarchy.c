@@ -14,7 +14,7 @@
 typedef struct graph {
     ga_document doc;
     ga_node* nodes;
-    uint32_t* children;    /* children_of[i] stored consecutively */
+    uint32_t* children; /* children_of[i] stored consecutively */
     ga_scene scene;
     uint32_t scene_nodes[8];
     ga_arena arena;
@@ -23,8 +23,7 @@ typedef struct graph {
 } graph;
 
 /* `links` is a list of (parent, child) pairs in listed order. */
-static graph* graph_new(uint32_t node_count, const uint32_t (*links)[2], uint32_t link_count)
-{
+static graph* graph_new(uint32_t node_count, const uint32_t (*links)[2], uint32_t link_count) {
     graph* g = calloc(1, sizeof *g);
     assert_non_null(g);
     g->nodes = calloc(node_count ? node_count : 1, sizeof(ga_node));
@@ -46,8 +45,7 @@ static graph* graph_new(uint32_t node_count, const uint32_t (*links)[2], uint32_
     return g;
 }
 
-static void graph_set_scene(graph* g, const uint32_t* nodes, uint32_t count)
-{
+static void graph_set_scene(graph* g, const uint32_t* nodes, uint32_t count) {
     memcpy(g->scene_nodes, nodes, count * sizeof(uint32_t));
     g->scene.nodes = g->scene_nodes;
     g->scene.node_count = count;
@@ -55,8 +53,7 @@ static void graph_set_scene(graph* g, const uint32_t* nodes, uint32_t count)
     g->doc.scene_count = 1;
 }
 
-static void graph_free(graph* g)
-{
+static void graph_free(graph* g) {
     ga__arena_free(&g->arena);
     free(g->nodes);
     free(g->children);
@@ -65,8 +62,7 @@ static void graph_free(graph* g)
 
 static ga_result build(graph* g) { return ga__build_hierarchy(&g->doc, g->nodes, &g->arena, &g->sink); }
 
-static void expect_at(const graph* g, const char* code, const char* pointer)
-{
+static void expect_at(const graph* g, const char* code, const char* pointer) {
     if (!ts_has_at(&g->diags, code, pointer)) {
         ts_print(&g->diags);
         fail_msg("missing %s at %s", code, pointer);
@@ -74,8 +70,7 @@ static void expect_at(const graph* g, const char* code, const char* pointer)
 }
 
 /* node_order is a permutation and every parent comes before its children. */
-static void expect_parent_first(const graph* g)
-{
+static void expect_parent_first(const graph* g) {
     uint32_t n = g->doc.node_count;
     uint32_t* position = malloc(n * sizeof(uint32_t));
     assert_non_null(position);
@@ -94,8 +89,7 @@ static void expect_parent_first(const graph* g)
 
 /* ---- hierarchy ------------------------------------------------------------------------------ */
 
-static void test_tree_parents_and_order(void** state)
-{
+static void test_tree_parents_and_order(void** state) {
     (void)state;
     /* children listed before their parents' indices, to exercise the ordering */
     const uint32_t links[][2] = {{4, 0}, {4, 2}, {0, 1}, {2, 3}, {5, 4}};
@@ -117,8 +111,7 @@ static void test_tree_parents_and_order(void** state)
     graph_free(g);
 }
 
-static void test_two_cycle(void** state)
-{
+static void test_two_cycle(void** state) {
     (void)state;
     const uint32_t links[][2] = {{0, 1}, {1, 0}, {2, 0 + 3}};
     graph* g = graph_new(4, links, 3);
@@ -134,8 +127,7 @@ static void test_two_cycle(void** state)
 }
 
 /* node_loop.gltf: 0 -> 1 -> 2 -> 0 */
-static void test_three_cycle_like_validator(void** state)
-{
+static void test_three_cycle_like_validator(void** state) {
     (void)state;
     const uint32_t links[][2] = {{0, 1}, {1, 2}, {2, 0}};
     graph* g = graph_new(3, links, 3);
@@ -147,46 +139,42 @@ static void test_three_cycle_like_validator(void** state)
     graph_free(g);
 }
 
-static void test_self_loop(void** state)
-{
+static void test_self_loop(void** state) {
     (void)state;
     const uint32_t links[][2] = {{1, 1}, {1, 2}};
     graph* g = graph_new(3, links, 2);
     assert_int_equal(build(g), GA_ERROR_INVALID_GLTF);
     expect_at(g, "NODE_LOOP", "/nodes/1");
-    assert_int_equal(g->diags.count, 1);  /* node 2 hangs below the loop but is not on it */
+    assert_int_equal(g->diags.count, 1); /* node 2 hangs below the loop but is not on it */
     graph_free(g);
 }
 
 /* node_parent_override.gltf: nodes 0 and 1 both list node 2. */
-static void test_two_parents(void** state)
-{
+static void test_two_parents(void** state) {
     (void)state;
     const uint32_t links[][2] = {{0, 2}, {1, 2}};
     graph* g = graph_new(3, links, 2);
     assert_int_equal(build(g), GA_ERROR_INVALID_GLTF);
     expect_at(g, "NODE_PARENT_OVERRIDE", "/nodes/1/children/0");
     assert_int_equal(g->diags.count, 1);
-    assert_int_equal(g->nodes[2].parent, 1);  /* the later parent wins, as in the validator */
+    assert_int_equal(g->nodes[2].parent, 1); /* the later parent wins, as in the validator */
     expect_parent_first(g);
     graph_free(g);
 }
 
-static void test_duplicate_child(void** state)
-{
+static void test_duplicate_child(void** state) {
     (void)state;
     const uint32_t links[][2] = {{0, 1}, {0, 2}, {0, 1}};
     graph* g = graph_new(3, links, 3);
     assert_int_equal(build(g), GA_ERROR_INVALID_GLTF);
     expect_at(g, "NODE_PARENT_OVERRIDE", "/nodes/0/children/2");
     assert_int_equal(g->diags.count, 1);
-    expect_parent_first(g);  /* node 1 appears once */
+    expect_parent_first(g); /* node 1 appears once */
     graph_free(g);
 }
 
 /* node_loop_scene.gltf, with the validator's exact report. */
-static void test_loop_scene_like_validator(void** state)
-{
+static void test_loop_scene_like_validator(void** state) {
     (void)state;
     const uint32_t links[][2] = {{0, 0}, {1, 2}, {2, 1}, {3, 4}, {4, 5}, {5, 4}};
     graph* g = graph_new(6, links, 6);
@@ -212,12 +200,11 @@ static void test_loop_scene_like_validator(void** state)
     graph_free(g);
 }
 
-static void test_scene_non_root(void** state)
-{
+static void test_scene_non_root(void** state) {
     (void)state;
     const uint32_t links[][2] = {{0, 1}};
     graph* g = graph_new(2, links, 1);
-    const uint32_t scene[] = {0, 1, 9};  /* 9: unresolved, the parser's business */
+    const uint32_t scene[] = {0, 1, 9}; /* 9: unresolved, the parser's business */
     graph_set_scene(g, scene, 3);
     assert_int_equal(build(g), GA_ERROR_INVALID_GLTF);
     expect_at(g, "SCENE_NON_ROOT_NODE", "/scenes/0/nodes/1");
@@ -225,8 +212,7 @@ static void test_scene_non_root(void** state)
     graph_free(g);
 }
 
-static void test_unresolved_child_ignored(void** state)
-{
+static void test_unresolved_child_ignored(void** state) {
     (void)state;
     const uint32_t links[][2] = {{0, 7}, {0, 1}};
     graph* g = graph_new(2, links, 2);
@@ -236,8 +222,7 @@ static void test_unresolved_child_ignored(void** state)
     graph_free(g);
 }
 
-static void test_no_nodes(void** state)
-{
+static void test_no_nodes(void** state) {
     (void)state;
     graph* g = graph_new(0, NULL, 0);
     assert_int_equal(build(g), GA_SUCCESS);
@@ -245,16 +230,14 @@ static void test_no_nodes(void** state)
     graph_free(g);
 }
 
-static double seconds_now(void)
-{
+static double seconds_now(void) {
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + (double)t.tv_nsec * 1e-9;
 }
 
 /* A 10^6-deep chain listed child-before-parent: linear time, no recursion. */
-static void test_million_chain(void** state)
-{
+static void test_million_chain(void** state) {
     (void)state;
     const uint32_t n = 1000000;
     graph* g = graph_new(0, NULL, 0);
@@ -295,12 +278,11 @@ static void test_million_chain(void** state)
 /* ---- matrix decomposition ------------------------------------------------------------------- */
 
 /* T * R * S, column-major, from the quaternion (x, y, z, w). */
-static void compose(const float t[3], const float q[4], const float s[3], float m[16])
-{
+static void compose(const float t[3], const float q[4], const float s[3], float m[16]) {
     float x = q[0], y = q[1], z = q[2], w = q[3];
-    float r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w),
-                  2 * (x * y - z * w), 1 - 2 * (x * x + z * z), 2 * (y * z + x * w),
-                  2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)};
+    float r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w),     2 * (x * z - y * w),
+                  2 * (x * y - z * w),     1 - 2 * (x * x + z * z), 2 * (y * z + x * w),
+                  2 * (x * z + y * w),     2 * (y * z - x * w),     1 - 2 * (x * x + y * y)};
     for (int c = 0; c < 3; c++) {
         for (int row = 0; row < 3; row++) m[4 * c + row] = r[3 * c + row] * s[c];
         m[4 * c + 3] = 0;
@@ -308,8 +290,7 @@ static void compose(const float t[3], const float q[4], const float s[3], float 
     m[12] = t[0], m[13] = t[1], m[14] = t[2], m[15] = 1;
 }
 
-static void expect_roundtrip(const float m[16])
-{
+static void expect_roundtrip(const float m[16]) {
     float t[3], r[4], s[3], back[16];
     assert_true(ga__matrix_decompose(m, t, r, s));
     assert_true(fabsf(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3] - 1.0f) < 1e-6f);
@@ -318,8 +299,7 @@ static void expect_roundtrip(const float m[16])
     for (int i = 0; i < 16; i++) assert_true(fabsf(back[i] - m[i]) < 1e-5f * (1.0f + fabsf(m[i])));
 }
 
-static void test_decompose_identity_and_trs(void** state)
-{
+static void test_decompose_identity_and_trs(void** state) {
     (void)state;
     const float identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     float t[3], r[4], s[3];
@@ -343,11 +323,11 @@ static void test_decompose_identity_and_trs(void** state)
 }
 
 /* Rotations near 180 degrees take the non-trace branches of Shepperd's method. */
-static void test_decompose_half_turns(void** state)
-{
+static void test_decompose_half_turns(void** state) {
     (void)state;
-    const float quats[][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0.70710677f, 0.70710677f, 0, 0},
-                              {0.6f, 0, 0.8f, 0.0001f}, {0, 0.8f, 0.6f, 0}};
+    const float quats[][4] = {
+        {1, 0, 0, 0},      {0, 1, 0, 0}, {0, 0, 1, 0}, {0.70710677f, 0.70710677f, 0, 0}, {0.6f, 0, 0.8f, 0.0001f},
+        {0, 0.8f, 0.6f, 0}};
     const float t[3] = {0, 0, 0}, s[3] = {1, 2, 4};
     for (size_t i = 0; i < sizeof quats / sizeof quats[0]; i++) {
         float m[16];
@@ -356,8 +336,7 @@ static void test_decompose_half_turns(void** state)
     }
 }
 
-static void test_decompose_mirror(void** state)
-{
+static void test_decompose_mirror(void** state) {
     (void)state;
     const float mirror[16] = {-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 5, 6, 7, 1};
     float t[3], r[4], s[3];
@@ -367,12 +346,11 @@ static void test_decompose_mirror(void** state)
     expect_roundtrip(mirror);
     const float flip_y[16] = {1, 0, 0, 0, 0, -3, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     assert_true(ga__matrix_decompose(flip_y, t, r, s));
-    assert_true(s[0] < 0);  /* det < 0 is always expressed on x */
+    assert_true(s[0] < 0); /* det < 0 is always expressed on x */
     expect_roundtrip(flip_y);
 }
 
-static void test_decompose_rejects(void** state)
-{
+static void test_decompose_rejects(void** state) {
     (void)state;
     float t[3], r[4], s[3];
     /* matrix_indecomposable.gltf: all ones */
@@ -395,8 +373,7 @@ static void test_decompose_rejects(void** state)
     assert_true(ga__matrix_decompose(noisy, t, r, s));
 }
 
-int main(void)
-{
+int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_tree_parents_and_order),
         cmocka_unit_test(test_two_cycle),

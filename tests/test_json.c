@@ -24,7 +24,9 @@ static void assert_load_code(const char* json, size_t size, ga_result expected, 
     ga_document_free(doc);
 }
 
-static void invalid(const char* json) { assert_load_code(json, strlen(json), GA_ERROR_INVALID_JSON, "INVALID_JSON", ""); }
+static void invalid(const char* json) {
+    assert_load_code(json, strlen(json), GA_ERROR_INVALID_JSON, "INVALID_JSON", "");
+}
 static void valid(const char* json) { assert_load_code(json, strlen(json), GA_SUCCESS, NULL, NULL); }
 
 static void test_syntax_errors(void** state) {
@@ -82,7 +84,9 @@ static void test_string_decoding(void** state) {
     (void)state;
     ga_document* doc = NULL;
     ts_diags d;
-    assert_int_equal(ts_load_json("{" MINIMAL ",\"nodes\":[{\"name\":\"a\\\"b\\u00e9\\ud83d\\ude00\\ud800\"}]}", &d, &doc), GA_SUCCESS);
+    assert_int_equal(
+        ts_load_json("{" MINIMAL ",\"nodes\":[{\"name\":\"a\\\"b\\u00e9\\ud83d\\ude00\\ud800\"}]}", &d, &doc),
+        GA_SUCCESS);
     assert_string_equal(doc->nodes[0].name.data, "a\"b\xc3\xa9\xf0\x9f\x98\x80\xef\xbf\xbd");
     assert_int_equal(doc->nodes[0].name.length, strlen("a\"b\xc3\xa9\xf0\x9f\x98\x80\xef\xbf\xbd"));
     ga_document_free(doc);
@@ -119,7 +123,6 @@ static void test_deep_nesting(void** state) {
     assert_load_code(small, n + 201, GA_SUCCESS, NULL, NULL);
 }
 
-
 /* ga__json_parse directly: the result, the first diagnostic's code and its byte offset. */
 static ga_result parse_first_error(const char* json, size_t size, uint64_t max_depth, ts_diags* d) {
     ga_allocator allocator = ga__allocator_or_default(NULL);
@@ -137,8 +140,8 @@ static ga_result parse_first_error(const char* json, size_t size, uint64_t max_d
 
 typedef struct offset_case {
     const char* json;
-    const char* needle;     /* the error is at the first occurrence of needle + delta ... */
-    int delta;              /* ... or, with needle NULL, at the end of the input */
+    const char* needle; /* the error is at the first occurrence of needle + delta ... */
+    int delta;          /* ... or, with needle NULL, at the end of the input */
     ga_result result;
 } offset_case;
 
@@ -191,7 +194,8 @@ static void test_error_offsets(void** state) {
         ts_diags d;
         ga_result r = parse_first_error(c->json, size, 3, &d);
         if (r != c->result || !ts_has_offset(&d, code, expected)) {
-            printf("case %zu: %s\nresult %s, wanted %s at %lld\n", i, c->json, ga_result_string(r), code, (long long)expected);
+            printf("case %zu: %s\nresult %s, wanted %s at %lld\n", i, c->json, ga_result_string(r), code,
+                   (long long)expected);
             ts_print(&d);
         }
         assert_int_equal(r, c->result);
@@ -212,16 +216,16 @@ static void test_token_structure(void** state) {
     assert_int_equal(ga__json_parse(text, strlen(text), &allocator, NULL, &sink, &json), GA_SUCCESS);
     static const ga_json_token expected[] = {
         /* start, end, size, next, type, escaped */
-        {0, 30, 2, 9, GA_JSON_OBJECT, 0},  {2, 3, 1, 2, GA_JSON_STRING, 0},   {5, 19, 2, 7, GA_JSON_ARRAY, 0},
-        {6, 7, 0, 4, GA_JSON_NUMBER, 0},   {8, 18, 1, 7, GA_JSON_OBJECT, 0},  {10, 11, 1, 6, GA_JSON_STRING, 0},
-        {13, 17, 0, 7, GA_JSON_NULL, 0},   {21, 22, 1, 8, GA_JSON_STRING, 0}, {25, 28, 0, 9, GA_JSON_STRING, 1},
+        {0, 30, 2, 9, GA_JSON_OBJECT, 0}, {2, 3, 1, 2, GA_JSON_STRING, 0},   {5, 19, 2, 7, GA_JSON_ARRAY, 0},
+        {6, 7, 0, 4, GA_JSON_NUMBER, 0},  {8, 18, 1, 7, GA_JSON_OBJECT, 0},  {10, 11, 1, 6, GA_JSON_STRING, 0},
+        {13, 17, 0, 7, GA_JSON_NULL, 0},  {21, 22, 1, 8, GA_JSON_STRING, 0}, {25, 28, 0, 9, GA_JSON_STRING, 1},
     };
     assert_int_equal(json.count, 9);
     for (uint32_t i = 0; i < 9; i++) {
         const ga_json_token* t = &json.tokens[i];
         const ga_json_token* e = &expected[i];
-        if (t->start != e->start || t->end != e->end || t->size != e->size || t->next != e->next || t->type != e->type ||
-            t->escaped != e->escaped)
+        if (t->start != e->start || t->end != e->end || t->size != e->size || t->next != e->next ||
+            t->type != e->type || t->escaped != e->escaped)
             printf("token %u: %u %u %u %u %u %u\n", i, t->start, t->end, t->size, t->next, t->type, t->escaped);
         assert_int_equal(t->start, e->start);
         assert_int_equal(t->end, e->end);
@@ -261,19 +265,28 @@ static void test_number_conversion(void** state) {
     uint64_t x = 0x9E3779B97F4A7C15u;
     text[n++] = '[';
     for (int i = 0; i < COUNT; i++) {
-        x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
         if (i) text[n++] = ',';
         if (x & 1) text[n++] = '-';
-        unsigned int_digits = (unsigned)((x >> 1) % 4), frac_digits = (unsigned)((x >> 3) % 18), zeros = (unsigned)((x >> 8) % 4);
+        unsigned int_digits = (unsigned)((x >> 1) % 4), frac_digits = (unsigned)((x >> 3) % 18),
+                 zeros = (unsigned)((x >> 8) % 4);
         uint64_t y = x;
         if (int_digits == 0) text[n++] = '0';
         for (unsigned d = 0; d < int_digits; d++, y /= 10) text[n++] = (char)('0' + (d == 0 ? 1 + y % 9 : y % 10));
         if (frac_digits) {
             text[n++] = '.';
             for (unsigned d = 0; d < zeros; d++) text[n++] = '0';
-            for (unsigned d = 0; d < frac_digits; d++) { x ^= x << 13; x ^= x >> 7; x ^= x << 17; text[n++] = (char)('0' + x % 10); }
+            for (unsigned d = 0; d < frac_digits; d++) {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                text[n++] = (char)('0' + x % 10);
+            }
         }
-        if ((x >> 12) % 3 == 0) n += (size_t)sprintf(text + n, "e%s%d", (x >> 14) & 1 ? "-" : "", (int)((x >> 15) % 40));
+        if ((x >> 12) % 3 == 0)
+            n += (size_t)sprintf(text + n, "e%s%d", (x >> 14) & 1 ? "-" : "", (int)((x >> 15) % 40));
     }
     text[n++] = ']';
     text[n] = 0;
@@ -301,10 +314,16 @@ static void test_number_conversion(void** state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_syntax_errors), cmocka_unit_test(test_nul_bytes), cmocka_unit_test(test_valid_json),
-        cmocka_unit_test(test_string_decoding), cmocka_unit_test(test_root_not_object), cmocka_unit_test(test_deep_nesting),
-        cmocka_unit_test(test_error_offsets), cmocka_unit_test(test_token_structure),
-        cmocka_unit_test(test_token_bound_ignores_strings), cmocka_unit_test(test_number_conversion),
+        cmocka_unit_test(test_syntax_errors),
+        cmocka_unit_test(test_nul_bytes),
+        cmocka_unit_test(test_valid_json),
+        cmocka_unit_test(test_string_decoding),
+        cmocka_unit_test(test_root_not_object),
+        cmocka_unit_test(test_deep_nesting),
+        cmocka_unit_test(test_error_offsets),
+        cmocka_unit_test(test_token_structure),
+        cmocka_unit_test(test_token_bound_ignores_strings),
+        cmocka_unit_test(test_number_conversion),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

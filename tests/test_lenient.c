@@ -69,7 +69,8 @@ static void expect_only_nonblocking(const loaded* l, const char* code, size_t co
 static void expect_near(const float* got, const float* want, int n, const char* what, float time) {
     for (int i = 0; i < n; i++) {
         if (fabsf(got[i] - want[i]) > 1e-5f)
-            printf("%s at t=%g: component %d is %.9g, want %.9g\n", what, (double)time, i, (double)got[i], (double)want[i]);
+            printf("%s at t=%g: component %d is %.9g, want %.9g\n", what, (double)time, i, (double)got[i],
+                   (double)want[i]);
         assert_true(fabsf(got[i] - want[i]) <= 1e-5f);
     }
 }
@@ -125,9 +126,10 @@ static void test_interleaved_sampler(void** state) {
  * runtime never uses `skeleton`; joint matrices are three.js's. */
 static void test_bad_skeleton(void** state) {
     (void)state;
-    static const float joints[2][16] = {
-        {0.707106789f, 0.707106769f, 0, 0, -0.707106769f, 0.707106789f, 0, 0, 0, 0, 1, 0, 0.707106769f, 0.292893211f, 0, 1},
-        {-0.707106769f, 0.707106769f, 0, 0, -0.707106769f, -0.707106769f, 0, 0, 0, 0, 1, 0, 0.707106769f, 1.70710677f, 0, 1}};
+    static const float joints[2][16] = {{0.707106789f, 0.707106769f, 0, 0, -0.707106769f, 0.707106789f, 0, 0, 0, 0, 1,
+                                         0, 0.707106769f, 0.292893211f, 0, 1},
+                                        {-0.707106769f, 0.707106769f, 0, 0, -0.707106769f, -0.707106769f, 0, 0, 0, 0, 1,
+                                         0, 0.707106769f, 1.70710677f, 0, 1}};
     loaded l;
     load_data_file("bad_skeleton.gltf", &l);
     expect_only_nonblocking(&l, "SKIN_SKELETON_INVALID", 1, 1);
@@ -174,7 +176,8 @@ static void test_empty_arrays_everywhere(void** state) {
     static const char* const inputs[] = {
         "{\"asset\":{\"version\":\"2.0\"},\"nodes\":[],\"scenes\":[{\"nodes\":[]}],\"animations\":[],\"skins\":[],"
         "\"meshes\":[],\"accessors\":[],\"bufferViews\":[],\"buffers\":[],\"materials\":[],\"extensionsUsed\":[]}",
-        "{\"asset\":{\"version\":\"2.0\"},\"nodes\":[{\"mesh\":0,\"children\":[],\"weights\":[]}],\"skins\":[{\"joints\":[]}],"
+        "{\"asset\":{\"version\":\"2.0\"},\"nodes\":[{\"mesh\":0,\"children\":[],\"weights\":[]}],\"skins\":[{"
+        "\"joints\":[]}],"
         "\"animations\":[{\"samplers\":[],\"channels\":[]}],\"meshes\":[{\"primitives\":[]}]}",
         "{\"asset\":{\"version\":\"2.0\"},\"nodes\":[{\"mesh\":0}],\"skins\":[{\"joints\":[]}],"
         "\"meshes\":[{\"primitives\":[{\"attributes\":{},\"targets\":[]}]}]}",
@@ -261,9 +264,12 @@ static void test_blocks_loading(void** state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_strided_sampler),     cmocka_unit_test(test_interleaved_sampler),
-        cmocka_unit_test(test_bad_skeleton),        cmocka_unit_test(test_empty_arrays),
-        cmocka_unit_test(test_empty_arrays_everywhere), cmocka_unit_test(test_blocks_loading),
+        cmocka_unit_test(test_strided_sampler),
+        cmocka_unit_test(test_interleaved_sampler),
+        cmocka_unit_test(test_bad_skeleton),
+        cmocka_unit_test(test_empty_arrays),
+        cmocka_unit_test(test_empty_arrays_everywhere),
+        cmocka_unit_test(test_blocks_loading),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -25,13 +25,13 @@
 
 typedef struct counting {
     size_t live_bytes, peak_bytes, live_blocks;
-    uint64_t calls;       /* allocation calls so far */
-    uint64_t fail_at;     /* 1-based call number that returns NULL; 0 = never */
-    uint64_t failures;    /* NULLs returned */
-    size_t failed_size;   /* size of the refused request */
+    uint64_t calls;     /* allocation calls so far */
+    uint64_t fail_at;   /* 1-based call number that returns NULL; 0 = never */
+    uint64_t failures;  /* NULLs returned */
+    size_t failed_size; /* size of the refused request */
 } counting;
 
-#define COUNT_HEADER 16u  /* keeps the 16-byte alignment the allocator contract asks for */
+#define COUNT_HEADER 16u /* keeps the 16-byte alignment the allocator contract asks for */
 
 static void* counting_alloc(void* user, size_t size) {
     counting* c = (counting*)user;
@@ -126,13 +126,18 @@ static char* chain_json(uint32_t nodes) {
     for (int i = 0; i < 6; i++) put_f32(bin + 8 + 4 * i, values[i]);
     char* uri = ts_data_uri(bin, sizeof bin);
     text t = {0};
-    text_addf(&t, "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],"
-                  "\"buffers\":[{\"byteLength\":32,\"uri\":\"%s\"}],", uri);
+    text_addf(&t,
+              "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],"
+              "\"buffers\":[{\"byteLength\":32,\"uri\":\"%s\"}],",
+              uri);
     text_add(&t, "\"bufferViews\":[{\"buffer\":0,\"byteLength\":8},{\"buffer\":0,\"byteOffset\":8,\"byteLength\":24}],"
-                 "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"min\":[0],\"max\":[1]},"
+                 "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"min\":[0],"
+                 "\"max\":[1]},"
                  "{\"bufferView\":1,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}],");
-    text_addf(&t, "\"animations\":[{\"channels\":[{\"sampler\":0,\"target\":{\"node\":%u,\"path\":\"translation\"}}],"
-                  "\"samplers\":[{\"input\":0,\"output\":1}]}],\"nodes\":[", nodes - 1);
+    text_addf(&t,
+              "\"animations\":[{\"channels\":[{\"sampler\":0,\"target\":{\"node\":%u,\"path\":\"translation\"}}],"
+              "\"samplers\":[{\"input\":0,\"output\":1}]}],\"nodes\":[",
+              nodes - 1);
     for (uint32_t i = 0; i < nodes; i++) {
         if (i + 1 < nodes) text_addf(&t, "{\"translation\":[1,0,0],\"children\":[%u]},", i + 1);
         else text_add(&t, "{\"translation\":[1,0,0]}]}");
@@ -246,8 +251,8 @@ typedef struct peak_stats {
     double worst_ratio;
     char worst_name[512];
     size_t files, loaded;
-    size_t failures;     /* inputs over the bound */
-    size_t known;        /* inputs over the 8x bound but under their documented known_ceiling */
+    size_t failures;      /* inputs over the bound */
+    size_t known;         /* inputs over the 8x bound but under their documented known_ceiling */
     double known_ceiling; /* 0: the 8x bound is strict; else the accepted (peak - 1 MiB) / input ratio */
 } peak_stats;
 
@@ -289,7 +294,8 @@ static void peak_check(peak_stats* stats, const char* name, const char* path, co
     double bound = 8.0 * (double)input + (double)PEAK_SLACK;
     double ratio = (double)c.peak_bytes / (double)(input ? input : 1);
     /* The worst ratio among inputs large enough for the 1 MiB slack not to dominate. */
-    double effective = (double)(c.peak_bytes > PEAK_SLACK ? c.peak_bytes - PEAK_SLACK : 0) / (double)(input ? input : 1);
+    double effective =
+        (double)(c.peak_bytes > PEAK_SLACK ? c.peak_bytes - PEAK_SLACK : 0) / (double)(input ? input : 1);
     if ((double)c.peak_bytes > bound) {
         bool known = stats->known_ceiling > 0 && effective <= stats->known_ceiling;
         if (known) stats->known++;
@@ -358,34 +364,38 @@ static void peak_memory_hostile(void** state) {
     text t;
 
     /* count 10^9 on a 4-byte view (and as sparse count, and without a view). */
-    char* json = ts_format(
-        "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":4,\"uri\":\"%s\"}],"
-        "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4}],"
-        "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":1000000000,\"type\":\"MAT4\"},"
-        "{\"componentType\":5126,\"count\":1000000000,\"type\":\"MAT4\"},"
-        "{\"componentType\":5126,\"count\":4000000000,\"type\":\"SCALAR\",\"sparse\":{\"count\":1000000000,"
-        "\"indices\":{\"bufferView\":0,\"componentType\":5125},\"values\":{\"bufferView\":0}}}],"
-        "\"animations\":[{\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}}],"
-        "\"samplers\":[{\"input\":1,\"output\":0}]}],\"nodes\":[{}]}", uri4);
+    char* json =
+        ts_format("{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":4,\"uri\":\"%s\"}],"
+                  "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4}],"
+                  "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":1000000000,\"type\":\"MAT4\"},"
+                  "{\"componentType\":5126,\"count\":1000000000,\"type\":\"MAT4\"},"
+                  "{\"componentType\":5126,\"count\":4000000000,\"type\":\"SCALAR\",\"sparse\":{\"count\":1000000000,"
+                  "\"indices\":{\"bufferView\":0,\"componentType\":5125},\"values\":{\"bufferView\":0}}}],"
+                  "\"animations\":[{\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}}],"
+                  "\"samplers\":[{\"input\":1,\"output\":0}]}],\"nodes\":[{}]}",
+                  uri4);
     peak_check(&stats, "count 10^9 on a 4-byte view", NULL, json, strlen(json));
     free(json);
 
     /* byteLength 2^64 - 1 (and 2^53) on a 4-byte data URI. */
-    json = ts_format("{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":18446744073709551615,\"uri\":\"%s\"},"
-                     "{\"byteLength\":9007199254740992,\"uri\":\"%s\"}],"
-                     "\"bufferViews\":[{\"buffer\":0,\"byteLength\":18446744073709551615}]}", uri4, uri4);
+    json =
+        ts_format("{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":18446744073709551615,\"uri\":\"%s\"},"
+                  "{\"byteLength\":9007199254740992,\"uri\":\"%s\"}],"
+                  "\"bufferViews\":[{\"buffer\":0,\"byteLength\":18446744073709551615}]}",
+                  uri4, uri4);
     peak_check(&stats, "byteLength 2^64-1 data URI", NULL, json, strlen(json));
     free(json);
 
     /* A GLB whose chunk header claims 4 GiB. */
-    unsigned char glb[28] = {'g', 'l', 'T', 'F', 2, 0, 0, 0, 28, 0, 0, 0, 0xf0, 0xff, 0xff, 0xff, 'J', 'S', 'O', 'N',
-                             '{', '}', ' ', ' ', ' ', ' ', ' ', ' '};
+    unsigned char glb[28] = {'g',  'l',  'T', 'F', 2,   0,   0,   0,   28,  0,   0,   0,   0xf0, 0xff,
+                             0xff, 0xff, 'J', 'S', 'O', 'N', '{', '}', ' ', ' ', ' ', ' ', ' ',  ' '};
     peak_check(&stats, "GLB chunk length 2^32-16", NULL, glb, sizeof glb);
 
     /* A data URI much shorter than its byteLength, and a bufferView range far past it. */
     json = ts_format("{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":4294967295,\"uri\":\"%s\"}],"
                      "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":4294967000,\"byteLength\":4294967295}],"
-                     "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":268435455,\"type\":\"VEC4\"}]}", uri4);
+                     "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":268435455,\"type\":\"VEC4\"}]}",
+                     uri4);
     peak_check(&stats, "byteOffset/byteLength near 2^32", NULL, json, strlen(json));
     free(json);
 
@@ -400,7 +410,8 @@ static void peak_memory_hostile(void** state) {
 
     const uint32_t many = quick_mode() ? 10000u : 100000u;
     /* 10^5 empty nodes, accessors, animations, meshes, skins. */
-    const char* empties[5][2] = {{"nodes", "{}"}, {"accessors", "{}"}, {"animations", "{}"}, {"meshes", "{}"}, {"skins", "{}"}};
+    const char* empties[5][2] = {
+        {"nodes", "{}"}, {"accessors", "{}"}, {"animations", "{}"}, {"meshes", "{}"}, {"skins", "{}"}};
     for (int k = 0; k < 5; k++) {
         memset(&t, 0, sizeof t);
         text_addf(&t, "{\"asset\":{\"version\":\"2.0\"},\"%s\":[", empties[k][0]);
@@ -426,10 +437,13 @@ static void peak_memory_hostile(void** state) {
 
     /* 10^5 channels all targeting node 0 through one sampler; 10^5 samplers sharing one accessor. */
     memset(&t, 0, sizeof t);
-    text_addf(&t, "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":4,\"uri\":\"%s\"}],"
-                  "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4}],"
-                  "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\",\"min\":[1],\"max\":[1]}],"
-                  "\"nodes\":[{}],\"animations\":[{\"samplers\":[", uri4);
+    text_addf(&t,
+              "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":4,\"uri\":\"%s\"}],"
+              "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4}],"
+              "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\",\"min\":[1],"
+              "\"max\":[1]}],"
+              "\"nodes\":[{}],\"animations\":[{\"samplers\":[",
+              uri4);
     text_repeat(&t, "{\"input\":0,\"output\":0},", many - 1);
     text_add(&t, "{\"input\":0,\"output\":0}],\"channels\":[");
     text_repeat(&t, "{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}},", many - 1);
@@ -463,9 +477,9 @@ static void peak_memory_hostile(void** state) {
     peak_check(&stats, "5*10^4 escaped names", NULL, t.data, t.length);
     free(t.data);
 
-
     free(uri4);
-    printf("peak memory, hostile: %zu inputs (%zu loaded), %zu known deviations, worst (peak - 1 MiB) / input = %.2fx: %s\n",
+    printf("peak memory, hostile: %zu inputs (%zu loaded), %zu known deviations, worst (peak - 1 MiB) / input = %.2fx: "
+           "%s\n",
            stats.files, stats.loaded, stats.known, stats.worst_ratio, stats.worst_name);
     assert_int_equal(stats.failures, 0);
 }
@@ -555,23 +569,25 @@ static ga_result fault_attempt(const char* path, const void* data, size_t size, 
 
 typedef struct fault_summary {
     uint64_t attempts, oom, other;
-    uint64_t swallowed;   /* an allocation failed, yet the operation reported success */
+    uint64_t swallowed; /* an allocation failed, yet the operation reported success */
 } fault_summary;
 
 /* Fails allocation N = 1, 2, ... until an attempt succeeds without hitting the failure. */
 static fault_summary fault_sweep(const char* name, const char* path, const void* data, size_t size, pipeline what) {
     fault_summary s = {0, 0, 0, 0};
-    const bool trace = getenv("GA_FAULT_TRACE") != NULL;   /* names the attempt before a crash */
+    const bool trace = getenv("GA_FAULT_TRACE") != NULL; /* names the attempt before a crash */
     counting base = {0};
-    const ga_result baseline = fault_attempt(path, data, size, what, &base);   /* no failure injected */
+    const ga_result baseline = fault_attempt(path, data, size, what, &base); /* no failure injected */
     assert_int_equal(base.live_blocks, 0);
-    if (baseline != GA_SUCCESS) printf("note: %s fails without fault injection: %s\n", name, ga_result_string(baseline));
+    if (baseline != GA_SUCCESS)
+        printf("note: %s fails without fault injection: %s\n", name, ga_result_string(baseline));
     for (uint64_t n = 1;; n++) {
         counting c = {0};
         c.fail_at = n;
         if (trace) fprintf(stderr, "fault injection %s: failing allocation %llu\n", name, (unsigned long long)n);
         ga_result r = fault_attempt(path, data, size, what, &c);
-        if (c.live_blocks != 0) printf("LEAK: %s: failing allocation %llu left %zu blocks\n", name, (unsigned long long)n, c.live_blocks);
+        if (c.live_blocks != 0)
+            printf("LEAK: %s: failing allocation %llu left %zu blocks\n", name, (unsigned long long)n, c.live_blocks);
         assert_int_equal(c.live_blocks, 0);
         s.attempts++;
         if (c.failures == 0) {
@@ -611,7 +627,10 @@ static char* find_corpus_file(const char* dir, const char* suffix) {
         char* path = ts_format("%s/%s", dir, e->d_name);
         struct stat st;
         if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) found = find_corpus_file(path, suffix);
-        else if (has_suffix(path, suffix)) { found = path; path = NULL; }
+        else if (has_suffix(path, suffix)) {
+            found = path;
+            path = NULL;
+        }
         free(path);
     }
     closedir(d);
@@ -625,14 +644,18 @@ static void fault_corpus_files(void** state) {
         skip();
     }
     /* .gltf files with an external .bin, a .glb with meshopt, skinned assets, a data-URI morph asset. */
-    const char* picks[6][2] = {{"real", "AnimatedMorphCube.gltf"}, {"real", "interpolation_test.gltf"},
+    const char* picks[6][2] = {
+        {"real", "AnimatedMorphCube.gltf"},
+        {"real", "interpolation_test.gltf"},
 #if GA_TEST_WITH_MESHOPT
-                               {"variants", "gt_meshopt.glb"},
+        {"variants", "gt_meshopt.glb"},
 #else
-                               {"variants", "gp.glb"}, /* no meshopt decoder in this build */
+        {"variants", "gp.glb"}, /* no meshopt decoder in this build */
 #endif
-                               {"real", "rigged_simple.gltf"},
-                               {"real", "cesium_man.gltf"}, {"real", "SimpleMorph.gltf"}};
+        {"real", "rigged_simple.gltf"},
+        {"real", "cesium_man.gltf"},
+        {"real", "SimpleMorph.gltf"}
+    };
     int found = 0;
     uint64_t swallowed = 0;
     for (int i = 0; i < 6; i++) {
@@ -702,10 +725,14 @@ static void path_policy(void** state) {
     assert_int_equal(mkdir(sub, 0700), 0);
     write_file(secret, "SECRET!!", 8);
     write_file(inside, "12345678", 8);
-    assert_int_equal(symlink(secret, link), 0);      /* absolute target outside */
-    assert_int_equal(symlink("../..", sublink), 0);  /* a directory link climbing out */
+    assert_int_equal(symlink(secret, link), 0);     /* absolute target outside */
+    assert_int_equal(symlink("../..", sublink), 0); /* a directory link climbing out */
 
-    struct { const char* uri; ga_result result; const char* code; } cases[] = {
+    struct {
+        const char* uri;
+        ga_result result;
+        const char* code;
+    } cases[] = {
         {"../secret.bin", GA_ERROR_PATH_POLICY, "URI_OUTSIDE_BASE_DIR"},
         {"%2e%2e/secret.bin", GA_ERROR_PATH_POLICY, "URI_OUTSIDE_BASE_DIR"},
         {"%2E%2E%2Fsecret.bin", GA_ERROR_PATH_POLICY, "URI_OUTSIDE_BASE_DIR"},
@@ -752,7 +779,12 @@ static void path_policy(void** state) {
     rmdir(sub);
     rmdir(base);
     rmdir(root);
-    free(base); free(sub); free(secret); free(link); free(sublink); free(inside);
+    free(base);
+    free(sub);
+    free(secret);
+    free(link);
+    free(sublink);
+    free(inside);
 }
 
 /* ---- fuzz regressions -------------------------------------------------------------------------- */
@@ -821,14 +853,10 @@ static void fuzz_regression(void** state) {
 
 int main(int argc, char** argv) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(chain_million_nodes),
-        cmocka_unit_test(memory_budget_can_be_raised),
-        cmocka_unit_test(deep_json_depth_limit),
-        cmocka_unit_test(peak_memory_corpus),
-        cmocka_unit_test(peak_memory_hostile),
-        cmocka_unit_test(fault_corpus_files),
-        cmocka_unit_test(fault_generated),
-        cmocka_unit_test(path_policy),
+        cmocka_unit_test(chain_million_nodes),   cmocka_unit_test(memory_budget_can_be_raised),
+        cmocka_unit_test(deep_json_depth_limit), cmocka_unit_test(peak_memory_corpus),
+        cmocka_unit_test(peak_memory_hostile),   cmocka_unit_test(fault_corpus_files),
+        cmocka_unit_test(fault_generated),       cmocka_unit_test(path_policy),
         cmocka_unit_test(fuzz_regression),
     };
     if (argc > 1) cmocka_set_test_filter(argv[1]);

@@ -23,7 +23,9 @@ static void expect(const char* json, ga_result expected, const char* code, const
     ga_document_free(doc);
 }
 
-static void fails(const char* json, const char* code, const char* pointer) { expect(json, GA_ERROR_INVALID_GLTF, code, pointer); }
+static void fails(const char* json, const char* code, const char* pointer) {
+    expect(json, GA_ERROR_INVALID_GLTF, code, pointer);
+}
 /* Loads, and reports `code` (a warning, or an error that does not block loading: EMPTY_ENTITY). */
 static void warns(const char* json, const char* code, const char* pointer) { expect(json, GA_SUCCESS, code, pointer); }
 
@@ -34,7 +36,8 @@ static void test_asset(void** state) {
     fails("{\"asset\":{\"version\":\"1.0\"}}", "UNKNOWN_ASSET_MAJOR_VERSION", "/asset/version");
     warns("{\"asset\":{\"version\":\"2.1\"}}", "UNKNOWN_ASSET_MINOR_VERSION", "/asset/version");
     fails("{\"asset\":{\"version\":\"x\"}}", "PATTERN_MISMATCH", "/asset/version");
-    fails("{\"asset\":{\"version\":\"2.0\",\"minVersion\":\"2.1\"}}", "ASSET_MIN_VERSION_GREATER_THAN_VERSION", "/asset/minVersion");
+    fails("{\"asset\":{\"version\":\"2.0\",\"minVersion\":\"2.1\"}}", "ASSET_MIN_VERSION_GREATER_THAN_VERSION",
+          "/asset/minVersion");
     fails("{\"asset\":{\"version\":2}}", "TYPE_MISMATCH", "/asset/version");
     warns("{" ASSET ",\"custom\":1}", "UNEXPECTED_PROPERTY", "/custom");
 }
@@ -53,7 +56,8 @@ static void test_indices(void** state) {
     (void)state;
     fails("{" ASSET ",\"nodes\":[{}],\"scenes\":[{\"nodes\":[1.5]}]}", "INVALID_INDEX", "/scenes/0/nodes/0");
     fails("{" ASSET ",\"nodes\":[{}],\"scenes\":[{\"nodes\":[-1]}]}", "INVALID_INDEX", "/scenes/0/nodes/0");
-    fails("{" ASSET ",\"nodes\":[{}],\"scenes\":[{\"nodes\":[4294967297]}]}", "UNRESOLVED_REFERENCE", "/scenes/0/nodes/0");
+    fails("{" ASSET ",\"nodes\":[{}],\"scenes\":[{\"nodes\":[4294967297]}]}", "UNRESOLVED_REFERENCE",
+          "/scenes/0/nodes/0");
     fails("{" ASSET ",\"scene\":5,\"scenes\":[{}]}", "UNRESOLVED_REFERENCE", "/scene");
     fails("{" ASSET ",\"nodes\":[{\"children\":[7]}]}", "UNRESOLVED_REFERENCE", "/nodes/0/children/0");
     fails("{" ASSET ",\"nodes\":[{\"mesh\":0}]}", "UNRESOLVED_REFERENCE", "/nodes/0/mesh");
@@ -65,15 +69,20 @@ static void test_nodes(void** state) {
     (void)state;
     fails("{" ASSET ",\"nodes\":[{\"translation\":[1,2]}]}", "ARRAY_LENGTH_NOT_IN_LIST", "/nodes/0/translation");
     fails("{" ASSET ",\"nodes\":[{\"rotation\":[0,0,0,1,0]}]}", "ARRAY_LENGTH_NOT_IN_LIST", "/nodes/0/rotation");
-    fails("{" ASSET ",\"nodes\":[{\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0]}]}", "ARRAY_LENGTH_NOT_IN_LIST", "/nodes/0/matrix");
+    fails("{" ASSET ",\"nodes\":[{\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0]}]}", "ARRAY_LENGTH_NOT_IN_LIST",
+          "/nodes/0/matrix");
     fails("{" ASSET ",\"nodes\":[{\"translation\":[1e309,0,0]}]}", "VALUE_NOT_IN_RANGE", "/nodes/0/translation/0");
     fails("{" ASSET ",\"nodes\":[{\"translation\":[\"a\",0,0]}]}", "ARRAY_TYPE_MISMATCH", "/nodes/0/translation/0");
-    fails("{" ASSET ",\"nodes\":[{\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],\"translation\":[0,0,0]}]}", "NODE_MATRIX_TRS", "/nodes/0/matrix");
-    fails("{" ASSET ",\"nodes\":[{\"skin\":0}],\"skins\":[{\"joints\":[0]}]}", "UNSATISFIED_DEPENDENCY", "/nodes/0/skin");
+    fails("{" ASSET ",\"nodes\":[{\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],\"translation\":[0,0,0]}]}",
+          "NODE_MATRIX_TRS", "/nodes/0/matrix");
+    fails("{" ASSET ",\"nodes\":[{\"skin\":0}],\"skins\":[{\"joints\":[0]}]}", "UNSATISFIED_DEPENDENCY",
+          "/nodes/0/skin");
     fails("{" ASSET ",\"nodes\":[{\"weights\":[1]}]}", "UNSATISFIED_DEPENDENCY", "/nodes/0/weights");
     fails("{" ASSET ",\"nodes\":[{\"children\":[1]},{\"children\":[0]}]}", "NODE_LOOP", "/nodes/0");
-    fails("{" ASSET ",\"nodes\":[{\"children\":[2]},{\"children\":[2]},{}]}", "NODE_PARENT_OVERRIDE", "/nodes/1/children/0");
-    fails("{" ASSET ",\"nodes\":[{\"children\":[1]},{}],\"scenes\":[{\"nodes\":[1]}]}", "SCENE_NON_ROOT_NODE", "/scenes/0/nodes/0");
+    fails("{" ASSET ",\"nodes\":[{\"children\":[2]},{\"children\":[2]},{}]}", "NODE_PARENT_OVERRIDE",
+          "/nodes/1/children/0");
+    fails("{" ASSET ",\"nodes\":[{\"children\":[1]},{}],\"scenes\":[{\"nodes\":[1]}]}", "SCENE_NON_ROOT_NODE",
+          "/scenes/0/nodes/0");
 }
 
 static void test_node_values(void** state) {
@@ -81,7 +90,9 @@ static void test_node_values(void** state) {
     ga_document* doc = NULL;
     ts_diags d;
     assert_int_equal(ts_load_json("{" ASSET ",\"nodes\":[{\"name\":\"n\",\"children\":[1],\"translation\":[1,2,3]},"
-                                  "{\"matrix\":[2,0,0,0,0,2,0,0,0,0,2,0,5,6,7,1],\"extras\":{\"k\":[1, 2]}}]}", &d, &doc), GA_SUCCESS);
+                                  "{\"matrix\":[2,0,0,0,0,2,0,0,0,0,2,0,5,6,7,1],\"extras\":{\"k\":[1, 2]}}]}",
+                                  &d, &doc),
+                     GA_SUCCESS);
     assert_int_equal(doc->node_count, 2);
     assert_int_equal(doc->nodes[1].parent, 0);
     assert_int_equal(doc->nodes[0].parent, -1);
@@ -97,10 +108,12 @@ static void test_node_values(void** state) {
 
 static void test_extensions(void** state) {
     (void)state;
-    expect("{" ASSET ",\"extensionsUsed\":[\"EXT_unknown\"],\"extensionsRequired\":[\"EXT_unknown\"]}", GA_ERROR_UNSUPPORTED,
-           "UNSUPPORTED_EXTENSION_REQUIRED", "/extensionsRequired/0");
-    fails("{" ASSET ",\"extensionsRequired\":[\"KHR_mesh_quantization\"]}", "UNUSED_EXTENSION_REQUIRED", "/extensionsRequired/0");
-    expect("{" ASSET ",\"extensionsUsed\":[\"KHR_mesh_quantization\"],\"extensionsRequired\":[\"KHR_mesh_quantization\"]}",
+    expect("{" ASSET ",\"extensionsUsed\":[\"EXT_unknown\"],\"extensionsRequired\":[\"EXT_unknown\"]}",
+           GA_ERROR_UNSUPPORTED, "UNSUPPORTED_EXTENSION_REQUIRED", "/extensionsRequired/0");
+    fails("{" ASSET ",\"extensionsRequired\":[\"KHR_mesh_quantization\"]}", "UNUSED_EXTENSION_REQUIRED",
+          "/extensionsRequired/0");
+    expect("{" ASSET
+           ",\"extensionsUsed\":[\"KHR_mesh_quantization\"],\"extensionsRequired\":[\"KHR_mesh_quantization\"]}",
            GA_SUCCESS, NULL, NULL);
 }
 
@@ -166,10 +179,12 @@ static void test_uri_policy(void** state) {
 static void test_accessor_schema(void** state) {
     (void)state;
     fails("{" ASSET ",\"accessors\":[{}]}", "UNDEFINED_PROPERTY", "/accessors/0");
-    fails("{" ASSET ",\"accessors\":[{\"componentType\":5126,\"count\":0,\"type\":\"SCALAR\"}]}", "VALUE_NOT_IN_RANGE", "/accessors/0/count");
+    fails("{" ASSET ",\"accessors\":[{\"componentType\":5126,\"count\":0,\"type\":\"SCALAR\"}]}", "VALUE_NOT_IN_RANGE",
+          "/accessors/0/count");
     fails("{" ASSET ",\"accessors\":[{\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\",\"byteOffset\":4}]}",
           "UNSATISFIED_DEPENDENCY", "/accessors/0/byteOffset");
-    warns("{" ASSET ",\"accessors\":[{\"componentType\":5126,\"count\":1,\"type\":\"VEC5\"}]}", "VALUE_NOT_IN_LIST", "/accessors/0/type");
+    warns("{" ASSET ",\"accessors\":[{\"componentType\":5126,\"count\":1,\"type\":\"VEC5\"}]}", "VALUE_NOT_IN_LIST",
+          "/accessors/0/type");
     fails("{" ASSET ",\"accessors\":[{\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\",\"bufferView\":0}]}",
           "UNRESOLVED_REFERENCE", "/accessors/0/bufferView");
 }
@@ -178,24 +193,28 @@ static void test_animation_schema(void** state) {
     (void)state;
     fails("{" ASSET ",\"animations\":[{}]}", "UNDEFINED_PROPERTY", "/animations/0");
     warns("{" ASSET ",\"animations\":[{\"channels\":[],\"samplers\":[]}]}", "EMPTY_ENTITY", "/animations/0/channels");
-    fails("{" ASSET ",\"animations\":[{\"channels\":[{}],\"samplers\":[{}]}]}", "UNDEFINED_PROPERTY", "/animations/0/channels/0");
-    fails("{" ASSET ",\"animations\":[{\"channels\":[{\"sampler\":1,\"target\":{\"path\":\"rotation\"}}],\"samplers\":[{\"input\":0,\"output\":0}]}]}",
+    fails("{" ASSET ",\"animations\":[{\"channels\":[{}],\"samplers\":[{}]}]}", "UNDEFINED_PROPERTY",
+          "/animations/0/channels/0");
+    fails("{" ASSET ",\"animations\":[{\"channels\":[{\"sampler\":1,\"target\":{\"path\":\"rotation\"}}],\"samplers\":["
+                    "{\"input\":0,\"output\":0}]}]}",
           "UNRESOLVED_REFERENCE", "/animations/0/channels/0/sampler");
 }
 
 /* NaN and infinities are found wherever they sit (the check reads four floats at a time). */
 static void test_non_finite_floats(void** state) {
     (void)state;
-    const uint32_t patterns[3] = {0x7FC00000u, 0x7F800000u, 0xFF800000u};   /* NaN, +Inf, -Inf */
+    const uint32_t patterns[3] = {0x7FC00000u, 0x7F800000u, 0xFF800000u}; /* NaN, +Inf, -Inf */
     for (int k = 0; k < 3; k++) {
         for (unsigned at = 0; at < 11; at++) {
             float values[11];
             for (unsigned i = 0; i < 11; i++) values[i] = (float)i - 5.0f;
             memcpy(&values[at], &patterns[k], 4);
             char* uri = ts_data_uri(values, sizeof values);
-            char* json = ts_format("{" ASSET ",\"buffers\":[{\"uri\":\"%s\",\"byteLength\":44}],"
-                                   "\"bufferViews\":[{\"buffer\":0,\"byteLength\":44}],"
-                                   "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":11,\"type\":\"SCALAR\"}]}", uri);
+            char* json =
+                ts_format("{" ASSET ",\"buffers\":[{\"uri\":\"%s\",\"byteLength\":44}],"
+                          "\"bufferViews\":[{\"buffer\":0,\"byteLength\":44}],"
+                          "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":11,\"type\":\"SCALAR\"}]}",
+                          uri);
             expect(json, GA_ERROR_INVALID_DATA, "ACCESSOR_INVALID_FLOAT", "/accessors/0");
             free(json);
             free(uri);
@@ -206,21 +225,28 @@ static void test_non_finite_floats(void** state) {
     char* uri = ts_data_uri(edge, sizeof edge);
     char* json = ts_format("{" ASSET ",\"buffers\":[{\"uri\":\"%s\",\"byteLength\":20}],"
                            "\"bufferViews\":[{\"buffer\":0,\"byteLength\":20}],"
-                           "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":5,\"type\":\"SCALAR\"}]}", uri);
+                           "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":5,\"type\":\"SCALAR\"}]}",
+                           uri);
     expect(json, GA_SUCCESS, NULL, NULL);
     free(json);
     free(uri);
 }
 
 /* Every allocation failure gives a clean error and leaks nothing (checked by the sanitizer build). */
-typedef struct failing { int remaining; int allocations; } failing;
+typedef struct failing {
+    int remaining;
+    int allocations;
+} failing;
 static void* failing_alloc(void* user, size_t size) {
     failing* f = (failing*)user;
     f->allocations++;
     if (f->remaining-- <= 0) return NULL;
     return malloc(size);
 }
-static void failing_free(void* user, void* p) { (void)user; free(p); }
+static void failing_free(void* user, void* p) {
+    (void)user;
+    free(p);
+}
 
 static void test_allocation_failures(void** state) {
     (void)state;
@@ -236,7 +262,10 @@ static void test_allocation_failures(void** state) {
         options.allocator.user = &f;
         ga_document* doc = NULL;
         ga_result r = ga_load_memory(&options, json, strlen(json), NULL, &doc);
-        if (r == GA_SUCCESS) { ga_document_free(doc); break; }
+        if (r == GA_SUCCESS) {
+            ga_document_free(doc);
+            break;
+        }
         assert_int_equal(r, GA_ERROR_OUT_OF_MEMORY);
         assert_null(doc);
     }
@@ -246,7 +275,8 @@ static void test_allocation_failures(void** state) {
 
 static void test_glb(void** state) {
     (void)state;
-    const char* json = "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":4}],\"bufferViews\":[{\"buffer\":0,\"byteLength\":4}]}";
+    const char* json = "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":4}],\"bufferViews\":[{\"buffer\":"
+                       "0,\"byteLength\":4}]}";
     size_t json_length = strlen(json);
     size_t padded = (json_length + 3) & ~(size_t)3;
     size_t total = 12 + 8 + padded + 8 + 4;
@@ -288,16 +318,18 @@ static void expect_empty(const ga_string* s, const char* what) {
 static void test_absent_strings_are_empty(void** state) {
     (void)state;
     char* uri = ts_data_uri("\0\0\0\0\0\0\0\0\0\0\0\0", 12);
-    char* json = ts_format(
-        "{" ASSET ",\"scene\":0,\"scenes\":[{\"nodes\":[0,1]}],\"nodes\":[{\"mesh\":0,\"skin\":0},{}],"
-        "\"buffers\":[{\"byteLength\":12,\"uri\":\"%s\"},{\"byteLength\":4}],"
-        "\"bufferViews\":[{\"buffer\":0,\"byteLength\":12}],"
-        "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":1,\"type\":\"VEC3\",\"min\":[0,0,0],\"max\":[0,0,0]},"
-        "{\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\",\"min\":[0],\"max\":[0]}],"
-        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,\"JOINTS_0\":0}}]}],"
-        "\"skins\":[{\"joints\":[1]}],"
-        "\"animations\":[{\"samplers\":[{\"input\":1,\"output\":0}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}}]}]}",
-        uri);
+    char* json =
+        ts_format("{" ASSET ",\"scene\":0,\"scenes\":[{\"nodes\":[0,1]}],\"nodes\":[{\"mesh\":0,\"skin\":0},{}],"
+                  "\"buffers\":[{\"byteLength\":12,\"uri\":\"%s\"},{\"byteLength\":4}],"
+                  "\"bufferViews\":[{\"buffer\":0,\"byteLength\":12}],"
+                  "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":1,\"type\":\"VEC3\",\"min\":[0,0,"
+                  "0],\"max\":[0,0,0]},"
+                  "{\"componentType\":5126,\"count\":1,\"type\":\"SCALAR\",\"min\":[0],\"max\":[0]}],"
+                  "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,\"JOINTS_0\":0}}]}],"
+                  "\"skins\":[{\"joints\":[1]}],"
+                  "\"animations\":[{\"samplers\":[{\"input\":1,\"output\":0}],\"channels\":[{\"sampler\":0,\"target\":{"
+                  "\"node\":1,\"path\":\"translation\"}}]}]}",
+                  uri);
     ts_diags d;
     ga_document* doc = NULL;
     ga_result r = ts_load_json(json, &d, &doc);
@@ -339,12 +371,14 @@ static void test_validator_extension_and_uri_codes(void** state) {
     /* buffer_view/invalid_stride_wrong_target.gltf: an index buffer view cannot have a stride. */
     char* uri = ts_data_uri("\0\0\0\0", 4);
     char* json = ts_format("{" ASSET ",\"buffers\":[{\"uri\":\"%s\",\"byteLength\":4}],"
-                           "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4,\"byteStride\":4,\"target\":34963}]}", uri);
+                           "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4,\"byteStride\":4,\"target\":34963}]}",
+                           uri);
     warns(json, "BUFFER_VIEW_INVALID_BYTE_STRIDE", "/bufferViews/0/byteStride");
     free(json);
     json = ts_format("{" ASSET ",\"buffers\":[{\"uri\":\"%s\",\"byteLength\":4}],"
-                     "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4,\"target\":34963,\"byteStride\":4}]}", uri);
-    warns(json, "BUFFER_VIEW_INVALID_BYTE_STRIDE", "/bufferViews/0/byteStride");   /* either member order */
+                     "\"bufferViews\":[{\"buffer\":0,\"byteLength\":4,\"target\":34963,\"byteStride\":4}]}",
+                     uri);
+    warns(json, "BUFFER_VIEW_INVALID_BYTE_STRIDE", "/bufferViews/0/byteStride"); /* either member order */
     free(json);
     free(uri);
     /* root/extensions_non_objects.gltf */
@@ -355,10 +389,12 @@ static void test_validator_extension_and_uri_codes(void** state) {
     /* root/extensions_undeclared_wrong_pointer.gltf, and on a node */
     warns("{" ASSET ",\"extensions\":{\"EXT_undeclared_extension\":{}}}", "UNDECLARED_EXTENSION",
           "/extensions/EXT_undeclared_extension");
-    warns("{" ASSET ",\"nodes\":[{\"extensions\":{\"EXT_x\":{}}}]}", "UNDECLARED_EXTENSION", "/nodes/0/extensions/EXT_x");
+    warns("{" ASSET ",\"nodes\":[{\"extensions\":{\"EXT_x\":{}}}]}", "UNDECLARED_EXTENSION",
+          "/nodes/0/extensions/EXT_x");
     /* KHR_mesh_quantization/primitive/non_required.gltf; it defines no extension objects */
     warns("{" ASSET ",\"extensionsUsed\":[\"KHR_mesh_quantization\"]}", "NON_REQUIRED_EXTENSION", "/extensionsUsed/0");
-    warns("{" ASSET ",\"extensionsUsed\":[\"KHR_mesh_quantization\"],\"extensionsRequired\":[\"KHR_mesh_quantization\"],"
+    warns("{" ASSET
+          ",\"extensionsUsed\":[\"KHR_mesh_quantization\"],\"extensionsRequired\":[\"KHR_mesh_quantization\"],"
           "\"nodes\":[{\"extensions\":{\"KHR_mesh_quantization\":{}}}]}",
           "UNEXPECTED_EXTENSION_OBJECT", "/nodes/0/extensions/KHR_mesh_quantization");
     /* buffer/invalid_uri_scheme.gltf */
@@ -367,7 +403,8 @@ static void test_validator_extension_and_uri_codes(void** state) {
     /* mesh/empty_object.gltf */
     fails("{" ASSET ",\"meshes\":[{}]}", "UNDEFINED_PROPERTY", "/meshes/0");
     fails("{" ASSET ",\"meshes\":[{\"primitives\":[[]]}]}", "ARRAY_TYPE_MISMATCH", "/meshes/0/primitives");
-    warns("{" ASSET ",\"meshes\":[{\"primitives\":[{\"attributes\":{}}]}]}", "EMPTY_ENTITY", "/meshes/0/primitives/0/attributes");
+    warns("{" ASSET ",\"meshes\":[{\"primitives\":[{\"attributes\":{}}]}]}", "EMPTY_ENTITY",
+          "/meshes/0/primitives/0/attributes");
     warns("{" ASSET ",\"meshes\":[{\"primitives\":[{\"attributes\":{},\"targets\":[{}]}]}]}", "EMPTY_ENTITY",
           "/meshes/0/primitives/0/targets/0");
     /* root/undefined_used_extensions.gltf: the validator's code, not ours (UNSUPPORTED_EXTENSION_REQUIRED) */
@@ -405,7 +442,7 @@ static void test_image_uris(void** state) {
     options.check_images = 1;
     assert_int_equal(ga_load_file(&options, path, &doc), GA_SUCCESS);
     assert_true(ts_has_at(&d, "IO_ERROR", "/images/0/uri"));
-    assert_false(ts_has_at(&d, "IO_ERROR", "/images/1/uri"));   /* exists */
+    assert_false(ts_has_at(&d, "IO_ERROR", "/images/1/uri")); /* exists */
     assert_false(ts_has_at(&d, "INVALID_URI", "/images/2/uri"));
     assert_true(ts_has_at(&d, "INVALID_URI", "/images/3/uri"));
     assert_int_equal(d.errors, 2);
@@ -428,12 +465,22 @@ static void test_image_uris(void** state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_asset), cmocka_unit_test(test_collections), cmocka_unit_test(test_indices),
-        cmocka_unit_test(test_nodes), cmocka_unit_test(test_node_values), cmocka_unit_test(test_extensions),
-        cmocka_unit_test(test_buffers), cmocka_unit_test(test_uri_policy), cmocka_unit_test(test_accessor_schema),
-        cmocka_unit_test(test_animation_schema), cmocka_unit_test(test_allocation_failures), cmocka_unit_test(test_glb),
-        cmocka_unit_test(test_non_finite_floats), cmocka_unit_test(test_absent_strings_are_empty),
-        cmocka_unit_test(test_validator_extension_and_uri_codes), cmocka_unit_test(test_image_uris),
+        cmocka_unit_test(test_asset),
+        cmocka_unit_test(test_collections),
+        cmocka_unit_test(test_indices),
+        cmocka_unit_test(test_nodes),
+        cmocka_unit_test(test_node_values),
+        cmocka_unit_test(test_extensions),
+        cmocka_unit_test(test_buffers),
+        cmocka_unit_test(test_uri_policy),
+        cmocka_unit_test(test_accessor_schema),
+        cmocka_unit_test(test_animation_schema),
+        cmocka_unit_test(test_allocation_failures),
+        cmocka_unit_test(test_glb),
+        cmocka_unit_test(test_non_finite_floats),
+        cmocka_unit_test(test_absent_strings_are_empty),
+        cmocka_unit_test(test_validator_extension_and_uri_codes),
+        cmocka_unit_test(test_image_uris),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

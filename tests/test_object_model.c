@@ -160,10 +160,8 @@ static void test_spec_tables_parsed(void** state) {
     (void)state;
     uint32_t mutable_core = 0, read_only = 0;
     for (uint32_t i = 0; i < g_spec.count; i++) {
-        if (g_spec.items[i].read_only)
-            read_only++;
-        else if (strcmp(g_spec.items[i].section, "core") == 0)
-            mutable_core++;
+        if (g_spec.items[i].read_only) read_only++;
+        else if (strcmp(g_spec.items[i].section, "core") == 0) mutable_core++;
         if (find_entry(&g_spec, g_spec.items[i].pointer) != &g_spec.items[i])
             fail_msg("%s listed twice", g_spec.items[i].pointer);
     }
@@ -205,8 +203,8 @@ static const struct {
     const char* pointer;
     const char* why;
 } known_extras[] = {
-    { "/meshes/{}/weights", "glTF-Validator resolves it; UnityGLTF assets in the corpus animate it" },
-    { "/meshes/{}/weights/{}", "its elements" },
+    {"/meshes/{}/weights", "glTF-Validator resolves it; UnityGLTF assets in the corpus animate it"},
+    {"/meshes/{}/weights/{}", "its elements"},
 };
 
 static bool readme_documents(const char* extension, const char* property) {
@@ -229,10 +227,8 @@ static void test_table_rows_in_spec(void** state) {
     const ga_target_template* rows = ga__target_templates(&count);
     for (uint32_t i = 0; i < count; i++) {
         const ga_target_template* row = &rows[i];
-        if (row->flags & GA_TEMPLATE_READ_ONLY)
-            read_only++;
-        else
-            animatable++;
+        if (row->flags & GA_TEMPLATE_READ_ONLY) read_only++;
+        else animatable++;
         if (find_entry(&g_spec, row->pointer)) {
             in_spec++;
             continue;

@@ -29,11 +29,11 @@ static void counting_free(void* user, void* ptr) {
  * animated), 2 "leg" (static, with rest TRS), 3 "lone" (weights-free root, scale animated). */
 static ga_document* pose_document(void) {
     rt_builder* b = calloc(1, sizeof *b);
-    const float times[] = { 0.0f, 1.0f };
-    const float translations[] = { 0, 0, 0, 2, 4, 6 };
-    const float rotations[] = { 0, 0, 0, 1, 0, 0.70710678f, 0, 0.70710678f };
-    const float weights[] = { 0, 0, 0, 1, 0.5f, 0.25f };
-    const float scales[] = { 1, 1, 1, 3, 3, 3 };
+    const float times[] = {0.0f, 1.0f};
+    const float translations[] = {0, 0, 0, 2, 4, 6};
+    const float rotations[] = {0, 0, 0, 1, 0, 0.70710678f, 0, 0.70710678f};
+    const float weights[] = {0, 0, 0, 1, 0.5f, 0.25f};
+    const float scales[] = {1, 1, 1, 3, 3, 3};
     int in = rt_floats(b, times, 2, "SCALAR"), t = rt_floats(b, translations, 2, "VEC3");
     int r = rt_floats(b, rotations, 2, "VEC4"), w = rt_floats(b, weights, 6, "SCALAR"),
         s = rt_floats(b, scales, 2, "VEC3");
@@ -97,7 +97,7 @@ static void test_create_reset_copy_destroy(void** state) {
     (void)state;
     rt_runtime r;
     rt_start(&r, pose_document());
-    counting c = { 0, 0 };
+    counting c = {0, 0};
     ga_allocator allocator;
     memset(&allocator, 0, sizeof allocator);
     allocator.alloc = counting_alloc;
@@ -148,7 +148,7 @@ static void test_create_empty(void** state) {
     assert_int_equal(ts_load_json("{\"asset\":{\"version\":\"2.0\"}}", NULL, &doc), GA_SUCCESS);
     ga_rig* rig = NULL;
     assert_int_equal(ga_rig_create(doc, NULL, &rig), GA_SUCCESS);
-    counting c = { 0, 0 };
+    counting c = {0, 0};
     ga_allocator allocator;
     memset(&allocator, 0, sizeof allocator);
     allocator.alloc = counting_alloc;
@@ -201,15 +201,13 @@ static void test_sample_ex(void** state) {
                 for (uint32_t t = 0; t < target_count; t++)
                     if (targets[t].bank == bank && i >= targets[t].offset && i < targets[t].offset + targets[t].width)
                         targeted = 1;
-                if (targeted)
-                    assert_true(memcmp(&o[i], &f[i], sizeof(float)) == 0);
-                else
-                    assert_true(o[i] == sentinel);
+                if (targeted) assert_true(memcmp(&o[i], &f[i], sizeof(float)) == 0);
+                else assert_true(o[i] == sentinel);
             }
         }
     }
     /* with a cursor, sequentially: the same */
-    uint32_t cursor[8] = { 0 };
+    uint32_t cursor[8] = {0};
     fill(&only, r.rig, sentinel);
     ga_sample_ex(r.clip, 0.25f, cursor, GA_SAMPLE_TARGETS_ONLY, &only);
     ga_sample(r.clip, 0.25f, NULL, &full);

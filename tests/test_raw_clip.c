@@ -49,12 +49,12 @@ static ga_runtime_options recording_options(recording* r, ts_diags* diags) {
  * other key times, 4 a pointer channel (ignored). */
 static ga_document* mixed_document(void) {
     rt_builder* b = calloc(1, sizeof *b);
-    const float times[] = { 0.0f, 0.5f, 1.5f }, step_times[] = { 0.25f, 2.0f };
-    const float translations[] = { 0, 0, 0, 1, 2, 3, -4, 5, 0.5f };
-    const short rotations[] = { 0, 0, 0, 32767, 0, 23170, 0, 23170, 0, 32767, 0, 0 };
-    const float weights[] = { 0,    0,    1,    0, 0.5f, 0.25f, /* key 0: in, value, out (2 targets) */
-                              0.1f, 0.2f, 0.5f, 1, -1,   2,     0.3f, 0.3f, 0, 0, 0, 0 };
-    const float scales[] = { 1, 1, 1, 2, 3, 4 };
+    const float times[] = {0.0f, 0.5f, 1.5f}, step_times[] = {0.25f, 2.0f};
+    const float translations[] = {0, 0, 0, 1, 2, 3, -4, 5, 0.5f};
+    const short rotations[] = {0, 0, 0, 32767, 0, 23170, 0, 23170, 0, 32767, 0, 0};
+    const float weights[] = {0,    0,    1,    0, 0.5f, 0.25f, /* key 0: in, value, out (2 targets) */
+                             0.1f, 0.2f, 0.5f, 1, -1,   2,     0.3f, 0.3f, 0, 0, 0, 0};
+    const float scales[] = {1, 1, 1, 2, 3, 4};
     int in = rt_floats(b, times, 3, "SCALAR"), t = rt_floats(b, translations, 3, "VEC3");
     int r = rt_accessor(b, rotations, sizeof rotations, 5122, 3, "VEC4", "\"normalized\":true");
     int w = rt_floats(b, weights, 18, "SCALAR"), in2 = rt_floats(b, step_times, 2, "SCALAR");
@@ -113,8 +113,8 @@ static void test_raw_values_equal_accessor_values(void** state) {
     assert_int_equal(raw->track_count, 4); /* the pointer channel is left out */
     assert_true(raw->duration == 2.0f);
     const ga_animation* animation = &doc->animations[0];
-    const uint32_t components[] = { 3, 4, 2, 3 };
-    const ga_path paths[] = { GA_PATH_TRANSLATION, GA_PATH_ROTATION, GA_PATH_WEIGHTS, GA_PATH_SCALE };
+    const uint32_t components[] = {3, 4, 2, 3};
+    const ga_path paths[] = {GA_PATH_TRANSLATION, GA_PATH_ROTATION, GA_PATH_WEIGHTS, GA_PATH_SCALE};
     for (uint32_t i = 0; i < raw->track_count; i++) {
         const ga_raw_track* track = &raw->tracks[i];
         const ga_animation_channel* channel = &animation->channels[track->channel];
@@ -213,7 +213,7 @@ static void test_corpus_round_trips(void** state) {
         skip();
         return;
     }
-    const char* folders[] = { "real", "variants", "play", "pointer" };
+    const char* folders[] = {"real", "variants", "play", "pointer"};
     int checked = 0;
     for (size_t f = 0; f < sizeof folders / sizeof folders[0]; f++) {
         char* path = ts_format("%s/%s", ts_corpus_dir(), folders[f]);
@@ -287,8 +287,8 @@ static void test_caller_built_raw_clip(void** state) {
     ga_document* doc = mixed_document();
     ga_rig* rig = NULL;
     assert_int_equal(ga_rig_create(doc, NULL, &rig), GA_SUCCESS);
-    float times[] = { 0.0f, 1.0f }, bad_times[] = { 1.0f, 0.5f };
-    float values[] = { 1, 2, 3, 4, 5, 6 };
+    float times[] = {0.0f, 1.0f}, bad_times[] = {1.0f, 0.5f};
+    float values[] = {1, 2, 3, 4, 5, 6};
     ga_raw_track tracks[5];
     memset(tracks, 0, sizeof tracks);
     for (int i = 0; i < 5; i++) {
@@ -334,7 +334,7 @@ static void test_caller_built_raw_clip(void** state) {
     tracks[0].values = values + 3;
     tracks[0].channel = 7;
     raw.track_count = 1;
-    ga_raw_track pair[2] = { tracks[0], tracks[4] };
+    ga_raw_track pair[2] = {tracks[0], tracks[4]};
     raw.tracks = pair;
     raw.track_count = 2;
     memset(diags, 0, sizeof *diags);
@@ -439,7 +439,7 @@ static void test_limits_refuse_huge_accessors_before_allocating(void** state) {
     (void)state;
     ga_document* doc = huge_zero_document();
     ts_diags* diags = calloc(1, sizeof *diags);
-    recording rec = { 0, 0 };
+    recording rec = {0, 0};
     ga_runtime_options options = recording_options(&rec, diags);
 
     ga_rig* rig = NULL;

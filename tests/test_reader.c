@@ -69,7 +69,7 @@ static float* read_all_ways(const fixture* f, const ga_accessor* a) {
     float* bulk = calloc((size_t)r.count * r.components + 1, sizeof(float));
     assert_non_null(bulk);
     assert_int_equal(ga__reader_unpack(&r, bulk), GA_SUCCESS);
-    ga_reader_cursor cursor = { 0, 0 };
+    ga_reader_cursor cursor = {0, 0};
     for (uint32_t e = 0; e < r.count; e++) {
         float random_access[16], sequential[16];
         ga__reader_read(&r, e, random_access);
@@ -97,7 +97,7 @@ static void test_strided_float_vectors(void** state) {
     assert_ptr_equal(r.base, f->bytes[0] + 4);
     assert_ptr_equal(ga__reader_float_base(&r), f->bytes[0] + 4);
     float* out = read_all_ways(f, a);
-    static const float expected[9] = { 10, 20, 30, 50, 60, 70, 90, 100, 110 };
+    static const float expected[9] = {10, 20, 30, 50, 60, 70, 90, 100, 110};
     assert_memory_equal(out, expected, sizeof expected);
     free(out);
     free(f);
@@ -125,18 +125,18 @@ static void test_padded_matrix_columns(void** state) {
 /* Sparse substitution with each index size, over data and over zeros (no bufferView). */
 static void test_sparse_every_index_size(void** state) {
     (void)state;
-    static const ga_component_type types[3] = { GA_COMPONENT_UNSIGNED_BYTE, GA_COMPONENT_UNSIGNED_SHORT,
-                                                GA_COMPONENT_UNSIGNED_INT };
+    static const ga_component_type types[3] = {GA_COMPONENT_UNSIGNED_BYTE, GA_COMPONENT_UNSIGNED_SHORT,
+                                               GA_COMPONENT_UNSIGNED_INT};
     for (int with_base = 0; with_base < 2; with_base++) {
         for (int t = 0; t < 3; t++) {
             fixture* f = fixture_new();
             int16_t base[10];
             for (int i = 0; i < 10; i++) base[i] = (int16_t)(1000 * i);
-            uint8_t indices[12] = { 0 };
+            uint8_t indices[12] = {0};
             uint32_t size = ga_component_size(types[t]);
-            static const uint32_t at[3] = { 1, 4, 9 };
+            static const uint32_t at[3] = {1, 4, 9};
             for (uint32_t k = 0; k < 3; k++) memcpy(indices + k * size, &at[k], size); /* little endian host */
-            int16_t values[3] = { -32768, -7, 32767 };
+            int16_t values[3] = {-32768, -7, 32767};
             int32_t base_view = add_view(f, base, sizeof base, 0);
             int32_t index_view = add_view(f, indices, 3 * size, 0);
             int32_t value_view = add_view(f, values, sizeof values, 0);
@@ -162,14 +162,14 @@ static void test_sparse_every_index_size(void** state) {
 static void test_double_decoding(void** state) {
     (void)state;
     fixture* f = fixture_new();
-    uint8_t data[4] = { 51, 255, 0, 128 };
+    uint8_t data[4] = {51, 255, 0, 128};
     add_view(f, data, sizeof data, 0);
     const ga_accessor* a = add_accessor(f, 0, 0, 1, GA_COMPONENT_UNSIGNED_BYTE, GA_TYPE_VEC4, 1);
     ga_accessor_reader r;
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_SUCCESS);
     double normalized[4], raw[4];
     float single[4];
-    ga_reader_cursor c1 = { 0, 0 }, c2 = { 0, 0 }, c3 = { 0, 0 };
+    ga_reader_cursor c1 = {0, 0}, c2 = {0, 0}, c3 = {0, 0};
     ga__reader_next_double(&r, &c1, 0, normalized);
     ga__reader_next_double(&r, &c2, GA_READ_RAW, raw);
     ga__reader_next_float(&r, &c3, 0, single);
@@ -191,13 +191,13 @@ static void test_double_decoding(void** state) {
 static void test_forced_normalization(void** state) {
     (void)state;
     fixture* f = fixture_new();
-    int16_t data[4] = { 32767, -32767, 0, 16384 };
+    int16_t data[4] = {32767, -32767, 0, 16384};
     add_view(f, data, sizeof data, 0);
     const ga_accessor* a = add_accessor(f, 0, 0, 1, GA_COMPONENT_SHORT, GA_TYPE_VEC4, 0);
     ga_accessor_reader r;
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_SUCCESS);
     float plain[4], forced[4];
-    ga_reader_cursor c1 = { 0, 0 }, c2 = { 0, 0 };
+    ga_reader_cursor c1 = {0, 0}, c2 = {0, 0};
     ga__reader_next_float(&r, &c1, 0, plain);
     ga__reader_next_float(&r, &c2, GA_READ_NORMALIZE, forced);
     assert_true(plain[0] == 32767.0f && plain[1] == -32767.0f);
@@ -209,9 +209,9 @@ static void test_forced_normalization(void** state) {
 static void test_cursor_unsorted_sparse(void** state) {
     (void)state;
     fixture* f = fixture_new();
-    float base[4] = { 0, 1, 2, 3 };
-    uint8_t indices[3] = { 2, 0, 3 };
-    float values[3] = { 20, 100, 30 };
+    float base[4] = {0, 1, 2, 3};
+    uint8_t indices[3] = {2, 0, 3};
+    float values[3] = {20, 100, 30};
     int32_t bv = add_view(f, base, sizeof base, 0);
     int32_t iv = add_view(f, indices, sizeof indices, 0);
     int32_t vv = add_view(f, values, sizeof values, 0);
@@ -220,7 +220,7 @@ static void test_cursor_unsorted_sparse(void** state) {
     ga_accessor_reader r;
     assert_int_equal(ga__reader_init(&r, &f->doc, a), GA_SUCCESS);
     assert_null(ga__reader_float_base(&r)); /* sparse: must be decoded */
-    ga_reader_cursor cursor = { 0, 0 };
+    ga_reader_cursor cursor = {0, 0};
     float got[4];
     for (int e = 0; e < 4; e++) ga__reader_next_float(&r, &cursor, 0, &got[e]);
     assert_true(got[0] == 0.0f && got[1] == 1.0f && got[2] == 20.0f && got[3] == 30.0f);
@@ -230,7 +230,7 @@ static void test_cursor_unsorted_sparse(void** state) {
 /* What init refuses, with the range and stride rules in one place. */
 static void test_refusals(void** state) {
     (void)state;
-    uint8_t data[64] = { 0 };
+    uint8_t data[64] = {0};
     ga_accessor_reader r;
 
     fixture* f = fixture_new();
@@ -286,8 +286,8 @@ static void test_refusals(void** state) {
 static void test_unpack_sparse_index_out_of_range(void** state) {
     (void)state;
     fixture* f = fixture_new();
-    uint8_t indices[1] = { 2 };
-    float values[1] = { 5 };
+    uint8_t indices[1] = {2};
+    float values[1] = {5};
     int32_t iv = add_view(f, indices, 1, 0);
     int32_t vv = add_view(f, values, 4, 0);
     ga_accessor* a = add_accessor(f, -1, 0, 2, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR, 0);
@@ -306,7 +306,7 @@ static void test_unpack_sparse_index_out_of_range(void** state) {
 
 /* Times 0, 1 and a rotation output of two VEC4 floats of length 2 (not unit). */
 static char* rotation_document(uint32_t output_stride, const char* output_sparse) {
-    float data[2 + 8 + 2] = { 0, 1, 2, 0, 0, 0, 0, 2, 0, 0, 0, 0 };
+    float data[2 + 8 + 2] = {0, 1, 2, 0, 0, 0, 0, 2, 0, 0, 0, 0};
     char* uri = ts_data_uri(data, sizeof data);
     char stride[32] = "";
     if (output_stride) snprintf(stride, sizeof stride, ",\"byteStride\":%u", output_stride);

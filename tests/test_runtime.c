@@ -40,12 +40,13 @@ static ga_document* small_document(const char* more_channels, const char* more_s
     const float values[] = {0, 0, 0, 1, 0, 0, 2, 0, 0}, scales[] = {1, 1, 1, 3, 3, 3};
     int in = rt_floats(b, times, 3, "SCALAR"), out = rt_floats(b, values, 3, "VEC3");
     int in2 = rt_floats(b, late, 2, "SCALAR"), out2 = rt_floats(b, scales, 2, "VEC3");
-    char* rest = ts_format("\"extensionsUsed\":[\"KHR_animation_pointer\"],"
-                           "\"nodes\":[{\"children\":[2,1]},{\"translation\":[7,8,9]},{},{}],\"scenes\":[{\"nodes\":[0,3]}],"
-                           "\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d}%s],"
-                           "\"channels\":[{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}},"
-                           "{\"sampler\":1,\"target\":{\"node\":3,\"path\":\"scale\"}}%s]}]",
-                           in, out, in2, out2, more_samplers, more_channels);
+    char* rest =
+        ts_format("\"extensionsUsed\":[\"KHR_animation_pointer\"],"
+                  "\"nodes\":[{\"children\":[2,1]},{\"translation\":[7,8,9]},{},{}],\"scenes\":[{\"nodes\":[0,3]}],"
+                  "\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d}%s],"
+                  "\"channels\":[{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}},"
+                  "{\"sampler\":1,\"target\":{\"node\":3,\"path\":\"scale\"}}%s]}]",
+                  in, out, in2, out2, more_samplers, more_channels);
     ga_document* doc = rt_load(b, rest);
     free(rest);
     free(b);
@@ -117,12 +118,11 @@ static void test_clip_duration_and_rest_for_unanimated_nodes(void** state) {
 
 static void test_clip_skips_unusable_channels(void** state) {
     (void)state;
-    const char* channels =
-        ",{\"sampler\":0,\"target\":{\"path\":\"translation\"}}"                              /* no node */
-        ",{\"sampler\":0,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":"
-        "{\"pointer\":\"/nodes/2/translation\"}}}}"                                              /* pointer */
-        ",{\"sampler\":2,\"target\":{\"node\":2,\"path\":\"weights\"}}"                        /* no morph targets */
-        ",{\"sampler\":3,\"target\":{\"node\":2,\"path\":\"rotation\"}}";                      /* VEC3 for rotation */
+    const char* channels = ",{\"sampler\":0,\"target\":{\"path\":\"translation\"}}" /* no node */
+                           ",{\"sampler\":0,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":"
+                           "{\"pointer\":\"/nodes/2/translation\"}}}}"                       /* pointer */
+                           ",{\"sampler\":2,\"target\":{\"node\":2,\"path\":\"weights\"}}"   /* no morph targets */
+                           ",{\"sampler\":3,\"target\":{\"node\":2,\"path\":\"rotation\"}}"; /* VEC3 for rotation */
     const char* samplers = ",{\"input\":0,\"output\":0},{\"input\":0,\"output\":1}";
     ga_document* doc = small_document(channels, samplers);
     ga_rig* rig = NULL;
@@ -151,9 +151,10 @@ static void test_clip_skips_unordered_key_times(void** state) {
     rt_builder* b = calloc(1, sizeof *b);
     const float times[] = {0.0f, 2.0f, 1.0f}, values[] = {0, 0, 0, 1, 1, 1, 2, 2, 2};
     int in = rt_floats(b, times, 3, "SCALAR"), out = rt_floats(b, values, 3, "VEC3");
-    char* rest = ts_format("\"nodes\":[{}],\"scenes\":[{\"nodes\":[0]}],\"animations\":[{\"samplers\":[{\"input\":%d,"
-                           "\"output\":%d}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"scale\"}}]}]",
-                           in, out);
+    char* rest =
+        ts_format("\"nodes\":[{}],\"scenes\":[{\"nodes\":[0]}],\"animations\":[{\"samplers\":[{\"input\":%d,"
+                  "\"output\":%d}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"scale\"}}]}]",
+                  in, out);
     ga_document* doc = rt_load(b, rest);
     ga_rig* rig = NULL;
     ga_clip* clip = NULL;
@@ -303,9 +304,7 @@ static ga_document* random_hierarchy(uint32_t count, uint32_t seed) {
     return doc;
 }
 
-static int same_float_bits(float a, float b) {
-    return memcmp(&a, &b, sizeof a) == 0 || (isnan(a) && isnan(b));
-}
+static int same_float_bits(float a, float b) { return memcmp(&a, &b, sizeof a) == 0 || (isnan(a) && isnan(b)); }
 
 static void test_world_paths_agree_bit_for_bit(void** state) {
     (void)state;
@@ -325,8 +324,8 @@ static void test_world_paths_agree_bit_for_bit(void** state) {
                 s[c] = random_float(&random, -2.0f, 2.0f);
             }
             for (int c = 0; c < 4; c++) q[c] = random_float(&random, -1.5f, 1.5f); /* not unit on purpose */
-            if (slot % 13 == 5) memset(q, 0, 4 * sizeof(float));                /* zero: the identity */
-            if (slot % 29 == 11) t[1] = INFINITY;                                 /* non-finite: w row stays 0 0 0 1 */
+            if (slot % 13 == 5) memset(q, 0, 4 * sizeof(float));                   /* zero: the identity */
+            if (slot % 29 == 11) t[1] = INFINITY;                                  /* non-finite: w row stays 0 0 0 1 */
         }
         float* expected = malloc(64 * (size_t)n);
         float* actual = malloc(64 * (size_t)n);
@@ -353,7 +352,8 @@ static void test_world_paths_agree_bit_for_bit(void** state) {
         double* world = malloc(16 * sizeof(double) * n);
         for (uint32_t slot = 0; slot < n; slot++) {
             float local[16];
-            ga__trs_to_matrix(r.pose.translations + 3 * slot, r.pose.rotations + 4 * slot, r.pose.scales + 3 * slot, local);
+            ga__trs_to_matrix(r.pose.translations + 3 * slot, r.pose.rotations + 4 * slot, r.pose.scales + 3 * slot,
+                              local);
             double* w = world + 16 * slot;
             for (int c = 0; c < 4; c++)
                 for (int row = 0; row < 4; row++) {
@@ -453,8 +453,7 @@ static void test_rig_slots_are_level_order(void** state) {
         assert_true(depth[slot] >= depth[slot - 1]);
         if (depth[slot] == depth[slot - 1])
             assert_true(position[ga_rig_slot_node(r.rig, slot)] > position[ga_rig_slot_node(r.rig, slot - 1)]);
-        else
-            levels++;
+        else levels++;
     }
     assert_true(levels > 5); /* the generated tree is deep enough for this to mean something */
     free(position);

@@ -21,10 +21,11 @@ static ga_document* one_channel(const float* times, unsigned keys, const float* 
     rt_builder* b = calloc(1, sizeof *b);
     int in = rt_floats(b, times, keys, "SCALAR");
     int out = rt_floats(b, values, value_count, type);
-    char* rest = ts_format("\"nodes\":[{}],\"scenes\":[{\"nodes\":[0]}],\"animations\":[{\"samplers\":[{\"input\":%d,"
-                           "\"output\":%d,\"interpolation\":\"%s\"}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,"
-                           "\"path\":\"%s\"}}]}]",
-                           in, out, interpolation, path);
+    char* rest =
+        ts_format("\"nodes\":[{}],\"scenes\":[{\"nodes\":[0]}],\"animations\":[{\"samplers\":[{\"input\":%d,"
+                  "\"output\":%d,\"interpolation\":\"%s\"}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,"
+                  "\"path\":\"%s\"}}]}]",
+                  in, out, interpolation, path);
     ga_document* doc = rt_load(b, rest);
     free(rest);
     free(b);
@@ -46,7 +47,7 @@ static void test_step_holds_and_switches_exactly_at_keys(void** state) {
     rt_start(&r, one_channel(times, 3, values, 3, "VEC3", "translation", "STEP"));
     assert_true(sample_x(&r, 0.0f) == 0.0f);
     assert_true(sample_x(&r, nextafterf(1.0f, 0.0f)) == 0.0f); /* just before the key: v_k-1 */
-    assert_true(sample_x(&r, 1.0f) == 10.0f);                   /* exactly at t_k: v_k (KS/Filament give v_k-1) */
+    assert_true(sample_x(&r, 1.0f) == 10.0f);                  /* exactly at t_k: v_k (KS/Filament give v_k-1) */
     assert_true(sample_x(&r, 1.5f) == 10.0f);
     assert_true(sample_x(&r, 2.0f) == 20.0f);
     rt_stop(&r);
@@ -219,8 +220,9 @@ static ga_document* batch_document(float (*keys)[BATCH_KEYS][4], float* times) {
         snprintf(item, sizeof item, "{\"sampler\":%d,\"target\":{\"node\":%d,\"path\":\"rotation\"}}", sampler++, n);
         rt_append(channels, sizeof channels, item);
         if (n % 2 == 0) {
-            snprintf(item, sizeof item, "{\"sampler\":%d,\"target\":{\"node\":%d,\"path\":\"translation\"}},"
-                                        "{\"sampler\":%d,\"target\":{\"node\":%d,\"path\":\"scale\"}}",
+            snprintf(item, sizeof item,
+                     "{\"sampler\":%d,\"target\":{\"node\":%d,\"path\":\"translation\"}},"
+                     "{\"sampler\":%d,\"target\":{\"node\":%d,\"path\":\"scale\"}}",
                      BATCH_NODES, n, BATCH_NODES, n);
             rt_append(channels, sizeof channels, item);
         }
@@ -340,7 +342,7 @@ static void test_world_batch_matches_reference(void** state) {
         for (uint32_t slot = 0; slot < n; slot++) {
             float local[16];
             ga_pose_local_matrix(&r.pose, slot, local);
-            double* out = expected, magnitude[16];
+            double *out = expected, magnitude[16];
             for (int c = 0; c < 4; c++)
                 for (int row = 0; row < 4; row++) {
                     double v = local[4 * c + row], m = fabs(v);
@@ -372,7 +374,7 @@ static void test_world_batch_matches_reference(void** state) {
 /* Keys at 0 and 2 (t_d = 2): v0 = 1, b0 = 1, a1 = -1, v1 = 3 on x. */
 static ga_document* cubic_document(void) {
     const float times[] = {0.0f, 2.0f};
-    const float values[] = {9, 0, 0, 1, 0, 0, 1, 0, 0, /* a0 (unused), v0, b0 */
+    const float values[] = {9,  0, 0, 1, 0, 0, 1, 0, 0,  /* a0 (unused), v0, b0 */
                             -1, 0, 0, 3, 0, 0, 9, 0, 0}; /* a1, v1, b1 (unused) */
     return one_channel(times, 2, values, 6, "VEC3", "translation", "CUBICSPLINE");
 }
@@ -387,9 +389,9 @@ static void test_cubic_tangents_are_scaled_by_segment_duration(void** state) {
     rt_runtime r;
     rt_start(&r, cubic_document());
     const double u = 0.5, td = 2.0;
-    const double ours = hermite(u, td, 1, 1, 3, -1);       /* spec: tangents * t_d -> 2.5 */
-    const double filament = hermite(u, u, 1, 1, 3, -1);    /* tangents * t -> 2.125 */
-    const double unscaled = hermite(u, 1.0, 1, 1, 3, -1);  /* raylib vec3 -> 2.25 */
+    const double ours = hermite(u, td, 1, 1, 3, -1);      /* spec: tangents * t_d -> 2.5 */
+    const double filament = hermite(u, u, 1, 1, 3, -1);   /* tangents * t -> 2.125 */
+    const double unscaled = hermite(u, 1.0, 1, 1, 3, -1); /* raylib vec3 -> 2.25 */
     assert_true(fabs(ours - 2.5) < 1e-12);
     assert_true(fabs(ours - filament) > 0.1 && fabs(ours - unscaled) > 0.1);
     RT_ASSERT_NEAR(sample_x(&r, 1.0f), 2.5, 1e-6);
@@ -404,7 +406,7 @@ static void test_cubic_rotation_is_normalized(void** state) {
     (void)state;
     const float h = 0.70710678f;
     const float times[] = {0.0f, 1.0f};
-    const float values[] = {0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, /* a0, v0 = identity, b0 = 0 */
+    const float values[] = {0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0,  /* a0, v0 = identity, b0 = 0 */
                             0, 0, 0, 0, 0, 0, h, h, 0, 0, 0, 0}; /* a1 = 0, v1 = 90 deg about z, b1 */
     rt_runtime r;
     rt_start(&r, one_channel(times, 2, values, 6, "VEC4", "rotation", "CUBICSPLINE"));
@@ -421,18 +423,19 @@ static void test_cubic_weights_layout(void** state) {
     rt_builder* b = calloc(1, sizeof *b);
     const float positions[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
     const float times[] = {0.0f, 2.0f};
-    const float weights[] = {9, 9, 0, 1, 1, 0,   /* key 0: a = (9, 9) unused, v = (0, 1), b = (1, 0) */
+    const float weights[] = {9, 9,  0, 1, 1, 0,  /* key 0: a = (9, 9) unused, v = (0, 1), b = (1, 0) */
                              0, -1, 1, 0, 9, 9}; /* key 1: a = (0, -1), v = (1, 0), b unused */
     int p = rt_floats(b, positions, 3, "VEC3");
     int t0 = rt_floats(b, positions, 3, "VEC3");
     int t1 = rt_floats(b, positions, 3, "VEC3");
     int in = rt_floats(b, times, 2, "SCALAR");
     int out = rt_floats(b, weights, 12, "SCALAR");
-    char* rest = ts_format("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d},\"targets\":[{\"POSITION\":%d},"
-                           "{\"POSITION\":%d}]}]}],\"nodes\":[{\"mesh\":0}],\"scenes\":[{\"nodes\":[0]}],"
-                           "\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d,\"interpolation\":\"CUBICSPLINE\"}],"
-                           "\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}}]}]",
-                           p, t0, t1, in, out);
+    char* rest =
+        ts_format("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d},\"targets\":[{\"POSITION\":%d},"
+                  "{\"POSITION\":%d}]}]}],\"nodes\":[{\"mesh\":0}],\"scenes\":[{\"nodes\":[0]}],"
+                  "\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d,\"interpolation\":\"CUBICSPLINE\"}],"
+                  "\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}}]}]",
+                  p, t0, t1, in, out);
     rt_runtime r;
     rt_start(&r, rt_load(b, rest));
     ga_sample(r.clip, 1.0f, NULL, &r.pose);
@@ -458,11 +461,12 @@ static ga_document* quantized_weights(const void* data, size_t bytes, int compon
     int p = rt_floats(b, positions, 3, "VEC3");
     int in = rt_floats(b, times, 2, "SCALAR");
     int out = rt_accessor(b, data, bytes, component_type, 4, "SCALAR", "\"normalized\":true");
-    char* rest = ts_format("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d},\"targets\":[{\"POSITION\":%d},"
-                           "{\"POSITION\":%d}]}]}],\"nodes\":[{\"mesh\":0}],\"scenes\":[{\"nodes\":[0]}],"
-                           "\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d}],"
-                           "\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}}]}]",
-                           p, p, p, in, out);
+    char* rest =
+        ts_format("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d},\"targets\":[{\"POSITION\":%d},"
+                  "{\"POSITION\":%d}]}]}],\"nodes\":[{\"mesh\":0}],\"scenes\":[{\"nodes\":[0]}],"
+                  "\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d}],"
+                  "\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}}]}]",
+                  p, p, p, in, out);
     ga_document* doc = rt_load(b, rest);
     free(rest);
     free(b);
@@ -501,13 +505,15 @@ static void test_sparse_outputs(void** state) {
     int in = rt_floats(b, times, 3, "SCALAR");
     int indices = rt_view(b, &index, sizeof index);
     int values = rt_view(b, value, sizeof value);
-    char* accessor = ts_format("{\"componentType\":5126,\"count\":3,\"type\":\"VEC3\",\"sparse\":{\"count\":1,"
-                               "\"indices\":{\"bufferView\":%d,\"componentType\":5125},\"values\":{\"bufferView\":%d}}}",
-                               indices, values);
+    char* accessor =
+        ts_format("{\"componentType\":5126,\"count\":3,\"type\":\"VEC3\",\"sparse\":{\"count\":1,"
+                  "\"indices\":{\"bufferView\":%d,\"componentType\":5125},\"values\":{\"bufferView\":%d}}}",
+                  indices, values);
     int out = rt_raw_accessor(b, accessor);
-    char* rest = ts_format("\"nodes\":[{}],\"scenes\":[{\"nodes\":[0]}],\"animations\":[{\"samplers\":[{\"input\":%d,"
-                           "\"output\":%d}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}}]}]",
-                           in, out);
+    char* rest =
+        ts_format("\"nodes\":[{}],\"scenes\":[{\"nodes\":[0]}],\"animations\":[{\"samplers\":[{\"input\":%d,"
+                  "\"output\":%d}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}}]}]",
+                  in, out);
     rt_runtime r;
     rt_start(&r, rt_load(b, rest));
     assert_true(sample_x(&r, 0.0f) == 0.0f);
@@ -527,12 +533,14 @@ static void test_rest_pose_and_weight_defaults(void** state) {
     rt_builder* b = calloc(1, sizeof *b);
     const float positions[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
     int p = rt_floats(b, positions, 3, "VEC3");
-    char* rest = ts_format(
-        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d},\"targets\":[{\"POSITION\":%d},{\"POSITION\":%d}]}],"
-        "\"weights\":[0.25,0.5]},{\"primitives\":[{\"attributes\":{\"POSITION\":%d},\"targets\":[{\"POSITION\":%d}]}]}],"
-        "\"nodes\":[{\"mesh\":0,\"translation\":[1,2,3],\"scale\":[4,5,6]},{\"mesh\":0,\"weights\":[0.75,1]},"
-        "{\"mesh\":1,\"rotation\":[0,0,0,0.5]},{}],\"scenes\":[{\"nodes\":[0,1,2,3]}]",
-        p, p, p, p, p);
+    char* rest =
+        ts_format("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d},\"targets\":[{\"POSITION\":%d},{"
+                  "\"POSITION\":%d}]}],"
+                  "\"weights\":[0.25,0.5]},{\"primitives\":[{\"attributes\":{\"POSITION\":%d},\"targets\":[{"
+                  "\"POSITION\":%d}]}]}],"
+                  "\"nodes\":[{\"mesh\":0,\"translation\":[1,2,3],\"scale\":[4,5,6]},{\"mesh\":0,\"weights\":[0.75,1]},"
+                  "{\"mesh\":1,\"rotation\":[0,0,0,0.5]},{}],\"scenes\":[{\"nodes\":[0,1,2,3]}]",
+                  p, p, p, p, p);
     rt_runtime r;
     rt_start(&r, rt_load(b, rest));
     assert_int_equal(ga_rig_total_weights(r.rig), 5);
@@ -557,7 +565,8 @@ static void test_matrix_node_rest_pose(void** state) {
     (void)state;
     rt_builder* b = calloc(1, sizeof *b);
     /* T(1,2,3) * Rz(90) * S(2) */
-    ga_document* doc = rt_load(b, "\"nodes\":[{\"matrix\":[0,2,0,0,-2,0,0,0,0,0,2,0,1,2,3,1]}],\"scenes\":[{\"nodes\":[0]}]");
+    ga_document* doc =
+        rt_load(b, "\"nodes\":[{\"matrix\":[0,2,0,0,-2,0,0,0,0,0,2,0,1,2,3,1]}],\"scenes\":[{\"nodes\":[0]}]");
     rt_runtime r;
     rt_start(&r, doc);
     const float* t = rt_translation(&r, 0);
@@ -579,10 +588,11 @@ static void test_world_through_three_levels(void** state) {
     (void)state;
     rt_builder* b = calloc(1, sizeof *b);
     const float h = 0.70710678f;
-    char* rest = ts_format("\"nodes\":[{\"translation\":[1,0,0]},{\"children\":[2],\"translation\":[1,0,0],"
-                           "\"rotation\":[0,0,%.9g,%.9g]},{\"children\":[0],\"translation\":[1,0,0],\"scale\":[2,2,2]}],"
-                           "\"scenes\":[{\"nodes\":[1]}]",
-                           (double)h, (double)h);
+    char* rest =
+        ts_format("\"nodes\":[{\"translation\":[1,0,0]},{\"children\":[2],\"translation\":[1,0,0],"
+                  "\"rotation\":[0,0,%.9g,%.9g]},{\"children\":[0],\"translation\":[1,0,0],\"scale\":[2,2,2]}],"
+                  "\"scenes\":[{\"nodes\":[1]}]",
+                  (double)h, (double)h);
     rt_runtime r;
     rt_start(&r, rt_load(b, rest));
     const int32_t* parents = ga_rig_parents(r.rig);
@@ -616,7 +626,8 @@ static void test_non_unit_quaternion_does_not_scale(void** state) {
 static void test_joint_matrices(void** state) {
     (void)state;
     rt_builder* b = calloc(1, sizeof *b);
-    const float ibm[32] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -1, 0, 0, 1, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -1, -1, 0, 1};
+    const float ibm[32] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -1, 0,  0, 1,
+                           1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -1, -1, 0, 1};
     const float times[] = {0.0f, 1.0f};
     const float h = 0.70710678f;
     const float rotations[] = {0, 0, 0, 1, 0, 0, h, h};
@@ -625,12 +636,13 @@ static void test_joint_matrices(void** state) {
     int ibm_accessor = rt_floats(b, ibm, 2, "MAT4");
     int in = rt_floats(b, times, 2, "SCALAR");
     int out = rt_floats(b, rotations, 2, "VEC4");
-    char* rest = ts_format("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d}}]}],"
-                           "\"nodes\":[{\"mesh\":0,\"skin\":0,\"translation\":[0,5,0]},{\"children\":[2],\"translation\":[1,0,0]},"
-                           "{\"translation\":[0,1,0]}],\"skins\":[{\"joints\":[1,2],\"inverseBindMatrices\":%d}],"
-                           "\"scenes\":[{\"nodes\":[0,1]}],\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d}],"
-                           "\"channels\":[{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"rotation\"}}]}]",
-                           p, ibm_accessor, in, out);
+    char* rest = ts_format(
+        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d}}]}],"
+        "\"nodes\":[{\"mesh\":0,\"skin\":0,\"translation\":[0,5,0]},{\"children\":[2],\"translation\":[1,0,0]},"
+        "{\"translation\":[0,1,0]}],\"skins\":[{\"joints\":[1,2],\"inverseBindMatrices\":%d}],"
+        "\"scenes\":[{\"nodes\":[0,1]}],\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d}],"
+        "\"channels\":[{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"rotation\"}}]}]",
+        p, ibm_accessor, in, out);
     rt_runtime r;
     rt_start(&r, rt_load(b, rest));
     assert_int_equal(ga_rig_skin_count(r.rig), 1);
@@ -710,8 +722,8 @@ static void test_cursor_matches_binary_search(void** state) {
     for (int i = 0; i < 20000; i++) {
         float time;
         if (i < 10000) time = (float)i / 600.0f - (i % 50 == 0 ? 0.3f : 0.0f); /* forward, sometimes back */
-        else time = (random01() * 1.2f - 0.1f) * duration;  /* random, beyond both ends */
-        if (i % 97 == 0) time = (float)((i % 301) / 30.0);                  /* exact keys */
+        else time = (random01() * 1.2f - 0.1f) * duration;                     /* random, beyond both ends */
+        if (i % 97 == 0) time = (float)((i % 301) / 30.0);                     /* exact keys */
         ga_sample(r.clip, time, cursor, &r.pose);
         ga_sample(r.clip, time, NULL, &reference);
         assert_memory_equal(r.pose.translations, reference.translations, 3 * sizeof(float));

@@ -123,10 +123,10 @@ static void test_pointer_equals_classic(void** state) {
         int32_t node;
         ga_path path;
     } cases[] = {
-        { "/nodes/0/translation", 0, GA_PATH_TRANSLATION },
-        { "/nodes/1/rotation", 1, GA_PATH_ROTATION },
-        { "/nodes/2/scale", 2, GA_PATH_SCALE },
-        { "/nodes/0/weights", 0, GA_PATH_WEIGHTS },
+        {"/nodes/0/translation", 0, GA_PATH_TRANSLATION},
+        {"/nodes/1/rotation", 1, GA_PATH_ROTATION},
+        {"/nodes/2/scale", 2, GA_PATH_SCALE},
+        {"/nodes/0/weights", 0, GA_PATH_WEIGHTS},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         ga_resolved_target p = resolve(&f, cases[i].pointer);
@@ -231,8 +231,7 @@ static void instantiate(const char* pattern, char* out, size_t capacity) {
         if (p[0] == '{' && p[1] == '}') {
             out[n++] = '0';
             p++;
-        } else
-            out[n++] = *p;
+        } else out[n++] = *p;
     }
     out[n] = 0;
 }
@@ -288,10 +287,8 @@ static void test_template_metadata(void** state) {
         size_t parent = strlen(row->parent);
         if (strncmp(row->pointer, row->parent, parent) != 0 || row->pointer[parent] != '/')
             fail_msg("%s: parent %s is not its prefix", row->pointer, row->parent);
-        if (row->object == GA_TARGET_OBJECT_ROOT)
-            assert_int_equal(parent, 0);
-        else
-            assert_true(parent > 0);
+        if (row->object == GA_TARGET_OBJECT_ROOT) assert_int_equal(parent, 0);
+        else assert_true(parent > 0);
         for (uint32_t j = 0; j < i; j++)
             if (strcmp(rows[j].pointer, row->pointer) == 0) fail_msg("%s listed twice", row->pointer);
         bool read_only = (row->flags & GA_TEMPLATE_READ_ONLY) != 0;

@@ -20,9 +20,9 @@ static void test_classify(void** state) {
     assert_int_equal(classify(""), GA_URI_RELATIVE);
     assert_int_equal(classify("./a:b"), GA_URI_RELATIVE);
     assert_int_equal(classify("a/b:c"), GA_URI_RELATIVE);
-    assert_int_equal(classify("1a:b"), GA_URI_RELATIVE);    /* a scheme starts with a letter */
+    assert_int_equal(classify("1a:b"), GA_URI_RELATIVE); /* a scheme starts with a letter */
     assert_int_equal(classify("-x:y"), GA_URI_RELATIVE);
-    assert_int_equal(classify("%2Fetc"), GA_URI_RELATIVE);  /* only absolute after decoding */
+    assert_int_equal(classify("%2Fetc"), GA_URI_RELATIVE); /* only absolute after decoding */
     assert_int_equal(classify("data:,x"), GA_URI_DATA);
     assert_int_equal(classify("DATA:application/octet-stream;base64,AA=="), GA_URI_DATA);
     assert_int_equal(classify("http://example.com/a.bin"), GA_URI_OTHER_SCHEME);
@@ -34,8 +34,8 @@ static void test_classify(void** state) {
     assert_int_equal(classify("\\x"), GA_URI_ABSOLUTE_PATH);
     assert_int_equal(classify("C:\\x.bin"), GA_URI_ABSOLUTE_PATH);
     assert_int_equal(classify("c:/x.bin"), GA_URI_ABSOLUTE_PATH);
-    assert_int_equal(classify("C:x.bin"), GA_URI_ABSOLUTE_PATH);  /* drive-relative is not in the folder either */
-    assert_int_equal(ga__uri_classify("http:", 4), GA_URI_RELATIVE);  /* length-delimited: "http" */
+    assert_int_equal(classify("C:x.bin"), GA_URI_ABSOLUTE_PATH);     /* drive-relative is not in the folder either */
+    assert_int_equal(ga__uri_classify("http:", 4), GA_URI_RELATIVE); /* length-delimited: "http" */
 }
 
 /* ---- data: URIs ----------------------------------------------------------------------------- */
@@ -68,27 +68,27 @@ static void test_data_uri_split(void** state) {
     assert_string_equal(p.media, "application/gltf-buffer");
     assert_string_equal(p.payload, "");
     assert_true(split("data:,hello%20world", &p));
-    assert_string_equal(p.media, "text/plain");  /* RFC 2397 default */
+    assert_string_equal(p.media, "text/plain"); /* RFC 2397 default */
     assert_false(p.base64);
     assert_string_equal(p.payload, "hello%20world");
     assert_true(split("data:;base64,AA==", &p));
     assert_string_equal(p.media, "text/plain");
     assert_true(p.base64);
     assert_true(split("data:text/plain;charset=US-ASCII,hi", &p));
-    assert_string_equal(p.media, "text/plain");  /* parameters are not part of the media type */
+    assert_string_equal(p.media, "text/plain"); /* parameters are not part of the media type */
     assert_false(p.base64);
     assert_true(split("DATA:Application/Octet-Stream;BASE64,AA==", &p));
     assert_string_equal(p.media, "Application/Octet-Stream");
     assert_true(p.base64);
     assert_true(split("data:a/b,x,y", &p));
-    assert_string_equal(p.payload, "x,y");  /* the first comma ends the header */
+    assert_string_equal(p.payload, "x,y"); /* the first comma ends the header */
 }
 
 static void test_data_uri_rejects(void** state) {
     (void)state;
     data_parts p;
     assert_false(split("data:", &p));
-    assert_false(split("data:application/octet-stream;base64", &p));  /* no comma */
+    assert_false(split("data:application/octet-stream;base64", &p)); /* no comma */
     assert_false(split("data:;;base64,AA==", &p));
     assert_false(split("data:application/octet-stream;;base64,AA==", &p));
     assert_false(split("data:application;base64,AA==", &p));
@@ -134,15 +134,15 @@ static void test_relative_path_normalization(void** state) {
     assert_path("sub/x/../a.bin", "sub/a.bin");
     assert_path("sub/x/y/../../a.bin", "sub/a.bin");
     assert_path("sub\\a.bin", "sub/a.bin");
-    assert_path("sub%5Ca.bin", "sub/a.bin");  /* a decoded backslash is a separator too */
+    assert_path("sub%5Ca.bin", "sub/a.bin"); /* a decoded backslash is a separator too */
     assert_path("a/", "a");
     assert_path("my%20file.bin", "my file.bin");
     assert_path("%41%62.bin", "Ab.bin");
     assert_path("%e2%82%ac.bin", "\xe2\x82\xac.bin");
-    assert_path("a.bin?x=1#frag", "a.bin?x=1#frag");  /* query/fragment are kept literally */
+    assert_path("a.bin?x=1#frag", "a.bin?x=1#frag"); /* query/fragment are kept literally */
     assert_path("...", "...");
     assert_path("..a/b..", "..a/b..");
-    assert_path("~/x.bin", "~/x.bin");              /* never shell-expanded */
+    assert_path("~/x.bin", "~/x.bin"); /* never shell-expanded */
     assert_path("$HOME/x.bin", "$HOME/x.bin");
     assert_path("a`touch x`.bin", "a`touch x`.bin");
 }
@@ -150,27 +150,56 @@ static void test_relative_path_normalization(void** state) {
 static void test_relative_path_policy(void** state) {
     (void)state;
     static const char* const escaping[] = {
-        "../x.bin", "a/../../x.bin", "..", "../", "..\\x.bin", "..\\..\\x.bin", "a\\..\\..\\x.bin",
-        "..%2Fx.bin", "..%2fx.bin", "%2e%2e/x.bin", "%2E%2E%5Cx.bin", ".%2E/x.bin", "sub/%2e%2e/%2e%2e/x",
-        "/etc/passwd", "%2Fetc/passwd", "%5C%5Cserver/x", "\\\\server\\share\\x", "C:\\x.bin", "c:/x.bin",
-        "C%3A/x.bin", "C%3a%5Cx.bin", "a/../C:/x.bin", "http://example.com/x", "http%3A//example.com/x",
-        "file:///etc/passwd", "data:,x", "a.bin%00.png", "%00", "", ".", "./", "a/..", "a/./..",
+        "../x.bin",
+        "a/../../x.bin",
+        "..",
+        "../",
+        "..\\x.bin",
+        "..\\..\\x.bin",
+        "a\\..\\..\\x.bin",
+        "..%2Fx.bin",
+        "..%2fx.bin",
+        "%2e%2e/x.bin",
+        "%2E%2E%5Cx.bin",
+        ".%2E/x.bin",
+        "sub/%2e%2e/%2e%2e/x",
+        "/etc/passwd",
+        "%2Fetc/passwd",
+        "%5C%5Cserver/x",
+        "\\\\server\\share\\x",
+        "C:\\x.bin",
+        "c:/x.bin",
+        "C%3A/x.bin",
+        "C%3a%5Cx.bin",
+        "a/../C:/x.bin",
+        "http://example.com/x",
+        "http%3A//example.com/x",
+        "file:///etc/passwd",
+        "data:,x",
+        "a.bin%00.png",
+        "%00",
+        "",
+        ".",
+        "./",
+        "a/..",
+        "a/./..",
     };
     for (size_t i = 0; i < sizeof escaping / sizeof escaping[0]; i++) assert_refused(escaping[i], GA_ERROR_PATH_POLICY);
     char out[16];
-    assert_int_equal(ga__uri_to_relative_path("a\0b", 3, out, sizeof out), GA_ERROR_PATH_POLICY);  /* raw NUL */
+    assert_int_equal(ga__uri_to_relative_path("a\0b", 3, out, sizeof out), GA_ERROR_PATH_POLICY); /* raw NUL */
 }
 
 static void test_relative_path_malformed_escape(void** state) {
     (void)state;
     static const char* const malformed[] = {"%", "%4", "a%2", "%zz", "%g0", "%0g", "a%%20", "%-1"};
-    for (size_t i = 0; i < sizeof malformed / sizeof malformed[0]; i++) assert_refused(malformed[i], GA_ERROR_INVALID_GLTF);
+    for (size_t i = 0; i < sizeof malformed / sizeof malformed[0]; i++)
+        assert_refused(malformed[i], GA_ERROR_INVALID_GLTF);
 }
 
 static void test_relative_path_capacity(void** state) {
     (void)state;
     char out[6];
-    assert_int_equal(to_path("a.bin", out, 6), GA_SUCCESS);  /* length + 1 is always enough */
+    assert_int_equal(to_path("a.bin", out, 6), GA_SUCCESS); /* length + 1 is always enough */
     assert_string_equal(out, "a.bin");
     assert_int_equal(to_path("a.bin", out, 5), GA_ERROR_BUFFER_TOO_SMALL);
     assert_int_equal(ga__uri_to_relative_path("a", 1, NULL, 4), GA_ERROR_INVALID_ARGUMENT);
@@ -179,8 +208,8 @@ static void test_relative_path_capacity(void** state) {
 /* ---- files on disk -------------------------------------------------------------------------- */
 
 typedef struct file_fixture {
-    char root[256];     /* mkdtemp folder */
-    char base[300];     /* root/base: the asset folder */
+    char root[256]; /* mkdtemp folder */
+    char base[300]; /* root/base: the asset folder */
     int allocs, frees;
     ga_allocator allocator;
 } file_fixture;
@@ -235,7 +264,7 @@ static int setup_files(void** state) {
     free(fifo);
     make_link(f->root, "base/link", "../outside/secret.bin");
     make_link(f->root, "base/dirlink", "../outside");
-    make_link(f->root, "base/sublink", "sub/b.bin");  /* a symlink that stays inside is fine */
+    make_link(f->root, "base/sublink", "sub/b.bin"); /* a symlink that stays inside is fine */
     make_link(f->root, "baselink", "base");
     f->allocator.alloc = counting_alloc;
     f->allocator.free = counting_free;
@@ -253,8 +282,9 @@ static void remove_path(const char* root, const char* name, int is_dir) {
 
 static int teardown_files(void** state) {
     file_fixture* f = *state;
-    static const char* const files[] = {"base/a.bin", "base/empty.bin", "base/sub/b.bin", "base/fifo", "base/link",
-                                        "base/dirlink", "base/sublink", "baselink", "outside/secret.bin"};
+    static const char* const files[] = {"base/a.bin",   "base/empty.bin", "base/sub/b.bin",
+                                        "base/fifo",    "base/link",      "base/dirlink",
+                                        "base/sublink", "baselink",       "outside/secret.bin"};
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) remove_path(f->root, files[i], 0);
     remove_path(f->root, "base/sub", 1);
     remove_path(f->root, "base", 1);
@@ -275,7 +305,7 @@ static ga_result read_in(file_fixture* f, const char* base, const char* uri, uin
     } else {
         assert_null(data);
     }
-    assert_int_equal(f->allocs, f->frees);  /* nothing leaks, on success or failure */
+    assert_int_equal(f->allocs, f->frees); /* nothing leaks, on success or failure */
     return result;
 }
 
@@ -290,7 +320,7 @@ static void test_default_reader_reads_inside(void** state) {
     assert_string_equal(content, "bee");
     assert_int_equal(read_in(f, f->base, "empty.bin", 100, content, sizeof content), GA_SUCCESS);
     assert_string_equal(content, "");
-    char* via_link = ts_format("%s/baselink", f->root);  /* the base folder itself may be a symlink */
+    char* via_link = ts_format("%s/baselink", f->root); /* the base folder itself may be a symlink */
     assert_int_equal(read_in(f, via_link, "a.bin", 100, content, sizeof content), GA_SUCCESS);
     free(via_link);
     char* trailing = ts_format("%s/", f->base);
@@ -309,7 +339,7 @@ static void test_default_reader_policy(void** state) {
     assert_int_equal(read_in(f, f->base, "C:/x.bin", 100, content, 64), GA_ERROR_PATH_POLICY);
     assert_int_equal(read_in(f, f->base, "\\x.bin", 100, content, 64), GA_ERROR_PATH_POLICY);
     assert_int_equal(read_in(f, f->base, "", 100, content, 64), GA_ERROR_PATH_POLICY);
-    assert_int_equal(read_in(f, f->base, "link", 100, content, 64), GA_ERROR_PATH_POLICY);  /* symlink escape */
+    assert_int_equal(read_in(f, f->base, "link", 100, content, 64), GA_ERROR_PATH_POLICY); /* symlink escape */
     assert_int_equal(read_in(f, f->base, "dirlink/secret.bin", 100, content, 64), GA_ERROR_PATH_POLICY);
 }
 
@@ -317,8 +347,8 @@ static void test_default_reader_errors(void** state) {
     file_fixture* f = *state;
     char content[64];
     assert_int_equal(read_in(f, f->base, "missing.bin", 100, content, 64), GA_ERROR_IO);
-    assert_int_equal(read_in(f, f->base, "sub", 100, content, 64), GA_ERROR_IO);   /* a directory */
-    assert_int_equal(read_in(f, f->base, "fifo", 100, content, 64), GA_ERROR_IO);  /* must not block */
+    assert_int_equal(read_in(f, f->base, "sub", 100, content, 64), GA_ERROR_IO);  /* a directory */
+    assert_int_equal(read_in(f, f->base, "fifo", 100, content, 64), GA_ERROR_IO); /* must not block */
     /* The reader returns at most max_size bytes: the loader needs no more than byteLength. */
     char whole[64];
     assert_int_equal(read_in(f, f->base, "a.bin", 10, whole, 64), GA_SUCCESS);

@@ -38,9 +38,9 @@ static int add_raw(builder* b, const void* data, size_t bytes, int component, in
     append(b->views, sizeof b->views, "%s{\"buffer\":0,\"byteOffset\":%zu,\"byteLength\":%zu", sep, b->bin_size, bytes);
     if (stride) append(b->views, sizeof b->views, ",\"byteStride\":%d", stride);
     append(b->views, sizeof b->views, "}");
-    append(b->accessors, sizeof b->accessors, "%s{\"bufferView\":%d,\"componentType\":%d,\"count\":%u,\"type\":\"%s\"%s%s%s}",
-           sep, b->count, component, count, type, normalized ? ",\"normalized\":true" : "", extra && *extra ? "," : "",
-           extra ? extra : "");
+    append(b->accessors, sizeof b->accessors,
+           "%s{\"bufferView\":%d,\"componentType\":%d,\"count\":%u,\"type\":\"%s\"%s%s%s}", sep, b->count, component,
+           count, type, normalized ? ",\"normalized\":true" : "", extra && *extra ? "," : "", extra ? extra : "");
     b->bin_size += bytes;
     return b->count++;
 }
@@ -78,9 +78,7 @@ static int add_floats(builder* b, const char* type, const float* values, unsigne
     return add_floats_ex(b, type, values, n, bounds, 0);
 }
 
-static int add_times(builder* b, const float* times, unsigned n) {
-    return add_floats(b, "SCALAR", times, n, 1);
-}
+static int add_times(builder* b, const float* times, unsigned n) { return add_floats(b, "SCALAR", times, n, 1); }
 
 /* The whole document: asset, buffer, views, accessors (when there are any), then `rest`. */
 static char* build(const builder* b, const char* rest) {
@@ -139,9 +137,10 @@ static void expect_clean(const ts_diags* d, ga_result r) {
 /* One animation, one sampler (input, output, interpolation), one channel on node 0 / `path`. */
 static char* one_channel(const builder* b, const char* nodes, int input, int output, const char* interpolation,
                          const char* target, const char* more) {
-    char* rest = ts_format("\"nodes\":%s,\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d,\"interpolation\":\"%s\"}],"
-                           "\"channels\":[{\"sampler\":0,\"target\":%s}]}]%s%s",
-                           nodes, input, output, interpolation, target, more && *more ? "," : "", more ? more : "");
+    char* rest =
+        ts_format("\"nodes\":%s,\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d,\"interpolation\":\"%s\"}],"
+                  "\"channels\":[{\"sampler\":0,\"target\":%s}]}]%s%s",
+                  nodes, input, output, interpolation, target, more && *more ? "," : "", more ? more : "");
     char* json = build(b, rest);
     free(rest);
     return json;
@@ -203,7 +202,7 @@ static void test_input_values(void** state) {
     size_t non_increasing = 0;
     for (size_t i = 0; i < d.count; i++)
         if (strcmp(d.items[i].code, "ACCESSOR_ANIMATION_INPUT_NON_INCREASING") == 0) non_increasing++;
-    assert_int_equal(non_increasing, 3);   /* indices 1, 2 and 4: the previous value starts at 0 */
+    assert_int_equal(non_increasing, 3); /* indices 1, 2 and 4: the previous value starts at 0 */
     free(json);
     free(b);
 }
@@ -314,18 +313,19 @@ static void test_duplicate_targets(void** state) {
     (void)state;
     builder* b = calloc(1, sizeof *b);
     int in = add_times(b, times2, 2), out = add_floats(b, "VEC3", vec3x2, 6, 0);
-    char* rest = ts_format("\"nodes\":[{},{}],\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d}],\"channels\":["
-                           "{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}},"
-                           "{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}},"
-                           "{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}}]},"
-                           "{\"samplers\":[{\"input\":%d,\"output\":%d}],\"channels\":["
-                           "{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}}]}]",
-                           in, out, in, out);
+    char* rest =
+        ts_format("\"nodes\":[{},{}],\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d}],\"channels\":["
+                  "{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}},"
+                  "{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}},"
+                  "{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}}]},"
+                  "{\"samplers\":[{\"input\":%d,\"output\":%d}],\"channels\":["
+                  "{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}}]}]",
+                  in, out, in, out);
     char* json = build(b, rest);
     ts_diags d;
     validate_json(json, &d);
     expect_at(&d, "ANIMATION_DUPLICATE_TARGETS", "/animations/0/channels/0/target");
-    assert_int_equal(d.errors, 1);   /* the second animation is independent */
+    assert_int_equal(d.errors, 1); /* the second animation is independent */
     free(rest);
     free(json);
     free(b);
@@ -447,9 +447,10 @@ static char* skinned_meshes(builder* b) {
     int pos = add_floats(b, "VEC3", p, 9, 1);
     int joints = add_raw(b, j, sizeof j, UBYTE, 0, "VEC4", 3, 0, NULL);
     int weights = add_floats(b, "VEC4", w, 12, 0);
-    return ts_format("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d,\"JOINTS_0\":%d,\"WEIGHTS_0\":%d}}]},"
-                     "{\"primitives\":[{\"attributes\":{\"POSITION\":%d}}]}]",
-                     pos, joints, weights, pos);
+    return ts_format(
+        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d,\"JOINTS_0\":%d,\"WEIGHTS_0\":%d}}]},"
+        "{\"primitives\":[{\"attributes\":{\"POSITION\":%d}}]}]",
+        pos, joints, weights, pos);
 }
 
 static void expect_skin_doc(builder* b, const char* nodes, const char* skins, const char* more, ts_diags* d) {
@@ -503,7 +504,8 @@ static void test_skin_ibm(void** state) {
     int mat3 = add_floats(b, "MAT3", ibm, 18, 0);
     ts_diags d;
     char skins[512];
-    snprintf(skins, sizeof skins, "[{\"joints\":[1,2],\"inverseBindMatrices\":%d},{\"joints\":[1,2],\"inverseBindMatrices\":%d},"
+    snprintf(skins, sizeof skins,
+             "[{\"joints\":[1,2],\"inverseBindMatrices\":%d},{\"joints\":[1,2],\"inverseBindMatrices\":%d},"
              "{\"joints\":[1,2],\"inverseBindMatrices\":%d},{\"joints\":[1],\"inverseBindMatrices\":%d}]",
              good, bad_row, mat3, good);
     expect_skin_doc(b, "[{\"mesh\":0,\"skin\":0},{\"children\":[2]},{}]", skins, NULL, &d);
@@ -560,16 +562,20 @@ static char* pointer_doc(builder* b, const char* nodes, const char* channels, in
     return json;
 }
 
-#define PTR_CHANNEL(p) "{\"sampler\":0,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":{\"pointer\":\"" p "\"}}}}"
+#define PTR_CHANNEL(p)                                                                                                 \
+    "{\"sampler\":0,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":{\"pointer\":\"" p      \
+    "\"}}}}"
 #define PTR_AT(c) "/animations/0/channels/" #c "/target/extensions/KHR_animation_pointer/pointer"
 
 static void test_pointer_valid(void** state) {
     (void)state;
     builder* b = calloc(1, sizeof *b);
     int in = add_times(b, times2, 2), out = add_floats(b, "VEC3", vec3x2, 6, 0);
-    char* json = pointer_doc(b, "[{},{\"matrix\":[2,0,0,0,0,2,0,0,0,0,2,0,0,0,0,1]}]",
-                             PTR_CHANNEL("/nodes/0/translation") "," PTR_CHANNEL("/nodes/1/translation") ","
-                             PTR_CHANNEL("/materials/0/pbrMetallicRoughness/baseColorFactor"), in, out, NULL);
+    char* json =
+        pointer_doc(b, "[{},{\"matrix\":[2,0,0,0,0,2,0,0,0,0,2,0,0,0,0,1]}]",
+                    PTR_CHANNEL("/nodes/0/translation") "," PTR_CHANNEL("/nodes/1/translation") "," PTR_CHANNEL(
+                        "/materials/0/pbrMetallicRoughness/baseColorFactor"),
+                    in, out, NULL);
     ts_diags d;
     expect_clean(&d, validate_json(json, &d));
     free(json);
@@ -582,8 +588,8 @@ static void test_pointer_shape(void** state) {
     int in = add_times(b, times2, 2), out = add_floats(b, "VEC3", vec3x2, 6, 0);
     char* json = pointer_doc(b, "[{}]",
                              "{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"pointer\",\"extensions\":"
-                             "{\"KHR_animation_pointer\":{\"pointer\":\"/nodes/0/translation\"}}}},"
-                             PTR_CHANNEL("nodes/0/translation") "," PTR_CHANNEL("/nodes/~2/scale"),
+                             "{\"KHR_animation_pointer\":{\"pointer\":\"/nodes/0/translation\"}}}}," PTR_CHANNEL(
+                                 "nodes/0/translation") "," PTR_CHANNEL("/nodes/~2/scale"),
                              in, out, NULL);
     ts_diags d;
     validate_json(json, &d);
@@ -600,11 +606,14 @@ static void test_pointer_unresolved(void** state) {
     builder* b = calloc(1, sizeof *b);
     int in = add_times(b, times2, 2), out = add_floats(b, "VEC3", vec3x2, 6, 0);
     char* mesh = morph_mesh(b, 2, NULL);
-    char* json = pointer_doc(b, "[{\"mesh\":0},{\"matrix\":[2,0,0,0,0,2,0,0,0,0,2,0,0,0,0,1]}]",
-                             PTR_CHANNEL("/nodes/7/translation") "," PTR_CHANNEL("/nodes/0/matrix") ","
-                             PTR_CHANNEL("/nodes/0/weights/2") "," PTR_CHANNEL("/nodes/1/scale") ","
-                             PTR_CHANNEL("/meshes/0/name") "," PTR_CHANNEL("/nodes/01/translation"),
-                             in, out, mesh);
+    char*
+        json =
+            pointer_doc(
+                b, "[{\"mesh\":0},{\"matrix\":[2,0,0,0,0,2,0,0,0,0,2,0,0,0,0,1]}]",
+                PTR_CHANNEL("/nodes/7/translation") "," PTR_CHANNEL("/nodes/0/matrix") "," PTR_CHANNEL("/nodes/0/"
+                                                                                                       "weights/2") "," PTR_CHANNEL(
+                    "/nodes/1/scale") "," PTR_CHANNEL("/meshes/0/name") "," PTR_CHANNEL("/nodes/01/translation"),
+                in, out, mesh);
     ts_diags d;
     validate_json(json, &d);
     expect_at(&d, "KHR_ANIMATION_POINTER_UNRESOLVED_TARGET", PTR_AT(0));
@@ -627,15 +636,22 @@ static void test_pointer_duplicates(void** state) {
     char* mesh = morph_mesh(b, 2, NULL);
     char* rest = ts_format(
         "\"extensionsUsed\":[\"KHR_animation_pointer\"],\"nodes\":[{\"mesh\":0},{\"mesh\":0}],%s,\"animations\":["
-        "{\"samplers\":[{\"input\":%d,\"output\":%d}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}},"
-        PTR_CHANNEL("/nodes/0/translation") "]},"
-        "{\"samplers\":[{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d}],\"channels\":["
-        "{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}},{\"sampler\":1,\"target\":{\"path\":\"pointer\","
-        "\"extensions\":{\"KHR_animation_pointer\":{\"pointer\":\"/nodes/0/weights/1\"}}}},"
-        "{\"sampler\":1,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":{\"pointer\":\"/nodes/1/weights/1\"}}}},"
-        "{\"sampler\":1,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":{\"pointer\":\"/nodes/1/weights/1\"}}}},"
-        "{\"sampler\":1,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":{\"pointer\":\"/meshes/0/weights/0\"}}}},"
-        "{\"sampler\":0,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":{\"pointer\":\"/meshes/0/weights\"}}}}]}]",
+        "{\"samplers\":[{\"input\":%d,\"output\":%d}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":"
+        "\"translation\"}}," PTR_CHANNEL(
+            "/nodes/0/translation") "]},"
+                                    "{\"samplers\":[{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d}],"
+                                    "\"channels\":["
+                                    "{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}},{\"sampler\":1,"
+                                    "\"target\":{\"path\":\"pointer\","
+                                    "\"extensions\":{\"KHR_animation_pointer\":{\"pointer\":\"/nodes/0/weights/1\"}}}},"
+                                    "{\"sampler\":1,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_"
+                                    "pointer\":{\"pointer\":\"/nodes/1/weights/1\"}}}},"
+                                    "{\"sampler\":1,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_"
+                                    "pointer\":{\"pointer\":\"/nodes/1/weights/1\"}}}},"
+                                    "{\"sampler\":1,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_"
+                                    "pointer\":{\"pointer\":\"/meshes/0/weights/0\"}}}},"
+                                    "{\"sampler\":0,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_"
+                                    "pointer\":{\"pointer\":\"/meshes/0/weights\"}}}}]}]",
         mesh, in, out, in, wout, in, one);
     char* json = build(b, rest);
     ts_diags d;
@@ -659,13 +675,16 @@ static void test_pointer_output(void** state) {
     int in = add_times(b, times2, 2), out = add_floats(b, "VEC3", vec3x2, 6, 0);
     int quat = add_floats(b, "VEC4", q, 8, 0), wrong = add_floats(b, "SCALAR", w, 3, 0);
     char* mesh = morph_mesh(b, 2, NULL);
-    char* rest = ts_format(
-        "\"extensionsUsed\":[\"KHR_animation_pointer\"],\"nodes\":[{\"mesh\":0}],%s,\"animations\":["
-        "{\"samplers\":[{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d}],\"channels\":["
-        PTR_CHANNEL("/nodes/0/rotation") ","
-        "{\"sampler\":1,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":{\"pointer\":\"/nodes/0/scale\"}}}},"
-        "{\"sampler\":2,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":{\"pointer\":\"/nodes/0/weights\"}}}}]}]",
-        mesh, in, out, in, quat, in, wrong);
+    char* rest =
+        ts_format("\"extensionsUsed\":[\"KHR_animation_pointer\"],\"nodes\":[{\"mesh\":0}],%s,\"animations\":["
+                  "{\"samplers\":[{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%"
+                  "d}],\"channels\":[" PTR_CHANNEL(
+                      "/nodes/0/rotation") ","
+                                           "{\"sampler\":1,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_"
+                                           "animation_pointer\":{\"pointer\":\"/nodes/0/scale\"}}}},"
+                                           "{\"sampler\":2,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_"
+                                           "animation_pointer\":{\"pointer\":\"/nodes/0/weights\"}}}}]}]",
+                  mesh, in, out, in, quat, in, wrong);
     char* json = build(b, rest);
     ts_diags d;
     validate_json(json, &d);
@@ -690,10 +709,12 @@ static void test_many_channels(void** state) {
     assert_non_null(rest);
     size_t n = (size_t)snprintf(rest, capacity, "\"nodes\":[");
     for (int i = 0; i < N; i++) n += (size_t)snprintf(rest + n, capacity - n, "%s{}", i ? "," : "");
-    n += (size_t)snprintf(rest + n, capacity - n, "],\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d}],\"channels\":[", in, out);
+    n += (size_t)snprintf(rest + n, capacity - n,
+                          "],\"animations\":[{\"samplers\":[{\"input\":%d,\"output\":%d}],\"channels\":[", in, out);
     for (int i = 0; i < N; i++)
-        n += (size_t)snprintf(rest + n, capacity - n, "%s{\"sampler\":0,\"target\":{\"node\":%d,\"path\":\"translation\"}}",
-                              i ? "," : "", i == N - 1 ? 0 : i);
+        n += (size_t)snprintf(rest + n, capacity - n,
+                              "%s{\"sampler\":0,\"target\":{\"node\":%d,\"path\":\"translation\"}}", i ? "," : "",
+                              i == N - 1 ? 0 : i);
     snprintf(rest + n, capacity - n, "]}]");
     char* json = build(b, rest);
     ga_load_options options;

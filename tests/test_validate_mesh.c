@@ -247,13 +247,15 @@ static void test_target_override_declared(void** state) {
     int indices = add_accessor(b, view, UINT, 0, "SCALAR", 3, NULL);
     int moved = add_accessor(b, view, FLOAT, 0, "VEC3", 1, "\"min\":[0,0,0],\"max\":[0,0,0]");
     char* rest = ts_format("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d},\"indices\":%d,"
-                           "\"targets\":[{\"POSITION\":%d}]}]}]", position, indices, moved);
+                           "\"targets\":[{\"POSITION\":%d}]}]}]",
+                           position, indices, moved);
     char* json = build(b, rest);
     ts_diags d;
     assert_int_equal(validate_json(json, &d), GA_ERROR_INVALID_GLTF);
     expect_at(&d, "BUFFER_VIEW_TARGET_OVERRIDE", "/meshes/0/primitives/0/targets/0/POSITION");
     assert_int_equal(count_code(&d, "BUFFER_VIEW_TARGET_OVERRIDE"), 1);
-    assert_non_null(strstr(message_of(&d, "BUFFER_VIEW_TARGET_OVERRIDE"), "Initial: 'IndexBuffer', new: 'VertexBuffer'"));
+    assert_non_null(
+        strstr(message_of(&d, "BUFFER_VIEW_TARGET_OVERRIDE"), "Initial: 'IndexBuffer', new: 'VertexBuffer'"));
     free(rest);
     free(json);
     builder_free(b);
@@ -270,7 +272,8 @@ static void test_target_override_by_use(void** state) {
     int position = add_accessor(b, view, FLOAT, 0, "VEC3", 3, "\"min\":[0,0,0],\"max\":[0,0,0]");
     int other = add_positions(b, 3, 1);
     char* rest = ts_format("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d},\"indices\":%d}]},"
-                           "{\"primitives\":[{\"attributes\":{\"POSITION\":%d}}]}]", other, indices, position);
+                           "{\"primitives\":[{\"attributes\":{\"POSITION\":%d}}]}]",
+                           other, indices, position);
     char* json = build(b, rest);
     ts_diags d;
     validate_json(json, &d);
@@ -287,7 +290,8 @@ static void test_target_override_by_use(void** state) {
  * skin (joint counts in `skins`), each using mesh 0 whose primitive has `attributes`. */
 static char* skinned_doc(const doc_builder* b, const char* attributes, const unsigned* skins, unsigned skin_count) {
     unsigned joints = 0;
-    for (unsigned s = 0; s < skin_count; s++) if (skins[s] > joints) joints = skins[s];
+    for (unsigned s = 0; s < skin_count; s++)
+        if (skins[s] > joints) joints = skins[s];
     char nodes[8192] = "{\"children\":[", skin_list[4096] = "";
     for (unsigned j = 1; j < joints; j++) append(nodes, sizeof nodes, "%s%u", j > 1 ? "," : "", j);
     append(nodes, sizeof nodes, "]}");
@@ -337,7 +341,7 @@ static void test_joints_index_oob(void** state) {
     (void)state;
     static const unsigned char joints[] = {0, 1, 0, 0, 0, 2, 0, 0};
     static const float weights[] = {0.5f, 0.5f, 0, 0, 0.5f, 0.5f, 0, 0};
-    static const unsigned skins[] = {3, 2};   /* the smallest skin (1) limits the joint index to 1 */
+    static const unsigned skins[] = {3, 2}; /* the smallest skin (1) limits the joint index to 1 */
     ts_diags d;
     assert_int_equal(validate_influences(joints, weights, 2, skins, 2, &d), GA_ERROR_INVALID_GLTF);
     expect_at(&d, "ACCESSOR_JOINTS_INDEX_OOB", joints0);
@@ -368,7 +372,7 @@ static void test_joints_used_zero_weight(void** state) {
     static const float weights[] = {1, 0, 0, 0};
     static const unsigned skins[] = {3};
     ts_diags d;
-    assert_int_equal(validate_influences(joints, weights, 1, skins, 1, &d), GA_SUCCESS);   /* a warning only */
+    assert_int_equal(validate_influences(joints, weights, 1, skins, 1, &d), GA_SUCCESS); /* a warning only */
     expect_at(&d, "ACCESSOR_JOINTS_USED_ZERO_WEIGHT", joints0);
     assert_int_equal(count_code(&d, "ACCESSOR_JOINTS_USED_ZERO_WEIGHT"), 2);
     assert_int_equal(severity_of(&d, "ACCESSOR_JOINTS_USED_ZERO_WEIGHT"), GA_SEVERITY_WARNING);
@@ -405,7 +409,7 @@ static void test_weights_non_normalized(void** state) {
 /* 2e-7 per counted weight absorbs float32 rounding: 1 - 1 ulp passes, 1 - 3e-7 with one weight fails. */
 static void test_weights_sum_tolerance(void** state) {
     (void)state;
-    float below_one = 1.0f - 5.9604645e-8f;   /* the float below 1 */
+    float below_one = 1.0f - 5.9604645e-8f; /* the float below 1 */
     float weights[8] = {0.5f, 0, 0, 0, 1.0f - 3e-7f, 0, 0, 0};
     weights[1] = below_one - 0.5f;
     static const unsigned char joints[] = {0, 1, 0, 0, 0, 0, 0, 0};
@@ -427,7 +431,8 @@ static void test_two_sets(void** state) {
     int wa = add_weights_f32(b, weights_a, 1), wb = add_weights_f32(b, weights_b, 1);
     char attributes[160];
     snprintf(attributes, sizeof attributes,
-             "{\"POSITION\":%d,\"JOINTS_0\":%d,\"JOINTS_1\":%d,\"WEIGHTS_0\":%d,\"WEIGHTS_1\":%d}", position, ja, jb, wa, wb);
+             "{\"POSITION\":%d,\"JOINTS_0\":%d,\"JOINTS_1\":%d,\"WEIGHTS_0\":%d,\"WEIGHTS_1\":%d}", position, ja, jb,
+             wa, wb);
     static const unsigned skins[] = {5};
     char* json = skinned_doc(b, attributes, skins, 1);
     ts_diags d;
@@ -435,7 +440,7 @@ static void test_two_sets(void** state) {
     expect_at(&d, "ACCESSOR_JOINTS_INDEX_DUPLICATE", "/meshes/0/primitives/0/attributes/JOINTS_1");
     expect_at(&d, "ACCESSOR_WEIGHTS_NON_NORMALIZED", "/meshes/0/primitives/0/attributes/WEIGHTS_0");
     expect_at(&d, "ACCESSOR_WEIGHTS_NON_NORMALIZED", "/meshes/0/primitives/0/attributes/WEIGHTS_1");
-    expect_message(&d, "ACCESSOR_WEIGHTS_NON_NORMALIZED", "sum: 1.125.");   /* the duplicate is not summed */
+    expect_message(&d, "ACCESSOR_WEIGHTS_NON_NORMALIZED", "sum: 1.125."); /* the duplicate is not summed */
     free(json);
     builder_free(b);
 }
@@ -472,7 +477,8 @@ static void test_sparse_weights(void** state) {
     int value_view = add_view(b, values, sizeof values, NULL);
     char sparse[160];
     snprintf(sparse, sizeof sparse,
-             "\"sparse\":{\"count\":1,\"indices\":{\"bufferView\":%d,\"componentType\":5121},\"values\":{\"bufferView\":%d}}",
+             "\"sparse\":{\"count\":1,\"indices\":{\"bufferView\":%d,\"componentType\":5121},\"values\":{"
+             "\"bufferView\":%d}}",
              index_view, value_view);
     int w = add_accessor(b, -1, FLOAT, 0, "VEC4", 3, sparse);
     char attributes[128];
@@ -496,8 +502,9 @@ static void test_influences_skipped(void** state) {
     static const float weights[] = {2, 0, 0, 0};
     doc_builder* b = builder_new();
     int position = add_positions(b, 1, 1), j = add_joints_u8(b, joints, 1), w = add_weights_f32(b, weights, 1);
-    char* rest = ts_format("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d,\"JOINTS_0\":%d,\"WEIGHTS_0\":%d}}]}]",
-                           position, j, w);
+    char* rest =
+        ts_format("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d,\"JOINTS_0\":%d,\"WEIGHTS_0\":%d}}]}]",
+                  position, j, w);
     char* json = build(b, rest);
     ts_diags d;
     validate_json(json, &d);
@@ -519,14 +526,15 @@ static void test_influences_skipped(void** state) {
 static void test_mesh_data_codes(void** state) {
     (void)state;
     /* Vertex data: reported, never blocking (the load policy table in diag.c). */
-    assert_false(ga__code_blocks_loading("ACCESSOR_WEIGHTS_NON_NORMALIZED", "/meshes/0/primitives/0/attributes/WEIGHTS_0"));
+    assert_false(
+        ga__code_blocks_loading("ACCESSOR_WEIGHTS_NON_NORMALIZED", "/meshes/0/primitives/0/attributes/WEIGHTS_0"));
     assert_false(ga__code_blocks_loading("ACCESSOR_WEIGHTS_NEGATIVE", ""));
     assert_false(ga__code_blocks_loading("ACCESSOR_JOINTS_INDEX_OOB", ""));
     assert_false(ga__code_blocks_loading("ACCESSOR_JOINTS_INDEX_DUPLICATE", ""));
     assert_false(ga__code_blocks_loading("ACCESSOR_JOINTS_USED_ZERO_WEIGHT", ""));
     assert_true(ga__code_blocks_loading("ACCESSOR_INVALID_FLOAT", "/accessors/0"));
     assert_true(ga__code_blocks_loading(NULL, NULL));
-    assert_true(ga__code_policy_table_sorted());   /* looked up with bsearch */
+    assert_true(ga__code_policy_table_sorted()); /* looked up with bsearch */
 }
 
 /* ---- load policy ------------------------------------------------------------------------------- */
@@ -646,7 +654,8 @@ static void test_many_vertices(void** state) {
     int wb = add_weights_f32(b, weights, N);
     char attributes[160];
     snprintf(attributes, sizeof attributes,
-             "{\"POSITION\":%d,\"JOINTS_0\":%d,\"JOINTS_1\":%d,\"WEIGHTS_0\":%d,\"WEIGHTS_1\":%d}", position, ja, jb, wa, wb);
+             "{\"POSITION\":%d,\"JOINTS_0\":%d,\"JOINTS_1\":%d,\"WEIGHTS_0\":%d,\"WEIGHTS_1\":%d}", position, ja, jb,
+             wa, wb);
     static const unsigned skins[] = {8};
     char* json = skinned_doc(b, attributes, skins, 1);
     ts_diags d;
@@ -655,7 +664,8 @@ static void test_many_vertices(void** state) {
     double seconds = (double)(clock() - start) / CLOCKS_PER_SEC;
     printf("%d vertices x 2 sets: %zu errors, %.3f s load + validate\n", N, d.errors, seconds);
     assert_int_equal(d.errors, 2);
-    expect_message(&d, "ACCESSOR_WEIGHTS_NON_NORMALIZED", "(at indices 799996..799999) have non-normalized sum: 1.125.");
+    expect_message(&d, "ACCESSOR_WEIGHTS_NON_NORMALIZED",
+                   "(at indices 799996..799999) have non-normalized sum: 1.125.");
     free(json);
     builder_free(b);
     free(joints_a);

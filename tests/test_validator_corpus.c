@@ -14,8 +14,8 @@
 
 typedef struct allowed_deviation {
     const char* file;
-    const char* missing_code;   /* an expected error code we may lack (NULL = any) */
-    int verdict_may_differ;     /* 1: our verdict may differ as well */
+    const char* missing_code; /* an expected error code we may lack (NULL = any) */
+    int verdict_may_differ;   /* 1: our verdict may differ as well */
     const char* reason;
 } allowed_deviation;
 
@@ -62,9 +62,7 @@ static void list_free(str_list* l) {
     memset(l, 0, sizeof *l);
 }
 
-static int compare_strings(const void* a, const void* b) {
-    return strcmp(*(char* const*)a, *(char* const*)b);
-}
+static int compare_strings(const void* a, const void* b) { return strcmp(*(char* const*)a, *(char* const*)b); }
 
 /* ---- finding the inputs ------------------------------------------------------------------------ */
 
@@ -109,8 +107,8 @@ static const char* find_key(const char* p, const char* end, const char* key) {
 
 typedef struct report {
     long num_errors;
-    str_list error_codes;   /* distinct codes */
-    str_list errors;        /* "CODE@pointer" of each error message */
+    str_list error_codes; /* distinct codes */
+    str_list errors;      /* "CODE@pointer" of each error message */
 } report;
 
 /* Copies the JSON string or number at `v` (without quotes) into out. */
@@ -155,8 +153,8 @@ static int parse_report(const char* text, report* r) {
 /* ---- loading with every diagnostic collected --------------------------------------------------- */
 
 typedef struct collected {
-    str_list codes;         /* distinct codes of any severity */
-    str_list errors;        /* "CODE@pointer" of each error */
+    str_list codes;  /* distinct codes of any severity */
+    str_list errors; /* "CODE@pointer" of each error */
     size_t errors_count;
 } collected;
 
@@ -206,7 +204,11 @@ static void check_file(const char* root, const char* path, tally* t) {
     report expected;
     int parsed = parse_report(text, &expected);
     free(text);
-    if (!parsed) { printf("  cannot parse %s\n", report_path); t->unexpected++; return; }
+    if (!parsed) {
+        printf("  cannot parse %s\n", report_path);
+        t->unexpected++;
+        return;
+    }
     const char* rel = path + strlen(root) + 1;
 
     collected got;
@@ -234,8 +236,8 @@ static void check_file(const char* root, const char* path, tally* t) {
     if (!verdict_ok || missing.count) {
         if (allowed) t->allowed++;
         else t->unexpected++;
-        printf("  %s %s: expected %s (numErrors=%ld), got %s (%s, %zu errors)\n", allowed ? "ALLOWED " : "MISMATCH", rel,
-               they_fail ? "errors" : "no errors", expected.num_errors, we_fail ? "errors" : "no errors",
+        printf("  %s %s: expected %s (numErrors=%ld), got %s (%s, %zu errors)\n", allowed ? "ALLOWED " : "MISMATCH",
+               rel, they_fail ? "errors" : "no errors", expected.num_errors, we_fail ? "errors" : "no errors",
                ga_result_string(result), got.errors_count);
         print_list("expected errors", &expected.errors);
         print_list("missing codes", &missing);

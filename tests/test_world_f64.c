@@ -77,7 +77,7 @@ static void test_quaternion_normalization_matches_float(void** state) {
     memset(b, 0, sizeof *b);
     rt_runtime r;
     rt_start(&r, rt_load(b, "\"nodes\":[{\"children\":[1]},{}],\"scenes\":[{\"nodes\":[0]}]"));
-    const float q[4] = { 0.0f, 0.0f, 2.0f, 2.0f }; /* 90 degrees about z, length 2.83 */
+    const float q[4] = {0.0f, 0.0f, 2.0f, 2.0f}; /* 90 degrees about z, length 2.83 */
     memcpy(r.pose.rotations, q, sizeof q);
     memset(r.pose.rotations + 4, 0, 4 * sizeof(float));
     double world[32];
@@ -103,9 +103,9 @@ typedef struct bound_stats {
 static void absolute_local(const float* t, const float* q, const float* s, double* m) {
     const double x = q[0], y = q[1], z = q[2], w = q[3];
     const double n = x * x + y * y + z * z + w * w, k = n > 0.0 ? 2.0 / n : 0.0;
-    const double r[9] = { 1.0 - k * (y * y + z * z), k * (x * y + w * z),       k * (x * z - w * y),
-                          k * (x * y - w * z),       1.0 - k * (x * x + z * z), k * (y * z + w * x),
-                          k * (x * z + w * y),       k * (y * z - w * x),       1.0 - k * (x * x + y * y) };
+    const double r[9] = {1.0 - k * (y * y + z * z), k * (x * y + w * z),       k * (x * z - w * y),
+                         k * (x * y - w * z),       1.0 - k * (x * x + z * z), k * (y * z + w * x),
+                         k * (x * z + w * y),       k * (y * z - w * x),       1.0 - k * (x * x + y * y)};
     for (int c = 0; c < 3; c++)
         for (int row = 0; row < 3; row++) m[4 * c + row] = fabs(r[3 * c + row] * s[c]);
     for (int row = 0; row < 3; row++) m[12 + row] = fabs((double)t[row]);

@@ -74,10 +74,10 @@ static const float TIMES2[2] = {0.25f, 1.0f};
 typedef struct fixture {
     ga_writer* writer;
     uint32_t root, arm, hand, anim, second_anim;
-    float move[9];            /* arm translation, LINEAR, 3 keys */
-    float steps[12];          /* hand rotation, STEP, 3 keys, float */
-    float turns[12];          /* root rotation, LINEAR, 3 keys, int16 normalized */
-    float grow[18];           /* hand scale, CUBICSPLINE, 2 keys (in, value, out) */
+    float move[9];   /* arm translation, LINEAR, 3 keys */
+    float steps[12]; /* hand rotation, STEP, 3 keys, float */
+    float turns[12]; /* root rotation, LINEAR, 3 keys, int16 normalized */
+    float grow[18];  /* hand scale, CUBICSPLINE, 2 keys (in, value, out) */
 } fixture;
 
 static void build_fixture(fixture* f) {
@@ -103,7 +103,8 @@ static void build_fixture(fixture* f) {
     const float grow[18] = {0, 0, 0, 1, 1, 1, 0.5f, 0.5f, 0.5f, -1, -1, -1, 3, 3, 3, 0, 0, 0};
     memcpy(f->grow, grow, sizeof grow);
 
-    ga_writer_channel c = {f->arm, GA_PATH_TRANSLATION, GA_INTERPOLATION_LINEAR, TIMES3, 3, f->move, GA_COMPONENT_FLOAT};
+    ga_writer_channel c = {f->arm,  GA_PATH_TRANSLATION, GA_INTERPOLATION_LINEAR, TIMES3, 3,
+                           f->move, GA_COMPONENT_FLOAT};
     uint32_t index = 99;
     assert_int_equal(ga_writer_add_channel(w, f->anim, &c, &index), GA_SUCCESS);
     assert_int_equal(index, 0);
@@ -112,9 +113,10 @@ static void build_fixture(fixture* f) {
     assert_int_equal(index, 1);
     ga_writer_channel q = {f->root, GA_PATH_ROTATION, GA_INTERPOLATION_LINEAR, TIMES3, 3, f->turns, GA_COMPONENT_SHORT};
     assert_int_equal(ga_writer_add_channel(w, f->anim, &q, NULL), GA_SUCCESS);
-    ga_writer_channel s = {f->hand, GA_PATH_SCALE, GA_INTERPOLATION_CUBICSPLINE, TIMES2, 2, f->grow, GA_COMPONENT_FLOAT};
+    ga_writer_channel s = {f->hand, GA_PATH_SCALE,     GA_INTERPOLATION_CUBICSPLINE, TIMES2, 2,
+                           f->grow, GA_COMPONENT_FLOAT};
     assert_int_equal(ga_writer_add_channel(w, f->anim, &s, NULL), GA_SUCCESS);
-    ga_writer_channel again = c;   /* same target, other animation: fine; same times: shared input */
+    ga_writer_channel again = c; /* same target, other animation: fine; same times: shared input */
     assert_int_equal(ga_writer_add_channel(w, f->second_anim, &again, NULL), GA_SUCCESS);
 }
 
@@ -178,7 +180,7 @@ static void test_empty_writer(void** state) {
     ga_document* doc = NULL;
     assert_int_equal(ga_writer_create(NULL, &w), GA_SUCCESS);
     assert_int_equal(ga_writer_write_glb_memory(w, &data, &size), GA_SUCCESS);
-    assert_int_equal(size, 12 + 8 + read_u32((const uint8_t*)data + 12));   /* no BIN chunk */
+    assert_int_equal(size, 12 + 8 + read_u32((const uint8_t*)data + 12)); /* no BIN chunk */
     assert_int_equal(ts_load_bytes(data, size, NULL, &doc), GA_SUCCESS);
     assert_int_equal(doc->node_count, 0);
     assert_int_equal(doc->buffer_count, 0);
@@ -253,7 +255,7 @@ static void check_animation(const ga_document* doc, const fixture* f) {
     assert_int_equal(s[3].interpolation, GA_INTERPOLATION_CUBICSPLINE);
     check_input(doc, s[0].input, TIMES3, 3);
     check_input(doc, s[3].input, TIMES2, 2);
-    assert_int_equal(s[1].input, s[0].input);   /* identical times share one accessor */
+    assert_int_equal(s[1].input, s[0].input); /* identical times share one accessor */
     assert_int_equal(doc->animations[f->second_anim].samplers[0].input, s[0].input);
     assert_int_equal(doc->accessors[s[0].output].type, GA_TYPE_VEC3);
     check_output(doc, s[0].output, f->move, 3, 3, 0.0);
@@ -350,7 +352,7 @@ static void test_sampling_key_times(void** state) {
         assert_rotation_near(run.pose.rotations + 4 * hand, f.steps + 4 * k, 1e-6);
         assert_rotation_near(run.pose.rotations + 4 * root, f.turns + 4 * k, 1e-4);
     }
-    ga_sample(run.clip, 0.25f, NULL, &run.pose);   /* LINEAR halfway, STEP holds key 0 */
+    ga_sample(run.clip, 0.25f, NULL, &run.pose); /* LINEAR halfway, STEP holds key 0 */
     const float half[3] = {0.5f, 1.0f, 1.5f};
     assert_near(run.pose.translations + 3 * arm, half, 3, 1e-6);
     assert_rotation_near(run.pose.rotations + 4 * hand, f.steps, 1e-6);
@@ -375,13 +377,14 @@ static void test_names_escaped(void** state) {
     assert_int_equal(ga_writer_create(NULL, &w), GA_SUCCESS);
     assert_int_equal(ga_writer_add_node(w, name, t, NULL, NULL, NULL), GA_SUCCESS);
     assert_int_equal(ga_writer_add_node(w, "bad \xc3(", NULL, NULL, NULL, NULL), GA_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(ga_writer_add_node(w, "surrogate \xed\xa0\x80", NULL, NULL, NULL, NULL), GA_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(ga_writer_add_node(w, "surrogate \xed\xa0\x80", NULL, NULL, NULL, NULL),
+                     GA_ERROR_INVALID_ARGUMENT);
     assert_int_equal(ga_writer_add_node(w, "overlong \xc0\xaf", NULL, NULL, NULL, NULL), GA_ERROR_INVALID_ARGUMENT);
     assert_int_equal(ga_writer_write_glb_memory(w, &data, &size), GA_SUCCESS);
     assert_int_equal(ts_load_bytes(data, size, NULL, &doc), GA_SUCCESS);
     assert_int_equal(doc->node_count, 1);
     assert_string_equal(doc->nodes[0].name.data, name);
-    for (int i = 0; i < 3; ++i) assert_true(doc->nodes[0].translation[i] == t[i]);   /* %.9g is exact */
+    for (int i = 0; i < 3; ++i) assert_true(doc->nodes[0].translation[i] == t[i]); /* %.9g is exact */
     ga_document_free(doc);
     ga_writer_free_memory(NULL, data);
     ga_writer_free(w);
@@ -399,17 +402,17 @@ static void test_hierarchy_rules(void** state) {
     assert_int_equal(ga_writer_add_node(w, "c", NULL, NULL, NULL, &c), GA_SUCCESS);
     assert_int_equal(ga_writer_add_child(w, a, a), GA_ERROR_INVALID_ARGUMENT);
     assert_int_equal(ga_writer_add_child(w, a, b), GA_SUCCESS);
-    assert_int_equal(ga_writer_add_child(w, c, b), GA_ERROR_INVALID_ARGUMENT);   /* second parent */
-    assert_int_equal(ga_writer_add_child(w, b, a), GA_ERROR_INVALID_ARGUMENT);   /* cycle */
+    assert_int_equal(ga_writer_add_child(w, c, b), GA_ERROR_INVALID_ARGUMENT); /* second parent */
+    assert_int_equal(ga_writer_add_child(w, b, a), GA_ERROR_INVALID_ARGUMENT); /* cycle */
     assert_int_equal(ga_writer_add_child(w, a, 7), GA_ERROR_INVALID_ARGUMENT);
     uint32_t roots[2] = {a, a};
-    assert_int_equal(ga_writer_add_scene(w, NULL, roots, 2, NULL), GA_ERROR_INVALID_ARGUMENT);  /* twice */
-    assert_int_equal(ga_writer_add_scene(w, NULL, &b, 1, NULL), GA_ERROR_INVALID_ARGUMENT);     /* not a root */
+    assert_int_equal(ga_writer_add_scene(w, NULL, roots, 2, NULL), GA_ERROR_INVALID_ARGUMENT); /* twice */
+    assert_int_equal(ga_writer_add_scene(w, NULL, &b, 1, NULL), GA_ERROR_INVALID_ARGUMENT);    /* not a root */
     assert_int_equal(ga_writer_add_scene(w, NULL, NULL, 1, NULL), GA_ERROR_INVALID_ARGUMENT);
     roots[1] = c;
     assert_int_equal(ga_writer_add_scene(w, NULL, roots, 2, NULL), GA_SUCCESS);
     assert_int_equal(ga_writer_add_scene(w, "empty", NULL, 0, NULL), GA_SUCCESS);
-    assert_int_equal(ga_writer_add_child(w, a, c), GA_ERROR_INVALID_ARGUMENT);   /* c is a scene root */
+    assert_int_equal(ga_writer_add_child(w, a, c), GA_ERROR_INVALID_ARGUMENT); /* c is a scene root */
     assert_int_equal(ga_writer_set_default_scene(w, 1), GA_SUCCESS);
     assert_int_equal(ga_writer_set_default_scene(w, 2), GA_ERROR_INVALID_ARGUMENT);
     const float bad_rotation[4] = {0, 0, 0, 2}, nan_translation[3] = {0, NAN, 0};
@@ -432,9 +435,18 @@ static void test_hierarchy_rules(void** state) {
 /* Expects `result` for a channel that differs from a valid one by `edit`. */
 typedef void (*channel_edit)(ga_writer_channel* c);
 
-static void edit_unsorted(ga_writer_channel* c) { static const float t[2] = {1, 1}; c->times = t; }
-static void edit_negative(ga_writer_channel* c) { static const float t[2] = {-1, 1}; c->times = t; }
-static void edit_nan_time(ga_writer_channel* c) { static const float t[2] = {0, NAN}; c->times = t; }
+static void edit_unsorted(ga_writer_channel* c) {
+    static const float t[2] = {1, 1};
+    c->times = t;
+}
+static void edit_negative(ga_writer_channel* c) {
+    static const float t[2] = {-1, 1};
+    c->times = t;
+}
+static void edit_nan_time(ga_writer_channel* c) {
+    static const float t[2] = {0, NAN};
+    c->times = t;
+}
 static void edit_no_keys(ga_writer_channel* c) { c->key_count = 0; }
 static void edit_null_values(ga_writer_channel* c) { c->values = NULL; }
 static void edit_bad_node(ga_writer_channel* c) { c->node = 42; }
@@ -461,14 +473,24 @@ static void edit_cubic_one_key(ga_writer_channel* c) {
 
 static void test_channel_rules(void** state) {
     (void)state;
-    static const struct { channel_edit edit; ga_result expected; } cases[] = {
-        {edit_unsorted, GA_ERROR_INVALID_ARGUMENT},     {edit_negative, GA_ERROR_INVALID_ARGUMENT},
-        {edit_nan_time, GA_ERROR_INVALID_ARGUMENT},     {edit_no_keys, GA_ERROR_INVALID_ARGUMENT},
-        {edit_null_values, GA_ERROR_INVALID_ARGUMENT},  {edit_bad_node, GA_ERROR_INVALID_ARGUMENT},
-        {edit_weights, GA_ERROR_UNSUPPORTED},           {edit_pointer, GA_ERROR_UNSUPPORTED},
-        {edit_bad_path, GA_ERROR_INVALID_ARGUMENT},     {edit_bad_interpolation, GA_ERROR_INVALID_ARGUMENT},
-        {edit_short_translation, GA_ERROR_INVALID_ARGUMENT}, {edit_uint_type, GA_ERROR_INVALID_ARGUMENT},
-        {edit_non_unit, GA_ERROR_INVALID_ARGUMENT},     {edit_unsigned_negative, GA_ERROR_INVALID_ARGUMENT},
+    static const struct {
+        channel_edit edit;
+        ga_result expected;
+    } cases[] = {
+        {edit_unsorted, GA_ERROR_INVALID_ARGUMENT},
+        {edit_negative, GA_ERROR_INVALID_ARGUMENT},
+        {edit_nan_time, GA_ERROR_INVALID_ARGUMENT},
+        {edit_no_keys, GA_ERROR_INVALID_ARGUMENT},
+        {edit_null_values, GA_ERROR_INVALID_ARGUMENT},
+        {edit_bad_node, GA_ERROR_INVALID_ARGUMENT},
+        {edit_weights, GA_ERROR_UNSUPPORTED},
+        {edit_pointer, GA_ERROR_UNSUPPORTED},
+        {edit_bad_path, GA_ERROR_INVALID_ARGUMENT},
+        {edit_bad_interpolation, GA_ERROR_INVALID_ARGUMENT},
+        {edit_short_translation, GA_ERROR_INVALID_ARGUMENT},
+        {edit_uint_type, GA_ERROR_INVALID_ARGUMENT},
+        {edit_non_unit, GA_ERROR_INVALID_ARGUMENT},
+        {edit_unsigned_negative, GA_ERROR_INVALID_ARGUMENT},
         {edit_cubic_one_key, GA_ERROR_INVALID_ARGUMENT},
     };
     static const float times[2] = {0, 1}, values[8] = {0, 0, 0, 1, 0.6f, 0, 0, 0.8f};
@@ -493,7 +515,7 @@ static void test_channel_rules(void** state) {
     assert_int_equal(size, 0);
     ga_writer_channel ok = {node, GA_PATH_ROTATION, GA_INTERPOLATION_LINEAR, times, 2, values, GA_COMPONENT_BYTE};
     assert_int_equal(ga_writer_add_channel(w, anim, &ok, NULL), GA_SUCCESS);
-    assert_int_equal(ga_writer_add_channel(w, anim, &ok, NULL), GA_ERROR_INVALID_ARGUMENT);   /* same target */
+    assert_int_equal(ga_writer_add_channel(w, anim, &ok, NULL), GA_ERROR_INVALID_ARGUMENT); /* same target */
     assert_int_equal(ga_writer_add_channel(w, 5, &ok, NULL), GA_ERROR_INVALID_ARGUMENT);
     assert_int_equal(ga_writer_add_channel(w, anim, NULL, NULL), GA_ERROR_INVALID_ARGUMENT);
     assert_int_equal(ga_writer_write_glb_memory(w, &data, &size), GA_SUCCESS);
@@ -530,7 +552,8 @@ static void test_byte_rotation_unit_length(void** state) {
     assert_int_equal(ts_load_bytes(data, size, NULL, &doc), GA_SUCCESS);
     for (uint32_t k = 0; k < 64; ++k) {
         float q[4];
-        assert_int_equal(ga_accessor_read_float(doc, (uint32_t)doc->animations[0].samplers[0].output, k, q, 4), GA_SUCCESS);
+        assert_int_equal(ga_accessor_read_float(doc, (uint32_t)doc->animations[0].samplers[0].output, k, q, 4),
+                         GA_SUCCESS);
         double length = sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2] + (double)q[3] * q[3]);
         assert_true(fabs(length - 1.0) < 5e-3);
         for (uint32_t i = 0; i < 4; ++i) assert_true(fabs(q[i] - values[4 * k + i]) <= 1.0 / 127.0 + 1e-6);
@@ -544,7 +567,7 @@ static void test_byte_rotation_unit_length(void** state) {
 
 typedef struct chunk_sink {
     size_t calls, bytes;
-    size_t fail_at;           /* call number that fails (0 = never) */
+    size_t fail_at; /* call number that fails (0 = never) */
 } chunk_sink;
 
 static ga_result sink_write(void* user, const void* data, size_t size) {
@@ -590,7 +613,7 @@ static void test_atomic_file(void** state) {
     fputs("old contents", old);
     fclose(old);
     assert_int_equal(chmod(path, 0640), 0);
-    assert_int_equal(ga_writer_write_glb(f.writer, path), GA_SUCCESS);   /* replaces the old file */
+    assert_int_equal(ga_writer_write_glb(f.writer, path), GA_SUCCESS); /* replaces the old file */
     void* written = ts_read_file(path, &file_size);
     assert_non_null(written);
     assert_int_equal(file_size, size);
@@ -625,7 +648,7 @@ static void test_atomic_failure_leaves_nothing(void** state) {
     assert_int_equal(ga_writer_write_glb(f.writer, folder), GA_ERROR_IO);
     assert_int_equal(ga_write_file_atomic(folder, "x", 1), GA_ERROR_IO);
     assert_int_equal(count_entries(dir, ".tmp."), 0);
-    if (geteuid() != 0) {   /* root may write anywhere */
+    if (geteuid() != 0) { /* root may write anywhere */
         char* locked = ts_format("%s/locked", dir);
         assert_int_equal(mkdir(locked, 0555), 0);
         char* inside = ts_format("%s/out.glb", locked);
@@ -650,7 +673,7 @@ static void test_atomic_failure_leaves_nothing(void** state) {
 typedef struct counting_allocator {
     long live;
     long allocations;
-    long fail_after;          /* allocations that succeed before failures start (-1 = never) */
+    long fail_after; /* allocations that succeed before failures start (-1 = never) */
 } counting_allocator;
 
 static void* counting_alloc(void* user, size_t size) {
@@ -675,14 +698,15 @@ static ga_result build_with(const ga_allocator* allocator) {
     void* data = NULL;
     size_t size;
     ga_result r = ga_writer_create(allocator, &w);
-    for (int i = 0; i < 20 && r == GA_SUCCESS; ++i) r = ga_writer_add_node(w, "node with a name", NULL, NULL, NULL, &node);
+    for (int i = 0; i < 20 && r == GA_SUCCESS; ++i)
+        r = ga_writer_add_node(w, "node with a name", NULL, NULL, NULL, &node);
     if (r == GA_SUCCESS) r = ga_writer_add_scene(w, "scene", &node, 1, NULL);
     if (r == GA_SUCCESS) r = ga_writer_add_animation(w, "anim", &anim);
     ga_writer_channel c = {node, GA_PATH_SCALE, GA_INTERPOLATION_LINEAR, times, 3, values, GA_COMPONENT_FLOAT};
     if (r == GA_SUCCESS) r = ga_writer_add_channel(w, anim, &c, NULL);
     if (r == GA_SUCCESS) r = ga_writer_write_glb_memory(w, &data, &size);
     ga_writer_free(w);
-    ga_writer_free_memory(allocator, data);   /* after the writer: the allocator alone is enough */
+    ga_writer_free_memory(allocator, data); /* after the writer: the allocator alone is enough */
     return r;
 }
 
@@ -770,13 +794,14 @@ static void check_demo_end_pose(const ga_document* doc) {
         float q[4];
         double offset[3], expected[3];
         last_key(doc, nozzle, GA_PATH_ROTATION, q);
-        assert_true(fabs(q[0] - sin(TW_PI / 8)) < 1e-4 && fabs(q[3] - cos(TW_PI / 8)) < 1e-4);   /* 45 deg about X */
+        assert_true(fabs(q[0] - sin(TW_PI / 8)) < 1e-4 && fabs(q[3] - cos(TW_PI / 8)) < 1e-4); /* 45 deg about X */
         rotate(q, doc->nodes[tip].translation, offset);
         for (int k = 0; k < 3; ++k) expected[k] = lift[k] + doc->nodes[nozzle].translation[k] + offset[k];
         const float* actual = world + 16 * ga_rig_node_slot(run.rig, tip) + 12;
         for (int k = 0; k < 3; ++k) assert_true(fabs(actual[k] - expected[k]) < 1e-4);
-        double tip_length = -doc->nodes[tip].translation[1];   /* and the same, in closed form */
-        assert_true(fabs(expected[1] - (10.0 + doc->nodes[nozzle].translation[1] - tip_length * cos(TW_PI / 4))) < 1e-4);
+        double tip_length = -doc->nodes[tip].translation[1]; /* and the same, in closed form */
+        assert_true(fabs(expected[1] - (10.0 + doc->nodes[nozzle].translation[1] - tip_length * cos(TW_PI / 4))) <
+                    1e-4);
         assert_true(fabs(expected[2] - (doc->nodes[nozzle].translation[2] - tip_length * sin(TW_PI / 4))) < 1e-4);
         free(tip_name);
         free(name);
@@ -793,7 +818,7 @@ static void check_svg(const char* path) {
     assert_non_null(strstr(terminated, "</svg>\n"));
     int polylines = 0;
     for (const char* p = terminated; (p = strstr(p, "<polyline")) != NULL; ++p) polylines++;
-    assert_int_equal(polylines, 5);   /* four nozzle tips and the ship */
+    assert_int_equal(polylines, 5); /* four nozzle tips and the ship */
     free(terminated);
     free(text);
 }

@@ -10,11 +10,11 @@
 enum { CLI_OK = 0, CLI_INVALID_INPUT = 1, CLI_USAGE = 2 };
 
 /* Subcommands: argv[0] is the subcommand name. Each returns an exit code. */
-int cli_inspect(int argc, char** argv);    /* cli_inspect.c */
-int cli_sample(int argc, char** argv);     /* cli_sample.c */
-int cli_validate(int argc, char** argv);   /* cli_validate.c */
-int cli_demo(int argc, char** argv);       /* cli_demo.c */
-int cli_play(int argc, char** argv);       /* cli_play.c */
+int cli_inspect(int argc, char** argv);  /* cli_inspect.c */
+int cli_sample(int argc, char** argv);   /* cli_sample.c */
+int cli_validate(int argc, char** argv); /* cli_validate.c */
+int cli_demo(int argc, char** argv);     /* cli_demo.c */
+int cli_play(int argc, char** argv);     /* cli_play.c */
 
 /* Loads `path`; prints every error diagnostic to stderr as "error: CODE at POINTER: message" (or
  * "at offset N") and, when `warnings` is set, warnings as "warning: ...". Returns CLI_OK or
@@ -88,14 +88,15 @@ int cli_count_option(const char* verb, const char* option, const char* text, uns
  * it and leaves `path` as it was. Returns the final code. With path NULL both do nothing. */
 typedef struct cli_output {
     const char* path;
-    char* temporary;     /* malloc'ed temporary name */
-    int saved_stdout;    /* dup of the original stdout, -1 when unused */
+    char* temporary;  /* malloc'ed temporary name */
+    int saved_stdout; /* dup of the original stdout, -1 when unused */
 } cli_output;
 int cli_output_begin(const char* verb, const char* path, cli_output* output);
 int cli_output_end(const char* verb, cli_output* output, int code);
 
 /* "0 'walk', 1 'run', 2 (unnamed)": the names of `count` objects (up to 20, then "... and N more"),
  * for "no such animation" errors. name(i) gives object i's name. */
-void cli_print_names(FILE* out, uint32_t count, ga_string (*name)(const ga_document*, uint32_t), const ga_document* doc);
+void cli_print_names(FILE* out, uint32_t count, ga_string (*name)(const ga_document*, uint32_t),
+                     const ga_document* doc);
 
 #endif

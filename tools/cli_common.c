@@ -13,7 +13,7 @@
 
 int cli_use_color(FILE* stream) {
     const char* no_color = getenv("NO_COLOR");
-    if (no_color && no_color[0] != '\0') return 0;   /* https://no-color.org: any non-empty value */
+    if (no_color && no_color[0] != '\0') return 0; /* https://no-color.org: any non-empty value */
     int fd = fileno(stream);
     return fd >= 0 && isatty(fd);
 }
@@ -21,27 +21,23 @@ int cli_use_color(FILE* stream) {
 /* ---- loading -------------------------------------------------------------------------------- */
 
 typedef struct diagnostic_printer {
-    int warnings;                 /* print warnings too */
-    int color;                    /* colour the "error:" / "warning:" prefix */
+    int warnings; /* print warnings too */
+    int color;    /* colour the "error:" / "warning:" prefix */
     unsigned errors_printed;
-    ga_diagnostic_fn chained;     /* the caller's own callback, if any */
+    ga_diagnostic_fn chained; /* the caller's own callback, if any */
     void* chained_user;
 } diagnostic_printer;
 
 static void print_prefix(const diagnostic_printer* printer, ga_severity severity) {
     const char* label = severity == GA_SEVERITY_ERROR ? "error" : "warning";
     const char* start = severity == GA_SEVERITY_ERROR ? "\x1b[1;31m" : "\x1b[1;33m";
-    if (printer->color)
-        fprintf(stderr, "%s%s:\x1b[0m ", start, label);
-    else
-        fprintf(stderr, "%s: ", label);
+    if (printer->color) fprintf(stderr, "%s%s:\x1b[0m ", start, label);
+    else fprintf(stderr, "%s: ", label);
 }
 
 static void print_location(const ga_diagnostic* diagnostic) {
-    if (diagnostic->pointer)
-        fprintf(stderr, " at %s", diagnostic->pointer[0] ? diagnostic->pointer : "(root)");
-    else if (diagnostic->offset >= 0)
-        fprintf(stderr, " at offset %lld", (long long)diagnostic->offset);
+    if (diagnostic->pointer) fprintf(stderr, " at %s", diagnostic->pointer[0] ? diagnostic->pointer : "(root)");
+    else if (diagnostic->offset >= 0) fprintf(stderr, " at offset %lld", (long long)diagnostic->offset);
 }
 
 static void print_diagnostic(void* user, const ga_diagnostic* diagnostic) {
@@ -58,10 +54,8 @@ static void print_diagnostic(void* user, const ga_diagnostic* diagnostic) {
 
 int cli_load(const char* path, const ga_load_options* options, int warnings, ga_document** out) {
     ga_load_options load_options;
-    if (options)
-        load_options = *options;
-    else
-        memset(&load_options, 0, sizeof load_options);
+    if (options) load_options = *options;
+    else memset(&load_options, 0, sizeof load_options);
     diagnostic_printer printer = {warnings, cli_use_color(stderr), 0, load_options.diagnostic,
                                   load_options.diagnostic_user};
     load_options.diagnostic = print_diagnostic;
@@ -90,13 +84,11 @@ static void write_escape(FILE* out, unsigned char c) {
     }
 }
 
-static int needs_escape(unsigned char c) {
-    return c < 0x20 || c == '"' || c == '\\' || c == 0x7f;
-}
+static int needs_escape(unsigned char c) { return c < 0x20 || c == '"' || c == '\\' || c == 0x7f; }
 
 void cli_json_string(FILE* out, const char* s, size_t length) {
     fputc('"', out);
-    if (!s) length = 0;   /* an empty ga_string may carry a NULL pointer */
+    if (!s) length = 0; /* an empty ga_string may carry a NULL pointer */
     size_t run_start = 0;
     for (size_t i = 0; i < length; i++) {
         unsigned char c = (unsigned char)s[i];
@@ -110,10 +102,8 @@ void cli_json_string(FILE* out, const char* s, size_t length) {
 }
 
 void cli_json_float(FILE* out, double value) {
-    if (isfinite(value))
-        fprintf(out, "%.9g", value);
-    else
-        fputs("null", out);
+    if (isfinite(value)) fprintf(out, "%.9g", value);
+    else fputs("null", out);
 }
 
 void cli_json_floats(FILE* out, const float* values, size_t count) {
@@ -189,7 +179,7 @@ int cli_parse_double(const char* text, double* out) {
     errno = 0;
     double value = strtod(text, &end);
     if (end == text || *end != '\0') return 0;
-    if (!isfinite(value) || (errno == ERANGE && fabs(value) > 1.0)) return 0;   /* overflow */
+    if (!isfinite(value) || (errno == ERANGE && fabs(value) > 1.0)) return 0; /* overflow */
     *out = value;
     return 1;
 }
@@ -198,7 +188,7 @@ int cli_parse_double(const char* text, double* out) {
 
 int cli_getopt(int argc, char** argv, const char* short_options, const struct option* long_options, int* first_call) {
     if (*first_call) {
-        optind = 0;   /* glibc: 0 re-initialises the scanner (each verb parses its own argv) */
+        optind = 0; /* glibc: 0 re-initialises the scanner (each verb parses its own argv) */
         opterr = 0;
         *first_call = 0;
     }
@@ -273,7 +263,7 @@ int cli_output_begin(const char* verb, const char* path, cli_output* output) {
     }
     memcpy(output->temporary, path, length);
     memcpy(output->temporary + length, ".tmp.XXXXXX", sizeof ".tmp.XXXXXX");
-    int fd = mkstemp(output->temporary);   /* beside the target: the rename stays on one file system */
+    int fd = mkstemp(output->temporary); /* beside the target: the rename stays on one file system */
     if (fd < 0) {
         fprintf(stderr, "gltfanim %s: cannot create %s: %s\n", verb, output->temporary, strerror(errno));
         free(output->temporary);
@@ -297,7 +287,7 @@ int cli_output_begin(const char* verb, const char* path, cli_output* output) {
 int cli_output_end(const char* verb, cli_output* output, int code) {
     if (!output->temporary) return code;
     int written = fflush(stdout) == 0 && !ferror(stdout) && fsync(STDOUT_FILENO) == 0;
-    dup2(output->saved_stdout, STDOUT_FILENO);   /* back to the original stdout */
+    dup2(output->saved_stdout, STDOUT_FILENO); /* back to the original stdout */
     close(output->saved_stdout);
     clearerr(stdout);
     if (code == CLI_OK && !written) {
@@ -316,7 +306,8 @@ int cli_output_end(const char* verb, cli_output* output, int code) {
 
 /* ---- names ------------------------------------------------------------------------------------ */
 
-void cli_print_names(FILE* out, uint32_t count, ga_string (*name)(const ga_document*, uint32_t), const ga_document* doc) {
+void cli_print_names(FILE* out, uint32_t count, ga_string (*name)(const ga_document*, uint32_t),
+                     const ga_document* doc) {
     enum { MAX_LISTED = 20 };
     if (count == 0) {
         fputs("none", out);

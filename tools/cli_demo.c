@@ -12,46 +12,70 @@
 
 enum { NOZZLE_COUNT = 4, ARC_SAMPLES = 241, MAX_LIFT_KEYS = 2 };
 
-#define DEMO_DURATION 4.0f        /* seconds of takeoff */
-#define DEMO_FADE_START 3.0f      /* the mixer cross-fades from Takeoff to Hover ... */
-#define DEMO_FADE 1.0f            /* ... over this many seconds */
-#define DEMO_TOTAL 6.0f           /* seconds shown */
-#define DEMO_HOVER_PERIOD 2.0f    /* the Hover clip: the ship bobs up and back down */
-#define DEMO_HOVER_BOB 0.6f       /* metres above DEMO_LIFT at mid-period */
-#define DEMO_HOVER_TILT 10.0f     /* degrees every nozzle holds while hovering */
-#define DEMO_LIFT 10.0f           /* metres the ship rises */
-#define DEMO_TILT 45.0f           /* degrees each nozzle tilts about X */
-#define DEMO_TIP_LENGTH 1.5f      /* exhaust tip below the nozzle pivot, metres */
-#define DEMO_TABLE_STEP 0.25f     /* seconds between table rows */
+#define DEMO_DURATION 4.0f     /* seconds of takeoff */
+#define DEMO_FADE_START 3.0f   /* the mixer cross-fades from Takeoff to Hover ... */
+#define DEMO_FADE 1.0f         /* ... over this many seconds */
+#define DEMO_TOTAL 6.0f        /* seconds shown */
+#define DEMO_HOVER_PERIOD 2.0f /* the Hover clip: the ship bobs up and back down */
+#define DEMO_HOVER_BOB 0.6f    /* metres above DEMO_LIFT at mid-period */
+#define DEMO_HOVER_TILT 10.0f  /* degrees every nozzle holds while hovering */
+#define DEMO_LIFT 10.0f        /* metres the ship rises */
+#define DEMO_TILT 45.0f        /* degrees each nozzle tilts about X */
+#define DEMO_TIP_LENGTH 1.5f   /* exhaust tip below the nozzle pivot, metres */
+#define DEMO_TABLE_STEP 0.25f  /* seconds between table rows */
 #define DEMO_PI 3.14159265358979323846
 
 /* One thruster nozzle: a pivot node on Thruster_Parent with an exhaust tip child. */
 typedef struct nozzle_spec {
-    const char* label;            /* "Front" */
-    float mount[3];               /* pivot translation in Thruster_Parent space */
+    const char* label; /* "Front" */
+    float mount[3];    /* pivot translation in Thruster_Parent space */
     ga_interpolation interpolation;
-    ga_component_type storage;    /* output accessor component type */
+    ga_component_type storage; /* output accessor component type */
     uint32_t key_count;
     float times[4];
-    float degrees[4];             /* tilt at each key */
-    const char* color;            /* SVG stroke */
+    float degrees[4];  /* tilt at each key */
+    const char* color; /* SVG stroke */
 } nozzle_spec;
 
 static const nozzle_spec NOZZLES[NOZZLE_COUNT] = {
-    {"Front", {0.0f, -1.0f, 4.0f}, GA_INTERPOLATION_LINEAR, GA_COMPONENT_FLOAT, 2,
-     {0.0f, 4.0f}, {0.0f, 45.0f}, "#d62728"},
-    {"Back", {0.0f, -1.0f, -4.0f}, GA_INTERPOLATION_CUBICSPLINE, GA_COMPONENT_FLOAT, 2,
-     {0.0f, 4.0f}, {0.0f, 45.0f}, "#1f77b4"},
-    {"Left", {-2.5f, -1.0f, 1.2f}, GA_INTERPOLATION_STEP, GA_COMPONENT_FLOAT, 4,
-     {0.0f, 1.0f, 2.0f, 3.0f}, {0.0f, 15.0f, 30.0f, 45.0f}, "#2ca02c"},
-    {"Right", {2.5f, -1.0f, -1.2f}, GA_INTERPOLATION_LINEAR, GA_COMPONENT_SHORT, 3,
-     {0.0f, 2.0f, 4.0f}, {0.0f, 22.5f, 45.0f}, "#9467bd"},
+    {"Front",
+     {0.0f, -1.0f, 4.0f},
+     GA_INTERPOLATION_LINEAR,
+     GA_COMPONENT_FLOAT,
+     2,
+     {0.0f, 4.0f},
+     {0.0f, 45.0f},
+     "#d62728"},
+    {"Back",
+     {0.0f, -1.0f, -4.0f},
+     GA_INTERPOLATION_CUBICSPLINE,
+     GA_COMPONENT_FLOAT,
+     2,
+     {0.0f, 4.0f},
+     {0.0f, 45.0f},
+     "#1f77b4"},
+    {"Left",
+     {-2.5f, -1.0f, 1.2f},
+     GA_INTERPOLATION_STEP,
+     GA_COMPONENT_FLOAT,
+     4,
+     {0.0f, 1.0f, 2.0f, 3.0f},
+     {0.0f, 15.0f, 30.0f, 45.0f},
+     "#2ca02c"},
+    {"Right",
+     {2.5f, -1.0f, -1.2f},
+     GA_INTERPOLATION_LINEAR,
+     GA_COMPONENT_SHORT,
+     3,
+     {0.0f, 2.0f, 4.0f},
+     {0.0f, 22.5f, 45.0f},
+     "#9467bd"},
 };
 
 /* Where one nozzle is at one time. */
 typedef struct nozzle_state {
-    float tip[3];                 /* exhaust tip, world space */
-    float tilt;                   /* degrees about X, world space */
+    float tip[3]; /* exhaust tip, world space */
+    float tilt;   /* degrees about X, world space */
 } nozzle_state;
 
 /* The loaded asset and what sampling it needs. */
@@ -62,11 +86,11 @@ typedef struct ship_run {
     ga_clip* hover;
     ga_mixer* mixer;
     uint32_t takeoff_action, hover_action;
-    double weights[2];            /* effective weights of Takeoff and Hover at the last sample */
+    double weights[2]; /* effective weights of Takeoff and Hover at the last sample */
     void* pose_memory;
     ga_pose pose;
-    float* world;                 /* 16 floats per rig slot */
-    uint32_t* cursor;             /* one per clip track */
+    float* world;     /* 16 floats per rig slot */
+    uint32_t* cursor; /* one per clip track */
     uint32_t parent_slot;
     uint32_t nozzle_slots[NOZZLE_COUNT], tip_slots[NOZZLE_COUNT];
 } ship_run;
@@ -89,7 +113,8 @@ static void print_help(void) {
           "  --out DIR     folder for the files (default: the current folder; it must exist)\n"
           "  -h, --help    show this help and exit\n"
           "\n"
-          "Exit status: 0 success, 1 a file could not be written or read back, 2 usage error.\n", stdout);
+          "Exit status: 0 success, 1 a file could not be written or read back, 2 usage error.\n",
+          stdout);
 }
 
 /* Returns CLI_OK with *out_dir set, CLI_USAGE, or -1 after printing the help. Parsed with the
@@ -145,8 +170,8 @@ static void tilt_quaternion(float degrees, float out[4]) {
 static ga_result add_lift_channel(ga_writer* writer, uint32_t animation, uint32_t parent) {
     const float times[MAX_LIFT_KEYS] = {0.0f, DEMO_DURATION};
     const float values[MAX_LIFT_KEYS * 9] = {
-        0, 0, 0, 0, 0, 0, 0, 0, 0,            /* key 0: in-tangent, value, out-tangent */
-        0, 0, 0, 0, DEMO_LIFT, 0, 0, 0, 0,    /* key 1 */
+        0, 0, 0, 0, 0,         0, 0, 0, 0, /* key 0: in-tangent, value, out-tangent */
+        0, 0, 0, 0, DEMO_LIFT, 0, 0, 0, 0, /* key 1 */
     };
     ga_writer_channel channel = {parent, GA_PATH_TRANSLATION, GA_INTERPOLATION_CUBICSPLINE, times, MAX_LIFT_KEYS,
                                  values, GA_COMPONENT_FLOAT};
@@ -160,10 +185,10 @@ static ga_result add_tilt_channel(ga_writer* writer, uint32_t animation, uint32_
     size_t stride = cubic ? 12 : 4;
     memset(values, 0, sizeof values);
     for (uint32_t k = 0; k < spec->key_count; ++k) {
-        tilt_quaternion(spec->degrees[k], values + k * stride + (cubic ? 4 : 0));  /* the value, after in-tangent */
+        tilt_quaternion(spec->degrees[k], values + k * stride + (cubic ? 4 : 0)); /* the value, after in-tangent */
     }
-    ga_writer_channel channel = {node, GA_PATH_ROTATION, spec->interpolation, spec->times, spec->key_count, values,
-                                 spec->storage};
+    ga_writer_channel channel = {node,   GA_PATH_ROTATION, spec->interpolation, spec->times, spec->key_count,
+                                 values, spec->storage};
     return ga_writer_add_channel(writer, animation, &channel, NULL);
 }
 
@@ -195,7 +220,8 @@ static ga_result add_hover(ga_writer* writer, uint32_t parent, const uint32_t no
     memcpy(hold + 4, hold, 4 * sizeof(float));
     const float ends[2] = {0.0f, DEMO_HOVER_PERIOD};
     for (uint32_t i = 0; i < NOZZLE_COUNT && result == GA_SUCCESS; ++i) {
-        ga_writer_channel tilt = {nozzles[i], GA_PATH_ROTATION, GA_INTERPOLATION_LINEAR, ends, 2, hold, GA_COMPONENT_FLOAT};
+        ga_writer_channel tilt = {nozzles[i], GA_PATH_ROTATION,  GA_INTERPOLATION_LINEAR, ends, 2,
+                                  hold,       GA_COMPONENT_FLOAT};
         result = ga_writer_add_channel(writer, animation, &tilt, NULL);
     }
     return result;
@@ -313,7 +339,7 @@ static const ga_pose* mix_ship(ship_run* run, float time) {
     ga_action_set_weight(m, run->hover_action, 0.0);
     ga_action_play(m, run->takeoff_action);
     ga_action_play(m, run->hover_action);
-    const double start = ga_mixer_time(m);   /* the mixer's clock keeps running between replays */
+    const double start = ga_mixer_time(m); /* the mixer's clock keeps running between replays */
     if (time <= DEMO_FADE_START) {
         ga_mixer_update(m, time);
     } else {
@@ -379,8 +405,9 @@ static void print_table_header(void) {
     }
     printf("\n%6s %5s %5s %7s", "t (s)", "take", "hover", "y");
     for (uint32_t i = 0; i < NOZZLE_COUNT; ++i) printf("  %6s %6s %5s", "y", "z", "tilt");
-    printf("\n%.*s\n", 26 + NOZZLE_COUNT * 21, "--------------------------------------------------------------"
-                                               "------------------------------------------------------------");
+    printf("\n%.*s\n", 26 + NOZZLE_COUNT * 21,
+           "--------------------------------------------------------------"
+           "------------------------------------------------------------");
 }
 
 static void print_table(ship_run* run) {
@@ -405,9 +432,9 @@ static void print_table(ship_run* run) {
 
 /* The plot's world window (z horizontal, y up) mapped with one scale onto the canvas. */
 typedef struct svg_view {
-    double z0, z1, y0, y1;        /* world window, whole metres */
-    double scale;                 /* pixels per metre */
-    double left, top;             /* canvas position of (z0, y1) */
+    double z0, z1, y0, y1; /* world window, whole metres */
+    double scale;          /* pixels per metre */
+    double left, top;      /* canvas position of (z0, y1) */
 } svg_view;
 
 enum { SVG_WIDTH = 760, SVG_HEIGHT = 620, SVG_MARGIN = 56, SVG_LEGEND = 190 };
@@ -415,9 +442,7 @@ enum { SVG_WIDTH = 760, SVG_HEIGHT = 620, SVG_MARGIN = 56, SVG_LEGEND = 190 };
 static double svg_x(const svg_view* v, double z) { return v->left + (z - v->z0) * v->scale; }
 static double svg_y(const svg_view* v, double y) { return v->top + (v->y1 - y) * v->scale; }
 
-static void arc_time(int index, float* time) {
-    *time = DEMO_TOTAL * (float)index / (float)(ARC_SAMPLES - 1);
-}
+static void arc_time(int index, float* time) { *time = DEMO_TOTAL * (float)index / (float)(ARC_SAMPLES - 1); }
 
 /* The world-space point of curve `curve` (a nozzle tip, or the ship for NOZZLE_COUNT) at arc sample k. */
 static void arc_point(ship_run* run, uint32_t curve, int k, double* z, double* y) {
@@ -494,13 +519,9 @@ static void svg_axis_labels(FILE* out, const svg_view* v) {
     fprintf(out, "</g>\n");
 }
 
-static const char* curve_color(uint32_t curve) {
-    return curve == NOZZLE_COUNT ? "#888" : NOZZLES[curve].color;
-}
+static const char* curve_color(uint32_t curve) { return curve == NOZZLE_COUNT ? "#888" : NOZZLES[curve].color; }
 
-static const char* curve_dash(uint32_t curve) {
-    return curve == NOZZLE_COUNT ? " stroke-dasharray=\"6 4\"" : "";
-}
+static const char* curve_dash(uint32_t curve) { return curve == NOZZLE_COUNT ? " stroke-dasharray=\"6 4\"" : ""; }
 
 /* "t = 0 s" and "t = 4 s" beside the ends of the first nozzle's arc. */
 static void svg_time_labels(FILE* out, ship_run* run, const svg_view* v) {
@@ -519,8 +540,10 @@ static void svg_time_labels(FILE* out, ship_run* run, const svg_view* v) {
 static void svg_blend_window(FILE* out, ship_run* run, const svg_view* v, uint32_t curve) {
     double z, y;
     int first = 1;
-    fprintf(out, "<path fill=\"none\" stroke=\"%s\" stroke-opacity=\"0.25\" stroke-width=\"9\" "
-                 "stroke-linecap=\"round\" d=\"", curve_color(curve));
+    fprintf(out,
+            "<path fill=\"none\" stroke=\"%s\" stroke-opacity=\"0.25\" stroke-width=\"9\" "
+            "stroke-linecap=\"round\" d=\"",
+            curve_color(curve));
     for (int k = 0; k < ARC_SAMPLES; ++k) {
         float time;
         arc_time(k, &time);
@@ -580,9 +603,12 @@ static void svg_legend(FILE* out) {
     for (uint32_t curve = 0; curve <= NOZZLE_COUNT; ++curve, y += 38) svg_legend_entry(out, curve, x, y);
     snprintf(note, sizeof note, "dots every %.2f s", (double)DEMO_TABLE_STEP);
     svg_text(out, x, y, " fill=\"#666\"", note);
-    fprintf(out, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#888\" stroke-opacity=\"0.35\" "
-                 "stroke-width=\"9\" stroke-linecap=\"round\"/>\n", x + 4, y + 18, x + 18, y + 18);
-    snprintf(note, sizeof note, "cross-fade %.0f-%.0f s", (double)DEMO_FADE_START, (double)(DEMO_FADE_START + DEMO_FADE));
+    fprintf(out,
+            "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#888\" stroke-opacity=\"0.35\" "
+            "stroke-width=\"9\" stroke-linecap=\"round\"/>\n",
+            x + 4, y + 18, x + 18, y + 18);
+    snprintf(note, sizeof note, "cross-fade %.0f-%.0f s", (double)DEMO_FADE_START,
+             (double)(DEMO_FADE_START + DEMO_FADE));
     svg_text(out, x + 30, y + 22, "", note);
     svg_text(out, x + 30, y + 37, " fill=\"#666\"", "Takeoff -> Hover (mixer)");
     fprintf(out, "</g>\n");
@@ -590,13 +616,15 @@ static void svg_legend(FILE* out) {
 
 static void svg_document(FILE* out, ship_run* run) {
     svg_view view = fit_view(run);
-    fprintf(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-                 "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n"
-                 "<title>Cargo_Ship takeoff and hover: thruster nozzle exhaust arcs (side view, z/y)</title>\n"
-                 "<rect width=\"100%%\" height=\"100%%\" fill=\"#fff\"/>\n",
+    fprintf(out,
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n"
+            "<title>Cargo_Ship takeoff and hover: thruster nozzle exhaust arcs (side view, z/y)</title>\n"
+            "<rect width=\"100%%\" height=\"100%%\" fill=\"#fff\"/>\n",
             SVG_WIDTH, SVG_HEIGHT, SVG_WIDTH, SVG_HEIGHT);
-    fprintf(out, "<text x=\"%d\" y=\"30\" font-family=\"sans-serif\" font-size=\"16\" font-weight=\"bold\">"
-                 "Cargo_Ship takeoff, cross-fade to hover, %.0f s: nozzle exhaust tips (side view)</text>\n",
+    fprintf(out,
+            "<text x=\"%d\" y=\"30\" font-family=\"sans-serif\" font-size=\"16\" font-weight=\"bold\">"
+            "Cargo_Ship takeoff, cross-fade to hover, %.0f s: nozzle exhaust tips (side view)</text>\n",
             SVG_MARGIN - 30, (double)DEMO_TOTAL);
     svg_grid(out, &view);
     svg_axis_labels(out, &view);

@@ -8,9 +8,9 @@
 #include <string.h>
 
 #if defined(__GNUC__)
-#  define CLI_PRINTF(f, a) __attribute__((format(printf, f, a)))
+#    define CLI_PRINTF(f, a) __attribute__((format(printf, f, a)))
 #else
-#  define CLI_PRINTF(f, a)
+#    define CLI_PRINTF(f, a)
 #endif
 
 enum { MAX_TREE_INDENT = 32, MAX_WEIGHTS_SHOWN = 4 };
@@ -20,8 +20,8 @@ typedef enum output_format { FORMAT_TABLE, FORMAT_JSON } output_format;
 typedef struct inspect_options {
     const char* path;
     output_format format;
-    const char* output;   /* -o FILE */
-    int quiet;            /* -q: no warnings */
+    const char* output; /* -o FILE */
+    int quiet;          /* -q: no warnings */
 } inspect_options;
 
 /* ================================================================================================
@@ -51,7 +51,8 @@ static void print_help(void) {
           "Absent names print as '-' in tables and \"\" in JSON; absent indices (a root's parent, a\n"
           "node without mesh) as '-' in tables and -1 in JSON, as in 'gltfanim sample'.\n"
           "\n"
-          "Exit status: 0 success, 1 the file could not be loaded, 2 usage error.\n", stdout);
+          "Exit status: 0 success, 1 the file could not be loaded, 2 usage error.\n",
+          stdout);
 }
 
 static int parse_format(const char* text, output_format* format) {
@@ -68,10 +69,11 @@ static int parse_format(const char* text, output_format* format) {
 
 /* Returns -1 to go on, or the exit code to stop with. */
 static int parse_arguments(int argc, char** argv, inspect_options* options) {
-    static const struct option long_options[] = {
-        {"format", required_argument, NULL, 'f'}, {"output", required_argument, NULL, 'o'},
-        {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
+    static const struct option long_options[] = {{"format", required_argument, NULL, 'f'},
+                                                 {"output", required_argument, NULL, 'o'},
+                                                 {"quiet", no_argument, NULL, 'q'},
+                                                 {"help", no_argument, NULL, 'h'},
+                                                 {NULL, 0, NULL, 0}};
     int first = 1, c;
     while ((c = cli_getopt(argc, argv, ":f:o:qh", long_options, &first)) != -1) {
         int code = CLI_OK;
@@ -94,11 +96,20 @@ static int parse_arguments(int argc, char** argv, inspect_options* options) {
 
 /* Output component types, in display order. */
 enum {
-    TYPE_F32, TYPE_I8, TYPE_I8N, TYPE_U8, TYPE_U8N, TYPE_I16, TYPE_I16N, TYPE_U16, TYPE_U16N, TYPE_U32,
+    TYPE_F32,
+    TYPE_I8,
+    TYPE_I8N,
+    TYPE_U8,
+    TYPE_U8N,
+    TYPE_I16,
+    TYPE_I16N,
+    TYPE_U16,
+    TYPE_U16N,
+    TYPE_U32,
     TYPE_LABEL_COUNT
 };
-static const char* const type_labels[TYPE_LABEL_COUNT] = {"f32", "i8", "i8n", "u8", "u8n", "i16",
-                                                          "i16n", "u16", "u16n", "u32"};
+static const char* const type_labels[TYPE_LABEL_COUNT] = {"f32", "i8",   "i8n", "u8",   "u8n",
+                                                          "i16", "i16n", "u16", "u16n", "u32"};
 
 static int type_slot(ga_component_type type, int normalized) {
     switch (type) {
@@ -115,9 +126,9 @@ static int type_slot(ga_component_type type, int normalized) {
 enum { INTERPOLATION_COUNT = 3, PATH_COUNT = 6 };
 
 typedef struct animation_stats {
-    double duration;        /* largest input max over the channels */
-    uint64_t keys;          /* sum of input counts over the samplers */
-    uint64_t bytes;         /* stored bytes of the input and output accessors, each counted once */
+    double duration;         /* largest input max over the channels */
+    uint64_t keys;           /* sum of input counts over the samplers */
+    uint64_t bytes;          /* stored bytes of the input and output accessors, each counted once */
     unsigned interpolations; /* bit per ga_interpolation */
     unsigned paths;          /* bit per ga_path */
     unsigned output_types;   /* bit per type slot */
@@ -221,11 +232,11 @@ typedef struct tree_entry {
 
 typedef struct tree_walk {
     const ga_document* doc;
-    tree_entry* stack;      /* node_count entries: each node is pushed at most once per scene */
+    tree_entry* stack; /* node_count entries: each node is pushed at most once per scene */
     size_t top;
-    uint32_t* stamp;        /* stamp[node] == mark once pushed in the current scene */
-    uint32_t mark;          /* bumped for every walk */
-    uint8_t* in_scene;      /* 1 for nodes reachable from some scene */
+    uint32_t* stamp;   /* stamp[node] == mark once pushed in the current scene */
+    uint32_t mark;     /* bumped for every walk */
+    uint8_t* in_scene; /* 1 for nodes reachable from some scene */
 } tree_walk;
 
 static int tree_walk_init(tree_walk* walk, const ga_document* doc) {
@@ -294,10 +305,10 @@ static uint32_t count_outside(const tree_walk* walk) {
 typedef struct table {
     size_t columns;
     const char* const* headers;
-    const char* align;       /* 'l' or 'r' per column */
-    char** cells;            /* rows * columns, owned; NULL = empty */
+    const char* align; /* 'l' or 'r' per column */
+    char** cells;      /* rows * columns, owned; NULL = empty */
     size_t rows, capacity;
-    int failed;              /* an allocation failed */
+    int failed; /* an allocation failed */
 } table;
 
 static void table_init(table* t, size_t columns, const char* const* headers, const char* align) {
@@ -349,7 +360,7 @@ static void table_cell(table* t, size_t column, const char* format, ...) {
 
 /* A name for the terminal: control characters (and NUL) become '?'. */
 static void table_cell_name(table* t, size_t column, ga_string name) {
-    if (name.length == 0) {   /* absent: "-", as `gltfanim sample` prints it */
+    if (name.length == 0) { /* absent: "-", as `gltfanim sample` prints it */
         table_cell(t, column, "-");
         return;
     }
@@ -446,19 +457,14 @@ static void table_cell_mask(table* t, size_t column, unsigned mask, unsigned bit
 }
 
 static void table_cell_bytes(table* t, size_t column, uint64_t bytes) {
-    if (bytes < 1024)
-        table_cell(t, column, "%llu B", (unsigned long long)bytes);
-    else if (bytes < 1024 * 1024)
-        table_cell(t, column, "%.1f KiB", (double)bytes / 1024.0);
-    else
-        table_cell(t, column, "%.1f MiB", (double)bytes / (1024.0 * 1024.0));
+    if (bytes < 1024) table_cell(t, column, "%llu B", (unsigned long long)bytes);
+    else if (bytes < 1024 * 1024) table_cell(t, column, "%.1f KiB", (double)bytes / 1024.0);
+    else table_cell(t, column, "%.1f MiB", (double)bytes / (1024.0 * 1024.0));
 }
 
 static void table_cell_index(table* t, size_t column, int32_t index) {
-    if (index >= 0)
-        table_cell(t, column, "%d", (int)index);
-    else
-        table_cell(t, column, "-");
+    if (index >= 0) table_cell(t, column, "%d", (int)index);
+    else table_cell(t, column, "-");
 }
 
 static void table_cell_strings(table* t, size_t column, const ga_string* strings, uint32_t count) {
@@ -477,10 +483,8 @@ static void table_cell_strings(table* t, size_t column, const ga_string* strings
     }
     text[used] = '\0';
     ga_string joined = {text, used};
-    if (count > 0)
-        table_cell_name(t, column, joined);
-    else
-        table_cell(t, column, "none");
+    if (count > 0) table_cell_name(t, column, joined);
+    else table_cell(t, column, "none");
     free(text);
 }
 
@@ -490,10 +494,8 @@ static void table_cell_strings(table* t, size_t column, const ga_string* strings
 
 static void print_heading(const char* title, int color, int first) {
     if (!first) putchar('\n');
-    if (color)
-        printf("\x1b[1m%s\x1b[0m\n", title);
-    else
-        printf("%s\n", title);
+    if (color) printf("\x1b[1m%s\x1b[0m\n", title);
+    else printf("%s\n", title);
 }
 
 static void overview_row(table* t, const char* key) {
@@ -637,10 +639,8 @@ static void mesh_weights_cell(table* t, size_t column, const ga_mesh* mesh) {
         if (n < 0 || (size_t)n >= sizeof text - used) break;
         used += (size_t)n;
     }
-    if (shown < mesh->weights_count)
-        table_cell(t, column, "%s, ... (%u)", text, mesh->weights_count);
-    else
-        table_cell(t, column, "%s", text);
+    if (shown < mesh->weights_count) table_cell(t, column, "%s, ... (%u)", text, mesh->weights_count);
+    else table_cell(t, column, "%s", text);
 }
 
 static int print_meshes(const ga_document* doc) {
@@ -673,10 +673,8 @@ static int print_skins(const ga_document* doc) {
         table_cell_name(&t, 1, skin->name);
         table_cell(&t, 2, "%u", skin->joint_count);
         table_cell_index(&t, 3, skin->skeleton);
-        if (skin->inverse_bind_matrices >= 0)
-            table_cell(&t, 4, "accessor %d", (int)skin->inverse_bind_matrices);
-        else
-            table_cell(&t, 4, "identity");
+        if (skin->inverse_bind_matrices >= 0) table_cell(&t, 4, "accessor %d", (int)skin->inverse_bind_matrices);
+        else table_cell(&t, 4, "identity");
     }
     int ok = table_print(&t, "No skins found.");
     table_free(&t);
@@ -699,8 +697,8 @@ static void animation_row(table* t, const ga_document* doc, uint32_t a, const an
 }
 
 static int print_animations(const ga_document* doc, const animation_stats* stats) {
-    static const char* const headers[] = {"#", "name", "channels", "samplers", "duration¹", "keys²",
-                                          "interpolations", "paths", "outputs", "size³"};
+    static const char* const headers[] = {"#",     "name",           "channels", "samplers", "duration¹",
+                                          "keys²", "interpolations", "paths",    "outputs",  "size³"};
     table t;
     table_init(&t, 10, headers, "rlrrrrlllr");
     for (uint32_t a = 0; a < doc->animation_count; a++) animation_row(&t, doc, a, &stats[a]);
@@ -708,7 +706,8 @@ static int print_animations(const ga_document* doc, const animation_stats* stats
     if (ok && t.rows > 0)
         fputs("\n¹ seconds: the largest input (key time) max over the channels\n"
               "² sum of the samplers' key counts\n"
-              "³ stored bytes of the input and output accessors (each accessor counted once)\n", stdout);
+              "³ stored bytes of the input and output accessors (each accessor counted once)\n",
+              stdout);
     table_free(&t);
     return ok;
 }
@@ -791,9 +790,7 @@ static void json_overview(const ga_document* doc) {
 
 static void json_list_end(uint32_t i, uint32_t count) { fputs(i + 1 < count ? ",\n" : "\n", stdout); }
 
-static void json_list_begin(const char* key, uint32_t count) {
-    printf("  \"%s\": [%s", key, count ? "\n" : "");
-}
+static void json_list_begin(const char* key, uint32_t count) { printf("  \"%s\": [%s", key, count ? "\n" : ""); }
 
 static void json_scenes(const ga_document* doc, const uint32_t* counts) {
     json_list_begin("scenes", doc->scene_count);
@@ -870,8 +867,7 @@ static void json_animation(const ga_document* doc, uint32_t a, const animation_s
     const ga_animation* animation = &doc->animations[a];
     printf("    {\"index\": %u, \"name\": ", a);
     json_gstring(animation->name);
-    printf(", \"channels\": %u, \"samplers\": %u, \"duration\": ", animation->channel_count,
-           animation->sampler_count);
+    printf(", \"channels\": %u, \"samplers\": %u, \"duration\": ", animation->channel_count, animation->sampler_count);
     cli_json_float(stdout, stats->duration);
     printf(", \"keys\": %llu", (unsigned long long)stats->keys);
     fputs(", \"interpolations\": ", stdout);
@@ -936,7 +932,7 @@ int cli_inspect(int argc, char** argv) {
 
     ga_load_options load_options;
     memset(&load_options, 0, sizeof load_options);
-    load_options.skip_validation = 1;   /* describe what is there; `validate` judges it */
+    load_options.skip_validation = 1; /* describe what is there; `validate` judges it */
     ga_document* doc = NULL;
     code = cli_load(options.path, &load_options, !options.quiet, &doc);
     cli_output output;

@@ -23,7 +23,8 @@ static void print_usage(FILE* out) {
     fputs("Usage: gltfanim <command> [ARGUMENTS...] [OPTIONS...]\n"
           "       gltfanim --help | --version\n"
           "\n"
-          "Commands:\n", out);
+          "Commands:\n",
+          out);
     for (size_t i = 0; i < SUBCOMMAND_COUNT; i++)
         fprintf(out, "  %-10s %s\n", subcommands[i].name, subcommands[i].summary);
     fputs("\n"
@@ -36,7 +37,8 @@ static void print_usage(FILE* out) {
           "Exit status:\n"
           "  0  success\n"
           "  1  invalid input (the file could not be loaded, or validation found errors)\n"
-          "  2  usage error (unknown command or option, missing argument)\n", out);
+          "  2  usage error (unknown command or option, missing argument)\n",
+          out);
 }
 
 static const subcommand* find_subcommand(const char* name) {
@@ -94,6 +96,4 @@ static int dispatch(int argc, char** argv) {
     return usage_error("unknown command", first);
 }
 
-int main(int argc, char** argv) {
-    return finish(dispatch(argc, argv));
-}
+int main(int argc, char** argv) { return finish(dispatch(argc, argv)); }

@@ -22,23 +22,23 @@ typedef enum output_format { FORMAT_TABLE, FORMAT_JSON, FORMAT_CSV } output_form
 typedef enum times_mode { TIMES_KEYS, TIMES_LIST, TIMES_FPS } times_mode;
 enum { ANIMATION_ALL = -2, ANIMATION_NONE = -1 };
 
-#define DEFAULT_MAX_SAMPLES 10000000ull  /* node samples: sample times x nodes, summed over the runs */
-#define DEFAULT_MAX_KEYS 10000000ull     /* keys over the channels of the selected animations */
+#define DEFAULT_MAX_SAMPLES 10000000ull /* node samples: sample times x nodes, summed over the runs */
+#define DEFAULT_MAX_KEYS 10000000ull    /* keys over the channels of the selected animations */
 #define MAX_FPS 1e9
 
 typedef struct sample_options {
     const char* path;
-    const char* animation;   /* as given: N, NAME, all, none; NULL = all */
-    long long scene;         /* -1 = the document's default scene */
+    const char* animation; /* as given: N, NAME, all, none; NULL = all */
+    long long scene;       /* -1 = the document's default scene */
     times_mode times;
-    const char* time_list;   /* --time / --times text */
+    const char* time_list; /* --time / --times text */
     double fps;
     output_format format;
     unsigned long long max_samples;
     unsigned long long max_keys;
-    int float32;             /* world and joint matrices from the float pass */
+    int float32; /* world and joint matrices from the float pass */
     int quiet;
-    const char* output;      /* -o FILE */
+    const char* output; /* -o FILE */
 } sample_options;
 
 typedef struct time_list {
@@ -48,7 +48,7 @@ typedef struct time_list {
 
 /* One run: an animation (or the rest pose) and its times, planned before any output. */
 typedef struct run_plan {
-    int animation;           /* -1: rest pose */
+    int animation; /* -1: rest pose */
     ga_clip* clip;
     float duration;
     time_list times;
@@ -61,9 +61,9 @@ typedef struct sampler_state {
     ga_pose pose;
     void* pose_memory;
     float* world32;
-    double* world;           /* what is printed: the double pass, or world32 widened (--float32) */
+    double* world; /* what is printed: the double pass, or world32 widened (--float32) */
     float* joints32;
-    double* joints;          /* per skin, 16 * joint_count */
+    double* joints; /* per skin, 16 * joint_count */
     int32_t scene;
     output_format format;
     int float32;
@@ -117,7 +117,8 @@ static void print_help(void) {
           "as 0.1 in the file. Times are printed as the float32 value with 9 significant digits.\n"
           "\n"
           "Exit status: 0 success, 1 the file could not be loaded or sampled (also a run over\n"
-          "--max-samples or --max-keys: LIMIT_EXCEEDED), 2 usage error.\n", stdout);
+          "--max-samples or --max-keys: LIMIT_EXCEEDED), 2 usage error.\n",
+          stdout);
 }
 
 static int parse_format(const char* text, output_format* format) {
@@ -168,8 +169,8 @@ static int list_times(const char* text, time_list* out) {
         memcpy(number, p, length);
         number[length] = '\0';
         if (!cli_parse_double(number, &value) || fabs(value) > FLT_MAX)
-            return cli_usage(verb, "times must be finite decimal numbers separated by commas, got '%s' in '%s'",
-                             number, text);
+            return cli_usage(verb, "times must be finite decimal numbers separated by commas, got '%s' in '%s'", number,
+                             text);
         if (out && !times_push(out, (float)value)) {
             fprintf(stderr, "gltfanim %s: out of memory\n", verb);
             return CLI_INVALID_INPUT;
@@ -199,14 +200,19 @@ enum { OPT_SCENE = 256, OPT_TIMES, OPT_FPS, OPT_FLOAT32, OPT_MAX_SAMPLES, OPT_MA
 
 /* Returns -1 to go on, or the exit code to stop with. */
 static int parse_arguments(int argc, char** argv, sample_options* o) {
-    static const struct option options[] = {
-        {"animation", required_argument, NULL, 'a'}, {"scene", required_argument, NULL, OPT_SCENE},
-        {"time", required_argument, NULL, 't'},      {"times", required_argument, NULL, OPT_TIMES},
-        {"fps", required_argument, NULL, OPT_FPS},   {"format", required_argument, NULL, 'f'},
-        {"float32", no_argument, NULL, OPT_FLOAT32}, {"output", required_argument, NULL, 'o'},
-        {"quiet", no_argument, NULL, 'q'},           {"max-samples", required_argument, NULL, OPT_MAX_SAMPLES},
-        {"max-keys", required_argument, NULL, OPT_MAX_KEYS}, {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
+    static const struct option options[] = {{"animation", required_argument, NULL, 'a'},
+                                            {"scene", required_argument, NULL, OPT_SCENE},
+                                            {"time", required_argument, NULL, 't'},
+                                            {"times", required_argument, NULL, OPT_TIMES},
+                                            {"fps", required_argument, NULL, OPT_FPS},
+                                            {"format", required_argument, NULL, 'f'},
+                                            {"float32", no_argument, NULL, OPT_FLOAT32},
+                                            {"output", required_argument, NULL, 'o'},
+                                            {"quiet", no_argument, NULL, 'q'},
+                                            {"max-samples", required_argument, NULL, OPT_MAX_SAMPLES},
+                                            {"max-keys", required_argument, NULL, OPT_MAX_KEYS},
+                                            {"help", no_argument, NULL, 'h'},
+                                            {NULL, 0, NULL, 0}};
     int first = 1, times_given = 0, c;
     while ((c = cli_getopt(argc, argv, ":a:t:f:o:qh", options, &first)) != -1) {
         const char* value = cli_optarg();
@@ -396,9 +402,9 @@ enum { CELL_BYTES = 40, MAX_COLUMNS = 16 };
 typedef struct text_table {
     size_t columns, rows, capacity;
     const char* const* headers;
-    const char* align;          /* per column: 'l' or 'r' */
-    char (*cells)[CELL_BYTES];  /* rows * columns */
-    int optional_last;          /* leave the last column out when all its cells are empty */
+    const char* align;         /* per column: 'l' or 'r' */
+    char (*cells)[CELL_BYTES]; /* rows * columns */
+    int optional_last;         /* leave the last column out when all its cells are empty */
     int failed;
 } text_table;
 
@@ -436,10 +442,10 @@ static void cell_text(text_table* t, size_t row, size_t column, const char* text
     char* cell = table_cell(t, row, column);
     size_t n = length < CELL_BYTES - 1 ? length : CELL_BYTES - 1;
     if (n < length)
-        while (n > 0 && ((unsigned char)text[n] & 0xc0) == 0x80) n--;   /* cut at a UTF-8 character boundary */
+        while (n > 0 && ((unsigned char)text[n] & 0xc0) == 0x80) n--; /* cut at a UTF-8 character boundary */
     for (size_t i = 0; i < n; i++) {
         unsigned char c = (unsigned char)text[i];
-        cell[i] = c < 0x20 || c == 0x7f ? '?' : (char)c;   /* control characters do not reach the terminal */
+        cell[i] = c < 0x20 || c == 0x7f ? '?' : (char)c; /* control characters do not reach the terminal */
     }
     cell[n] = '\0';
 }
@@ -459,7 +465,7 @@ static size_t text_width(const char* text) {
 
 static void table_end(text_table* t, const char* indent) {
     size_t widths[MAX_COLUMNS], shown = t->columns;
-    int last_used = 0;   /* an optional last column (weights) is left out when empty */
+    int last_used = 0; /* an optional last column (weights) is left out when empty */
     for (size_t r = 0; r < t->rows && !last_used; r++) last_used = table_cell(t, r, t->columns - 1)[0] != '\0';
     if (!last_used && t->optional_last) shown--;
     for (size_t c = 0; c < shown; c++) {
@@ -476,7 +482,7 @@ static void table_end(text_table* t, const char* indent) {
             size_t pad = widths[c] - text_width(text);
             if (c) fputs("  ", stdout);
             if (t->align[c] == 'r') fprintf(stdout, "%*s%s", (int)pad, "", text);
-            else if (c + 1 == shown) fputs(text, stdout);   /* no trailing blanks */
+            else if (c + 1 == shown) fputs(text, stdout); /* no trailing blanks */
             else fprintf(stdout, "%s%*s", text, (int)pad, "");
         }
         fputc('\n', stdout);
@@ -487,8 +493,8 @@ static void table_end(text_table* t, const char* indent) {
 
 /* Local values: node, name, parent, tx ty tz, rx ry rz rw, sx sy sz, weights. */
 static void table_locals(const sampler_state* s) {
-    static const char* const headers[] = {"node", "name", "parent", "tx", "ty", "tz", "rx", "ry",
-                                          "rz",   "rw",   "sx",     "sy", "sz", "weights"};
+    static const char* const headers[] = {"node", "name", "parent", "tx", "ty", "tz", "rx",
+                                          "ry",   "rz",   "rw",     "sx", "sy", "sz", "weights"};
     text_table t;
     table_begin(&t, 14, headers, "rlrrrrrrrrrrrl");
     t.optional_last = 1;
@@ -500,8 +506,10 @@ static void table_locals(const sampler_state* s) {
         snprintf(table_cell(&t, row, 0), CELL_BYTES, "%u", node);
         cell_name(&t, row, 1, n->name);
         snprintf(table_cell(&t, row, 2), CELL_BYTES, "%d", (int)n->parent);
-        for (int i = 0; i < 3; i++) cell_number(&t, row, 3 + (size_t)i, s->pose.translations[3 * (size_t)slot + (size_t)i]);
-        for (int i = 0; i < 4; i++) cell_number(&t, row, 6 + (size_t)i, s->pose.rotations[4 * (size_t)slot + (size_t)i]);
+        for (int i = 0; i < 3; i++)
+            cell_number(&t, row, 3 + (size_t)i, s->pose.translations[3 * (size_t)slot + (size_t)i]);
+        for (int i = 0; i < 4; i++)
+            cell_number(&t, row, 6 + (size_t)i, s->pose.rotations[4 * (size_t)slot + (size_t)i]);
         for (int i = 0; i < 3; i++) cell_number(&t, row, 10 + (size_t)i, s->pose.scales[3 * (size_t)slot + (size_t)i]);
         uint32_t weights = ga_rig_weights_count(s->rig, slot);
         char* cell = table_cell(&t, row, 13);
@@ -516,7 +524,8 @@ static void table_locals(const sampler_state* s) {
 
 /* The 12 entries of an affine column-major matrix (the last row is 0 0 0 1), in matrix order. */
 static const int affine_entries[12] = {0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14};
-static const char* const matrix_headers[] = {"m0", "m1", "m2", "m4", "m5", "m6", "m8", "m9", "m10", "m12", "m13", "m14"};
+static const char* const matrix_headers[] = {"m0", "m1", "m2",  "m4",  "m5",  "m6",
+                                             "m8", "m9", "m10", "m12", "m13", "m14"};
 
 static void table_worlds(const sampler_state* s) {
     static const char* headers[14];
@@ -553,7 +562,8 @@ static void table_joints(sampler_state* s) {
             snprintf(table_cell(&t, row, 0), CELL_BYTES, "%u", skin);
             snprintf(table_cell(&t, row, 1), CELL_BYTES, "%u", j);
             snprintf(table_cell(&t, row, 2), CELL_BYTES, "%u", k->joints[j]);
-            for (int i = 0; i < 12; i++) cell_number(&t, row, 3 + (size_t)i, s->joints[16 * (size_t)j + (size_t)affine_entries[i]]);
+            for (int i = 0; i < 12; i++)
+                cell_number(&t, row, 3 + (size_t)i, s->joints[16 * (size_t)j + (size_t)affine_entries[i]]);
         }
     }
     table_end(&t, "    ");
@@ -585,7 +595,8 @@ static void begin_output(const sampler_state* s, const char* path) {
         fputs(",weights\n", stdout);
     } else {
         fputs("Columns: t* r* s* local translation, rotation (x y z w), scale; m0..m14 the column-major\n"
-              "matrix entries (m3 m7 m11 m15 are 0 0 0 1); names '-' and parent -1 when absent.\n", stdout);
+              "matrix entries (m3 m7 m11 m15 are 0 0 0 1); names '-' and parent -1 when absent.\n",
+              stdout);
     }
 }
 
@@ -636,8 +647,7 @@ static void emit_sample(sampler_state* s, int animation, float time, int first) 
     ga_pose_world(s->rig, &s->pose, s->world32);
     if (s->float32)
         for (size_t e = 0; e < 16 * (size_t)n; e++) s->world[e] = s->world32[e];
-    else
-        ga_pose_world_f64(s->rig, &s->pose, s->world);
+    else ga_pose_world_f64(s->rig, &s->pose, s->world);
     if (s->format == FORMAT_JSON) json_sample(s, time, first);
     else if (s->format == FORMAT_CSV) csv_sample(s, animation, time);
     else table_sample(s, time);
@@ -675,7 +685,7 @@ static int select_animation(const ga_document* doc, const char* text, int* out) 
         *out = ANIMATION_NONE;
         return CLI_OK;
     }
-    for (uint32_t a = 0; a < doc->animation_count; a++) {   /* a name first: "2" may be a name */
+    for (uint32_t a = 0; a < doc->animation_count; a++) { /* a name first: "2" may be a name */
         ga_string name = doc->animations[a].name;
         if (name.length == length && length && memcmp(name.data, text, length) == 0) {
             *out = (int)a;
@@ -758,10 +768,10 @@ static int make_plan(const sample_options* o, const ga_document* doc, const ga_r
     if (keys > o->max_keys) {
         return limit_error("%u selected animation%s %s %llu keys in all over the channels, more than --max-keys %llu; "
                            "raise --max-keys or select fewer with --animation",
-                         last - first, last - first == 1 ? "" : "s", last - first == 1 ? "has" : "have",
-                         (unsigned long long)keys, o->max_keys);
+                           last - first, last - first == 1 ? "" : "s", last - first == 1 ? "has" : "have",
+                           (unsigned long long)keys, o->max_keys);
     }
-    size_t count = last > first ? last - first : 1;   /* no animation: one rest-pose run */
+    size_t count = last > first ? last - first : 1; /* no animation: one rest-pose run */
     p->runs = (run_plan*)calloc(count, sizeof *p->runs);
     if (!p->runs) {
         fprintf(stderr, "gltfanim %s: out of memory\n", verb);
@@ -791,8 +801,8 @@ static int make_plan(const sample_options* o, const ga_document* doc, const ga_r
         if (p->node_samples > o->max_samples) {
             return limit_error("%llu node samples (sample times x %llu nodes) up to animation %d, more than "
                                "--max-samples %llu; raise --max-samples or sample fewer times or animations",
-                             (unsigned long long)p->node_samples, (unsigned long long)nodes, run->animation,
-                             o->max_samples);
+                               (unsigned long long)p->node_samples, (unsigned long long)nodes, run->animation,
+                               o->max_samples);
         }
     }
     return CLI_OK;
@@ -864,7 +874,7 @@ int cli_sample(int argc, char** argv) {
     int code = parse_arguments(argc, argv, &o);
     if (code >= 0) return code;
     ga_document* doc = NULL;
-    code = cli_load(o.path, NULL, 0, &doc);   /* sample prints errors only; -q is accepted for consistency */
+    code = cli_load(o.path, NULL, 0, &doc); /* sample prints errors only; -q is accepted for consistency */
     if (code == CLI_OK) code = run(&o, doc);
     ga_document_free(doc);
     return code;

@@ -10,7 +10,7 @@
 typedef struct issue {
     char* code;
     char* message;
-    char* pointer;       /* NULL when the issue has a byte offset */
+    char* pointer; /* NULL when the issue has a byte offset */
     int64_t offset;
     ga_severity severity;
 } issue;
@@ -19,10 +19,10 @@ typedef struct issue_list {
     issue* items;
     size_t count, capacity;
     int out_of_memory;
-    char** ignored;      /* --ignore codes */
+    char** ignored; /* --ignore codes */
     size_t ignored_count;
-    size_t counts[4];    /* per severity, after --ignore */
-    size_t raw_errors;   /* errors reported, including ignored ones */
+    size_t counts[4];  /* per severity, after --ignore */
+    size_t raw_errors; /* errors reported, including ignored ones */
 } issue_list;
 
 static char* copy_text(const char* s) {
@@ -44,7 +44,10 @@ static void add_issue(issue_list* list, const char* code, ga_severity severity, 
     if (list->count == list->capacity) {
         size_t capacity = list->capacity ? list->capacity * 2 : 64;
         issue* items = realloc(list->items, capacity * sizeof *items);
-        if (!items) { list->out_of_memory = 1; return; }
+        if (!items) {
+            list->out_of_memory = 1;
+            return;
+        }
         list->items = items;
         list->capacity = capacity;
     }
@@ -55,7 +58,9 @@ static void add_issue(issue_list* list, const char* code, ga_severity severity, 
     it->offset = offset;
     it->severity = severity;
     if (!it->code || !it->message || (pointer && !it->pointer)) {
-        free(it->code); free(it->message); free(it->pointer);
+        free(it->code);
+        free(it->message);
+        free(it->pointer);
         list->out_of_memory = 1;
         return;
     }
@@ -89,7 +94,7 @@ typedef struct validate_args {
     int json;
     int help;
     int quiet;
-    const char* output;   /* -o FILE */
+    const char* output; /* -o FILE */
 } validate_args;
 
 static void print_help(FILE* out) {
@@ -106,7 +111,8 @@ static void print_help(FILE* out) {
           "  -q, --quiet              no notes on stderr (errors of the tool itself are still printed)\n"
           "  -h, --help               show this help and exit\n"
           "\n"
-          "Exit status: 0 no errors (warnings allowed), 1 errors, 2 usage error.\n", out);
+          "Exit status: 0 no errors (warnings allowed), 1 errors, 2 usage error.\n",
+          out);
 }
 
 /* Splits "A,B,C" into the ignore list. Returns 0 on allocation failure. */
@@ -193,9 +199,7 @@ static void print_table(FILE* out, const char* path, const issue_list* list) {
     }
 }
 
-static void print_json_string(FILE* out, const char* s) {
-    cli_json_string(out, s, strlen(s));
-}
+static void print_json_string(FILE* out, const char* s) { cli_json_string(out, s, strlen(s)); }
 
 static void print_json_issue(FILE* out, const issue* it) {
     fputs("{\"code\":", out);
@@ -230,8 +234,8 @@ static void print_json_resources(FILE* out, const ga_document* doc) {
         const ga_buffer* buffer = &doc->buffers[b];
         const int data_uri = buffer->uri.length >= 5 && memcmp(buffer->uri.data, "data:", 5) == 0;
         const char* storage = buffer->uri.length == 0 ? (doc->is_glb && b == 0 ? "glb" : NULL)
-                              : data_uri            ? "data-uri"
-                                                    : "external";
+                              : data_uri              ? "data-uri"
+                                                      : "external";
         fprintf(out, "%s{\"pointer\":\"/buffers/%u\",\"mimeType\":\"application/gltf-buffer\"", b ? "," : "", b);
         if (storage) fprintf(out, ",\"storage\":\"%s\"", storage);
         if (storage && strcmp(storage, "external") == 0) {
@@ -290,7 +294,8 @@ static void print_json(FILE* out, const char* path, const issue_list* list, cons
     fputs("{\"uri\":", out);
     print_json_string(out, path);
     fprintf(out, ",\"mimeType\":\"%s\",\"validatorVersion\":\"gltfanim %s\",\"generator\":\"gltfanim %s\"",
-            doc ? (doc->is_glb ? "model/gltf-binary" : "model/gltf+json") : mime_type(path), ga_version(), ga_version());
+            doc ? (doc->is_glb ? "model/gltf-binary" : "model/gltf+json") : mime_type(path), ga_version(),
+            ga_version());
     fprintf(out, ",\"issues\":{\"numErrors\":%zu,\"numWarnings\":%zu,\"numInfos\":%zu,\"numHints\":%zu,\"messages\":[",
             list->counts[0], list->counts[1], list->counts[2], list->counts[3]);
     for (size_t i = 0; i < list->count; i++) {
@@ -341,7 +346,10 @@ int cli_validate(int argc, char** argv) {
     memset(&list, 0, sizeof list);
     int r = parse_args(argc, argv, &args, &list);
     if (r == CLI_OK && args.help) print_help(stdout);
-    if (r != CLI_OK || args.help) { free_issues(&list); return r; }
+    if (r != CLI_OK || args.help) {
+        free_issues(&list);
+        return r;
+    }
     ga_document* doc = run_validation(args.path, &list);
     if (list.out_of_memory) fprintf(stderr, "gltfanim %s: out of memory while collecting issues\n", verb);
     cli_output output;

@@ -1,10 +1,10 @@
 /* Allocation: the caller's allocator with malloc/free defaults, and a bump arena for documents. */
-#define _DEFAULT_SOURCE 1   /* madvise / MADV_HUGEPAGE */
+#define _DEFAULT_SOURCE 1 /* madvise / MADV_HUGEPAGE */
 #include "core/internal.h"
 
 #include <stdlib.h>
 #if defined(__linux__)
-#include <sys/mman.h>
+#    include <sys/mman.h>
 #endif
 
 /* Large blocks (JSON tokens, whole files, buffers) are asked to use transparent huge pages: on first
@@ -75,8 +75,8 @@ struct ga_arena_block {
 enum {
     GA_ARENA_HEADER = (sizeof(ga_arena_block) + 15) & ~(size_t)15,
     GA_ARENA_MIN_BLOCK = 64 * 1024,
-    GA_ARENA_MAX_BLOCK = 256 * 1024,       /* regular blocks stop growing here: at most this much is wasted */
-    GA_ARENA_DEDICATED = 256 * 1024        /* requests this large (or over half a new block) get their own */
+    GA_ARENA_MAX_BLOCK = 256 * 1024, /* regular blocks stop growing here: at most this much is wasted */
+    GA_ARENA_DEDICATED = 256 * 1024  /* requests this large (or over half a new block) get their own */
 };
 
 void ga__arena_init(ga_arena* arena, const ga_allocator* allocator) {
@@ -122,7 +122,7 @@ static void* ga__arena_dedicated(ga_arena* arena, size_t size) {
     } else {
         block->next = NULL;
         arena->head = block;
-        arena->used = arena->capacity = size;   /* full: the next small request opens a regular block */
+        arena->used = arena->capacity = size; /* full: the next small request opens a regular block */
     }
     return (uint8_t*)block + GA_ARENA_HEADER;
 }

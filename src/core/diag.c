@@ -21,8 +21,8 @@ static void ga__count_severity(ga_diag_sink* sink, ga_severity severity, const c
     else sink->infos++;
 }
 
-static void ga__deliver(ga_diag_sink* sink, ga_severity severity, const char* code, const char* pointer,
-                    int64_t offset, const char* format, va_list args) {
+static void ga__deliver(ga_diag_sink* sink, ga_severity severity, const char* code, const char* pointer, int64_t offset,
+                        const char* format, va_list args) {
     if (!sink) return;
     ga__count_severity(sink, severity, code, pointer);
     if (!sink->fn || sink->delivered >= sink->max) return;
@@ -77,14 +77,14 @@ void ga__ptr_set(ga_ptr* p, const char* format, ...) {
 
 const char* ga__ptr_text(const ga_ptr* p) {
     if (p->deferred) {
-        ga_ptr* m = (ga_ptr*)(uintptr_t)p;   /* a cache inside the caller's (non-const) object */
+        ga_ptr* m = (ga_ptr*)(uintptr_t)p; /* a cache inside the caller's (non-const) object */
 #if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+#    pragma GCC diagnostic push
+#    pragma GCC diagnostic ignored "-Wformat-nonliteral"
 #endif
         int n = snprintf(m->text, sizeof m->text, p->deferred, p->args[0], p->args[1]);
 #if defined(__GNUC__)
-#pragma GCC diagnostic pop
+#    pragma GCC diagnostic pop
 #endif
         ga__ptr_set_length(m, n);
         m->deferred = NULL;
@@ -108,7 +108,7 @@ typedef enum ga_load_policy {
 typedef struct ga_code_policy {
     const char* code;
     ga_load_policy policy;
-    const char* under;                /* for GA_POLICY_CONTINUES_UNDER */
+    const char* under; /* for GA_POLICY_CONTINUES_UNDER */
 } ga_code_policy;
 
 static const ga_code_policy ga__policies[] = {
@@ -228,12 +228,14 @@ static int ga__policy_compare(const void* key, const void* entry) {
 
 /* ".../extensions/NAME": an extension object itself, of an extension gltfanim does not read. */
 static bool ga__is_unread_extension_pointer(const char* pointer) {
-    static const char* const read_by_gltfanim[] = {"KHR_animation_pointer", "EXT_meshopt_compression", "KHR_meshopt_compression"};
+    static const char* const read_by_gltfanim[] = {"KHR_animation_pointer", "EXT_meshopt_compression",
+                                                   "KHR_meshopt_compression"};
     static const char segment[] = "/extensions/";
     const char* name = pointer ? strrchr(pointer, '/') : NULL;
     if (!name || !name[1]) return false;
-    size_t prefix = (size_t)(name - pointer) + 1;   /* up to and including the last '/' */
-    if (prefix < sizeof segment - 1 || memcmp(name + 1 - (sizeof segment - 1), segment, sizeof segment - 1) != 0) return false;
+    size_t prefix = (size_t)(name - pointer) + 1; /* up to and including the last '/' */
+    if (prefix < sizeof segment - 1 || memcmp(name + 1 - (sizeof segment - 1), segment, sizeof segment - 1) != 0)
+        return false;
     for (size_t i = 0; i < sizeof read_by_gltfanim / sizeof read_by_gltfanim[0]; i++)
         if (strcmp(name + 1, read_by_gltfanim[i]) == 0) return false;
     return true;

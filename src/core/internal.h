@@ -13,10 +13,10 @@
 
 /* The caller's allocator with defaults filled in. */
 ga_allocator ga__allocator_or_default(const ga_allocator* allocator);
-void* ga__alloc(const ga_allocator* a, size_t size);             /* NULL on failure; size 0 asks for 1 byte */
+void* ga__alloc(const ga_allocator* a, size_t size);                     /* NULL on failure; size 0 asks for 1 byte */
 void* ga__alloc_array(const ga_allocator* a, size_t count, size_t size); /* overflow-checked */
 void* ga__calloc_array(const ga_allocator* a, size_t count, size_t size);
-void ga__free(const ga_allocator* a, void* ptr);                 /* ptr may be NULL */
+void ga__free(const ga_allocator* a, void* ptr); /* ptr may be NULL */
 
 /* Checked 64-bit arithmetic: return false on overflow. */
 static inline bool ga__add_u64(uint64_t a, uint64_t b, uint64_t* out) { return !__builtin_add_overflow(a, b, out); }
@@ -27,12 +27,12 @@ typedef struct ga_arena_block ga_arena_block;
 typedef struct ga_arena {
     ga_allocator allocator;
     ga_arena_block* head;
-    size_t used, capacity;    /* in the head block */
-    uint64_t total_bytes;     /* bytes obtained from the allocator */
+    size_t used, capacity; /* in the head block */
+    uint64_t total_bytes;  /* bytes obtained from the allocator */
 } ga_arena;
 
 void ga__arena_init(ga_arena* arena, const ga_allocator* allocator);
-void* ga__arena_alloc(ga_arena* arena, size_t size);             /* 16-byte aligned, zeroed; NULL on OOM */
+void* ga__arena_alloc(ga_arena* arena, size_t size);               /* 16-byte aligned, zeroed; NULL on OOM */
 void* ga__arena_array(ga_arena* arena, size_t count, size_t size); /* overflow-checked, zeroed */
 char* ga__arena_strndup(ga_arena* arena, const char* s, size_t n); /* NUL-terminated copy */
 void ga__arena_free(ga_arena* arena);
@@ -41,7 +41,8 @@ void ga__arena_free(ga_arena* arena);
 static inline uint64_t ga__memory_budget(const ga_limits* limits, uint64_t input_bytes) {
     uint64_t ratio = limits && limits->max_memory_ratio ? limits->max_memory_ratio : 8;
     uint64_t budget;
-    if (__builtin_mul_overflow(input_bytes, ratio, &budget) || __builtin_add_overflow(budget, (uint64_t)1 << 20, &budget))
+    if (__builtin_mul_overflow(input_bytes, ratio, &budget) ||
+        __builtin_add_overflow(budget, (uint64_t)1 << 20, &budget))
         return UINT64_MAX;
     return budget;
 }
@@ -59,10 +60,10 @@ static inline int ga__hex_value(char c) {
 typedef struct ga_diag_sink {
     ga_diagnostic_fn fn;
     void* user;
-    uint64_t max;             /* max diagnostics delivered (0 = default 1000) */
+    uint64_t max; /* max diagnostics delivered (0 = default 1000) */
     uint64_t delivered;
-    uint32_t errors, warnings, infos;  /* counts of everything reported, even dropped ones */
-    uint32_t blocking_errors;          /* errors that fail ga_load_* (ga__code_blocks_loading) */
+    uint32_t errors, warnings, infos; /* counts of everything reported, even dropped ones */
+    uint32_t blocking_errors;         /* errors that fail ga_load_* (ga__code_blocks_loading) */
 } ga_diag_sink;
 
 void ga__sink_init(ga_diag_sink* sink, ga_diagnostic_fn fn, void* user, uint64_t max);
@@ -71,7 +72,7 @@ void ga__sink_init(ga_diag_sink* sink, ga_diagnostic_fn fn, void* user, uint64_t
  * this code at this JSON pointer (may be NULL) makes ga_load_* fail; false when it is only reported.
  * Unknown codes block. */
 bool ga__code_blocks_loading(const char* code, const char* pointer);
-bool ga__code_policy_table_sorted(void);   /* for tests: the table is sorted for bsearch */
+bool ga__code_policy_table_sorted(void); /* for tests: the table is sorted for bsearch */
 
 /* Reports an issue at a JSON pointer given as printf format (e.g. "/animations/%u/samplers/%u/input").
  * `message` is a printf format applied to the trailing arguments after the pointer arguments:
@@ -92,7 +93,7 @@ void ga__report_pointer_offset(ga_diag_sink* sink, ga_severity severity, const c
 typedef struct ga_ptr {
     char text[256];
     size_t length;
-    const char* deferred;   /* format still to apply, or NULL when text is ready */
+    const char* deferred; /* format still to apply, or NULL when text is ready */
     uint32_t args[2];
 } ga_ptr;
 void ga__ptr_set(ga_ptr* p, const char* format, ...) __attribute__((format(printf, 2, 3)));
@@ -109,14 +110,14 @@ const char* ga__ptr_text(const ga_ptr* p);
 /* ---- GLB container (io/glb.c) ------------------------------------------------------------------ */
 
 typedef struct ga_glb_view {
-    const uint8_t* json;      /* JSON chunk */
+    const uint8_t* json; /* JSON chunk */
     size_t json_size;
-    const uint8_t* bin;       /* BIN chunk, NULL when absent */
+    const uint8_t* bin; /* BIN chunk, NULL when absent */
     size_t bin_size;
-    uint64_t bin_offset;      /* file offset of the BIN chunk data (for diagnostics) */
+    uint64_t bin_offset; /* file offset of the BIN chunk data (for diagnostics) */
 } ga_glb_view;
 
-bool ga__is_glb(const void* data, size_t size);   /* starts with the magic "glTF" */
+bool ga__is_glb(const void* data, size_t size); /* starts with the magic "glTF" */
 /* Parses the container. Every issue is reported with its byte offset. Returns GA_ERROR_INVALID_GLB
  * when the container is unusable. */
 ga_result ga__glb_parse(const uint8_t* data, size_t size, ga_diag_sink* sink, ga_glb_view* out);
@@ -131,18 +132,18 @@ bool ga__base64_decoded_size(const char* text, size_t length, size_t* out_size);
 bool ga__base64_decode(const char* text, size_t length, uint8_t* out, size_t capacity, size_t* out_size);
 
 typedef enum ga_uri_kind {
-    GA_URI_RELATIVE,          /* a relative path reference */
-    GA_URI_DATA,              /* data: */
-    GA_URI_ABSOLUTE_PATH,     /* "/x", "C:\x", "\\server\x" */
-    GA_URI_OTHER_SCHEME       /* http:, file:, ... */
+    GA_URI_RELATIVE,      /* a relative path reference */
+    GA_URI_DATA,          /* data: */
+    GA_URI_ABSOLUTE_PATH, /* "/x", "C:\x", "\\server\x" */
+    GA_URI_OTHER_SCHEME   /* http:, file:, ... */
 } ga_uri_kind;
 
 ga_uri_kind ga__uri_classify(const char* uri, size_t length);
 
 /* Parses "data:[<mediatype>][;base64],<payload>". Sets media type and payload ranges.
  * Returns false when it is not a well-formed data URI. */
-bool ga__data_uri_split(const char* uri, size_t length, const char** media, size_t* media_length,
-                        bool* is_base64, const char** payload, size_t* payload_length);
+bool ga__data_uri_split(const char* uri, size_t length, const char** media, size_t* media_length, bool* is_base64,
+                        const char** payload, size_t* payload_length);
 
 /* Percent-decodes a relative URI into `out` (capacity bytes incl. NUL), turns '\' into '/',
  * normalizes "." and ".." segments and rejects: NUL after decoding, a result that escapes its base
@@ -151,36 +152,36 @@ bool ga__data_uri_split(const char* uri, size_t length, const char** media, size
 ga_result ga__uri_to_relative_path(const char* uri, size_t length, char* out, size_t capacity);
 
 /* The default ga_read_file_fn (io/file_io.c). */
-ga_result ga__default_read_file(void* user, const ga_allocator* alloc, const char* base_dir,
-                                const char* uri_path, uint64_t max_size, void** data, size_t* size);
+ga_result ga__default_read_file(void* user, const ga_allocator* alloc, const char* base_dir, const char* uri_path,
+                                uint64_t max_size, void** data, size_t* size);
 
 /* Reads a whole file (for ga_load_file). Memory from `alloc`. */
-ga_result ga__read_whole_file(const ga_allocator* alloc, const char* path, uint64_t max_size,
-                              void** data, size_t* size);
+ga_result ga__read_whole_file(const ga_allocator* alloc, const char* path, uint64_t max_size, void** data,
+                              size_t* size);
 
 /* ---- meshopt (io/meshopt.c) -------------------------------------------------------------------- */
 
 /* Decodes an EXT/KHR_meshopt_compression bufferView. `mode` "ATTRIBUTES"/"TRIANGLES"/"INDICES",
  * `filter` "NONE"/"OCTAHEDRAL"/"QUATERNION"/"EXPONENTIAL". out holds count * stride bytes.
  * Returns false when the data is malformed. */
-bool ga__meshopt_decode(const char* mode, const char* filter, uint32_t count, uint32_t stride,
-                        const uint8_t* source, size_t source_size, uint8_t* out);
+bool ga__meshopt_decode(const char* mode, const char* filter, uint32_t count, uint32_t stride, const uint8_t* source,
+                        size_t source_size, uint8_t* out);
 /* Whether this build decodes meshopt views (CMake GA_WITH_MESHOPT, default ON); without it every
  * ga__meshopt_decode returns false. */
 bool ga__meshopt_supported(void);
 #ifndef GA_WITH_MESHOPT
-#define GA_WITH_MESHOPT 0
+#    define GA_WITH_MESHOPT 0
 #endif
 
 /* ---- the document (io/load.c, model/accessor.c, model/hierarchy.c, model/matrix.c) ----------- */
 
 /* The document with its owner data. Allocated as one struct; `public_doc` is what the user sees. */
 typedef struct ga_document_impl {
-    ga_document doc;          /* must be first: (ga_document*) casts */
-    ga_arena arena;           /* every array and string of the document */
+    ga_document doc; /* must be first: (ga_document*) casts */
+    ga_arena arena;  /* every array and string of the document */
     ga_allocator allocator;
-    void* owned_file;         /* the whole file read by ga_load_file, or NULL */
-    void** owned_blocks;      /* external buffers and decoded meshopt views */
+    void* owned_file;    /* the whole file read by ga_load_file, or NULL */
+    void** owned_blocks; /* external buffers and decoded meshopt views */
     uint32_t owned_block_count, owned_block_capacity;
 } ga_document_impl;
 

@@ -5,26 +5,19 @@
 #include "core/internal.h"
 
 #define GA__B64_INVALID 0xFF
-#define XX GA__B64_INVALID  /* short name so the table stays readable */
+#define XX GA__B64_INVALID /* short name so the table stays readable */
 
 /* Sextet value of every byte; GA__B64_INVALID (high bit set) for bytes outside the alphabet. */
 static const uint8_t ga__base64_values[256] = {
-    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
-    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
-    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, 62, XX, XX, XX, 63,
-    52, 53, 54, 55, 56, 57, 58, 59, 60, 61, XX, XX, XX, XX, XX, XX,
-    XX,  0,  1,  2,  3,  4,  5,  6,  7,  8,  9, 10, 11, 12, 13, 14,
-    15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, XX, XX, XX, XX, XX,
-    XX, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40,
-    41, 42, 43, 44, 45, 46, 47, 48, 49, 50, 51, XX, XX, XX, XX, XX,
-    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
-    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
-    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
-    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
-    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
-    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
-    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
-    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
+    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
+    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, 62, XX, XX, XX, 63, 52, 53, 54, 55, 56, 57, 58, 59, 60, 61,
+    XX, XX, XX, XX, XX, XX, XX, 0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21,
+    22, 23, 24, 25, XX, XX, XX, XX, XX, XX, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43, 44,
+    45, 46, 47, 48, 49, 50, 51, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
+    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
+    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
+    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
+    XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX, XX,
 };
 
 #undef XX
@@ -44,9 +37,7 @@ bool ga__base64_decoded_size(const char* text, size_t length, size_t* out_size) 
     return true;
 }
 
-static inline uint8_t ga__b64(const char* text, size_t i) {
-    return ga__base64_values[(unsigned char)text[i]];
-}
+static inline uint8_t ga__b64(const char* text, size_t i) { return ga__base64_values[(unsigned char)text[i]]; }
 
 /* Decodes the unpadded quads; `quads` groups of 4 characters into 3 bytes each. */
 static bool ga__base64_decode_quads(const char* text, size_t quads, uint8_t* out) {
@@ -75,7 +66,7 @@ static bool ga__base64_decode_tail(const char* text, size_t padding, uint8_t* ou
 bool ga__base64_decode(const char* text, size_t length, uint8_t* out, size_t capacity, size_t* out_size) {
     size_t decoded;
     if (!ga__base64_decoded_size(text, length, &decoded)) return false;
-    if (decoded > capacity || (!out && decoded != 0)) return false;  /* never write a partial result */
+    if (decoded > capacity || (!out && decoded != 0)) return false; /* never write a partial result */
     size_t padding = ga__base64_padding(text, length);
     size_t full_quads = length / 4 - (padding ? 1 : 0);
     if (!ga__base64_decode_quads(text, full_quads, out)) return false;

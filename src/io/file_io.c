@@ -17,7 +17,7 @@ static ga_result ga__read_open_file(FILE* file, const ga_allocator* alloc, uint6
     uint8_t* buffer = (uint8_t*)ga__alloc(alloc, length + 1);
     if (!buffer) return GA_ERROR_OUT_OF_MEMORY;
     size_t got = length ? fread(buffer, 1, length, file) : 0;
-    if (got != length) {  /* truncated while reading, or an I/O error */
+    if (got != length) { /* truncated while reading, or an I/O error */
         ga__free(alloc, buffer);
         return GA_ERROR_IO;
     }
@@ -27,12 +27,12 @@ static ga_result ga__read_open_file(FILE* file, const ga_allocator* alloc, uint6
     return GA_SUCCESS;
 }
 
-ga_result ga__read_whole_file(const ga_allocator* alloc, const char* path, uint64_t max_size,
-                              void** data, size_t* size) {
+ga_result ga__read_whole_file(const ga_allocator* alloc, const char* path, uint64_t max_size, void** data,
+                              size_t* size) {
     if (!alloc || !path || !data || !size) return GA_ERROR_INVALID_ARGUMENT;
     *data = NULL;
     *size = 0;
-    ga_allocator allocator = ga__allocator_or_default(alloc);  /* tolerate a zeroed allocator */
+    ga_allocator allocator = ga__allocator_or_default(alloc); /* tolerate a zeroed allocator */
     FILE* file = NULL;
     uint64_t file_size = 0;
     ga_result result = ga__platform_open_regular(path, &file, &file_size);
@@ -49,7 +49,7 @@ static bool ga__path_is_absolute(const char* path) {
 
 /* True when a '/'-separated path has a ".." segment. */
 static bool ga__path_has_dotdot(const char* path) {
-    for (const char* p = path; *p; ) {
+    for (const char* p = path; *p;) {
         const char* end = p;
         while (*end && *end != '/' && *end != '\\') end++;
         if (end - p == 2 && p[0] == '.' && p[1] == '.') return true;
@@ -71,13 +71,13 @@ static char* ga__join_path(const ga_allocator* alloc, const char* base_dir, cons
     return joined;
 }
 
-ga_result ga__default_read_file(void* user, const ga_allocator* alloc, const char* base_dir,
-                                const char* uri_path, uint64_t max_size, void** data, size_t* size) {
+ga_result ga__default_read_file(void* user, const ga_allocator* alloc, const char* base_dir, const char* uri_path,
+                                uint64_t max_size, void** data, size_t* size) {
     (void)user;
     if (!alloc || !base_dir || !uri_path || !data || !size) return GA_ERROR_INVALID_ARGUMENT;
     *data = NULL;
     *size = 0;
-    ga_allocator allocator = ga__allocator_or_default(alloc);  /* tolerate a zeroed allocator */
+    ga_allocator allocator = ga__allocator_or_default(alloc); /* tolerate a zeroed allocator */
     /* The loader already normalized uri_path; these checks also hold when allow_any_uri is set. */
     if (uri_path[0] == '\0' || ga__path_is_absolute(uri_path) || ga__path_has_dotdot(uri_path))
         return GA_ERROR_PATH_POLICY;

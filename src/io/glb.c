@@ -9,21 +9,21 @@
 #include <stdarg.h>
 #include <stdio.h>
 
-#define GA__GLB_MAGIC 0x46546C67u        /* "glTF" little-endian */
+#define GA__GLB_MAGIC 0x46546C67u /* "glTF" little-endian */
 #define GA__GLB_VERSION 2u
 #define GA__GLB_HEADER_SIZE 12u
 #define GA__GLB_CHUNK_HEADER_SIZE 8u
-#define GA__GLB_CHUNK_JSON 0x4E4F534Au   /* "JSON" */
-#define GA__GLB_CHUNK_BIN 0x004E4942u    /* "BIN\0" */
+#define GA__GLB_CHUNK_JSON 0x4E4F534Au /* "JSON" */
+#define GA__GLB_CHUNK_BIN 0x004E4942u  /* "BIN\0" */
 
 typedef struct ga_glb_reader {
     const uint8_t* data;
-    uint64_t size;             /* bytes present */
-    uint64_t declared_length;  /* the header's length field */
-    uint64_t position;         /* next byte to read */
+    uint64_t size;            /* bytes present */
+    uint64_t declared_length; /* the header's length field */
+    uint64_t position;        /* next byte to read */
     uint32_t chunk_index;
     bool has_json, has_bin;
-    uint32_t errors;           /* our own errors, independent of what the sink already holds */
+    uint32_t errors; /* our own errors, independent of what the sink already holds */
     ga_diag_sink* sink;
     ga_glb_view* out;
 } ga_glb_reader;
@@ -48,9 +48,7 @@ static void ga__glb_issue(ga_glb_reader* reader, ga_severity severity, const cha
     if (reader->sink) ga__report_offset(reader->sink, severity, code, (int64_t)offset, "%s", message);
 }
 
-bool ga__is_glb(const void* data, size_t size) {
-    return data != NULL && size >= 4 && memcmp(data, "glTF", 4) == 0;
-}
+bool ga__is_glb(const void* data, size_t size) { return data != NULL && size >= 4 && memcmp(data, "glTF", 4) == 0; }
 
 /* Returns false when the header makes the rest of the container unreadable. */
 static bool ga__glb_read_header(ga_glb_reader* reader) {
@@ -97,7 +95,8 @@ static void ga__glb_take_json(ga_glb_reader* reader, uint64_t chunk_start, uint3
 
 static void ga__glb_take_bin(ga_glb_reader* reader, uint64_t chunk_start, uint32_t length, bool complete) {
     if (length == 0)
-        ga__glb_issue(reader, GA_SEVERITY_INFO, "GLB_EMPTY_BIN_CHUNK", chunk_start, "Empty BIN chunk should be omitted.");
+        ga__glb_issue(reader, GA_SEVERITY_INFO, "GLB_EMPTY_BIN_CHUNK", chunk_start,
+                      "Empty BIN chunk should be omitted.");
     if (reader->has_bin) {
         ga__glb_issue(reader, GA_SEVERITY_ERROR, "GLB_DUPLICATE_CHUNK", chunk_start,
                       "Chunk of type 0x%08x has already been used.", GA__GLB_CHUNK_BIN);
@@ -119,7 +118,7 @@ static void ga__glb_check_chunk_header(ga_glb_reader* reader, uint64_t chunk_sta
     if (length % 4 != 0)
         ga__glb_issue(reader, GA_SEVERITY_ERROR, "GLB_CHUNK_LENGTH_UNALIGNED", chunk_start,
                       "Length of 0x%08x chunk is not aligned to 4-byte boundaries.", type);
-    if (reader->position + length > reader->declared_length)  /* 64-bit: cannot wrap */
+    if (reader->position + length > reader->declared_length) /* 64-bit: cannot wrap */
         ga__glb_issue(reader, GA_SEVERITY_ERROR, "GLB_CHUNK_TOO_BIG", chunk_start,
                       "Chunk (0x%08x) length (%u) does not fit total GLB length.", type, length);
     if (reader->chunk_index == 0 && type != GA__GLB_CHUNK_JSON)
@@ -180,10 +179,8 @@ ga_result ga__glb_parse(const uint8_t* data, size_t size, ga_diag_sink* sink, ga
 
     if (!ga__glb_read_header(&reader)) return GA_ERROR_INVALID_GLB;
     ga_glb_step step;
-    do {
-        step = ga__glb_read_chunk(&reader);
-    } while (step == GA_GLB_NEXT_CHUNK);
-    if (step == GA_GLB_ABORT) return GA_ERROR_INVALID_GLB;  /* views of complete chunks stay set */
+    do { step = ga__glb_read_chunk(&reader); } while (step == GA_GLB_NEXT_CHUNK);
+    if (step == GA_GLB_ABORT) return GA_ERROR_INVALID_GLB; /* views of complete chunks stay set */
     if (reader.declared_length != reader.position)
         ga__glb_issue(&reader, GA_SEVERITY_ERROR, "GLB_LENGTH_MISMATCH", reader.position,
                       "Declared length (%llu) does not match GLB length (%llu).",

@@ -11,8 +11,8 @@
 #include <stdlib.h>
 
 #if defined(__SSE2__) && !defined(GA_NO_SIMD)
-#include <emmintrin.h>
-#define GA_JSON_SSE2 1
+#    include <emmintrin.h>
+#    define GA_JSON_SSE2 1
 #endif
 
 enum { GA_DEFAULT_MAX_DEPTH = 512 };
@@ -29,7 +29,7 @@ static size_t ga__count_structural_bytes(const unsigned char* s, size_t n) {
     size_t count = 0, i = 0;
 #ifdef GA_JSON_SSE2
     const __m128i comma = _mm_set1_epi8(','), colon = _mm_set1_epi8(':'), bracket = _mm_set1_epi8('{');
-    const __m128i case_bit = _mm_set1_epi8(0x20);   /* '[' | 0x20 == '{'; ',' and ':' have the bit */
+    const __m128i case_bit = _mm_set1_epi8(0x20); /* '[' | 0x20 == '{'; ',' and ':' have the bit */
     const __m128i zero = _mm_setzero_si128();
     while (i + 16 <= n) {
         /* Per-byte counters of at most 255 blocks, then summed with psadbw. */
@@ -59,7 +59,7 @@ static size_t ga__count_structural_bytes(const unsigned char* s, size_t n) {
 typedef struct prescan_result {
     size_t token_bound;
     size_t max_depth;
-    size_t deep_offset;        /* where max_depth + 1 was first reached */
+    size_t deep_offset; /* where max_depth + 1 was first reached */
 } prescan_result;
 
 static prescan_result ga__prescan(const char* text, size_t size, size_t depth_limit) {
@@ -102,7 +102,7 @@ typedef struct tokenizer {
     size_t n;
     ga_json_token* tokens;
     uint32_t count, capacity;
-    uint32_t* stack;           /* token index of every open container */
+    uint32_t* stack; /* token index of every open container */
     size_t depth, stack_capacity;
     uint64_t max_depth;
     const ga_allocator* allocator;
@@ -127,8 +127,9 @@ static inline __attribute__((always_inline)) size_t ga__scan_number(const unsign
     if (i < n && s[i] == '-') i++;
     if (i >= n) return start;
     if (s[i] == '0') i++;
-    else if (s[i] >= '1' && s[i] <= '9') { while (i < n && ga__is_digit(s[i])) i++; }
-    else return start;
+    else if (s[i] >= '1' && s[i] <= '9') {
+        while (i < n && ga__is_digit(s[i])) i++;
+    } else return start;
     if (i + 1 < n && s[i] == '.' && ga__is_digit(s[i + 1])) {
         i += 2;
         while (i < n && ga__is_digit(s[i])) i++;
@@ -147,9 +148,18 @@ static inline __attribute__((always_inline)) size_t ga__scan_number(const unsign
 static bool ga__check_literal(tokenizer* t, size_t start, size_t end, ga_json_type* type) {
     size_t n = end - start;
     const char* s = (const char*)t->s + start;
-    if (n == 4 && memcmp(s, "true", 4) == 0) { *type = GA_JSON_TRUE; return true; }
-    if (n == 5 && memcmp(s, "false", 5) == 0) { *type = GA_JSON_FALSE; return true; }
-    if (n == 4 && memcmp(s, "null", 4) == 0) { *type = GA_JSON_NULL; return true; }
+    if (n == 4 && memcmp(s, "true", 4) == 0) {
+        *type = GA_JSON_TRUE;
+        return true;
+    }
+    if (n == 5 && memcmp(s, "false", 5) == 0) {
+        *type = GA_JSON_FALSE;
+        return true;
+    }
+    if (n == 4 && memcmp(s, "null", 4) == 0) {
+        *type = GA_JSON_NULL;
+        return true;
+    }
     if (n > 0 && (s[0] == '-' || (s[0] >= '0' && s[0] <= '9'))) {
         *type = GA_JSON_NUMBER;
         if (ga__scan_number(t->s, end, start) != end) return ga__fail(t, start, "invalid number");
@@ -165,10 +175,19 @@ static size_t ga__utf8_sequence(const unsigned char* s, size_t available) {
     size_t n;
     uint32_t min;
     uint32_t cp;
-    if ((b & 0xE0) == 0xC0) { n = 2; min = 0x80; cp = b & 0x1Fu; }
-    else if ((b & 0xF0) == 0xE0) { n = 3; min = 0x800; cp = b & 0x0Fu; }
-    else if ((b & 0xF8) == 0xF0) { n = 4; min = 0x10000; cp = b & 0x07u; }
-    else return 0;
+    if ((b & 0xE0) == 0xC0) {
+        n = 2;
+        min = 0x80;
+        cp = b & 0x1Fu;
+    } else if ((b & 0xF0) == 0xE0) {
+        n = 3;
+        min = 0x800;
+        cp = b & 0x0Fu;
+    } else if ((b & 0xF8) == 0xF0) {
+        n = 4;
+        min = 0x10000;
+        cp = b & 0x07u;
+    } else return 0;
     if (n > available) return 0;
     for (size_t i = 1; i < n; i++) {
         if ((s[i] & 0xC0) != 0x80) return 0;
@@ -201,7 +220,8 @@ static size_t ga__skip_plain_string_bytes(const unsigned char* s, size_t n, size
 /* A string whose opening quote is at `quote`. Sets *end to the closing quote. Offsets of the errors:
  * a bad escape at the opening quote, a control character or bad UTF-8 at that byte, an
  * unterminated string where the input (or a NUL byte) ends. */
-static inline __attribute__((always_inline)) bool ga__scan_string(tokenizer* t, size_t quote, size_t* end, uint16_t* escaped) {
+static inline __attribute__((always_inline)) bool ga__scan_string(tokenizer* t, size_t quote, size_t* end,
+                                                                  uint16_t* escaped) {
     const unsigned char* s = t->s;
     size_t n = t->n;
     size_t i = quote + 1;
@@ -209,7 +229,10 @@ static inline __attribute__((always_inline)) bool ga__scan_string(tokenizer* t, 
         i = ga__skip_plain_string_bytes(s, n, i);
         if (i >= n) return ga__fail(t, n, "unexpected end of JSON");
         unsigned char c = s[i];
-        if (c == '"') { *end = i; return true; }
+        if (c == '"') {
+            *end = i;
+            return true;
+        }
         if (c == '\\') {
             *escaped = 1;
             if (i + 1 >= n) return ga__fail(t, n, "unexpected end of JSON");
@@ -269,7 +292,7 @@ static bool ga__starts_value(unsigned char c) {
 }
 
 static inline __attribute__((always_inline)) size_t ga__skip_ws(const unsigned char* s, size_t n, size_t i) {
-    if (i < n && s[i] > ' ') return i;   /* the common case: no whitespace */
+    if (i < n && s[i] > ' ') return i; /* the common case: no whitespace */
     while (i < n && ga__is_ws(s[i])) i++;
     return i;
 }
@@ -301,13 +324,21 @@ static ga_result ga__tokenize(tokenizer* t) {
     ga_json_token* parent = NULL;
     bool in_object = false;
     size_t i = 0;
-    size_t comma = 0;          /* offset of the last ',' (for a trailing comma error) */
+    size_t comma = 0; /* offset of the last ',' (for a trailing comma error) */
     ga_result result = GA_SUCCESS;
     /* State: a value is expected (at the root, after '[', ',' in an array, or ':'). */
 value:
     i = ga__skip_ws(s, n, i);
-    if (i >= n) { ga__fail_at(t, i, ""); result = GA_ERROR_INVALID_JSON; goto out; }
-    if (count >= capacity) { ga__fail(t, i, "malformed JSON (too many values)"); result = GA_ERROR_INVALID_JSON; goto out; }
+    if (i >= n) {
+        ga__fail_at(t, i, "");
+        result = GA_ERROR_INVALID_JSON;
+        goto out;
+    }
+    if (count >= capacity) {
+        ga__fail(t, i, "malformed JSON (too many values)");
+        result = GA_ERROR_INVALID_JSON;
+        goto out;
+    }
     {
         unsigned char c = s[i];
         if (c == '-' || ga__is_digit(c)) {
@@ -318,7 +349,10 @@ value:
                 i = end;
             } else {
                 ga_json_type type;
-                if (!ga__scan_primitive(t, i, &end, &type)) { result = GA_ERROR_INVALID_JSON; goto out; }
+                if (!ga__scan_primitive(t, i, &end, &type)) {
+                    result = GA_ERROR_INVALID_JSON;
+                    goto out;
+                }
                 ga__put_token(&tokens[count], (uint32_t)type, i, end, count + 1);
                 count++;
                 i = end;
@@ -326,7 +360,10 @@ value:
         } else if (c == '"') {
             size_t end;
             uint16_t escaped = 0;
-            if (!ga__scan_string(t, i, &end, &escaped)) { result = GA_ERROR_INVALID_JSON; goto out; }
+            if (!ga__scan_string(t, i, &end, &escaped)) {
+                result = GA_ERROR_INVALID_JSON;
+                goto out;
+            }
             ga__put_token(&tokens[count], GA_JSON_STRING, i + 1, end, count + 1);
             tokens[count].escaped = escaped;
             count++;
@@ -340,7 +377,10 @@ value:
             if (t->depth == t->stack_capacity) {
                 size_t grown_capacity = t->stack_capacity * 2;
                 uint32_t* grown = (uint32_t*)ga__alloc_array(t->allocator, grown_capacity, sizeof *grown);
-                if (!grown) { result = GA_ERROR_OUT_OF_MEMORY; goto out; }
+                if (!grown) {
+                    result = GA_ERROR_OUT_OF_MEMORY;
+                    goto out;
+                }
                 memcpy(grown, t->stack, t->depth * sizeof *grown);
                 ga__free(t->allocator, t->stack);
                 t->stack = grown;
@@ -356,10 +396,13 @@ value:
             if (i < n && s[i] == (in_object ? '}' : ']')) goto close;
             if (in_object) goto key;
             goto value;
-        } else if (ga__starts_value(c)) {   /* true, false, null */
+        } else if (ga__starts_value(c)) { /* true, false, null */
             size_t end;
             ga_json_type type;
-            if (!ga__scan_primitive(t, i, &end, &type)) { result = GA_ERROR_INVALID_JSON; goto out; }
+            if (!ga__scan_primitive(t, i, &end, &type)) {
+                result = GA_ERROR_INVALID_JSON;
+                goto out;
+            }
             ga__put_token(&tokens[count], (uint32_t)type, i, end, count + 1);
             count++;
             i = end;
@@ -374,13 +417,17 @@ value:
             result = GA_ERROR_INVALID_JSON;
             goto out;
         }
-        if (parent && !in_object) parent->size++;   /* object members count keys */
+        if (parent && !in_object) parent->size++; /* object members count keys */
     }
     /* State: a value ended at i. */
 after_value:
     if (!parent) goto done;
     i = ga__skip_ws(s, n, i);
-    if (i >= n) { ga__fail_at(t, i, ""); result = GA_ERROR_INVALID_JSON; goto out; }
+    if (i >= n) {
+        ga__fail_at(t, i, "");
+        result = GA_ERROR_INVALID_JSON;
+        goto out;
+    }
     {
         unsigned char c = s[i];
         if (c == ',') {
@@ -389,7 +436,10 @@ after_value:
             goto value;
         }
         if (c == (in_object ? '}' : ']')) goto close;
-        ga__fail_at(t, i, ga__starts_value(c) ? "missing ','" : c == ':' ? "unexpected character between values" : "invalid JSON syntax");
+        ga__fail_at(t, i,
+                    ga__starts_value(c) ? "missing ','"
+                    : c == ':'          ? "unexpected character between values"
+                                        : "invalid JSON syntax");
         result = GA_ERROR_INVALID_JSON;
         goto out;
     }
@@ -410,28 +460,47 @@ close:
     /* State: an object member's key is expected (after '{' or ','). */
 key:
     i = ga__skip_ws(s, n, i);
-    if (i >= n) { ga__fail_at(t, i, ""); result = GA_ERROR_INVALID_JSON; goto out; }
-    if (count >= capacity) { ga__fail(t, i, "malformed JSON (too many values)"); result = GA_ERROR_INVALID_JSON; goto out; }
+    if (i >= n) {
+        ga__fail_at(t, i, "");
+        result = GA_ERROR_INVALID_JSON;
+        goto out;
+    }
+    if (count >= capacity) {
+        ga__fail(t, i, "malformed JSON (too many values)");
+        result = GA_ERROR_INVALID_JSON;
+        goto out;
+    }
     {
         unsigned char c = s[i];
         if (c != '"') {
             if (c == '}') ga__fail(t, comma, "unexpected character between values");
-            else ga__fail_at(t, i, ga__starts_value(c) ? "object key is not a string" : c == ',' || c == ':' ? "unexpected character between values" : "invalid JSON syntax");
+            else
+                ga__fail_at(t, i,
+                            ga__starts_value(c)    ? "object key is not a string"
+                            : c == ',' || c == ':' ? "unexpected character between values"
+                                                   : "invalid JSON syntax");
             result = GA_ERROR_INVALID_JSON;
             goto out;
         }
         size_t end;
         uint16_t escaped = 0;
-        if (!ga__scan_string(t, i, &end, &escaped)) { result = GA_ERROR_INVALID_JSON; goto out; }
+        if (!ga__scan_string(t, i, &end, &escaped)) {
+            result = GA_ERROR_INVALID_JSON;
+            goto out;
+        }
         ga__put_token(&tokens[count], GA_JSON_STRING, i + 1, end, count + 1);
         tokens[count].escaped = escaped;
-        tokens[count].size = 1;          /* a key's child is its value */
+        tokens[count].size = 1; /* a key's child is its value */
         count++;
         parent->size++;
         i = ga__skip_ws(s, n, end + 1);
         if (i < n && s[i] == ':') {
             i = ga__skip_ws(s, n, i + 1);
-            if (i < n && s[i] == '}') { ga__fail(t, i, "missing value after key"); result = GA_ERROR_INVALID_JSON; goto out; }
+            if (i < n && s[i] == '}') {
+                ga__fail(t, i, "missing value after key");
+                result = GA_ERROR_INVALID_JSON;
+                goto out;
+            }
             goto value;
         }
         if (i < n && s[i] == '}') ga__fail(t, i, "missing value after key");
@@ -451,7 +520,8 @@ out:
 }
 
 static ga_result ga__report_invalid(ga_diag_sink* sink, const char* error, size_t offset, ga_result result) {
-    ga__report_pointer_offset(sink, GA_SEVERITY_ERROR, result == GA_ERROR_LIMIT_EXCEEDED ? "LIMIT_JSON_DEPTH" : "INVALID_JSON", "",
+    ga__report_pointer_offset(sink, GA_SEVERITY_ERROR,
+                              result == GA_ERROR_LIMIT_EXCEEDED ? "LIMIT_JSON_DEPTH" : "INVALID_JSON", "",
                               (int64_t)offset, "Invalid JSON data. Parser output: %s at byte %zu.", error, offset);
     return result;
 }
@@ -478,7 +548,8 @@ ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allo
     if (first == last) return ga__report_invalid(sink, "no value", size, GA_ERROR_INVALID_JSON);
     if (s[first] != '{' && s[first] != '[' && s[first] != '"') {
         ga_json_type type;
-        if (!ga__check_literal(&t, first, last, &type)) return ga__report_invalid(sink, t.error, t.error_offset, GA_ERROR_INVALID_JSON);
+        if (!ga__check_literal(&t, first, last, &type))
+            return ga__report_invalid(sink, t.error, t.error_offset, GA_ERROR_INVALID_JSON);
         ga_json_token* single = (ga_json_token*)ga__alloc(allocator, sizeof *single);
         if (!single) return GA_ERROR_OUT_OF_MEMORY;
         memset(single, 0, sizeof *single);
@@ -501,9 +572,11 @@ ga_result ga__json_parse(const char* text, size_t size, const ga_allocator* allo
         capacity = scan.token_bound;
         if (capacity > 0xFFFFFFF0u) capacity = 0xFFFFFFF0u;
         if ((uint64_t)capacity * sizeof(ga_json_token) > budget) {
-            ga__report(sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "",
-                       "Up to %zu JSON values need more than %llu times the %zu JSON bytes (ga_limits.max_memory_ratio).",
-                       capacity, (unsigned long long)(limits && limits->max_memory_ratio ? limits->max_memory_ratio : 8), size);
+            ga__report(
+                sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "",
+                "Up to %zu JSON values need more than %llu times the %zu JSON bytes (ga_limits.max_memory_ratio).",
+                capacity, (unsigned long long)(limits && limits->max_memory_ratio ? limits->max_memory_ratio : 8),
+                size);
             return GA_ERROR_LIMIT_EXCEEDED;
         }
     }
@@ -547,13 +620,15 @@ static bool ga__eight_digits(const char* p, uint64_t* value) {
     if (((x & 0xF0F0F0F0F0F0F0F0u) | (((x + 0x0606060606060606u) & 0xF0F0F0F0F0F0F0F0u) >> 4)) != 0x3333333333333333u)
         return false;
     x -= 0x3030303030303030u;
-    x = x * 10 + (x >> 8);                                   /* pairs: byte 2k holds digits 2k, 2k+1 */
+    x = x * 10 + (x >> 8); /* pairs: byte 2k holds digits 2k, 2k+1 */
     x = ((x & 0x000000FF000000FFu) * (100 + (1000000ull << 32)) +
-         ((x >> 16) & 0x000000FF000000FFu) * (1 + (10000ull << 32))) >> 32;
+         ((x >> 16) & 0x000000FF000000FFu) * (1 + (10000ull << 32))) >>
+        32;
     *value = x;
     return true;
 #else
-    (void)p; (void)value;
+    (void)p;
+    (void)value;
     return false;
 #endif
 }
@@ -588,8 +663,8 @@ static bool ga__number_fast(const char* s, size_t n, double* out) {
         e = -(long)(p - fraction);
         digit_count += (size_t)(p - fraction);
     }
-    if (digit_count > 19) return false;   /* w may have wrapped */
-    if (p < end) {   /* exponent: [eE][+-]?[0-9]+ */
+    if (digit_count > 19) return false; /* w may have wrapped */
+    if (p < end) {                      /* exponent: [eE][+-]?[0-9]+ */
         bool exp_negative = false;
         long x = 0;
         p++;
@@ -599,14 +674,19 @@ static bool ga__number_fast(const char* s, size_t n, double* out) {
         e += exp_negative ? -x : x;
     }
     if (w > ((uint64_t)1 << 53)) return false;
-    if (w == 0) { *out = negative ? -0.0 : 0.0; return true; }
+    if (w == 0) {
+        *out = negative ? -0.0 : 0.0;
+        return true;
+    }
     if (e < -22 || e > 22) return false;
     double v = (double)w;
     v = e < 0 ? v / powers[-e] : v * powers[e];
     *out = negative ? -v : v;
     return true;
 #else
-    (void)s; (void)n; (void)out;
+    (void)s;
+    (void)n;
+    (void)out;
     return false;
 #endif
 }
@@ -643,14 +723,25 @@ static uint32_t ga__read_hex4(const char* s) {
 }
 
 static size_t ga__put_utf8(char* out, uint32_t cp) {
-    if (cp < 0x80) { out[0] = (char)cp; return 1; }
-    if (cp < 0x800) { out[0] = (char)(0xC0 | (cp >> 6)); out[1] = (char)(0x80 | (cp & 0x3F)); return 2; }
+    if (cp < 0x80) {
+        out[0] = (char)cp;
+        return 1;
+    }
+    if (cp < 0x800) {
+        out[0] = (char)(0xC0 | (cp >> 6));
+        out[1] = (char)(0x80 | (cp & 0x3F));
+        return 2;
+    }
     if (cp < 0x10000) {
-        out[0] = (char)(0xE0 | (cp >> 12)); out[1] = (char)(0x80 | ((cp >> 6) & 0x3F)); out[2] = (char)(0x80 | (cp & 0x3F));
+        out[0] = (char)(0xE0 | (cp >> 12));
+        out[1] = (char)(0x80 | ((cp >> 6) & 0x3F));
+        out[2] = (char)(0x80 | (cp & 0x3F));
         return 3;
     }
-    out[0] = (char)(0xF0 | (cp >> 18)); out[1] = (char)(0x80 | ((cp >> 12) & 0x3F));
-    out[2] = (char)(0x80 | ((cp >> 6) & 0x3F)); out[3] = (char)(0x80 | (cp & 0x3F));
+    out[0] = (char)(0xF0 | (cp >> 18));
+    out[1] = (char)(0x80 | ((cp >> 12) & 0x3F));
+    out[2] = (char)(0x80 | ((cp >> 6) & 0x3F));
+    out[3] = (char)(0x80 | (cp & 0x3F));
     return 4;
 }
 
@@ -671,7 +762,10 @@ bool ga__json_string(const ga_json* json, uint32_t token, ga_arena* arena, ga_st
     if (!buffer) return false;
     size_t o = 0;
     for (size_t i = 0; i < n;) {
-        if (s[i] != '\\') { buffer[o++] = s[i++]; continue; }
+        if (s[i] != '\\') {
+            buffer[o++] = s[i++];
+            continue;
+        }
         char e = s[i + 1];
         i += 2;
         switch (e) {
@@ -690,11 +784,11 @@ bool ga__json_string(const ga_json* json, uint32_t token, ga_arena* arena, ga_st
                     i += 6;
                 }
             }
-            if (cp >= 0xD800 && cp <= 0xDFFF) cp = 0xFFFD;   /* lone surrogate */
+            if (cp >= 0xD800 && cp <= 0xDFFF) cp = 0xFFFD; /* lone surrogate */
             o += ga__put_utf8(buffer + o, cp);
             break;
         }
-        default: buffer[o++] = e; break;   /* " \ / */
+        default: buffer[o++] = e; break; /* " \ / */
         }
     }
     buffer[o] = 0;

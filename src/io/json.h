@@ -5,16 +5,23 @@
 
 #include "core/internal.h"
 
-typedef enum ga_json_type { GA_JSON_OBJECT, GA_JSON_ARRAY, GA_JSON_STRING, GA_JSON_NUMBER, GA_JSON_TRUE,
-                            GA_JSON_FALSE, GA_JSON_NULL } ga_json_type;
+typedef enum ga_json_type {
+    GA_JSON_OBJECT,
+    GA_JSON_ARRAY,
+    GA_JSON_STRING,
+    GA_JSON_NUMBER,
+    GA_JSON_TRUE,
+    GA_JSON_FALSE,
+    GA_JSON_NULL
+} ga_json_type;
 
 /* One token in document order. For strings, [start, end) excludes the quotes. */
 typedef struct ga_json_token {
     uint32_t start, end;
-    uint32_t size;            /* children: members of an object, elements of an array */
-    uint32_t next;            /* index of the token after this value's subtree */
-    uint16_t type;            /* ga_json_type */
-    uint16_t escaped;         /* string contains backslash escapes */
+    uint32_t size;    /* children: members of an object, elements of an array */
+    uint32_t next;    /* index of the token after this value's subtree */
+    uint16_t type;    /* ga_json_type */
+    uint16_t escaped; /* string contains backslash escapes */
 } ga_json_token;
 
 typedef struct ga_json {

@@ -7,11 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-enum {
-    GA_DEFAULT_MAX_JSON_BYTES = 256u << 20,
-    GA_DEFAULT_MAX_NODES = 1u << 24,
-    GA_DEFAULT_MAX_ELEMENTS = 1u << 26
-};
+enum { GA_DEFAULT_MAX_JSON_BYTES = 256u << 20, GA_DEFAULT_MAX_NODES = 1u << 24, GA_DEFAULT_MAX_ELEMENTS = 1u << 26 };
 #define GA_DEFAULT_MAX_BUFFER_BYTES ((uint64_t)4 << 30)
 
 typedef struct loader {
@@ -21,14 +17,14 @@ typedef struct loader {
     ga_diag_sink sink;
     ga_document_impl* impl;
     ga_parsed parsed;
-    const char* base_dir;          /* NULL when unknown */
+    const char* base_dir; /* NULL when unknown */
     ga_glb_view glb;
     bool is_glb;
-    ga_result result;              /* the first failure */
-    ga_result deferred;            /* first INVALID_GLTF/INVALID_DATA of a stage: the result if an error blocks */
-    uint64_t buffer_bytes;         /* total resolved external + data URI bytes */
-    uint32_t blocking_validation_errors;  /* ga_validate errors that fail the load */
-    uint64_t validation_delivered;        /* ga_validate diagnostics passed to the caller */
+    ga_result result;                    /* the first failure */
+    ga_result deferred;                  /* first INVALID_GLTF/INVALID_DATA of a stage: the result if an error blocks */
+    uint64_t buffer_bytes;               /* total resolved external + data URI bytes */
+    uint32_t blocking_validation_errors; /* ga_validate errors that fail the load */
+    uint64_t validation_delivered;       /* ga_validate diagnostics passed to the caller */
 } loader;
 
 static void ga__fail_with(loader* l, ga_result result) {
@@ -130,7 +126,8 @@ static void ga__load_data_uri(loader* l, uint32_t index, ga_buffer* buffer) {
     bool gltf_buffer = media_length == 23 && memcmp(media, "application/gltf-buffer", 23) == 0;
     if (!octet && !gltf_buffer) {
         ga__report(&l->sink, GA_SEVERITY_ERROR, "BUFFER_DATA_URI_MIME_TYPE_INVALID", pointer,
-                   "Data URI media type must be 'application/octet-stream' or 'application/gltf-buffer'. Found '%.*s' instead.",
+                   "Data URI media type must be 'application/octet-stream' or 'application/gltf-buffer'. Found '%.*s' "
+                   "instead.",
                    (int)media_length, media);
         ga__fail_with(l, GA_ERROR_INVALID_GLTF);
         return;
@@ -138,7 +135,8 @@ static void ga__load_data_uri(loader* l, uint32_t index, ga_buffer* buffer) {
     size_t decoded_size;
     if (!is_base64 || !ga__base64_decoded_size(payload, payload_length, &decoded_size)) {
         ga__report(&l->sink, GA_SEVERITY_ERROR, "INVALID_URI", pointer,
-                   is_base64 ? "Invalid URI: malformed base64 payload." : "Invalid URI: only base64 data URIs are supported.");
+                   is_base64 ? "Invalid URI: malformed base64 payload."
+                             : "Invalid URI: only base64 data URIs are supported.");
         ga__fail_with(l, GA_ERROR_INVALID_GLTF);
         return;
     }
@@ -166,27 +164,40 @@ static void ga__report_read_failure(loader* l, uint32_t index, ga_result r, cons
         ga__report(&l->sink, GA_SEVERITY_ERROR, "URI_OUTSIDE_BASE_DIR", pointer,
                    "URI '%s' resolves outside the asset's folder; refused by the path policy.", what);
     else if (r == GA_ERROR_LIMIT_EXCEEDED)
-        ga__report(&l->sink, GA_SEVERITY_ERROR, "LIMIT_BUFFER_BYTES", pointer, "File '%s' exceeds the buffer size limit.", what);
+        ga__report(&l->sink, GA_SEVERITY_ERROR, "LIMIT_BUFFER_BYTES", pointer,
+                   "File '%s' exceeds the buffer size limit.", what);
     else if (r == GA_ERROR_OUT_OF_MEMORY)
-        ;   /* reported through the result alone */
-    else
-        ga__report(&l->sink, GA_SEVERITY_ERROR, "IO_ERROR", pointer, "Cannot read '%s'.", what);
-    ga__fail_with(l, r == GA_ERROR_OUT_OF_MEMORY || r == GA_ERROR_PATH_POLICY || r == GA_ERROR_LIMIT_EXCEEDED ? r : GA_ERROR_IO);
+        ; /* reported through the result alone */
+    else ga__report(&l->sink, GA_SEVERITY_ERROR, "IO_ERROR", pointer, "Cannot read '%s'.", what);
+    ga__fail_with(
+        l, r == GA_ERROR_OUT_OF_MEMORY || r == GA_ERROR_PATH_POLICY || r == GA_ERROR_LIMIT_EXCEEDED ? r : GA_ERROR_IO);
 }
 
 static void ga__read_external(loader* l, uint32_t index, ga_buffer* buffer, const char* path) {
     ga_read_file_fn reader = l->options.read_file ? l->options.read_file : ga__default_read_file;
     uint64_t remaining = l->limits.max_buffer_bytes - l->buffer_bytes;
     /* Only byteLength bytes are ever used: a longer file is read no further. */
-    if (buffer->byte_length > remaining) { ga__report_read_failure(l, index, GA_ERROR_LIMIT_EXCEEDED, path); return; }
+    if (buffer->byte_length > remaining) {
+        ga__report_read_failure(l, index, GA_ERROR_LIMIT_EXCEEDED, path);
+        return;
+    }
     remaining = buffer->byte_length;
     void* data = NULL;
     size_t size = 0;
     ga_result r;
     if (!l->base_dir && !l->options.read_file) r = GA_ERROR_IO;
-    else r = reader(l->options.read_file_user, &l->allocator, l->base_dir ? l->base_dir : "", path, remaining, &data, &size);
-    if (r != GA_SUCCESS) { ga__report_read_failure(l, index, r, path); return; }
-    if (!ga__own_block(l, data)) { ga__free(&l->allocator, data); ga__fail_with(l, GA_ERROR_OUT_OF_MEMORY); return; }
+    else
+        r = reader(l->options.read_file_user, &l->allocator, l->base_dir ? l->base_dir : "", path, remaining, &data,
+                   &size);
+    if (r != GA_SUCCESS) {
+        ga__report_read_failure(l, index, r, path);
+        return;
+    }
+    if (!ga__own_block(l, data)) {
+        ga__free(&l->allocator, data);
+        ga__fail_with(l, GA_ERROR_OUT_OF_MEMORY);
+        return;
+    }
     if (!ga__charge_buffer_bytes(l, index, size)) return;
     ga__set_buffer_data(l, index, buffer, (const uint8_t*)data, size);
 }
@@ -203,7 +214,8 @@ static bool ga__scheme_syntax_ok(const char* uri, size_t length) {
         for (size_t k = 0; k < i; k++) {
             char s = uri[k];
             bool letter = (s >= 'a' && s <= 'z') || (s >= 'A' && s <= 'Z');
-            if (k == 0 ? !letter : !(letter || (s >= '0' && s <= '9') || s == '+' || s == '-' || s == '.')) return false;
+            if (k == 0 ? !letter : !(letter || (s >= '0' && s <= '9') || s == '+' || s == '-' || s == '.'))
+                return false;
         }
         return true;
     }
@@ -222,8 +234,12 @@ static void ga__load_external_uri(loader* l, uint32_t index, ga_buffer* buffer, 
     if (l->is_glb) ga__report(&l->sink, GA_SEVERITY_INFO, "URI_GLB", pointer, "URI is used in GLB container.");
     if (l->options.skip_external_buffers) return;
     if (kind != GA_URI_RELATIVE) {
-        ga__report(&l->sink, GA_SEVERITY_WARNING, "NON_RELATIVE_URI", pointer, "Non-relative URI found: '%s'.", buffer->uri.data);
-        if (l->options.allow_any_uri) { ga__read_external(l, index, buffer, buffer->uri.data); return; }
+        ga__report(&l->sink, GA_SEVERITY_WARNING, "NON_RELATIVE_URI", pointer, "Non-relative URI found: '%s'.",
+                   buffer->uri.data);
+        if (l->options.allow_any_uri) {
+            ga__read_external(l, index, buffer, buffer->uri.data);
+            return;
+        }
         ga__report(&l->sink, GA_SEVERITY_ERROR, "URI_ABSOLUTE_OR_SCHEME", pointer,
                    "URI '%s' is absolute or has a scheme; refused by the path policy.", buffer->uri.data);
         ga__fail_with(l, GA_ERROR_PATH_POLICY);
@@ -231,8 +247,14 @@ static void ga__load_external_uri(loader* l, uint32_t index, ga_buffer* buffer, 
     }
     char path[4096];
     ga_result r = ga__uri_to_relative_path(buffer->uri.data, buffer->uri.length, path, sizeof path);
-    if (r == GA_ERROR_PATH_POLICY && l->options.allow_any_uri) { ga__read_external(l, index, buffer, buffer->uri.data); return; }
-    if (r == GA_ERROR_PATH_POLICY) { ga__report_read_failure(l, index, r, buffer->uri.data); return; }
+    if (r == GA_ERROR_PATH_POLICY && l->options.allow_any_uri) {
+        ga__read_external(l, index, buffer, buffer->uri.data);
+        return;
+    }
+    if (r == GA_ERROR_PATH_POLICY) {
+        ga__report_read_failure(l, index, r, buffer->uri.data);
+        return;
+    }
     if (r != GA_SUCCESS) {
         ga__report(&l->sink, GA_SEVERITY_ERROR, "INVALID_URI", pointer, "Invalid URI '%s'.", buffer->uri.data);
         ga__fail_with(l, GA_ERROR_INVALID_GLTF);
@@ -248,14 +270,15 @@ static void ga__load_buffers(loader* l) {
         ga_buffer* buffer = &buffers[i];
         char pointer[64];
         ga__buffer_pointer(pointer, sizeof pointer, i, NULL);
-        if (!buffer->byte_length) continue;   /* schema error already reported */
+        if (!buffer->byte_length) continue; /* schema error already reported */
         if (buffer->uri.data) {
             ga_uri_kind kind = ga__uri_classify(buffer->uri.data, buffer->uri.length);
             if (kind == GA_URI_DATA) ga__load_data_uri(l, i, buffer);
             else ga__load_external_uri(l, i, buffer, kind);
         } else if (l->is_glb && i == 0) {
             if (!l->glb.bin) {
-                ga__report(&l->sink, GA_SEVERITY_ERROR, "BUFFER_MISSING_GLB_DATA", pointer, "Buffer refers to an unresolved GLB binary chunk.");
+                ga__report(&l->sink, GA_SEVERITY_ERROR, "BUFFER_MISSING_GLB_DATA", pointer,
+                           "Buffer refers to an unresolved GLB binary chunk.");
                 ga__fail_with(l, GA_ERROR_INVALID_GLB);
                 continue;
             }
@@ -290,11 +313,13 @@ static void ga__check_image(loader* l, uint32_t index, const ga_string* uri) {
         return;
     }
     if (!ga__scheme_syntax_ok(uri->data, uri->length)) {
-        ga__report(&l->sink, GA_SEVERITY_ERROR, "INVALID_URI", pointer, "Invalid URI '%s': empty or malformed scheme.", uri->data);
+        ga__report(&l->sink, GA_SEVERITY_ERROR, "INVALID_URI", pointer, "Invalid URI '%s': empty or malformed scheme.",
+                   uri->data);
         return;
     }
     if (kind != GA_URI_RELATIVE) {
-        ga__report(&l->sink, GA_SEVERITY_WARNING, "NON_RELATIVE_URI", pointer, "Non-relative URI found: '%s'.", uri->data);
+        ga__report(&l->sink, GA_SEVERITY_WARNING, "NON_RELATIVE_URI", pointer, "Non-relative URI found: '%s'.",
+                   uri->data);
         return;
     }
     char path[4096];
@@ -310,7 +335,7 @@ static void ga__check_image(loader* l, uint32_t index, const ga_string* uri) {
     r = reader(l->options.read_file_user, &l->allocator, l->base_dir ? l->base_dir : "", path, 0, &data, &size);
     ga__free(&l->allocator, data);
     if (r == GA_ERROR_IO) ga__report(&l->sink, GA_SEVERITY_ERROR, "IO_ERROR", pointer, "Cannot read '%s'.", uri->data);
-    else if (r == GA_ERROR_OUT_OF_MEMORY) ga__fail_with(l, r);   /* never swallowed */
+    else if (r == GA_ERROR_OUT_OF_MEMORY) ga__fail_with(l, r); /* never swallowed */
 }
 
 static void ga__check_images(loader* l) {
@@ -325,9 +350,10 @@ static void ga__decode_meshopt_view(loader* l, uint32_t index, ga_buffer_view* v
     const ga_document* doc = &l->impl->doc;
     char pointer[96];
     snprintf(pointer, sizeof pointer, "/bufferViews/%u/extensions", index);
-    const ga_buffer* source = m->buffer >= 0 && (uint32_t)m->buffer < doc->buffer_count ? &doc->buffers[m->buffer] : NULL;
+    const ga_buffer* source =
+        m->buffer >= 0 && (uint32_t)m->buffer < doc->buffer_count ? &doc->buffers[m->buffer] : NULL;
     uint64_t end, decoded_size;
-    if (!source || !source->data) return;   /* reported with the buffer */
+    if (!source || !source->data) return; /* reported with the buffer */
     if (!ga__meshopt_supported()) {
         const ga_buffer* fallback = &doc->buffers[view->buffer];
         if (fallback->data && view->buffer != m->buffer) { /* the uncompressed fallback the extension allows */
@@ -342,20 +368,25 @@ static void ga__decode_meshopt_view(loader* l, uint32_t index, ga_buffer_view* v
     }
     if (!ga__add_u64(m->byte_offset, m->byte_length, &end) || end > source->byte_length) {
         ga__report(&l->sink, GA_SEVERITY_ERROR, "BUFFER_VIEW_TOO_LONG", pointer,
-                   "Compressed data does not fit buffer (%d) byteLength (%llu).", m->buffer, (unsigned long long)source->byte_length);
+                   "Compressed data does not fit buffer (%d) byteLength (%llu).", m->buffer,
+                   (unsigned long long)source->byte_length);
         ga__fail_with(l, GA_ERROR_INVALID_GLTF);
         return;
     }
     if (!ga__mul_u64(m->count, m->byte_stride, &decoded_size) || decoded_size > view->byte_length) {
         ga__report(&l->sink, GA_SEVERITY_ERROR, "MESHOPT_INVALID_SIZE", pointer,
-                   "count * byteStride (%u * %u) exceeds the buffer view's byteLength (%llu).", m->count, m->byte_stride,
-                   (unsigned long long)view->byte_length);
+                   "count * byteStride (%u * %u) exceeds the buffer view's byteLength (%llu).", m->count,
+                   m->byte_stride, (unsigned long long)view->byte_length);
         ga__fail_with(l, GA_ERROR_INVALID_GLTF);
         return;
     }
     if (!ga__charge_buffer_bytes(l, 0, view->byte_length)) return;
     uint8_t* out = (uint8_t*)ga__alloc(&l->allocator, (size_t)view->byte_length);
-    if (!out || !ga__own_block(l, out)) { ga__free(&l->allocator, out); ga__fail_with(l, GA_ERROR_OUT_OF_MEMORY); return; }
+    if (!out || !ga__own_block(l, out)) {
+        ga__free(&l->allocator, out);
+        ga__fail_with(l, GA_ERROR_OUT_OF_MEMORY);
+        return;
+    }
     memset(out + decoded_size, 0, (size_t)(view->byte_length - decoded_size));
     if (!ga__meshopt_decode(m->mode, m->filter, m->count, m->byte_stride, source->data + m->byte_offset,
                             (size_t)m->byte_length, out)) {
@@ -382,7 +413,8 @@ static void ga__resolve_buffer_views(loader* l) {
             bool offset_alone = view->byte_offset >= buffer->byte_length;
             snprintf(pointer, sizeof pointer, "/bufferViews/%u/%s", i, offset_alone ? "byteOffset" : "byteLength");
             ga__report(&l->sink, GA_SEVERITY_ERROR, "BUFFER_VIEW_TOO_LONG", pointer,
-                       "BufferView does not fit buffer (%d) byteLength (%llu).", view->buffer, (unsigned long long)buffer->byte_length);
+                       "BufferView does not fit buffer (%d) byteLength (%llu).", view->buffer,
+                       (unsigned long long)buffer->byte_length);
             ga__fail_with(l, GA_ERROR_INVALID_GLTF);
             continue;
         }
@@ -421,7 +453,7 @@ static ga_result ga__parse_json_and_document(loader* l, const char* json_text, s
     if (r != GA_SUCCESS) return r;
     l->parsed.doc = &l->impl->doc;
     r = ga__parse_document(&json, &l->impl->arena, &l->limits, &l->sink, &l->parsed);
-    ga__json_free(&json, &l->allocator);   /* tokens are not needed past this point: lower peak memory */
+    ga__json_free(&json, &l->allocator); /* tokens are not needed past this point: lower peak memory */
     l->impl->doc.json_bytes = json_size;
     return r;
 }
@@ -457,7 +489,7 @@ static void ga__run_checks(loader* l) {
      * it runs even after errors: one load reports as much as the Khronos validator does. */
     if (!l->options.skip_validation) {
         ga_limits limits = l->limits;
-        limits.max_diagnostics = UINT64_MAX;   /* forward_validation caps delivery; it must count every error */
+        limits.max_diagnostics = UINT64_MAX; /* forward_validation caps delivery; it must count every error */
         before = ga__blocking_errors(l);
         r = ga_validate(doc, &limits, ga__forward_validation, l);
         ga__stage_result(l, r, before);
@@ -475,7 +507,7 @@ static void ga__free_impl(ga_document_impl* impl) {
 }
 
 static ga_result ga__load_common(const ga_load_options* options, const void* data, size_t size, const char* base_dir,
-                             void* owned_file, bool force_glb, ga_document** out) {
+                                 void* owned_file, bool force_glb, ga_document** out) {
     loader l;
     memset(&l, 0, sizeof l);
     if (options) l.options = *options;
@@ -484,7 +516,10 @@ static ga_result ga__load_common(const ga_load_options* options, const void* dat
     ga__sink_init(&l.sink, l.options.diagnostic, l.options.diagnostic_user, l.limits.max_diagnostics);
     l.base_dir = base_dir;
     l.impl = (ga_document_impl*)ga__alloc(&l.allocator, sizeof(ga_document_impl));
-    if (!l.impl) { ga__free(&l.allocator, owned_file); return GA_ERROR_OUT_OF_MEMORY; }
+    if (!l.impl) {
+        ga__free(&l.allocator, owned_file);
+        return GA_ERROR_OUT_OF_MEMORY;
+    }
     memset(l.impl, 0, sizeof *l.impl);
     l.impl->allocator = l.allocator;
     l.impl->owned_file = owned_file;
@@ -533,9 +568,12 @@ GA_API ga_result ga_load_memory(const ga_load_options* options, const void* data
 /* The folder part of a path ("." for a bare file name), copied into `out`. */
 static void ga__folder_of(const char* path, char* out, size_t size) {
     const char* slash = strrchr(path, '/');
-    if (!slash) { snprintf(out, size, "."); return; }
+    if (!slash) {
+        snprintf(out, size, ".");
+        return;
+    }
     size_t n = (size_t)(slash - path);
-    if (n == 0) n = 1;   /* "/x.gltf" -> "/" */
+    if (n == 0) n = 1; /* "/x.gltf" -> "/" */
     if (n >= size) n = size - 1;
     memcpy(out, path, n);
     out[n] = 0;
@@ -555,7 +593,8 @@ GA_API ga_result ga_load_file(const ga_load_options* options, const char* path, 
         ga_diag_sink sink;
         ga__sink_init(&sink, options ? options->diagnostic : NULL, options ? options->diagnostic_user : NULL, 0);
         if (r == GA_ERROR_LIMIT_EXCEEDED)
-            ga__report(&sink, GA_SEVERITY_ERROR, "LIMIT_INPUT_SIZE", "", "File '%s' exceeds the input size limit.", path);
+            ga__report(&sink, GA_SEVERITY_ERROR, "LIMIT_INPUT_SIZE", "", "File '%s' exceeds the input size limit.",
+                       path);
         else if (r != GA_ERROR_OUT_OF_MEMORY)
             ga__report(&sink, GA_SEVERITY_ERROR, "IO_ERROR", "", "Cannot read '%s'.", path);
         return r == GA_ERROR_LIMIT_EXCEEDED || r == GA_ERROR_OUT_OF_MEMORY ? r : GA_ERROR_IO;
@@ -567,6 +606,4 @@ GA_API ga_result ga_load_file(const ga_load_options* options, const char* path, 
     return ga__load_common(options, data, size, folder, data, glb_name, out_document);
 }
 
-GA_API void ga_document_free(ga_document* document) {
-    ga__free_impl((ga_document_impl*)(void*)document);
-}
+GA_API void ga_document_free(ga_document* document) { ga__free_impl((ga_document_impl*)(void*)document); }

@@ -8,11 +8,20 @@
 bool ga__meshopt_supported(void) { return GA_WITH_MESHOPT != 0; }
 
 #if GA_WITH_MESHOPT
-#include <meshoptimizer.h>
+#    include <meshoptimizer.h>
 
-typedef enum ga_meshopt_mode { GA_MESHOPT_ATTRIBUTES, GA_MESHOPT_TRIANGLES, GA_MESHOPT_INDICES, GA_MESHOPT_BAD_MODE } ga_meshopt_mode;
+typedef enum ga_meshopt_mode {
+    GA_MESHOPT_ATTRIBUTES,
+    GA_MESHOPT_TRIANGLES,
+    GA_MESHOPT_INDICES,
+    GA_MESHOPT_BAD_MODE
+} ga_meshopt_mode;
 typedef enum ga_meshopt_filter {
-    GA_MESHOPT_NONE, GA_MESHOPT_OCTAHEDRAL, GA_MESHOPT_QUATERNION, GA_MESHOPT_EXPONENTIAL, GA_MESHOPT_BAD_FILTER
+    GA_MESHOPT_NONE,
+    GA_MESHOPT_OCTAHEDRAL,
+    GA_MESHOPT_QUATERNION,
+    GA_MESHOPT_EXPONENTIAL,
+    GA_MESHOPT_BAD_FILTER
 } ga_meshopt_filter;
 
 static ga_meshopt_mode ga__meshopt_mode(const char* mode) {
@@ -57,8 +66,8 @@ static void ga__meshopt_apply_filter(ga_meshopt_filter filter, uint8_t* data, si
     }
 }
 
-bool ga__meshopt_decode(const char* mode, const char* filter, uint32_t count, uint32_t stride,
-                        const uint8_t* source, size_t source_size, uint8_t* out) {
+bool ga__meshopt_decode(const char* mode, const char* filter, uint32_t count, uint32_t stride, const uint8_t* source,
+                        size_t source_size, uint8_t* out) {
     ga_meshopt_mode decode_mode = ga__meshopt_mode(mode);
     ga_meshopt_filter decode_filter = ga__meshopt_filter(filter);
     if (!ga__meshopt_layout_valid(decode_mode, decode_filter, count, stride)) return false;
@@ -78,8 +87,8 @@ bool ga__meshopt_decode(const char* mode, const char* filter, uint32_t count, ui
 
 #else
 
-bool ga__meshopt_decode(const char* mode, const char* filter, uint32_t count, uint32_t stride,
-                        const uint8_t* source, size_t source_size, uint8_t* out) {
+bool ga__meshopt_decode(const char* mode, const char* filter, uint32_t count, uint32_t stride, const uint8_t* source,
+                        size_t source_size, uint8_t* out) {
     (void)mode;
     (void)filter;
     (void)count;

@@ -19,7 +19,7 @@ typedef struct parser {
     size_t path_length;
     size_t saved[64];
     unsigned depth;
-    uint32_t* marks;          /* scratch for duplicate detection (stamp per node) */
+    uint32_t* marks; /* scratch for duplicate detection (stamp per node) */
     uint32_t mark_stamp;
     uint32_t mark_size;
     bool out_of_memory;
@@ -34,7 +34,10 @@ static ga_json_type ga__type_of(const parser* p, uint32_t i) { return (ga_json_t
 static void ga__u32_text(char* out, uint32_t v) {
     char digits[10];
     size_t n = 0;
-    do { digits[n++] = (char)('0' + v % 10u); v /= 10u; } while (v);
+    do {
+        digits[n++] = (char)('0' + v % 10u);
+        v /= 10u;
+    } while (v);
     for (size_t i = 0; i < n; i++) out[i] = digits[n - 1 - i];
     out[n] = 0;
 }
@@ -74,10 +77,11 @@ static const char* ga__pointer_at(parser* p, const char* leaf, char* buffer, siz
     return buffer;
 }
 
-#define REPORT(p, severity, code, leaf, ...)                                                  \
-    do {                                                                                       \
-        char report_pointer_[640];                                                             \
-        ga__report((p)->sink, severity, code, ga__pointer_at(p, leaf, report_pointer_, sizeof report_pointer_), __VA_ARGS__); \
+#define REPORT(p, severity, code, leaf, ...)                                                                           \
+    do {                                                                                                               \
+        char report_pointer_[640];                                                                                     \
+        ga__report((p)->sink, severity, code, ga__pointer_at(p, leaf, report_pointer_, sizeof report_pointer_),        \
+                   __VA_ARGS__);                                                                                       \
     } while (0)
 #define ERROR_AT(p, code, leaf, ...) REPORT(p, GA_SEVERITY_ERROR, code, leaf, __VA_ARGS__)
 
@@ -135,7 +139,7 @@ static uint32_t ga__find_member(const parser* p, uint32_t object, const char* na
     member_iter it = ga__members(p, object);
     uint32_t found = 0;
     while (ga__members_next(p, &it))
-        if (ga__key_is(p, it.key, name)) found = it.value;   /* last one wins, like the spec says */
+        if (ga__key_is(p, it.key, name)) found = it.value; /* last one wins, like the spec says */
     return found;
 }
 
@@ -190,7 +194,10 @@ static int_status ga__number_as_u64(const parser* p, uint32_t token, uint64_t* o
         i++;
     }
     if (i == n && i > digits_start) {
-        if (negative) { *out = 0; return v == 0 ? INT_OK : INT_NEGATIVE; }
+        if (negative) {
+            *out = 0;
+            return v == 0 ? INT_OK : INT_NEGATIVE;
+        }
         *out = overflow ? UINT64_MAX : v;
         return overflow ? INT_TOO_BIG : INT_OK;
     }
@@ -199,7 +206,10 @@ static int_status ga__number_as_u64(const parser* p, uint32_t token, uint64_t* o
     if (!isfinite(d)) return INT_TOO_BIG;
     if (d != floor(d)) return INT_NOT_INTEGER;
     if (d < 0) return INT_NEGATIVE;
-    if (d >= 18446744073709551616.0) { *out = UINT64_MAX; return INT_TOO_BIG; }
+    if (d >= 18446744073709551616.0) {
+        *out = UINT64_MAX;
+        return INT_TOO_BIG;
+    }
     *out = (uint64_t)d;
     return INT_OK;
 }
@@ -207,7 +217,10 @@ static int_status ga__number_as_u64(const parser* p, uint32_t token, uint64_t* o
 /* An index into a collection of `count` objects. Reports and returns false when invalid. */
 static bool ga__read_index(parser* p, uint32_t value, const char* leaf, uint32_t count, int32_t* out) {
     *out = -1;
-    if (ga__type_of(p, value) != GA_JSON_NUMBER) { ga__type_mismatch(p, value, leaf, "integer"); return false; }
+    if (ga__type_of(p, value) != GA_JSON_NUMBER) {
+        ga__type_mismatch(p, value, leaf, "integer");
+        return false;
+    }
     uint64_t v;
     int_status status = ga__number_as_u64(p, value, &v);
     if (status == INT_NOT_INTEGER || status == INT_NEGATIVE) {
@@ -227,23 +240,33 @@ static bool ga__read_index(parser* p, uint32_t value, const char* leaf, uint32_t
 /* Reports VALUE_NOT_IN_RANGE quoting the number as written; returns false. */
 static bool ga__value_out_of_range(parser* p, uint32_t value, const char* leaf) {
     const ga_json_token* t = ga__tok(p, value);
-    ERROR_AT(p, "VALUE_NOT_IN_RANGE", leaf, "Value %.*s is out of range.", (int)(t->end - t->start), p->json->text + t->start);
+    ERROR_AT(p, "VALUE_NOT_IN_RANGE", leaf, "Value %.*s is out of range.", (int)(t->end - t->start),
+             p->json->text + t->start);
     return false;
 }
 
 /* A non-negative integer >= minimum. Saturates at UINT64_MAX (later bound checks then fail). */
 static bool ga__read_u64(parser* p, uint32_t value, const char* leaf, uint64_t minimum, uint64_t* out) {
-    if (ga__type_of(p, value) != GA_JSON_NUMBER) { ga__type_mismatch(p, value, leaf, "integer"); return false; }
+    if (ga__type_of(p, value) != GA_JSON_NUMBER) {
+        ga__type_mismatch(p, value, leaf, "integer");
+        return false;
+    }
     uint64_t v = 0;
     int_status status = ga__number_as_u64(p, value, &v);
-    if (status == INT_NOT_INTEGER) { ga__type_mismatch(p, value, leaf, "integer"); return false; }
+    if (status == INT_NOT_INTEGER) {
+        ga__type_mismatch(p, value, leaf, "integer");
+        return false;
+    }
     if (status == INT_NEGATIVE || v < minimum) return ga__value_out_of_range(p, value, leaf);
     *out = v;
     return true;
 }
 
 static bool ga__read_number(parser* p, uint32_t value, const char* leaf, double* out) {
-    if (ga__type_of(p, value) != GA_JSON_NUMBER) { ga__type_mismatch(p, value, leaf, "number"); return false; }
+    if (ga__type_of(p, value) != GA_JSON_NUMBER) {
+        ga__type_mismatch(p, value, leaf, "number");
+        return false;
+    }
     ga__json_number(p->json, value, out);
     if (!isfinite(*out)) return ga__value_out_of_range(p, value, leaf);
     return true;
@@ -251,14 +274,23 @@ static bool ga__read_number(parser* p, uint32_t value, const char* leaf, double*
 
 static bool ga__read_bool(parser* p, uint32_t value, const char* leaf, int* out) {
     ga_json_type type = ga__type_of(p, value);
-    if (type != GA_JSON_TRUE && type != GA_JSON_FALSE) { ga__type_mismatch(p, value, leaf, "boolean"); return false; }
+    if (type != GA_JSON_TRUE && type != GA_JSON_FALSE) {
+        ga__type_mismatch(p, value, leaf, "boolean");
+        return false;
+    }
     *out = type == GA_JSON_TRUE;
     return true;
 }
 
 static bool ga__read_string(parser* p, uint32_t value, const char* leaf, ga_string* out) {
-    if (ga__type_of(p, value) != GA_JSON_STRING) { ga__type_mismatch(p, value, leaf, "string"); return false; }
-    if (!ga__json_string(p->json, value, p->arena, out)) { p->out_of_memory = true; return false; }
+    if (ga__type_of(p, value) != GA_JSON_STRING) {
+        ga__type_mismatch(p, value, leaf, "string");
+        return false;
+    }
+    if (!ga__json_string(p->json, value, p->arena, out)) {
+        p->out_of_memory = true;
+        return false;
+    }
     return true;
 }
 
@@ -266,16 +298,25 @@ static bool ga__read_string(parser* p, uint32_t value, const char* leaf, ga_stri
 static bool ga__read_raw(parser* p, uint32_t value, ga_string* out) {
     const ga_json_token* t = ga__tok(p, value);
     size_t start = t->start, end = t->end;
-    if (t->type == GA_JSON_STRING) { start--; end++; }
+    if (t->type == GA_JSON_STRING) {
+        start--;
+        end++;
+    }
     char* copy = ga__arena_strndup(p->arena, p->json->text + start, end - start);
-    if (!copy) { p->out_of_memory = true; return false; }
+    if (!copy) {
+        p->out_of_memory = true;
+        return false;
+    }
     out->data = copy;
     out->length = end - start;
     return true;
 }
 
 static bool ga__expect_array(parser* p, uint32_t value, const char* leaf, bool non_empty) {
-    if (ga__type_of(p, value) != GA_JSON_ARRAY) { ga__type_mismatch(p, value, leaf, "array"); return false; }
+    if (ga__type_of(p, value) != GA_JSON_ARRAY) {
+        ga__type_mismatch(p, value, leaf, "array");
+        return false;
+    }
     if (non_empty && ga__tok(p, value)->size == 0) {
         ERROR_AT(p, "EMPTY_ENTITY", leaf, "Entity cannot be empty.");
         return false;
@@ -290,7 +331,10 @@ static bool ga__expect_array(parser* p, uint32_t value, const char* leaf, bool n
 }
 
 static bool ga__expect_object(parser* p, uint32_t value, const char* leaf) {
-    if (ga__type_of(p, value) != GA_JSON_OBJECT) { ga__type_mismatch(p, value, leaf, "object"); return false; }
+    if (ga__type_of(p, value) != GA_JSON_OBJECT) {
+        ga__type_mismatch(p, value, leaf, "object");
+        return false;
+    }
     return true;
 }
 
@@ -333,7 +377,10 @@ static bool ga__read_float_list(parser* p, uint32_t value, const char* leaf, con
     if (!ga__expect_array(p, value, leaf, true)) return false;
     uint32_t n = ga__tok(p, value)->size;
     float* values = (float*)ga__arena_array(p->arena, n, sizeof(float));
-    if (!values) { p->out_of_memory = true; return false; }
+    if (!values) {
+        p->out_of_memory = true;
+        return false;
+    }
     *out = values;
     *count = n;
     return ga__read_float_elements(p, value, leaf, values);
@@ -342,13 +389,16 @@ static bool ga__read_float_list(parser* p, uint32_t value, const char* leaf, con
 /* An array of indices into a collection, optionally with unique elements (DUPLICATE_ELEMENTS).
  * Invalid entries are dropped (and reported). */
 static bool ga__read_index_list(parser* p, uint32_t value, const char* leaf, uint32_t limit, bool unique,
-                            const uint32_t** out, uint32_t* count) {
+                                const uint32_t** out, uint32_t* count) {
     *out = NULL;
     *count = 0;
     if (!ga__expect_array(p, value, leaf, true)) return false;
     uint32_t n = ga__tok(p, value)->size;
     uint32_t* indices = (uint32_t*)ga__arena_array(p->arena, n, sizeof(uint32_t));
-    if (!indices) { p->out_of_memory = true; return false; }
+    if (!indices) {
+        p->out_of_memory = true;
+        return false;
+    }
     bool ok = true;
     uint32_t stamp = 0;
     if (unique && p->marks) stamp = ++p->mark_stamp;
@@ -359,7 +409,10 @@ static bool ga__read_index_list(parser* p, uint32_t value, const char* leaf, uin
         char index[16];
         ga__u32_text(index, it.index - 1);
         int32_t v;
-        if (!ga__read_index(p, it.token, index, limit, &v)) { ok = false; continue; }
+        if (!ga__read_index(p, it.token, index, limit, &v)) {
+            ok = false;
+            continue;
+        }
         if (unique && p->marks && (uint32_t)v < p->mark_size) {
             if (p->marks[v] == stamp) {
                 ERROR_AT(p, "DUPLICATE_ELEMENTS", index, "Duplicate element.");
@@ -381,7 +434,7 @@ static bool ga__string_in(const ga_string* list, uint32_t count, const char* s);
 static bool ga__key_in_list(const parser* p, uint32_t key, const ga_string* list, uint32_t count) {
     const ga_json_token* t = ga__tok(p, key);
     size_t n = t->end - t->start;
-    if (t->escaped) return false;   /* extension names are plain ASCII */
+    if (t->escaped) return false; /* extension names are plain ASCII */
     for (uint32_t i = 0; i < count; i++)
         if (list[i].length == n && memcmp(list[i].data, p->json->text + t->start, n) == 0) return true;
     return false;
@@ -391,7 +444,8 @@ static bool ga__key_in_list(const parser* p, uint32_t key, const ga_string* list
  * declared in extensionsUsed (UNDECLARED_EXTENSION) and be an object (TYPE_MISMATCH; not for
  * `parsed_here`, whose parser reports it); KHR_mesh_quantization defines no extension objects
  * (UNEXPECTED_EXTENSION_OBJECT when it is declared). Returns false when `value` is not an object. */
-static bool ga__check_extension_objects(parser* p, uint32_t value, const char* parsed_here_1, const char* parsed_here_2) {
+static bool ga__check_extension_objects(parser* p, uint32_t value, const char* parsed_here_1,
+                                        const char* parsed_here_2) {
     if (!ga__expect_object(p, value, "extensions")) return false;
     const ga_document* doc = p->out->doc;
     ga__path_push(p, "extensions");
@@ -401,7 +455,8 @@ static bool ga__check_extension_objects(parser* p, uint32_t value, const char* p
         ga__key_text(p, it.key, name, sizeof name);
         bool declared = ga__key_in_list(p, it.key, doc->extensions_used, doc->extensions_used_count);
         if (!declared) ERROR_AT(p, "UNDECLARED_EXTENSION", name, "Extension is not declared in extensionsUsed.");
-        bool parsed_here = (parsed_here_1 && ga__key_is(p, it.key, parsed_here_1)) || (parsed_here_2 && ga__key_is(p, it.key, parsed_here_2));
+        bool parsed_here = (parsed_here_1 && ga__key_is(p, it.key, parsed_here_1)) ||
+                           (parsed_here_2 && ga__key_is(p, it.key, parsed_here_2));
         if (!parsed_here && ga__type_of(p, it.value) != GA_JSON_OBJECT) ga__type_mismatch(p, it.value, name, "object");
         if (declared && ga__key_is(p, it.key, "KHR_mesh_quantization"))
             ERROR_AT(p, "UNEXPECTED_EXTENSION_OBJECT", name, "Unexpected location for this extension.");
@@ -412,29 +467,47 @@ static bool ga__check_extension_objects(parser* p, uint32_t value, const char* p
 
 /* Shared "name" / "extras" / "extensions" handling. Returns true when the key was consumed. */
 static bool ga__common_member(parser* p, uint32_t key, uint32_t value, ga_string* name, ga_string* extras) {
-    if (name && ga__key_is(p, key, "name")) { ga__read_string(p, value, "name", name); return true; }
+    if (name && ga__key_is(p, key, "name")) {
+        ga__read_string(p, value, "name", name);
+        return true;
+    }
     if (ga__key_is(p, key, "extras")) {
         if (extras) ga__read_raw(p, value, extras);
         return true;
     }
-    if (ga__key_is(p, key, "extensions")) { ga__check_extension_objects(p, value, NULL, NULL); return true; }
+    if (ga__key_is(p, key, "extensions")) {
+        ga__check_extension_objects(p, value, NULL, NULL);
+        return true;
+    }
     return false;
 }
 
 /* ---- top-level collections -------------------------------------------------------------------- */
 
 enum collection {
-    COL_SCENES, COL_NODES, COL_MESHES, COL_SKINS, COL_ACCESSORS, COL_BUFFER_VIEWS, COL_BUFFERS,
-    COL_ANIMATIONS, COL_CAMERAS, COL_MATERIALS, COL_TEXTURES, COL_IMAGES, COL_SAMPLERS, COL_COUNT
+    COL_SCENES,
+    COL_NODES,
+    COL_MESHES,
+    COL_SKINS,
+    COL_ACCESSORS,
+    COL_BUFFER_VIEWS,
+    COL_BUFFERS,
+    COL_ANIMATIONS,
+    COL_CAMERAS,
+    COL_MATERIALS,
+    COL_TEXTURES,
+    COL_IMAGES,
+    COL_SAMPLERS,
+    COL_COUNT
 };
 
-static const char* const collection_names[COL_COUNT] = {
-    "scenes", "nodes", "meshes", "skins", "accessors", "bufferViews", "buffers", "animations",
-    "cameras", "materials", "textures", "images", "samplers"};
+static const char* const collection_names[COL_COUNT] = {"scenes",      "nodes",   "meshes",     "skins",   "accessors",
+                                                        "bufferViews", "buffers", "animations", "cameras", "materials",
+                                                        "textures",    "images",  "samplers"};
 
 typedef struct root_tokens {
-    uint32_t collection[COL_COUNT];      /* value token, 0 = absent (token 0 is the root itself) */
-    uint32_t count[COL_COUNT];           /* usable element count (0 when absent or not an array) */
+    uint32_t collection[COL_COUNT]; /* value token, 0 = absent (token 0 is the root itself) */
+    uint32_t count[COL_COUNT];      /* usable element count (0 when absent or not an array) */
     uint32_t asset, scene, extensions_used, extensions_required, extensions, extras;
 } root_tokens;
 
@@ -460,7 +533,10 @@ static bool ga__parse_version(const ga_string* s, unsigned* major, unsigned* min
 static void ga__parse_asset(parser* p, uint32_t value) {
     ga_asset* asset = &p->out->doc->asset;
     ga__path_push(p, "asset");
-    if (!ga__expect_object(p, value, NULL)) { ga__path_pop(p); return; }
+    if (!ga__expect_object(p, value, NULL)) {
+        ga__path_pop(p);
+        return;
+    }
     bool has_version = false;
     member_iter it = ga__members(p, value);
     while (ga__members_next(p, &it)) {
@@ -482,16 +558,18 @@ static void ga__parse_asset(parser* p, uint32_t value) {
     } else if (major != 2) {
         ERROR_AT(p, "UNKNOWN_ASSET_MAJOR_VERSION", "version", "Unknown glTF major asset version: %u.", major);
     } else if (minor > 0) {
-        REPORT(p, GA_SEVERITY_WARNING, "UNKNOWN_ASSET_MINOR_VERSION", "version", "Unknown glTF minor asset version: %u.", minor);
+        REPORT(p, GA_SEVERITY_WARNING, "UNKNOWN_ASSET_MINOR_VERSION", "version",
+               "Unknown glTF minor asset version: %u.", minor);
     }
     if (asset->min_version.data) {
         unsigned min_major = 0, min_minor = 0;
         if (!ga__parse_version(&asset->min_version, &min_major, &min_minor)) {
-            ERROR_AT(p, "PATTERN_MISMATCH", "minVersion", "Value '%s' does not match regexp pattern '^[0-9]+\\.[0-9]+$'.",
-                     asset->min_version.data);
+            ERROR_AT(p, "PATTERN_MISMATCH", "minVersion",
+                     "Value '%s' does not match regexp pattern '^[0-9]+\\.[0-9]+$'.", asset->min_version.data);
         } else if (min_major > major || (min_major == major && min_minor > minor)) {
             ERROR_AT(p, "ASSET_MIN_VERSION_GREATER_THAN_VERSION", "minVersion",
-                     "Asset minVersion '%s' is greater than version '%s'.", asset->min_version.data, asset->version.data);
+                     "Asset minVersion '%s' is greater than version '%s'.", asset->min_version.data,
+                     asset->version.data);
         }
     }
     ga__path_pop(p);
@@ -499,12 +577,20 @@ static void ga__parse_asset(parser* p, uint32_t value) {
 
 /* ---- extensions bookkeeping ------------------------------------------------------------------ */
 
-static void ga__parse_extension_list(parser* p, uint32_t value, const char* leaf, const ga_string** out, uint32_t* count) {
+static void ga__parse_extension_list(parser* p, uint32_t value, const char* leaf, const ga_string** out,
+                                     uint32_t* count) {
     ga__path_push(p, leaf);
-    if (!ga__expect_array(p, value, NULL, false)) { ga__path_pop(p); return; }
+    if (!ga__expect_array(p, value, NULL, false)) {
+        ga__path_pop(p);
+        return;
+    }
     uint32_t n = ga__tok(p, value)->size;
     ga_string* names = (ga_string*)ga__arena_array(p->arena, n, sizeof(ga_string));
-    if (!names) { p->out_of_memory = true; ga__path_pop(p); return; }
+    if (!names) {
+        p->out_of_memory = true;
+        ga__path_pop(p);
+        return;
+    }
     uint32_t kept = 0;
     element_iter it = ga__elements(p, value);
     while (ga__elements_next(p, &it)) {
@@ -519,7 +605,10 @@ static void ga__parse_extension_list(parser* p, uint32_t value, const char* leaf
         bool duplicate = false;
         for (uint32_t k = 0; k < kept && !duplicate; k++)
             duplicate = names[k].length == name.length && memcmp(names[k].data, name.data, name.length) == 0;
-        if (duplicate) { ERROR_AT(p, "DUPLICATE_ELEMENTS", index, "Duplicate element."); continue; }
+        if (duplicate) {
+            ERROR_AT(p, "DUPLICATE_ELEMENTS", index, "Duplicate element.");
+            continue;
+        }
         names[kept++] = name;
     }
     *out = names;
@@ -538,9 +627,9 @@ static bool ga__string_in(const ga_string* list, uint32_t count, const char* s) 
  * textures, lights, mesh geometry compression: gltfanim never reads those parts). */
 static bool ga__extension_supported(const ga_string* name) {
     static const char* const supported[] = {
-        "KHR_mesh_quantization", "EXT_meshopt_compression", "KHR_meshopt_compression", "KHR_animation_pointer",
-        "KHR_texture_transform", "KHR_texture_basisu", "EXT_texture_webp", "EXT_texture_avif",
-        "KHR_lights_punctual", "KHR_draco_mesh_compression", "KHR_materials_variants", "EXT_mesh_gpu_instancing"};
+        "KHR_mesh_quantization", "EXT_meshopt_compression",    "KHR_meshopt_compression", "KHR_animation_pointer",
+        "KHR_texture_transform", "KHR_texture_basisu",         "EXT_texture_webp",        "EXT_texture_avif",
+        "KHR_lights_punctual",   "KHR_draco_mesh_compression", "KHR_materials_variants",  "EXT_mesh_gpu_instancing"};
     for (size_t i = 0; i < sizeof supported / sizeof supported[0]; i++) {
         size_t n = strlen(supported[i]);
         if (name->length == n && memcmp(name->data, supported[i], n) == 0) return true;
@@ -555,7 +644,8 @@ static void ga__check_extensions(parser* p) {
         char leaf[32];
         snprintf(leaf, sizeof leaf, "extensionsRequired/%u", i);
         bool used = ga__string_in(doc->extensions_used, doc->extensions_used_count, name->data);
-        if (!used) ERROR_AT(p, "UNUSED_EXTENSION_REQUIRED", leaf, "Unused extension '%s' cannot be required.", name->data);
+        if (!used)
+            ERROR_AT(p, "UNUSED_EXTENSION_REQUIRED", leaf, "Unused extension '%s' cannot be required.", name->data);
         /* An unused required extension is the validator's UNUSED_EXTENSION_REQUIRED alone; gltfanim
          * still cannot honour it, so the load fails as unsupported all the same. */
         if (!ga__extension_supported(name) && !used) p->out->unsupported = true;
@@ -588,11 +678,18 @@ static void ga__read_buffer_uri(parser* p, uint32_t value, uint32_t index, ga_bu
     const char* text = p->json->text + t->start;
     size_t n = t->end - t->start;
     const char* comma = t->type == GA_JSON_STRING && !t->escaped && n > 5 && memcmp(text, "data:", 5) == 0
-                            ? (const char*)memchr(text, ',', n) : NULL;
-    if (!comma) { ga__read_string(p, value, "uri", &buffer->uri); return; }
+                            ? (const char*)memchr(text, ',', n)
+                            : NULL;
+    if (!comma) {
+        ga__read_string(p, value, "uri", &buffer->uri);
+        return;
+    }
     size_t header = (size_t)(comma - text) + 1;
     char* copy = ga__arena_strndup(p->arena, text, header);
-    if (!copy) { p->out_of_memory = true; return; }
+    if (!copy) {
+        p->out_of_memory = true;
+        return;
+    }
     buffer->uri.data = copy;
     buffer->uri.length = header;
     p->out->data_uris[index].data = text;
@@ -604,7 +701,8 @@ static void ga__parse_buffer(parser* p, uint32_t value, uint32_t index, ga_buffe
     member_iter it = ga__members(p, value);
     while (ga__members_next(p, &it)) {
         if (ga__key_is(p, it.key, "uri")) ga__read_buffer_uri(p, it.value, index, buffer);
-        else if (ga__key_is(p, it.key, "byteLength")) has_length = ga__read_u64(p, it.value, "byteLength", 1, &buffer->byte_length);
+        else if (ga__key_is(p, it.key, "byteLength"))
+            has_length = ga__read_u64(p, it.value, "byteLength", 1, &buffer->byte_length);
         else if (!ga__common_member(p, it.key, it.value, &buffer->name, NULL)) ga__unexpected_property(p, it.key);
     }
     if (!has_length && !buffer->byte_length) {
@@ -620,9 +718,11 @@ static void ga__parse_meshopt_extension(parser* p, uint32_t value, uint32_t buff
     bool has_buffer = false, has_length = false, has_stride = false, has_count = false, has_mode = false;
     member_iter it = ga__members(p, value);
     while (ga__members_next(p, &it)) {
-        if (ga__key_is(p, it.key, "buffer")) has_buffer = ga__read_index(p, it.value, "buffer", buffer_count, &m->buffer);
+        if (ga__key_is(p, it.key, "buffer"))
+            has_buffer = ga__read_index(p, it.value, "buffer", buffer_count, &m->buffer);
         else if (ga__key_is(p, it.key, "byteOffset")) ga__read_u64(p, it.value, "byteOffset", 0, &m->byte_offset);
-        else if (ga__key_is(p, it.key, "byteLength")) has_length = ga__read_u64(p, it.value, "byteLength", 1, &m->byte_length);
+        else if (ga__key_is(p, it.key, "byteLength"))
+            has_length = ga__read_u64(p, it.value, "byteLength", 1, &m->byte_length);
         else if (ga__key_is(p, it.key, "byteStride")) {
             uint64_t v = 0;
             has_stride = ga__read_u64(p, it.value, "byteStride", 1, &v);
@@ -630,7 +730,10 @@ static void ga__parse_meshopt_extension(parser* p, uint32_t value, uint32_t buff
         } else if (ga__key_is(p, it.key, "count")) {
             uint64_t v = 0;
             has_count = ga__read_u64(p, it.value, "count", 1, &v);
-            if (v > UINT32_MAX) { ERROR_AT(p, "VALUE_NOT_IN_RANGE", "count", "Value is out of range."); has_count = false; }
+            if (v > UINT32_MAX) {
+                ERROR_AT(p, "VALUE_NOT_IN_RANGE", "count", "Value is out of range.");
+                has_count = false;
+            }
             m->count = (uint32_t)v;
         } else if (ga__key_is(p, it.key, "mode")) {
             ga_string mode;
@@ -640,7 +743,8 @@ static void ga__parse_meshopt_extension(parser* p, uint32_t value, uint32_t buff
             }
         } else if (ga__key_is(p, it.key, "filter")) {
             ga_string filter;
-            if (ga__read_string(p, it.value, "filter", &filter)) snprintf(m->filter, sizeof m->filter, "%s", filter.data);
+            if (ga__read_string(p, it.value, "filter", &filter))
+                snprintf(m->filter, sizeof m->filter, "%s", filter.data);
         } else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
     }
     if (!m->filter[0]) snprintf(m->filter, sizeof m->filter, "NONE");
@@ -673,21 +777,28 @@ static void ga__parse_buffer_view(parser* p, uint32_t value, uint32_t index, ga_
     view->buffer = -1;
     member_iter it = ga__members(p, value);
     while (ga__members_next(p, &it)) {
-        if (ga__key_is(p, it.key, "buffer")) has_buffer = ga__read_index(p, it.value, "buffer", p->out->doc->buffer_count, &view->buffer) || true;
+        if (ga__key_is(p, it.key, "buffer"))
+            has_buffer = ga__read_index(p, it.value, "buffer", p->out->doc->buffer_count, &view->buffer) || true;
         else if (ga__key_is(p, it.key, "byteOffset")) ga__read_u64(p, it.value, "byteOffset", 0, &view->byte_offset);
-        else if (ga__key_is(p, it.key, "byteLength")) has_length = ga__read_u64(p, it.value, "byteLength", 1, &view->byte_length) || true;
+        else if (ga__key_is(p, it.key, "byteLength"))
+            has_length = ga__read_u64(p, it.value, "byteLength", 1, &view->byte_length) || true;
         else if (ga__key_is(p, it.key, "byteStride")) {
             uint64_t stride = 0;
             if (ga__read_u64(p, it.value, "byteStride", 0, &stride)) {
                 has_stride = stride >= 4 && stride <= 252;
-                if (stride < 4 || stride > 252) ERROR_AT(p, "VALUE_NOT_IN_RANGE", "byteStride", "Value %llu is out of range.", (unsigned long long)stride);
-                else if (stride % 4) ERROR_AT(p, "VALUE_MULTIPLE_OF", "byteStride", "Value %llu is not a multiple of 4.", (unsigned long long)stride);
+                if (stride < 4 || stride > 252)
+                    ERROR_AT(p, "VALUE_NOT_IN_RANGE", "byteStride", "Value %llu is out of range.",
+                             (unsigned long long)stride);
+                else if (stride % 4)
+                    ERROR_AT(p, "VALUE_MULTIPLE_OF", "byteStride", "Value %llu is not a multiple of 4.",
+                             (unsigned long long)stride);
                 else view->byte_stride = (uint32_t)stride;
             }
         } else if (ga__key_is(p, it.key, "target")) {
             if (ga__read_u64(p, it.value, "target", 0, &target)) {
                 if (target != 34962 && target != 34963)
-                    REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "target", "Invalid value '%llu'. Valid values are ('34962', '34963').", (unsigned long long)target);
+                    REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "target",
+                           "Invalid value '%llu'. Valid values are ('34962', '34963').", (unsigned long long)target);
                 else view->target = (uint32_t)target;
             }
         } else if (ga__key_is(p, it.key, "extensions")) ga__parse_buffer_view_extensions(p, it.value, index);
@@ -696,10 +807,12 @@ static void ga__parse_buffer_view(parser* p, uint32_t value, uint32_t index, ga_
     if (!has_buffer) ga__missing_property(p, "buffer");
     if (!has_length) ga__missing_property(p, "byteLength");
     if (view->byte_stride && view->byte_length && view->byte_stride > view->byte_length)
-        ERROR_AT(p, "BUFFER_VIEW_TOO_BIG_BYTE_STRIDE", "byteStride", "Buffer view's byteStride (%u) is greater than byteLength (%llu).",
-                 view->byte_stride, (unsigned long long)view->byte_length);
+        ERROR_AT(p, "BUFFER_VIEW_TOO_BIG_BYTE_STRIDE", "byteStride",
+                 "Buffer view's byteStride (%u) is greater than byteLength (%llu).", view->byte_stride,
+                 (unsigned long long)view->byte_length);
     if (has_stride && target == 34963)
-        ERROR_AT(p, "BUFFER_VIEW_INVALID_BYTE_STRIDE", "byteStride", "Only buffer views with raw vertex data can have byteStride.");
+        ERROR_AT(p, "BUFFER_VIEW_INVALID_BYTE_STRIDE", "byteStride",
+                 "Only buffer views with raw vertex data can have byteStride.");
 }
 
 /* ---- accessors ------------------------------------------------------------------------------- */
@@ -739,20 +852,25 @@ static void ga__read_min_max(parser* p, uint32_t value, const char* leaf, double
 
 static void ga__parse_sparse_part(parser* p, uint32_t value, const char* leaf, bool indices, ga_accessor_sparse* s) {
     ga__path_push(p, leaf);
-    if (!ga__expect_object(p, value, NULL)) { ga__path_pop(p); return; }
+    if (!ga__expect_object(p, value, NULL)) {
+        ga__path_pop(p);
+        return;
+    }
     bool has_view = false, has_component = !indices;
     int32_t* view = indices ? &s->indices_buffer_view : &s->values_buffer_view;
     uint64_t* offset = indices ? &s->indices_byte_offset : &s->values_byte_offset;
     member_iter it = ga__members(p, value);
     while (ga__members_next(p, &it)) {
-        if (ga__key_is(p, it.key, "bufferView")) has_view = ga__read_index(p, it.value, "bufferView", p->out->doc->buffer_view_count, view) || true;
+        if (ga__key_is(p, it.key, "bufferView"))
+            has_view = ga__read_index(p, it.value, "bufferView", p->out->doc->buffer_view_count, view) || true;
         else if (ga__key_is(p, it.key, "byteOffset")) ga__read_u64(p, it.value, "byteOffset", 0, offset);
         else if (indices && ga__key_is(p, it.key, "componentType")) {
             uint64_t v = 0;
             has_component = true;
             if (ga__read_u64(p, it.value, "componentType", 0, &v)) {
                 if (v != 5121 && v != 5123 && v != 5125)
-                    ERROR_AT(p, "VALUE_NOT_IN_LIST", "componentType", "Invalid value '%llu'. Valid values are ('5121', '5123', '5125').", (unsigned long long)v);
+                    ERROR_AT(p, "VALUE_NOT_IN_LIST", "componentType",
+                             "Invalid value '%llu'. Valid values are ('5121', '5123', '5125').", (unsigned long long)v);
                 else s->indices_component_type = (ga_component_type)v;
             }
         } else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
@@ -765,7 +883,10 @@ static void ga__parse_sparse_part(parser* p, uint32_t value, const char* leaf, b
 static void ga__parse_sparse(parser* p, uint32_t value, ga_accessor* accessor, bool* sparse_ok) {
     ga__path_push(p, "sparse");
     *sparse_ok = false;
-    if (!ga__expect_object(p, value, NULL)) { ga__path_pop(p); return; }
+    if (!ga__expect_object(p, value, NULL)) {
+        ga__path_pop(p);
+        return;
+    }
     ga_accessor_sparse* s = &accessor->sparse;
     s->indices_buffer_view = s->values_buffer_view = -1;
     bool has_count = false, has_indices = false, has_values = false;
@@ -773,9 +894,13 @@ static void ga__parse_sparse(parser* p, uint32_t value, ga_accessor* accessor, b
     member_iter it = ga__members(p, value);
     while (ga__members_next(p, &it)) {
         if (ga__key_is(p, it.key, "count")) has_count = ga__read_u64(p, it.value, "count", 1, &count);
-        else if (ga__key_is(p, it.key, "indices")) { has_indices = true; ga__parse_sparse_part(p, it.value, "indices", true, s); }
-        else if (ga__key_is(p, it.key, "values")) { has_values = true; ga__parse_sparse_part(p, it.value, "values", false, s); }
-        else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
+        else if (ga__key_is(p, it.key, "indices")) {
+            has_indices = true;
+            ga__parse_sparse_part(p, it.value, "indices", true, s);
+        } else if (ga__key_is(p, it.key, "values")) {
+            has_values = true;
+            ga__parse_sparse_part(p, it.value, "values", false, s);
+        } else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
     }
     if (!has_count) ga__missing_property(p, "count");
     if (!has_indices) ga__missing_property(p, "indices");
@@ -797,12 +922,15 @@ static void ga__parse_accessor(parser* p, uint32_t value, uint32_t index, ga_acc
         if (ga__key_is(p, it.key, "bufferView")) {
             has_view_key = true;
             ga__read_index(p, it.value, "bufferView", p->out->doc->buffer_view_count, &accessor->buffer_view);
-        } else if (ga__key_is(p, it.key, "byteOffset")) has_offset = ga__read_u64(p, it.value, "byteOffset", 0, &accessor->byte_offset) || true;
+        } else if (ga__key_is(p, it.key, "byteOffset"))
+            has_offset = ga__read_u64(p, it.value, "byteOffset", 0, &accessor->byte_offset) || true;
         else if (ga__key_is(p, it.key, "componentType")) {
             has_component = true;
             if (ga__read_u64(p, it.value, "componentType", 0, &component)) {
                 if (!ga__valid_component_type(component))
-                    REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "componentType", "Invalid value '%llu'. Valid values are ('5120', '5121', '5122', '5123', '5125', '5126').", (unsigned long long)component);
+                    REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "componentType",
+                           "Invalid value '%llu'. Valid values are ('5120', '5121', '5122', '5123', '5125', '5126').",
+                           (unsigned long long)component);
                 else accessor->component_type = (ga_component_type)component;
             }
         } else if (ga__key_is(p, it.key, "normalized")) ga__read_bool(p, it.value, "normalized", &accessor->normalized);
@@ -814,9 +942,13 @@ static void ga__parse_accessor(parser* p, uint32_t value, uint32_t index, ga_acc
                 accessor->type = ga__accessor_type_from(&type);
                 type_known = accessor->type != GA_TYPE_NONE;
                 if (!type_known)
-                    REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "type", "Invalid value '%s'. Valid values are ('SCALAR', 'VEC2', 'VEC3', 'VEC4', 'MAT2', 'MAT3', 'MAT4').", type.data);
+                    REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "type",
+                           "Invalid value '%s'. Valid values are ('SCALAR', 'VEC2', 'VEC3', 'VEC4', 'MAT2', 'MAT3', "
+                           "'MAT4').",
+                           type.data);
             }
-        } else if (ga__key_is(p, it.key, "min")) ga__read_min_max(p, it.value, "min", accessor->min, &accessor->has_min);
+        } else if (ga__key_is(p, it.key, "min"))
+            ga__read_min_max(p, it.value, "min", accessor->min, &accessor->has_min);
         else if (ga__key_is(p, it.key, "max")) ga__read_min_max(p, it.value, "max", accessor->max, &accessor->has_max);
         else if (ga__key_is(p, it.key, "sparse")) ga__parse_sparse(p, it.value, accessor, &sparse_ok);
         else if (!ga__common_member(p, it.key, it.value, &accessor->name, NULL)) ga__unexpected_property(p, it.key);
@@ -828,16 +960,24 @@ static void ga__parse_accessor(parser* p, uint32_t value, uint32_t index, ga_acc
         ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "byteOffset", "Dependency failed. 'bufferView' must be defined.");
     if (count > UINT32_MAX) {
         /* No buffer of the supported size can hold 2^32 elements: the validator's ACCESSOR_TOO_LONG. */
-        if (accessor->buffer_view >= 0) ERROR_AT(p, "ACCESSOR_TOO_LONG", NULL, "Accessor count %llu does not fit any buffer view.", (unsigned long long)count);
-        else { ERROR_AT(p, "LIMIT_ELEMENTS", "count", "Accessor count %llu exceeds the supported 2^32-1.", (unsigned long long)count); p->limit_hit = true; }
+        if (accessor->buffer_view >= 0)
+            ERROR_AT(p, "ACCESSOR_TOO_LONG", NULL, "Accessor count %llu does not fit any buffer view.",
+                     (unsigned long long)count);
+        else {
+            ERROR_AT(p, "LIMIT_ELEMENTS", "count", "Accessor count %llu exceeds the supported 2^32-1.",
+                     (unsigned long long)count);
+            p->limit_hit = true;
+        }
         count = 0;
     }
     accessor->count = (uint32_t)count;
     uint32_t components = ga_accessor_components(accessor->type);
     if (accessor->has_min && (uint32_t)accessor->has_min != components && type_known)
-        ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", "min", "Invalid array length %d. Valid lengths are: (%u).", accessor->has_min, components);
+        ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", "min", "Invalid array length %d. Valid lengths are: (%u).",
+                 accessor->has_min, components);
     if (accessor->has_max && (uint32_t)accessor->has_max != components && type_known)
-        ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", "max", "Invalid array length %d. Valid lengths are: (%u).", accessor->has_max, components);
+        ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", "max", "Invalid array length %d. Valid lengths are: (%u).",
+                 accessor->has_max, components);
     accessor->has_min = accessor->has_min && (uint32_t)accessor->has_min == components;
     accessor->has_max = accessor->has_max && (uint32_t)accessor->has_max == components;
     /* Usable only when its structure is complete: readers rely on this flag. */
@@ -848,12 +988,16 @@ static void ga__parse_accessor(parser* p, uint32_t value, uint32_t index, ga_acc
 /* ---- meshes ---------------------------------------------------------------------------------- */
 
 /* An attribute map {"NAME": accessor, ...} of a primitive or morph target. */
-static void ga__parse_attributes(parser* p, uint32_t value, const char* leaf, const ga_attribute** out, uint32_t* count) {
+static void ga__parse_attributes(parser* p, uint32_t value, const char* leaf, const ga_attribute** out,
+                                 uint32_t* count) {
     if (!ga__expect_object(p, value, leaf)) return;
     uint32_t n = ga__tok(p, value)->size;
     if (n == 0) ERROR_AT(p, "EMPTY_ENTITY", leaf, "Entity cannot be empty.");
     ga_attribute* attributes = (ga_attribute*)ga__arena_array(p->arena, n ? n : 1, sizeof(ga_attribute));
-    if (!attributes) { p->out_of_memory = true; return; }
+    if (!attributes) {
+        p->out_of_memory = true;
+        return;
+    }
     if (leaf) ga__path_push(p, leaf);
     member_iter a = ga__members(p, value);
     uint32_t i = 0;
@@ -861,7 +1005,10 @@ static void ga__parse_attributes(parser* p, uint32_t value, const char* leaf, co
         ga_attribute* attribute = &attributes[i++];
         char name[64];
         ga__key_text(p, a.key, name, sizeof name);
-        if (!ga__json_string(p->json, a.key, p->arena, &attribute->name)) { p->out_of_memory = true; break; }
+        if (!ga__json_string(p->json, a.key, p->arena, &attribute->name)) {
+            p->out_of_memory = true;
+            break;
+        }
         ga__read_index(p, a.value, name, p->out->doc->accessor_count, &attribute->accessor);
     }
     if (leaf) ga__path_pop(p);
@@ -877,7 +1024,10 @@ static uint32_t ga__parse_targets(parser* p, uint32_t value, ga_primitive* primi
     if (!ga__expect_array(p, value, "targets", true)) return 0;
     uint32_t n = ga__tok(p, value)->size;
     ga_morph_target* targets = (ga_morph_target*)ga__arena_array(p->arena, n, sizeof(ga_morph_target));
-    if (!targets) { p->out_of_memory = true; return 0; }
+    if (!targets) {
+        p->out_of_memory = true;
+        return 0;
+    }
     bool valid = true;
     ga__path_push(p, "targets");
     element_iter e = ga__elements(p, value);
@@ -902,7 +1052,7 @@ static uint32_t ga__parse_targets(parser* p, uint32_t value, ga_primitive* primi
 
 /* `first_targets`: the validator's target count of primitive 0, compared with the others. */
 static void ga__parse_primitive(parser* p, uint32_t value, ga_mesh* mesh, ga_primitive* primitive, uint32_t index,
-                            uint32_t* first_targets) {
+                                uint32_t* first_targets) {
     bool has_attributes = false;
     uint32_t validator_targets = 0;
     primitive->indices = primitive->material = -1;
@@ -913,12 +1063,16 @@ static void ga__parse_primitive(parser* p, uint32_t value, ga_mesh* mesh, ga_pri
             has_attributes = true;
             ga__parse_attributes(p, it.value, "attributes", &primitive->attributes, &primitive->attribute_count);
         } else if (ga__key_is(p, it.key, "targets")) validator_targets = ga__parse_targets(p, it.value, primitive);
-        else if (ga__key_is(p, it.key, "indices")) ga__read_index(p, it.value, "indices", p->out->doc->accessor_count, &primitive->indices);
-        else if (ga__key_is(p, it.key, "material")) ga__read_index(p, it.value, "material", p->out->counts[COL_MATERIALS], &primitive->material);
+        else if (ga__key_is(p, it.key, "indices"))
+            ga__read_index(p, it.value, "indices", p->out->doc->accessor_count, &primitive->indices);
+        else if (ga__key_is(p, it.key, "material"))
+            ga__read_index(p, it.value, "material", p->out->counts[COL_MATERIALS], &primitive->material);
         else if (ga__key_is(p, it.key, "mode")) {
             uint64_t mode;
             if (ga__read_u64(p, it.value, "mode", 0, &mode)) {
-                if (mode > 6) REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "mode", "Invalid value '%llu'.", (unsigned long long)mode);
+                if (mode > 6)
+                    REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "mode", "Invalid value '%llu'.",
+                           (unsigned long long)mode);
                 else primitive->mode = (uint32_t)mode;
             }
         } else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
@@ -930,7 +1084,8 @@ static void ga__parse_primitive(parser* p, uint32_t value, ga_mesh* mesh, ga_pri
         mesh->target_count = primitive->target_count;
         *first_targets = validator_targets;
     } else if (*first_targets != validator_targets)
-        ERROR_AT(p, "MESH_PRIMITIVES_UNEQUAL_TARGETS_COUNT", NULL, "All primitives must have the same number of morph targets.");
+        ERROR_AT(p, "MESH_PRIMITIVES_UNEQUAL_TARGETS_COUNT", NULL,
+                 "All primitives must have the same number of morph targets.");
 }
 
 static void ga__parse_mesh(parser* p, uint32_t value, ga_mesh* mesh) {
@@ -943,7 +1098,10 @@ static void ga__parse_mesh(parser* p, uint32_t value, ga_mesh* mesh) {
             if (!ga__expect_array(p, it.value, "primitives", true)) continue;
             uint32_t n = ga__tok(p, it.value)->size;
             ga_primitive* primitives = (ga_primitive*)ga__arena_array(p->arena, n, sizeof(ga_primitive));
-            if (!primitives) { p->out_of_memory = true; return; }
+            if (!primitives) {
+                p->out_of_memory = true;
+                return;
+            }
             ga__path_push(p, "primitives");
             element_iter e = ga__elements(p, it.value);
             while (ga__elements_next(p, &e)) {
@@ -953,7 +1111,8 @@ static void ga__parse_mesh(parser* p, uint32_t value, ga_mesh* mesh) {
                 primitive->indices = primitive->material = -1;
                 primitive->mode = 4;
                 if (ga__type_of(p, e.token) != GA_JSON_OBJECT) {
-                    ERROR_AT(p, "ARRAY_TYPE_MISMATCH", NULL, "Type mismatch. Array element of type '%s' is not a 'object'.",
+                    ERROR_AT(p, "ARRAY_TYPE_MISMATCH", NULL,
+                             "Type mismatch. Array element of type '%s' is not a 'object'.",
                              ga__json_type_name(ga__type_of(p, e.token)));
                     continue;
                 }
@@ -964,8 +1123,10 @@ static void ga__parse_mesh(parser* p, uint32_t value, ga_mesh* mesh) {
             ga__path_pop(p);
             mesh->primitives = primitives;
             mesh->primitive_count = n;
-        } else if (ga__key_is(p, it.key, "weights")) ga__read_float_list(p, it.value, "weights", &mesh->weights, &mesh->weights_count);
-        else if (!ga__common_member(p, it.key, it.value, &mesh->name, &mesh->extras)) ga__unexpected_property(p, it.key);
+        } else if (ga__key_is(p, it.key, "weights"))
+            ga__read_float_list(p, it.value, "weights", &mesh->weights, &mesh->weights_count);
+        else if (!ga__common_member(p, it.key, it.value, &mesh->name, &mesh->extras))
+            ga__unexpected_property(p, it.key);
     }
     if (!has_primitives) ga__missing_property(p, "primitives");
 }
@@ -979,26 +1140,39 @@ static void ga__parse_node(parser* p, uint32_t value, ga_node* node) {
     bool has_skin = false, has_weights = false;
     member_iter it = ga__members(p, value);
     while (ga__members_next(p, &it)) {
-        if (ga__key_is(p, it.key, "children")) ga__read_index_list(p, it.value, "children", node_count, true, &node->children, &node->children_count);
+        if (ga__key_is(p, it.key, "children"))
+            ga__read_index_list(p, it.value, "children", node_count, true, &node->children, &node->children_count);
         else if (ga__key_is(p, it.key, "mesh")) ga__read_index(p, it.value, "mesh", doc->mesh_count, &node->mesh);
-        else if (ga__key_is(p, it.key, "skin")) { has_skin = true; ga__read_index(p, it.value, "skin", doc->skin_count, &node->skin); }
-        else if (ga__key_is(p, it.key, "camera")) ga__read_index(p, it.value, "camera", p->out->counts[COL_CAMERAS], &node->camera);
+        else if (ga__key_is(p, it.key, "skin")) {
+            has_skin = true;
+            ga__read_index(p, it.value, "skin", doc->skin_count, &node->skin);
+        } else if (ga__key_is(p, it.key, "camera"))
+            ga__read_index(p, it.value, "camera", p->out->counts[COL_CAMERAS], &node->camera);
         else if (ga__key_is(p, it.key, "matrix")) {
             /* Stored apart: most nodes have none, and ga_node stays small for huge hierarchies. */
             float* matrix = (float*)ga__arena_array(p->arena, 16, sizeof(float));
-            if (!matrix) { p->out_of_memory = true; continue; }
+            if (!matrix) {
+                p->out_of_memory = true;
+                continue;
+            }
             node->has_matrix = ga__read_float_array(p, it.value, "matrix", 16, matrix);
             if (node->has_matrix) node->matrix = matrix;
-        }
-        else if (ga__key_is(p, it.key, "translation")) node->has_translation = ga__read_float_array(p, it.value, "translation", 3, node->translation);
+        } else if (ga__key_is(p, it.key, "translation"))
+            node->has_translation = ga__read_float_array(p, it.value, "translation", 3, node->translation);
         else if (ga__key_is(p, it.key, "rotation")) {
             node->has_rotation = ga__read_float_array(p, it.value, "rotation", 4, node->rotation);
-            if (!node->has_rotation) { node->rotation[0] = node->rotation[1] = node->rotation[2] = 0; node->rotation[3] = 1; }
+            if (!node->has_rotation) {
+                node->rotation[0] = node->rotation[1] = node->rotation[2] = 0;
+                node->rotation[3] = 1;
+            }
         } else if (ga__key_is(p, it.key, "scale")) {
             node->has_scale = ga__read_float_array(p, it.value, "scale", 3, node->scale);
             if (!node->has_scale) node->scale[0] = node->scale[1] = node->scale[2] = 1;
-        } else if (ga__key_is(p, it.key, "weights")) { has_weights = true; ga__read_float_list(p, it.value, "weights", &node->weights, &node->weights_count); }
-        else if (!ga__common_member(p, it.key, it.value, &node->name, &node->extras)) ga__unexpected_property(p, it.key);
+        } else if (ga__key_is(p, it.key, "weights")) {
+            has_weights = true;
+            ga__read_float_list(p, it.value, "weights", &node->weights, &node->weights_count);
+        } else if (!ga__common_member(p, it.key, it.value, &node->name, &node->extras))
+            ga__unexpected_property(p, it.key);
     }
     bool has_mesh_key = node->mesh >= 0;
     if (!has_mesh_key) {
@@ -1006,10 +1180,13 @@ static void ga__parse_node(parser* p, uint32_t value, ga_node* node) {
         member_iter again = ga__members(p, value);
         while (ga__members_next(p, &again)) has_mesh_key |= ga__key_is(p, again.key, "mesh");
     }
-    if (has_skin && !has_mesh_key) ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "skin", "Dependency failed. 'mesh' must be defined.");
-    if (has_weights && !has_mesh_key) ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "weights", "Dependency failed. 'mesh' must be defined.");
+    if (has_skin && !has_mesh_key)
+        ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "skin", "Dependency failed. 'mesh' must be defined.");
+    if (has_weights && !has_mesh_key)
+        ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "weights", "Dependency failed. 'mesh' must be defined.");
     if (node->has_matrix && (node->has_translation || node->has_rotation || node->has_scale))
-        ERROR_AT(p, "NODE_MATRIX_TRS", "matrix", "A node can have either a matrix or any combination of translation/rotation/scale (TRS) properties.");
+        ERROR_AT(p, "NODE_MATRIX_TRS", "matrix",
+                 "A node can have either a matrix or any combination of translation/rotation/scale (TRS) properties.");
 }
 
 /* ---- skins, scenes --------------------------------------------------------------------------- */
@@ -1027,10 +1204,12 @@ static void ga__parse_skin(parser* p, uint32_t value, ga_skin* skin) {
             /* A joint that is not a node cannot share a root with the others (as the validator says). */
             if (listed && skin->joint_count < listed && ga__tok(p, it.value)->size == listed && skin->joints)
                 ERROR_AT(p, "SKIN_NO_COMMON_ROOT", "joints", "Joints do not have a common root.");
-        }
-        else if (ga__key_is(p, it.key, "inverseBindMatrices")) ga__read_index(p, it.value, "inverseBindMatrices", doc->accessor_count, &skin->inverse_bind_matrices);
-        else if (ga__key_is(p, it.key, "skeleton")) ga__read_index(p, it.value, "skeleton", doc->node_count, &skin->skeleton);
-        else if (!ga__common_member(p, it.key, it.value, &skin->name, &skin->extras)) ga__unexpected_property(p, it.key);
+        } else if (ga__key_is(p, it.key, "inverseBindMatrices"))
+            ga__read_index(p, it.value, "inverseBindMatrices", doc->accessor_count, &skin->inverse_bind_matrices);
+        else if (ga__key_is(p, it.key, "skeleton"))
+            ga__read_index(p, it.value, "skeleton", doc->node_count, &skin->skeleton);
+        else if (!ga__common_member(p, it.key, it.value, &skin->name, &skin->extras))
+            ga__unexpected_property(p, it.key);
     }
     if (!has_joints) ga__missing_property(p, "joints");
 }
@@ -1038,7 +1217,8 @@ static void ga__parse_skin(parser* p, uint32_t value, ga_skin* skin) {
 static void ga__parse_scene(parser* p, uint32_t value, ga_scene* scene) {
     member_iter it = ga__members(p, value);
     while (ga__members_next(p, &it)) {
-        if (ga__key_is(p, it.key, "nodes")) ga__read_index_list(p, it.value, "nodes", p->out->doc->node_count, true, &scene->nodes, &scene->node_count);
+        if (ga__key_is(p, it.key, "nodes"))
+            ga__read_index_list(p, it.value, "nodes", p->out->doc->node_count, true, &scene->nodes, &scene->node_count);
         else if (!ga__common_member(p, it.key, it.value, &scene->name, NULL)) ga__unexpected_property(p, it.key);
     }
 }
@@ -1052,9 +1232,13 @@ static void ga__parse_sampler(parser* p, uint32_t value, ga_animation_sampler* s
     sampler->interpolation = GA_INTERPOLATION_LINEAR;
     member_iter it = ga__members(p, value);
     while (ga__members_next(p, &it)) {
-        if (ga__key_is(p, it.key, "input")) { has_input = true; ga__read_index(p, it.value, "input", accessor_count, &sampler->input); }
-        else if (ga__key_is(p, it.key, "output")) { has_output = true; ga__read_index(p, it.value, "output", accessor_count, &sampler->output); }
-        else if (ga__key_is(p, it.key, "interpolation")) {
+        if (ga__key_is(p, it.key, "input")) {
+            has_input = true;
+            ga__read_index(p, it.value, "input", accessor_count, &sampler->input);
+        } else if (ga__key_is(p, it.key, "output")) {
+            has_output = true;
+            ga__read_index(p, it.value, "output", accessor_count, &sampler->output);
+        } else if (ga__key_is(p, it.key, "interpolation")) {
             ga_string mode;
             if (!ga__read_string(p, it.value, "interpolation", &mode)) continue;
             if (strcmp(mode.data, "LINEAR") == 0) sampler->interpolation = GA_INTERPOLATION_LINEAR;
@@ -1062,7 +1246,8 @@ static void ga__parse_sampler(parser* p, uint32_t value, ga_animation_sampler* s
             else if (strcmp(mode.data, "CUBICSPLINE") == 0) sampler->interpolation = GA_INTERPOLATION_CUBICSPLINE;
             else {
                 sampler->interpolation = GA_INTERPOLATION_UNKNOWN;
-                REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "interpolation", "Invalid value '%s'. Valid values are ('CUBICSPLINE', 'LINEAR', 'STEP').", mode.data);
+                REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "interpolation",
+                       "Invalid value '%s'. Valid values are ('CUBICSPLINE', 'LINEAR', 'STEP').", mode.data);
             }
         } else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
     }
@@ -1081,7 +1266,8 @@ static void ga__parse_target_extensions(parser* p, uint32_t value, ga_animation_
             bool has_pointer = false;
             member_iter e = ga__members(p, it.value);
             while (ga__members_next(p, &e)) {
-                if (ga__key_is(p, e.key, "pointer")) has_pointer = ga__read_string(p, e.value, "pointer", &channel->pointer) || true;
+                if (ga__key_is(p, e.key, "pointer"))
+                    has_pointer = ga__read_string(p, e.value, "pointer", &channel->pointer) || true;
                 else if (!ga__common_member(p, e.key, e.value, NULL, NULL)) ga__unexpected_property(p, e.key);
             }
             if (!has_pointer) ga__missing_property(p, "pointer");
@@ -1093,7 +1279,10 @@ static void ga__parse_target_extensions(parser* p, uint32_t value, ga_animation_
 
 static void ga__parse_target(parser* p, uint32_t value, ga_animation_channel* channel) {
     ga__path_push(p, "target");
-    if (!ga__expect_object(p, value, NULL)) { ga__path_pop(p); return; }
+    if (!ga__expect_object(p, value, NULL)) {
+        ga__path_pop(p);
+        return;
+    }
     bool has_path = false;
     member_iter it = ga__members(p, value);
     while (ga__members_next(p, &it)) {
@@ -1109,12 +1298,17 @@ static void ga__parse_target(parser* p, uint32_t value, ga_animation_channel* ch
             else if (strcmp(path.data, "pointer") == 0) channel->path = GA_PATH_POINTER;
             else {
                 channel->path = GA_PATH_UNKNOWN;
-                REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "path", "Invalid value '%s'. Valid values are ('translation', 'rotation', 'scale', 'weights').", path.data);
+                REPORT(p, GA_SEVERITY_WARNING, "VALUE_NOT_IN_LIST", "path",
+                       "Invalid value '%s'. Valid values are ('translation', 'rotation', 'scale', 'weights').",
+                       path.data);
             }
         } else if (ga__key_is(p, it.key, "extensions")) ga__parse_target_extensions(p, it.value, channel);
         else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
     }
-    if (!has_path) { ga__missing_property(p, "path"); channel->path = GA_PATH_UNKNOWN; }
+    if (!has_path) {
+        ga__missing_property(p, "path");
+        channel->path = GA_PATH_UNKNOWN;
+    }
     ga__path_pop(p);
 }
 
@@ -1124,18 +1318,22 @@ static void ga__parse_channel(parser* p, uint32_t value, uint32_t sampler_count,
     channel->path = GA_PATH_UNKNOWN;
     member_iter it = ga__members(p, value);
     while (ga__members_next(p, &it)) {
-        if (ga__key_is(p, it.key, "sampler")) { has_sampler = true; ga__read_index(p, it.value, "sampler", sampler_count, &channel->sampler); }
-        else if (ga__key_is(p, it.key, "target")) { has_target = true; ga__parse_target(p, it.value, channel); }
-        else if (ga__key_is(p, it.key, "extensions") && ga__check_extension_objects(p, it.value, NULL, NULL)) {
+        if (ga__key_is(p, it.key, "sampler")) {
+            has_sampler = true;
+            ga__read_index(p, it.value, "sampler", sampler_count, &channel->sampler);
+        } else if (ga__key_is(p, it.key, "target")) {
+            has_target = true;
+            ga__parse_target(p, it.value, channel);
+        } else if (ga__key_is(p, it.key, "extensions") && ga__check_extension_objects(p, it.value, NULL, NULL)) {
             /* KHR_animation_pointer belongs on the target, not on the channel. */
             if (ga__find_member(p, it.value, "KHR_animation_pointer"))
-                ERROR_AT(p, "UNEXPECTED_EXTENSION_OBJECT", "extensions/KHR_animation_pointer", "Unexpected location for this extension.");
+                ERROR_AT(p, "UNEXPECTED_EXTENSION_OBJECT", "extensions/KHR_animation_pointer",
+                         "Unexpected location for this extension.");
         } else if (!ga__common_member(p, it.key, it.value, NULL, NULL)) ga__unexpected_property(p, it.key);
     }
     if (!has_sampler) ga__missing_property(p, "sampler");
     if (!has_target) ga__missing_property(p, "target");
 }
-
 
 static void ga__parse_animation(parser* p, uint32_t value, ga_animation* animation) {
     uint32_t samplers_token = ga__find_member(p, value, "samplers");
@@ -1144,13 +1342,18 @@ static void ga__parse_animation(parser* p, uint32_t value, ga_animation* animati
     member_iter it = ga__members(p, value);
     while (ga__members_next(p, &it)) {
         if (ga__key_is(p, it.key, "samplers") || ga__key_is(p, it.key, "channels")) continue;
-        if (!ga__common_member(p, it.key, it.value, &animation->name, &animation->extras)) ga__unexpected_property(p, it.key);
+        if (!ga__common_member(p, it.key, it.value, &animation->name, &animation->extras))
+            ga__unexpected_property(p, it.key);
     }
     if (!samplers_token) ga__missing_property(p, "samplers");
     else if (ga__expect_array(p, samplers_token, "samplers", true)) {
         sampler_count = ga__tok(p, samplers_token)->size;
-        ga_animation_sampler* samplers = (ga_animation_sampler*)ga__arena_array(p->arena, sampler_count, sizeof *samplers);
-        if (!samplers) { p->out_of_memory = true; return; }
+        ga_animation_sampler* samplers =
+            (ga_animation_sampler*)ga__arena_array(p->arena, sampler_count, sizeof *samplers);
+        if (!samplers) {
+            p->out_of_memory = true;
+            return;
+        }
         ga__path_push(p, "samplers");
         element_iter e = ga__elements(p, samplers_token);
         while (ga__elements_next(p, &e)) {
@@ -1168,7 +1371,10 @@ static void ga__parse_animation(parser* p, uint32_t value, ga_animation* animati
     else if (ga__expect_array(p, channels_token, "channels", true)) {
         uint32_t n = ga__tok(p, channels_token)->size;
         ga_animation_channel* channels = (ga_animation_channel*)ga__arena_array(p->arena, n, sizeof *channels);
-        if (!channels) { p->out_of_memory = true; return; }
+        if (!channels) {
+            p->out_of_memory = true;
+            return;
+        }
         ga__path_push(p, "channels");
         element_iter e = ga__elements(p, channels_token);
         while (ga__elements_next(p, &e)) {
@@ -1211,7 +1417,10 @@ static void ga__find_root_members(parser* p, root_tokens* root) {
     while (ga__members_next(p, &it)) {
         bool known = false;
         for (int c = 0; c < COL_COUNT; c++) {
-            if (ga__key_is(p, it.key, collection_names[c])) { root->collection[c] = it.value; known = true; }
+            if (ga__key_is(p, it.key, collection_names[c])) {
+                root->collection[c] = it.value;
+                known = true;
+            }
         }
         if (known) continue;
         if (ga__key_is(p, it.key, "asset")) root->asset = it.value;
@@ -1248,26 +1457,30 @@ static void ga__check_collection(parser* p, root_tokens* root, int c) {
     root->count[c] = ga__tok(p, value)->size;
 }
 
-#define PARSE_COLLECTION(p, root, col, type, array_field, count_field, parse_call)                 \
-    do {                                                                                             \
-        uint32_t count_ = (root)->count[col];                                                        \
-        if (!count_) break;                                                                          \
-        type* items_ = (type*)ga__arena_array((p)->arena, count_, sizeof(type));                    \
-        if (!items_) { (p)->out_of_memory = true; break; }                                          \
-        (p)->out->doc->array_field = items_;                                                         \
-        (p)->out->doc->count_field = count_;                                                         \
-        ga__path_push(p, collection_names[col]);                                                         \
-        element_iter e_ = ga__elements(p, (root)->collection[col]);                                      \
-        while (ga__elements_next(p, &e_)) {                                                              \
-            uint32_t index_ = e_.index - 1;                                                          \
-            type* item_ = &items_[index_];                                                           \
-            (void)index_; (void)item_;                                                               \
-            if (ga__type_of(p, e_.token) != GA_JSON_OBJECT) continue;                                    \
-            ga__path_push_index(p, index_);                                                              \
-            parse_call;                                                                              \
-            ga__path_pop(p);                                                                             \
-        }                                                                                            \
-        ga__path_pop(p);                                                                                 \
+#define PARSE_COLLECTION(p, root, col, type, array_field, count_field, parse_call)                                     \
+    do {                                                                                                               \
+        uint32_t count_ = (root)->count[col];                                                                          \
+        if (!count_) break;                                                                                            \
+        type* items_ = (type*)ga__arena_array((p)->arena, count_, sizeof(type));                                       \
+        if (!items_) {                                                                                                 \
+            (p)->out_of_memory = true;                                                                                 \
+            break;                                                                                                     \
+        }                                                                                                              \
+        (p)->out->doc->array_field = items_;                                                                           \
+        (p)->out->doc->count_field = count_;                                                                           \
+        ga__path_push(p, collection_names[col]);                                                                       \
+        element_iter e_ = ga__elements(p, (root)->collection[col]);                                                    \
+        while (ga__elements_next(p, &e_)) {                                                                            \
+            uint32_t index_ = e_.index - 1;                                                                            \
+            type* item_ = &items_[index_];                                                                             \
+            (void)index_;                                                                                              \
+            (void)item_;                                                                                               \
+            if (ga__type_of(p, e_.token) != GA_JSON_OBJECT) continue;                                                  \
+            ga__path_push_index(p, index_);                                                                            \
+            parse_call;                                                                                                \
+            ga__path_pop(p);                                                                                           \
+        }                                                                                                              \
+        ga__path_pop(p);                                                                                               \
     } while (0)
 
 static void ga__init_node_defaults(ga_node* nodes, uint32_t count) {
@@ -1302,13 +1515,15 @@ static bool ga__allocate_collections(parser* p, const root_tokens* root) {
      * the tokens are still alive: bound that amplification up front. The estimate covers the tokens
      * and every collection array; it gets only 64 KiB of slack, so the unestimated rest (strings,
      * per-element arrays, hierarchy and validation scratch) fits in the remainder of the 1 MiB. */
-    const uint64_t estimate =
-        (uint64_t)p->json->count * sizeof(ga_json_token) + (uint64_t)doc->node_count * (sizeof(ga_node) + sizeof(uint32_t)) +
-        (uint64_t)doc->scene_count * sizeof(ga_scene) + (uint64_t)doc->mesh_count * sizeof(ga_mesh) +
-        (uint64_t)doc->skin_count * sizeof(ga_skin) + (uint64_t)doc->accessor_count * (sizeof(ga_accessor) + sizeof(bool)) +
-        (uint64_t)doc->buffer_view_count * (sizeof(ga_buffer_view) + sizeof(ga_meshopt_view)) +
-        (uint64_t)doc->buffer_count * (sizeof(ga_buffer) + sizeof(ga_string)) +
-        (uint64_t)doc->animation_count * sizeof(ga_animation);
+    const uint64_t estimate = (uint64_t)p->json->count * sizeof(ga_json_token) +
+                              (uint64_t)doc->node_count * (sizeof(ga_node) + sizeof(uint32_t)) +
+                              (uint64_t)doc->scene_count * sizeof(ga_scene) +
+                              (uint64_t)doc->mesh_count * sizeof(ga_mesh) +
+                              (uint64_t)doc->skin_count * sizeof(ga_skin) +
+                              (uint64_t)doc->accessor_count * (sizeof(ga_accessor) + sizeof(bool)) +
+                              (uint64_t)doc->buffer_view_count * (sizeof(ga_buffer_view) + sizeof(ga_meshopt_view)) +
+                              (uint64_t)doc->buffer_count * (sizeof(ga_buffer) + sizeof(ga_string)) +
+                              (uint64_t)doc->animation_count * sizeof(ga_animation);
     const uint64_t budget = ga__memory_budget(p->limits, p->json->size);
     const uint64_t up_front = budget == UINT64_MAX ? budget : budget - ((uint64_t)1 << 20) + ((uint64_t)64 << 10);
     if (estimate > up_front) {
@@ -1316,8 +1531,8 @@ static bool ga__allocate_collections(parser* p, const root_tokens* root) {
                    "%u nodes, %u accessors, %u meshes, %u animations and %u JSON tokens need about %llu bytes, more "
                    "than %llu times the %zu JSON bytes (ga_limits.max_memory_ratio).",
                    doc->node_count, doc->accessor_count, doc->mesh_count, doc->animation_count, p->json->count,
-                   (unsigned long long)estimate, (unsigned long long)(p->limits->max_memory_ratio ? p->limits->max_memory_ratio : 8),
-                   p->json->size);
+                   (unsigned long long)estimate,
+                   (unsigned long long)(p->limits->max_memory_ratio ? p->limits->max_memory_ratio : 8), p->json->size);
         p->limit_hit = true;
         return false;
     }
@@ -1345,14 +1560,17 @@ static void ga__parse_root_scalars(parser* p, const root_tokens* root) {
     doc->scene = -1;
     if (root->scene) ga__read_index(p, root->scene, "scene", doc->scene_count, &doc->scene);
     if (root->extensions_used)
-        ga__parse_extension_list(p, root->extensions_used, "extensionsUsed", &doc->extensions_used, &doc->extensions_used_count);
+        ga__parse_extension_list(p, root->extensions_used, "extensionsUsed", &doc->extensions_used,
+                                 &doc->extensions_used_count);
     if (root->extensions_required)
-        ga__parse_extension_list(p, root->extensions_required, "extensionsRequired", &doc->extensions_required, &doc->extensions_required_count);
+        ga__parse_extension_list(p, root->extensions_required, "extensionsRequired", &doc->extensions_required,
+                                 &doc->extensions_required_count);
     if (root->extras) ga__read_raw(p, root->extras, &doc->extras);
     if (root->extensions) ga__check_extension_objects(p, root->extensions, NULL, NULL);
     /* glTF PR 1025: extensionsRequired needs extensionsUsed (the validator's check). */
     if (root->extensions_required && !root->extensions_used)
-        ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "extensionsRequired", "Dependency failed. 'extensionsUsed' must be defined.");
+        ERROR_AT(p, "UNSATISFIED_DEPENDENCY", "extensionsRequired",
+                 "Dependency failed. 'extensionsUsed' must be defined.");
 }
 
 static ga_result ga__parse_document_tokens(parser* p, const ga_json* json, ga_diag_sink* sink, ga_parsed* out) {
@@ -1371,7 +1589,8 @@ static ga_result ga__parse_document_tokens(parser* p, const ga_json* json, ga_di
     ga__parse_root_scalars(p, &root);
 
     ga_document* doc = out->doc;
-    PARSE_COLLECTION(p, &root, COL_BUFFERS, ga_buffer, buffers, buffer_count, ga__parse_buffer(p, e_.token, index_, item_));
+    PARSE_COLLECTION(p, &root, COL_BUFFERS, ga_buffer, buffers, buffer_count,
+                     ga__parse_buffer(p, e_.token, index_, item_));
     PARSE_COLLECTION(p, &root, COL_BUFFER_VIEWS, ga_buffer_view, buffer_views, buffer_view_count,
                      ga__parse_buffer_view(p, e_.token, index_, item_));
     PARSE_COLLECTION(p, &root, COL_ACCESSORS, ga_accessor, accessors, accessor_count,
@@ -1438,8 +1657,10 @@ void ga__parse_fill_absent_strings(ga_parsed* parsed) {
         ga__fill_absent(&b->uri);
         ga__fill_absent(&b->name);
     }
-    for (uint32_t i = 0; i < doc->buffer_view_count; i++) ga__fill_absent(&((ga_buffer_view*)(uintptr_t)&doc->buffer_views[i])->name);
-    for (uint32_t i = 0; i < doc->accessor_count; i++) ga__fill_absent(&((ga_accessor*)(uintptr_t)&doc->accessors[i])->name);
+    for (uint32_t i = 0; i < doc->buffer_view_count; i++)
+        ga__fill_absent(&((ga_buffer_view*)(uintptr_t)&doc->buffer_views[i])->name);
+    for (uint32_t i = 0; i < doc->accessor_count; i++)
+        ga__fill_absent(&((ga_accessor*)(uintptr_t)&doc->accessors[i])->name);
     for (uint32_t i = 0; i < doc->node_count; i++) {
         ga__fill_absent(&parsed->nodes[i].name);
         ga__fill_absent(&parsed->nodes[i].extras);
@@ -1450,7 +1671,8 @@ void ga__parse_fill_absent_strings(ga_parsed* parsed) {
         ga__fill_absent(&m->extras);
         for (uint32_t p = 0; p < m->primitive_count; p++) {
             ga_primitive* prim = (ga_primitive*)(uintptr_t)&m->primitives[p];
-            for (uint32_t a = 0; a < prim->attribute_count; a++) ga__fill_absent(&((ga_attribute*)(uintptr_t)&prim->attributes[a])->name);
+            for (uint32_t a = 0; a < prim->attribute_count; a++)
+                ga__fill_absent(&((ga_attribute*)(uintptr_t)&prim->attributes[a])->name);
             for (uint32_t t = 0; t < prim->target_count; t++) {
                 const ga_morph_target* target = &prim->targets[t];
                 for (uint32_t a = 0; a < target->attribute_count; a++)
@@ -1468,6 +1690,7 @@ void ga__parse_fill_absent_strings(ga_parsed* parsed) {
         ga_animation* a = (ga_animation*)(uintptr_t)&doc->animations[i];
         ga__fill_absent(&a->name);
         ga__fill_absent(&a->extras);
-        for (uint32_t c = 0; c < a->channel_count; c++) ga__fill_absent(&((ga_animation_channel*)(uintptr_t)&a->channels[c])->pointer);
+        for (uint32_t c = 0; c < a->channel_count; c++)
+            ga__fill_absent(&((ga_animation_channel*)(uintptr_t)&a->channels[c])->pointer);
     }
 }

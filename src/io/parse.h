@@ -6,7 +6,7 @@
 
 /* EXT_meshopt_compression / KHR_meshopt_compression data of one buffer view. */
 typedef struct ga_meshopt_view {
-    bool present;              /* the extension is there and complete */
+    bool present; /* the extension is there and complete */
     int32_t buffer;
     uint64_t byte_offset, byte_length;
     uint32_t byte_stride, count;
@@ -16,14 +16,14 @@ typedef struct ga_meshopt_view {
 /* What the parser produces besides the public document: mutable views for the loader. */
 typedef struct ga_parsed {
     ga_document* doc;
-    ga_node* nodes;            /* = doc->nodes, writable */
-    bool* accessor_usable;     /* per accessor: structure complete (type, component, count) */
-    ga_meshopt_view* meshopt;  /* per buffer view */
-    ga_string* data_uris;      /* per buffer: a whole unescaped data: URI in the JSON text, or empty */
-    ga_string* image_uris;     /* per image: its "uri" (data NULL when absent), for the loader's checks */
+    ga_node* nodes;           /* = doc->nodes, writable */
+    bool* accessor_usable;    /* per accessor: structure complete (type, component, count) */
+    ga_meshopt_view* meshopt; /* per buffer view */
+    ga_string* data_uris;     /* per buffer: a whole unescaped data: URI in the JSON text, or empty */
+    ga_string* image_uris;    /* per image: its "uri" (data NULL when absent), for the loader's checks */
     uint32_t image_count;
-    uint32_t counts[13];       /* element counts of every top-level collection */
-    bool unsupported;          /* an unsupported extension is required */
+    uint32_t counts[13]; /* element counts of every top-level collection */
+    bool unsupported;    /* an unsupported extension is required */
 } ga_parsed;
 
 /* Fills out->doc from the tokens. Reports every schema problem; returns GA_ERROR_INVALID_GLTF when

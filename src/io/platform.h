@@ -11,9 +11,9 @@
 /* POSIX files (open/fstat/realpath/mkstemp/fsync/rename) unless the target lacks them. emscripten
  * defines __unix__ but its file system is virtual: it takes the stdio path. GA_NO_POSIX forces it. */
 #if (defined(__unix__) || defined(__APPLE__)) && !defined(__EMSCRIPTEN__) && !defined(GA_NO_POSIX)
-#define GA__PLATFORM_POSIX 1
+#    define GA__PLATFORM_POSIX 1
 #else
-#define GA__PLATFORM_POSIX 0
+#    define GA__PLATFORM_POSIX 0
 #endif
 
 /* Opens `path` for binary reading; *size is its size in bytes. Only regular files: directories, FIFOs

@@ -1,16 +1,16 @@
 /* The POSIX platform (see platform.h): non-blocking regular-file opens, symlink-resolving confinement
  * (realpath + inode check) and atomic writes (mkstemp, fsync, rename). */
 #ifndef _XOPEN_SOURCE
-#define _XOPEN_SOURCE 700  /* realpath (XSI) and POSIX 2008 open/fstat/fdopen/fchmod, also outside CMake */
+#    define _XOPEN_SOURCE 700 /* realpath (XSI) and POSIX 2008 open/fstat/fdopen/fchmod, also outside CMake */
 #endif
 
 #include "io/platform.h"
 
 #if GA__PLATFORM_POSIX
-#include <fcntl.h>
-#include <stdlib.h>
-#include <sys/stat.h>
-#include <unistd.h>
+#    include <fcntl.h>
+#    include <stdlib.h>
+#    include <sys/stat.h>
+#    include <unistd.h>
 
 /* ---- reading --------------------------------------------------------------------------------- */
 
@@ -43,7 +43,7 @@ ga_result ga__platform_open_regular(const char* path, FILE** out_file, uint64_t*
 static bool ga__path_is_under(const char* resolved, const char* root) {
     size_t root_length = strlen(root);
     if (strncmp(resolved, root, root_length) != 0) return false;
-    if (root_length > 0 && root[root_length - 1] == '/') return true;  /* root is "/" */
+    if (root_length > 0 && root[root_length - 1] == '/') return true; /* root is "/" */
     return resolved[root_length] == '/' || resolved[root_length] == '\0';
 }
 
@@ -54,13 +54,13 @@ static ga_result ga__resolve_confined(const char* joined, const char* base_dir, 
     char* real_file = realpath(joined, NULL);
     ga_result result = GA_SUCCESS;
     if (!real_base || !real_file) {
-        result = GA_ERROR_IO;  /* missing file or folder */
+        result = GA_ERROR_IO; /* missing file or folder */
     } else if (!ga__path_is_under(real_file, real_base)) {
         result = GA_ERROR_PATH_POLICY;
     } else if (stat(real_file, resolved) != 0 || !S_ISREG(resolved->st_mode)) {
         result = GA_ERROR_IO;
     }
-    free(real_base);  /* realpath(..., NULL) memory comes from malloc */
+    free(real_base); /* realpath(..., NULL) memory comes from malloc */
     free(real_file);
     return result;
 }
@@ -114,7 +114,7 @@ static void ga__sync_folder(const ga_allocator* alloc, const char* path) {
     size_t length = slash ? (size_t)(slash - path) : 0;
     char* folder = (char*)ga__alloc(alloc, length + 2);
     if (!folder) return;
-    if (slash && length == 0) length = 1;   /* "/file" */
+    if (slash && length == 0) length = 1; /* "/file" */
     if (slash) memcpy(folder, path, length);
     else folder[length++] = '.';
     folder[length] = 0;

@@ -31,7 +31,7 @@ static size_t ga__scheme_length(const char* uri, size_t length) {
 
 ga_uri_kind ga__uri_classify(const char* uri, size_t length) {
     if (!uri || length == 0) return GA_URI_RELATIVE;
-    if (uri[0] == '/' || uri[0] == '\\') return GA_URI_ABSOLUTE_PATH;  /* "/x", "\\server\x" */
+    if (uri[0] == '/' || uri[0] == '\\') return GA_URI_ABSOLUTE_PATH; /* "/x", "\\server\x" */
     size_t scheme = ga__scheme_length(uri, length);
     if (scheme == 0) return GA_URI_RELATIVE;
     /* A one-letter "scheme" is a Windows drive ("C:\x", "C:/x", also drive-relative "C:x"). */
@@ -81,17 +81,17 @@ static bool ga__parse_media_header(const char* header, size_t length, size_t* mi
     if (first != 0 && !ga__is_mime_type(header, first)) return false;
     *mime_length = first;
     size_t i = first;
-    while (i < length) {  /* header[i] == ';' */
+    while (i < length) { /* header[i] == ';' */
         const char* next = memchr(header + i + 1, ';', length - i - 1);
         size_t end = next ? (size_t)(next - header) : length;
-        if (!ga__is_parameter(header + i + 1, end - i - 1)) return false;  /* also rejects ";;" */
+        if (!ga__is_parameter(header + i + 1, end - i - 1)) return false; /* also rejects ";;" */
         i = end;
     }
     return true;
 }
 
-bool ga__data_uri_split(const char* uri, size_t length, const char** media, size_t* media_length,
-                        bool* is_base64, const char** payload, size_t* payload_length) {
+bool ga__data_uri_split(const char* uri, size_t length, const char** media, size_t* media_length, bool* is_base64,
+                        const char** payload, size_t* payload_length) {
     if (!uri || !media || !media_length || !is_base64 || !payload || !payload_length) return false;
     if (!ga__starts_with_nocase(uri, length, "data:")) return false;
     const char* header = uri + 5;
@@ -133,7 +133,7 @@ static ga_result ga__percent_decode_path(const char* uri, size_t length, char* o
             c = (char)(high * 16 + low);
             i += 2;
         }
-        if (c == '\0') return GA_ERROR_PATH_POLICY;  /* would truncate the path: "a.bin%00.png" */
+        if (c == '\0') return GA_ERROR_PATH_POLICY; /* would truncate the path: "a.bin%00.png" */
         out[n++] = c == '\\' ? '/' : c;
     }
     out[n] = '\0';
@@ -150,9 +150,9 @@ static ga_result ga__normalize_segments(char* path, size_t length, size_t* out_l
         while (end < length && path[end] != '/') end++;
         size_t segment = end - read;
         if (segment == 2 && path[read] == '.' && path[read + 1] == '.') {
-            if (write == 0) return GA_ERROR_PATH_POLICY;  /* escapes the asset folder */
+            if (write == 0) return GA_ERROR_PATH_POLICY; /* escapes the asset folder */
             while (write > 0 && path[write - 1] != '/') write--;
-            if (write > 0) write--;                       /* drop the separator too */
+            if (write > 0) write--; /* drop the separator too */
         } else if (segment != 0 && !(segment == 1 && path[read] == '.')) {
             if (write > 0) path[write++] = '/';
             memmove(path + write, path + read, segment);
@@ -167,7 +167,7 @@ static ga_result ga__normalize_segments(char* path, size_t length, size_t* out_l
 
 ga_result ga__uri_to_relative_path(const char* uri, size_t length, char* out, size_t capacity) {
     if (!out || (!uri && length != 0)) return GA_ERROR_INVALID_ARGUMENT;
-    if (capacity <= length) return GA_ERROR_BUFFER_TOO_SMALL;  /* decoding never grows the text */
+    if (capacity <= length) return GA_ERROR_BUFFER_TOO_SMALL; /* decoding never grows the text */
     if (ga__uri_classify(uri, length) != GA_URI_RELATIVE) return GA_ERROR_PATH_POLICY;
     size_t decoded_length;
     ga_result result = ga__percent_decode_path(uri, length, out, &decoded_length);

@@ -4,7 +4,7 @@
 #include "model/accessor_reader.h"
 
 #if defined(__SSE2__) && !defined(GA_NO_SIMD)
-#include <emmintrin.h>
+#    include <emmintrin.h>
 #endif
 
 #include <inttypes.h>
@@ -12,8 +12,7 @@
 
 /* ---- names and sizes ------------------------------------------------------------------------ */
 
-uint32_t ga_accessor_components(ga_accessor_type type)
-{
+uint32_t ga_accessor_components(ga_accessor_type type) {
     switch (type) {
     case GA_TYPE_SCALAR: return 1;
     case GA_TYPE_VEC2: return 2;
@@ -26,8 +25,7 @@ uint32_t ga_accessor_components(ga_accessor_type type)
     }
 }
 
-uint32_t ga_component_size(ga_component_type type)
-{
+uint32_t ga_component_size(ga_component_type type) {
     switch (type) {
     case GA_COMPONENT_BYTE:
     case GA_COMPONENT_UNSIGNED_BYTE: return 1;
@@ -39,8 +37,7 @@ uint32_t ga_component_size(ga_component_type type)
     }
 }
 
-const char* ga_accessor_type_name(ga_accessor_type type)
-{
+const char* ga_accessor_type_name(ga_accessor_type type) {
     switch (type) {
     case GA_TYPE_SCALAR: return "SCALAR";
     case GA_TYPE_VEC2: return "VEC2";
@@ -53,8 +50,7 @@ const char* ga_accessor_type_name(ga_accessor_type type)
     }
 }
 
-const char* ga_component_type_name(ga_component_type type)
-{
+const char* ga_component_type_name(ga_component_type type) {
     switch (type) {
     case GA_COMPONENT_BYTE: return "BYTE";
     case GA_COMPONENT_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
@@ -66,8 +62,7 @@ const char* ga_component_type_name(ga_component_type type)
     }
 }
 
-const char* ga_path_name(ga_path path)
-{
+const char* ga_path_name(ga_path path) {
     switch (path) {
     case GA_PATH_TRANSLATION: return "translation";
     case GA_PATH_ROTATION: return "rotation";
@@ -78,8 +73,7 @@ const char* ga_path_name(ga_path path)
     }
 }
 
-const char* ga_interpolation_name(ga_interpolation interpolation)
-{
+const char* ga_interpolation_name(ga_interpolation interpolation) {
     switch (interpolation) {
     case GA_INTERPOLATION_LINEAR: return "LINEAR";
     case GA_INTERPOLATION_STEP: return "STEP";
@@ -88,32 +82,28 @@ const char* ga_interpolation_name(ga_interpolation interpolation)
     }
 }
 
-uint32_t ga_accessor_element_size(const ga_accessor* accessor)
-{
+uint32_t ga_accessor_element_size(const ga_accessor* accessor) {
     ga_accessor_shape shape;
     if (!accessor || !ga__accessor_shape(accessor->type, accessor->component_type, &shape)) return 0;
     return ga__shape_size(&shape);
 }
 
-float ga_decode_component(const void* component, ga_component_type type, int normalized)
-{
+float ga_decode_component(const void* component, ga_component_type type, int normalized) {
     if (!component) return 0.0f;
     return ga__component_float((const uint8_t*)component, type, normalized != 0);
 }
 
-const uint8_t* ga__accessor_base(const ga_document* document, const ga_accessor* accessor, uint32_t* stride)
-{
+const uint8_t* ga__accessor_base(const ga_document* document, const ga_accessor* accessor, uint32_t* stride) {
     uint64_t element_stride = 0;
     const uint8_t* base = ga__reader_base(document, accessor, &element_stride);
-    if (base && stride) *stride = (uint32_t)element_stride;  /* a view stride or an element size: fits */
+    if (base && stride) *stride = (uint32_t)element_stride; /* a view stride or an element size: fits */
     return base;
 }
 
 /* ---- public reads: through the one reader (model/accessor_reader.c) ------------------------- */
 
 ga_result ga_accessor_read_float(const ga_document* document, uint32_t accessor, uint32_t index, float* out,
-                                 size_t out_count)
-{
+                                 size_t out_count) {
     const ga_accessor* a;
     ga_accessor_reader reader;
     ga_result result;
@@ -126,8 +116,7 @@ ga_result ga_accessor_read_float(const ga_document* document, uint32_t accessor,
     return GA_SUCCESS;
 }
 
-ga_result ga_accessor_unpack_floats(const ga_document* document, uint32_t accessor, float* out, size_t* out_count)
-{
+ga_result ga_accessor_unpack_floats(const ga_document* document, uint32_t accessor, float* out, size_t* out_count) {
     const ga_accessor* a;
     ga_accessor_reader reader;
     ga_result result;
@@ -143,7 +132,7 @@ ga_result ga_accessor_unpack_floats(const ga_document* document, uint32_t access
         return GA_SUCCESS;
     }
     if (*out_count < needed) {
-        *out_count = needed;  /* tell the caller what it takes */
+        *out_count = needed; /* tell the caller what it takes */
         return GA_ERROR_BUFFER_TOO_SMALL;
     }
     result = ga__reader_init(&reader, document, a);
@@ -153,8 +142,7 @@ ga_result ga_accessor_unpack_floats(const ga_document* document, uint32_t access
     return result;
 }
 
-static const ga_buffer_view* ga__view_at(const ga_document* document, int32_t index)
-{
+static const ga_buffer_view* ga__view_at(const ga_document* document, int32_t index) {
     if (index < 0 || (uint32_t)index >= document->buffer_view_count) return NULL;
     return &document->buffer_views[index];
 }
@@ -164,9 +152,9 @@ static const ga_buffer_view* ga__view_at(const ga_document* document, int32_t in
 typedef struct ga_check {
     const ga_document* document;
     ga_diag_sink* sink;
-    uint32_t link_errors;    /* structure: GA_ERROR_INVALID_GLTF */
-    uint32_t data_errors;    /* binary content: GA_ERROR_INVALID_DATA */
-    int simd;                /* GA__SCAN_*_PATH of the float scan */
+    uint32_t link_errors; /* structure: GA_ERROR_INVALID_GLTF */
+    uint32_t data_errors; /* binary content: GA_ERROR_INVALID_DATA */
+    int simd;             /* GA__SCAN_*_PATH of the float scan */
 } ga_check;
 
 /* A region of `byte_length` bytes at `byte_offset` of a view, of accessor `accessor`: its base data
@@ -183,30 +171,28 @@ typedef struct ga_region {
 } ga_region;
 
 /* The region's object pointer followed by `suffix` ("" or "/byteOffset", "/bufferView"). */
-static const char* ga__region_pointer(ga_ptr* p, const ga_region* region, const char* suffix)
-{
+static const char* ga__region_pointer(ga_ptr* p, const ga_region* region, const char* suffix) {
     if (region->sparse_member)
         ga__ptr_set(p, "/accessors/%u/sparse/%s%s", region->accessor, region->sparse_member, suffix);
-    else
-        ga__ptr_set(p, "/accessors/%u%s", region->accessor, suffix);
+    else ga__ptr_set(p, "/accessors/%u%s", region->accessor, suffix);
     return p->text;
 }
 
-static bool ga__check_region(ga_check* check, const ga_region* region)
-{
+static bool ga__check_region(ga_check* check, const ga_region* region) {
     const ga_buffer_view* view = &check->document->buffer_views[region->view_index];
     uint64_t size = region->component_size;
     uint64_t total_remainder = (view->byte_offset % size + region->byte_offset % size) % size;
     uint32_t before = check->link_errors;
     ga_ptr p;
     if (region->byte_offset % size != 0) {
-        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_OFFSET_ALIGNMENT", ga__region_pointer(&p, region, "/byteOffset"),
-                   "Offset %" PRIu64 " is not a multiple of componentType length %" PRIu64 ".", region->byte_offset,
-                   size);
+        ga__report(
+            check->sink, GA_SEVERITY_ERROR, "ACCESSOR_OFFSET_ALIGNMENT", ga__region_pointer(&p, region, "/byteOffset"),
+            "Offset %" PRIu64 " is not a multiple of componentType length %" PRIu64 ".", region->byte_offset, size);
         check->link_errors++;
     }
     if (total_remainder != 0) {
-        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOTAL_OFFSET_ALIGNMENT", ga__region_pointer(&p, region, ""),
+        ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_TOTAL_OFFSET_ALIGNMENT",
+                   ga__region_pointer(&p, region, ""),
                    "Accessor's total byteOffset (bufferView %" PRIu64 " + %" PRIu64
                    ") isn't a multiple of componentType length %" PRIu64 ".",
                    view->byte_offset, region->byte_offset, size);
@@ -229,14 +215,14 @@ static bool ga__check_region(ga_check* check, const ga_region* region)
     return check->link_errors == before;
 }
 
-static bool ga__check_base_structure(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_shape* shape)
-{
+static bool ga__check_base_structure(ga_check* check, uint32_t index, const ga_accessor* accessor,
+                                     const ga_accessor_shape* shape) {
     const ga_buffer_view* view = ga__view_at(check->document, accessor->buffer_view);
     uint32_t element_length = ga__shape_length(shape);
     bool ok = true;
     ga_ptr prefix;
     ga_region region;
-    if (!view) return false;  /* unresolved reference: the parser reports it */
+    if (!view) return false; /* unresolved reference: the parser reports it */
     if (view->byte_stride != 0 && view->byte_stride < element_length) {
         ga__ptr_set(&prefix, "/accessors/%u", index);
         ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_SMALL_BYTESTRIDE", prefix.text,
@@ -250,20 +236,19 @@ static bool ga__check_base_structure(ga_check* check, uint32_t index, const ga_a
     region.byte_offset = accessor->byte_offset;
     region.component_size = shape->component_size;
     region.length_overflow = !ga__strided_length(view->byte_stride ? view->byte_stride : ga__shape_size(shape),
-                                             accessor->count, element_length, &region.byte_length);
+                                                 accessor->count, element_length, &region.byte_length);
     region.view_index = accessor->buffer_view;
     return ga__check_region(check, &region) && ok;
 }
 
 /* Sparse indices/values views: no byteStride, and the region must fit. */
 static bool ga__check_sparse_view(ga_check* check, uint32_t index, const char* member, int32_t view_index,
-                              uint64_t byte_offset, uint32_t component_size, uint64_t byte_length)
-{
+                                  uint64_t byte_offset, uint32_t component_size, uint64_t byte_length) {
     const ga_buffer_view* view = ga__view_at(check->document, view_index);
     bool ok = true;
     ga_ptr p;
     ga_region region;
-    if (!view || component_size == 0) return false;  /* reported by the parser */
+    if (!view || component_size == 0) return false; /* reported by the parser */
     region.accessor = index;
     region.sparse_member = member;
     if (view->byte_stride != 0) {
@@ -281,8 +266,8 @@ static bool ga__check_sparse_view(ga_check* check, uint32_t index, const char* m
     return ga__check_region(check, &region) && ok;
 }
 
-static bool ga__check_sparse_structure(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_shape* shape)
-{
+static bool ga__check_sparse_structure(ga_check* check, uint32_t index, const ga_accessor* accessor,
+                                       const ga_accessor_shape* shape) {
     const ga_accessor_sparse* sparse = &accessor->sparse;
     uint32_t index_size = ga_component_size(sparse->indices_component_type);
     uint64_t value_size = (uint64_t)shape->columns * shape->rows * shape->component_size;
@@ -291,23 +276,24 @@ static bool ga__check_sparse_structure(ga_check* check, uint32_t index, const ga
     if (sparse->count > accessor->count) {
         ga__ptr_set(&p, "/accessors/%u/sparse/count", index);
         ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_SPARSE_COUNT_OUT_OF_RANGE", p.text,
-                   "Sparse accessor overrides more elements (%u) than the base accessor contains (%u).",
-                   sparse->count, accessor->count);
+                   "Sparse accessor overrides more elements (%u) than the base accessor contains (%u).", sparse->count,
+                   accessor->count);
         check->link_errors++;
         ok = false;
     }
     if (sparse->indices_component_type == GA_COMPONENT_BYTE || sparse->indices_component_type == GA_COMPONENT_SHORT ||
         sparse->indices_component_type == GA_COMPONENT_FLOAT)
-        index_size = 0;  /* not an index type: the parser reports it */
+        index_size = 0; /* not an index type: the parser reports it */
     ok = ga__check_sparse_view(check, index, "indices", sparse->indices_buffer_view, sparse->indices_byte_offset,
-                           index_size, (uint64_t)index_size * sparse->count) && ok;
+                               index_size, (uint64_t)index_size * sparse->count) &&
+         ok;
     ok = ga__check_sparse_view(check, index, "values", sparse->values_buffer_view, sparse->values_byte_offset,
-                           shape->component_size, value_size * sparse->count) && ok;
+                               shape->component_size, value_size * sparse->count) &&
+         ok;
     return ok;
 }
 
-static void ga__check_structure_flags(ga_check* check, uint32_t index, const ga_accessor* accessor)
-{
+static void ga__check_structure_flags(ga_check* check, uint32_t index, const ga_accessor* accessor) {
     ga_ptr p;
     if (accessor->normalized &&
         (accessor->component_type == GA_COMPONENT_FLOAT || accessor->component_type == GA_COMPONENT_UNSIGNED_INT)) {
@@ -327,8 +313,8 @@ static void ga__check_structure_flags(ga_check* check, uint32_t index, const ga_
 /* ---- validation: data ----------------------------------------------------------------------- */
 
 /* Sparse indices strictly increasing and < count. Returns true when they are usable. */
-static bool ga__check_sparse_indices(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_reader* layout)
-{
+static bool ga__check_sparse_indices(ga_check* check, uint32_t index, const ga_accessor* accessor,
+                                     const ga_accessor_reader* layout) {
     uint32_t before = check->data_errors;
     ga_ptr p;
     p.length = 0;
@@ -336,12 +322,12 @@ static bool ga__check_sparse_indices(ga_check* check, uint32_t index, const ga_a
         uint32_t value = ga__read_index(layout->sparse_indices, layout->index_size, k);
         uint32_t previous = k ? ga__read_index(layout->sparse_indices, layout->index_size, k - 1u) : 0;
         if ((k > 0 && value <= previous) || value >= accessor->count) {
-            if (p.length == 0) ga__ptr_set(&p, "/accessors/%u/sparse", index);  /* only once something is reported */
+            if (p.length == 0) ga__ptr_set(&p, "/accessors/%u/sparse", index); /* only once something is reported */
         }
         if (k > 0 && value <= previous) {
             ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_SPARSE_INDICES_NON_INCREASING", p.text,
-                       "Accessor sparse indices element at index %u is less than or equal to previous: %u <= %u.",
-                       k, value, previous);
+                       "Accessor sparse indices element at index %u is less than or equal to previous: %u <= %u.", k,
+                       value, previous);
             check->data_errors++;
         }
         if (value >= accessor->count) {
@@ -364,13 +350,11 @@ typedef struct ga_bounds {
 } ga_bounds;
 
 /* Float min/max SHOULD be float32-rounded: compare against the rounded declaration. */
-static double ga__declared_bound(double value, ga_component_type type)
-{
+static double ga__declared_bound(double value, ga_component_type type) {
     return type == GA_COMPONENT_FLOAT ? (double)(float)value : value;
 }
 
-static void ga__bounds_init(ga_bounds* bounds, const ga_accessor* accessor, uint32_t components)
-{
+static void ga__bounds_init(ga_bounds* bounds, const ga_accessor* accessor, uint32_t components) {
     memset(bounds, 0, sizeof *bounds);
     bounds->components = components;
     for (uint32_t c = 0; c < components; c++) {
@@ -379,8 +363,7 @@ static void ga__bounds_init(ga_bounds* bounds, const ga_accessor* accessor, uint
     }
 }
 
-static void ga__bounds_add(ga_bounds* bounds, uint32_t c, double value)
-{
+static void ga__bounds_add(ga_bounds* bounds, uint32_t c, double value) {
     if (!bounds->seen[c] || value < bounds->actual_min[c]) bounds->actual_min[c] = value;
     if (!bounds->seen[c] || value > bounds->actual_max[c]) bounds->actual_max[c] = value;
     bounds->seen[c] = true;
@@ -388,8 +371,7 @@ static void ga__bounds_add(ga_bounds* bounds, uint32_t c, double value)
     if (value > bounds->declared_max[c]) bounds->above[c]++;
 }
 
-static void ga__report_invalid_float(ga_check* check, uint32_t index, uint64_t flat_index, double value)
-{
+static void ga__report_invalid_float(ga_check* check, uint32_t index, uint64_t flat_index, double value) {
     ga_ptr p;
     ga__ptr_set(&p, "/accessors/%u", index);
     ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_INVALID_FLOAT", p.text,
@@ -398,8 +380,7 @@ static void ga__report_invalid_float(ga_check* check, uint32_t index, uint64_t f
     check->data_errors++;
 }
 
-static void ga__report_bounds(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_bounds* bounds)
-{
+static void ga__report_bounds(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_bounds* bounds) {
     ga_ptr p;
     for (uint32_t c = 0; accessor->has_min && c < bounds->components; c++) {
         if (!bounds->seen[c] || bounds->actual_min[c] == bounds->declared_min[c]) continue;
@@ -410,8 +391,8 @@ static void ga__report_bounds(ga_check* check, uint32_t index, const ga_accessor
         check->data_errors++;
         if (bounds->below[c] == 0) continue;
         ga__report(check->sink, GA_SEVERITY_ERROR, "ACCESSOR_ELEMENT_OUT_OF_MIN_BOUND", p.text,
-                   "Accessor contains %" PRIu64 " element(s) less than declared minimum value %.9g.",
-                   bounds->below[c], bounds->declared_min[c]);
+                   "Accessor contains %" PRIu64 " element(s) less than declared minimum value %.9g.", bounds->below[c],
+                   bounds->declared_min[c]);
         check->data_errors++;
     }
     for (uint32_t c = 0; accessor->has_max && c < bounds->components; c++) {
@@ -442,16 +423,15 @@ static void ga__report_bounds(ga_check* check, uint32_t index, const ga_accessor
  * equal). */
 
 #if defined(__SSE2__) && !defined(GA_NO_SIMD)
-#define GA__SCAN_SSE2 1
+#    define GA__SCAN_SSE2 1
 #endif
-#if defined(GA__SCAN_SSE2) && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && \
+#if defined(GA__SCAN_SSE2) && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) &&                      \
     !defined(GA_NO_AVX2) && (defined(__clang__) ? __clang_major__ >= 8 : __GNUC__ >= 8)
-#define GA__SCAN_AVX2 1
-#include <immintrin.h>
+#    define GA__SCAN_AVX2 1
+#    include <immintrin.h>
 #endif
 
-int ga__float_scan_best(void)
-{
+int ga__float_scan_best(void) {
 #ifdef GA__SCAN_AVX2
     if (__builtin_cpu_supports("avx2")) return GA__SCAN_AVX2_PATH;
 #endif
@@ -462,8 +442,7 @@ int ga__float_scan_best(void)
 #endif
 }
 
-static inline bool ga__float_bits_finite(const uint8_t* p)
-{
+static inline bool ga__float_bits_finite(const uint8_t* p) {
     uint32_t bits;
     memcpy(&bits, p, 4);
     return (bits & 0x7F800000u) != 0x7F800000u;
@@ -472,8 +451,7 @@ static inline bool ga__float_bits_finite(const uint8_t* p)
 /* Elements [first, count) of `components` floats each, `stride` bytes apart; inlined with a
  * constant component count for the common shapes. */
 static inline bool ga__scan_elements(const uint8_t* base, uint32_t first, uint32_t count, uint64_t stride,
-                                     uint32_t components, bool bounds, float* lo, float* hi)
-{
+                                     uint32_t components, bool bounds, float* lo, float* hi) {
     /* Local copies: lo/hi may alias the byte data as far as the compiler knows, which would keep
      * them in memory. */
     float min[16], max[16];
@@ -498,8 +476,7 @@ static inline bool ga__scan_elements(const uint8_t* base, uint32_t first, uint32
 }
 
 static bool ga__scan_elements_scalar(const uint8_t* base, uint32_t first, uint32_t count, uint64_t stride,
-                                     uint32_t components, bool bounds, float* lo, float* hi)
-{
+                                     uint32_t components, bool bounds, float* lo, float* hi) {
     switch (components) {
     case 1: return ga__scan_elements(base, first, count, stride, 1, bounds, lo, hi);
     case 3: return ga__scan_elements(base, first, count, stride, 3, bounds, lo, hi);
@@ -510,8 +487,7 @@ static bool ga__scan_elements_scalar(const uint8_t* base, uint32_t first, uint32
 }
 
 /* Vectors per block for a component count (its lanes repeat the components), 0: no SIMD path. */
-static uint32_t ga__scan_block_vectors(uint32_t components)
-{
+static uint32_t ga__scan_block_vectors(uint32_t components) {
     switch (components) {
     case 1:
     case 2:
@@ -523,9 +499,8 @@ static uint32_t ga__scan_block_vectors(uint32_t components)
 }
 
 /* Folds a block of lane minima/maxima (`floats` of them) into lo/hi per component. */
-static void ga__scan_fold(const float* block_lo, const float* block_hi, uint32_t floats, uint32_t components,
-                          float* lo, float* hi)
-{
+static void ga__scan_fold(const float* block_lo, const float* block_hi, uint32_t floats, uint32_t components, float* lo,
+                          float* hi) {
     for (uint32_t f = 0; f < floats; f++) {
         uint32_t j = f % components;
         lo[j] = block_lo[f] < lo[j] ? block_lo[f] : lo[j];
@@ -536,73 +511,71 @@ static void ga__scan_fold(const float* block_lo, const float* block_hi, uint32_t
 /* The kernels for one vector width. FINITE(p, n): true when the n floats at p are finite.
  * BOUNDS(p, blocks, B, lo, hi): min/max lanes of `blocks` blocks of B vectors into lo/hi (B * width
  * floats each, seeded from block 0); true when no value is NaN. */
-#define GA__SCAN_KERNELS(NAME, ATTR, WIDTH, VF, VI, LOADF, LOADI, MINF, MAXF, UNORD, ORF, ADDI, MAXU8, ALLONES, \
-                         CMPEQ8, MOVEMASK8, TOPBYTES, STOREF, ZEROF, MOVEMASKF, ZEROI)                       \
-    ATTR static bool ga__scan_finite_##NAME(const uint8_t* p, size_t n)                                       \
-    {                                                                                                          \
-        VI acc0 = ZEROI, acc1 = ZEROI;                                                                         \
-        size_t i = 0;                                                                                          \
-        for (; i + 4 * (WIDTH) <= n; i += 4 * (WIDTH)) {                                                       \
-            VI a = LOADI(p + 4u * i), b = LOADI(p + 4u * (i + (WIDTH)));                                       \
-            VI c = LOADI(p + 4u * (i + 2 * (WIDTH))), d = LOADI(p + 4u * (i + 3 * (WIDTH)));                   \
-            acc0 = MAXU8(acc0, MAXU8(ADDI(a, a), ADDI(b, b)));                                                 \
-            acc1 = MAXU8(acc1, MAXU8(ADDI(c, c), ADDI(d, d)));                                                 \
-        }                                                                                                      \
-        for (; i + (WIDTH) <= n; i += (WIDTH)) {                                                               \
-            VI a = LOADI(p + 4u * i);                                                                          \
-            acc0 = MAXU8(acc0, ADDI(a, a));                                                                    \
-        }                                                                                                      \
-        if (((uint32_t)MOVEMASK8(CMPEQ8(MAXU8(acc0, acc1), ALLONES)) & (TOPBYTES)) != 0) return false;         \
-        for (; i < n; i++)                                                                                     \
-            if (!ga__float_bits_finite(p + 4u * i)) return false;                                              \
-        return true;                                                                                           \
-    }                                                                                                          \
-    ATTR static bool ga__scan_bounds_##NAME(const uint8_t* p, size_t blocks, uint32_t vectors, float* out_lo,  \
-                                            float* out_hi)                                                     \
-    {                                                                                                          \
-        VF lo0 = LOADF(p), lo1 = LOADF(p + 4u * (WIDTH)), lo2 = LOADF(p + 8u * (WIDTH));                       \
-        VF hi0 = lo0, hi1 = lo1, hi2 = lo2, nan = ZEROF;                                                       \
-        const size_t block_bytes = 4u * (WIDTH) * (size_t)vectors;                                             \
-        if (vectors == 3) {                                                                                    \
-            for (size_t b = 0; b < blocks; b++, p += block_bytes) {                                            \
-                VF x = LOADF(p), y = LOADF(p + 4u * (WIDTH)), z = LOADF(p + 8u * (WIDTH));                     \
-                lo0 = MINF(lo0, x), hi0 = MAXF(hi0, x);                                                        \
-                lo1 = MINF(lo1, y), hi1 = MAXF(hi1, y);                                                        \
-                lo2 = MINF(lo2, z), hi2 = MAXF(hi2, z);                                                        \
-                nan = ORF(nan, ORF(UNORD(x, y), UNORD(z, z)));                                                 \
-            }                                                                                                  \
-            STOREF(out_lo, lo0), STOREF(out_lo + (WIDTH), lo1), STOREF(out_lo + 2 * (WIDTH), lo2);             \
-            STOREF(out_hi, hi0), STOREF(out_hi + (WIDTH), hi1), STOREF(out_hi + 2 * (WIDTH), hi2);             \
-        } else {                                                                                               \
-            VF lo3 = LOADF(p + 12u * (WIDTH)), hi3 = lo3;                                                      \
-            for (size_t b = 0; b < blocks; b++, p += block_bytes) {                                            \
-                VF x = LOADF(p), y = LOADF(p + 4u * (WIDTH));                                                  \
-                VF z = LOADF(p + 8u * (WIDTH)), w = LOADF(p + 12u * (WIDTH));                                  \
-                lo0 = MINF(lo0, x), hi0 = MAXF(hi0, x);                                                        \
-                lo1 = MINF(lo1, y), hi1 = MAXF(hi1, y);                                                        \
-                lo2 = MINF(lo2, z), hi2 = MAXF(hi2, z);                                                        \
-                lo3 = MINF(lo3, w), hi3 = MAXF(hi3, w);                                                        \
-                nan = ORF(nan, ORF(UNORD(x, y), UNORD(z, w)));                                                 \
-            }                                                                                                  \
-            STOREF(out_lo, lo0), STOREF(out_lo + (WIDTH), lo1), STOREF(out_lo + 2 * (WIDTH), lo2);             \
-            STOREF(out_lo + 3 * (WIDTH), lo3);                                                                 \
-            STOREF(out_hi, hi0), STOREF(out_hi + (WIDTH), hi1), STOREF(out_hi + 2 * (WIDTH), hi2);             \
-            STOREF(out_hi + 3 * (WIDTH), hi3);                                                                 \
-        }                                                                                                      \
-        return MOVEMASKF(nan) == 0;                                                                            \
+#define GA__SCAN_KERNELS(NAME, ATTR, WIDTH, VF, VI, LOADF, LOADI, MINF, MAXF, UNORD, ORF, ADDI, MAXU8, ALLONES,        \
+                         CMPEQ8, MOVEMASK8, TOPBYTES, STOREF, ZEROF, MOVEMASKF, ZEROI)                                 \
+    ATTR static bool ga__scan_finite_##NAME(const uint8_t* p, size_t n) {                                              \
+        VI acc0 = ZEROI, acc1 = ZEROI;                                                                                 \
+        size_t i = 0;                                                                                                  \
+        for (; i + 4 * (WIDTH) <= n; i += 4 * (WIDTH)) {                                                               \
+            VI a = LOADI(p + 4u * i), b = LOADI(p + 4u * (i + (WIDTH)));                                               \
+            VI c = LOADI(p + 4u * (i + 2 * (WIDTH))), d = LOADI(p + 4u * (i + 3 * (WIDTH)));                           \
+            acc0 = MAXU8(acc0, MAXU8(ADDI(a, a), ADDI(b, b)));                                                         \
+            acc1 = MAXU8(acc1, MAXU8(ADDI(c, c), ADDI(d, d)));                                                         \
+        }                                                                                                              \
+        for (; i + (WIDTH) <= n; i += (WIDTH)) {                                                                       \
+            VI a = LOADI(p + 4u * i);                                                                                  \
+            acc0 = MAXU8(acc0, ADDI(a, a));                                                                            \
+        }                                                                                                              \
+        if (((uint32_t)MOVEMASK8(CMPEQ8(MAXU8(acc0, acc1), ALLONES)) & (TOPBYTES)) != 0) return false;                 \
+        for (; i < n; i++)                                                                                             \
+            if (!ga__float_bits_finite(p + 4u * i)) return false;                                                      \
+        return true;                                                                                                   \
+    }                                                                                                                  \
+    ATTR static bool ga__scan_bounds_##NAME(const uint8_t* p, size_t blocks, uint32_t vectors, float* out_lo,          \
+                                            float* out_hi) {                                                           \
+        VF lo0 = LOADF(p), lo1 = LOADF(p + 4u * (WIDTH)), lo2 = LOADF(p + 8u * (WIDTH));                               \
+        VF hi0 = lo0, hi1 = lo1, hi2 = lo2, nan = ZEROF;                                                               \
+        const size_t block_bytes = 4u * (WIDTH) * (size_t)vectors;                                                     \
+        if (vectors == 3) {                                                                                            \
+            for (size_t b = 0; b < blocks; b++, p += block_bytes) {                                                    \
+                VF x = LOADF(p), y = LOADF(p + 4u * (WIDTH)), z = LOADF(p + 8u * (WIDTH));                             \
+                lo0 = MINF(lo0, x), hi0 = MAXF(hi0, x);                                                                \
+                lo1 = MINF(lo1, y), hi1 = MAXF(hi1, y);                                                                \
+                lo2 = MINF(lo2, z), hi2 = MAXF(hi2, z);                                                                \
+                nan = ORF(nan, ORF(UNORD(x, y), UNORD(z, z)));                                                         \
+            }                                                                                                          \
+            STOREF(out_lo, lo0), STOREF(out_lo + (WIDTH), lo1), STOREF(out_lo + 2 * (WIDTH), lo2);                     \
+            STOREF(out_hi, hi0), STOREF(out_hi + (WIDTH), hi1), STOREF(out_hi + 2 * (WIDTH), hi2);                     \
+        } else {                                                                                                       \
+            VF lo3 = LOADF(p + 12u * (WIDTH)), hi3 = lo3;                                                              \
+            for (size_t b = 0; b < blocks; b++, p += block_bytes) {                                                    \
+                VF x = LOADF(p), y = LOADF(p + 4u * (WIDTH));                                                          \
+                VF z = LOADF(p + 8u * (WIDTH)), w = LOADF(p + 12u * (WIDTH));                                          \
+                lo0 = MINF(lo0, x), hi0 = MAXF(hi0, x);                                                                \
+                lo1 = MINF(lo1, y), hi1 = MAXF(hi1, y);                                                                \
+                lo2 = MINF(lo2, z), hi2 = MAXF(hi2, z);                                                                \
+                lo3 = MINF(lo3, w), hi3 = MAXF(hi3, w);                                                                \
+                nan = ORF(nan, ORF(UNORD(x, y), UNORD(z, w)));                                                         \
+            }                                                                                                          \
+            STOREF(out_lo, lo0), STOREF(out_lo + (WIDTH), lo1), STOREF(out_lo + 2 * (WIDTH), lo2);                     \
+            STOREF(out_lo + 3 * (WIDTH), lo3);                                                                         \
+            STOREF(out_hi, hi0), STOREF(out_hi + (WIDTH), hi1), STOREF(out_hi + 2 * (WIDTH), hi2);                     \
+            STOREF(out_hi + 3 * (WIDTH), hi3);                                                                         \
+        }                                                                                                              \
+        return MOVEMASKF(nan) == 0;                                                                                    \
     }
 
 #ifdef GA__SCAN_SSE2
-#define GA__SSE2_LOADF(p) _mm_loadu_ps((const float*)(const void*)(p))
-#define GA__SSE2_LOADI(p) _mm_loadu_si128((const __m128i*)(const void*)(p))
+#    define GA__SSE2_LOADF(p) _mm_loadu_ps((const float*)(const void*)(p))
+#    define GA__SSE2_LOADI(p) _mm_loadu_si128((const __m128i*)(const void*)(p))
 GA__SCAN_KERNELS(sse2, , 4, __m128, __m128i, GA__SSE2_LOADF, GA__SSE2_LOADI, _mm_min_ps, _mm_max_ps, _mm_cmpunord_ps,
-                 _mm_or_ps, _mm_add_epi32, _mm_max_epu8, _mm_set1_epi32(-1), _mm_cmpeq_epi8, _mm_movemask_epi8,
-                 0x8888u, _mm_storeu_ps, _mm_setzero_ps(), _mm_movemask_ps, _mm_setzero_si128())
+                 _mm_or_ps, _mm_add_epi32, _mm_max_epu8, _mm_set1_epi32(-1), _mm_cmpeq_epi8, _mm_movemask_epi8, 0x8888u,
+                 _mm_storeu_ps, _mm_setzero_ps(), _mm_movemask_ps, _mm_setzero_si128())
 #endif
 #ifdef GA__SCAN_AVX2
-#define GA__AVX2_LOADF(p) _mm256_loadu_ps((const float*)(const void*)(p))
-#define GA__AVX2_LOADI(p) _mm256_loadu_si256((const __m256i*)(const void*)(p))
-#define GA__AVX2_UNORD(a, b) _mm256_cmp_ps(a, b, _CMP_UNORD_Q)
+#    define GA__AVX2_LOADF(p) _mm256_loadu_ps((const float*)(const void*)(p))
+#    define GA__AVX2_LOADI(p) _mm256_loadu_si256((const __m256i*)(const void*)(p))
+#    define GA__AVX2_UNORD(a, b) _mm256_cmp_ps(a, b, _CMP_UNORD_Q)
 GA__SCAN_KERNELS(avx2, __attribute__((target("avx2"))), 8, __m256, __m256i, GA__AVX2_LOADF, GA__AVX2_LOADI,
                  _mm256_min_ps, _mm256_max_ps, GA__AVX2_UNORD, _mm256_or_ps, _mm256_add_epi32, _mm256_max_epu8,
                  _mm256_set1_epi32(-1), _mm256_cmpeq_epi8, _mm256_movemask_epi8, 0x88888888u, _mm256_storeu_ps,
@@ -610,8 +583,7 @@ GA__SCAN_KERNELS(avx2, __attribute__((target("avx2"))), 8, __m256, __m256i, GA__
 #endif
 
 bool ga__float_scan_using(const uint8_t* base, uint32_t count, uint64_t stride, uint32_t components, bool bounds,
-                          float* lo, float* hi, int simd)
-{
+                          float* lo, float* hi, int simd) {
     uint32_t done = 0;
     bool finite = true;
 #ifndef GA__SCAN_AVX2
@@ -656,7 +628,7 @@ bool ga__float_scan_using(const uint8_t* base, uint32_t count, uint64_t stride, 
     }
     finite = ga__scan_elements_scalar(base, done, count, stride, components, bounds, lo, hi) && finite;
     for (uint32_t j = 0; bounds && j < components; j++)
-        finite = finite && isfinite(lo[j]) && isfinite(hi[j]);  /* an infinity in the SIMD part */
+        finite = finite && isfinite(lo[j]) && isfinite(hi[j]); /* an infinity in the SIMD part */
     return finite;
 }
 
@@ -664,8 +636,7 @@ bool ga__float_scan_using(const uint8_t* base, uint32_t count, uint64_t stride, 
  * value is finite and matches the declared min/max exactly, i.e. when check_elements would report
  * nothing; on any anomaly it returns false and the exact (slow) path below reports it. */
 static bool ga__float_elements_clean(const ga_accessor* accessor, const ga_accessor_reader* layout, uint32_t components,
-                                 int simd)
-{
+                                     int simd) {
     const ga_accessor_shape* shape = &layout->shape;
     float lo[16], hi[16];
     bool bounds = accessor->has_min || accessor->has_max;
@@ -676,14 +647,16 @@ static bool ga__float_elements_clean(const ga_accessor* accessor, const ga_acces
     if (!ga__float_scan_using(layout->base, layout->count, layout->stride, components, bounds, lo, hi, simd))
         return false;
     for (uint32_t j = 0; j < components; j++) {
-        if (accessor->has_min && (double)lo[j] != ga__declared_bound(accessor->min[j], GA_COMPONENT_FLOAT)) return false;
-        if (accessor->has_max && (double)hi[j] != ga__declared_bound(accessor->max[j], GA_COMPONENT_FLOAT)) return false;
+        if (accessor->has_min && (double)lo[j] != ga__declared_bound(accessor->min[j], GA_COMPONENT_FLOAT))
+            return false;
+        if (accessor->has_max && (double)hi[j] != ga__declared_bound(accessor->max[j], GA_COMPONENT_FLOAT))
+            return false;
     }
     return true;
 }
 
-static void ga__check_elements(ga_check* check, uint32_t index, const ga_accessor* accessor, const ga_accessor_reader* layout)
-{
+static void ga__check_elements(ga_check* check, uint32_t index, const ga_accessor* accessor,
+                               const ga_accessor_reader* layout) {
     bool is_float = accessor->component_type == GA_COMPONENT_FLOAT;
     uint32_t components = ga_accessor_components(accessor->type);
     ga_reader_cursor cursor = {0, 0};
@@ -705,8 +678,7 @@ static void ga__check_elements(ga_check* check, uint32_t index, const ga_accesso
     ga__report_bounds(check, index, accessor, &bounds);
 }
 
-static void ga__check_accessor_data(ga_check* check, uint32_t index, const ga_accessor* accessor)
-{
+static void ga__check_accessor_data(ga_check* check, uint32_t index, const ga_accessor* accessor) {
     ga_accessor_reader layout;
     /* the validator skips accessors without any data (no view and no sparse): all zeros */
     if (accessor->buffer_view < 0 && accessor->sparse.count == 0) return;
@@ -716,13 +688,12 @@ static void ga__check_accessor_data(ga_check* check, uint32_t index, const ga_ac
     ga__check_elements(check, index, accessor, &layout);
 }
 
-static void ga__check_accessor(ga_check* check, uint32_t index)
-{
+static void ga__check_accessor(ga_check* check, uint32_t index) {
     const ga_accessor* accessor = &check->document->accessors[index];
     uint32_t before = check->link_errors;
     ga_accessor_shape shape;
     if (accessor->count == 0 || !ga__accessor_shape(accessor->type, accessor->component_type, &shape))
-        return;  /* schema errors, reported by the parser */
+        return; /* schema errors, reported by the parser */
     ga__check_structure_flags(check, index, accessor);
     bool ok = check->link_errors == before;
     if (accessor->buffer_view >= 0) ok = ga__check_base_structure(check, index, accessor, &shape) && ok;
@@ -730,8 +701,7 @@ static void ga__check_accessor(ga_check* check, uint32_t index)
     if (ok) ga__check_accessor_data(check, index, accessor);
 }
 
-ga_result ga__check_accessors_using(const ga_document* document, ga_diag_sink* sink, int simd)
-{
+ga_result ga__check_accessors_using(const ga_document* document, ga_diag_sink* sink, int simd) {
     ga_check check;
     check.simd = simd;
     check.document = document;
@@ -743,7 +713,6 @@ ga_result ga__check_accessors_using(const ga_document* document, ga_diag_sink* s
     return check.data_errors ? GA_ERROR_INVALID_DATA : GA_SUCCESS;
 }
 
-ga_result ga__check_accessors(const ga_document* document, ga_diag_sink* sink)
-{
+ga_result ga__check_accessors(const ga_document* document, ga_diag_sink* sink) {
     return ga__check_accessors_using(document, sink, ga__float_scan_best());
 }

@@ -243,10 +243,8 @@ static int64_t ga__r_sparse_find(const ga_accessor_reader* r, uint32_t index) {
         uint32_t middle = low + (high - low) / 2u;
         uint32_t value = ga__read_index(r->sparse_indices, r->index_size, middle);
         if (value == index) return middle;
-        if (value < index)
-            low = middle + 1u;
-        else
-            high = middle;
+        if (value < index) low = middle + 1u;
+        else high = middle;
     }
     return -1;
 }
@@ -264,10 +262,8 @@ void ga__reader_read(const ga_accessor_reader* r, uint32_t index, float* out) {
 }
 
 ga_result ga__reader_unpack(const ga_accessor_reader* r, float* out) {
-    if (r->base)
-        ga__r_decode_elements(r->base, r->stride, r->count, &r->shape, r->component_type, r->normalized, out);
-    else
-        memset(out, 0, (size_t)r->count * r->components * sizeof(float));
+    if (r->base) ga__r_decode_elements(r->base, r->stride, r->count, &r->shape, r->component_type, r->normalized, out);
+    else memset(out, 0, (size_t)r->count * r->components * sizeof(float));
     /* overwrite the sparse elements; an index >= count is refused here even if load checked it */
     for (uint32_t k = 0; k < r->sparse_count; k++) {
         uint32_t index = ga__read_index(r->sparse_indices, r->index_size, k);

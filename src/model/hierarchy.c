@@ -7,14 +7,13 @@
 typedef struct ga_hierarchy_scratch {
     ga_allocator allocator;
     void* block;
-    int32_t* parent;      /* compact copy of the parents: the node structs are large and cache-cold */
-    uint32_t* walk;       /* loop search: 0 = unvisited, else 1 + the node the walk started from;
+    int32_t* parent;  /* compact copy of the parents: the node structs are large and cache-cold */
+    uint32_t* walk;   /* loop search: 0 = unvisited, else 1 + the node the walk started from;
                            * ordering: reset to 0 when a node is pushed */
-    uint8_t* on_loop;     /* 1 for nodes on a parent cycle */
+    uint8_t* on_loop; /* 1 for nodes on a parent cycle */
 } ga_hierarchy_scratch;
 
-static bool ga__scratch_alloc(ga_hierarchy_scratch* scratch, const ga_arena* arena, uint32_t count)
-{
+static bool ga__scratch_alloc(ga_hierarchy_scratch* scratch, const ga_arena* arena, uint32_t count) {
     uint8_t* bytes;
     scratch->allocator = ga__allocator_or_default(&arena->allocator);
     scratch->block = ga__alloc_array(&scratch->allocator, count, 2 * sizeof(uint32_t) + 1);
@@ -29,16 +28,15 @@ static bool ga__scratch_alloc(ga_hierarchy_scratch* scratch, const ga_arena* are
 
 /* Like the Khronos validator, a later parent overrides an earlier one (and is reported), so the
  * loop report matches its output. A child listed twice by the same parent is reported the same way. */
-static uint32_t ga__assign_parents(const ga_node* nodes, uint32_t count, int32_t* parents, ga_diag_sink* sink)
-{
+static uint32_t ga__assign_parents(const ga_node* nodes, uint32_t count, int32_t* parents, ga_diag_sink* sink) {
     uint32_t errors = 0;
     ga_ptr p;
-    memset(parents, 0xff, (size_t)count * sizeof(int32_t));  /* all -1 */
+    memset(parents, 0xff, (size_t)count * sizeof(int32_t)); /* all -1 */
     for (uint32_t parent = 0; parent < count; parent++) {
         const ga_node* node = &nodes[parent];
         for (uint32_t k = 0; k < node->children_count; k++) {
             uint32_t child = node->children[k];
-            if (child >= count) continue;  /* unresolved: reported by the parser */
+            if (child >= count) continue; /* unresolved: reported by the parser */
             if (parents[child] != -1) {
                 ga__ptr_set(&p, "/nodes/%u/children/%u", parent, k);
                 ga__report(sink, GA_SEVERITY_ERROR, "NODE_PARENT_OVERRIDE", p.text,
@@ -51,16 +49,14 @@ static uint32_t ga__assign_parents(const ga_node* nodes, uint32_t count, int32_t
     return errors;
 }
 
-static void ga__store_parents(ga_node* nodes, uint32_t count, const int32_t* parents)
-{
+static void ga__store_parents(ga_node* nodes, uint32_t count, const int32_t* parents) {
     for (uint32_t i = 0; i < count; i++) nodes[i].parent = parents[i];
 }
 
 /* Every node has at most one parent, so the parent links form a functional graph: each walk up
  * stops at a root, at a node some earlier walk already settled, or at a node of its own walk,
  * which closes a cycle. Each node is walked once: O(n). */
-static void ga__mark_loops(uint32_t count, ga_hierarchy_scratch* scratch)
-{
+static void ga__mark_loops(uint32_t count, ga_hierarchy_scratch* scratch) {
     for (uint32_t start = 0; start < count; start++) {
         uint32_t stamp = start + 1u;
         int32_t v = (int32_t)start;
@@ -77,8 +73,7 @@ static void ga__mark_loops(uint32_t count, ga_hierarchy_scratch* scratch)
     }
 }
 
-static uint32_t ga__report_loops(uint32_t count, const ga_hierarchy_scratch* scratch, ga_diag_sink* sink)
-{
+static uint32_t ga__report_loops(uint32_t count, const ga_hierarchy_scratch* scratch, ga_diag_sink* sink) {
     uint32_t errors = 0;
     ga_ptr p;
     for (uint32_t i = 0; i < count; i++) {
@@ -90,8 +85,7 @@ static uint32_t ga__report_loops(uint32_t count, const ga_hierarchy_scratch* scr
     return errors;
 }
 
-static uint32_t ga__check_scene_roots(const ga_document* document, const int32_t* parents, ga_diag_sink* sink)
-{
+static uint32_t ga__check_scene_roots(const ga_document* document, const int32_t* parents, ga_diag_sink* sink) {
     uint32_t errors = 0;
     ga_ptr p;
     for (uint32_t s = 0; s < document->scene_count; s++) {
@@ -119,8 +113,7 @@ static uint32_t ga__dfs_pop(ga_dfs* dfs) { return dfs->order[dfs->count - 1u - -
 
 /* Pushes the children that really have `parent` as parent (the last listing wins), in reverse so
  * that they pop in listed order; walk[] == 0 marks pushed nodes, against a child listed twice. */
-static void ga__push_children(const ga_node* nodes, uint32_t parent, ga_hierarchy_scratch* scratch, ga_dfs* dfs)
-{
+static void ga__push_children(const ga_node* nodes, uint32_t parent, ga_hierarchy_scratch* scratch, ga_dfs* dfs) {
     const ga_node* node = &nodes[parent];
     for (uint32_t k = node->children_count; k-- > 0;) {
         uint32_t child = node->children[k];
@@ -134,8 +127,7 @@ static void ga__push_children(const ga_node* nodes, uint32_t parent, ga_hierarch
  * children and subtrees stay contiguous. Nodes on or below a loop are never reached; they are
  * appended in index order so the array stays a permutation (the load fails anyway then).
  * Needs walk[] all non-zero on entry, as mark_loops leaves it. */
-static void ga__build_order(const ga_node* nodes, uint32_t count, ga_hierarchy_scratch* scratch, uint32_t* order)
-{
+static void ga__build_order(const ga_node* nodes, uint32_t count, ga_hierarchy_scratch* scratch, uint32_t* order) {
     ga_dfs dfs = {order, count, 0, 0};
     for (uint32_t root = 0; root < count; root++) {
         if (scratch->parent[root] >= 0) continue;
@@ -151,8 +143,7 @@ static void ga__build_order(const ga_node* nodes, uint32_t count, ga_hierarchy_s
         if (scratch->walk[i]) order[dfs.written++] = i;
 }
 
-ga_result ga__build_hierarchy(ga_document* document, ga_node* nodes, ga_arena* arena, ga_diag_sink* sink)
-{
+ga_result ga__build_hierarchy(ga_document* document, ga_node* nodes, ga_arena* arena, ga_diag_sink* sink) {
     uint32_t count = document->node_count;
     uint32_t errors;
     uint32_t* order;

@@ -230,19 +230,19 @@ typedef struct ga_target_object_info {
 } ga_target_object_info;
 
 static const ga_target_object_info ga__objects[] = {
-    { GA_TARGET_OBJECT_NODE, "/nodes", true, "node index out of range", "not a node property",
-      "not an animatable node property", "read-only node property", NULL, GA_TARGET_NO_MORPHS },
-    { GA_TARGET_OBJECT_MESH, "/meshes", true, "mesh index out of range", "not an animatable mesh property",
-      "not an animatable mesh property", "not an animatable mesh property", "the mesh has no morph targets",
-      GA_TARGET_UNRESOLVED },
-    { GA_TARGET_OBJECT_MATERIAL, "/materials", false, NULL, NULL, NULL, NULL, NULL, GA_TARGET_UNMODELLED },
-    { GA_TARGET_OBJECT_CAMERA, "/cameras", false, NULL, NULL, NULL, NULL, NULL, GA_TARGET_UNMODELLED },
-    { GA_TARGET_OBJECT_LIGHT, "/extensions/KHR_lights_punctual/lights", false, NULL, NULL, NULL, NULL, NULL,
-      GA_TARGET_UNMODELLED },
-    { GA_TARGET_OBJECT_SCENE, "/scenes", false, NULL, NULL, NULL, NULL, NULL, GA_TARGET_UNMODELLED },
-    { GA_TARGET_OBJECT_SKIN, "/skins", false, NULL, NULL, NULL, NULL, NULL, GA_TARGET_UNMODELLED },
-    { GA_TARGET_OBJECT_IMAGE_BASED_LIGHT, "/extensions/EXT_lights_image_based/lights", false, NULL, NULL, NULL, NULL,
-      NULL, GA_TARGET_UNMODELLED },
+    {GA_TARGET_OBJECT_NODE, "/nodes", true, "node index out of range", "not a node property",
+     "not an animatable node property", "read-only node property", NULL, GA_TARGET_NO_MORPHS},
+    {GA_TARGET_OBJECT_MESH, "/meshes", true, "mesh index out of range", "not an animatable mesh property",
+     "not an animatable mesh property", "not an animatable mesh property", "the mesh has no morph targets",
+     GA_TARGET_UNRESOLVED},
+    {GA_TARGET_OBJECT_MATERIAL, "/materials", false, NULL, NULL, NULL, NULL, NULL, GA_TARGET_UNMODELLED},
+    {GA_TARGET_OBJECT_CAMERA, "/cameras", false, NULL, NULL, NULL, NULL, NULL, GA_TARGET_UNMODELLED},
+    {GA_TARGET_OBJECT_LIGHT, "/extensions/KHR_lights_punctual/lights", false, NULL, NULL, NULL, NULL, NULL,
+     GA_TARGET_UNMODELLED},
+    {GA_TARGET_OBJECT_SCENE, "/scenes", false, NULL, NULL, NULL, NULL, NULL, GA_TARGET_UNMODELLED},
+    {GA_TARGET_OBJECT_SKIN, "/skins", false, NULL, NULL, NULL, NULL, NULL, GA_TARGET_UNMODELLED},
+    {GA_TARGET_OBJECT_IMAGE_BASED_LIGHT, "/extensions/EXT_lights_image_based/lights", false, NULL, NULL, NULL, NULL,
+     NULL, GA_TARGET_UNMODELLED},
 };
 
 #define GA_COUNT_OF(array) ((uint32_t)(sizeof(array) / sizeof((array)[0])))
@@ -403,10 +403,8 @@ static void ga__t_fill(ga_resolved_target* out, const ga_target_template* row, u
     out->value_type = row->value_type;
     out->components = ga__t_value_components(row->value_type);
     if (row->value_type == GA_VALUE_TYPE_FLOAT_ARRAY) {
-        if (element >= 0)
-            out->value_type = GA_VALUE_TYPE_FLOAT;
-        else
-            out->components = array_length;
+        if (element >= 0) out->value_type = GA_VALUE_TYPE_FLOAT;
+        else out->components = array_length;
     }
     bool discrete = row->value_type == GA_VALUE_TYPE_INT || row->value_type == GA_VALUE_TYPE_BOOL;
     out->interpolations = discrete ? 1u << GA_INTERPOLATION_STEP
@@ -504,10 +502,8 @@ static void ga__t_resolve_property(const ga_document* d, const ga_target_object_
         if (property + matched == t->count) {
             if (row->flags & GA_TEMPLATE_UNMODELLED) /* e.g. node extensions: not checked yet */
                 ga__t_unmodelled(out, row);
-            else if (row->flags & GA_TEMPLATE_READ_ONLY)
-                ga__t_unresolved(out, info->read_only);
-            else
-                ga__t_fill(out, row, index, -1, 0);
+            else if (row->flags & GA_TEMPLATE_READ_ONLY) ga__t_unresolved(out, info->read_only);
+            else ga__t_fill(out, row, index, -1, 0);
             return;
         }
         if (matched >= 1) family = row;

@@ -19,8 +19,8 @@ enum { GA_MESH_W, GA_MESH_WELEM, GA_MESH_SLOTS };
 
 /* One element target of a pointer channel (/nodes/n/weights/k or /meshes/m/weights/k). */
 typedef struct ga_elem_target {
-    uint32_t object;      /* node or mesh index */
-    uint32_t element;     /* k */
+    uint32_t object;  /* node or mesh index */
+    uint32_t element; /* k */
     uint32_t channel;
     uint8_t is_mesh;
 } ga_elem_target;
@@ -29,15 +29,15 @@ typedef struct ga_vctx {
     const ga_document* doc;
     ga_diag_sink* sink;
     ga_allocator alloc;
-    int32_t* node_slots;        /* GA_NODE_SLOTS per node: first channel of the animation, or -1 */
-    int32_t* mesh_slots;        /* GA_MESH_SLOTS per mesh */
-    ga_elem_target* elems;      /* element targets of the current animation */
+    int32_t* node_slots;   /* GA_NODE_SLOTS per node: first channel of the animation, or -1 */
+    int32_t* mesh_slots;   /* GA_MESH_SLOTS per mesh */
+    ga_elem_target* elems; /* element targets of the current animation */
     uint32_t elem_count;
-    int32_t* roots;             /* root node of every node's tree (-1 on a broken hierarchy) */
-    uint8_t* ancestor_transform;/* 1 when some ancestor has a non-default transform */
-    uint32_t* depth;            /* distance to the root */
-    int32_t* skin_roots;        /* root of each skin's joint tree, -1 without a common root */
-    uint32_t* stamp;            /* per-node scratch marks */
+    int32_t* roots;              /* root node of every node's tree (-1 on a broken hierarchy) */
+    uint8_t* ancestor_transform; /* 1 when some ancestor has a non-default transform */
+    uint32_t* depth;             /* distance to the root */
+    int32_t* skin_roots;         /* root of each skin's joint tree, -1 without a common root */
+    uint32_t* stamp;             /* per-node scratch marks */
     uint32_t stamp_value;
 } ga_vctx;
 
@@ -87,9 +87,7 @@ static int ga__v_is_normalized_int(const ga_accessor* a) {
            a->component_type == GA_COMPONENT_SHORT || a->component_type == GA_COMPONENT_UNSIGNED_SHORT;
 }
 
-static int ga__v_is_float(const ga_accessor* a) {
-    return a->component_type == GA_COMPONENT_FLOAT && !a->normalized;
-}
+static int ga__v_is_float(const ga_accessor* a) { return a->component_type == GA_COMPONENT_FLOAT && !a->normalized; }
 
 /* Prepares reading an accessor with the one reader (model/accessor_reader.h). Returns false when
  * the accessor has no data at all (no bufferView and no sparse: the validator skips it, like
@@ -121,13 +119,13 @@ static void ga__v_check_input_data(ga_vctx* v, const ga_accessor* input, const g
         if (i != 0 && (double)value <= last)
             ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_INPUT_NON_INCREASING", ga__ptr_text(ptr),
                        "Animation input accessor element at index %u is less than or equal to previous: "
-                       "%.9g <= %.9g.", i, (double)value, last);
+                       "%.9g <= %.9g.",
+                       i, (double)value, last);
         last = (double)value;
     }
 }
 
-static void ga__v_check_input(ga_vctx* v, const ga_animation_sampler* s, const ga_accessor* input,
-                              const ga_ptr* ptr) {
+static void ga__v_check_input(ga_vctx* v, const ga_animation_sampler* s, const ga_accessor* input, const ga_ptr* ptr) {
     if (ga__v_has_stride(v, input))
         ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", ga__ptr_text(ptr),
                    "bufferView.byteStride must not be defined for buffer views used by animation sampler "
@@ -136,8 +134,7 @@ static void ga__v_check_input(ga_vctx* v, const ga_animation_sampler* s, const g
         char format[64];
         ga__v_accessor_format(format, sizeof format, input);
         ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_INPUT_ACCESSOR_INVALID_FORMAT", ga__ptr_text(ptr),
-                   "Invalid Animation sampler input accessor format '%s'. Must be one of ('{SCALAR, FLOAT}').",
-                   format);
+                   "Invalid Animation sampler input accessor format '%s'. Must be one of ('{SCALAR, FLOAT}').", format);
     } else {
         ga__v_check_input_data(v, input, ptr);
     }
@@ -147,7 +144,8 @@ static void ga__v_check_input(ga_vctx* v, const ga_animation_sampler* s, const g
     if (s->interpolation == GA_INTERPOLATION_CUBICSPLINE && input->count < 2)
         ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_INPUT_ACCESSOR_TOO_FEW_ELEMENTS", ga__ptr_text(ptr),
                    "Animation sampler output accessor with 'CUBICSPLINE' interpolation must have at least 2 "
-                   "elements. Got %u.", input->count);
+                   "elements. Got %u.",
+                   input->count);
 }
 
 static void ga__v_check_sampler(ga_vctx* v, uint32_t a, uint32_t s) {
@@ -172,29 +170,29 @@ static void ga__v_check_sampler(ga_vctx* v, uint32_t a, uint32_t s) {
  * ---------------------------------------------------------------------------------------------- */
 
 typedef enum ga_target_kind {
-    GA_TARGET_NONE = 0,           /* nothing we check (unknown path, unmodelled pointer) */
-    GA_TARGET_NODE_TRS,           /* node translation / rotation / scale */
-    GA_TARGET_NODE_WEIGHTS,       /* node weights, the whole array */
-    GA_TARGET_NODE_WEIGHT,        /* one node weight */
+    GA_TARGET_NONE = 0,     /* nothing we check (unknown path, unmodelled pointer) */
+    GA_TARGET_NODE_TRS,     /* node translation / rotation / scale */
+    GA_TARGET_NODE_WEIGHTS, /* node weights, the whole array */
+    GA_TARGET_NODE_WEIGHT,  /* one node weight */
     GA_TARGET_MESH_WEIGHTS,
     GA_TARGET_MESH_WEIGHT
 } ga_target_kind;
 
 typedef struct ga_target {
     ga_target_kind kind;
-    ga_path property;             /* translation/rotation/scale/weights */
-    uint32_t object;              /* node or mesh */
-    uint32_t element;             /* weight index for the *_WEIGHT kinds */
+    ga_path property;               /* translation/rotation/scale/weights */
+    uint32_t object;                /* node or mesh */
+    uint32_t element;               /* weight index for the *_WEIGHT kinds */
     ga_accessor_type accessor_type; /* of a key value: VEC3, VEC4 (rotation), SCALAR (weights) */
-    int resolved;                 /* 0: a pointer that must resolve but does not (already reported) */
+    int resolved;                   /* 0: a pointer that must resolve but does not (already reported) */
 } ga_target;
 
 typedef struct ga_chan_ctx {
     uint32_t animation, channel;
     const ga_animation_channel* ch;
-    const ga_animation_sampler* sampler;  /* NULL when unresolved */
-    ga_ptr target_ptr;            /* /animations/a/channels/c/target */
-    ga_ptr pointer_ptr;           /* .../target/extensions/KHR_animation_pointer/pointer */
+    const ga_animation_sampler* sampler; /* NULL when unresolved */
+    ga_ptr target_ptr;                   /* /animations/a/channels/c/target */
+    ga_ptr pointer_ptr;                  /* .../target/extensions/KHR_animation_pointer/pointer */
 } ga_chan_ctx;
 
 /* The validator's view of a resolved target (model/target.c), reporting why a pointer does not
@@ -216,12 +214,13 @@ static void ga__v_resolve(ga_vctx* v, const ga_chan_ctx* c, ga_target* out) {
         out->resolved = 0;
         return;
     case GA_TARGET_NO_MORPHS:
-        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS", ga__ptr_text(&c->pointer_ptr),
+        ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS",
+                   ga__ptr_text(&c->pointer_ptr),
                    "Animation channel cannot target WEIGHTS when mesh does not have morph targets.");
         out->resolved = 0;
         return;
     case GA_TARGET_RESOLVED: break;
-    default: return;   /* absent or unmodelled: nothing to check */
+    default: return; /* absent or unmodelled: nothing to check */
     }
     out->object = r.index;
     out->accessor_type = ga__target_accessor_type(&r);
@@ -290,17 +289,14 @@ static const char* const GA_WEIGHTS_FORMATS =
 static bool ga__v_core_output_ok(ga_path path, const ga_accessor* out, const char** list) {
     switch (path) {
     case GA_PATH_TRANSLATION:
-    case GA_PATH_SCALE:
-        *list = "'{VEC3, FLOAT}'";
-        return out->type == GA_TYPE_VEC3 && ga__v_is_float(out);
+    case GA_PATH_SCALE: *list = "'{VEC3, FLOAT}'"; return out->type == GA_TYPE_VEC3 && ga__v_is_float(out);
     case GA_PATH_ROTATION:
         *list = GA_ROTATION_FORMATS;
         return out->type == GA_TYPE_VEC4 && (ga__v_is_float(out) || ga__v_is_normalized_int(out));
     case GA_PATH_WEIGHTS:
         *list = GA_WEIGHTS_FORMATS;
         return out->type == GA_TYPE_SCALAR && (ga__v_is_float(out) || ga__v_is_normalized_int(out));
-    default:
-        return true;
+    default: return true;
     }
 }
 
@@ -322,7 +318,8 @@ static void ga__v_check_output_format(ga_vctx* v, const ga_chan_ctx* c, const ga
     if (ok) return;
     char format[64];
     ga__v_accessor_format(format, sizeof format, out);
-    ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_FORMAT", ga__ptr_text(sampler_ptr),
+    ga__report(v->sink, GA_SEVERITY_ERROR, "ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_FORMAT",
+               ga__ptr_text(sampler_ptr),
                "Invalid animation sampler output accessor format '%s' for path '%s'. Must be one of (%s).", format,
                ga_path_name(c->ch->path), list);
 }
@@ -334,7 +331,7 @@ static uint64_t ga__v_values_per_key(const ga_vctx* v, const ga_chan_ctx* c, con
     case GA_TARGET_NODE_WEIGHTS: return ga__v_node_targets(v, &v->doc->nodes[t->object]);
     case GA_TARGET_MESH_WEIGHTS: return v->doc->meshes[t->object].target_count;
     case GA_TARGET_NONE:
-        if (c->ch->path == GA_PATH_WEIGHTS) return 0;   /* no node: the validator skips it */
+        if (c->ch->path == GA_PATH_WEIGHTS) return 0; /* no node: the validator skips it */
         return t->resolved ? 1 : 0;
     default: return 1;
     }
@@ -361,7 +358,7 @@ static void ga__v_check_quaternions(ga_vctx* v, const ga_accessor* out, int cubi
     for (uint32_t i = 0; i < out->count; i++) {
         float q[4];
         if (floats) {
-            if (cubic && i % 3u != 1u) continue;   /* tangents: no unit-length rule */
+            if (cubic && i % 3u != 1u) continue; /* tangents: no unit-length rule */
             memcpy(q, floats + (uint64_t)i * r.stride, sizeof q);
         } else {
             ga__reader_next_float(&r, &cursor, normalize ? GA_READ_NORMALIZE : 0, q);
@@ -373,8 +370,10 @@ static void ga__v_check_quaternions(ga_vctx* v, const ga_accessor* out, int cubi
         if (fabs(length - 1.0) > GA_UNIT_THRESHOLD_VEC4) {
             uint64_t first = (uint64_t)i * 4u;
             ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_SAMPLER_OUTPUT_NON_NORMALIZED_QUATERNION",
-                       ga__ptr_text(sampler_ptr), "Animation sampler output accessor element at indices %llu..%llu is not of unit "
-                       "length: %.9g.", (unsigned long long)first, (unsigned long long)(first + 3u), length);
+                       ga__ptr_text(sampler_ptr),
+                       "Animation sampler output accessor element at indices %llu..%llu is not of unit "
+                       "length: %.9g.",
+                       (unsigned long long)first, (unsigned long long)(first + 3u), length);
         }
     }
 }
@@ -384,8 +383,8 @@ static void ga__v_check_channel_sampler(ga_vctx* v, const ga_chan_ctx* c, const 
     if (!out) return;
     ga_ptr sampler_ptr;
     ga__ptr_defer(&sampler_ptr, "/animations/%u/channels/%u/sampler", c->animation, c->channel);
-    bool rotation = c->ch->path == GA_PATH_ROTATION ||
-                    (t->kind == GA_TARGET_NODE_TRS && t->property == GA_PATH_ROTATION);
+    bool rotation =
+        c->ch->path == GA_PATH_ROTATION || (t->kind == GA_TARGET_NODE_TRS && t->property == GA_PATH_ROTATION);
     if (rotation)
         ga__v_check_quaternions(v, out, c->sampler->interpolation == GA_INTERPOLATION_CUBICSPLINE, &sampler_ptr);
     ga__v_check_output_format(v, c, t, out, &sampler_ptr);
@@ -477,7 +476,8 @@ static void ga__v_channel_init(const ga_vctx* v, ga_chan_ctx* c, uint32_t a, uin
     c->channel = i;
     c->ch = &anim->channels[i];
     c->sampler = (c->ch->sampler >= 0 && (uint32_t)c->ch->sampler < anim->sampler_count)
-                     ? &anim->samplers[c->ch->sampler] : NULL;
+                     ? &anim->samplers[c->ch->sampler]
+                     : NULL;
     ga__ptr_defer(&c->target_ptr, "/animations/%u/channels/%u/target", a, i);
     ga__ptr_defer(&c->pointer_ptr, "/animations/%u/channels/%u/target/extensions/KHR_animation_pointer/pointer", a, i);
 }
@@ -488,7 +488,10 @@ static void ga__v_channel_target(ga_vctx* v, const ga_chan_ctx* c, ga_target* t,
     t->resolved = 1;
     ga_diag_sink* saved = v->sink;
     ga_diag_sink quiet;
-    if (!report) { ga__sink_init(&quiet, NULL, NULL, 0); v->sink = &quiet; }
+    if (!report) {
+        ga__sink_init(&quiet, NULL, NULL, 0);
+        v->sink = &quiet;
+    }
     ga__v_resolve(v, c, t);
     v->sink = saved;
 }
@@ -571,7 +574,8 @@ static void ga__v_check_node_matrix(ga_vctx* v, uint32_t i, const ga_node* node)
     ga_ptr ptr;
     ga__ptr_set(&ptr, "/nodes/%u/matrix", i);
     if (ga__v_is_identity(node->matrix))
-        ga__report(v->sink, GA_SEVERITY_INFO, "NODE_MATRIX_DEFAULT", ptr.text, "Do not specify default transform matrix.");
+        ga__report(v->sink, GA_SEVERITY_INFO, "NODE_MATRIX_DEFAULT", ptr.text,
+                   "Do not specify default transform matrix.");
     else if (!ga__v_matrix_is_trs(node->matrix))
         ga__report(v->sink, GA_SEVERITY_ERROR, "NODE_MATRIX_NON_TRS", ptr.text, "Matrix must be decomposable to TRS.");
 }
@@ -621,7 +625,7 @@ static void ga__v_check_meshes(ga_vctx* v) {
 /* UNUSED_MESH_WEIGHTS: every node that instantiates a mesh with weights overrides them. Uses
  * mesh_slots as two counters per mesh (users, users with weights). */
 static void ga__v_check_unused_mesh_weights(ga_vctx* v) {
-    int32_t* counts = v->mesh_slots;   /* free after the animations */
+    int32_t* counts = v->mesh_slots; /* free after the animations */
     memset(counts, 0, (size_t)v->doc->mesh_count * GA_MESH_SLOTS * sizeof(int32_t));
     for (uint32_t i = 0; i < v->doc->node_count; i++) {
         const ga_node* node = &v->doc->nodes[i];
@@ -664,7 +668,8 @@ static void ga__v_compute_tree(ga_vctx* v) {
             int32_t p = ga__v_parent(v, n);
             v->roots[n] = p < 0 ? (int32_t)n : v->roots[p];
             if (v->depth) v->depth[n] = p < 0 ? 0 : v->depth[p] + 1;
-            v->ancestor_transform[n] = (uint8_t)(p >= 0 && (v->ancestor_transform[p] || ga__v_has_transform(&d->nodes[p])));
+            v->ancestor_transform[n] =
+                (uint8_t)(p >= 0 && (v->ancestor_transform[p] || ga__v_has_transform(&d->nodes[p])));
         }
         return;
     }
@@ -750,12 +755,19 @@ static int32_t ga__v_common_root(ga_vctx* v, const ga_skin* skin) {
         if (joint >= d->node_count) continue;
         int32_t cur = (int32_t)joint, hit = -1;
         for (uint32_t steps = 0; cur >= 0 && steps <= d->node_count; steps++) {
-            if (v->stamp[cur] == mark) { hit = cur; break; }
+            if (v->stamp[cur] == mark) {
+                hit = cur;
+                break;
+            }
             v->stamp[cur] = mark;
             cur = ga__v_parent(v, (uint32_t)cur);
         }
-        if (first) { first = false; deepest = (int32_t)joint; continue; }
-        if (hit < 0) return -1;                       /* a separate tree */
+        if (first) {
+            first = false;
+            deepest = (int32_t)joint;
+            continue;
+        }
+        if (hit < 0) return -1; /* a separate tree */
         if (v->depth[hit] < v->depth[deepest]) deepest = hit;
     }
     return deepest;

@@ -19,37 +19,37 @@ enum { GA_USAGE_NONE = 0, GA_USAGE_VERTEX = 1, GA_USAGE_INDEX = 2 };
 typedef struct ga_mreader {
     ga_accessor_reader reader;
     ga_reader_cursor cursor;
-    uint32_t flags;                 /* GA_READ_RAW for joints; weights follow accessor.normalized */
+    uint32_t flags; /* GA_READ_RAW for joints; weights follow accessor.normalized */
 } ga_mreader;
 
 /* Scratch of the influence pass, sized for the largest primitive and skin. */
 typedef struct ga_influences {
-    uint32_t sets;                  /* JOINTS_n / WEIGHTS_n pairs of the current primitive */
-    int32_t* joints_accessor;       /* per set */
+    uint32_t sets;            /* JOINTS_n / WEIGHTS_n pairs of the current primitive */
+    int32_t* joints_accessor; /* per set */
     int32_t* weights_accessor;
     ga_mreader* joints;
     ga_mreader* weights;
-    double* joint_values;           /* 4 per set: the current vertex */
+    double* joint_values; /* 4 per set: the current vertex */
     double* weight_values;
-    uint8_t* used;                  /* per joint index: used by the current vertex */
-    uint32_t* used_list;            /* joints marked in `used` */
+    uint8_t* used;       /* per joint index: used by the current vertex */
+    uint32_t* used_list; /* joints marked in `used` */
     uint32_t used_count;
-    uint32_t max_joint;             /* largest valid joint index */
-    uint32_t skin;                  /* skin that sets max_joint */
-    double sum;                     /* float32 sum of the vertex's counted weights */
-    double tolerance;               /* GA_WEIGHT_SUM_TOLERANCE_STEP per counted weight */
-    ga_ptr prefix;                  /* /meshes/m/primitives/p/attributes */
-    ga_ptr report_ptr;              /* scratch for ga__m_set_ptr */
+    uint32_t max_joint; /* largest valid joint index */
+    uint32_t skin;      /* skin that sets max_joint */
+    double sum;         /* float32 sum of the vertex's counted weights */
+    double tolerance;   /* GA_WEIGHT_SUM_TOLERANCE_STEP per counted weight */
+    ga_ptr prefix;      /* /meshes/m/primitives/p/attributes */
+    ga_ptr report_ptr;  /* scratch for ga__m_set_ptr */
 } ga_influences;
 
 typedef struct ga_mctx {
-    ga_document doc;                /* shallow copy, missing arrays count as empty */
+    ga_document doc; /* shallow copy, missing arrays count as empty */
     ga_diag_sink* sink;
     ga_allocator alloc;
-    uint8_t* view_usage;            /* GA_USAGE_* per buffer view */
-    uint32_t* names;                /* hash table: base attribute index + 1, 0 = empty */
+    uint8_t* view_usage; /* GA_USAGE_* per buffer view */
+    uint32_t* names;     /* hash table: base attribute index + 1, 0 = empty */
     uint32_t names_capacity;
-    int32_t* mesh_joints;           /* smallest skin joint count per mesh, -1 = no skinned node */
+    int32_t* mesh_joints; /* smallest skin joint count per mesh, -1 = no skinned node */
     int32_t* mesh_skin;
     uint32_t max_sets, max_skin_joints, max_attributes;
     ga_influences inf;
@@ -108,9 +108,7 @@ static void ga__m_format_number(char* out, size_t size, double value) {
  * Morph targets, POSITION bounds, bufferView usage
  * ---------------------------------------------------------------------------------------------- */
 
-static const char* ga__m_usage_name(uint8_t usage) {
-    return usage == GA_USAGE_INDEX ? "IndexBuffer" : "VertexBuffer";
-}
+static const char* ga__m_usage_name(uint8_t usage) { return usage == GA_USAGE_INDEX ? "IndexBuffer" : "VertexBuffer"; }
 
 static void ga__m_init_usage(ga_mctx* m) {
     for (uint32_t i = 0; i < m->doc.buffer_view_count; i++) {
@@ -123,15 +121,17 @@ static void ga__m_init_usage(ga_mctx* m) {
 static void ga__m_use_view(ga_mctx* m, const ga_accessor* a, uint8_t usage, const char* ptr) {
     if (a->buffer_view < 0 || (uint32_t)a->buffer_view >= m->doc.buffer_view_count) return;
     uint8_t* current = &m->view_usage[a->buffer_view];
-    if (*current == GA_USAGE_NONE) { *current = usage; return; }
+    if (*current == GA_USAGE_NONE) {
+        *current = usage;
+        return;
+    }
     if (*current == usage) return;
     ga__report(m->sink, GA_SEVERITY_ERROR, "BUFFER_VIEW_TARGET_OVERRIDE", ptr,
                "Override of previously set bufferView target or usage. Initial: '%s', new: '%s'.",
                ga__m_usage_name(*current), ga__m_usage_name(usage));
 }
 
-static void ga__m_check_position_bounds(ga_mctx* m, const ga_attribute* attr, const ga_accessor* a,
-                                        const char* ptr) {
+static void ga__m_check_position_bounds(ga_mctx* m, const ga_attribute* attr, const ga_accessor* a, const char* ptr) {
     if (!ga__m_name_is(&attr->name, "POSITION") || (a->has_min && a->has_max)) return;
     ga__report(m->sink, GA_SEVERITY_ERROR, "MESH_PRIMITIVE_POSITION_ACCESSOR_WITHOUT_BOUNDS", ptr,
                "accessor.min and accessor.max must be defined for POSITION attribute accessor.");
@@ -175,7 +175,7 @@ static const ga_accessor* ga__m_base_accessor(const ga_mctx* m, const ga_primiti
 static void ga__m_check_target_attribute(ga_mctx* m, const ga_primitive* p, uint32_t names_size,
                                          const ga_attribute* attr, const char* ptr) {
     const ga_accessor* a = ga__m_accessor(m, attr->accessor);
-    if (!a) return;   /* UNRESOLVED_REFERENCE comes from the parser */
+    if (!a) return; /* UNRESOLVED_REFERENCE comes from the parser */
     ga__m_use_view(m, a, GA_USAGE_VERTEX, ptr);
     const ga_accessor* base = ga__m_base_accessor(m, p, names_size, &attr->name);
     if (!base)
@@ -259,8 +259,14 @@ static uint32_t ga__m_set_count(const ga_primitive* p) {
     for (uint32_t k = 0; k < ga__m_attribute_count(p); k++) {
         int64_t j = ga__m_semantic_index(&p->attributes[k].name, "JOINTS_");
         int64_t w = ga__m_semantic_index(&p->attributes[k].name, "WEIGHTS_");
-        if (j >= 0) { joints++; if (j > max_joints) max_joints = j; }
-        if (w >= 0) { weights++; if (w > max_weights) max_weights = w; }
+        if (j >= 0) {
+            joints++;
+            if (j > max_joints) max_joints = j;
+        }
+        if (w >= 0) {
+            weights++;
+            if (w > max_weights) max_weights = w;
+        }
     }
     if (max_joints + 1 != joints) joints = 0;
     if (max_weights + 1 != weights) weights = 0;
@@ -342,28 +348,33 @@ static void ga__m_check_influence(ga_mctx* m, uint32_t s, uint32_t c, uint64_t f
     if (joint > (double)inf->max_joint) {
         ga__report(m->sink, GA_SEVERITY_ERROR, "ACCESSOR_JOINTS_INDEX_OOB", ga__m_set_ptr(inf, "JOINTS", s),
                    "Joints accessor element at index %llu (component index %u) has value %.0f that is greater than "
-                   "the maximum joint index (%u) set by skin %u.", index, c, joint, inf->max_joint, inf->skin);
+                   "the maximum joint index (%u) set by skin %u.",
+                   index, c, joint, inf->max_joint, inf->skin);
         return;
     }
     if (weight == 0.0) {
         if (joint != 0.0)
-            ga__report(m->sink, GA_SEVERITY_WARNING, "ACCESSOR_JOINTS_USED_ZERO_WEIGHT", ga__m_set_ptr(inf, "JOINTS", s),
+            ga__report(m->sink, GA_SEVERITY_WARNING, "ACCESSOR_JOINTS_USED_ZERO_WEIGHT",
+                       ga__m_set_ptr(inf, "JOINTS", s),
                        "Joints accessor element at index %llu (component index %u) is used with zero weight but has "
-                       "non-zero value (%.0f).", index, c, joint);
+                       "non-zero value (%.0f).",
+                       index, c, joint);
         return;
     }
     bool unique = ga__m_mark_joint(inf, (uint32_t)joint);
     if (!unique)
         ga__report(m->sink, GA_SEVERITY_ERROR, "ACCESSOR_JOINTS_INDEX_DUPLICATE", ga__m_set_ptr(inf, "JOINTS", s),
                    "Joints accessor element at index %llu (component index %u) has value %.0f that is already in use "
-                   "for the vertex.", index, c, joint);
+                   "for the vertex.",
+                   index, c, joint);
     if (weight < 0.0) {
         char text[32];
         ga__m_format_number(text, sizeof text, weight);
         ga__report(m->sink, GA_SEVERITY_ERROR, "ACCESSOR_WEIGHTS_NEGATIVE", ga__m_set_ptr(inf, "WEIGHTS", s),
-                   "Weights accessor element at index %llu (component index %u) has negative value %s.", index, c, text);
+                   "Weights accessor element at index %llu (component index %u) has negative value %s.", index, c,
+                   text);
     } else if (unique) {
-        inf->sum = (double)(float)(inf->sum + weight);   /* float32 accumulation, as the validator */
+        inf->sum = (double)(float)(inf->sum + weight); /* float32 accumulation, as the validator */
         inf->tolerance += GA_WEIGHT_SUM_TOLERANCE_STEP;
     }
 }
@@ -412,7 +423,7 @@ static void ga__m_check_influences(ga_mctx* m) {
     ga__m_mesh_skins(m);
     for (uint32_t mi = 0; mi < m->doc.mesh_count; mi++) {
         const ga_mesh* mesh = &m->doc.meshes[mi];
-        if (m->mesh_joints[mi] < 1) continue;   /* no skinned node, or only empty skins */
+        if (m->mesh_joints[mi] < 1) continue; /* no skinned node, or only empty skins */
         for (uint32_t pi = 0; pi < ga__m_primitive_count(mesh); pi++)
             ga__m_check_primitive_influences(m, mi, pi, &mesh->primitives[pi]);
     }

@@ -233,7 +233,7 @@ static ga_result ga__raw_builder_init(ga__raw_builder* b, const ga_document* doc
 /* One block: owner, tracks, name, then the floats. */
 static ga__raw_owner* ga__raw_allocate(const ga_allocator* allocator, uint32_t track_count, size_t name_length,
                                        uint64_t floats, uint64_t* floats_at, uint64_t* name_at) {
-    ga__layout layout = { sizeof(ga__raw_owner), false };
+    ga__layout layout = {sizeof(ga__raw_owner), false};
     uint64_t tracks_at = ga__layout_add(&layout, track_count, sizeof(ga_raw_track));
     *name_at = ga__layout_add(&layout, (uint64_t)name_length + 1, 1);
     *floats_at = ga__layout_add(&layout, floats, sizeof(float));

@@ -13,9 +13,9 @@ static inline float ga__quat_dot(const float* a, const float* b) {
 
 /* Inner kernels that must be inlined into their loop. */
 #if defined(__GNUC__) || defined(__clang__)
-#define GA__ALWAYS_INLINE static inline __attribute__((always_inline))
+#    define GA__ALWAYS_INLINE static inline __attribute__((always_inline))
 #else
-#define GA__ALWAYS_INLINE static inline
+#    define GA__ALWAYS_INLINE static inline
 #endif
 
 /* Slerp weights come from the series sin(u*a)/sin(a) = u * sum_i c_i(u) (d - 1)^i with d = cos(a),
@@ -28,12 +28,12 @@ static inline float ga__quat_dot(const float* a, const float* b) {
 #define GA__SLERP_SERIES_MIN_DOT 0.7f
 
 typedef struct ga__slerp_coefficients {
-    float u0, u1;        /* 1 - u and u: the weights of the first and the second key */
-    float k0[6], k1[6];  /* k_i of u0 and of u1, i = 1 .. 6 at index i - 1 */
+    float u0, u1;       /* 1 - u and u: the weights of the first and the second key */
+    float k0[6], k1[6]; /* k_i of u0 and of u1, i = 1 .. 6 at index i - 1 */
 } ga__slerp_coefficients;
 
 static inline void ga__slerp_coefficients_init(float u, ga__slerp_coefficients* c) {
-    static const float inverse_denominator[6] = {1.0f / 3.0f, 1.0f / 10.0f, 1.0f / 21.0f,
+    static const float inverse_denominator[6] = {1.0f / 3.0f,  1.0f / 10.0f, 1.0f / 21.0f,
                                                  1.0f / 36.0f, 1.0f / 55.0f, 1.0f / 78.0f};
     c->u0 = 1.0f - u;
     c->u1 = u;
@@ -123,8 +123,8 @@ static inline ga__hermite ga__hermite_basis(float u, float segment_duration) {
 }
 
 /* out = v0 * h.value0 + b0 * h.tangent0 + v1 * h.value1 + a1 * h.tangent1 (n components). */
-static inline void ga__hermite_eval(const float* v0, const float* b0, const float* v1, const float* a1,
-                                    ga__hermite h, uint32_t n, float* out) {
+static inline void ga__hermite_eval(const float* v0, const float* b0, const float* v1, const float* a1, ga__hermite h,
+                                    uint32_t n, float* out) {
     for (uint32_t i = 0; i < n; i++)
         out[i] = h.value0 * v0[i] + h.tangent0 * b0[i] + h.value1 * v1[i] + h.tangent1 * a1[i];
 }
@@ -199,7 +199,8 @@ static inline void ga__affine_mul12(const float* a, const float* l, float* out) 
 static inline void ga__mat4_mul(const float* a, const float* b, float* out) {
     for (int c = 0; c < 4; c++)
         for (int r = 0; r < 4; r++)
-            out[4 * c + r] = a[r] * b[4 * c] + a[4 + r] * b[4 * c + 1] + a[8 + r] * b[4 * c + 2] + a[12 + r] * b[4 * c + 3];
+            out[4 * c + r] =
+                a[r] * b[4 * c] + a[4 + r] * b[4 * c + 1] + a[8 + r] * b[4 * c + 2] + a[12 + r] * b[4 * c + 3];
 }
 
 /* Inverse of an affine matrix (last row 0 0 0 1) in double precision. Returns 0 when singular. */
@@ -210,9 +211,15 @@ static inline int ga__affine_inverse(const float* m, float* out) {
     if (!(det != 0.0) || !isfinite(det)) return 0;
     const double k = 1.0 / det;
     double r[9]; /* row-major inverse of the 3x3 part */
-    r[0] = co00 * k; r[1] = (c * h - b * i) * k; r[2] = (b * f - c * e) * k;
-    r[3] = co01 * k; r[4] = (a * i - c * g) * k; r[5] = (c * d - a * f) * k;
-    r[6] = co02 * k; r[7] = (b * g - a * h) * k; r[8] = (a * e - b * d) * k;
+    r[0] = co00 * k;
+    r[1] = (c * h - b * i) * k;
+    r[2] = (b * f - c * e) * k;
+    r[3] = co01 * k;
+    r[4] = (a * i - c * g) * k;
+    r[5] = (c * d - a * f) * k;
+    r[6] = co02 * k;
+    r[7] = (b * g - a * h) * k;
+    r[8] = (a * e - b * d) * k;
     for (int row = 0; row < 3; row++) {
         for (int col = 0; col < 3; col++) out[4 * col + row] = (float)r[3 * row + col];
         out[12 + row] = (float)-(r[3 * row] * m[12] + r[3 * row + 1] * m[13] + r[3 * row + 2] * m[14]);

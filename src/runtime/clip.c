@@ -14,10 +14,10 @@ typedef struct ga__track_plan {
     uint64_t value_floats;
     ga_path path;
     ga_interpolation interpolation;
-    bool usable;              /* false: dropped (bad data, or a later track has the same target) */
-    const float* times;       /* the raw track's key times */
-    const float* values;      /* the raw track's values */
-    uint32_t group;           /* time group index */
+    bool usable;         /* false: dropped (bad data, or a later track has the same target) */
+    const float* times;  /* the raw track's key times */
+    const float* values; /* the raw track's values */
+    uint32_t group;      /* time group index */
 } ga__track_plan;
 
 /* Where a track goes inside its group: per-track kinds first (by kind, then channel order), then
@@ -85,7 +85,8 @@ static bool ga__track_times_valid(ga__clip_builder* b, const float* times, uint3
 static bool ga__plan_track(ga__clip_builder* b, uint32_t t, ga__track_plan* plan) {
     const ga_raw_track* track = &b->raw->tracks[t];
     if ((uint32_t)track->path > GA_PATH_WEIGHTS || track->node < 0 || (uint32_t)track->node >= b->rig->node_count) {
-        ga__skip_track(b, t, "RUNTIME_TRACK_INVALID", "the target is not translation, rotation, scale or weights of a rig node");
+        ga__skip_track(b, t, "RUNTIME_TRACK_INVALID",
+                       "the target is not translation, rotation, scale or weights of a rig node");
         return false;
     }
     plan->channel = track->channel;
@@ -101,9 +102,11 @@ static bool ga__plan_track(ga__clip_builder* b, uint32_t t, ga__track_plan* plan
         ga__skip_track(b, t, "RUNTIME_TRACK_INVALID", "the component count or interpolation does not fit the target");
         return false;
     }
-    const uint64_t per_key = (uint64_t)plan->components * (plan->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
+    const uint64_t per_key =
+        (uint64_t)plan->components * (plan->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
     plan->value_floats = per_key * plan->key_count;
-    if (track->key_count == 0 || !track->times || !track->values || !ga__track_times_valid(b, track->times, track->key_count)) {
+    if (track->key_count == 0 || !track->times || !track->values ||
+        !ga__track_times_valid(b, track->times, track->key_count)) {
         ga__skip_track(b, t, "RUNTIME_TRACK_INVALID", "no keys, or key times not finite and strictly increasing");
         return false;
     }
@@ -202,7 +205,8 @@ static void ga__group_tracks(ga__clip_builder* b) {
         if (b->group_count) { /* exporters key most tracks at the same times: try the last group first */
             const uint32_t last = previous_group;
             const ga__time_group* g = &b->groups[last];
-            if (g->key_count == plan->key_count && memcmp(g->times, plan->times, plan->key_count * sizeof(float)) == 0) {
+            if (g->key_count == plan->key_count &&
+                memcmp(g->times, plan->times, plan->key_count * sizeof(float)) == 0) {
                 plan->group = last;
                 b->groups[last].track_count++;
                 continue;
@@ -213,7 +217,8 @@ static void ga__group_tracks(ga__clip_builder* b) {
             const uint32_t entry = b->group_table[slot];
             if (entry == 0) break;
             const ga__time_group* g = &b->groups[entry - 1];
-            if (g->key_count == plan->key_count && memcmp(g->times, plan->times, plan->key_count * sizeof(float)) == 0) break;
+            if (g->key_count == plan->key_count && memcmp(g->times, plan->times, plan->key_count * sizeof(float)) == 0)
+                break;
         }
         if (b->group_table[slot] == 0) {
             ga__time_group* g = &b->groups[b->group_count];
@@ -254,8 +259,8 @@ static int ga__compare_track_order(const void* left, const void* right) {
  * ...), so one sample reads two short contiguous runs per group instead of two places per track.
  * LINEAR rotations are stored component-major inside a key (x of every rotation, then y, z, w) for
  * 4-wide evaluation. A track's stride becomes the group's floats per key. Also makes the batches. */
-static void ga__interleave(const ga__clip_builder* b, ga_clip* clip, ga__track* tracks, ga__time_group* groups, float* values,
-                           ga__batch* batches, uint32_t* slerp_targets) {
+static void ga__interleave(const ga__clip_builder* b, ga_clip* clip, ga__track* tracks, ga__time_group* groups,
+                           float* values, ga__batch* batches, uint32_t* slerp_targets) {
     uint32_t batch_count = 0, slerp_count = 0;
     for (uint32_t g = 0; g < clip->group_count; g++) {
         ga__time_group* group = &groups[g];
@@ -302,7 +307,8 @@ static void ga__interleave(const ga__clip_builder* b, ga_clip* clip, ga__track* 
                 continue;
             }
             for (uint32_t k = 0; k < group->key_count; k++)
-                memcpy(values + (size_t)k * key_floats + offset, plan->values + (size_t)k * per_key, per_key * sizeof(float));
+                memcpy(values + (size_t)k * key_floats + offset, plan->values + (size_t)k * per_key,
+                       per_key * sizeof(float));
             track->values = values + offset;
             if (track->kind == GA__KIND_LERP3) { /* extend the last run when the target follows it */
                 ga__batch* last = batch_count > group->first_batch ? &batches[batch_count - 1] : NULL;
@@ -328,7 +334,8 @@ static void ga__interleave(const ga__clip_builder* b, ga_clip* clip, ga__track* 
 
 /* Pass 3: copies the groups and their key times into the clip and orders the tracks inside each group
  * (ga__track_order). */
-static void ga__place_tracks(ga__clip_builder* b, ga_clip* clip, ga__track* tracks, ga__time_group* groups, float* times) {
+static void ga__place_tracks(ga__clip_builder* b, ga_clip* clip, ga__track* tracks, ga__time_group* groups,
+                             float* times) {
     for (uint32_t g = 0; g < b->group_count; g++) {
         groups[g] = b->groups[g];
         memcpy(times, groups[g].times, (size_t)groups[g].key_count * sizeof(float));
@@ -464,8 +471,10 @@ static ga_result ga__clip_build(ga__clip_builder* b, uint64_t max_bytes, ga_clip
     uint64_t values_at = ga__layout_add(&layout, b->value_floats, sizeof(float));
     if (layout.overflow) return GA_ERROR_OUT_OF_MEMORY;
     if (max_bytes && layout.size > max_bytes) {
-        ga__report(&b->sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "", "the clip needs %llu bytes, more than %llu "
-                   "(ga_runtime_options.max_bytes)", (unsigned long long)layout.size, (unsigned long long)max_bytes);
+        ga__report(&b->sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "",
+                   "the clip needs %llu bytes, more than %llu "
+                   "(ga_runtime_options.max_bytes)",
+                   (unsigned long long)layout.size, (unsigned long long)max_bytes);
         return GA_ERROR_LIMIT_EXCEEDED;
     }
     uint8_t* block = (uint8_t*)ga__alloc(&b->allocator, (size_t)layout.size);
@@ -477,7 +486,8 @@ static ga_result ga__clip_build(ga__clip_builder* b, uint64_t max_bytes, ga_clip
     ga__place_tracks(b, clip, (ga__track*)(block + tracks_at), (ga__time_group*)(block + groups_at),
                      (float*)(block + times_at));
     ga__interleave(b, clip, (ga__track*)(block + tracks_at), (ga__time_group*)(block + groups_at),
-                   (float*)(block + values_at), (ga__batch*)(block + batches_at), (uint32_t*)(block + slerp_targets_at));
+                   (float*)(block + values_at), (ga__batch*)(block + batches_at),
+                   (uint32_t*)(block + slerp_targets_at));
     clip->batches = (const ga__batch*)(block + batches_at);
     clip->slerp_targets = (const uint32_t*)(block + slerp_targets_at);
     ga__clip_targets(b, clip, (ga_clip_target*)(block + targets_at));

@@ -35,7 +35,8 @@ static uint64_t ga__skin_ibm_floats(const ga_document* document, const ga_skin* 
 
 /* The rig's data that grows with accessor counts rather than with the document's arrays (inverse bind
  * matrices, rest weights) must fit the runtime budget; checked before anything is allocated. */
-static ga_result ga__rig_check_budget(const ga_document* document, uint64_t weights, uint64_t budget, ga_diag_sink* sink) {
+static ga_result ga__rig_check_budget(const ga_document* document, uint64_t weights, uint64_t budget,
+                                      ga_diag_sink* sink) {
     uint64_t bytes = weights * sizeof(float);
     if (bytes > budget) {
         ga__report(sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "/meshes",
@@ -49,8 +50,7 @@ static ga_result ga__rig_check_budget(const ga_document* document, uint64_t weig
         char pointer[48];
         if (ga__skin_has_usable_ibm(document, &document->skins[s]))
             snprintf(pointer, sizeof pointer, "/accessors/%d", document->skins[s].inverse_bind_matrices);
-        else
-            snprintf(pointer, sizeof pointer, "/skins/%u/joints", s);
+        else snprintf(pointer, sizeof pointer, "/skins/%u/joints", s);
         ga__report(sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", pointer,
                    "the inverse bind matrices of skin %u exceed the runtime memory budget of %llu bytes "
                    "(ga_runtime_options.max_bytes, default max_memory_ratio x the document's bytes + 1 MiB)",
@@ -63,7 +63,8 @@ static ga_result ga__rig_check_budget(const ga_document* document, uint64_t weig
 static ga_result ga__rig_plan(const ga_document* document, uint64_t budget, ga_diag_sink* sink, ga__rig_layout* plan,
                               uint32_t* total_weights) {
     uint64_t n = document->node_count, weights = 0, joints = 0, ibm_floats = 0;
-    for (uint32_t i = 0; i < document->node_count; i++) weights += ga__node_weights_count(document, &document->nodes[i]);
+    for (uint32_t i = 0; i < document->node_count; i++)
+        weights += ga__node_weights_count(document, &document->nodes[i]);
     ga_result result = ga__rig_check_budget(document, weights, budget, sink);
     if (result != GA_SUCCESS) return result;
     for (uint32_t s = 0; s < document->skin_count; s++) {
@@ -107,7 +108,8 @@ static ga_result ga__rig_fill_hierarchy(ga_rig* rig, const ga_document* document
         const uint32_t node = document->node_order[position];
         if (node >= n || node_slot[node] >= 0) return GA_ERROR_INVALID_GLTF;
         const int32_t parent = document->nodes[node].parent;
-        if (parent >= (int32_t)n || (parent >= 0 && node_slot[parent] < 0)) return GA_ERROR_INVALID_GLTF; /* not parent-first */
+        if (parent >= (int32_t)n || (parent >= 0 && node_slot[parent] < 0))
+            return GA_ERROR_INVALID_GLTF;    /* not parent-first */
         node_slot[node] = (int32_t)position; /* marks the node as seen */
         depth[node] = parent < 0 ? 0 : depth[parent] + 1;
         level_start[depth[node]]++; /* a depth is below n */
@@ -145,8 +147,8 @@ static void ga__rest_weights(const ga_document* document, const ga_node* node, u
     for (uint32_t i = 0; i < count; i++) out[i] = i < available ? source[i] : 0.0f;
 }
 
-static void ga__rig_fill_rest(const ga_document* document, const uint32_t* slot_node, float* t, float* r,
-                              float* s, uint32_t* weights_offset, uint32_t* weights_count, float* w) {
+static void ga__rig_fill_rest(const ga_document* document, const uint32_t* slot_node, float* t, float* r, float* s,
+                              uint32_t* weights_offset, uint32_t* weights_count, float* w) {
     uint32_t offset = 0;
     for (uint32_t slot = 0; slot < document->node_count; slot++) {
         const ga_node* node = &document->nodes[slot_node[slot]];
@@ -221,7 +223,8 @@ static ga_result ga__rig_fill(ga_rig* rig, const ga_document* document, const ga
     float* rest_s = (float*)(block + plan->rest_s);
     float* rest_w = (float*)(block + plan->rest_w);
     /* weights_offset and weights_count serve as scratch until the rest pose fills them */
-    ga_result result = ga__rig_fill_hierarchy(rig, document, parents, slot_node, node_slot, weights_offset, weights_count);
+    ga_result result =
+        ga__rig_fill_hierarchy(rig, document, parents, slot_node, node_slot, weights_offset, weights_count);
     if (result != GA_SUCCESS) return result;
     rig->parents = parents;
     rig->slot_node = slot_node;
@@ -254,8 +257,8 @@ ga_result ga_rig_create(const ga_document* document, const ga_runtime_options* o
     ga__runtime_sink(&sink, options);
     const uint32_t kernel_path = options ? options->kernel_path : GA_KERNEL_PATH_AUTO;
     const ga__kernels* kernels = kernel_path == GA_KERNEL_PATH_AUTO ? ga__kernels_best()
-                                 : kernel_path <= GA__SIMD_COUNT   ? ga__kernels_get((int)kernel_path - 1)
-                                                                   : NULL;
+                                 : kernel_path <= GA__SIMD_COUNT    ? ga__kernels_get((int)kernel_path - 1)
+                                                                    : NULL;
     if (!kernels) {
         ga__report(&sink, GA_SEVERITY_ERROR, "RUNTIME_KERNEL_PATH_UNSUPPORTED", "",
                    "kernel path %u is not compiled into this build or not supported by this CPU", kernel_path);

@@ -8,8 +8,8 @@
 /* One skin: joint slots and inverse bind matrices, decoded once at rig creation. */
 typedef struct ga__rig_skin {
     uint32_t joint_count;
-    const uint32_t* joint_slots;   /* joint_count slots */
-    const float* inverse_binds;    /* 16 * joint_count, column-major; identities when the skin has none */
+    const uint32_t* joint_slots; /* joint_count slots */
+    const float* inverse_binds;  /* 16 * joint_count, column-major; identities when the skin has none */
 } ga__rig_skin;
 
 struct ga_rig {
@@ -17,86 +17,86 @@ struct ga_rig {
     uint32_t node_count;
     uint32_t total_weights;
     uint32_t skin_count;
-    const int32_t* parents;        /* per slot: parent slot or -1 (always < slot) */
-    const uint32_t* slot_node;     /* per slot: glTF node index */
-    const int32_t* node_slot;      /* per glTF node: slot */
-    const uint32_t* weights_offset;/* per slot */
-    const uint32_t* weights_count; /* per slot: morph target count of the node's mesh */
-    const float* rest_translations;/* 3 per slot */
-    const float* rest_rotations;   /* 4 per slot, unit length */
-    const float* rest_scales;      /* 3 per slot */
-    const float* rest_weights;     /* total_weights */
+    const int32_t* parents;         /* per slot: parent slot or -1 (always < slot) */
+    const uint32_t* slot_node;      /* per slot: glTF node index */
+    const int32_t* node_slot;       /* per glTF node: slot */
+    const uint32_t* weights_offset; /* per slot */
+    const uint32_t* weights_count;  /* per slot: morph target count of the node's mesh */
+    const float* rest_translations; /* 3 per slot */
+    const float* rest_rotations;    /* 4 per slot, unit length */
+    const float* rest_scales;       /* 3 per slot */
+    const float* rest_weights;      /* total_weights */
     const ga__rig_skin* skins;
-    uint32_t bank_floats[GA_BANK_COUNT]; /* floats per pose bank */
+    uint32_t bank_floats[GA_BANK_COUNT];    /* floats per pose bank */
     const float* rest_banks[GA_BANK_COUNT]; /* the rest pose per bank (NULL when empty) */
-    const struct ga__kernels* kernels; /* the instruction set's inner loops, chosen at creation */
+    const struct ga__kernels* kernels;      /* the instruction set's inner loops, chosen at creation */
 };
 
 /* How a track is evaluated between two keys; fixed at clip build so the sampler never looks at
  * component types or paths. */
 typedef enum ga__track_kind {
-    GA__KIND_STEP = 0,       /* copy key k (any component count) */
-    GA__KIND_LERP3,          /* translation, scale */
-    GA__KIND_LERP,           /* weights (any count) */
-    GA__KIND_SLERP,          /* rotation LINEAR: spec slerp of the stored keys, then normalized */
-    GA__KIND_CUBIC,          /* Hermite (translation, scale, weights) */
-    GA__KIND_CUBIC_ROTATION  /* Hermite, then normalized */
+    GA__KIND_STEP = 0,      /* copy key k (any component count) */
+    GA__KIND_LERP3,         /* translation, scale */
+    GA__KIND_LERP,          /* weights (any count) */
+    GA__KIND_SLERP,         /* rotation LINEAR: spec slerp of the stored keys, then normalized */
+    GA__KIND_CUBIC,         /* Hermite (translation, scale, weights) */
+    GA__KIND_CUBIC_ROTATION /* Hermite, then normalized */
 } ga__track_kind;
 
 /* Key values of one channel. Its key times live in its ga__time_group. */
 typedef struct ga__track {
-    const float* values;     /* key k at values + k * stride; cubic keys hold [in-tangent, value, out-tangent] */
-    uint32_t components;     /* floats per value: 3, 4 or the morph target count */
-    uint32_t stride;         /* floats from one key to the next: the keys of a time group are interleaved */
-    uint32_t value_offset;   /* components for cubic (the value follows the in-tangent), else 0 */
-    uint32_t target;         /* float offset of the target in its pose bank */
-    uint8_t bank;            /* ga_bank: selects the pose array */
-    uint8_t kind;            /* ga__track_kind */
-    uint8_t normalize;       /* 1 for rotations: results are renormalized */
+    const float* values;   /* key k at values + k * stride; cubic keys hold [in-tangent, value, out-tangent] */
+    uint32_t components;   /* floats per value: 3, 4 or the morph target count */
+    uint32_t stride;       /* floats from one key to the next: the keys of a time group are interleaved */
+    uint32_t value_offset; /* components for cubic (the value follows the in-tangent), else 0 */
+    uint32_t target;       /* float offset of the target in its pose bank */
+    uint8_t bank;          /* ga_bank: selects the pose array */
+    uint8_t kind;          /* ga__track_kind */
+    uint8_t normalize;     /* 1 for rotations: results are renormalized */
     uint8_t padding;
-    uint32_t channel;        /* channel index in the document animation */
+    uint32_t channel; /* channel index in the document animation */
 } ga__track;
 
 /* How a batch of tracks of one time group is evaluated: one loop per batch, no per-track dispatch
  * for the common kinds. */
 typedef enum ga__batch_type {
-    GA__BATCH_TRACKS = 0,    /* tracks[first .. first + count): per-track evaluation (STEP, weights, cubic) */
-    GA__BATCH_LERP3,         /* LINEAR translations or scales of consecutive slots: `count` floats, contiguous
+    GA__BATCH_TRACKS = 0, /* tracks[first .. first + count): per-track evaluation (STEP, weights, cubic) */
+    GA__BATCH_LERP3,      /* LINEAR translations or scales of consecutive slots: `count` floats, contiguous
                               * both in each key and in the pose bank (from `target`) */
-    GA__BATCH_SLERP          /* LINEAR rotations: `count` quaternions stored per key as x[count] y[count]
+    GA__BATCH_SLERP       /* LINEAR rotations: `count` quaternions stored per key as x[count] y[count]
                               * z[count] w[count]; quaternion i goes to pose.rotations + targets[i] */
 } ga__batch_type;
 
 typedef struct ga__batch {
-    uint32_t type;           /* ga__batch_type */
-    uint32_t count;          /* TRACKS: tracks; LERP3: floats; SLERP: quaternions */
-    uint32_t offset;         /* TRACKS: first track; else float offset of the values inside a key */
-    uint32_t target;         /* LERP3: float offset in pose bank `bank`; SLERP: first entry of the
+    uint32_t type;   /* ga__batch_type */
+    uint32_t count;  /* TRACKS: tracks; LERP3: floats; SLERP: quaternions */
+    uint32_t offset; /* TRACKS: first track; else float offset of the values inside a key */
+    uint32_t target; /* LERP3: float offset in pose bank `bank`; SLERP: first entry of the
                               * clip's slerp_targets */
-    uint32_t bank;           /* LERP3: ga_bank (translation or scale) */
+    uint32_t bank;   /* LERP3: ga_bank (translation or scale) */
 } ga__batch;
 
 /* Tracks with identical key times (the same input accessor, or equal contents) share one key search
  * per sample; they are stored consecutively. The values of all tracks of a group are stored key by
  * key: key k of the group is key_floats floats at values + k * key_floats. */
 typedef struct ga__time_group {
-    const float* times;      /* key_count strictly increasing key times */
-    const float* values;     /* key_count * key_floats */
+    const float* times;  /* key_count strictly increasing key times */
+    const float* values; /* key_count * key_floats */
     uint32_t key_count;
     uint32_t key_floats;
     uint32_t first_track;
     uint32_t track_count;
     uint32_t first_batch;
     uint32_t batch_count;
-    uint32_t uniform;        /* 1: key k is found in O(1) from (time - first) * inverse_spacing */
-    float inverse_spacing;   /* (key_count - 1) / (last - first), when uniform */
+    uint32_t uniform;      /* 1: key k is found in O(1) from (time - first) * inverse_spacing */
+    float inverse_spacing; /* (key_count - 1) / (last - first), when uniform */
 } ga__time_group;
 
 /* Floats of the pose that no track writes: copied from the rest pose by ga_sample. */
 typedef struct ga__rest_span {
-    uint32_t bank;           /* ga_bank: selects the pose and rest arrays */
-    uint32_t offset;         /* first float */
-    uint32_t count;          /* floats */
+    uint32_t bank;   /* ga_bank: selects the pose and rest arrays */
+    uint32_t offset; /* first float */
+    uint32_t count;  /* floats */
 } ga__rest_span;
 
 struct ga_clip {
@@ -104,13 +104,13 @@ struct ga_clip {
     const ga_rig* rig;
     float duration;
     uint32_t track_count;
-    uint32_t group_count;    /* <= track_count: the cursor needs one entry per group */
+    uint32_t group_count; /* <= track_count: the cursor needs one entry per group */
     uint32_t batch_count;
     uint32_t rest_span_count;
     const ga__track* tracks; /* ordered by group; in a group: per-track kinds (by kind, channel order),
                               * LINEAR translations and scales (by path, slot), LINEAR rotations (by slot) */
     const ga__time_group* groups;
-    const ga__batch* batches;   /* ordered by group */
+    const ga__batch* batches;      /* ordered by group */
     const uint32_t* slerp_targets; /* per LINEAR rotation track: float offset in pose.rotations */
     const ga__rest_span* rest_spans;
     const ga_clip_target* targets; /* track_count, the public list (ga_clip_targets) */

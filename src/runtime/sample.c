@@ -11,9 +11,9 @@
 /* Where a time falls in a group's keys: copy key k as-is, or interpolate k -> k+1 at u. */
 typedef struct ga__key_span {
     uint32_t k;
-    int exact;        /* before the first key, after the last, exactly on a key, or a single key */
-    float u;          /* (time - t_k) / t_d in (0, 1) when not exact */
-    float segment;    /* t_d = t_k+1 - t_k */
+    int exact;     /* before the first key, after the last, exactly on a key, or a single key */
+    float u;       /* (time - t_k) / t_d in (0, 1) when not exact */
+    float segment; /* t_d = t_k+1 - t_k */
 } ga__key_span;
 
 /* Time clamped to [0, duration]; NaN counts as 0. */
@@ -105,7 +105,7 @@ static void ga__eval_lerp(const float* v0, const float* v1, uint32_t n, float u,
 static void ga__eval_cubic(const ga__track* track, uint32_t k, const ga__key_span* span, float* out) {
     const uint32_t n = track->components;
     const float* key0 = track->values + (size_t)k * track->stride; /* a_k, v_k, b_k */
-    const float* key1 = key0 + track->stride;                       /* a_k+1, v_k+1, b_k+1 */
+    const float* key1 = key0 + track->stride;                      /* a_k+1, v_k+1, b_k+1 */
     const ga__hermite h = ga__hermite_basis(span->u, span->segment);
     if (track->kind == GA__KIND_CUBIC_ROTATION) {
         float q[4];
@@ -140,10 +140,12 @@ static void ga__sample_with(const ga_clip* clip, float time, uint32_t* cursor, u
     const ga_rig* rig = clip->rig;
     float* targets[GA_BANK_COUNT];
     ga__pose_banks(pose, targets);
-    for (uint32_t r = 0; !(flags & GA_SAMPLE_TARGETS_ONLY) && r < clip->rest_span_count; r++) { /* what no track writes */
+    for (uint32_t r = 0; !(flags & GA_SAMPLE_TARGETS_ONLY) && r < clip->rest_span_count;
+         r++) { /* what no track writes */
         const ga__rest_span* span = &clip->rest_spans[r];
-        if (targets[span->bank]) memcpy(targets[span->bank] + span->offset, rig->rest_banks[span->bank] + span->offset,
-                                        span->count * sizeof(float));
+        if (targets[span->bank])
+            memcpy(targets[span->bank] + span->offset, rig->rest_banks[span->bank] + span->offset,
+                   span->count * sizeof(float));
     }
     const float t = ga__clamp_time(time, clip->duration);
     for (uint32_t g = 0; g < clip->group_count; g++) {
@@ -154,7 +156,8 @@ static void ga__sample_with(const ga_clip* clip, float time, uint32_t* cursor, u
         if (cursor && cursor[g] != cursor_before && span.k + 2 < group->key_count) {
             /* sequential playback moved to a new interval: fetch the key after the next one early */
             const char* ahead = (const char*)(group->values + (size_t)(span.k + 2) * group->key_floats);
-            for (size_t offset = 0; offset < (size_t)group->key_floats * sizeof(float); offset += 64) __builtin_prefetch(ahead + offset);
+            for (size_t offset = 0; offset < (size_t)group->key_floats * sizeof(float); offset += 64)
+                __builtin_prefetch(ahead + offset);
         }
 #endif
         const float* key0 = group->values + (size_t)span.k * group->key_floats;

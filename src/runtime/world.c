@@ -34,7 +34,8 @@ ga_result ga_skin_joint_matrices(const ga_rig* rig, uint32_t skin, const float* 
     for (uint32_t j = 0; j < s->joint_count; j++) {
         float joint[16];
         float* result = out + 16 * (size_t)j;
-        ga__mat4_mul(world + 16 * (size_t)s->joint_slots[j], s->inverse_binds + 16 * (size_t)j, premultiply ? joint : result);
+        ga__mat4_mul(world + 16 * (size_t)s->joint_slots[j], s->inverse_binds + 16 * (size_t)j,
+                     premultiply ? joint : result);
         if (premultiply) ga__mat4_mul(mesh_inverse, joint, result);
     }
     return GA_SUCCESS;

@@ -76,10 +76,8 @@ void ga_pose_world_f64(const ga_rig* rig, const ga_pose* pose, double* out) {
         ga__trs_to_matrix_f64(pose->translations + 3 * (size_t)slot, pose->rotations + 4 * (size_t)slot,
                               pose->scales + 3 * (size_t)slot, local);
         const int32_t parent = rig->parents[slot]; /* < slot: already composed */
-        if (parent < 0)
-            memcpy(out + 16 * (size_t)slot, local, sizeof local);
-        else
-            ga__mat4_mul_f64(out + 16 * (size_t)parent, local, out + 16 * (size_t)slot);
+        if (parent < 0) memcpy(out + 16 * (size_t)slot, local, sizeof local);
+        else ga__mat4_mul_f64(out + 16 * (size_t)parent, local, out + 16 * (size_t)slot);
     }
 }
 

@@ -8,12 +8,12 @@
 /* ---- the writer's model --------------------------------------------------------------------- */
 
 typedef struct ga_w_node {
-    const char* name;                        /* NULL: no name */
+    const char* name; /* NULL: no name */
     float translation[3], rotation[4], scale[3];
     bool has_translation, has_rotation, has_scale;
     bool is_scene_root;
     int32_t parent, first_child, last_child, next_sibling;
-    uint32_t mark;                           /* scratch for ga_writer_add_scene: last check's epoch */
+    uint32_t mark; /* scratch for ga_writer_add_scene: last check's epoch */
 } ga_w_node;
 
 typedef struct ga_w_scene {
@@ -32,8 +32,8 @@ typedef struct ga_w_channel {
     uint32_t node;
     ga_path path;
     ga_interpolation interpolation;
-    uint32_t input, output;                  /* accessors */
-    int32_t next;                            /* next channel of the same animation, -1 = last */
+    uint32_t input, output; /* accessors */
+    int32_t next;           /* next channel of the same animation, -1 = last */
 } ga_w_channel;
 
 /* One accessor with its own bufferView (accessor i uses bufferView i). */
@@ -43,7 +43,7 @@ typedef struct ga_w_accessor {
     ga_component_type component_type;
     ga_accessor_type type;
     bool normalized, has_bounds;
-    float min, max;                          /* SCALAR bounds (input accessors) */
+    float min, max; /* SCALAR bounds (input accessors) */
 } ga_w_accessor;
 
 typedef struct ga_w_bytes {
@@ -53,15 +53,20 @@ typedef struct ga_w_bytes {
 
 struct ga_writer {
     ga_allocator allocator;
-    ga_arena arena;                          /* names and scene root lists */
-    ga_w_node* nodes;           uint32_t node_count, node_capacity;
-    ga_w_scene* scenes;         uint32_t scene_count, scene_capacity;
-    ga_w_animation* animations; uint32_t animation_count, animation_capacity;
-    ga_w_channel* channels;     uint32_t channel_count, channel_capacity;
-    ga_w_accessor* accessors;   uint32_t accessor_count, accessor_capacity;
-    ga_w_bytes bin;                          /* the BIN chunk */
+    ga_arena arena; /* names and scene root lists */
+    ga_w_node* nodes;
+    uint32_t node_count, node_capacity;
+    ga_w_scene* scenes;
+    uint32_t scene_count, scene_capacity;
+    ga_w_animation* animations;
+    uint32_t animation_count, animation_capacity;
+    ga_w_channel* channels;
+    uint32_t channel_count, channel_capacity;
+    ga_w_accessor* accessors;
+    uint32_t accessor_count, accessor_capacity;
+    ga_w_bytes bin; /* the BIN chunk */
     uint32_t default_scene;
-    uint32_t mark_epoch;                     /* incremented by every root check */
+    uint32_t mark_epoch; /* incremented by every root check */
 };
 
 enum { GA_W_MAX_ITEMS = 1u << 30 };
@@ -205,8 +210,8 @@ static bool ga__w_node_values_ok(const float* t, const float* r, const float* s)
     return !r || (ga__w_all_finite(r, 4) && ga__w_is_unit_quaternion(r));
 }
 
-ga_result ga_writer_add_node(ga_writer* writer, const char* name, const float translation[3],
-                             const float rotation[4], const float scale[3], uint32_t* out_node) {
+ga_result ga_writer_add_node(ga_writer* writer, const char* name, const float translation[3], const float rotation[4],
+                             const float scale[3], uint32_t* out_node) {
     if (!writer || !ga__w_node_values_ok(translation, rotation, scale)) return GA_ERROR_INVALID_ARGUMENT;
     ga_w_node node = {NULL, {0, 0, 0}, {0, 0, 0, 1}, {1, 1, 1}, false, false, false, false, -1, -1, -1, -1, 0};
     ga_result result = ga__w_copy_name(writer, name, &node.name);
@@ -217,7 +222,8 @@ ga_result ga_writer_add_node(ga_writer* writer, const char* name, const float tr
     node.has_translation = translation != NULL;
     node.has_rotation = rotation != NULL;
     node.has_scale = scale != NULL;
-    void* grown = ga__w_grow(&writer->allocator, writer->nodes, writer->node_count, &writer->node_capacity, sizeof node);
+    void* grown =
+        ga__w_grow(&writer->allocator, writer->nodes, writer->node_count, &writer->node_capacity, sizeof node);
     if (!grown) return GA_ERROR_OUT_OF_MEMORY;
     writer->nodes = (ga_w_node*)grown;
     if (out_node) *out_node = writer->node_count;
@@ -238,7 +244,8 @@ static bool ga__w_is_ancestor(const ga_writer* w, uint32_t ancestor, uint32_t no
 ga_result ga_writer_add_child(ga_writer* writer, uint32_t parent, uint32_t child) {
     if (!writer || parent >= writer->node_count || child >= writer->node_count) return GA_ERROR_INVALID_ARGUMENT;
     ga_w_node* c = &writer->nodes[child];
-    if (c->parent >= 0 || c->is_scene_root || ga__w_is_ancestor(writer, child, parent)) return GA_ERROR_INVALID_ARGUMENT;
+    if (c->parent >= 0 || c->is_scene_root || ga__w_is_ancestor(writer, child, parent))
+        return GA_ERROR_INVALID_ARGUMENT;
     ga_w_node* p = &writer->nodes[parent];
     c->parent = (int32_t)parent;
     if (p->last_child >= 0) writer->nodes[p->last_child].next_sibling = (int32_t)child;
@@ -249,7 +256,7 @@ ga_result ga_writer_add_child(ga_writer* writer, uint32_t parent, uint32_t child
 
 /* Roots must be in range, parentless and distinct (checked with node marks of a new epoch). */
 static bool ga__w_roots_ok(ga_writer* w, const uint32_t* roots, uint32_t count) {
-    if (++w->mark_epoch == 0) {   /* wrapped: clear the old marks */
+    if (++w->mark_epoch == 0) { /* wrapped: clear the old marks */
         for (uint32_t i = 0; i < w->node_count; ++i) w->nodes[i].mark = 0;
         w->mark_epoch = 1;
     }
@@ -263,16 +270,16 @@ static bool ga__w_roots_ok(ga_writer* w, const uint32_t* roots, uint32_t count) 
     return true;
 }
 
-ga_result ga_writer_add_scene(ga_writer* writer, const char* name, const uint32_t* roots,
-                              uint32_t root_count, uint32_t* out_scene) {
+ga_result ga_writer_add_scene(ga_writer* writer, const char* name, const uint32_t* roots, uint32_t root_count,
+                              uint32_t* out_scene) {
     if (!writer || (root_count && !roots)) return GA_ERROR_INVALID_ARGUMENT;
     if (!ga__w_roots_ok(writer, roots, root_count)) return GA_ERROR_INVALID_ARGUMENT;
     ga_w_scene scene = {NULL, NULL, root_count};
     ga_result result = ga__w_copy_name(writer, name, &scene.name);
     if (result != GA_SUCCESS) return result;
     uint32_t* copy = (uint32_t*)ga__arena_array(&writer->arena, root_count, sizeof *copy);
-    void* grown = ga__w_grow(&writer->allocator, writer->scenes, writer->scene_count, &writer->scene_capacity,
-                         sizeof scene);
+    void* grown =
+        ga__w_grow(&writer->allocator, writer->scenes, writer->scene_count, &writer->scene_capacity, sizeof scene);
     if (!copy || !grown) return GA_ERROR_OUT_OF_MEMORY;
     writer->scenes = (ga_w_scene*)grown;
     for (uint32_t i = 0; i < root_count; ++i) {
@@ -299,7 +306,7 @@ ga_result ga_writer_add_animation(ga_writer* writer, const char* name, uint32_t*
     ga_result result = ga__w_copy_name(writer, name, &animation.name);
     if (result != GA_SUCCESS) return result;
     void* grown = ga__w_grow(&writer->allocator, writer->animations, writer->animation_count,
-                         &writer->animation_capacity, sizeof animation);
+                             &writer->animation_capacity, sizeof animation);
     if (!grown) return GA_ERROR_OUT_OF_MEMORY;
     writer->animations = (ga_w_animation*)grown;
     if (out_animation) *out_animation = writer->animation_count;
@@ -307,9 +314,7 @@ ga_result ga_writer_add_animation(ga_writer* writer, const char* name, uint32_t*
     return GA_SUCCESS;
 }
 
-static uint32_t ga__w_path_components(ga_path path) {
-    return path == GA_PATH_ROTATION ? 4u : 3u;
-}
+static uint32_t ga__w_path_components(ga_path path) { return path == GA_PATH_ROTATION ? 4u : 3u; }
 
 static uint32_t ga__w_element_count(const ga_writer_channel* c) {
     return c->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u * c->key_count : c->key_count;
@@ -431,8 +436,8 @@ static ga_result ga__w_add_times(ga_writer* w, const float* times, uint32_t coun
         *out_index = (uint32_t)existing;
         return GA_SUCCESS;
     }
-    ga_w_accessor a = {0, (size_t)count * 4, count, GA_COMPONENT_FLOAT, GA_TYPE_SCALAR, false, true,
-                       times[0], times[count - 1]};
+    ga_w_accessor a = {0,    (size_t)count * 4, count,           GA_COMPONENT_FLOAT, GA_TYPE_SCALAR, false,
+                       true, times[0],          times[count - 1]};
     ga_result result = ga__w_begin_accessor(w, a, out_index);
     if (result != GA_SUCCESS) return result;
     for (uint32_t k = 0; k < count; ++k) ga__w_append_float_le(&w->bin, times[k]);
@@ -484,7 +489,7 @@ static void ga__w_quantize_quaternion(const float q[4], double scale, long lo, l
         double error = fabs(sqrt(length2) - 1.0);
         double distance = 0.0;
         for (unsigned i = 0; i < 4; ++i) distance += fabs((double)candidate[i] - (double)q[i] * scale);
-        error += distance * 1e-9;  /* among equal lengths prefer the nearest rounding */
+        error += distance * 1e-9; /* among equal lengths prefer the nearest rounding */
         if (error < best_error) {
             best_error = error;
             memcpy(out, candidate, sizeof candidate);
@@ -493,7 +498,7 @@ static void ga__w_quantize_quaternion(const float q[4], double scale, long lo, l
 }
 
 static void ga__w_append_normalized(ga_w_bytes* bin, ga_component_type type, const float* v, uint32_t components,
-                                bool is_rotation_value) {
+                                    bool is_rotation_value) {
     double scale = ga__w_quantize_scale(type);
     long lo = (type == GA_COMPONENT_BYTE || type == GA_COMPONENT_SHORT) ? -(long)scale : 0;
     long q[4];
@@ -513,8 +518,9 @@ static ga_result ga__w_add_values(ga_writer* w, const ga_writer_channel* c, uint
     uint32_t elements = ga__w_element_count(c);
     uint64_t bytes = (uint64_t)components * ga__w_component_bytes(type) * elements;
     if (bytes > GA_W_MAX_GLB) return GA_ERROR_LIMIT_EXCEEDED;
-    ga_w_accessor a = {0, (size_t)bytes, elements, type, components == 4 ? GA_TYPE_VEC4 : GA_TYPE_VEC3,
-                       type != GA_COMPONENT_FLOAT, false, 0.0f, 0.0f};
+    ga_w_accessor a = {
+        0,     (size_t)bytes, elements, type, components == 4 ? GA_TYPE_VEC4 : GA_TYPE_VEC3, type != GA_COMPONENT_FLOAT,
+        false, 0.0f,          0.0f};
     ga_result result = ga__w_begin_accessor(w, a, out_index);
     if (result != GA_SUCCESS) return result;
     bool cubic = c->interpolation == GA_INTERPOLATION_CUBICSPLINE;
@@ -546,7 +552,7 @@ ga_result ga_writer_add_channel(ga_writer* writer, uint32_t animation, const ga_
     ga_result result = ga__w_check_channel(writer, animation, channel);
     if (result != GA_SUCCESS) return result;
     void* grown = ga__w_grow(&writer->allocator, writer->channels, writer->channel_count, &writer->channel_capacity,
-                         sizeof(ga_w_channel));
+                             sizeof(ga_w_channel));
     if (!grown) return GA_ERROR_OUT_OF_MEMORY;
     writer->channels = (ga_w_channel*)grown;
     uint32_t saved_accessors = writer->accessor_count;
@@ -569,16 +575,14 @@ ga_result ga_writer_add_channel(ga_writer* writer, uint32_t animation, const ga_
 typedef struct ga_w_json {
     const ga_allocator* allocator;
     ga_w_bytes text;
-    bool failed;                             /* out of memory: later appends are skipped */
+    bool failed; /* out of memory: later appends are skipped */
 } ga_w_json;
 
 static void ga__j_put(ga_w_json* j, const char* s, size_t n) {
     if (!j->failed && !ga__w_bytes_append(j->allocator, &j->text, s, n)) j->failed = true;
 }
 
-static void ga__j_puts(ga_w_json* j, const char* s) {
-    ga__j_put(j, s, strlen(s));
-}
+static void ga__j_puts(ga_w_json* j, const char* s) { ga__j_put(j, s, strlen(s)); }
 
 static void ga__j_uint(ga_w_json* j, uint64_t value) {
     char buffer[32];
@@ -710,8 +714,9 @@ static const char* ga__w_path_json(ga_path path) {
 }
 
 static const char* ga__w_interpolation_json(ga_interpolation interpolation) {
-    return interpolation == GA_INTERPOLATION_STEP ? "STEP"
-           : interpolation == GA_INTERPOLATION_CUBICSPLINE ? "CUBICSPLINE" : "LINEAR";
+    return interpolation == GA_INTERPOLATION_STEP          ? "STEP"
+           : interpolation == GA_INTERPOLATION_CUBICSPLINE ? "CUBICSPLINE"
+                                                           : "LINEAR";
 }
 
 static void ga__j_animation(ga_w_json* j, const ga_writer* w, const ga_w_animation* anim) {
@@ -808,12 +813,10 @@ static ga_result ga__w_build_json(const ga_writer* w, ga_w_json* j) {
 
 /* ---- GLB output ----------------------------------------------------------------------------- */
 
-static size_t ga__w_pad4(size_t n) {
-    return (n + 3) & ~(size_t)3;
-}
+static size_t ga__w_pad4(size_t n) { return (n + 3) & ~(size_t)3; }
 
 static ga_result ga__w_emit_chunk(ga_write_fn write, void* user, uint32_t type, const uint8_t* data, size_t size,
-                              uint8_t pad_byte) {
+                                  uint8_t pad_byte) {
     static const uint8_t spaces[3] = {' ', ' ', ' '}, zeros[3] = {0, 0, 0};
     uint8_t header[8];
     size_t padded = ga__w_pad4(size);
@@ -830,7 +833,7 @@ static ga_result ga__w_emit_glb(const ga_writer* w, const ga_w_bytes* json, ga_w
     if (w->bin.length) total += 8 + (uint64_t)ga__w_pad4(w->bin.length);
     if (total > GA_W_MAX_GLB) return GA_ERROR_LIMIT_EXCEEDED;
     uint8_t header[12];
-    ga__w_put_u32_le(header, 0x46546C67u);   /* "glTF" */
+    ga__w_put_u32_le(header, 0x46546C67u); /* "glTF" */
     ga__w_put_u32_le(header + 4, 2);
     ga__w_put_u32_le(header + 8, (uint32_t)total);
     ga_result result = write(user, header, sizeof header);
@@ -903,4 +906,3 @@ ga_result ga_write_file_atomic(const char* path, const void* data, size_t size) 
     ga_w_block block = {data, size};
     return ga__platform_write_atomic(&a, path, ga__w_produce_block, &block);
 }
-

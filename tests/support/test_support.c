@@ -103,7 +103,7 @@ int ts_corpus_available(void) {
     return stat(path, &st) == 0;
 }
 
-static int ts_skipped;   /* some test was skipped (only without the corpus) */
+static int ts_skipped; /* some test was skipped (only without the corpus) */
 
 void ts_skip(const char* file, int line) {
     if (ts_corpus_available()) {
@@ -124,13 +124,25 @@ int ts_exit_code(int failures) {
 void* ts_read_file(const char* path, size_t* size) {
     FILE* f = fopen(path, "rb");
     if (!f) return NULL;
-    if (fseek(f, 0, SEEK_END) != 0) { fclose(f); return NULL; }
+    if (fseek(f, 0, SEEK_END) != 0) {
+        fclose(f);
+        return NULL;
+    }
     long length = ftell(f);
-    if (length < 0) { fclose(f); return NULL; }
+    if (length < 0) {
+        fclose(f);
+        return NULL;
+    }
     rewind(f);
     void* data = malloc((size_t)length + 1);
-    if (data && fread(data, 1, (size_t)length, f) != (size_t)length) { free(data); data = NULL; }
+    if (data && fread(data, 1, (size_t)length, f) != (size_t)length) {
+        free(data);
+        data = NULL;
+    }
     fclose(f);
-    if (data) { ((char*)data)[length] = 0; *size = (size_t)length; }
+    if (data) {
+        ((char*)data)[length] = 0;
+        *size = (size_t)length;
+    }
     return data;
 }

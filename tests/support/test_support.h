@@ -13,15 +13,21 @@
 /* Collected diagnostics of one load/validate call. */
 typedef struct ts_diags {
     size_t count;
-    struct { char code[96]; char pointer[256]; int64_t offset; int severity; char message[256]; } items[256];
+    struct {
+        char code[96];
+        char pointer[256];
+        int64_t offset;
+        int severity;
+        char message[256];
+    } items[256];
     size_t errors;
 } ts_diags;
 
-void ts_collect(void* user, const ga_diagnostic* d);             /* a ga_diagnostic_fn into ts_diags */
-int ts_has(const ts_diags* d, const char* code);                  /* 1 if some diagnostic has code */
+void ts_collect(void* user, const ga_diagnostic* d);                     /* a ga_diagnostic_fn into ts_diags */
+int ts_has(const ts_diags* d, const char* code);                         /* 1 if some diagnostic has code */
 int ts_has_at(const ts_diags* d, const char* code, const char* pointer); /* code at exactly pointer */
 int ts_has_offset(const ts_diags* d, const char* code, int64_t offset);
-void ts_print(const ts_diags* d);                                 /* for debugging failing tests */
+void ts_print(const ts_diags* d); /* for debugging failing tests */
 
 /* Loads JSON text (NUL-terminated) from memory, collecting diagnostics into *diags (may be NULL). */
 ga_result ts_load_json(const char* json, ts_diags* diags, ga_document** out);
@@ -53,12 +59,12 @@ int ts_exit_code(int failures);
 #undef skip
 #define skip() ts_skip(__FILE__, __LINE__)
 #undef cmocka_run_group_tests
-#define cmocka_run_group_tests(group_tests, group_setup, group_teardown)                                      \
-    ts_exit_code(_cmocka_run_group_tests(#group_tests, group_tests, sizeof(group_tests) / sizeof((group_tests)[0]), \
+#define cmocka_run_group_tests(group_tests, group_setup, group_teardown)                                               \
+    ts_exit_code(_cmocka_run_group_tests(#group_tests, group_tests, sizeof(group_tests) / sizeof((group_tests)[0]),    \
                                          group_setup, group_teardown))
 #undef cmocka_run_group_tests_name
-#define cmocka_run_group_tests_name(group_name, group_tests, group_setup, group_teardown)                \
-    ts_exit_code(_cmocka_run_group_tests(group_name, group_tests, sizeof(group_tests) / sizeof((group_tests)[0]), \
+#define cmocka_run_group_tests_name(group_name, group_tests, group_setup, group_teardown)                              \
+    ts_exit_code(_cmocka_run_group_tests(group_name, group_tests, sizeof(group_tests) / sizeof((group_tests)[0]),      \
                                          group_setup, group_teardown))
 
 /* Reads a whole file (malloc'ed); NULL on failure. */

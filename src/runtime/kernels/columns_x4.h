@@ -20,7 +20,7 @@ typedef struct ga__columns {
 
 /* parent x local, local entry e (the ga__trs_to_affine12 order) at m[e * stride]; w lanes unmasked. */
 GA__ALWAYS_INLINE ga__columns ga__columns_mul(ga__columns p, const float* m, size_t stride) {
-#define GA__TERM(column, e) _mm_mul_ps(p.column, _mm_set1_ps(m[(e) * stride]))
+#define GA__TERM(column, e) _mm_mul_ps(p.column, _mm_set1_ps(m[(e)*stride]))
     ga__columns r;
     r.c0 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 0), GA__TERM(c1, 1)), GA__TERM(c2, 2));
     r.c1 = _mm_add_ps(_mm_add_ps(GA__TERM(c0, 3), GA__TERM(c1, 4)), GA__TERM(c2, 5));
@@ -66,8 +66,8 @@ GA__ALWAYS_INLINE void ga__columns_store(ga__columns c, float* out) {
 }
 
 /* World of `slot` from its local entries; `previous` holds the world of slot - 1 and is replaced. */
-GA__ALWAYS_INLINE void ga__world_slot(ga__columns* previous, const float* m, size_t stride, uint32_t slot, int32_t parent,
-                                      float* out) {
+GA__ALWAYS_INLINE void ga__world_slot(ga__columns* previous, const float* m, size_t stride, uint32_t slot,
+                                      int32_t parent, float* out) {
     ga__columns world;
     if (parent < 0) {
         world = ga__columns_local(m, stride);

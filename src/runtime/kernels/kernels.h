@@ -17,16 +17,16 @@
  * compiled with target attributes and chosen at run time, so the library runs on any x86-64.
  * GA_NO_SIMD leaves only the scalar reference; GA_NO_AVX2 / GA_NO_AVX512 leave one wide path out. */
 #if defined(__SSE2__) && !defined(GA_NO_SIMD)
-#define GA__KERNELS_SSE2 1
+#    define GA__KERNELS_SSE2 1
 #endif
-#if defined(GA__KERNELS_SSE2) && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && \
+#if defined(GA__KERNELS_SSE2) && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) &&                   \
     (defined(__clang__) ? __clang_major__ >= 8 : __GNUC__ >= 8)
-#if !defined(GA_NO_AVX2)
-#define GA__KERNELS_AVX2 1
-#endif
-#if !defined(GA_NO_AVX512)
-#define GA__KERNELS_AVX512 1
-#endif
+#    if !defined(GA_NO_AVX2)
+#        define GA__KERNELS_AVX2 1
+#    endif
+#    if !defined(GA_NO_AVX512)
+#        define GA__KERNELS_AVX512 1
+#    endif
 #endif
 
 /* The instruction sets, in order of preference (the tests compare every one against the scalar). */

@@ -5,14 +5,14 @@
 #include "runtime/kernels/kernels.h"
 
 #ifdef GA__KERNELS_AVX2
-#include "runtime/anim_math.h"
-#define GA__COLUMNS_ROOT_OUT_OF_LINE 1 /* see ga__columns_local */
-#include "runtime/kernels/columns_x4.h"
+#    include "runtime/anim_math.h"
+#    define GA__COLUMNS_ROOT_OUT_OF_LINE 1 /* see ga__columns_local */
+#    include "runtime/kernels/columns_x4.h"
 
-#include <immintrin.h>
+#    include <immintrin.h>
 
-#define GA__AVX2_INLINE static inline __attribute__((always_inline, target("avx2")))
-#define GA__AVX2_FUNCTION static __attribute__((target("avx2")))
+#    define GA__AVX2_INLINE static inline __attribute__((always_inline, target("avx2")))
+#    define GA__AVX2_FUNCTION static __attribute__((target("avx2")))
 
 /* ---- LINEAR runs ---- */
 
@@ -23,7 +23,8 @@ GA__AVX2_FUNCTION void ga__lerp_run_avx2(const float* restrict v0, const float* 
     for (; i + 16 <= count; i += 16) {
         const __m256 a = _mm256_loadu_ps(v0 + i), b = _mm256_loadu_ps(v0 + i + 8);
         _mm256_storeu_ps(out + i, _mm256_add_ps(a, _mm256_mul_ps(uu, _mm256_sub_ps(_mm256_loadu_ps(v1 + i), a))));
-        _mm256_storeu_ps(out + i + 8, _mm256_add_ps(b, _mm256_mul_ps(uu, _mm256_sub_ps(_mm256_loadu_ps(v1 + i + 8), b))));
+        _mm256_storeu_ps(out + i + 8,
+                         _mm256_add_ps(b, _mm256_mul_ps(uu, _mm256_sub_ps(_mm256_loadu_ps(v1 + i + 8), b))));
     }
     if (i + 8 <= count) {
         const __m256 a = _mm256_loadu_ps(v0 + i);
@@ -43,8 +44,9 @@ GA__AVX2_FUNCTION void ga__lerp_run_avx2(const float* restrict v0, const float* 
 /* 8-lane ga__quat_normalize4. */
 GA__AVX2_INLINE void ga__normalize_x8(__m256* x, __m256* y, __m256* z, __m256* w) {
     const __m256 one = _mm256_set1_ps(1.0f);
-    const __m256 length_squared = _mm256_add_ps(
-        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(*x, *x), _mm256_mul_ps(*y, *y)), _mm256_mul_ps(*z, *z)), _mm256_mul_ps(*w, *w));
+    const __m256 length_squared =
+        _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(*x, *x), _mm256_mul_ps(*y, *y)), _mm256_mul_ps(*z, *z)),
+                      _mm256_mul_ps(*w, *w));
     const __m256 valid = _mm256_and_ps(_mm256_cmp_ps(length_squared, _mm256_setzero_ps(), _CMP_GT_OQ),
                                        _mm256_cmp_ps(length_squared, _mm256_set1_ps(3.40282347e38f), _CMP_LE_OQ));
     const __m256 is_unit = _mm256_cmp_ps(length_squared, one, _CMP_EQ_OQ);
@@ -59,7 +61,8 @@ GA__AVX2_INLINE void ga__normalize_x8(__m256* x, __m256* y, __m256* z, __m256* w
 GA__AVX2_INLINE __m256 ga__series_x8(__m256 u, const float* k, __m256 d_minus_one) {
     const __m256 one = _mm256_set1_ps(1.0f);
     __m256 r = one;
-    for (int i = 5; i >= 0; i--) r = _mm256_add_ps(one, _mm256_mul_ps(_mm256_mul_ps(d_minus_one, _mm256_set1_ps(k[i])), r));
+    for (int i = 5; i >= 0; i--)
+        r = _mm256_add_ps(one, _mm256_mul_ps(_mm256_mul_ps(d_minus_one, _mm256_set1_ps(k[i])), r));
     return _mm256_mul_ps(u, r);
 }
 
@@ -89,7 +92,8 @@ GA__AVX2_INLINE void ga__slerp_x8(const float* a, const float* b, size_t stride,
         const __m256 bx = _mm256_loadu_ps(b), by = _mm256_loadu_ps(b + stride), bz = _mm256_loadu_ps(b + 2 * stride),
                      bw = _mm256_loadu_ps(b + 3 * stride);
         const __m256 d = _mm256_add_ps(
-            _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ax, bx), _mm256_mul_ps(ay, by)), _mm256_mul_ps(az, bz)), _mm256_mul_ps(aw, bw));
+            _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ax, bx), _mm256_mul_ps(ay, by)), _mm256_mul_ps(az, bz)),
+            _mm256_mul_ps(aw, bw));
         const __m256 sign = _mm256_and_ps(d, _mm256_set1_ps(-0.0f));
         const __m256 abs_d = _mm256_xor_ps(d, sign);
         const __m256 d_minus_one = _mm256_sub_ps(abs_d, one);
@@ -156,13 +160,18 @@ GA__AVX2_INLINE void ga__local_x8(const float* t, const float* q, const float* s
     /* quaternions j and j + 4 in the halves of one vector, then a 4 x 4 transpose per half */
     const __m256 q04 = _mm256_permute2f128_ps(q01, q45, 0x20), q15 = _mm256_permute2f128_ps(q01, q45, 0x31);
     const __m256 q26 = _mm256_permute2f128_ps(q23, q67, 0x20), q37 = _mm256_permute2f128_ps(q23, q67, 0x31);
-    const __m256d xy01 = _mm256_castps_pd(_mm256_unpacklo_ps(q04, q15)), xy23 = _mm256_castps_pd(_mm256_unpacklo_ps(q26, q37));
-    const __m256d zw01 = _mm256_castps_pd(_mm256_unpackhi_ps(q04, q15)), zw23 = _mm256_castps_pd(_mm256_unpackhi_ps(q26, q37));
-    const __m256 x = _mm256_castpd_ps(_mm256_unpacklo_pd(xy01, xy23)), y = _mm256_castpd_ps(_mm256_unpackhi_pd(xy01, xy23));
-    const __m256 z = _mm256_castpd_ps(_mm256_unpacklo_pd(zw01, zw23)), w = _mm256_castpd_ps(_mm256_unpackhi_pd(zw01, zw23));
+    const __m256d xy01 = _mm256_castps_pd(_mm256_unpacklo_ps(q04, q15)),
+                  xy23 = _mm256_castps_pd(_mm256_unpacklo_ps(q26, q37));
+    const __m256d zw01 = _mm256_castps_pd(_mm256_unpackhi_ps(q04, q15)),
+                  zw23 = _mm256_castps_pd(_mm256_unpackhi_ps(q26, q37));
+    const __m256 x = _mm256_castpd_ps(_mm256_unpacklo_pd(xy01, xy23)),
+                 y = _mm256_castpd_ps(_mm256_unpackhi_pd(xy01, xy23));
+    const __m256 z = _mm256_castpd_ps(_mm256_unpacklo_pd(zw01, zw23)),
+                 w = _mm256_castpd_ps(_mm256_unpackhi_pd(zw01, zw23));
     const __m256 one = _mm256_set1_ps(1.0f);
-    const __m256 length_squared = _mm256_add_ps(
-        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y)), _mm256_mul_ps(z, z)), _mm256_mul_ps(w, w));
+    const __m256 length_squared =
+        _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y)), _mm256_mul_ps(z, z)),
+                      _mm256_mul_ps(w, w));
     const __m256 k = _mm256_and_ps(_mm256_cmp_ps(length_squared, _mm256_setzero_ps(), _CMP_GT_OQ),
                                    _mm256_div_ps(_mm256_set1_ps(2.0f), length_squared));
     const __m256 kx = _mm256_mul_ps(k, x), ky = _mm256_mul_ps(k, y), kz = _mm256_mul_ps(k, z), kw = _mm256_mul_ps(k, w);
@@ -206,8 +215,8 @@ GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* trans
     }
 }
 
-#undef GA__AVX2_INLINE
-#undef GA__AVX2_FUNCTION
+#    undef GA__AVX2_INLINE
+#    undef GA__AVX2_FUNCTION
 
 const ga__kernels ga__kernels_avx2 = {GA__SIMD_AVX2, "avx2", ga__lerp_run_avx2, ga__slerp_batch_avx2, ga__world_avx2};
 #endif /* GA__KERNELS_AVX2 */

@@ -4,16 +4,15 @@
 #include "runtime/kernels/kernels.h"
 
 #ifdef GA__KERNELS_AVX512
-#include "runtime/anim_math.h"
+#    include "runtime/anim_math.h"
 
-#include <immintrin.h>
+#    include <immintrin.h>
 
-#define GA__AVX512_INLINE static inline __attribute__((always_inline, target("avx512f,avx512vl")))
-#define GA__AVX512_FUNCTION static __attribute__((target("avx512f,avx512vl")))
+#    define GA__AVX512_INLINE static inline __attribute__((always_inline, target("avx512f,avx512vl")))
+#    define GA__AVX512_FUNCTION static __attribute__((target("avx512f,avx512vl")))
 
-
-GA__AVX512_FUNCTION void ga__lerp_run_avx512(const float* restrict v0, const float* restrict v1, uint32_t count, float u,
-                                             float* restrict out) {
+GA__AVX512_FUNCTION void ga__lerp_run_avx512(const float* restrict v0, const float* restrict v1, uint32_t count,
+                                             float u, float* restrict out) {
     const __m512 uu = _mm512_set1_ps(u);
     uint32_t i = 0;
     for (; i + 16 <= count; i += 16) {
@@ -23,22 +22,25 @@ GA__AVX512_FUNCTION void ga__lerp_run_avx512(const float* restrict v0, const flo
     if (i < count) {
         const __mmask16 m = (__mmask16)((1u << (count - i)) - 1u);
         const __m512 a = _mm512_maskz_loadu_ps(m, v0 + i);
-        _mm512_mask_storeu_ps(out + i, m, _mm512_add_ps(a, _mm512_mul_ps(uu, _mm512_sub_ps(_mm512_maskz_loadu_ps(m, v1 + i), a))));
+        _mm512_mask_storeu_ps(out + i, m,
+                              _mm512_add_ps(a, _mm512_mul_ps(uu, _mm512_sub_ps(_mm512_maskz_loadu_ps(m, v1 + i), a))));
     }
 }
 
 GA__AVX512_INLINE __m512 ga__series_x16(__m512 u, const float* k, __m512 d_minus_one) {
     const __m512 one = _mm512_set1_ps(1.0f);
     __m512 r = one;
-    for (int i = 5; i >= 0; i--) r = _mm512_add_ps(one, _mm512_mul_ps(_mm512_mul_ps(d_minus_one, _mm512_set1_ps(k[i])), r));
+    for (int i = 5; i >= 0; i--)
+        r = _mm512_add_ps(one, _mm512_mul_ps(_mm512_mul_ps(d_minus_one, _mm512_set1_ps(k[i])), r));
     return _mm512_mul_ps(u, r);
 }
 
 /* 16-lane ga__normalize_x4. */
 GA__AVX512_INLINE void ga__normalize_x16(__m512* x, __m512* y, __m512* z, __m512* w) {
     const __m512 one = _mm512_set1_ps(1.0f);
-    const __m512 length_squared = _mm512_add_ps(
-        _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(*x, *x), _mm512_mul_ps(*y, *y)), _mm512_mul_ps(*z, *z)), _mm512_mul_ps(*w, *w));
+    const __m512 length_squared =
+        _mm512_add_ps(_mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(*x, *x), _mm512_mul_ps(*y, *y)), _mm512_mul_ps(*z, *z)),
+                      _mm512_mul_ps(*w, *w));
     const __mmask16 valid = _mm512_cmp_ps_mask(length_squared, _mm512_setzero_ps(), _CMP_GT_OQ) &
                             _mm512_cmp_ps_mask(length_squared, _mm512_set1_ps(3.40282347e38f), _CMP_LE_OQ);
     const __mmask16 is_unit = _mm512_cmp_ps_mask(length_squared, one, _CMP_EQ_OQ);
@@ -50,8 +52,8 @@ GA__AVX512_INLINE void ga__normalize_x16(__m512* x, __m512* y, __m512* z, __m512
 }
 
 /* Stores `lanes` (1..16) quaternions given as x, y, z, w lanes to rotations + targets[j]. */
-GA__AVX512_INLINE void ga__store_quats_x16(__m512 x, __m512 y, __m512 z, __m512 w, const uint32_t* targets, uint32_t lanes,
-                                           float* rotations) {
+GA__AVX512_INLINE void ga__store_quats_x16(__m512 x, __m512 y, __m512 z, __m512 w, const uint32_t* targets,
+                                           uint32_t lanes, float* rotations) {
     const __m512 xy_low = _mm512_unpacklo_ps(x, y), xy_high = _mm512_unpackhi_ps(x, y);
     const __m512 zw_low = _mm512_unpacklo_ps(z, w), zw_high = _mm512_unpackhi_ps(z, w);
     __m512 q[4]; /* q[i] holds the quaternions of lanes i, i + 4, i + 8, i + 12 in its 128-bit blocks */
@@ -76,7 +78,8 @@ GA__AVX512_FUNCTION void ga__slerp_batch_avx512(const float* a, const float* b, 
                                                 const uint32_t* targets, float* rotations) {
     ga__slerp_coefficients c;
     ga__slerp_coefficients_init(u, &c);
-    const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f), u0 = _mm512_set1_ps(c.u0), u1 = _mm512_set1_ps(c.u1);
+    const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f), u0 = _mm512_set1_ps(c.u0),
+                 u1 = _mm512_set1_ps(c.u1);
     for (uint32_t i = 0; i < count; i += 16) {
         const uint32_t lanes = count - i < 16 ? count - i : 16;
         const __mmask16 used = (__mmask16)(lanes == 16 ? 0xFFFFu : (1u << lanes) - 1u);
@@ -86,15 +89,17 @@ GA__AVX512_FUNCTION void ga__slerp_batch_avx512(const float* a, const float* b, 
                      aw = _mm512_mask_loadu_ps(one, used, a + 3 * (size_t)count + i);
         __m512 x = ax, y = ay, z = az, w = aw;
         if (!exact) {
-            const __m512 bx = _mm512_mask_loadu_ps(zero, used, b + i), by = _mm512_mask_loadu_ps(zero, used, b + count + i),
+            const __m512 bx = _mm512_mask_loadu_ps(zero, used, b + i),
+                         by = _mm512_mask_loadu_ps(zero, used, b + count + i),
                          bz = _mm512_mask_loadu_ps(zero, used, b + 2 * (size_t)count + i),
                          bw = _mm512_mask_loadu_ps(one, used, b + 3 * (size_t)count + i);
             const __m512 d = _mm512_add_ps(
                 _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(ax, bx), _mm512_mul_ps(ay, by)), _mm512_mul_ps(az, bz)),
                 _mm512_mul_ps(aw, bw));
-            const __m512 sign = _mm512_castsi512_ps(
-                _mm512_and_si512(_mm512_castps_si512(d), _mm512_set1_epi32((int32_t)0x80000000u)));
-            const __m512 abs_d = _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(d), _mm512_castps_si512(sign)));
+            const __m512 sign =
+                _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(d), _mm512_set1_epi32((int32_t)0x80000000u)));
+            const __m512 abs_d =
+                _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(d), _mm512_castps_si512(sign)));
             const __m512 d_minus_one = _mm512_sub_ps(abs_d, one);
             __m512 w0 = ga__series_x16(u0, c.k0, d_minus_one);
             __m512 w1 = ga__series_x16(u1, c.k1, d_minus_one);
@@ -129,7 +134,8 @@ GA__AVX512_INLINE void ga__load_xyz_x16(const float* v, uint32_t count, __m512* 
     const __mmask16 m0 = (__mmask16)(floats >= 16 ? 0xFFFFu : (1u << floats) - 1u);
     const __mmask16 m1 = (__mmask16)(floats >= 32 ? 0xFFFFu : floats <= 16 ? 0u : (1u << (floats - 16)) - 1u);
     const __mmask16 m2 = (__mmask16)(floats <= 32 ? 0u : (1u << (floats - 32)) - 1u);
-    const __m512 a = _mm512_maskz_loadu_ps(m0, v), b = _mm512_maskz_loadu_ps(m1, v + 16), c = _mm512_maskz_loadu_ps(m2, v + 32);
+    const __m512 a = _mm512_maskz_loadu_ps(m0, v), b = _mm512_maskz_loadu_ps(m1, v + 16),
+                 c = _mm512_maskz_loadu_ps(m2, v + 32);
     /* element 3j + k lies in a|b (permutex2var: index mod 32) or, from 32 on, in c (index mod 16) */
     const __m512i three_j = _mm512_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21, 24, 27, 30, 33, 36, 39, 42, 45);
     const __m512i index0 = three_j, index1 = _mm512_add_epi32(three_j, _mm512_set1_epi32(1)),
@@ -152,14 +158,15 @@ GA__AVX512_INLINE void ga__local_x16(const float* t, const float* q, const float
     __m512 component[4];
     for (int c = 0; c < 4; c++) { /* slots 0..7 from quaternions 0|1, slots 8..15 from 2|3 (index mod 32) */
         const __m512i index = _mm512_add_epi32(four_j, _mm512_set1_epi32(c));
-        component[c] = _mm512_mask_blend_ps((__mmask16)0xFF00u, _mm512_permutex2var_ps(quaternions[0], index, quaternions[1]),
-                                            _mm512_permutex2var_ps(quaternions[2], index, quaternions[3]));
+        component[c] =
+            _mm512_mask_blend_ps((__mmask16)0xFF00u, _mm512_permutex2var_ps(quaternions[0], index, quaternions[1]),
+                                 _mm512_permutex2var_ps(quaternions[2], index, quaternions[3]));
     }
     const __m512 x = component[0], y = component[1], z = component[2], w = component[3];
     const __m512 one = _mm512_set1_ps(1.0f);
-    const __m512 length_squared = _mm512_add_ps(_mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(x, x), _mm512_mul_ps(y, y)),
-                                                              _mm512_mul_ps(z, z)),
-                                                _mm512_mul_ps(w, w));
+    const __m512 length_squared =
+        _mm512_add_ps(_mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(x, x), _mm512_mul_ps(y, y)), _mm512_mul_ps(z, z)),
+                      _mm512_mul_ps(w, w));
     const __m512 k = _mm512_maskz_div_ps(_mm512_cmp_ps_mask(length_squared, _mm512_setzero_ps(), _CMP_GT_OQ),
                                          _mm512_set1_ps(2.0f), length_squared);
     const __m512 kx = _mm512_mul_ps(k, x), ky = _mm512_mul_ps(k, y), kz = _mm512_mul_ps(k, z), kw = _mm512_mul_ps(k, w);
@@ -206,7 +213,8 @@ GA__AVX512_INLINE void ga__world_slot_x16(__m512* previous, __m512 g0, __m512 g1
     if (parent < 0) /* the local matrix itself: lane 4c + r is E_r's */
         world = _mm512_mask_blend_ps((__mmask16)0x4444u, _mm512_mask_blend_ps((__mmask16)0x2222u, e0, e1), e2);
     else
-        world = ga__world_x16(parent == (int32_t)slot - 1 ? *previous : _mm512_loadu_ps(out + 16 * (size_t)parent), e0, e1, e2);
+        world = ga__world_x16(parent == (int32_t)slot - 1 ? *previous : _mm512_loadu_ps(out + 16 * (size_t)parent), e0,
+                              e1, e2);
     const __m512 last_row = _mm512_setr_ps(0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1.0f);
     _mm512_storeu_ps(out + 16 * (size_t)slot, _mm512_mask_blend_ps((__mmask16)0x8888u, world, last_row));
     *previous = world;
@@ -219,15 +227,18 @@ GA__AVX512_FUNCTION void ga__world_avx512(const int32_t* parents, const float* t
     const __m512i spread0 = _mm512_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
     for (uint32_t slot = 0; slot < n; slot += 16) {
         const uint32_t count = n - slot < 16 ? n - slot : 16;
-        ga__local_x16(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, count, block);
+        ga__local_x16(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, count,
+                      block);
         /* Row k of slot j's local matrix, L(k, 0..3) = entries k, 3 + k, 6 + k, 9 + k: a 4 x 16 transpose
          * per k; g[k][i] holds the rows of slots 4b + i in its 128-bit blocks b. */
         __m512 g[3][4];
         for (int k = 0; k < 3; k++) {
             const __m512 a = _mm512_loadu_ps(block + 16 * k), b = _mm512_loadu_ps(block + 16 * (3 + k)),
                          c = _mm512_loadu_ps(block + 16 * (6 + k)), d = _mm512_loadu_ps(block + 16 * (9 + k));
-            const __m512d ab_low = _mm512_castps_pd(_mm512_unpacklo_ps(a, b)), ab_high = _mm512_castps_pd(_mm512_unpackhi_ps(a, b));
-            const __m512d cd_low = _mm512_castps_pd(_mm512_unpacklo_ps(c, d)), cd_high = _mm512_castps_pd(_mm512_unpackhi_ps(c, d));
+            const __m512d ab_low = _mm512_castps_pd(_mm512_unpacklo_ps(a, b)),
+                          ab_high = _mm512_castps_pd(_mm512_unpackhi_ps(a, b));
+            const __m512d cd_low = _mm512_castps_pd(_mm512_unpacklo_ps(c, d)),
+                          cd_high = _mm512_castps_pd(_mm512_unpackhi_ps(c, d));
             g[k][0] = _mm512_castpd_ps(_mm512_unpacklo_pd(ab_low, cd_low));
             g[k][1] = _mm512_castpd_ps(_mm512_unpackhi_pd(ab_low, cd_low));
             g[k][2] = _mm512_castpd_ps(_mm512_unpacklo_pd(ab_high, cd_high));
@@ -237,15 +248,18 @@ GA__AVX512_FUNCTION void ga__world_avx512(const int32_t* parents, const float* t
             const __m512i spread = _mm512_add_epi32(spread0, _mm512_set1_epi32((int)(4 * b)));
             const uint32_t first = slot + 4 * b, left = count - 4 * b;
             ga__world_slot_x16(&previous, g[0][0], g[1][0], g[2][0], spread, first, parents[first], out);
-            if (left > 1) ga__world_slot_x16(&previous, g[0][1], g[1][1], g[2][1], spread, first + 1, parents[first + 1], out);
-            if (left > 2) ga__world_slot_x16(&previous, g[0][2], g[1][2], g[2][2], spread, first + 2, parents[first + 2], out);
-            if (left > 3) ga__world_slot_x16(&previous, g[0][3], g[1][3], g[2][3], spread, first + 3, parents[first + 3], out);
+            if (left > 1)
+                ga__world_slot_x16(&previous, g[0][1], g[1][1], g[2][1], spread, first + 1, parents[first + 1], out);
+            if (left > 2)
+                ga__world_slot_x16(&previous, g[0][2], g[1][2], g[2][2], spread, first + 2, parents[first + 2], out);
+            if (left > 3)
+                ga__world_slot_x16(&previous, g[0][3], g[1][3], g[2][3], spread, first + 3, parents[first + 3], out);
         }
     }
 }
 
 const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512, "avx512", ga__lerp_run_avx512, ga__slerp_batch_avx512,
                                         ga__world_avx512};
-#undef GA__AVX512_INLINE
-#undef GA__AVX512_FUNCTION
+#    undef GA__AVX512_INLINE
+#    undef GA__AVX512_FUNCTION
 #endif /* GA__KERNELS_AVX512 */

@@ -13,8 +13,7 @@ static void ga__slerp_batch_scalar(const float* a, const float* b, uint32_t coun
     ga__slerp_coefficients_init(u, &c);
     for (uint32_t i = 0; i < count; i++) {
         float* out = rotations + targets[i];
-        if (exact)
-            ga__quat_normalize4(a[i], a[count + i], a[2 * count + i], a[3 * count + i], out);
+        if (exact) ga__quat_normalize4(a[i], a[count + i], a[2 * count + i], a[3 * count + i], out);
         else
             ga__quat_slerp_lane(a[i], a[count + i], a[2 * count + i], a[3 * count + i], b[i], b[count + i],
                                 b[2 * count + i], b[3 * count + i], &c, out);
@@ -29,12 +28,11 @@ static void ga__world_scalar(const int32_t* parents, const float* translations, 
                              const float* scales, uint32_t count, float* out) {
     for (uint32_t slot = 0; slot < count; slot++) {
         float local[12];
-        ga__trs_to_affine12(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, local);
+        ga__trs_to_affine12(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot,
+                            local);
         const int32_t parent = parents[slot];
-        if (parent < 0)
-            ga__affine12_to_matrix(local, out + 16 * (size_t)slot);
-        else
-            ga__affine_mul12(out + 16 * (size_t)parent, local, out + 16 * (size_t)slot);
+        if (parent < 0) ga__affine12_to_matrix(local, out + 16 * (size_t)slot);
+        else ga__affine_mul12(out + 16 * (size_t)parent, local, out + 16 * (size_t)slot);
     }
 }
 

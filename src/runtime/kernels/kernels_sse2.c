@@ -2,10 +2,10 @@
 #include "runtime/kernels/kernels.h"
 
 #ifdef GA__KERNELS_SSE2
-#include "runtime/anim_math.h"
-#include "runtime/kernels/columns_x4.h"
+#    include "runtime/anim_math.h"
+#    include "runtime/kernels/columns_x4.h"
 
-#include <emmintrin.h>
+#    include <emmintrin.h>
 
 /* LERP3 run: out[i] = v0[i] + u * (v1[i] - v0[i]) over `count` contiguous floats. */
 static void ga__lerp_run_sse2(const float* restrict v0, const float* restrict v1, uint32_t count, float u,
@@ -27,8 +27,8 @@ static void ga__lerp_run_sse2(const float* restrict v0, const float* restrict v1
 /* 4-lane normalization, the operations of ga__quat_normalize4. */
 GA__ALWAYS_INLINE void ga__normalize_x4(__m128* x, __m128* y, __m128* z, __m128* w) {
     const __m128 one = _mm_set1_ps(1.0f);
-    const __m128 length_squared =
-        _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(*x, *x), _mm_mul_ps(*y, *y)), _mm_mul_ps(*z, *z)), _mm_mul_ps(*w, *w));
+    const __m128 length_squared = _mm_add_ps(
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(*x, *x), _mm_mul_ps(*y, *y)), _mm_mul_ps(*z, *z)), _mm_mul_ps(*w, *w));
     const __m128 valid = _mm_and_ps(_mm_cmpgt_ps(length_squared, _mm_setzero_ps()),
                                     _mm_cmple_ps(length_squared, _mm_set1_ps(3.40282347e38f)));
     const __m128 is_unit = _mm_cmpeq_ps(length_squared, one);
@@ -63,8 +63,8 @@ GA__ALWAYS_INLINE __m128 ga__series_x4(__m128 u, const __m128* k, __m128 d_minus
 }
 
 /* Stores 4 quaternions given as x, y, z, w lanes to rotations + targets[j] for j < lanes. */
-GA__ALWAYS_INLINE void ga__store_quats_x4(__m128 x, __m128 y, __m128 z, __m128 w, const uint32_t* targets, uint32_t lanes,
-                                      float* rotations) {
+GA__ALWAYS_INLINE void ga__store_quats_x4(__m128 x, __m128 y, __m128 z, __m128 w, const uint32_t* targets,
+                                          uint32_t lanes, float* rotations) {
     _MM_TRANSPOSE4_PS(x, y, z, w);
     _mm_storeu_ps(rotations + targets[0], x);
     if (lanes > 1) _mm_storeu_ps(rotations + targets[1], y);
@@ -75,16 +75,16 @@ GA__ALWAYS_INLINE void ga__store_quats_x4(__m128 x, __m128 y, __m128 z, __m128 w
 /* Slerp (exact = 0) or normalized copy of key a (exact = 1) of 4 rotations: component c of lane j at
  * a[c * stride + j], b[c * stride + j]. The operations of ga__quat_slerp_lane. */
 GA__ALWAYS_INLINE void ga__slerp_x4(const float* a, const float* b, size_t stride, const ga__slerp_coefficients* c,
-                                    const ga__slerp_coefficients_x4* v, int exact, const uint32_t* targets, uint32_t lanes,
-                                    float* rotations) {
+                                    const ga__slerp_coefficients_x4* v, int exact, const uint32_t* targets,
+                                    uint32_t lanes, float* rotations) {
     const __m128 ax = _mm_loadu_ps(a), ay = _mm_loadu_ps(a + stride), az = _mm_loadu_ps(a + 2 * stride),
                  aw = _mm_loadu_ps(a + 3 * stride);
     __m128 x = ax, y = ay, z = az, w = aw;
     if (!exact) {
         const __m128 bx = _mm_loadu_ps(b), by = _mm_loadu_ps(b + stride), bz = _mm_loadu_ps(b + 2 * stride),
                      bw = _mm_loadu_ps(b + 3 * stride);
-        const __m128 d =
-            _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz)), _mm_mul_ps(aw, bw));
+        const __m128 d = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz)),
+                                    _mm_mul_ps(aw, bw));
         const __m128 sign = _mm_and_ps(d, _mm_set1_ps(-0.0f));
         const __m128 abs_d = _mm_xor_ps(d, sign);
         const __m128 d_minus_one = _mm_sub_ps(abs_d, _mm_set1_ps(1.0f));
@@ -139,13 +139,13 @@ static void ga__slerp_batch_sse2(const float* a, const float* b, uint32_t count,
 GA__ALWAYS_INLINE void ga__load_xyz_x4(const float* v, __m128* x, __m128* y, __m128* z) {
     const __m128 a = _mm_loadu_ps(v), b = _mm_loadu_ps(v + 4), c = _mm_loadu_ps(v + 8);
     /* a = x0 y0 z0 x1, b = y1 z1 x2 y2, c = z2 x3 y3 z3 */
-    const __m128 bc_x = _mm_shuffle_ps(b, c, _MM_SHUFFLE(1, 1, 2, 2));  /* x2 x2 x3 x3 */
-    *x = _mm_shuffle_ps(a, bc_x, _MM_SHUFFLE(2, 0, 3, 0));               /* x0 x1 x2 x3 */
-    const __m128 ab_y = _mm_shuffle_ps(a, b, _MM_SHUFFLE(0, 0, 1, 1));  /* y0 y0 y1 y1 */
-    const __m128 bc_y = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 2, 3, 3));  /* y2 y2 y3 y3 */
-    *y = _mm_shuffle_ps(ab_y, bc_y, _MM_SHUFFLE(2, 0, 2, 0));           /* y0 y1 y2 y3 */
-    const __m128 ab_z = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 1, 2, 2));  /* z0 z0 z1 z1 */
-    *z = _mm_shuffle_ps(ab_z, c, _MM_SHUFFLE(3, 0, 2, 0));              /* z0 z1 z2 z3 */
+    const __m128 bc_x = _mm_shuffle_ps(b, c, _MM_SHUFFLE(1, 1, 2, 2)); /* x2 x2 x3 x3 */
+    *x = _mm_shuffle_ps(a, bc_x, _MM_SHUFFLE(2, 0, 3, 0));             /* x0 x1 x2 x3 */
+    const __m128 ab_y = _mm_shuffle_ps(a, b, _MM_SHUFFLE(0, 0, 1, 1)); /* y0 y0 y1 y1 */
+    const __m128 bc_y = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 2, 3, 3)); /* y2 y2 y3 y3 */
+    *y = _mm_shuffle_ps(ab_y, bc_y, _MM_SHUFFLE(2, 0, 2, 0));          /* y0 y1 y2 y3 */
+    const __m128 ab_z = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 1, 2, 2)); /* z0 z0 z1 z1 */
+    *z = _mm_shuffle_ps(ab_z, c, _MM_SHUFFLE(3, 0, 2, 0));             /* z0 z1 z2 z3 */
 }
 
 /* The ga__trs_to_affine12 entries of 4 consecutive slots, 4 lanes each: out[4 * e + j] = entry e of slot j. */
@@ -153,10 +153,10 @@ static inline void ga__local_x4(const float* t, const float* q, const float* s, 
     __m128 x = _mm_loadu_ps(q), y = _mm_loadu_ps(q + 4), z = _mm_loadu_ps(q + 8), w = _mm_loadu_ps(q + 12);
     _MM_TRANSPOSE4_PS(x, y, z, w);
     const __m128 one = _mm_set1_ps(1.0f);
-    const __m128 length_squared = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z)),
-                                             _mm_mul_ps(w, w));
-    const __m128 k = _mm_and_ps(_mm_cmpgt_ps(length_squared, _mm_setzero_ps()),
-                                _mm_div_ps(_mm_set1_ps(2.0f), length_squared));
+    const __m128 length_squared =
+        _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z)), _mm_mul_ps(w, w));
+    const __m128 k =
+        _mm_and_ps(_mm_cmpgt_ps(length_squared, _mm_setzero_ps()), _mm_div_ps(_mm_set1_ps(2.0f), length_squared));
     const __m128 kx = _mm_mul_ps(k, x), ky = _mm_mul_ps(k, y), kz = _mm_mul_ps(k, z), kw = _mm_mul_ps(k, w);
     const __m128 xx = _mm_mul_ps(kx, x), yy = _mm_mul_ps(ky, y), zz = _mm_mul_ps(kz, z);
     const __m128 xy = _mm_mul_ps(kx, y), xz = _mm_mul_ps(kx, z), yz = _mm_mul_ps(ky, z);
@@ -190,7 +190,8 @@ static void ga__world_sse2(const int32_t* parents, const float* translations, co
     }
     for (; slot < n; slot++) {
         float local[12];
-        ga__trs_to_affine12(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, local);
+        ga__trs_to_affine12(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot,
+                            local);
         ga__world_slot(&previous, local, 1, slot, parents[slot], out);
     }
 }
