@@ -99,17 +99,19 @@ static int fail(parser* p, const char* message) {
 
 /* Appends "/segment" (escaped per RFC 6901) to the pointer; returns the previous length. */
 static size_t pointer_push(parser* p, const char* segment, size_t length) {
-    size_t saved = p->pointer_length;
-    if (p->pointer_length + 1 < POINTER_MAX) p->pointer[p->pointer_length++] = '/';
-    for (size_t i = 0; i < length && p->pointer_length + 3 < POINTER_MAX; i++) {
+    const size_t saved = p->pointer_length;
+    size_t n = saved < POINTER_MAX ? saved : POINTER_MAX - 1; /* bounded, so GCC can prove every store */
+    if (n + 1 < POINTER_MAX) p->pointer[n++] = '/';
+    for (size_t i = 0; i < length && n + 3 < POINTER_MAX; i++) {
         if (segment[i] == '~' || segment[i] == '/') {
-            p->pointer[p->pointer_length++] = '~';
-            p->pointer[p->pointer_length++] = segment[i] == '~' ? '0' : '1';
+            p->pointer[n++] = '~';
+            p->pointer[n++] = segment[i] == '~' ? '0' : '1';
         } else {
-            p->pointer[p->pointer_length++] = segment[i];
+            p->pointer[n++] = segment[i];
         }
     }
-    p->pointer[p->pointer_length] = '\0';
+    p->pointer[n] = '\0';
+    p->pointer_length = n;
     return saved;
 }
 
