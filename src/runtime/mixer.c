@@ -104,6 +104,7 @@ struct ga_mixer {
     uint32_t active_count;
     uint32_t* active;          /* action indices in activation order */
     int normal_accumulated;    /* some normal action accumulated in this update */
+    int apply_needed;          /* this update: the apply pass has work (0: one full-weight direct layer) */
     uint32_t sync_groups;      /* actions with a sync group */
     int32_t root_slot;         /* -1: no root motion */
     uint32_t root_axes;        /* GA_AXIS_* bits */
@@ -709,6 +710,10 @@ static void ga__action_advance(ga_mixer* m, uint32_t index, double time, double 
     if (!(a->update_weight > 0)) a->root_previous_valid = 0;
 }
 
+/* Below this, 1 - weight changes no float of the result: the rest fill of a cross-fade whose float32
+ * weights sum to 1 within rounding is skipped. */
+#define GA__REST_FILL_EPSILON 6e-8
+
 /* Second half: sample at the clip time and accumulate (in activation order). */
 static void ga__action_blend(ga_mixer* m, uint32_t index) {
     ga__action* a = &m->actions[index];
@@ -719,7 +724,12 @@ static void ga__action_blend(ga_mixer* m, uint32_t index) {
             /* The first normal layer of the update copies its values (accumulate with a zero cumulative
              * weight): sample its targets straight into the mixer pose. */
             ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->pose);
-            for (uint32_t i = 0; i < a->target_count; i++) m->cumulative[a->target_bindings[i]].weight = weight;
+            /* The only active action, at full weight, driving every used binding (once each): apply
+             * would neither rest-fill nor add, so neither it nor the cumulative weights are needed. */
+            if (m->active_count == 1 && weight >= 1 - GA__REST_FILL_EPSILON && m->used_count == a->target_count)
+                m->apply_needed = 0;
+            else
+                for (uint32_t i = 0; i < a->target_count; i++) m->cumulative[a->target_bindings[i]].weight = weight;
         } else {
             ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &a->sample);
         }
@@ -760,12 +770,9 @@ static void ga__follow_leaders(ga_mixer* m) {
     }
 }
 
-/* Below this, 1 - weight changes no float of the result: the rest fill of a cross-fade whose float32
- * weights sum to 1 within rounding is skipped. */
-#define GA__REST_FILL_EPSILON 6e-8
-
 /* PropertyMixer.apply over the used bindings: rest fill below weight 1, then the additive layers. */
 static void ga__apply(ga_mixer* m) {
+    if (!m->apply_needed) return;
     ga__slerp_cache cache;
     cache.t = -1.0f;
     for (uint32_t i = 0; i < m->used_count; i++) {
@@ -790,6 +797,7 @@ void ga_mixer_update(ga_mixer* mixer, double delta) {
     mixer->event_count = 0;
     mixer->events_dropped = 0;
     mixer->normal_accumulated = 0;
+    mixer->apply_needed = 1;
     if (mixer->sync_groups) ga__choose_leaders(mixer);
     for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_advance(mixer, mixer->active[i], time, delta, direction);
     if (mixer->sync_groups) ga__follow_leaders(mixer);
