@@ -18,16 +18,15 @@ typedef struct ga__ramp {
     float t0, t1, v0, v1;
 } ga__ramp;
 
-/* One property an action drives. */
+/* One property an action drives, kept compact (an update streams through them; with many mixers they
+ * miss the cache). Every pose of a mixer and of its actions has the same layout, so one float offset
+ * from the start of a pose block locates the property in each of them. */
 typedef struct ga__action_target {
     uint32_t binding;
+    uint32_t offset;           /* floats from the start of a pose block */
     float mask;                /* per-slot mask weight, > 0 */
-    uint32_t width;            /* copies of the binding's fields: the update touches only targets */
-    uint32_t quaternion;
-    float* value;
-    float* additive;
-    const float* incoming;     /* the value in the action's sample pose */
-    const float* reference;    /* additive: the reference value (quaternions conjugated, normalized) */
+    uint16_t width;            /* copies of the binding's fields: the update touches only targets */
+    uint16_t quaternion;
 } ga__action_target;
 
 typedef struct ga__action {
@@ -397,12 +396,9 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
         ga__action_target* t = &a.targets[a.target_count++];
         t->binding = (uint32_t)binding;
         t->mask = mask;
-        t->width = mixer->bindings[binding].width;
-        t->quaternion = mixer->bindings[binding].quaternion;
-        t->value = mixer->bindings[binding].value;
-        t->additive = mixer->bindings[binding].additive;
-        t->incoming = ga__pose_value(&a.sample, &mixer->bindings[binding]);
-        t->reference = additive ? ga__pose_value(&a.reference, &mixer->bindings[binding]) : NULL;
+        t->width = (uint16_t)mixer->bindings[binding].width;
+        t->quaternion = (uint16_t)mixer->bindings[binding].quaternion;
+        t->offset = (uint32_t)(mixer->bindings[binding].value - (float*)mixer->pose_memory);
     }
     a.unmasked = !additive && a.target_count == clip->track_count;
     for (uint32_t i = 0; i < a.target_count; i++)
@@ -650,32 +646,46 @@ static double ga__update_time(ga_mixer* m, uint32_t index, ga__action* a, double
 static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
     ga__slerp_cache cache;
     cache.t = -1.0f;
+    float* const values = (float*)m->pose_memory;
+    float* const additives = values + m->pose_bytes / sizeof(float) * 2;
+    const float* const incomings = (const float*)a->sample_memory;
+    if (a->blend == GA_BLEND_ADDITIVE) {
+        const float* const references = (const float*)a->reference_memory;
+        for (uint32_t i = 0; i < a->target_count; i++) {
+            const ga__action_target* t = &a->targets[i];
+            ga__cumulative* c = &m->cumulative[t->binding];
+            const double w = weight * (double)t->mask;
+            float* additive = additives + t->offset;
+            const float* incoming = incomings + t->offset;
+            const float* reference = references + t->offset;
+            if (c->additive == 0) { /* add := identity */
+                for (uint32_t k = 0; k < t->width; k++) additive[k] = 0.0f;
+                if (t->quaternion) additive[3] = 1.0f;
+            }
+            if (t->quaternion) {
+                float delta[4];
+                ga__quat_multiply(reference, incoming, delta);
+                ga__mix_additive(4, 1, additive, delta, w, &cache);
+            } else {
+                const float u = (float)w;
+                for (uint32_t k = 0; k < t->width; k++) additive[k] += (incoming[k] - reference[k]) * u;
+            }
+            c->additive += w;
+        }
+        return;
+    }
     for (uint32_t i = 0; i < a->target_count; i++) {
         const ga__action_target* t = &a->targets[i];
         ga__cumulative* c = &m->cumulative[t->binding];
         const double w = weight * (double)t->mask;
-        if (a->blend == GA_BLEND_ADDITIVE) {
-            if (c->additive == 0) { /* add := identity */
-                for (uint32_t k = 0; k < t->width; k++) t->additive[k] = 0.0f;
-                if (t->quaternion) t->additive[3] = 1.0f;
-            }
-            if (t->quaternion) {
-                float delta[4];
-                ga__quat_multiply(t->reference, t->incoming, delta);
-                ga__mix_additive(4, 1, t->additive, delta, w, &cache);
-            } else {
-                const float u = (float)w;
-                for (uint32_t k = 0; k < t->width; k++) t->additive[k] += (t->incoming[k] - t->reference[k]) * u;
-            }
-            c->additive += w;
-            continue;
-        }
+        float* value = values + t->offset;
+        const float* incoming = incomings + t->offset;
         if (c->weight == 0) {
-            memcpy(t->value, t->incoming, t->width * sizeof(float));
+            memcpy(value, incoming, t->width * sizeof(float));
             c->weight = w;
         } else {
             c->weight += w;
-            ga__mix(t->width, t->quaternion, t->value, t->incoming, w / c->weight, &cache);
+            ga__mix(t->width, t->quaternion, value, incoming, w / c->weight, &cache);
         }
     }
 }
