@@ -18,16 +18,15 @@ typedef struct ga__ramp {
     float t0, t1, v0, v1;
 } ga__ramp;
 
-/* One property an action drives. */
+/* One property an action drives, kept compact (an update streams through them; with many mixers they
+ * miss the cache). Every pose of a mixer and of its actions has the same layout, so one float offset
+ * from the start of a pose block locates the property in each of them. */
 typedef struct ga__action_target {
     uint32_t binding;
+    uint32_t offset;           /* floats from the start of a pose block */
     float mask;                /* per-slot mask weight, > 0 */
-    uint32_t width;            /* copies of the binding's fields: the update touches only targets */
-    uint32_t quaternion;
-    float* value;
-    float* additive;
-    const float* incoming;     /* the value in the action's sample pose */
-    const float* reference;    /* additive: the reference value (quaternions conjugated, normalized) */
+    uint16_t width;            /* copies of the binding's fields: the update touches only targets */
+    uint16_t quaternion;
 } ga__action_target;
 
 typedef struct ga__action {
@@ -104,6 +103,7 @@ struct ga_mixer {
     uint32_t active_count;
     uint32_t* active;          /* action indices in activation order */
     int normal_accumulated;    /* some normal action accumulated in this update */
+    int apply_needed;          /* this update: the apply pass has work (0: one full-weight direct layer) */
     uint32_t sync_groups;      /* actions with a sync group */
     int32_t root_slot;         /* -1: no root motion */
     uint32_t root_axes;        /* GA_AXIS_* bits */
@@ -396,12 +396,9 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
         ga__action_target* t = &a.targets[a.target_count++];
         t->binding = (uint32_t)binding;
         t->mask = mask;
-        t->width = mixer->bindings[binding].width;
-        t->quaternion = mixer->bindings[binding].quaternion;
-        t->value = mixer->bindings[binding].value;
-        t->additive = mixer->bindings[binding].additive;
-        t->incoming = ga__pose_value(&a.sample, &mixer->bindings[binding]);
-        t->reference = additive ? ga__pose_value(&a.reference, &mixer->bindings[binding]) : NULL;
+        t->width = (uint16_t)mixer->bindings[binding].width;
+        t->quaternion = (uint16_t)mixer->bindings[binding].quaternion;
+        t->offset = (uint32_t)(mixer->bindings[binding].value - (float*)mixer->pose_memory);
     }
     a.unmasked = !additive && a.target_count == clip->track_count;
     for (uint32_t i = 0; i < a.target_count; i++)
@@ -649,32 +646,46 @@ static double ga__update_time(ga_mixer* m, uint32_t index, ga__action* a, double
 static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
     ga__slerp_cache cache;
     cache.t = -1.0f;
+    float* const values = (float*)m->pose_memory;
+    float* const additives = values + m->pose_bytes / sizeof(float) * 2;
+    const float* const incomings = (const float*)a->sample_memory;
+    if (a->blend == GA_BLEND_ADDITIVE) {
+        const float* const references = (const float*)a->reference_memory;
+        for (uint32_t i = 0; i < a->target_count; i++) {
+            const ga__action_target* t = &a->targets[i];
+            ga__cumulative* c = &m->cumulative[t->binding];
+            const double w = weight * (double)t->mask;
+            float* additive = additives + t->offset;
+            const float* incoming = incomings + t->offset;
+            const float* reference = references + t->offset;
+            if (c->additive == 0) { /* add := identity */
+                for (uint32_t k = 0; k < t->width; k++) additive[k] = 0.0f;
+                if (t->quaternion) additive[3] = 1.0f;
+            }
+            if (t->quaternion) {
+                float delta[4];
+                ga__quat_multiply(reference, incoming, delta);
+                ga__mix_additive(4, 1, additive, delta, w, &cache);
+            } else {
+                const float u = (float)w;
+                for (uint32_t k = 0; k < t->width; k++) additive[k] += (incoming[k] - reference[k]) * u;
+            }
+            c->additive += w;
+        }
+        return;
+    }
     for (uint32_t i = 0; i < a->target_count; i++) {
         const ga__action_target* t = &a->targets[i];
         ga__cumulative* c = &m->cumulative[t->binding];
         const double w = weight * (double)t->mask;
-        if (a->blend == GA_BLEND_ADDITIVE) {
-            if (c->additive == 0) { /* add := identity */
-                for (uint32_t k = 0; k < t->width; k++) t->additive[k] = 0.0f;
-                if (t->quaternion) t->additive[3] = 1.0f;
-            }
-            if (t->quaternion) {
-                float delta[4];
-                ga__quat_multiply(t->reference, t->incoming, delta);
-                ga__mix_additive(4, 1, t->additive, delta, w, &cache);
-            } else {
-                const float u = (float)w;
-                for (uint32_t k = 0; k < t->width; k++) t->additive[k] += (t->incoming[k] - t->reference[k]) * u;
-            }
-            c->additive += w;
-            continue;
-        }
+        float* value = values + t->offset;
+        const float* incoming = incomings + t->offset;
         if (c->weight == 0) {
-            memcpy(t->value, t->incoming, t->width * sizeof(float));
+            memcpy(value, incoming, t->width * sizeof(float));
             c->weight = w;
         } else {
             c->weight += w;
-            ga__mix(t->width, t->quaternion, t->value, t->incoming, w / c->weight, &cache);
+            ga__mix(t->width, t->quaternion, value, incoming, w / c->weight, &cache);
         }
     }
 }
@@ -709,6 +720,10 @@ static void ga__action_advance(ga_mixer* m, uint32_t index, double time, double 
     if (!(a->update_weight > 0)) a->root_previous_valid = 0;
 }
 
+/* Below this, 1 - weight changes no float of the result: the rest fill of a cross-fade whose float32
+ * weights sum to 1 within rounding is skipped. */
+#define GA__REST_FILL_EPSILON 6e-8
+
 /* Second half: sample at the clip time and accumulate (in activation order). */
 static void ga__action_blend(ga_mixer* m, uint32_t index) {
     ga__action* a = &m->actions[index];
@@ -719,7 +734,12 @@ static void ga__action_blend(ga_mixer* m, uint32_t index) {
             /* The first normal layer of the update copies its values (accumulate with a zero cumulative
              * weight): sample its targets straight into the mixer pose. */
             ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->pose);
-            for (uint32_t i = 0; i < a->target_count; i++) m->cumulative[a->target_bindings[i]].weight = weight;
+            /* The only active action, at full weight, driving every used binding (once each): apply
+             * would neither rest-fill nor add, so neither it nor the cumulative weights are needed. */
+            if (m->active_count == 1 && weight >= 1 - GA__REST_FILL_EPSILON && m->used_count == a->target_count)
+                m->apply_needed = 0;
+            else
+                for (uint32_t i = 0; i < a->target_count; i++) m->cumulative[a->target_bindings[i]].weight = weight;
         } else {
             ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &a->sample);
         }
@@ -760,12 +780,9 @@ static void ga__follow_leaders(ga_mixer* m) {
     }
 }
 
-/* Below this, 1 - weight changes no float of the result: the rest fill of a cross-fade whose float32
- * weights sum to 1 within rounding is skipped. */
-#define GA__REST_FILL_EPSILON 6e-8
-
 /* PropertyMixer.apply over the used bindings: rest fill below weight 1, then the additive layers. */
 static void ga__apply(ga_mixer* m) {
+    if (!m->apply_needed) return;
     ga__slerp_cache cache;
     cache.t = -1.0f;
     for (uint32_t i = 0; i < m->used_count; i++) {
@@ -790,6 +807,7 @@ void ga_mixer_update(ga_mixer* mixer, double delta) {
     mixer->event_count = 0;
     mixer->events_dropped = 0;
     mixer->normal_accumulated = 0;
+    mixer->apply_needed = 1;
     if (mixer->sync_groups) ga__choose_leaders(mixer);
     for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_advance(mixer, mixer->active[i], time, delta, direction);
     if (mixer->sync_groups) ga__follow_leaders(mixer);
