@@ -32,7 +32,7 @@ CTEST ?= ctest
 # header's C++ compile check; python3: test scripts).
 DEPS := cmake make gcc g++ pkg-config libjsmn-dev libmeshoptimizer-dev libcmocka-dev python3
 FUZZ_DEPS := clang-14 libclang-rt-14-dev
-CI_DEPS := $(DEPS) $(FUZZ_DEPS) valgrind
+CI_DEPS := $(DEPS) $(FUZZ_DEPS) valgrind clang-format-14
 APT_UPDATE ?= apt-get update
 
 .PHONY: all build configure deps deps-fuzz deps-ci demo test sanitize fuzz consumers bench install clean

@@ -21,8 +21,7 @@ enum { MANY = 1000, MAX_REPS = 99 };
 
 typedef enum bench_case { CASE_BASE, CASE_ONE, CASE_CROSS_FADE, CASE_LAYERS, CASE_COUNT } bench_case;
 static const char* const case_names[CASE_COUNT] = {"base: ga_sample + ga_pose_world", "(a) one action",
-                                                   "(b) cross-fade (2 layers)",
-                                                   "(c) 3 layers + masked additive"};
+                                                   "(b) cross-fade (2 layers)", "(c) 3 layers + masked additive"};
 static const char* const case_keys[CASE_COUNT] = {"base", "a_one_action", "b_cross_fade", "c_layers_additive"};
 
 typedef struct instance {
@@ -239,8 +238,8 @@ int main(int argc, char** argv) {
     for (int c = 0; c < CASE_COUNT; c++)
         for (int k = 0; k < 2; k++) {
             /* about 2e6 node updates per measurement */
-            int frames = frames_total > 0 ? (int)frames_total
-                                          : (int)(2e6 / ((double)counts[k] * ga_rig_node_count(a.rig)) + 1);
+            int frames =
+                frames_total > 0 ? (int)frames_total : (int)(2e6 / ((double)counts[k] * ga_rig_node_count(a.rig)) + 1);
             ns[c][k] = measure(&a, (bench_case)c, counts[k], frames, reps);
         }
     const uint32_t nodes = ga_rig_node_count(a.rig);
@@ -251,9 +250,10 @@ int main(int argc, char** argv) {
         for (int c = 0; c < CASE_COUNT; c++)
             printf("%s\"%s\":{\"instances_1\":%.3f,\"instances_1000\":%.3f}", c ? "," : "", case_keys[c], ns[c][0],
                    ns[c][1]);
-        printf("},\"ratios\":{\"a_over_base_1\":%.3f,\"a_over_base_1000\":%.3f,\"c_over_a_1\":%.3f,\"c_over_a_1000\":%.3f}}\n",
-               ns[CASE_ONE][0] / ns[CASE_BASE][0], ns[CASE_ONE][1] / ns[CASE_BASE][1], ns[CASE_LAYERS][0] / ns[CASE_ONE][0],
-               ns[CASE_LAYERS][1] / ns[CASE_ONE][1]);
+        printf("},\"ratios\":{\"a_over_base_1\":%.3f,\"a_over_base_1000\":%.3f,\"c_over_a_1\":%.3f,\"c_over_a_1000\":%."
+               "3f}}\n",
+               ns[CASE_ONE][0] / ns[CASE_BASE][0], ns[CASE_ONE][1] / ns[CASE_BASE][1],
+               ns[CASE_LAYERS][0] / ns[CASE_ONE][0], ns[CASE_LAYERS][1] / ns[CASE_ONE][1]);
     } else {
         printf("bench_mix: Pab character, %u nodes; CPU %s; kernels %s\n", nodes, cpu, ga_rig_kernel_path(a.rig));
         printf("ns per node per frame (mixer update + ga_pose_world; median of %d)\n", reps);

@@ -196,7 +196,7 @@ static void test_animation_schema(void** state) {
     fails("{" ASSET ",\"animations\":[{\"channels\":[{}],\"samplers\":[{}]}]}", "UNDEFINED_PROPERTY",
           "/animations/0/channels/0");
     fails("{" ASSET ",\"animations\":[{\"channels\":[{\"sampler\":1,\"target\":{\"path\":\"rotation\"}}],\"samplers\":["
-                    "{\"input\":0,\"output\":0}]}]}",
+          "{\"input\":0,\"output\":0}]}]}",
           "UNRESOLVED_REFERENCE", "/animations/0/channels/0/sampler");
 }
 

@@ -39,7 +39,7 @@ static ga_document* mixer_document(void) {
 }
 
 typedef struct fixture {
-    rt_runtime rt;       /* rig, clip of animation 0 ("slide"), a scratch pose for ga_sample */
+    rt_runtime rt; /* rig, clip of animation 0 ("slide"), a scratch pose for ga_sample */
     ga_clip* lift;
     ga_mixer* mixer;
 } fixture;
@@ -80,7 +80,8 @@ static void test_one_action_equals_sample(void** state) {
     ga_mixer_update(f.mixer, 0.25);
     ga_sample(f.rt.clip, 0.25f, NULL, &f.rt.pose);
     for (unsigned node = 0; node < 3; node++)
-        for (int c = 0; c < 3; c++) RT_ASSERT_NEAR(mixed_translation(&f, node)[c], rt_translation(&f.rt, node)[c], 1e-6);
+        for (int c = 0; c < 3; c++)
+            RT_ASSERT_NEAR(mixed_translation(&f, node)[c], rt_translation(&f.rt, node)[c], 1e-6);
     const float* q = ga_mixer_pose(f.mixer)->rotations + 4 * ga_rig_node_slot(f.rt.rig, 1);
     for (int c = 0; c < 4; c++) RT_ASSERT_NEAR(q[c], rt_rotation(&f.rt, 1)[c], 1e-6);
     RT_ASSERT_NEAR(ga_action_time(f.mixer, a), 0.25, 1e-12);
@@ -153,7 +154,7 @@ static void test_fractional_mask(void** state) {
     const double t = 1.0 / 3.0;
     RT_ASSERT_NEAR(mixed_translation(&f, 0)[1], 0.8 * 2 * t + 0.2 * 5, 1e-5);
     for (int c = 0; c < 3; c++) RT_ASSERT_NEAR(mixed_translation(&f, 1)[c], 6.0, 0); /* weight 0: not driven */
-    RT_ASSERT_NEAR(mixed_translation(&f, 2)[2], 0.2 * 3 * t + 0.8 * 7, 1e-5);    /* 0.8 x 0.25 */
+    RT_ASSERT_NEAR(mixed_translation(&f, 2)[2], 0.2 * 3 * t + 0.8 * 7, 1e-5);        /* 0.8 x 0.25 */
     /* the masked-out rotation of node 1 stays at rest too */
     const float* q = ga_mixer_pose(f.mixer)->rotations + 4 * ga_rig_node_slot(f.rt.rig, 1);
     RT_ASSERT_NEAR(q[3], 1.0, 0);
@@ -181,7 +182,6 @@ static void test_additive_on_rest(void** state) {
     fixture_stop(&f);
 }
 
-
 /* An additive clip built once from a raw clip (makeClipAdditive) blends as the sampled difference
  * for LINEAR channels; its keys hold v - v_ref and conj(q_ref) * q. */
 static void test_additive_clip_built_once(void** state) {
@@ -199,7 +199,8 @@ static void test_additive_clip_built_once(void** state) {
         }
         if (t->path == GA_PATH_ROTATION) { /* first key identity: conj(q_ref), w of q_ref > 0 */
             assert_true(t->values[1] < 0.0f);
-            RT_ASSERT_NEAR(t->values[0] * t->values[0] + t->values[1] * t->values[1] + t->values[3] * t->values[3], 1, 1e-6);
+            RT_ASSERT_NEAR(t->values[0] * t->values[0] + t->values[1] * t->values[1] + t->values[3] * t->values[3], 1,
+                           1e-6);
         }
     }
     ga_clip* additive = NULL;
@@ -262,7 +263,8 @@ static void check_loop_events(fixture* f, ga_loop_mode mode, double time_scale, 
             sum += events[e].loop_delta;
         }
         assert_true(count <= 1);
-        if (sum != expected) fail_msg("dt %g scale %g update %d: loop_delta %ld, expected %ld", dt, time_scale, u, sum, expected);
+        if (sum != expected)
+            fail_msg("dt %g scale %g update %d: loop_delta %ld, expected %ld", dt, time_scale, u, sum, expected);
         total_delta += (double)sum;
         /* the clip time stays in range */
         const double t = ga_action_time(f->mixer, a);
@@ -332,7 +334,6 @@ static void test_cross_fade(void** state) {
     RT_ASSERT_NEAR(ga_action_effective_weight(f.mixer, b), 1, 0);
     fixture_stop(&f);
 }
-
 
 /* ---- root motion ---- */
 
@@ -444,7 +445,6 @@ static void test_root_motion_blend(void** state) {
     fixture_stop(&f);
 }
 
-
 /* ---- sync groups ---- */
 
 /* slide (1 s) and lift (2 s) in one group at weights w and 1 - w: one normalized phase after every
@@ -477,7 +477,8 @@ static void test_sync_group_phase(void** state) {
                     ga_action_set_weight(f.mixer, lift, weights[wi]);
                 }
                 /* the leader of this update: the heavier one (weights are set before the update) */
-                const int slide_leads = ga_action_effective_weight(f.mixer, slide) > ga_action_effective_weight(f.mixer, lift);
+                const int slide_leads =
+                    ga_action_effective_weight(f.mixer, slide) > ga_action_effective_weight(f.mixer, lift);
                 const double before = leader_unwrapped;
                 leader_unwrapped += dts[di] / (slide_leads ? 1.0 : 2.0);
                 boundaries += (long)floor(leader_unwrapped) - (long)floor(before);
@@ -485,7 +486,8 @@ static void test_sync_group_phase(void** state) {
                 const double phase_slide = ga_action_time(f.mixer, slide) / 1.0;
                 const double phase_lift = ga_action_time(f.mixer, lift) / 2.0;
                 if (!(fabs(phase_slide - phase_lift) <= 1e-9))
-                    fail_msg("w %g dt %g update %d: phases %.12g and %.12g", weights[wi], dts[di], u, phase_slide, phase_lift);
+                    fail_msg("w %g dt %g update %d: phases %.12g and %.12g", weights[wi], dts[di], u, phase_slide,
+                             phase_lift);
                 RT_ASSERT_NEAR(phase_slide, leader_unwrapped - floor(leader_unwrapped), 1e-9);
                 uint32_t count = 0;
                 const ga_mixer_event* events = ga_mixer_events(f.mixer, &count, NULL);

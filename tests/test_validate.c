@@ -606,14 +606,15 @@ static void test_pointer_unresolved(void** state) {
     builder* b = calloc(1, sizeof *b);
     int in = add_times(b, times2, 2), out = add_floats(b, "VEC3", vec3x2, 6, 0);
     char* mesh = morph_mesh(b, 2, NULL);
-    char*
-        json =
-            pointer_doc(
-                b, "[{\"mesh\":0},{\"matrix\":[2,0,0,0,0,2,0,0,0,0,2,0,0,0,0,1]}]",
-                PTR_CHANNEL("/nodes/7/translation") "," PTR_CHANNEL("/nodes/0/matrix") "," PTR_CHANNEL("/nodes/0/"
-                                                                                                       "weights/2") "," PTR_CHANNEL(
-                    "/nodes/1/scale") "," PTR_CHANNEL("/meshes/0/name") "," PTR_CHANNEL("/nodes/01/translation"),
-                in, out, mesh);
+    char* json = pointer_doc(
+        b, "[{\"mesh\":0},{\"matrix\":[2,0,0,0,0,2,0,0,0,0,2,0,0,0,0,1]}]",
+        PTR_CHANNEL("/nodes/7/translation") "," PTR_CHANNEL("/nodes/0/matrix") "," PTR_CHANNEL(
+            "/nodes/0/"
+            "weights/2") "," PTR_CHANNEL("/nodes/1/scale") "," PTR_CHANNEL("/meshes/0/name") "," PTR_CHANNEL("/nodes/"
+                                                                                                             "01/"
+                                                                                                             "translati"
+                                                                                                             "on"),
+        in, out, mesh);
     ts_diags d;
     validate_json(json, &d);
     expect_at(&d, "KHR_ANIMATION_POINTER_UNRESOLVED_TARGET", PTR_AT(0));

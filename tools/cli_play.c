@@ -18,13 +18,27 @@
 enum { POINTER_MAX = 512 };
 
 typedef enum play_op {
-    OP_PLAY, OP_STOP, OP_RESET, OP_PAUSE, OP_RESUME, OP_SET_TIME, OP_SET_WEIGHT, OP_SET_TIME_SCALE, OP_SET_LOOP,
-    OP_FADE_IN, OP_FADE_OUT, OP_CROSS_FADE_TO, OP_WARP, OP_HALT, OP_SYNC_WITH, OP_COUNT
+    OP_PLAY,
+    OP_STOP,
+    OP_RESET,
+    OP_PAUSE,
+    OP_RESUME,
+    OP_SET_TIME,
+    OP_SET_WEIGHT,
+    OP_SET_TIME_SCALE,
+    OP_SET_LOOP,
+    OP_FADE_IN,
+    OP_FADE_OUT,
+    OP_CROSS_FADE_TO,
+    OP_WARP,
+    OP_HALT,
+    OP_SYNC_WITH,
+    OP_COUNT
 } play_op;
 
-static const char* const op_names[OP_COUNT] = {"play", "stop", "reset", "pause", "resume", "set_time", "set_weight",
-                                              "set_time_scale", "set_loop", "fade_in", "fade_out", "cross_fade_to",
-                                              "warp", "halt", "sync_with"};
+static const char* const op_names[OP_COUNT] = {"play",     "stop",          "reset",          "pause",    "resume",
+                                               "set_time", "set_weight",    "set_time_scale", "set_loop", "fade_in",
+                                               "fade_out", "cross_fade_to", "warp",           "halt",     "sync_with"};
 
 typedef struct play_action {
     char* name;
@@ -454,11 +468,19 @@ static int command_field_allowed(play_op op, const parser* p, int key) {
 typedef struct command_parse {
     play_command* command;
     const play_scenario* scenario;
-    unsigned seen;   /* bit per field: at action value loop duration target from to */
+    unsigned seen; /* bit per field: at action value loop duration target from to */
 } command_parse;
 
-enum { SEEN_AT = 1, SEEN_ACTION = 2, SEEN_VALUE = 4, SEEN_LOOP = 8, SEEN_DURATION = 16, SEEN_TARGET = 32,
-       SEEN_FROM = 64, SEEN_TO = 128 };
+enum {
+    SEEN_AT = 1,
+    SEEN_ACTION = 2,
+    SEEN_VALUE = 4,
+    SEEN_LOOP = 8,
+    SEEN_DURATION = 16,
+    SEEN_TARGET = 32,
+    SEEN_FROM = 64,
+    SEEN_TO = 128
+};
 
 static int get_action_ref(parser* p, int i, const play_scenario* s, uint32_t* out) {
     char* name = get_string(p, i, NULL);
@@ -473,13 +495,15 @@ static int parse_command_member(parser* p, int key, int value, void* user) {
     play_command* c = cp->command;
     if (token_equals(p, key, "do")) return 0; /* read first */
     if (token_equals(p, key, "at")) return cp->seen |= SEEN_AT, get_number(p, value, &c->at);
-    if (token_equals(p, key, "action")) return cp->seen |= SEEN_ACTION, get_action_ref(p, value, cp->scenario, &c->action);
+    if (token_equals(p, key, "action"))
+        return cp->seen |= SEEN_ACTION, get_action_ref(p, value, cp->scenario, &c->action);
     if (!command_field_allowed(c->op, p, key)) return fail(p, "unknown field for this command");
     if (token_equals(p, key, "value")) return cp->seen |= SEEN_VALUE, get_number(p, value, &c->value);
     if (token_equals(p, key, "loop")) return cp->seen |= SEEN_LOOP, get_loop(p, value, &c->loop);
     if (token_equals(p, key, "repetitions")) return get_repetitions(p, value, &c->repetitions);
     if (token_equals(p, key, "duration")) return cp->seen |= SEEN_DURATION, get_number(p, value, &c->duration);
-    if (token_equals(p, key, "target")) return cp->seen |= SEEN_TARGET, get_action_ref(p, value, cp->scenario, &c->target);
+    if (token_equals(p, key, "target"))
+        return cp->seen |= SEEN_TARGET, get_action_ref(p, value, cp->scenario, &c->target);
     if (token_equals(p, key, "warp")) return get_bool(p, value, &c->warp);
     if (token_equals(p, key, "from")) return cp->seen |= SEEN_FROM, get_number(p, value, &c->from);
     if (token_equals(p, key, "to")) return cp->seen |= SEEN_TO, get_number(p, value, &c->to);
@@ -764,7 +788,8 @@ static int quick_action(const char* spec, const ga_document* doc, play_scenario*
         else if (strcmp(field, "repetitions") == 0) {
             double r;
             code = quick_number(spec, value, &r);
-            if (code == CLI_OK && (r < 1 || r != floor(r) || r > 4294967294.0)) code = quick_fail(spec, "bad repetitions");
+            if (code == CLI_OK && (r < 1 || r != floor(r) || r > 4294967294.0))
+                code = quick_fail(spec, "bad repetitions");
             a->repetitions = (uint32_t)r;
         } else if (strcmp(field, "loop") == 0) {
             if (strcmp(value, "once") == 0) a->loop = GA_LOOP_ONCE;
@@ -779,7 +804,8 @@ static int quick_action(const char* spec, const ga_document* doc, play_scenario*
     free(copy);
     if (code != CLI_OK) return code;
     uint32_t existing;
-    if (find_action(s, name, &existing)) snprintf(name + strlen(name) / 2, sizeof name - strlen(name) / 2, "#%zu", index);
+    if (find_action(s, name, &existing))
+        snprintf(name + strlen(name) / 2, sizeof name - strlen(name) / 2, "#%zu", index);
     a->name = strdup(name);
     return a->name ? CLI_OK : quick_fail(spec, "out of memory");
 }
@@ -816,7 +842,7 @@ typedef struct play_state {
     float* joints;
     FILE* out;
     play_format format;
-    ga_mixer_event* events;   /* since the last recorded sample */
+    ga_mixer_event* events; /* since the last recorded sample */
     size_t event_count, event_capacity;
     int first_sample;
 } play_state;
@@ -856,9 +882,9 @@ static void json_sample(play_state* st, const play_scenario* s, size_t update, d
     for (uint32_t a = 0; a < (uint32_t)s->action_count; a++) {
         fputs(a ? ",{\"name\":" : "{\"name\":", out);
         json_action_name(out, s, a);
-        fprintf(out, ",\"time\":%.17g,\"weight\":%.17g,\"time_scale\":%.17g,\"running\":%s}", ga_action_time(st->mixer, a),
-                ga_action_effective_weight(st->mixer, a), ga_action_effective_time_scale(st->mixer, a),
-                ga_action_is_running(st->mixer, a) ? "true" : "false");
+        fprintf(out, ",\"time\":%.17g,\"weight\":%.17g,\"time_scale\":%.17g,\"running\":%s}",
+                ga_action_time(st->mixer, a), ga_action_effective_weight(st->mixer, a),
+                ga_action_effective_time_scale(st->mixer, a), ga_action_is_running(st->mixer, a) ? "true" : "false");
     }
     fputs("],\"nodes\":[", out);
     for (uint32_t node = 0; node < st->doc->node_count; node++) {
@@ -906,8 +932,7 @@ static void table_sample(play_state* st, const play_scenario* s, size_t update, 
         const ga_mixer_event* e = &st->events[i];
         if (e->type == GA_MIXER_EVENT_LOOP)
             fprintf(out, "  event loop      %-16s loop_delta %d\n", s->actions[e->action].name, (int)e->loop_delta);
-        else
-            fprintf(out, "  event finished  %-16s direction %d\n", s->actions[e->action].name, (int)e->direction);
+        else fprintf(out, "  event finished  %-16s direction %d\n", s->actions[e->action].name, (int)e->direction);
     }
     fprintf(out, "  %-16s %12s %10s %10s  %s\n", "action", "time", "weight", "time_scale", "running");
     for (uint32_t a = 0; a < (uint32_t)s->action_count; a++)
@@ -926,7 +951,8 @@ static void table_sample(play_state* st, const play_scenario* s, size_t update, 
                 (double)r[2], (double)r[3], (double)sc[0], (double)sc[1], (double)sc[2]);
         uint32_t weights = ga_rig_weights_count(st->rig, slot);
         for (uint32_t w = 0; w < weights; w++)
-            fprintf(out, "%s%.6g", w ? " " : "  weights ", (double)pose->weights[ga_rig_weights_offset(st->rig, slot) + w]);
+            fprintf(out, "%s%.6g", w ? " " : "  weights ",
+                    (double)pose->weights[ga_rig_weights_offset(st->rig, slot) + w]);
         fputc('\n', out);
     }
 }
@@ -1011,12 +1037,14 @@ static int setup(play_state* st, const play_scenario* s) {
             desc.clip = st->additive_clips[i];
             desc.blend = GA_BLEND_ADDITIVE_CLIP;
         } else {
-            if (!st->clips[a->animation]) r = ga_clip_create(st->doc, st->rig, a->animation, NULL, &st->clips[a->animation]);
+            if (!st->clips[a->animation])
+                r = ga_clip_create(st->doc, st->rig, a->animation, NULL, &st->clips[a->animation]);
             desc.clip = st->clips[a->animation];
         }
         if (r != GA_SUCCESS) break;
         if (a->has_mask) {
-            r = ga_mask_subtrees(st->rig, a->mask_nodes, a->mask_node_count, a->mask_exclude, a->mask_exclude_count, mask);
+            r = ga_mask_subtrees(st->rig, a->mask_nodes, a->mask_node_count, a->mask_exclude, a->mask_exclude_count,
+                                 mask);
             desc.mask = mask;
         }
         uint32_t index = 0;
@@ -1114,7 +1142,8 @@ static void print_help(void) {
           "  -h, --help         show this help and exit\n"
           "\n"
           "Exit status: 0 success, 1 the file could not be loaded, 2 usage error or a bad scenario\n"
-          "(reported with the JSON pointer of the bad field).\n", stdout);
+          "(reported with the JSON pointer of the bad field).\n",
+          stdout);
 }
 
 static int usage_error(const char* message, const char* argument) {
@@ -1125,12 +1154,16 @@ static int usage_error(const char* message, const char* argument) {
 }
 
 static int parse_arguments(int argc, char** argv, play_options* o) {
-    static const struct option long_options[] = {
-        {"script", required_argument, NULL, 's'},     {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},     {"action", required_argument, NULL, 'a'},
-        {"dt", required_argument, NULL, 'd'},         {"count", required_argument, NULL, 'n'},
-        {"sample-every", required_argument, NULL, 'k'}, {"time-scale", required_argument, NULL, 't'},
-        {"help", no_argument, NULL, 'h'},             {NULL, 0, NULL, 0}};
+    static const struct option long_options[] = {{"script", required_argument, NULL, 's'},
+                                                 {"format", required_argument, NULL, 'f'},
+                                                 {"output", required_argument, NULL, 'o'},
+                                                 {"action", required_argument, NULL, 'a'},
+                                                 {"dt", required_argument, NULL, 'd'},
+                                                 {"count", required_argument, NULL, 'n'},
+                                                 {"sample-every", required_argument, NULL, 'k'},
+                                                 {"time-scale", required_argument, NULL, 't'},
+                                                 {"help", no_argument, NULL, 'h'},
+                                                 {NULL, 0, NULL, 0}};
     memset(o, 0, sizeof *o);
     o->dt = 1.0 / 60.0;
     o->count = 60;
@@ -1163,7 +1196,8 @@ static int parse_arguments(int argc, char** argv, play_options* o) {
         case 'n':
         case 'k':
             if (!cli_parse_double(optarg, &number) || number < 1 || number > 1e8 || number != floor(number))
-                return usage_error(c == 'n' ? "--count needs an integer >= 1, got" : "--sample-every needs an integer >= 1, got",
+                return usage_error(c == 'n' ? "--count needs an integer >= 1, got"
+                                            : "--sample-every needs an integer >= 1, got",
                                    optarg);
             if (c == 'n') o->count = (long)number;
             else o->sample_every = (long)number;
@@ -1176,7 +1210,8 @@ static int parse_arguments(int argc, char** argv, play_options* o) {
     if (optind < argc) o->path = argv[optind++];
     if (optind < argc) return usage_error("unexpected argument", argv[optind]);
     if (!o->path) return usage_error("missing FILE", NULL);
-    if (!o->script && !o->quick_action_count) return usage_error("give --script SCENARIO or at least one --action", NULL);
+    if (!o->script && !o->quick_action_count)
+        return usage_error("give --script SCENARIO or at least one --action", NULL);
     if (o->script && o->quick_action_count) return usage_error("--script and --action exclude each other", NULL);
     return CLI_OK;
 }

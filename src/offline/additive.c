@@ -8,7 +8,8 @@
 
 ga_result ga_raw_clip_make_additive(const ga_rig* rig, ga_raw_clip* raw, float reference_time,
                                     const ga_runtime_options* options) {
-    if (!rig || !raw || (raw->track_count && !raw->tracks) || !isfinite(reference_time)) return GA_ERROR_INVALID_ARGUMENT;
+    if (!rig || !raw || (raw->track_count && !raw->tracks) || !isfinite(reference_time))
+        return GA_ERROR_INVALID_ARGUMENT;
     ga_clip* clip = NULL;
     ga_result result = ga_clip_create_from_raw(rig, raw, options, &clip);
     if (result != GA_SUCCESS) return result;

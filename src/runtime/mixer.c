@@ -23,9 +23,9 @@ typedef struct ga__ramp {
  * from the start of a pose block locates the property in each of them. */
 typedef struct ga__action_target {
     uint32_t binding;
-    uint32_t offset;           /* floats from the start of a pose block */
-    float mask;                /* per-slot mask weight, > 0 */
-    uint16_t width;            /* copies of the binding's fields: the update touches only targets */
+    uint32_t offset; /* floats from the start of a pose block */
+    float mask;      /* per-slot mask weight, > 0 */
+    uint16_t width;  /* copies of the binding's fields: the update touches only targets */
     uint16_t quaternion;
 } ga__action_target;
 
@@ -44,9 +44,9 @@ typedef struct ga__action {
     int unmasked;              /* every track bound with mask 1: may sample straight into the mixer pose */
     /* playback state, named as in three.js */
     uint32_t loop;
-    double repetitions;        /* INFINITY = forever */
+    double repetitions; /* INFINITY = forever */
     int clamp_when_finished;
-    int64_t loop_count;        /* -1: not started */
+    int64_t loop_count; /* -1: not started */
     int has_start_time;
     double start_time;
     double time, time_scale, effective_time_scale, weight, effective_weight;
@@ -54,61 +54,61 @@ typedef struct ga__action {
     ga__ramp weight_ramp, time_scale_ramp;
     int has_restore_time_scale;
     double restore_time_scale;
-    int32_t active_index;      /* position in the mixer's active list, -1 when inactive */
-    double clip_time;          /* this update: the clip time to show */
-    double update_weight;      /* this update: the effective weight */
-    uint32_t sync_group;       /* 0: none */
-    int32_t sync_leader;       /* this update: the action whose phase it follows, -1: none (or leads) */
+    int32_t active_index; /* position in the mixer's active list, -1 when inactive */
+    double clip_time;     /* this update: the clip time to show */
+    double update_weight; /* this update: the effective weight */
+    uint32_t sync_group;  /* 0: none */
+    int32_t sync_leader;  /* this update: the action whose phase it follows, -1: none (or leads) */
     /* root motion (ga_mixer_set_root_motion) */
-    int root_bound;            /* the clip drives the root's translation or rotation (mask > 0) */
+    int root_bound; /* the clip drives the root's translation or rotation (mask > 0) */
     float root_mask;
-    double root_loops;         /* whole loops this update adds: end - start each (signed) */
+    double root_loops; /* whole loops this update adds: end - start each (signed) */
     int root_previous_valid;
-    float root_previous[4];    /* translation x y z, yaw of the last evaluated time */
+    float root_previous[4]; /* translation x y z, yaw of the last evaluated time */
     float root_start[4], root_end[4];
 } ga__action;
 
 typedef struct ga__binding {
     uint32_t use_count;
-    uint32_t width;            /* floats: 3, 4 or the slot's morph target count */
-    uint32_t quaternion;       /* 1: slerp */
-    uint32_t path;             /* ga_path: the pose array */
-    uint32_t offset;           /* first float in that array */
-    uint32_t used_index;       /* position in the mixer's used list while use_count > 0 */
-    float* value;              /* in the mixer's pose */
+    uint32_t width;      /* floats: 3, 4 or the slot's morph target count */
+    uint32_t quaternion; /* 1: slerp */
+    uint32_t path;       /* ga_path: the pose array */
+    uint32_t offset;     /* first float in that array */
+    uint32_t used_index; /* position in the mixer's used list while use_count > 0 */
+    float* value;        /* in the mixer's pose */
     float* original;
     float* additive;
 } ga__binding;
 
 /* The per-update accumulation state of a binding, kept dense (the hot data of an update). */
 typedef struct ga__cumulative {
-    double weight;             /* normal layers so far */
-    double additive;           /* additive layers so far */
+    double weight;   /* normal layers so far */
+    double additive; /* additive layers so far */
 } ga__cumulative;
 
 struct ga_mixer {
     ga_allocator allocator;
     const ga_rig* rig;
     double time, time_scale;
-    void* pose_memory;         /* pose, original, additive: three poses in one block */
+    void* pose_memory; /* pose, original, additive: three poses in one block */
     size_t pose_bytes;
     ga_pose pose, original, additive;
-    uint32_t binding_count;    /* 4 per slot: translation, rotation, scale, weights */
+    uint32_t binding_count; /* 4 per slot: translation, rotation, scale, weights */
     ga__binding* bindings;
-    ga__cumulative* cumulative;   /* per binding */
+    ga__cumulative* cumulative; /* per binding */
     uint32_t used_count;
-    uint32_t* used;            /* bindings with use_count > 0 */
+    uint32_t* used; /* bindings with use_count > 0 */
     uint32_t max_actions, action_count;
     ga__action* actions;
     uint32_t active_count;
-    uint32_t* active;          /* action indices in activation order */
-    int normal_accumulated;    /* some normal action accumulated in this update */
-    int apply_needed;          /* this update: the apply pass has work (0: one full-weight direct layer) */
-    uint32_t sync_groups;      /* actions with a sync group */
-    int32_t root_slot;         /* -1: no root motion */
-    uint32_t root_axes;        /* GA_AXIS_* bits */
+    uint32_t* active;       /* action indices in activation order */
+    int normal_accumulated; /* some normal action accumulated in this update */
+    int apply_needed;       /* this update: the apply pass has work (0: one full-weight direct layer) */
+    uint32_t sync_groups;   /* actions with a sync group */
+    int32_t root_slot;      /* -1: no root motion */
+    uint32_t root_axes;     /* GA_AXIS_* bits */
     int root_yaw;
-    double root_weight;        /* per update: sum of weights, sum of weighted deltas */
+    double root_weight; /* per update: sum of weights, sum of weighted deltas */
     double root_sum[4];
     ga_root_motion root_motion;
     uint32_t max_events, event_count, events_dropped;
@@ -252,15 +252,17 @@ ga_result ga_mixer_create(const ga_rig* rig, const ga_mixer_options* options, ga
     m->pose_bytes = (ga_pose_bytes(rig) + 15u) & ~(size_t)15u;
     m->binding_count = 4u * rig->node_count;
     m->pose_memory = m->pose_bytes ? ga__alloc_array(&allocator, 3, m->pose_bytes) : NULL;
-    m->bindings = m->binding_count ? (ga__binding*)ga__alloc_array(&allocator, m->binding_count, sizeof(ga__binding)) : NULL;
-    m->cumulative = m->binding_count ? (ga__cumulative*)ga__alloc_array(&allocator, m->binding_count, sizeof(ga__cumulative)) : NULL;
+    m->bindings =
+        m->binding_count ? (ga__binding*)ga__alloc_array(&allocator, m->binding_count, sizeof(ga__binding)) : NULL;
+    m->cumulative = m->binding_count
+                        ? (ga__cumulative*)ga__alloc_array(&allocator, m->binding_count, sizeof(ga__cumulative))
+                        : NULL;
     m->used = m->binding_count ? (uint32_t*)ga__alloc_array(&allocator, m->binding_count, sizeof(uint32_t)) : NULL;
     m->actions = (ga__action*)ga__alloc_array(&allocator, max_actions, sizeof(ga__action));
     m->active = (uint32_t*)ga__alloc_array(&allocator, max_actions, sizeof(uint32_t));
     m->events = (ga_mixer_event*)ga__alloc_array(&allocator, max_events, sizeof(ga_mixer_event));
     if ((m->pose_bytes && !m->pose_memory) || (m->binding_count && (!m->bindings || !m->cumulative || !m->used)) ||
-        !m->actions || !m->active ||
-        !m->events) {
+        !m->actions || !m->active || !m->events) {
         ga_mixer_free(m);
         return GA_ERROR_OUT_OF_MEMORY;
     }
@@ -430,9 +432,7 @@ uint32_t ga_mixer_action_count(const ga_mixer* mixer) { return mixer ? mixer->ac
 /* ---- root motion ---- */
 
 /* Rotation about +Y of q (the twist of a swing-twist split), radians in (-pi, pi]. */
-static float ga__yaw_of(const float* q) {
-    return 2.0f * atan2f(q[1], q[3]);
-}
+static float ga__yaw_of(const float* q) { return 2.0f * atan2f(q[1], q[3]); }
 
 static float ga__wrap_angle(float a) {
     const float pi = 3.14159265f;
@@ -481,7 +481,8 @@ static void ga__root_accumulate(ga_mixer* m, ga__action* a, const ga_pose* pose,
     if (a->root_previous_valid) {
         const double w = weight * (double)a->root_mask;
         for (int c = 0; c < 3; c++) {
-            const double d = (double)current[c] - a->root_previous[c] + a->root_loops * (a->root_end[c] - a->root_start[c]);
+            const double d =
+                (double)current[c] - a->root_previous[c] + a->root_loops * (a->root_end[c] - a->root_start[c]);
             m->root_sum[c] += w * d;
         }
         const double yaw = ga__wrap_angle(current[3] - a->root_previous[3]) +
@@ -761,7 +762,8 @@ static void ga__choose_leaders(ga_mixer* m) {
             const ga__action* b = &m->actions[m->active[k]];
             if (b->sync_group != a->sync_group || !b->enabled || !(b->duration > 0)) continue;
             const ga__action* current = &m->actions[m->active[best]];
-            if (b->effective_weight > current->effective_weight || (b->effective_weight == current->effective_weight && k < best))
+            if (b->effective_weight > current->effective_weight ||
+                (b->effective_weight == current->effective_weight && k < best))
                 best = k;
         }
         if (best != i) a->sync_leader = (int32_t)m->active[best];
@@ -793,7 +795,8 @@ static void ga__apply(ga_mixer* m) {
         c->additive = 0;
         if (weight >= 1 - GA__REST_FILL_EPSILON && !(additive > 0)) continue;
         const ga__binding* b = &m->bindings[id];
-        if (weight < 1 - GA__REST_FILL_EPSILON) ga__mix(b->width, b->quaternion, b->value, b->original, 1 - weight, &cache);
+        if (weight < 1 - GA__REST_FILL_EPSILON)
+            ga__mix(b->width, b->quaternion, b->value, b->original, 1 - weight, &cache);
         if (additive > 0) ga__mix_additive(b->width, b->quaternion, b->value, b->additive, 1, &cache);
     }
 }
@@ -809,7 +812,8 @@ void ga_mixer_update(ga_mixer* mixer, double delta) {
     mixer->normal_accumulated = 0;
     mixer->apply_needed = 1;
     if (mixer->sync_groups) ga__choose_leaders(mixer);
-    for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_advance(mixer, mixer->active[i], time, delta, direction);
+    for (uint32_t i = 0; i < mixer->active_count; i++)
+        ga__action_advance(mixer, mixer->active[i], time, delta, direction);
     if (mixer->sync_groups) ga__follow_leaders(mixer);
     for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_blend(mixer, mixer->active[i]);
     ga__apply(mixer);
