@@ -327,6 +327,7 @@ static ga_document* run_validation(const char* path, issue_list* list) {
     options.diagnostic = collect_issue;
     options.diagnostic_user = list;
     options.limits.max_diagnostics = UINT64_MAX;
+    options.check_images = 1; /* the validator reports a missing image file as IO_ERROR */
     ga_document* doc = NULL;
     ga_result r = ga_load_file(&options, path, &doc);
     if (r != GA_SUCCESS && list->raw_errors == 0)
