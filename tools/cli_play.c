@@ -968,7 +968,7 @@ static int collect_events(play_state* st) {
         st->events = grown;
         st->event_capacity = capacity;
     }
-    memcpy(st->events + st->event_count, events, count * sizeof *events);
+    if (count) memcpy(st->events + st->event_count, events, count * sizeof *events);
     st->event_count += count;
     return CLI_OK;
 }
