@@ -76,7 +76,7 @@ else fail "deep JSON: no LIMIT_JSON_DEPTH / nesting message"; fi
 printf '%s' '{"asset":{"version":"2.0"},"nodes":[{}],"scenes":[{"nodes":[0]}],"accessors":[{"componentType":5126,"count":268435456,"type":"SCALAR","min":[0],"max":[0]},{"componentType":5126,"count":268435456,"type":"VEC3"}],"animations":[{"samplers":[{"input":0,"output":1}],"channels":[{"sampler":0,"target":{"node":0,"path":"translation"}}]}]}' >"$work/huge_keys.gltf"
 # 1 GB of address space proves nothing large is reserved; an ASan build needs terabytes of shadow
 # address space, so there the refusal itself is checked without the cap.
-if grep -qa AddressSanitizer "$cli"; then vm_limit=unlimited; else vm_limit=1000000; fi
+if grep -qa __asan_init "$cli"; then vm_limit=unlimited; else vm_limit=1000000; fi
 (ulimit -v "$vm_limit" && exec "$cli" sample "$work/huge_keys.gltf") >"$work/out" 2>"$work/err"
 rc=$?
 if [ "$rc" -eq 1 ] && grep -q "LIMIT" "$work/err"; then pass "sample on 2^28 zero-filled keys exits 1 with a limit error"
