@@ -203,8 +203,8 @@ static inline void ga__mat4_mul(const float* a, const float* b, float* out) {
                 a[r] * b[4 * c] + a[4 + r] * b[4 * c + 1] + a[8 + r] * b[4 * c + 2] + a[12 + r] * b[4 * c + 3];
 }
 
-/* Inverse of an affine matrix (last row 0 0 0 1) in double precision. Returns 0 when singular. */
-static inline int ga__affine_inverse(const float* m, float* out) {
+/* Inverse of an affine matrix (last row 0 0 0 1). Returns 0 when singular or not finite. */
+static inline int ga__affine_inverse_f64(const double* m, double* out) {
     const double a = m[0], b = m[4], c = m[8], d = m[1], e = m[5], f = m[9], g = m[2], h = m[6], i = m[10];
     const double co00 = e * i - f * h, co01 = f * g - d * i, co02 = d * h - e * g;
     const double det = a * co00 + b * co01 + c * co02;
@@ -221,11 +221,20 @@ static inline int ga__affine_inverse(const float* m, float* out) {
     r[7] = (b * g - a * h) * k;
     r[8] = (a * e - b * d) * k;
     for (int row = 0; row < 3; row++) {
-        for (int col = 0; col < 3; col++) out[4 * col + row] = (float)r[3 * row + col];
-        out[12 + row] = (float)-(r[3 * row] * m[12] + r[3 * row + 1] * m[13] + r[3 * row + 2] * m[14]);
+        for (int col = 0; col < 3; col++) out[4 * col + row] = r[3 * row + col];
+        out[12 + row] = -(r[3 * row] * m[12] + r[3 * row + 1] * m[13] + r[3 * row + 2] * m[14]);
     }
-    out[3] = out[7] = out[11] = 0.0f;
-    out[15] = 1.0f;
+    out[3] = out[7] = out[11] = 0.0;
+    out[15] = 1.0;
+    return 1;
+}
+
+/* The same inverse for a float matrix: computed in double (ga__affine_inverse_f64), rounded once. */
+static inline int ga__affine_inverse(const float* m, float* out) {
+    double wide[16], inverse[16];
+    for (int e = 0; e < 16; e++) wide[e] = m[e];
+    if (!ga__affine_inverse_f64(wide, inverse)) return 0;
+    for (int e = 0; e < 16; e++) out[e] = (float)inverse[e];
     return 1;
 }
 

@@ -3,6 +3,7 @@
  * exactly; every product is then composed in double, so the large terms of world(joint) *
  * inverseBind that cancel on rigs with big translations keep their digits. Not a per-frame path:
  * plain scalar code, no SIMD variants. */
+#include "runtime/anim_math.h"
 #include "runtime/runtime.h"
 
 #include <math.h>
@@ -41,32 +42,6 @@ static void ga__mat4_mul_f64(const double* a, const double* b, double* out) {
         for (int r = 0; r < 4; r++)
             out[4 * c + r] =
                 a[r] * b[4 * c] + a[4 + r] * b[4 * c + 1] + a[8 + r] * b[4 * c + 2] + a[12 + r] * b[4 * c + 3];
-}
-
-/* Inverse of an affine matrix (last row 0 0 0 1). Returns 0 when singular or not finite. */
-static int ga__affine_inverse_f64(const double* m, double* out) {
-    const double a = m[0], b = m[4], c = m[8], d = m[1], e = m[5], f = m[9], g = m[2], h = m[6], i = m[10];
-    const double co00 = e * i - f * h, co01 = f * g - d * i, co02 = d * h - e * g;
-    const double det = a * co00 + b * co01 + c * co02;
-    if (!(det != 0.0) || !isfinite(det)) return 0;
-    const double k = 1.0 / det;
-    double r[9]; /* row-major inverse of the 3x3 part */
-    r[0] = co00 * k;
-    r[1] = (c * h - b * i) * k;
-    r[2] = (b * f - c * e) * k;
-    r[3] = co01 * k;
-    r[4] = (a * i - c * g) * k;
-    r[5] = (c * d - a * f) * k;
-    r[6] = co02 * k;
-    r[7] = (b * g - a * h) * k;
-    r[8] = (a * e - b * d) * k;
-    for (int row = 0; row < 3; row++) {
-        for (int col = 0; col < 3; col++) out[4 * col + row] = r[3 * row + col];
-        out[12 + row] = -(r[3 * row] * m[12] + r[3 * row + 1] * m[13] + r[3 * row + 2] * m[14]);
-    }
-    out[3] = out[7] = out[11] = 0.0;
-    out[15] = 1.0;
-    return 1;
 }
 
 void ga_pose_world_f64(const ga_rig* rig, const ga_pose* pose, double* out) {
