@@ -889,6 +889,88 @@ static void test_large_unpack(void** state) {
     free(f);
 }
 
+/* The validator's input pre-check on every path: true exactly when a naive loop finds the times
+ * non-negative and strictly increasing, for every length and with a flaw (equal, decreasing,
+ * negative, NaN) at every position. */
+static void test_increasing_precheck_every_position_every_path(void** state) {
+    (void)state;
+    const int best = ga__float_scan_best();
+    enum { N = 40 };
+    float times[N];
+    static const float flaws[4] = {0.0f, -1.0f, NAN, -0.0f}; /* replaced value (0: equal to previous) */
+    for (uint32_t count = 0; count <= N; count++) {
+        for (uint32_t i = 0; i < count; i++) times[i] = 0.25f * (float)i;
+        for (int simd = GA__SCAN_SCALAR_PATH; simd <= best; simd++)
+            assert_true(ga__floats_increasing_using((const uint8_t*)times, count, simd));
+        for (uint32_t at = 0; at < count; at++) {
+            const float saved = times[at];
+            for (int f = 0; f < 4; f++) {
+                times[at] = f == 0 ? (at ? times[at - 1] : 0.0f) : flaws[f];
+                bool expected = times[0] >= 0.0f;
+                for (uint32_t i = 1; i < count; i++) expected = expected && times[i] > times[i - 1];
+                for (int simd = GA__SCAN_SCALAR_PATH; simd <= best; simd++)
+                    if (ga__floats_increasing_using((const uint8_t*)times, count, simd) != expected)
+                        fail_msg("path %d, count %u, flaw %d at %u: expected %d", simd, count, f, at, expected);
+            }
+            times[at] = saved;
+        }
+    }
+}
+
+/* The validator's exact rule for a rotation key (double sum of squares, tolerance 0.00769). */
+static bool exactly_unit(const float q[4]) {
+    double sum = 0.0;
+    for (int k = 0; k < 4; k++) sum += (double)q[k] * (double)q[k];
+    return fabs(sqrt(sum) - 1.0) <= 0.00769;
+}
+
+/* The quaternion pre-check on every path: it stops at the first key that is not surely of unit
+ * length, it never skips a key the exact rule rejects (keys scaled right around both edges of the
+ * tolerance), and it stops at NaN and infinities; packed (16 bytes) and strided (48, CUBICSPLINE). */
+static void test_quat_precheck_every_position_every_path(void** state) {
+    (void)state;
+    const int best = ga__float_scan_best();
+    enum { N = 23 };
+    float data[N * 12];
+    const float unit[4] = {0.5f, -0.5f, 0.5f, 0.5f};
+    unsigned skipped_near_edge = 0;
+    for (uint32_t floats_per = 4; floats_per <= 12; floats_per += 8) {
+        const uint64_t stride = floats_per * 4u;
+        for (uint32_t count = 0; count <= N; count++) {
+            for (uint32_t i = 0; i < count; i++) memcpy(&data[i * floats_per], unit, sizeof unit);
+            for (int simd = GA__SCAN_SCALAR_PATH; simd <= best; simd++)
+                assert_int_equal(ga__quat_unit_skip_using((const uint8_t*)data, 0, count, stride, simd), count);
+            for (uint32_t at = 0; at < count; at++) {
+                float* q = &data[at * floats_per];
+                /* the fine sweep at the last position only (every lane of a vector is reached over the counts) */
+                for (int s = -400; s <= 400 && at == count - 1; s++) {
+                    /* lengths from 0.99 to 1.01 in steps of 2.5e-5, straddling 1 -+ 0.00769 */
+                    const float scale = 1.0f + (float)s * 2.5e-5f;
+                    for (int k = 0; k < 4; k++) q[k] = unit[k] * scale;
+                    for (int simd = GA__SCAN_SCALAR_PATH; simd <= best; simd++) {
+                        uint32_t first = simd == GA__SCAN_SCALAR_PATH ? 0 : at - at % 2; /* any start */
+                        uint32_t stop = ga__quat_unit_skip_using((const uint8_t*)data, first, count, stride, simd);
+                        if (stop != at && stop != count) fail_msg("path %d stopped at %u, flaw at %u", simd, stop, at);
+                        if (stop == count) {
+                            if (!exactly_unit(q)) fail_msg("path %d skipped a non-unit key (scale %.7g)", simd, scale);
+                            if (s <= -300 || s >= 300) skipped_near_edge++;
+                        }
+                    }
+                }
+                const float bad[3] = {NAN, INFINITY, 2.0f};
+                for (int b = 0; b < 3; b++) {
+                    memcpy(q, unit, sizeof unit);
+                    q[b + 1] = bad[b];
+                    for (int simd = GA__SCAN_SCALAR_PATH; simd <= best; simd++)
+                        assert_int_equal(ga__quat_unit_skip_using((const uint8_t*)data, 0, count, stride, simd), at);
+                }
+                memcpy(q, unit, sizeof unit);
+            }
+        }
+    }
+    assert_true(skipped_near_edge > 0); /* the band reaches close to the tolerance */
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_names_and_sizes),
@@ -917,6 +999,8 @@ int main(void) {
         cmocka_unit_test(test_check_min_max_exact),
         cmocka_unit_test(test_check_min_max_with_sparse),
         cmocka_unit_test(test_float_scan_every_position_every_path),
+        cmocka_unit_test(test_increasing_precheck_every_position_every_path),
+        cmocka_unit_test(test_quat_precheck_every_position_every_path),
         cmocka_unit_test(test_check_float_every_position_every_path),
         cmocka_unit_test(test_check_float_bounds_rounding_every_path),
         cmocka_unit_test(test_large_unpack),

@@ -207,6 +207,59 @@ static void test_input_values(void** state) {
     free(b);
 }
 
+/* The messages of `code`, in order, joined by '|'. */
+static void messages_of(const ts_diags* d, const char* code, char* out, size_t size) {
+    out[0] = 0;
+    for (size_t i = 0; i < d->count && i < 256; i++)
+        if (strcmp(d->items[i].code, code) == 0) append(out, size, "%s%s", out[0] ? "|" : "", d->items[i].message);
+}
+
+/* Longer key arrays (past the vector pre-checks' widths): each flaw is reported once, at its own
+ * index, in order, and the clean keys around it are not. */
+static void test_long_inputs_and_rotations(void** state) {
+    (void)state;
+    char got[2048];
+    for (int cubic = 0; cubic <= 1; cubic++) {
+        builder* b = calloc(1, sizeof *b);
+        enum { KEYS = 21 };
+        float t[KEYS], q[KEYS * 3 * 4];
+        for (int i = 0; i < KEYS; i++) t[i] = 0.5f * (float)i;
+        t[9] = t[8];
+        t[17] = -1.0f;
+        const int elements = cubic ? KEYS * 3 : KEYS;
+        for (int e = 0; e < elements; e++) {
+            const int tangent = cubic && e % 3 != 1;
+            const float w = tangent ? 5.0f : 1.0f; /* tangents have no unit-length rule */
+            q[e * 4] = q[e * 4 + 1] = q[e * 4 + 2] = 0.0f;
+            q[e * 4 + 3] = w;
+        }
+        const int key6 = cubic ? 19 : 6, key13 = cubic ? 40 : 13, key19 = cubic ? 58 : 19; /* element indices */
+        q[key6 * 4 + 3] = 2.0f;
+        q[key13 * 4 + 3] = 1.007f; /* within the tolerance */
+        q[key19 * 4 + 3] = 0.99f;
+        int in = add_times(b, t, KEYS), out = add_floats(b, "VEC4", q, (unsigned)elements * 4u, 0);
+        char* json = one_channel(b, "[{}]", in, out, cubic ? "CUBICSPLINE" : "LINEAR",
+                                 "{\"node\":0,\"path\":\"rotation\"}", NULL);
+        ts_diags* d = calloc(1, sizeof *d);
+        assert_int_equal(validate_json(json, d), GA_ERROR_INVALID_GLTF);
+        messages_of(d, "ACCESSOR_ANIMATION_INPUT_NON_INCREASING", got, sizeof got);
+        assert_string_equal(got,
+                            "Animation input accessor element at index 9 is less than or equal to previous: 4 <= 4.");
+        messages_of(d, "ACCESSOR_ANIMATION_INPUT_NEGATIVE", got, sizeof got);
+        assert_string_equal(got, "Animation input accessor element at index 17 is negative: -1.");
+        messages_of(d, "ACCESSOR_ANIMATION_SAMPLER_OUTPUT_NON_NORMALIZED_QUATERNION", got, sizeof got);
+        char want[512];
+        snprintf(want, sizeof want,
+                 "Animation sampler output accessor element at indices %d..%d is not of unit length: 2.|"
+                 "Animation sampler output accessor element at indices %d..%d is not of unit length: %.9g.",
+                 key6 * 4, key6 * 4 + 3, key19 * 4, key19 * 4 + 3, (double)0.99f);
+        assert_string_equal(got, want);
+        free(d);
+        free(json);
+        free(b);
+    }
+}
+
 static void test_sampler_bytestride(void** state) {
     (void)state;
     builder* b = calloc(1, sizeof *b);
@@ -743,6 +796,7 @@ int main(void) {
         cmocka_unit_test(test_input_format),
         cmocka_unit_test(test_input_without_bounds),
         cmocka_unit_test(test_input_values),
+        cmocka_unit_test(test_long_inputs_and_rotations),
         cmocka_unit_test(test_sampler_bytestride),
         cmocka_unit_test(test_cubic_too_few),
         cmocka_unit_test(test_output_count),

@@ -632,6 +632,102 @@ bool ga__float_scan_using(const uint8_t* base, uint32_t count, uint64_t stride, 
     return finite;
 }
 
+/* ---- validator pre-checks (model/validate.c) --------------------------------------------------
+ * Both answer "nothing to report" for the common clean case with a few vector instructions per
+ * value; anything they cannot vouch for goes to the validator's exact scalar code, so the
+ * diagnostics never depend on the path. */
+
+#ifdef GA__SCAN_SSE2
+static bool ga__increasing_sse2(const uint8_t* p, size_t n) {
+    __m128 ok = _mm_castsi128_ps(_mm_set1_epi32(-1));
+    size_t i = 1;
+    for (; i + 4 <= n; i += 4) {
+        __m128 previous = _mm_loadu_ps((const float*)(const void*)(p + 4u * (i - 1)));
+        __m128 current = _mm_loadu_ps((const float*)(const void*)(p + 4u * i));
+        ok = _mm_and_ps(ok, _mm_cmpgt_ps(current, previous)); /* NaN compares false */
+    }
+    if (_mm_movemask_ps(ok) != 0xF) return false;
+    for (; i < n; i++) {
+        float previous, current;
+        memcpy(&previous, p + 4u * (i - 1), 4);
+        memcpy(&current, p + 4u * i, 4);
+        if (!(current > previous)) return false;
+    }
+    return true;
+}
+#endif
+#ifdef GA__SCAN_AVX2
+__attribute__((target("avx2"))) static bool ga__increasing_avx2(const uint8_t* p, size_t n) {
+    __m256 ok = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+    size_t i = 1;
+    for (; i + 8 <= n; i += 8) {
+        __m256 previous = _mm256_loadu_ps((const float*)(const void*)(p + 4u * (i - 1)));
+        __m256 current = _mm256_loadu_ps((const float*)(const void*)(p + 4u * i));
+        ok = _mm256_and_ps(ok, _mm256_cmp_ps(current, previous, _CMP_GT_OQ));
+    }
+    if (_mm256_movemask_ps(ok) != 0xFF) return false;
+    return ga__increasing_sse2(p + 4u * (i - 1), n - (i - 1));
+}
+#endif
+
+bool ga__floats_increasing_using(const uint8_t* p, uint32_t count, int simd) {
+    if (count == 0) return true;
+    float first;
+    memcpy(&first, p, 4);
+    if (!(first >= 0.0f)) return false; /* then all are: each is above the one before */
+#ifdef GA__SCAN_AVX2
+    if (simd == GA__SCAN_AVX2_PATH) return ga__increasing_avx2(p, count);
+#endif
+#ifdef GA__SCAN_SSE2
+    if (simd != GA__SCAN_SCALAR_PATH) return ga__increasing_sse2(p, count);
+#endif
+    (void)simd;
+    for (uint32_t i = 1; i < count; i++) {
+        float previous, current;
+        memcpy(&previous, p + 4u * (i - 1), 4);
+        memcpy(&current, p + 4u * i, 4);
+        if (!(current > previous)) return false;
+    }
+    return true;
+}
+
+/* The float sum of squares is within 4 ulp of the exact one, so inside this band the exact length
+ * is certainly within 1 +- GA__UNIT_LENGTH_TOLERANCE ((1 -+ 0.00769)^2 = 0.98468, 1.01544). */
+#define GA__QUAT_SQUARED_LO 0.98470f
+#define GA__QUAT_SQUARED_HI 1.01543f
+
+static bool ga__quat_surely_unit(const uint8_t* p) {
+    float q[4];
+    memcpy(q, p, sizeof q);
+    float s = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    return s >= GA__QUAT_SQUARED_LO && s <= GA__QUAT_SQUARED_HI; /* NaN: false */
+}
+
+uint32_t ga__quat_unit_skip_using(const uint8_t* p, uint32_t first, uint32_t count, uint64_t stride, int simd) {
+    uint32_t i = first;
+#ifdef GA__SCAN_SSE2
+    if (simd != GA__SCAN_SCALAR_PATH) {
+        const __m128 lo = _mm_set1_ps(GA__QUAT_SQUARED_LO), hi = _mm_set1_ps(GA__QUAT_SQUARED_HI);
+        for (; i + 4 <= count; i += 4) {
+            const uint8_t* q = p + (uint64_t)i * stride;
+            __m128 a = _mm_loadu_ps((const float*)(const void*)q);
+            __m128 b = _mm_loadu_ps((const float*)(const void*)(q + stride));
+            __m128 c = _mm_loadu_ps((const float*)(const void*)(q + 2 * stride));
+            __m128 d = _mm_loadu_ps((const float*)(const void*)(q + 3 * stride));
+            a = _mm_mul_ps(a, a), b = _mm_mul_ps(b, b), c = _mm_mul_ps(c, c), d = _mm_mul_ps(d, d);
+            _MM_TRANSPOSE4_PS(a, b, c, d); /* a: x^2 of the four quaternions, b: y^2, ... */
+            __m128 s = _mm_add_ps(_mm_add_ps(a, b), _mm_add_ps(c, d));
+            int mask = _mm_movemask_ps(_mm_and_ps(_mm_cmpge_ps(s, lo), _mm_cmple_ps(s, hi)));
+            if (mask != 0xF) return i + (uint32_t)__builtin_ctz((unsigned)~mask);
+        }
+    }
+#endif
+    (void)simd;
+    for (; i < count; i++)
+        if (!ga__quat_surely_unit(p + (uint64_t)i * stride)) return i;
+    return count;
+}
+
 /* Fast path for the common case: float data without sparse substitution. Returns true when every
  * value is finite and matches the declared min/max exactly, i.e. when check_elements would report
  * nothing; on any anomaly it returns false and the exact (slow) path below reports it. */

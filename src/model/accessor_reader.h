@@ -121,6 +121,13 @@ int ga__float_scan_best(void);
  * same verdict and the same values. */
 bool ga__float_scan_using(const uint8_t* base, uint32_t count, uint64_t stride, uint32_t components, bool bounds,
                           float* lo, float* hi, int simd);
+/* Validator pre-checks on packed float data, on path `simd` (same answers on every path):
+ * true when the `count` floats at p are >= 0 and strictly increasing (NaN: false). */
+bool ga__floats_increasing_using(const uint8_t* p, uint32_t count, int simd);
+/* The first index i in [first, count) whose quaternion (4 floats at p + i * stride) is not surely
+ * of unit length within the validator's tolerance (float sum of squares outside a safe band, or
+ * NaN), else count. The caller checks that quaternion exactly and continues after it. */
+uint32_t ga__quat_unit_skip_using(const uint8_t* p, uint32_t first, uint32_t count, uint64_t stride, int simd);
 /* ga__check_accessors with the float scan on path `simd`. */
 ga_result ga__check_accessors_using(const ga_document* document, ga_diag_sink* sink, int simd);
 

@@ -107,6 +107,9 @@ static void ga__v_check_input_data(ga_vctx* v, const ga_accessor* input, const g
     if (!ga__v_reader_init(v, &r, input)) return;
     double last = 0.0;
     const uint8_t* floats = ga__reader_float_base(&r);
+    /* The common clean case in a few vector instructions per key; otherwise the loop finds and
+     * reports every issue. */
+    if (floats && r.stride == 4 && ga__floats_increasing_using(floats, input->count, ga__float_scan_best())) return;
     for (uint32_t i = 0; i < input->count; i++) {
         float value = 0.0f;
         if (floats) memcpy(&value, floats + (uint64_t)i * r.stride, sizeof value);
@@ -348,6 +351,19 @@ static void ga__v_check_output_count(ga_vctx* v, const ga_chan_ctx* c, const ga_
                out->count);
 }
 
+/* Reports rotation key `i` (element index) unless its length is within the validator's tolerance. */
+static void ga__v_check_quaternion(ga_vctx* v, const float q[4], uint64_t i, const ga_ptr* sampler_ptr) {
+    double sum = 0.0;
+    for (int k = 0; k < 4; k++) sum += (double)q[k] * (double)q[k];
+    double length = sqrt(sum);
+    if (fabs(length - 1.0) <= GA_UNIT_THRESHOLD_VEC4) return;
+    uint64_t first = i * 4u;
+    ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_SAMPLER_OUTPUT_NON_NORMALIZED_QUATERNION",
+               ga__ptr_text(sampler_ptr),
+               "Animation sampler output accessor element at indices %llu..%llu is not of unit length: %.9g.",
+               (unsigned long long)first, (unsigned long long)(first + 3u), length);
+}
+
 /* Unit length of rotation keys (values only for CUBICSPLINE). Indices are flat component indices. */
 static void ga__v_check_quaternions(ga_vctx* v, const ga_accessor* out, int cubic, const ga_ptr* sampler_ptr) {
     ga_accessor_reader r;
@@ -355,26 +371,26 @@ static void ga__v_check_quaternions(ga_vctx* v, const ga_accessor* out, int cubi
     if (out->type != GA_TYPE_VEC4 || !ga__v_reader_init(v, &r, out)) return;
     int normalize = out->component_type != GA_COMPONENT_FLOAT;
     const uint8_t* floats = normalize ? NULL : ga__reader_float_base(&r);
+    if (floats) {
+        /* Float keys: a vector pre-check skips those surely of unit length; the rest are checked
+         * exactly, in order. For CUBICSPLINE the values are elements 1, 4, 7, ... */
+        const uint8_t* values = cubic ? floats + r.stride : floats;
+        uint64_t step = cubic ? 3u * (uint64_t)r.stride : r.stride;
+        uint32_t n = cubic ? (uint32_t)(((uint64_t)out->count + 1u) / 3u) : out->count;
+        int simd = ga__float_scan_best();
+        for (uint32_t k = ga__quat_unit_skip_using(values, 0, n, step, simd); k < n;
+             k = ga__quat_unit_skip_using(values, k + 1, n, step, simd)) {
+            float q[4];
+            memcpy(q, values + (uint64_t)k * step, sizeof q);
+            ga__v_check_quaternion(v, q, cubic ? 3u * (uint64_t)k + 1u : k, sampler_ptr);
+        }
+        return;
+    }
     for (uint32_t i = 0; i < out->count; i++) {
         float q[4];
-        if (floats) {
-            if (cubic && i % 3u != 1u) continue; /* tangents: no unit-length rule */
-            memcpy(q, floats + (uint64_t)i * r.stride, sizeof q);
-        } else {
-            ga__reader_next_float(&r, &cursor, normalize ? GA_READ_NORMALIZE : 0, q);
-            if (cubic && i % 3u != 1u) continue;
-        }
-        double sum = 0.0;
-        for (int k = 0; k < 4; k++) sum += (double)q[k] * (double)q[k];
-        double length = sqrt(sum);
-        if (fabs(length - 1.0) > GA_UNIT_THRESHOLD_VEC4) {
-            uint64_t first = (uint64_t)i * 4u;
-            ga__report(v->sink, GA_SEVERITY_ERROR, "ACCESSOR_ANIMATION_SAMPLER_OUTPUT_NON_NORMALIZED_QUATERNION",
-                       ga__ptr_text(sampler_ptr),
-                       "Animation sampler output accessor element at indices %llu..%llu is not of unit "
-                       "length: %.9g.",
-                       (unsigned long long)first, (unsigned long long)(first + 3u), length);
-        }
+        ga__reader_next_float(&r, &cursor, normalize ? GA_READ_NORMALIZE : 0, q);
+        if (cubic && i % 3u != 1u) continue; /* tangents: no unit-length rule */
+        ga__v_check_quaternion(v, q, i, sampler_ptr);
     }
 }
 
