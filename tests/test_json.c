@@ -312,6 +312,51 @@ static void test_number_conversion(void** state) {
     free(text);
 }
 
+/* Number extents at every length around the tokenizer's 16-byte digit steps, with the input ending
+ * right after the number (an exact-size heap copy, so ASan sees any read past the end): integer and
+ * fraction digits, exponents, and a non-digit byte (also >= 0x80) right after the digits. */
+static void test_number_extents(void** state) {
+    (void)state;
+    ga_allocator allocator = ga__allocator_or_default(NULL);
+    static const char* const forms[] = {"[%s]", "[0.%s]", "[-%s.5e-7]", "[%s,1]", "[-0.%s ]", "%s"};
+    for (size_t f = 0; f < sizeof forms / sizeof forms[0]; f++) {
+        for (int length = 1; length <= 40; length++) {
+            char digits[48], text[96];
+            for (int k = 0; k < length; k++) digits[k] = (char)('1' + (k * 7) % 9);
+            digits[length] = 0;
+            int n = snprintf(text, sizeof text, forms[f], digits);
+            char* exact = malloc((size_t)n);
+            assert_non_null(exact);
+            memcpy(exact, text, (size_t)n);
+            ga_diag_sink sink;
+            ga__sink_init(&sink, NULL, NULL, 0);
+            ga_json json;
+            assert_int_equal(ga__json_parse(exact, (size_t)n, &allocator, NULL, &sink, &json), GA_SUCCESS);
+            const ga_json_token* number = &json.tokens[json.count > 1 ? 1 : 0];
+            const char* start = text[0] == '[' ? text + 1 : text;
+            size_t extent = strcspn(start, ",] ");
+            assert_int_equal(number->type, GA_JSON_NUMBER);
+            assert_int_equal(number->start, (uint32_t)(start - text));
+            assert_int_equal(number->end - number->start, extent);
+            ga__json_free(&json, &allocator);
+            /* a byte that is no digit right after the digits makes the value invalid, at its start */
+            static const char bad[3] = {'x', (char)0x80, ':'};
+            for (int b = 0; b < 3 && text[0] == '[' && 1 + extent + 1 < (size_t)n; b++) {
+                text[1 + extent] = bad[b];
+                memcpy(exact, text, (size_t)n);
+                ts_diags d;
+                memset(&d, 0, sizeof d);
+                ga__sink_init(&sink, ts_collect, &d, 0);
+                assert_int_equal(ga__json_parse(exact, (size_t)n, &allocator, NULL, &sink, &json),
+                                 GA_ERROR_INVALID_JSON);
+                assert_true(ts_has_offset(&d, "INVALID_JSON", 1));
+                ga__json_free(&json, &allocator);
+            }
+            free(exact);
+        }
+    }
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_syntax_errors),
@@ -324,6 +369,7 @@ int main(void) {
         cmocka_unit_test(test_token_structure),
         cmocka_unit_test(test_token_bound_ignores_strings),
         cmocka_unit_test(test_number_conversion),
+        cmocka_unit_test(test_number_extents),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

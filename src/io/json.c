@@ -122,18 +122,34 @@ static bool ga__is_digit(unsigned char c) { return (unsigned)(c - '0') < 10u; }
 
 /* RFC 8259 number grammar: -?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?  Returns the end of the
  * longest valid number at `i`, or `i` when none starts there. */
+/* Index of the first byte at or after i that is not an ASCII digit (or n). Sixteen bytes per step
+ * where the input has them: glTF numbers carry up to 9 or 17 significant digits. */
+static inline __attribute__((always_inline)) size_t ga__skip_digits(const unsigned char* s, size_t n, size_t i) {
+#ifdef GA_JSON_SSE2
+    if (i + 16 <= n) {
+        const __m128i below = _mm_set1_epi8('0' - 1), above = _mm_set1_epi8('9' + 1);
+        for (;;) {
+            __m128i v = _mm_loadu_si128((const __m128i*)(const void*)(s + i));
+            /* signed compares: bytes >= 0x80 are negative, so not digits */
+            int digits = _mm_movemask_epi8(_mm_and_si128(_mm_cmpgt_epi8(v, below), _mm_cmplt_epi8(v, above)));
+            if (digits != 0xFFFF) return i + (size_t)__builtin_ctz(~(unsigned)digits);
+            i += 16;
+            if (i + 16 > n) break;
+        }
+    }
+#endif
+    while (i < n && ga__is_digit(s[i])) i++;
+    return i;
+}
+
 static inline __attribute__((always_inline)) size_t ga__scan_number(const unsigned char* s, size_t n, size_t i) {
     size_t start = i;
     if (i < n && s[i] == '-') i++;
     if (i >= n) return start;
     if (s[i] == '0') i++;
-    else if (s[i] >= '1' && s[i] <= '9') {
-        while (i < n && ga__is_digit(s[i])) i++;
-    } else return start;
-    if (i + 1 < n && s[i] == '.' && ga__is_digit(s[i + 1])) {
-        i += 2;
-        while (i < n && ga__is_digit(s[i])) i++;
-    }
+    else if (s[i] >= '1' && s[i] <= '9') i = ga__skip_digits(s, n, i + 1);
+    else return start;
+    if (i + 1 < n && s[i] == '.' && ga__is_digit(s[i + 1])) i = ga__skip_digits(s, n, i + 2);
     if (i < n && (s[i] == 'e' || s[i] == 'E')) {
         size_t j = i + 1;
         if (j < n && (s[j] == '+' || s[j] == '-')) j++;

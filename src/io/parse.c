@@ -177,7 +177,14 @@ static void ga__type_mismatch(parser* p, uint32_t value, const char* leaf, const
  * fraction or exponent accepted when integral (spec: "1e0" and "2.0" are integers). */
 typedef enum int_status { INT_OK, INT_NOT_INTEGER, INT_NEGATIVE, INT_TOO_BIG } int_status;
 
-static int_status ga__number_as_u64(const parser* p, uint32_t token, uint64_t* out) {
+#if defined(__GNUC__) || defined(__clang__)
+#    define GA__NOINLINE __attribute__((noinline))
+#else
+#    define GA__NOINLINE
+#endif
+
+/* Signs, overflow, exponents and fractions (out of line: the fast path below stays small). */
+static GA__NOINLINE int_status ga__number_as_u64_slow(const parser* p, uint32_t token, uint64_t* out) {
     const ga_json_token* t = ga__tok(p, token);
     const char* s = p->json->text + t->start;
     size_t n = t->end - t->start;
@@ -212,6 +219,22 @@ static int_status ga__number_as_u64(const parser* p, uint32_t token, uint64_t* o
     }
     *out = (uint64_t)d;
     return INT_OK;
+}
+
+static inline int_status ga__number_as_u64(const parser* p, uint32_t token, uint64_t* out) {
+    const ga_json_token* t = ga__tok(p, token);
+    const char* s = p->json->text + t->start;
+    size_t n = t->end - t->start;
+    if (n - 1u < 19u) { /* the usual index or count: 1 to 19 plain digits, which cannot overflow */
+        uint64_t v = 0;
+        size_t k = 0;
+        for (unsigned d; k < n && (d = (unsigned)(unsigned char)s[k] - '0') < 10u; k++) v = v * 10u + d;
+        if (k == n) {
+            *out = v;
+            return INT_OK;
+        }
+    }
+    return ga__number_as_u64_slow(p, token, out);
 }
 
 /* An index into a collection of `count` objects. Reports and returns false when invalid. */
