@@ -3,6 +3,7 @@
 #include "test_support.h"
 
 #include "core/internal.h"
+#include "model/property.h"
 #include "model/target.h"
 
 #include <string.h>
@@ -386,6 +387,59 @@ static void test_interpolation_rules(void** state) {
     assert_int_equal(ga__target_accessor_type(&t), GA_TYPE_NONE);
 }
 
+/* Rest values: node TRS as the rig holds them, weights from node, else mesh, else zeros. */
+static void test_rest_values(void** state) {
+    (void)state;
+    fixture f;
+    fixture_init(&f);
+    static const float mesh_weights[2] = {0.25f, 0.5f};
+    f.meshes[0].weights = mesh_weights;
+    f.meshes[0].weights_count = 2;
+    f.nodes[1].translation[0] = 2.0f;
+    f.nodes[1].rotation[3] = 2.0f; /* not unit: the rest value is renormalized */
+    f.nodes[1].scale[1] = 3.0f;
+    float v[4] = {-1, -1, -1, -1};
+    ga_resolved_target t = resolve(&f, "/nodes/1/translation");
+    assert_true(ga__target_rest_value(&f.doc, &t, v));
+    assert_true(v[0] == 2.0f && v[1] == 0.0f && v[2] == 0.0f);
+    t = resolve(&f, "/nodes/1/rotation");
+    assert_true(ga__target_rest_value(&f.doc, &t, v));
+    assert_true(v[0] == 0.0f && v[1] == 0.0f && v[2] == 0.0f && v[3] == 1.0f);
+    t = resolve(&f, "/nodes/1/scale");
+    assert_true(ga__target_rest_value(&f.doc, &t, v));
+    assert_true(v[0] == 0.0f && v[1] == 3.0f && v[2] == 0.0f);
+    t = resolve_classic(&f, 1, GA_PATH_SCALE);
+    assert_true(ga__target_rest_value(&f.doc, &t, v));
+    assert_true(v[1] == 3.0f);
+
+    float w[3] = {-1, -1, -1};
+    t = resolve(&f, "/nodes/0/weights"); /* mesh weights padded with zeros */
+    assert_true(ga__target_rest_value(&f.doc, &t, w));
+    assert_true(w[0] == 0.25f && w[1] == 0.5f && w[2] == 0.0f);
+    t = resolve(&f, "/nodes/0/weights/1");
+    w[0] = -1;
+    assert_true(ga__target_rest_value(&f.doc, &t, w));
+    assert_true(w[0] == 0.5f && w[1] == 0.5f); /* one float written */
+    static const float node_weights[1] = {0.75f};
+    f.nodes[0].weights = node_weights; /* node weights win, padded with zeros */
+    f.nodes[0].weights_count = 1;
+    t = resolve(&f, "/nodes/0/weights");
+    assert_true(ga__target_rest_value(&f.doc, &t, w));
+    assert_true(w[0] == 0.75f && w[1] == 0.0f && w[2] == 0.0f);
+    t = resolve(&f, "/meshes/0/weights/2");
+    assert_true(ga__target_rest_value(&f.doc, &t, w));
+    assert_true(w[0] == 0.0f);
+    t = resolve(&f, "/meshes/0/weights/0");
+    assert_true(ga__target_rest_value(&f.doc, &t, w));
+    assert_true(w[0] == 0.25f);
+
+    /* not resolved: no value */
+    t = resolve(&f, "/nodes/7/translation");
+    assert_false(ga__target_rest_value(&f.doc, &t, v));
+    t = resolve(&f, "/nodes/0/matrix");
+    assert_false(ga__target_rest_value(&f.doc, &t, v));
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_classic_channels),      cmocka_unit_test(test_pointer_equals_classic),
@@ -393,6 +447,7 @@ int main(void) {
         cmocka_unit_test(test_pointer_unmodelled),    cmocka_unit_test(test_template_table),
         cmocka_unit_test(test_interpolation_rules),   cmocka_unit_test(test_template_metadata),
         cmocka_unit_test(test_unmodelled_rows_typed), cmocka_unit_test(test_read_only_node_rows),
+        cmocka_unit_test(test_rest_values),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
