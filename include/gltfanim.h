@@ -318,6 +318,178 @@ typedef struct ga_scene {
     ga_string name;
 } ga_scene;
 
+/* Animatable objects (KHR_animation_pointer targets). Every value holds its default when the JSON
+ * does not give it (or gives a wrong type, reported as an error that does not block loading); the
+ * has_* flags say what the JSON defines, and a NULL pointer or a zero `present` says that an
+ * enclosing object is absent. */
+
+typedef struct ga_texture_transform {     /* KHR_texture_transform on a textureInfo */
+    float offset[2];                      /* default 0, 0 */
+    float rotation;                       /* radians, default 0 */
+    float scale[2];                       /* default 1, 1 */
+    uint32_t tex_coord;                   /* the extension's texCoord, else the textureInfo's */
+    uint8_t has_offset, has_rotation, has_scale, has_tex_coord; /* given in the JSON */
+} ga_texture_transform;
+
+typedef struct ga_texture_info {
+    int32_t index;                        /* texture, -1 when absent or invalid */
+    uint32_t tex_coord;                   /* default 0 */
+    float scale;                          /* `scale` of normal textures, `strength` of occlusionTexture; default 1 */
+    uint8_t has_tex_coord, has_scale;     /* given in the JSON */
+    uint8_t has_transform;                /* the KHR_texture_transform object exists */
+    uint8_t reserved_;
+    ga_texture_transform transform;       /* defaults when !has_transform */
+} ga_texture_info;
+
+typedef enum ga_alpha_mode { GA_ALPHA_OPAQUE = 0, GA_ALPHA_MASK = 1, GA_ALPHA_BLEND = 2 } ga_alpha_mode;
+
+/* The KHR_materials_* (and ADOBE_materials_*) extensions with Object Model properties. Each has
+ * `present` (the extension object exists); textures are NULL when absent. */
+typedef struct ga_material_anisotropy {
+    float strength, rotation;             /* anisotropyStrength, anisotropyRotation: default 0, 0 */
+    const ga_texture_info* texture;       /* anisotropyTexture */
+    uint8_t present, has_strength, has_rotation;
+} ga_material_anisotropy;
+
+typedef struct ga_material_clearcoat {
+    float factor, roughness_factor;       /* clearcoatFactor, clearcoatRoughnessFactor: default 0, 0 */
+    const ga_texture_info* texture;       /* clearcoatTexture */
+    const ga_texture_info* roughness_texture; /* clearcoatRoughnessTexture */
+    const ga_texture_info* normal_texture;    /* clearcoatNormalTexture (its `scale`) */
+    uint8_t present, has_factor, has_roughness_factor;
+} ga_material_clearcoat;
+
+typedef struct ga_material_scalar_extension { /* dispersion, emissive_strength, ior: one value */
+    float value;                          /* dispersion (default 0), emissiveStrength (1), ior (1.5) */
+    uint8_t present, has_value;
+} ga_material_scalar_extension;
+
+typedef struct ga_material_iridescence {
+    float factor, ior;                    /* iridescenceFactor (default 0), iridescenceIor (1.3) */
+    float thickness_minimum, thickness_maximum; /* default 100, 400 (nanometres) */
+    const ga_texture_info* texture;       /* iridescenceTexture */
+    const ga_texture_info* thickness_texture; /* iridescenceThicknessTexture */
+    uint8_t present, has_factor, has_ior, has_thickness_minimum, has_thickness_maximum;
+} ga_material_iridescence;
+
+typedef struct ga_material_sheen {
+    float color_factor[3];                /* sheenColorFactor, default 0, 0, 0 */
+    float roughness_factor;               /* sheenRoughnessFactor, default 0 */
+    const ga_texture_info* color_texture; /* sheenColorTexture */
+    const ga_texture_info* roughness_texture; /* sheenRoughnessTexture */
+    uint8_t present, has_color_factor, has_roughness_factor;
+} ga_material_sheen;
+
+typedef struct ga_material_specular {
+    float factor;                         /* specularFactor, default 1 */
+    float color_factor[3];                /* specularColorFactor, default 1, 1, 1 */
+    const ga_texture_info* texture;       /* specularTexture */
+    const ga_texture_info* color_texture; /* specularColorTexture */
+    uint8_t present, has_factor, has_color_factor;
+} ga_material_specular;
+
+typedef struct ga_material_transmission {
+    float factor;                         /* transmissionFactor, default 0 */
+    const ga_texture_info* texture;       /* transmissionTexture */
+    uint8_t present, has_factor;
+} ga_material_transmission;
+
+typedef struct ga_material_volume {
+    float thickness_factor;               /* default 0 */
+    float attenuation_distance;           /* default +infinity */
+    float attenuation_color[3];           /* default 1, 1, 1 */
+    const ga_texture_info* thickness_texture;
+    uint8_t present, has_thickness_factor, has_attenuation_distance, has_attenuation_color;
+} ga_material_volume;
+
+typedef struct ga_material_clearcoat_specular { /* ADOBE_materials_clearcoat_specular */
+    float ior, specular_factor;           /* clearcoatIor (default 1.5), clearcoatSpecularFactor (1) */
+    const ga_texture_info* texture;       /* clearcoatSpecularTexture */
+    uint8_t present, has_ior, has_specular_factor;
+} ga_material_clearcoat_specular;
+
+typedef struct ga_material_clearcoat_tint { /* ADOBE_materials_clearcoat_tint */
+    float factor[3];                      /* clearcoatTintFactor, default 1, 1, 1 */
+    const ga_texture_info* texture;       /* clearcoatTintTexture */
+    uint8_t present, has_factor;
+} ga_material_clearcoat_tint;
+
+typedef struct ga_material_extensions {
+    ga_material_anisotropy anisotropy;
+    ga_material_clearcoat clearcoat;
+    ga_material_scalar_extension dispersion, emissive_strength, ior;
+    ga_material_iridescence iridescence;
+    ga_material_sheen sheen;
+    ga_material_specular specular;
+    ga_material_transmission transmission;
+    ga_material_volume volume;
+    ga_material_clearcoat_specular clearcoat_specular;
+    ga_material_clearcoat_tint clearcoat_tint;
+} ga_material_extensions;
+
+typedef struct ga_material {
+    float base_color_factor[4];           /* pbrMetallicRoughness; default 1, 1, 1, 1 */
+    float metallic_factor, roughness_factor; /* default 1, 1 */
+    float emissive_factor[3];             /* default 0, 0, 0 */
+    float alpha_cutoff;                   /* default 0.5 */
+    ga_alpha_mode alpha_mode;             /* default OPAQUE */
+    uint8_t double_sided;                 /* default 0 */
+    uint8_t has_pbr_metallic_roughness;   /* the pbrMetallicRoughness object exists */
+    uint8_t has_base_color_factor, has_metallic_factor, has_roughness_factor;
+    uint8_t has_emissive_factor, has_alpha_cutoff, has_alpha_mode, has_double_sided;
+    const ga_texture_info* base_color_texture;         /* NULL when absent */
+    const ga_texture_info* metallic_roughness_texture; /* NULL when absent */
+    const ga_texture_info* normal_texture;    /* `scale` in ga_texture_info.scale; NULL when absent */
+    const ga_texture_info* occlusion_texture; /* `strength` in ga_texture_info.scale; NULL when absent */
+    const ga_texture_info* emissive_texture;  /* NULL when absent */
+    const ga_material_extensions* extensions; /* NULL when the material uses none of them */
+    ga_string name;
+} ga_material;
+
+typedef enum ga_camera_type { GA_CAMERA_INVALID = 0, GA_CAMERA_PERSPECTIVE = 1, GA_CAMERA_ORTHOGRAPHIC = 2 } ga_camera_type;
+
+typedef struct ga_camera_perspective {
+    float yfov, znear;                    /* required (0 when missing, reported) */
+    float zfar, aspect_ratio;             /* no default: meaningful only when has_zfar / has_aspect_ratio */
+    uint8_t present, has_yfov, has_znear, has_zfar, has_aspect_ratio;
+} ga_camera_perspective;
+
+typedef struct ga_camera_orthographic {
+    float xmag, ymag, znear, zfar;        /* all required (0 when missing, reported) */
+    uint8_t present, has_xmag, has_ymag, has_znear, has_zfar;
+} ga_camera_orthographic;
+
+typedef struct ga_camera {
+    ga_camera_type type;                  /* INVALID when `type` is missing or unknown (reported) */
+    ga_camera_perspective perspective;
+    ga_camera_orthographic orthographic;
+    ga_string name;
+} ga_camera;
+
+typedef enum ga_light_type {
+    GA_LIGHT_INVALID = 0, GA_LIGHT_DIRECTIONAL = 1, GA_LIGHT_POINT = 2, GA_LIGHT_SPOT = 3
+} ga_light_type;
+
+typedef struct ga_light {                 /* KHR_lights_punctual */
+    ga_light_type type;                   /* INVALID when missing or unknown (reported) */
+    float color[3];                       /* default 1, 1, 1 */
+    float intensity;                      /* default 1 */
+    float range;                          /* no default (infinite): meaningful only when has_range */
+    float inner_cone_angle, outer_cone_angle; /* spot; default 0, pi/4 */
+    uint8_t has_color, has_intensity, has_range;
+    uint8_t has_spot;                     /* the `spot` object exists */
+    uint8_t has_inner_cone_angle, has_outer_cone_angle;
+    ga_string name;
+} ga_light;
+
+typedef struct ga_node_extensions {       /* per node: KHR_lights_punctual and KHR_node_visibility */
+    int32_t light;                        /* KHR_lights_punctual light, -1 when absent */
+    uint8_t visible;                      /* KHR_node_visibility `visible`, default 1 */
+    uint8_t has_visibility;               /* the KHR_node_visibility object exists */
+    uint8_t has_visible;                  /* `visible` is in the JSON */
+    uint8_t reserved_;
+} ga_node_extensions;
+
 typedef struct ga_document {
     ga_asset asset;
     int32_t scene;                        /* default scene, -1 when absent */
@@ -329,6 +501,12 @@ typedef struct ga_document {
     const ga_buffer_view* buffer_views; uint32_t buffer_view_count;
     const ga_buffer* buffers;        uint32_t buffer_count;
     const ga_animation* animations;  uint32_t animation_count;
+    const ga_material* materials;    uint32_t material_count;
+    const ga_camera* cameras;        uint32_t camera_count;
+    const ga_light* lights;          uint32_t light_count; /* KHR_lights_punctual */
+    const ga_node_extensions* node_extensions; /* node_count entries; NULL when extensionsUsed has neither
+                                             KHR_lights_punctual nor KHR_node_visibility (then no node has a
+                                             light and every node is visible) */
     const ga_string* extensions_used;     uint32_t extensions_used_count;
     const ga_string* extensions_required; uint32_t extensions_required_count;
     const uint32_t* node_order;           /* node_count node indices, every parent before its children */

@@ -8,12 +8,80 @@
 
 #include <string.h>
 
-/* Nodes: 0 with mesh 0 (3 morph targets), 1 without mesh, 2 with mesh 1 (no morph targets). */
+/* Nodes: 0 with mesh 0 (3 morph targets), 1 without mesh, 2 with mesh 1 (no morph targets).
+ * Material 0, camera 0 and light 0 have every enclosing object (all textureInfos with
+ * KHR_texture_transform, every extension, perspective and orthographic, spot) and define the
+ * properties without defaults; node 1 has KHR_node_visibility. */
 typedef struct fixture {
     ga_document doc;
     ga_node nodes[3];
     ga_mesh meshes[2];
+    ga_material materials[1];
+    ga_material_extensions extensions;
+    ga_texture_info textures[20];
+    ga_camera cameras[1];
+    ga_light lights[1];
+    ga_node_extensions node_extensions[3];
 } fixture;
+
+static const ga_texture_info* next_texture(fixture* f, uint32_t* used) {
+    ga_texture_info* info = &f->textures[(*used)++];
+    info->scale = 1.0f;
+    info->has_transform = 1;
+    info->transform.scale[0] = info->transform.scale[1] = 1.0f;
+    return info;
+}
+
+static void fixture_objects(fixture* f) {
+    uint32_t used = 0;
+    ga_material* m = &f->materials[0];
+    m->has_pbr_metallic_roughness = 1;
+    m->base_color_texture = next_texture(f, &used);
+    m->metallic_roughness_texture = next_texture(f, &used);
+    m->normal_texture = next_texture(f, &used);
+    m->occlusion_texture = next_texture(f, &used);
+    m->emissive_texture = next_texture(f, &used);
+    ga_material_extensions* x = &f->extensions;
+    x->anisotropy.present = x->clearcoat.present = x->dispersion.present = x->emissive_strength.present = 1;
+    x->ior.present = x->iridescence.present = x->sheen.present = x->specular.present = 1;
+    x->transmission.present = x->volume.present = x->clearcoat_specular.present = x->clearcoat_tint.present = 1;
+    x->anisotropy.texture = next_texture(f, &used);
+    x->clearcoat.texture = next_texture(f, &used);
+    x->clearcoat.roughness_texture = next_texture(f, &used);
+    x->clearcoat.normal_texture = next_texture(f, &used);
+    x->iridescence.texture = next_texture(f, &used);
+    x->iridescence.thickness_texture = next_texture(f, &used);
+    x->sheen.color_texture = next_texture(f, &used);
+    x->sheen.roughness_texture = next_texture(f, &used);
+    x->specular.texture = next_texture(f, &used);
+    x->specular.color_texture = next_texture(f, &used);
+    x->transmission.texture = next_texture(f, &used);
+    x->volume.thickness_texture = next_texture(f, &used);
+    x->clearcoat_specular.texture = next_texture(f, &used);
+    x->clearcoat_tint.texture = next_texture(f, &used);
+    m->extensions = x;
+    ga_camera* c = &f->cameras[0];
+    c->perspective.present = c->orthographic.present = 1;
+    c->perspective.has_zfar = c->perspective.has_aspect_ratio = 1;
+    c->perspective.has_yfov = c->perspective.has_znear = 1;
+    c->orthographic.has_xmag = c->orthographic.has_ymag = c->orthographic.has_znear = c->orthographic.has_zfar = 1;
+    c->perspective.zfar = 100.0f;
+    f->lights[0].has_spot = 1;
+    f->lights[0].has_range = 1;
+    f->lights[0].range = 7.0f;
+    for (int i = 0; i < 3; i++) {
+        f->node_extensions[i].light = -1;
+        f->node_extensions[i].visible = 1;
+    }
+    f->node_extensions[1].has_visibility = 1;
+    f->doc.materials = f->materials;
+    f->doc.material_count = 1;
+    f->doc.cameras = f->cameras;
+    f->doc.camera_count = 1;
+    f->doc.lights = f->lights;
+    f->doc.light_count = 1;
+    f->doc.node_extensions = f->node_extensions;
+}
 
 static void fixture_init(fixture* f) {
     memset(f, 0, sizeof *f);
@@ -31,14 +99,17 @@ static void fixture_init(fixture* f) {
     f->doc.node_count = 3;
     f->doc.meshes = f->meshes;
     f->doc.mesh_count = 2;
+    fixture_objects(f);
 }
 
-static ga_resolved_target resolve(const fixture* f, const char* pointer) {
+static ga_resolved_target resolve_in(const ga_document* doc, const char* pointer) {
     ga_resolved_target t;
     memset(&t, 0xA5, sizeof t); /* every field must be written */
-    ga__target_resolve_pointer(&f->doc, pointer, strlen(pointer), &t);
+    ga__target_resolve_pointer(doc, pointer, strlen(pointer), &t);
     return t;
 }
+
+static ga_resolved_target resolve(const fixture* f, const char* pointer) { return resolve_in(&f->doc, pointer); }
 
 static ga_resolved_target resolve_classic(const fixture* f, int32_t node, ga_path path) {
     ga_animation_channel channel;
@@ -158,24 +229,14 @@ static void test_pointer_weights(void** state) {
     assert_int_equal(t.components, 1);
     assert_int_equal(ga__target_accessor_type(&t), GA_TYPE_SCALAR);
 
-    t = resolve(&f, "/meshes/0/weights");
-    assert_int_equal(t.status, GA_TARGET_RESOLVED);
-    assert_int_equal(t.object, GA_TARGET_OBJECT_MESH);
-    assert_int_equal(t.index, 0);
-    assert_int_equal(t.element, -1);
-    assert_int_equal(t.components, 3);
-    assert_string_equal(t.row->pointer, "/meshes/{}/weights");
-
-    t = resolve(&f, "/meshes/0/weights/0");
-    assert_int_equal(t.object, GA_TARGET_OBJECT_MESH);
-    assert_int_equal(t.element, 0);
-
+    /* mesh weights are not in the glTF Object Model */
+    assert_unresolved(&f, "/meshes/0/weights", "not in the glTF Object Model");
+    assert_unresolved(&f, "/meshes/0/weights/0", "not in the glTF Object Model");
     assert_unresolved(&f, "/nodes/0/weights/3", "weight index out of range");
     assert_unresolved(&f, "/nodes/0/weights/x", "invalid weights element");
     assert_unresolved(&f, "/nodes/0/weights/01", "invalid weights element");
     assert_unresolved(&f, "/nodes/0/weights/0/0", "invalid weights element");
-    assert_unresolved(&f, "/meshes/1/weights", "the mesh has no morph targets");
-    assert_unresolved(&f, "/meshes/1/weights/0", "the mesh has no morph targets");
+    assert_unresolved(&f, "/meshes/1/weights", "not in the glTF Object Model");
     t = resolve(&f, "/nodes/1/weights"); /* no mesh: the validator's own code, not a reason */
     assert_int_equal(t.status, GA_TARGET_NO_MORPHS);
     assert_int_equal(resolve(&f, "/nodes/2/weights/0").status, GA_TARGET_NO_MORPHS);
@@ -215,10 +276,9 @@ static void test_pointer_unmodelled(void** state) {
     (void)state;
     fixture f;
     fixture_init(&f);
-    assert_status(&f, "/materials/0/pbrMetallicRoughness/baseColorFactor", GA_TARGET_UNMODELLED);
-    assert_status(&f, "/cameras/0/perspective/yfov", GA_TARGET_UNMODELLED);
-    assert_status(&f, "/extensions/KHR_lights_punctual/lights/0/color", GA_TARGET_UNMODELLED);
-    assert_status(&f, "/nodes/0/extensions/KHR_node_visibility/visible", GA_TARGET_UNMODELLED);
+    assert_status(&f, "/nodes/0/extensions/EXT_lights_ies/multiplier", GA_TARGET_UNMODELLED);
+    assert_status(&f, "/extensions/EXT_lights_image_based/lights/0/intensity", GA_TARGET_UNMODELLED);
+    assert_status(&f, "/materials/0/extensions/KHR_materials_unknown/x", GA_TARGET_UNMODELLED);
     assert_status(&f, "/nodes/0/extras", GA_TARGET_UNMODELLED);
     assert_status(&f, "/meshes/0/extensions/x", GA_TARGET_UNMODELLED);
     assert_status(&f, "/node~0s/0/translation", GA_TARGET_UNMODELLED); /* "node~s" */
@@ -251,10 +311,17 @@ static void test_template_table(void** state) {
         char pointer[160];
         instantiate(row->pointer, pointer, sizeof pointer);
         assert_true(strlen(pointer) + 1 < sizeof pointer);
+        if (row->object == GA_TARGET_OBJECT_NODE && row->location.holder == GA_HOLDER_NODE_EXTENSIONS)
+            pointer[7] = '1'; /* "/nodes/1/...": the node with the extension */
         ga_resolved_target t = resolve(&f, pointer);
         if (row->flags & GA_TEMPLATE_UNMODELLED) {
             if (t.status != GA_TARGET_UNMODELLED || t.row != row) fail_msg("row %s not matched", row->pointer);
             assert_int_equal(t.object, GA_TARGET_OBJECT_NONE);
+            continue;
+        }
+        if (row->flags & GA_TEMPLATE_NOT_IN_OBJECT_MODEL) {
+            if (t.status != GA_TARGET_UNRESOLVED || strcmp(t.reason, "not in the glTF Object Model") != 0)
+                fail_msg("row %s outside the Object Model resolved", row->pointer);
             continue;
         }
         if (row->flags & GA_TEMPLATE_READ_ONLY) {
@@ -312,51 +379,143 @@ static void test_template_metadata(void** state) {
     }
 }
 
-/* Pointers into objects the document does not model yet carry their row's type and default, and
- * are never rejected, whatever their index. */
-static void test_unmodelled_rows_typed(void** state) {
+/* Materials, cameras, lights and node visibility are checked against the document: the object
+ * index, the property, and that it is defined or defaulted with its enclosing object present. */
+static void test_modelled_rows(void** state) {
     (void)state;
     fixture f;
     fixture_init(&f);
-    ga_resolved_target t = resolve(&f, "/materials/7/pbrMetallicRoughness/baseColorFactor");
-    assert_int_equal(t.status, GA_TARGET_UNMODELLED);
-    assert_non_null(t.row);
+    ga_resolved_target t = resolve(&f, "/materials/0/pbrMetallicRoughness/baseColorFactor");
+    assert_int_equal(t.status, GA_TARGET_RESOLVED);
+    assert_int_equal(t.object, GA_TARGET_OBJECT_MATERIAL);
     assert_int_equal(t.value_type, GA_VALUE_TYPE_FLOAT4);
     assert_int_equal(t.components, 4);
+    assert_false(t.slerp);
     assert_int_equal(ga__target_accessor_type(&t), GA_TYPE_VEC4);
-    assert_string_equal(t.row->parent, "/materials/{}/pbrMetallicRoughness");
-    assert_true(t.row->default_value[0] == 1.0f && t.row->default_value[3] == 1.0f);
+    assert_unresolved(&f, "/materials/1/pbrMetallicRoughness/baseColorFactor", "material index out of range");
+    assert_unresolved(&f, "/materials/0/doubleSided", "read-only material property");
+    assert_unresolved(&f, "/materials/0/normalTexture/offset", "not a material property");
+    assert_unresolved(&f, "/materials/0/pbrMetallicRoughness/baseColorFactor/1", "not a material property");
+    assert_unresolved(&f, "/materials/0/normalTexture/extensions/KHR_texture_transform/texCoord",
+                      "not in the glTF Object Model");
+    assert_unresolved(&f, "/cameras/1/perspective/yfov", "camera index out of range");
+    assert_unresolved(&f, "/extensions/KHR_lights_punctual/lights/1/color", "light index out of range");
+    assert_unresolved(&f, "/nodes/3/extensions/KHR_node_visibility/visible", "node index out of range");
 
-    t = resolve(&f, "/materials/0/normalTexture/extensions/KHR_texture_transform/texCoord");
-    assert_int_equal(t.status, GA_TARGET_UNMODELLED);
-    assert_int_equal(t.value_type, GA_VALUE_TYPE_INT);
-    assert_int_equal(t.row->default_kind, GA_DEFAULT_TEXCOORD);
-    assert_true(t.interpolations == 1u << GA_INTERPOLATION_STEP);
-    assert_string_equal(t.row->parent, "/materials/{}/normalTexture/extensions/KHR_texture_transform");
-
-    t = resolve(&f, "/extensions/KHR_lights_punctual/lights/3/spot/outerConeAngle");
-    assert_int_equal(t.status, GA_TARGET_UNMODELLED);
-    assert_string_equal(t.row->parent, "/extensions/KHR_lights_punctual/lights/{}/spot");
-    assert_float_equal(t.row->default_value[0], 0.785398163f, 1e-7f);
-    t = resolve(&f, "/cameras/0/perspective/zfar");
-    assert_int_equal(t.row->default_kind, GA_DEFAULT_NONE);
     t = resolve(&f, "/nodes/1/extensions/KHR_node_visibility/visible");
-    assert_int_equal(t.status, GA_TARGET_UNMODELLED);
+    assert_int_equal(t.status, GA_TARGET_RESOLVED);
     assert_int_equal(t.value_type, GA_VALUE_TYPE_BOOL);
-    assert_true(t.row->default_value[0] == 1.0f);
+    assert_true(t.interpolations == 1u << GA_INTERPOLATION_STEP);
+    assert_false(ga__target_allows(&t, GA_INTERPOLATION_LINEAR));
+
+    /* enclosing objects absent: undefined, still typed */
+    t = resolve(&f, "/nodes/0/extensions/KHR_node_visibility/visible");
+    assert_int_equal(t.status, GA_TARGET_UNDEFINED);
+    assert_string_equal(t.reason, "its enclosing object is absent");
+    assert_int_equal(t.object, GA_TARGET_OBJECT_NODE);
+    assert_int_equal(ga__target_accessor_type(&t), GA_TYPE_SCALAR);
+    f.textures[2].has_transform = 0; /* normalTexture */
+    assert_int_equal(resolve(&f, "/materials/0/normalTexture/extensions/KHR_texture_transform/offset").status,
+                     GA_TARGET_UNDEFINED);
+    assert_int_equal(resolve(&f, "/materials/0/normalTexture/scale").status, GA_TARGET_RESOLVED);
+    f.materials[0].normal_texture = NULL;
+    assert_int_equal(resolve(&f, "/materials/0/normalTexture/scale").status, GA_TARGET_UNDEFINED);
+    f.materials[0].has_pbr_metallic_roughness = 0;
+    assert_int_equal(resolve(&f, "/materials/0/pbrMetallicRoughness/metallicFactor").status, GA_TARGET_UNDEFINED);
+    f.materials[0].has_metallic_factor = 1; /* defined values need no check of the parent */
+    assert_int_equal(resolve(&f, "/materials/0/pbrMetallicRoughness/metallicFactor").status, GA_TARGET_RESOLVED);
+    assert_int_equal(resolve(&f, "/materials/0/alphaCutoff").status, GA_TARGET_RESOLVED);
+    f.extensions.ior.present = 0;
+    assert_int_equal(resolve(&f, "/materials/0/extensions/KHR_materials_ior/ior").status, GA_TARGET_UNDEFINED);
+    f.materials[0].extensions = NULL;
+    assert_int_equal(resolve(&f, "/materials/0/extensions/KHR_materials_volume/thicknessFactor").status,
+                     GA_TARGET_UNDEFINED);
+    f.lights[0].has_spot = 0;
+    assert_int_equal(resolve(&f, "/extensions/KHR_lights_punctual/lights/0/spot/innerConeAngle").status,
+                     GA_TARGET_UNDEFINED);
+    f.doc.node_extensions = NULL;
+    assert_int_equal(resolve(&f, "/nodes/1/extensions/KHR_node_visibility/visible").status, GA_TARGET_UNDEFINED);
+
+    /* no default: defined or undefined */
+    assert_int_equal(resolve(&f, "/extensions/KHR_lights_punctual/lights/0/range").status, GA_TARGET_RESOLVED);
+    f.lights[0].has_range = 0;
+    t = resolve(&f, "/extensions/KHR_lights_punctual/lights/0/range");
+    assert_int_equal(t.status, GA_TARGET_UNDEFINED);
+    assert_string_equal(t.reason, "not defined and without a default");
+    f.cameras[0].perspective.has_aspect_ratio = 0;
+    assert_int_equal(resolve(&f, "/cameras/0/perspective/aspectRatio").status, GA_TARGET_UNDEFINED);
+    assert_int_equal(resolve(&f, "/cameras/0/perspective/zfar").status, GA_TARGET_RESOLVED);
+    f.cameras[0].orthographic.present = 0;
+    f.cameras[0].orthographic.has_xmag = 0;
+    assert_int_equal(resolve(&f, "/cameras/0/orthographic/xmag").status, GA_TARGET_UNDEFINED);
+
+    /* unmodelled rows stay typed and unchecked */
     t = resolve(&f, "/nodes.length");
     assert_int_equal(t.status, GA_TARGET_UNMODELLED);
     assert_int_equal(t.row->object, GA_TARGET_OBJECT_ROOT);
     assert_true(t.row->flags & GA_TEMPLATE_READ_ONLY);
-
-    /* no row, or not an index: unmodelled without a row */
-    assert_null(resolve(&f, "/materials/0/pbrMetallicRoughness/colour").row);
-    assert_null(resolve(&f, "/materials/x/alphaCutoff").row);
-    assert_int_equal(resolve(&f, "/materials/x/alphaCutoff").status, GA_TARGET_UNMODELLED);
-    assert_int_equal(resolve(&f, "/materials").status, GA_TARGET_UNMODELLED);
+    t = resolve(&f, "/extensions/EXT_lights_image_based/lights/9/rotation");
+    assert_int_equal(t.status, GA_TARGET_UNMODELLED);
+    assert_int_equal(t.value_type, GA_VALUE_TYPE_FLOAT4);
     assert_null(resolve(&f, "/scene/0").row);
-    /* node extensions stay unchecked, the node index is */
-    assert_unresolved(&f, "/nodes/3/extensions/KHR_node_visibility/visible", "node index out of range");
+}
+
+/* Every modelled row's rest value on an object where nothing is defined but every enclosing object
+ * exists is the row's default: the parser's defaults (loaded from JSON) agree with the table. */
+static void test_defaults_agree_with_table(void** state) {
+    (void)state;
+    static const char json[] =
+        "{\"asset\":{\"version\":\"2.0\"},\"extensionsUsed\":[\"KHR_node_visibility\",\"KHR_lights_punctual\","
+        "\"KHR_texture_transform\",\"KHR_materials_anisotropy\",\"KHR_materials_clearcoat\",\"KHR_materials_"
+        "dispersion\",\"KHR_materials_emissive_strength\",\"KHR_materials_ior\",\"KHR_materials_iridescence\","
+        "\"KHR_materials_sheen\",\"KHR_materials_specular\",\"KHR_materials_transmission\",\"KHR_materials_volume\","
+        "\"ADOBE_materials_clearcoat_specular\",\"ADOBE_materials_clearcoat_tint\"],"
+        "\"textures\":[{}],\"nodes\":[{\"extensions\":{\"KHR_node_visibility\":{}}}],"
+        "\"extensions\":{\"KHR_lights_punctual\":{\"lights\":[{\"type\":\"spot\",\"spot\":{}}]}},"
+        "\"materials\":[{\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0,\"texCoord\":2,"
+        "\"extensions\":{\"KHR_texture_transform\":{}}}},"
+        "\"extensions\":{\"KHR_materials_anisotropy\":{},\"KHR_materials_clearcoat\":{\"clearcoatNormalTexture\":"
+        "{\"index\":0}},\"KHR_materials_dispersion\":{},\"KHR_materials_emissive_strength\":{},"
+        "\"KHR_materials_ior\":{},\"KHR_materials_iridescence\":{},\"KHR_materials_sheen\":{},"
+        "\"KHR_materials_specular\":{},\"KHR_materials_transmission\":{},\"KHR_materials_volume\":{},"
+        "\"ADOBE_materials_clearcoat_specular\":{},\"ADOBE_materials_clearcoat_tint\":{}}}]}";
+    ga_load_options options;
+    memset(&options, 0, sizeof options);
+    ga_document* doc = NULL;
+    assert_int_equal(ga_load_memory(&options, json, sizeof json - 1, NULL, &doc), GA_SUCCESS);
+    uint32_t count = 0, checked = 0;
+    const ga_target_template* rows = ga__target_templates(&count);
+    for (uint32_t i = 0; i < count; i++) {
+        const ga_target_template* row = &rows[i];
+        if (row->location.holder == GA_HOLDER_NONE || row->default_kind != GA_DEFAULT_CONSTANT) continue;
+        bool textured = row->location.texture != GA_NO_TEXTURE;
+        if (textured && !strstr(row->pointer, "/baseColorTexture/") &&
+            !strstr(row->pointer, "clearcoatNormalTexture/scale"))
+            continue; /* the other textureInfos are absent here */
+        char pointer[160];
+        instantiate(row->pointer, pointer, sizeof pointer);
+        ga_resolved_target t = resolve_in(doc, pointer);
+        if (t.status != GA_TARGET_RESOLVED) fail_msg("%s: status %d", pointer, (int)t.status);
+        float v[4] = {-7, -7, -7, -7};
+        assert_true(ga__target_rest_value(doc, &t, v));
+        for (uint32_t k = 0; k < t.components; k++)
+            if (!(v[k] == row->default_value[k]))
+                fail_msg("%s[%u]: %g, table %g", pointer, k, v[k], row->default_value[k]);
+        checked++;
+    }
+    if (checked < 36) fail_msg("only %u rows checked", checked);
+    /* the texCoord fallback: the textureInfo's texCoord */
+    const ga_texture_info* info = doc->materials[0].base_color_texture;
+    assert_non_null(info);
+    assert_int_equal(info->transform.tex_coord, 2);
+    assert_false(info->transform.has_tex_coord);
+    assert_true(info->has_transform);
+    assert_null(doc->materials[0].normal_texture);
+    assert_int_equal(doc->lights[0].type, GA_LIGHT_SPOT);
+    assert_false(doc->lights[0].has_range);
+    ga_resolved_target t = resolve_in(doc, "/extensions/KHR_lights_punctual/lights/0/range");
+    assert_int_equal(t.status, GA_TARGET_UNDEFINED);
+    ga_document_free(doc);
 }
 
 /* Node properties the Object Model lists as read-only are rejected as such. */
@@ -426,12 +585,24 @@ static void test_rest_values(void** state) {
     t = resolve(&f, "/nodes/0/weights");
     assert_true(ga__target_rest_value(&f.doc, &t, w));
     assert_true(w[0] == 0.75f && w[1] == 0.0f && w[2] == 0.0f);
-    t = resolve(&f, "/meshes/0/weights/2");
-    assert_true(ga__target_rest_value(&f.doc, &t, w));
-    assert_true(w[0] == 0.0f);
-    t = resolve(&f, "/meshes/0/weights/0");
-    assert_true(ga__target_rest_value(&f.doc, &t, w));
-    assert_true(w[0] == 0.25f);
+    /* modelled objects: the document's value (the parser stores defaults) */
+    f.materials[0].base_color_factor[1] = 0.5f;
+    t = resolve(&f, "/materials/0/pbrMetallicRoughness/baseColorFactor");
+    assert_true(ga__target_rest_value(&f.doc, &t, v));
+    assert_true(v[0] == 0.0f && v[1] == 0.5f && v[2] == 0.0f && v[3] == 0.0f);
+    t = resolve(&f, "/extensions/KHR_lights_punctual/lights/0/range");
+    assert_true(ga__target_rest_value(&f.doc, &t, v));
+    assert_true(v[0] == 7.0f);
+    f.node_extensions[1].visible = 0;
+    t = resolve(&f, "/nodes/1/extensions/KHR_node_visibility/visible");
+    assert_true(ga__target_rest_value(&f.doc, &t, v));
+    assert_true(v[0] == 0.0f);
+    f.node_extensions[1].visible = 1;
+    assert_true(ga__target_rest_value(&f.doc, &t, v));
+    assert_true(v[0] == 1.0f);
+    f.lights[0].has_range = 0; /* undefined without default: no value */
+    t = resolve(&f, "/extensions/KHR_lights_punctual/lights/0/range");
+    assert_false(ga__target_rest_value(&f.doc, &t, v));
 
     /* not resolved: no value */
     t = resolve(&f, "/nodes/7/translation");
@@ -442,12 +613,12 @@ static void test_rest_values(void** state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_classic_channels),      cmocka_unit_test(test_pointer_equals_classic),
-        cmocka_unit_test(test_pointer_weights),       cmocka_unit_test(test_pointer_failures),
-        cmocka_unit_test(test_pointer_unmodelled),    cmocka_unit_test(test_template_table),
-        cmocka_unit_test(test_interpolation_rules),   cmocka_unit_test(test_template_metadata),
-        cmocka_unit_test(test_unmodelled_rows_typed), cmocka_unit_test(test_read_only_node_rows),
-        cmocka_unit_test(test_rest_values),
+        cmocka_unit_test(test_classic_channels),    cmocka_unit_test(test_pointer_equals_classic),
+        cmocka_unit_test(test_pointer_weights),     cmocka_unit_test(test_pointer_failures),
+        cmocka_unit_test(test_pointer_unmodelled),  cmocka_unit_test(test_template_table),
+        cmocka_unit_test(test_interpolation_rules), cmocka_unit_test(test_template_metadata),
+        cmocka_unit_test(test_modelled_rows),       cmocka_unit_test(test_defaults_agree_with_table),
+        cmocka_unit_test(test_read_only_node_rows), cmocka_unit_test(test_rest_values),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -571,11 +571,10 @@ static void test_pointer_valid(void** state) {
     (void)state;
     builder* b = calloc(1, sizeof *b);
     int in = add_times(b, times2, 2), out = add_floats(b, "VEC3", vec3x2, 6, 0);
-    char* json =
-        pointer_doc(b, "[{},{\"matrix\":[2,0,0,0,0,2,0,0,0,0,2,0,0,0,0,1]}]",
-                    PTR_CHANNEL("/nodes/0/translation") "," PTR_CHANNEL("/nodes/1/translation") "," PTR_CHANNEL(
-                        "/materials/0/pbrMetallicRoughness/baseColorFactor"),
-                    in, out, NULL);
+    char* json = pointer_doc(b, "[{},{\"matrix\":[2,0,0,0,0,2,0,0,0,0,2,0,0,0,0,1]}]",
+                             PTR_CHANNEL("/nodes/0/translation") "," PTR_CHANNEL(
+                                 "/nodes/1/translation") "," PTR_CHANNEL("/materials/0/emissiveFactor"),
+                             in, out, "\"materials\":[{}]");
     ts_diags d;
     expect_clean(&d, validate_json(json, &d));
     free(json);
@@ -660,8 +659,12 @@ static void test_pointer_duplicates(void** state) {
     expect_at(&d, "ANIMATION_DUPLICATE_TARGETS", "/animations/0/channels/0/target");
     expect_at(&d, "ANIMATION_DUPLICATE_TARGETS", "/animations/1/channels/0/target");
     expect_at(&d, "ANIMATION_DUPLICATE_TARGETS", "/animations/1/channels/2/target");
-    expect_at(&d, "ANIMATION_DUPLICATE_TARGETS", "/animations/1/channels/4/target");
-    assert_int_equal(d.errors, 4);
+    /* mesh weights are not in the glTF Object Model: no target, hence no duplicate */
+    expect_at(&d, "KHR_ANIMATION_POINTER_UNRESOLVED_TARGET",
+              "/animations/1/channels/4/target/extensions/KHR_animation_pointer/pointer");
+    expect_at(&d, "KHR_ANIMATION_POINTER_UNRESOLVED_TARGET",
+              "/animations/1/channels/5/target/extensions/KHR_animation_pointer/pointer");
+    assert_int_equal(d.errors, 5);
     free(rest);
     free(json);
     free(mesh);

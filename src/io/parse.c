@@ -629,7 +629,8 @@ static bool ga__extension_supported(const ga_string* name) {
     static const char* const supported[] = {
         "KHR_mesh_quantization", "EXT_meshopt_compression",    "KHR_meshopt_compression", "KHR_animation_pointer",
         "KHR_texture_transform", "KHR_texture_basisu",         "EXT_texture_webp",        "EXT_texture_avif",
-        "KHR_lights_punctual",   "KHR_draco_mesh_compression", "KHR_materials_variants",  "EXT_mesh_gpu_instancing"};
+        "KHR_lights_punctual",   "KHR_draco_mesh_compression", "KHR_materials_variants",  "EXT_mesh_gpu_instancing",
+        "KHR_node_visibility"};
     for (size_t i = 0; i < sizeof supported / sizeof supported[0]; i++) {
         size_t n = strlen(supported[i]);
         if (name->length == n && memcmp(name->data, supported[i], n) == 0) return true;
@@ -1612,6 +1613,13 @@ static ga_result ga__parse_document_tokens(parser* p, const ga_json* json, ga_di
     PARSE_COLLECTION(p, &root, COL_ANIMATIONS, ga_animation, animations, animation_count,
                      ga__parse_animation(p, e_.token, item_));
     ga__parse_image_uris(p, &root);
+    ga_object_tokens objects = {root.count[COL_MATERIALS] ? root.collection[COL_MATERIALS] : 0,
+                                root.count[COL_CAMERAS] ? root.collection[COL_CAMERAS] : 0,
+                                root.count[COL_NODES] ? root.collection[COL_NODES] : 0, root.extensions,
+                                root.count[COL_TEXTURES]};
+    ga_result objects_result = ga__parse_animatable_objects(json, p->arena, p->limits, sink, &objects, doc);
+    if (objects_result == GA_ERROR_OUT_OF_MEMORY) p->out_of_memory = true;
+    else if (objects_result != GA_SUCCESS) p->limit_hit = true;
     ga__check_extensions(p);
     if (p->out_of_memory) return GA_ERROR_OUT_OF_MEMORY;
     if (p->limit_hit) return GA_ERROR_LIMIT_EXCEEDED;

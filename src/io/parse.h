@@ -32,6 +32,19 @@ typedef struct ga_parsed {
 ga_result ga__parse_document(const ga_json* json, ga_arena* arena, const ga_limits* limits, ga_diag_sink* sink,
                              ga_parsed* out);
 
+/* Value tokens of the collections parse_objects.c reads (0 when absent or not an array). */
+typedef struct ga_object_tokens {
+    uint32_t materials, cameras, nodes;
+    uint32_t root_extensions; /* the root "extensions" object */
+    uint32_t texture_count;   /* for textureInfo.index */
+} ga_object_tokens;
+
+/* Materials, cameras, KHR_lights_punctual lights and node extensions into `doc` (parse_objects.c):
+ * leniently, reporting wrong types without failing. Needs doc->node_count and extensionsUsed.
+ * Returns GA_SUCCESS, GA_ERROR_OUT_OF_MEMORY or GA_ERROR_LIMIT_EXCEEDED (memory budget). */
+ga_result ga__parse_animatable_objects(const ga_json* json, ga_arena* arena, const ga_limits* limits,
+                                       ga_diag_sink* sink, const ga_object_tokens* tokens, ga_document* doc);
+
 /* Gives every absent string of the document (data NULL during parsing and loading) the empty string. */
 void ga__parse_fill_absent_strings(ga_parsed* parsed);
 

@@ -52,6 +52,25 @@ static bool ga__p_constant(const ga_resolved_target* t, float* out) {
     return true;
 }
 
+/* A value of a modelled object (material, camera, light, node extension): the document holds it,
+ * its default filled in by the parser. */
+static bool ga__p_located(const ga_document* d, const ga_resolved_target* t, float* out) {
+    bool defined = false, parent = false;
+    const uint8_t* value = ga__target_locate(d, t->row, t->index, &defined, &parent);
+    if (!value || !(defined || (parent && t->row->default_kind != GA_DEFAULT_NONE))) return false;
+    if (t->value_type == GA_VALUE_TYPE_BOOL) {
+        out[0] = *value ? 1.0f : 0.0f;
+    } else if (t->value_type == GA_VALUE_TYPE_INT) {
+        uint32_t integer;
+        memcpy(&integer, value, sizeof integer);
+        out[0] = (float)integer;
+    } else {
+        if (t->components > 4) return false;
+        memcpy(out, value, t->components * sizeof(float));
+    }
+    return true;
+}
+
 bool ga__target_rest_value(const ga_document* d, const ga_resolved_target* t, float* out) {
     if (!d || !t || !out || t->status != GA_TARGET_RESOLVED) return false;
     if (t->path == GA_PATH_WEIGHTS) return ga__p_weights(d, t, out);
@@ -59,5 +78,6 @@ bool ga__target_rest_value(const ga_document* d, const ga_resolved_target* t, fl
         if (t->index >= d->node_count) return false;
         return ga__p_node_trs(&d->nodes[t->index], t->path, out);
     }
+    if (t->row && t->row->location.holder != GA_HOLDER_NONE) return ga__p_located(d, t, out);
     return ga__p_constant(t, out);
 }

@@ -13,31 +13,55 @@
 #define GA_U GA_TEMPLATE_UNMODELLED
 #define GA_RO GA_TEMPLATE_READ_ONLY
 #define GA_EXTRA GA_TEMPLATE_NOT_IN_OBJECT_MODEL
-/* An animatable property with a constant default. */
-#define GA_PROP(pointer, object, type, flags, parent, source, ...)                                                     \
+/* An animatable property with a constant default, its value at `loc` (a GA_AT_* location). */
+#define GA_PROP(pointer, object, type, flags, parent, source, loc, ...)                                                \
     { pointer, GA_TARGET_OBJECT_##object, GA_VALUE_TYPE_##type, GA_PATH_POINTER, flags, parent, GA_DEFAULT_CONSTANT,   \
-      { __VA_ARGS__ }, source }
+      { __VA_ARGS__ }, source, loc }
 /* An animatable property without a default: valid only when the JSON defines it. */
-#define GA_REQUIRED(pointer, object, type, flags, parent, source)                                                      \
+#define GA_REQUIRED(pointer, object, type, flags, parent, source, loc)                                                 \
     { pointer, GA_TARGET_OBJECT_##object, GA_VALUE_TYPE_##type, GA_PATH_POINTER, flags, parent, GA_DEFAULT_NONE,       \
-      { 0 }, source }
+      { 0 }, source, loc }
 /* A read-only runtime property. */
 #define GA_READ_ONLY(pointer, object, type, flags, parent, source)                                                     \
     { pointer, GA_TARGET_OBJECT_##object, GA_VALUE_TYPE_##type, GA_PATH_POINTER, (flags) | GA_RO, parent,              \
-      GA_DEFAULT_RUNTIME, { 0 }, source }
-/* KHR_texture_transform on the textureInfo `info`: offset, rotation, scale (the Object Model's
- * rows) and texCoord (a property of the extension that the Object Model does not list; int, so
- * STEP only). */
-#define GA_TEXTURE_TRANSFORM(info, source)                                                                             \
-    GA_PROP(info "/extensions/KHR_texture_transform/offset", MATERIAL, FLOAT2, GA_U,                                   \
-            info "/extensions/KHR_texture_transform", source, 0.0f, 0.0f),                                             \
-        GA_PROP(info "/extensions/KHR_texture_transform/rotation", MATERIAL, FLOAT, GA_U,                              \
-                info "/extensions/KHR_texture_transform", source, 0.0f),                                               \
-        GA_PROP(info "/extensions/KHR_texture_transform/scale", MATERIAL, FLOAT2, GA_U,                                \
-                info "/extensions/KHR_texture_transform", source, 1.0f, 1.0f),                                         \
+      GA_DEFAULT_RUNTIME, { 0 }, source, GA_AT_NONE }
+
+/* Locations (ga_property_location): the holder struct, the textureInfo pointer in it, then the
+ * value, its has_ flag and the enclosing object's presence flag (GA_SELF: the holder or textureInfo
+ * itself, which exists). */
+#define GA_OFF(type, member) ((uint16_t)offsetof(type, member))
+#define GA_AT_NONE { GA_HOLDER_NONE, GA_NO_TEXTURE, 0, 0, 0 }
+#define GA_AT_M(value, has, parent) { GA_HOLDER_MATERIAL, GA_NO_TEXTURE, GA_OFF(ga_material, value), GA_OFF(ga_material, has), parent }
+#define GA_AT_PBR(value, has) GA_AT_M(value, has, GA_OFF(ga_material, has_pbr_metallic_roughness))
+#define GA_AT_X(ext, value, has) { GA_HOLDER_MATERIAL_EXTENSIONS, GA_NO_TEXTURE, GA_OFF(ga_material_extensions, ext.value), \
+                                   GA_OFF(ga_material_extensions, ext.has), GA_OFF(ga_material_extensions, ext.present) }
+#define GA_AT_TEX(holder, type, texture, value, has, parent) { holder, GA_OFF(type, texture), GA_OFF(ga_texture_info, value), \
+                                                              GA_OFF(ga_texture_info, has), parent }
+#define GA_AT_MTEX(texture, value, has) GA_AT_TEX(GA_HOLDER_MATERIAL, ga_material, texture, value, has, GA_SELF)
+#define GA_AT_XTEX(texture, value, has) GA_AT_TEX(GA_HOLDER_MATERIAL_EXTENSIONS, ga_material_extensions, texture, value, has, GA_SELF)
+#define GA_AT_CAMERA(part, value) { GA_HOLDER_CAMERA, GA_NO_TEXTURE, GA_OFF(ga_camera, part.value), GA_OFF(ga_camera, part.has_##value), \
+                                    GA_OFF(ga_camera, part.present) }
+#define GA_AT_VISIBLE { GA_HOLDER_NODE_EXTENSIONS, GA_NO_TEXTURE, GA_OFF(ga_node_extensions, visible), \
+                        GA_OFF(ga_node_extensions, has_visible), GA_OFF(ga_node_extensions, has_visibility) }
+#define GA_AT_LIGHT(value, parent) { GA_HOLDER_LIGHT, GA_NO_TEXTURE, GA_OFF(ga_light, value), GA_OFF(ga_light, has_##value), parent }
+
+/* KHR_texture_transform on the textureInfo `info` (at `texture` of `holder`): offset, rotation, scale
+ * (the Object Model's rows) and texCoord (a property of the extension that the Object Model does not
+ * list: not animatable). */
+#define GA_TT_AT(holder, type, texture, value) GA_AT_TEX(holder, type, texture, transform.value, transform.has_##value, \
+                                                         GA_OFF(ga_texture_info, has_transform))
+#define GA_TEXTURE_TRANSFORM(info, source, holder, type, texture)                                                      \
+    GA_PROP(info "/extensions/KHR_texture_transform/offset", MATERIAL, FLOAT2, 0,                                      \
+            info "/extensions/KHR_texture_transform", source, GA_TT_AT(holder, type, texture, offset), 0.0f, 0.0f),    \
+        GA_PROP(info "/extensions/KHR_texture_transform/rotation", MATERIAL, FLOAT, 0,                                 \
+                info "/extensions/KHR_texture_transform", source, GA_TT_AT(holder, type, texture, rotation), 0.0f),    \
+        GA_PROP(info "/extensions/KHR_texture_transform/scale", MATERIAL, FLOAT2, 0,                                   \
+                info "/extensions/KHR_texture_transform", source, GA_TT_AT(holder, type, texture, scale), 1.0f, 1.0f), \
     { info "/extensions/KHR_texture_transform/texCoord", GA_TARGET_OBJECT_MATERIAL, GA_VALUE_TYPE_INT,                 \
-      GA_PATH_POINTER, GA_U | GA_EXTRA, info "/extensions/KHR_texture_transform", GA_DEFAULT_TEXCOORD, { 0 },          \
-      "KHR_texture_transform" }
+      GA_PATH_POINTER, GA_EXTRA, info "/extensions/KHR_texture_transform", GA_DEFAULT_TEXCOORD, { 0 },                 \
+      "KHR_texture_transform", GA_TT_AT(holder, type, texture, tex_coord) }
+#define GA_MTT(info, source, texture) GA_TEXTURE_TRANSFORM(info, source, GA_HOLDER_MATERIAL, ga_material, texture)
+#define GA_XTT(info, source, texture) GA_TEXTURE_TRANSFORM(info, source, GA_HOLDER_MATERIAL_EXTENSIONS, ga_material_extensions, texture)
 
 #define GA_MAT "/materials/{}"
 #define GA_PBR GA_MAT "/pbrMetallicRoughness"
@@ -45,20 +69,22 @@
 #define GA_LIGHT "/extensions/KHR_lights_punctual/lights/{}"
 #define GA_IBL "/extensions/EXT_lights_image_based/lights/{}"
 #define GA_PI_4 0.785398163397448309616f
+#define GA_SPOT GA_OFF(ga_light, has_spot)
+#define GA_AC(name) GA_MEXT("KHR_materials_" #name)
 
 /* Rows of one object kind are matched in order; an array row precedes its element row. */
 static const ga_target_template ga__templates[] = {
-    /* core: nodes (modelled) */
+    /* core: nodes */
     { "/nodes/{}/translation", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT3, GA_PATH_TRANSLATION, 0, "/nodes/{}",
-      GA_DEFAULT_CONSTANT, { 0.0f, 0.0f, 0.0f }, "core" },
+      GA_DEFAULT_CONSTANT, { 0.0f, 0.0f, 0.0f }, "core", GA_AT_NONE },
     { "/nodes/{}/rotation", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_QUATERNION, GA_PATH_ROTATION, 0, "/nodes/{}",
-      GA_DEFAULT_CONSTANT, { 0.0f, 0.0f, 0.0f, 1.0f }, "core" },
+      GA_DEFAULT_CONSTANT, { 0.0f, 0.0f, 0.0f, 1.0f }, "core", GA_AT_NONE },
     { "/nodes/{}/scale", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT3, GA_PATH_SCALE, 0, "/nodes/{}",
-      GA_DEFAULT_CONSTANT, { 1.0f, 1.0f, 1.0f }, "core" },
+      GA_DEFAULT_CONSTANT, { 1.0f, 1.0f, 1.0f }, "core", GA_AT_NONE },
     { "/nodes/{}/weights", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT_ARRAY, GA_PATH_WEIGHTS, 0, "/nodes/{}",
-      GA_DEFAULT_MESH_WEIGHTS, { 0 }, "core" },
+      GA_DEFAULT_MESH_WEIGHTS, { 0 }, "core", GA_AT_NONE },
     { "/nodes/{}/weights/{}", GA_TARGET_OBJECT_NODE, GA_VALUE_TYPE_FLOAT, GA_PATH_WEIGHTS, GA_TEMPLATE_ARRAY_ELEMENT,
-      "/nodes/{}", GA_DEFAULT_MESH_WEIGHTS, { 0 }, "core" },
+      "/nodes/{}", GA_DEFAULT_MESH_WEIGHTS, { 0 }, "core", GA_AT_NONE },
     GA_READ_ONLY("/nodes/{}/matrix", NODE, FLOAT4X4, 0, "/nodes/{}", "core"),
     GA_READ_ONLY("/nodes/{}/globalMatrix", NODE, FLOAT4X4, 0, "/nodes/{}", "core"),
     GA_READ_ONLY("/nodes/{}/camera", NODE, INT, 0, "/nodes/{}", "core"),
@@ -68,129 +94,133 @@ static const ga_target_template ga__templates[] = {
     GA_READ_ONLY("/nodes/{}/parent", NODE, INT, 0, "/nodes/{}", "core"),
     GA_READ_ONLY("/nodes/{}/skin", NODE, INT, 0, "/nodes/{}", "core"),
     GA_READ_ONLY("/nodes/{}/weights.length", NODE, INT, 0, "/nodes/{}", "core"),
-    /* node extensions (not modelled yet) */
-    GA_PROP("/nodes/{}/extensions/KHR_node_visibility/visible", NODE, BOOL, GA_U,
-            "/nodes/{}/extensions/KHR_node_visibility", "KHR_node_visibility", 1.0f),
-    GA_READ_ONLY("/nodes/{}/extensions/KHR_lights_punctual/light", NODE, INT, GA_U,
+    /* node extensions (EXT_lights_ies is not modelled) */
+    GA_PROP("/nodes/{}/extensions/KHR_node_visibility/visible", NODE, BOOL, 0,
+            "/nodes/{}/extensions/KHR_node_visibility", "KHR_node_visibility",
+            GA_AT_VISIBLE, 1.0f),
+    GA_READ_ONLY("/nodes/{}/extensions/KHR_lights_punctual/light", NODE, INT, 0,
                  "/nodes/{}/extensions/KHR_lights_punctual", "KHR_lights_punctual"),
     GA_PROP("/nodes/{}/extensions/EXT_lights_ies/multiplier", NODE, FLOAT, GA_U, "/nodes/{}/extensions/EXT_lights_ies",
-            "EXT_lights_ies", 1.0f),
+            "EXT_lights_ies", GA_AT_NONE, 1.0f),
     GA_PROP("/nodes/{}/extensions/EXT_lights_ies/color", NODE, FLOAT3, GA_U, "/nodes/{}/extensions/EXT_lights_ies",
-            "EXT_lights_ies", 1.0f, 1.0f, 1.0f),
+            "EXT_lights_ies", GA_AT_NONE, 1.0f, 1.0f, 1.0f),
 
-    /* meshes (modelled). Mesh weights are not in the Object Model's tables; glTF-Validator and
-       UnityGLTF's assets animate them like node weights. */
+    /* meshes. Mesh weights are not in the Object Model's tables (glTF-Validator and UnityGLTF's
+       pre-ratification assets animate them like node weights): not animatable. */
     { "/meshes/{}/weights", GA_TARGET_OBJECT_MESH, GA_VALUE_TYPE_FLOAT_ARRAY, GA_PATH_WEIGHTS, GA_EXTRA, "/meshes/{}",
-      GA_DEFAULT_MESH_WEIGHTS, { 0 }, "glTF-Validator" },
+      GA_DEFAULT_MESH_WEIGHTS, { 0 }, "glTF-Validator", GA_AT_NONE },
     { "/meshes/{}/weights/{}", GA_TARGET_OBJECT_MESH, GA_VALUE_TYPE_FLOAT, GA_PATH_WEIGHTS,
-      GA_EXTRA | GA_TEMPLATE_ARRAY_ELEMENT, "/meshes/{}", GA_DEFAULT_MESH_WEIGHTS, { 0 }, "glTF-Validator" },
+      GA_EXTRA | GA_TEMPLATE_ARRAY_ELEMENT, "/meshes/{}", GA_DEFAULT_MESH_WEIGHTS, { 0 }, "glTF-Validator", GA_AT_NONE },
     GA_READ_ONLY("/meshes/{}/primitives.length", MESH, INT, 0, "/meshes/{}", "core"),
     GA_READ_ONLY("/meshes/{}/primitives/{}/material", MESH, INT, 0, "/meshes/{}/primitives/{}", "core"),
 
     /* cameras: yfov, znear (perspective) and all orthographic values are required by the schema,
        zfar and aspectRatio are optional without a default */
-    GA_REQUIRED("/cameras/{}/orthographic/xmag", CAMERA, FLOAT, GA_U, "/cameras/{}/orthographic", "core"),
-    GA_REQUIRED("/cameras/{}/orthographic/ymag", CAMERA, FLOAT, GA_U, "/cameras/{}/orthographic", "core"),
-    GA_REQUIRED("/cameras/{}/orthographic/zfar", CAMERA, FLOAT, GA_U, "/cameras/{}/orthographic", "core"),
-    GA_REQUIRED("/cameras/{}/orthographic/znear", CAMERA, FLOAT, GA_U, "/cameras/{}/orthographic", "core"),
-    GA_REQUIRED("/cameras/{}/perspective/aspectRatio", CAMERA, FLOAT, GA_U, "/cameras/{}/perspective", "core"),
-    GA_REQUIRED("/cameras/{}/perspective/yfov", CAMERA, FLOAT, GA_U, "/cameras/{}/perspective", "core"),
-    GA_REQUIRED("/cameras/{}/perspective/zfar", CAMERA, FLOAT, GA_U, "/cameras/{}/perspective", "core"),
-    GA_REQUIRED("/cameras/{}/perspective/znear", CAMERA, FLOAT, GA_U, "/cameras/{}/perspective", "core"),
+    GA_REQUIRED("/cameras/{}/orthographic/xmag", CAMERA, FLOAT, 0, "/cameras/{}/orthographic", "core", GA_AT_CAMERA(orthographic, xmag)),
+    GA_REQUIRED("/cameras/{}/orthographic/ymag", CAMERA, FLOAT, 0, "/cameras/{}/orthographic", "core", GA_AT_CAMERA(orthographic, ymag)),
+    GA_REQUIRED("/cameras/{}/orthographic/zfar", CAMERA, FLOAT, 0, "/cameras/{}/orthographic", "core", GA_AT_CAMERA(orthographic, zfar)),
+    GA_REQUIRED("/cameras/{}/orthographic/znear", CAMERA, FLOAT, 0, "/cameras/{}/orthographic", "core", GA_AT_CAMERA(orthographic, znear)),
+    GA_REQUIRED("/cameras/{}/perspective/aspectRatio", CAMERA, FLOAT, 0, "/cameras/{}/perspective", "core", GA_AT_CAMERA(perspective, aspect_ratio)),
+    GA_REQUIRED("/cameras/{}/perspective/yfov", CAMERA, FLOAT, 0, "/cameras/{}/perspective", "core", GA_AT_CAMERA(perspective, yfov)),
+    GA_REQUIRED("/cameras/{}/perspective/zfar", CAMERA, FLOAT, 0, "/cameras/{}/perspective", "core", GA_AT_CAMERA(perspective, zfar)),
+    GA_REQUIRED("/cameras/{}/perspective/znear", CAMERA, FLOAT, 0, "/cameras/{}/perspective", "core", GA_AT_CAMERA(perspective, znear)),
 
     /* core materials */
-    GA_PROP(GA_MAT "/alphaCutoff", MATERIAL, FLOAT, GA_U, GA_MAT, "core", 0.5f),
-    GA_PROP(GA_MAT "/emissiveFactor", MATERIAL, FLOAT3, GA_U, GA_MAT, "core", 0.0f, 0.0f, 0.0f),
-    GA_PROP(GA_MAT "/normalTexture/scale", MATERIAL, FLOAT, GA_U, GA_MAT "/normalTexture", "core", 1.0f),
-    GA_PROP(GA_MAT "/occlusionTexture/strength", MATERIAL, FLOAT, GA_U, GA_MAT "/occlusionTexture", "core", 1.0f),
-    GA_PROP(GA_PBR "/baseColorFactor", MATERIAL, FLOAT4, GA_U, GA_PBR, "core", 1.0f, 1.0f, 1.0f, 1.0f),
-    GA_PROP(GA_PBR "/metallicFactor", MATERIAL, FLOAT, GA_U, GA_PBR, "core", 1.0f),
-    GA_PROP(GA_PBR "/roughnessFactor", MATERIAL, FLOAT, GA_U, GA_PBR, "core", 1.0f),
-    GA_READ_ONLY(GA_MAT "/doubleSided", MATERIAL, BOOL, GA_U, GA_MAT, "core"),
-    GA_TEXTURE_TRANSFORM(GA_MAT "/normalTexture", "KHR_texture_transform"),
-    GA_TEXTURE_TRANSFORM(GA_MAT "/occlusionTexture", "KHR_texture_transform"),
-    GA_TEXTURE_TRANSFORM(GA_MAT "/emissiveTexture", "KHR_texture_transform"),
-    GA_TEXTURE_TRANSFORM(GA_PBR "/baseColorTexture", "KHR_texture_transform"),
-    GA_TEXTURE_TRANSFORM(GA_PBR "/metallicRoughnessTexture", "KHR_texture_transform"),
+    GA_PROP(GA_MAT "/alphaCutoff", MATERIAL, FLOAT, 0, GA_MAT, "core", GA_AT_M(alpha_cutoff, has_alpha_cutoff, GA_SELF), 0.5f),
+    GA_PROP(GA_MAT "/emissiveFactor", MATERIAL, FLOAT3, 0, GA_MAT, "core", GA_AT_M(emissive_factor, has_emissive_factor, GA_SELF), 0.0f, 0.0f, 0.0f),
+    GA_PROP(GA_MAT "/normalTexture/scale", MATERIAL, FLOAT, 0, GA_MAT "/normalTexture", "core", GA_AT_MTEX(normal_texture, scale, has_scale), 1.0f),
+    GA_PROP(GA_MAT "/occlusionTexture/strength", MATERIAL, FLOAT, 0, GA_MAT "/occlusionTexture", "core", GA_AT_MTEX(occlusion_texture, scale, has_scale), 1.0f),
+    GA_PROP(GA_PBR "/baseColorFactor", MATERIAL, FLOAT4, 0, GA_PBR, "core", GA_AT_PBR(base_color_factor, has_base_color_factor), 1.0f, 1.0f, 1.0f, 1.0f),
+    GA_PROP(GA_PBR "/metallicFactor", MATERIAL, FLOAT, 0, GA_PBR, "core", GA_AT_PBR(metallic_factor, has_metallic_factor), 1.0f),
+    GA_PROP(GA_PBR "/roughnessFactor", MATERIAL, FLOAT, 0, GA_PBR, "core", GA_AT_PBR(roughness_factor, has_roughness_factor), 1.0f),
+    GA_READ_ONLY(GA_MAT "/doubleSided", MATERIAL, BOOL, 0, GA_MAT, "core"),
+    GA_MTT(GA_MAT "/normalTexture", "KHR_texture_transform", normal_texture),
+    GA_MTT(GA_MAT "/occlusionTexture", "KHR_texture_transform", occlusion_texture),
+    GA_MTT(GA_MAT "/emissiveTexture", "KHR_texture_transform", emissive_texture),
+    GA_MTT(GA_PBR "/baseColorTexture", "KHR_texture_transform", base_color_texture),
+    GA_MTT(GA_PBR "/metallicRoughnessTexture", "KHR_texture_transform", metallic_roughness_texture),
 
     /* KHR_materials_* (defaults from the extensions' schemas) */
-    GA_PROP(GA_MEXT("KHR_materials_anisotropy") "/anisotropyStrength", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_anisotropy"), "KHR_materials_anisotropy", 0.0f),
-    GA_PROP(GA_MEXT("KHR_materials_anisotropy") "/anisotropyRotation", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_anisotropy"), "KHR_materials_anisotropy", 0.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_anisotropy") "/anisotropyTexture", "KHR_materials_anisotropy"),
-    GA_PROP(GA_MEXT("KHR_materials_clearcoat") "/clearcoatFactor", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_clearcoat"), "KHR_materials_clearcoat", 0.0f),
-    GA_PROP(GA_MEXT("KHR_materials_clearcoat") "/clearcoatRoughnessFactor", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_clearcoat"), "KHR_materials_clearcoat", 0.0f),
-    GA_PROP(GA_MEXT("KHR_materials_clearcoat") "/clearcoatNormalTexture/scale", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_clearcoat") "/clearcoatNormalTexture", "KHR_materials_clearcoat", 1.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_clearcoat") "/clearcoatTexture", "KHR_materials_clearcoat"),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_clearcoat") "/clearcoatRoughnessTexture", "KHR_materials_clearcoat"),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_clearcoat") "/clearcoatNormalTexture", "KHR_materials_clearcoat"),
-    GA_PROP(GA_MEXT("KHR_materials_dispersion") "/dispersion", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_dispersion"), "KHR_materials_dispersion", 0.0f),
-    GA_PROP(GA_MEXT("KHR_materials_emissive_strength") "/emissiveStrength", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_emissive_strength"), "KHR_materials_emissive_strength", 1.0f),
-    GA_PROP(GA_MEXT("KHR_materials_ior") "/ior", MATERIAL, FLOAT, GA_U, GA_MEXT("KHR_materials_ior"),
-            "KHR_materials_ior", 1.5f),
-    GA_PROP(GA_MEXT("KHR_materials_iridescence") "/iridescenceFactor", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_iridescence"), "KHR_materials_iridescence", 0.0f),
-    GA_PROP(GA_MEXT("KHR_materials_iridescence") "/iridescenceIor", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_iridescence"), "KHR_materials_iridescence", 1.3f),
-    GA_PROP(GA_MEXT("KHR_materials_iridescence") "/iridescenceThicknessMinimum", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_iridescence"), "KHR_materials_iridescence", 100.0f),
-    GA_PROP(GA_MEXT("KHR_materials_iridescence") "/iridescenceThicknessMaximum", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_iridescence"), "KHR_materials_iridescence", 400.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_iridescence") "/iridescenceTexture", "KHR_materials_iridescence"),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_iridescence") "/iridescenceThicknessTexture",
-                         "KHR_materials_iridescence"),
-    GA_PROP(GA_MEXT("KHR_materials_sheen") "/sheenColorFactor", MATERIAL, FLOAT3, GA_U, GA_MEXT("KHR_materials_sheen"),
-            "KHR_materials_sheen", 0.0f, 0.0f, 0.0f),
-    GA_PROP(GA_MEXT("KHR_materials_sheen") "/sheenRoughnessFactor", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_sheen"), "KHR_materials_sheen", 0.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_sheen") "/sheenColorTexture", "KHR_materials_sheen"),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_sheen") "/sheenRoughnessTexture", "KHR_materials_sheen"),
-    GA_PROP(GA_MEXT("KHR_materials_specular") "/specularFactor", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_specular"), "KHR_materials_specular", 1.0f),
-    GA_PROP(GA_MEXT("KHR_materials_specular") "/specularColorFactor", MATERIAL, FLOAT3, GA_U,
-            GA_MEXT("KHR_materials_specular"), "KHR_materials_specular", 1.0f, 1.0f, 1.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_specular") "/specularTexture", "KHR_materials_specular"),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_specular") "/specularColorTexture", "KHR_materials_specular"),
-    GA_PROP(GA_MEXT("KHR_materials_transmission") "/transmissionFactor", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_transmission"), "KHR_materials_transmission", 0.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_transmission") "/transmissionTexture", "KHR_materials_transmission"),
-    GA_PROP(GA_MEXT("KHR_materials_volume") "/thicknessFactor", MATERIAL, FLOAT, GA_U, GA_MEXT("KHR_materials_volume"),
-            "KHR_materials_volume", 0.0f),
+    GA_PROP(GA_AC(anisotropy) "/anisotropyStrength", MATERIAL, FLOAT, 0, GA_AC(anisotropy), "KHR_materials_anisotropy",
+            GA_AT_X(anisotropy, strength, has_strength), 0.0f),
+    GA_PROP(GA_AC(anisotropy) "/anisotropyRotation", MATERIAL, FLOAT, 0, GA_AC(anisotropy), "KHR_materials_anisotropy",
+            GA_AT_X(anisotropy, rotation, has_rotation), 0.0f),
+    GA_XTT(GA_AC(anisotropy) "/anisotropyTexture", "KHR_materials_anisotropy", anisotropy.texture),
+    GA_PROP(GA_AC(clearcoat) "/clearcoatFactor", MATERIAL, FLOAT, 0, GA_AC(clearcoat), "KHR_materials_clearcoat",
+            GA_AT_X(clearcoat, factor, has_factor), 0.0f),
+    GA_PROP(GA_AC(clearcoat) "/clearcoatRoughnessFactor", MATERIAL, FLOAT, 0, GA_AC(clearcoat), "KHR_materials_clearcoat",
+            GA_AT_X(clearcoat, roughness_factor, has_roughness_factor), 0.0f),
+    GA_PROP(GA_AC(clearcoat) "/clearcoatNormalTexture/scale", MATERIAL, FLOAT, 0, GA_AC(clearcoat) "/clearcoatNormalTexture",
+            "KHR_materials_clearcoat", GA_AT_XTEX(clearcoat.normal_texture, scale, has_scale), 1.0f),
+    GA_XTT(GA_AC(clearcoat) "/clearcoatTexture", "KHR_materials_clearcoat", clearcoat.texture),
+    GA_XTT(GA_AC(clearcoat) "/clearcoatRoughnessTexture", "KHR_materials_clearcoat", clearcoat.roughness_texture),
+    GA_XTT(GA_AC(clearcoat) "/clearcoatNormalTexture", "KHR_materials_clearcoat", clearcoat.normal_texture),
+    GA_PROP(GA_AC(dispersion) "/dispersion", MATERIAL, FLOAT, 0, GA_AC(dispersion), "KHR_materials_dispersion",
+            GA_AT_X(dispersion, value, has_value), 0.0f),
+    GA_PROP(GA_AC(emissive_strength) "/emissiveStrength", MATERIAL, FLOAT, 0, GA_AC(emissive_strength),
+            "KHR_materials_emissive_strength", GA_AT_X(emissive_strength, value, has_value), 1.0f),
+    GA_PROP(GA_AC(ior) "/ior", MATERIAL, FLOAT, 0, GA_AC(ior), "KHR_materials_ior", GA_AT_X(ior, value, has_value), 1.5f),
+    GA_PROP(GA_AC(iridescence) "/iridescenceFactor", MATERIAL, FLOAT, 0, GA_AC(iridescence), "KHR_materials_iridescence",
+            GA_AT_X(iridescence, factor, has_factor), 0.0f),
+    GA_PROP(GA_AC(iridescence) "/iridescenceIor", MATERIAL, FLOAT, 0, GA_AC(iridescence), "KHR_materials_iridescence",
+            GA_AT_X(iridescence, ior, has_ior), 1.3f),
+    GA_PROP(GA_AC(iridescence) "/iridescenceThicknessMinimum", MATERIAL, FLOAT, 0, GA_AC(iridescence),
+            "KHR_materials_iridescence", GA_AT_X(iridescence, thickness_minimum, has_thickness_minimum), 100.0f),
+    GA_PROP(GA_AC(iridescence) "/iridescenceThicknessMaximum", MATERIAL, FLOAT, 0, GA_AC(iridescence),
+            "KHR_materials_iridescence", GA_AT_X(iridescence, thickness_maximum, has_thickness_maximum), 400.0f),
+    GA_XTT(GA_AC(iridescence) "/iridescenceTexture", "KHR_materials_iridescence", iridescence.texture),
+    GA_XTT(GA_AC(iridescence) "/iridescenceThicknessTexture", "KHR_materials_iridescence", iridescence.thickness_texture),
+    GA_PROP(GA_AC(sheen) "/sheenColorFactor", MATERIAL, FLOAT3, 0, GA_AC(sheen), "KHR_materials_sheen",
+            GA_AT_X(sheen, color_factor, has_color_factor), 0.0f, 0.0f, 0.0f),
+    GA_PROP(GA_AC(sheen) "/sheenRoughnessFactor", MATERIAL, FLOAT, 0, GA_AC(sheen), "KHR_materials_sheen",
+            GA_AT_X(sheen, roughness_factor, has_roughness_factor), 0.0f),
+    GA_XTT(GA_AC(sheen) "/sheenColorTexture", "KHR_materials_sheen", sheen.color_texture),
+    GA_XTT(GA_AC(sheen) "/sheenRoughnessTexture", "KHR_materials_sheen", sheen.roughness_texture),
+    GA_PROP(GA_AC(specular) "/specularFactor", MATERIAL, FLOAT, 0, GA_AC(specular), "KHR_materials_specular",
+            GA_AT_X(specular, factor, has_factor), 1.0f),
+    GA_PROP(GA_AC(specular) "/specularColorFactor", MATERIAL, FLOAT3, 0, GA_AC(specular), "KHR_materials_specular",
+            GA_AT_X(specular, color_factor, has_color_factor), 1.0f, 1.0f, 1.0f),
+    GA_XTT(GA_AC(specular) "/specularTexture", "KHR_materials_specular", specular.texture),
+    GA_XTT(GA_AC(specular) "/specularColorTexture", "KHR_materials_specular", specular.color_texture),
+    GA_PROP(GA_AC(transmission) "/transmissionFactor", MATERIAL, FLOAT, 0, GA_AC(transmission), "KHR_materials_transmission",
+            GA_AT_X(transmission, factor, has_factor), 0.0f),
+    GA_XTT(GA_AC(transmission) "/transmissionTexture", "KHR_materials_transmission", transmission.texture),
+    GA_PROP(GA_AC(volume) "/thicknessFactor", MATERIAL, FLOAT, 0, GA_AC(volume), "KHR_materials_volume",
+            GA_AT_X(volume, thickness_factor, has_thickness_factor), 0.0f),
     /* +Infinity: no attenuation */
-    GA_PROP(GA_MEXT("KHR_materials_volume") "/attenuationDistance", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("KHR_materials_volume"), "KHR_materials_volume", INFINITY),
-    GA_PROP(GA_MEXT("KHR_materials_volume") "/attenuationColor", MATERIAL, FLOAT3, GA_U,
-            GA_MEXT("KHR_materials_volume"), "KHR_materials_volume", 1.0f, 1.0f, 1.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("KHR_materials_volume") "/thicknessTexture", "KHR_materials_volume"),
-    GA_PROP(GA_MEXT("ADOBE_materials_clearcoat_specular") "/clearcoatIor", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("ADOBE_materials_clearcoat_specular"), "ADOBE_materials_clearcoat_specular", 1.5f),
-    GA_PROP(GA_MEXT("ADOBE_materials_clearcoat_specular") "/clearcoatSpecularFactor", MATERIAL, FLOAT, GA_U,
-            GA_MEXT("ADOBE_materials_clearcoat_specular"), "ADOBE_materials_clearcoat_specular", 1.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("ADOBE_materials_clearcoat_specular") "/clearcoatSpecularTexture",
-                         "ADOBE_materials_clearcoat_specular"),
-    GA_PROP(GA_MEXT("ADOBE_materials_clearcoat_tint") "/clearcoatTintFactor", MATERIAL, FLOAT3, GA_U,
-            GA_MEXT("ADOBE_materials_clearcoat_tint"), "ADOBE_materials_clearcoat_tint", 1.0f, 1.0f, 1.0f),
-    GA_TEXTURE_TRANSFORM(GA_MEXT("ADOBE_materials_clearcoat_tint") "/clearcoatTintTexture",
-                         "ADOBE_materials_clearcoat_tint"),
+    GA_PROP(GA_AC(volume) "/attenuationDistance", MATERIAL, FLOAT, 0, GA_AC(volume), "KHR_materials_volume",
+            GA_AT_X(volume, attenuation_distance, has_attenuation_distance), INFINITY),
+    GA_PROP(GA_AC(volume) "/attenuationColor", MATERIAL, FLOAT3, 0, GA_AC(volume), "KHR_materials_volume",
+            GA_AT_X(volume, attenuation_color, has_attenuation_color), 1.0f, 1.0f, 1.0f),
+    GA_XTT(GA_AC(volume) "/thicknessTexture", "KHR_materials_volume", volume.thickness_texture),
+    GA_PROP(GA_MEXT("ADOBE_materials_clearcoat_specular") "/clearcoatIor", MATERIAL, FLOAT, 0,
+            GA_MEXT("ADOBE_materials_clearcoat_specular"), "ADOBE_materials_clearcoat_specular",
+            GA_AT_X(clearcoat_specular, ior, has_ior), 1.5f),
+    GA_PROP(GA_MEXT("ADOBE_materials_clearcoat_specular") "/clearcoatSpecularFactor", MATERIAL, FLOAT, 0,
+            GA_MEXT("ADOBE_materials_clearcoat_specular"), "ADOBE_materials_clearcoat_specular",
+            GA_AT_X(clearcoat_specular, specular_factor, has_specular_factor), 1.0f),
+    GA_XTT(GA_MEXT("ADOBE_materials_clearcoat_specular") "/clearcoatSpecularTexture",
+           "ADOBE_materials_clearcoat_specular", clearcoat_specular.texture),
+    GA_PROP(GA_MEXT("ADOBE_materials_clearcoat_tint") "/clearcoatTintFactor", MATERIAL, FLOAT3, 0,
+            GA_MEXT("ADOBE_materials_clearcoat_tint"), "ADOBE_materials_clearcoat_tint",
+            GA_AT_X(clearcoat_tint, factor, has_factor), 1.0f, 1.0f, 1.0f),
+    GA_XTT(GA_MEXT("ADOBE_materials_clearcoat_tint") "/clearcoatTintTexture", "ADOBE_materials_clearcoat_tint",
+           clearcoat_tint.texture),
 
     /* KHR_lights_punctual: range has no default (undefined means infinite) */
-    GA_PROP(GA_LIGHT "/color", LIGHT, FLOAT3, GA_U, GA_LIGHT, "KHR_lights_punctual", 1.0f, 1.0f, 1.0f),
-    GA_PROP(GA_LIGHT "/intensity", LIGHT, FLOAT, GA_U, GA_LIGHT, "KHR_lights_punctual", 1.0f),
-    GA_REQUIRED(GA_LIGHT "/range", LIGHT, FLOAT, GA_U, GA_LIGHT, "KHR_lights_punctual"),
-    GA_PROP(GA_LIGHT "/spot/innerConeAngle", LIGHT, FLOAT, GA_U, GA_LIGHT "/spot", "KHR_lights_punctual", 0.0f),
-    GA_PROP(GA_LIGHT "/spot/outerConeAngle", LIGHT, FLOAT, GA_U, GA_LIGHT "/spot", "KHR_lights_punctual", GA_PI_4),
+    GA_PROP(GA_LIGHT "/color", LIGHT, FLOAT3, 0, GA_LIGHT, "KHR_lights_punctual", GA_AT_LIGHT(color, GA_SELF), 1.0f, 1.0f, 1.0f),
+    GA_PROP(GA_LIGHT "/intensity", LIGHT, FLOAT, 0, GA_LIGHT, "KHR_lights_punctual", GA_AT_LIGHT(intensity, GA_SELF), 1.0f),
+    GA_REQUIRED(GA_LIGHT "/range", LIGHT, FLOAT, 0, GA_LIGHT, "KHR_lights_punctual", GA_AT_LIGHT(range, GA_SELF)),
+    GA_PROP(GA_LIGHT "/spot/innerConeAngle", LIGHT, FLOAT, 0, GA_LIGHT "/spot", "KHR_lights_punctual",
+            GA_AT_LIGHT(inner_cone_angle, GA_SPOT), 0.0f),
+    GA_PROP(GA_LIGHT "/spot/outerConeAngle", LIGHT, FLOAT, 0, GA_LIGHT "/spot", "KHR_lights_punctual",
+            GA_AT_LIGHT(outer_cone_angle, GA_SPOT), GA_PI_4),
 
     /* EXT_lights_image_based: rotation is a quaternion but the Object Model types it float4 (per
        component, no slerp) */
-    GA_PROP(GA_IBL "/rotation", IMAGE_BASED_LIGHT, FLOAT4, GA_U, GA_IBL, "EXT_lights_image_based", 0.0f, 0.0f, 0.0f,
-            1.0f),
-    GA_PROP(GA_IBL "/intensity", IMAGE_BASED_LIGHT, FLOAT, GA_U, GA_IBL, "EXT_lights_image_based", 1.0f),
+    GA_PROP(GA_IBL "/rotation", IMAGE_BASED_LIGHT, FLOAT4, GA_U, GA_IBL, "EXT_lights_image_based", GA_AT_NONE, 0.0f,
+            0.0f, 0.0f, 1.0f),
+    GA_PROP(GA_IBL "/intensity", IMAGE_BASED_LIGHT, FLOAT, GA_U, GA_IBL, "EXT_lights_image_based", GA_AT_NONE, 1.0f),
 
     /* scenes and skins: read-only */
     GA_READ_ONLY("/scenes/{}/nodes.length", SCENE, INT, GA_U, "/scenes/{}", "core"),
@@ -235,10 +265,13 @@ static const ga_target_object_info ga__objects[] = {
     {GA_TARGET_OBJECT_MESH, "/meshes", true, "mesh index out of range", "not an animatable mesh property",
      "not an animatable mesh property", "not an animatable mesh property", "the mesh has no morph targets",
      GA_TARGET_UNRESOLVED},
-    {GA_TARGET_OBJECT_MATERIAL, "/materials", false, NULL, NULL, NULL, NULL, NULL, GA_TARGET_UNMODELLED},
-    {GA_TARGET_OBJECT_CAMERA, "/cameras", false, NULL, NULL, NULL, NULL, NULL, GA_TARGET_UNMODELLED},
-    {GA_TARGET_OBJECT_LIGHT, "/extensions/KHR_lights_punctual/lights", false, NULL, NULL, NULL, NULL, NULL,
-     GA_TARGET_UNMODELLED},
+    {GA_TARGET_OBJECT_MATERIAL, "/materials", true, "material index out of range", "not a material property",
+     "not an animatable material property", "read-only material property", NULL, GA_TARGET_UNRESOLVED},
+    {GA_TARGET_OBJECT_CAMERA, "/cameras", true, "camera index out of range", "not a camera property",
+     "not an animatable camera property", "read-only camera property", NULL, GA_TARGET_UNRESOLVED},
+    {GA_TARGET_OBJECT_LIGHT, "/extensions/KHR_lights_punctual/lights", true, "light index out of range",
+     "not a light property", "not an animatable light property", "read-only light property", NULL,
+     GA_TARGET_UNRESOLVED},
     {GA_TARGET_OBJECT_SCENE, "/scenes", false, NULL, NULL, NULL, NULL, NULL, GA_TARGET_UNMODELLED},
     {GA_TARGET_OBJECT_SKIN, "/skins", false, NULL, NULL, NULL, NULL, NULL, GA_TARGET_UNMODELLED},
     {GA_TARGET_OBJECT_IMAGE_BASED_LIGHT, "/extensions/EXT_lights_image_based/lights", false, NULL, NULL, NULL, NULL,
@@ -257,6 +290,9 @@ static uint32_t ga__t_object_count(const ga_document* d, ga_target_object object
     switch (object) {
     case GA_TARGET_OBJECT_NODE: return d->nodes ? d->node_count : 0;
     case GA_TARGET_OBJECT_MESH: return d->meshes ? d->mesh_count : 0;
+    case GA_TARGET_OBJECT_MATERIAL: return d->materials ? d->material_count : 0;
+    case GA_TARGET_OBJECT_CAMERA: return d->cameras ? d->camera_count : 0;
+    case GA_TARGET_OBJECT_LIGHT: return d->lights ? d->light_count : 0;
     default: return 0;
     }
 }
@@ -270,6 +306,34 @@ static uint32_t ga__t_array_length(const ga_document* d, ga_target_object object
     }
     if (object == GA_TARGET_OBJECT_MESH) return d->meshes[index].target_count;
     return 0;
+}
+
+/* The struct holding a row's value for object `index`, NULL when absent. */
+static const uint8_t* ga__t_holder(const ga_document* d, const ga_target_template* row, uint32_t index) {
+    switch ((ga_property_holder)row->location.holder) {
+    case GA_HOLDER_MATERIAL: return (const uint8_t*)&d->materials[index];
+    case GA_HOLDER_MATERIAL_EXTENSIONS: return (const uint8_t*)d->materials[index].extensions;
+    case GA_HOLDER_CAMERA: return (const uint8_t*)&d->cameras[index];
+    case GA_HOLDER_LIGHT: return (const uint8_t*)&d->lights[index];
+    case GA_HOLDER_NODE_EXTENSIONS: return d->node_extensions ? (const uint8_t*)&d->node_extensions[index] : NULL;
+    case GA_HOLDER_NONE: break;
+    }
+    return NULL;
+}
+
+const uint8_t* ga__target_locate(const ga_document* d, const ga_target_template* row, uint32_t index, bool* defined,
+                                 bool* parent_present) {
+    *defined = *parent_present = false;
+    const uint8_t* base = ga__t_holder(d, row, index);
+    if (base && row->location.texture != GA_NO_TEXTURE) {
+        const ga_texture_info* info;
+        memcpy(&info, base + row->location.texture, sizeof info);
+        base = (const uint8_t*)info;
+    }
+    if (!base) return NULL;
+    *defined = base[row->location.defined] != 0;
+    *parent_present = row->location.parent == GA_SELF || base[row->location.parent] != 0;
+    return base + row->location.value;
 }
 
 /* ---- tokens --------------------------------------------------------------------------------- */
@@ -425,6 +489,20 @@ static void ga__t_unmodelled(ga_resolved_target* out, const ga_target_template* 
     out->object = GA_TARGET_OBJECT_NONE;
 }
 
+/* A matched animatable row of object `index`: resolved when the JSON defines the value, or when it
+ * has a default and its enclosing object exists; else GA_TARGET_UNDEFINED. Node and mesh rows
+ * (no holder) always have a value. */
+static void ga__t_resolve_defined(const ga_document* d, const ga_target_template* row, uint32_t index,
+                                  ga_resolved_target* out) {
+    ga__t_fill(out, row, index, -1, 0);
+    if (row->location.holder == GA_HOLDER_NONE) return;
+    bool defined = false, parent = false;
+    const uint8_t* value = ga__target_locate(d, row, index, &defined, &parent);
+    if (value && (defined || (parent && row->default_kind != GA_DEFAULT_NONE))) return;
+    out->status = GA_TARGET_UNDEFINED;
+    out->reason = !value || !parent ? "its enclosing object is absent" : "not defined and without a default";
+}
+
 /* The row of `object`'s kind whose property part (from token `property`) matches the whole rest of
  * the pointer; a FLOAT_ARRAY row also matches one more index token. NULL when none does. */
 static const ga_target_template* ga__t_find_row(const ga_target_object_info* info, const ga_tokens* t,
@@ -495,15 +573,20 @@ static void ga__t_resolve_property(const ga_document* d, const ga_target_object_
         const char* part = ga__t_property_part(row, info);
         uint32_t matched = ga__t_match_prefix(part, t, property);
         if (matched == 0) continue;
+        bool whole = property + matched == t->count;
+        if ((row->flags & GA_TEMPLATE_NOT_IN_OBJECT_MODEL) && (whole || row->value_type == GA_VALUE_TYPE_FLOAT_ARRAY)) {
+            ga__t_unresolved(out, "not in the glTF Object Model");
+            return;
+        }
         if (row->value_type == GA_VALUE_TYPE_FLOAT_ARRAY) {
             ga__t_resolve_array(d, info, row, t, property, index, out);
             return;
         }
-        if (property + matched == t->count) {
-            if (row->flags & GA_TEMPLATE_UNMODELLED) /* e.g. node extensions: not checked yet */
+        if (whole) {
+            if (row->flags & GA_TEMPLATE_UNMODELLED) /* e.g. EXT_lights_ies: not checked */
                 ga__t_unmodelled(out, row);
             else if (row->flags & GA_TEMPLATE_READ_ONLY) ga__t_unresolved(out, info->read_only);
-            else ga__t_fill(out, row, index, -1, 0);
+            else ga__t_resolve_defined(d, row, index, out);
             return;
         }
         if (matched >= 1) family = row;
@@ -572,7 +655,8 @@ void ga__target_resolve_channel(const ga_document* d, const ga_animation_channel
 
 /* A target whose type is known: resolved, or unmodelled with a matching row. */
 static bool ga__t_typed(const ga_resolved_target* target) {
-    return target->status == GA_TARGET_RESOLVED || (target->status == GA_TARGET_UNMODELLED && target->row);
+    return target->status == GA_TARGET_RESOLVED ||
+           ((target->status == GA_TARGET_UNMODELLED || target->status == GA_TARGET_UNDEFINED) && target->row);
 }
 
 ga_accessor_type ga__target_accessor_type(const ga_resolved_target* target) {

@@ -7,9 +7,9 @@
 
 #include "core/internal.h"
 
-/* The kinds of object a pointer can address (the first "{}" of a template is its index). Only nodes
- * and meshes are checked against the document today; pointers into the others are "unmodelled"
- * (accepted, not checked) even when a template row describes them. */
+/* The kinds of object a pointer can address (the first "{}" of a template is its index). Nodes,
+ * meshes, materials, cameras and KHR_lights_punctual lights are checked against the document;
+ * pointers into the others are "unmodelled" (accepted, not checked) even when a row describes them. */
 typedef enum ga_target_object {
     GA_TARGET_OBJECT_NONE = 0,
     GA_TARGET_OBJECT_NODE,
@@ -45,7 +45,9 @@ typedef enum ga_target_status {
     GA_TARGET_UNMODELLED,     /* a well-formed pointer into objects or extensions not modelled yet */
     GA_TARGET_INVALID_SYNTAX, /* not an RFC 6901 JSON pointer (the validator's PATTERN_MISMATCH) */
     GA_TARGET_UNRESOLVED,     /* does not resolve to an animatable property: `reason` says why */
-    GA_TARGET_NO_MORPHS       /* node weights when the node's mesh has no morph targets */
+    GA_TARGET_NO_MORPHS,      /* node weights when the node's mesh has no morph targets */
+    GA_TARGET_UNDEFINED       /* an animatable property of an existing object that is not defined and has no value:
+                                 no default, or its enclosing object is absent (`reason`; row, object, index set) */
 } ga_target_status;
 
 /* One row per pointer template of the glTF Object Model (ObjectModel.adoc, core and extension
@@ -59,6 +61,29 @@ enum {
     GA_TEMPLATE_UNMODELLED = 4u,         /* the document does not model the object yet: GA_TARGET_UNMODELLED */
     GA_TEMPLATE_NOT_IN_OBJECT_MODEL = 8u /* in no spec's pointer table: `source` says where it comes from */
 };
+
+/* Which document struct holds a row's value (see ga_property_location). */
+typedef enum ga_property_holder {
+    GA_HOLDER_NONE = 0,            /* nodes and meshes (their own fields), and unmodelled rows */
+    GA_HOLDER_MATERIAL,            /* ga_material */
+    GA_HOLDER_MATERIAL_EXTENSIONS, /* *ga_material.extensions (NULL: every extension absent) */
+    GA_HOLDER_CAMERA,              /* ga_camera */
+    GA_HOLDER_LIGHT,               /* ga_light */
+    GA_HOLDER_NODE_EXTENSIONS      /* ga_document.node_extensions[node] (NULL array: all absent) */
+} ga_property_holder;
+
+enum { GA_NO_TEXTURE = 0xFFFFu, GA_SELF = 0xFFFFu };
+
+/* Where a modelled property lives: in the holder, or (texture != GA_NO_TEXTURE) in the
+ * ga_texture_info that the holder's `const ga_texture_info*` at offset `texture` points to (NULL:
+ * the textureInfo is absent). Offsets are in bytes within that final struct: the value (float[n],
+ * uint32_t for int, uint8_t for bool), its uint8_t has_ flag, and the uint8_t flag saying that the
+ * enclosing object exists (GA_SELF: the final struct itself, which then exists). */
+typedef struct ga_property_location {
+    uint8_t holder; /* ga_property_holder */
+    uint16_t texture;
+    uint16_t value, defined, parent;
+} ga_property_location;
 
 /* Where a property's value comes from when the JSON does not define it. */
 typedef enum ga_default_kind {
@@ -81,10 +106,12 @@ typedef struct ga_target_template {
     ga_default_kind default_kind;
     float default_value[4]; /* GA_DEFAULT_CONSTANT: components in order (bool: 0 or 1), rest 0 */
     const char* source;     /* the spec section that lists it: "core" or an extension's name */
+    ga_property_location location;
 } ga_target_template;
 
 /* `row` and the type fields are also set for GA_TARGET_UNMODELLED when a template row matched
- * (the object itself is not checked), else `row` is NULL. */
+ * (the object itself is not checked), and for GA_TARGET_UNDEFINED (object and index too), else
+ * `row` is NULL. */
 typedef struct ga_resolved_target {
     ga_target_status status;
     const char* reason;            /* GA_TARGET_UNRESOLVED: e.g. "node index out of range"; else NULL */
@@ -115,6 +142,12 @@ ga_accessor_type ga__target_accessor_type(const ga_resolved_target* target);
 
 /* True when `interpolation` may animate the target (int and bool: STEP only). */
 bool ga__target_allows(const ga_resolved_target* target, ga_interpolation interpolation);
+
+/* The bytes of a modelled property in the document (see ga_property_location), NULL when its
+ * holder or textureInfo is absent or the row is not modelled. *defined: the JSON gives it;
+ * *parent_present: its enclosing object exists. `index` must name an existing object. */
+const uint8_t* ga__target_locate(const ga_document* document, const ga_target_template* row, uint32_t index,
+                                 bool* defined, bool* parent_present);
 
 /* Every template row (for tests and tools). */
 const ga_target_template* ga__target_templates(uint32_t* count);
