@@ -368,9 +368,13 @@ static bool ga__read_float_elements(parser* p, uint32_t value, const char* leaf,
     bool ok = true;
     element_iter it = ga__elements(p, value);
     while (ga__elements_next(p, &it)) {
-        char index[16];
-        ga__u32_text(index, it.index - 1);
         double d = 0;
+        if (ga__type_of(p, it.token) == GA_JSON_NUMBER && ga__json_number(p->json, it.token, &d) && isfinite(d)) {
+            out[it.index - 1] = (float)d;
+            continue;
+        }
+        char index[16]; /* the pointer segment, only written when there is something to report */
+        ga__u32_text(index, it.index - 1);
         if (ga__type_of(p, it.token) != GA_JSON_NUMBER) {
             ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'number'.");
             ok = false;
