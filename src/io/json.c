@@ -707,12 +707,13 @@ static bool ga__number_fast(const char* s, size_t n, double* out) {
 #endif
 }
 
-bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
-    const ga_json_token* t = &json->tokens[token];
-    if (t->type != GA_JSON_NUMBER) return false;
-    const char* s = json->text + t->start;
-    size_t n = t->end - t->start;
-    if (ga__number_fast(s, n, out)) return true;
+/* strtod for the numbers the fast path hands on; out of line, so that its stack buffer and call do
+ * not cost the fast path a frame. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((noinline))
+#endif
+static bool
+ga__number_slow(const char* s, size_t n, double* out) {
     char buffer[512];
     if (n >= sizeof buffer) {
         /* Valid but absurdly long numbers: keep the significant prefix semantics of strtod by
@@ -730,6 +731,15 @@ bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
     }
     *out = strtod(buffer, NULL);
     return true;
+}
+
+bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
+    const ga_json_token* t = &json->tokens[token];
+    if (t->type != GA_JSON_NUMBER) return false;
+    const char* s = json->text + t->start;
+    size_t n = t->end - t->start;
+    if (ga__number_fast(s, n, out)) return true;
+    return ga__number_slow(s, n, out);
 }
 
 static uint32_t ga__read_hex4(const char* s) {
