@@ -866,6 +866,114 @@ GA_API void ga_mixer_root_motion(const ga_mixer* mixer, ga_root_motion* out);
 GA_API ga_result ga_mask_subtrees(const ga_rig* rig, const uint32_t* nodes, uint32_t node_count,
                                   const uint32_t* exclude, uint32_t exclude_count, float* out_weights);
 
+/* ---- gltfanim-diff (section owned by src/offline/diff.c) ---- */
+
+/* ------------------------------------------------------------------------------------------------
+ * Diff: how far two animations are apart in world space, measured the way ACL measures compression
+ * error (docs/COMPRESSION.md). Each side is sampled by its own document's rig and clip (ga_sample),
+ * world matrices are composed in double (ga_pose_world_f64), and every matched node is compared at
+ * every time of the union of both clips' key times, the midpoints between them, 0, both durations
+ * and an optional fps grid. The errors of every (node, time) sample are kept in the report.
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef enum ga_diff_match {
+    GA_DIFF_MATCH_INDEX = 0,   /* node i of A with node i of B; the node counts must be equal */
+    GA_DIFF_MATCH_NAME = 1     /* by name: every node whose non-empty name is unique in A and in B
+                                  pairs with B's node of that name; the others are unmatched */
+} ga_diff_match;
+
+/* What is measured per (node, time) sample. */
+typedef enum ga_diff_measure {
+    GA_DIFF_POSITION = 0,      /* metres: the largest distance over the node origin and its three shell
+                                  points (origin + shell * world axis k: the world matrix applied to
+                                  (shell, 0, 0), (0, shell, 0), (0, 0, shell), ACL's virtual vertices) */
+    GA_DIFF_ORIGIN = 1,        /* metres: distance between the world origins of the node */
+    GA_DIFF_ROTATION = 2,      /* degrees: angle of Ra^T Rb, R the rotation of the world matrix's 3x3
+                                  (polar decomposition; 0 when either 3x3 is singular) */
+    GA_DIFF_SCALE = 3,         /* relative: max over the three world axes of |la - lb| / max(la, lb),
+                                  l the length of the world matrix column (0 when both are 0) */
+    GA_DIFF_WEIGHTS = 4,       /* absolute: max |wa - wb| over the node's morph weights (a weight one
+                                  side lacks counts as 0); 0 for nodes without morph weights */
+    GA_DIFF_MEASURE_COUNT = 5
+} ga_diff_measure;
+
+typedef struct ga_diff_options {
+    ga_allocator allocator;       /* default: malloc/free; also frees the report */
+    double shell;                 /* metres, finite > 0 (default: 0 = 0.03, ACL's shell distance) */
+    double threshold;             /* metres, finite > 0: the report counts the share of samples whose
+                                     position error is <= threshold (default: 0 = 0.0001, 0.01 cm) */
+    double fps;                   /* also sample 0, 1/fps, 2/fps, ... up to the longer duration; finite,
+                                     0 .. 1e6 (default: 0 = no grid) */
+    uint32_t match;               /* ga_diff_match (default: GA_DIFF_MATCH_INDEX) */
+    uint64_t max_samples;         /* times x matched nodes above this fail with GA_ERROR_LIMIT_EXCEEDED
+                                     before the report is allocated (default: 0 = 10^7; a sample keeps
+                                     GA_DIFF_MEASURE_COUNT floats) */
+    ga_diagnostic_fn diagnostic;  /* why a call failed (codes DIFF_*, pointer ""), and the notes of
+                                     building the rigs and clips (default: none) */
+    void* diagnostic_user;        /* passed to diagnostic (default: NULL) */
+} ga_diff_options;
+
+/* Statistics of one measure over samples (a node's times, or every node and time). */
+typedef struct ga_diff_stats {
+    double max;                   /* 0 without samples */
+    double p99;                   /* 99th percentile, nearest rank: the ceil(0.99 n)-th smallest */
+    double mean;
+    float max_time;               /* time of the first sample with the max (0 without samples) */
+    int32_t max_node;             /* A's node index of that sample (-1 without samples) */
+} ga_diff_stats;
+
+typedef struct ga_diff_node {
+    int32_t node_a, node_b;       /* the matched pair: glTF node indices in A and B */
+    ga_diff_stats stats[GA_DIFF_MEASURE_COUNT]; /* over this node's times, indexed by ga_diff_measure */
+    double under_threshold;       /* share of its times with position error <= threshold, 0 .. 1 */
+} ga_diff_node;
+
+typedef struct ga_diff_report {
+    double shell, threshold, fps; /* the options used, defaults filled in */
+    uint32_t match;               /* ga_diff_match used */
+    float duration_a, duration_b; /* the clips' durations (0 for the rest pose) */
+    uint32_t time_count;          /* >= 1 */
+    const float* times;           /* time_count sample times in seconds, strictly increasing */
+    uint32_t node_count;          /* matched pairs */
+    const ga_diff_node* nodes;    /* node_count pairs in A's node index order */
+    const float* errors;          /* every sample: errors[((size_t)pair * time_count + time) *
+                                     GA_DIFF_MEASURE_COUNT + measure] (or ga_diff_error) */
+    ga_diff_stats stats[GA_DIFF_MEASURE_COUNT]; /* over every (pair, time) sample: the worst node and
+                                     time of a measure are stats[m].max_node and stats[m].max_time */
+    double under_threshold;       /* share of every sample with position error <= threshold (1 when
+                                     there are no samples) */
+    uint32_t unmatched_a;         /* nodes of A without a partner (0 with GA_DIFF_MATCH_INDEX) */
+    uint32_t unmatched_b;         /* nodes of B without a partner */
+    ga_allocator allocator;       /* the report's allocator (ga_diff_report_free uses it) */
+} ga_diff_report;
+
+/* Compares animation `animation_a` of `a` with `animation_b` of `b` (-1: the rest pose, sampled at
+ * time 0 and the grid). `a` and `b` may be the same document. `options` may be NULL (defaults). On
+ * success *out_report is a report in one allocation, freed with ga_diff_report_free; on failure it is
+ * NULL and a diagnostic says why: GA_ERROR_INVALID_ARGUMENT for NULL arguments, an animation index
+ * out of range, bad options (NaN, infinite, negative or out-of-range values, an unknown match),
+ * or node counts that differ under GA_DIFF_MATCH_INDEX; GA_ERROR_LIMIT_EXCEEDED over max_samples;
+ * errors of ga_rig_create / ga_raw_clip_create / ga_clip_create_from_raw as they are. */
+GA_API ga_result ga_diff(const ga_document* a, int32_t animation_a, const ga_document* b, int32_t animation_b,
+                         const ga_diff_options* options, ga_diff_report** out_report);
+
+/* ga_diff of two raw clips (each targets the nodes of its document; NULL: the rest pose), e.g. an
+ * original and an edited copy (ga_raw_clip_copy) on one document, without writing a file. The times
+ * are the raw clips' key times, midpoints, 0, durations and the grid, as for ga_diff. */
+GA_API ga_result ga_diff_raw_clips(const ga_document* a, const ga_raw_clip* clip_a, const ga_document* b,
+                                   const ga_raw_clip* clip_b, const ga_diff_options* options,
+                                   ga_diff_report** out_report);
+
+/* The error of measure `measure` of pair `pair` at time index `time`; NaN when an index is out of
+ * range or `report` is NULL. */
+GA_API float ga_diff_error(const ga_diff_report* report, uint32_t pair, uint32_t time, ga_diff_measure measure);
+
+/* "position", "origin", "rotation", "scale", "weights" ("" for others); static storage. */
+GA_API const char* ga_diff_measure_name(ga_diff_measure measure);
+
+/* Frees a report of ga_diff / ga_diff_raw_clips. `report` may be NULL. */
+GA_API void ga_diff_report_free(ga_diff_report* report);
+
 /* ---- end of public API ---- */
 
 #ifdef __cplusplus
