@@ -3,6 +3,7 @@
  * to Hover), prints the thruster nozzles' world-space motion and draws their arcs as an SVG side view.
  * See docs/DEMO.md. */
 #include "cli.h"
+#include "svg_plot.h"
 
 #include <getopt.h>
 
@@ -427,210 +428,139 @@ static void print_table(ship_run* run) {
 }
 
 /* ================================================================================================
- * The SVG side view
+ * The SVG side view (drawn with tools/svg_plot.c, the CLI's one SVG writer)
  * ============================================================================================== */
 
-/* The plot's world window (z horizontal, y up) mapped with one scale onto the canvas. */
-typedef struct svg_view {
-    double z0, z1, y0, y1; /* world window, whole metres */
-    double scale;          /* pixels per metre */
-    double left, top;      /* canvas position of (z0, y1) */
-} svg_view;
+enum { SVG_WIDTH = 760, SVG_HEIGHT = 620, SVG_MARGIN = 56, SVG_LEGEND = 190, CURVE_COUNT = NOZZLE_COUNT + 1 };
 
-enum { SVG_WIDTH = 760, SVG_HEIGHT = 620, SVG_MARGIN = 56, SVG_LEGEND = 190 };
+/* Every curve (the four tips, then the ship's origin at index NOZZLE_COUNT) sampled once, in the side
+ * view's plane: z forward (horizontal), y up. */
+typedef struct ship_arcs {
+    double time[ARC_SAMPLES];
+    double z[CURVE_COUNT][ARC_SAMPLES], y[CURVE_COUNT][ARC_SAMPLES];
+} ship_arcs;
 
-static double svg_x(const svg_view* v, double z) { return v->left + (z - v->z0) * v->scale; }
-static double svg_y(const svg_view* v, double y) { return v->top + (v->y1 - y) * v->scale; }
-
-static void arc_time(int index, float* time) { *time = DEMO_TOTAL * (float)index / (float)(ARC_SAMPLES - 1); }
-
-/* The world-space point of curve `curve` (a nozzle tip, or the ship for NOZZLE_COUNT) at arc sample k. */
-static void arc_point(ship_run* run, uint32_t curve, int k, double* z, double* y) {
-    float time, height;
-    nozzle_state states[NOZZLE_COUNT];
-    arc_time(k, &time);
-    sample_ship(run, time, &height, states);
-    *z = curve == NOZZLE_COUNT ? 0.0 : states[curve].tip[2];
-    *y = curve == NOZZLE_COUNT ? height : states[curve].tip[1];
-}
-
-/* Samples every curve once to find the data bounds, then fits a window with even-metre edges. */
-static svg_view fit_view(ship_run* run) {
-    double z_min = 0.0, z_max = 0.0, y_min = 0.0, y_max = 0.0, z, y;
-    for (uint32_t curve = 0; curve <= NOZZLE_COUNT; ++curve) {
-        for (int k = 0; k < ARC_SAMPLES; ++k) {
-            arc_point(run, curve, k, &z, &y);
-            z_min = fmin(z_min, z), z_max = fmax(z_max, z);
-            y_min = fmin(y_min, y), y_max = fmax(y_max, y);
-        }
-    }
-    svg_view v;
-    v.z0 = 2.0 * floor((z_min - 0.5) / 2.0);
-    v.z1 = 2.0 * ceil((z_max + 0.5) / 2.0);
-    v.y0 = 2.0 * floor((y_min - 0.5) / 2.0);
-    v.y1 = 2.0 * ceil((y_max + 0.5) / 2.0);
-    double width = SVG_WIDTH - 2.0 * SVG_MARGIN - SVG_LEGEND, height = SVG_HEIGHT - 2.0 * SVG_MARGIN;
-    v.scale = fmin(width / (v.z1 - v.z0), height / (v.y1 - v.y0));
-    v.left = SVG_MARGIN + SVG_LEGEND + (width - (v.z1 - v.z0) * v.scale) / 2.0;
-    v.top = SVG_MARGIN + (height - (v.y1 - v.y0) * v.scale) / 2.0;
-    return v;
-}
-
-static void svg_line(FILE* out, double x1, double y1, double x2, double y2) {
-    fprintf(out, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\"/>\n", x1, y1, x2, y2);
-}
-
-/* A world-space segment from (za, ya) to (zb, yb). */
-static void svg_world_line(FILE* out, const svg_view* v, double za, double ya, double zb, double yb) {
-    svg_line(out, svg_x(v, za), svg_y(v, ya), svg_x(v, zb), svg_y(v, yb));
-}
-
-static void svg_grid(FILE* out, const svg_view* v) {
-    fprintf(out, "<g stroke=\"#e4e4e4\" stroke-width=\"1\">\n");
-    for (double z = v->z0; z <= v->z1 + 1e-9; z += 1.0) svg_world_line(out, v, z, v->y0, z, v->y1);
-    for (double y = v->y0; y <= v->y1 + 1e-9; y += 1.0) svg_world_line(out, v, v->z0, y, v->z1, y);
-    fprintf(out, "</g>\n<g stroke=\"#555\" stroke-width=\"1.5\">\n");
-    svg_world_line(out, v, v->z0, v->y0, v->z1, v->y0);
-    svg_world_line(out, v, v->z0, v->y0, v->z0, v->y1);
-    fprintf(out, "</g>\n");
-}
-
-static void svg_text(FILE* out, double x, double y, const char* attributes, const char* text) {
-    fprintf(out, "<text x=\"%.1f\" y=\"%.1f\"%s>%s</text>\n", x, y, attributes, text);
-}
-
-static void svg_axis_labels(FILE* out, const svg_view* v) {
-    char number[32], attributes[96];
-    double z_mid = svg_x(v, (v->z0 + v->z1) / 2), y_mid = svg_y(v, (v->y0 + v->y1) / 2);
-    double z_axis = svg_y(v, v->y0), y_axis = svg_x(v, v->z0);
-    fprintf(out, "<g font-family=\"sans-serif\" font-size=\"11\" fill=\"#444\">\n");
-    for (double z = v->z0; z <= v->z1 + 1e-9; z += 2.0) {
-        snprintf(number, sizeof number, "%g", z);
-        svg_text(out, svg_x(v, z), z_axis + 16, " text-anchor=\"middle\"", number);
-    }
-    for (double y = v->y0; y <= v->y1 + 1e-9; y += 2.0) {
-        snprintf(number, sizeof number, "%g", y);
-        svg_text(out, y_axis - 6, svg_y(v, y) + 4, " text-anchor=\"end\"", number);
-    }
-    svg_text(out, z_mid, z_axis + 34, " text-anchor=\"middle\" font-size=\"13\"", "z (m), forward");
-    snprintf(attributes, sizeof attributes,
-             " text-anchor=\"middle\" font-size=\"13\" transform=\"rotate(-90 %.1f %.1f)\"", y_axis - 34, y_mid);
-    svg_text(out, y_axis - 34, y_mid, attributes, "y (m), up");
-    fprintf(out, "</g>\n");
-}
-
-static const char* curve_color(uint32_t curve) { return curve == NOZZLE_COUNT ? "#888" : NOZZLES[curve].color; }
-
-static const char* curve_dash(uint32_t curve) { return curve == NOZZLE_COUNT ? " stroke-dasharray=\"6 4\"" : ""; }
-
-/* "t = 0 s" and "t = 4 s" beside the ends of the first nozzle's arc. */
-static void svg_time_labels(FILE* out, ship_run* run, const svg_view* v) {
-    char label[32];
-    double z, y;
-    fprintf(out, "<g font-family=\"sans-serif\" font-size=\"11\" fill=\"#333\">\n");
-    arc_point(run, 0, 0, &z, &y);
-    svg_text(out, svg_x(v, z) + 8, svg_y(v, y) + 4, "", "t = 0 s");
-    arc_point(run, 0, ARC_SAMPLES - 1, &z, &y);
-    snprintf(label, sizeof label, "t = %.0f s, hovering", (double)DEMO_TOTAL);
-    svg_text(out, svg_x(v, z) + 8, svg_y(v, y) + 4, "", label);
-    fprintf(out, "</g>\n");
-}
-
-/* The stretch of a curve drawn during the cross-fade (a wide translucent band under the line). */
-static void svg_blend_window(FILE* out, ship_run* run, const svg_view* v, uint32_t curve) {
-    double z, y;
-    int first = 1;
-    fprintf(out,
-            "<path fill=\"none\" stroke=\"%s\" stroke-opacity=\"0.25\" stroke-width=\"9\" "
-            "stroke-linecap=\"round\" d=\"",
-            curve_color(curve));
+static void sample_arcs(ship_run* run, ship_arcs* arcs) {
     for (int k = 0; k < ARC_SAMPLES; ++k) {
-        float time;
-        arc_time(k, &time);
-        if (time < DEMO_FADE_START || time > DEMO_FADE_START + DEMO_FADE) continue;
-        arc_point(run, curve, k, &z, &y);
-        fprintf(out, "%s%.2f,%.2f", first ? "M" : " L", svg_x(v, z), svg_y(v, y));
-        first = 0;
+        float time = DEMO_TOTAL * (float)k / (float)(ARC_SAMPLES - 1), height;
+        nozzle_state states[NOZZLE_COUNT];
+        sample_ship(run, time, &height, states);
+        arcs->time[k] = time;
+        for (uint32_t i = 0; i < NOZZLE_COUNT; ++i) {
+            arcs->z[i][k] = states[i].tip[2];
+            arcs->y[i][k] = states[i].tip[1];
+        }
+        arcs->z[NOZZLE_COUNT][k] = 0.0;
+        arcs->y[NOZZLE_COUNT][k] = height;
     }
-    fprintf(out, "\"/>\n");
 }
 
-/* One polyline per nozzle tip over ARC_SAMPLES times, dots every DEMO_TABLE_STEP, and the ship's path. */
-static void svg_arcs(FILE* out, ship_run* run, const svg_view* v) {
-    int dot_every = (ARC_SAMPLES - 1) / (int)lroundf(DEMO_TOTAL / DEMO_TABLE_STEP);
-    double z, y;
-    for (uint32_t curve = 0; curve <= NOZZLE_COUNT; ++curve) {
-        fprintf(out, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"2\"%s points=\"", curve_color(curve),
-                curve_dash(curve));
+/* The world window around every curve with even-metre edges, one scale for both axes. */
+static svg_frame fit_view(const ship_arcs* arcs) {
+    double z_min = 0.0, z_max = 0.0, y_min = 0.0, y_max = 0.0;
+    for (uint32_t curve = 0; curve < CURVE_COUNT; ++curve)
         for (int k = 0; k < ARC_SAMPLES; ++k) {
-            arc_point(run, curve, k, &z, &y);
-            fprintf(out, "%s%.2f,%.2f", k ? " " : "", svg_x(v, z), svg_y(v, y));
+            z_min = fmin(z_min, arcs->z[curve][k]), z_max = fmax(z_max, arcs->z[curve][k]);
+            y_min = fmin(y_min, arcs->y[curve][k]), y_max = fmax(y_max, arcs->y[curve][k]);
         }
-        fprintf(out, "\"/>\n");
-        svg_blend_window(out, run, v, curve);
+    svg_frame f;
+    f.x0 = 2.0 * floor((z_min - 0.5) / 2.0);
+    f.x1 = 2.0 * ceil((z_max + 0.5) / 2.0);
+    f.y0 = 2.0 * floor((y_min - 0.5) / 2.0);
+    f.y1 = 2.0 * ceil((y_max + 0.5) / 2.0);
+    f.left = SVG_MARGIN + SVG_LEGEND;
+    f.top = SVG_MARGIN;
+    f.width = SVG_WIDTH - 2.0 * SVG_MARGIN - SVG_LEGEND;
+    f.height = SVG_HEIGHT - 2.0 * SVG_MARGIN;
+    svg_frame_fit_area(&f);
+    return f;
+}
+
+static svg_stroke curve_stroke(uint32_t curve) {
+    svg_stroke stroke = {curve == NOZZLE_COUNT ? "#888" : NOZZLES[curve].color, 2.0,
+                         curve == NOZZLE_COUNT ? "6 4" : NULL, 0, 0};
+    return stroke;
+}
+
+/* One polyline per curve, the cross-fade stretch as a wide translucent band under it, dots every
+ * DEMO_TABLE_STEP on the tips, and "t = 0 s" / "t = 6 s" beside the first arc's ends. */
+static void svg_arcs(const svg_canvas* c, const svg_frame* f, const ship_arcs* arcs) {
+    const int dot_every = (ARC_SAMPLES - 1) / (int)lroundf(DEMO_TOTAL / DEMO_TABLE_STEP);
+    for (uint32_t curve = 0; curve < CURVE_COUNT; ++curve) {
+        const svg_stroke line = curve_stroke(curve);
+        svg_polyline(c, f, arcs->z[curve], arcs->y[curve], ARC_SAMPLES, &line);
+        int first = -1, count = 0;
+        for (int k = 0; k < ARC_SAMPLES; ++k)
+            if (arcs->time[k] >= DEMO_FADE_START && arcs->time[k] <= DEMO_FADE_START + DEMO_FADE) {
+                if (first < 0) first = k;
+                count++;
+            }
+        const svg_stroke band = {line.color, 9.0, NULL, 0.25, 1};
+        if (first >= 0) svg_path(c, f, arcs->z[curve] + first, arcs->y[curve] + first, (size_t)count, &band);
         if (curve == NOZZLE_COUNT) continue;
-        fprintf(out, "<g fill=\"%s\">", curve_color(curve));
-        for (int k = 0; k < ARC_SAMPLES; k += dot_every) {
-            arc_point(run, curve, k, &z, &y);
-            fprintf(out, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"2.6\"/>", svg_x(v, z), svg_y(v, y));
+        double z[ARC_SAMPLES], y[ARC_SAMPLES];
+        size_t dots = 0;
+        for (int k = 0; k < ARC_SAMPLES; k += dot_every, ++dots) {
+            z[dots] = arcs->z[curve][k];
+            y[dots] = arcs->y[curve][k];
         }
-        fprintf(out, "</g>\n");
+        svg_dots(c, f, z, y, dots, line.color, 2.6, NULL);
     }
-    svg_time_labels(out, run, v);
+    char label[32];
+    const svg_font font = {11, NULL, NULL, 0, 0};
+    svg_text(c, svg_frame_x(f, arcs->z[0][0]) + 8, svg_frame_y(f, arcs->y[0][0]) + 4, &font, "t = 0 s");
+    snprintf(label, sizeof label, "t = %.0f s, hovering", (double)DEMO_TOTAL);
+    svg_text(c, svg_frame_x(f, arcs->z[0][ARC_SAMPLES - 1]) + 8, svg_frame_y(f, arcs->y[0][ARC_SAMPLES - 1]) + 4, &font,
+             label);
 }
 
-static void svg_legend_entry(FILE* out, uint32_t curve, double x, double y) {
+static void svg_legend(const svg_canvas* c) {
     char name[64], detail[64];
-    if (curve == NOZZLE_COUNT) {
-        snprintf(name, sizeof name, "Thruster_Parent");
-        snprintf(detail, sizeof detail, "origin, CUBICSPLINE lift");
-    } else {
-        snprintf(name, sizeof name, "Nozzle_%s tip", NOZZLES[curve].label);
-        snprintf(detail, sizeof detail, "%s, %s", ga_interpolation_name(NOZZLES[curve].interpolation),
-                 storage_name(NOZZLES[curve].storage));
-    }
-    fprintf(out, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" stroke-width=\"3\"%s/>\n", x,
-            y - 4, x + 22, y - 4, curve_color(curve), curve_dash(curve));
-    svg_text(out, x + 30, y, "", name);
-    svg_text(out, x + 30, y + 15, " fill=\"#666\"", detail);
-}
-
-static void svg_legend(FILE* out) {
-    char note[64];
     double x = SVG_MARGIN - 30, y = SVG_MARGIN + 34;
-    fprintf(out, "<g font-family=\"sans-serif\" font-size=\"12\" fill=\"#222\">\n");
-    svg_text(out, x, SVG_MARGIN + 10, " font-weight=\"bold\"", "Legend");
-    for (uint32_t curve = 0; curve <= NOZZLE_COUNT; ++curve, y += 38) svg_legend_entry(out, curve, x, y);
-    snprintf(note, sizeof note, "dots every %.2f s", (double)DEMO_TABLE_STEP);
-    svg_text(out, x, y, " fill=\"#666\"", note);
-    fprintf(out,
-            "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#888\" stroke-opacity=\"0.35\" "
-            "stroke-width=\"9\" stroke-linecap=\"round\"/>\n",
-            x + 4, y + 18, x + 18, y + 18);
-    snprintf(note, sizeof note, "cross-fade %.0f-%.0f s", (double)DEMO_FADE_START,
+    const svg_font heading = {12, NULL, NULL, 1, 0};
+    svg_text(c, x, SVG_MARGIN + 10, &heading, "Legend");
+    for (uint32_t curve = 0; curve < CURVE_COUNT; ++curve) {
+        if (curve == NOZZLE_COUNT) {
+            snprintf(name, sizeof name, "Thruster_Parent");
+            snprintf(detail, sizeof detail, "origin, CUBICSPLINE lift");
+        } else {
+            snprintf(name, sizeof name, "Nozzle_%s tip", NOZZLES[curve].label);
+            snprintf(detail, sizeof detail, "%s, %s", ga_interpolation_name(NOZZLES[curve].interpolation),
+                     storage_name(NOZZLES[curve].storage));
+        }
+        const svg_stroke stroke = curve_stroke(curve);
+        y += svg_legend_entry(c, x, y, &stroke, name, detail);
+    }
+    snprintf(name, sizeof name, "dots every %.2f s", (double)DEMO_TABLE_STEP);
+    const svg_font muted = {12, NULL, c->theme->muted, 0, 0};
+    svg_text(c, x, y, &muted, name);
+    const svg_stroke band = {"#888", 9.0, NULL, 0.35, 1};
+    snprintf(name, sizeof name, "cross-fade %.0f-%.0f s", (double)DEMO_FADE_START,
              (double)(DEMO_FADE_START + DEMO_FADE));
-    svg_text(out, x + 30, y + 22, "", note);
-    svg_text(out, x + 30, y + 37, " fill=\"#666\"", "Takeoff -> Hover (mixer)");
-    fprintf(out, "</g>\n");
+    svg_legend_entry(c, x + 2, y + 22, &band, name, "Takeoff -> Hover (mixer)");
 }
 
-static void svg_document(FILE* out, ship_run* run) {
-    svg_view view = fit_view(run);
-    fprintf(out,
-            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n"
-            "<title>Cargo_Ship takeoff and hover: thruster nozzle exhaust arcs (side view, z/y)</title>\n"
-            "<rect width=\"100%%\" height=\"100%%\" fill=\"#fff\"/>\n",
-            SVG_WIDTH, SVG_HEIGHT, SVG_WIDTH, SVG_HEIGHT);
-    fprintf(out,
-            "<text x=\"%d\" y=\"30\" font-family=\"sans-serif\" font-size=\"16\" font-weight=\"bold\">"
-            "Cargo_Ship takeoff, cross-fade to hover, %.0f s: nozzle exhaust tips (side view)</text>\n",
-            SVG_MARGIN - 30, (double)DEMO_TOTAL);
-    svg_grid(out, &view);
-    svg_axis_labels(out, &view);
-    svg_arcs(out, run, &view);
-    svg_legend(out);
-    fprintf(out, "</svg>\n");
+/* Returns 0, or -1 when out of memory. */
+static int svg_document(FILE* out, ship_run* run) {
+    ship_arcs* arcs = (ship_arcs*)malloc(sizeof *arcs);
+    if (!arcs) return -1;
+    svg_canvas c;
+    svg_begin(&c, out, svg_theme_light(), SVG_WIDTH, SVG_HEIGHT,
+              "Cargo_Ship takeoff and hover: thruster nozzle exhaust arcs (side view, z/y)");
+    sample_arcs(run, arcs);
+    char title[128];
+    snprintf(title, sizeof title, "Cargo_Ship takeoff, cross-fade to hover, %.0f s: nozzle exhaust tips (side view)",
+             (double)DEMO_TOTAL);
+    const svg_font heading = {16, NULL, NULL, 1, 0};
+    svg_text(&c, SVG_MARGIN - 30, 30, &heading, title);
+    const svg_frame view = fit_view(arcs);
+    svg_grid(&c, &view, 1.0, 1.0);
+    svg_axes(&c, &view, 2.0, 2.0, "z (m), forward", "y (m), up");
+    svg_arcs(&c, &view, arcs);
+    svg_legend(&c);
+    svg_end(&c);
+    free(arcs);
+    return 0;
 }
 
 static ga_result write_svg(ship_run* run, const char* path) {
@@ -638,8 +568,7 @@ static ga_result write_svg(ship_run* run, const char* path) {
     size_t size = 0;
     FILE* out = open_memstream(&text, &size);
     if (!out) return GA_ERROR_OUT_OF_MEMORY;
-    svg_document(out, run);
-    int failed = ferror(out) != 0;
+    int failed = svg_document(out, run) != 0 || ferror(out) != 0;
     if (fclose(out) != 0) failed = 1;
     ga_result result = failed ? GA_ERROR_OUT_OF_MEMORY : ga_write_file_atomic(path, text, size);
     free(text);
