@@ -33,6 +33,10 @@ CTEST ?= ctest
 DEPS := cmake make gcc g++ pkg-config libjsmn-dev libmeshoptimizer-dev libcmocka-dev python3
 FUZZ_DEPS := clang-14 libclang-rt-14-dev
 CI_DEPS := $(DEPS) $(FUZZ_DEPS) valgrind clang-format-14
+# tests/cli_plot.sh checks the SVGs of `gltfanim plot` and `demo`: xmllint (valid XML) and rsvg-convert
+# (renders to PNG); without them it is skipped (exit 77), so CI installs both.
+PLOT_TEST_DEPS := librsvg2-bin libxml2-utils
+CI_DEPS += $(PLOT_TEST_DEPS)
 APT_UPDATE ?= apt-get update
 
 .PHONY: all build configure deps deps-fuzz deps-ci demo test sanitize fuzz consumers bench install clean

@@ -16,6 +16,7 @@ int cli_validate(int argc, char** argv); /* cli_validate.c */
 int cli_demo(int argc, char** argv);     /* cli_demo.c */
 int cli_play(int argc, char** argv);     /* cli_play.c */
 int cli_diff(int argc, char** argv);     /* cli_diff.c */
+int cli_plot(int argc, char** argv);     /* cli_plot.c */
 
 /* Loads `path`; prints every error diagnostic to stderr as "error: CODE at POINTER: message" (or
  * "at offset N") and, when `warnings` is set, warnings as "warning: ...". Returns CLI_OK or

@@ -15,6 +15,7 @@ static const subcommand subcommands[] = {
     {"validate", cli_validate, "Check a file against the glTF 2.0 rules; exit 1 on errors"},
     {"play", cli_play, "Play and blend animations on the mixer (a scenario or --action layers)"},
     {"diff", cli_diff, "Compare two animations in world space (ACL's error metric); exit 1 over --max-error"},
+    {"plot", cli_plot, "Draw an animation as SVG: curves per channel, trails, a diff overlay"},
     {"demo", cli_demo, "Write, reload and sample an animated cargo ship (a worked example)"},
 };
 

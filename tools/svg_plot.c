@@ -107,10 +107,12 @@ double svg_nice_step(double range, int max_ticks) {
 
 void svg_nice_window(double* lo, double* hi, int max_ticks, double* step) {
     if (!isfinite(*lo) || !isfinite(*hi)) *lo = *hi = 0.0;
-    if (*hi - *lo <= 1e-12 * fmax(1.0, fabs(*lo))) { /* a constant: a window around it */
-        const double pad = fabs(*lo) > 0.0 ? 0.1 * fabs(*lo) : 1.0;
-        *lo -= pad;
-        *hi += pad;
+    const double magnitude = fmax(fabs(*lo), fabs(*hi));
+    /* a constant, or float noise around one (1 +- 1e-7): a window around it, so noise stays flat */
+    if (*hi - *lo <= 1e-5 * magnitude || *hi - *lo <= 1e-12) {
+        const double middle = 0.5 * (*lo + *hi), pad = magnitude > 0.0 ? 0.1 * magnitude : 1.0;
+        *lo = middle - pad;
+        *hi = middle + pad;
     }
     *step = svg_nice_step(*hi - *lo, max_ticks);
     *lo = floor(*lo / *step + 1e-9) * *step;
@@ -134,10 +136,16 @@ void svg_grid(const svg_canvas* canvas, const svg_frame* f, double x_step, doubl
     fputs("</g>\n", canvas->out);
 }
 
-/* %g of a tick value, with -0 and rounding noise (1e-17) shown as 0. */
+/* A tick value with as many decimals as the step needs (%g for very small or large values); -0 and
+ * rounding noise (1e-17) print as 0. */
 static void svg_tick_label(double value, double step, char* out, size_t size) {
     if (fabs(value) < 1e-9 * step) value = 0.0;
-    snprintf(out, size, "%g", value);
+    if (step >= 1e-4 && fabs(value) < 1e7) {
+        const int decimals = step >= 1.0 ? 0 : (int)ceil(-log10(step) - 1e-9);
+        snprintf(out, size, "%.*f", decimals, value);
+    } else {
+        snprintf(out, size, "%.4g", value);
+    }
 }
 
 void svg_axes(const svg_canvas* canvas, const svg_frame* f, double x_step, double y_step, const char* x_title,
