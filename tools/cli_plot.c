@@ -798,7 +798,8 @@ static void draw_panel_title(const svg_canvas* c, const plot_state* s, const plo
 }
 
 /* Under the frame, right-aligned: with --diff, the node's world error (or that it has no partner). */
-static void draw_panel_note(const svg_canvas* c, const plot_state* s, const plot_panel* p, const svg_frame* f) {
+static void draw_panel_note(const svg_canvas* c, const plot_state* s, const plot_panel* p, const svg_frame* f,
+                            int last) {
     char line[200];
     if (p->diff)
         snprintf(line, sizeof line, "diff: position max %.3g m, rotation max %.3g deg (world, this node)",
@@ -806,7 +807,7 @@ static void draw_panel_note(const svg_canvas* c, const plot_state* s, const plot
     else if (s->has_b && p->node_b < 0) snprintf(line, sizeof line, "no partner node in the --diff file");
     else return;
     const svg_font muted = {11, "end", c->theme->muted, 0, 0};
-    svg_text(c, f->left + f->width, f->top + f->height + 32, &muted, line);
+    svg_text(c, f->left + f->width, f->top + f->height + (last ? 50 : 32), &muted, line); /* under "time (s)" */
 }
 
 static void draw_panel(const svg_canvas* c, const plot_state* s, const plot_panel* p, double top, double height,
@@ -816,7 +817,7 @@ static void draw_panel(const svg_canvas* c, const plot_state* s, const plot_pane
     double lo, hi;
     value_range(p->values, p->other, s->time_count * p->components, &lo, &hi);
     draw_time_frame(c, s, &f, lo, hi, unit_of(s->args, p->path), last);
-    draw_panel_note(c, s, p, &f);
+    draw_panel_note(c, s, p, &f, last);
     const ga_raw_track* track = &s->a.raw->tracks[p->track];
     const size_t key_count = key_indices(s, track, keys);
     for (uint32_t k = 0; k < p->components; k++) {
@@ -839,7 +840,7 @@ static void draw_panel(const svg_canvas* c, const plot_state* s, const plot_pane
                 kx[n] = s->times[keys[i]];
                 ky[n] = column_a[keys[i]];
             }
-            svg_dots(c, &f, kx, ky, n, color, 2.6, c->theme->background);
+            svg_dots(c, &f, kx, ky, n, color, (double)key_count * 8.0 > f.width ? 1.6 : 2.6, c->theme->background);
         }
     }
 }
@@ -944,9 +945,14 @@ static int draw_trails(const svg_canvas* c, const plot_state* s, double top, dou
             }
         }
     if (x_lo > x_hi) x_lo = x_hi = y_lo = y_hi = 0.0;
-    /* one nice step for both axes, then one scale */
-    const double span = fmax(x_hi - x_lo, y_hi - y_lo);
+    /* one nice step for both axes, then one scale; a node that hardly moves gets a window of at least
+     * 1e-3 of its distance from the origin (1 mm at the origin), so float noise stays a dot */
+    const double magnitude = fmax(fmax(fabs(x_lo), fabs(x_hi)), fmax(fabs(y_lo), fabs(y_hi)));
+    const double span = fmax(fmax(x_hi - x_lo, y_hi - y_lo), fmax(1e-3 * magnitude, 1e-3));
     double step = svg_nice_step(span > 0 ? span : 1.0, 8);
+    const double x_mid = 0.5 * (x_lo + x_hi), y_mid = 0.5 * (y_lo + y_hi);
+    x_lo = fmin(x_lo, x_mid - 0.5 * span), x_hi = fmax(x_hi, x_mid + 0.5 * span);
+    y_lo = fmin(y_lo, y_mid - 0.5 * span), y_hi = fmax(y_hi, y_mid + 0.5 * span);
     f.x0 = floor((x_lo - 0.05 * span) / step) * step;
     f.x1 = ceil((x_hi + 0.05 * span) / step) * step;
     f.y0 = floor((y_lo - 0.05 * span) / step) * step;
@@ -1018,7 +1024,8 @@ static int draw(FILE* out, const plot_state* s) {
     const double trail = trail_height(s, width);
     const double block = PANEL_TITLE + PANEL_BOTTOM;
     const size_t panels = s->panel_count + (s->diff ? 1u : 0u);
-    const double fixed = HEADER_HEIGHT + (trail > 0 ? trail + block : 0.0) + (s->panels_left_out ? 24.0 : 0.0);
+    const double fixed = HEADER_HEIGHT + (trail > 0 ? trail + block : 0.0) + (s->panels_left_out ? 24.0 : 0.0) +
+                         (s->has_b ? 18.0 : 0.0); /* the last panel's diff note */
     double panel_height = PANEL_DEFAULT_HEIGHT, height;
     if (o->height) {
         height = (double)o->height;
