@@ -30,6 +30,7 @@ static void unused_free(void* user, void* ptr) {
 typedef struct chain_params {
     float root_offset[3]; /* added to every root translation key */
     float root_scale;     /* static root scale (0: none) */
+    float root_scale3[3]; /* a non-uniform static root scale instead (x 0: none) */
     double joint_extra;   /* degrees added to the joint's rotation keys (about z) */
     double leaf_extra;    /* degrees added to the leaf's rotation keys (about x, its own axis) */
     int reversed;         /* nodes written leaf, joint, root instead of root, joint, leaf */
@@ -54,17 +55,17 @@ static void build_chain(const chain_params* p, chain* c) {
     ga_writer* w = NULL;
     assert_int_equal(ga_writer_create(NULL, &w), GA_SUCCESS);
     const float up[3] = {0.0f, 1.0f, 0.0f};
-    const float scale[3] = {p->root_scale, p->root_scale, p->root_scale};
+    float scale[3] = {p->root_scale, p->root_scale, p->root_scale};
+    if (p->root_scale3[0] > 0) memcpy(scale, p->root_scale3, sizeof scale);
+    const int scaled = p->root_scale > 0 || p->root_scale3[0] > 0;
     uint32_t extra = 0;
     if (p->extra_parent) assert_int_equal(ga_writer_add_node(w, NULL, NULL, NULL, NULL, &extra), GA_SUCCESS);
     if (p->reversed) {
         assert_int_equal(ga_writer_add_node(w, "leaf", up, NULL, NULL, &c->leaf), GA_SUCCESS);
         assert_int_equal(ga_writer_add_node(w, "joint", up, NULL, NULL, &c->joint), GA_SUCCESS);
-        assert_int_equal(ga_writer_add_node(w, "root", NULL, NULL, p->root_scale > 0 ? scale : NULL, &c->root),
-                         GA_SUCCESS);
+        assert_int_equal(ga_writer_add_node(w, "root", NULL, NULL, scaled ? scale : NULL, &c->root), GA_SUCCESS);
     } else {
-        assert_int_equal(ga_writer_add_node(w, "root", NULL, NULL, p->root_scale > 0 ? scale : NULL, &c->root),
-                         GA_SUCCESS);
+        assert_int_equal(ga_writer_add_node(w, "root", NULL, NULL, scaled ? scale : NULL, &c->root), GA_SUCCESS);
         assert_int_equal(ga_writer_add_node(w, "joint", up, NULL, NULL, &c->joint), GA_SUCCESS);
         assert_int_equal(ga_writer_add_node(w, "leaf", up, NULL, NULL, &c->leaf), GA_SUCCESS);
     }
@@ -302,6 +303,31 @@ static void test_scale(void** state) {
     assert_true(pair_of(r, a.root)->stats[GA_DIFF_ORIGIN].max < 1e-7);
     assert_near(pair_of(r, a.joint)->stats[GA_DIFF_ORIGIN].max, 0.25, 1e-6);
     assert_true(r->stats[GA_DIFF_ROTATION].max < 1e-4); /* uniform scale: no rotation */
+    ga_diff_report_free(r);
+    free_chain(&a);
+    free_chain(&b);
+}
+
+/* Under a non-uniform parent scale (2, 0.5, 1) the world 3x3 of the joint is S R: its polar rotation is
+ * still R, so the rotation error stays theta (the axis lengths do change: S scales the turned axes). */
+static void test_rotation_under_nonuniform_scale(void** state) {
+    (void)state;
+    const double theta = 7.5;
+    chain_params p = base_params();
+    p.root_scale3[0] = 2.0f;
+    p.root_scale3[1] = 0.5f;
+    p.root_scale3[2] = 1.0f;
+    chain a, b;
+    build_chain(&p, &a);
+    p.joint_extra = theta;
+    build_chain(&p, &b);
+    ga_diff_report* r = run_diff(&a, &b, NULL);
+    assert_near(pair_of(r, a.joint)->stats[GA_DIFF_ROTATION].max, theta, 1e-4);
+    assert_near(pair_of(r, a.joint)->stats[GA_DIFF_ROTATION].mean, theta, 1e-4);
+    assert_near(pair_of(r, a.leaf)->stats[GA_DIFF_ROTATION].max, theta, 1e-4);
+    assert_true(pair_of(r, a.root)->stats[GA_DIFF_ROTATION].max < 1e-6);
+    /* the joint's world axes are rotated, then scaled by (2, 0.5, 1): their lengths change */
+    assert_true(pair_of(r, a.joint)->stats[GA_DIFF_SCALE].max > 0.01);
     ga_diff_report_free(r);
     free_chain(&a);
     free_chain(&b);
@@ -643,6 +669,7 @@ int main(void) {
         cmocka_unit_test(test_joint_rotation),
         cmocka_unit_test(test_shell_catches_leaf_rotation),
         cmocka_unit_test(test_scale),
+        cmocka_unit_test(test_rotation_under_nonuniform_scale),
         cmocka_unit_test(test_times),
         cmocka_unit_test(test_statistics),
         cmocka_unit_test(test_match_by_name),
