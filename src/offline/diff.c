@@ -260,11 +260,19 @@ static ga_result ga__diff_times(ga_diag_sink* sink, const ga__diff_settings* s, 
     const float last = (float)end;
     for (int k = 0; k < 2; k++) {
         const ga_raw_clip* raw = sides[k]->raw;
-        for (uint32_t i = 0; raw && i < raw->track_count; i++)
-            for (uint32_t j = 0; j < raw->tracks[i].key_count; j++) {
-                const float t = raw->tracks[i].times[j];
+        const ga_raw_track* previous = NULL;
+        for (uint32_t i = 0; raw && i < raw->track_count; i++) {
+            const ga_raw_track* track = &raw->tracks[i];
+            /* tracks often share their key times (one input accessor): add them once */
+            if (previous && previous->key_count == track->key_count &&
+                memcmp(previous->times, track->times, track->key_count * sizeof(float)) == 0)
+                continue;
+            previous = track;
+            for (uint32_t j = 0; j < track->key_count; j++) {
+                const float t = track->times[j];
                 if (t >= 0.0f && t <= last) times[count++] = t;
             }
+        }
         times[count++] = sides[k]->duration;
     }
     times[count++] = 0.0f;
@@ -296,6 +304,9 @@ static ga_result ga__diff_times(ga_diag_sink* sink, const ga__diff_settings* s, 
 
 /* ---- the measures ------------------------------------------------------------------------------ */
 
+/* The larger of two non-NaN values (fmax is a libm call here, and NaN cannot occur: finite poses). */
+static inline double ga__diff_larger(double a, double b) { return a > b ? a : b; }
+
 static double ga__diff_dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 static void ga__diff_cross3(const double* a, const double* b, double* out) {
@@ -311,8 +322,26 @@ static void ga__diff_cross3(const double* a, const double* b, double* out) {
 static bool ga__diff_rotation(const double* m, double* r) {
     for (int c = 0; c < 3; c++)
         for (int k = 0; k < 3; k++) r[3 * c + k] = m[4 * c + k];
+    /* the common case, rotation x (non-uniform) scale: orthogonal columns, whose normalization is the
+     * polar rotation itself */
+    const double l0 = ga__diff_dot3(r, r), l1 = ga__diff_dot3(r + 3, r + 3), l2 = ga__diff_dot3(r + 6, r + 6);
+    const double d01 = ga__diff_dot3(r, r + 3), d02 = ga__diff_dot3(r, r + 6), d12 = ga__diff_dot3(r + 3, r + 6);
+    const double tolerance = 1e-24; /* squared cosines: columns within 1e-12 rad of orthogonal */
+    if (l0 > 0.0 && l1 > 0.0 && l2 > 0.0 && d01 * d01 <= tolerance * l0 * l1 && d02 * d02 <= tolerance * l0 * l2 &&
+        d12 * d12 <= tolerance * l1 * l2) {
+        double cross[3];
+        ga__diff_cross3(r, r + 3, cross);
+        const double sign = ga__diff_dot3(cross, r + 6) < 0.0 ? -1.0 : 1.0; /* a reflection: -1 x rotation */
+        const double k0 = sign / sqrt(l0), k1 = sign / sqrt(l1), k2 = sign / sqrt(l2);
+        for (int i = 0; i < 3; i++) {
+            r[i] *= k0;
+            r[3 + i] *= k1;
+            r[6 + i] *= k2;
+        }
+        return true;
+    }
     double norm = 0.0;
-    for (int i = 0; i < 9; i++) norm = fmax(norm, fabs(r[i]));
+    for (int i = 0; i < 9; i++) norm = ga__diff_larger(norm, fabs(r[i]));
     if (!(norm > 0.0) || !isfinite(norm)) return false;
     for (int i = 0; i < 9; i++) r[i] /= norm;
     for (int iteration = 0; iteration < 64; iteration++) {
@@ -327,7 +356,7 @@ static bool ga__diff_rotation(const double* m, double* r) {
         for (int i = 0; i < 9; i++) {
             /* (gX)^-T = cof / (g det); the sign turns a reflection into a rotation */
             const double next = 0.5 * sign * (g * r[i] + cof[i] / (g * det));
-            change = fmax(change, fabs(next - r[i]));
+            change = ga__diff_larger(change, fabs(next - r[i]));
             r[i] = next;
         }
         if (change < 1e-15) break;
@@ -364,10 +393,10 @@ static void ga__diff_measure(const ga__diff_settings* s, const ga__diff_side* a,
             pa[c] = ma[12 + c] + s->shell * ma[4 * k + c];
             pb[c] = mb[12 + c] + s->shell * mb[4 * k + c];
         }
-        position = fmax(position, ga__diff_distance(pa, pb));
+        position = ga__diff_larger(position, ga__diff_distance(pa, pb));
         const double la = sqrt(ga__diff_dot3(ma + 4 * k, ma + 4 * k)), lb = sqrt(ga__diff_dot3(mb + 4 * k, mb + 4 * k));
-        const double larger = fmax(la, lb);
-        if (larger > 0.0) scale = fmax(scale, fabs(la - lb) / larger);
+        const double larger = ga__diff_larger(la, lb);
+        if (larger > 0.0) scale = ga__diff_larger(scale, fabs(la - lb) / larger);
     }
     double ra[9], rb[9], rotation = 0.0;
     if (ga__diff_rotation(ma, ra) && ga__diff_rotation(mb, rb)) rotation = ga__diff_angle(ra, rb);
@@ -377,7 +406,7 @@ static void ga__diff_measure(const ga__diff_settings* s, const ga__diff_side* a,
     double weights = 0.0;
     for (uint32_t i = 0; i < na || i < nb; i++) {
         const double va = i < na ? (double)wa[i] : 0.0, vb = i < nb ? (double)wb[i] : 0.0;
-        weights = fmax(weights, fabs(va - vb));
+        weights = ga__diff_larger(weights, fabs(va - vb));
     }
     e[GA_DIFF_POSITION] = position;
     e[GA_DIFF_ORIGIN] = origin;
@@ -388,12 +417,44 @@ static void ga__diff_measure(const ga__diff_settings* s, const ga__diff_side* a,
 
 /* ---- statistics -------------------------------------------------------------------------------- */
 
-/* Nearest-rank 99th percentile of values[0..n) (sorted in place). */
+/* The k-th smallest (0-based) of values[0..n), reordered in place: quickselect (median of three,
+ * Hoare partition), which is O(n) here; after 2 log2(n) + 8 rounds without converging (adversarial
+ * data) the rest is sorted instead, so the worst case stays O(n log n). */
+static float ga__diff_select(float* values, size_t n, size_t k) {
+    size_t lo = 0, hi = n - 1;
+    int budget = 8;
+    for (size_t m = n; m > 1; m >>= 1) budget += 2;
+    while (lo < hi) {
+        if (budget-- == 0) {
+            qsort(values + lo, hi - lo + 1, sizeof(float), ga__diff_float_compare);
+            return values[k];
+        }
+        const size_t mid = lo + (hi - lo) / 2;
+        float a = values[lo], b = values[mid], c = values[hi];
+        const float pivot = a < b ? (b < c ? b : (a < c ? c : a)) : (a < c ? a : (b < c ? c : b));
+        size_t i = lo, j = hi;
+        for (;;) {
+            while (values[i] < pivot) i++;
+            while (values[j] > pivot) j--;
+            if (i >= j) break;
+            const float swap = values[i];
+            values[i] = values[j];
+            values[j] = swap;
+            i++;
+            j--;
+        }
+        /* values[lo..j] <= pivot <= values[j+1..hi] */
+        if (k <= j) hi = j;
+        else lo = j + 1;
+    }
+    return values[k];
+}
+
+/* Nearest-rank 99th percentile of values[0..n) (reordered in place). */
 static double ga__diff_p99(float* values, size_t n) {
     if (n == 0) return 0.0;
-    qsort(values, n, sizeof(float), ga__diff_float_compare);
     const size_t rank = (99u * (uint64_t)n + 99u) / 100u; /* ceil(0.99 n), >= 1 */
-    return values[rank - 1];
+    return ga__diff_select(values, n, rank - 1);
 }
 
 /* ---- the diff ---------------------------------------------------------------------------------- */
