@@ -30,7 +30,7 @@ static void unused_free(void* user, void* ptr) {
 typedef struct chain_params {
     float root_offset[3]; /* added to every root translation key */
     float root_scale;     /* static root scale (0: none) */
-    float root_scale3[3]; /* a non-uniform static root scale instead (x 0: none) */
+    float root_scale3[3]; /* a non-uniform (or mirroring) static root scale instead (x 0: none) */
     double joint_extra;   /* degrees added to the joint's rotation keys (about z) */
     double leaf_extra;    /* degrees added to the leaf's rotation keys (about x, its own axis) */
     int reversed;         /* nodes written leaf, joint, root instead of root, joint, leaf */
@@ -56,8 +56,8 @@ static void build_chain(const chain_params* p, chain* c) {
     assert_int_equal(ga_writer_create(NULL, &w), GA_SUCCESS);
     const float up[3] = {0.0f, 1.0f, 0.0f};
     float scale[3] = {p->root_scale, p->root_scale, p->root_scale};
-    if (p->root_scale3[0] > 0) memcpy(scale, p->root_scale3, sizeof scale);
-    const int scaled = p->root_scale > 0 || p->root_scale3[0] > 0;
+    if (p->root_scale3[0] != 0) memcpy(scale, p->root_scale3, sizeof scale);
+    const int scaled = p->root_scale > 0 || p->root_scale3[0] != 0;
     uint32_t extra = 0;
     if (p->extra_parent) assert_int_equal(ga_writer_add_node(w, NULL, NULL, NULL, NULL, &extra), GA_SUCCESS);
     if (p->reversed) {
@@ -328,6 +328,20 @@ static void test_rotation_under_nonuniform_scale(void** state) {
     assert_true(pair_of(r, a.root)->stats[GA_DIFF_ROTATION].max < 1e-6);
     /* the joint's world axes are rotated, then scaled by (2, 0.5, 1): their lengths change */
     assert_true(pair_of(r, a.joint)->stats[GA_DIFF_SCALE].max > 0.01);
+    ga_diff_report_free(r);
+    free_chain(&a);
+    free_chain(&b);
+    /* a mirrored parent (scale -1, 1, 1: a reflection, taken as -1 x a rotation) changes nothing */
+    p.root_scale3[0] = -1.0f;
+    p.root_scale3[1] = 1.0f;
+    p.joint_extra = 0.0;
+    build_chain(&p, &a);
+    p.joint_extra = theta;
+    build_chain(&p, &b);
+    r = run_diff(&a, &b, NULL);
+    assert_near(pair_of(r, a.joint)->stats[GA_DIFF_ROTATION].max, theta, 1e-4);
+    assert_near(pair_of(r, a.leaf)->stats[GA_DIFF_ROTATION].max, theta, 1e-4);
+    assert_near(pair_of(r, a.leaf)->stats[GA_DIFF_ORIGIN].max, 2.0 * sin(theta * TD_PI / 360.0), 1e-6);
     ga_diff_report_free(r);
     free_chain(&a);
     free_chain(&b);
