@@ -420,10 +420,12 @@ static void test_modelled_rows(void** state) {
     assert_int_equal(resolve(&f, "/materials/0/normalTexture/scale").status, GA_TARGET_RESOLVED);
     f.materials[0].normal_texture = NULL;
     assert_int_equal(resolve(&f, "/materials/0/normalTexture/scale").status, GA_TARGET_UNDEFINED);
-    f.materials[0].has_pbr_metallic_roughness = 0;
-    assert_int_equal(resolve(&f, "/materials/0/pbrMetallicRoughness/metallicFactor").status, GA_TARGET_UNDEFINED);
-    f.materials[0].has_metallic_factor = 1; /* defined values need no check of the parent */
+    f.materials[0].has_pbr_metallic_roughness = 0; /* its defaults apply without it (material schema) */
     assert_int_equal(resolve(&f, "/materials/0/pbrMetallicRoughness/metallicFactor").status, GA_TARGET_RESOLVED);
+    f.materials[0].base_color_texture = NULL; /* its texture transform needs the textureInfo */
+    assert_int_equal(
+        resolve(&f, "/materials/0/pbrMetallicRoughness/baseColorTexture/extensions/KHR_texture_transform/scale").status,
+        GA_TARGET_UNDEFINED);
     assert_int_equal(resolve(&f, "/materials/0/alphaCutoff").status, GA_TARGET_RESOLVED);
     f.extensions.ior.present = 0;
     assert_int_equal(resolve(&f, "/materials/0/extensions/KHR_materials_ior/ior").status, GA_TARGET_UNDEFINED);

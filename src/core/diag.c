@@ -102,7 +102,10 @@ typedef enum ga_load_policy {
     GA_POLICY_BLOCKS = 0,
     GA_POLICY_CONTINUES,              /* data gltfanim reads the same either way, or never reads */
     GA_POLICY_CONTINUES_AT_EXTENSION, /* continues at .../extensions/NAME unless gltfanim reads NAME */
-    GA_POLICY_CONTINUES_UNDER         /* continues when the pointer starts with `under`, else blocks */
+    GA_POLICY_CONTINUES_UNDER,        /* continues when the pointer starts with `under`, else blocks */
+    GA_POLICY_CONTINUES_IN_OBJECTS,   /* continues inside an animatable object (materials, cameras, lights,
+                                         node KHR_lights_punctual / KHR_node_visibility), else blocks */
+    GA_POLICY_CONTINUES_AT_EXTENSION_OR_IN_OBJECTS
 } ga_load_policy;
 
 typedef struct ga_code_policy {
@@ -144,8 +147,8 @@ static const ga_code_policy ga__policies[] = {
     {"ANIMATION_SAMPLER_INPUT_ACCESSOR_WITHOUT_BOUNDS", GA_POLICY_BLOCKS, NULL},
     {"ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_COUNT", GA_POLICY_BLOCKS, NULL},
     {"ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_FORMAT", GA_POLICY_BLOCKS, NULL},
-    {"ARRAY_LENGTH_NOT_IN_LIST", GA_POLICY_BLOCKS, NULL},
-    {"ARRAY_TYPE_MISMATCH", GA_POLICY_BLOCKS, NULL},
+    {"ARRAY_LENGTH_NOT_IN_LIST", GA_POLICY_CONTINUES_IN_OBJECTS, NULL},
+    {"ARRAY_TYPE_MISMATCH", GA_POLICY_CONTINUES_IN_OBJECTS, NULL},
     {"ASSET_MIN_VERSION_GREATER_THAN_VERSION", GA_POLICY_BLOCKS, NULL},
     {"BUFFER_BYTE_LENGTH_MISMATCH", GA_POLICY_BLOCKS, NULL},
     {"BUFFER_DATA_URI_MIME_TYPE_INVALID", GA_POLICY_BLOCKS, NULL},
@@ -170,12 +173,15 @@ static const ga_code_policy ga__policies[] = {
     {"GLB_UNEXPECTED_END_OF_HEADER", GA_POLICY_BLOCKS, NULL},
     {"GLB_UNEXPECTED_FIRST_CHUNK", GA_POLICY_BLOCKS, NULL},
     {"INVALID_IBM_ACCESSOR_COUNT", GA_POLICY_BLOCKS, NULL},
-    {"INVALID_INDEX", GA_POLICY_BLOCKS, NULL},
+    {"INVALID_INDEX", GA_POLICY_CONTINUES_IN_OBJECTS, NULL},
     {"INVALID_JSON", GA_POLICY_BLOCKS, NULL},
     {"INVALID_URI", GA_POLICY_CONTINUES_UNDER, "/images/"},
     {"IO_ERROR", GA_POLICY_CONTINUES_UNDER, "/images/"},
     {"KHR_ANIMATION_POINTER_ANIMATION_CHANNEL_TARGET_NODE", GA_POLICY_BLOCKS, NULL},
     {"KHR_ANIMATION_POINTER_ANIMATION_CHANNEL_TARGET_PATH", GA_POLICY_BLOCKS, NULL},
+    {"KHR_ANIMATION_POINTER_INTERPOLATION", GA_POLICY_BLOCKS, NULL},
+    {"KHR_ANIMATION_POINTER_TARGET_UNDEFINED", GA_POLICY_BLOCKS, NULL},
+    {"KHR_ANIMATION_POINTER_TYPE_MISMATCH", GA_POLICY_BLOCKS, NULL},
     {"KHR_ANIMATION_POINTER_UNRESOLVED_TARGET", GA_POLICY_BLOCKS, NULL},
     {"LIMIT_BUFFER_BYTES", GA_POLICY_BLOCKS, NULL},
     {"LIMIT_ELEMENTS", GA_POLICY_BLOCKS, NULL},
@@ -206,20 +212,20 @@ static const ga_code_policy ga__policies[] = {
     {"SKIN_IBM_INVALID_FORMAT", GA_POLICY_BLOCKS, NULL},
     {"SKIN_NO_COMMON_ROOT", GA_POLICY_BLOCKS, NULL},
     {"SKIN_SKELETON_INVALID", GA_POLICY_CONTINUES, NULL},
-    {"TYPE_MISMATCH", GA_POLICY_CONTINUES_AT_EXTENSION, NULL},
+    {"TYPE_MISMATCH", GA_POLICY_CONTINUES_AT_EXTENSION_OR_IN_OBJECTS, NULL},
     {"UNDECLARED_EXTENSION", GA_POLICY_CONTINUES, NULL},
-    {"UNDEFINED_PROPERTY", GA_POLICY_BLOCKS, NULL},
+    {"UNDEFINED_PROPERTY", GA_POLICY_CONTINUES_IN_OBJECTS, NULL},
     {"UNEXPECTED_EXTENSION_OBJECT", GA_POLICY_CONTINUES, NULL},
     {"UNKNOWN_ASSET_MAJOR_VERSION", GA_POLICY_BLOCKS, NULL},
-    {"UNRESOLVED_REFERENCE", GA_POLICY_BLOCKS, NULL},
+    {"UNRESOLVED_REFERENCE", GA_POLICY_CONTINUES_IN_OBJECTS, NULL},
     {"UNSATISFIED_DEPENDENCY", GA_POLICY_BLOCKS, NULL},
     {"UNSUPPORTED_EXTENSION_REQUIRED", GA_POLICY_BLOCKS, NULL},
     {"UNUSED_EXTENSION_REQUIRED", GA_POLICY_BLOCKS, NULL},
     {"URI_ABSOLUTE_OR_SCHEME", GA_POLICY_BLOCKS, NULL},
     {"URI_OUTSIDE_BASE_DIR", GA_POLICY_BLOCKS, NULL},
     {"VALUE_MULTIPLE_OF", GA_POLICY_BLOCKS, NULL},
-    {"VALUE_NOT_IN_LIST", GA_POLICY_BLOCKS, NULL},
-    {"VALUE_NOT_IN_RANGE", GA_POLICY_BLOCKS, NULL},
+    {"VALUE_NOT_IN_LIST", GA_POLICY_CONTINUES_IN_OBJECTS, NULL},
+    {"VALUE_NOT_IN_RANGE", GA_POLICY_CONTINUES_IN_OBJECTS, NULL},
 };
 
 static int ga__policy_compare(const void* key, const void* entry) {
@@ -241,6 +247,24 @@ static bool ga__is_unread_extension_pointer(const char* pointer) {
     return true;
 }
 
+/* `pointer` is `prefix` or below it. */
+static bool ga__pointer_within(const char* pointer, const char* prefix) {
+    size_t n = strlen(prefix);
+    return strncmp(pointer, prefix, n) == 0 && (pointer[n] == '/' || pointer[n] == 0);
+}
+
+/* Inside the objects parse_objects.c reads leniently: a wrong value there keeps its default. */
+static bool ga__is_animatable_object_pointer(const char* pointer) {
+    if (!pointer) return false;
+    if (strncmp(pointer, "/materials/", 11) == 0 || strncmp(pointer, "/cameras/", 9) == 0 ||
+        ga__pointer_within(pointer, "/extensions/KHR_lights_punctual"))
+        return true;
+    if (strncmp(pointer, "/nodes/", 7) != 0) return false;
+    const char* rest = strchr(pointer + 7, '/'); /* after the node index */
+    return rest && (ga__pointer_within(rest, "/extensions/KHR_lights_punctual") ||
+                    ga__pointer_within(rest, "/extensions/KHR_node_visibility"));
+}
+
 bool ga__code_blocks_loading(const char* code, const char* pointer) {
     if (!code) return true;
     const ga_code_policy* entry = (const ga_code_policy*)bsearch(
@@ -250,6 +274,9 @@ bool ga__code_blocks_loading(const char* code, const char* pointer) {
     case GA_POLICY_CONTINUES: return false;
     case GA_POLICY_CONTINUES_AT_EXTENSION: return !ga__is_unread_extension_pointer(pointer);
     case GA_POLICY_CONTINUES_UNDER: return !(pointer && strncmp(pointer, entry->under, strlen(entry->under)) == 0);
+    case GA_POLICY_CONTINUES_IN_OBJECTS: return !ga__is_animatable_object_pointer(pointer);
+    case GA_POLICY_CONTINUES_AT_EXTENSION_OR_IN_OBJECTS:
+        return !ga__is_unread_extension_pointer(pointer) && !ga__is_animatable_object_pointer(pointer);
     case GA_POLICY_BLOCKS: break;
     }
     return true;

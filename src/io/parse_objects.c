@@ -521,6 +521,16 @@ static void ga__op_camera_values(ga_op* op, uint32_t value, const char* leaf, bo
             else if (ga__op_key(op, &it, "zfar")) ga__op_number(op, it.value, "zfar", &o->zfar, &o->has_zfar);
         }
     }
+    /* required by the schema (a present but mistyped value was reported as such) */
+    static const char* const perspective_required[] = {"yfov", "znear"};
+    static const char* const orthographic_required[] = {"xmag", "ymag", "zfar", "znear"};
+    const char* const* required = perspective ? perspective_required : orthographic_required;
+    for (int k = 0; k < (perspective ? 2 : 4); k++) {
+        bool found = false;
+        ga_op_members again = ga__op_members(op, value);
+        while (ga__op_next(op, &again)) found |= ga__op_key(op, &again, required[k]);
+        if (!found) GA_OP_ERROR(op, "", "UNDEFINED_PROPERTY", "Property '%s' must be defined.", required[k]);
+    }
     ga__op_pop(op, saved);
 }
 

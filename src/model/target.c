@@ -32,7 +32,9 @@
 #define GA_OFF(type, member) ((uint16_t)offsetof(type, member))
 #define GA_AT_NONE { GA_HOLDER_NONE, GA_NO_TEXTURE, 0, 0, 0 }
 #define GA_AT_M(value, has, parent) { GA_HOLDER_MATERIAL, GA_NO_TEXTURE, GA_OFF(ga_material, value), GA_OFF(ga_material, has), parent }
-#define GA_AT_PBR(value, has) GA_AT_M(value, has, GA_OFF(ga_material, has_pbr_metallic_roughness))
+/* "When undefined, all the default values of pbrMetallicRoughness MUST apply" (material schema): its
+ * factors exist without the object. */
+#define GA_AT_PBR(value, has) GA_AT_M(value, has, GA_SELF)
 #define GA_AT_X(ext, value, has) { GA_HOLDER_MATERIAL_EXTENSIONS, GA_NO_TEXTURE, GA_OFF(ga_material_extensions, ext.value), \
                                    GA_OFF(ga_material_extensions, ext.has), GA_OFF(ga_material_extensions, ext.present) }
 #define GA_AT_TEX(holder, type, texture, value, has, parent) { holder, GA_OFF(type, texture), GA_OFF(ga_texture_info, value), \

@@ -149,6 +149,10 @@ bool ga__target_allows(const ga_resolved_target* target, ga_interpolation interp
 const uint8_t* ga__target_locate(const ga_document* document, const ga_target_template* row, uint32_t index,
                                  bool* defined, bool* parent_present);
 
+/* The KHR_animation_pointer rules of validate_pointer.c (materials, cameras, lights, visibility:
+ * undefined targets, output types, STEP for int/bool, duplicates); called by ga_validate. */
+ga_result ga__validate_pointers(const ga_document* document, ga_diag_sink* sink, const ga_allocator* allocator);
+
 /* Every template row (for tests and tools). */
 const ga_target_template* ga__target_templates(uint32_t* count);
 

@@ -944,8 +944,10 @@ GA_API ga_result ga_validate(const ga_document* document, const ga_limits* limit
     ga__v_check_unused_mesh_weights(&v);
     ga__v_check_skins(&v);
     ga__v_check_skinned_nodes(&v);
+    ga_result pointer_result = ga__validate_pointers(&safe, &sink, &v.alloc);
     ga_result mesh_result = ga__validate_mesh_data(document, &sink);
     ga__v_free(&v);
+    if (pointer_result != GA_SUCCESS) return pointer_result;
     if (mesh_result != GA_SUCCESS) return mesh_result;
     return sink.errors ? GA_ERROR_INVALID_GLTF : GA_SUCCESS;
 }
