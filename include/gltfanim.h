@@ -547,6 +547,38 @@ GA_API ga_result ga_validate(const ga_document* document, const ga_limits* limit
  * an error that is only reported (the load policy of docs/VALIDATION.md). `diagnostic` may be NULL (0). */
 GA_API int ga_diagnostic_blocks_loading(const ga_diagnostic* diagnostic);
 
+/* What a KHR_animation_pointer JSON pointer addresses in the document (docs/POINTER.md). */
+typedef enum ga_pointer_status {
+    GA_POINTER_RESOLVED = 0,       /* an animatable property with a value: every field is set */
+    GA_POINTER_ABSENT = 1,         /* no pointer (empty) */
+    GA_POINTER_UNMODELLED = 2,     /* well-formed, into objects or extensions gltfanim does not model: unchecked */
+    GA_POINTER_INVALID_SYNTAX = 3, /* not an RFC 6901 JSON pointer */
+    GA_POINTER_UNRESOLVED = 4,     /* no such object or no animatable property (`reason`) */
+    GA_POINTER_NO_MORPHS = 5,      /* node weights of a node whose mesh has no morph targets */
+    GA_POINTER_UNDEFINED = 6       /* an animatable property that is not defined and has no default, or whose
+                                      enclosing object is absent (`reason`) */
+} ga_pointer_status;
+
+typedef struct ga_pointer_target {
+    ga_pointer_status status;
+    const char* object;    /* "node", "mesh", "material", "camera", "light", ... ; "" when not known */
+    int32_t index;         /* object index, -1 when not known */
+    int32_t element;       /* -1: the whole property; k: element k of an array (/nodes/N/weights/k) */
+    const char* property;  /* the Object Model template ("/materials/{}/emissiveFactor"); "" when none matched */
+    const char* type;      /* "float", "float2", "float3", "float4", "quaternion", "int", "bool", "float[]"; "" */
+    uint32_t components;   /* floats per value (an array: its element count; one element: 1) */
+    uint32_t interpolations; /* bit (1u << ga_interpolation) per allowed interpolation (int, bool: STEP) */
+    const char* reason;    /* UNRESOLVED / UNDEFINED: why, else "" */
+} ga_pointer_target;
+
+/* Resolves `pointer` (`length` bytes, need not be NUL-terminated) against the document, as
+ * validation and the runtime do. All strings are static. GA_ERROR_INVALID_ARGUMENT when `document` or
+ * `out` is NULL (or `pointer` is NULL with length > 0). */
+GA_API ga_result ga_document_resolve_pointer(const ga_document* document, const char* pointer, size_t length,
+                                             ga_pointer_target* out);
+/* "resolved", "absent", "unmodelled", "invalid syntax", "unresolved", "no morph targets", "undefined". */
+GA_API const char* ga_pointer_status_name(ga_pointer_status status);
+
 /* ------------------------------------------------------------------------------------------------
  * Accessors
  * ---------------------------------------------------------------------------------------------- */

@@ -381,6 +381,52 @@ static void test_lenient_objects(void** state) {
     assert_null(doc);
 }
 
+/* The public resolver answers as validation does. */
+static void test_resolve_api(void** state) {
+    (void)state;
+    static const char json[] =
+        "{\"asset\":{\"version\":\"2.0\"},\"extensionsUsed\":[\"KHR_node_visibility\"],\"nodes\":[{\"extensions\":"
+        "{\"KHR_node_visibility\":{}}}],\"materials\":[{}],\"cameras\":[{\"type\":\"orthographic\","
+        "\"orthographic\":{\"xmag\":1,\"ymag\":1,\"znear\":0,\"zfar\":9}}]}";
+    ts_diags d;
+    ga_document* doc = NULL;
+    assert_int_equal(ts_load_json(json, &d, &doc), GA_SUCCESS);
+    ga_pointer_target t;
+    const char* p = "/materials/0/emissiveFactor";
+    assert_int_equal(ga_document_resolve_pointer(doc, p, strlen(p), &t), GA_SUCCESS);
+    assert_int_equal(t.status, GA_POINTER_RESOLVED);
+    assert_string_equal(t.object, "material");
+    assert_int_equal(t.index, 0);
+    assert_string_equal(t.type, "float3");
+    assert_int_equal(t.components, 3);
+    assert_string_equal(t.property, "/materials/{}/emissiveFactor");
+    assert_string_equal(t.reason, "");
+    p = "/nodes/0/extensions/KHR_node_visibility/visible";
+    assert_int_equal(ga_document_resolve_pointer(doc, p, strlen(p), &t), GA_SUCCESS);
+    assert_int_equal(t.status, GA_POINTER_RESOLVED);
+    assert_string_equal(t.type, "bool");
+    assert_true(t.interpolations == 1u << GA_INTERPOLATION_STEP);
+    p = "/cameras/0/orthographic/zfar";
+    assert_int_equal(ga_document_resolve_pointer(doc, p, strlen(p), &t), GA_SUCCESS);
+    assert_int_equal(t.status, GA_POINTER_RESOLVED);
+    assert_string_equal(t.object, "camera");
+    p = "/cameras/0/perspective/yfov";
+    assert_int_equal(ga_document_resolve_pointer(doc, p, strlen(p), &t), GA_SUCCESS);
+    assert_int_equal(t.status, GA_POINTER_UNDEFINED);
+    assert_string_equal(t.reason, "its enclosing object is absent");
+    p = "/materials/3/alphaCutoff";
+    assert_int_equal(ga_document_resolve_pointer(doc, p, strlen(p), &t), GA_SUCCESS);
+    assert_int_equal(t.status, GA_POINTER_UNRESOLVED);
+    assert_string_equal(t.reason, "material index out of range");
+    assert_int_equal(t.index, -1);
+    assert_string_equal(ga_pointer_status_name(GA_POINTER_UNDEFINED), "undefined");
+    assert_int_equal(ga_document_resolve_pointer(NULL, p, strlen(p), &t), GA_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(ga_document_resolve_pointer(doc, NULL, 3, &t), GA_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(ga_document_resolve_pointer(doc, NULL, 0, &t), GA_SUCCESS);
+    assert_int_equal(t.status, GA_POINTER_ABSENT);
+    ga_document_free(doc);
+}
+
 /* ---- corpus ------------------------------------------------------------------------------------ */
 
 static void validate_file(const char* relative, ts_diags* d) {
@@ -450,7 +496,7 @@ int main(void) {
         cmocka_unit_test(test_type_mismatch),     cmocka_unit_test(test_interpolation),
         cmocka_unit_test(test_output_count),      cmocka_unit_test(test_matrix_node),
         cmocka_unit_test(test_duplicate_targets), cmocka_unit_test(test_lenient_objects),
-        cmocka_unit_test(test_corpus_assets),
+        cmocka_unit_test(test_resolve_api),       cmocka_unit_test(test_corpus_assets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

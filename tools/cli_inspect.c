@@ -522,6 +522,9 @@ static void overview_counts(table* t, const ga_document* doc) {
     overview_number(t, "skins", doc->skin_count);
     overview_number(t, "accessors", doc->accessor_count);
     overview_number(t, "animations", doc->animation_count);
+    overview_number(t, "materials", doc->material_count);
+    overview_number(t, "cameras", doc->camera_count);
+    overview_number(t, "lights", doc->light_count);
 }
 
 static int print_overview(const ga_document* doc) {
@@ -712,6 +715,53 @@ static int print_animations(const ga_document* doc, const animation_stats* stats
     return ok;
 }
 
+/* ---- KHR_animation_pointer channels ---------------------------------------------------------- */
+
+static uint32_t pointer_channel_count(const ga_document* doc) {
+    uint32_t count = 0;
+    for (uint32_t a = 0; a < doc->animation_count; a++)
+        for (uint32_t c = 0; c < doc->animations[a].channel_count; c++)
+            count += doc->animations[a].channels[c].path == GA_PATH_POINTER;
+    return count;
+}
+
+/* The interpolation of a channel's sampler, "-" when the sampler index is invalid. */
+static const char* channel_interpolation(const ga_animation* animation, const ga_animation_channel* channel) {
+    const ga_animation_sampler* sampler = find_sampler(animation, channel->sampler);
+    return sampler ? ga_interpolation_name(sampler->interpolation) : "-";
+}
+
+static int print_pointer_channels(const ga_document* doc) {
+    static const char* const headers[] = {"anim",  "chan", "pointer", "status",           "object",
+                                          "index", "type", "interp",  "property / reason"};
+    table t;
+    table_init(&t, 9, headers, "rrllrrlll");
+    for (uint32_t a = 0; a < doc->animation_count; a++) {
+        const ga_animation* animation = &doc->animations[a];
+        for (uint32_t c = 0; c < animation->channel_count; c++) {
+            const ga_animation_channel* channel = &animation->channels[c];
+            if (channel->path != GA_PATH_POINTER) continue;
+            ga_pointer_target target;
+            ga_document_resolve_pointer(doc, channel->pointer.data, channel->pointer.length, &target);
+            table_add_row(&t);
+            table_cell(&t, 0, "%u", a);
+            table_cell(&t, 1, "%u", c);
+            table_cell_name(&t, 2, channel->pointer);
+            table_cell(&t, 3, "%s", ga_pointer_status_name(target.status));
+            table_cell(&t, 4, "%s", target.object[0] ? target.object : "-");
+            table_cell_index(&t, 5, target.index);
+            if (strcmp(target.type, "float[]") == 0) table_cell(&t, 6, "float[%u]", target.components);
+            else table_cell(&t, 6, "%s", target.type[0] ? target.type : "-");
+            table_cell(&t, 7, "%s", channel_interpolation(animation, channel));
+            if (target.reason[0]) table_cell(&t, 8, "%s", target.reason);
+            else table_cell(&t, 8, "%s", target.property[0] ? target.property : "-");
+        }
+    }
+    int ok = table_print(&t, "No KHR_animation_pointer channels.");
+    table_free(&t);
+    return ok;
+}
+
 static int print_tables(const ga_document* doc, const animation_stats* stats) {
     int color = cli_use_color(stdout);
     print_heading("OVERVIEW", color, 1);
@@ -723,7 +773,10 @@ static int print_tables(const ga_document* doc, const animation_stats* stats) {
     print_heading("SKINS", color, 0);
     if (!print_skins(doc)) return 0;
     print_heading("ANIMATIONS", color, 0);
-    return print_animations(doc, stats);
+    if (!print_animations(doc, stats)) return 0;
+    if (pointer_channel_count(doc) == 0) return 1;
+    print_heading("POINTER CHANNELS", color, 0);
+    return print_pointer_channels(doc);
 }
 
 /* ================================================================================================
@@ -778,9 +831,10 @@ static void json_overview(const ga_document* doc) {
     fputs(", \"defaultScene\": ", stdout);
     json_index(doc->scene);
     printf(", \"sceneCount\": %u, \"nodeCount\": %u, \"meshCount\": %u, \"skinCount\": %u"
-           ", \"accessorCount\": %u, \"animationCount\": %u",
+           ", \"accessorCount\": %u, \"animationCount\": %u, \"materialCount\": %u, \"cameraCount\": %u"
+           ", \"lightCount\": %u",
            doc->scene_count, doc->node_count, doc->mesh_count, doc->skin_count, doc->accessor_count,
-           doc->animation_count);
+           doc->animation_count, doc->material_count, doc->camera_count, doc->light_count);
     fputs(", \"extensionsUsed\": ", stdout);
     json_string_array(doc->extensions_used, doc->extensions_used_count);
     fputs(", \"extensionsRequired\": ", stdout);
@@ -885,7 +939,44 @@ static void json_animations(const ga_document* doc, const animation_stats* stats
         json_animation(doc, a, &stats[a]);
         json_list_end(a, doc->animation_count);
     }
-    fputs(doc->animation_count ? "  ]\n" : "]\n", stdout);
+    fputs(doc->animation_count ? "  ],\n" : "],\n", stdout);
+}
+
+static void json_pointer_channel(const ga_document* doc, uint32_t a, uint32_t c) {
+    const ga_animation* animation = &doc->animations[a];
+    const ga_animation_channel* channel = &animation->channels[c];
+    ga_pointer_target target;
+    ga_document_resolve_pointer(doc, channel->pointer.data, channel->pointer.length, &target);
+    printf("    {\"animation\": %u, \"channel\": %u, \"pointer\": ", a, c);
+    json_gstring(channel->pointer);
+    fputs(", \"status\": ", stdout);
+    json_cstring(ga_pointer_status_name(target.status));
+    fputs(", \"object\": ", stdout);
+    json_cstring(target.object);
+    fputs(", \"index\": ", stdout);
+    json_index(target.index);
+    printf(", \"element\": %d, \"property\": ", (int)target.element);
+    json_cstring(target.property);
+    fputs(", \"type\": ", stdout);
+    json_cstring(target.type);
+    printf(", \"components\": %u, \"interpolation\": ", target.components);
+    json_cstring(channel_interpolation(animation, channel));
+    fputs(", \"reason\": ", stdout);
+    json_cstring(target.reason);
+    putchar('}');
+}
+
+static void json_pointer_channels(const ga_document* doc) {
+    uint32_t count = pointer_channel_count(doc), written = 0;
+    json_list_begin("pointerChannels", count);
+    for (uint32_t a = 0; a < doc->animation_count; a++) {
+        for (uint32_t c = 0; c < doc->animations[a].channel_count; c++) {
+            if (doc->animations[a].channels[c].path != GA_PATH_POINTER) continue;
+            json_pointer_channel(doc, a, c);
+            json_list_end(written++, count);
+        }
+    }
+    fputs(count ? "  ]\n" : "]\n", stdout);
 }
 
 static int print_json(const ga_document* doc, const char* path, const animation_stats* stats) {
@@ -904,6 +995,7 @@ static int print_json(const ga_document* doc, const char* path, const animation_
         json_meshes(doc);
         json_skins(doc);
         json_animations(doc, stats);
+        json_pointer_channels(doc);
         fputs("}\n", stdout);
     }
     tree_walk_free(&walk);

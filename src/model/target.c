@@ -678,3 +678,73 @@ bool ga__target_allows(const ga_resolved_target* target, ga_interpolation interp
     if (!ga__t_typed(target) || (unsigned)interpolation > GA_INTERPOLATION_CUBICSPLINE) return false;
     return (target->interpolations >> (unsigned)interpolation) & 1u;
 }
+
+/* ---- public ----------------------------------------------------------------------------------- */
+
+static const char* ga__t_object_name(ga_target_object object) {
+    switch (object) {
+    case GA_TARGET_OBJECT_NODE: return "node";
+    case GA_TARGET_OBJECT_MESH: return "mesh";
+    case GA_TARGET_OBJECT_MATERIAL: return "material";
+    case GA_TARGET_OBJECT_CAMERA: return "camera";
+    case GA_TARGET_OBJECT_LIGHT: return "light";
+    case GA_TARGET_OBJECT_SCENE: return "scene";
+    case GA_TARGET_OBJECT_SKIN: return "skin";
+    case GA_TARGET_OBJECT_IMAGE_BASED_LIGHT: return "imageBasedLight";
+    case GA_TARGET_OBJECT_ROOT: return "root";
+    default: return "";
+    }
+}
+
+static const char* ga__t_type_name(ga_value_type type) {
+    switch (type) {
+    case GA_VALUE_TYPE_FLOAT: return "float";
+    case GA_VALUE_TYPE_FLOAT2: return "float2";
+    case GA_VALUE_TYPE_FLOAT3: return "float3";
+    case GA_VALUE_TYPE_FLOAT4: return "float4";
+    case GA_VALUE_TYPE_QUATERNION: return "quaternion";
+    case GA_VALUE_TYPE_INT: return "int";
+    case GA_VALUE_TYPE_BOOL: return "bool";
+    case GA_VALUE_TYPE_FLOAT_ARRAY: return "float[]";
+    case GA_VALUE_TYPE_FLOAT4X4: return "float4x4";
+    default: return "";
+    }
+}
+
+_Static_assert((int)GA_POINTER_UNDEFINED == (int)GA_TARGET_UNDEFINED &&
+                   (int)GA_POINTER_NO_MORPHS == (int)GA_TARGET_NO_MORPHS &&
+                   (int)GA_POINTER_UNRESOLVED == (int)GA_TARGET_UNRESOLVED &&
+                   (int)GA_POINTER_UNMODELLED == (int)GA_TARGET_UNMODELLED,
+               "ga_pointer_status mirrors ga_target_status");
+
+GA_API ga_result ga_document_resolve_pointer(const ga_document* document, const char* pointer, size_t length,
+                                             ga_pointer_target* out) {
+    if (!document || !out || (!pointer && length)) return GA_ERROR_INVALID_ARGUMENT;
+    ga_resolved_target t;
+    ga__target_resolve_pointer(document, pointer, length, &t);
+    memset(out, 0, sizeof *out);
+    out->status = (ga_pointer_status)t.status;
+    out->reason = t.reason ? t.reason : "";
+    bool located = t.status == GA_TARGET_RESOLVED || t.status == GA_TARGET_UNDEFINED;
+    out->object = ga__t_object_name(located ? t.object : (t.row ? t.row->object : GA_TARGET_OBJECT_NONE));
+    out->index = located ? (int32_t)t.index : -1;
+    out->element = t.element;
+    out->property = t.row ? t.row->pointer : "";
+    out->type = t.row ? ga__t_type_name(t.value_type) : "";
+    out->components = t.row ? t.components : 0;
+    out->interpolations = t.row ? t.interpolations : 0;
+    return GA_SUCCESS;
+}
+
+GA_API const char* ga_pointer_status_name(ga_pointer_status status) {
+    switch (status) {
+    case GA_POINTER_RESOLVED: return "resolved";
+    case GA_POINTER_ABSENT: return "absent";
+    case GA_POINTER_UNMODELLED: return "unmodelled";
+    case GA_POINTER_INVALID_SYNTAX: return "invalid syntax";
+    case GA_POINTER_UNRESOLVED: return "unresolved";
+    case GA_POINTER_NO_MORPHS: return "no morph targets";
+    case GA_POINTER_UNDEFINED: return "undefined";
+    }
+    return "unknown";
+}
