@@ -314,6 +314,11 @@ static void test_template_table(void** state) {
         if (row->object == GA_TARGET_OBJECT_NODE && row->location.holder == GA_HOLDER_NODE_EXTENSIONS)
             pointer[7] = '1'; /* "/nodes/1/...": the node with the extension */
         ga_resolved_target t = resolve(&f, pointer);
+        if ((row->flags & GA_TEMPLATE_UNMODELLED) && (row->flags & GA_TEMPLATE_READ_ONLY)) {
+            if (t.status != GA_TARGET_UNRESOLVED || strcmp(t.reason, "read-only property") != 0)
+                fail_msg("read-only row %s of an unmodelled object accepted", row->pointer);
+            continue;
+        }
         if (row->flags & GA_TEMPLATE_UNMODELLED) {
             if (t.status != GA_TARGET_UNMODELLED || t.row != row) fail_msg("row %s not matched", row->pointer);
             assert_int_equal(t.object, GA_TARGET_OBJECT_NONE);
@@ -452,10 +457,9 @@ static void test_modelled_rows(void** state) {
     assert_int_equal(resolve(&f, "/cameras/0/orthographic/xmag").status, GA_TARGET_UNDEFINED);
 
     /* unmodelled rows stay typed and unchecked */
-    t = resolve(&f, "/nodes.length");
-    assert_int_equal(t.status, GA_TARGET_UNMODELLED);
-    assert_int_equal(t.row->object, GA_TARGET_OBJECT_ROOT);
-    assert_true(t.row->flags & GA_TEMPLATE_READ_ONLY);
+    assert_unresolved(&f, "/nodes.length", "read-only property"); /* read-only rows of unchecked objects */
+    assert_unresolved(&f, "/scenes/4/nodes/0", "read-only property");
+    assert_unresolved(&f, "/scene", "read-only property");
     t = resolve(&f, "/extensions/EXT_lights_image_based/lights/9/rotation");
     assert_int_equal(t.status, GA_TARGET_UNMODELLED);
     assert_int_equal(t.value_type, GA_VALUE_TYPE_FLOAT4);

@@ -486,6 +486,10 @@ static void ga__t_unmodelled(ga_resolved_target* out, const ga_target_template* 
         ga__t_clear(out, GA_TARGET_UNMODELLED);
         return;
     }
+    if (row->flags & GA_TEMPLATE_READ_ONLY) { /* never animatable, whether the object exists or not */
+        ga__t_unresolved(out, "read-only property");
+        return;
+    }
     ga__t_fill(out, row, 0, -1, 0);
     out->status = GA_TARGET_UNMODELLED;
     out->object = GA_TARGET_OBJECT_NONE;
