@@ -341,7 +341,9 @@ static void test_lenient_objects(void** state) {
         "\"outerConeAngle\":\"x\"}}]}},"
         "\"cameras\":[{\"type\":\"perspective\",\"perspective\":{\"yfov\":\"wide\",\"znear\":0.1}}],"
         "\"materials\":[{\"alphaMode\":\"SOMETIMES\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[1,\"a\",1,1]},"
-        "\"emissiveFactor\":2}]}";
+        "\"emissiveFactor\":2,\"normalTexture\":{\"index\":-1},\"emissiveTexture\":{\"index\":0,\"extensions\":{"
+        "\"KHR_texture_transform\":{\"texCoord\":-1,\"rotation\":0.5}}},\"extensions\":{\"KHR_materials_ior\":5}}],"
+        "\"textures\":[{}]}";
     ts_diags d;
     memset(&d, 0, sizeof d);
     ga_document* doc = NULL;
@@ -355,7 +357,17 @@ static void test_lenient_objects(void** state) {
     assert_true(ts_has_at(&d, "VALUE_NOT_IN_LIST", "/materials/0/alphaMode"));
     assert_true(ts_has_at(&d, "ARRAY_TYPE_MISMATCH", "/materials/0/pbrMetallicRoughness/baseColorFactor/1"));
     assert_true(ts_has_at(&d, "TYPE_MISMATCH", "/materials/0/emissiveFactor"));
-    assert_int_equal(doc->error_count, 8);
+    assert_true(ts_has_at(&d, "INVALID_INDEX", "/materials/0/normalTexture/index"));
+    assert_true(
+        ts_has_at(&d, "VALUE_NOT_IN_RANGE", "/materials/0/emissiveTexture/extensions/KHR_texture_transform/texCoord"));
+    assert_true(ts_has_at(&d, "TYPE_MISMATCH", "/materials/0/extensions/KHR_materials_ior"));
+    assert_int_equal(doc->error_count, 11);
+    const ga_texture_info* emissive = doc->materials[0].emissive_texture;
+    assert_non_null(emissive);
+    assert_true(emissive->has_transform && emissive->transform.has_rotation && !emissive->transform.has_tex_coord);
+    assert_true(emissive->transform.rotation == 0.5f);
+    assert_int_equal(doc->materials[0].normal_texture->index, -1);
+    assert_null(doc->materials[0].extensions);
     /* defaults kept, presence says what the JSON defined */
     assert_int_equal(doc->node_extensions[0].visible, 1);
     assert_true(doc->node_extensions[0].has_visibility && !doc->node_extensions[0].has_visible);

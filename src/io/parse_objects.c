@@ -159,7 +159,7 @@ static bool ga__op_numbers(ga_op* op, uint32_t value, const char* leaf, uint32_t
     return true;
 }
 
-/* A non-negative integer (texCoord); `count` > 0 makes it an index into that many objects. */
+/* A non-negative integer: an index into `count` objects, or any (texCoord) when count is UINT32_MAX. */
 static bool ga__op_integer(ga_op* op, uint32_t value, const char* leaf, uint32_t count, uint32_t* out) {
     if (ga__op_type(op, value) != GA_JSON_NUMBER) {
         ga__op_type_mismatch(op, value, leaf, "integer");
@@ -173,7 +173,7 @@ static bool ga__op_integer(ga_op* op, uint32_t value, const char* leaf, uint32_t
     }
     const ga_json_token* t = ga__op_tok(op, value);
     if (d < 0 || d > 4294967295.0) {
-        if (count) GA_OP_ERROR(op, leaf, "INVALID_INDEX", "Index must be a non-negative integer.");
+        if (count != UINT32_MAX) GA_OP_ERROR(op, leaf, "INVALID_INDEX", "Index must be a non-negative integer.");
         else
             GA_OP_ERROR(op, leaf, "VALUE_NOT_IN_RANGE", "Value %.*s is out of range.", (int)(t->end - t->start),
                         op->json->text + t->start);
@@ -268,8 +268,8 @@ static const ga_texture_info* ga__op_texture(ga_op* op, uint32_t value, const ch
             if (ga__op_integer(op, it.value, "texCoord", UINT32_MAX, &info->tex_coord)) info->has_tex_coord = 1;
         } else if (scale_key && ga__op_key(op, &it, scale_key)) {
             ga__op_number(op, it.value, scale_key, &info->scale, &info->has_scale);
-        } else if (ga__op_key(op, &it, "extensions") && ga__op_type(op, it.value) == GA_JSON_OBJECT) {
-            extensions = it.value; /* its type is checked with every extensions object */
+        } else if (ga__op_key(op, &it, "extensions")) {
+            if (ga__op_object(op, it.value, "extensions")) extensions = it.value;
         }
     }
     if (!has_index) GA_OP_ERROR(op, "", "UNDEFINED_PROPERTY", "Property 'index' must be defined.");
@@ -414,7 +414,6 @@ static void ga__op_extension_defaults(ga_material_extensions* x) {
 
 static void ga__op_material_extension(ga_op* op, uint32_t value, const ga_op_extension* e, ga_material_extensions* x) {
     uint8_t* base = (uint8_t*)x;
-    if (ga__op_type(op, value) != GA_JSON_OBJECT) return; /* reported with the extensions object */
     base[e->present] = 1;
     size_t saved = ga__op_push(op, e->name);
     ga_op_members it = ga__op_members(op, value);
@@ -441,13 +440,14 @@ static void ga__op_material_extension(ga_op* op, uint32_t value, const ga_op_ext
 }
 
 static void ga__op_material_extensions(ga_op* op, uint32_t value, ga_material* m) {
-    if (ga__op_type(op, value) != GA_JSON_OBJECT) return; /* reported by the extensions check */
+    if (!ga__op_object(op, value, "extensions")) return;
     ga_material_extensions* x = NULL;
     size_t saved = ga__op_push(op, "extensions");
     ga_op_members it = ga__op_members(op, value);
     while (ga__op_next(op, &it)) {
         for (uint32_t i = 0; i < GA_OP_COUNT(ga__op_extensions); i++) {
             if (!ga__op_key(op, &it, ga__op_extensions[i].name)) continue;
+            if (!ga__op_object(op, it.value, ga__op_extensions[i].name)) break;
             if (!x) {
                 x = (ga_material_extensions*)ga__op_alloc(op, sizeof *x);
                 if (!x) break;
