@@ -122,18 +122,34 @@ static bool ga__is_digit(unsigned char c) { return (unsigned)(c - '0') < 10u; }
 
 /* RFC 8259 number grammar: -?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?  Returns the end of the
  * longest valid number at `i`, or `i` when none starts there. */
+/* Index of the first byte at or after i that is not an ASCII digit (or n). Sixteen bytes per step
+ * where the input has them: glTF numbers carry up to 9 or 17 significant digits. */
+static inline __attribute__((always_inline)) size_t ga__skip_digits(const unsigned char* s, size_t n, size_t i) {
+#ifdef GA_JSON_SSE2
+    if (i + 16 <= n) {
+        const __m128i below = _mm_set1_epi8('0' - 1), above = _mm_set1_epi8('9' + 1);
+        for (;;) {
+            __m128i v = _mm_loadu_si128((const __m128i*)(const void*)(s + i));
+            /* signed compares: bytes >= 0x80 are negative, so not digits */
+            int digits = _mm_movemask_epi8(_mm_and_si128(_mm_cmpgt_epi8(v, below), _mm_cmplt_epi8(v, above)));
+            if (digits != 0xFFFF) return i + (size_t)__builtin_ctz(~(unsigned)digits);
+            i += 16;
+            if (i + 16 > n) break;
+        }
+    }
+#endif
+    while (i < n && ga__is_digit(s[i])) i++;
+    return i;
+}
+
 static inline __attribute__((always_inline)) size_t ga__scan_number(const unsigned char* s, size_t n, size_t i) {
     size_t start = i;
     if (i < n && s[i] == '-') i++;
     if (i >= n) return start;
     if (s[i] == '0') i++;
-    else if (s[i] >= '1' && s[i] <= '9') {
-        while (i < n && ga__is_digit(s[i])) i++;
-    } else return start;
-    if (i + 1 < n && s[i] == '.' && ga__is_digit(s[i + 1])) {
-        i += 2;
-        while (i < n && ga__is_digit(s[i])) i++;
-    }
+    else if (s[i] >= '1' && s[i] <= '9') i = ga__skip_digits(s, n, i + 1);
+    else return start;
+    if (i + 1 < n && s[i] == '.' && ga__is_digit(s[i + 1])) i = ga__skip_digits(s, n, i + 2);
     if (i < n && (s[i] == 'e' || s[i] == 'E')) {
         size_t j = i + 1;
         if (j < n && (s[j] == '+' || s[j] == '-')) j++;
@@ -691,12 +707,13 @@ static bool ga__number_fast(const char* s, size_t n, double* out) {
 #endif
 }
 
-bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
-    const ga_json_token* t = &json->tokens[token];
-    if (t->type != GA_JSON_NUMBER) return false;
-    const char* s = json->text + t->start;
-    size_t n = t->end - t->start;
-    if (ga__number_fast(s, n, out)) return true;
+/* strtod for the numbers the fast path hands on; out of line, so that its stack buffer and call do
+ * not cost the fast path a frame. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((noinline))
+#endif
+static bool
+ga__number_slow(const char* s, size_t n, double* out) {
     char buffer[512];
     if (n >= sizeof buffer) {
         /* Valid but absurdly long numbers: keep the significant prefix semantics of strtod by
@@ -714,6 +731,15 @@ bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
     }
     *out = strtod(buffer, NULL);
     return true;
+}
+
+bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
+    const ga_json_token* t = &json->tokens[token];
+    if (t->type != GA_JSON_NUMBER) return false;
+    const char* s = json->text + t->start;
+    size_t n = t->end - t->start;
+    if (ga__number_fast(s, n, out)) return true;
+    return ga__number_slow(s, n, out);
 }
 
 static uint32_t ga__read_hex4(const char* s) {
