@@ -866,6 +866,77 @@ GA_API void ga_mixer_root_motion(const ga_mixer* mixer, ga_root_motion* out);
 GA_API ga_result ga_mask_subtrees(const ga_rig* rig, const uint32_t* nodes, uint32_t node_count,
                                   const uint32_t* exclude, uint32_t exclude_count, float* out_weights);
 
+/* ---- gltfanim-optimize (section owned by src/offline/optimize.c) ---- */
+
+/* ------------------------------------------------------------------------------------------------
+ * Optimize: rewrites only the animation data of an asset under a world-space error bound
+ * (docs/COMPRESSION.md). Quaternion signs are made continuous and rotations normalized; constant
+ * tracks get one key (a track equal to the node's static value is dropped); keys are removed
+ * greedily per track under a tolerance split along each node's chain, then the whole hierarchy is
+ * checked in world space (node origins and shell points, as ga_diff) and tightened where needed;
+ * rotations and weights are quantized (normalized integers) where the bound allows, and with
+ * `meshopt` every stream is EXT_meshopt_compression encoded. Everything else in the JSON is kept
+ * byte for byte; accessors and bufferViews that other content uses keep their indices and bytes.
+ * The result is loaded back, validated and compared with the input before it is returned.
+ * ---------------------------------------------------------------------------------------------- */
+
+typedef struct ga_optimize_options {
+    ga_allocator allocator;       /* default: malloc/free; also frees the output */
+    double max_error;             /* metres, finite, 1e-9 .. 1e3: the bound at every node origin and
+                                     shell point, and the absolute bound of morph weights (required) */
+    double shell;                 /* metres, finite > 0 (default: 0 = 0.03, ACL's shell distance) */
+    int meshopt;                  /* 1: EXT_meshopt_compression for every animation stream (default: 0) */
+    const char* bin_name;         /* .gltf output: file name (no folder) of the first external buffer
+                                     rewritten; further ones get "_1", "_2" before the extension
+                                     (default: NULL = "optimized.bin") */
+    ga_diagnostic_fn diagnostic;  /* why a call failed (codes OPTIMIZE_*), and load notes (default: none) */
+    void* diagnostic_user;        /* passed to diagnostic (default: NULL) */
+} ga_optimize_options;
+
+/* One animation before and after. */
+typedef struct ga_optimize_clip {
+    ga_string name;               /* the animation's name */
+    int optimized;                /* 1: rewritten; 0: copied as it was (channels the runtime does not
+                                     decode, e.g. KHR_animation_pointer) */
+    uint32_t channels_before, channels_after;
+    uint64_t keys_before, keys_after;   /* sum of the samplers' input counts */
+    uint64_t bytes_before, bytes_after; /* bytes of the bufferViews its samplers' accessors use (the
+                                           compressed size for meshopt views), each view once */
+    double max_error;             /* metres: largest position error (origin and shell points) of the
+                                     output against the input, measured on the written file */
+    double max_weight_error;      /* absolute: largest morph weight error */
+} ga_optimize_clip;
+
+/* An external file of a .gltf output, to be written next to it under `uri`. */
+typedef struct ga_optimize_file {
+    const char* uri;
+    const uint8_t* data;
+    size_t size;
+} ga_optimize_file;
+
+typedef struct ga_optimize_output {
+    const uint8_t* data;          /* the whole .glb, or the .gltf JSON text */
+    size_t size;
+    int is_glb;                   /* same container as the input */
+    uint32_t file_count;          /* .gltf only: external buffers (data: URIs stay data: URIs) */
+    const ga_optimize_file* files;
+    uint32_t clip_count;          /* == the input's animation count, in order */
+    const ga_optimize_clip* clips;
+    double max_error;             /* max over clips */
+    double max_weight_error;
+    uint64_t bytes_before, bytes_after; /* animation bytes over every clip (views counted once) */
+    ga_allocator allocator;
+} ga_optimize_output;
+
+/* Optimizes the asset in data[0..size) (.gltf or .glb; external buffers resolved against `base_dir`,
+ * may be NULL). On success *out is one allocation (free with ga_optimize_output_free). On failure *out
+ * is NULL and a diagnostic says why: GA_ERROR_INVALID_ARGUMENT for bad options (code OPTIMIZE_OPTIONS),
+ * load errors as ga_load_memory gives them, GA_ERROR_INVALID_GLTF when the output would have an error
+ * the input did not have or exceeds max_error (OPTIMIZE_CHECK_FAILED; never expected). */
+GA_API ga_result ga_optimize(const ga_optimize_options* options, const void* data, size_t size,
+                             const char* base_dir, ga_optimize_output** out);
+GA_API void ga_optimize_output_free(ga_optimize_output* output); /* output may be NULL */
+
 /* ---- end of public API ---- */
 
 #ifdef __cplusplus

@@ -15,6 +15,7 @@ int cli_sample(int argc, char** argv);   /* cli_sample.c */
 int cli_validate(int argc, char** argv); /* cli_validate.c */
 int cli_demo(int argc, char** argv);     /* cli_demo.c */
 int cli_play(int argc, char** argv);     /* cli_play.c */
+int cli_optimize(int argc, char** argv); /* cli_optimize.c */
 
 /* Loads `path`; prints every error diagnostic to stderr as "error: CODE at POINTER: message" (or
  * "at offset N") and, when `warnings` is set, warnings as "warning: ...". Returns CLI_OK or

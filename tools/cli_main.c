@@ -13,6 +13,7 @@ static const subcommand subcommands[] = {
     {"inspect", cli_inspect, "Summarise a .gltf/.glb: scenes, node tree, meshes, skins, animations"},
     {"sample", cli_sample, "Sample animations at given times: local TRS, world/joint matrices, weights"},
     {"validate", cli_validate, "Check a file against the glTF 2.0 rules; exit 1 on errors"},
+    {"optimize", cli_optimize, "Shrink animation data under a world-space error bound (keys, quantization)"},
     {"play", cli_play, "Play and blend animations on the mixer (a scenario or --action layers)"},
     {"demo", cli_demo, "Write, reload and sample an animated cargo ship (a worked example)"},
 };
