@@ -514,6 +514,7 @@ typedef struct ga__opt_out {
     uint32_t* clip_first_view; /* per animation: first new view, count */
     uint32_t* clip_view_count;
     uint64_t fallback_bytes; /* meshopt: decoded bytes the fallback buffer declares */
+    uint32_t meshopt_views;  /* views actually compressed */
 } ga__opt_out;
 
 static bool ga__opt_push(const ga_allocator* al, char*** items, uint32_t* count, uint32_t* capacity, char* item) {
@@ -586,20 +587,33 @@ static bool ga__opt_meshopt_view(ga__opt_job* job, ga__opt_out* out, ga__sb* bin
     size_t n = meshopt_encodeVertexBuffer(enc, bound, raw, count, stride);
     ga__sb_pad(bin, 4, 0);
     size_t at = bin->size;
-    ga__sb_put(bin, enc, n);
-    ga__free(al, enc);
     ga__sb view = {0};
     view.allocator = al;
     uint64_t decoded = (uint64_t)count * stride;
-    ga__sb_fmt(&view,
-               "{\"buffer\":%u,\"byteOffset\":%llu,\"byteLength\":%llu,\"extensions\":{\"EXT_meshopt_compression\":"
-               "{\"buffer\":%u,\"byteOffset\":%zu,\"byteLength\":%zu,\"byteStride\":%zu,\"count\":%zu,\"mode\":"
-               "\"ATTRIBUTES\"",
-               fallback_buffer, (unsigned long long)out->fallback_bytes, (unsigned long long)decoded, bin_buffer, at, n,
-               stride, count);
-    if (filter) ga__sb_fmt(&view, ",\"filter\":\"%s\"", filter);
-    ga__sb_str(&view, "}}}");
-    out->fallback_bytes += (decoded + 3) / 4 * 4;
+    if (n >= decoded) {
+        /* the codec does not pay for so few bytes: store the filtered values decoded, plainly */
+        memcpy(enc, raw, (size_t)decoded);
+        if (filter && strcmp(filter, "QUATERNION") == 0) meshopt_decodeFilterQuat(enc, count, stride);
+        if (filter && strcmp(filter, "EXPONENTIAL") == 0) meshopt_decodeFilterExp(enc, count, stride);
+        ga__sb_put(bin, enc, (size_t)decoded);
+        ga__free(al, enc);
+        ga__sb_fmt(&view, "{\"buffer\":%u,\"byteOffset\":%zu,\"byteLength\":%llu}", bin_buffer, at,
+                   (unsigned long long)decoded);
+        n = (size_t)decoded;
+    } else {
+        ga__sb_put(bin, enc, n);
+        ga__free(al, enc);
+        ga__sb_fmt(&view,
+                   "{\"buffer\":%u,\"byteOffset\":%llu,\"byteLength\":%llu,\"extensions\":{\"EXT_meshopt_compression\":"
+                   "{\"buffer\":%u,\"byteOffset\":%zu,\"byteLength\":%zu,\"byteStride\":%zu,\"count\":%zu,\"mode\":"
+                   "\"ATTRIBUTES\"",
+                   fallback_buffer, (unsigned long long)out->fallback_bytes, (unsigned long long)decoded, bin_buffer,
+                   at, n, stride, count);
+        if (filter) ga__sb_fmt(&view, ",\"filter\":\"%s\"", filter);
+        ga__sb_str(&view, "}}}");
+        out->fallback_bytes += (decoded + 3) / 4 * 4;
+        out->meshopt_views++;
+    }
     uint32_t index = out->view_count;
     if (!ga__opt_push(al, &out->view_json, &out->view_count, &out->view_capacity, ga__sb_take(&view))) return false;
     uint64_t* bytes = (uint64_t*)ga__alloc_array(al, out->view_count, sizeof(uint64_t));
@@ -1052,6 +1066,7 @@ static ga_result ga__opt_attempt(ga__opt_job* job, double tighten, const ga_rig*
         res->files = (ga_optimize_file*)ga__calloc_array(al, buffer_total + 1, sizeof(ga_optimize_file));
         if (!res->files) r = GA_ERROR_OUT_OF_MEMORY;
         ga__sb_str(&sb, "[");
+        if (meshopt && out.meshopt_views == 0) buffer_total--; /* the fallback buffer is last: drop it */
         for (uint32_t b = 0; b < buffer_total && r == GA_SUCCESS; b++) {
             if (b) ga__sb_str(&sb, ",");
             if (meshopt && b == fallback_buffer) {
@@ -1110,7 +1125,7 @@ static ga_result ga__opt_attempt(ga__opt_job* job, double tighten, const ga_rig*
         splices[splice_count++] = (ga__opt_splice){job->t_buffers, "buffers", ga__sb_take(&sb)};
     }
     /* 8. extensions lists */
-    if (meshopt) {
+    if (meshopt && out.meshopt_views) {
         const char* name = "\"EXT_meshopt_compression\"";
         uint32_t lists[2] = {job->t_used, job->t_required};
         const char* keys[2] = {"extensionsUsed", "extensionsRequired"};

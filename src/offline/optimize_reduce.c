@@ -31,6 +31,8 @@ typedef struct ga__opt_ctx {
     double* budget;       /* per slot: share of the bound */
     double* factor;       /* per slot: tightening factor */
     uint8_t* original;    /* per raw track: 1 = keep the input keys exactly */
+    uint8_t* keep_times;  /* per raw track: 1 = keep every input key time (quantized values), to share times */
+    uint32_t* time_group; /* per raw track: how many tracks have exactly its key times */
     float* rest;          /* rest pose of the rig, per raw track: components floats */
     uint32_t* rest_offset;
 } ga__opt_ctx;
@@ -362,6 +364,8 @@ static bool ga__opt_reduce_track(ga__opt_ctx* c, uint32_t r, double tol, ga__opt
     }
     if (worst_const <= tol) {
         kept[kept_count++] = cand[0];
+    } else if (c->keep_times[r] && !cubic) {
+        for (uint32_t k = 0; k < cand_count; k++) kept[kept_count++] = cand[k];
     } else if (t->interpolation == GA_INTERPOLATION_STEP) {
         kept[kept_count++] = cand[0];
         for (uint32_t k = 1; k < cand_count; k++) {
@@ -551,9 +555,11 @@ static ga_result ga__opt_prepare(ga__opt_ctx* c) {
     c->budget = (double*)ga__calloc_array(al, n + 1, sizeof(double));
     c->factor = (double*)ga__calloc_array(al, n + 1, sizeof(double));
     c->original = (uint8_t*)ga__calloc_array(al, tracks + 1, 1);
+    c->keep_times = (uint8_t*)ga__calloc_array(al, tracks + 1, 1);
+    c->time_group = (uint32_t*)ga__calloc_array(al, tracks + 1, sizeof(uint32_t));
     c->rest_offset = (uint32_t*)ga__calloc_array(al, tracks + 1, sizeof(uint32_t));
     if (!c->eval || !c->ref || !c->lever || !c->parent_scale || !c->value_scale || !c->budget || !c->factor ||
-        !c->original || !c->rest_offset)
+        !c->original || !c->rest_offset || !c->keep_times || !c->time_group)
         return GA_ERROR_OUT_OF_MEMORY;
     uint64_t samples;
     if (!ga__mul_u64(c->eval_count, (uint64_t)n * 16 + 1, &samples) || samples > ((uint64_t)1 << 27))
@@ -565,6 +571,12 @@ static ga_result ga__opt_prepare(ga__opt_ctx* c) {
         c->ref[r] = (float*)ga__alloc_array(al, (size_t)c->eval_count * c->raw->tracks[r].components, sizeof(float));
         if (!c->ref[r]) return GA_ERROR_OUT_OF_MEMORY;
     }
+    for (uint32_t r = 0; r < tracks; r++)
+        for (uint32_t q = 0; q < tracks; q++) {
+            const ga_raw_track *a = &c->raw->tracks[r], *b = &c->raw->tracks[q];
+            if (a->key_count == b->key_count && memcmp(a->times, b->times, a->key_count * sizeof(float)) == 0)
+                c->time_group[r]++;
+        }
     c->rest = (float*)ga__alloc_array(al, rest_floats + 1, sizeof(float));
     double* world = (double*)ga__alloc_array(al, (size_t)samples, sizeof(double));
     ga_pose pose;
@@ -674,6 +686,8 @@ static void ga__opt_ctx_free(ga__opt_ctx* c) {
     ga__free(al, c->budget);
     ga__free(al, c->factor);
     ga__free(al, c->original);
+    ga__free(al, c->keep_times);
+    ga__free(al, c->time_group);
     ga__free(al, c->rest);
     ga__free(al, c->rest_offset);
     ga_clip_free(c->ref_clip);
@@ -706,6 +720,23 @@ static ga_result ga__opt_build(ga__opt_ctx* c, ga__opt_clip* out) {
             return GA_ERROR_OUT_OF_MEMORY;
         }
         if (dropped) continue;
+        /* fewer keys with times of their own, or every key on times shared with other tracks */
+        if (!c->keep_times[r] && !c->original[r] && t->key_count > 1 && c->time_group[r] > 1 &&
+            t->interpolation == rt->interpolation) {
+            uint32_t value_bytes = t->components * ga_component_size((ga_component_type)t->component_type);
+            double reduced = (double)t->key_count * (value_bytes + 4);
+            double shared = (double)rt->key_count * (value_bytes + 4.0 / c->time_group[r]);
+            if (shared < reduced) {
+                c->keep_times[r] = 1;
+                ga__free(&c->allocator, t->times);
+                ga__free(&c->allocator, t->values);
+                if (!ga__opt_reduce_track(c, r, tol, t, &dropped)) {
+                    ga__free(&c->allocator, per_slot);
+                    return GA_ERROR_OUT_OF_MEMORY;
+                }
+                if (dropped) continue;
+            }
+        }
         if (t->times[t->key_count - 1] > end) end = t->times[t->key_count - 1];
         out->track_count++;
     }
