@@ -159,7 +159,13 @@ static char* folder_of(const char* path) {
     return s;
 }
 
-static void print_report(const ga_optimize_output* r, const optimize_options* o, int json) {
+static void print_report(const ga_optimize_output* r, const optimize_options* o, int json, const double* diff_max,
+                         const double* diff_p99) {
+    double all_max = 0, all_p99 = 0;
+    for (uint32_t i = 0; i < r->clip_count; i++) {
+        if (diff_max[i] > all_max) all_max = diff_max[i];
+        if (diff_p99[i] > all_p99) all_p99 = diff_p99[i];
+    }
     if (json) {
         printf("{\"input\":");
         cli_json_string(stdout, o->input, strlen(o->input));
@@ -176,6 +182,10 @@ static void print_report(const ga_optimize_output* r, const optimize_options* o,
         cli_json_float(stdout, r->max_error);
         printf(",\"max_weight_error\":");
         cli_json_float(stdout, r->max_weight_error);
+        printf(",\"diff_max_error\":");
+        cli_json_float(stdout, all_max);
+        printf(",\"diff_p99_error\":");
+        cli_json_float(stdout, all_p99);
         printf(",\"external_files\":[");
         for (uint32_t i = 0; i < r->file_count; i++) {
             if (i) putchar(',');
@@ -195,6 +205,10 @@ static void print_report(const ga_optimize_output* r, const optimize_options* o,
             cli_json_float(stdout, c->max_error);
             printf(",\"max_weight_error\":");
             cli_json_float(stdout, c->max_weight_error);
+            printf(",\"diff_max_error\":");
+            cli_json_float(stdout, diff_max[i]);
+            printf(",\"diff_p99_error\":");
+            cli_json_float(stdout, diff_p99[i]);
             putchar('}');
         }
         printf("]}\n");
@@ -213,8 +227,74 @@ static void print_report(const ga_optimize_output* r, const optimize_options* o,
     }
     printf("animation bytes %llu -> %llu", (unsigned long long)r->bytes_before, (unsigned long long)r->bytes_after);
     if (r->bytes_after) printf(" (%.2f:1)", (double)r->bytes_before / (double)r->bytes_after);
-    printf(", max error %.6g m (bound %.6g m, shell %.6g m), file %zu bytes\n", r->max_error, o->error,
-           o->shell > 0 ? o->shell : 0.03, r->size);
+    printf(", max error %.6g m (diff: max %.6g m, p99 %.6g m; bound %.6g m, shell %.6g m), file %zu bytes\n",
+           r->max_error, all_max, all_p99, o->error, o->shell > 0 ? o->shell : 0.03, r->size);
+}
+
+/* The external files of a .gltf output, served from memory to the loader of the check. */
+typedef struct memory_files {
+    const ga_optimize_output* result;
+} memory_files;
+
+static ga_result read_memory_file(void* user, const ga_allocator* alloc, const char* base_dir, const char* uri_path,
+                                  uint64_t max_size, void** data, size_t* size) {
+    (void)base_dir;
+    const ga_optimize_output* r = ((const memory_files*)user)->result;
+    for (uint32_t i = 0; i < r->file_count; i++) {
+        if (strcmp(r->files[i].uri, uri_path) != 0) continue;
+        size_t n = r->files[i].size < max_size ? r->files[i].size : (size_t)max_size;
+        void* copy = alloc->alloc(alloc->user, n ? n : 1);
+        if (!copy) return GA_ERROR_OUT_OF_MEMORY;
+        if (n) memcpy(copy, r->files[i].data, n);
+        *data = copy;
+        *size = n;
+        return GA_SUCCESS;
+    }
+    return GA_ERROR_IO;
+}
+
+/* The independent check: ga_diff of every animation of IN against OUT (world space, double).
+ * Fills max / p99 per clip; returns CLI_OK when every clip is within the bound. */
+static int diff_check(const unsigned char* data, size_t size, const char* in_dir, const ga_optimize_output* result,
+                      const optimize_options* o, double* max, double* p99, double* weights) {
+    ga_load_options lo;
+    memset(&lo, 0, sizeof lo);
+    lo.skip_validation = 1;
+    ga_document *a = NULL, *b = NULL;
+    memory_files files = {result};
+    ga_result r = ga_load_memory(&lo, data, size, in_dir, &a);
+    if (r == GA_SUCCESS) {
+        lo.read_file = read_memory_file;
+        lo.read_file_user = &files;
+        r = ga_load_memory(&lo, result->data, result->size, "", &b);
+    }
+    int code = r == GA_SUCCESS ? CLI_OK : CLI_INVALID_INPUT;
+    if (r != GA_SUCCESS) fprintf(stderr, "error: the check could not load the files: %s\n", ga_result_string(r));
+    for (uint32_t i = 0; code == CLI_OK && i < a->animation_count; i++) {
+        ga_diff_options d;
+        memset(&d, 0, sizeof d);
+        d.shell = o->shell;
+        d.diagnostic = print_diagnostic;
+        ga_diff_report* report = NULL;
+        r = ga_diff(a, (int32_t)i, b, (int32_t)i, &d, &report);
+        if (r != GA_SUCCESS) {
+            fprintf(stderr, "error: diff of animation %u failed: %s\n", i, ga_result_string(r));
+            code = CLI_INVALID_INPUT;
+            break;
+        }
+        max[i] = report->stats[GA_DIFF_POSITION].max;
+        p99[i] = report->stats[GA_DIFF_POSITION].p99;
+        weights[i] = report->stats[GA_DIFF_WEIGHTS].max;
+        if (max[i] > o->error || weights[i] > o->error) {
+            fprintf(stderr, "error: animation %u: the diff gives %.9g m (weights %.9g) over the bound %.9g m\n", i,
+                    max[i], weights[i], o->error);
+            code = CLI_INVALID_INPUT;
+        }
+        ga_diff_report_free(report);
+    }
+    ga_document_free(a);
+    ga_document_free(b);
+    return code;
 }
 
 int cli_optimize(int argc, char** argv) {
@@ -262,6 +342,18 @@ int cli_optimize(int argc, char** argv) {
         code = CLI_INVALID_INPUT;
         goto done;
     }
+    uint32_t clips = result->clip_count;
+    double* diff_max = calloc(clips + 1, sizeof(double));
+    double* diff_p99 = calloc(clips + 1, sizeof(double));
+    double* diff_weights = calloc(clips + 1, sizeof(double));
+    code = diff_max && diff_p99 && diff_weights
+               ? diff_check(data, size, in_dir, result, &o, diff_max, diff_p99, diff_weights)
+               : CLI_INVALID_INPUT;
+    if (code != CLI_OK) {
+        free(diff_max), free(diff_p99), free(diff_weights);
+        fprintf(stderr, "error: %s: the output fails the check; nothing written\n", o.input);
+        goto done;
+    }
     /* external buffers first, then the file; remove what was written if a later write fails */
     uint32_t written = 0;
     for (; written < result->file_count; written++) {
@@ -290,10 +382,12 @@ int cli_optimize(int argc, char** argv) {
             }
         }
         fprintf(stderr, "error: nothing written\n");
+        free(diff_max), free(diff_p99), free(diff_weights);
         code = CLI_INVALID_INPUT;
         goto done;
     }
-    print_report(result, &o, o.json);
+    print_report(result, &o, o.json, diff_max, diff_p99);
+    free(diff_max), free(diff_p99), free(diff_weights);
     code = CLI_OK;
 done:
     ga_optimize_output_free(result);
