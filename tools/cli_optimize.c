@@ -243,7 +243,7 @@ static ga_result read_memory_file(void* user, const ga_allocator* alloc, const c
     for (uint32_t i = 0; i < r->file_count; i++) {
         if (strcmp(r->files[i].uri, uri_path) != 0) continue;
         size_t n = r->files[i].size < max_size ? r->files[i].size : (size_t)max_size;
-        void* copy = alloc->alloc(alloc->user, n ? n : 1);
+        void* copy = alloc && alloc->alloc ? alloc->alloc(alloc->user, n ? n : 1) : malloc(n ? n : 1);
         if (!copy) return GA_ERROR_OUT_OF_MEMORY;
         if (n) memcpy(copy, r->files[i].data, n);
         *data = copy;
