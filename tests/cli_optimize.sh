@@ -1,0 +1,134 @@
+#!/bin/sh
+# Tests of `gltfanim optimize` on the built executable: GLB and .gltf round trips (the output
+# validates, `gltfanim diff --max-error E` accepts it, the .gltf's external buffer is written beside
+# it, data: URIs stay embedded), --meshopt, the JSON report, a second run, and failures that must
+# leave nothing behind: bad --error / --shell values, an unwritable folder, a container mismatch.
+# Usage: cli_optimize.sh GLTFANIM CORPUS_DIR
+# Prints one line per check and a final "N passed, N failed" line; exits 1 on any failure and 77
+# (ctest SKIP_RETURN_CODE) when the corpus is missing (with the corpus, a missing python3 fails).
+
+cli=$1
+corpus=$2
+if [ ! -x "$cli" ] || [ -z "$corpus" ]; then
+    echo "usage: $0 GLTFANIM CORPUS_DIR" >&2
+    exit 2
+fi
+if [ ! -d "$corpus/real" ]; then
+    echo "SKIP: corpus not found at $corpus"
+    exit 77
+fi
+if ! command -v python3 >/dev/null 2>&1; then
+    echo "FAILED: the corpus is present but python3, needed to parse the JSON output, is not"
+    exit 1
+fi
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/cli_optimize.XXXXXX") || exit 1
+trap 'chmod -R u+w "$work"; rm -rf "$work"' EXIT
+out=$work/stdout
+err=$work/stderr
+passed=0
+failed=0
+NO_COLOR=1
+export NO_COLOR
+
+pass() { passed=$((passed + 1)); echo "ok: $1"; }
+fail() { failed=$((failed + 1)); echo "FAILED: $1"; [ -s "$err" ] && sed 's/^/    stderr: /' "$err" | head -n 3; }
+run() { timeout 60 "$cli" "$@" >"$out" 2>"$err"; rc=$?; }
+expect_rc() {
+    name=$1 code=$2
+    shift 2
+    run "$@"
+    if [ "$rc" -eq "$code" ]; then pass "$name (exit $code)"; else fail "$name: exit $rc, expected $code"; fi
+}
+expect_py() {
+    name=$1 expression=$2
+    shift 2
+    if python3 -c 'import json, sys
+d = [json.load(open(p)) for p in sys.argv[2:]]
+sys.exit(0 if eval("(" + sys.argv[1] + ")") else 1)' "$expression" "$@" 2>"$work/python"; then pass "$name"
+    else fail "$name: $(tail -n 1 "$work/python")"; fi
+}
+usage_error() {
+    name=$1
+    shift
+    run optimize "$@"
+    if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && [ "$(wc -l <"$err")" -eq 1 ] &&
+        grep -q "^gltfanim optimize: .*; try 'gltfanim optimize --help'$" "$err"; then pass "usage error: $name"
+    else fail "usage error: $name: exit $rc, stderr: $(head -c 200 "$err")"; fi
+}
+absent() { if [ ! -e "$2" ]; then pass "$1"; else fail "$1: $2 exists"; fi; }
+
+box=$corpus/real/assimp_AnimatedMorphCube/AnimatedMorphCube.gltf
+pab=$corpus/real/pab/pab_run.glb
+morph=$corpus/real/khr_SimpleMorph/SimpleMorph.gltf
+cesium_c=$corpus/variants/CesiumMan/cesium_man.gp_c.glb
+E=0.0001
+
+# GLB in, GLB out
+expect_rc "pab_run GLB" 0 optimize "$pab" "$work/run.glb" --error $E --format json
+cp "$out" "$work/run.json"
+expect_py "report: bytes shrink, error within the bound" \
+    'd[0]["animation_bytes_after"] < d[0]["animation_bytes_before"] and d[0]["diff_max_error"] <= 0.0001 and d[0]["clips"][0]["keys_after"] < d[0]["clips"][0]["keys_before"]' \
+    "$work/run.json"
+expect_rc "output validates" 0 validate "$work/run.glb"
+expect_rc "diff within the bound" 0 diff "$pab" "$work/run.glb" --max-error $E
+expect_rc "second run" 0 optimize "$work/run.glb" "$work/run2.glb" --error $E
+expect_rc "second run within the bound of the first" 0 diff "$work/run.glb" "$work/run2.glb" --max-error $E
+
+# .gltf with an external .bin: OUT.bin beside OUT
+mkdir "$work/gltf"
+expect_rc ".gltf + .bin" 0 optimize "$box" "$work/gltf/box.gltf" --error $E --format json
+cp "$out" "$work/box.json"
+if [ -s "$work/gltf/box.bin" ]; then pass ".bin written beside the .gltf"; else fail "no box.bin"; fi
+expect_py "report names the .bin" 'd[0]["external_files"] == ["box.bin"]' "$work/box.json"
+expect_py "the .gltf points at it" 'd[0]["buffers"][0]["uri"] == "box.bin"' "$work/gltf/box.gltf"
+expect_rc ".gltf validates" 0 validate "$work/gltf/box.gltf"
+expect_rc ".gltf diff" 0 diff "$box" "$work/gltf/box.gltf" --max-error $E
+
+# data: URI buffers stay embedded
+expect_rc "embedded .gltf" 0 optimize "$morph" "$work/morph.gltf" --error $E --format json
+cp "$out" "$work/morph.json"
+expect_py "no external file" 'd[0]["external_files"] == [] and d[1]["buffers"][0]["uri"].startswith("data:")' \
+    "$work/morph.json" "$work/morph.gltf"
+absent "no morph.bin" "$work/morph.bin"
+expect_py "meshes unchanged" 'd[0]["meshes"] == d[1]["meshes"] and d[0]["nodes"] == d[1]["nodes"]' "$morph" \
+    "$work/morph.gltf"
+
+# meshopt
+if [ "$GA_WITH_MESHOPT" != 0 ]; then
+    expect_rc "meshopt output" 0 optimize "$cesium_c" "$work/c.glb" --error $E --meshopt
+    expect_rc "meshopt output validates" 0 validate "$work/c.glb"
+    expect_rc "meshopt diff" 0 diff "$cesium_c" "$work/c.glb" --max-error $E
+fi
+
+# failures leave nothing behind
+usage_error "missing --error" "$pab" "$work/x.glb"
+usage_error "--error 0" "$pab" "$work/x.glb" --error 0
+usage_error "--error -1" "$pab" "$work/x.glb" --error -1
+usage_error "--error nan" "$pab" "$work/x.glb" --error nan
+usage_error "--error text" "$pab" "$work/x.glb" --error abc
+usage_error "--shell 0" "$pab" "$work/x.glb" --error $E --shell 0
+usage_error "--shell -1" "$pab" "$work/x.glb" --error $E --shell -1
+usage_error "--format xml" "$pab" "$work/x.glb" --error $E --format xml
+usage_error "one operand" "$pab" --error $E
+usage_error "GLB into .gltf" "$pab" "$work/x.gltf" --error $E
+absent "nothing written by usage errors" "$work/x.glb"
+absent "nothing written by usage errors (.gltf)" "$work/x.gltf"
+mkdir "$work/ro"
+chmod a-w "$work/ro"
+if [ -w "$work/ro" ]; then
+    pass "unwritable folder (skipped: running as a user who can write anywhere)"
+else
+    expect_rc "unwritable folder" 1 optimize "$box" "$work/ro/box.gltf" --error $E
+    if [ -z "$(ls -A "$work/ro")" ]; then pass "unwritable folder: nothing written"; else fail "files left in ro/"; fi
+fi
+expect_rc "missing input" 1 optimize "$work/none.glb" "$work/y.glb" --error $E
+absent "missing input: nothing written" "$work/y.glb"
+# an existing OUT is untouched when the run fails
+printf '{"asset":' >"$work/bad.gltf"
+printf 'keep' >"$work/keep.gltf"
+expect_rc "input that is not glTF" 1 optimize "$work/bad.gltf" "$work/keep.gltf" --error $E
+if [ "$(cat "$work/keep.gltf")" = keep ]; then pass "bad input: the existing OUT is untouched"; else fail "OUT changed"; fi
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
