@@ -11,7 +11,7 @@
 #endif
 
 enum { GA__OPT_TRIES = 8, GA__OPT_MAX_SPAN = 4096 };
-#define GA__OPT_OPTIMISM 4.0
+#define GA__OPT_OPTIMISM 8.0
 
 /* Working state of one animation. */
 typedef struct ga__opt_ctx {
@@ -662,7 +662,7 @@ static ga_result ga__opt_prepare(ga__opt_ctx* c) {
     for (uint32_t s = n; s-- > 0;)
         if (parents[s] >= 0 && through[s] > through[parents[s]]) through[parents[s]] = through[s];
     for (uint32_t s = 0; s < n; s++) {
-        /* errors along a chain rarely add up in the same direction: start optimistic (up to 4x the
+        /* errors along a chain rarely add up in the same direction: start optimistic (up to 8x the
          * even split, never above the bound) and let the world-space check tighten failing chains */
         c->budget[s] = c->params->max_error / (double)(through[s] ? through[s] : 1);
         c->factor[s] = through[s] < GA__OPT_OPTIMISM ? (double)(through[s] ? through[s] : 1) : GA__OPT_OPTIMISM;
