@@ -1037,10 +1037,12 @@ typedef struct ga_optimize_output {
 } ga_optimize_output;
 
 /* Optimizes the asset in data[0..size) (.gltf or .glb; external buffers resolved against `base_dir`,
- * may be NULL). On success *out is one allocation (free with ga_optimize_output_free). On failure *out
- * is NULL and a diagnostic says why: GA_ERROR_INVALID_ARGUMENT for bad options (code OPTIMIZE_OPTIONS),
- * load errors as ga_load_memory gives them, GA_ERROR_INVALID_GLTF when the output would have an error
- * the input did not have or exceeds max_error (OPTIMIZE_CHECK_FAILED; never expected). */
+ * may be NULL). Nothing is written to disk: on success *out holds the new file and its external
+ * buffers (free it with ga_optimize_output_free). On failure *out is NULL and a diagnostic says why:
+ * GA_ERROR_INVALID_ARGUMENT for bad options (code OPTIMIZE_OPTIONS), load errors as ga_load_memory
+ * reports them (only those that block loading are passed on), GA_ERROR_INVALID_GLTF when the output
+ * would have a validation error the input did not have or exceeds max_error after the retries with
+ * tighter tolerances (OPTIMIZE_CHECK_FAILED). Thread-safe on distinct inputs; no global state. */
 GA_API ga_result ga_optimize(const ga_optimize_options* options, const void* data, size_t size,
                              const char* base_dir, ga_optimize_output** out);
 GA_API void ga_optimize_output_free(ga_optimize_output* output); /* output may be NULL */

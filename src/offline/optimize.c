@@ -866,6 +866,24 @@ static ga_result ga__opt_attempt(ga__opt_job* job, double tighten, const ga_rig*
         p.sink = &job->sink;
         ga__opt_clip_free(al, &job->clips[a]);
         ga_result ar = ga__optimize_animation(d, rig, a, &p, &job->clips[a]);
+        /* the per-node budgets are conservative: try looser starts while they pass and shrink the clip */
+        for (int loosen = 0;
+             ar == GA_SUCCESS && loosen < 2 && job->clips[a].passed && job->clips[a].position < 0.6 * job->max_error;
+             loosen++) {
+            ga__opt_clip trial;
+            p.tighten *= 2.0;
+            ga_result tr = ga__optimize_animation(d, rig, a, &p, &trial);
+            if (tr != GA_SUCCESS && tr != GA_ERROR_UNSUPPORTED) return tr;
+            bool better =
+                tr == GA_SUCCESS && trial.passed && ga__opt_clip_cost(&trial) < ga__opt_clip_cost(&job->clips[a]);
+            if (better) {
+                ga__opt_clip_free(al, &job->clips[a]);
+                job->clips[a] = trial;
+            } else {
+                if (tr == GA_SUCCESS) ga__opt_clip_free(al, &trial);
+                break;
+            }
+        }
         job->optimized[a] = ar == GA_SUCCESS;
         if (ar == GA_SUCCESS) any_optimized = true;
         if (ar != GA_SUCCESS && ar != GA_ERROR_UNSUPPORTED) return ar;

@@ -32,7 +32,12 @@ typedef struct ga__opt_clip {
     ga__opt_track* tracks; /* in channel order; dropped tracks are not here */
     uint32_t channels_before;
     uint64_t keys_before;
+    int passed;      /* the world-space check passed before falling back to the input's keys */
+    double position; /* its position error (m) */
 } ga__opt_clip;
+
+/* Approximate stored bytes of the tracks (values + times, uncompressed). */
+double ga__opt_clip_cost(const ga__opt_clip* clip);
 
 typedef struct ga__opt_params {
     double max_error, shell;

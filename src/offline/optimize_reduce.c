@@ -33,6 +33,7 @@ typedef struct ga__opt_ctx {
     uint8_t* original;    /* per raw track: 1 = keep the input keys exactly */
     uint8_t* keep_times;  /* per raw track: 1 = keep every input key time (quantized values), to share times */
     uint32_t* time_group; /* per raw track: how many tracks have exactly its key times */
+    uint8_t* keep_track;  /* per raw track: 1 = never drop it (the clip needs it for its duration) */
     float* rest;          /* rest pose of the rig, per raw track: components floats */
     uint32_t* rest_offset;
 } ga__opt_ctx;
@@ -358,7 +359,7 @@ static bool ga__opt_reduce_track(ga__opt_ctx* c, uint32_t r, double tol, ga__opt
         worst_rest = fmax(worst_rest, ga__opt_distance(rt->path, comp, tmp, rest));
     }
     uint32_t kept_count = 0;
-    if (worst_rest <= tol) {
+    if (worst_rest <= tol && !c->keep_track[r]) {
         *dropped = true;
         goto done;
     }
@@ -533,6 +534,20 @@ ga_result ga__optimize_measure(const ga_document* a, uint32_t animation_a, const
 
 /* ---- the animation ----------------------------------------------------------------------------- */
 
+double ga__opt_clip_cost(const ga__opt_clip* clip) {
+    double bytes = 0;
+    for (uint32_t i = 0; i < clip->track_count; i++) {
+        const ga__opt_track* t = &clip->tracks[i];
+        double values =
+            (double)t->key_count * t->components * (t->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3 : 1);
+        uint32_t size = ga_component_size((ga_component_type)t->component_type);
+        if (t->filter == GA__OPT_FILTER_QUATERNION) size = (uint32_t)(t->bits + 1) / 8 + 1;
+        if (t->filter == GA__OPT_FILTER_EXPONENTIAL) size = (uint32_t)(t->bits + 8) / 8;
+        bytes += values * size + 4.0 * t->key_count;
+    }
+    return bytes;
+}
+
 void ga__opt_clip_free(const ga_allocator* allocator, ga__opt_clip* clip) {
     if (!clip) return;
     for (uint32_t i = 0; clip->tracks && i < clip->track_count; i++) {
@@ -556,10 +571,11 @@ static ga_result ga__opt_prepare(ga__opt_ctx* c) {
     c->factor = (double*)ga__calloc_array(al, n + 1, sizeof(double));
     c->original = (uint8_t*)ga__calloc_array(al, tracks + 1, 1);
     c->keep_times = (uint8_t*)ga__calloc_array(al, tracks + 1, 1);
+    c->keep_track = (uint8_t*)ga__calloc_array(al, tracks + 1, 1);
     c->time_group = (uint32_t*)ga__calloc_array(al, tracks + 1, sizeof(uint32_t));
     c->rest_offset = (uint32_t*)ga__calloc_array(al, tracks + 1, sizeof(uint32_t));
     if (!c->eval || !c->ref || !c->lever || !c->parent_scale || !c->value_scale || !c->budget || !c->factor ||
-        !c->original || !c->rest_offset || !c->keep_times || !c->time_group)
+        !c->original || !c->rest_offset || !c->keep_times || !c->time_group || !c->keep_track)
         return GA_ERROR_OUT_OF_MEMORY;
     uint64_t samples;
     if (!ga__mul_u64(c->eval_count, (uint64_t)n * 16 + 1, &samples) || samples > ((uint64_t)1 << 27))
@@ -687,6 +703,7 @@ static void ga__opt_ctx_free(ga__opt_ctx* c) {
     ga__free(al, c->factor);
     ga__free(al, c->original);
     ga__free(al, c->keep_times);
+    ga__free(al, c->keep_track);
     ga__free(al, c->time_group);
     ga__free(al, c->rest);
     ga__free(al, c->rest_offset);
@@ -749,11 +766,12 @@ static ga_result ga__opt_build(ga__opt_ctx* c, ga__opt_clip* out) {
             ga__opt_track* t = NULL;
             for (uint32_t i = 0; i < out->track_count; i++)
                 if (out->tracks[i].channel == rt->channel) t = &out->tracks[i];
-            if (!t) { /* it was dropped: bring it back as the keys it has */
-                c->original[longest] = 1;
+            if (!t) { /* it was dropped: bring it back (reduced, not dropped) */
+                c->keep_track[longest] = 1;
                 ga__opt_track* slot_t = &out->tracks[out->track_count];
                 bool dropped;
-                if (!ga__opt_reduce_track(c, (uint32_t)longest, 0, slot_t, &dropped)) return GA_ERROR_OUT_OF_MEMORY;
+                double tol = ga__opt_track_tolerance(c, (uint32_t)longest, 1);
+                if (!ga__opt_reduce_track(c, (uint32_t)longest, tol, slot_t, &dropped)) return GA_ERROR_OUT_OF_MEMORY;
                 /* keep channel order */
                 ga__opt_track moved = *slot_t;
                 uint32_t at = out->track_count;
@@ -763,7 +781,9 @@ static ga_result ga__opt_build(ga__opt_ctx* c, ga__opt_clip* out) {
                 }
                 out->tracks[at] = moved;
                 out->track_count++;
-            } else if (t->key_count == 1) {
+                t = &out->tracks[at];
+            }
+            if (t->key_count == 1) {
                 uint32_t comp = t->components;
                 float* times = (float*)ga__alloc_array(&c->allocator, 2, sizeof(float));
                 float* values = (float*)ga__alloc_array(&c->allocator, 2 * (size_t)comp, sizeof(float));
@@ -867,7 +887,9 @@ ga_result ga__optimize_animation(const ga_document* document, const ga_rig* rig,
         ga__free(&c.allocator, view_tracks);
         ga_clip_free(candidate);
         if (r != GA_SUCCESS) break;
-        if ((position <= target && weights <= target) || attempt == GA__OPT_TRIES) break;
+        out->passed = position <= target && weights <= target;
+        out->position = position;
+        if (out->passed || attempt == GA__OPT_TRIES) break;
         /* tighten every chain that exceeds the bound; past half the tries, keep its keys exactly */
         for (uint32_t s = 0; s < c.slots; s++) {
             if (node_error[s] <= target && !(weights > target)) continue;
