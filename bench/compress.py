@@ -83,7 +83,8 @@ def diff(gltfanim, a, b, shell):
     j = json.loads(r.stdout)
     worst = max([x["position"]["max"] for x in j["animations"]] + [0.0])
     p99 = max([x["position"]["p99"] for x in j["animations"]] + [0.0])
-    return worst, p99
+    weights = max([x["weights"]["max"] for x in j["animations"]] + [0.0])
+    return worst, p99, weights
 
 
 def named_copy(src, work, name):
@@ -148,19 +149,21 @@ def main():
             if r.returncode != 0:
                 entry["rows"].append({"mode": label, "error": "gltfpack failed: " + r.stderr.strip()[:200]})
                 continue
-            gmax, gp99 = diff(args.gltfanim, src, gp, args.shell)
-            bound = min(max(gmax, 1e-9), 1e3)
+            gmax, gp99, gweights = diff(args.gltfanim, src, gp, args.shell)
+            # gltfanim's bound covers positions and morph weights alike
+            bound = min(max(gmax, gweights, 1e-9), 1e3)
             out = os.path.join(work, "%s.ga%s" % (name, ".glb" if src.endswith(".glb") else ".gltf"))
             row = {"mode": label, "bound": bound,
                    "gltfpack": {"animation_bytes": animation_bytes(gp), "gzip_bytes": file_bytes_gzip(gp),
-                                "max_error": gmax, "p99_error": gp99}}
+                                "max_error": gmax, "p99_error": gp99, "weights_error": gweights}}
             try:
                 optimize(args.gltfanim, src, out, bound, args.shell, compressed)
-                omax, op99 = diff(args.gltfanim, src, out, args.shell)
+                omax, op99, oweights = diff(args.gltfanim, src, out, args.shell)
                 row["gltfanim"] = {"animation_bytes": animation_bytes(out), "gzip_bytes": file_bytes_gzip(out),
-                                   "max_error": omax, "p99_error": op99, "meshopt": compressed}
+                                   "max_error": omax, "p99_error": op99, "weights_error": oweights,
+                                   "meshopt": compressed}
                 row["smaller"] = row["gltfanim"]["animation_bytes"] < row["gltfpack"]["animation_bytes"]
-                row["within"] = omax <= gmax or gmax < 1e-9
+                row["within"] = omax <= max(gmax, 1e-9) and oweights <= max(gweights, 1e-9)
             except RuntimeError as e:
                 row["gltfanim"] = {"error": str(e)[:300]}
             entry["rows"].append(row)
@@ -172,7 +175,7 @@ def main():
     for meshopt in (False, True):
         out = os.path.join(work, "ratio.glb")
         rep = optimize(args.gltfanim, src, out, 1e-4, 0.03, meshopt)
-        omax, op99 = diff(args.gltfanim, src, out, 0.03)
+        omax, op99, _ = diff(args.gltfanim, src, out, 0.03)
         key = "meshopt" if meshopt else "core"
         ratio[key] = {"bytes": rep["animation_bytes_after"], "ratio": raw / rep["animation_bytes_after"],
                       "max_error": omax, "p99_error": op99}
@@ -185,22 +188,23 @@ def main():
           (results["gltfpack"], args.shell))
     for entry in results["assets"]:
         print("\n%s (%s, input animation bytes %d)" % (entry["asset"], entry["file"], entry["input_animation_bytes"]))
-        print("| mode | tool | anim bytes | gzip file | max error | p99 error |")
-        print("|---|---|---:|---:|---:|---:|")
+        print("| mode | tool | anim bytes | gzip file | max error | p99 error | weights error | smaller, within |")
+        print("|---|---|---:|---:|---:|---:|---:|---|")
         for row in entry["rows"]:
             if "gltfpack" not in row:
                 print("| %s | gltfpack | %s |" % (row["mode"], row["error"]))
                 continue
             g = row["gltfpack"]
-            print("| %s | gltfpack | %d | %d | %.3g | %.3g |" % (row["mode"], g["animation_bytes"], g["gzip_bytes"],
-                                                               g["max_error"], g["p99_error"]))
+            print("| %s | gltfpack | %d | %d | %.3g | %.3g | %.3g | |" % (
+                row["mode"], g["animation_bytes"], g["gzip_bytes"], g["max_error"], g["p99_error"], g["weights_error"]))
             o = row["gltfanim"]
             if "error" in o:
                 print("| %s | gltfanim | %s |" % (row["mode"], o["error"]))
             else:
-                print("| %s | gltfanim%s | %d | %d | %.3g | %.3g |" % (row["mode"], " --meshopt" if o["meshopt"] else "",
-                                                                     o["animation_bytes"], o["gzip_bytes"],
-                                                                     o["max_error"], o["p99_error"]))
+                print("| %s | gltfanim%s | %d | %d | %.3g | %.3g | %.3g | %s, %s |" % (
+                    row["mode"], " --meshopt" if o["meshopt"] else "", o["animation_bytes"], o["gzip_bytes"],
+                    o["max_error"], o["p99_error"], o["weights_error"], "yes" if row["smaller"] else "NO",
+                    "yes" if row["within"] else "NO"))
     r = results["ratio"]
     print("\nraw float : compressed, pab_character at 0.01 cm, 3 cm shell: %d bytes raw; core %.2f:1 (max %.3g m); "
           "meshopt %.2f:1 (max %.3g m)" % (r["raw_bytes"], r["core"]["ratio"], r["core"]["max_error"],
