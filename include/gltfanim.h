@@ -466,7 +466,8 @@ typedef enum ga_bank {
     GA_BANK_ROTATION = 1,     /* 4 floats per slot, x y z w */
     GA_BANK_SCALE = 2,        /* 3 floats per slot */
     GA_BANK_WEIGHTS = 3,      /* ga_rig_total_weights floats (ga_rig_weights_offset per slot) */
-    GA_BANK_PROPERTY = 4,     /* property values (KHR_animation_pointer, later); empty today */
+    GA_BANK_PROPERTY = 4,     /* KHR_animation_pointer properties other than node TRS and weights
+                                 (ga_rig_property), in order of first appearance */
     GA_BANK_COUNT = 5
 } ga_bank;
 
@@ -501,6 +502,45 @@ GA_API void ga_pose_destroy(const ga_allocator* allocator, ga_pose* pose);
 /* Copies every bank of `from` to `to` (poses of the same rig). */
 GA_API void ga_pose_copy(const ga_rig* rig, const ga_pose* from, ga_pose* to);
 
+/* KHR_animation_pointer properties. ga_rig_create gives every distinct pointer that a channel of any
+ * animation targets, and that resolves to an animatable glTF Object Model property, one property:
+ * where its value lives in the pose. Pointers to a node's translation, rotation, scale and weights
+ * (also one weight: /nodes/N/weights/K) address the node banks, the floats classic channels write, so
+ * both give the same bits; every other property has `width` floats of GA_BANK_PROPERTY, set to its
+ * value in the document (or its default) by ga_pose_reset. */
+typedef enum ga_property_type {
+    GA_PROPERTY_FLOAT = 1,
+    GA_PROPERTY_FLOAT2 = 2,
+    GA_PROPERTY_FLOAT3 = 3,
+    GA_PROPERTY_FLOAT4 = 4,       /* interpolated per component (baseColorFactor) */
+    GA_PROPERTY_QUATERNION = 5,   /* x y z w, slerped and renormalized: /nodes/N/rotation */
+    GA_PROPERTY_INT = 6,          /* the integer as a float; STEP only */
+    GA_PROPERTY_BOOL = 7,         /* 0 or 1; STEP only */
+    GA_PROPERTY_FLOAT_ARRAY = 8   /* one float per element: /nodes/N/weights (per morph target) */
+} ga_property_type;
+
+typedef struct ga_property_info {
+    const char* pointer;          /* the JSON pointer, NUL-terminated, owned by the rig */
+    size_t pointer_length;        /* bytes, without the NUL */
+    uint32_t type;                /* ga_property_type */
+    uint32_t kind;                /* ga_value_kind: how it interpolates and blends */
+    uint32_t bank;                /* ga_bank */
+    uint32_t offset;              /* first float in the bank */
+    uint32_t width;               /* floats: 1..4, or the element count of a FLOAT_ARRAY */
+    int32_t slot;                 /* rig slot of the node for node properties, -1 for others */
+} ga_property_info;
+
+/* Properties of the rig (0 for NULL). */
+GA_API uint32_t ga_rig_property_count(const ga_rig* rig);
+/* Describes property `property` (< ga_rig_property_count); GA_ERROR_INVALID_ARGUMENT otherwise. */
+GA_API ga_result ga_rig_property(const ga_rig* rig, uint32_t property, ga_property_info* out);
+/* Index of the property with exactly this pointer text (NUL-terminated), -1 if none or NULL. */
+GA_API int32_t ga_rig_find_property(const ga_rig* rig, const char* pointer);
+/* Copies the `width` floats of a property from a pose of the rig to out[0 .. width - 1].
+ * GA_ERROR_BUFFER_TOO_SMALL (nothing written) when capacity < width. */
+GA_API ga_result ga_pose_property(const ga_rig* rig, const ga_pose* pose, uint32_t property, float* out,
+                                  uint32_t capacity);
+
 /* ------------------------------------------------------------------------------------------------
  * Raw clips: the decoded keys of one animation, plain data that callers may read, edit or build
  * themselves; ga_clip_create_from_raw turns one into a runtime clip.
@@ -508,15 +548,22 @@ GA_API void ga_pose_copy(const ga_rig* rig, const ga_pose* from, ga_pose* to);
 
 typedef struct ga_raw_track {
     uint32_t channel;                 /* channel index in the document animation */
-    int32_t node;                     /* target node, -1 for non-node targets (none yet) */
-    ga_path path;                     /* GA_PATH_TRANSLATION / ROTATION / SCALE / WEIGHTS */
-    ga_interpolation interpolation;   /* LINEAR, STEP or CUBICSPLINE */
+    int32_t node;                     /* target node; -1 for targets that are not a node's property */
+    ga_path path;                     /* GA_PATH_TRANSLATION / ROTATION / SCALE / WEIGHTS of `node`, or
+                                         GA_PATH_POINTER: the property `pointer` (ga_rig_find_property) */
+    ga_interpolation interpolation;   /* LINEAR, STEP or CUBICSPLINE (int and bool properties: STEP) */
     uint32_t key_count;               /* >= 1 (>= 2 for CUBICSPLINE) */
-    uint32_t components;              /* floats per value: 3 (T, S), 4 (R), the morph target count (W) */
+    uint32_t components;              /* floats per value: 3 (T, S), 4 (R), the morph target count (W);
+                                         a property's width (ga_property_info.width) */
+    ga_string pointer;                /* the KHR_animation_pointer text of the channel ("" for classic
+                                         channels). A pointer to a node's whole translation, rotation,
+                                         scale or weights gives a classic track (node and path set, the
+                                         pointer kept); others give GA_PATH_POINTER tracks */
     float* times;                     /* key_count seconds, finite, strictly increasing */
     float* values;                    /* key_count * components floats (CUBICSPLINE: 3 * key_count *
                                          components, per key in-tangent, value, out-tangent); normalized
-                                         integers decoded, sparse applied */
+                                         integers decoded, sparse applied; plain integers as the equal
+                                         float; bool properties 0 or 1 (any value but 0 is 1) */
 } ga_raw_track;
 
 typedef struct ga_raw_clip {
@@ -528,7 +575,8 @@ typedef struct ga_raw_clip {
 } ga_raw_clip;
 
 /* Decodes the usable channels of document animation `animation` into one allocation (`options`
- * may be NULL). Channels without a node, with an unknown or pointer path, unreadable or
+ * may be NULL). KHR_animation_pointer channels whose pointer resolves to an animatable property are
+ * decoded too. Channels without a target, with an unknown path, unreadable or
  * inconsistent data, or overridden by a later channel with the same target are left out and
  * reported, as ga_clip_create does. GA_ERROR_LIMIT_EXCEEDED (before allocating) when the decoded
  * keys exceed options->max_bytes (default: the document's memory budget). */
@@ -541,8 +589,10 @@ GA_API void ga_raw_clip_free(ga_raw_clip* raw);
 
 /* Builds the runtime clip of `raw` for `rig` (the raw clip may be freed afterwards). Every track is
  * checked against the rig (node, path, interpolation, component count, key count, times finite and
- * strictly increasing); a track that fails is left out and reported, and of two tracks with the same
- * target the later one wins. Duration: the larger of raw->duration and every last key time. */
+ * strictly increasing; a GA_PATH_POINTER track's pointer must be a property of the rig,
+ * ga_rig_find_property, with its width); a track that fails is left out and reported, and of two
+ * tracks with overlapping targets the later one wins. Duration: the larger of raw->duration and
+ * every last key time. */
 GA_API ga_result ga_clip_create_from_raw(const ga_rig* rig, const ga_raw_clip* raw,
                                          const ga_runtime_options* options, ga_clip** out_clip);
 
@@ -561,7 +611,7 @@ GA_API const ga_rig* ga_clip_rig(const ga_clip* clip);
 typedef enum ga_value_kind {
     GA_VALUE_VECTOR = 0,      /* width floats, blended per component (translation, scale, weights) */
     GA_VALUE_QUATERNION = 1,  /* 4 floats x y z w, blended by slerp, renormalized */
-    GA_VALUE_DISCRETE = 2     /* int / bool values: never interpolated (later, pointers) */
+    GA_VALUE_DISCRETE = 2     /* int / bool properties: never interpolated (STEP) */
 } ga_value_kind;
 
 /* What one track of a clip writes: `width` floats at `offset` of pose bank `bank`. */
@@ -570,7 +620,8 @@ typedef struct ga_clip_target {
     uint32_t offset;          /* first float in the bank */
     uint32_t width;           /* floats */
     uint32_t kind;            /* ga_value_kind */
-    int32_t slot;             /* rig slot of the node, -1 for non-node targets */
+    int32_t slot;             /* rig slot of the node (also for node properties such as visibility),
+                                 -1 for other targets */
     uint32_t channel;         /* channel index in the animation (ga_raw_track.channel) */
 } ga_clip_target;
 

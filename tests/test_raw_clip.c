@@ -46,7 +46,7 @@ static ga_runtime_options recording_options(recording* r, ts_diags* diags) {
 
 /* Node 0 (mesh with 2 morph targets) and node 1. Channels: 0 translation LINEAR on node 1, 1 rotation
  * LINEAR on node 1 (normalized shorts), 2 weights CUBICSPLINE on node 0, 3 scale STEP on node 0 with
- * other key times, 4 a pointer channel (ignored). */
+ * other key times, 4 a pointer channel to node 0's translation (a classic translation track). */
 static ga_document* mixed_document(void) {
     rt_builder* b = calloc(1, sizeof *b);
     const float times[] = {0.0f, 0.5f, 1.5f}, step_times[] = {0.25f, 2.0f};
@@ -104,23 +104,26 @@ static void test_raw_values_equal_accessor_values(void** state) {
     options.diagnostic = ts_collect;
     options.diagnostic_user = diags;
     assert_int_equal(ga_raw_clip_create(doc, 0, &options, &raw), GA_SUCCESS);
-    if (diags->count != 1) ts_print(diags);
-    assert_int_equal(diags->count, 1);
-    assert_true(ts_has_at(diags, "RUNTIME_CHANNEL_UNSUPPORTED_PATH", "/animations/0/channels/4"));
+    if (diags->count != 0) ts_print(diags);
+    assert_int_equal(diags->count, 0);
     free(diags);
     assert_string_equal(raw->name.data, "mixed");
     assert_int_equal(raw->name.length, 5);
-    assert_int_equal(raw->track_count, 4); /* the pointer channel is left out */
+    assert_int_equal(raw->track_count, 5); /* the pointer to node 0's translation is a translation track */
     assert_true(raw->duration == 2.0f);
     const ga_animation* animation = &doc->animations[0];
-    const uint32_t components[] = {3, 4, 2, 3};
-    const ga_path paths[] = {GA_PATH_TRANSLATION, GA_PATH_ROTATION, GA_PATH_WEIGHTS, GA_PATH_SCALE};
+    const uint32_t components[] = {3, 4, 2, 3, 3};
+    const ga_path paths[] = {GA_PATH_TRANSLATION, GA_PATH_ROTATION, GA_PATH_WEIGHTS, GA_PATH_SCALE,
+                             GA_PATH_TRANSLATION};
+    const int32_t nodes[] = {1, 1, 0, 0, 0};
     for (uint32_t i = 0; i < raw->track_count; i++) {
         const ga_raw_track* track = &raw->tracks[i];
         const ga_animation_channel* channel = &animation->channels[track->channel];
         const ga_animation_sampler* sampler = &animation->samplers[channel->sampler];
         assert_int_equal(track->channel, i);
-        assert_int_equal(track->node, channel->node);
+        assert_int_equal(track->node, nodes[i]);
+        assert_int_equal(track->pointer.length, channel->pointer.length); /* kept for pointer channels */
+        if (i == 4) assert_string_equal(track->pointer.data, "/nodes/0/translation");
         assert_int_equal(track->path, paths[i]);
         assert_int_equal(track->interpolation, sampler->interpolation);
         assert_int_equal(track->components, components[i]);
@@ -138,13 +141,14 @@ static void test_raw_values_equal_accessor_values(void** state) {
     assert_true(raw->tracks[1].values[7] == 23170.0f / 32767.0f); /* normalized shorts decoded */
     ga_raw_clip_free(raw);
 
-    /* an animation without node channels: no tracks, a valid empty name */
+    /* an animation with only a pointer channel (to a node's translation), a valid empty name */
     assert_int_equal(ga_raw_clip_create(doc, 1, NULL, &raw), GA_SUCCESS);
-    assert_int_equal(raw->track_count, 0);
-    assert_null(raw->tracks);
+    assert_int_equal(raw->track_count, 1);
+    assert_int_equal(raw->tracks[0].path, GA_PATH_TRANSLATION);
+    assert_int_equal(raw->tracks[0].node, 0);
     assert_non_null(raw->name.data);
     assert_string_equal(raw->name.data, "");
-    assert_true(raw->duration == 0.0f);
+    assert_true(raw->duration == 1.5f);
     ga_raw_clip_free(raw);
 
     assert_int_equal(ga_raw_clip_create(doc, 2, NULL, &raw), GA_ERROR_INVALID_ARGUMENT);
@@ -368,19 +372,21 @@ static void test_targets_match_channels(void** state) {
     ga_clip* clip = NULL;
     assert_int_equal(ga_rig_create(doc, NULL, &rig), GA_SUCCESS);
     assert_int_equal(ga_clip_create(doc, rig, 0, NULL, &clip), GA_SUCCESS);
-    assert_int_equal(ga_clip_target_count(clip), 4);
+    assert_int_equal(ga_clip_target_count(clip), 5);
     assert_int_equal(ga_clip_target_count(clip), ga_clip_track_count(clip));
     const ga_clip_target* targets = ga_clip_targets(clip);
     assert_non_null(targets);
     const ga_animation* animation = &doc->animations[0];
-    for (uint32_t i = 0; i < 4; i++) {
+    for (uint32_t i = 0; i < 5; i++) {
         const ga_clip_target* target = &targets[i];
         assert_int_equal(target->channel, i); /* channel order */
         const ga_animation_channel* channel = &animation->channels[target->channel];
-        const int32_t slot = ga_rig_node_slot(rig, (uint32_t)channel->node);
+        /* channel 4: the pointer /nodes/0/translation */
+        const ga_path path = i == 4 ? GA_PATH_TRANSLATION : channel->path;
+        const int32_t slot = ga_rig_node_slot(rig, i == 4 ? 0u : (uint32_t)channel->node);
         assert_int_equal(target->slot, slot);
-        assert_int_equal(target->bank, (uint32_t)channel->path); /* the node banks follow the path numbering */
-        switch (channel->path) {
+        assert_int_equal(target->bank, (uint32_t)path); /* the node banks follow the path numbering */
+        switch (path) {
         case GA_PATH_TRANSLATION:
         case GA_PATH_SCALE:
             assert_int_equal(target->width, 3);

@@ -120,7 +120,7 @@ static void test_clip_skips_unusable_channels(void** state) {
     (void)state;
     const char* channels = ",{\"sampler\":0,\"target\":{\"path\":\"translation\"}}" /* no node */
                            ",{\"sampler\":0,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":"
-                           "{\"pointer\":\"/nodes/2/translation\"}}}}"                       /* pointer */
+                           "{\"pointer\":\"/nodes/2/translation\"}}}}" /* pointer: node 2's translation, played */
                            ",{\"sampler\":2,\"target\":{\"node\":2,\"path\":\"weights\"}}"   /* no morph targets */
                            ",{\"sampler\":3,\"target\":{\"node\":2,\"path\":\"rotation\"}}"; /* VEC3 for rotation */
     const char* samplers = ",{\"input\":0,\"output\":0},{\"input\":0,\"output\":1}";
@@ -134,9 +134,9 @@ static void test_clip_skips_unusable_channels(void** state) {
     options.diagnostic_user = diags;
     ga_clip* clip = NULL;
     assert_int_equal(ga_clip_create(doc, rig, 0, &options, &clip), GA_SUCCESS);
-    assert_int_equal(ga_clip_track_count(clip), 2);
+    assert_int_equal(ga_clip_track_count(clip), 3);
     assert_true(ts_has_at(diags, "RUNTIME_CHANNEL_NO_NODE", "/animations/0/channels/2"));
-    assert_true(ts_has_at(diags, "RUNTIME_CHANNEL_UNSUPPORTED_PATH", "/animations/0/channels/3"));
+    assert_false(ts_has_at(diags, "RUNTIME_CHANNEL_UNSUPPORTED_PATH", "/animations/0/channels/3"));
     assert_true(ts_has_at(diags, "RUNTIME_CHANNEL_INVALID", "/animations/0/channels/4"));
     assert_true(ts_has_at(diags, "RUNTIME_CHANNEL_INVALID", "/animations/0/channels/5"));
     ga_clip_free(clip);

@@ -1,5 +1,6 @@
 /* gltfanim sample: evaluates animations at given times and prints local TRS, world matrices, morph
- * weights and skin joint matrices of every node (table, JSON or CSV). The JSON format is described
+ * weights and skin joint matrices of every node, and the KHR_animation_pointer properties the
+ * animation targets (table, JSON or CSV). The JSON format is described
  * in docs/SAMPLE_FORMAT.md. World and joint matrices are composed in double from the sampled (float)
  * local values by default (ga_pose_world_f64); --float32 prints the runtime's float pass instead.
  *
@@ -52,6 +53,9 @@ typedef struct run_plan {
     ga_clip* clip;
     float duration;
     time_list times;
+    uint32_t* properties; /* rig properties the animation's pointer channels target, in order of first
+                             appearance among its channels */
+    size_t property_count;
 } run_plan;
 
 /* Everything the output needs; buffers are sized for the whole document once. */
@@ -63,7 +67,9 @@ typedef struct sampler_state {
     float* world32;
     double* world; /* what is printed: the double pass, or world32 widened (--float32) */
     float* joints32;
-    double* joints; /* per skin, 16 * joint_count */
+    double* joints;        /* per skin, 16 * joint_count */
+    float* property_value; /* the widest rig property */
+    const run_plan* run;   /* the run being printed */
     int32_t scene;
     output_format format;
     int float32;
@@ -345,11 +351,35 @@ static int compute_joints(sampler_state* s, uint32_t skin) {
     return 1;
 }
 
+/* The value of rig property `property` in the pose, into s->property_value; returns its width. */
+static uint32_t property_value(const sampler_state* s, uint32_t property, ga_property_info* info) {
+    if (ga_rig_property(s->rig, property, info) != GA_SUCCESS ||
+        ga_pose_property(s->rig, &s->pose, property, s->property_value, info->width) != GA_SUCCESS)
+        return 0;
+    return info->width;
+}
+
+/* "properties": one entry per pointer of the run's animation; `value` always a list of numbers. */
+static void json_properties(const sampler_state* s) {
+    fputs(",\"properties\":[", stdout);
+    for (size_t i = 0; i < s->run->property_count; i++) {
+        ga_property_info info;
+        const uint32_t width = property_value(s, s->run->properties[i], &info);
+        fputs(i ? ",{\"pointer\":" : "{\"pointer\":", stdout);
+        cli_json_string(stdout, info.pointer, info.pointer_length);
+        fputs(",\"value\":", stdout);
+        cli_json_floats(stdout, s->property_value, width);
+        fputc('}', stdout);
+    }
+    fputc(']', stdout);
+}
+
 static void json_sample(sampler_state* s, float time, int first) {
     fputs(first ? "{\"time\":" : ",{\"time\":", stdout);
     cli_json_float(stdout, time);
     fputs(",\"nodes\":", stdout);
     cli_json_nodes(stdout, s->doc, s->rig, &s->pose, s->world);
+    json_properties(s);
     fputs(",\"skins\":[", stdout);
     int printed = 0;
     for (uint32_t skin = 0; skin < s->doc->skin_count; skin++) {
@@ -569,9 +599,37 @@ static void table_joints(sampler_state* s) {
     table_end(&t, "    ");
 }
 
+/* One line per property of the run's animation: the pointer (padded to the longest), its values. */
+static void table_properties(const sampler_state* s) {
+    size_t width = strlen("pointer");
+    for (size_t i = 0; i < s->run->property_count; i++) {
+        ga_property_info info;
+        if (ga_rig_property(s->rig, s->run->properties[i], &info) == GA_SUCCESS && info.pointer_length > width)
+            width = info.pointer_length;
+    }
+    fprintf(stdout, "    %-*s  value\n", (int)width, "pointer");
+    for (size_t i = 0; i < s->run->property_count; i++) {
+        ga_property_info info;
+        const uint32_t count = property_value(s, s->run->properties[i], &info);
+        fputs("    ", stdout);
+        for (size_t c = 0; c < info.pointer_length; c++) { /* control characters do not reach the terminal */
+            const unsigned char ch = (unsigned char)info.pointer[c];
+            fputc(ch < 0x20 || ch == 0x7f ? '?' : (int)ch, stdout);
+        }
+        fprintf(stdout, "%*s", (int)(width - info.pointer_length + 2), "");
+        for (uint32_t v = 0; v < count; v++)
+            fprintf(stdout, "%s%.6g", v ? " " : "", no_negative_zero((double)s->property_value[v]));
+        fputc('\n', stdout);
+    }
+}
+
 static void table_sample(sampler_state* s, float time) {
     fprintf(stdout, "  t = %.9g s\n  local\n", no_negative_zero((double)time));
     table_locals(s);
+    if (s->run->property_count) {
+        fputs("  properties\n", stdout);
+        table_properties(s);
+    }
     fprintf(stdout, "  world%s\n", s->float32 ? " (float32)" : "");
     table_worlds(s);
     if (s->doc->skin_count) {
@@ -654,6 +712,7 @@ static void emit_sample(sampler_state* s, int animation, float time, int first) 
 }
 
 static void output_run(sampler_state* s, const run_plan* run) {
+    s->run = run;
     uint32_t* cursor = NULL;
     if (run->clip) cursor = (uint32_t*)calloc(ga_clip_track_count(run->clip) + 1u, sizeof(uint32_t));
     begin_run(s, run->animation, run->duration);
@@ -731,6 +790,7 @@ static void free_plan(plan* p) {
     for (size_t i = 0; i < p->count; i++) {
         ga_clip_free(p->runs[i].clip);
         free(p->runs[i].times.values);
+        free(p->runs[i].properties);
     }
     free(p->runs);
 }
@@ -759,6 +819,38 @@ static int run_times(const sample_options* o, const ga_raw_clip* raw, run_plan* 
     return CLI_INVALID_INPUT;
 }
 
+/* The rig properties that the pointer channels of the run's animation target, each once, in order of
+ * first appearance among its channels. `seen` has ga_rig_property_count entries, zero before the first
+ * run; `stamp` differs per run. */
+static int run_properties(const ga_document* doc, const ga_rig* rig, run_plan* run, uint32_t* seen, uint32_t stamp) {
+    const ga_animation* a = &doc->animations[run->animation];
+    run->properties = (uint32_t*)malloc(((size_t)a->channel_count + 1) * sizeof(uint32_t));
+    if (!run->properties) return 0;
+    char* text = NULL;
+    size_t capacity = 0;
+    for (uint32_t c = 0; c < a->channel_count; c++) {
+        const ga_string* pointer = &a->channels[c].pointer;
+        if (a->channels[c].path != GA_PATH_POINTER || !pointer->data || pointer->length == 0) continue;
+        if (pointer->length + 1 > capacity) { /* ga_rig_find_property takes NUL-terminated text */
+            capacity = 2 * pointer->length + 1;
+            char* grown = (char*)realloc(text, capacity);
+            if (!grown) {
+                free(text);
+                return 0;
+            }
+            text = grown;
+        }
+        memcpy(text, pointer->data, pointer->length);
+        text[pointer->length] = '\0';
+        const int32_t property = strlen(text) == pointer->length ? ga_rig_find_property(rig, text) : -1;
+        if (property < 0 || seen[property] == stamp) continue;
+        seen[property] = stamp;
+        run->properties[run->property_count++] = (uint32_t)property;
+    }
+    free(text);
+    return 1;
+}
+
 static int make_plan(const sample_options* o, const ga_document* doc, const ga_rig* rig, int selection, plan* p) {
     const uint32_t first = selection >= 0 ? (uint32_t)selection : 0;
     const uint32_t last = selection >= 0 ? first + 1 : (selection == ANIMATION_ALL ? doc->animation_count : 0);
@@ -778,9 +870,24 @@ static int make_plan(const sample_options* o, const ga_document* doc, const ga_r
         return CLI_INVALID_INPUT;
     }
     const uint64_t nodes = ga_rig_node_count(rig) ? ga_rig_node_count(rig) : 1;
+    uint32_t* seen = (uint32_t*)calloc((size_t)ga_rig_property_count(rig) + 1, sizeof(uint32_t));
+    if (!seen) {
+        fprintf(stderr, "gltfanim %s: out of memory\n", verb);
+        return CLI_INVALID_INPUT;
+    }
+    int ok = 1;
     for (size_t i = 0; i < count; i++) {
         run_plan* run = &p->runs[p->count++];
         run->animation = last > first ? (int)(first + i) : ANIMATION_NONE;
+        if (ok && run->animation >= 0) ok = run_properties(doc, rig, run, seen, (uint32_t)i + 1);
+    }
+    free(seen);
+    if (!ok) {
+        fprintf(stderr, "gltfanim %s: out of memory\n", verb);
+        return CLI_INVALID_INPUT;
+    }
+    for (size_t i = 0; i < count; i++) {
+        run_plan* run = &p->runs[i];
         ga_raw_clip* raw = NULL;
         if (run->animation >= 0) { /* the decoded keys (bounded by the runtime's memory limit), then the clip */
             ga_result result = ga_raw_clip_create(doc, (uint32_t)run->animation, NULL, &raw);
@@ -819,7 +926,13 @@ static int allocate_state(sampler_state* s) {
     s->world = (double*)malloc(16 * sizeof(double) * nodes);
     s->joints32 = (float*)malloc(16 * sizeof(float) * joints);
     s->joints = (double*)malloc(16 * sizeof(double) * joints);
-    if (!s->pose_memory || !s->world32 || !s->world || !s->joints32 || !s->joints) return 0;
+    size_t widest = 1;
+    for (uint32_t i = 0; i < ga_rig_property_count(s->rig); i++) {
+        ga_property_info info;
+        if (ga_rig_property(s->rig, i, &info) == GA_SUCCESS && info.width > widest) widest = info.width;
+    }
+    s->property_value = (float*)malloc(widest * sizeof(float));
+    if (!s->pose_memory || !s->world32 || !s->world || !s->joints32 || !s->joints || !s->property_value) return 0;
     return ga_pose_init(s->rig, s->pose_memory, bytes, &s->pose) == GA_SUCCESS;
 }
 
@@ -861,6 +974,7 @@ static int run(const sample_options* o, const ga_document* doc) {
     free(s.world);
     free(s.joints32);
     free(s.joints);
+    free(s.property_value);
     ga_rig_free(rig);
     return code;
 }

@@ -12,12 +12,17 @@
 typedef struct ga__track_plan {
     uint32_t channel, slot, components, key_count;
     uint64_t value_floats;
-    ga_path path;
+    ga_path path; /* a node path, or GA_PATH_POINTER: a rig property that is not a node's whole T/R/S/W */
     ga_interpolation interpolation;
-    bool usable;         /* false: dropped (bad data, or a later track has the same target) */
-    const float* times;  /* the raw track's key times */
-    const float* values; /* the raw track's values */
-    uint32_t group;      /* time group index */
+    uint32_t bank, target; /* where the track writes: pose bank and float offset */
+    int32_t node_slot;     /* the node's slot (ga_clip_target.slot), -1 for properties of other objects */
+    int32_t property;      /* GA_PATH_POINTER: the rig property, else -1 */
+    uint32_t value_kind;   /* ga_value_kind */
+    uint8_t kind;          /* ga__track_kind */
+    bool usable;           /* false: dropped (bad data, or a later track has the same target) */
+    const float* times;    /* the raw track's key times */
+    const float* values;   /* the raw track's values */
+    uint32_t group;        /* time group index */
 } ga__track_plan;
 
 /* Where a track goes inside its group: per-track kinds first (by kind, then channel order), then
@@ -35,6 +40,8 @@ typedef struct ga__clip_builder {
     ga_allocator allocator;
     ga__track_plan* plans;
     uint32_t* target_plan;    /* per (slot, path): 1 + the plan writing it, 0 = none */
+    uint32_t* weights_owner;  /* per float of GA_BANK_WEIGHTS: 1 + the plan writing it, 0 = none */
+    uint32_t* property_plan;  /* per rig property: 1 + the GA_PATH_POINTER plan writing it, 0 = none */
     uint32_t* group_table;    /* open addressing on key-time contents: 1 + group index, 0 = empty */
     ga__time_group* groups;   /* scratch groups (times point into the raw clip until copied) */
     uint32_t* placed_plan;    /* per placed track: its plan */
@@ -81,19 +88,79 @@ static bool ga__track_times_valid(ga__clip_builder* b, const float* times, uint3
     return true;
 }
 
+static uint8_t ga__kind_of(ga_path path, ga_interpolation interpolation);
+static uint32_t ga__track_target(const ga_rig* rig, ga_path path, uint32_t slot);
+
+/* ---- KHR_animation_pointer tracks (a GA_PATH_POINTER raw track: a rig property) ---------------- */
+
+/* How a property track is evaluated: STEP copies, LINEAR lerps per component in contiguous runs (the
+ * LERP3 batches, any width), CUBICSPLINE is the Hermite spline per component. Quaternion properties
+ * (node rotations) never get here: they are classic tracks. */
+static uint8_t ga__property_kind(ga_interpolation interpolation) {
+    if (interpolation == GA_INTERPOLATION_STEP) return GA__KIND_STEP;
+    return interpolation == GA_INTERPOLATION_CUBICSPLINE ? GA__KIND_CUBIC : GA__KIND_LERP3;
+}
+
+/* Resolves a pointer track against the rig's properties. A node's whole translation, rotation, scale
+ * or weights becomes the classic track of that node (same slots, same kernels, same bits). False
+ * (reported) when the pointer is not a rig property. */
+static bool ga__plan_pointer_track(ga__clip_builder* b, uint32_t t, ga__track_plan* plan) {
+    const ga_raw_track* track = &b->raw->tracks[t];
+    const int32_t index =
+        track->pointer.data ? ga__rig_find_property(b->rig, track->pointer.data, track->pointer.length) : -1;
+    if (index < 0) {
+        ga__skip_track(b, t, "RUNTIME_TRACK_INVALID",
+                       "the pointer is not a property of the rig (ga_rig_find_property)");
+        return false;
+    }
+    const ga__rig_property* property = &b->rig->properties[index];
+    plan->node_slot = property->slot;
+    if (property->bank != GA_BANK_PROPERTY && property->type != GA_PROPERTY_FLOAT) {
+        plan->path = (ga_path)property->bank; /* node banks are numbered as the paths */
+        plan->slot = (uint32_t)property->slot;
+        return true;
+    }
+    plan->path = GA_PATH_POINTER;
+    plan->property = index;
+    plan->bank = property->bank;
+    plan->target = property->offset;
+    plan->components = property->width;
+    const bool discrete = property->type == GA_PROPERTY_INT || property->type == GA_PROPERTY_BOOL;
+    plan->value_kind = discrete ? GA_VALUE_DISCRETE : GA_VALUE_VECTOR;
+    if (discrete && track->interpolation != GA_INTERPOLATION_STEP) {
+        ga__skip_track(b, t, "RUNTIME_TRACK_INVALID", "an int or bool property needs STEP interpolation");
+        return false;
+    }
+    return true;
+}
+
 /* Checks a raw track against the rig (callers may have built or edited it). */
 static bool ga__plan_track(ga__clip_builder* b, uint32_t t, ga__track_plan* plan) {
     const ga_raw_track* track = &b->raw->tracks[t];
-    if ((uint32_t)track->path > GA_PATH_WEIGHTS || track->node < 0 || (uint32_t)track->node >= b->rig->node_count) {
+    plan->property = -1;
+    plan->path = track->path;
+    if (track->path == GA_PATH_POINTER) {
+        if (!ga__plan_pointer_track(b, t, plan)) return false;
+    } else if ((uint32_t)track->path > GA_PATH_WEIGHTS || track->node < 0 ||
+               (uint32_t)track->node >= b->rig->node_count) {
         ga__skip_track(b, t, "RUNTIME_TRACK_INVALID",
                        "the target is not translation, rotation, scale or weights of a rig node");
         return false;
+    } else {
+        plan->slot = (uint32_t)b->rig->node_slot[track->node];
+        plan->node_slot = (int32_t)plan->slot;
     }
     plan->channel = track->channel;
-    plan->slot = (uint32_t)b->rig->node_slot[track->node];
-    plan->path = track->path;
     plan->interpolation = track->interpolation;
-    plan->components = ga__path_components(b->rig, track->path, plan->slot);
+    if (plan->path != GA_PATH_POINTER) {
+        plan->components = ga__path_components(b->rig, plan->path, plan->slot);
+        plan->bank = (uint32_t)plan->path; /* ga__path_bank */
+        plan->target = ga__track_target(b->rig, plan->path, plan->slot);
+        plan->value_kind = plan->path == GA_PATH_ROTATION ? GA_VALUE_QUATERNION : GA_VALUE_VECTOR;
+        plan->kind = ga__kind_of(plan->path, plan->interpolation);
+    } else {
+        plan->kind = ga__property_kind(plan->interpolation);
+    }
     plan->key_count = track->key_count;
     plan->times = track->times;
     plan->values = track->values;
@@ -113,15 +180,38 @@ static bool ga__plan_track(ga__clip_builder* b, uint32_t t, ga__track_plan* plan
     return true;
 }
 
-/* Of two tracks with the same target the later one wins, as if applied in order. */
+/* Drops an earlier plan whose target a later one overlaps. A dropped classic track no longer covers
+ * its (slot, path), so the rest pose fills what the later track does not write. */
+static void ga__drop_plan(ga__clip_builder* b, uint32_t plan_index) {
+    ga__track_plan* plan = &b->plans[plan_index];
+    if (!plan->usable) return;
+    plan->usable = false;
+    ga__report(&b->sink, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_DUPLICATE_TARGET", "",
+               "raw track of channel %u ignored: a later track has the same target", plan->channel);
+    if (plan->path != GA_PATH_POINTER) {
+        uint32_t* entry = &b->target_plan[4 * (size_t)plan->slot + (uint32_t)plan->path];
+        if (*entry == plan_index + 1) *entry = 0;
+    }
+}
+
+/* Of two tracks with overlapping targets the later one wins, as if applied in order: per (slot, path)
+ * for translations, rotations and scales, per float for morph weights (a pointer may write one
+ * weight: /nodes/N/weights/K), per property for the other properties. */
 static void ga__drop_overridden_target(ga__clip_builder* b, uint32_t plan_index) {
     const ga__track_plan* plan = &b->plans[plan_index];
-    uint32_t* entry = &b->target_plan[4 * (size_t)plan->slot + (uint32_t)plan->path];
-    if (*entry) {
-        b->plans[*entry - 1].usable = false;
-        ga__report(&b->sink, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_DUPLICATE_TARGET", "",
-                   "raw track of channel %u ignored: a later track has the same target", b->plans[*entry - 1].channel);
+    if (plan->bank == GA_BANK_WEIGHTS) {
+        for (uint32_t f = plan->target; f < plan->target + plan->components; f++) {
+            if (b->weights_owner[f]) ga__drop_plan(b, b->weights_owner[f] - 1);
+            b->weights_owner[f] = plan_index + 1;
+        }
+    } else if (plan->path == GA_PATH_POINTER) {
+        uint32_t* entry = &b->property_plan[plan->property];
+        if (*entry) ga__drop_plan(b, *entry - 1);
+        *entry = plan_index + 1;
     }
+    if (plan->path == GA_PATH_POINTER) return;
+    uint32_t* entry = &b->target_plan[4 * (size_t)plan->slot + (uint32_t)plan->path];
+    if (*entry) ga__drop_plan(b, *entry - 1);
     *entry = plan_index + 1;
 }
 
@@ -172,14 +262,14 @@ static uint32_t ga__track_target(const ga_rig* rig, ga_path path, uint32_t slot)
 
 /* Keys stay as stored: the spec's slerp and Hermite formulas apply to the stored values, and every
  * rotation result (exact keys included) is normalized by the sampler. */
-static void ga__init_track(const ga__clip_builder* b, const ga__track_plan* plan, ga__track* track) {
+static void ga__init_track(const ga__track_plan* plan, ga__track* track) {
     memset(track, 0, sizeof *track);
     track->components = plan->components;
     track->stride = (uint32_t)(plan->value_floats / plan->key_count); /* floats per key, until ga__interleave */
     track->value_offset = plan->interpolation == GA_INTERPOLATION_CUBICSPLINE ? plan->components : 0;
-    track->target = ga__track_target(b->rig, plan->path, plan->slot);
-    track->bank = (uint8_t)ga__path_bank(plan->path);
-    track->kind = ga__kind_of(plan->path, plan->interpolation);
+    track->target = plan->target;
+    track->bank = (uint8_t)plan->bank;
+    track->kind = plan->kind;
     track->normalize = plan->path == GA_PATH_ROTATION ? 1 : 0;
     track->channel = plan->channel;
 }
@@ -314,11 +404,11 @@ static void ga__interleave(const ga__clip_builder* b, ga_clip* clip, ga__track* 
                 ga__batch* last = batch_count > group->first_batch ? &batches[batch_count - 1] : NULL;
                 if (last && last->type == GA__BATCH_LERP3 && last->bank == track->bank &&
                     last->target + last->count == track->target && last->offset + last->count == offset) {
-                    last->count += 3;
+                    last->count += track->components;
                 } else {
                     ga__batch* batch = &batches[batch_count++];
                     batch->type = GA__BATCH_LERP3;
-                    batch->count = 3;
+                    batch->count = track->components;
                     batch->offset = offset;
                     batch->target = track->target;
                     batch->bank = track->bank;
@@ -352,10 +442,10 @@ static void ga__place_tracks(ga__clip_builder* b, ga_clip* clip, ga__track* trac
         if (end > duration) duration = end;
         ga__track_order* o = &b->order[track_count++];
         o->group = plan->group;
-        o->kind = ga__kind_of(plan->path, plan->interpolation);
+        o->kind = plan->kind;
         o->order_class = ga__order_class((uint8_t)o->kind);
         o->path = (uint32_t)plan->path;
-        o->target = ga__track_target(b->rig, plan->path, plan->slot);
+        o->target = plan->target;
         o->channel = plan->channel;
         o->plan = i;
     }
@@ -366,7 +456,7 @@ static void ga__place_tracks(ga__clip_builder* b, ga_clip* clip, ga__track* trac
         next += groups[g].track_count;
     }
     for (uint32_t t = 0; t < track_count; t++) {
-        ga__init_track(b, &b->plans[b->order[t].plan], &tracks[t]);
+        ga__init_track(&b->plans[b->order[t].plan], &tracks[t]);
         b->placed_plan[t] = b->order[t].plan;
     }
     clip->track_count = track_count;
@@ -383,11 +473,11 @@ static void ga__clip_targets(const ga__clip_builder* b, ga_clip* clip, ga_clip_t
         const ga__track_plan* plan = &b->plans[i];
         if (!plan->usable) continue;
         ga_clip_target* target = &targets[count++];
-        target->bank = (uint32_t)ga__path_bank(plan->path);
-        target->offset = ga__track_target(b->rig, plan->path, plan->slot);
+        target->bank = plan->bank;
+        target->offset = plan->target;
         target->width = plan->components;
-        target->kind = plan->path == GA_PATH_ROTATION ? GA_VALUE_QUATERNION : GA_VALUE_VECTOR;
-        target->slot = (int32_t)plan->slot;
+        target->kind = plan->value_kind;
+        target->slot = plan->node_slot;
         target->channel = plan->channel;
     }
     clip->targets = count ? targets : NULL;
@@ -419,6 +509,19 @@ static void ga__rest_spans(const ga__clip_builder* b, ga_clip* clip, ga__rest_sp
             }
         }
     }
+    for (uint32_t p = 0; p < rig->property_count; p++) { /* properties in GA_BANK_PROPERTY, by offset */
+        const ga__rig_property* property = &rig->properties[p];
+        if (property->bank != GA_BANK_PROPERTY || property->width == 0 || b->property_plan[p]) continue;
+        ga__rest_span* last = count > 0 && spans[count - 1].bank == GA_BANK_PROPERTY ? &spans[count - 1] : NULL;
+        if (last && last->offset + last->count == property->offset) {
+            last->count += property->width;
+        } else {
+            spans[count].bank = GA_BANK_PROPERTY;
+            spans[count].offset = property->offset;
+            spans[count].count = property->width;
+            count++;
+        }
+    }
     clip->rest_span_count = count;
     clip->rest_spans = spans;
 }
@@ -433,6 +536,8 @@ static ga_result ga__clip_builder_init(ga__clip_builder* b, const ga_rig* rig, c
     size_t tracks = raw->track_count ? raw->track_count : 1;
     b->plans = (ga__track_plan*)ga__alloc_array(&b->allocator, tracks, sizeof(ga__track_plan));
     b->target_plan = (uint32_t*)ga__calloc_array(&b->allocator, (size_t)rig->node_count * 4 + 1, sizeof(uint32_t));
+    b->weights_owner = (uint32_t*)ga__calloc_array(&b->allocator, (size_t)rig->total_weights + 1, sizeof(uint32_t));
+    b->property_plan = (uint32_t*)ga__calloc_array(&b->allocator, (size_t)rig->property_count + 1, sizeof(uint32_t));
     uint32_t table_size = 16;
     while (table_size < 2 * tracks && table_size < (1u << 31)) table_size *= 2;
     b->table_mask = table_size - 1;
@@ -440,7 +545,8 @@ static ga_result ga__clip_builder_init(ga__clip_builder* b, const ga_rig* rig, c
     b->groups = (ga__time_group*)ga__alloc_array(&b->allocator, tracks, sizeof(ga__time_group));
     b->placed_plan = (uint32_t*)ga__alloc_array(&b->allocator, tracks, sizeof(uint32_t));
     b->order = (ga__track_order*)ga__alloc_array(&b->allocator, tracks, sizeof(ga__track_order));
-    if (!b->plans || !b->target_plan || !b->group_table || !b->groups || !b->placed_plan || !b->order)
+    if (!b->plans || !b->target_plan || !b->weights_owner || !b->property_plan || !b->group_table || !b->groups ||
+        !b->placed_plan || !b->order)
         return GA_ERROR_OUT_OF_MEMORY;
     return GA_SUCCESS;
 }
@@ -448,6 +554,8 @@ static ga_result ga__clip_builder_init(ga__clip_builder* b, const ga_rig* rig, c
 static void ga__clip_builder_free(ga__clip_builder* b) {
     ga__free(&b->allocator, b->plans);
     ga__free(&b->allocator, b->target_plan);
+    ga__free(&b->allocator, b->weights_owner);
+    ga__free(&b->allocator, b->property_plan);
     ga__free(&b->allocator, b->group_table);
     ga__free(&b->allocator, b->groups);
     ga__free(&b->allocator, b->placed_plan);
@@ -462,10 +570,10 @@ static ga_result ga__clip_build(ga__clip_builder* b, uint64_t max_bytes, ga_clip
     uint64_t tracks_at = ga__layout_add(&layout, b->planned, sizeof(ga__track));
     uint64_t groups_at = ga__layout_add(&layout, b->group_count, sizeof(ga__time_group));
     /* At most one TRACKS and one SLERP batch per group plus one LERP3 run per track; at most one rest
-     * span per bank more than tracks. */
+     * span per bank more than tracks (five banks). */
     uint64_t batches_at = ga__layout_add(&layout, 2 * (uint64_t)b->planned + 1, sizeof(ga__batch));
     uint64_t slerp_targets_at = ga__layout_add(&layout, b->planned, sizeof(uint32_t));
-    uint64_t rest_spans_at = ga__layout_add(&layout, (uint64_t)b->planned + 4, sizeof(ga__rest_span));
+    uint64_t rest_spans_at = ga__layout_add(&layout, (uint64_t)b->planned + GA_BANK_COUNT, sizeof(ga__rest_span));
     uint64_t targets_at = ga__layout_add(&layout, b->planned, sizeof(ga_clip_target));
     uint64_t times_at = ga__layout_add(&layout, b->time_floats, sizeof(float));
     uint64_t values_at = ga__layout_add(&layout, b->value_floats, sizeof(float));

@@ -103,3 +103,16 @@ void ga_pose_destroy(const ga_allocator* allocator, ga_pose* pose) {
     ga__free(&a, pose->translations); /* the start of the block */
     memset(pose, 0, sizeof *pose);
 }
+
+ga_result ga_pose_property(const ga_rig* rig, const ga_pose* pose, uint32_t property, float* out, uint32_t capacity) {
+    if (!rig || !pose || property >= rig->property_count) return GA_ERROR_INVALID_ARGUMENT;
+    const ga__rig_property* p = &rig->properties[property];
+    if (capacity < p->width) return GA_ERROR_BUFFER_TOO_SMALL;
+    if (!out) return GA_ERROR_INVALID_ARGUMENT;
+    float* banks[GA_BANK_COUNT];
+    ga__pose_banks(pose, banks);
+    const float* values = banks[p->bank];
+    if (!values) return GA_ERROR_INVALID_ARGUMENT; /* a pose of another rig, or not laid out */
+    memcpy(out, values + p->offset, (size_t)p->width * sizeof(float));
+    return GA_SUCCESS;
+}

@@ -1,17 +1,220 @@
 /* The rig: every document node as a slot in parent-first order, its rest pose, morph weight layout
  * and skins. Built once, immutable afterwards; one allocation. */
+#include "model/target.h"
 #include "runtime/anim_math.h"
 #include "runtime/kernels/kernels.h"
 #include "runtime/runtime.h"
 
 #include <stdio.h>
 
+/* One distinct pointer text of the animations' channels, found while planning (rig properties). */
+typedef struct ga__rig_pointer {
+    const char* text;
+    uint32_t length;
+    bool usable; /* resolves to an animatable property: becomes a rig property */
+    ga_resolved_target target;
+} ga__rig_pointer;
+
+/* The distinct pointers of every animation, in order of first appearance (scratch of ga_rig_create). */
+typedef struct ga__rig_pointers {
+    ga__rig_pointer* items;
+    uint32_t* table; /* open addressing on the text: 1 + item, 0 = empty */
+    uint32_t count, usable, table_mask;
+    uint64_t property_floats; /* floats of GA_BANK_PROPERTY */
+    uint64_t text_bytes;      /* the usable texts with their NULs */
+} ga__rig_pointers;
+
 /* Byte offsets of the rig's arrays inside its block. */
 typedef struct ga__rig_layout {
     ga__layout layout;
     uint64_t parents, slot_node, node_slot, weights_offset, weights_count;
     uint64_t rest_t, rest_r, rest_s, rest_w, skins, joint_slots, inverse_binds;
+    uint64_t properties, property_table, property_texts, rest_properties;
+    uint32_t property_table_size;
 } ga__rig_layout;
+
+/* ---- KHR_animation_pointer properties ------------------------------------------------------- */
+
+/* ga_property_type mirrors the resolver's value types, so a type converts by value. */
+_Static_assert(GA_PROPERTY_FLOAT == (int)GA_VALUE_TYPE_FLOAT && GA_PROPERTY_FLOAT2 == (int)GA_VALUE_TYPE_FLOAT2 &&
+                   GA_PROPERTY_FLOAT3 == (int)GA_VALUE_TYPE_FLOAT3 && GA_PROPERTY_FLOAT4 == (int)GA_VALUE_TYPE_FLOAT4 &&
+                   GA_PROPERTY_QUATERNION == (int)GA_VALUE_TYPE_QUATERNION &&
+                   GA_PROPERTY_INT == (int)GA_VALUE_TYPE_INT && GA_PROPERTY_BOOL == (int)GA_VALUE_TYPE_BOOL &&
+                   GA_PROPERTY_FLOAT_ARRAY == (int)GA_VALUE_TYPE_FLOAT_ARRAY,
+               "ga_property_type and ga_value_type differ");
+
+/* A pointer the runtime can play: an animatable property with a known type and at least one float.
+ * (Until the document models materials, cameras, lights and visibility, their pointers resolve to
+ * GA_TARGET_UNMODELLED with the template row; those are accepted with the row's type.) */
+static bool ga__rig_pointer_usable(const ga_resolved_target* target) {
+    const bool typed = target->status == GA_TARGET_RESOLVED || (target->status == GA_TARGET_UNMODELLED && target->row &&
+                                                                !(target->row->flags & GA_TEMPLATE_READ_ONLY));
+    return typed && target->value_type >= GA_VALUE_TYPE_FLOAT && target->value_type <= GA_VALUE_TYPE_FLOAT_ARRAY &&
+           target->components > 0;
+}
+
+/* A node's translation, rotation, scale or weights (whole or one element): the node banks. */
+static bool ga__rig_pointer_in_node_banks(const ga_resolved_target* target) {
+    return target->status == GA_TARGET_RESOLVED && target->object == GA_TARGET_OBJECT_NODE &&
+           target->path <= GA_PATH_WEIGHTS;
+}
+
+static void ga__rig_pointers_free(const ga_allocator* allocator, ga__rig_pointers* p) {
+    ga__free(allocator, p->items);
+    ga__free(allocator, p->table);
+    memset(p, 0, sizeof *p);
+}
+
+/* Finds the distinct pointer texts of every channel (hash table on the text) and resolves each once. */
+static ga_result ga__rig_collect_pointers(const ga_document* document, const ga_allocator* allocator,
+                                          ga__rig_pointers* p) {
+    memset(p, 0, sizeof *p);
+    uint64_t channels = 0;
+    for (uint32_t a = 0; a < document->animation_count; a++)
+        for (uint32_t c = 0; c < document->animations[a].channel_count; c++)
+            channels += document->animations[a].channels[c].path == GA_PATH_POINTER;
+    if (channels == 0) return GA_SUCCESS;
+    if (channels > UINT32_MAX / 4) return GA_ERROR_LIMIT_EXCEEDED;
+    uint32_t size = 16;
+    while (size < 2 * channels) size *= 2;
+    p->table_mask = size - 1;
+    p->items = (ga__rig_pointer*)ga__alloc_array(allocator, (size_t)channels, sizeof(ga__rig_pointer));
+    p->table = (uint32_t*)ga__calloc_array(allocator, size, sizeof(uint32_t));
+    if (!p->items || !p->table) return GA_ERROR_OUT_OF_MEMORY;
+    for (uint32_t a = 0; a < document->animation_count; a++) {
+        const ga_animation* animation = &document->animations[a];
+        for (uint32_t c = 0; c < animation->channel_count; c++) {
+            const ga_animation_channel* channel = &animation->channels[c];
+            if (channel->path != GA_PATH_POINTER || !channel->pointer.data || channel->pointer.length == 0 ||
+                channel->pointer.length > UINT32_MAX - 1)
+                continue;
+            const char* text = channel->pointer.data;
+            const uint32_t length = (uint32_t)channel->pointer.length;
+            uint32_t slot = ga__hash_text(text, length) & p->table_mask;
+            for (; p->table[slot]; slot = (slot + 1) & p->table_mask) {
+                const ga__rig_pointer* seen = &p->items[p->table[slot] - 1];
+                if (seen->length == length && memcmp(seen->text, text, length) == 0) break;
+            }
+            if (p->table[slot]) continue;
+            ga__rig_pointer* item = &p->items[p->count];
+            p->table[slot] = ++p->count;
+            item->text = text;
+            item->length = length;
+            ga__target_resolve_pointer(document, text, length, &item->target);
+            item->usable = ga__rig_pointer_usable(&item->target);
+            if (!item->usable) continue;
+            p->usable++;
+            p->text_bytes += (uint64_t)length + 1;
+            if (!ga__rig_pointer_in_node_banks(&item->target)) p->property_floats += item->target.components;
+        }
+    }
+    return GA_SUCCESS;
+}
+
+/* The value of a property when no animation drives it: the document's, else the default (zeros when
+ * neither exists: such a pointer is invalid, the validator reports it). */
+static void ga__rig_property_rest(const ga_document* document, const ga_resolved_target* target, float* out) {
+    for (uint32_t i = 0; i < target->components; i++) out[i] = 0.0f;
+    const ga_target_template* row = target->row;
+    if (row && row->default_kind == GA_DEFAULT_CONSTANT)
+        for (uint32_t i = 0; i < target->components && i < 4; i++) out[i] = row->default_value[i];
+    (void)document;
+}
+
+/* The rig's properties, their lookup table, texts and rest values; after the hierarchy and the rest
+ * pose (node slots and weight offsets). */
+static void ga__rig_fill_properties(ga_rig* rig, const ga_document* document, uint8_t* block,
+                                    const ga__rig_layout* plan, const ga__rig_pointers* pointers) {
+    ga__rig_property* properties = (ga__rig_property*)(block + plan->properties);
+    uint32_t* table = (uint32_t*)(block + plan->property_table);
+    char* texts = (char*)(block + plan->property_texts);
+    float* rest = (float*)(block + plan->rest_properties);
+    const uint32_t mask = plan->property_table_size - 1;
+    uint32_t count = 0, floats = 0;
+    for (uint32_t i = 0; i < pointers->count; i++) {
+        const ga__rig_pointer* item = &pointers->items[i];
+        if (!item->usable) continue;
+        const ga_resolved_target* target = &item->target;
+        ga__rig_property* property = &properties[count];
+        memcpy(texts, item->text, item->length);
+        texts[item->length] = '\0';
+        property->pointer = texts;
+        property->pointer_length = item->length;
+        texts += item->length + 1;
+        property->type = (uint32_t)target->value_type;
+        property->slot = target->object == GA_TARGET_OBJECT_NODE ? rig->node_slot[target->index] : -1;
+        if (ga__rig_pointer_in_node_banks(target)) {
+            const uint32_t slot = (uint32_t)property->slot;
+            property->bank = (uint32_t)target->path; /* the node banks are numbered as the paths */
+            switch (target->path) {
+            case GA_PATH_ROTATION:
+                property->offset = 4 * slot;
+                property->width = 4;
+                break;
+            case GA_PATH_WEIGHTS:
+                property->offset = rig->weights_offset[slot] + (target->element >= 0 ? (uint32_t)target->element : 0);
+                property->width = target->element >= 0 ? 1 : rig->weights_count[slot];
+                break;
+            default:
+                property->offset = 3 * slot;
+                property->width = 3;
+                break;
+            }
+        } else {
+            property->bank = GA_BANK_PROPERTY;
+            property->offset = floats;
+            property->width = target->components;
+            ga__rig_property_rest(document, target, rest + floats);
+            floats += target->components;
+        }
+        uint32_t entry = ga__hash_text(item->text, item->length) & mask;
+        while (table[entry]) entry = (entry + 1) & mask;
+        table[entry] = ++count;
+    }
+    rig->property_count = count;
+    rig->property_table_mask = mask;
+    rig->properties = properties;
+    rig->property_table = table;
+    rig->bank_floats[GA_BANK_PROPERTY] = floats;
+    rig->rest_banks[GA_BANK_PROPERTY] = floats ? rest : NULL;
+}
+
+int32_t ga__rig_find_property(const ga_rig* rig, const char* pointer, size_t length) {
+    if (!rig || !pointer || rig->property_count == 0) return -1;
+    const uint32_t mask = rig->property_table_mask;
+    for (uint32_t entry = ga__hash_text(pointer, length) & mask; rig->property_table[entry];
+         entry = (entry + 1) & mask) {
+        const uint32_t index = rig->property_table[entry] - 1;
+        const ga__rig_property* property = &rig->properties[index];
+        if (property->pointer_length == length && memcmp(property->pointer, pointer, length) == 0)
+            return (int32_t)index;
+    }
+    return -1;
+}
+
+uint32_t ga_rig_property_count(const ga_rig* rig) { return rig ? rig->property_count : 0; }
+
+int32_t ga_rig_find_property(const ga_rig* rig, const char* pointer) {
+    return pointer ? ga__rig_find_property(rig, pointer, strlen(pointer)) : -1;
+}
+
+ga_result ga_rig_property(const ga_rig* rig, uint32_t property, ga_property_info* out) {
+    if (!out) return GA_ERROR_INVALID_ARGUMENT;
+    memset(out, 0, sizeof *out);
+    if (!rig || property >= rig->property_count) return GA_ERROR_INVALID_ARGUMENT;
+    const ga__rig_property* p = &rig->properties[property];
+    out->pointer = p->pointer;
+    out->pointer_length = p->pointer_length;
+    out->type = p->type;
+    out->kind = p->type == GA_VALUE_TYPE_QUATERNION                             ? GA_VALUE_QUATERNION
+                : p->type == GA_VALUE_TYPE_INT || p->type == GA_VALUE_TYPE_BOOL ? GA_VALUE_DISCRETE
+                                                                                : GA_VALUE_VECTOR;
+    out->bank = p->bank;
+    out->offset = p->offset;
+    out->width = p->width;
+    out->slot = p->slot;
+    return GA_SUCCESS;
+}
 
 static uint32_t ga__node_weights_count(const ga_document* document, const ga_node* node) {
     if (node->mesh < 0 || (uint32_t)node->mesh >= document->mesh_count) return 0;
@@ -40,7 +243,8 @@ static ga_result ga__rig_check_budget(const ga_document* document, uint64_t weig
     uint64_t bytes = weights * sizeof(float);
     if (bytes > budget) {
         ga__report(sink, GA_SEVERITY_ERROR, "LIMIT_MEMORY", "/meshes",
-                   "%llu morph weights exceed the runtime memory budget of %llu bytes (ga_runtime_options.max_bytes)",
+                   "%llu morph weights and property values exceed the runtime memory budget of %llu bytes "
+                   "(ga_runtime_options.max_bytes)",
                    (unsigned long long)weights, (unsigned long long)budget);
         return GA_ERROR_LIMIT_EXCEEDED;
     }
@@ -61,12 +265,13 @@ static ga_result ga__rig_check_budget(const ga_document* document, uint64_t weig
 }
 
 static ga_result ga__rig_plan(const ga_document* document, uint64_t budget, ga_diag_sink* sink, ga__rig_layout* plan,
-                              uint32_t* total_weights) {
+                              uint32_t* total_weights, const ga__rig_pointers* pointers) {
     uint64_t n = document->node_count, weights = 0, joints = 0, ibm_floats = 0;
     for (uint32_t i = 0; i < document->node_count; i++)
         weights += ga__node_weights_count(document, &document->nodes[i]);
-    ga_result result = ga__rig_check_budget(document, weights, budget, sink);
+    ga_result result = ga__rig_check_budget(document, weights + pointers->property_floats, budget, sink);
     if (result != GA_SUCCESS) return result;
+    if (pointers->property_floats > UINT32_MAX) return GA_ERROR_LIMIT_EXCEEDED;
     for (uint32_t s = 0; s < document->skin_count; s++) {
         joints += document->skins[s].joint_count;
         ibm_floats += ga__skin_ibm_floats(document, &document->skins[s]);
@@ -88,6 +293,13 @@ static ga_result ga__rig_plan(const ga_document* document, uint64_t budget, ga_d
     plan->skins = ga__layout_add(l, document->skin_count, sizeof(ga__rig_skin));
     plan->joint_slots = ga__layout_add(l, joints, sizeof(uint32_t));
     plan->inverse_binds = ga__layout_add(l, ibm_floats, sizeof(float));
+    uint32_t table_size = 16;
+    while (table_size < 2 * (uint64_t)pointers->usable) table_size *= 2; /* usable <= UINT32_MAX / 4 */
+    plan->property_table_size = table_size;
+    plan->properties = ga__layout_add(l, pointers->usable, sizeof(ga__rig_property));
+    plan->property_table = ga__layout_add(l, table_size, sizeof(uint32_t));
+    plan->property_texts = ga__layout_add(l, pointers->text_bytes, 1);
+    plan->rest_properties = ga__layout_add(l, pointers->property_floats, sizeof(float));
     return l->overflow ? GA_ERROR_OUT_OF_MEMORY : GA_SUCCESS;
 }
 
@@ -210,8 +422,8 @@ static ga_result ga__rig_fill_skins(ga_rig* rig, const ga_document* document, ui
     return GA_SUCCESS;
 }
 
-static ga_result ga__rig_fill(ga_rig* rig, const ga_document* document, const ga__rig_layout* plan,
-                              ga_diag_sink* sink) {
+static ga_result ga__rig_fill(ga_rig* rig, const ga_document* document, const ga__rig_layout* plan, ga_diag_sink* sink,
+                              const ga__rig_pointers* pointers) {
     uint8_t* block = (uint8_t*)rig;
     int32_t* parents = (int32_t*)(block + plan->parents);
     uint32_t* slot_node = (uint32_t*)(block + plan->slot_node);
@@ -240,12 +452,11 @@ static ga_result ga__rig_fill(ga_rig* rig, const ga_document* document, const ga
     rig->bank_floats[GA_BANK_ROTATION] = 4 * rig->node_count;
     rig->bank_floats[GA_BANK_SCALE] = 3 * rig->node_count;
     rig->bank_floats[GA_BANK_WEIGHTS] = rig->total_weights;
-    rig->bank_floats[GA_BANK_PROPERTY] = 0; /* KHR_animation_pointer values, later */
     rig->rest_banks[GA_BANK_TRANSLATION] = rest_t;
     rig->rest_banks[GA_BANK_ROTATION] = rest_r;
     rig->rest_banks[GA_BANK_SCALE] = rest_s;
     rig->rest_banks[GA_BANK_WEIGHTS] = rig->total_weights ? rest_w : NULL;
-    rig->rest_banks[GA_BANK_PROPERTY] = NULL;
+    ga__rig_fill_properties(rig, document, block, plan, pointers);
     return ga__rig_fill_skins(rig, document, block, plan, sink);
 }
 
@@ -267,15 +478,22 @@ ga_result ga_rig_create(const ga_document* document, const ga_runtime_options* o
     ga_allocator allocator = ga__runtime_allocator(options);
     ga__rig_layout plan;
     uint32_t total_weights = 0;
-    ga_result result = ga__rig_plan(document, ga__runtime_budget(options, document), &sink, &plan, &total_weights);
-    if (result != GA_SUCCESS) return result;
-    ga_rig* rig = (ga_rig*)ga__alloc(&allocator, (size_t)plan.layout.size);
-    if (!rig) return GA_ERROR_OUT_OF_MEMORY;
+    ga__rig_pointers pointers;
+    ga_result result = ga__rig_collect_pointers(document, &allocator, &pointers);
+    if (result == GA_SUCCESS)
+        result = ga__rig_plan(document, ga__runtime_budget(options, document), &sink, &plan, &total_weights, &pointers);
+    ga_rig* rig = result == GA_SUCCESS ? (ga_rig*)ga__alloc(&allocator, (size_t)plan.layout.size) : NULL;
+    if (result == GA_SUCCESS && !rig) result = GA_ERROR_OUT_OF_MEMORY;
+    if (result != GA_SUCCESS) {
+        ga__rig_pointers_free(&allocator, &pointers);
+        return result;
+    }
     memset(rig, 0, (size_t)plan.layout.size);
     rig->allocator = allocator;
     rig->total_weights = total_weights;
     rig->kernels = kernels;
-    result = ga__rig_fill(rig, document, &plan, &sink);
+    result = ga__rig_fill(rig, document, &plan, &sink, &pointers);
+    ga__rig_pointers_free(&allocator, &pointers);
     if (result != GA_SUCCESS) {
         ga__free(&allocator, rig);
         return result;

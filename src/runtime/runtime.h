@@ -12,6 +12,19 @@ typedef struct ga__rig_skin {
     const float* inverse_binds;  /* 16 * joint_count, column-major; identities when the skin has none */
 } ga__rig_skin;
 
+/* One KHR_animation_pointer property the rig's animations target (rig.c): where its value lives in
+ * the pose. Node translation/rotation/scale/weights pointers point into the node banks (the same
+ * floats classic channels write); every other property has its own floats in GA_BANK_PROPERTY. */
+typedef struct ga__rig_property {
+    const char* pointer;     /* NUL-terminated copy of the pointer text */
+    uint32_t pointer_length; /* bytes, without the NUL */
+    uint32_t type;           /* ga_property_type (numbered as target.h's ga_value_type) */
+    uint32_t bank;           /* ga_bank */
+    uint32_t offset;         /* first float in the bank */
+    uint32_t width;          /* floats */
+    int32_t slot;            /* slot of the node for node properties, else -1 */
+} ga__rig_property;
+
 struct ga_rig {
     ga_allocator allocator;
     uint32_t node_count;
@@ -30,7 +43,21 @@ struct ga_rig {
     uint32_t bank_floats[GA_BANK_COUNT];    /* floats per pose bank */
     const float* rest_banks[GA_BANK_COUNT]; /* the rest pose per bank (NULL when empty) */
     const struct ga__kernels* kernels;      /* the instruction set's inner loops, chosen at creation */
+    uint32_t property_count;
+    uint32_t property_table_mask;       /* property_table has mask + 1 entries */
+    const ga__rig_property* properties; /* in order of first appearance over the animations' channels */
+    const uint32_t* property_table;     /* open addressing on the pointer text: 1 + property, 0 = empty */
 };
+
+/* The property of pointer text [pointer, pointer + length) (need not be NUL-terminated), or -1. */
+int32_t ga__rig_find_property(const ga_rig* rig, const char* pointer, size_t length);
+
+/* FNV-1a of a pointer text (the rig's property table and the raw clip builder). */
+static inline uint32_t ga__hash_text(const char* text, size_t length) {
+    uint32_t hash = 2166136261u;
+    for (size_t i = 0; i < length; i++) hash = (hash ^ (uint8_t)text[i]) * 16777619u;
+    return hash;
+}
 
 /* How a track is evaluated between two keys; fixed at clip build so the sampler never looks at
  * component types or paths. */

@@ -1,0 +1,148 @@
+#!/usr/bin/env bash
+# KHR_animation_pointer conformance: `gltfanim sample` against the spec reference sampling of
+# CORPUS/pointer/expected (node TRS, weights, world and joint matrices, and the "properties" of every
+# sample), compared by ../shared/tools/compare_ga.py at 1e-5 as CORPUS/pointer/README.md shows.
+#   pointer.sh GLTFANIM CORPUS_DIR
+# Also samples the pointer assets without an expected file (the invalid UnityGLTF original) and the
+# Khronos validator's KHR_animation_pointer test assets: each must be sampled (exit 0) or refused with
+# a diagnostic code (exit 1); a crash or any other exit fails.
+# Exits 77 (ctest skip) only when the corpus is absent; with the corpus present every check must pass.
+#
+# One deliberate tolerance: the real UnityGLTF asset (AnimateAllTheThings_ratified) has an 8-bone
+# chain under a 100x scale. Its reference composes world and joint matrices from double-precision
+# local values; from float32 local values even correctly rounded ones (the best a float32 pose can
+# hold) its world matrices differ by up to 1.75e-5 in 4 of its 602 samples. So that file is checked
+# twice: everything but world and joint matrices at 1e-5, and everything at 5e-5.
+set -u
+cli=${1:?usage: pointer.sh GLTFANIM CORPUS_DIR}
+corpus=${2:?usage: pointer.sh GLTFANIM CORPUS_DIR}
+dir="$corpus/pointer"
+compare="$corpus/../tools/compare_ga.py"
+
+if [ ! -d "$corpus" ]; then
+    echo "SKIP: corpus absent ($corpus not found)"
+    exit 77
+fi
+for need in "$dir/expected" "$compare"; do
+    if [ ! -e "$need" ]; then
+        echo "FAIL: the corpus is present but $need is missing"
+        exit 1
+    fi
+done
+
+py=$(python3 -c 'import sys; print(sys.executable)' 2>/dev/null) || py=python3
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+
+pass() { passed=$((passed + 1)); echo "PASS $*"; }
+fail() { failed=$((failed + 1)); echo "FAIL $*"; }
+
+# Removes world and joint matrices from a sample dump (expected or actual schema) to compare the rest.
+strip_matrices() { # in out
+    "$py" - "$1" "$2" <<'EOF'
+import gzip, json, sys
+src, dst = sys.argv[1], sys.argv[2]
+op = gzip.open if open(src, 'rb').read(2) == b'\x1f\x8b' else open
+with op(src, 'rt', encoding='utf-8') as f:
+    d = json.load(f)
+for r in d['runs']:
+    for s in r['samples']:
+        s['skins'] = []
+        for n in s['nodes']:
+            n['world'] = []
+json.dump(d, open(dst, 'w'))
+EOF
+}
+
+# compare ASSET_PATH EXPECTED TOLERANCE [strip]
+compare_one() {
+    local asset=$1 expected=$2 tol=$3 strip=${4:-}
+    local label="$asset (tol $tol${strip:+, without world/joint matrices})"
+    local times
+    times=$("$py" "$compare" --times "$expected" all) || { fail "$label: cannot read $expected"; return; }
+    if ! "$cli" sample "$dir/$asset" --animation all --times "$times" --format json -q >"$tmp/actual.json" \
+        2>"$tmp/err.txt"; then
+        fail "$label: gltfanim sample failed: $(head -c 300 "$tmp/err.txt")"
+        return
+    fi
+    local exp=$expected act="$tmp/actual.json"
+    if [ -n "$strip" ]; then
+        strip_matrices "$expected" "$tmp/expected_stripped.json" && strip_matrices "$act" "$tmp/actual_stripped.json" ||
+            { fail "$label: cannot strip matrices"; return; }
+        exp="$tmp/expected_stripped.json"
+        act="$tmp/actual_stripped.json"
+    fi
+    "$py" "$compare" "$exp" "$act" --tol "$tol" >"$tmp/report.txt" 2>&1
+    local verdict
+    verdict=$(tail -n 1 "$tmp/report.txt")
+    case "$verdict" in
+    "conformance: PASS"*) pass "$label: ${verdict#conformance: }" ;;
+    *) fail "$label: $verdict"; sed 's/^/    /' "$tmp/report.txt" | head -n 20 ;;
+    esac
+}
+
+# sample_only ASSET: exit 0, or exit 1 with at least one diagnostic code on stderr; never a crash.
+sample_only() {
+    local asset=$1 code
+    "$cli" sample "$asset" --animation all --times 0,0.5,1 --format json >"$tmp/actual.json" 2>"$tmp/err.txt"
+    code=$?
+    local name=${asset#"$corpus/"}
+    if [ "$code" -eq 0 ]; then
+        if "$py" -c 'import json,sys; d=json.load(open(sys.argv[1])); assert all("properties" in s for r in d["runs"] for s in r["samples"])' \
+            "$tmp/actual.json" 2>/dev/null; then
+            pass "$name: sampled"
+        else
+            fail "$name: exit 0 but the output is not JSON samples with \"properties\""
+        fi
+    elif [ "$code" -eq 1 ] && grep -Eq '[A-Z][A-Z0-9_]{3,} at ' "$tmp/err.txt"; then
+        pass "$name: refused ($(grep -Eo '[A-Z][A-Z0-9_]{3,} at [^:]*' "$tmp/err.txt" | head -n 1))"
+    else
+        fail "$name: exit $code: $(head -c 300 "$tmp/err.txt")"
+    fi
+}
+
+# Every expected file names its asset: the path under pointer/ with '/' -> '_' + .json.gz.
+checked=0
+declare -A asset_of
+while IFS= read -r path; do
+    rel=${path#"$dir/"}
+    asset_of["${rel//\//_}.json.gz"]=$rel
+done < <(find "$dir" -path "$dir/expected" -prune -o -type f \( -name '*.gltf' -o -name '*.glb' \) -print | sort)
+declare -A has_expected
+for expected in "$dir"/expected/*.json.gz; do
+    [ -e "$expected" ] || continue
+    base=$(basename "$expected")
+    asset=${asset_of[$base]:-}
+    if [ -z "$asset" ]; then
+        fail "$base: no asset under $dir for this expected file"
+        continue
+    fi
+    has_expected[$asset]=1
+    checked=$((checked + 1))
+    case "$asset" in
+    */AnimateAllTheThings_ratified.gltf)
+        compare_one "$asset" "$expected" 1e-5 strip
+        compare_one "$asset" "$expected" 5e-5
+        ;;
+    *) compare_one "$asset" "$expected" 1e-5 ;;
+    esac
+done
+if [ "$checked" -eq 0 ]; then
+    fail "no expected files in $dir/expected"
+fi
+
+# The assets without an expected file (the invalid real-world original) and the validator's tests.
+for asset in "${asset_of[@]}"; do
+    [ -n "${has_expected[$asset]:-}" ] || sample_only "$dir/$asset"
+done
+validator="$corpus/validator/ext/KHR_animation_pointer"
+if [ -d "$validator" ]; then
+    while IFS= read -r path; do sample_only "$path"; done < <(find "$validator" -name '*.gltf' -o -name '*.glb' | sort)
+else
+    fail "$validator missing"
+fi
+
+echo "pointer: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
