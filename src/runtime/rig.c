@@ -1,6 +1,6 @@
 /* The rig: every document node as a slot in parent-first order, its rest pose, morph weight layout
  * and skins. Built once, immutable afterwards; one allocation. */
-#include "model/target.h"
+#include "model/property.h"
 #include "runtime/anim_math.h"
 #include "runtime/kernels/kernels.h"
 #include "runtime/runtime.h"
@@ -112,13 +112,14 @@ static ga_result ga__rig_collect_pointers(const ga_document* document, const ga_
 }
 
 /* The value of a property when no animation drives it: the document's, else the default (zeros when
- * neither exists: such a pointer is invalid, the validator reports it). */
+ * neither exists: such a pointer is invalid, the validator reports it). A pointer into objects the
+ * document does not model yet takes its template's constant default. */
 static void ga__rig_property_rest(const ga_document* document, const ga_resolved_target* target, float* out) {
+    if (target->status == GA_TARGET_RESOLVED && ga__target_rest_value(document, target, out)) return;
     for (uint32_t i = 0; i < target->components; i++) out[i] = 0.0f;
     const ga_target_template* row = target->row;
-    if (row && row->default_kind == GA_DEFAULT_CONSTANT)
+    if (target->status == GA_TARGET_UNMODELLED && row && row->default_kind == GA_DEFAULT_CONSTANT)
         for (uint32_t i = 0; i < target->components && i < 4; i++) out[i] = row->default_value[i];
-    (void)document;
 }
 
 /* The rig's properties, their lookup table, texts and rest values; after the hierarchy and the rest
