@@ -1,11 +1,14 @@
 /* Sampling benchmark: ns per node per sample for ga_sample alone and ga_sample + ga_pose_world,
  * sequential playback (1/60 s steps, wrapping at the clip end) and random times, with 1 instance and
  * with 1000 instances sharing one clip (each with its own pose, cursor and world matrices).
- *   bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--json] [CORPUS_DIR]
+ *   bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--pointer] [--json] [CORPUS_DIR]
  *   (CORPUS_DIR defaults to ../shared/corpus, relative to the current directory; --help explains)
  * Assets: the corpus' CesiumMan, pab run and the pab character's 15 s atlas clip (animation 0), a generated 67-node character-like rig
  * with a 60 s clip at 30 fps, and a generated 1000-node rig (10 s at 30 fps); every generated node
- * has LINEAR translation, rotation and scale tracks. Prints a table; it is not a test. */
+ * has LINEAR translation, rotation and scale tracks. --pointer adds the KHR_animation_pointer case
+ * (bench_pointer_case): per node a material whose baseColorFactor and base colour texture offset
+ * (KHR_texture_transform) are animated by pointer, reported as ns per property next to ns per node.
+ * Prints a table; it is not a test. */
 #include "gltfanim.h"
 #include "bench_common.h"
 
@@ -20,11 +23,13 @@
 enum { RANDOM_TIMES = 4096, MAX_REPEATS = 99, MANY = 1000 };
 
 static const char usage[] =
-    "usage: bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--json] [CORPUS_DIR]\n"
+    "usage: bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--pointer] [--json] [CORPUS_DIR]\n"
     "  --reps N       median of N measurements per cell (default 5)\n"
     "  --samples N    node samples per measurement (default 3e6; small values for callgrind)\n"
     "  --only TEXT    only the assets whose label contains TEXT\n"
     "  --kernel PATH  auto (default), scalar, sse2, avx2 or avx512: the rigs' ga_runtime_options.kernel_path\n"
+    "  --pointer      also the KHR_animation_pointer case: ns per property (material + texture transform per\n"
+    "                 node) next to ns per node, on generated 67- and 1000-node rigs\n"
     "  --json         one JSON object on stdout (CPU model, kernel path, ns per node per cell) instead of the table\n"
     "  CORPUS_DIR     the shared corpus (default ../shared/corpus)\n";
 
@@ -34,6 +39,7 @@ static double node_samples = 3e6;
 static const char* only = NULL;
 static unsigned kernel_path = GA_KERNEL_PATH_AUTO;
 static int json_output = 0;
+static int pointer_case = 0;
 static int json_rows = 0;
 
 typedef struct instance {
@@ -347,6 +353,186 @@ static ga_document* generated_open(const char* corpus, const char* what) {
     return generated_document(nodes, seconds);
 }
 
+/* ---- KHR_animation_pointer: ns per property ------------------------------------------------ */
+
+/* The generated rig of generated_document, plus one material per node with a transformed base colour
+ * texture, and two animations over the same key times: 0 the nodes' TRS, 1 per node the material's
+ * baseColorFactor (VEC4) and texture offset (VEC2) by pointer. */
+static ga_document* pointer_document(int nodes, double seconds) {
+    const int keys = (int)(seconds * 30.0) + 1;
+    growing bin = {0}, json = {0};
+    write_keys(&bin, nodes, keys);
+    const size_t colors_at = bin.size;
+    for (int n = 0; n < nodes; n++)
+        for (int k = 0; k < keys; k++) {
+            const float c[4] = {0.5f + 0.5f * sinf((float)k * 0.05f + (float)n), 0.5f, 0.25f, 1.0f};
+            grow_append(&bin, c, sizeof c);
+        }
+    const size_t offsets_at = bin.size;
+    for (int n = 0; n < nodes; n++)
+        for (int k = 0; k < keys; k++) {
+            const float o[2] = {(float)k / (float)keys, 0.1f * (float)n};
+            grow_append(&bin, o, sizeof o);
+        }
+    write_json(&json, nodes, keys, bin.size);
+    json.size -= 4;                 /* reopen the animations array: drop the closing "]}]}" */
+    for (int n = 0; n < nodes; n++) /* accessors 1 + 3N + n: colours; 1 + 4N + n: offsets */
+        grow_printf(&json, "%s{\"input\":0,\"output\":%d},{\"input\":0,\"output\":%d}", n ? "," : "]},{\"samplers\":[",
+                    1 + 3 * nodes + n, 1 + 4 * nodes + n);
+    grow_printf(&json, "],\"channels\":[");
+    for (int n = 0; n < nodes; n++)
+        grow_printf(
+            &json,
+            "%s{\"sampler\":%d,\"target\":{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":"
+            "{\"pointer\":\"/materials/%d/pbrMetallicRoughness/baseColorFactor\"}}}},{\"sampler\":%d,\"target\":"
+            "{\"path\":\"pointer\",\"extensions\":{\"KHR_animation_pointer\":{\"pointer\":\"/materials/%d/"
+            "pbrMetallicRoughness/baseColorTexture/extensions/KHR_texture_transform/offset\"}}}}",
+            n ? "," : "", 2 * n, n, 2 * n + 1, n);
+    grow_printf(&json, "]}]");
+    /* accessors of the property keys, textures and materials: appended as JSON members after the
+       animations (object members may come in any order) */
+    grow_printf(&json, ",\"extensionsUsed\":[\"KHR_animation_pointer\",\"KHR_texture_transform\"],\"textures\":[{}],"
+                       "\"materials\":[");
+    for (int n = 0; n < nodes; n++)
+        grow_printf(&json,
+                    "%s{\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0,\"extensions\":"
+                    "{\"KHR_texture_transform\":{}}}}}",
+                    n ? "," : "");
+    grow_printf(&json, "]}");
+    /* the property accessors must follow the node accessors: splice them into "accessors" */
+    growing accessors = {0};
+    for (int n = 0; n < nodes; n++)
+        grow_printf(&accessors,
+                    ",{\"bufferView\":0,\"byteOffset\":%zu,\"componentType\":5126,\"count\":%d,\"type\":\"VEC4\"}",
+                    colors_at + (size_t)n * (size_t)keys * 16, keys);
+    for (int n = 0; n < nodes; n++)
+        grow_printf(&accessors,
+                    ",{\"bufferView\":0,\"byteOffset\":%zu,\"componentType\":5126,\"count\":%d,\"type\":\"VEC2\"}",
+                    offsets_at + (size_t)n * (size_t)keys * 8, keys);
+    grow_append(&json, "", 1); /* NUL for strstr */
+    const char* end_of_accessors = strstr(json.data, "],\"nodes\":[");
+    growing text = {0};
+    grow_append(&text, json.data, (size_t)(end_of_accessors - json.data));
+    grow_append(&text, accessors.data, accessors.size);
+    grow_append(&text, end_of_accessors, strlen(end_of_accessors));
+    free(accessors.data);
+    free(json.data);
+    /* a GLB around it, as generated_document */
+    growing glb = {0};
+    while (text.size % 4) grow_append(&text, " ", 1);
+    while (bin.size % 4) grow_append(&bin, "", 1);
+    put_u32(&glb, 0x46546C67u);
+    put_u32(&glb, 2);
+    put_u32(&glb, (uint32_t)(12 + 8 + text.size + 8 + bin.size));
+    put_u32(&glb, (uint32_t)text.size);
+    put_u32(&glb, 0x4E4F534Au);
+    grow_append(&glb, text.data, text.size);
+    put_u32(&glb, (uint32_t)bin.size);
+    put_u32(&glb, 0x004E4942u);
+    grow_append(&glb, bin.data, bin.size);
+    free(bin.data);
+    free(text.data);
+    ga_document* doc = NULL;
+    ga_load_options options = bench_load_options();
+    ga_result result = ga_load_memory(&options, glb.data, glb.size, NULL, &doc);
+    if (result != GA_SUCCESS) fprintf(stderr, "generated pointer rig: %s\n", ga_result_string(result));
+    return doc; /* glb.data stays referenced by the document (leaked on purpose) */
+}
+
+/* Median ns per sample of ga_sample_ex over `clip`, sequential 1/60 s steps, `count` instances. Only
+ * the clip's targets are written (GA_SAMPLE_TARGETS_ONLY), so the properties clip is not charged for
+ * copying the nodes' rest pose. */
+static double pointer_measure(const ga_rig* rig, const ga_clip* clip, instance* instances, int count) {
+    const float duration = ga_clip_duration(clip);
+    const double floats = (double)ga_clip_track_count(clip) + 1.0;
+    const uint32_t frames = (uint32_t)fmax(2.0, node_samples / (floats * count));
+    double results[MAX_REPEATS];
+    (void)rig;
+    for (int r = 0; r < repeats; r++) {
+        for (int i = 0; i < count; i++) memset(instances[i].cursor, 0, (ga_clip_track_count(clip) + 1u) * 4u);
+        const double start = now_seconds();
+        for (uint32_t f = 0; f < frames; f++)
+            for (int i = 0; i < count; i++) {
+                instance* in = &instances[i];
+                in->time += 1.0f / 60.0f;
+                if (in->time > duration) in->time -= duration;
+                ga_sample_ex(clip, in->time, in->cursor, GA_SAMPLE_TARGETS_ONLY, &in->pose);
+            }
+        results[r] = (now_seconds() - start) * 1e9 / ((double)frames * count);
+    }
+    for (int i = 1; i < repeats; i++)
+        for (int j = i; j > 0 && results[j] < results[j - 1]; j--) {
+            const double x = results[j];
+            results[j] = results[j - 1];
+            results[j - 1] = x;
+        }
+    return results[repeats / 2];
+}
+
+/* One row: the TRS clip (ns per node), the properties clip (ns per property), 1 and 1000 instances. */
+static void bench_pointer_case(int nodes, double seconds) {
+    char label[64];
+    snprintf(label, sizeof label, "pointer %d nodes, %g s", nodes, seconds);
+    if (only && !strstr(label, only)) return;
+    ga_document* doc = pointer_document(nodes, seconds);
+    ga_rig* rig = NULL;
+    ga_clip* clips[2] = {NULL, NULL};
+    ga_runtime_options options;
+    memset(&options, 0, sizeof options);
+    options.kernel_path = kernel_path;
+    if (!doc || ga_rig_create(doc, &options, &rig) != GA_SUCCESS || doc->animation_count < 2 ||
+        ga_clip_create(doc, rig, 0, NULL, &clips[0]) != GA_SUCCESS ||
+        ga_clip_create(doc, rig, 1, NULL, &clips[1]) != GA_SUCCESS ||
+        ga_clip_track_count(clips[1]) != 2u * (uint32_t)nodes) {
+        fprintf(stderr, "skipping %s\n", label);
+    } else {
+        static instance many[MANY];
+        double ns[2][2]; /* [clip][1 or 1000 instances] */
+        bench_asset a = {label, doc, rig, clips[1]};
+        for (int c = 0; c < 2; c++) {
+            a.clip = clips[c];
+            for (int i = 0; i < MANY; i++)
+                if (!instance_init(&many[i], &a, ga_clip_duration(clips[c]) * (float)i / MANY)) {
+                    fputs("out of memory\n", stderr);
+                    exit(1);
+                }
+            ns[c][0] = pointer_measure(rig, clips[c], many, 1);
+            ns[c][1] = pointer_measure(rig, clips[c], many, MANY);
+            for (int i = 0; i < MANY; i++) instance_free(&many[i]);
+        }
+        const double properties = 2.0 * nodes;
+        if (json_output) {
+            printf("%s\n    {\"asset\":", json_rows++ ? "," : "");
+            bench_json_string(stdout, label);
+            printf(",\"nodes\":%d,\"properties\":%.0f,\"ns_per_node\":{\"1_seq\":%.3f,\"1k_seq\":%.3f},"
+                   "\"ns_per_property\":{\"1_seq\":%.3f,\"1k_seq\":%.3f}}",
+                   nodes, properties, ns[0][0] / nodes, ns[0][1] / nodes, ns[1][0] / properties, ns[1][1] / properties);
+        } else {
+            printf("| %-26s | %5d | %10.0f | %11.2f | %11.2f | %15.2f | %15.2f |\n", label, nodes, properties,
+                   ns[0][0] / nodes, ns[0][1] / nodes, ns[1][0] / properties, ns[1][1] / properties);
+        }
+        fflush(stdout);
+    }
+    ga_clip_free(clips[0]);
+    ga_clip_free(clips[1]);
+    ga_rig_free(rig);
+    ga_document_free(doc);
+}
+
+static void bench_pointer_rows(void) {
+    if (!json_output)
+        printf(
+            "\nKHR_animation_pointer: ga_sample_ex (GA_SAMPLE_TARGETS_ONLY) ns per node (TRS clip) and per property\n"
+            "(clip of a baseColorFactor and a KHR_texture_transform offset per node, LINEAR), sequential playback,\n"
+            "1 and 1000 instances\n\n"
+            "| %-26s | %5s | %10s | %11s | %11s | %15s | %15s |\n"
+            "|----------------------------|-------|------------|-------------|-------------|-----------------|"
+            "-----------------|\n",
+            "asset", "nodes", "properties", "1 ns/node", "1k ns/node", "1 ns/property", "1k ns/property");
+    bench_pointer_case(67, 60.0);
+    bench_pointer_case(1000, 10.0);
+}
+
 int main(int argc, char** argv) {
     const char* corpus = "../shared/corpus";
     for (int i = 1; i < argc; i++) {
@@ -367,6 +553,8 @@ int main(int argc, char** argv) {
             kernel_path = (unsigned)path;
         } else if (!strcmp(argv[i], "--json")) {
             json_output = 1;
+        } else if (!strcmp(argv[i], "--pointer")) {
+            pointer_case = 1;
         } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             fputs(usage, stdout);
             return 0;
@@ -402,6 +590,7 @@ int main(int argc, char** argv) {
     run_asset("pab_character atlas 15 s", corpus_document, corpus, "real/pab/pab_character.glb", randoms);
     run_asset("generated 67 nodes, 60 s", generated_open, corpus, "67 60", randoms);
     run_asset("generated 1000 nodes, 10 s", generated_open, corpus, "1000 10", randoms);
+    if (pointer_case) bench_pointer_rows();
     if (json_output) {
         printf("\n]}\n");
     } else {
