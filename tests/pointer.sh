@@ -133,6 +133,40 @@ if [ "$checked" -eq 0 ]; then
     fail "no expected files in $dir/expected"
 fi
 
+# --times keys (the default) gives the reference's sample times: every key of every channel, pointer
+# channels included, midpoints, last + 0.25 and 0; durations include pointer channels too.
+for asset in ptr_s201.gltf ptr_s205.glb; do
+    expected="$dir/expected/${asset}.json.gz"
+    [ -e "$expected" ] || { fail "$asset: $expected missing"; continue; }
+    if "$cli" sample "$dir/$asset" --animation all --format json -q >"$tmp/keys.json" 2>"$tmp/err.txt" &&
+        "$py" - "$expected" "$tmp/keys.json" >"$tmp/keys_report.txt" 2>&1 <<'EOF'
+import gzip, json, struct, sys
+f32 = lambda x: struct.unpack('<f', struct.pack('<f', float(x)))[0]
+e = json.load(gzip.open(sys.argv[1])); a = json.load(open(sys.argv[2]))
+runs = {r['animation']: r for r in a['runs']}
+for r in e['runs']:
+    got = runs[r['anim']]
+    want = [f32(s['t']) for s in r['samples']]
+    have = [f32(s['time']) for s in got['samples']]
+    assert want == have, ('times of animation %d differ' % r['anim'], want[:8], have[:8])
+    assert abs(got['duration'] - r['duration']) <= 1e-6, ('duration', r['anim'], got['duration'], r['duration'])
+EOF
+    then
+        pass "$asset: --times keys and durations match the reference"
+    else
+        fail "$asset: --times keys or durations differ: $(tail -c 300 "$tmp/keys_report.txt") $(head -c 300 "$tmp/err.txt")"
+    fi
+done
+
+# The table format lists the properties of each sample.
+if "$cli" sample "$dir/ptr_s201.gltf" --animation 0 --time 0.5 -q >"$tmp/table.txt" 2>&1 &&
+    grep -q '^  properties$' "$tmp/table.txt" &&
+    grep -Eq '^    /materials/[0-9]+/[^ ]+  +-?[0-9]' "$tmp/table.txt"; then
+    pass "ptr_s201.gltf: the table lists the properties"
+else
+    fail "ptr_s201.gltf: no properties in the table: $(head -c 300 "$tmp/table.txt")"
+fi
+
 # The assets without an expected file (the invalid real-world original) and the validator's tests.
 for asset in "${asset_of[@]}"; do
     [ -n "${has_expected[$asset]:-}" ] || sample_only "$dir/$asset"
