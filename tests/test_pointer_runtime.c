@@ -12,7 +12,7 @@
 #define P_EMISSIVE "/materials/0/emissiveFactor"
 #define P_TRANSFORM "/materials/0/pbrMetallicRoughness/baseColorTexture/extensions/KHR_texture_transform"
 #define P_OFFSET P_TRANSFORM "/offset"
-#define P_TEXCOORD P_TRANSFORM "/texCoord"
+#define P_COLOR "/extensions/KHR_lights_punctual/lights/0/color"
 #define P_ANISOTROPY "/materials/0/extensions/KHR_materials_anisotropy/anisotropyRotation"
 #define P_YFOV "/cameras/0/perspective/yfov"
 #define P_INTENSITY "/extensions/KHR_lights_punctual/lights/0/intensity"
@@ -79,7 +79,8 @@ static double hermite(double v0, double b0, double v1, double a1, double u, doub
 
 /* One animation over material, texture transform, camera, light and visibility properties: every
  * float kind with LINEAR, STEP and CUBICSPLINE, normalized outputs (u16, i8 with -128), plain
- * integers for an int (STEP), bool from unsigned bytes 0 / 2 / 255. */
+ * unsigned bytes for a float3 (STEP), bool from unsigned bytes 0 / 2 / 255. (The Object Model has
+ * no animatable int property: KHR_texture_transform texCoord is not in it.) */
 static ga_document* typed_document(void) {
     rt_builder* b = calloc(1, sizeof *b);
     const float times[] = {0.0f, 1.0f, 2.0f}, times2[] = {0.5f, 1.5f};
@@ -90,7 +91,7 @@ static ga_document* typed_document(void) {
     const float offset[] = {0, 0, 1, 2, 3, 4, -1, -2, 0.5f, 0.25f, 0, 0};
     const unsigned short roughness[] = {0, 65535, 32768};
     const signed char anisotropy[] = {-128, 127};
-    const unsigned char texcoord[] = {0, 3, 1};
+    const unsigned char color[] = {0, 3, 1, 2, 2, 2, 255, 0, 7}; /* plain integers */
     const unsigned char visible[] = {0, 2, 255};
     /* yfov: CUBICSPLINE over keys 0.5 and 1.5 (in-tangent, value, out-tangent per key) */
     const float yfov[] = {0, 0.5f, 1.0f, -1.0f, 0.75f, 0}, intensity[] = {10.0f, 20.0f};
@@ -99,11 +100,11 @@ static ga_document* typed_document(void) {
     int a_emissive = rt_floats(b, emissive, 3, "VEC3"), a_offset = rt_floats(b, offset, 6, "VEC2");
     int a_rough = rt_accessor(b, roughness, sizeof roughness, 5123, 3, "SCALAR", "\"normalized\":true");
     int a_aniso = rt_accessor(b, anisotropy, sizeof anisotropy, 5120, 2, "SCALAR", "\"normalized\":true");
-    int a_texcoord = rt_accessor(b, texcoord, sizeof texcoord, 5121, 3, "SCALAR", "");
+    int a_color = rt_accessor(b, color, sizeof color, 5121, 3, "VEC3", "");
     int a_visible = rt_accessor(b, visible, sizeof visible, 5121, 3, "SCALAR", "");
     int a_yfov = rt_floats(b, yfov, 6, "SCALAR"), a_intensity = rt_floats(b, intensity, 2, "SCALAR");
     const char* pointers[] = {P_METALLIC,   P_BASE_COLOR, P_EMISSIVE, P_OFFSET, P_ROUGHNESS,
-                              P_ANISOTROPY, P_TEXCOORD,   P_VISIBLE,  P_YFOV,   P_INTENSITY};
+                              P_ANISOTROPY, P_COLOR,      P_VISIBLE,  P_YFOV,   P_INTENSITY};
     char channels[4096] = "";
     for (int i = 0; i < 10; i++) {
         char* channel = pointer_channel(i, pointers[i]);
@@ -116,7 +117,7 @@ static ga_document* typed_document(void) {
         "{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d,\"interpolation\":\"STEP\"},"
         "{\"input\":%d,\"output\":%d,\"interpolation\":\"STEP\"},{\"input\":%d,\"output\":%d,\"interpolation\":"
         "\"CUBICSPLINE\"},{\"input\":%d,\"output\":%d}",
-        in, a_metallic, in, a_base, in, a_emissive, in2, a_offset, in, a_rough, in2, a_aniso, in, a_texcoord, in,
+        in, a_metallic, in, a_base, in, a_emissive, in2, a_offset, in, a_rough, in2, a_aniso, in, a_color, in,
         a_visible, in2, a_yfov, in2, a_intensity);
     char* animations = ts_format("[{\"name\":\"typed\",\"samplers\":[%s],\"channels\":[%s]}]", samplers, channels);
     ga_document* doc = objects_document(b, animations);
@@ -138,7 +139,7 @@ static void test_rig_lists_the_pointers(void** state) {
         {P_METALLIC, GA_PROPERTY_FLOAT, GA_VALUE_VECTOR, 1},  {P_BASE_COLOR, GA_PROPERTY_FLOAT4, GA_VALUE_VECTOR, 4},
         {P_EMISSIVE, GA_PROPERTY_FLOAT3, GA_VALUE_VECTOR, 3}, {P_OFFSET, GA_PROPERTY_FLOAT2, GA_VALUE_VECTOR, 2},
         {P_ROUGHNESS, GA_PROPERTY_FLOAT, GA_VALUE_VECTOR, 1}, {P_ANISOTROPY, GA_PROPERTY_FLOAT, GA_VALUE_VECTOR, 1},
-        {P_TEXCOORD, GA_PROPERTY_INT, GA_VALUE_DISCRETE, 1},  {P_VISIBLE, GA_PROPERTY_BOOL, GA_VALUE_DISCRETE, 1},
+        {P_COLOR, GA_PROPERTY_FLOAT3, GA_VALUE_VECTOR, 3},    {P_VISIBLE, GA_PROPERTY_BOOL, GA_VALUE_DISCRETE, 1},
         {P_YFOV, GA_PROPERTY_FLOAT, GA_VALUE_VECTOR, 1},      {P_INTENSITY, GA_PROPERTY_FLOAT, GA_VALUE_VECTOR, 1}};
     uint32_t next_offset = 0;
     for (uint32_t i = 0; i < 10; i++) {
@@ -197,7 +198,8 @@ static void test_sampling_per_type_and_interpolation(void** state) {
     assert_true(v[0] == 1.0f && v[1] == 2.0f);
     RT_ASSERT_NEAR(property1(&r, P_ROUGHNESS), 0.25, 1e-6); /* normalized u16: 0 -> 65535 */
     RT_ASSERT_NEAR(property1(&r, P_ANISOTROPY), -1.0, 0);   /* i8 -128 decodes to -1, held before 0.5 */
-    assert_true(property1(&r, P_TEXCOORD) == 0.0f);
+    assert_int_equal(property(&r, P_COLOR, v, 4), 3);       /* STEP over plain unsigned bytes */
+    assert_true(v[0] == 0.0f && v[1] == 3.0f && v[2] == 1.0f);
     assert_true(property1(&r, P_VISIBLE) == 0.0f);
     RT_ASSERT_NEAR(property1(&r, P_YFOV), 0.5, 0);
     RT_ASSERT_NEAR(property1(&r, P_INTENSITY), 10.0, 0);
@@ -207,8 +209,9 @@ static void test_sampling_per_type_and_interpolation(void** state) {
     property(&r, P_EMISSIVE, v, 4);
     assert_true(v[0] == 0.0f && v[1] == 1.0f && v[2] == 0.0f);
     assert_true(property1(&r, P_ROUGHNESS) == 1.0f);
-    assert_true(property1(&r, P_TEXCOORD) == 3.0f); /* a plain integer as the equal float */
-    assert_true(property1(&r, P_VISIBLE) == 1.0f);  /* 2 is true */
+    property(&r, P_COLOR, v, 4); /* plain integers as the equal floats */
+    assert_true(v[0] == 2.0f && v[1] == 2.0f && v[2] == 2.0f);
+    assert_true(property1(&r, P_VISIBLE) == 1.0f); /* 2 is true */
 
     ga_sample(r.clip, 1.25f, NULL, &r.pose);
     const double u = 0.75;        /* offset and yfov: keys 0.5, 1.5 */
@@ -218,7 +221,8 @@ static void test_sampling_per_type_and_interpolation(void** state) {
     RT_ASSERT_NEAR(property1(&r, P_YFOV), hermite(0.5, 1.0, 0.75, -1.0, u, 1.0), 1e-6); /* CUBICSPLINE float */
     RT_ASSERT_NEAR(property1(&r, P_ANISOTROPY), -1.0 + u * 2.0, 1e-6);                  /* LINEAR i8 */
     RT_ASSERT_NEAR(property1(&r, P_INTENSITY), 10.0 + u * 10.0, 1e-5);
-    assert_true(property1(&r, P_TEXCOORD) == 3.0f); /* int STEP holds */
+    property(&r, P_COLOR, v, 4); /* STEP holds */
+    assert_true(v[0] == 2.0f && v[1] == 2.0f && v[2] == 2.0f);
 
     ga_sample(r.clip, 1.75f, NULL, &r.pose);
     RT_ASSERT_NEAR(property1(&r, P_METALLIC), 1.0 - 0.75 * 0.5, 1e-7);
@@ -227,7 +231,8 @@ static void test_sampling_per_type_and_interpolation(void** state) {
 
     ga_sample(r.clip, 5.0f, NULL, &r.pose); /* clamped to the end: last keys */
     RT_ASSERT_NEAR(property1(&r, P_METALLIC), 0.5, 0);
-    assert_true(property1(&r, P_TEXCOORD) == 1.0f);
+    property(&r, P_COLOR, v, 4);
+    assert_true(v[0] == 255.0f && v[1] == 0.0f && v[2] == 7.0f);
     assert_true(property1(&r, P_VISIBLE) == 1.0f); /* 255 is true */
     property(&r, P_OFFSET, v, 4);
     assert_true(v[0] == 0.5f && v[1] == 0.25f);
@@ -563,6 +568,7 @@ static void test_rest_values_and_arguments(void** state) {
     property(&r, P_BASE_COLOR, v, 4);
     assert_true(v[0] == 1.0f && v[1] == 1.0f && v[2] == 1.0f && v[3] == 1.0f);
     assert_true(property1(&r, P_INTENSITY) == 1.0f);
+    assert_true(property1(&r, P_YFOV) == 0.8f); /* defined in the JSON: that value */
     property(&r, P_OFFSET, v, 4);
     assert_true(v[0] == 0.0f && v[1] == 0.0f);
     /* ga_sample writes properties no track of the clip writes from the rest values */

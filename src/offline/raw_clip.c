@@ -63,11 +63,9 @@ static bool ga__raw_plan_pointer(ga__raw_builder* b, uint32_t c, ga__raw_plan* p
     const ga_animation_channel* channel = &b->animation->channels[c];
     ga_resolved_target target;
     ga__target_resolve_pointer(b->document, channel->pointer.data, channel->pointer.length, &target);
-    const bool typed = target.status == GA_TARGET_RESOLVED ||
-                       (target.status == GA_TARGET_UNMODELLED && target.row &&
-                        !(target.row->flags & GA_TEMPLATE_READ_ONLY)); /* until the document models it */
-    if (!typed || target.value_type < GA_VALUE_TYPE_FLOAT || target.value_type > GA_VALUE_TYPE_FLOAT_ARRAY ||
-        target.components == 0 || channel->pointer.length > UINT32_MAX - 1) {
+    if (target.status != GA_TARGET_RESOLVED || target.value_type < GA_VALUE_TYPE_FLOAT ||
+        target.value_type > GA_VALUE_TYPE_FLOAT_ARRAY || target.components == 0 ||
+        channel->pointer.length > UINT32_MAX - 1) {
         ga__raw_skip(b, c, GA_SEVERITY_WARNING, "RUNTIME_CHANNEL_INVALID",
                      "the pointer is not an animatable property of the document");
         return false;
@@ -78,7 +76,7 @@ static bool ga__raw_plan_pointer(ga__raw_builder* b, uint32_t c, ga__raw_plan* p
     plan->value_type = ga__target_accessor_type(&target);
     plan->step_only = !ga__target_allows(&target, GA_INTERPOLATION_LINEAR);
     plan->boolean = target.value_type == GA_VALUE_TYPE_BOOL;
-    const bool node = target.status == GA_TARGET_RESOLVED && target.object == GA_TARGET_OBJECT_NODE;
+    const bool node = target.object == GA_TARGET_OBJECT_NODE;
     plan->node = node ? (int32_t)target.index : -1;
     plan->path = node && target.path <= GA_PATH_WEIGHTS && target.element < 0 ? target.path : GA_PATH_POINTER;
     return true;

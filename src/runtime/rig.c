@@ -43,20 +43,15 @@ _Static_assert(GA_PROPERTY_FLOAT == (int)GA_VALUE_TYPE_FLOAT && GA_PROPERTY_FLOA
                    GA_PROPERTY_FLOAT_ARRAY == (int)GA_VALUE_TYPE_FLOAT_ARRAY,
                "ga_property_type and ga_value_type differ");
 
-/* A pointer the runtime can play: an animatable property with a known type and at least one float.
- * (Until the document models materials, cameras, lights and visibility, their pointers resolve to
- * GA_TARGET_UNMODELLED with the template row; those are accepted with the row's type.) */
+/* A pointer the runtime can play: a resolved (modelled, animatable) property with at least one float. */
 static bool ga__rig_pointer_usable(const ga_resolved_target* target) {
-    const bool typed = target->status == GA_TARGET_RESOLVED || (target->status == GA_TARGET_UNMODELLED && target->row &&
-                                                                !(target->row->flags & GA_TEMPLATE_READ_ONLY));
-    return typed && target->value_type >= GA_VALUE_TYPE_FLOAT && target->value_type <= GA_VALUE_TYPE_FLOAT_ARRAY &&
-           target->components > 0;
+    return target->status == GA_TARGET_RESOLVED && target->value_type >= GA_VALUE_TYPE_FLOAT &&
+           target->value_type <= GA_VALUE_TYPE_FLOAT_ARRAY && target->components > 0;
 }
 
 /* A node's translation, rotation, scale or weights (whole or one element): the node banks. */
 static bool ga__rig_pointer_in_node_banks(const ga_resolved_target* target) {
-    return target->status == GA_TARGET_RESOLVED && target->object == GA_TARGET_OBJECT_NODE &&
-           target->path <= GA_PATH_WEIGHTS;
+    return target->object == GA_TARGET_OBJECT_NODE && target->path <= GA_PATH_WEIGHTS;
 }
 
 static void ga__rig_pointers_free(const ga_allocator* allocator, ga__rig_pointers* p) {
@@ -112,14 +107,10 @@ static ga_result ga__rig_collect_pointers(const ga_document* document, const ga_
 }
 
 /* The value of a property when no animation drives it: the document's, else the default (zeros when
- * neither exists: such a pointer is invalid, the validator reports it). A pointer into objects the
- * document does not model yet takes its template's constant default. */
+ * neither exists: such a pointer is invalid, the validator reports it). */
 static void ga__rig_property_rest(const ga_document* document, const ga_resolved_target* target, float* out) {
-    if (target->status == GA_TARGET_RESOLVED && ga__target_rest_value(document, target, out)) return;
+    if (ga__target_rest_value(document, target, out)) return;
     for (uint32_t i = 0; i < target->components; i++) out[i] = 0.0f;
-    const ga_target_template* row = target->row;
-    if (target->status == GA_TARGET_UNMODELLED && row && row->default_kind == GA_DEFAULT_CONSTANT)
-        for (uint32_t i = 0; i < target->components && i < 4; i++) out[i] = row->default_value[i];
 }
 
 /* The rig's properties, their lookup table, texts and rest values; after the hierarchy and the rest
