@@ -442,7 +442,9 @@ static ga_document* pointer_document(int nodes, double seconds) {
 /* Median ns per sample of ga_sample_ex over `clip`, sequential 1/60 s steps, `count` instances. Only
  * the clip's targets are written (GA_SAMPLE_TARGETS_ONLY), so the properties clip is not charged for
  * copying the nodes' rest pose. */
-static double pointer_measure(const ga_rig* rig, const ga_clip* clip, instance* instances, int count) {
+/* noinline: callgrind can count it alone (--toggle-collect=pointer_measure --dump-after=pointer_measure) */
+static __attribute__((noinline)) double pointer_measure(const ga_rig* rig, const ga_clip* clip, instance* instances,
+                                                        int count) {
     const float duration = ga_clip_duration(clip);
     const double floats = (double)ga_clip_track_count(clip) + 1.0;
     const uint32_t frames = (uint32_t)fmax(2.0, node_samples / (floats * count));
