@@ -6,8 +6,10 @@
  *   (b)   a cross-fade walk -> run in progress (two layers)
  *   (c)   three normal layers (walk 0.5, jog 0.3, crossarms 0.6) plus an additive run (0.4) masked to
  *         the upper body (the Spine1 subtree)
- *   bench_mix [--json] [--reps N] [--frames N] [CORPUS_DIR]   (default ../shared/corpus)
- * Prints the CPU model and the rig's kernel path (ga_rig_kernel_path). A benchmark, never a test. */
+ *   bench_mix [--json] [--reps N] [--frames N] [--case base|a|b|c] [--instances 1|1000] [CORPUS_DIR]
+ *   (default ../shared/corpus; --case / --instances run one measurement, e.g. under callgrind)
+ * Prints the CPU model and the rig's kernel path (ga_rig_kernel_path). Cases not run print 0. A benchmark,
+ * never a test. */
 #include "gltfanim.h"
 
 #include <math.h>
@@ -187,6 +189,16 @@ static int compare_doubles(const void* x, const void* y) {
     return a < b ? -1 : a > b;
 }
 
+/* The timed loop, apart (callgrind --toggle-collect=run_frames counts the frames alone). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static void
+run_frames(const assets* a, bench_case c, instance* instances, uint32_t count, int frames, double dt) {
+    for (int f = 0; f < frames; f++)
+        for (uint32_t i = 0; i < count; i++) frame(a, c, &instances[i], dt);
+}
+
 /* Median ns per node per frame over `reps` measurements of `frames` frames of every instance. */
 static double measure(const assets* a, bench_case c, uint32_t count, int frames, int reps) {
     instance* instances = (instance*)calloc(count, sizeof(instance));
@@ -201,8 +213,7 @@ static double measure(const assets* a, bench_case c, uint32_t count, int frames,
     double results[MAX_REPS];
     for (int r = 0; r < reps; r++) {
         double start = now_seconds();
-        for (int f = 0; f < frames; f++)
-            for (uint32_t i = 0; i < count; i++) frame(a, c, &instances[i], dt);
+        run_frames(a, c, instances, count, frames, dt);
         results[r] = (now_seconds() - start) * 1e9 / ((double)frames * count * nodes);
     }
     qsort(results, (size_t)reps, sizeof(double), compare_doubles);
@@ -211,18 +222,35 @@ static double measure(const assets* a, bench_case c, uint32_t count, int frames,
     return results[reps / 2];
 }
 
+static double ratio(double x, double y) { return x > 0 && y > 0 ? x / y : 0; }
+
 int main(int argc, char** argv) {
     const char* corpus = "../shared/corpus";
-    int json = 0, reps = 5;
+    int json = 0, reps = 5, only_case = -1, only_count = -1;
     long frames_total = 0;
-    for (int i = 1; i < argc; i++) {
+    static const char* const case_options[CASE_COUNT] = {"base", "a", "b", "c"};
+    int usage = 0;
+    for (int i = 1; i < argc && !usage; i++) {
+        const int has_value = i + 1 < argc;
         if (strcmp(argv[i], "--json") == 0) json = 1;
-        else if (strcmp(argv[i], "--reps") == 0 && i + 1 < argc) reps = atoi(argv[++i]);
-        else if (strcmp(argv[i], "--frames") == 0 && i + 1 < argc) frames_total = atol(argv[++i]);
-        else if (argv[i][0] == '-') {
-            fprintf(stderr, "usage: bench_mix [--json] [--reps N] [--frames N] [CORPUS_DIR]\n");
-            return 2;
-        } else corpus = argv[i];
+        else if (strcmp(argv[i], "--reps") == 0 && has_value) reps = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--frames") == 0 && has_value) frames_total = atol(argv[++i]);
+        else if (strcmp(argv[i], "--case") == 0 && has_value) {
+            const char* name = argv[++i];
+            for (int c = 0; c < CASE_COUNT; c++)
+                if (strcmp(name, case_options[c]) == 0) only_case = c;
+            usage = only_case < 0;
+        } else if (strcmp(argv[i], "--instances") == 0 && has_value) {
+            const long count = atol(argv[++i]);
+            only_count = count == 1 ? 0 : count == MANY ? 1 : -1;
+            usage = only_count < 0;
+        } else if (argv[i][0] == '-') usage = 1;
+        else corpus = argv[i];
+    }
+    if (usage) {
+        fprintf(stderr, "usage: bench_mix [--json] [--reps N] [--frames N] [--case base|a|b|c] [--instances 1|1000] "
+                        "[CORPUS_DIR]\n");
+        return 2;
     }
     if (reps < 1 || reps > MAX_REPS) reps = 5;
     assets a;
@@ -235,8 +263,10 @@ int main(int argc, char** argv) {
     cpu_model(cpu, sizeof cpu);
     const uint32_t counts[2] = {1, MANY};
     double ns[CASE_COUNT][2];
+    memset(ns, 0, sizeof ns);
     for (int c = 0; c < CASE_COUNT; c++)
         for (int k = 0; k < 2; k++) {
+            if ((only_case >= 0 && c != only_case) || (only_count >= 0 && k != only_count)) continue;
             /* about 2e6 node updates per measurement */
             int frames =
                 frames_total > 0 ? (int)frames_total : (int)(2e6 / ((double)counts[k] * ga_rig_node_count(a.rig)) + 1);
@@ -252,16 +282,16 @@ int main(int argc, char** argv) {
                    ns[c][1]);
         printf("},\"ratios\":{\"a_over_base_1\":%.3f,\"a_over_base_1000\":%.3f,\"c_over_a_1\":%.3f,\"c_over_a_1000\":%."
                "3f}}\n",
-               ns[CASE_ONE][0] / ns[CASE_BASE][0], ns[CASE_ONE][1] / ns[CASE_BASE][1],
-               ns[CASE_LAYERS][0] / ns[CASE_ONE][0], ns[CASE_LAYERS][1] / ns[CASE_ONE][1]);
+               ratio(ns[CASE_ONE][0], ns[CASE_BASE][0]), ratio(ns[CASE_ONE][1], ns[CASE_BASE][1]),
+               ratio(ns[CASE_LAYERS][0], ns[CASE_ONE][0]), ratio(ns[CASE_LAYERS][1], ns[CASE_ONE][1]));
     } else {
         printf("bench_mix: Pab character, %u nodes; CPU %s; kernels %s\n", nodes, cpu, ga_rig_kernel_path(a.rig));
         printf("ns per node per frame (mixer update + ga_pose_world; median of %d)\n", reps);
         printf("  %-34s %12s %14s\n", "case", "1 instance", "1000 instances");
         for (int c = 0; c < CASE_COUNT; c++) printf("  %-34s %12.2f %14.2f\n", case_names[c], ns[c][0], ns[c][1]);
         printf("  (a) / base: %.3f (1), %.3f (1000);  (c) / (a): %.3f (1), %.3f (1000)\n",
-               ns[CASE_ONE][0] / ns[CASE_BASE][0], ns[CASE_ONE][1] / ns[CASE_BASE][1],
-               ns[CASE_LAYERS][0] / ns[CASE_ONE][0], ns[CASE_LAYERS][1] / ns[CASE_ONE][1]);
+               ratio(ns[CASE_ONE][0], ns[CASE_BASE][0]), ratio(ns[CASE_ONE][1], ns[CASE_BASE][1]),
+               ratio(ns[CASE_LAYERS][0], ns[CASE_ONE][0]), ratio(ns[CASE_LAYERS][1], ns[CASE_ONE][1]));
     }
     free_assets(&a);
     return 0;

@@ -1,7 +1,11 @@
 /* The mixer (ga_mixer, ga_action_*): blending against values computed here by hand from ga_sample,
  * fractional masks, subtree masks, events at every loop boundary for any dt, no allocation per
- * update. The three.js parity itself is checked by tests/play.sh over the shared scenarios. */
+ * update, and the blend kernels' instruction-set paths giving the scalar reference's bits (kernel by kernel
+ * on edge cases, and whole mixer updates on the Pab character). The three.js parity itself is checked by
+ * tests/play.sh over the shared scenarios. */
 #include "rt_fixture.h"
+
+#include "runtime/kernels/kernels.h"
 
 #include <math.h>
 
@@ -579,6 +583,221 @@ static void test_bad_arguments(void** state) {
     fixture_stop(&f);
 }
 
+/* ---- the blend kernels (kernels.h ga__mix_fn): every path gives the scalar reference's bits ---- */
+
+static uint32_t lcg(uint32_t* state) {
+    *state = *state * 1664525u + 1013904223u;
+    return *state >> 8;
+}
+
+static float lcg_float(uint32_t* state) { return (float)lcg(state) / 16777216.0f * 2.0f - 1.0f; } /* [-1, 1) */
+
+/* Quaternion i of a set with every case of slerpFlat: equal, nearly equal (lerp), opposite
+ * hemispheres, more than 91 degrees apart (libm weights), ordinary. `other` is the partner set. */
+static void kernel_quat(uint32_t* state, uint32_t i, const float* other, float* q) {
+    for (int c = 0; c < 4; c++) q[c] = lcg_float(state);
+    switch (i % 5) {
+    case 0: memcpy(q, other, 4 * sizeof(float)); return; /* equal */
+    case 1:
+        for (int c = 0; c < 4; c++) q[c] = other[c] + 0.001f * q[c]; /* dot > 0.9995 after normalizing */
+        break;
+    case 2:
+        for (int c = 0; c < 4; c++) q[c] = -other[c] + 0.2f * q[c]; /* negative dot */
+        break;
+    case 3:
+        for (int c = 0; c < 4; c++) q[c] = other[c] + 0.035f * q[c]; /* dot near the 0.9995 switch */
+        break;
+    default: break; /* random: often more than 91 degrees apart */
+    }
+    float length = sqrtf(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (int c = 0; c < 4; c++) q[c] /= length;
+}
+
+enum { KERNEL_ITEMS = 37 }; /* four 8-lane steps and a partial one */
+
+typedef struct kernel_data {
+    float value[4 * KERNEL_ITEMS], incoming[4 * KERNEL_ITEMS], reference[4 * KERNEL_ITEMS];
+    float original[4 * KERNEL_ITEMS], additive[4 * KERNEL_ITEMS];
+    float weights[4 * KERNEL_ITEMS], weights_additive[4 * KERNEL_ITEMS];
+} kernel_data;
+
+static void kernel_data_fill(kernel_data* d, uint32_t seed) {
+    uint32_t state = seed;
+    for (uint32_t i = 0; i < KERNEL_ITEMS; i++) {
+        float* v = d->value + 4 * i;
+        for (int c = 0; c < 4; c++) v[c] = lcg_float(&state);
+        kernel_quat(&state, 4, v, v); /* a random unit quaternion */
+        kernel_quat(&state, i, v, d->incoming + 4 * i);
+        kernel_quat(&state, i + 1, v, d->original + 4 * i);
+        kernel_quat(&state, i + 2, d->incoming + 4 * i, d->additive + 4 * i);
+        kernel_quat(&state, i + 3, v, d->reference + 4 * i);
+    }
+    for (uint32_t i = 0; i < 4 * KERNEL_ITEMS; i++) {
+        /* weight sums: 0 (the first layer), below 1 (rest fill), 1 and above */
+        const uint32_t pick = lcg(&state) % 4;
+        d->weights[i] = pick == 0   ? 0.0f
+                        : pick == 1 ? 0.25f + 0.5f * (lcg_float(&state) + 1.0f) * 0.5f
+                                    : 1.0f + (float)pick;
+        d->weights_additive[i] = lcg(&state) % 3 == 0 ? 0.0f : 0.6f;
+    }
+}
+
+/* Runs every blend kernel on `d` with one table, on runs of every length 1..KERNEL_ITEMS. */
+static void kernel_run_all(const ga__kernels* k, kernel_data* d, float weight) {
+    for (uint32_t count = 1; count <= KERNEL_ITEMS; count += 6) {
+        k->mix_lerp(d->value, d->incoming, weight, d->weights, 4 * count);
+        k->mix_slerp(d->value, d->incoming, weight, d->weights, count);
+        k->mix_additive_lerp(d->additive, d->incoming, d->reference, weight, d->weights_additive, 4 * count);
+        k->mix_additive_slerp(d->additive, d->incoming, d->reference, weight, d->weights_additive, count);
+        k->mix_additive_slerp(d->additive, d->incoming, d->reference, 1.0f, d->weights_additive, count);
+        k->mix_apply_slerp(d->value, d->original, d->additive, d->weights, d->weights_additive, count);
+        k->mix_apply_lerp(d->value, d->original, d->additive, d->weights, d->weights_additive, 4 * count);
+        for (uint32_t i = 0; i < 4 * KERNEL_ITEMS; i++) { /* the next round starts with fresh weight sums */
+            d->weights[i] = (float)((i * 7u + count) % 4) * 0.4f;
+            d->weights_additive[i] = (float)((i + count) % 2) * 0.7f;
+        }
+    }
+}
+
+static void test_blend_kernels_agree_bit_for_bit(void** state) {
+    (void)state;
+    int compared = 0;
+    for (uint32_t seed = 1; seed <= 8; seed++) {
+        const float weight = 0.125f * (float)seed; /* 0.125 .. 1 */
+        kernel_data reference;
+        kernel_data_fill(&reference, seed);
+        kernel_run_all(&ga__kernels_scalar, &reference, weight);
+        for (int simd = GA__SIMD_SCALAR + 1; simd < GA__SIMD_COUNT; simd++) {
+            const ga__kernels* k = ga__kernels_get(simd);
+            if (!k) continue; /* not in this build or on this CPU */
+            kernel_data d;
+            kernel_data_fill(&d, seed);
+            kernel_run_all(k, &d, weight);
+            assert_memory_equal(&d, &reference, sizeof d);
+            compared++;
+        }
+    }
+#ifdef GA__KERNELS_SSE2
+    assert_true(compared > 0);
+#endif
+}
+
+/* The scalar reference against the formulas themselves: the first layer copies, a second one lerps
+ * by w / sum, rest fill mixes the original in by 1 - sum, additive layers add. */
+static void test_blend_kernels_semantics(void** state) {
+    (void)state;
+    float value[3] = {9, 9, 9}, sums[3] = {0, 0, 0};
+    const float first[3] = {1, 2, 3}, second[3] = {3, 6, 9};
+    ga__kernels_scalar.mix_lerp(value, first, 0.2f, sums, 3); /* copies */
+    assert_memory_equal(value, first, sizeof first);
+    ga__kernels_scalar.mix_lerp(value, second, 0.6f, sums, 3); /* (0.2 * first + 0.6 * second) / 0.8 */
+    for (int i = 0; i < 3; i++) {
+        RT_ASSERT_NEAR(value[i], (0.2 * first[i] + 0.6 * second[i]) / 0.8, 1e-6);
+        RT_ASSERT_NEAR(sums[i], 0.8, 1e-7);
+    }
+    const float original[3] = {0, 0, 0}, additive[3] = {1, 1, 1};
+    float additive_sums[3] = {0.5f, 0.0f, 0.5f};
+    const float before[3] = {value[0], value[1], value[2]};
+    ga__kernels_scalar.mix_apply_lerp(value, original, additive, sums, additive_sums, 3);
+    RT_ASSERT_NEAR(value[0], before[0] * 0.8 + 1, 1e-6); /* 0.2 of the original (0), plus the additive */
+    RT_ASSERT_NEAR(value[1], before[1] * 0.8, 1e-6);
+    assert_true(sums[0] == 0.0f && additive_sums[0] == 0.0f); /* reset for the next update */
+    /* quaternions: the first layer copies; slerp halfway between identity and 90 degrees about z */
+    float q[4] = {0, 0, 0, 1}, q_sum = 0;
+    const float identity[4] = {0, 0, 0, 1}, quarter[4] = {0, 0, 0.70710678f, 0.70710678f};
+    ga__kernels_scalar.mix_slerp(q, identity, 0.5f, &q_sum, 1);
+    ga__kernels_scalar.mix_slerp(q, quarter, 0.5f, &q_sum, 1);
+    RT_ASSERT_NEAR(q[2], sin(3.14159265358979 / 8), 1e-6);
+    RT_ASSERT_NEAR(q[3], cos(3.14159265358979 / 8), 1e-6);
+}
+
+/* Whole updates of three layers, a masked additive layer, a cross-fade and a stop on the Pab character
+ * give the same pose bits on every kernel path. */
+static void test_mixer_paths_agree_bit_for_bit(void** state) {
+    (void)state;
+    if (!ts_corpus_available()) {
+        skip();
+        return;
+    }
+    char* path = ts_format("%s/real/pab/pab_character.glb", ts_corpus_dir());
+    ga_load_options load;
+    memset(&load, 0, sizeof load);
+    ga_document* doc = NULL;
+    assert_int_equal(ga_load_file(&load, path, &doc), GA_SUCCESS);
+    free(path);
+    const char* names[4] = {"walk", "jog", "crossarms", "run"};
+    uint32_t animations[4];
+    for (int i = 0; i < 4; i++) {
+        int found = -1;
+        for (uint32_t a = 0; a < doc->animation_count; a++)
+            if (strcmp(doc->animations[a].name.data, names[i]) == 0) found = (int)a;
+        assert_true(found >= 0);
+        animations[i] = (uint32_t)found;
+    }
+    float* reference = NULL;
+    size_t floats = 0;
+    int compared = 0;
+    for (uint32_t kernel = GA_KERNEL_PATH_SCALAR; kernel <= GA_KERNEL_PATH_AVX512; kernel++) {
+        ga_runtime_options options;
+        memset(&options, 0, sizeof options);
+        options.kernel_path = kernel;
+        ga_rig* rig = NULL;
+        const ga_result made = ga_rig_create(doc, &options, &rig);
+        if (made == GA_ERROR_UNSUPPORTED) continue; /* not in this build or on this CPU */
+        assert_int_equal(made, GA_SUCCESS);
+        ga_clip* clips[4];
+        for (int i = 0; i < 4; i++)
+            assert_int_equal(ga_clip_create(doc, rig, animations[i], NULL, &clips[i]), GA_SUCCESS);
+        const uint32_t nodes = ga_rig_node_count(rig);
+        float* mask = calloc(nodes, sizeof(float));
+        assert_non_null(mask);
+        uint32_t spine = 0;
+        while (spine < doc->node_count && strcmp(doc->nodes[spine].name.data, "Spine1") != 0) spine++;
+        assert_int_equal(ga_mask_subtrees(rig, &spine, 1, NULL, 0, mask), GA_SUCCESS);
+        mask[ga_rig_node_slot(rig, spine)] = 0.5f; /* fractional too */
+        ga_mixer* m = NULL;
+        assert_int_equal(ga_mixer_create(rig, NULL, &m), GA_SUCCESS);
+        const double weights[4] = {0.5, 0.3, 0.6, 0.4};
+        for (uint32_t i = 0; i < 4; i++) {
+            ga_action_desc desc;
+            memset(&desc, 0, sizeof desc);
+            desc.clip = clips[i];
+            desc.blend = i == 3 ? GA_BLEND_ADDITIVE : GA_BLEND_NORMAL;
+            desc.mask = i == 3 ? mask : NULL;
+            assert_int_equal(ga_mixer_add_action(m, &desc, NULL), GA_SUCCESS);
+            ga_action_set_weight(m, i, weights[i]);
+            ga_action_play(m, i);
+        }
+        floats = 10u * nodes;
+        float* poses = malloc(60 * floats * sizeof(float));
+        assert_non_null(poses);
+        for (size_t u = 0; u < 60; u++) {
+            if (u == 20) ga_action_cross_fade(m, 0, 1, 0.5, 1);
+            if (u == 40) ga_action_stop(m, 2);
+            ga_mixer_update(m, 1.0 / 30);
+            const ga_pose* pose = ga_mixer_pose(m);
+            memcpy(poses + u * floats, pose->translations, 3 * nodes * sizeof(float));
+            memcpy(poses + u * floats + 3 * nodes, pose->rotations, 4 * nodes * sizeof(float));
+            memcpy(poses + u * floats + 7 * nodes, pose->scales, 3 * nodes * sizeof(float));
+        }
+        if (!reference) reference = poses;
+        else {
+            assert_memory_equal(poses, reference, 60 * floats * sizeof(float));
+            compared++;
+            free(poses);
+        }
+        ga_mixer_free(m);
+        free(mask);
+        for (int i = 0; i < 4; i++) ga_clip_free(clips[i]);
+        ga_rig_free(rig);
+    }
+    free(reference);
+    ga_document_free(doc);
+#ifdef GA__KERNELS_SSE2
+    assert_true(compared > 0);
+#endif
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_one_action_equals_sample),
@@ -596,6 +815,9 @@ int main(void) {
         cmocka_unit_test(test_sync_group_phase),
         cmocka_unit_test(test_update_allocates_nothing),
         cmocka_unit_test(test_bad_arguments),
+        cmocka_unit_test(test_blend_kernels_agree_bit_for_bit),
+        cmocka_unit_test(test_blend_kernels_semantics),
+        cmocka_unit_test(test_mixer_paths_agree_bit_for_bit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

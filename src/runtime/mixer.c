@@ -1,12 +1,21 @@
 /* The mixer: actions (a clip plus playback state) blended into one pose with the semantics of three.js
  * r187 (AnimationMixer, AnimationAction, PropertyMixer). A "binding" is one animated property of the
- * rig: (slot, path), the three.js PropertyMixer of a track name. The mixer's own pose is the
- * accumulator three calls accu; `original` holds the values saved when a binding's first user was
- * activated; `additive` the additive accumulator. Sampling reuses ga_sample into a per-action pose.
- * Everything is sized at setup; ga_mixer_update allocates nothing. */
+ * rig, the three.js PropertyMixer of a track name; here it is a float range of a pose bank (from
+ * ga_clip_targets: bank, offset, width, kind), so node properties and KHR_animation_pointer properties
+ * blend alike. The mixer's own pose is the accumulator three calls accu; `original` holds the values
+ * saved when a property's first user was activated; `additive` the additive accumulator; the weight
+ * sums of an update live in two pose-shaped float blocks (`cumulative`, `cumulative_additive`).
+ *
+ * Each action keeps its targets as runs: consecutive floats (or quaternions) of one bank and kind that
+ * it drives with one mask weight. A layer samples its clip into one scratch pose (targets only) and is
+ * blended run by run by the rig's kernels (kernels.h: ga__mix_fn, 8 quaternions per step with AVX2);
+ * apply then walks each bank's used span once. Everything is sized at setup; ga_mixer_update allocates
+ * nothing. */
 #include <math.h>
+#include <stdlib.h>
 
 #include "runtime/anim_math.h"
+#include "runtime/kernels/kernels.h"
 #include "runtime/runtime.h"
 
 enum { GA__DEFAULT_MAX_ACTIONS = 16, GA__DEFAULT_MAX_EVENTS = 64 };
@@ -18,30 +27,38 @@ typedef struct ga__ramp {
     float t0, t1, v0, v1;
 } ga__ramp;
 
-/* One property an action drives, kept compact (an update streams through them; with many mixers they
- * miss the cache). Every pose of a mixer and of its actions has the same layout, so one float offset
- * from the start of a pose block locates the property in each of them. */
-typedef struct ga__action_target {
-    uint32_t binding;
-    uint32_t offset; /* floats from the start of a pose block */
+/* Items an action drives with one weight: `count` floats (VECTOR, DISCRETE) or quaternions
+ * (QUATERNION) of bank `bank` from float `offset` on. */
+typedef struct ga__mix_run {
+    uint32_t bank;   /* ga_bank */
+    uint32_t offset; /* first float in the bank */
+    uint32_t count;  /* items */
+    uint32_t kind;   /* ga_value_kind */
     float mask;      /* per-slot mask weight, > 0 */
-    uint16_t width;  /* copies of the binding's fields: the update touches only targets */
-    uint16_t quaternion;
-} ga__action_target;
+} ga__mix_run;
+
+/* Where the weight sums of a run's items start in `weights` (cumulative or cumulative_additive): at the
+ * item's float for vectors and property quaternions (one per run), at slot = float / 4 for the
+ * rotation bank, so that its quaternions' weights are contiguous. */
+static float* ga__run_weights(float* const* weights, const ga__mix_run* run) {
+    return weights[run->bank] + (run->bank == GA_BANK_ROTATION ? run->offset / 4 : run->offset);
+}
+
+/* Floats of a run. */
+static uint32_t ga__run_floats(const ga__mix_run* run) {
+    return run->kind == GA_VALUE_QUATERNION ? 4 * run->count : run->count;
+}
 
 typedef struct ga__action {
     const ga_clip* clip;
     double duration;
     uint32_t blend;
-    void* sample_memory;
-    ga_pose sample;
     void* reference_memory;
     ga_pose reference;
     uint32_t* cursor;
-    uint32_t target_count;
-    ga__action_target* targets;
-    uint32_t* target_bindings; /* targets[i].binding, dense: what the direct first layer touches */
-    int unmasked;              /* every track bound with mask 1: may sample straight into the mixer pose */
+    uint32_t run_count;
+    ga__mix_run* runs; /* by bank, then offset */
+    int unmasked;      /* every track bound with mask 1: may sample straight into the mixer pose */
     /* playback state, named as in three.js */
     uint32_t loop;
     double repetitions; /* INFINITY = forever */
@@ -68,36 +85,29 @@ typedef struct ga__action {
     float root_start[4], root_end[4];
 } ga__action;
 
-typedef struct ga__binding {
-    uint32_t use_count;
-    uint32_t width;      /* floats: 3, 4 or the slot's morph target count */
-    uint32_t quaternion; /* 1: slerp */
-    uint32_t path;       /* ga_path: the pose array */
-    uint32_t offset;     /* first float in that array */
-    uint32_t used_index; /* position in the mixer's used list while use_count > 0 */
-    float* value;        /* in the mixer's pose */
-    float* original;
-    float* additive;
-} ga__binding;
-
-/* The per-update accumulation state of a binding, kept dense (the hot data of an update). */
-typedef struct ga__cumulative {
-    double weight;   /* normal layers so far */
-    double additive; /* additive layers so far */
-} ga__cumulative;
+/* A bank's floats that some active action drives: [first, end). */
+typedef struct ga__span {
+    uint32_t first, end;
+} ga__span;
 
 struct ga_mixer {
     ga_allocator allocator;
     const ga_rig* rig;
+    const ga__kernels* kernels;
     double time, time_scale;
-    void* pose_memory; /* pose, original, additive: three poses in one block */
+    void* pose_memory; /* pose, original, additive, scratch, cumulative, cumulative_additive: six poses */
     size_t pose_bytes;
-    ga_pose pose, original, additive;
-    uint32_t binding_count; /* 4 per slot: translation, rotation, scale, weights */
-    ga__binding* bindings;
-    ga__cumulative* cumulative; /* per binding */
-    uint32_t used_count;
-    uint32_t* used; /* bindings with use_count > 0 */
+    ga_pose pose, original, additive, scratch;
+    float* banks[GA_BANK_COUNT];               /* pose */
+    float* originals[GA_BANK_COUNT];           /* original */
+    float* additives[GA_BANK_COUNT];           /* additive */
+    float* scratches[GA_BANK_COUNT];           /* scratch: where a layer samples its clip */
+    float* cumulative[GA_BANK_COUNT];          /* normal weight sums of this update (DISCRETE: the largest weight) */
+    float* cumulative_additive[GA_BANK_COUNT]; /* additive weight sums (DISCRETE: the normal weight sum) */
+    uint32_t* use_counts;                      /* per float of every bank: active actions driving it */
+    uint32_t* use_count_of[GA_BANK_COUNT];
+    uint8_t* property_kinds; /* per float of the property bank: ga_value_kind + 1, 0: not bound */
+    ga__span used[GA_BANK_COUNT];
     uint32_t max_actions, action_count;
     ga__action* actions;
     uint32_t active_count;
@@ -115,65 +125,12 @@ struct ga_mixer {
     ga_mixer_event* events;
 };
 
-/* ---- mixing kernels (float, the pose's precision; weights stay double) ---- */
-
 /* out = a * b (Hamilton product); out may alias neither. */
 static void ga__quat_multiply(const float* a, const float* b, float* out) {
     out[0] = a[0] * b[3] + a[3] * b[0] + a[1] * b[2] - a[2] * b[1];
     out[1] = a[1] * b[3] + a[3] * b[1] + a[2] * b[0] - a[0] * b[2];
     out[2] = a[2] * b[3] + a[3] * b[2] + a[0] * b[1] - a[1] * b[0];
     out[3] = a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2];
-}
-
-/* three's slerpFlat in float: shortest path; lerp + normalize at dot >= 0.9995 as three does, else the
- * runtime's slerp (within 3e-7 of sin-based slerp). Writes into q0. */
-/* Slerp coefficients of the last mix factor: the layers of one action mostly mix every property with the
- * same factor, so they are computed once per factor, not per property. Lives on the update's stack. */
-typedef struct ga__slerp_cache {
-    float t;
-    ga__slerp_coefficients coefficients;
-} ga__slerp_cache;
-
-static void ga__slerp_flat(float* q0, const float* q1, float t, ga__slerp_cache* cache) {
-    if (q0[0] == q1[0] && q0[1] == q1[1] && q0[2] == q1[2] && q0[3] == q1[3]) return;
-    const float dot = q0[0] * q1[0] + q0[1] * q1[1] + q0[2] * q1[2] + q0[3] * q1[3];
-    if (fabsf(dot) < 0.9995f) {
-        if (cache->t != t) {
-            cache->t = t;
-            ga__slerp_coefficients_init(t, &cache->coefficients);
-        }
-        ga__quat_slerp_lane(q0[0], q0[1], q0[2], q0[3], q1[0], q1[1], q1[2], q1[3], &cache->coefficients, q0);
-        return;
-    }
-    const float s = 1.0f - t, u = dot < 0 ? -t : t;
-    ga__quat_normalize4(q0[0] * s + q1[0] * u, q0[1] * s + q1[1] * u, q0[2] * s + q1[2] * u, q0[3] * s + q1[3] * u, q0);
-}
-
-/* PropertyMixer._slerp / _lerp: value := mix(value, source, t); t = 1 gives the source exactly, as
- * slerpFlat does up to rounding. */
-static void ga__mix(uint32_t width, uint32_t quaternion, float* value, const float* source, double t,
-                    ga__slerp_cache* cache) {
-    if (quaternion) {
-        if (t == 1.0) memcpy(value, source, 4 * sizeof(float));
-        else ga__slerp_flat(value, source, (float)t, cache);
-        return;
-    }
-    const float u = (float)t, s = (float)(1 - t);
-    for (uint32_t i = 0; i < width; i++) value[i] = value[i] * s + source[i] * u;
-}
-
-/* PropertyMixer._slerpAdditive / _lerpAdditive: value := value (+) source * t. */
-static void ga__mix_additive(uint32_t width, uint32_t quaternion, float* value, const float* source, double t,
-                             ga__slerp_cache* cache) {
-    if (quaternion) {
-        float work[4];
-        ga__quat_multiply(value, source, work);
-        if (t == 1.0) memcpy(value, work, sizeof work);
-        else ga__slerp_flat(value, work, (float)t, cache);
-        return;
-    }
-    const float u = (float)t;
-    for (uint32_t i = 0; i < width; i++) value[i] += source[i] * u;
 }
 
 /* ---- ramps (fades and warps) ---- */
@@ -219,17 +176,9 @@ static int32_t ga__clamp_i32(double value) {
     return (int32_t)value;
 }
 
-/* The binding's value in another pose of the same rig. */
-static float* ga__pose_value(const ga_pose* pose, const ga__binding* b) {
-    switch ((ga_path)b->path) {
-    case GA_PATH_TRANSLATION: return pose->translations + b->offset;
-    case GA_PATH_ROTATION: return pose->rotations + b->offset;
-    case GA_PATH_SCALE: return pose->scales + b->offset;
-    default: return pose->weights + b->offset;
-    }
-}
-
 /* ---- creation ---- */
+
+enum { GA__MIXER_POSES = 6 };
 
 ga_result ga_mixer_create(const ga_rig* rig, const ga_mixer_options* options, ga_mixer** out_mixer) {
     if (!out_mixer) return GA_ERROR_INVALID_ARGUMENT;
@@ -245,62 +194,57 @@ ga_result ga_mixer_create(const ga_rig* rig, const ga_mixer_options* options, ga
     memset(m, 0, sizeof *m);
     m->allocator = allocator;
     m->rig = rig;
+    m->kernels = rig->kernels ? rig->kernels : &ga__kernels_scalar;
     m->time_scale = 1;
     m->root_slot = -1;
     m->max_actions = max_actions;
     m->max_events = max_events;
     m->pose_bytes = (ga_pose_bytes(rig) + 15u) & ~(size_t)15u;
-    m->binding_count = 4u * rig->node_count;
-    m->pose_memory = m->pose_bytes ? ga__alloc_array(&allocator, 3, m->pose_bytes) : NULL;
-    m->bindings =
-        m->binding_count ? (ga__binding*)ga__alloc_array(&allocator, m->binding_count, sizeof(ga__binding)) : NULL;
-    m->cumulative = m->binding_count
-                        ? (ga__cumulative*)ga__alloc_array(&allocator, m->binding_count, sizeof(ga__cumulative))
-                        : NULL;
-    m->used = m->binding_count ? (uint32_t*)ga__alloc_array(&allocator, m->binding_count, sizeof(uint32_t)) : NULL;
+    uint64_t total_floats = 0;
+    for (uint32_t bank = 0; bank < GA_BANK_COUNT; bank++) total_floats += rig->bank_floats[bank];
+    const uint32_t property_floats = rig->bank_floats[GA_BANK_PROPERTY];
+    m->pose_memory = m->pose_bytes ? ga__alloc_array(&allocator, GA__MIXER_POSES, m->pose_bytes) : NULL;
+    m->use_counts =
+        total_floats ? (uint32_t*)ga__alloc_array(&allocator, (size_t)total_floats, sizeof(uint32_t)) : NULL;
+    m->property_kinds = property_floats ? (uint8_t*)ga__alloc(&allocator, property_floats) : NULL;
     m->actions = (ga__action*)ga__alloc_array(&allocator, max_actions, sizeof(ga__action));
     m->active = (uint32_t*)ga__alloc_array(&allocator, max_actions, sizeof(uint32_t));
     m->events = (ga_mixer_event*)ga__alloc_array(&allocator, max_events, sizeof(ga_mixer_event));
-    if ((m->pose_bytes && !m->pose_memory) || (m->binding_count && (!m->bindings || !m->cumulative || !m->used)) ||
-        !m->actions || !m->active || !m->events) {
+    if ((m->pose_bytes && !m->pose_memory) || (total_floats && !m->use_counts) ||
+        (property_floats && !m->property_kinds) || !m->actions || !m->active || !m->events) {
         ga_mixer_free(m);
         return GA_ERROR_OUT_OF_MEMORY;
     }
-    if (m->binding_count) memset(m->cumulative, 0, m->binding_count * sizeof(ga__cumulative));
+    if (total_floats) memset(m->use_counts, 0, (size_t)total_floats * sizeof(uint32_t));
+    if (property_floats) memset(m->property_kinds, 0, property_floats);
     uint8_t* block = (uint8_t*)m->pose_memory;
-    if (ga_pose_init(rig, block, m->pose_bytes, &m->pose) != GA_SUCCESS ||
-        ga_pose_init(rig, block ? block + m->pose_bytes : NULL, m->pose_bytes, &m->original) != GA_SUCCESS ||
-        ga_pose_init(rig, block ? block + 2 * m->pose_bytes : NULL, m->pose_bytes, &m->additive) != GA_SUCCESS) {
-        ga_mixer_free(m);
-        return GA_ERROR_INVALID_ARGUMENT;
-    }
-    for (uint32_t slot = 0; slot < rig->node_count; slot++) {
-        for (uint32_t path = 0; path < 4; path++) {
-            ga__binding* b = &m->bindings[4 * slot + path];
-            memset(b, 0, sizeof *b);
-            b->path = path;
-            switch (path) {
-            case GA_PATH_TRANSLATION:
-            case GA_PATH_SCALE: b->width = 3, b->offset = 3 * slot; break;
-            case GA_PATH_ROTATION: b->width = 4, b->quaternion = 1, b->offset = 4 * slot; break;
-            default: b->width = rig->weights_count[slot], b->offset = rig->weights_offset[slot]; break;
-            }
-            if (!b->width) continue;
-            b->value = ga__pose_value(&m->pose, b);
-            b->original = ga__pose_value(&m->original, b);
-            b->additive = ga__pose_value(&m->additive, b);
+    ga_pose weights, weights_additive;
+    ga_pose* poses[GA__MIXER_POSES] = {&m->pose, &m->original, &m->additive, &m->scratch, &weights, &weights_additive};
+    for (uint32_t i = 0; i < GA__MIXER_POSES; i++)
+        if (ga_pose_init(rig, block ? block + i * m->pose_bytes : NULL, m->pose_bytes, poses[i]) != GA_SUCCESS) {
+            ga_mixer_free(m);
+            return GA_ERROR_INVALID_ARGUMENT;
         }
+    if (block) memset(block + 4 * m->pose_bytes, 0, 2 * m->pose_bytes); /* the weight sums start at 0 */
+    ga__pose_banks(&m->pose, m->banks);
+    ga__pose_banks(&m->original, m->originals);
+    ga__pose_banks(&m->additive, m->additives);
+    ga__pose_banks(&m->scratch, m->scratches);
+    ga__pose_banks(&weights, m->cumulative);
+    ga__pose_banks(&weights_additive, m->cumulative_additive);
+    uint64_t first = 0;
+    for (uint32_t bank = 0; bank < GA_BANK_COUNT; bank++) {
+        m->use_count_of[bank] = rig->bank_floats[bank] ? m->use_counts + first : NULL;
+        first += rig->bank_floats[bank];
     }
     *out_mixer = m;
     return GA_SUCCESS;
 }
 
 static void ga__action_release(const ga_allocator* allocator, ga__action* a) {
-    ga__free(allocator, a->sample_memory);
     ga__free(allocator, a->reference_memory);
     ga__free(allocator, a->cursor);
-    ga__free(allocator, a->targets);
-    ga__free(allocator, a->target_bindings);
+    ga__free(allocator, a->runs);
 }
 
 void ga_mixer_free(ga_mixer* mixer) {
@@ -309,19 +253,26 @@ void ga_mixer_free(ga_mixer* mixer) {
     if (mixer->actions)
         for (uint32_t i = 0; i < mixer->action_count; i++) ga__action_release(&allocator, &mixer->actions[i]);
     ga__free(&allocator, mixer->pose_memory);
-    ga__free(&allocator, mixer->bindings);
-    ga__free(&allocator, mixer->cumulative);
-    ga__free(&allocator, mixer->used);
+    ga__free(&allocator, mixer->use_counts);
+    ga__free(&allocator, mixer->property_kinds);
     ga__free(&allocator, mixer->actions);
     ga__free(&allocator, mixer->active);
     ga__free(&allocator, mixer->events);
     ga__free(&allocator, mixer);
 }
 
-/* Binding of a clip target; -1 when it targets no node property of this rig. */
-static int64_t ga__target_binding(const ga_rig* rig, const ga_clip_target* target) {
-    if (target->slot < 0 || (uint32_t)target->slot >= rig->node_count || target->bank > GA_BANK_WEIGHTS) return -1;
-    return (int64_t)4 * target->slot + target->bank;
+/* Whether a clip target is a property of this rig's pose the mixer can bind. */
+static int ga__target_bindable(const ga_rig* rig, const ga_clip_target* target) {
+    if (target->bank >= GA_BANK_COUNT || target->kind > GA_VALUE_DISCRETE || target->width == 0) return 0;
+    if (target->kind == GA_VALUE_QUATERNION && target->width != 4) return 0;
+    if (target->slot >= 0 && (uint32_t)target->slot >= rig->node_count) return 0;
+    return (uint64_t)target->offset + target->width <= rig->bank_floats[target->bank];
+}
+
+static int ga__run_compare(const void* x, const void* y) {
+    const ga__mix_run *a = (const ga__mix_run*)x, *b = (const ga__mix_run*)y;
+    if (a->bank != b->bank) return a->bank < b->bank ? -1 : 1;
+    return a->offset < b->offset ? -1 : a->offset > b->offset;
 }
 
 static void ga__action_defaults(ga__action* a) {
@@ -357,64 +308,74 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
     a.blend = desc->blend == GA_BLEND_NORMAL ? GA_BLEND_NORMAL : GA_BLEND_ADDITIVE;
     ga_result result = GA_ERROR_OUT_OF_MEMORY;
     const int additive = desc->blend != GA_BLEND_NORMAL;
-    if (mixer->pose_bytes) {
-        a.sample_memory = ga__alloc(allocator, mixer->pose_bytes);
-        if (!a.sample_memory) goto fail;
-        ga_pose_init(rig, a.sample_memory, mixer->pose_bytes, &a.sample);
-        if (additive) {
-            a.reference_memory = ga__alloc(allocator, mixer->pose_bytes);
-            if (!a.reference_memory) goto fail;
-            ga_pose_init(rig, a.reference_memory, mixer->pose_bytes, &a.reference);
-        }
+    if (mixer->pose_bytes && additive) {
+        a.reference_memory = ga__alloc(allocator, mixer->pose_bytes);
+        if (!a.reference_memory) goto fail;
+        ga_pose_init(rig, a.reference_memory, mixer->pose_bytes, &a.reference);
     }
     if (clip->track_count) {
         a.cursor = (uint32_t*)ga__alloc_array(allocator, clip->track_count, sizeof(uint32_t));
-        a.targets = (ga__action_target*)ga__alloc_array(allocator, clip->track_count, sizeof(ga__action_target));
-        a.target_bindings = (uint32_t*)ga__alloc_array(allocator, clip->track_count, sizeof(uint32_t));
-        if (!a.cursor || !a.targets || !a.target_bindings) goto fail;
+        a.runs = (ga__mix_run*)ga__alloc_array(allocator, clip->track_count, sizeof(ga__mix_run));
+        if (!a.cursor || !a.runs) goto fail;
         memset(a.cursor, 0, clip->track_count * sizeof(uint32_t));
     }
-    if (desc->blend == GA_BLEND_ADDITIVE) {
-        ga_sample(clip, desc->reference_time, NULL, &a.reference);
-    } else if (additive) { /* differences already in the clip: reference = identity */
-        const uint32_t n = rig->node_count;
-        memset(a.reference.translations, 0, 3 * (size_t)n * sizeof(float));
-        memset(a.reference.scales, 0, 3 * (size_t)n * sizeof(float));
-        for (uint32_t slot = 0; slot < n; slot++) {
-            float* q = a.reference.rotations + 4 * (size_t)slot;
-            q[0] = q[1] = q[2] = 0.0f;
-            q[3] = 1.0f;
-        }
-        if (rig->total_weights) memset(a.reference.weights, 0, rig->total_weights * sizeof(float));
-    }
+    /* one run per bound target, sorted by (bank, offset), then merged where they continue each other */
     const ga_clip_target* clip_targets = ga_clip_targets(clip);
     for (uint32_t i = 0; i < clip->track_count; i++) {
-        int64_t binding = ga__target_binding(rig, &clip_targets[i]);
-        if (binding < 0) continue;
-        const uint32_t slot = (uint32_t)binding / 4;
-        const float mask = desc->mask ? desc->mask[slot] : 1.0f;
+        const ga_clip_target* t = &clip_targets[i];
+        if (!ga__target_bindable(rig, t)) continue;
+        const float mask = desc->mask && t->slot >= 0 ? desc->mask[t->slot] : 1.0f;
         if (mask <= 0.0f) continue; /* masked out: as a clip without the track */
-        a.target_bindings[a.target_count] = (uint32_t)binding;
-        ga__action_target* t = &a.targets[a.target_count++];
-        t->binding = (uint32_t)binding;
-        t->mask = mask;
-        t->width = (uint16_t)mixer->bindings[binding].width;
-        t->quaternion = (uint16_t)mixer->bindings[binding].quaternion;
-        t->offset = (uint32_t)(mixer->bindings[binding].value - (float*)mixer->pose_memory);
+        ga__mix_run* run = &a.runs[a.run_count++];
+        run->bank = t->bank;
+        run->offset = t->offset;
+        run->kind = t->kind;
+        run->count = t->kind == GA_VALUE_QUATERNION ? 1 : t->width;
+        run->mask = mask;
     }
-    a.unmasked = !additive && a.target_count == clip->track_count;
-    for (uint32_t i = 0; i < a.target_count; i++)
-        if (a.targets[i].mask != 1.0f) a.unmasked = 0;
+    if (a.run_count) qsort(a.runs, a.run_count, sizeof(ga__mix_run), ga__run_compare);
+    a.unmasked = !additive && a.run_count == clip->track_count;
+    uint32_t merged = 0;
+    for (uint32_t i = 0; i < a.run_count; i++) {
+        const ga__mix_run* run = &a.runs[i];
+        if (run->mask != 1.0f) a.unmasked = 0;
+        if (run->bank == GA_BANK_PROPERTY)
+            for (uint32_t f = 0; f < ga__run_floats(run); f++)
+                mixer->property_kinds[run->offset + f] = (uint8_t)(run->kind + 1);
+        ga__mix_run* last = merged ? &a.runs[merged - 1] : NULL;
+        const int single = run->kind == GA_VALUE_QUATERNION && run->bank == GA_BANK_PROPERTY; /* see ga__run_weights */
+        if (last && !single && last->bank == run->bank && last->kind == run->kind && last->mask == run->mask &&
+            last->offset + ga__run_floats(last) == run->offset)
+            last->count += run->count;
+        else a.runs[merged++] = *run;
+    }
+    a.run_count = merged;
     if (additive) {
+        if (desc->blend == GA_BLEND_ADDITIVE) {
+            ga_sample(clip, desc->reference_time, NULL, &a.reference);
+        } else { /* differences already in the clip: the reference is the identity */
+            float* banks[GA_BANK_COUNT];
+            ga__pose_banks(&a.reference, banks);
+            for (uint32_t bank = 0; bank < GA_BANK_COUNT; bank++)
+                if (banks[bank]) memset(banks[bank], 0, rig->bank_floats[bank] * sizeof(float));
+            for (uint32_t i = 0; i < a.run_count; i++)
+                if (a.runs[i].kind == GA_VALUE_QUATERNION)
+                    for (uint32_t k = 0; k < a.runs[i].count; k++)
+                        banks[a.runs[i].bank][a.runs[i].offset + 4 * k + 3] = 1;
+        }
         /* makeClipAdditive subtracts conj(normalize(reference)) * q: keep the conjugate ready */
-        for (uint32_t i = 0; i < a.target_count; i++) {
-            if (!mixer->bindings[a.targets[i].binding].quaternion) continue;
-            float* r = ga__pose_value(&a.reference, &mixer->bindings[a.targets[i].binding]);
-            double q[4] = {r[0], r[1], r[2], r[3]};
-            double length = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-            if (length == 0) q[0] = q[1] = q[2] = 0, q[3] = 1, length = 1;
-            r[0] = (float)(-q[0] / length), r[1] = (float)(-q[1] / length), r[2] = (float)(-q[2] / length);
-            r[3] = (float)(q[3] / length);
+        float* banks[GA_BANK_COUNT];
+        ga__pose_banks(&a.reference, banks);
+        for (uint32_t i = 0; i < a.run_count; i++) {
+            if (a.runs[i].kind != GA_VALUE_QUATERNION) continue;
+            for (uint32_t k = 0; k < a.runs[i].count; k++) {
+                float* r = banks[a.runs[i].bank] + a.runs[i].offset + 4 * k;
+                double q[4] = {r[0], r[1], r[2], r[3]};
+                double length = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+                if (length == 0) q[0] = q[1] = q[2] = 0, q[3] = 1, length = 1;
+                r[0] = (float)(-q[0] / length), r[1] = (float)(-q[1] / length), r[2] = (float)(-q[2] / length);
+                r[3] = (float)(q[3] / length);
+            }
         }
     }
     uint32_t index = mixer->action_count++;
@@ -459,19 +420,21 @@ static void ga__root_prepare(ga_mixer* m, ga__action* a) {
     a->root_bound = 0;
     a->root_previous_valid = 0;
     if (m->root_slot < 0 || a->blend != GA_BLEND_NORMAL) return;
-    for (uint32_t i = 0; i < a->target_count; i++) {
-        const uint32_t binding = a->targets[i].binding;
-        if (binding / 4 != (uint32_t)m->root_slot) continue;
-        if (binding % 4 == GA_PATH_TRANSLATION || binding % 4 == GA_PATH_ROTATION) {
+    const uint32_t root = (uint32_t)m->root_slot;
+    for (uint32_t i = 0; i < a->run_count; i++) {
+        const ga__mix_run* run = &a->runs[i];
+        const uint32_t first = run->offset, end = run->offset + ga__run_floats(run);
+        if ((run->bank == GA_BANK_TRANSLATION && first <= 3 * root && 3 * root < end) ||
+            (run->bank == GA_BANK_ROTATION && first <= 4 * root && 4 * root < end)) {
             a->root_bound = 1;
-            a->root_mask = a->targets[i].mask;
+            a->root_mask = run->mask;
         }
     }
     if (!a->root_bound) return;
-    ga_sample(a->clip, 0.0f, NULL, &a->sample);
-    ga__root_read(m, &a->sample, a->root_start);
-    ga_sample(a->clip, (float)a->duration, NULL, &a->sample);
-    ga__root_read(m, &a->sample, a->root_end);
+    ga_sample(a->clip, 0.0f, NULL, &m->scratch);
+    ga__root_read(m, &m->scratch, a->root_start);
+    ga_sample(a->clip, (float)a->duration, NULL, &m->scratch);
+    ga__root_read(m, &m->scratch, a->root_end);
 }
 
 /* After the action sampled `pose` at its new time with `weight`: its weighted root delta. */
@@ -643,51 +606,71 @@ static double ga__update_time(ga_mixer* m, uint32_t index, ga__action* a, double
     return time;
 }
 
-/* PropertyMixer.accumulate / accumulateAdditive of every target of the action. */
+/* DISCRETE floats (int / bool): the heaviest layer's value (the earlier activated on ties).
+ * cumulative holds the largest weight so far, cumulative_additive the weight sum (for apply). */
+static void ga__mix_discrete(float* value, const float* incoming, float weight, float* largest, float* sum,
+                             uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) {
+        if (weight > largest[i]) {
+            value[i] = incoming[i];
+            largest[i] = weight;
+        }
+        sum[i] += weight;
+    }
+}
+
+/* The original comes back when the layers' weights leave more than the heaviest layer's weight. */
+static void ga__apply_discrete(float* value, const float* original, float* largest, float* sum, uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) {
+        if (sum[i] < GA__MIX_FULL && 1.0f - sum[i] > largest[i]) value[i] = original[i];
+        largest[i] = 0.0f;
+        sum[i] = 0.0f;
+    }
+}
+
+/* PropertyMixer.accumulate / accumulateAdditive of every run of the action, sampled into the scratch. */
 static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
-    ga__slerp_cache cache;
-    cache.t = -1.0f;
-    float* const values = (float*)m->pose_memory;
-    float* const additives = values + m->pose_bytes / sizeof(float) * 2;
-    const float* const incomings = (const float*)a->sample_memory;
+    const ga__kernels* k = m->kernels;
     if (a->blend == GA_BLEND_ADDITIVE) {
-        const float* const references = (const float*)a->reference_memory;
-        for (uint32_t i = 0; i < a->target_count; i++) {
-            const ga__action_target* t = &a->targets[i];
-            ga__cumulative* c = &m->cumulative[t->binding];
-            const double w = weight * (double)t->mask;
-            float* additive = additives + t->offset;
-            const float* incoming = incomings + t->offset;
-            const float* reference = references + t->offset;
-            if (c->additive == 0) { /* add := identity */
-                for (uint32_t k = 0; k < t->width; k++) additive[k] = 0.0f;
-                if (t->quaternion) additive[3] = 1.0f;
-            }
-            if (t->quaternion) {
-                float delta[4];
-                ga__quat_multiply(reference, incoming, delta);
-                ga__mix_additive(4, 1, additive, delta, w, &cache);
-            } else {
-                const float u = (float)w;
-                for (uint32_t k = 0; k < t->width; k++) additive[k] += (incoming[k] - reference[k]) * u;
-            }
-            c->additive += w;
+        float* references[GA_BANK_COUNT];
+        ga__pose_banks(&a->reference, references);
+        for (uint32_t i = 0; i < a->run_count; i++) {
+            const ga__mix_run* run = &a->runs[i];
+            const uint32_t b = run->bank, o = run->offset;
+            const float w = (float)(weight * (double)run->mask);
+            if (run->kind == GA_VALUE_VECTOR)
+                k->mix_additive_lerp(m->additives[b] + o, m->scratches[b] + o, references[b] + o, w,
+                                     m->cumulative_additive[b] + o, run->count);
+            else if (run->kind == GA_VALUE_QUATERNION)
+                k->mix_additive_slerp(m->additives[b] + o, m->scratches[b] + o, references[b] + o, w,
+                                      ga__run_weights(m->cumulative_additive, run), run->count);
+            /* DISCRETE values have no difference to add */
         }
         return;
     }
-    for (uint32_t i = 0; i < a->target_count; i++) {
-        const ga__action_target* t = &a->targets[i];
-        ga__cumulative* c = &m->cumulative[t->binding];
-        const double w = weight * (double)t->mask;
-        float* value = values + t->offset;
-        const float* incoming = incomings + t->offset;
-        if (c->weight == 0) {
-            memcpy(value, incoming, t->width * sizeof(float));
-            c->weight = w;
-        } else {
-            c->weight += w;
-            ga__mix(t->width, t->quaternion, value, incoming, w / c->weight, &cache);
-        }
+    for (uint32_t i = 0; i < a->run_count; i++) {
+        const ga__mix_run* run = &a->runs[i];
+        const uint32_t b = run->bank, o = run->offset;
+        const float w = (float)(weight * (double)run->mask);
+        if (run->kind == GA_VALUE_VECTOR)
+            k->mix_lerp(m->banks[b] + o, m->scratches[b] + o, w, m->cumulative[b] + o, run->count);
+        else if (run->kind == GA_VALUE_QUATERNION)
+            k->mix_slerp(m->banks[b] + o, m->scratches[b] + o, w, ga__run_weights(m->cumulative, run), run->count);
+        else
+            ga__mix_discrete(m->banks[b] + o, m->scratches[b] + o, w, m->cumulative[b] + o,
+                             m->cumulative_additive[b] + o, run->count);
+    }
+}
+
+/* The first normal layer sampled straight into the mixer pose: only its weights are recorded. */
+static void ga__accumulate_direct(ga_mixer* m, const ga__action* a, double weight) {
+    for (uint32_t i = 0; i < a->run_count; i++) {
+        const ga__mix_run* run = &a->runs[i];
+        float* c = ga__run_weights(m->cumulative, run);
+        const float w = (float)weight; /* direct layers are unmasked */
+        for (uint32_t item = 0; item < run->count; item++) c[item] = w;
+        if (run->kind == GA_VALUE_DISCRETE)
+            for (uint32_t f = 0; f < run->count; f++) m->cumulative_additive[run->bank][run->offset + f] = w;
     }
 }
 
@@ -712,8 +695,8 @@ static void ga__action_advance(ga_mixer* m, uint32_t index, double time, double 
     delta *= ga__update_time_scale(a, time);
     if (a->sync_leader >= 0) delta = 0;
     if (a->root_bound && !a->root_previous_valid) { /* the root where this update starts */
-        ga_sample_ex(a->clip, (float)ga__shown_time(a), NULL, GA_SAMPLE_TARGETS_ONLY, &a->sample);
-        ga__root_read(m, &a->sample, a->root_previous);
+        ga_sample_ex(a->clip, (float)ga__shown_time(a), NULL, GA_SAMPLE_TARGETS_ONLY, &m->scratch);
+        ga__root_read(m, &m->scratch, a->root_previous);
         a->root_previous_valid = 1;
     }
     a->clip_time = ga__update_time(m, index, a, delta);
@@ -721,33 +704,26 @@ static void ga__action_advance(ga_mixer* m, uint32_t index, double time, double 
     if (!(a->update_weight > 0)) a->root_previous_valid = 0;
 }
 
-/* Below this, 1 - weight changes no float of the result: the rest fill of a cross-fade whose float32
- * weights sum to 1 within rounding is skipped. */
-#define GA__REST_FILL_EPSILON 6e-8
-
 /* Second half: sample at the clip time and accumulate (in activation order). */
 static void ga__action_blend(ga_mixer* m, uint32_t index) {
     ga__action* a = &m->actions[index];
     const double weight = a->update_weight, clip_time = a->clip_time;
-    if (weight > 0 && a->target_count) {
-        const int direct = a->unmasked && !m->normal_accumulated;
-        if (direct) {
-            /* The first normal layer of the update copies its values (accumulate with a zero cumulative
-             * weight): sample its targets straight into the mixer pose. */
-            ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->pose);
-            /* The only active action, at full weight, driving every used binding (once each): apply
-             * would neither rest-fill nor add, so neither it nor the cumulative weights are needed. */
-            if (m->active_count == 1 && weight >= 1 - GA__REST_FILL_EPSILON && m->used_count == a->target_count)
-                m->apply_needed = 0;
-            else
-                for (uint32_t i = 0; i < a->target_count; i++) m->cumulative[a->target_bindings[i]].weight = weight;
-        } else {
-            ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &a->sample);
-        }
-        if (a->root_bound) ga__root_accumulate(m, a, direct ? &m->pose : &a->sample, weight);
-        if (!direct) ga__accumulate(m, a, weight);
-        if (a->blend == GA_BLEND_NORMAL) m->normal_accumulated = 1;
+    if (!(weight > 0) || !a->run_count) return;
+    const int direct = a->unmasked && !m->normal_accumulated;
+    if (direct) {
+        /* The first normal layer of the update copies its values (accumulate with a zero cumulative
+         * weight): sample its targets straight into the mixer pose. */
+        ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->pose);
+        /* The only active action, at full weight, driving every used property: apply would neither
+         * rest-fill nor add, so neither it nor the weight sums are needed. */
+        if (m->active_count == 1 && weight >= (double)GA__MIX_FULL) m->apply_needed = 0;
+        else ga__accumulate_direct(m, a, weight);
+    } else {
+        ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->scratch);
     }
+    if (a->root_bound) ga__root_accumulate(m, a, direct ? &m->pose : &m->scratch, weight);
+    if (!direct) ga__accumulate(m, a, weight);
+    if (a->blend == GA_BLEND_NORMAL) m->normal_accumulated = 1;
 }
 
 /* Sync groups (beyond three.js): per group the enabled active member with the largest effective
@@ -782,22 +758,48 @@ static void ga__follow_leaders(ga_mixer* m) {
     }
 }
 
-/* PropertyMixer.apply over the used bindings: rest fill below weight 1, then the additive layers. */
+/* Apply over the property bank's used span, by the kind of each bound float. */
+static void ga__apply_properties(ga_mixer* m, ga__span span) {
+    const ga__kernels* k = m->kernels;
+    const uint32_t b = GA_BANK_PROPERTY;
+    const uint8_t* kinds = m->property_kinds;
+    uint32_t f = span.first;
+    while (f < span.end) {
+        const uint32_t kind = kinds[f];
+        if (kind == GA_VALUE_VECTOR + 1) {
+            uint32_t end = f + 1;
+            while (end < span.end && kinds[end] == kind) end++;
+            k->mix_apply_lerp(m->banks[b] + f, m->originals[b] + f, m->additives[b] + f, m->cumulative[b] + f,
+                              m->cumulative_additive[b] + f, end - f);
+            f = end;
+        } else if (kind == GA_VALUE_QUATERNION + 1 && f + 4 <= span.end) {
+            k->mix_apply_slerp(m->banks[b] + f, m->originals[b] + f, m->additives[b] + f, m->cumulative[b] + f,
+                               m->cumulative_additive[b] + f, 1);
+            f += 4;
+        } else {
+            if (kind == GA_VALUE_DISCRETE + 1)
+                ga__apply_discrete(m->banks[b] + f, m->originals[b] + f, m->cumulative[b] + f,
+                                   m->cumulative_additive[b] + f, 1);
+            f++;
+        }
+    }
+}
+
+/* PropertyMixer.apply over each bank's used span: rest fill below weight 1, then the additive layers. */
 static void ga__apply(ga_mixer* m) {
     if (!m->apply_needed) return;
-    ga__slerp_cache cache;
-    cache.t = -1.0f;
-    for (uint32_t i = 0; i < m->used_count; i++) {
-        const uint32_t id = m->used[i];
-        ga__cumulative* c = &m->cumulative[id];
-        const double weight = c->weight, additive = c->additive;
-        c->weight = 0;
-        c->additive = 0;
-        if (weight >= 1 - GA__REST_FILL_EPSILON && !(additive > 0)) continue;
-        const ga__binding* b = &m->bindings[id];
-        if (weight < 1 - GA__REST_FILL_EPSILON)
-            ga__mix(b->width, b->quaternion, b->value, b->original, 1 - weight, &cache);
-        if (additive > 0) ga__mix_additive(b->width, b->quaternion, b->value, b->additive, 1, &cache);
+    const ga__kernels* k = m->kernels;
+    for (uint32_t b = 0; b < GA_BANK_COUNT; b++) {
+        const ga__span span = m->used[b];
+        if (span.first >= span.end) continue;
+        const uint32_t o = span.first, n = span.end - span.first;
+        if (b == GA_BANK_PROPERTY) ga__apply_properties(m, span);
+        else if (b == GA_BANK_ROTATION)
+            k->mix_apply_slerp(m->banks[b] + o, m->originals[b] + o, m->additives[b] + o, m->cumulative[b] + o / 4,
+                               m->cumulative_additive[b] + o / 4, n / 4);
+        else
+            k->mix_apply_lerp(m->banks[b] + o, m->originals[b] + o, m->additives[b] + o, m->cumulative[b] + o,
+                              m->cumulative_additive[b] + o, n);
     }
 }
 
@@ -836,18 +838,33 @@ void ga_mixer_set_time_scale(ga_mixer* mixer, double time_scale) {
 
 /* ---- activation (AnimationMixer._activateAction / _deactivateAction) ---- */
 
+/* The used span of `bank`: the floats with a use count. */
+static void ga__update_span(ga_mixer* m, uint32_t bank) {
+    const uint32_t* uses = m->use_count_of[bank];
+    uint32_t first = 0, end = m->rig->bank_floats[bank];
+    while (first < end && !uses[first]) first++;
+    while (end > first && !uses[end - 1]) end--;
+    m->used[bank].first = first;
+    m->used[bank].end = end;
+    if (bank == GA_BANK_ROTATION) { /* whole quaternions */
+        m->used[bank].first = first & ~3u;
+        m->used[bank].end = (end + 3u) & ~3u;
+    }
+}
+
 void ga_action_play(ga_mixer* mixer, uint32_t action) {
     ga__action* a = ga__get(mixer, action);
     if (!a || a->active_index >= 0) return;
-    for (uint32_t i = 0; i < a->target_count; i++) {
-        ga__binding* b = &mixer->bindings[a->targets[i].binding];
-        if (b->use_count++ == 0) { /* saveOriginalState */
-            memcpy(b->original, b->value, b->width * sizeof(float));
-            mixer->cumulative[a->targets[i].binding].weight = 0;
-            mixer->cumulative[a->targets[i].binding].additive = 0;
-            b->used_index = mixer->used_count;
-            mixer->used[mixer->used_count++] = a->targets[i].binding;
-        }
+    for (uint32_t i = 0; i < a->run_count; i++) {
+        const ga__mix_run* run = &a->runs[i];
+        uint32_t* uses = mixer->use_count_of[run->bank];
+        const uint32_t end = run->offset + ga__run_floats(run);
+        for (uint32_t f = run->offset; f < end; f++)
+            if (uses[f]++ == 0) mixer->originals[run->bank][f] = mixer->banks[run->bank][f]; /* saveOriginalState */
+        ga__span* span = &mixer->used[run->bank];
+        if (span->first >= span->end) span->first = run->offset, span->end = end;
+        if (run->offset < span->first) span->first = run->offset;
+        if (end > span->end) span->end = end;
     }
     a->active_index = (int32_t)mixer->active_count;
     mixer->active[mixer->active_count++] = action;
@@ -871,15 +888,17 @@ void ga_action_stop(ga_mixer* mixer, uint32_t action) {
     ga__action* a = ga__get(mixer, action);
     if (!a) return;
     if (a->active_index >= 0) {
-        for (uint32_t i = 0; i < a->target_count; i++) {
-            ga__binding* b = &mixer->bindings[a->targets[i].binding];
-            if (--b->use_count == 0) { /* restoreOriginalState */
-                memcpy(b->value, b->original, b->width * sizeof(float));
-                const uint32_t moved = mixer->used[--mixer->used_count];
-                mixer->used[b->used_index] = moved;
-                mixer->bindings[moved].used_index = b->used_index;
-            }
+        uint32_t banks = 0;
+        for (uint32_t i = 0; i < a->run_count; i++) {
+            const ga__mix_run* run = &a->runs[i];
+            uint32_t* uses = mixer->use_count_of[run->bank];
+            const uint32_t end = run->offset + ga__run_floats(run);
+            for (uint32_t f = run->offset; f < end; f++)
+                if (--uses[f] == 0) mixer->banks[run->bank][f] = mixer->originals[run->bank][f]; /* restore */
+            banks |= 1u << run->bank;
         }
+        for (uint32_t bank = 0; bank < GA_BANK_COUNT; bank++)
+            if (banks & (1u << bank)) ga__update_span(mixer, bank);
         /* the last active action takes the stopped one's place */
         uint32_t hole = (uint32_t)a->active_index, last = mixer->active[--mixer->active_count];
         mixer->active[hole] = last;

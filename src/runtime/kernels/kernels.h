@@ -52,19 +52,66 @@ typedef void (*ga__slerp_batch_fn)(const float* a, const float* b, uint32_t coun
 typedef void (*ga__world_fn)(const int32_t* parents, const float* translations, const float* rotations,
                              const float* scales, uint32_t count, float* out);
 
+/* ---- the mixer's blending (mixer.c), three.js PropertyMixer semantics over runs of a pose bank ----
+ * A run is `count` consecutive items one layer drives with one weight (> 0): floats for vectors, x y z w
+ * quaternions for rotations. `cumulative` holds the weight sum of item i at cumulative[i] (for
+ * quaternions one float each, contiguous).
+ * Quaternions mix as three's slerpFlat: unchanged when equal, lerp + normalize at |dot| >= 0.9995, else
+ * the runtime's slerp (ga__quat_slerp_lane at t; within 3e-7 of sin-based slerp). */
+
+/* Normal layer (PropertyMixer.accumulate): c = cumulative + weight, t = weight / c; value := lerp or
+ * slerp(value, incoming, t) (t == 1, the first layer: a copy), cumulative := c. */
+typedef void (*ga__mix_fn)(float* value, const float* incoming, float weight, float* cumulative, uint32_t count);
+
+/* Additive layer (accumulateAdditive), additive := identity first (cumulative == 0), then vectors
+ * additive += (incoming - reference) * weight, quaternions additive := slerp(additive,
+ * additive * (reference * incoming), weight) (reference: the conjugated reference rotation; weight 1:
+ * the product); cumulative += weight. */
+typedef void (*ga__mix_additive_fn)(float* additive, const float* incoming, const float* reference, float weight,
+                                    float* cumulative, uint32_t count);
+
+/* PropertyMixer.apply: below a weight sum of GA__MIX_FULL, value := mix(value, original, 1 - sum);
+ * with additive weight > 0, value := value + additive (quaternions value * additive); then both
+ * weight sums := 0. */
+typedef void (*ga__mix_apply_fn)(float* value, const float* original, const float* additive, float* cumulative,
+                                 float* cumulative_additive, uint32_t count);
+
+/* A weight sum from here on counts as 1 (1 - 6e-8 in float): the rest fill of a cross-fade whose
+ * float32 weights sum to 1 within rounding changes nothing and is skipped. */
+#define GA__MIX_FULL 0.99999994f
+
 typedef struct ga__kernels {
     ga__simd simd;
     const char* name; /* "scalar", "sse2", "avx2", "avx512" */
     ga__lerp_run_fn lerp_run;
     ga__slerp_batch_fn slerp_batch;
     ga__world_fn world;
+    ga__mix_fn mix_lerp, mix_slerp;
+    ga__mix_additive_fn mix_additive_lerp, mix_additive_slerp;
+    ga__mix_apply_fn mix_apply_lerp, mix_apply_slerp;
 } ga__kernels;
+
+/* Mixer kernels shared by several tables: SSE2 runs the scalar ones, AVX-512 the AVX2 ones (the blend
+ * is a small part of an update; 8 lanes cover a rig's rotations in few steps). */
+#define GA__MIX_DECLARE(suffix)                                                                                        \
+    void ga__mix_lerp_##suffix(float* value, const float* incoming, float weight, float* cumulative, uint32_t count);  \
+    void ga__mix_slerp_##suffix(float* value, const float* incoming, float weight, float* cumulative, uint32_t count); \
+    void ga__mix_additive_lerp_##suffix(float* additive, const float* incoming, const float* reference, float weight,  \
+                                        float* cumulative, uint32_t count);                                            \
+    void ga__mix_additive_slerp_##suffix(float* additive, const float* incoming, const float* reference, float weight, \
+                                         float* cumulative, uint32_t count);                                           \
+    void ga__mix_apply_lerp_##suffix(float* value, const float* original, const float* additive, float* cumulative,    \
+                                     float* cumulative_additive, uint32_t count);                                      \
+    void ga__mix_apply_slerp_##suffix(float* value, const float* original, const float* additive, float* cumulative,   \
+                                      float* cumulative_additive, uint32_t count);
+GA__MIX_DECLARE(scalar)
 
 extern const ga__kernels ga__kernels_scalar;
 #ifdef GA__KERNELS_SSE2
 extern const ga__kernels ga__kernels_sse2;
 #endif
 #ifdef GA__KERNELS_AVX2
+GA__MIX_DECLARE(avx2)
 extern const ga__kernels ga__kernels_avx2;
 #endif
 #ifdef GA__KERNELS_AVX512

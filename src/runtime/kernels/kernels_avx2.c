@@ -13,6 +13,7 @@
 
 #    define GA__AVX2_INLINE static inline __attribute__((always_inline, target("avx2")))
 #    define GA__AVX2_FUNCTION static __attribute__((target("avx2")))
+#    define GA__AVX2_SHARED __attribute__((target("avx2"))) /* also in the AVX-512 table (kernels.h) */
 
 /* ---- LINEAR runs ---- */
 
@@ -215,8 +216,332 @@ GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* trans
     }
 }
 
+/* ---- the mixer's blending (see ga__mix_fn); 8 quaternions per step as x, y, z, w lanes ---- */
+
+/* Lane masks of the first `lanes` (1..8) floats, and of the first `lanes` quaternions in each of
+ * the four 8-float vectors of a 32-float quaternion block (2 quaternions per vector). Partial blocks
+ * at the end of a run use masked loads and stores: masked-out elements are never accessed. */
+GA__AVX2_INLINE __m256i ga__first_lanes_x8(uint32_t lanes) {
+    return _mm256_cmpgt_epi32(_mm256_set1_epi32((int)lanes), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+}
+
+GA__AVX2_INLINE __m256i ga__quat_lanes_x8(uint32_t lanes, int vector) {
+    return _mm256_cmpgt_epi32(_mm256_set1_epi32((int)lanes),
+                              _mm256_setr_epi32(2 * vector, 2 * vector, 2 * vector, 2 * vector, 2 * vector + 1,
+                                                2 * vector + 1, 2 * vector + 1, 2 * vector + 1));
+}
+
+/* `lanes` quaternions at q (4 floats each) as x, y, z, w lanes: lane j is quaternion j (0 beyond). */
+GA__AVX2_INLINE void ga__load_quats_x8(const float* q, uint32_t lanes, __m256* out) {
+    __m256 v[4];
+    for (int i = 0; i < 4; i++)
+        v[i] = lanes == 8 ? _mm256_loadu_ps(q + 8 * i) : _mm256_maskload_ps(q + 8 * i, ga__quat_lanes_x8(lanes, i));
+    const __m256 q04 = _mm256_permute2f128_ps(v[0], v[2], 0x20), q15 = _mm256_permute2f128_ps(v[0], v[2], 0x31);
+    const __m256 q26 = _mm256_permute2f128_ps(v[1], v[3], 0x20), q37 = _mm256_permute2f128_ps(v[1], v[3], 0x31);
+    const __m256d xy01 = _mm256_castps_pd(_mm256_unpacklo_ps(q04, q15)),
+                  xy23 = _mm256_castps_pd(_mm256_unpacklo_ps(q26, q37));
+    const __m256d zw01 = _mm256_castps_pd(_mm256_unpackhi_ps(q04, q15)),
+                  zw23 = _mm256_castps_pd(_mm256_unpackhi_ps(q26, q37));
+    out[0] = _mm256_castpd_ps(_mm256_unpacklo_pd(xy01, xy23));
+    out[1] = _mm256_castpd_ps(_mm256_unpackhi_pd(xy01, xy23));
+    out[2] = _mm256_castpd_ps(_mm256_unpacklo_pd(zw01, zw23));
+    out[3] = _mm256_castpd_ps(_mm256_unpackhi_pd(zw01, zw23));
+}
+
+/* Stores lanes 0 .. lanes - 1 of x, y, z, w as quaternions at q. */
+GA__AVX2_INLINE void ga__store_quats_contiguous_x8(const __m256* in, uint32_t lanes, float* q) {
+    const __m256 xy_low = _mm256_unpacklo_ps(in[0], in[1]), xy_high = _mm256_unpackhi_ps(in[0], in[1]);
+    const __m256 zw_low = _mm256_unpacklo_ps(in[2], in[3]), zw_high = _mm256_unpackhi_ps(in[2], in[3]);
+    /* r0 = q0 | q4, r1 = q1 | q5, r2 = q2 | q6, r3 = q3 | q7 */
+    const __m256 r0 = _mm256_castpd_ps(_mm256_unpacklo_pd(_mm256_castps_pd(xy_low), _mm256_castps_pd(zw_low)));
+    const __m256 r1 = _mm256_castpd_ps(_mm256_unpackhi_pd(_mm256_castps_pd(xy_low), _mm256_castps_pd(zw_low)));
+    const __m256 r2 = _mm256_castpd_ps(_mm256_unpacklo_pd(_mm256_castps_pd(xy_high), _mm256_castps_pd(zw_high)));
+    const __m256 r3 = _mm256_castpd_ps(_mm256_unpackhi_pd(_mm256_castps_pd(xy_high), _mm256_castps_pd(zw_high)));
+    __m256 v[4];
+    v[0] = _mm256_permute2f128_ps(r0, r1, 0x20); /* q0 q1 */
+    v[1] = _mm256_permute2f128_ps(r2, r3, 0x20); /* q2 q3 */
+    v[2] = _mm256_permute2f128_ps(r0, r1, 0x31); /* q4 q5 */
+    v[3] = _mm256_permute2f128_ps(r2, r3, 0x31); /* q6 q7 */
+    for (int i = 0; i < 4; i++) {
+        if (lanes == 8) _mm256_storeu_ps(q + 8 * i, v[i]);
+        else if ((uint32_t)(2 * i) < lanes) _mm256_maskstore_ps(q + 8 * i, ga__quat_lanes_x8(lanes, i), v[i]);
+    }
+}
+
+/* The weights of `lanes` quaternions (contiguous floats; 0 beyond). */
+GA__AVX2_INLINE __m256 ga__load_weights_x8(const float* weights, uint32_t lanes) {
+    return lanes == 8 ? _mm256_loadu_ps(weights) : _mm256_maskload_ps(weights, ga__first_lanes_x8(lanes));
+}
+
+GA__AVX2_INLINE void ga__store_weights_x8(__m256 weights, uint32_t lanes, float* out) {
+    if (lanes == 8) _mm256_storeu_ps(out, weights);
+    else _mm256_maskstore_ps(out, ga__first_lanes_x8(lanes), weights);
+}
+
+GA__AVX2_INLINE __m256 ga__select_x8(__m256 mask, __m256 when_set, __m256 otherwise) {
+    return _mm256_blendv_ps(otherwise, when_set, mask);
+}
+
+/* (x, y, z, w) := a * b on 8 lanes: the operations of ga__quat_multiply_scalar. */
+GA__AVX2_INLINE void ga__quat_multiply_x8(const __m256* a, const __m256* b, __m256* out) {
+#    define GA__M(i, j) _mm256_mul_ps(a[i], b[j])
+    out[0] = _mm256_sub_ps(_mm256_add_ps(_mm256_add_ps(GA__M(0, 3), GA__M(3, 0)), GA__M(1, 2)), GA__M(2, 1));
+    out[1] = _mm256_sub_ps(_mm256_add_ps(_mm256_add_ps(GA__M(1, 3), GA__M(3, 1)), GA__M(2, 0)), GA__M(0, 2));
+    out[2] = _mm256_sub_ps(_mm256_add_ps(_mm256_add_ps(GA__M(2, 3), GA__M(3, 2)), GA__M(0, 1)), GA__M(1, 0));
+    out[3] = _mm256_sub_ps(_mm256_sub_ps(_mm256_sub_ps(GA__M(3, 3), GA__M(0, 0)), GA__M(1, 1)), GA__M(2, 2));
+#    undef GA__M
+}
+
+/* ga__sin_ratio_series with per-lane coefficients of u (ga__slerp_coefficients_init's k_i). */
+GA__AVX2_INLINE __m256 ga__series_lanes_x8(__m256 u, __m256 d_minus_one) {
+    static const float inverse_denominator[6] = {1.0f / 3.0f,  1.0f / 10.0f, 1.0f / 21.0f,
+                                                 1.0f / 36.0f, 1.0f / 55.0f, 1.0f / 78.0f};
+    const __m256 one = _mm256_set1_ps(1.0f), u_squared = _mm256_mul_ps(u, u);
+    __m256 r = one;
+    for (int i = 5; i >= 0; i--) {
+        const __m256 k = _mm256_mul_ps(_mm256_sub_ps(u_squared, _mm256_set1_ps((float)((i + 1) * (i + 1)))),
+                                       _mm256_set1_ps(inverse_denominator[i]));
+        r = _mm256_add_ps(one, _mm256_mul_ps(_mm256_mul_ps(d_minus_one, k), r));
+    }
+    return _mm256_mul_ps(u, r);
+}
+
+/* ga__slerp_flat_scalar on 8 lanes with per-lane t: q0 := slerpFlat(q0, q1, t) in the lanes of
+ * `active` (the others may hold anything and are left as they are). */
+GA__AVX2_INLINE void ga__slerp_flat_x8(__m256* q0, const __m256* q1, __m256 t, __m256 active) {
+    const __m256 one = _mm256_set1_ps(1.0f), negative_zero = _mm256_set1_ps(-0.0f);
+    const __m256 equal =
+        _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(q0[0], q1[0], _CMP_EQ_OQ), _mm256_cmp_ps(q0[1], q1[1], _CMP_EQ_OQ)),
+                      _mm256_and_ps(_mm256_cmp_ps(q0[2], q1[2], _CMP_EQ_OQ), _mm256_cmp_ps(q0[3], q1[3], _CMP_EQ_OQ)));
+    const __m256 change = _mm256_andnot_ps(equal, active);
+    if (!_mm256_movemask_ps(change)) return;
+    const __m256 d =
+        _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(q0[0], q1[0]), _mm256_mul_ps(q0[1], q1[1])),
+                                    _mm256_mul_ps(q0[2], q1[2])),
+                      _mm256_mul_ps(q0[3], q1[3]));
+    const __m256 sign = _mm256_and_ps(d, negative_zero);
+    const __m256 abs_d = _mm256_xor_ps(d, sign);
+    const __m256 use_slerp = _mm256_and_ps(change, _mm256_cmp_ps(abs_d, _mm256_set1_ps(0.9995f), _CMP_LT_OQ));
+    __m256 r[4];
+    for (int c = 0; c < 4; c++) r[c] = q0[c];
+    if (_mm256_movemask_ps(use_slerp)) {
+        const __m256 u0 = _mm256_sub_ps(one, t), d_minus_one = _mm256_sub_ps(abs_d, one);
+        __m256 w0 = ga__series_lanes_x8(u0, d_minus_one), w1 = ga__series_lanes_x8(t, d_minus_one);
+        const int wide = _mm256_movemask_ps(
+            _mm256_and_ps(use_slerp, _mm256_cmp_ps(abs_d, _mm256_set1_ps(GA__SLERP_SERIES_MIN_DOT), _CMP_LT_OQ)));
+        if (wide) { /* rare: more than ~91 degrees apart */
+            float dots[8], u0s[8], u1s[8], weights0[8], weights1[8];
+            _mm256_storeu_ps(dots, abs_d);
+            _mm256_storeu_ps(u0s, u0);
+            _mm256_storeu_ps(u1s, t);
+            _mm256_storeu_ps(weights0, w0);
+            _mm256_storeu_ps(weights1, w1);
+            for (int j = 0; j < 8; j++)
+                if (wide & (1 << j)) ga__slerp_weights_libm(dots[j], u0s[j], u1s[j], &weights0[j], &weights1[j]);
+            w0 = _mm256_loadu_ps(weights0);
+            w1 = _mm256_loadu_ps(weights1);
+        }
+        w1 = _mm256_xor_ps(w1, sign);
+        __m256 s[4];
+        for (int c = 0; c < 4; c++) s[c] = _mm256_add_ps(_mm256_mul_ps(w0, q0[c]), _mm256_mul_ps(w1, q1[c]));
+        ga__normalize_x8(&s[0], &s[1], &s[2], &s[3]);
+        for (int c = 0; c < 4; c++) r[c] = ga__select_x8(use_slerp, s[c], r[c]);
+    }
+    const __m256 use_lerp = _mm256_andnot_ps(use_slerp, change);
+    if (_mm256_movemask_ps(use_lerp)) {
+        const __m256 s = _mm256_sub_ps(one, t);
+        const __m256 u =
+            ga__select_x8(_mm256_cmp_ps(d, _mm256_setzero_ps(), _CMP_LT_OQ), _mm256_xor_ps(t, negative_zero), t);
+        __m256 l[4];
+        for (int c = 0; c < 4; c++) l[c] = _mm256_add_ps(_mm256_mul_ps(q0[c], s), _mm256_mul_ps(q1[c], u));
+        ga__normalize_x8(&l[0], &l[1], &l[2], &l[3]);
+        for (int c = 0; c < 4; c++) r[c] = ga__select_x8(use_lerp, l[c], r[c]);
+    }
+    for (int c = 0; c < 4; c++) q0[c] = r[c];
+}
+
+GA__AVX2_SHARED void ga__mix_lerp_avx2(float* value, const float* incoming, float weight, float* cumulative,
+                                       uint32_t count) {
+    const __m256 w = _mm256_set1_ps(weight), one = _mm256_set1_ps(1.0f);
+    uint32_t i = 0;
+    for (; i + 8 <= count; i += 8) {
+        const __m256 c = _mm256_add_ps(_mm256_loadu_ps(cumulative + i), w), t = _mm256_div_ps(w, c),
+                     s = _mm256_sub_ps(one, t);
+        _mm256_storeu_ps(value + i, _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(value + i), s),
+                                                  _mm256_mul_ps(_mm256_loadu_ps(incoming + i), t)));
+        _mm256_storeu_ps(cumulative + i, c);
+    }
+    for (; i < count; i++) {
+        const float c = cumulative[i] + weight, t = weight / c, s = 1.0f - t;
+        value[i] = value[i] * s + incoming[i] * t;
+        cumulative[i] = c;
+    }
+}
+
+/* Quaternions [i, i + lanes) of a run through 8-lane steps: the last 1-7 through padded copies
+ * (identity quaternions, weight 0), never past the caller's arrays. */
+#    define GA__QUAT_STEPS(count, STEP)                                                                                \
+        do {                                                                                                           \
+            uint32_t i = 0;                                                                                            \
+            for (; i + 8 <= (count); i += 8) STEP(i, 8);                                                               \
+            if (i < (count)) STEP(i, (count)-i);                                                                       \
+        } while (0)
+
+GA__AVX2_INLINE void ga__mix_slerp_x8(float* value, const float* incoming, float weight, float* cumulative,
+                                      uint32_t lanes) {
+    __m256 q0[4], q1[4];
+    ga__load_quats_x8(value, lanes, q0);
+    ga__load_quats_x8(incoming, lanes, q1);
+    const __m256 w = _mm256_set1_ps(weight);
+    const __m256 c = _mm256_add_ps(ga__load_weights_x8(cumulative, lanes), w);
+    const __m256 t = _mm256_div_ps(w, c);
+    const __m256 first = _mm256_cmp_ps(t, _mm256_set1_ps(1.0f), _CMP_EQ_OQ);
+    ga__slerp_flat_x8(q0, q1, t, _mm256_andnot_ps(first, _mm256_castsi256_ps(ga__first_lanes_x8(lanes))));
+    for (int k = 0; k < 4; k++) q0[k] = ga__select_x8(first, q1[k], q0[k]);
+    ga__store_quats_contiguous_x8(q0, lanes, value);
+    ga__store_weights_x8(c, lanes, cumulative);
+}
+
+GA__AVX2_SHARED void ga__mix_slerp_avx2(float* value, const float* incoming, float weight, float* cumulative,
+                                        uint32_t count) {
+#    define GA__STEP(i, lanes)                                                                                         \
+        ga__mix_slerp_x8(value + 4 * (size_t)(i), incoming + 4 * (size_t)(i), weight, cumulative + (i), lanes)
+    GA__QUAT_STEPS(count, GA__STEP);
+#    undef GA__STEP
+}
+
+GA__AVX2_SHARED void ga__mix_additive_lerp_avx2(float* additive, const float* incoming, const float* reference,
+                                                float weight, float* cumulative, uint32_t count) {
+    const __m256 w = _mm256_set1_ps(weight), zero = _mm256_setzero_ps();
+    uint32_t i = 0;
+    for (; i + 8 <= count; i += 8) {
+        const __m256 c = _mm256_loadu_ps(cumulative + i);
+        const __m256 base = _mm256_andnot_ps(_mm256_cmp_ps(c, zero, _CMP_EQ_OQ), _mm256_loadu_ps(additive + i));
+        const __m256 delta = _mm256_sub_ps(_mm256_loadu_ps(incoming + i), _mm256_loadu_ps(reference + i));
+        _mm256_storeu_ps(additive + i, _mm256_add_ps(base, _mm256_mul_ps(delta, w)));
+        _mm256_storeu_ps(cumulative + i, _mm256_add_ps(c, w));
+    }
+    for (; i < count; i++) {
+        const float base = cumulative[i] == 0.0f ? 0.0f : additive[i];
+        additive[i] = base + (incoming[i] - reference[i]) * weight;
+        cumulative[i] += weight;
+    }
+}
+
+GA__AVX2_INLINE void ga__mix_additive_slerp_x8(float* additive, const float* incoming, const float* reference,
+                                               float weight, float* cumulative, uint32_t lanes) {
+    __m256 add[4], in[4], ref[4], delta[4], work[4];
+    ga__load_quats_x8(additive, lanes, add);
+    ga__load_quats_x8(incoming, lanes, in);
+    ga__load_quats_x8(reference, lanes, ref);
+    const __m256 c = ga__load_weights_x8(cumulative, lanes);
+    const __m256 first = _mm256_cmp_ps(c, _mm256_setzero_ps(), _CMP_EQ_OQ);
+    for (int k = 0; k < 3; k++) add[k] = _mm256_andnot_ps(first, add[k]);
+    add[3] = ga__select_x8(first, _mm256_set1_ps(1.0f), add[3]);
+    ga__quat_multiply_x8(ref, in, delta);
+    ga__quat_multiply_x8(add, delta, work);
+    if (weight == 1.0f) {
+        for (int k = 0; k < 4; k++) add[k] = work[k];
+    } else {
+        ga__slerp_flat_x8(add, work, _mm256_set1_ps(weight), _mm256_castsi256_ps(ga__first_lanes_x8(lanes)));
+    }
+    ga__store_quats_contiguous_x8(add, lanes, additive);
+    ga__store_weights_x8(_mm256_add_ps(c, _mm256_set1_ps(weight)), lanes, cumulative);
+}
+
+GA__AVX2_SHARED void ga__mix_additive_slerp_avx2(float* additive, const float* incoming, const float* reference,
+                                                 float weight, float* cumulative, uint32_t count) {
+#    define GA__STEP(i, lanes)                                                                                         \
+        ga__mix_additive_slerp_x8(additive + 4 * (size_t)(i), incoming + 4 * (size_t)(i), reference + 4 * (size_t)(i), \
+                                  weight, cumulative + (i), lanes)
+    GA__QUAT_STEPS(count, GA__STEP);
+#    undef GA__STEP
+}
+
+GA__AVX2_SHARED void ga__mix_apply_lerp_avx2(float* value, const float* original, const float* additive,
+                                             float* cumulative, float* cumulative_additive, uint32_t count) {
+    const __m256 one = _mm256_set1_ps(1.0f), full = _mm256_set1_ps(GA__MIX_FULL), zero = _mm256_setzero_ps();
+    uint32_t i = 0;
+    for (; i + 8 <= count; i += 8) {
+        const __m256 c = _mm256_loadu_ps(cumulative + i), ca = _mm256_loadu_ps(cumulative_additive + i);
+        const __m256 fill = _mm256_cmp_ps(c, full, _CMP_LT_OQ), add = _mm256_cmp_ps(ca, zero, _CMP_GT_OQ);
+        if (_mm256_movemask_ps(_mm256_or_ps(fill, add))) {
+            __m256 v = _mm256_loadu_ps(value + i);
+            const __m256 t = _mm256_sub_ps(one, c), s = _mm256_sub_ps(one, t);
+            v = ga__select_x8(fill, _mm256_add_ps(_mm256_mul_ps(v, s), _mm256_mul_ps(_mm256_loadu_ps(original + i), t)),
+                              v);
+            v = ga__select_x8(add, _mm256_add_ps(v, _mm256_loadu_ps(additive + i)), v);
+            _mm256_storeu_ps(value + i, v);
+        }
+        _mm256_storeu_ps(cumulative + i, zero);
+        _mm256_storeu_ps(cumulative_additive + i, zero);
+    }
+    for (; i < count; i++) {
+        float v = value[i];
+        if (cumulative[i] < GA__MIX_FULL) {
+            const float t = 1.0f - cumulative[i], s = 1.0f - t;
+            v = v * s + original[i] * t;
+        }
+        if (cumulative_additive[i] > 0.0f) v = v + additive[i];
+        value[i] = v;
+        cumulative[i] = 0.0f;
+        cumulative_additive[i] = 0.0f;
+    }
+}
+
+GA__AVX2_INLINE void ga__mix_apply_slerp_x8(float* value, const float* original, const float* additive,
+                                            float* cumulative, float* cumulative_additive, uint32_t lanes) {
+    const __m256 one = _mm256_set1_ps(1.0f), used = _mm256_castsi256_ps(ga__first_lanes_x8(lanes));
+    const __m256 c = ga__load_weights_x8(cumulative, lanes);
+    const __m256 ca = ga__load_weights_x8(cumulative_additive, lanes);
+    const __m256 fill = _mm256_and_ps(used, _mm256_cmp_ps(c, _mm256_set1_ps(GA__MIX_FULL), _CMP_LT_OQ));
+    const __m256 add = _mm256_cmp_ps(ca, _mm256_setzero_ps(), _CMP_GT_OQ);
+    if (_mm256_movemask_ps(_mm256_or_ps(fill, add))) {
+        __m256 q[4];
+        ga__load_quats_x8(value, lanes, q);
+        if (_mm256_movemask_ps(fill)) {
+            __m256 o[4];
+            ga__load_quats_x8(original, lanes, o);
+            const __m256 t = _mm256_sub_ps(one, c);
+            const __m256 copy = _mm256_and_ps(fill, _mm256_cmp_ps(t, one, _CMP_EQ_OQ));
+            ga__slerp_flat_x8(q, o, t, _mm256_andnot_ps(copy, fill));
+            for (int k = 0; k < 4; k++) q[k] = ga__select_x8(copy, o[k], q[k]);
+        }
+        if (_mm256_movemask_ps(add)) {
+            __m256 a[4], work[4];
+            ga__load_quats_x8(additive, lanes, a);
+            ga__quat_multiply_x8(q, a, work);
+            for (int k = 0; k < 4; k++) q[k] = ga__select_x8(add, work[k], q[k]);
+        }
+        ga__store_quats_contiguous_x8(q, lanes, value);
+    }
+    ga__store_weights_x8(_mm256_setzero_ps(), lanes, cumulative);
+    ga__store_weights_x8(_mm256_setzero_ps(), lanes, cumulative_additive);
+}
+
+GA__AVX2_SHARED void ga__mix_apply_slerp_avx2(float* value, const float* original, const float* additive,
+                                              float* cumulative, float* cumulative_additive, uint32_t count) {
+#    define GA__STEP(i, lanes)                                                                                         \
+        ga__mix_apply_slerp_x8(value + 4 * (size_t)(i), original + 4 * (size_t)(i), additive + 4 * (size_t)(i),        \
+                               cumulative + (i), cumulative_additive + (i), lanes)
+    GA__QUAT_STEPS(count, GA__STEP);
+#    undef GA__STEP
+}
+#    undef GA__QUAT_STEPS
+
 #    undef GA__AVX2_INLINE
 #    undef GA__AVX2_FUNCTION
+#    undef GA__AVX2_SHARED
 
-const ga__kernels ga__kernels_avx2 = {GA__SIMD_AVX2, "avx2", ga__lerp_run_avx2, ga__slerp_batch_avx2, ga__world_avx2};
+const ga__kernels ga__kernels_avx2 = {GA__SIMD_AVX2,
+                                      "avx2",
+                                      ga__lerp_run_avx2,
+                                      ga__slerp_batch_avx2,
+                                      ga__world_avx2,
+                                      ga__mix_lerp_avx2,
+                                      ga__mix_slerp_avx2,
+                                      ga__mix_additive_lerp_avx2,
+                                      ga__mix_additive_slerp_avx2,
+                                      ga__mix_apply_lerp_avx2,
+                                      ga__mix_apply_slerp_avx2};
 #endif /* GA__KERNELS_AVX2 */

@@ -258,8 +258,31 @@ GA__AVX512_FUNCTION void ga__world_avx512(const int32_t* parents, const float* t
     }
 }
 
-const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512, "avx512", ga__lerp_run_avx512, ga__slerp_batch_avx512,
-                                        ga__world_avx512};
+#    ifdef GA__KERNELS_AVX2
+const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
+                                        "avx512",
+                                        ga__lerp_run_avx512,
+                                        ga__slerp_batch_avx512,
+                                        ga__world_avx512,
+                                        ga__mix_lerp_avx2,
+                                        ga__mix_slerp_avx2,
+                                        ga__mix_additive_lerp_avx2,
+                                        ga__mix_additive_slerp_avx2,
+                                        ga__mix_apply_lerp_avx2,
+                                        ga__mix_apply_slerp_avx2};
+#    else /* built with GA_NO_AVX2: the scalar blend */
+const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
+                                        "avx512",
+                                        ga__lerp_run_avx512,
+                                        ga__slerp_batch_avx512,
+                                        ga__world_avx512,
+                                        ga__mix_lerp_scalar,
+                                        ga__mix_slerp_scalar,
+                                        ga__mix_additive_lerp_scalar,
+                                        ga__mix_additive_slerp_scalar,
+                                        ga__mix_apply_lerp_scalar,
+                                        ga__mix_apply_slerp_scalar};
+#    endif
 #    undef GA__AVX512_INLINE
 #    undef GA__AVX512_FUNCTION
 #endif /* GA__KERNELS_AVX512 */

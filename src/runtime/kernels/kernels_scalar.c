@@ -36,5 +36,117 @@ static void ga__world_scalar(const int32_t* parents, const float* translations, 
     }
 }
 
-const ga__kernels ga__kernels_scalar = {GA__SIMD_SCALAR, "scalar", ga__lerp_run_scalar, ga__slerp_batch_scalar,
-                                        ga__world_scalar};
+/* ---- the mixer's blending (see ga__mix_fn) ---- */
+
+/* three's slerpFlat(q, q1, t) into q for t in (0, 1): unchanged when equal; |dot| < 0.9995: the
+ * runtime's slerp at t, else lerp on the short path and normalize. */
+static void ga__slerp_flat_scalar(float* q, const float* q1, float t) {
+    const float x0 = q[0], y0 = q[1], z0 = q[2], w0 = q[3], x1 = q1[0], y1 = q1[1], z1 = q1[2], w1 = q1[3];
+    if (x0 == x1 && y0 == y1 && z0 == z1 && w0 == w1) return;
+    const float dot = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1;
+    if (fabsf(dot) < 0.9995f) {
+        ga__slerp_coefficients c;
+        ga__slerp_coefficients_init(t, &c);
+        ga__quat_slerp_lane(x0, y0, z0, w0, x1, y1, z1, w1, &c, q);
+        return;
+    }
+    const float s = 1.0f - t, u = dot < 0.0f ? -t : t;
+    ga__quat_normalize4(x0 * s + x1 * u, y0 * s + y1 * u, z0 * s + z1 * u, w0 * s + w1 * u, q);
+}
+
+/* out = a * b (Hamilton product); out may alias neither. */
+static void ga__quat_multiply_scalar(const float* a, const float* b, float* out) {
+    out[0] = a[0] * b[3] + a[3] * b[0] + a[1] * b[2] - a[2] * b[1];
+    out[1] = a[1] * b[3] + a[3] * b[1] + a[2] * b[0] - a[0] * b[2];
+    out[2] = a[2] * b[3] + a[3] * b[2] + a[0] * b[1] - a[1] * b[0];
+    out[3] = a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2];
+}
+
+void ga__mix_lerp_scalar(float* value, const float* incoming, float weight, float* cumulative, uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) {
+        const float c = cumulative[i] + weight, t = weight / c, s = 1.0f - t;
+        value[i] = value[i] * s + incoming[i] * t;
+        cumulative[i] = c;
+    }
+}
+
+void ga__mix_slerp_scalar(float* value, const float* incoming, float weight, float* cumulative, uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) {
+        float* q = value + 4 * (size_t)i;
+        const float c = cumulative[i] + weight, t = weight / c;
+        if (t == 1.0f) memcpy(q, incoming + 4 * (size_t)i, 4 * sizeof(float));
+        else ga__slerp_flat_scalar(q, incoming + 4 * (size_t)i, t);
+        cumulative[i] = c;
+    }
+}
+
+void ga__mix_additive_lerp_scalar(float* additive, const float* incoming, const float* reference, float weight,
+                                  float* cumulative, uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) {
+        const float base = cumulative[i] == 0.0f ? 0.0f : additive[i];
+        additive[i] = base + (incoming[i] - reference[i]) * weight;
+        cumulative[i] += weight;
+    }
+}
+
+void ga__mix_additive_slerp_scalar(float* additive, const float* incoming, const float* reference, float weight,
+                                   float* cumulative, uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) {
+        float* add = additive + 4 * (size_t)i;
+        float* c = cumulative + i;
+        if (*c == 0.0f) add[0] = add[1] = add[2] = 0.0f, add[3] = 1.0f;
+        float delta[4], work[4];
+        ga__quat_multiply_scalar(reference + 4 * (size_t)i, incoming + 4 * (size_t)i, delta);
+        ga__quat_multiply_scalar(add, delta, work);
+        if (weight == 1.0f) memcpy(add, work, sizeof work);
+        else ga__slerp_flat_scalar(add, work, weight);
+        *c += weight;
+    }
+}
+
+void ga__mix_apply_lerp_scalar(float* value, const float* original, const float* additive, float* cumulative,
+                               float* cumulative_additive, uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) {
+        float v = value[i];
+        if (cumulative[i] < GA__MIX_FULL) {
+            const float t = 1.0f - cumulative[i], s = 1.0f - t;
+            v = v * s + original[i] * t;
+        }
+        if (cumulative_additive[i] > 0.0f) v = v + additive[i];
+        value[i] = v;
+        cumulative[i] = 0.0f;
+        cumulative_additive[i] = 0.0f;
+    }
+}
+
+void ga__mix_apply_slerp_scalar(float* value, const float* original, const float* additive, float* cumulative,
+                                float* cumulative_additive, uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) {
+        float* q = value + 4 * (size_t)i;
+        const size_t f = 4 * (size_t)i;
+        if (cumulative[i] < GA__MIX_FULL) {
+            const float t = 1.0f - cumulative[i];
+            if (t == 1.0f) memcpy(q, original + f, 4 * sizeof(float));
+            else ga__slerp_flat_scalar(q, original + f, t);
+        }
+        if (cumulative_additive[i] > 0.0f) {
+            float work[4];
+            ga__quat_multiply_scalar(q, additive + f, work);
+            memcpy(q, work, sizeof work);
+        }
+        cumulative[i] = 0.0f;
+        cumulative_additive[i] = 0.0f;
+    }
+}
+
+const ga__kernels ga__kernels_scalar = {GA__SIMD_SCALAR,
+                                        "scalar",
+                                        ga__lerp_run_scalar,
+                                        ga__slerp_batch_scalar,
+                                        ga__world_scalar,
+                                        ga__mix_lerp_scalar,
+                                        ga__mix_slerp_scalar,
+                                        ga__mix_additive_lerp_scalar,
+                                        ga__mix_additive_slerp_scalar,
+                                        ga__mix_apply_lerp_scalar,
+                                        ga__mix_apply_slerp_scalar};

@@ -196,5 +196,16 @@ static void ga__world_sse2(const int32_t* parents, const float* translations, co
     }
 }
 
-const ga__kernels ga__kernels_sse2 = {GA__SIMD_SSE2, "sse2", ga__lerp_run_sse2, ga__slerp_batch_sse2, ga__world_sse2};
+/* The mixer's blending runs the scalar reference here (kernels.h, GA__MIX_DECLARE). */
+const ga__kernels ga__kernels_sse2 = {GA__SIMD_SSE2,
+                                      "sse2",
+                                      ga__lerp_run_sse2,
+                                      ga__slerp_batch_sse2,
+                                      ga__world_sse2,
+                                      ga__mix_lerp_scalar,
+                                      ga__mix_slerp_scalar,
+                                      ga__mix_additive_lerp_scalar,
+                                      ga__mix_additive_slerp_scalar,
+                                      ga__mix_apply_lerp_scalar,
+                                      ga__mix_apply_slerp_scalar};
 #endif /* GA__KERNELS_SSE2 */
