@@ -174,8 +174,7 @@ static void free_instance(instance* in) {
 static void frame(const assets* a, bench_case c, instance* in, double dt) {
     if (c == CASE_BASE) {
         double duration = ga_clip_duration(a->walk);
-        in->time += dt;
-        if (in->time >= duration) in->time -= duration;
+        in->time = fmod(in->time + dt, duration); /* as the action's repeat: every instance at its own phase */
         ga_sample(a->walk, (float)in->time, in->cursor, &in->pose);
         ga_pose_world(a->rig, &in->pose, in->world);
         return;

@@ -91,12 +91,12 @@ typedef struct ga__span {
 } ga__span;
 
 struct ga_mixer {
+    void* memory; /* the allocation holding the mixer and all its arrays (64-byte aligned from `memory`) */
     ga_allocator allocator;
     const ga_rig* rig;
     const ga__kernels* kernels;
     double time, time_scale;
-    void* pose_memory; /* pose, original, additive, scratch, cumulative, cumulative_additive: six poses */
-    size_t pose_bytes;
+    size_t pose_bytes; /* pose, original, additive, scratch, cumulative, cumulative_additive: six poses */
     ga_pose pose, original, additive, scratch;
     float* banks[GA_BANK_COUNT];               /* pose */
     float* originals[GA_BANK_COUNT];           /* original */
@@ -189,9 +189,29 @@ ga_result ga_mixer_create(const ga_rig* rig, const ga_mixer_options* options, ga
     ga_allocator allocator = ga__allocator_or_default(options ? &options->allocator : &none);
     uint32_t max_actions = options && options->max_actions ? options->max_actions : GA__DEFAULT_MAX_ACTIONS;
     uint32_t max_events = options && options->max_events ? options->max_events : GA__DEFAULT_MAX_EVENTS;
-    ga_mixer* m = (ga_mixer*)ga__alloc(&allocator, sizeof *m);
-    if (!m) return GA_ERROR_OUT_OF_MEMORY;
-    memset(m, 0, sizeof *m);
+    /* One block, the data every update touches first (the mixer, the active list, its pose, the actions)
+     * together: with thousands of mixers each update then touches few pages. */
+    const size_t pose_bytes = (ga_pose_bytes(rig) + 15u) & ~(size_t)15u;
+    uint64_t total_floats = 0;
+    for (uint32_t bank = 0; bank < GA_BANK_COUNT; bank++) total_floats += rig->bank_floats[bank];
+    const uint32_t property_floats = rig->bank_floats[GA_BANK_PROPERTY];
+    ga__layout layout = {0, false};
+    ga__layout_add(&layout, 1, sizeof(ga_mixer));
+    const uint64_t at_active = ga__layout_add(&layout, max_actions, sizeof(uint32_t));
+    layout.size = (layout.size + 63u) & ~(uint64_t)63u; /* the pose on cache lines, as a caller's aligned pose */
+    const uint64_t at_pose = ga__layout_add(&layout, 1, pose_bytes);
+    const uint64_t at_actions = ga__layout_add(&layout, max_actions, sizeof(ga__action));
+    const uint64_t at_events = ga__layout_add(&layout, max_events, sizeof(ga_mixer_event));
+    const uint64_t at_poses = ga__layout_add(&layout, GA__MIXER_POSES - 1, pose_bytes);
+    const uint64_t at_uses = ga__layout_add(&layout, total_floats, sizeof(uint32_t));
+    const uint64_t at_kinds = ga__layout_add(&layout, property_floats, 1);
+    if (layout.overflow) return GA_ERROR_OUT_OF_MEMORY;
+    uint8_t* memory = (uint8_t*)ga__alloc(&allocator, (size_t)layout.size + 64u);
+    if (!memory) return GA_ERROR_OUT_OF_MEMORY;
+    uint8_t* block = memory + (64u - ((uintptr_t)memory & 63u)) % 64u;
+    memset(block, 0, (size_t)layout.size); /* also the weight sums and use counts: 0 */
+    ga_mixer* m = (ga_mixer*)block;
+    m->memory = memory;
     m->allocator = allocator;
     m->rig = rig;
     m->kernels = rig->kernels ? rig->kernels : &ga__kernels_scalar;
@@ -199,33 +219,22 @@ ga_result ga_mixer_create(const ga_rig* rig, const ga_mixer_options* options, ga
     m->root_slot = -1;
     m->max_actions = max_actions;
     m->max_events = max_events;
-    m->pose_bytes = (ga_pose_bytes(rig) + 15u) & ~(size_t)15u;
-    uint64_t total_floats = 0;
-    for (uint32_t bank = 0; bank < GA_BANK_COUNT; bank++) total_floats += rig->bank_floats[bank];
-    const uint32_t property_floats = rig->bank_floats[GA_BANK_PROPERTY];
-    m->pose_memory = m->pose_bytes ? ga__alloc_array(&allocator, GA__MIXER_POSES, m->pose_bytes) : NULL;
-    m->use_counts =
-        total_floats ? (uint32_t*)ga__alloc_array(&allocator, (size_t)total_floats, sizeof(uint32_t)) : NULL;
-    m->property_kinds = property_floats ? (uint8_t*)ga__alloc(&allocator, property_floats) : NULL;
-    m->actions = (ga__action*)ga__alloc_array(&allocator, max_actions, sizeof(ga__action));
-    m->active = (uint32_t*)ga__alloc_array(&allocator, max_actions, sizeof(uint32_t));
-    m->events = (ga_mixer_event*)ga__alloc_array(&allocator, max_events, sizeof(ga_mixer_event));
-    if ((m->pose_bytes && !m->pose_memory) || (total_floats && !m->use_counts) ||
-        (property_floats && !m->property_kinds) || !m->actions || !m->active || !m->events) {
-        ga_mixer_free(m);
-        return GA_ERROR_OUT_OF_MEMORY;
-    }
-    if (total_floats) memset(m->use_counts, 0, (size_t)total_floats * sizeof(uint32_t));
-    if (property_floats) memset(m->property_kinds, 0, property_floats);
-    uint8_t* block = (uint8_t*)m->pose_memory;
+    m->pose_bytes = pose_bytes;
+    m->active = (uint32_t*)(block + at_active);
+    m->actions = (ga__action*)(block + at_actions);
+    m->events = (ga_mixer_event*)(block + at_events);
+    m->use_counts = total_floats ? (uint32_t*)(block + at_uses) : NULL;
+    m->property_kinds = property_floats ? block + at_kinds : NULL;
     ga_pose weights, weights_additive;
     ga_pose* poses[GA__MIXER_POSES] = {&m->pose, &m->original, &m->additive, &m->scratch, &weights, &weights_additive};
-    for (uint32_t i = 0; i < GA__MIXER_POSES; i++)
-        if (ga_pose_init(rig, block ? block + i * m->pose_bytes : NULL, m->pose_bytes, poses[i]) != GA_SUCCESS) {
-            ga_mixer_free(m);
+    for (uint32_t i = 0; i < GA__MIXER_POSES; i++) {
+        uint8_t* at = i == 0 ? block + at_pose : block + at_poses + (i - 1) * pose_bytes;
+        if (ga_pose_init(rig, pose_bytes ? at : NULL, pose_bytes, poses[i]) != GA_SUCCESS) {
+            ga__free(&allocator, memory);
             return GA_ERROR_INVALID_ARGUMENT;
         }
-    if (block) memset(block + 4 * m->pose_bytes, 0, 2 * m->pose_bytes); /* the weight sums start at 0 */
+    }
+    if (pose_bytes) memset(block + at_poses + 3 * pose_bytes, 0, 2 * pose_bytes); /* the weight sums start at 0 */
     ga__pose_banks(&m->pose, m->banks);
     ga__pose_banks(&m->original, m->originals);
     ga__pose_banks(&m->additive, m->additives);
@@ -252,13 +261,7 @@ void ga_mixer_free(ga_mixer* mixer) {
     ga_allocator allocator = mixer->allocator;
     if (mixer->actions)
         for (uint32_t i = 0; i < mixer->action_count; i++) ga__action_release(&allocator, &mixer->actions[i]);
-    ga__free(&allocator, mixer->pose_memory);
-    ga__free(&allocator, mixer->use_counts);
-    ga__free(&allocator, mixer->property_kinds);
-    ga__free(&allocator, mixer->actions);
-    ga__free(&allocator, mixer->active);
-    ga__free(&allocator, mixer->events);
-    ga__free(&allocator, mixer);
+    ga__free(&allocator, mixer->memory); /* one block (ga_mixer_create) */
 }
 
 /* Whether a clip target is a property of this rig's pose the mixer can bind. */
