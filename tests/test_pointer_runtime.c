@@ -1,6 +1,7 @@
 /* KHR_animation_pointer at runtime: rig properties, pointer tracks in raw clips and clips, sampling
  * per value type and interpolation, pointers and classic channels on the same node giving the same
- * bits, NaN and out-of-range key values, and the property API's argument checks. Expected values are
+ * bits, NaN and out-of-range key values, the property API's argument checks, and the mixer blending
+ * property clips. Expected values are
  * computed here from the glTF formulas (Appendix C), independently of the library. */
 #include "rt_fixture.h"
 
@@ -613,6 +614,74 @@ static void test_rest_values_and_arguments(void** state) {
     rt_stop(&r);
 }
 
+/* ---- the mixer ----------------------------------------------------------------------------------- */
+
+/* Two pointer clips mixed as three.js's PropertyMixer mixes numbers: a float property lerps by the
+ * layers' weights (and the original fills a weight sum below 1), a bool takes the heaviest layer's
+ * value (the original when the weights leave more than that). */
+static void test_mixer_blends_properties(void** state) {
+    (void)state;
+    rt_builder* b = calloc(1, sizeof *b);
+    const float times[] = {0.0f, 1.0f}, low[] = {0.2f, 0.2f}, high[] = {0.6f, 0.6f};
+    const unsigned char hidden[] = {0, 0}, shown[] = {1, 1};
+    int in = rt_floats(b, times, 2, "SCALAR"), a_low = rt_floats(b, low, 2, "SCALAR");
+    int a_high = rt_floats(b, high, 2, "SCALAR");
+    int a_hidden = rt_accessor(b, hidden, sizeof hidden, 5121, 2, "SCALAR", "");
+    int a_shown = rt_accessor(b, shown, sizeof shown, 5121, 2, "SCALAR", "");
+    char* metallic0 = pointer_channel(0, P_METALLIC);
+    char* visible1 = pointer_channel(1, P_VISIBLE);
+    char* animations =
+        ts_format("[{\"samplers\":[{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d,"
+                  "\"interpolation\":\"STEP\"}],\"channels\":[%s,%s]},"
+                  "{\"samplers\":[{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d,"
+                  "\"interpolation\":\"STEP\"}],\"channels\":[%s,%s]}]",
+                  in, a_low, in, a_hidden, metallic0, visible1, in, a_high, in, a_shown, metallic0, visible1);
+    ga_document* doc = objects_document(b, animations);
+    free(animations);
+    free(metallic0);
+    free(visible1);
+    free(b);
+    rt_runtime r;
+    rt_start(&r, doc);
+    ga_clip* second = NULL;
+    assert_int_equal(ga_clip_create(doc, r.rig, 1, NULL, &second), GA_SUCCESS);
+    ga_mixer* mixer = NULL;
+    assert_int_equal(ga_mixer_create(r.rig, NULL, &mixer), GA_SUCCESS);
+    ga_action_desc desc;
+    memset(&desc, 0, sizeof desc);
+    uint32_t actions[2];
+    desc.clip = r.clip;
+    assert_int_equal(ga_mixer_add_action(mixer, &desc, &actions[0]), GA_SUCCESS);
+    desc.clip = second;
+    assert_int_equal(ga_mixer_add_action(mixer, &desc, &actions[1]), GA_SUCCESS);
+    ga_action_play(mixer, actions[0]);
+    ga_action_play(mixer, actions[1]);
+    const int32_t metallic = ga_rig_find_property(r.rig, P_METALLIC), visible = ga_rig_find_property(r.rig, P_VISIBLE);
+    assert_true(metallic >= 0 && visible >= 0);
+    float v = 0;
+    const struct {
+        double w0, w1, metallic, visible;
+    } cases[] = {
+        {0.25, 0.75, 0.2 * 0.25 + 0.6 * 0.75, 1}, /* the heavier layer shows the node */
+        {0.75, 0.25, 0.2 * 0.75 + 0.6 * 0.25, 0}, /* the heavier layer hides it */
+        {0.25, 0.0, 0.2 * 0.25 + 1.0 * 0.75, 1},  /* weight 0.25: the original (metallic 1, visible) fills */
+        {0.6, 0.0, 0.2 * 0.6 + 1.0 * 0.4, 0},     /* 0.6 outweighs the remaining 0.4 */
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        ga_action_set_weight(mixer, actions[0], cases[i].w0);
+        ga_action_set_weight(mixer, actions[1], cases[i].w1);
+        ga_mixer_update(mixer, 0.1);
+        const ga_pose* pose = ga_mixer_pose(mixer);
+        assert_int_equal(ga_pose_property(r.rig, pose, (uint32_t)metallic, &v, 1), GA_SUCCESS);
+        RT_ASSERT_NEAR(v, cases[i].metallic, 1e-6);
+        assert_int_equal(ga_pose_property(r.rig, pose, (uint32_t)visible, &v, 1), GA_SUCCESS);
+        assert_true(v == (float)cases[i].visible);
+    }
+    ga_mixer_free(mixer);
+    ga_clip_free(second);
+    rt_stop(&r);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rig_lists_the_pointers),
@@ -623,6 +692,7 @@ int main(void) {
         cmocka_unit_test(test_discrete_needs_step),
         cmocka_unit_test(test_overlapping_targets),
         cmocka_unit_test(test_rest_values_and_arguments),
+        cmocka_unit_test(test_mixer_blends_properties),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
