@@ -81,7 +81,7 @@ typedef struct play_options {
     const char* script;
     const char* output;
     play_format format;
-    char** quick_actions;
+    const char** quick_actions;
     size_t quick_action_count;
     double dt;
     long count;
@@ -1146,22 +1146,20 @@ static void print_help(void) {
           stdout);
 }
 
-static int usage_error(const char* message, const char* argument) {
-    fprintf(stderr, "error: %s", message);
-    if (argument) fprintf(stderr, " '%s'", argument);
-    fputs("\nRun 'gltfanim play --help' for usage.\n", stderr);
-    return CLI_USAGE;
-}
+static const char* const verb = "play";
 
+enum { OPT_SCRIPT = 256, OPT_FORMAT, OPT_ACTION, OPT_DT, OPT_COUNT, OPT_SAMPLE_EVERY, OPT_TIME_SCALE };
+
+/* CLI_OK to go on, -1 after --help, else the exit code to stop with. */
 static int parse_arguments(int argc, char** argv, play_options* o) {
-    static const struct option long_options[] = {{"script", required_argument, NULL, 's'},
-                                                 {"format", required_argument, NULL, 'f'},
+    static const struct option long_options[] = {{"script", required_argument, NULL, OPT_SCRIPT},
+                                                 {"format", required_argument, NULL, OPT_FORMAT},
                                                  {"output", required_argument, NULL, 'o'},
-                                                 {"action", required_argument, NULL, 'a'},
-                                                 {"dt", required_argument, NULL, 'd'},
-                                                 {"count", required_argument, NULL, 'n'},
-                                                 {"sample-every", required_argument, NULL, 'k'},
-                                                 {"time-scale", required_argument, NULL, 't'},
+                                                 {"action", required_argument, NULL, OPT_ACTION},
+                                                 {"dt", required_argument, NULL, OPT_DT},
+                                                 {"count", required_argument, NULL, OPT_COUNT},
+                                                 {"sample-every", required_argument, NULL, OPT_SAMPLE_EVERY},
+                                                 {"time-scale", required_argument, NULL, OPT_TIME_SCALE},
                                                  {"help", no_argument, NULL, 'h'},
                                                  {NULL, 0, NULL, 0}};
     memset(o, 0, sizeof *o);
@@ -1169,50 +1167,48 @@ static int parse_arguments(int argc, char** argv, play_options* o) {
     o->count = 60;
     o->sample_every = 1;
     o->time_scale = 1;
-    o->quick_actions = (char**)calloc((size_t)argc + 1, sizeof(char*));
+    o->quick_actions = (const char**)calloc((size_t)argc + 1, sizeof(const char*));
     if (!o->quick_actions) return CLI_INVALID_INPUT;
-    optind = 1;
-    opterr = 0;
-    int c;
-    while ((c = getopt_long(argc, argv, ":o:h", long_options, NULL)) != -1) {
-        double number;
+    int first = 1, c;
+    while ((c = cli_getopt(argc, argv, ":o:h", long_options, &first)) != -1) {
+        const char* value = cli_optarg();
+        unsigned long long number = 0;
+        int code = CLI_OK;
         switch (c) {
-        case 's': o->script = optarg; break;
-        case 'o': o->output = optarg; break;
-        case 'a': o->quick_actions[o->quick_action_count++] = optarg; break;
-        case 'f':
-            if (strcmp(optarg, "json") == 0) o->format = PLAY_JSON;
-            else if (strcmp(optarg, "table") == 0) o->format = PLAY_TABLE;
-            else return usage_error("unknown format (expected json or table):", optarg);
+        case OPT_SCRIPT: o->script = value; break;
+        case 'o': o->output = value; break;
+        case OPT_ACTION: o->quick_actions[o->quick_action_count++] = value; break;
+        case OPT_FORMAT:
+            if (strcmp(value, "json") == 0) o->format = PLAY_JSON;
+            else if (strcmp(value, "table") == 0) o->format = PLAY_TABLE;
+            else code = cli_usage(verb, "unknown format '%s' (expected json or table)", value);
             break;
-        case 'd':
-            if (!cli_parse_double(optarg, &o->dt) || !(o->dt >= 0) || !isfinite(o->dt))
-                return usage_error("--dt needs a number >= 0, got", optarg);
+        case OPT_DT:
+            if (!cli_parse_double(value, &o->dt) || !(o->dt >= 0) || !isfinite(o->dt))
+                code = cli_usage(verb, "--dt needs a number >= 0, got '%s'", value);
             break;
-        case 't':
-            if (!cli_parse_double(optarg, &o->time_scale) || !isfinite(o->time_scale))
-                return usage_error("--time-scale needs a number, got", optarg);
+        case OPT_TIME_SCALE:
+            if (!cli_parse_double(value, &o->time_scale) || !isfinite(o->time_scale))
+                code = cli_usage(verb, "--time-scale needs a number, got '%s'", value);
             break;
-        case 'n':
-        case 'k':
-            if (!cli_parse_double(optarg, &number) || number < 1 || number > 1e8 || number != floor(number))
-                return usage_error(c == 'n' ? "--count needs an integer >= 1, got"
-                                            : "--sample-every needs an integer >= 1, got",
-                                   optarg);
-            if (c == 'n') o->count = (long)number;
+        case OPT_COUNT:
+        case OPT_SAMPLE_EVERY:
+            code = cli_count_option(verb, c == OPT_COUNT ? "--count" : "--sample-every", value, 100000000ull, &number);
+            if (code == CLI_OK && number < 1)
+                code = cli_usage(verb, "%s needs a whole number >= 1, got '%s'",
+                                 c == OPT_COUNT ? "--count" : "--sample-every", value);
+            if (c == OPT_COUNT) o->count = (long)number;
             else o->sample_every = (long)number;
             break;
         case 'h': print_help(); return -1;
-        case ':': return usage_error("missing value for", argv[optind - 1]);
-        default: return usage_error("unknown option", argv[optind - 1]);
+        default: return cli_getopt_error(verb, c, argv);
         }
+        if (code != CLI_OK) return code;
     }
-    if (optind < argc) o->path = argv[optind++];
-    if (optind < argc) return usage_error("unexpected argument", argv[optind]);
-    if (!o->path) return usage_error("missing FILE", NULL);
-    if (!o->script && !o->quick_action_count)
-        return usage_error("give --script SCENARIO or at least one --action", NULL);
-    if (o->script && o->quick_action_count) return usage_error("--script and --action exclude each other", NULL);
+    int code = cli_one_operand(verb, argc, argv, &o->path);
+    if (code != CLI_OK) return code;
+    if (!o->script && !o->quick_action_count) return cli_usage(verb, "give --script SCENARIO or at least one --action");
+    if (o->script && o->quick_action_count) return cli_usage(verb, "--script and --action exclude each other");
     return CLI_OK;
 }
 
@@ -1225,7 +1221,7 @@ int cli_play(int argc, char** argv) {
     play_options o;
     int code = parse_arguments(argc, argv, &o);
     if (code != CLI_OK) {
-        free(o.quick_actions);
+        free((void*)o.quick_actions);
         return code < 0 ? CLI_OK : code;
     }
     ga_document* doc = NULL;
@@ -1237,22 +1233,18 @@ int cli_play(int argc, char** argv) {
     memset(&st, 0, sizeof st);
     st.doc = doc;
     st.format = o.format;
-    st.out = stdout;
-    if (code == CLI_OK && o.output) {
-        st.out = fopen(o.output, "w");
-        if (!st.out) {
-            fprintf(stderr, "error: cannot write '%s'\n", o.output);
-            code = CLI_INVALID_INPUT;
+    st.out = stdout; /* -o: stdout goes to a temporary file that becomes OUT only when all went well */
+    cli_output output;
+    if (code == CLI_OK) {
+        code = cli_output_begin(verb, o.output, &output);
+        if (code == CLI_OK) {
+            code = run_scenario(&st, &scenario, base_name(o.path), o.script ? base_name(o.script) : "-");
+            code = cli_output_end(verb, &output, code);
         }
-    }
-    if (code == CLI_OK) code = run_scenario(&st, &scenario, base_name(o.path), o.script ? base_name(o.script) : "-");
-    if (st.out && st.out != stdout && fclose(st.out) != 0 && code == CLI_OK) {
-        fprintf(stderr, "error: cannot write '%s'\n", o.output);
-        code = CLI_INVALID_INPUT;
     }
     teardown(&st);
     free_scenario(&scenario);
     ga_document_free(doc);
-    free(o.quick_actions);
+    free((void*)o.quick_actions);
     return code;
 }
