@@ -31,6 +31,12 @@ GA__AVX2_FUNCTION void ga__lerp_run_avx2(const float* restrict v0, const float* 
         _mm256_storeu_ps(out + i, _mm256_add_ps(a, _mm256_mul_ps(uu, _mm256_sub_ps(_mm256_loadu_ps(v1 + i), a))));
         i += 8;
     }
+    if (i < count && count >= 8) { /* the last 8 floats again (out does not alias the keys) */
+        i = count - 8;
+        const __m256 a = _mm256_loadu_ps(v0 + i);
+        _mm256_storeu_ps(out + i, _mm256_add_ps(a, _mm256_mul_ps(uu, _mm256_sub_ps(_mm256_loadu_ps(v1 + i), a))));
+        return;
+    }
     if (i + 4 <= count) {
         const __m128 a = _mm_loadu_ps(v0 + i), u4 = _mm256_castps256_ps128(uu);
         _mm_storeu_ps(out + i, _mm_add_ps(a, _mm_mul_ps(u4, _mm_sub_ps(_mm_loadu_ps(v1 + i), a))));
@@ -126,7 +132,10 @@ GA__AVX2_FUNCTION void ga__slerp_batch_avx2(const float* a, const float* b, uint
     ga__slerp_coefficients_init(u, &c);
     uint32_t i = 0;
     for (; i + 8 <= count; i += 8) ga__slerp_x8(a + i, b + i, count, &c, exact, targets + i, 8, rotations);
-    if (i < count) { /* the last 1-7 rotations through a padded copy (identity lanes) */
+    if (i < count && count >= 8) { /* the last 8 again: lanes are independent, rewriting a rotation gives its bits */
+        i = count - 8;
+        ga__slerp_x8(a + i, b + i, count, &c, exact, targets + i, 8, rotations);
+    } else if (i < count) { /* fewer than 8 in all: a padded copy (identity lanes) */
         float pa[32], pb[32];
         for (uint32_t comp = 0; comp < 4; comp++)
             for (uint32_t j = 0; j < 8; j++) {
@@ -204,7 +213,13 @@ GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* trans
         ga__local_x8(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, block);
         for (uint32_t j = 0; j < 8; j++) ga__world_slot(&previous, block + j, 8, slot + j, parents[slot + j], out);
     }
-    if (slot < n) { /* the last 1-7 slots through a padded copy */
+    if (slot < n && n >= 8) { /* the local entries of the last 8 slots, of which the first 8 - left are done */
+        const uint32_t start = n - 8;
+        ga__local_x8(translations + 3 * (size_t)start, rotations + 4 * (size_t)start, scales + 3 * (size_t)start,
+                     block);
+        for (uint32_t j = slot - start; j < 8; j++)
+            ga__world_slot(&previous, block + j, 8, start + j, parents[start + j], out);
+    } else if (slot < n) { /* fewer than 8 slots in all: a padded copy */
         const uint32_t left = n - slot;
         float t[24] = {0}, q[32] = {0}, s[24] = {0};
         memcpy(t, translations + 3 * (size_t)slot, 3 * sizeof(float) * left);

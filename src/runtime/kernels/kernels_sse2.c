@@ -21,6 +21,12 @@ static void ga__lerp_run_sse2(const float* restrict v0, const float* restrict v1
         const __m128 a = _mm_loadu_ps(v0 + i);
         _mm_storeu_ps(out + i, _mm_add_ps(a, _mm_mul_ps(uu, _mm_sub_ps(_mm_loadu_ps(v1 + i), a))));
     }
+    if (i < count && count >= 4) { /* the last 4 floats again (out does not alias the keys) */
+        i = count - 4;
+        const __m128 a = _mm_loadu_ps(v0 + i);
+        _mm_storeu_ps(out + i, _mm_add_ps(a, _mm_mul_ps(uu, _mm_sub_ps(_mm_loadu_ps(v1 + i), a))));
+        return;
+    }
     for (; i < count; i++) out[i] = v0[i] + u * (v1[i] - v0[i]);
 }
 
@@ -120,7 +126,10 @@ static void ga__slerp_batch_sse2(const float* a, const float* b, uint32_t count,
     ga__slerp_coefficients_x4 v;
     ga__slerp_coefficients_x4_init(&c, &v);
     for (; i + 4 <= count; i += 4) ga__slerp_x4(a + i, b + i, count, &c, &v, exact, targets + i, 4, rotations);
-    if (i < count) { /* the last 1-3 rotations through a padded copy (identity lanes) */
+    if (i < count && count >= 4) { /* the last 4 again: lanes are independent, rewriting a rotation gives its bits */
+        i = count - 4;
+        ga__slerp_x4(a + i, b + i, count, &c, &v, exact, targets + i, 4, rotations);
+    } else if (i < count) { /* fewer than 4 in all: a padded copy (identity lanes) */
         float pa[16], pb[16];
         for (uint32_t comp = 0; comp < 4; comp++)
             for (uint32_t j = 0; j < 4; j++) {
@@ -187,6 +196,14 @@ static void ga__world_sse2(const int32_t* parents, const float* translations, co
     for (; slot + 4 <= n; slot += 4) {
         ga__local_x4(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, block);
         for (uint32_t j = 0; j < 4; j++) ga__world_slot(&previous, block + j, 4, slot + j, parents[slot + j], out);
+    }
+    if (slot < n && n >= 4) { /* the local entries of the last 4 slots, of which the first 4 - left are done */
+        const uint32_t start = n - 4;
+        ga__local_x4(translations + 3 * (size_t)start, rotations + 4 * (size_t)start, scales + 3 * (size_t)start,
+                     block);
+        for (uint32_t j = slot - start; j < 4; j++)
+            ga__world_slot(&previous, block + j, 4, start + j, parents[start + j], out);
+        slot = n;
     }
     for (; slot < n; slot++) {
         float local[12];
