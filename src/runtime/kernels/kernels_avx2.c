@@ -6,8 +6,6 @@
 
 #ifdef GA__KERNELS_AVX2
 #    include "runtime/anim_math.h"
-#    define GA__COLUMNS_ROOT_OUT_OF_LINE 1 /* see ga__columns_local */
-#    include "runtime/kernels/columns_x4.h"
 
 #    include <immintrin.h>
 
@@ -148,7 +146,15 @@ GA__AVX2_FUNCTION void ga__slerp_batch_avx2(const float* a, const float* b, uint
 }
 
 /* ---- world pass: local matrices 8 slots at a time (SIMD across slots), then each slot times its
- * parent (columns_x4.h, VEX-encoded here). */
+ * parent with two columns per 256-bit vector.
+ *
+ * A slot's world matrix is held as two vectors of interleaved columns, [c0x c1x c0y c1y c0z c1z c0w c1w]
+ * and the same for c2 and c3. Its product with a local matrix L then takes three multiplies per
+ * vector: D_i * [L_0j L_0k L_0j L_0k ...], where D_i = [c_ix c_ix c_iy c_iy ...] is parent column i
+ * with each entry doubled (one vmovsldup / vmovshdup from the parent's vectors) and the local entries
+ * of the column pair (j, k) come as one 64-bit broadcast. Each lane performs the operations of
+ * ga__affine_mul12 in its order; the translation column's "+ P3" is added to the c2 lanes as -0.0,
+ * which leaves every value (-0.0 included) unchanged, so the bits are those of the scalar path. */
 
 /* Lanes j = 0..7 of v[3 * j + c] for c = 0, 1, 2 (24 contiguous floats, 8 xyz triples). Each output
  * takes its elements from disjoint positions of the three loads: one blend pair, one permute. */
@@ -162,7 +168,18 @@ GA__AVX2_INLINE void ga__load_xyz_x8(const float* v, __m256* x, __m256* y, __m25
     *z = _mm256_permutevar8x32_ps(z_mixed, _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7));
 }
 
-/* The ga__trs_to_affine12 entries of 8 consecutive slots: out[8 * e + j] = entry e of slot j. */
+/* Where slot j (0..7) of a block finds its local entry pair p (0..5): block + 16 * p + ga__pair_offset[j]
+ * holds (entry a, entry b) of the pairs (0, 3), (1, 4), (2, 5), (6, 9), (7, 10), (8, 11) of the
+ * ga__trs_to_affine12 order: the unpacks that interleave two entries keep slots 0 1 4 5 in one vector,
+ * 2 3 6 7 in the other. */
+static const uint8_t ga__pair_offset[8] = {0, 2, 8, 10, 4, 6, 12, 14};
+
+GA__AVX2_INLINE void ga__store_pair_x8(__m256 a, __m256 b, float* out) {
+    _mm256_storeu_ps(out, _mm256_unpacklo_ps(a, b));
+    _mm256_storeu_ps(out + 8, _mm256_unpackhi_ps(a, b));
+}
+
+/* The ga__trs_to_affine12 entries of 8 consecutive slots as 6 interleaved pairs (ga__pair_offset). */
 GA__AVX2_INLINE void ga__local_x8(const float* t, const float* q, const float* s, float* out) {
     const __m256 q01 = _mm256_loadu_ps(q), q23 = _mm256_loadu_ps(q + 8), q45 = _mm256_loadu_ps(q + 16),
                  q67 = _mm256_loadu_ps(q + 24);
@@ -190,35 +207,97 @@ GA__AVX2_INLINE void ga__local_x8(const float* t, const float* q, const float* s
     __m256 s0, s1, s2, t0, t1, t2;
     ga__load_xyz_x8(s, &s0, &s1, &s2);
     ga__load_xyz_x8(t, &t0, &t1, &t2);
-    _mm256_storeu_ps(out, _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, yy), zz), s0));
-    _mm256_storeu_ps(out + 8, _mm256_mul_ps(_mm256_add_ps(xy, wz), s0));
-    _mm256_storeu_ps(out + 16, _mm256_mul_ps(_mm256_sub_ps(xz, wy), s0));
-    _mm256_storeu_ps(out + 24, _mm256_mul_ps(_mm256_sub_ps(xy, wz), s1));
-    _mm256_storeu_ps(out + 32, _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), zz), s1));
-    _mm256_storeu_ps(out + 40, _mm256_mul_ps(_mm256_add_ps(yz, wx), s1));
-    _mm256_storeu_ps(out + 48, _mm256_mul_ps(_mm256_add_ps(xz, wy), s2));
-    _mm256_storeu_ps(out + 56, _mm256_mul_ps(_mm256_sub_ps(yz, wx), s2));
-    _mm256_storeu_ps(out + 64, _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), yy), s2));
-    _mm256_storeu_ps(out + 72, t0);
-    _mm256_storeu_ps(out + 80, t1);
-    _mm256_storeu_ps(out + 88, t2);
+    const __m256 e0 = _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, yy), zz), s0);
+    const __m256 e1 = _mm256_mul_ps(_mm256_add_ps(xy, wz), s0);
+    const __m256 e2 = _mm256_mul_ps(_mm256_sub_ps(xz, wy), s0);
+    const __m256 e3 = _mm256_mul_ps(_mm256_sub_ps(xy, wz), s1);
+    const __m256 e4 = _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), zz), s1);
+    const __m256 e5 = _mm256_mul_ps(_mm256_add_ps(yz, wx), s1);
+    const __m256 e6 = _mm256_mul_ps(_mm256_add_ps(xz, wy), s2);
+    const __m256 e7 = _mm256_mul_ps(_mm256_sub_ps(yz, wx), s2);
+    const __m256 e8 = _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), yy), s2);
+    ga__store_pair_x8(e0, e3, out);
+    ga__store_pair_x8(e1, e4, out + 16);
+    ga__store_pair_x8(e2, e5, out + 32);
+    ga__store_pair_x8(e6, t0, out + 48);
+    ga__store_pair_x8(e7, t1, out + 64);
+    ga__store_pair_x8(e8, t2, out + 80);
+}
+
+/* A world matrix as interleaved column pairs (see above). */
+typedef struct ga__pairs {
+    __m256 c01, c23;
+} ga__pairs;
+
+GA__AVX2_INLINE __m256 ga__pair_broadcast(const float* pair) {
+    return _mm256_castpd_ps(_mm256_broadcast_sd((const double*)(const void*)pair));
+}
+
+/* The local matrix itself (a root slot: rare, out of line so that the common path keeps its
+ * broadcasts from memory). */
+static __attribute__((noinline, target("avx2"))) ga__pairs ga__pairs_local(const float* m) {
+    ga__pairs r;
+    r.c01 = _mm256_setr_ps(m[0], m[1], m[16], m[17], m[32], m[33], 0.0f, 0.0f);
+    r.c23 = _mm256_setr_ps(m[48], m[49], m[64], m[65], m[80], m[81], 0.0f, 1.0f);
+    return r;
+}
+
+/* World of `slot` from its local entry pairs at m (block + ga__pair_offset[j]); `previous` holds the
+ * world of slot - 1 and is replaced. */
+GA__AVX2_INLINE void ga__world_slot_x8(ga__pairs* previous, const float* m, uint32_t slot, int32_t parent, float* out) {
+    ga__pairs world;
+    if (parent < 0) {
+        world = ga__pairs_local(m);
+    } else {
+        __m256 d0, d1, d2, d3;
+        if (parent == (int32_t)slot - 1) {
+            d0 = _mm256_moveldup_ps(previous->c01);
+            d1 = _mm256_movehdup_ps(previous->c01);
+            d2 = _mm256_moveldup_ps(previous->c23);
+            d3 = previous->c23; /* only its odd lanes (the translation column) are used */
+        } else {
+            const float* p = out + 16 * (size_t)parent;
+            const __m256i low = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3),
+                          high = _mm256_setr_epi32(4, 4, 5, 5, 6, 6, 7, 7);
+            const __m256 p01 = _mm256_loadu_ps(p), p23 = _mm256_loadu_ps(p + 8);
+            d0 = _mm256_permutevar8x32_ps(p01, low);
+            d1 = _mm256_permutevar8x32_ps(p01, high);
+            d2 = _mm256_permutevar8x32_ps(p23, low);
+            d3 = _mm256_permutevar8x32_ps(p23, high);
+        }
+        const __m256 t = _mm256_blend_ps(_mm256_set1_ps(-0.0f), d3, 0xAA); /* -0 P3x -0 P3y -0 P3z -0 P3w */
+        world.c01 = _mm256_add_ps(
+            _mm256_add_ps(_mm256_mul_ps(d0, ga__pair_broadcast(m)), _mm256_mul_ps(d1, ga__pair_broadcast(m + 16))),
+            _mm256_mul_ps(d2, ga__pair_broadcast(m + 32)));
+        world.c23 = _mm256_add_ps(
+            _mm256_add_ps(_mm256_mul_ps(d0, ga__pair_broadcast(m + 48)), _mm256_mul_ps(d1, ga__pair_broadcast(m + 64))),
+            _mm256_add_ps(_mm256_mul_ps(d2, ga__pair_broadcast(m + 80)), t));
+    }
+    /* back to column-major, the last row as 0 0 0 1 */
+    const __m256i columns = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+    const __m256 w_row = _mm256_setr_ps(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    float* o = out + 16 * (size_t)slot;
+    _mm256_storeu_ps(o, _mm256_blend_ps(_mm256_permutevar8x32_ps(world.c01, columns), _mm256_setzero_ps(), 0x88));
+    _mm256_storeu_ps(o + 8, _mm256_blend_ps(_mm256_permutevar8x32_ps(world.c23, columns), w_row, 0x88));
+    *previous = world;
 }
 
 GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* translations, const float* rotations,
                                       const float* scales, uint32_t n, float* out) {
-    ga__columns previous = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
+    ga__pairs previous = {_mm256_setzero_ps(), _mm256_setzero_ps()};
     float block[96];
     uint32_t slot = 0;
     for (; slot + 8 <= n; slot += 8) {
         ga__local_x8(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, block);
-        for (uint32_t j = 0; j < 8; j++) ga__world_slot(&previous, block + j, 8, slot + j, parents[slot + j], out);
+        for (uint32_t j = 0; j < 8; j++)
+            ga__world_slot_x8(&previous, block + ga__pair_offset[j], slot + j, parents[slot + j], out);
     }
     if (slot < n && n >= 8) { /* the local entries of the last 8 slots, of which the first 8 - left are done */
         const uint32_t start = n - 8;
         ga__local_x8(translations + 3 * (size_t)start, rotations + 4 * (size_t)start, scales + 3 * (size_t)start,
                      block);
         for (uint32_t j = slot - start; j < 8; j++)
-            ga__world_slot(&previous, block + j, 8, start + j, parents[start + j], out);
+            ga__world_slot_x8(&previous, block + ga__pair_offset[j], start + j, parents[start + j], out);
     } else if (slot < n) { /* fewer than 8 slots in all: a padded copy */
         const uint32_t left = n - slot;
         float t[24] = {0}, q[32] = {0}, s[24] = {0};
@@ -226,7 +305,8 @@ GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* trans
         memcpy(q, rotations + 4 * (size_t)slot, 4 * sizeof(float) * left);
         memcpy(s, scales + 3 * (size_t)slot, 3 * sizeof(float) * left);
         ga__local_x8(t, q, s, block);
-        for (uint32_t j = 0; j < left; j++) ga__world_slot(&previous, block + j, 8, slot + j, parents[slot + j], out);
+        for (uint32_t j = 0; j < left; j++)
+            ga__world_slot_x8(&previous, block + ga__pair_offset[j], slot + j, parents[slot + j], out);
     }
 }
 
