@@ -12,3 +12,6 @@ if(GA_LIBM)
 endif()
   set_target_properties(bench_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
+# bench_sample --threads runs ga_sample_world_batch on pthreads
+find_package(Threads REQUIRED)
+target_link_libraries(bench_sample PRIVATE Threads::Threads)

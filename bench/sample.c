@@ -1,7 +1,7 @@
 /* Sampling benchmark: ns per node per sample for ga_sample alone and ga_sample + ga_pose_world,
  * sequential playback (1/60 s steps, wrapping at the clip end) and random times, with 1 instance and
  * with 1000 instances sharing one clip (each with its own pose, cursor and world matrices).
- *   bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--json] [CORPUS_DIR]
+ *   bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--threads N] [--json] [CORPUS_DIR]
  *   (CORPUS_DIR defaults to ../shared/corpus, relative to the current directory; --help explains)
  * Assets: the corpus' CesiumMan, pab run and the pab character's 15 s atlas clip (animation 0), a generated 67-node character-like rig
  * with a 60 s clip at 30 fps, and a generated 1000-node rig (10 s at 30 fps); every generated node
@@ -10,6 +10,7 @@
 #include "bench_common.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -20,11 +21,13 @@
 enum { RANDOM_TIMES = 4096, MAX_REPEATS = 99, MANY = 1000 };
 
 static const char usage[] =
-    "usage: bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--json] [CORPUS_DIR]\n"
+    "usage: bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--threads N] [--json] [CORPUS_DIR]\n"
     "  --reps N       median of N measurements per cell (default 5)\n"
     "  --samples N    node samples per measurement (default 3e6; small values for callgrind)\n"
     "  --only TEXT    only the assets whose label contains TEXT\n"
     "  --kernel PATH  auto (default), scalar, sse2, avx2 or avx512: the rigs' ga_runtime_options.kernel_path\n"
+    "  --threads N    instead of the table: 1000 instances, seq + world, through ga_sample_world_batch on 1 and\n"
+    "                 on N pthreads (disjoint instance ranges), wall time per frame, and the scaling\n"
     "  --json         one JSON object on stdout (CPU model, kernel path, ns per node per cell) instead of the table\n"
     "  CORPUS_DIR     the shared corpus (default ../shared/corpus)\n";
 
@@ -35,6 +38,7 @@ static const char* only = NULL;
 static unsigned kernel_path = GA_KERNEL_PATH_AUTO;
 static int json_output = 0;
 static int json_rows = 0;
+static int thread_count = 0; /* --threads: the batch scaling rows instead of the table */
 
 typedef struct instance {
     ga_pose pose;
@@ -295,6 +299,111 @@ static void bench_row(const bench_asset* a, const float* randoms) {
     for (int i = 0; i < MANY; i++) instance_free(&many[i]);
 }
 
+/* ---- --threads: ga_sample_world_batch over pthreads ---------------------------------------------- */
+
+enum { MAX_THREADS = 64 };
+
+typedef struct batch_job {
+    const ga_sample_batch* batch;
+    uint32_t first, end;
+} batch_job;
+
+static void* batch_job_run(void* argument) {
+    const batch_job* j = (const batch_job*)argument;
+    if (ga_sample_world_batch(j->batch, j->first, j->end) != GA_SUCCESS) abort();
+    return NULL;
+}
+
+static double wall_seconds(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* Median wall ns per node of frames of the whole batch (sequential playback) on `threads` threads
+ * (1: the calling thread, no pthread). The threads are created per frame, as a simple job system
+ * would hand out ranges; at 1000 x 68 nodes a frame is about a millisecond, so the creation cost is
+ * part of what the scaling shows. */
+static double measure_batch(const bench_asset* a, ga_sample_batch* batch, float* times, uint32_t threads) {
+    const float duration = ga_clip_duration(a->clip);
+    const double nodes = ga_rig_node_count(a->rig), count = batch->count;
+    const uint32_t frames = (uint32_t)fmax(2.0, node_samples / (nodes * count));
+    double results[MAX_REPEATS];
+    for (int r = 0; r < repeats; r++) {
+        const double start = wall_seconds();
+        for (uint32_t f = 0; f < frames; f++) {
+            for (uint32_t i = 0; i < batch->count; i++) {
+                times[i] += 1.0f / 60.0f;
+                if (times[i] > duration) times[i] -= duration;
+            }
+            if (threads == 1) {
+                if (ga_sample_world_batch(batch, 0, batch->count) != GA_SUCCESS) abort();
+                continue;
+            }
+            pthread_t ids[MAX_THREADS];
+            batch_job jobs[MAX_THREADS];
+            for (uint32_t t = 0; t < threads; t++) {
+                jobs[t].batch = batch;
+                jobs[t].first = (uint32_t)((uint64_t)batch->count * t / threads);
+                jobs[t].end = (uint32_t)((uint64_t)batch->count * (t + 1) / threads);
+                if (pthread_create(&ids[t], NULL, batch_job_run, &jobs[t]) != 0) abort();
+            }
+            for (uint32_t t = 0; t < threads; t++) pthread_join(ids[t], NULL);
+        }
+        results[r] = (wall_seconds() - start) * 1e9 / ((double)frames * count * nodes);
+    }
+    for (int i = 1; i < repeats; i++)
+        for (int j = i; j > 0 && results[j] < results[j - 1]; j--) {
+            double x = results[j];
+            results[j] = results[j - 1];
+            results[j - 1] = x;
+        }
+    return results[repeats / 2];
+}
+
+static void bench_threads_row(const bench_asset* a) {
+    static ga_pose poses[MANY];
+    static float times[MANY];
+    static void* memory[MANY];
+    const size_t bytes = ga_pose_bytes(a->rig), matrices = 16 * (size_t)ga_rig_node_count(a->rig);
+    const size_t tracks = ga_clip_track_count(a->clip);
+    uint32_t* cursors = (uint32_t*)calloc(tracks * MANY + 1, sizeof(uint32_t));
+    float* worlds = (float*)aligned_alloc(64, sizeof(float) * matrices * MANY);
+    if (!cursors || !worlds) abort();
+    srand(5);
+    const float duration = ga_clip_duration(a->clip);
+    for (int i = 0; i < MANY; i++) {
+        memory[i] = aligned_alloc(64, (bytes + 63u) & ~(size_t)63u);
+        if (!memory[i] || ga_pose_init(a->rig, memory[i], bytes, &poses[i]) != GA_SUCCESS) abort();
+        times[i] = duration * (float)((double)rand() / RAND_MAX);
+    }
+    ga_sample_batch batch;
+    memset(&batch, 0, sizeof batch);
+    batch.clip = a->clip;
+    batch.count = MANY;
+    batch.times = times;
+    batch.cursors = cursors;
+    batch.poses = poses;
+    batch.worlds = worlds;
+    const double one = measure_batch(a, &batch, times, 1);
+    const double many = measure_batch(a, &batch, times, (uint32_t)thread_count);
+    if (json_output) {
+        printf("%s\n    {\"asset\":", json_rows++ ? "," : "");
+        bench_json_string(stdout, a->label);
+        printf(
+            ",\"nodes\":%u,\"instances\":%d,\"threads\":%d,\"wall_ns_per_node\":{\"1_thread\":%.3f,\"n_threads\":%.3f},"
+            "\"scaling\":%.3f}",
+            ga_rig_node_count(a->rig), MANY, thread_count, one, many, one / many);
+    } else {
+        printf("| %-24s | %5u | %8.2f | %8.2f | %6.2fx |\n", a->label, ga_rig_node_count(a->rig), one, many,
+               one / many);
+    }
+    fflush(stdout);
+    for (int i = 0; i < MANY; i++) free(memory[i]);
+    free(cursors);
+    free(worlds);
+}
+
 static int asset_open(bench_asset* a, const char* label, ga_document* doc) {
     memset(a, 0, sizeof *a);
     a->label = label;
@@ -324,7 +433,8 @@ static void run_asset(const char* label, ga_document* (*open)(const char*, const
     if (asset_open(&a, label, doc)) {
         float duration = ga_clip_duration(a.clip);
         for (int i = 0; i < RANDOM_TIMES; i++) randoms[i] = duration * (float)((double)rand() / RAND_MAX);
-        bench_row(&a, randoms);
+        if (thread_count) bench_threads_row(&a);
+        else bench_row(&a, randoms);
     }
     asset_close(&a);
 }
@@ -365,6 +475,10 @@ int main(int argc, char** argv) {
                 return 2;
             }
             kernel_path = (unsigned)path;
+        } else if (!strcmp(argv[i], "--threads") && i + 1 < argc) {
+            thread_count = atoi(argv[++i]);
+            if (thread_count < 1) thread_count = 1;
+            if (thread_count > MAX_THREADS) thread_count = MAX_THREADS;
         } else if (!strcmp(argv[i], "--json")) {
             json_output = 1;
         } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
@@ -386,16 +500,24 @@ int main(int argc, char** argv) {
     if (json_output) {
         printf("{");
         bench_json_header(stdout, "sample", path_name);
-        printf(",\"reps\":%d,\"node_samples\":%.0f,\"clock\":\"thread_cpu\",\"rows\":[", repeats, node_samples);
+        printf(",\"reps\":%d,\"node_samples\":%.0f,\"clock\":\"%s\",\"rows\":[", repeats, node_samples,
+               thread_count ? "wall" : "thread_cpu");
     } else {
         char cpu[256];
         bench_cpu_model(cpu, sizeof cpu);
-        printf("gltfanim %s: ns per node per sample (median of %d), 1 core, %s, kernel path %s\n\n", ga_version(),
-               repeats, cpu, path_name);
-        printf("| %-24s | %5s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s |\n", "asset", "nodes",
-               "tracks", "dur s", "1 seq", "1 seq+w", "1 rnd", "1 rnd+w", "1k seq", "1k sq+w", "1k rnd", "1k rd+w");
-        printf("|%s|\n", "--------------------------|-------|--------|--------|--------|--------|--------|--------|----"
-                         "----|--------|--------|--------");
+        printf("gltfanim %s: ns per node per sample (median of %d), %s, %s, kernel path %s\n\n", ga_version(), repeats,
+               thread_count ? "pthreads" : "1 core", cpu, path_name);
+        if (thread_count) {
+            printf("ga_sample_world_batch, %d instances, seq + world, wall ns per node per sample:\n\n", MANY);
+            printf("| %-24s | %5s | %8s | %8s | %7s |\n|---|---|---|---|---|\n", "asset", "nodes", "1 thread",
+                   thread_count == 1 ? "1 thread" : "threads", "scaling");
+        } else {
+            printf("| %-24s | %5s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s | %6s |\n", "asset", "nodes",
+                   "tracks", "dur s", "1 seq", "1 seq+w", "1 rnd", "1 rnd+w", "1k seq", "1k sq+w", "1k rnd", "1k rd+w");
+            printf("|%s|\n",
+                   "--------------------------|-------|--------|--------|--------|--------|--------|--------|----"
+                   "----|--------|--------|--------");
+        }
     }
     run_asset("cesium_man (corpus)", corpus_document, corpus, "real/ozz_cesium_man/cesium_man.gltf", randoms);
     run_asset("pab_run (corpus)", corpus_document, corpus, "real/pab/pab_run.glb", randoms);
@@ -404,7 +526,7 @@ int main(int argc, char** argv) {
     run_asset("generated 1000 nodes, 10 s", generated_open, corpus, "1000 10", randoms);
     if (json_output) {
         printf("\n]}\n");
-    } else {
+    } else if (!thread_count) {
         printf("\nseq: t += 1/60 s with a per-instance cursor; rnd: uniform random times; +w: with ga_pose_world.\n"
                "1k: 1000 instances sharing the clip, each with its own pose, cursor and world matrices.\n");
     }

@@ -599,6 +599,29 @@ GA_API void ga_sample_ex(const ga_clip* clip, float time, uint32_t* cursor, uint
  * AVX-512, AVX2 or SSE2, the best the CPU has); every path gives the same bits. */
 GA_API void ga_pose_world(const ga_rig* rig, const ga_pose* pose, float* out);
 
+/* N instances of one clip for ga_sample_world_batch. Instance i samples times[i] into poses[i] (with
+ * the cursor array cursors + i * ga_clip_track_count(clip) when cursors is not NULL) and, when worlds
+ * is not NULL, writes its ga_pose_world matrices to worlds + i * world_stride. Zero-initialised
+ * fields are the defaults. */
+typedef struct ga_sample_batch {
+    const ga_clip* clip;  /* required */
+    uint32_t count;       /* instances */
+    uint32_t flags;       /* ga_sample_ex flags (default 0) */
+    const float* times;   /* count times in seconds (required) */
+    uint32_t* cursors;    /* default NULL: binary search; else count * ga_clip_track_count(clip) entries,
+                             zeroed before first use and kept between calls */
+    ga_pose* poses;       /* count poses of the clip's rig (required) */
+    float* worlds;        /* default NULL: sample only; else count blocks of world_stride floats */
+    size_t world_stride;  /* floats from one instance's matrices to the next (default 0: 16 * node count) */
+} ga_sample_batch;
+
+/* Samples and composes instances [first, end) of `batch` (end is clamped to count): per instance the
+ * bits of ga_sample_ex(clip, times[i], cursor, flags, &poses[i]) followed by ga_pose_world. The library
+ * starts no threads: split [0, count) into disjoint ranges and call this from the caller's threads
+ * (examples/threads.c). No allocation. GA_ERROR_INVALID_ARGUMENT when batch, clip, times or poses is
+ * NULL, or world_stride is below 16 * node count; nothing is written then. */
+GA_API ga_result ga_sample_world_batch(const ga_sample_batch* batch, uint32_t first, uint32_t end);
+
 /* Local matrix of one slot (T * R * S) into out[16]. */
 GA_API void ga_pose_local_matrix(const ga_pose* pose, uint32_t slot, float* out);
 

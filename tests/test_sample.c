@@ -321,6 +321,118 @@ static void test_sample_paths_agree_bit_for_bit(void** state) {
     rt_stop(&r);
 }
 
+/* ga_sample_world_batch gives, per instance, the bits of ga_sample (with the instance's cursor) and
+ * ga_pose_world, on every kernel path (rigs forced to each path, compared against the scalar rig),
+ * whether the batch runs in one call or in disjoint ranges, with a world stride, with worlds NULL. */
+enum { BATCH_INSTANCES = 7 };
+
+static void test_sample_world_batch_matches_per_instance(void** state) {
+    (void)state;
+    static float keys[BATCH_NODES][BATCH_KEYS][4];
+    float times[BATCH_KEYS];
+    ga_document* doc = batch_document(keys, times);
+    float* reference = NULL; /* scalar rig, per-instance calls: BATCH_INSTANCES x (pose floats + matrices) */
+    size_t pose_floats = 0, matrices = 0;
+    int paths = 0;
+    for (unsigned path = GA_KERNEL_PATH_SCALAR; path <= GA_KERNEL_PATH_AVX512; path++) {
+        ga_runtime_options options;
+        memset(&options, 0, sizeof options);
+        options.kernel_path = path;
+        ga_rig* rig = NULL;
+        if (ga_rig_create(doc, &options, &rig) != GA_SUCCESS) continue; /* not in this build or on this CPU */
+        ga_clip* clip = NULL;
+        assert_int_equal(ga_clip_create(doc, rig, 0, NULL, &clip), GA_SUCCESS);
+        const uint32_t nodes = ga_rig_node_count(rig), tracks = ga_clip_track_count(clip);
+        matrices = 16 * (size_t)nodes;
+        const size_t stride = matrices + 5, pose_bytes = ga_pose_bytes(rig);
+        pose_floats = pose_bytes / sizeof(float);
+        ga_pose poses[BATCH_INSTANCES], single;
+        unsigned char* memory = calloc(BATCH_INSTANCES + 1, pose_bytes); /* zeroed: the padding compares equal */
+        uint32_t* cursors = calloc((size_t)tracks * BATCH_INSTANCES, sizeof(uint32_t));
+        uint32_t* single_cursors = calloc((size_t)tracks * BATCH_INSTANCES, sizeof(uint32_t));
+        float* worlds = malloc(sizeof(float) * stride * BATCH_INSTANCES);
+        float* single_world = malloc(sizeof(float) * matrices);
+        if (!reference) reference = malloc(sizeof(float) * (pose_floats + matrices) * BATCH_INSTANCES * 40);
+        for (int i = 0; i < BATCH_INSTANCES; i++)
+            assert_int_equal(ga_pose_init(rig, memory + pose_bytes * (size_t)i, pose_bytes, &poses[i]), GA_SUCCESS);
+        assert_int_equal(ga_pose_init(rig, memory + pose_bytes * BATCH_INSTANCES, pose_bytes, &single), GA_SUCCESS);
+        ga_sample_batch batch;
+        memset(&batch, 0, sizeof batch);
+        batch.clip = clip;
+        batch.count = BATCH_INSTANCES;
+        batch.cursors = cursors;
+        batch.poses = poses;
+        batch.worlds = worlds;
+        batch.world_stride = stride;
+        float instance_times[BATCH_INSTANCES];
+        batch.times = instance_times;
+        for (int frame = 0; frame < 40; frame++) {
+            for (int i = 0; i < BATCH_INSTANCES; i++) /* sequential, phase-shifted, some outside the range */
+                instance_times[i] = -0.2f + 0.037f * (float)frame + 0.31f * (float)i;
+            if (frame == 5) instance_times[2] = NAN;
+            if (frame % 2) {
+                assert_int_equal(ga_sample_world_batch(&batch, 0, 3), GA_SUCCESS);
+                assert_int_equal(ga_sample_world_batch(&batch, 3, 1000), GA_SUCCESS); /* end clamped */
+            } else {
+                assert_int_equal(ga_sample_world_batch(&batch, 0, BATCH_INSTANCES), GA_SUCCESS);
+            }
+            for (int i = 0; i < BATCH_INSTANCES; i++) {
+                ga_sample(clip, instance_times[i], single_cursors + (size_t)tracks * (size_t)i, &single);
+                ga_pose_world(rig, &single, single_world);
+                const unsigned char* single_pose = memory + pose_bytes * BATCH_INSTANCES;
+                if (memcmp(single_pose, memory + pose_bytes * (size_t)i, pose_bytes) != 0)
+                    fail_msg("path %u frame %d instance %d: batch pose differs", path, frame, i);
+                if (memcmp(single_world, worlds + stride * (size_t)i, sizeof(float) * matrices) != 0)
+                    fail_msg("path %u frame %d instance %d: batch world differs", path, frame, i);
+                float* expected = reference + (pose_floats + matrices) * (size_t)(frame * BATCH_INSTANCES + i);
+                if (path == GA_KERNEL_PATH_SCALAR) {
+                    memcpy(expected, single_pose, pose_bytes);
+                    memcpy(expected + pose_floats, single_world, sizeof(float) * matrices);
+                } else if (memcmp(expected, single_pose, pose_bytes) != 0 ||
+                           memcmp(expected + pose_floats, single_world, sizeof(float) * matrices) != 0) {
+                    fail_msg("path %u frame %d instance %d differs from the scalar path", path, frame, i);
+                }
+            }
+        }
+        /* worlds NULL: sample only (the matrices stay as they are) */
+        memset(worlds, 0x55, sizeof(float) * stride * BATCH_INSTANCES);
+        batch.worlds = NULL;
+        assert_int_equal(ga_sample_world_batch(&batch, 0, BATCH_INSTANCES), GA_SUCCESS);
+        for (size_t f = 0; f < stride * BATCH_INSTANCES; f++) {
+            uint32_t bits;
+            memcpy(&bits, &worlds[f], sizeof bits);
+            assert_int_equal(bits, 0x55555555u);
+        }
+        /* bad arguments: nothing written */
+        batch.worlds = worlds;
+        batch.world_stride = matrices - 1;
+        assert_int_equal(ga_sample_world_batch(&batch, 0, BATCH_INSTANCES), GA_ERROR_INVALID_ARGUMENT);
+        assert_int_equal(((uint32_t*)(void*)worlds)[0], 0x55555555u);
+        batch.world_stride = 0; /* default: packed */
+        batch.times = NULL;
+        assert_int_equal(ga_sample_world_batch(&batch, 0, BATCH_INSTANCES), GA_ERROR_INVALID_ARGUMENT);
+        assert_int_equal(ga_sample_world_batch(NULL, 0, 1), GA_ERROR_INVALID_ARGUMENT);
+        batch.times = instance_times;
+        assert_int_equal(ga_sample_world_batch(&batch, 5, 2), GA_SUCCESS); /* empty range */
+        assert_int_equal(((uint32_t*)(void*)worlds)[0], 0x55555555u);
+        assert_int_equal(ga_sample_world_batch(&batch, 0, BATCH_INSTANCES), GA_SUCCESS);
+        ga_pose_world(rig, &poses[BATCH_INSTANCES - 1], single_world);
+        assert_memory_equal(single_world, worlds + matrices * (BATCH_INSTANCES - 1), sizeof(float) * matrices);
+        free(memory);
+        free(cursors);
+        free(single_cursors);
+        free(worlds);
+        free(single_world);
+        ga_clip_free(clip);
+        ga_rig_free(rig);
+        paths++;
+    }
+    printf("batch: %d kernel paths\n", paths);
+    assert_true(paths >= 1);
+    free(reference);
+    ga_document_free(doc);
+}
+
 /* The world pass (4 slots at a time, then the tail) against the double-precision product of each
  * parent's world matrix and the local matrix; also after garbage in the pose memory: ga_sample
  * rewrites every value. */
@@ -765,6 +877,7 @@ int main(void) {
         cmocka_unit_test(test_rotation_batch_matches_exact_slerp),
         cmocka_unit_test(test_world_batch_matches_reference),
         cmocka_unit_test(test_sample_paths_agree_bit_for_bit),
+        cmocka_unit_test(test_sample_world_batch_matches_per_instance),
         cmocka_unit_test(test_cubic_tangents_are_scaled_by_segment_duration),
         cmocka_unit_test(test_cubic_rotation_is_normalized),
         cmocka_unit_test(test_cubic_weights_layout),

@@ -206,3 +206,25 @@ void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose)
     if (!clip || !pose) return;
     ga__sample_with(clip, time, cursor, 0, pose, clip->rig->kernels);
 }
+
+/* The per-instance loop: the rig, its kernels and the strides are looked up once per call. */
+ga_result ga_sample_world_batch(const ga_sample_batch* batch, uint32_t first, uint32_t end) {
+    if (!batch || !batch->clip || !batch->times || !batch->poses) return GA_ERROR_INVALID_ARGUMENT;
+    const ga_clip* clip = batch->clip;
+    const ga_rig* rig = clip->rig;
+    const ga__kernels* kernels = rig->kernels;
+    const size_t matrices = 16 * (size_t)rig->node_count;
+    const size_t world_stride = batch->world_stride ? batch->world_stride : matrices;
+    if (world_stride < matrices) return GA_ERROR_INVALID_ARGUMENT;
+    const size_t cursor_stride = clip->track_count;
+    if (end > batch->count) end = batch->count;
+    for (uint32_t i = first; i < end; i++) {
+        uint32_t* cursor = batch->cursors ? batch->cursors + i * cursor_stride : NULL;
+        ga_pose* pose = &batch->poses[i];
+        ga__sample_with(clip, batch->times[i], cursor, batch->flags, pose, kernels);
+        if (batch->worlds)
+            kernels->world(rig->parents, pose->translations, pose->rotations, pose->scales, rig->node_count,
+                           batch->worlds + i * world_stride);
+    }
+    return GA_SUCCESS;
+}
