@@ -1,7 +1,7 @@
 /* Sampling benchmark: ns per node per sample for ga_sample alone and ga_sample + ga_pose_world,
  * sequential playback (1/60 s steps, wrapping at the clip end) and random times, with 1 instance and
  * with 1000 instances sharing one clip (each with its own pose, cursor and world matrices).
- *   bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--threads N] [--json] [CORPUS_DIR]
+ *   bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--threads N] [--seq-only] [--json] [CORPUS_DIR]
  *   (CORPUS_DIR defaults to ../shared/corpus, relative to the current directory; --help explains)
  * Assets: the corpus' CesiumMan, pab run and the pab character's 15 s atlas clip (animation 0), a generated 67-node character-like rig
  * with a 60 s clip at 30 fps, and a generated 1000-node rig (10 s at 30 fps); every generated node
@@ -21,13 +21,15 @@
 enum { RANDOM_TIMES = 4096, MAX_REPEATS = 99, MANY = 1000 };
 
 static const char usage[] =
-    "usage: bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--threads N] [--json] [CORPUS_DIR]\n"
+    "usage: bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--threads N] [--seq-only] [--json] "
+    "[CORPUS_DIR]\n"
     "  --reps N       median of N measurements per cell (default 5)\n"
     "  --samples N    node samples per measurement (default 3e6; small values for callgrind)\n"
     "  --only TEXT    only the assets whose label contains TEXT\n"
     "  --kernel PATH  auto (default), scalar, sse2, avx2 or avx512: the rigs' ga_runtime_options.kernel_path\n"
     "  --threads N    instead of the table: 1000 instances, seq + world, through ga_sample_world_batch on 1 and\n"
     "                 on N pthreads (disjoint instance ranges), wall time per frame, and the scaling\n"
+    "  --seq-only     skip the random-time cells (they print 0): instruction counts of playback under callgrind\n"
     "  --json         one JSON object on stdout (CPU model, kernel path, ns per node per cell) instead of the table\n"
     "  CORPUS_DIR     the shared corpus (default ../shared/corpus)\n";
 
@@ -38,6 +40,7 @@ static const char* only = NULL;
 static unsigned kernel_path = GA_KERNEL_PATH_AUTO;
 static int json_output = 0;
 static int json_rows = 0;
+static int seq_only = 0;     /* --seq-only: skip the random-time cells (they print 0) */
 static int thread_count = 0; /* --threads: the batch scaling rows instead of the table */
 
 typedef struct instance {
@@ -277,6 +280,10 @@ static void bench_row(const bench_asset* a, const float* randoms) {
         }
     double v[8];
     for (int m = 0; m < 4; m++) {
+        if (seq_only && m >= 2) {
+            v[m] = v[4 + m] = 0.0;
+            continue;
+        }
         run_config c = {m >= 2, m % 2, randoms};
         v[m] = measure(a, many, 1, &c);
         v[4 + m] = measure(a, many, MANY, &c);
@@ -479,6 +486,8 @@ int main(int argc, char** argv) {
             thread_count = atoi(argv[++i]);
             if (thread_count < 1) thread_count = 1;
             if (thread_count > MAX_THREADS) thread_count = MAX_THREADS;
+        } else if (!strcmp(argv[i], "--seq-only")) {
+            seq_only = 1;
         } else if (!strcmp(argv[i], "--json")) {
             json_output = 1;
         } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {

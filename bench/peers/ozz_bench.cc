@@ -4,7 +4,8 @@
 //   rnd: 4096 precomputed uniform random times (same context).
 //   1 and 1000 instances (each with its own context, SoA locals and model matrices, random phases).
 // Not part of the gltfanim build: bench/peers/build_ozz_bench.sh builds it against a user's ozz tree.
-//   ozz_bench [--reps N] [--samples N] [--json] [--only-world] LABEL SKELETON.ozz ANIMATION.ozz ...
+//   ozz_bench [--reps N] [--samples N] [--seq-only] [--json] (LABEL SKELETON.ozz ANIMATION.ozz)...
+// (--seq-only skips the random-time cells, which print 0: for instruction counts of playback.)
 #include <ozz/animation/runtime/animation.h>
 #include <ozz/animation/runtime/local_to_model_job.h>
 #include <ozz/animation/runtime/sampling_job.h>
@@ -28,6 +29,7 @@ namespace {
 int repeats = 7;
 double node_samples = 3e6;
 bool json_output = false;
+bool seq_only = false; // --seq-only: skip the random-time cells (for instruction counts of playback)
 const int kRandomTimes = 4096;
 const int kMany = 1000;
 
@@ -108,8 +110,11 @@ int main(int argc, char** argv) {
         if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
         else if (!std::strcmp(argv[i], "--samples") && i + 1 < argc) node_samples = std::atof(argv[++i]);
         else if (!std::strcmp(argv[i], "--json")) json_output = true;
+        else if (!std::strcmp(argv[i], "--seq-only")) seq_only = true;
         else {
-            std::fprintf(stderr, "usage: ozz_bench [--reps N] [--samples N] [--json] (LABEL SKELETON ANIMATION)...\n");
+            std::fprintf(
+                stderr,
+                "usage: ozz_bench [--reps N] [--samples N] [--seq-only] [--json] (LABEL SKELETON ANIMATION)...\n");
             return 2;
         }
     }
@@ -147,6 +152,10 @@ int main(int argc, char** argv) {
         }
         double v[8];
         for (int m = 0; m < 4; m++) {
+            if (seq_only && m >= 2) {
+                v[m] = v[4 + m] = 0.0;
+                continue;
+            }
             v[m] = measure(a, many, 1, m >= 2, randoms.data(), m % 2);
             v[4 + m] = measure(a, many, kMany, m >= 2, randoms.data(), m % 2);
         }

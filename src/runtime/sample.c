@@ -134,6 +134,19 @@ static void ga__eval_track(const ga__track* track, const ga__key_span* span, flo
     }
 }
 
+/* memcpy of n floats; the spans are mostly a few floats, where a library call costs more than the
+ * copy: 4 floats per fixed-size memcpy (one vector move), then the rest. */
+static inline void ga__copy_floats(float* restrict out, const float* restrict in, uint32_t n) {
+    uint32_t i = 0;
+    for (; i + 4 <= n; i += 4) memcpy(out + i, in + i, 4 * sizeof(float));
+    switch (n - i) {
+    case 3: memcpy(out + i, in + i, 3 * sizeof(float)); break;
+    case 2: memcpy(out + i, in + i, 2 * sizeof(float)); break;
+    case 1: out[i] = in[i]; break;
+    default: break;
+    }
+}
+
 /* The batches run on `kernels`, everything else is shared by every instruction set. */
 static void ga__sample_with(const ga_clip* clip, float time, uint32_t* cursor, uint32_t flags, ga_pose* pose,
                             const ga__kernels* kernels) {
@@ -144,8 +157,8 @@ static void ga__sample_with(const ga_clip* clip, float time, uint32_t* cursor, u
          r++) { /* what no track writes */
         const ga__rest_span* span = &clip->rest_spans[r];
         if (targets[span->bank])
-            memcpy(targets[span->bank] + span->offset, rig->rest_banks[span->bank] + span->offset,
-                   span->count * sizeof(float));
+            ga__copy_floats(targets[span->bank] + span->offset, rig->rest_banks[span->bank] + span->offset,
+                            span->count);
     }
     const float t = ga__clamp_time(time, clip->duration);
     for (uint32_t g = 0; g < clip->group_count; g++) {
@@ -156,8 +169,13 @@ static void ga__sample_with(const ga_clip* clip, float time, uint32_t* cursor, u
         if (cursor && cursor[g] != cursor_before && span.k + 2 < group->key_count) {
             /* sequential playback moved to a new interval: fetch the key after the next one early */
             const char* ahead = (const char*)(group->values + (size_t)(span.k + 2) * group->key_floats);
-            for (size_t offset = 0; offset < (size_t)group->key_floats * sizeof(float); offset += 64)
+            for (size_t offset = 0; offset < (size_t)group->key_floats * sizeof(float); offset += 256) {
+                /* 4 lines per step; a prefetch past the key block is harmless (it never faults) */
                 __builtin_prefetch(ahead + offset);
+                __builtin_prefetch(ahead + offset + 64);
+                __builtin_prefetch(ahead + offset + 128);
+                __builtin_prefetch(ahead + offset + 192);
+            }
         }
 #endif
         const float* key0 = group->values + (size_t)span.k * group->key_floats;
@@ -168,7 +186,7 @@ static void ga__sample_with(const ga_clip* clip, float time, uint32_t* cursor, u
             switch ((ga__batch_type)batch->type) {
             case GA__BATCH_LERP3:
                 if (span.exact)
-                    memcpy(targets[batch->bank] + batch->target, key0 + batch->offset, batch->count * sizeof(float));
+                    ga__copy_floats(targets[batch->bank] + batch->target, key0 + batch->offset, batch->count);
                 else
                     kernels->lerp_run(key0 + batch->offset, key1 + batch->offset, batch->count, span.u,
                                       targets[batch->bank] + batch->target);

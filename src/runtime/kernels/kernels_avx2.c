@@ -1,7 +1,8 @@
 /* AVX2 kernels, 8 lanes, compiled with target attributes and chosen at run time. The operations of
  * kernels_scalar.c in the same order (identical bits): no FMA (the target is "avx2" alone, and the
- * file is built with -ffp-contract=off). Partial vectors at the end go through zero-padded copies
- * (identity quaternions, unit scales), never through masked loads past the caller's arrays. */
+ * file is built with -ffp-contract=off). A partial vector at the end is the last full vector again
+ * (lanes are independent), or with fewer than 8 in all a zero-padded copy (identity quaternions, unit
+ * scales); never a masked load past the caller's arrays. */
 #include "runtime/kernels/kernels.h"
 
 #ifdef GA__KERNELS_AVX2
@@ -35,12 +36,18 @@ GA__AVX2_FUNCTION void ga__lerp_run_avx2(const float* restrict v0, const float* 
         _mm256_storeu_ps(out + i, _mm256_add_ps(a, _mm256_mul_ps(uu, _mm256_sub_ps(_mm256_loadu_ps(v1 + i), a))));
         return;
     }
+    const __m128 u4 = _mm256_castps256_ps128(uu);
     if (i + 4 <= count) {
-        const __m128 a = _mm_loadu_ps(v0 + i), u4 = _mm256_castps256_ps128(uu);
+        const __m128 a = _mm_loadu_ps(v0 + i);
         _mm_storeu_ps(out + i, _mm_add_ps(a, _mm_mul_ps(u4, _mm_sub_ps(_mm_loadu_ps(v1 + i), a))));
         i += 4;
     }
-    for (; i < count; i++) out[i] = v0[i] + u * (v1[i] - v0[i]);
+    switch (count - i) { /* 1-3 floats, unrolled (a LINEAR run of one node is 3) */
+    case 3: out[i + 2] = v0[i + 2] + u * (v1[i + 2] - v0[i + 2]); /* fall through */
+    case 2: out[i + 1] = v0[i + 1] + u * (v1[i + 1] - v0[i + 1]); /* fall through */
+    case 1: out[i] = v0[i] + u * (v1[i] - v0[i]); break;
+    default: break;
+    }
 }
 
 /* ---- LINEAR rotations ---- */
@@ -80,6 +87,17 @@ GA__AVX2_INLINE void ga__store_quats_x8(__m256 x, __m256 y, __m256 z, __m256 w, 
     q[1] = _mm256_castpd_ps(_mm256_unpackhi_pd(_mm256_castps_pd(xy_low), _mm256_castps_pd(zw_low)));
     q[2] = _mm256_castpd_ps(_mm256_unpacklo_pd(_mm256_castps_pd(xy_high), _mm256_castps_pd(zw_high)));
     q[3] = _mm256_castpd_ps(_mm256_unpackhi_pd(_mm256_castps_pd(xy_high), _mm256_castps_pd(zw_high)));
+    if (lanes == 8) { /* the common case, unrolled */
+        _mm_storeu_ps(rotations + targets[0], _mm256_castps256_ps128(q[0]));
+        _mm_storeu_ps(rotations + targets[1], _mm256_castps256_ps128(q[1]));
+        _mm_storeu_ps(rotations + targets[2], _mm256_castps256_ps128(q[2]));
+        _mm_storeu_ps(rotations + targets[3], _mm256_castps256_ps128(q[3]));
+        _mm_storeu_ps(rotations + targets[4], _mm256_extractf128_ps(q[0], 1));
+        _mm_storeu_ps(rotations + targets[5], _mm256_extractf128_ps(q[1], 1));
+        _mm_storeu_ps(rotations + targets[6], _mm256_extractf128_ps(q[2], 1));
+        _mm_storeu_ps(rotations + targets[7], _mm256_extractf128_ps(q[3], 1));
+        return;
+    }
     const uint32_t low = lanes < 4 ? lanes : 4;
     for (uint32_t j = 0; j < low; j++) _mm_storeu_ps(rotations + targets[j], _mm256_castps256_ps128(q[j]));
     for (uint32_t j = 4; j < lanes; j++) _mm_storeu_ps(rotations + targets[j], _mm256_extractf128_ps(q[j - 4], 1));
