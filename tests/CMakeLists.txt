@@ -46,3 +46,11 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/conformance.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/play.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/limits.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/skips.cmake)
+
+# examples/threads.c: ga_sample_world_batch from two pthreads over disjoint instance ranges (a few ms).
+find_package(Threads)
+if(GA_BUILD_EXAMPLES AND CMAKE_USE_PTHREADS_INIT AND EXISTS "${GA_CORPUS_DIR}/real/pab/pab_run.glb")
+  add_test(NAME example_threads COMMAND example_threads "${GA_CORPUS_DIR}/real/pab/pab_run.glb" 50 2 3)
+  set_tests_properties(example_threads PROPERTIES TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "50 instances x 68 nodes on 2 threads, 3 frames")
+endif()
