@@ -324,13 +324,9 @@ static void test_sample_paths_agree_bit_for_bit(void** state) {
 /* ga_sample_world_batch gives, per instance, the bits of ga_sample (with the instance's cursor) and
  * ga_pose_world, on every kernel path (rigs forced to each path, compared against the scalar rig),
  * whether the batch runs in one call or in disjoint ranges, with a world stride, with worlds NULL. */
-enum { BATCH_INSTANCES = 7 };
+enum { BATCH_INSTANCES = 19 }; /* two groups of 8 (the instance-major world pass) and a tail */
 
-static void test_sample_world_batch_matches_per_instance(void** state) {
-    (void)state;
-    static float keys[BATCH_NODES][BATCH_KEYS][4];
-    float times[BATCH_KEYS];
-    ga_document* doc = batch_document(keys, times);
+static void check_batch_matches_per_instance(ga_document* doc) {
     float* reference = NULL; /* scalar rig, per-instance calls: BATCH_INSTANCES x (pose floats + matrices) */
     size_t pose_floats = 0, matrices = 0;
     int paths = 0;
@@ -371,7 +367,7 @@ static void test_sample_world_batch_matches_per_instance(void** state) {
                 instance_times[i] = -0.2f + 0.037f * (float)frame + 0.31f * (float)i;
             if (frame == 5) instance_times[2] = NAN;
             if (frame % 2) {
-                assert_int_equal(ga_sample_world_batch(&batch, 0, 3), GA_SUCCESS);
+                assert_int_equal(ga_sample_world_batch(&batch, 0, 3), GA_SUCCESS);    /* 3 + 16 */
                 assert_int_equal(ga_sample_world_batch(&batch, 3, 1000), GA_SUCCESS); /* end clamped */
             } else {
                 assert_int_equal(ga_sample_world_batch(&batch, 0, BATCH_INSTANCES), GA_SUCCESS);
@@ -431,6 +427,27 @@ static void test_sample_world_batch_matches_per_instance(void** state) {
     assert_true(paths >= 1);
     free(reference);
     ga_document_free(doc);
+}
+
+static void test_sample_world_batch_matches_per_instance(void** state) {
+    (void)state;
+    static float keys[BATCH_NODES][BATCH_KEYS][4];
+    float times[BATCH_KEYS];
+    check_batch_matches_per_instance(batch_document(keys, times)); /* a chain: each parent is the slot before */
+}
+
+/* The same on a real branching hierarchy (parents read back from the instances' matrices). */
+static void test_sample_world_batch_matches_per_instance_branching(void** state) {
+    (void)state;
+    if (!ts_corpus_available()) {
+        skip();
+        return;
+    }
+    char* path = ts_format("%s/real/pab/pab_run.glb", ts_corpus_dir());
+    ga_document* doc = NULL;
+    assert_int_equal(ga_load_file(NULL, path, &doc), GA_SUCCESS);
+    free(path);
+    check_batch_matches_per_instance(doc);
 }
 
 /* The world pass (4 slots at a time, then the tail) against the double-precision product of each
@@ -878,6 +895,7 @@ int main(void) {
         cmocka_unit_test(test_world_batch_matches_reference),
         cmocka_unit_test(test_sample_paths_agree_bit_for_bit),
         cmocka_unit_test(test_sample_world_batch_matches_per_instance),
+        cmocka_unit_test(test_sample_world_batch_matches_per_instance_branching),
         cmocka_unit_test(test_cubic_tangents_are_scaled_by_segment_duration),
         cmocka_unit_test(test_cubic_rotation_is_normalized),
         cmocka_unit_test(test_cubic_weights_layout),

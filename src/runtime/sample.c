@@ -225,7 +225,9 @@ void ga_sample(const ga_clip* clip, float time, uint32_t* cursor, ga_pose* pose)
     ga__sample_with(clip, time, cursor, 0, pose, clip->rig->kernels);
 }
 
-/* The per-instance loop: the rig, its kernels and the strides are looked up once per call. */
+/* The rig, its kernels and the strides are looked up once per call. Where the kernels have an
+ * instance-major world pass (AVX2), groups of 8 instances are sampled one by one, then composed
+ * together; the rest run ga_sample + ga_pose_world per instance. */
 ga_result ga_sample_world_batch(const ga_sample_batch* batch, uint32_t first, uint32_t end) {
     if (!batch || !batch->clip || !batch->times || !batch->poses) return GA_ERROR_INVALID_ARGUMENT;
     const ga_clip* clip = batch->clip;
@@ -236,7 +238,25 @@ ga_result ga_sample_world_batch(const ga_sample_batch* batch, uint32_t first, ui
     if (world_stride < matrices) return GA_ERROR_INVALID_ARGUMENT;
     const size_t cursor_stride = clip->track_count;
     if (end > batch->count) end = batch->count;
-    for (uint32_t i = first; i < end; i++) {
+    uint32_t i = first;
+    if (kernels->world_x8 && batch->worlds) { /* 8 instances at a time, the world pass instance-major */
+        for (; i + 8 <= end; i += 8) {
+            const float *translations[8], *rotations[8], *scales[8];
+            float* outs[8];
+            for (uint32_t j = 0; j < 8; j++) {
+                ga_pose* pose = &batch->poses[i + j];
+                ga__sample_with(clip, batch->times[i + j],
+                                batch->cursors ? batch->cursors + (i + j) * cursor_stride : NULL, batch->flags, pose,
+                                kernels);
+                translations[j] = pose->translations;
+                rotations[j] = pose->rotations;
+                scales[j] = pose->scales;
+                outs[j] = batch->worlds + (i + j) * world_stride;
+            }
+            kernels->world_x8(rig->parents, rig->node_count, translations, rotations, scales, outs);
+        }
+    }
+    for (; i < end; i++) {
         uint32_t* cursor = batch->cursors ? batch->cursors + i * cursor_stride : NULL;
         ga_pose* pose = &batch->poses[i];
         ga__sample_with(clip, batch->times[i], cursor, batch->flags, pose, kernels);

@@ -52,12 +52,18 @@ typedef void (*ga__slerp_batch_fn)(const float* a, const float* b, uint32_t coun
 typedef void (*ga__world_fn)(const int32_t* parents, const float* translations, const float* rotations,
                              const float* scales, uint32_t count, float* out);
 
+/* The world pass of 8 instances of one rig at once (instance-major: SIMD lane i is instance i): the
+ * bits of ga__world_fn for each. translations[i] .. outs[i] are instance i's arrays. */
+typedef void (*ga__world_x8_fn)(const int32_t* parents, uint32_t count, const float* const* translations,
+                                const float* const* rotations, const float* const* scales, float* const* outs);
+
 typedef struct ga__kernels {
     ga__simd simd;
     const char* name; /* "scalar", "sse2", "avx2", "avx512" */
     ga__lerp_run_fn lerp_run;
     ga__slerp_batch_fn slerp_batch;
     ga__world_fn world;
+    ga__world_x8_fn world_x8; /* NULL: batches run `world` per instance */
 } ga__kernels;
 
 extern const ga__kernels ga__kernels_scalar;

@@ -328,8 +328,124 @@ GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* trans
     }
 }
 
+/* ---- world pass of 8 instances at once (batches): lane i is instance i, so every lane has the same
+ * parent slot and the product is plain SoA arithmetic, 8 world matrices per 63 vector operations. The
+ * inputs and outputs are per-instance AoS, transposed in and out 8 x 8. Each lane performs the
+ * operations of ga__trs_to_affine12 and ga__affine_mul12 in their order: the bits of the scalar path. */
+
+/* 8 x 8 transpose: lane i of out[k] = lane k of r[i]. */
+GA__AVX2_INLINE void ga__transpose_8x8(const __m256 r[8], __m256 out[8]) {
+    __m256 t[8], u[8];
+    for (int k = 0; k < 8; k += 2) {
+        t[k] = _mm256_unpacklo_ps(r[k], r[k + 1]);
+        t[k + 1] = _mm256_unpackhi_ps(r[k], r[k + 1]);
+    }
+    for (int k = 0; k < 8; k += 4) {
+        u[k] = _mm256_shuffle_ps(t[k], t[k + 2], 0x44);
+        u[k + 1] = _mm256_shuffle_ps(t[k], t[k + 2], 0xEE);
+        u[k + 2] = _mm256_shuffle_ps(t[k + 1], t[k + 3], 0x44);
+        u[k + 3] = _mm256_shuffle_ps(t[k + 1], t[k + 3], 0xEE);
+    }
+    for (int k = 0; k < 4; k++) {
+        out[k] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x20);
+        out[k + 4] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x31);
+    }
+}
+
+/* x, y, z of a 3-float vector and 0, reading exactly 3 floats. */
+GA__AVX2_INLINE __m128 ga__load3(const float* v) {
+    const __m128 xy = _mm_castpd_ps(_mm_load_sd((const double*)(const void*)v));
+    return _mm_movelh_ps(xy, _mm_load_ss(v + 2));
+}
+
+/* A world matrix of 8 instances in SoA: e[3 * column + row] (the ga__trs_to_affine12 order). */
+typedef struct ga__soa12 {
+    __m256 e[12];
+} ga__soa12;
+
+GA__AVX2_FUNCTION void ga__world_x8_avx2(const int32_t* parents, uint32_t count, const float* const* translations,
+                                         const float* const* rotations, const float* const* scales,
+                                         float* const* outs) {
+    const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
+    ga__soa12 previous;
+    for (int e = 0; e < 12; e++) previous.e[e] = zero;
+    for (uint32_t slot = 0; slot < count; slot++) {
+        /* local entries of the 8 instances */
+        __m256 rows[8], soa[8];
+        for (int i = 0; i < 8; i++)
+            rows[i] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(rotations[i] + 4 * (size_t)slot)),
+                                           ga__load3(translations[i] + 3 * (size_t)slot), 1);
+        ga__transpose_8x8(rows, soa); /* qx qy qz qw tx ty tz 0 */
+        const __m256 x = soa[0], y = soa[1], z = soa[2], w = soa[3];
+        for (int i = 0; i < 8; i++) rows[i] = _mm256_castps128_ps256(ga__load3(scales[i] + 3 * (size_t)slot));
+        __m256 scale[8];
+        ga__transpose_8x8(rows, scale); /* sx sy sz, then unused lanes */
+        const __m256 length_squared =
+            _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y)), _mm256_mul_ps(z, z)),
+                          _mm256_mul_ps(w, w));
+        const __m256 k = _mm256_and_ps(_mm256_cmp_ps(length_squared, zero, _CMP_GT_OQ),
+                                       _mm256_div_ps(_mm256_set1_ps(2.0f), length_squared));
+        const __m256 kx = _mm256_mul_ps(k, x), ky = _mm256_mul_ps(k, y), kz = _mm256_mul_ps(k, z),
+                     kw = _mm256_mul_ps(k, w);
+        const __m256 xx = _mm256_mul_ps(kx, x), yy = _mm256_mul_ps(ky, y), zz = _mm256_mul_ps(kz, z);
+        const __m256 xy = _mm256_mul_ps(kx, y), xz = _mm256_mul_ps(kx, z), yz = _mm256_mul_ps(ky, z);
+        const __m256 wx = _mm256_mul_ps(kw, x), wy = _mm256_mul_ps(kw, y), wz = _mm256_mul_ps(kw, z);
+        ga__soa12 local;
+        local.e[0] = _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, yy), zz), scale[0]);
+        local.e[1] = _mm256_mul_ps(_mm256_add_ps(xy, wz), scale[0]);
+        local.e[2] = _mm256_mul_ps(_mm256_sub_ps(xz, wy), scale[0]);
+        local.e[3] = _mm256_mul_ps(_mm256_sub_ps(xy, wz), scale[1]);
+        local.e[4] = _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), zz), scale[1]);
+        local.e[5] = _mm256_mul_ps(_mm256_add_ps(yz, wx), scale[1]);
+        local.e[6] = _mm256_mul_ps(_mm256_add_ps(xz, wy), scale[2]);
+        local.e[7] = _mm256_mul_ps(_mm256_sub_ps(yz, wx), scale[2]);
+        local.e[8] = _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), yy), scale[2]);
+        local.e[9] = soa[4];
+        local.e[10] = soa[5];
+        local.e[11] = soa[6];
+        /* times the parent's world (the same slot in every lane) */
+        const int32_t parent = parents[slot];
+        ga__soa12 world;
+        if (parent < 0) {
+            world = local;
+        } else {
+            __m256 p[16]; /* p[4 * column + row] */
+            if (parent == (int32_t)slot - 1) {
+                for (int c = 0; c < 4; c++)
+                    for (int r = 0; r < 3; r++) p[4 * c + r] = previous.e[3 * c + r];
+            } else {
+                for (int half = 0; half < 2; half++) {
+                    for (int i = 0; i < 8; i++) rows[i] = _mm256_loadu_ps(outs[i] + 16 * (size_t)parent + 8 * half);
+                    ga__transpose_8x8(rows, p + 8 * half);
+                }
+            }
+            for (int c = 0; c < 3; c++)
+                for (int r = 0; r < 3; r++)
+                    world.e[3 * c + r] = _mm256_add_ps(
+                        _mm256_add_ps(_mm256_mul_ps(p[r], local.e[3 * c]), _mm256_mul_ps(p[4 + r], local.e[3 * c + 1])),
+                        _mm256_mul_ps(p[8 + r], local.e[3 * c + 2]));
+            for (int r = 0; r < 3; r++)
+                world.e[9 + r] =
+                    _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(p[r], local.e[9]), _mm256_mul_ps(p[4 + r], local.e[10])),
+                                  _mm256_add_ps(_mm256_mul_ps(p[8 + r], local.e[11]), p[12 + r]));
+        }
+        /* out: per instance [c0 | c1] and [c2 | c3], the last row 0 0 0 1 */
+        __m256 columns[8], out_rows[8];
+        for (int half = 0; half < 2; half++) {
+            for (int c = 0; c < 2; c++) {
+                for (int r = 0; r < 3; r++) columns[4 * c + r] = world.e[3 * (2 * half + c) + r];
+                columns[4 * c + 3] = half && c ? one : zero;
+            }
+            ga__transpose_8x8(columns, out_rows);
+            for (int i = 0; i < 8; i++) _mm256_storeu_ps(outs[i] + 16 * (size_t)slot + 8 * half, out_rows[i]);
+        }
+        previous = world;
+    }
+}
+
 #    undef GA__AVX2_INLINE
 #    undef GA__AVX2_FUNCTION
 
-const ga__kernels ga__kernels_avx2 = {GA__SIMD_AVX2, "avx2", ga__lerp_run_avx2, ga__slerp_batch_avx2, ga__world_avx2};
+const ga__kernels ga__kernels_avx2 = {GA__SIMD_AVX2,        "avx2",         ga__lerp_run_avx2,
+                                      ga__slerp_batch_avx2, ga__world_avx2, ga__world_x8_avx2};
 #endif /* GA__KERNELS_AVX2 */

@@ -258,8 +258,8 @@ GA__AVX512_FUNCTION void ga__world_avx512(const int32_t* parents, const float* t
     }
 }
 
-const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512, "avx512", ga__lerp_run_avx512, ga__slerp_batch_avx512,
-                                        ga__world_avx512};
+const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,        "avx512",         ga__lerp_run_avx512,
+                                        ga__slerp_batch_avx512, ga__world_avx512, NULL};
 #    undef GA__AVX512_INLINE
 #    undef GA__AVX512_FUNCTION
 #endif /* GA__KERNELS_AVX512 */

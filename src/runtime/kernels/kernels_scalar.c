@@ -36,5 +36,5 @@ static void ga__world_scalar(const int32_t* parents, const float* translations, 
     }
 }
 
-const ga__kernels ga__kernels_scalar = {GA__SIMD_SCALAR, "scalar", ga__lerp_run_scalar, ga__slerp_batch_scalar,
-                                        ga__world_scalar};
+const ga__kernels ga__kernels_scalar = {GA__SIMD_SCALAR,        "scalar",         ga__lerp_run_scalar,
+                                        ga__slerp_batch_scalar, ga__world_scalar, NULL};

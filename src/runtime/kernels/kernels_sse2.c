@@ -213,5 +213,6 @@ static void ga__world_sse2(const int32_t* parents, const float* translations, co
     }
 }
 
-const ga__kernels ga__kernels_sse2 = {GA__SIMD_SSE2, "sse2", ga__lerp_run_sse2, ga__slerp_batch_sse2, ga__world_sse2};
+const ga__kernels ga__kernels_sse2 = {GA__SIMD_SSE2,        "sse2",         ga__lerp_run_sse2,
+                                      ga__slerp_batch_sse2, ga__world_sse2, NULL};
 #endif /* GA__KERNELS_SSE2 */
