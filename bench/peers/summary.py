@@ -15,7 +15,10 @@ runs = {}  # producer -> asset -> cell -> [values]
 for path in sorted(glob.glob(os.path.join(out, "*.json"))):
     producer = os.path.basename(path).split(".")[0]
     with open(path) as f:
-        data = json.load(f)
+        try:
+            data = json.load(f)
+        except ValueError:  # a run still in progress
+            continue
     for row in data["rows"]:
         for key, labels in label_of.items():
             if row["asset"] in labels:

@@ -68,12 +68,16 @@ GA__AVX2_INLINE void ga__normalize_x8(__m256* x, __m256* y, __m256* z, __m256* w
     *w = _mm256_blendv_ps(one, _mm256_mul_ps(*w, inverse), valid);
 }
 
+/* The slerp coefficients broadcast once per batch (not once per 8 rotations). */
+typedef struct ga__slerp_coefficients_x8 {
+    __m256 u0, u1, k0[6], k1[6];
+} ga__slerp_coefficients_x8;
+
 /* Horner steps of ga__sin_ratio_series on 8 lanes. */
-GA__AVX2_INLINE __m256 ga__series_x8(__m256 u, const float* k, __m256 d_minus_one) {
+GA__AVX2_INLINE __m256 ga__series_x8(__m256 u, const __m256* k, __m256 d_minus_one) {
     const __m256 one = _mm256_set1_ps(1.0f);
     __m256 r = one;
-    for (int i = 5; i >= 0; i--)
-        r = _mm256_add_ps(one, _mm256_mul_ps(_mm256_mul_ps(d_minus_one, _mm256_set1_ps(k[i])), r));
+    for (int i = 5; i >= 0; i--) r = _mm256_add_ps(one, _mm256_mul_ps(_mm256_mul_ps(d_minus_one, k[i]), r));
     return _mm256_mul_ps(u, r);
 }
 
@@ -105,7 +109,8 @@ GA__AVX2_INLINE void ga__store_quats_x8(__m256 x, __m256 y, __m256 z, __m256 w, 
 
 /* 8 rotations, component c of lane j at a[c * stride + j] (and b); see ga__slerp_batch_fn. */
 GA__AVX2_INLINE void ga__slerp_x8(const float* a, const float* b, size_t stride, const ga__slerp_coefficients* c,
-                                  int exact, const uint32_t* targets, uint32_t lanes, float* rotations) {
+                                  const ga__slerp_coefficients_x8* v, int exact, const uint32_t* targets,
+                                  uint32_t lanes, float* rotations) {
     const __m256 one = _mm256_set1_ps(1.0f);
     const __m256 ax = _mm256_loadu_ps(a), ay = _mm256_loadu_ps(a + stride), az = _mm256_loadu_ps(a + 2 * stride),
                  aw = _mm256_loadu_ps(a + 3 * stride);
@@ -119,8 +124,8 @@ GA__AVX2_INLINE void ga__slerp_x8(const float* a, const float* b, size_t stride,
         const __m256 sign = _mm256_and_ps(d, _mm256_set1_ps(-0.0f));
         const __m256 abs_d = _mm256_xor_ps(d, sign);
         const __m256 d_minus_one = _mm256_sub_ps(abs_d, one);
-        __m256 w0 = ga__series_x8(_mm256_set1_ps(c->u0), c->k0, d_minus_one);
-        __m256 w1 = ga__series_x8(_mm256_set1_ps(c->u1), c->k1, d_minus_one);
+        __m256 w0 = ga__series_x8(v->u0, v->k0, d_minus_one);
+        __m256 w1 = ga__series_x8(v->u1, v->k1, d_minus_one);
         const int wide = _mm256_movemask_ps(_mm256_cmp_ps(abs_d, _mm256_set1_ps(GA__SLERP_SERIES_MIN_DOT), _CMP_LT_OQ));
         if (wide) { /* rare: keys more than ~91 degrees apart */
             float dots[8], weights0[8], weights1[8];
@@ -146,11 +151,18 @@ GA__AVX2_FUNCTION void ga__slerp_batch_avx2(const float* a, const float* b, uint
                                             const uint32_t* targets, float* rotations) {
     ga__slerp_coefficients c;
     ga__slerp_coefficients_init(u, &c);
+    ga__slerp_coefficients_x8 v;
+    v.u0 = _mm256_set1_ps(c.u0);
+    v.u1 = _mm256_set1_ps(c.u1);
+    for (int k = 0; k < 6; k++) {
+        v.k0[k] = _mm256_set1_ps(c.k0[k]);
+        v.k1[k] = _mm256_set1_ps(c.k1[k]);
+    }
     uint32_t i = 0;
-    for (; i + 8 <= count; i += 8) ga__slerp_x8(a + i, b + i, count, &c, exact, targets + i, 8, rotations);
+    for (; i + 8 <= count; i += 8) ga__slerp_x8(a + i, b + i, count, &c, &v, exact, targets + i, 8, rotations);
     if (i < count && count >= 8) { /* the last 8 again: lanes are independent, rewriting a rotation gives its bits */
         i = count - 8;
-        ga__slerp_x8(a + i, b + i, count, &c, exact, targets + i, 8, rotations);
+        ga__slerp_x8(a + i, b + i, count, &c, &v, exact, targets + i, 8, rotations);
     } else if (i < count) { /* fewer than 8 in all: a padded copy (identity lanes) */
         float pa[32], pb[32];
         for (uint32_t comp = 0; comp < 4; comp++)
@@ -159,7 +171,7 @@ GA__AVX2_FUNCTION void ga__slerp_batch_avx2(const float* a, const float* b, uint
                 pa[8 * comp + j] = used ? a[comp * count + i + j] : (comp == 3 ? 1.0f : 0.0f);
                 pb[8 * comp + j] = used && !exact ? b[comp * count + i + j] : (comp == 3 ? 1.0f : 0.0f);
             }
-        ga__slerp_x8(pa, pb, 8, &c, exact, targets + i, count - i, rotations);
+        ga__slerp_x8(pa, pb, 8, &c, &v, exact, targets + i, count - i, rotations);
     }
 }
 
