@@ -1,5 +1,5 @@
-/* World-pass building blocks on 4-lane (128-bit) vectors, shared by the SSE2 and AVX2 kernels (in the
- * AVX2 file they inline into AVX2 functions and are VEX-encoded, the broadcasts become single loads).
+/* World-pass building blocks on 4-lane (128-bit) vectors for the SSE2 kernels (the AVX2 file has its
+ * own, two columns per 256-bit vector).
  *
  * Each slot's world matrix is its parent's times its local matrix, one column per vector. Each
  * product waits for its parent's, so chains are latency-bound. Level order (rig.c) makes the products
@@ -30,15 +30,8 @@ GA__ALWAYS_INLINE ga__columns ga__columns_mul(ga__columns p, const float* m, siz
     return r;
 }
 
-/* The local matrix itself (a root slot: rare). With GA__COLUMNS_ROOT_OUT_OF_LINE (the AVX2 file) it
- * is not inlined, so that the compiler does not load the entries once as scalars for both branches of
- * ga__world_slot: the product then broadcasts straight from memory (one load each with AVX; -19 %
- * instructions). Without AVX a broadcast is a load and a shuffle either way, and inlining is better. */
-#if defined(GA__COLUMNS_ROOT_OUT_OF_LINE) && (defined(__GNUC__) || defined(__clang__))
-static __attribute__((noinline)) ga__columns ga__columns_local(const float* m, size_t stride) {
-#else
+/* The local matrix itself (a root slot: rare). */
 GA__ALWAYS_INLINE ga__columns ga__columns_local(const float* m, size_t stride) {
-#endif
     ga__columns r;
     r.c0 = _mm_setr_ps(m[0], m[stride], m[2 * stride], 0.0f);
     r.c1 = _mm_setr_ps(m[3 * stride], m[4 * stride], m[5 * stride], 0.0f);
