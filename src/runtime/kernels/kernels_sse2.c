@@ -197,14 +197,6 @@ static void ga__world_sse2(const int32_t* parents, const float* translations, co
         ga__local_x4(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, block);
         for (uint32_t j = 0; j < 4; j++) ga__world_slot(&previous, block + j, 4, slot + j, parents[slot + j], out);
     }
-    if (slot < n && n >= 4) { /* the local entries of the last 4 slots, of which the first 4 - left are done */
-        const uint32_t start = n - 4;
-        ga__local_x4(translations + 3 * (size_t)start, rotations + 4 * (size_t)start, scales + 3 * (size_t)start,
-                     block);
-        for (uint32_t j = slot - start; j < 4; j++)
-            ga__world_slot(&previous, block + j, 4, start + j, parents[start + j], out);
-        slot = n;
-    }
     for (; slot < n; slot++) {
         float local[12];
         ga__trs_to_affine12(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot,
