@@ -46,6 +46,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/conformance.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/play.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/limits.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/skips.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/diff.cmake)
 
 # examples/threads.c: ga_sample_world_batch from two pthreads over disjoint instance ranges (a few ms).
 find_package(Threads)
