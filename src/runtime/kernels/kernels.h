@@ -79,6 +79,10 @@ typedef void (*ga__mix_apply_fn)(float* value, const float* original, const floa
 /* A weight sum from here on counts as 1 (1 - 6e-8 in float): the rest fill of a cross-fade whose
  * float32 weights sum to 1 within rounding changes nothing and is skipped. */
 #define GA__MIX_FULL 0.99999994f
+/* The world pass of 8 instances of one rig at once (instance-major: SIMD lane i is instance i): the
+ * bits of ga__world_fn for each. translations[i] .. outs[i] are instance i's arrays. */
+typedef void (*ga__world_x8_fn)(const int32_t* parents, uint32_t count, const float* const* translations,
+                                const float* const* rotations, const float* const* scales, float* const* outs);
 
 typedef struct ga__kernels {
     ga__simd simd;
@@ -89,6 +93,7 @@ typedef struct ga__kernels {
     ga__mix_fn mix_lerp, mix_slerp;
     ga__mix_additive_fn mix_additive_lerp, mix_additive_slerp;
     ga__mix_apply_fn mix_apply_lerp, mix_apply_slerp;
+    ga__world_x8_fn world_x8; /* NULL: batches run `world` per instance */
 } ga__kernels;
 
 /* Mixer kernels shared by several tables: SSE2 runs the scalar ones, AVX-512 the AVX2 ones (the blend

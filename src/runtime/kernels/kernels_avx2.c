@@ -1,13 +1,12 @@
 /* AVX2 kernels, 8 lanes, compiled with target attributes and chosen at run time. The operations of
  * kernels_scalar.c in the same order (identical bits): no FMA (the target is "avx2" alone, and the
- * file is built with -ffp-contract=off). Partial vectors at the end go through zero-padded copies
- * (identity quaternions, unit scales), never through masked loads past the caller's arrays. */
+ * file is built with -ffp-contract=off). A partial vector at the end is the last full vector again
+ * (lanes are independent), or with fewer than 8 in all a zero-padded copy (identity quaternions, unit
+ * scales); never a masked load past the caller's arrays. */
 #include "runtime/kernels/kernels.h"
 
 #ifdef GA__KERNELS_AVX2
 #    include "runtime/anim_math.h"
-#    define GA__COLUMNS_ROOT_OUT_OF_LINE 1 /* see ga__columns_local */
-#    include "runtime/kernels/columns_x4.h"
 
 #    include <immintrin.h>
 
@@ -32,12 +31,24 @@ GA__AVX2_FUNCTION void ga__lerp_run_avx2(const float* restrict v0, const float* 
         _mm256_storeu_ps(out + i, _mm256_add_ps(a, _mm256_mul_ps(uu, _mm256_sub_ps(_mm256_loadu_ps(v1 + i), a))));
         i += 8;
     }
+    if (i < count && count >= 8) { /* the last 8 floats again (out does not alias the keys) */
+        i = count - 8;
+        const __m256 a = _mm256_loadu_ps(v0 + i);
+        _mm256_storeu_ps(out + i, _mm256_add_ps(a, _mm256_mul_ps(uu, _mm256_sub_ps(_mm256_loadu_ps(v1 + i), a))));
+        return;
+    }
+    const __m128 u4 = _mm256_castps256_ps128(uu);
     if (i + 4 <= count) {
-        const __m128 a = _mm_loadu_ps(v0 + i), u4 = _mm256_castps256_ps128(uu);
+        const __m128 a = _mm_loadu_ps(v0 + i);
         _mm_storeu_ps(out + i, _mm_add_ps(a, _mm_mul_ps(u4, _mm_sub_ps(_mm_loadu_ps(v1 + i), a))));
         i += 4;
     }
-    for (; i < count; i++) out[i] = v0[i] + u * (v1[i] - v0[i]);
+    switch (count - i) { /* 1-3 floats, unrolled (a LINEAR run of one node is 3) */
+    case 3: out[i + 2] = v0[i + 2] + u * (v1[i + 2] - v0[i + 2]); /* fall through */
+    case 2: out[i + 1] = v0[i + 1] + u * (v1[i + 1] - v0[i + 1]); /* fall through */
+    case 1: out[i] = v0[i] + u * (v1[i] - v0[i]); break;
+    default: break;
+    }
 }
 
 /* ---- LINEAR rotations ---- */
@@ -58,12 +69,16 @@ GA__AVX2_INLINE void ga__normalize_x8(__m256* x, __m256* y, __m256* z, __m256* w
     *w = _mm256_blendv_ps(one, _mm256_mul_ps(*w, inverse), valid);
 }
 
+/* The slerp coefficients broadcast once per batch (not once per 8 rotations). */
+typedef struct ga__slerp_coefficients_x8 {
+    __m256 u0, u1, k0[6], k1[6];
+} ga__slerp_coefficients_x8;
+
 /* Horner steps of ga__sin_ratio_series on 8 lanes. */
-GA__AVX2_INLINE __m256 ga__series_x8(__m256 u, const float* k, __m256 d_minus_one) {
+GA__AVX2_INLINE __m256 ga__series_x8(__m256 u, const __m256* k, __m256 d_minus_one) {
     const __m256 one = _mm256_set1_ps(1.0f);
     __m256 r = one;
-    for (int i = 5; i >= 0; i--)
-        r = _mm256_add_ps(one, _mm256_mul_ps(_mm256_mul_ps(d_minus_one, _mm256_set1_ps(k[i])), r));
+    for (int i = 5; i >= 0; i--) r = _mm256_add_ps(one, _mm256_mul_ps(_mm256_mul_ps(d_minus_one, k[i]), r));
     return _mm256_mul_ps(u, r);
 }
 
@@ -77,6 +92,17 @@ GA__AVX2_INLINE void ga__store_quats_x8(__m256 x, __m256 y, __m256 z, __m256 w, 
     q[1] = _mm256_castpd_ps(_mm256_unpackhi_pd(_mm256_castps_pd(xy_low), _mm256_castps_pd(zw_low)));
     q[2] = _mm256_castpd_ps(_mm256_unpacklo_pd(_mm256_castps_pd(xy_high), _mm256_castps_pd(zw_high)));
     q[3] = _mm256_castpd_ps(_mm256_unpackhi_pd(_mm256_castps_pd(xy_high), _mm256_castps_pd(zw_high)));
+    if (lanes == 8) { /* the common case, unrolled */
+        _mm_storeu_ps(rotations + targets[0], _mm256_castps256_ps128(q[0]));
+        _mm_storeu_ps(rotations + targets[1], _mm256_castps256_ps128(q[1]));
+        _mm_storeu_ps(rotations + targets[2], _mm256_castps256_ps128(q[2]));
+        _mm_storeu_ps(rotations + targets[3], _mm256_castps256_ps128(q[3]));
+        _mm_storeu_ps(rotations + targets[4], _mm256_extractf128_ps(q[0], 1));
+        _mm_storeu_ps(rotations + targets[5], _mm256_extractf128_ps(q[1], 1));
+        _mm_storeu_ps(rotations + targets[6], _mm256_extractf128_ps(q[2], 1));
+        _mm_storeu_ps(rotations + targets[7], _mm256_extractf128_ps(q[3], 1));
+        return;
+    }
     const uint32_t low = lanes < 4 ? lanes : 4;
     for (uint32_t j = 0; j < low; j++) _mm_storeu_ps(rotations + targets[j], _mm256_castps256_ps128(q[j]));
     for (uint32_t j = 4; j < lanes; j++) _mm_storeu_ps(rotations + targets[j], _mm256_extractf128_ps(q[j - 4], 1));
@@ -84,7 +110,8 @@ GA__AVX2_INLINE void ga__store_quats_x8(__m256 x, __m256 y, __m256 z, __m256 w, 
 
 /* 8 rotations, component c of lane j at a[c * stride + j] (and b); see ga__slerp_batch_fn. */
 GA__AVX2_INLINE void ga__slerp_x8(const float* a, const float* b, size_t stride, const ga__slerp_coefficients* c,
-                                  int exact, const uint32_t* targets, uint32_t lanes, float* rotations) {
+                                  const ga__slerp_coefficients_x8* v, int exact, const uint32_t* targets,
+                                  uint32_t lanes, float* rotations) {
     const __m256 one = _mm256_set1_ps(1.0f);
     const __m256 ax = _mm256_loadu_ps(a), ay = _mm256_loadu_ps(a + stride), az = _mm256_loadu_ps(a + 2 * stride),
                  aw = _mm256_loadu_ps(a + 3 * stride);
@@ -98,8 +125,8 @@ GA__AVX2_INLINE void ga__slerp_x8(const float* a, const float* b, size_t stride,
         const __m256 sign = _mm256_and_ps(d, _mm256_set1_ps(-0.0f));
         const __m256 abs_d = _mm256_xor_ps(d, sign);
         const __m256 d_minus_one = _mm256_sub_ps(abs_d, one);
-        __m256 w0 = ga__series_x8(_mm256_set1_ps(c->u0), c->k0, d_minus_one);
-        __m256 w1 = ga__series_x8(_mm256_set1_ps(c->u1), c->k1, d_minus_one);
+        __m256 w0 = ga__series_x8(v->u0, v->k0, d_minus_one);
+        __m256 w1 = ga__series_x8(v->u1, v->k1, d_minus_one);
         const int wide = _mm256_movemask_ps(_mm256_cmp_ps(abs_d, _mm256_set1_ps(GA__SLERP_SERIES_MIN_DOT), _CMP_LT_OQ));
         if (wide) { /* rare: keys more than ~91 degrees apart */
             float dots[8], weights0[8], weights1[8];
@@ -125,9 +152,19 @@ GA__AVX2_FUNCTION void ga__slerp_batch_avx2(const float* a, const float* b, uint
                                             const uint32_t* targets, float* rotations) {
     ga__slerp_coefficients c;
     ga__slerp_coefficients_init(u, &c);
+    ga__slerp_coefficients_x8 v;
+    v.u0 = _mm256_set1_ps(c.u0);
+    v.u1 = _mm256_set1_ps(c.u1);
+    for (int k = 0; k < 6; k++) {
+        v.k0[k] = _mm256_set1_ps(c.k0[k]);
+        v.k1[k] = _mm256_set1_ps(c.k1[k]);
+    }
     uint32_t i = 0;
-    for (; i + 8 <= count; i += 8) ga__slerp_x8(a + i, b + i, count, &c, exact, targets + i, 8, rotations);
-    if (i < count) { /* the last 1-7 rotations through a padded copy (identity lanes) */
+    for (; i + 8 <= count; i += 8) ga__slerp_x8(a + i, b + i, count, &c, &v, exact, targets + i, 8, rotations);
+    if (i < count && count >= 8) { /* the last 8 again: lanes are independent, rewriting a rotation gives its bits */
+        i = count - 8;
+        ga__slerp_x8(a + i, b + i, count, &c, &v, exact, targets + i, 8, rotations);
+    } else if (i < count) { /* fewer than 8 in all: a padded copy (identity lanes) */
         float pa[32], pb[32];
         for (uint32_t comp = 0; comp < 4; comp++)
             for (uint32_t j = 0; j < 8; j++) {
@@ -135,12 +172,20 @@ GA__AVX2_FUNCTION void ga__slerp_batch_avx2(const float* a, const float* b, uint
                 pa[8 * comp + j] = used ? a[comp * count + i + j] : (comp == 3 ? 1.0f : 0.0f);
                 pb[8 * comp + j] = used && !exact ? b[comp * count + i + j] : (comp == 3 ? 1.0f : 0.0f);
             }
-        ga__slerp_x8(pa, pb, 8, &c, exact, targets + i, count - i, rotations);
+        ga__slerp_x8(pa, pb, 8, &c, &v, exact, targets + i, count - i, rotations);
     }
 }
 
 /* ---- world pass: local matrices 8 slots at a time (SIMD across slots), then each slot times its
- * parent (columns_x4.h, VEX-encoded here). */
+ * parent with two columns per 256-bit vector.
+ *
+ * A slot's world matrix is held as two vectors of interleaved columns, [c0x c1x c0y c1y c0z c1z c0w c1w]
+ * and the same for c2 and c3. Its product with a local matrix L then takes three multiplies per
+ * vector: D_i * [L_0j L_0k L_0j L_0k ...], where D_i = [c_ix c_ix c_iy c_iy ...] is parent column i
+ * with each entry doubled (one vmovsldup / vmovshdup from the parent's vectors) and the local entries
+ * of the column pair (j, k) come as one 64-bit broadcast. Each lane performs the operations of
+ * ga__affine_mul12 in its order; the translation column's "+ P3" is added to the c2 lanes as -0.0,
+ * which leaves every value (-0.0 included) unchanged, so the bits are those of the scalar path. */
 
 /* Lanes j = 0..7 of v[3 * j + c] for c = 0, 1, 2 (24 contiguous floats, 8 xyz triples). Each output
  * takes its elements from disjoint positions of the three loads: one blend pair, one permute. */
@@ -154,7 +199,18 @@ GA__AVX2_INLINE void ga__load_xyz_x8(const float* v, __m256* x, __m256* y, __m25
     *z = _mm256_permutevar8x32_ps(z_mixed, _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7));
 }
 
-/* The ga__trs_to_affine12 entries of 8 consecutive slots: out[8 * e + j] = entry e of slot j. */
+/* Where slot j (0..7) of a block finds its local entry pair p (0..5): block + 16 * p + ga__pair_offset[j]
+ * holds (entry a, entry b) of the pairs (0, 3), (1, 4), (2, 5), (6, 9), (7, 10), (8, 11) of the
+ * ga__trs_to_affine12 order: the unpacks that interleave two entries keep slots 0 1 4 5 in one vector,
+ * 2 3 6 7 in the other. */
+static const uint8_t ga__pair_offset[8] = {0, 2, 8, 10, 4, 6, 12, 14};
+
+GA__AVX2_INLINE void ga__store_pair_x8(__m256 a, __m256 b, float* out) {
+    _mm256_storeu_ps(out, _mm256_unpacklo_ps(a, b));
+    _mm256_storeu_ps(out + 8, _mm256_unpackhi_ps(a, b));
+}
+
+/* The ga__trs_to_affine12 entries of 8 consecutive slots as 6 interleaved pairs (ga__pair_offset). */
 GA__AVX2_INLINE void ga__local_x8(const float* t, const float* q, const float* s, float* out) {
     const __m256 q01 = _mm256_loadu_ps(q), q23 = _mm256_loadu_ps(q + 8), q45 = _mm256_loadu_ps(q + 16),
                  q67 = _mm256_loadu_ps(q + 24);
@@ -182,37 +238,221 @@ GA__AVX2_INLINE void ga__local_x8(const float* t, const float* q, const float* s
     __m256 s0, s1, s2, t0, t1, t2;
     ga__load_xyz_x8(s, &s0, &s1, &s2);
     ga__load_xyz_x8(t, &t0, &t1, &t2);
-    _mm256_storeu_ps(out, _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, yy), zz), s0));
-    _mm256_storeu_ps(out + 8, _mm256_mul_ps(_mm256_add_ps(xy, wz), s0));
-    _mm256_storeu_ps(out + 16, _mm256_mul_ps(_mm256_sub_ps(xz, wy), s0));
-    _mm256_storeu_ps(out + 24, _mm256_mul_ps(_mm256_sub_ps(xy, wz), s1));
-    _mm256_storeu_ps(out + 32, _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), zz), s1));
-    _mm256_storeu_ps(out + 40, _mm256_mul_ps(_mm256_add_ps(yz, wx), s1));
-    _mm256_storeu_ps(out + 48, _mm256_mul_ps(_mm256_add_ps(xz, wy), s2));
-    _mm256_storeu_ps(out + 56, _mm256_mul_ps(_mm256_sub_ps(yz, wx), s2));
-    _mm256_storeu_ps(out + 64, _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), yy), s2));
-    _mm256_storeu_ps(out + 72, t0);
-    _mm256_storeu_ps(out + 80, t1);
-    _mm256_storeu_ps(out + 88, t2);
+    const __m256 e0 = _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, yy), zz), s0);
+    const __m256 e1 = _mm256_mul_ps(_mm256_add_ps(xy, wz), s0);
+    const __m256 e2 = _mm256_mul_ps(_mm256_sub_ps(xz, wy), s0);
+    const __m256 e3 = _mm256_mul_ps(_mm256_sub_ps(xy, wz), s1);
+    const __m256 e4 = _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), zz), s1);
+    const __m256 e5 = _mm256_mul_ps(_mm256_add_ps(yz, wx), s1);
+    const __m256 e6 = _mm256_mul_ps(_mm256_add_ps(xz, wy), s2);
+    const __m256 e7 = _mm256_mul_ps(_mm256_sub_ps(yz, wx), s2);
+    const __m256 e8 = _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), yy), s2);
+    ga__store_pair_x8(e0, e3, out);
+    ga__store_pair_x8(e1, e4, out + 16);
+    ga__store_pair_x8(e2, e5, out + 32);
+    ga__store_pair_x8(e6, t0, out + 48);
+    ga__store_pair_x8(e7, t1, out + 64);
+    ga__store_pair_x8(e8, t2, out + 80);
+}
+
+/* A world matrix as interleaved column pairs (see above). */
+typedef struct ga__pairs {
+    __m256 c01, c23;
+} ga__pairs;
+
+GA__AVX2_INLINE __m256 ga__pair_broadcast(const float* pair) {
+    return _mm256_castpd_ps(_mm256_broadcast_sd((const double*)(const void*)pair));
+}
+
+/* The local matrix itself (a root slot: rare, out of line so that the common path keeps its
+ * broadcasts from memory). */
+static __attribute__((noinline, target("avx2"))) ga__pairs ga__pairs_local(const float* m) {
+    ga__pairs r;
+    r.c01 = _mm256_setr_ps(m[0], m[1], m[16], m[17], m[32], m[33], 0.0f, 0.0f);
+    r.c23 = _mm256_setr_ps(m[48], m[49], m[64], m[65], m[80], m[81], 0.0f, 1.0f);
+    return r;
+}
+
+/* World of `slot` from its local entry pairs at m (block + ga__pair_offset[j]); `previous` holds the
+ * world of slot - 1 and is replaced. */
+GA__AVX2_INLINE void ga__world_slot_x8(ga__pairs* previous, const float* m, uint32_t slot, int32_t parent, float* out) {
+    ga__pairs world;
+    if (parent < 0) {
+        world = ga__pairs_local(m);
+    } else {
+        __m256 d0, d1, d2, d3;
+        if (parent == (int32_t)slot - 1) {
+            d0 = _mm256_moveldup_ps(previous->c01);
+            d1 = _mm256_movehdup_ps(previous->c01);
+            d2 = _mm256_moveldup_ps(previous->c23);
+            d3 = previous->c23; /* only its odd lanes (the translation column) are used */
+        } else {
+            const float* p = out + 16 * (size_t)parent;
+            const __m256i low = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3),
+                          high = _mm256_setr_epi32(4, 4, 5, 5, 6, 6, 7, 7);
+            const __m256 p01 = _mm256_loadu_ps(p), p23 = _mm256_loadu_ps(p + 8);
+            d0 = _mm256_permutevar8x32_ps(p01, low);
+            d1 = _mm256_permutevar8x32_ps(p01, high);
+            d2 = _mm256_permutevar8x32_ps(p23, low);
+            d3 = _mm256_permutevar8x32_ps(p23, high);
+        }
+        const __m256 t = _mm256_blend_ps(_mm256_set1_ps(-0.0f), d3, 0xAA); /* -0 P3x -0 P3y -0 P3z -0 P3w */
+        world.c01 = _mm256_add_ps(
+            _mm256_add_ps(_mm256_mul_ps(d0, ga__pair_broadcast(m)), _mm256_mul_ps(d1, ga__pair_broadcast(m + 16))),
+            _mm256_mul_ps(d2, ga__pair_broadcast(m + 32)));
+        world.c23 = _mm256_add_ps(
+            _mm256_add_ps(_mm256_mul_ps(d0, ga__pair_broadcast(m + 48)), _mm256_mul_ps(d1, ga__pair_broadcast(m + 64))),
+            _mm256_add_ps(_mm256_mul_ps(d2, ga__pair_broadcast(m + 80)), t));
+    }
+    /* back to column-major, the last row as 0 0 0 1 */
+    const __m256i columns = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+    const __m256 w_row = _mm256_setr_ps(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    float* o = out + 16 * (size_t)slot;
+    _mm256_storeu_ps(o, _mm256_blend_ps(_mm256_permutevar8x32_ps(world.c01, columns), _mm256_setzero_ps(), 0x88));
+    _mm256_storeu_ps(o + 8, _mm256_blend_ps(_mm256_permutevar8x32_ps(world.c23, columns), w_row, 0x88));
+    *previous = world;
 }
 
 GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* translations, const float* rotations,
                                       const float* scales, uint32_t n, float* out) {
-    ga__columns previous = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
+    ga__pairs previous = {_mm256_setzero_ps(), _mm256_setzero_ps()};
     float block[96];
     uint32_t slot = 0;
     for (; slot + 8 <= n; slot += 8) {
         ga__local_x8(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, block);
-        for (uint32_t j = 0; j < 8; j++) ga__world_slot(&previous, block + j, 8, slot + j, parents[slot + j], out);
+        for (uint32_t j = 0; j < 8; j++)
+            ga__world_slot_x8(&previous, block + ga__pair_offset[j], slot + j, parents[slot + j], out);
     }
-    if (slot < n) { /* the last 1-7 slots through a padded copy */
+    if (slot < n && n >= 8) { /* the local entries of the last 8 slots, of which the first 8 - left are done */
+        const uint32_t start = n - 8;
+        ga__local_x8(translations + 3 * (size_t)start, rotations + 4 * (size_t)start, scales + 3 * (size_t)start,
+                     block);
+        for (uint32_t j = slot - start; j < 8; j++)
+            ga__world_slot_x8(&previous, block + ga__pair_offset[j], start + j, parents[start + j], out);
+    } else if (slot < n) { /* fewer than 8 slots in all: a padded copy */
         const uint32_t left = n - slot;
         float t[24] = {0}, q[32] = {0}, s[24] = {0};
         memcpy(t, translations + 3 * (size_t)slot, 3 * sizeof(float) * left);
         memcpy(q, rotations + 4 * (size_t)slot, 4 * sizeof(float) * left);
         memcpy(s, scales + 3 * (size_t)slot, 3 * sizeof(float) * left);
         ga__local_x8(t, q, s, block);
-        for (uint32_t j = 0; j < left; j++) ga__world_slot(&previous, block + j, 8, slot + j, parents[slot + j], out);
+        for (uint32_t j = 0; j < left; j++)
+            ga__world_slot_x8(&previous, block + ga__pair_offset[j], slot + j, parents[slot + j], out);
+    }
+}
+
+/* ---- world pass of 8 instances at once (batches): lane i is instance i, so every lane has the same
+ * parent slot and the product is plain SoA arithmetic, 8 world matrices per 63 vector operations. The
+ * inputs and outputs are per-instance AoS, transposed in and out 8 x 8. Each lane performs the
+ * operations of ga__trs_to_affine12 and ga__affine_mul12 in their order: the bits of the scalar path. */
+
+/* 8 x 8 transpose: lane i of out[k] = lane k of r[i]. */
+GA__AVX2_INLINE void ga__transpose_8x8(const __m256 r[8], __m256 out[8]) {
+    __m256 t[8], u[8];
+    for (int k = 0; k < 8; k += 2) {
+        t[k] = _mm256_unpacklo_ps(r[k], r[k + 1]);
+        t[k + 1] = _mm256_unpackhi_ps(r[k], r[k + 1]);
+    }
+    for (int k = 0; k < 8; k += 4) {
+        u[k] = _mm256_shuffle_ps(t[k], t[k + 2], 0x44);
+        u[k + 1] = _mm256_shuffle_ps(t[k], t[k + 2], 0xEE);
+        u[k + 2] = _mm256_shuffle_ps(t[k + 1], t[k + 3], 0x44);
+        u[k + 3] = _mm256_shuffle_ps(t[k + 1], t[k + 3], 0xEE);
+    }
+    for (int k = 0; k < 4; k++) {
+        out[k] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x20);
+        out[k + 4] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x31);
+    }
+}
+
+/* x, y, z of a 3-float vector and 0, reading exactly 3 floats. */
+GA__AVX2_INLINE __m128 ga__load3(const float* v) {
+    const __m128 xy = _mm_castpd_ps(_mm_load_sd((const double*)(const void*)v));
+    return _mm_movelh_ps(xy, _mm_load_ss(v + 2));
+}
+
+/* A world matrix of 8 instances in SoA: e[3 * column + row] (the ga__trs_to_affine12 order). */
+typedef struct ga__soa12 {
+    __m256 e[12];
+} ga__soa12;
+
+GA__AVX2_FUNCTION void ga__world_x8_avx2(const int32_t* parents, uint32_t count, const float* const* translations,
+                                         const float* const* rotations, const float* const* scales,
+                                         float* const* outs) {
+    const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
+    ga__soa12 previous;
+    for (int e = 0; e < 12; e++) previous.e[e] = zero;
+    for (uint32_t slot = 0; slot < count; slot++) {
+        /* local entries of the 8 instances */
+        __m256 rows[8], soa[8];
+        for (int i = 0; i < 8; i++)
+            rows[i] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(rotations[i] + 4 * (size_t)slot)),
+                                           ga__load3(translations[i] + 3 * (size_t)slot), 1);
+        ga__transpose_8x8(rows, soa); /* qx qy qz qw tx ty tz 0 */
+        const __m256 x = soa[0], y = soa[1], z = soa[2], w = soa[3];
+        for (int i = 0; i < 8; i++) rows[i] = _mm256_castps128_ps256(ga__load3(scales[i] + 3 * (size_t)slot));
+        __m256 scale[8];
+        ga__transpose_8x8(rows, scale); /* sx sy sz, then unused lanes */
+        const __m256 length_squared =
+            _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y)), _mm256_mul_ps(z, z)),
+                          _mm256_mul_ps(w, w));
+        const __m256 k = _mm256_and_ps(_mm256_cmp_ps(length_squared, zero, _CMP_GT_OQ),
+                                       _mm256_div_ps(_mm256_set1_ps(2.0f), length_squared));
+        const __m256 kx = _mm256_mul_ps(k, x), ky = _mm256_mul_ps(k, y), kz = _mm256_mul_ps(k, z),
+                     kw = _mm256_mul_ps(k, w);
+        const __m256 xx = _mm256_mul_ps(kx, x), yy = _mm256_mul_ps(ky, y), zz = _mm256_mul_ps(kz, z);
+        const __m256 xy = _mm256_mul_ps(kx, y), xz = _mm256_mul_ps(kx, z), yz = _mm256_mul_ps(ky, z);
+        const __m256 wx = _mm256_mul_ps(kw, x), wy = _mm256_mul_ps(kw, y), wz = _mm256_mul_ps(kw, z);
+        ga__soa12 local;
+        local.e[0] = _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, yy), zz), scale[0]);
+        local.e[1] = _mm256_mul_ps(_mm256_add_ps(xy, wz), scale[0]);
+        local.e[2] = _mm256_mul_ps(_mm256_sub_ps(xz, wy), scale[0]);
+        local.e[3] = _mm256_mul_ps(_mm256_sub_ps(xy, wz), scale[1]);
+        local.e[4] = _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), zz), scale[1]);
+        local.e[5] = _mm256_mul_ps(_mm256_add_ps(yz, wx), scale[1]);
+        local.e[6] = _mm256_mul_ps(_mm256_add_ps(xz, wy), scale[2]);
+        local.e[7] = _mm256_mul_ps(_mm256_sub_ps(yz, wx), scale[2]);
+        local.e[8] = _mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(one, xx), yy), scale[2]);
+        local.e[9] = soa[4];
+        local.e[10] = soa[5];
+        local.e[11] = soa[6];
+        /* times the parent's world (the same slot in every lane) */
+        const int32_t parent = parents[slot];
+        ga__soa12 world;
+        if (parent < 0) {
+            world = local;
+        } else {
+            __m256 p[16]; /* p[4 * column + row] */
+            if (parent == (int32_t)slot - 1) {
+                for (int c = 0; c < 4; c++)
+                    for (int r = 0; r < 3; r++) p[4 * c + r] = previous.e[3 * c + r];
+            } else {
+                for (int half = 0; half < 2; half++) {
+                    for (int i = 0; i < 8; i++) rows[i] = _mm256_loadu_ps(outs[i] + 16 * (size_t)parent + 8 * half);
+                    ga__transpose_8x8(rows, p + 8 * half);
+                }
+            }
+            for (int c = 0; c < 3; c++)
+                for (int r = 0; r < 3; r++)
+                    world.e[3 * c + r] = _mm256_add_ps(
+                        _mm256_add_ps(_mm256_mul_ps(p[r], local.e[3 * c]), _mm256_mul_ps(p[4 + r], local.e[3 * c + 1])),
+                        _mm256_mul_ps(p[8 + r], local.e[3 * c + 2]));
+            for (int r = 0; r < 3; r++)
+                world.e[9 + r] =
+                    _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(p[r], local.e[9]), _mm256_mul_ps(p[4 + r], local.e[10])),
+                                  _mm256_add_ps(_mm256_mul_ps(p[8 + r], local.e[11]), p[12 + r]));
+        }
+        /* out: per instance [c0 | c1] and [c2 | c3], the last row 0 0 0 1 */
+        __m256 columns[8], out_rows[8];
+        for (int half = 0; half < 2; half++) {
+            for (int c = 0; c < 2; c++) {
+                for (int r = 0; r < 3; r++) columns[4 * c + r] = world.e[3 * (2 * half + c) + r];
+                columns[4 * c + 3] = half && c ? one : zero;
+            }
+            ga__transpose_8x8(columns, out_rows);
+            for (int i = 0; i < 8; i++) _mm256_storeu_ps(outs[i] + 16 * (size_t)slot + 8 * half, out_rows[i]);
+        }
+        previous = world;
     }
 }
 
@@ -543,5 +783,6 @@ const ga__kernels ga__kernels_avx2 = {GA__SIMD_AVX2,
                                       ga__mix_additive_lerp_avx2,
                                       ga__mix_additive_slerp_avx2,
                                       ga__mix_apply_lerp_avx2,
-                                      ga__mix_apply_slerp_avx2};
+                                      ga__mix_apply_slerp_avx2,
+                                      ga__world_x8_avx2};
 #endif /* GA__KERNELS_AVX2 */

@@ -269,7 +269,8 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_additive_lerp_avx2,
                                         ga__mix_additive_slerp_avx2,
                                         ga__mix_apply_lerp_avx2,
-                                        ga__mix_apply_slerp_avx2};
+                                        ga__mix_apply_slerp_avx2,
+                                        NULL};
 #    else /* built with GA_NO_AVX2: the scalar blend */
 const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         "avx512",
@@ -281,7 +282,8 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_additive_lerp_scalar,
                                         ga__mix_additive_slerp_scalar,
                                         ga__mix_apply_lerp_scalar,
-                                        ga__mix_apply_slerp_scalar};
+                                        ga__mix_apply_slerp_scalar,
+                                        NULL};
 #    endif
 #    undef GA__AVX512_INLINE
 #    undef GA__AVX512_FUNCTION

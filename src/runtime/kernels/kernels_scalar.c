@@ -149,4 +149,5 @@ const ga__kernels ga__kernels_scalar = {GA__SIMD_SCALAR,
                                         ga__mix_additive_lerp_scalar,
                                         ga__mix_additive_slerp_scalar,
                                         ga__mix_apply_lerp_scalar,
-                                        ga__mix_apply_slerp_scalar};
+                                        ga__mix_apply_slerp_scalar,
+                                        NULL};

@@ -21,6 +21,12 @@ static void ga__lerp_run_sse2(const float* restrict v0, const float* restrict v1
         const __m128 a = _mm_loadu_ps(v0 + i);
         _mm_storeu_ps(out + i, _mm_add_ps(a, _mm_mul_ps(uu, _mm_sub_ps(_mm_loadu_ps(v1 + i), a))));
     }
+    if (i < count && count >= 4) { /* the last 4 floats again (out does not alias the keys) */
+        i = count - 4;
+        const __m128 a = _mm_loadu_ps(v0 + i);
+        _mm_storeu_ps(out + i, _mm_add_ps(a, _mm_mul_ps(uu, _mm_sub_ps(_mm_loadu_ps(v1 + i), a))));
+        return;
+    }
     for (; i < count; i++) out[i] = v0[i] + u * (v1[i] - v0[i]);
 }
 
@@ -120,7 +126,10 @@ static void ga__slerp_batch_sse2(const float* a, const float* b, uint32_t count,
     ga__slerp_coefficients_x4 v;
     ga__slerp_coefficients_x4_init(&c, &v);
     for (; i + 4 <= count; i += 4) ga__slerp_x4(a + i, b + i, count, &c, &v, exact, targets + i, 4, rotations);
-    if (i < count) { /* the last 1-3 rotations through a padded copy (identity lanes) */
+    if (i < count && count >= 4) { /* the last 4 again: lanes are independent, rewriting a rotation gives its bits */
+        i = count - 4;
+        ga__slerp_x4(a + i, b + i, count, &c, &v, exact, targets + i, 4, rotations);
+    } else if (i < count) { /* fewer than 4 in all: a padded copy (identity lanes) */
         float pa[16], pb[16];
         for (uint32_t comp = 0; comp < 4; comp++)
             for (uint32_t j = 0; j < 4; j++) {
@@ -207,5 +216,6 @@ const ga__kernels ga__kernels_sse2 = {GA__SIMD_SSE2,
                                       ga__mix_additive_lerp_scalar,
                                       ga__mix_additive_slerp_scalar,
                                       ga__mix_apply_lerp_scalar,
-                                      ga__mix_apply_slerp_scalar};
+                                      ga__mix_apply_slerp_scalar,
+                                      NULL};
 #endif /* GA__KERNELS_SSE2 */
