@@ -7,11 +7,13 @@
 #   make fuzz            build the libFuzzer targets (clang-14) and run each for $(FUZZ_SECONDS) s
 #   make consumers       build tests/consumer via add_subdirectory, find_package and pkg-config
 #   make bench           build the benchmarks and run each (arguments: BENCH_ARGS_<name>)
+#   make web             build the WebAssembly viewer into $(WEB_DIR) with emscripten (docs/WEB.md)
+#   make web-bench       make web, then print sample + world ns per node in headless Chromium and native
 #   make install         cmake --install into $(PREFIX) (DESTDIR is honoured)
 #   make clean           remove the build folders
 #
 # Variables: BUILD_DIR, CMAKE_FLAGS (e.g. CMAKE_FLAGS=-DGA_WERROR=ON), JOBS, PREFIX, DESTDIR,
-# ASAN_BUILD_DIR, FUZZ_DIR, FUZZ_SECONDS, APT_UPDATE, BENCH_ARGS_<name>.
+# ASAN_BUILD_DIR, FUZZ_DIR, FUZZ_SECONDS, APT_UPDATE, BENCH_ARGS_<name>, WEB_DIR.
 #
 # Building first checks the Debian packages below (dpkg-query). Missing ones are installed with apt-get
 # when running as root; otherwise the exact apt-get command is printed and make stops.
@@ -19,6 +21,7 @@
 MAKEFLAGS += --no-print-directory
 
 BUILD_DIR ?= build
+WEB_DIR ?= $(BUILD_DIR)/web
 ASAN_BUILD_DIR ?= build-asan
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 10
@@ -32,10 +35,13 @@ CTEST ?= ctest
 # header's C++ compile check; python3: test scripts).
 DEPS := cmake make gcc g++ pkg-config libjsmn-dev libmeshoptimizer-dev libcmocka-dev python3
 FUZZ_DEPS := clang-14 libclang-rt-14-dev
-CI_DEPS := $(DEPS) $(FUZZ_DEPS) valgrind clang-format-14
+# The web viewer: emscripten 3.1.6 (with its node-acorn, clang-14, lld-14, binaryen) builds it;
+# chromium runs its tests headless.
+WEB_DEPS := emscripten chromium
+CI_DEPS := $(DEPS) $(FUZZ_DEPS) $(WEB_DEPS) valgrind clang-format-14
 APT_UPDATE ?= apt-get update
 
-.PHONY: all build configure deps deps-fuzz deps-ci demo test sanitize fuzz consumers bench install clean
+.PHONY: all build configure deps deps-fuzz deps-ci deps-web demo test sanitize fuzz consumers bench web web-bench install clean
 
 all: build
 
@@ -69,6 +75,9 @@ deps-fuzz:
 
 deps-ci:
 	$(call ensure_packages,$(CI_DEPS))
+
+deps-web:
+	$(call ensure_packages,$(WEB_DEPS))
 
 # Configuring is cheap when the cache exists, so it runs every time: new CMAKE_FLAGS take effect.
 configure: deps
@@ -109,6 +118,14 @@ endef
 bench: build
 	mkdir -p $(BENCH_ASSETS)
 	$(foreach b,$(BENCHES),$(call run_bench,$(b)))
+
+# The viewer is built by web/build.sh (emcc over the library sources and web/viewer_api.c), not by
+# CMake: it needs no native toolchain and its objects are kept in $(WEB_DIR)/obj.
+web: deps-web
+	web/build.sh $(WEB_DIR)
+
+web-bench: web build
+	web/bench.sh $(WEB_DIR) $(BUILD_DIR)
 
 install: build
 	DESTDIR="$(DESTDIR)" $(CMAKE) --install $(BUILD_DIR) --prefix $(PREFIX)

@@ -7,6 +7,7 @@
     const params = new URLSearchParams(location.search);
     const $ = (id) => document.getElementById(id);
     const dumpEl = $('dump');
+    if (params.get('view') === 'canvas') document.body.classList.add('canvas-only');
     const writeDump = (value) => {
         document.body.classList.add('dumping');
         dumpEl.textContent = typeof value === 'string' ? value : JSON.stringify(value);
@@ -59,6 +60,8 @@
     let mixerOn = false;
     let selected = -1;        // selected node
     let world = null;         // Float32Array(16 n), glTF node order
+    let dirty = true;         // draw at the next animation frame
+    const redraw = () => { dirty = true; };
     const setStatus = (text) => { $('status').textContent = text; };
 
     // ---- files ----------------------------------------------------------------------------------
@@ -189,6 +192,7 @@
             span.classList.toggle('selected', +span.dataset.node === n);
         $('curve-node').textContent = n >= 0 ? n + ' ' + (info.nodes[n].name || '(unnamed)') : '';
         curveCache = null;
+        dirty = true;
     }
 
     function selectClip(a) {
@@ -238,6 +242,7 @@
         if (!info) return;
         advance(dt);
         world = floats(api.world(), 16 * info.nodes.length);
+        dirty = true;
         $('scrub').value = time;
         $('time-label').textContent = time.toFixed(3) + ' / ' + duration.toFixed(3) + ' s';
     }
@@ -289,13 +294,21 @@
     });
 
     // ---- rendering (WebGL2) ---------------------------------------------------------------------
-    const renderer = createRenderer($('gl'));
+    const renderer = createRenderer($('gl'), redraw);
 
     function sceneBounds() {
         const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
         const add = (x, y, z) => { const p = [x, y, z]; for (let i = 0; i < 3; i++) { lo[i] = Math.min(lo[i], p[i]); hi[i] = Math.max(hi[i], p[i]); } };
         if (world) for (let n = 0; n < info.nodes.length; n++) add(world[16 * n + 12], world[16 * n + 13], world[16 * n + 14]);
-        for (const b of renderer.meshBounds()) { add(b[0], b[1], b[2]); add(b[3], b[4], b[5]); }
+        for (const m of renderer.meshBounds()) {
+            if (m.skin >= 0 || !world) continue; // skinned meshes are framed by their joints
+            const b = m.bounds, w = world.subarray(16 * m.node, 16 * m.node + 16);
+            for (let corner = 0; corner < 8; corner++) {
+                const p = [b[corner & 1 ? 3 : 0], b[corner & 2 ? 4 : 1], b[corner & 4 ? 5 : 2]];
+                add(w[0] * p[0] + w[4] * p[1] + w[8] * p[2] + w[12], w[1] * p[0] + w[5] * p[1] + w[9] * p[2] + w[13],
+                    w[2] * p[0] + w[6] * p[1] + w[10] * p[2] + w[14]);
+            }
+        }
         if (!isFinite(lo[0])) return [-1, -1, -1, 1, 1, 1];
         return lo.concat(hi);
     }
@@ -382,9 +395,8 @@
                    (keys ? '  ' + keys.length + ' keys' : ''), pad, pad + 10 * dpr);
     }
 
-    let pointerTick = 0;
     function showPointers() {
-        if (!info || anim < 0 || ++pointerTick % 6) return;
+        if (!info || anim < 0) return;
         const list = JSON.parse(api.pointers(anim));
         const box = $('pointers');
         box.textContent = '';
@@ -410,10 +422,18 @@
             if (dump === 'info') { writeDump(api.info()); return; }
             const what = dump === 'joints' ? 1 : 0;
             const float32 = params.get('float32') === '1' ? 1 : 0;
-            // `times=T1,T2,...` dumps a JSON array of the same objects, one page load for many times.
+            // Batch form (one page load for many samples): `times=T1,T2,...` with `animation=N`, a list
+            // `N1,N2` or `all` dumps a JSON array of the same objects plus "animation" and "time".
             const times = params.get('times');
-            if (times) writeDump('[' + times.split(',').map((t) => api.dump(anim, +t, what, float32)).join(',') + ']');
-            else writeDump(api.dump(anim, +(params.get('t') || 0), what, float32));
+            if (times) {
+                const list = params.get('animation') === 'all' ? info.animations.map((a, i) => i)
+                                                              : (params.get('animation') || '0').split(',').map(Number);
+                const out = [];
+                for (const a of list)
+                    for (const t of times.split(','))
+                        out.push('{"animation":' + a + ',"time":' + t + ',' + api.dump(a, +t, what, float32).slice(1));
+                writeDump('[' + out.join(',') + ']');
+            } else writeDump(api.dump(anim, +(params.get('t') || 0), what, float32));
             return;
         }
         if (params.get('bench') === '1') {
@@ -429,16 +449,23 @@
         if (params.get('play') === '1') setPlaying(true);
     }
 
+    // Frames are drawn on demand (playing, or something changed): an idle page costs nothing, which
+    // also keeps headless screenshot runs short.
     let last = performance.now();
     function frame(now) {
         const dt = Math.min(0.1, (now - last) / 1000);
         last = now;
         if (info && (playing || mixerOn)) update(dt);
-        draw();
-        drawCurve();
-        showPointers();
+        if (dirty) {
+            dirty = false;
+            draw();
+            drawCurve();
+            showPointers();
+        }
         requestAnimationFrame(frame);
     }
+    for (const id of ['show-mesh', 'show-bones', 'show-axes', 'curve-path']) $(id).addEventListener('change', redraw);
+    window.addEventListener('resize', redraw);
     // One synchronous frame first, so a screenshot right after loading shows the pose.
     draw();
     drawCurve();
@@ -446,7 +473,7 @@
 })();
 
 // ---- WebGL2 renderer ------------------------------------------------------------------------------
-function createRenderer(canvas) {
+function createRenderer(canvas, onChange) {
     const gl = canvas.getContext('webgl2', {antialias: true, preserveDrawingBuffer: true});
     if (!gl) {
         document.getElementById('status').textContent = 'WebGL2 is not available';
@@ -515,8 +542,9 @@ function createRenderer(canvas) {
             cam.yaw -= dx * 0.01;
             cam.pitch = Math.max(-1.55, Math.min(1.55, cam.pitch + dy * 0.01));
         }
+        onChange();
     });
-    canvas.addEventListener('wheel', (e) => { e.preventDefault(); cam.dist *= Math.exp(e.deltaY * 0.001); }, {passive: false});
+    canvas.addEventListener('wheel', (e) => { e.preventDefault(); cam.dist *= Math.exp(e.deltaY * 0.001); onChange(); }, {passive: false});
 
     function computeCamera() {
         const dpr = window.devicePixelRatio || 1;
@@ -553,7 +581,7 @@ function createRenderer(canvas) {
             for (const m of meshes) gl.deleteVertexArray(m.vao);
             meshes = [];
         },
-        meshBounds() { return meshes.map((m) => m.bounds); },
+        meshBounds() { return meshes; },
         // One VAO per triangle primitive of every mesh node; the data come through
         // ga_accessor_unpack_floats (normalized and sparse data decoded by the C core).
         buildMeshes(info, read) {

@@ -98,6 +98,22 @@ static void gav_text_number(gav_text* text, double value) {
     else gav_text_printf(text, "null");
 }
 
+/* ---- allocation ------------------------------------------------------------------------------ */
+
+/* The library wants 16-byte aligned blocks (ga_allocator); wasm32's malloc only guarantees 8. */
+static void* gav_alloc(void* user, size_t size) {
+    (void)user;
+    size_t rounded = (size + 15u) & ~(size_t)15u;
+    return aligned_alloc(16, rounded ? rounded : 16);
+}
+
+static void gav_free(void* user, void* ptr) {
+    (void)user;
+    free(ptr);
+}
+
+static const ga_allocator gav_allocator = {gav_alloc, gav_free, NULL};
+
 /* ---- state ----------------------------------------------------------------------------------- */
 
 typedef struct gav_file {
@@ -145,7 +161,7 @@ static void gav_unload(void) {
     free(gav.clips);
     gav.clips = NULL;
     gav.clip_count = 0;
-    ga_pose_destroy(NULL, &gav.pose);
+    ga_pose_destroy(&gav_allocator, &gav.pose);
     gav.shown = NULL;
     free(gav.cursor);
     free(gav.world);
@@ -275,7 +291,7 @@ static ga_result gav_build_runtime(ga_runtime_options* options) {
     gav.joints64 = calloc(j, sizeof(double));
     if (!gav.cursor || !gav.world || !gav.world_nodes || !gav.world64 || !gav.joints || !gav.joints64)
         return GA_ERROR_OUT_OF_MEMORY;
-    return ga_pose_create(gav.rig, NULL, &gav.pose);
+    return ga_pose_create(gav.rig, &gav_allocator, &gav.pose);
 }
 
 /* Loads the handed-over file `name` (.gltf or .glb) and builds the rig and one clip per animation.
@@ -290,6 +306,7 @@ GAV_EXPORT int gav_load(const char* name) {
     if (file) {
         ga_load_options options;
         memset(&options, 0, sizeof options);
+        options.allocator = gav_allocator;
         options.read_file = gav_read_file;
         options.diagnostic = gav_collect;
         options.diagnostic_user = &counts;
@@ -298,6 +315,7 @@ GAV_EXPORT int gav_load(const char* name) {
     if (r == GA_SUCCESS) {
         ga_runtime_options runtime;
         memset(&runtime, 0, sizeof runtime);
+        runtime.allocator = gav_allocator;
         runtime.diagnostic = gav_collect;
         runtime.diagnostic_user = &counts;
         r = gav_build_runtime(&runtime);
@@ -583,7 +601,7 @@ GAV_EXPORT const float* gav_curve(int animation, int node, int samples, double f
     const ga_clip* clip = gav_clip(animation);
     if (!clip || node < 0 || (uint32_t)node >= gav.node_count || samples < 2 || samples > 100000) return NULL;
     ga_pose pose;
-    if (ga_pose_create(gav.rig, NULL, &pose) != GA_SUCCESS) return NULL;
+    if (ga_pose_create(gav.rig, &gav_allocator, &pose) != GA_SUCCESS) return NULL;
     float* out = gav_scratch(10 * (size_t)samples);
     int32_t slot = ga_rig_node_slot(gav.rig, (uint32_t)node);
     if (out) {
@@ -597,7 +615,7 @@ GAV_EXPORT const float* gav_curve(int animation, int node, int samples, double f
         }
         gav.scratch_count = 10 * (uint32_t)samples;
     }
-    ga_pose_destroy(NULL, &pose);
+    ga_pose_destroy(&gav_allocator, &pose);
     return out;
 }
 
@@ -610,7 +628,10 @@ GAV_EXPORT int gav_mixer_start(int a, int b) {
     gav.mixer = NULL;
     const ga_clip* clip_a = gav_clip(a);
     const ga_clip* clip_b = gav_clip(b);
-    if (!clip_a || !clip_b || ga_mixer_create(gav.rig, NULL, &gav.mixer) != GA_SUCCESS) return 0;
+    ga_mixer_options options;
+    memset(&options, 0, sizeof options);
+    options.allocator = gav_allocator;
+    if (!clip_a || !clip_b || ga_mixer_create(gav.rig, &options, &gav.mixer) != GA_SUCCESS) return 0;
     ga_action_desc desc;
     memset(&desc, 0, sizeof desc);
     desc.clip = clip_a;
