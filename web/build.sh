@@ -6,7 +6,7 @@
 # emscripten, meshopt decoding left out: Debian ships no wasm libmeshoptimizer) plus web/viewer_api.c.
 # Objects are kept in OUT_DIR/obj and rebuilt only when a source or header changed. Exits 77 when
 # emcc is missing (the tests' skip code). Environment: EMCC (default emcc), WEB_OPT (default -O2),
-# JOBS (default nproc).
+# WEB_SIMD (default 1, see below), JOBS (default nproc).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/build/web}
@@ -26,11 +26,18 @@ out=$(cd "$out" && pwd)
 # Same warnings as the native build; -ffp-contract=off keeps the kernels' bits (docs/ARCHITECTURE.md).
 cflags=(-std=c11 "$opt" -ffp-contract=off -Wall -Wextra -Wpedantic -Wshadow -Wconversion
     -I"$root/include" -I"$root/src" -DGA_BUILDING_LIBRARY -DGA_WITH_MESHOPT=0)
+# WEB_SIMD=1 (the default) compiles the SSE2 kernels through emscripten's SSE2-on-SIMD128 headers
+# (-msse2 -msimd128): kernels_dispatch.c then picks them as on x86-64. They use only exact IEEE
+# operations (add, mul, div, sqrt, compares, bit masks), so they give the scalar kernels' bits.
+# WEB_SIMD=0: the scalar kernels only (for browsers without WebAssembly SIMD).
+if [ "${WEB_SIMD:-1}" = 1 ]; then cflags+=(-msimd128 -msse2); fi
 # Every header may be included by any source: an object is stale when it is older than its source,
-# any header, or this script.
+# any header, or this script, or was compiled with other flags.
 newest_header=$(find "$root/include" "$root/src" -name '*.h' -newer "$out/obj/.stamp" 2>/dev/null | head -n 1 || true)
 [ -f "$out/obj/.stamp" ] || newest_header=all
 [ "$root/web/build.sh" -nt "$out/obj/.stamp" ] && newest_header=all
+[ "$(cat "$out/obj/.flags" 2>/dev/null)" = "${cflags[*]}" ] || newest_header=all
+echo "${cflags[*]}" >"$out/obj/.flags"
 
 mapfile -t sources < <(cd "$root" && find src -name '*.c' | sort; echo web/viewer_api.c)
 stale=()
@@ -44,7 +51,7 @@ for src in "${sources[@]}"; do
 done
 touch "$out/obj/.stamp.new"
 if [ "${#stale[@]}" -gt 0 ]; then
-    echo "web: compiling ${#stale[@]} sources with $("$emcc" --version | head -n 1)"
+    echo "web: compiling ${#stale[@]} sources with $("$emcc" --version 2>/dev/null | sed -n 1p)"
     export root out emcc
     printf '%s\n' "${stale[@]}" | xargs -P "$jobs" -I{} bash -c \
         'src={}; obj="$out/obj/$(echo "$src" | tr "/" "_" | sed "s/\.c$/.o/")"; '"$emcc"' '"${cflags[*]}"' -c "$root/$src" -o "$obj"'

@@ -13,9 +13,31 @@
         dumpEl.textContent = typeof value === 'string' ? value : JSON.stringify(value);
     };
 
+    // ?bench=1 loads everything synchronously (XHR, WebAssembly.Module) so that the whole run ends
+    // before the load event: headless Chromium's --dump-dom then shows the result without virtual
+    // time, which would freeze performance.now.
+    const bench = params.get('bench') === '1';
+    const syncBytes = (url) => {
+        const xhr = new XMLHttpRequest();
+        xhr.open('GET', url, false);
+        xhr.overrideMimeType('text/plain; charset=x-user-defined');
+        xhr.send();
+        if (xhr.status !== 200) throw new Error('HTTP ' + xhr.status + ' for ' + url);
+        const text = xhr.responseText, bytes = new Uint8Array(text.length);
+        for (let i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i) & 0xff;
+        return bytes;
+    };
+    const moduleOptions = bench ? {
+        instantiateWasm(imports, done) {
+            const module = new WebAssembly.Module(syncBytes('gltfanim_viewer.wasm'));
+            done(new WebAssembly.Instance(module, imports), module);
+            return {};
+        },
+    } : {};
+
     let M;
     try {
-        M = await createGltfanimViewer();
+        M = await createGltfanimViewer(moduleOptions);
     } catch (e) {
         writeDump({error: 'wasm: ' + e});
         return;
@@ -84,6 +106,12 @@
 
     async function loadUrl(url) {
         const base = new URL(url, location.href);
+        if (bench) { // synchronous (see moduleOptions); a .glb only
+            const name = decodeURIComponent(base.pathname.split('/').pop() || 'asset');
+            api.clear();
+            addBytes(name, syncBytes(base));
+            return openLoaded(name);
+        }
         const response = await fetch(base);
         if (!response.ok) throw new Error('HTTP ' + response.status + ' for ' + url);
         const bytes = new Uint8Array(await response.arrayBuffer());
@@ -436,8 +464,9 @@
             } else writeDump(api.dump(anim, +(params.get('t') || 0), what, float32));
             return;
         }
-        if (params.get('bench') === '1') {
+        if (bench) {
             const ms = +(params.get('ms') || 1000);
+            api.bench(anim, ms / 2, 0); // warm-up: V8 tiers hot wasm functions up from Liftoff to TurboFan
             const result = {animation: anim, nodes: info ? info.nodes.length : 0, kernel: info ? info.kernel : '',
                             sample_world_ns_per_node: api.bench(anim, ms, 0), sample_ns_per_node: api.bench(anim, ms, 1),
                             user_agent: navigator.userAgent};

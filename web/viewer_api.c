@@ -713,7 +713,7 @@ static double gav_now_ms(void) {
 
 /* Sequential playback (1/60 s steps, wrapping at the clip end, one cursor) of `animation`:
  * ga_sample + ga_pose_world for at least `min_ms` milliseconds (what == 0) or ga_sample alone
- * (what == 1). Returns nanoseconds per node per sample, -1 without a usable clip. Times come from
+ * (what == 1). Returns nanoseconds per node per sample, -1 without a usable clip or a clock. Times come from
  * emscripten_get_now (performance.now: coarse in browsers, hence the long runs). */
 GAV_EXPORT double gav_bench(int animation, double min_ms, int what) {
     const ga_clip* clip = gav_clip(animation);
@@ -723,7 +723,8 @@ GAV_EXPORT double gav_bench(int animation, double min_ms, int what) {
     double start = gav_now_ms(), elapsed = 0.0;
     double samples = 0.0;
     float time = 0.0f;
-    while (elapsed < min_ms) {
+    /* The cap stops a run whose clock does not move (a browser's virtual time). */
+    while (elapsed < min_ms && samples * gav.node_count < 3e8) {
         for (int i = 0; i < 256; i++) {
             ga_sample(clip, time, gav.cursor, &gav.pose);
             if (what == 0) ga_pose_world(gav.rig, &gav.pose, gav.world);
@@ -734,5 +735,5 @@ GAV_EXPORT double gav_bench(int animation, double min_ms, int what) {
         elapsed = gav_now_ms() - start;
     }
     gav_world_from(&gav.pose);
-    return elapsed * 1e6 / (samples * gav.node_count);
+    return elapsed > 0.0 ? elapsed * 1e6 / (samples * gav.node_count) : -1.0;
 }
