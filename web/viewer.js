@@ -465,10 +465,21 @@
             return;
         }
         if (bench) {
-            const ms = +(params.get('ms') || 1000);
-            api.bench(anim, ms / 2, 0); // warm-up: V8 tiers hot wasm functions up from Liftoff to TurboFan
-            const result = {animation: anim, nodes: info ? info.nodes.length : 0, kernel: info ? info.kernel : '',
-                            sample_world_ns_per_node: api.bench(anim, ms, 0), sample_ns_per_node: api.bench(anim, ms, 1),
+            // Wall-clock time on a possibly busy machine: the minimum (and the median) of `reps` short runs.
+            const ms = +(params.get('ms') || 2000), reps = Math.max(1, +(params.get('reps') || 9));
+            // Warm-up: V8 tiers hot wasm functions up from Liftoff to TurboFan on background threads,
+            // which take seconds on a busy machine (sample + world is 2-3x slower until then).
+            api.bench(anim, +(params.get('warmup') || 3000), 0);
+            const measure = (what) => {
+                const runs = [];
+                for (let i = 0; i < reps; i++) runs.push(api.bench(anim, ms / reps, what));
+                runs.sort((a, b) => a - b);
+                return {min: runs[0], median: runs[reps >> 1]};
+            };
+            const world = measure(0), sampleOnly = measure(1);
+            const result = {animation: anim, nodes: info ? info.nodes.length : 0, kernel: info ? info.kernel : '', reps,
+                            sample_world_ns_per_node: world.min, sample_world_median: world.median,
+                            sample_ns_per_node: sampleOnly.min, sample_median: sampleOnly.median,
                             user_agent: navigator.userAgent};
             writeDump(result);
             setStatus('bench: ' + JSON.stringify(result));

@@ -134,24 +134,24 @@ static struct gav_state {
     uint32_t clip_count;
     uint32_t node_count;
 
-    ga_pose pose;            /* the sampled pose (ga_sample path) */
-    const ga_pose* shown;    /* the pose the matrices were computed from: &pose or the mixer's */
-    uint32_t* cursor;        /* max track count entries */
-    float* world;            /* 16 * node_count, slot order (ga_pose_world) */
-    float* world_nodes;      /* 16 * node_count, glTF node order */
-    double* world64;         /* 16 * node_count, slot order (ga_pose_world_f64) */
-    float* joints;           /* 16 * max joint count */
-    double* joints64;        /* 16 * max joint count */
-    float* scratch;          /* accessor unpacking and curves */
+    ga_pose pose;         /* the sampled pose (ga_sample path) */
+    const ga_pose* shown; /* the pose the matrices were computed from: &pose or the mixer's */
+    uint32_t* cursor;     /* max track count entries */
+    float* world;         /* 16 * node_count, slot order (ga_pose_world) */
+    float* world_nodes;   /* 16 * node_count, glTF node order */
+    double* world64;      /* 16 * node_count, slot order (ga_pose_world_f64) */
+    float* joints;        /* 16 * max joint count */
+    double* joints64;     /* 16 * max joint count */
+    float* scratch;       /* accessor unpacking and curves */
     size_t scratch_floats;
-    uint32_t scratch_count;  /* floats written by the last accessor / curve call */
+    uint32_t scratch_count; /* floats written by the last accessor / curve call */
 
     ga_mixer* mixer;
-    int32_t mixer_clips[2];  /* animation of action 0 and 1 */
-    uint32_t mixer_from;     /* the action currently faded to (0 or 1) */
+    int32_t mixer_clips[2]; /* animation of action 0 and 1 */
+    uint32_t mixer_from;    /* the action currently faded to (0 or 1) */
 
-    gav_text report;         /* load report */
-    gav_text json;           /* every other JSON answer */
+    gav_text report; /* load report */
+    gav_text json;   /* every other JSON answer */
 } gav;
 
 static void gav_unload(void) {
@@ -323,9 +323,8 @@ GAV_EXPORT int gav_load(const char* name) {
     }
     gav_text_printf(&gav.report, "],\"result\":");
     gav_text_cstring(&gav.report, ga_result_string(r));
-    gav_text_printf(&gav.report, ",\"ok\":%d,\"errors\":%u,\"warnings\":%u,\"infos\":%u,\"hints\":%u}",
-                    r == GA_SUCCESS, counts.by_severity[0], counts.by_severity[1], counts.by_severity[2],
-                    counts.by_severity[3]);
+    gav_text_printf(&gav.report, ",\"ok\":%d,\"errors\":%u,\"warnings\":%u,\"infos\":%u,\"hints\":%u}", r == GA_SUCCESS,
+                    counts.by_severity[0], counts.by_severity[1], counts.by_severity[2], counts.by_severity[3]);
     if (r == GA_SUCCESS) {
         gav.shown = &gav.pose;
         ga_pose_world(gav.rig, &gav.pose, gav.world);
@@ -377,7 +376,8 @@ GAV_EXPORT const char* gav_info(void) {
         const ga_node* node = &d->nodes[n];
         gav_text_printf(t, "%s{\"name\":", n ? "," : "");
         gav_text_string(t, node->name.data, node->name.length);
-        gav_text_printf(t, ",\"parent\":%d,\"mesh\":%d,\"skin\":%d,\"children\":", node->parent, node->mesh, node->skin);
+        gav_text_printf(t, ",\"parent\":%d,\"mesh\":%d,\"skin\":%d,\"children\":", node->parent, node->mesh,
+                        node->skin);
         gav_int_array(t, node->children, node->children_count);
         gav_text_printf(t, "}");
     }
@@ -663,12 +663,15 @@ GAV_EXPORT void gav_mixer_cross_fade(double duration, int warp) {
     gav.mixer_from = to;
 }
 
-/* Advances the mixer by `delta` seconds at `time_scale` (negative plays backwards), both actions
- * with `loop` (ga_loop_mode), and computes the world matrices of the blended pose. */
+/* Advances the mixer by `delta` seconds at `time_scale` and computes the world matrices of the
+ * blended pose; both actions use `loop` (ga_loop_mode). A negative time scale plays the actions
+ * backwards (their time scales -1) while the mixer's own time, which fades follow, keeps going
+ * forwards (|time_scale|): a cross-fade also completes while playing backwards. */
 GAV_EXPORT void gav_mixer_update(double delta, double time_scale, int loop) {
     if (!gav.mixer) return;
-    ga_mixer_set_time_scale(gav.mixer, time_scale);
+    ga_mixer_set_time_scale(gav.mixer, fabs(time_scale));
     for (uint32_t i = 0; i < 2; i++) {
+        ga_action_set_time_scale(gav.mixer, i, time_scale < 0.0 ? -1.0 : 1.0);
         ga_action_set_loop(gav.mixer, i, (ga_loop_mode)loop, GA_REPEAT_FOREVER);
         ga_action_set_clamp_when_finished(gav.mixer, i, 1);
     }
