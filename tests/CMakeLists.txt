@@ -57,3 +57,4 @@ if(GA_BUILD_EXAMPLES AND CMAKE_USE_PTHREADS_INIT AND EXISTS "${GA_CORPUS_DIR}/re
   set_tests_properties(example_threads PROPERTIES TIMEOUT 120
     PASS_REGULAR_EXPRESSION "50 instances x 68 nodes on 2 threads, 3 frames")
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/web.cmake)
