@@ -3,7 +3,8 @@
 #   make                 build into $(BUILD_DIR) (the CLI is $(BUILD_DIR)/gltfanim)
 #   make demo            build, then run `gltfanim demo` (it writes its files into $(BUILD_DIR))
 #   make test            build, then run the whole suite through ctest
-#   make sanitize        ASan+UBSan build in $(ASAN_BUILD_DIR), then ctest
+#   make sanitize        ASan+UBSan build in $(ASAN_BUILD_DIR), then ctest (without `web`: the browser
+#                        runs the wasm build, which no native sanitizer instruments)
 #   make fuzz            build the libFuzzer targets (clang-14) and run each for $(FUZZ_SECONDS) s
 #   make consumers       build tests/consumer via add_subdirectory, find_package and pkg-config
 #   make bench           build the benchmarks and run each (arguments: BENCH_ARGS_<name>)
@@ -100,7 +101,7 @@ sanitize: deps
 	$(CMAKE) --build $(ASAN_BUILD_DIR) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	    $(CTEST) --test-dir $(ASAN_BUILD_DIR) --output-on-failure -j $(JOBS)
+	    $(CTEST) --test-dir $(ASAN_BUILD_DIR) --output-on-failure -j $(JOBS) -E '^web$$'
 
 fuzz: deps-fuzz
 	FUZZ_SECONDS=$(FUZZ_SECONDS) ./fuzz/run.sh $(FUZZ_DIR)

@@ -25,7 +25,13 @@ static void ga__advise_huge_pages(void* p, size_t size) {
 
 static void* ga__default_alloc(void* user, size_t size) {
     (void)user;
-    void* p = malloc(size);
+    /* Poses and clips need 16-byte alignment; malloc gives only 8 on 32-bit targets such as wasm32. */
+    void* p = NULL;
+    if (_Alignof(max_align_t) >= 16) {
+        p = malloc(size);
+    } else if (size <= SIZE_MAX - 15u) {
+        p = aligned_alloc(16, (size + 15u) & ~(size_t)15u);
+    }
     if (p) ga__advise_huge_pages(p, size);
     return p;
 }

@@ -201,7 +201,7 @@ static void ga__r_decode_elements(const uint8_t* base, uint64_t stride, uint32_t
                                   ga_component_type type, bool normalized, float* out) {
     /* tightly packed floats are already the output format */
     if (type == GA_COMPONENT_FLOAT && stride == ga__shape_size(shape) && ga__r_little_endian()) {
-        memcpy(out, base, (size_t)count * stride);
+        memcpy(out, base, (size_t)count * (size_t)stride); /* fits: the view range check bounds it */
         return;
     }
     switch (type) {
