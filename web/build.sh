@@ -23,8 +23,8 @@ export NODE_PATH=${NODE_PATH:+$NODE_PATH:}/usr/share/nodejs
 mkdir -p "$out/obj"
 out=$(cd "$out" && pwd)
 
-# Same warnings as the native build; -ffp-contract=off keeps the kernels' bits (docs/ARCHITECTURE.md).
-cflags=(-std=c11 "$opt" -ffp-contract=off -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+# Same warnings as the native build, fatal (-Werror); -ffp-contract=off keeps the kernels' bits (docs/ARCHITECTURE.md).
+cflags=(-std=c11 "$opt" -ffp-contract=off -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror
     -I"$root/include" -I"$root/src" -DGA_BUILDING_LIBRARY -DGA_WITH_MESHOPT=0)
 # WEB_SIMD=1 (the default) compiles the SSE2 kernels through emscripten's SSE2-on-SIMD128 headers
 # (-msse2 -msimd128): kernels_dispatch.c then picks them as on x86-64. They use only exact IEEE

@@ -453,7 +453,7 @@ static float ga__diff_select(float* values, size_t n, size_t k) {
 /* Nearest-rank 99th percentile of values[0..n) (reordered in place). */
 static double ga__diff_p99(float* values, size_t n) {
     if (n == 0) return 0.0;
-    const size_t rank = (99u * (uint64_t)n + 99u) / 100u; /* ceil(0.99 n), >= 1 */
+    const size_t rank = (size_t)((99u * (uint64_t)n + 99u) / 100u); /* ceil(0.99 n), >= 1, <= n */
     return ga__diff_select(values, n, rank - 1);
 }
 
