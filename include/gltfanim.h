@@ -758,7 +758,8 @@ typedef struct ga_action_desc {
     float reference_time;    /* GA_BLEND_ADDITIVE: clip time of the subtracted reference pose (default 0) */
     const float* mask;       /* may be NULL (every slot 1): ga_rig_node_count weights in [0, 1] per rig
                                 slot, copied; tracks of slots with weight 0 are not bound at all (as a
-                                three.js clip without those tracks), others blend with weight * mask */
+                                three.js clip without those tracks), others blend with weight * mask;
+                                targets of no node (GA_BANK_PROPERTY values) always use 1 */
 } ga_action_desc;
 
 typedef enum ga_mixer_event_type {
