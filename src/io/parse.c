@@ -177,7 +177,14 @@ static void ga__type_mismatch(parser* p, uint32_t value, const char* leaf, const
  * fraction or exponent accepted when integral (spec: "1e0" and "2.0" are integers). */
 typedef enum int_status { INT_OK, INT_NOT_INTEGER, INT_NEGATIVE, INT_TOO_BIG } int_status;
 
-static int_status ga__number_as_u64(const parser* p, uint32_t token, uint64_t* out) {
+#if defined(__GNUC__) || defined(__clang__)
+#    define GA__NOINLINE __attribute__((noinline))
+#else
+#    define GA__NOINLINE
+#endif
+
+/* Signs, overflow, exponents and fractions (out of line: the fast path below stays small). */
+static GA__NOINLINE int_status ga__number_as_u64_slow(const parser* p, uint32_t token, uint64_t* out) {
     const ga_json_token* t = ga__tok(p, token);
     const char* s = p->json->text + t->start;
     size_t n = t->end - t->start;
@@ -212,6 +219,22 @@ static int_status ga__number_as_u64(const parser* p, uint32_t token, uint64_t* o
     }
     *out = (uint64_t)d;
     return INT_OK;
+}
+
+static inline int_status ga__number_as_u64(const parser* p, uint32_t token, uint64_t* out) {
+    const ga_json_token* t = ga__tok(p, token);
+    const char* s = p->json->text + t->start;
+    size_t n = t->end - t->start;
+    if (n - 1u < 19u) { /* the usual index or count: 1 to 19 plain digits, which cannot overflow */
+        uint64_t v = 0;
+        size_t k = 0;
+        for (unsigned d; k < n && (d = (unsigned)(unsigned char)s[k] - '0') < 10u; k++) v = v * 10u + d;
+        if (k == n) {
+            *out = v;
+            return INT_OK;
+        }
+    }
+    return ga__number_as_u64_slow(p, token, out);
 }
 
 /* An index into a collection of `count` objects. Reports and returns false when invalid. */
@@ -345,9 +368,13 @@ static bool ga__read_float_elements(parser* p, uint32_t value, const char* leaf,
     bool ok = true;
     element_iter it = ga__elements(p, value);
     while (ga__elements_next(p, &it)) {
-        char index[16];
-        ga__u32_text(index, it.index - 1);
         double d = 0;
+        if (ga__type_of(p, it.token) == GA_JSON_NUMBER && ga__json_number(p->json, it.token, &d) && isfinite(d)) {
+            out[it.index - 1] = (float)d;
+            continue;
+        }
+        char index[16]; /* the pointer segment, only written when there is something to report */
+        ga__u32_text(index, it.index - 1);
         if (ga__type_of(p, it.token) != GA_JSON_NUMBER) {
             ERROR_AT(p, "ARRAY_TYPE_MISMATCH", index, "Type mismatch. Array element is not a 'number'.");
             ok = false;
@@ -629,7 +656,8 @@ static bool ga__extension_supported(const ga_string* name) {
     static const char* const supported[] = {
         "KHR_mesh_quantization", "EXT_meshopt_compression",    "KHR_meshopt_compression", "KHR_animation_pointer",
         "KHR_texture_transform", "KHR_texture_basisu",         "EXT_texture_webp",        "EXT_texture_avif",
-        "KHR_lights_punctual",   "KHR_draco_mesh_compression", "KHR_materials_variants",  "EXT_mesh_gpu_instancing"};
+        "KHR_lights_punctual",   "KHR_draco_mesh_compression", "KHR_materials_variants",  "EXT_mesh_gpu_instancing",
+        "KHR_node_visibility"};
     for (size_t i = 0; i < sizeof supported / sizeof supported[0]; i++) {
         size_t n = strlen(supported[i]);
         if (name->length == n && memcmp(name->data, supported[i], n) == 0) return true;
@@ -1612,6 +1640,13 @@ static ga_result ga__parse_document_tokens(parser* p, const ga_json* json, ga_di
     PARSE_COLLECTION(p, &root, COL_ANIMATIONS, ga_animation, animations, animation_count,
                      ga__parse_animation(p, e_.token, item_));
     ga__parse_image_uris(p, &root);
+    ga_object_tokens objects = {root.count[COL_MATERIALS] ? root.collection[COL_MATERIALS] : 0,
+                                root.count[COL_CAMERAS] ? root.collection[COL_CAMERAS] : 0,
+                                root.count[COL_NODES] ? root.collection[COL_NODES] : 0, root.extensions,
+                                root.count[COL_TEXTURES]};
+    ga_result objects_result = ga__parse_animatable_objects(json, p->arena, p->limits, sink, &objects, doc);
+    if (objects_result == GA_ERROR_OUT_OF_MEMORY) p->out_of_memory = true;
+    else if (objects_result != GA_SUCCESS) p->limit_hit = true;
     ga__check_extensions(p);
     if (p->out_of_memory) return GA_ERROR_OUT_OF_MEMORY;
     if (p->limit_hit) return GA_ERROR_LIMIT_EXCEEDED;
