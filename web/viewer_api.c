@@ -538,7 +538,6 @@ GAV_EXPORT const char* gav_pointers(int animation) {
     const ga_clip* clip = gav.clips[animation];
     const ga_clip_target* targets = clip ? ga_clip_targets(clip) : NULL;
     uint32_t target_count = clip ? ga_clip_target_count(clip) : 0;
-    const float* properties = gav.shown ? gav.shown->properties : NULL;
     int first = 1;
     gav_text_printf(t, "[");
     for (uint32_t c = 0; c < anim->channel_count; c++) {
@@ -547,15 +546,17 @@ GAV_EXPORT const char* gav_pointers(int animation) {
         first = 0;
         gav_text_string(t, anim->channels[c].pointer.data, anim->channels[c].pointer.length);
         gav_text_printf(t, ",\"value\":");
+        /* node TRS and weights pointers drive the node banks, the others the property bank */
         const ga_clip_target* target = NULL;
         for (uint32_t i = 0; i < target_count; i++)
-            if (targets[i].channel == c && targets[i].bank == GA_BANK_PROPERTY) target = &targets[i];
-        if (!target || !properties) gav_text_printf(t, "null");
+            if (targets[i].channel == c) target = &targets[i];
+        const float* values = target && gav.shown ? ga_pose_bank(gav.shown, (ga_bank)target->bank) : NULL;
+        if (!target || !values) gav_text_printf(t, "null");
         else {
             gav_text_printf(t, "[");
             for (uint32_t k = 0; k < target->width; k++) {
                 gav_text_printf(t, "%s", k ? "," : "");
-                gav_text_number(t, properties[target->offset + k]);
+                gav_text_number(t, values[target->offset + k]);
             }
             gav_text_printf(t, "]");
         }
