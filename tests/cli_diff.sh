@@ -7,63 +7,11 @@
 # Prints one line per check and a final "N passed, N failed" line; exits 1 on any failure and 77
 # (ctest SKIP_RETURN_CODE) when the corpus is missing (with the corpus, a missing python3 fails).
 
-cli=$1
-corpus=$2
-if [ ! -x "$cli" ] || [ -z "$corpus" ]; then
-    echo "usage: $0 GLTFANIM CORPUS_DIR" >&2
-    exit 2
-fi
-if [ ! -d "$corpus/real" ]; then
-    echo "SKIP: corpus not found at $corpus"
-    exit 77
-fi
-if ! command -v python3 >/dev/null 2>&1; then
-    echo "FAILED: the corpus is present but python3, needed to parse the JSON output, is not"
-    exit 1
-fi
-
-work=$(mktemp -d "${TMPDIR:-/tmp}/cli_diff.XXXXXX") || exit 1
-trap 'rm -rf "$work"' EXIT
-out=$work/stdout
-err=$work/stderr
-passed=0
-failed=0
-NO_COLOR=1
-export NO_COLOR
-
-pass() { passed=$((passed + 1)); echo "ok: $1"; }
-fail() { failed=$((failed + 1)); echo "FAILED: $1"; [ -s "$err" ] && sed 's/^/    stderr: /' "$err" | head -n 3; }
-run() { timeout 20 "$cli" "$@" >"$out" 2>"$err"; rc=$?; }
-expect_rc() {
-    name=$1 code=$2
-    shift 2
-    run "$@"
-    if [ "$rc" -eq "$code" ]; then pass "$name (exit $code)"; else fail "$name: exit $rc, expected $code"; fi
-}
-expect_grep() { if grep -E -q -- "$3" "$2"; then pass "$1"; else fail "$1: no line matches '$3'"; fi; }
-expect_empty() { if [ ! -s "$2" ]; then pass "$1"; else fail "$1: not empty"; fi; }
-expect_lines() {
-    n=$(wc -l <"$2")
-    if [ "$n" -eq "$3" ]; then pass "$1"; else fail "$1: $n lines, expected $3"; fi
-}
-# expect_py NAME EXPRESSION FILE...: a Python expression over the JSON documents d[0], d[1], ...
-expect_py() {
-    name=$1 expression=$2
-    shift 2
-    if python3 -c 'import json, sys
-d = [json.load(open(p)) for p in sys.argv[2:]]
-sys.exit(0 if eval("(" + sys.argv[1] + ")") else 1)' "$expression" "$@" 2>"$work/python"; then pass "$name"
-    else fail "$name: $(tail -n 1 "$work/python")"; fi
-}
-# usage_error NAME ARGS...: exit 2, nothing on stdout, one line "gltfanim diff: ...; try ...".
-usage_error() {
-    name=$1
-    shift
-    run diff "$@"
-    if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && [ "$(wc -l <"$err")" -eq 1 ] &&
-        grep -q "^gltfanim diff: .*; try 'gltfanim diff --help'$" "$err"; then pass "usage error: $name"
-    else fail "usage error: $name: exit $rc, stderr: $(head -c 200 "$err")"; fi
-}
+. "$(dirname "$0")/support/cli_checks.sh"
+cli_begin "$@"
+cli_need_python
+cli_workdir cli_diff
+cli_verb=diff
 
 box=$corpus/real/ozz_box_animated/box_animated.gltf
 pab=$corpus/real/pab/pab_character.glb
@@ -167,5 +115,4 @@ usage_error "an unknown option" "$box" "$box" --bogus
 expect_rc "--help" 0 diff --help
 expect_grep "--help names the measures" "$out" '^  position  metres'
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+cli_end

@@ -4,59 +4,12 @@
 # Prints one line per check and a final "N passed, N failed" line; exits 1 on any failure and
 # 77 (ctest SKIP_RETURN_CODE) when the corpus is missing (with the corpus, a missing python3 fails).
 
-cli=$1
-corpus=$2
-if [ ! -x "$cli" ] || [ -z "$corpus" ]; then
-    echo "usage: $0 GLTFANIM CORPUS_DIR" >&2
-    exit 2
-fi
-if [ ! -d "$corpus/real" ]; then
-    echo "SKIP: corpus not found at $corpus"
-    exit 77
-fi
-if ! command -v python3 >/dev/null 2>&1; then
-    echo "FAILED: the corpus is present but python3, needed to parse the JSON output, is not"
-    exit 1
-fi
-
-work=$(mktemp -d "${TMPDIR:-/tmp}/cli_inspect.XXXXXX") || exit 1
-trap 'rm -rf "$work"' EXIT
-out=$work/stdout
-err=$work/stderr
-passed=0
-failed=0
-
-NO_COLOR=1
-export NO_COLOR
-
-pass() { passed=$((passed + 1)); echo "ok: $1"; }
-fail() { failed=$((failed + 1)); echo "FAILED: $1"; sed 's/^/    stderr: /' "$err" | head -5; }
-
-# run ARGS...: runs the CLI, leaving $rc, $out and $err.
-run() { "$cli" "$@" >"$out" 2>"$err"; rc=$?; }
-
-# expect_rc NAME CODE ARGS...
-expect_rc() {
-    name=$1 code=$2
-    shift 2
-    run "$@"
-    if [ "$rc" -eq "$code" ]; then pass "$name (exit $code)"; else fail "$name: exit $rc, expected $code"; fi
-}
-
-# expect_grep NAME FILE PATTERN: an extended regex must match a line of FILE.
-expect_grep() {
-    if grep -E -q -- "$3" "$2"; then pass "$1"; else fail "$1: no line matches '$3'"; fi
-}
-
-# expect_lines NAME FILE N: FILE has exactly N lines.
-expect_lines() {
-    n=$(wc -l <"$2")
-    if [ "$n" -eq "$3" ]; then pass "$1"; else fail "$1: $n lines, expected $3"; fi
-}
-
-expect_empty() {
-    if [ ! -s "$2" ]; then pass "$1"; else fail "$1: not empty"; fi
-}
+. "$(dirname "$0")/support/cli_checks.sh"
+cli_begin "$@"
+cli_need_python
+cli_workdir cli_inspect
+cli_timeout= # no time limit on these runs
+cli_stderr_lines=5
 
 # Python is slow to start, so each call checks many things and prints "PASS name" / "FAIL name".
 count_python() {
@@ -245,5 +198,4 @@ expect_rc "names table" 0 inspect "$work/names.gltf"
 expect_grep "control characters are not written to the table" "$out" '#0 line\?break$'
 if LC_ALL=C grep -q "$(printf '\033')" "$out"; then fail "no colour when piped"; else pass "no colour when piped"; fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+cli_end

@@ -7,56 +7,12 @@
 # Prints one line per check and a final "N passed, N failed" line; exits 1 on any failure and 77
 # (ctest SKIP_RETURN_CODE) when the corpus is missing (with the corpus, a missing python3 fails).
 
-cli=$1
-corpus=$2
-if [ ! -x "$cli" ] || [ -z "$corpus" ]; then
-    echo "usage: $0 GLTFANIM CORPUS_DIR" >&2
-    exit 2
-fi
-if [ ! -d "$corpus/real" ]; then
-    echo "SKIP: corpus not found at $corpus"
-    exit 77
-fi
-if ! command -v python3 >/dev/null 2>&1; then
-    echo "FAILED: the corpus is present but python3, needed to parse the JSON output, is not"
-    exit 1
-fi
-
-work=$(mktemp -d "${TMPDIR:-/tmp}/cli_optimize.XXXXXX") || exit 1
-trap 'chmod -R u+w "$work"; rm -rf "$work"' EXIT
-out=$work/stdout
-err=$work/stderr
-passed=0
-failed=0
-NO_COLOR=1
-export NO_COLOR
-
-pass() { passed=$((passed + 1)); echo "ok: $1"; }
-fail() { failed=$((failed + 1)); echo "FAILED: $1"; [ -s "$err" ] && sed 's/^/    stderr: /' "$err" | head -n 3; }
-run() { timeout 60 "$cli" "$@" >"$out" 2>"$err"; rc=$?; }
-expect_rc() {
-    name=$1 code=$2
-    shift 2
-    run "$@"
-    if [ "$rc" -eq "$code" ]; then pass "$name (exit $code)"; else fail "$name: exit $rc, expected $code"; fi
-}
-expect_py() {
-    name=$1 expression=$2
-    shift 2
-    if python3 -c 'import json, sys
-d = [json.load(open(p)) for p in sys.argv[2:]]
-sys.exit(0 if eval("(" + sys.argv[1] + ")") else 1)' "$expression" "$@" 2>"$work/python"; then pass "$name"
-    else fail "$name: $(tail -n 1 "$work/python")"; fi
-}
-usage_error() {
-    name=$1
-    shift
-    run optimize "$@"
-    if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && [ "$(wc -l <"$err")" -eq 1 ] &&
-        grep -q "^gltfanim optimize: .*; try 'gltfanim optimize --help'$" "$err"; then pass "usage error: $name"
-    else fail "usage error: $name: exit $rc, stderr: $(head -c 200 "$err")"; fi
-}
-absent() { if [ ! -e "$2" ]; then pass "$1"; else fail "$1: $2 exists"; fi; }
+. "$(dirname "$0")/support/cli_checks.sh"
+cli_begin "$@"
+cli_need_python
+cli_workdir cli_optimize
+cli_timeout=60
+cli_verb=optimize
 
 box=$corpus/real/assimp_AnimatedMorphCube/AnimatedMorphCube.gltf
 pab=$corpus/real/pab/pab_run.glb
@@ -130,5 +86,4 @@ printf 'keep' >"$work/keep.gltf"
 expect_rc "input that is not glTF" 1 optimize "$work/bad.gltf" "$work/keep.gltf" --error $E
 if [ "$(cat "$work/keep.gltf")" = keep ]; then pass "bad input: the existing OUT is untouched"; else fail "OUT changed"; fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+cli_end

@@ -8,50 +8,17 @@
 # Exits 77 (ctest SKIP_RETURN_CODE) when the corpus, python3, xmllint or rsvg-convert is missing,
 # saying which; prints one line per check and "N passed, N failed".
 
-cli=$1
-corpus=$2
-if [ ! -x "$cli" ] || [ -z "$corpus" ]; then
-    echo "usage: $0 GLTFANIM CORPUS_DIR" >&2
-    exit 2
-fi
-if [ ! -d "$corpus/real" ]; then
-    echo "SKIP: corpus not found at $corpus"
-    exit 77
-fi
+. "$(dirname "$0")/support/cli_checks.sh"
+cli_begin "$@"
 for tool in python3 xmllint rsvg-convert; do
     if ! command -v "$tool" >/dev/null 2>&1; then
         echo "SKIP: $tool is not installed (Debian: python3, libxml2-utils, librsvg2-bin; make deps-ci installs them)"
         exit 77
     fi
 done
-
-work=$(mktemp -d "${TMPDIR:-/tmp}/cli_plot.XXXXXX") || exit 1
-trap 'rm -rf "$work"' EXIT
-out=$work/stdout
-err=$work/stderr
-passed=0
-failed=0
-NO_COLOR=1
-export NO_COLOR
-
-pass() { passed=$((passed + 1)); echo "ok: $1"; }
-fail() { failed=$((failed + 1)); echo "FAILED: $1"; [ -s "$err" ] && sed 's/^/    stderr: /' "$err" | head -n 3; }
-run() { timeout 60 "$cli" "$@" >"$out" 2>"$err"; rc=$?; }
-expect_rc() {
-    name=$1 code=$2
-    shift 2
-    run "$@"
-    if [ "$rc" -eq "$code" ]; then pass "$name (exit $code)"; else fail "$name: exit $rc, expected $code"; fi
-}
-expect_grep() { if grep -E -q -- "$3" "$2"; then pass "$1"; else fail "$1: no line matches '$3'"; fi; }
-usage_error() {
-    name=$1
-    shift
-    run plot "$@"
-    if [ "$rc" -eq 2 ] && [ ! -s "$out" ] && [ "$(wc -l <"$err")" -eq 1 ] &&
-        grep -q "^gltfanim plot: .*; try 'gltfanim plot --help'$" "$err"; then pass "usage error: $name"
-    else fail "usage error: $name: exit $rc, stderr: $(head -c 200 "$err")"; fi
-}
+cli_workdir cli_plot
+cli_timeout=60
+cli_verb=plot
 
 # The PNG reader: 8-bit RGB/RGBA, non-interlaced (what rsvg-convert writes). Prints the number of
 # distinct colours and the share of pixels that differ from the top-left (background) pixel.
@@ -216,5 +183,4 @@ usage_error "unknown --trail" "$box" --trail back
 usage_error "missing FILE"
 expect_rc "--help" 0 plot --help
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+cli_end

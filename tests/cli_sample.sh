@@ -5,59 +5,13 @@
 # Prints one line per check and a final "N passed, N failed" line; exits 1 on any failure and 77
 # (ctest SKIP_RETURN_CODE) when the corpus is missing (with the corpus, a missing python3 fails).
 
-cli=$1
-corpus=$2
-if [ ! -x "$cli" ] || [ -z "$corpus" ]; then
-    echo "usage: $0 GLTFANIM CORPUS_DIR" >&2
-    exit 2
-fi
-if [ ! -d "$corpus/real" ]; then
-    echo "SKIP: corpus not found at $corpus"
-    exit 77
-fi
-if ! command -v python3 >/dev/null 2>&1; then
-    echo "FAILED: the corpus is present but python3, needed to parse the JSON output, is not"
-    exit 1
-fi
+. "$(dirname "$0")/support/cli_checks.sh"
+cli_begin "$@"
+cli_need_python
+cli_workdir cli_sample
 
-work=$(mktemp -d "${TMPDIR:-/tmp}/cli_sample.XXXXXX") || exit 1
-trap 'rm -rf "$work"' EXIT
-out=$work/stdout
-err=$work/stderr
-passed=0
-failed=0
-NO_COLOR=1
-export NO_COLOR
-
-pass() { passed=$((passed + 1)); echo "ok: $1"; }
-fail() { failed=$((failed + 1)); echo "FAILED: $1"; [ -s "$err" ] && sed 's/^/    stderr: /' "$err" | head -n 3; }
-
-# run ARGS...: runs the CLI (at most 20 s: a hidden unbounded loop fails instead of hanging); sets $rc.
-run() { timeout 20 "$cli" "$@" >"$out" 2>"$err"; rc=$?; }
-expect_rc() {
-    name=$1 code=$2
-    shift 2
-    run "$@"
-    if [ "$rc" -eq "$code" ]; then pass "$name (exit $code)"; else fail "$name: exit $rc, expected $code"; fi
-}
-expect_grep() { if grep -E -q -- "$3" "$2"; then pass "$1"; else fail "$1: no line matches '$3'"; fi; }
-expect_no_grep() { if grep -E -q -- "$3" "$2"; then fail "$1: a line matches '$3'"; else pass "$1"; fi; }
-expect_empty() { if [ ! -s "$2" ]; then pass "$1"; else fail "$1: not empty"; fi; }
-expect_lines() {
-    n=$(wc -l <"$2")
-    if [ "$n" -eq "$3" ]; then pass "$1"; else fail "$1: $n lines, expected $3"; fi
-}
-# expect_py NAME EXPRESSION FILE...: a Python expression over the JSON documents d[0], d[1], ...
-expect_py() {
-    name=$1 expression=$2
-    shift 2
-    if python3 -c 'import json, sys
-d = [json.load(open(p)) for p in sys.argv[2:]]
-sys.exit(0 if eval("(" + sys.argv[1] + ")") else 1)' "$expression" "$@" 2>"$work/python"; then pass "$name"
-    else fail "$name: $(tail -n 1 "$work/python")"; fi
-}
-
-# usage_error NAME VERB ARGS...: exit 2, nothing on stdout, ONE line "gltfanim VERB: ...; try ...".
+# usage_error NAME VERB ARGS... (replaces the shared one, which runs $cli_verb): exit 2, nothing on
+# stdout, ONE line "gltfanim VERB: ...; try ...".
 usage_error() {
     name=$1 verb=$2
     shift 2
@@ -271,5 +225,4 @@ d[0]["mimeType"] == "model/gltf-binary" and d[0]["info"]["resources"][0]["storag
 expect_rc "validate json of a skinned file" 1 validate "$cesium" --format json
 expect_py "info is written for a file with validation errors too" 'd[0]["info"]["hasSkins"] is True and d[0]["issues"]["numErrors"] > 0' "$out"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+cli_end
