@@ -17,12 +17,10 @@ if ! command -v python3 >/dev/null 2>&1; then
     echo "SKIP: python3 is needed to generate the inputs"
     exit 77
 fi
-work=$(mktemp -d "${TMPDIR:-/tmp}/ga_limits.XXXXXX") || exit 1
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-pass() { passed=$((passed + 1)); echo "ok: $1"; }
-fail() { failed=$((failed + 1)); echo "FAILED: $1"; [ -s "$work/err" ] && sed 's/^/    stderr: /' "$work/err" | head -n 5; }
+. "$(dirname "$0")/support/cli_checks.sh"
+cli_workdir ga_limits
+err=$work/err # what `fail` quotes: the stderr of the last `small` run
+cli_stderr_lines=5
 
 # small ARGS...: runs ARGS with a 256 KiB stack; leaves $rc.
 small() { (ulimit -s 256 && exec "$@") >"$work/out" 2>"$work/err"; rc=$?; }
@@ -87,5 +85,4 @@ for case in chain_million_nodes deep_json_depth_limit; do
     if [ "$rc" -eq 0 ]; then pass "test_limits $case (256 KiB stack)"; else fail "test_limits $case: exit $rc"; tail -n 5 "$work/out"; fi
 done
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+cli_end
