@@ -102,4 +102,9 @@ int cli_output_end(const char* verb, cli_output* output, int code);
 void cli_print_names(FILE* out, uint32_t count, ga_string (*name)(const ga_document*, uint32_t),
                      const ga_document* doc);
 
+/* An animation of `doc` by `text`: a name first ("2" may be a name), else a decimal index. Sets *out
+ * and returns CLI_OK, or prints one usage line ("no animation 'TEXT' in WHERE ...; it has N: names",
+ * "the file has" when where is NULL) and returns CLI_USAGE. */
+int cli_find_animation(const char* verb, const ga_document* doc, const char* where, const char* text, int32_t* out);
+
 #endif

@@ -329,3 +329,32 @@ void cli_print_names(FILE* out, uint32_t count, ga_string (*name)(const ga_docum
     }
     if (count > MAX_LISTED) fprintf(out, " ... and %u more", count - MAX_LISTED);
 }
+
+static ga_string cli_animation_name(const ga_document* doc, uint32_t index) { return doc->animations[index].name; }
+
+int cli_find_animation(const char* verb, const ga_document* doc, const char* where, const char* text, int32_t* out) {
+    const size_t length = strlen(text);
+    for (uint32_t a = 0; a < doc->animation_count; a++) {
+        ga_string name = doc->animations[a].name;
+        if (length && name.length == length && memcmp(name.data, text, length) == 0) {
+            *out = (int32_t)a;
+            return CLI_OK;
+        }
+    }
+    if (length && length <= 9 && strspn(text, "0123456789") == length) {
+        const unsigned long long index = strtoull(text, NULL, 10);
+        if (index < doc->animation_count) {
+            *out = (int32_t)index;
+            return CLI_OK;
+        }
+    }
+    if (where)
+        fprintf(stderr, "gltfanim %s: no animation '%s' in %s (by index or name); it has %u: ", verb, text, where,
+                doc->animation_count);
+    else
+        fprintf(stderr, "gltfanim %s: no animation '%s' (by index or name); the file has %u: ", verb, text,
+                doc->animation_count);
+    cli_print_names(stderr, doc->animation_count, cli_animation_name, doc);
+    fprintf(stderr, "; try 'gltfanim %s --help'\n", verb);
+    return CLI_USAGE;
+}

@@ -145,38 +145,17 @@ static int parse_arguments(int argc, char** argv, diff_args* o) {
 
 /* ---- animations -------------------------------------------------------------------------------- */
 
-static ga_string animation_name(const ga_document* doc, uint32_t index) { return doc->animations[index].name; }
-
 static int same_name(ga_string a, ga_string b) {
     return a.length == b.length && (a.length == 0 || memcmp(a.data, b.data, a.length) == 0);
 }
 
 /* An animation selector of file `side`: a name first ("2" may be a name), else an index, or none. */
 static int select_animation(const ga_document* doc, const char* side, const char* text, int32_t* out) {
-    const size_t length = strlen(text);
     if (strcmp(text, "none") == 0) {
         *out = ANIMATION_NONE;
         return CLI_OK;
     }
-    for (uint32_t a = 0; a < doc->animation_count; a++) {
-        ga_string name = doc->animations[a].name;
-        if (length && name.length == length && memcmp(name.data, text, length) == 0) {
-            *out = (int32_t)a;
-            return CLI_OK;
-        }
-    }
-    if (length && length <= 9 && strspn(text, "0123456789") == length) {
-        const unsigned long long index = strtoull(text, NULL, 10);
-        if (index < doc->animation_count) {
-            *out = (int32_t)index;
-            return CLI_OK;
-        }
-    }
-    fprintf(stderr, "gltfanim %s: no animation '%s' in %s (by index or name); it has %u: ", verb, text, side,
-            doc->animation_count);
-    cli_print_names(stderr, doc->animation_count, animation_name, doc);
-    fprintf(stderr, "; try 'gltfanim %s --help'\n", verb);
-    return CLI_USAGE;
+    return cli_find_animation(verb, doc, side, text, out);
 }
 
 /* The pairs to compare; *runs is malloc'ed. */

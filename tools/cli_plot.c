@@ -293,31 +293,6 @@ static int parse_arguments(int argc, char** argv, plot_args* o) {
  * Loading
  * ============================================================================================== */
 
-static ga_string animation_name(const ga_document* doc, uint32_t index) { return doc->animations[index].name; }
-
-static int select_animation(const ga_document* doc, const char* path, const char* text, int32_t* out) {
-    const size_t length = strlen(text);
-    for (uint32_t a = 0; a < doc->animation_count; a++) {
-        ga_string name = doc->animations[a].name;
-        if (length && name.length == length && memcmp(name.data, text, length) == 0) {
-            *out = (int32_t)a;
-            return CLI_OK;
-        }
-    }
-    if (length && length <= 9 && strspn(text, "0123456789") == length) {
-        const unsigned long long index = strtoull(text, NULL, 10);
-        if (index < doc->animation_count) {
-            *out = (int32_t)index;
-            return CLI_OK;
-        }
-    }
-    fprintf(stderr, "gltfanim %s: no animation '%s' in %s (by index or name); it has %u: ", verb, text, path,
-            doc->animation_count);
-    cli_print_names(stderr, doc->animation_count, animation_name, doc);
-    fprintf(stderr, "; try 'gltfanim %s --help'\n", verb);
-    return CLI_USAGE;
-}
-
 static void note_diagnostic(void* user, const ga_diagnostic* d) {
     if (d->severity != GA_SEVERITY_ERROR) return;
     (*(unsigned*)user)++;
@@ -356,7 +331,7 @@ static int open_side(const plot_args* o, const char* path, const char* selector,
         fprintf(stderr, "gltfanim %s: %s has no animations to plot\n", verb, path);
         return CLI_INVALID_INPUT;
     }
-    int code = select_animation(side->doc, path, selector ? selector : "0", &side->animation);
+    int code = cli_find_animation(verb, side->doc, path, selector ? selector : "0", &side->animation);
     if (code != CLI_OK) return code;
     result = ga_rig_create(side->doc, NULL, &side->rig);
     if (result == GA_SUCCESS) result = ga_raw_clip_create(side->doc, (uint32_t)side->animation, NULL, &side->raw);

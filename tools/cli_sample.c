@@ -731,13 +731,12 @@ static void output_run(sampler_state* s, const run_plan* run) {
  * Planning: the runs, their times and the limits, before any output
  * ============================================================================================== */
 
-static ga_string animation_name(const ga_document* doc, uint32_t index) { return doc->animations[index].name; }
 static ga_string scene_name(const ga_document* doc, uint32_t index) { return doc->scenes[index].name; }
 
 /* The animations to run: all, none (-1), an index or a name. */
 static int select_animation(const ga_document* doc, const char* text, int* out) {
-    unsigned long long index = 0;
-    size_t length = text ? strlen(text) : 0;
+    int32_t index = 0;
+    int code;
     if (!text || strcmp(text, "all") == 0) {
         *out = ANIMATION_ALL;
         return CLI_OK;
@@ -746,25 +745,9 @@ static int select_animation(const ga_document* doc, const char* text, int* out) 
         *out = ANIMATION_NONE;
         return CLI_OK;
     }
-    for (uint32_t a = 0; a < doc->animation_count; a++) { /* a name first: "2" may be a name */
-        ga_string name = doc->animations[a].name;
-        if (name.length == length && length && memcmp(name.data, text, length) == 0) {
-            *out = (int)a;
-            return CLI_OK;
-        }
-    }
-    if (length && length <= 9 && strspn(text, "0123456789") == length) {
-        index = strtoull(text, NULL, 10);
-        if (index < doc->animation_count) {
-            *out = (int)index;
-            return CLI_OK;
-        }
-    }
-    fprintf(stderr, "gltfanim %s: no animation '%s' (by index or name); the file has %u: ", verb, text,
-            doc->animation_count);
-    cli_print_names(stderr, doc->animation_count, animation_name, doc);
-    fprintf(stderr, "; try 'gltfanim %s --help'\n", verb);
-    return CLI_USAGE;
+    code = cli_find_animation(verb, doc, NULL, text, &index);
+    if (code == CLI_OK) *out = (int)index;
+    return code;
 }
 
 static int choose_scene(const ga_document* doc, long long requested, int32_t* out) {
