@@ -46,6 +46,26 @@ static inline bool ga__json_equals(const ga_json* json, uint32_t token, const ch
     size_t n = strlen(s);
     return t->type == GA_JSON_STRING && t->end - t->start == n && memcmp(json->text + t->start, s, n) == 0;
 }
+/* Iterates the members of an object token: after each true ga__json_next_member, `key` and `value`
+ * are the member's tokens. */
+typedef struct ga_json_members {
+    uint32_t key, value, next, remaining;
+} ga_json_members;
+
+static inline ga_json_members ga__json_members(const ga_json* json, uint32_t object) {
+    ga_json_members it = {0, 0, object + 1, json->tokens[object].size};
+    return it;
+}
+
+static inline bool ga__json_next_member(const ga_json* json, ga_json_members* it) {
+    if (it->remaining == 0) return false;
+    it->remaining--;
+    it->key = it->next;
+    it->value = it->key + 1;
+    it->next = json->tokens[it->value].next;
+    return true;
+}
+
 /* Number value of a number token. Returns false for a non-number token. */
 bool ga__json_number(const ga_json* json, uint32_t token, double* out);
 /* Decoded string (escapes resolved, lone surrogates -> U+FFFD) copied into the arena. */

@@ -87,23 +87,10 @@ static const char* ga__pointer_at(parser* p, const char* leaf, char* buffer, siz
 
 /* ---- iteration over objects and arrays ------------------------------------------------------- */
 
-typedef struct member_iter {
-    uint32_t key, value, next_key, remaining;
-} member_iter;
+typedef ga_json_members member_iter;
 
-static member_iter ga__members(const parser* p, uint32_t object) {
-    member_iter it = {0, 0, object + 1, ga__tok(p, object)->size};
-    return it;
-}
-
-static bool ga__members_next(const parser* p, member_iter* it) {
-    if (it->remaining == 0) return false;
-    it->remaining--;
-    it->key = it->next_key;
-    it->value = it->key + 1;
-    it->next_key = ga__tok(p, it->value)->next;
-    return true;
-}
+static member_iter ga__members(const parser* p, uint32_t object) { return ga__json_members(p->json, object); }
+static bool ga__members_next(const parser* p, member_iter* it) { return ga__json_next_member(p->json, it); }
 
 typedef struct element_iter {
     uint32_t token, next, index, count;

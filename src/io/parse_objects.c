@@ -67,24 +67,10 @@ static void ga__op_type_mismatch(ga_op* op, uint32_t value, const char* leaf, co
                 ga__op_type_name(ga__op_type(op, value)), expected);
 }
 
-/* Iterates the members of an object token: key token, value token. */
-typedef struct ga_op_members {
-    uint32_t key, value, next, remaining;
-} ga_op_members;
+typedef ga_json_members ga_op_members;
 
-static ga_op_members ga__op_members(const ga_op* op, uint32_t object) {
-    ga_op_members it = {0, 0, object + 1, ga__op_tok(op, object)->size};
-    return it;
-}
-
-static bool ga__op_next(const ga_op* op, ga_op_members* it) {
-    if (it->remaining == 0) return false;
-    it->remaining--;
-    it->key = it->next;
-    it->value = it->key + 1;
-    it->next = ga__op_tok(op, it->value)->next;
-    return true;
-}
+static ga_op_members ga__op_members(const ga_op* op, uint32_t object) { return ga__json_members(op->json, object); }
+static bool ga__op_next(const ga_op* op, ga_op_members* it) { return ga__json_next_member(op->json, it); }
 
 static bool ga__op_key(const ga_op* op, const ga_op_members* it, const char* name) {
     return ga__json_equals(op->json, it->key, name);
