@@ -700,7 +700,7 @@ static const char* ga__t_object_name(ga_target_object object) {
     }
 }
 
-static const char* ga__t_type_name(ga_value_type type) {
+const char* ga__target_type_name(ga_value_type type) {
     switch (type) {
     case GA_VALUE_TYPE_FLOAT: return "float";
     case GA_VALUE_TYPE_FLOAT2: return "float2";
@@ -734,7 +734,7 @@ GA_API ga_result ga_document_resolve_pointer(const ga_document* document, const 
     out->index = located ? (int32_t)t.index : -1;
     out->element = t.element;
     out->property = t.row ? t.row->pointer : "";
-    out->type = t.row ? ga__t_type_name(t.value_type) : "";
+    out->type = t.row ? ga__target_type_name(t.value_type) : "";
     out->components = t.row ? t.components : 0;
     out->interpolations = t.row ? t.interpolations : 0;
     return GA_SUCCESS;

@@ -142,6 +142,8 @@ ga_accessor_type ga__target_accessor_type(const ga_resolved_target* target);
 
 /* True when `interpolation` may animate the target (int and bool: STEP only). */
 bool ga__target_allows(const ga_resolved_target* target, ga_interpolation interpolation);
+/* The Object Model name of a value type ("float3", "float[]", ...); "" for none. */
+const char* ga__target_type_name(ga_value_type type);
 
 /* The bytes of a modelled property in the document (see ga_property_location), NULL when its
  * holder or textureInfo is absent or the row is not modelled. *defined: the JSON gives it;

@@ -33,20 +33,6 @@ static bool ga__vp_ours(const ga_resolved_target* t) {
            (t->status == GA_TARGET_RESOLVED || t->status == GA_TARGET_UNDEFINED);
 }
 
-static const char* ga__vp_type_name(ga_value_type type) {
-    switch (type) {
-    case GA_VALUE_TYPE_FLOAT: return "float";
-    case GA_VALUE_TYPE_FLOAT2: return "float2";
-    case GA_VALUE_TYPE_FLOAT3: return "float3";
-    case GA_VALUE_TYPE_FLOAT4: return "float4";
-    case GA_VALUE_TYPE_QUATERNION: return "quaternion";
-    case GA_VALUE_TYPE_INT: return "int";
-    case GA_VALUE_TYPE_BOOL: return "bool";
-    case GA_VALUE_TYPE_FLOAT_ARRAY: return "float[]";
-    default: return "?";
-    }
-}
-
 /* Component types a property accepts: floats take any (normalized integers decode, plain integers
  * convert), int takes floats and plain integers, bool only unsigned bytes. */
 static bool ga__vp_component_ok(ga_value_type type, const ga_accessor* output) {
@@ -65,20 +51,20 @@ static void ga__vp_check_sampler(ga_diag_sink* sink, const ga_document* d, const
     if (sampler->interpolation != GA_INTERPOLATION_UNKNOWN && !ga__target_allows(t, sampler->interpolation))
         ga__report(sink, GA_SEVERITY_ERROR, "KHR_ANIMATION_POINTER_INTERPOLATION", at.text,
                    "Animation pointer '%s' targets a %s property, which only STEP interpolation may animate.",
-                   channel->pointer.data, ga__vp_type_name(t->value_type));
+                   channel->pointer.data, ga__target_type_name(t->value_type));
     if (sampler->output < 0 || (uint32_t)sampler->output >= d->accessor_count) return;
     const ga_accessor* output = &d->accessors[sampler->output];
     ga_accessor_type expected = ga__target_accessor_type(t);
     if (output->type != expected)
         ga__report(sink, GA_SEVERITY_ERROR, "KHR_ANIMATION_POINTER_TYPE_MISMATCH", at.text,
                    "Animation pointer '%s' targets a %s property: the output accessor must be %s, not %s.",
-                   channel->pointer.data, ga__vp_type_name(t->value_type), ga_accessor_type_name(expected),
+                   channel->pointer.data, ga__target_type_name(t->value_type), ga_accessor_type_name(expected),
                    ga_accessor_type_name(output->type));
     else if (!ga__vp_component_ok(t->value_type, output))
         ga__report(sink, GA_SEVERITY_ERROR, "KHR_ANIMATION_POINTER_TYPE_MISMATCH", at.text,
                    "Animation pointer '%s' targets a %s property: output component type %u%s is not allowed "
                    "(bool: UNSIGNED_BYTE; int: FLOAT or a plain integer).",
-                   channel->pointer.data, ga__vp_type_name(t->value_type), (unsigned)output->component_type,
+                   channel->pointer.data, ga__target_type_name(t->value_type), (unsigned)output->component_type,
                    output->normalized ? " normalized" : "");
 }
 
