@@ -365,9 +365,10 @@ GA__AVX2_INLINE void ga__transpose_8x8(const __m256 r[8], __m256 out[8]) {
     }
 }
 
-/* x, y, z of a 3-float vector and 0, reading exactly 3 floats. */
+/* x, y, z of a 3-float vector and 0, reading exactly 3 floats (a 64-bit load that needs no 8-byte
+ * alignment: _mm_load_sd would dereference a double pointer, misaligned for odd slots). */
 GA__AVX2_INLINE __m128 ga__load3(const float* v) {
-    const __m128 xy = _mm_castpd_ps(_mm_load_sd((const double*)(const void*)v));
+    const __m128 xy = _mm_castsi128_ps(_mm_loadl_epi64((const __m128i*)(const void*)v));
     return _mm_movelh_ps(xy, _mm_load_ss(v + 2));
 }
 
