@@ -676,6 +676,26 @@ static uint32_t ga__opt_slot(const ga__opt_slots* s, uint32_t k) {
     return k < s->owned_count ? s->owned[k] : s->base + (k - s->owned_count);
 }
 
+/* Entries of a rewritten accessors / bufferViews array: up to the last kept entry and the last slot
+ * that one of the `new_count` new entries fills. */
+static uint32_t ga__opt_array_length(const uint8_t* state, uint32_t count, const ga__opt_slots* slots,
+                                     uint32_t new_count) {
+    uint32_t length = 0;
+    for (uint32_t i = 0; i < count; i++)
+        if (state[i] == GA__OPT_KEEP) length = i + 1;
+    for (uint32_t k = 0; k < new_count; k++)
+        if (ga__opt_slot(slots, k) + 1 > length) length = ga__opt_slot(slots, k) + 1;
+    return length;
+}
+
+/* The JSON of the new entry placed in `slot`, NULL when no new entry goes there. */
+static const char* ga__opt_slot_text(const ga__opt_slots* slots, char* const* texts, uint32_t new_count,
+                                     uint32_t slot) {
+    for (uint32_t k = 0; k < new_count; k++)
+        if (ga__opt_slot(slots, k) == slot) return texts[k];
+    return NULL;
+}
+
 static bool ga__opt_emit_clip(ga__opt_job* job, ga__opt_out* out, uint32_t a, ga__sb* bin, uint32_t bin_buffer,
                               uint32_t fallback_buffer, const ga__opt_slots* accessor_slots,
                               const ga__opt_slots* view_slots, uint32_t* input_of, uint32_t* output_of) {
@@ -996,19 +1016,13 @@ static ga_result ga__opt_attempt(ga__opt_job* job, double tighten, const ga_rig*
 
     /* 5. accessors: kept entries as they are, owned slots with new data or placeholders */
     {
-        uint32_t length = 0;
-        for (uint32_t i = 0; i < d->accessor_count; i++)
-            if (job->acc_state[i] == GA__OPT_KEEP) length = i + 1;
-        for (uint32_t k = 0; k < out.accessor_count; k++)
-            if (ga__opt_slot(&acc_slots, k) + 1 > length) length = ga__opt_slot(&acc_slots, k) + 1;
+        uint32_t length = ga__opt_array_length(job->acc_state, d->accessor_count, &acc_slots, out.accessor_count);
         ga__sb sb = {0};
         sb.allocator = al;
         ga__sb_str(&sb, "[");
         for (uint32_t i = 0; i < length; i++) {
             if (i) ga__sb_str(&sb, ",");
-            const char* text = NULL;
-            for (uint32_t k = 0; k < out.accessor_count && !text; k++)
-                if (ga__opt_slot(&acc_slots, k) == i) text = out.accessor_json[k];
+            const char* text = ga__opt_slot_text(&acc_slots, out.accessor_json, out.accessor_count, i);
             if (text) ga__sb_str(&sb, text);
             else if (i < d->accessor_count && job->acc_state[i] == GA__OPT_KEEP)
                 ga__sb_token(&sb, j, job->accessor_tokens[i]);
@@ -1020,19 +1034,13 @@ static ga_result ga__opt_attempt(ga__opt_job* job, double tighten, const ga_rig*
     }
     /* 6. bufferViews */
     {
-        uint32_t length = 0;
-        for (uint32_t i = 0; i < d->buffer_view_count; i++)
-            if (job->view_state[i] == GA__OPT_KEEP) length = i + 1;
-        for (uint32_t k = 0; k < out.view_count; k++)
-            if (ga__opt_slot(&view_slots, k) + 1 > length) length = ga__opt_slot(&view_slots, k) + 1;
+        uint32_t length = ga__opt_array_length(job->view_state, d->buffer_view_count, &view_slots, out.view_count);
         ga__sb sb = {0};
         sb.allocator = al;
         ga__sb_str(&sb, "[");
         for (uint32_t i = 0; i < length; i++) {
             if (i) ga__sb_str(&sb, ",");
-            const char* text = NULL;
-            for (uint32_t k = 0; k < out.view_count && !text; k++)
-                if (ga__opt_slot(&view_slots, k) == i) text = out.view_json[k];
+            const char* text = ga__opt_slot_text(&view_slots, out.view_json, out.view_count, i);
             if (text) {
                 ga__sb_str(&sb, text);
                 continue;
