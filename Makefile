@@ -93,7 +93,10 @@ build: configure
 demo: build
 	$(BUILD_DIR)/gltfanim demo --out $(BUILD_DIR)
 
+# The SVG checks' two small tools are installed too, so `make test` runs cli_plot instead of skipping
+# it; the browser test needs the large WEB_DEPS (make deps-web or deps-ci) and skips without them.
 test: build
+	$(call ensure_packages,$(PLOT_TEST_DEPS))
 	$(CTEST) --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
 sanitize: deps
