@@ -905,6 +905,36 @@ GA_API void ga_pose_world_f64(const ga_rig* rig, const ga_pose* pose, double* ou
 GA_API ga_result ga_skin_joint_matrices_f64(const ga_rig* rig, uint32_t skin, const double* world,
                                             int32_t mesh_node, double* out);
 
+/* Double-precision reference sampling (tools and checks, not per frame): the keys of a raw clip
+ * (floats) interpolated in double, then composed in double, as a spec reference implementation does.
+ * A double pose has the banks of ga_pose (ga_rig_bank_floats doubles each). */
+typedef struct ga_pose_f64 {
+    double* translations; /* 3 * node_count */
+    double* rotations;    /* 4 * node_count, x y z w, unit length */
+    double* scales;       /* 3 * node_count */
+    double* weights;      /* ga_rig_total_weights (NULL when 0) */
+    double* properties;   /* GA_BANK_PROPERTY floats of the rig (NULL when empty) */
+    uint32_t* weight_owners; /* scratch of ga_sample_raw_f64: ga_rig_total_weights entries (NULL when 0) */
+} ga_pose_f64;
+
+/* Allocates a double pose from `allocator` (may be NULL: malloc/free) set to the rest pose. On failure
+ * *out_pose is all NULL. Free with ga_pose_f64_destroy and the same allocator. */
+GA_API ga_result ga_pose_f64_create(const ga_rig* rig, const ga_allocator* allocator, ga_pose_f64* out_pose);
+/* Frees a pose of ga_pose_f64_create and zeroes it. `pose` may be NULL or zeroed. */
+GA_API void ga_pose_f64_destroy(const ga_allocator* allocator, ga_pose_f64* pose);
+/* The rest pose (the float rest values of ga_pose_reset, widened exactly). */
+GA_API void ga_pose_f64_reset(const ga_rig* rig, ga_pose_f64* pose);
+/* ga_sample of the clip ga_clip_create_from_raw(rig, raw) would build, in double: rest pose, then every
+ * track that clip keeps (the same checks; of overlapping tracks the later one) evaluated at `time`
+ * (clamped to [0, duration], NaN as 0) with u = (time - t_k) / (t_k+1 - t_k), lerp, slerp (short path,
+ * libm weights) and Hermite in double; rotations renormalized. Key times must be finite and strictly
+ * increasing, as ga_raw_clip_create makes them (they are not checked per call; other times give
+ * unspecified values, never a fault). A binary search per track, no allocation. `pose` is from
+ * ga_pose_f64_create for this rig. GA_ERROR_INVALID_ARGUMENT for a NULL argument. */
+GA_API ga_result ga_sample_raw_f64(const ga_rig* rig, const ga_raw_clip* raw, double time, ga_pose_f64* pose);
+/* ga_pose_world_f64 of a double pose: out[16 * slot] = world(parent) * T * R * S, all in double. */
+GA_API void ga_pose_f64_world(const ga_rig* rig, const ga_pose_f64* pose, double* out);
+
 /* ---- gltfanim-writer (section owned by src/writer.c) ---- */
 
 /* ------------------------------------------------------------------------------------------------

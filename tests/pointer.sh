@@ -8,11 +8,10 @@
 # a diagnostic code (exit 1); a crash or any other exit fails.
 # Exits 77 (ctest skip) only when the corpus is absent; with the corpus present every check must pass.
 #
-# One deliberate tolerance: the real UnityGLTF asset (AnimateAllTheThings_ratified) has an 8-bone
-# chain under a 100x scale. Its reference composes world and joint matrices from double-precision
-# local values; from float32 local values even correctly rounded ones (the best a float32 pose can
-# hold) its world matrices differ by up to 1.75e-5 in 4 of its 602 samples. So that file is checked
-# twice: everything but world and joint matrices at 1e-5, and everything at 5e-5.
+# Every file, the real UnityGLTF asset (AnimateAllTheThings_ratified, an 8-bone chain under a 100x
+# scale) included, is checked at 1e-5 on every field: `sample` composes world and joint matrices from
+# local values interpolated in double (ga_sample_raw_f64), as the reference does. (From float32 locals,
+# even correctly rounded ones, that asset's world matrices are off by up to 1.75e-5.)
 set -u
 cli=${1:?usage: pointer.sh GLTFANIM CORPUS_DIR}
 corpus=${2:?usage: pointer.sh GLTFANIM CORPUS_DIR}
@@ -39,27 +38,10 @@ failed=0
 pass() { passed=$((passed + 1)); echo "PASS $*"; }
 fail() { failed=$((failed + 1)); echo "FAIL $*"; }
 
-# Removes world and joint matrices from a sample dump (expected or actual schema) to compare the rest.
-strip_matrices() { # in out
-    "$py" - "$1" "$2" <<'EOF'
-import gzip, json, sys
-src, dst = sys.argv[1], sys.argv[2]
-op = gzip.open if open(src, 'rb').read(2) == b'\x1f\x8b' else open
-with op(src, 'rt', encoding='utf-8') as f:
-    d = json.load(f)
-for r in d['runs']:
-    for s in r['samples']:
-        s['skins'] = []
-        for n in s['nodes']:
-            n['world'] = []
-json.dump(d, open(dst, 'w'))
-EOF
-}
-
-# compare ASSET_PATH EXPECTED TOLERANCE [strip]
+# compare ASSET_PATH EXPECTED TOLERANCE
 compare_one() {
-    local asset=$1 expected=$2 tol=$3 strip=${4:-}
-    local label="$asset (tol $tol${strip:+, without world/joint matrices})"
+    local asset=$1 expected=$2 tol=$3
+    local label="$asset (tol $tol)"
     local times
     times=$("$py" "$compare" --times "$expected" all) || { fail "$label: cannot read $expected"; return; }
     if ! "$cli" sample "$dir/$asset" --animation all --times "$times" --format json -q >"$tmp/actual.json" \
@@ -67,14 +49,7 @@ compare_one() {
         fail "$label: gltfanim sample failed: $(head -c 300 "$tmp/err.txt")"
         return
     fi
-    local exp=$expected act="$tmp/actual.json"
-    if [ -n "$strip" ]; then
-        strip_matrices "$expected" "$tmp/expected_stripped.json" && strip_matrices "$act" "$tmp/actual_stripped.json" ||
-            { fail "$label: cannot strip matrices"; return; }
-        exp="$tmp/expected_stripped.json"
-        act="$tmp/actual_stripped.json"
-    fi
-    "$py" "$compare" "$exp" "$act" --tol "$tol" >"$tmp/report.txt" 2>&1
+    "$py" "$compare" "$expected" "$tmp/actual.json" --tol "$tol" >"$tmp/report.txt" 2>&1
     local verdict
     verdict=$(tail -n 1 "$tmp/report.txt")
     case "$verdict" in
@@ -121,13 +96,7 @@ for expected in "$dir"/expected/*.json.gz; do
     fi
     has_expected[$asset]=1
     checked=$((checked + 1))
-    case "$asset" in
-    */AnimateAllTheThings_ratified.gltf)
-        compare_one "$asset" "$expected" 1e-5 strip
-        compare_one "$asset" "$expected" 5e-5
-        ;;
-    *) compare_one "$asset" "$expected" 1e-5 ;;
-    esac
+    compare_one "$asset" "$expected" 1e-5
 done
 if [ "$checked" -eq 0 ]; then
     fail "no expected files in $dir/expected"

@@ -1,8 +1,10 @@
 /* gltfanim sample: evaluates animations at given times and prints local TRS, world matrices, morph
  * weights and skin joint matrices of every node, and the KHR_animation_pointer properties the
  * animation targets (table, JSON or CSV). The JSON format is described
- * in docs/SAMPLE_FORMAT.md. World and joint matrices are composed in double from the sampled (float)
- * local values by default (ga_pose_world_f64); --float32 prints the runtime's float pass instead.
+ * in docs/SAMPLE_FORMAT.md. The local values printed are the runtime's (ga_sample). By default world
+ * and joint matrices come from the double pass: the locals interpolated again in double from the keys
+ * (ga_sample_raw_f64) and composed in double (ga_pose_f64_world), as a spec reference does; --float32
+ * prints the runtime's float world pass instead (ga_pose_world, ga_skin_joint_matrices).
  *
  * The work is bounded before it starts: the keys the selected animations decode (--max-keys) and the
  * node samples (times x nodes, --max-samples) are counted first, and a run over a limit is refused
@@ -49,7 +51,8 @@ typedef struct time_list {
 
 /* One run: an animation (or the rest pose) and its times, planned before any output. */
 typedef struct run_plan {
-    int animation; /* -1: rest pose */
+    int animation;    /* -1: rest pose */
+    ga_raw_clip* raw; /* the decoded keys: the double-precision pass samples them (ga_sample_raw_f64) */
     ga_clip* clip;
     float duration;
     time_list times;
@@ -64,12 +67,14 @@ typedef struct sampler_state {
     const ga_rig* rig;
     ga_pose pose;
     void* pose_memory;
+    ga_pose_f64 pose64; /* the double pass's locals (not with --float32) */
     float* world32;
     double* world; /* what is printed: the double pass, or world32 widened (--float32) */
     float* joints32;
     double* joints;        /* per skin, 16 * joint_count */
     float* property_value; /* the widest rig property */
     const run_plan* run;   /* the run being printed */
+    uint32_t* cursor;      /* the run's clip cursor */
     int32_t scene;
     output_format format;
     int float32;
@@ -93,9 +98,10 @@ static void print_help(void) {
           "world matrix of the skinned mesh node); then the value of every KHR_animation_pointer\n"
           "property the animation targets (one entry per pointer, values as a list of numbers).\n"
           "Each animation is sampled alone over the rest pose.\n"
-          "Interpolation follows glTF 2.0 Appendix C: times are clamped to [0, duration]. World and\n"
-          "joint matrices are composed in double precision from the sampled local values (see\n"
-          "docs/SAMPLE_FORMAT.md, \"Precision\").\n"
+          "Interpolation follows glTF 2.0 Appendix C: times are clamped to [0, duration]. Local\n"
+          "values are the runtime's (float32); world and joint matrices are composed in double\n"
+          "precision from the local values interpolated in double (see docs/SAMPLE_FORMAT.md,\n"
+          "\"Precision\").\n"
           "\n"
           "Options:\n"
           "  -a, --animation SEL  an animation index, an animation name, 'all' (default) or 'none'\n"
@@ -703,11 +709,18 @@ static void end_run(const sampler_state* s) {
 }
 
 static void emit_sample(sampler_state* s, int animation, float time, int first) {
+    /* the printed local values: the runtime's (ga_sample) */
+    if (s->run->clip) ga_sample(s->run->clip, time, s->cursor, &s->pose);
+    else ga_pose_reset(s->rig, &s->pose);
     const uint32_t n = ga_rig_node_count(s->rig);
-    ga_pose_world(s->rig, &s->pose, s->world32);
-    if (s->float32)
+    if (s->float32) { /* the runtime's float world pass */
+        ga_pose_world(s->rig, &s->pose, s->world32);
         for (size_t e = 0; e < 16 * (size_t)n; e++) s->world[e] = s->world32[e];
-    else ga_pose_world_f64(s->rig, &s->pose, s->world);
+    } else { /* the locals again, interpolated in double, and the world composed from them in double */
+        if (s->run->raw) ga_sample_raw_f64(s->rig, s->run->raw, (double)time, &s->pose64);
+        else ga_pose_f64_reset(s->rig, &s->pose64);
+        ga_pose_f64_world(s->rig, &s->pose64, s->world);
+    }
     if (s->format == FORMAT_JSON) json_sample(s, time, first);
     else if (s->format == FORMAT_CSV) csv_sample(s, animation, time);
     else table_sample(s, time);
@@ -715,16 +728,13 @@ static void emit_sample(sampler_state* s, int animation, float time, int first) 
 
 static void output_run(sampler_state* s, const run_plan* run) {
     s->run = run;
-    uint32_t* cursor = NULL;
-    if (run->clip) cursor = (uint32_t*)calloc(ga_clip_track_count(run->clip) + 1u, sizeof(uint32_t));
+    s->cursor = NULL;
+    if (run->clip) s->cursor = (uint32_t*)calloc(ga_clip_track_count(run->clip) + 1u, sizeof(uint32_t));
     begin_run(s, run->animation, run->duration);
-    for (size_t i = 0; i < run->times.count; i++) {
-        if (run->clip) ga_sample(run->clip, run->times.values[i], cursor, &s->pose);
-        else ga_pose_reset(s->rig, &s->pose);
-        emit_sample(s, run->animation, run->times.values[i], i == 0);
-    }
+    for (size_t i = 0; i < run->times.count; i++) emit_sample(s, run->animation, run->times.values[i], i == 0);
     end_run(s);
-    free(cursor);
+    free(s->cursor);
+    s->cursor = NULL;
 }
 
 /* ================================================================================================
@@ -774,6 +784,7 @@ typedef struct plan {
 static void free_plan(plan* p) {
     for (size_t i = 0; i < p->count; i++) {
         ga_clip_free(p->runs[i].clip);
+        ga_raw_clip_free(p->runs[i].raw);
         free(p->runs[i].times.values);
         free(p->runs[i].properties);
     }
@@ -887,7 +898,8 @@ static int make_plan(const sample_options* o, const ga_document* doc, const ga_r
         }
         uint64_t budget = (o->max_samples - p->node_samples) / nodes;
         int code = run_times(o, raw, run, budget, (unsigned)nodes);
-        ga_raw_clip_free(raw);
+        if (o->float32) ga_raw_clip_free(raw);
+        else run->raw = raw;
         if (code != CLI_OK) return code;
         p->node_samples += (uint64_t)run->times.count * nodes;
         if (p->node_samples > o->max_samples) {
@@ -918,6 +930,7 @@ static int allocate_state(sampler_state* s) {
     }
     s->property_value = (float*)malloc(widest * sizeof(float));
     if (!s->pose_memory || !s->world32 || !s->world || !s->joints32 || !s->joints || !s->property_value) return 0;
+    if (!s->float32 && ga_pose_f64_create(s->rig, NULL, &s->pose64) != GA_SUCCESS) return 0;
     return ga_pose_init(s->rig, s->pose_memory, bytes, &s->pose) == GA_SUCCESS;
 }
 
@@ -955,6 +968,7 @@ static int run(const sample_options* o, const ga_document* doc) {
     }
     free_plan(&p);
     free(s.pose_memory);
+    ga_pose_f64_destroy(NULL, &s.pose64);
     free(s.world32);
     free(s.world);
     free(s.joints32);

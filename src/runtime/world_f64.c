@@ -1,8 +1,8 @@
 /* Double-precision world and joint matrices: the reference pass for tools (the CLI prints these by
- * default) and for checking the float pass. The local values are the pose's floats, converted
- * exactly; every product is then composed in double, so the large terms of world(joint) *
- * inverseBind that cancel on rigs with big translations keep their digits. Not a per-frame path:
- * plain scalar code, no SIMD variants. */
+ * default, from a double pose: ga_sample_raw_f64) and for checking the float pass. The local values are
+ * a float pose's values converted exactly, or a double pose's; every product is then composed in
+ * double, so the large terms of world(joint) * inverseBind that cancel on rigs with big translations
+ * keep their digits. Not a per-frame path: plain scalar code, no SIMD variants. */
 #include "runtime/anim_math.h"
 #include "runtime/runtime.h"
 
@@ -10,7 +10,7 @@
 
 /* Column-major T * R * S in double. As the float pass, a non-unit quaternion gives the rotation of
  * the normalized one (2 / |q|^2), a zero quaternion the identity. */
-static void ga__trs_to_matrix_f64(const float* t, const float* q, const float* s, double* m) {
+static void ga__trs_to_matrix_f64(const double* t, const double* q, const double* s, double* m) {
     const double x = q[0], y = q[1], z = q[2], w = q[3];
     const double length_squared = x * x + y * y + z * z + w * w;
     const double k = length_squared > 0.0 ? 2.0 / length_squared : 0.0;
@@ -44,16 +44,43 @@ static void ga__mat4_mul_f64(const double* a, const double* b, double* out) {
                 a[r] * b[4 * c] + a[4 + r] * b[4 * c + 1] + a[8 + r] * b[4 * c + 2] + a[12 + r] * b[4 * c + 3];
 }
 
-void ga_pose_world_f64(const ga_rig* rig, const ga_pose* pose, double* out) {
-    if (!rig || !pose || !out) return;
+/* world(parent) * local per slot, parents first; `local` gives a slot's local matrix. */
+static void ga__compose_world_f64(const ga_rig* rig, const void* pose,
+                                  void (*local_of)(const void* pose, uint32_t slot, double* m), double* out) {
     for (uint32_t slot = 0; slot < rig->node_count; slot++) {
         double local[16];
-        ga__trs_to_matrix_f64(pose->translations + 3 * (size_t)slot, pose->rotations + 4 * (size_t)slot,
-                              pose->scales + 3 * (size_t)slot, local);
+        local_of(pose, slot, local);
         const int32_t parent = rig->parents[slot]; /* < slot: already composed */
         if (parent < 0) memcpy(out + 16 * (size_t)slot, local, sizeof local);
         else ga__mat4_mul_f64(out + 16 * (size_t)parent, local, out + 16 * (size_t)slot);
     }
+}
+
+static void ga__local_of_float_pose(const void* pose, uint32_t slot, double* m) {
+    const ga_pose* p = (const ga_pose*)pose;
+    double t[3], q[4], s[3];
+    for (int i = 0; i < 3; i++) {
+        t[i] = p->translations[3 * (size_t)slot + (size_t)i];
+        s[i] = p->scales[3 * (size_t)slot + (size_t)i];
+    }
+    for (int i = 0; i < 4; i++) q[i] = p->rotations[4 * (size_t)slot + (size_t)i];
+    ga__trs_to_matrix_f64(t, q, s, m);
+}
+
+static void ga__local_of_double_pose(const void* pose, uint32_t slot, double* m) {
+    const ga_pose_f64* p = (const ga_pose_f64*)pose;
+    ga__trs_to_matrix_f64(p->translations + 3 * (size_t)slot, p->rotations + 4 * (size_t)slot,
+                          p->scales + 3 * (size_t)slot, m);
+}
+
+void ga_pose_world_f64(const ga_rig* rig, const ga_pose* pose, double* out) {
+    if (!rig || !pose || !out) return;
+    ga__compose_world_f64(rig, pose, ga__local_of_float_pose, out);
+}
+
+void ga_pose_f64_world(const ga_rig* rig, const ga_pose_f64* pose, double* out) {
+    if (!rig || !pose || !out) return;
+    ga__compose_world_f64(rig, pose, ga__local_of_double_pose, out);
 }
 
 ga_result ga_skin_joint_matrices_f64(const ga_rig* rig, uint32_t skin, const double* world, int32_t mesh_node,
