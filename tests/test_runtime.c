@@ -326,6 +326,8 @@ static void test_world_paths_agree_bit_for_bit(void** state) {
             for (int c = 0; c < 4; c++) q[c] = random_float(&random, -1.5f, 1.5f); /* not unit on purpose */
             if (slot % 13 == 5) memset(q, 0, 4 * sizeof(float));                   /* zero: the identity */
             if (slot % 29 == 11) t[1] = INFINITY;                                  /* non-finite: w row stays 0 0 0 1 */
+            if (slot % 7 == 3) s[2] = -0.0f; /* signed zeros in a column: a path adding +0 for -0 differs */
+            if (slot % 7 == 4) s[0] = -0.0f, s[1] = 0.0f;
         }
         float* expected = malloc(64 * (size_t)n);
         float* actual = malloc(64 * (size_t)n);

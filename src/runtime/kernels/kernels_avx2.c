@@ -179,13 +179,13 @@ GA__AVX2_FUNCTION void ga__slerp_batch_avx2(const float* a, const float* b, uint
 /* ---- world pass: local matrices 8 slots at a time (SIMD across slots), then each slot times its
  * parent with two columns per 256-bit vector.
  *
- * A slot's world matrix is held as two vectors of interleaved columns, [c0x c1x c0y c1y c0z c1z c0w c1w]
- * and the same for c2 and c3. Its product with a local matrix L then takes three multiplies per
- * vector: D_i * [L_0j L_0k L_0j L_0k ...], where D_i = [c_ix c_ix c_iy c_iy ...] is parent column i
- * with each entry doubled (one vmovsldup / vmovshdup from the parent's vectors) and the local entries
- * of the column pair (j, k) come as one 64-bit broadcast. Each lane performs the operations of
- * ga__affine_mul12 in its order; the translation column's "+ P3" is added to the c2 lanes as -0.0,
- * which leaves every value (-0.0 included) unchanged, so the bits are those of the scalar path. */
+ * A slot's world matrix is computed as two vectors [c0 | c1] and [c2 | c3], which is its column-major
+ * layout: [c0 | c1] = (P0 E0 + P1 E1) + P2 E2, where P_i = [parent column i | parent column i] is one
+ * 128-bit broadcast load of the parent's stored matrix and E_i = [L_i0 x4 | L_i1 x4] is one permute of
+ * the local entry pair (L_i0, L_i1); likewise [c2 | c3] = (P0 E3 + P1 E4) + (P2 E5 + [-0 | P3]). Each
+ * lane performs the operations of ga__affine_mul12 in its order (the c2 lanes add -0.0, which leaves
+ * every value, -0.0 included, unchanged), so the bits are those of the scalar path; the last row is
+ * blended in as 0 0 0 1. No shuffle of the parent and none on the way out. */
 
 /* Lanes j = 0..7 of v[3 * j + c] for c = 0, 1, 2 (24 contiguous floats, 8 xyz triples). Each output
  * takes its elements from disjoint positions of the three loads: one blend pair, one permute. */
@@ -255,80 +255,58 @@ GA__AVX2_INLINE void ga__local_x8(const float* t, const float* q, const float* s
     ga__store_pair_x8(e8, t2, out + 80);
 }
 
-/* A world matrix as interleaved column pairs (see above). */
-typedef struct ga__pairs {
-    __m256 c01, c23;
-} ga__pairs;
-
-GA__AVX2_INLINE __m256 ga__pair_broadcast(const float* pair) {
-    return _mm256_castpd_ps(_mm256_broadcast_sd((const double*)(const void*)pair));
+/* A root slot: the local matrix itself (rare, out of line so that the common path keeps its loads
+ * folded into the permutes). m: the slot's entry pairs (block + ga__pair_offset[j]). */
+static __attribute__((noinline)) void ga__world_root_x8(const float* m, float* o) {
+    const float matrix[16] = {m[0],  m[16], m[32], 0.0f, m[1],  m[17], m[33], 0.0f,
+                              m[48], m[64], m[80], 0.0f, m[49], m[65], m[81], 1.0f};
+    memcpy(o, matrix, sizeof matrix);
 }
 
-/* The local matrix itself (a root slot: rare, out of line so that the common path keeps its
- * broadcasts from memory). */
-static __attribute__((noinline, target("avx2"))) ga__pairs ga__pairs_local(const float* m) {
-    ga__pairs r;
-    r.c01 = _mm256_setr_ps(m[0], m[1], m[16], m[17], m[32], m[33], 0.0f, 0.0f);
-    r.c23 = _mm256_setr_ps(m[48], m[49], m[64], m[65], m[80], m[81], 0.0f, 1.0f);
-    return r;
-}
-
-/* World of `slot` from its local entry pairs at m (block + ga__pair_offset[j]); `previous` holds the
- * world of slot - 1 and is replaced. */
-GA__AVX2_INLINE void ga__world_slot_x8(ga__pairs* previous, const float* m, uint32_t slot, int32_t parent, float* out) {
-    ga__pairs world;
+/* World matrix of one slot into o from its local entry pairs at m and its parent's stored matrix. */
+GA__AVX2_INLINE void ga__world_slot_x8(const float* m, int32_t parent, float* o, const float* out) {
     if (parent < 0) {
-        world = ga__pairs_local(m);
-    } else {
-        __m256 d0, d1, d2, d3;
-        if (parent == (int32_t)slot - 1) {
-            d0 = _mm256_moveldup_ps(previous->c01);
-            d1 = _mm256_movehdup_ps(previous->c01);
-            d2 = _mm256_moveldup_ps(previous->c23);
-            d3 = previous->c23; /* only its odd lanes (the translation column) are used */
-        } else {
-            const float* p = out + 16 * (size_t)parent;
-            const __m256i low = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3),
-                          high = _mm256_setr_epi32(4, 4, 5, 5, 6, 6, 7, 7);
-            const __m256 p01 = _mm256_loadu_ps(p), p23 = _mm256_loadu_ps(p + 8);
-            d0 = _mm256_permutevar8x32_ps(p01, low);
-            d1 = _mm256_permutevar8x32_ps(p01, high);
-            d2 = _mm256_permutevar8x32_ps(p23, low);
-            d3 = _mm256_permutevar8x32_ps(p23, high);
-        }
-        const __m256 t = _mm256_blend_ps(_mm256_set1_ps(-0.0f), d3, 0xAA); /* -0 P3x -0 P3y -0 P3z -0 P3w */
-        world.c01 = _mm256_add_ps(
-            _mm256_add_ps(_mm256_mul_ps(d0, ga__pair_broadcast(m)), _mm256_mul_ps(d1, ga__pair_broadcast(m + 16))),
-            _mm256_mul_ps(d2, ga__pair_broadcast(m + 32)));
-        world.c23 = _mm256_add_ps(
-            _mm256_add_ps(_mm256_mul_ps(d0, ga__pair_broadcast(m + 48)), _mm256_mul_ps(d1, ga__pair_broadcast(m + 64))),
-            _mm256_add_ps(_mm256_mul_ps(d2, ga__pair_broadcast(m + 80)), t));
+        ga__world_root_x8(m, o);
+        return;
     }
-    /* back to column-major, the last row as 0 0 0 1 */
-    const __m256i columns = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+    const float* p = out + 16 * (size_t)parent;
+    const __m256i halves = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
+    const __m256 p0 = _mm256_broadcast_ps((const __m128*)(const void*)p),
+                 p1 = _mm256_broadcast_ps((const __m128*)(const void*)(p + 4)),
+                 p2 = _mm256_broadcast_ps((const __m128*)(const void*)(p + 8));
+    const __m256 t = _mm256_blend_ps(_mm256_set1_ps(-0.0f), _mm256_loadu_ps(p + 8), 0xF0); /* -0 x4 | P3 */
+#    define GA__E(pair) _mm256_permutevar8x32_ps(_mm256_loadu_ps(m + 16 * (pair)), halves)
+    const __m256 c01 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(p0, GA__E(0)), _mm256_mul_ps(p1, GA__E(1))),
+                                     _mm256_mul_ps(p2, GA__E(2)));
+    const __m256 c23 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(p0, GA__E(3)), _mm256_mul_ps(p1, GA__E(4))),
+                                     _mm256_add_ps(_mm256_mul_ps(p2, GA__E(5)), t));
+#    undef GA__E
     const __m256 w_row = _mm256_setr_ps(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
-    float* o = out + 16 * (size_t)slot;
-    _mm256_storeu_ps(o, _mm256_blend_ps(_mm256_permutevar8x32_ps(world.c01, columns), _mm256_setzero_ps(), 0x88));
-    _mm256_storeu_ps(o + 8, _mm256_blend_ps(_mm256_permutevar8x32_ps(world.c23, columns), w_row, 0x88));
-    *previous = world;
+    _mm256_storeu_ps(o, _mm256_blend_ps(c01, _mm256_setzero_ps(), 0x88));
+    _mm256_storeu_ps(o + 8, _mm256_blend_ps(c23, w_row, 0x88));
 }
 
 GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* translations, const float* rotations,
                                       const float* scales, uint32_t n, float* out) {
-    ga__pairs previous = {_mm256_setzero_ps(), _mm256_setzero_ps()};
-    float block[96];
+    /* 6 pairs of 16 floats, and 8 more read (never used) by the permute loads of the last pair */
+    float block[104];
+    memset(block + 96, 0, 8 * sizeof(float));
     uint32_t slot = 0;
     for (; slot + 8 <= n; slot += 8) {
         ga__local_x8(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, block);
-        for (uint32_t j = 0; j < 8; j++)
-            ga__world_slot_x8(&previous, block + ga__pair_offset[j], slot + j, parents[slot + j], out);
+        float* o = out + 16 * (size_t)slot;
+        const int32_t* parent = parents + slot;
+#    if defined(__GNUC__) && !defined(__clang__)
+#        pragma GCC unroll 8 /* constant pair offsets and output addresses */
+#    endif
+        for (uint32_t j = 0; j < 8; j++) ga__world_slot_x8(block + ga__pair_offset[j], parent[j], o + 16 * j, out);
     }
     if (slot < n && n >= 8) { /* the local entries of the last 8 slots, of which the first 8 - left are done */
         const uint32_t start = n - 8;
         ga__local_x8(translations + 3 * (size_t)start, rotations + 4 * (size_t)start, scales + 3 * (size_t)start,
                      block);
         for (uint32_t j = slot - start; j < 8; j++)
-            ga__world_slot_x8(&previous, block + ga__pair_offset[j], start + j, parents[start + j], out);
+            ga__world_slot_x8(block + ga__pair_offset[j], parents[start + j], out + 16 * (size_t)(start + j), out);
     } else if (slot < n) { /* fewer than 8 slots in all: a padded copy */
         const uint32_t left = n - slot;
         float t[24] = {0}, q[32] = {0}, s[24] = {0};
@@ -337,7 +315,7 @@ GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* trans
         memcpy(s, scales + 3 * (size_t)slot, 3 * sizeof(float) * left);
         ga__local_x8(t, q, s, block);
         for (uint32_t j = 0; j < left; j++)
-            ga__world_slot_x8(&previous, block + ga__pair_offset[j], slot + j, parents[slot + j], out);
+            ga__world_slot_x8(block + ga__pair_offset[j], parents[slot + j], out + 16 * (size_t)(slot + j), out);
     }
 }
 
