@@ -199,18 +199,19 @@ GA__AVX2_INLINE void ga__load_xyz_x8(const float* v, __m256* x, __m256* y, __m25
     *z = _mm256_permutevar8x32_ps(z_mixed, _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7));
 }
 
-/* Where slot j (0..7) of a block finds its local entry pair p (0..5): block + 16 * p + ga__pair_offset[j]
- * holds (entry a, entry b) of the pairs (0, 3), (1, 4), (2, 5), (6, 9), (7, 10), (8, 11) of the
- * ga__trs_to_affine12 order: the unpacks that interleave two entries keep slots 0 1 4 5 in one vector,
- * 2 3 6 7 in the other. */
-static const uint8_t ga__pair_offset[8] = {0, 2, 8, 10, 4, 6, 12, 14};
+/* The local entries of 8 slots are stored as 6 pairs of vectors: pair p (the entries (0, 3), (1, 4),
+ * (2, 5), (6, 9), (7, 10), (8, 11) of the ga__trs_to_affine12 order, i.e. (L_r0, L_r1) and (L_r2, L_r3)
+ * for r = 0, 1, 2) at block + 16 p, interleaved by unpacks: slots 0 1 4 5 in the first vector, 2 3 6 7
+ * in the second, slot j's two entries at lanes ga__pair_lane(j) and + 1. */
+GA__AVX2_INLINE uint32_t ga__pair_half(uint32_t j) { return (j >> 1) & 1u; }
+GA__AVX2_INLINE int ga__pair_lane(uint32_t j) { return (int)(2 * (j & 1u) + 4 * (j >> 2)); }
 
 GA__AVX2_INLINE void ga__store_pair_x8(__m256 a, __m256 b, float* out) {
     _mm256_storeu_ps(out, _mm256_unpacklo_ps(a, b));
     _mm256_storeu_ps(out + 8, _mm256_unpackhi_ps(a, b));
 }
 
-/* The ga__trs_to_affine12 entries of 8 consecutive slots as 6 interleaved pairs (ga__pair_offset). */
+/* The ga__trs_to_affine12 entries of 8 consecutive slots as 6 interleaved pairs (ga__pair_lane). */
 GA__AVX2_INLINE void ga__local_x8(const float* t, const float* q, const float* s, float* out) {
     const __m256 q01 = _mm256_loadu_ps(q), q23 = _mm256_loadu_ps(q + 8), q45 = _mm256_loadu_ps(q + 16),
                  q67 = _mm256_loadu_ps(q + 24);
@@ -255,31 +256,29 @@ GA__AVX2_INLINE void ga__local_x8(const float* t, const float* q, const float* s
     ga__store_pair_x8(e8, t2, out + 80);
 }
 
-/* A root slot: the local matrix itself (rare, out of line so that the common path keeps its loads
- * folded into the permutes). m: the slot's entry pairs (block + ga__pair_offset[j]). */
-static __attribute__((noinline)) void ga__world_root_x8(const float* m, float* o) {
-    const float matrix[16] = {m[0],  m[16], m[32], 0.0f, m[1],  m[17], m[33], 0.0f,
-                              m[48], m[64], m[80], 0.0f, m[49], m[65], m[81], 1.0f};
-    memcpy(o, matrix, sizeof matrix);
-}
-
-/* World matrix of one slot into o from its local entry pairs at m and its parent's stored matrix. */
-GA__AVX2_INLINE void ga__world_slot_x8(const float* m, int32_t parent, float* o, const float* out) {
-    if (parent < 0) {
-        ga__world_root_x8(m, o);
-        return;
+/* World matrix of slot j of a block into o from its local entry pairs and its parent's stored matrix.
+ * E_p = [L_r0 x4 | L_r1 x4] is one permute of the whole stored pair vector (a load that matches the
+ * store exactly, so it is forwarded from the store buffer). */
+GA__AVX2_INLINE void ga__world_slot_x8(const float* block, uint32_t j, int32_t parent, float* o, const float* out) {
+    const float* m = block + 8 * ga__pair_half(j);
+    const __m256i spread =
+        _mm256_add_epi32(_mm256_set1_epi32(ga__pair_lane(j)), _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1));
+#    define GA__E(pair) _mm256_permutevar8x32_ps(_mm256_load_ps(m + 16 * (pair)), spread)
+    __m256 c01, c23;
+    if (parent < 0) { /* the local matrix itself: [L00 L10 L20 . | L01 L11 L21 .] and the same for c2 c3 */
+        c01 = _mm256_blend_ps(_mm256_blend_ps(GA__E(0), GA__E(1), 0x22), GA__E(2), 0x44);
+        c23 = _mm256_blend_ps(_mm256_blend_ps(GA__E(3), GA__E(4), 0x22), GA__E(5), 0x44);
+    } else {
+        const float* p = out + 16 * (size_t)parent;
+        const __m256 p0 = _mm256_broadcast_ps((const __m128*)(const void*)p),
+                     p1 = _mm256_broadcast_ps((const __m128*)(const void*)(p + 4)),
+                     p2 = _mm256_broadcast_ps((const __m128*)(const void*)(p + 8));
+        const __m256 t = _mm256_blend_ps(_mm256_set1_ps(-0.0f), _mm256_loadu_ps(p + 8), 0xF0); /* -0 x4 | P3 */
+        c01 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(p0, GA__E(0)), _mm256_mul_ps(p1, GA__E(1))),
+                            _mm256_mul_ps(p2, GA__E(2)));
+        c23 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(p0, GA__E(3)), _mm256_mul_ps(p1, GA__E(4))),
+                            _mm256_add_ps(_mm256_mul_ps(p2, GA__E(5)), t));
     }
-    const float* p = out + 16 * (size_t)parent;
-    const __m256i halves = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
-    const __m256 p0 = _mm256_broadcast_ps((const __m128*)(const void*)p),
-                 p1 = _mm256_broadcast_ps((const __m128*)(const void*)(p + 4)),
-                 p2 = _mm256_broadcast_ps((const __m128*)(const void*)(p + 8));
-    const __m256 t = _mm256_blend_ps(_mm256_set1_ps(-0.0f), _mm256_loadu_ps(p + 8), 0xF0); /* -0 x4 | P3 */
-#    define GA__E(pair) _mm256_permutevar8x32_ps(_mm256_loadu_ps(m + 16 * (pair)), halves)
-    const __m256 c01 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(p0, GA__E(0)), _mm256_mul_ps(p1, GA__E(1))),
-                                     _mm256_mul_ps(p2, GA__E(2)));
-    const __m256 c23 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(p0, GA__E(3)), _mm256_mul_ps(p1, GA__E(4))),
-                                     _mm256_add_ps(_mm256_mul_ps(p2, GA__E(5)), t));
 #    undef GA__E
     const __m256 w_row = _mm256_setr_ps(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
     _mm256_storeu_ps(o, _mm256_blend_ps(c01, _mm256_setzero_ps(), 0x88));
@@ -288,9 +287,7 @@ GA__AVX2_INLINE void ga__world_slot_x8(const float* m, int32_t parent, float* o,
 
 GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* translations, const float* rotations,
                                       const float* scales, uint32_t n, float* out) {
-    /* 6 pairs of 16 floats, and 8 more read (never used) by the permute loads of the last pair */
-    float block[104];
-    memset(block + 96, 0, 8 * sizeof(float));
+    _Alignas(32) float block[96]; /* 6 pairs of 2 vectors */
     uint32_t slot = 0;
     for (; slot + 8 <= n; slot += 8) {
         ga__local_x8(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, block);
@@ -299,14 +296,14 @@ GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* trans
 #    if defined(__GNUC__) && !defined(__clang__)
 #        pragma GCC unroll 8 /* constant pair offsets and output addresses */
 #    endif
-        for (uint32_t j = 0; j < 8; j++) ga__world_slot_x8(block + ga__pair_offset[j], parent[j], o + 16 * j, out);
+        for (uint32_t j = 0; j < 8; j++) ga__world_slot_x8(block, j, parent[j], o + 16 * j, out);
     }
     if (slot < n && n >= 8) { /* the local entries of the last 8 slots, of which the first 8 - left are done */
         const uint32_t start = n - 8;
         ga__local_x8(translations + 3 * (size_t)start, rotations + 4 * (size_t)start, scales + 3 * (size_t)start,
                      block);
         for (uint32_t j = slot - start; j < 8; j++)
-            ga__world_slot_x8(block + ga__pair_offset[j], parents[start + j], out + 16 * (size_t)(start + j), out);
+            ga__world_slot_x8(block, j, parents[start + j], out + 16 * (size_t)(start + j), out);
     } else if (slot < n) { /* fewer than 8 slots in all: a padded copy */
         const uint32_t left = n - slot;
         float t[24] = {0}, q[32] = {0}, s[24] = {0};
@@ -315,7 +312,7 @@ GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* trans
         memcpy(s, scales + 3 * (size_t)slot, 3 * sizeof(float) * left);
         ga__local_x8(t, q, s, block);
         for (uint32_t j = 0; j < left; j++)
-            ga__world_slot_x8(block + ga__pair_offset[j], parents[slot + j], out + 16 * (size_t)(slot + j), out);
+            ga__world_slot_x8(block, j, parents[slot + j], out + 16 * (size_t)(slot + j), out);
     }
 }
 
