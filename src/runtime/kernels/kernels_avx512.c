@@ -61,6 +61,15 @@ GA__AVX512_INLINE void ga__store_quats_x16(__m512 x, __m512 y, __m512 z, __m512 
     q[1] = _mm512_castpd_ps(_mm512_unpackhi_pd(_mm512_castps_pd(xy_low), _mm512_castps_pd(zw_low)));
     q[2] = _mm512_castpd_ps(_mm512_unpacklo_pd(_mm512_castps_pd(xy_high), _mm512_castps_pd(zw_high)));
     q[3] = _mm512_castpd_ps(_mm512_unpackhi_pd(_mm512_castps_pd(xy_high), _mm512_castps_pd(zw_high)));
+    if (lanes == 16) { /* the common case, unrolled: no per-lane branch */
+        for (uint32_t j = 0; j < 4; j++) {
+            _mm_storeu_ps(rotations + targets[j], _mm512_castps512_ps128(q[j]));
+            _mm_storeu_ps(rotations + targets[4 + j], _mm512_extractf32x4_ps(q[j], 1));
+            _mm_storeu_ps(rotations + targets[8 + j], _mm512_extractf32x4_ps(q[j], 2));
+            _mm_storeu_ps(rotations + targets[12 + j], _mm512_extractf32x4_ps(q[j], 3));
+        }
+        return;
+    }
     for (uint32_t j = 0; j < lanes; j++) {
         const __m512 v = q[j & 3];
         __m128 quaternion;
@@ -80,8 +89,12 @@ GA__AVX512_FUNCTION void ga__slerp_batch_avx512(const float* a, const float* b, 
     ga__slerp_coefficients_init(u, &c);
     const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f), u0 = _mm512_set1_ps(c.u0),
                  u1 = _mm512_set1_ps(c.u1);
-    for (uint32_t i = 0; i < count; i += 16) {
+    for (uint32_t next = 0; next < count;) {
+        /* a partial last vector is the last 16 again when there are 16 (lanes are independent and
+         * rewriting a rotation gives its bits); masked lanes only for batches of fewer than 16 */
+        const uint32_t i = count - next < 16 && count >= 16 ? count - 16 : next;
         const uint32_t lanes = count - i < 16 ? count - i : 16;
+        next = i + lanes;
         const __mmask16 used = (__mmask16)(lanes == 16 ? 0xFFFFu : (1u << lanes) - 1u);
         /* unused lanes hold the identity, so they never take the libm path */
         const __m512 ax = _mm512_mask_loadu_ps(zero, used, a + i), ay = _mm512_mask_loadu_ps(zero, used, a + count + i),
