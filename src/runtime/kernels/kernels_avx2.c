@@ -213,11 +213,11 @@ GA__AVX2_INLINE void ga__store_pair_x8(__m256 a, __m256 b, float* out) {
 
 /* The ga__trs_to_affine12 entries of 8 consecutive slots as 6 interleaved pairs (ga__pair_lane). */
 GA__AVX2_INLINE void ga__local_x8(const float* t, const float* q, const float* s, float* out) {
-    const __m256 q01 = _mm256_loadu_ps(q), q23 = _mm256_loadu_ps(q + 8), q45 = _mm256_loadu_ps(q + 16),
-                 q67 = _mm256_loadu_ps(q + 24);
-    /* quaternions j and j + 4 in the halves of one vector, then a 4 x 4 transpose per half */
-    const __m256 q04 = _mm256_permute2f128_ps(q01, q45, 0x20), q15 = _mm256_permute2f128_ps(q01, q45, 0x31);
-    const __m256 q26 = _mm256_permute2f128_ps(q23, q67, 0x20), q37 = _mm256_permute2f128_ps(q23, q67, 0x31);
+    /* quaternions j and j + 4 in the halves of one vector, then a 4 x 4 transpose per half; one
+     * 128-bit load per quaternion, as the sampler stores them (a wider load spanning two of its
+     * stores could not be forwarded from the store buffer) */
+    const __m256 q04 = _mm256_loadu2_m128(q + 16, q), q15 = _mm256_loadu2_m128(q + 20, q + 4);
+    const __m256 q26 = _mm256_loadu2_m128(q + 24, q + 8), q37 = _mm256_loadu2_m128(q + 28, q + 12);
     const __m256d xy01 = _mm256_castps_pd(_mm256_unpacklo_ps(q04, q15)),
                   xy23 = _mm256_castps_pd(_mm256_unpacklo_ps(q26, q37));
     const __m256d zw01 = _mm256_castps_pd(_mm256_unpackhi_ps(q04, q15)),
