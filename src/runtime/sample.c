@@ -135,16 +135,17 @@ static void ga__eval_track(const ga__track* track, const ga__key_span* span, flo
 }
 
 /* memcpy of n floats; the spans are mostly a few floats, where a library call costs more than the
- * copy: 4 floats per fixed-size memcpy (one vector move), then the rest. */
+ * copy: 8 and 4 floats per fixed-size memcpy (vector moves), the last 4 overlapping the previous ones
+ * (in and out do not alias, so copying a float twice is harmless), 1-3 floats one by one. */
 static inline void ga__copy_floats(float* restrict out, const float* restrict in, uint32_t n) {
-    uint32_t i = 0;
-    for (; i + 4 <= n; i += 4) memcpy(out + i, in + i, 4 * sizeof(float));
-    switch (n - i) {
-    case 3: memcpy(out + i, in + i, 3 * sizeof(float)); break;
-    case 2: memcpy(out + i, in + i, 2 * sizeof(float)); break;
-    case 1: out[i] = in[i]; break;
-    default: break;
+    if (n < 4) {
+        for (uint32_t i = 0; i < n; i++) out[i] = in[i];
+        return;
     }
+    uint32_t i = 0;
+    for (; i + 8 <= n; i += 8) memcpy(out + i, in + i, 8 * sizeof(float));
+    if (i + 4 < n) memcpy(out + i, in + i, 4 * sizeof(float));
+    if (i < n) memcpy(out + n - 4, in + n - 4, 4 * sizeof(float));
 }
 
 /* The batches run on `kernels`, everything else is shared by every instruction set. */
