@@ -7,8 +7,11 @@
 #   ROUNDS=3 REPS=7 OUT=/tmp/compare bench/peers/compare.sh
 # OZZ_DATA holds gltf2ozz's output: pab_run/{skeleton,run}.ozz, pab_character/{skeleton,atlas}.ozz,
 # cesium/{skeleton,animation_0}.ozz. bench/peers/summary.py prints the table from OUT.
+# BENCH_SAMPLES="before=/old/bench_sample after=/new/bench_sample" measures several gltfanim builds in
+# the same rounds (default: gltfanim=$BENCH_SAMPLE).
 set -eu
-: "${OZZ_BENCHES:?}" "${OZZ_DATA:?}" "${BENCH_SAMPLE:?}" "${CORPUS:?}"
+: "${OZZ_BENCHES:?}" "${OZZ_DATA:?}" "${CORPUS:?}"
+BENCH_SAMPLES=${BENCH_SAMPLES:-gltfanim=${BENCH_SAMPLE:?}}
 KERNELS=${KERNELS:-auto avx2}
 ROUNDS=${ROUNDS:-3}
 REPS=${REPS:-7}
@@ -22,11 +25,15 @@ for round in $(seq 1 "$ROUNDS"); do
             atlas "$OZZ_DATA/pab_character/skeleton.ozz" "$OZZ_DATA/pab_character/atlas.ozz" \
             cesium "$OZZ_DATA/cesium/skeleton.ozz" "$OZZ_DATA/cesium/animation_0.ozz" > "$OUT/$name.$round.json"
     done
-    for kernel in $KERNELS; do
-        for only in "(corpus)" atlas; do
-            tag=$(echo "$only" | tr -dc 'a-z')
-            "$BENCH_SAMPLE" --reps "$REPS" --kernel "$kernel" --only "$only" --json "$CORPUS" \
-                > "$OUT/gltfanim_$kernel.$tag.$round.json"
+    for build in $BENCH_SAMPLES; do
+        name=${build%%=*}
+        bench=${build#*=}
+        for kernel in $KERNELS; do
+            for only in "(corpus)" atlas; do
+                tag=$(echo "$only" | tr -dc 'a-z')
+                "$bench" --reps "$REPS" --kernel "$kernel" --only "$only" --json "$CORPUS" \
+                    > "$OUT/${name}_$kernel.$tag.$round.json"
+            done
         done
     done
 done

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Table of bench/peers/compare.sh results: per cell the median over rounds (min-max in brackets)."""
+"""Table of bench/peers/compare.sh results: per cell the median over rounds (min-max in brackets), then
+each gltfanim column's ratio to the best ozz median of that cell (ozz time / gltfanim time)."""
 import glob, json, os, statistics, sys
 
 out = sys.argv[1] if len(sys.argv) > 1 else "/tmp/ga-compare"
@@ -32,4 +33,16 @@ for title, asset, cell in cells:
     for p in producers:
         values = runs.get(p, {}).get(asset, {}).get(cell, [])
         row.append("%.1f (%.1f-%.1f)" % (statistics.median(values), min(values), max(values)) if values else "-")
+    print("| %s | %s |" % (title, " | ".join(row)))
+print()
+ozz = [p for p in producers if p.startswith("ozz")]
+ours = [p for p in producers if not p.startswith("ozz")]
+print("| cell, ratio to the best ozz | " + " | ".join(ours) + " |")
+print("|---" * (len(ours) + 1) + "|")
+for title, asset, cell in cells:
+    medians = [statistics.median(runs[p][asset][cell]) for p in ozz if runs[p].get(asset, {}).get(cell)]
+    row = []
+    for p in ours:
+        values = runs.get(p, {}).get(asset, {}).get(cell, [])
+        row.append("%.2fx" % (min(medians) / statistics.median(values)) if medians and values else "-")
     print("| %s | %s |" % (title, " | ".join(row)))
