@@ -341,6 +341,11 @@ static void test_world_paths_agree_bit_for_bit(void** state) {
                     fail_msg("nodes %u, simd %d: entry %u of slot %u is %.9g, scalar %.9g", n, simd, i % 16, i / 16,
                              (double)actual[i], (double)expected[i]);
             }
+            /* `out` needs only float alignment */
+            float* unaligned = malloc(64 * (size_t)n + sizeof(float));
+            ga__pose_world_using(r.rig, &r.pose, unaligned + 1, simd);
+            for (uint32_t i = 0; i < 16 * n; i++) assert_true(same_float_bits(unaligned[1 + i], expected[i]));
+            free(unaligned);
         }
         for (uint32_t slot = 0; slot < n; slot++) { /* the last row, whatever the inputs */
             const float* m = expected + 16 * slot;

@@ -270,6 +270,7 @@ GA__AVX2_INLINE void ga__world_slot_x8(const float* block, uint32_t j, int32_t p
         c23 = _mm256_blend_ps(_mm256_blend_ps(GA__E(3), GA__E(4), 0x22), GA__E(5), 0x44);
     } else {
         const float* p = out + 16 * (size_t)parent;
+        /* vbroadcastf128 needs no alignment (the cast is the usual unaligned-load idiom) */
         const __m256 p0 = _mm256_broadcast_ps((const __m128*)(const void*)p),
                      p1 = _mm256_broadcast_ps((const __m128*)(const void*)(p + 4)),
                      p2 = _mm256_broadcast_ps((const __m128*)(const void*)(p + 8));
