@@ -215,10 +215,16 @@ static void test_token_structure(void** state) {
     ga_json json;
     assert_int_equal(ga__json_parse(text, strlen(text), &allocator, NULL, &sink, &json), GA_SUCCESS);
     static const ga_json_token expected[] = {
-        /* start, end, size, next, type, escaped */
-        {0, 30, 2, 9, GA_JSON_OBJECT, 0}, {2, 3, 1, 2, GA_JSON_STRING, 0},   {5, 19, 2, 7, GA_JSON_ARRAY, 0},
-        {6, 7, 0, 4, GA_JSON_NUMBER, 0},  {8, 18, 1, 7, GA_JSON_OBJECT, 0},  {10, 11, 1, 6, GA_JSON_STRING, 0},
-        {13, 17, 0, 7, GA_JSON_NULL, 0},  {21, 22, 1, 8, GA_JSON_STRING, 0}, {25, 28, 0, 9, GA_JSON_STRING, 1},
+        /* start, end, size (numbers: the converted value), next, type, escaped (numbers: number_kind) */
+        {0, 30, {2}, 9, GA_JSON_OBJECT, {0}},
+        {2, 3, {1}, 2, GA_JSON_STRING, {0}},
+        {5, 19, {2}, 7, GA_JSON_ARRAY, {0}},
+        {6, 7, {1}, 4, GA_JSON_NUMBER, {GA_JSON_NUMBER_U32}},
+        {8, 18, {1}, 7, GA_JSON_OBJECT, {0}},
+        {10, 11, {1}, 6, GA_JSON_STRING, {0}},
+        {13, 17, {0}, 7, GA_JSON_NULL, {0}},
+        {21, 22, {1}, 8, GA_JSON_STRING, {0}},
+        {25, 28, {0}, 9, GA_JSON_STRING, {1}},
     };
     assert_int_equal(json.count, 9);
     for (uint32_t i = 0; i < 9; i++) {
@@ -298,6 +304,7 @@ static void test_number_conversion(void** state) {
     ga_json json;
     assert_int_equal(ga__json_parse(text, n, &allocator, NULL, &sink, &json), GA_SUCCESS);
     assert_int_equal(json.count, COUNT + 1);
+    uint32_t converted = 0;
     for (uint32_t i = 1; i < json.count; i++) {
         char number[64];
         size_t length = json.tokens[i].end - json.tokens[i].start;
@@ -307,9 +314,61 @@ static void test_number_conversion(void** state) {
         assert_true(ga__json_number(&json, i, &got));
         if (memcmp(&expected, &got, sizeof got) != 0) printf("%s: %.17g, strtod %.17g\n", number, got, expected);
         assert_memory_equal(&expected, &got, sizeof got);
+        /* what the tokenizer converted as it scanned: the same bits */
+        float expected_float = (float)expected, got_float = 0;
+        assert_true(ga__json_float(&json, i, &got_float));
+        assert_memory_equal(&expected_float, &got_float, sizeof got_float);
+        if (json.tokens[i].number_kind == GA_JSON_NUMBER_U32) assert_true((double)json.tokens[i].number == expected);
+        converted += json.tokens[i].number_kind != GA_JSON_NUMBER_TEXT;
     }
+    assert_true(converted > COUNT / 2); /* most shapes are on the fast path */
     ga__json_free(&json, &allocator);
     free(text);
+}
+
+/* Which numbers the tokenizer converts (and how), and which it leaves to ga__json_number. */
+static void test_numbers_converted_while_scanning(void** state) {
+    (void)state;
+    static const struct {
+        const char* text;
+        uint16_t kind;
+    } cases[] = {
+        {"0", GA_JSON_NUMBER_U32},
+        {"4294967295", GA_JSON_NUMBER_U32},
+        {"4294967296", GA_JSON_NUMBER_FLOAT}, /* plain, but not a u32 */
+        {"-1", GA_JSON_NUMBER_FLOAT},
+        {"-0", GA_JSON_NUMBER_FLOAT},
+        {"2.0", GA_JSON_NUMBER_FLOAT},
+        {"1e0", GA_JSON_NUMBER_FLOAT},
+        {"0.48312974", GA_JSON_NUMBER_FLOAT},
+        {"-0.680179238", GA_JSON_NUMBER_FLOAT},
+        {"1.5E-3", GA_JSON_NUMBER_FLOAT},
+        {"1e22", GA_JSON_NUMBER_FLOAT},
+        {"1e23", GA_JSON_NUMBER_TEXT},                 /* 10^23 is not an exact double */
+        {"9007199254740993", GA_JSON_NUMBER_TEXT},     /* 2^53 + 1 */
+        {"18.322420120239258", GA_JSON_NUMBER_TEXT},   /* 17 digits: over 2^53 */
+        {"12345678901234567890", GA_JSON_NUMBER_TEXT}, /* 20 digits */
+        {"0.0000000000000000000001", GA_JSON_NUMBER_TEXT},
+    };
+    ga_allocator allocator = ga__allocator_or_default(NULL);
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        char text[64];
+        int n = snprintf(text, sizeof text, "[%s]", cases[c].text);
+        ga_diag_sink sink;
+        ga__sink_init(&sink, NULL, NULL, 0);
+        ga_json json;
+        assert_int_equal(ga__json_parse(text, (size_t)n, &allocator, NULL, &sink, &json), GA_SUCCESS);
+        const ga_json_token* t = &json.tokens[1];
+        if (t->number_kind != cases[c].kind) printf("%s: kind %u\n", cases[c].text, t->number_kind);
+        assert_int_equal(t->number_kind, cases[c].kind);
+        double expected = strtod(cases[c].text, NULL), got = 0;
+        assert_true(ga__json_number(&json, 1, &got));
+        assert_memory_equal(&expected, &got, sizeof got);
+        float expected_float = (float)expected, got_float = 0;
+        assert_true(ga__json_float(&json, 1, &got_float));
+        assert_memory_equal(&expected_float, &got_float, sizeof got_float);
+        ga__json_free(&json, &allocator);
+    }
 }
 
 /* Number extents at every length around the tokenizer's 16-byte digit steps, with the input ending
@@ -369,6 +428,7 @@ int main(void) {
         cmocka_unit_test(test_token_structure),
         cmocka_unit_test(test_token_bound_ignores_strings),
         cmocka_unit_test(test_number_conversion),
+        cmocka_unit_test(test_numbers_converted_while_scanning),
         cmocka_unit_test(test_number_extents),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -161,6 +161,111 @@ static inline __attribute__((always_inline)) size_t ga__scan_number(const unsign
     return i;
 }
 
+/* ---- numbers converted while they are scanned ------------------------------------------------ */
+
+static const double ga__exact_powers_of_ten[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                                   1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                                   1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#    define GA_JSON_SWAR 1
+/* The decimal value of the first k (1..8) bytes at p, all ASCII digits, with 8 bytes readable: the
+ * digits are shifted to the top of a 64-bit word, which leaves zero bytes (leading zeros) in front,
+ * and the 8 bytes are combined pairwise (little-endian byte order). */
+static inline uint64_t ga__digits_value8(const unsigned char* p, unsigned k) {
+    uint64_t x;
+    memcpy(&x, p, 8);
+    /* a borrow starts in a byte past the k digits and is shifted out with it */
+    x = (x - 0x3030303030303030u) << (64 - 8 * k);
+    x = x * 10 + (x >> 8); /* pairs: byte 2k holds digits 2k, 2k+1 */
+    return ((x & 0x000000FF000000FFu) * (100 + (1000000ull << 32)) +
+            ((x >> 16) & 0x000000FF000000FFu) * (1 + (10000ull << 32))) >>
+           32;
+}
+#endif
+
+/* The decimal value of the `count` (<= 19) ASCII digits at s + i, continuing `w`. */
+static inline uint64_t ga__digits_value(const unsigned char* s, size_t n, size_t i, size_t count, uint64_t w) {
+#ifdef GA_JSON_SWAR
+    for (; count >= 8; count -= 8, i += 8) w = w * 100000000u + ga__digits_value8(s + i, 8);
+    if (count && i + 8 <= n) {
+        static const uint32_t scale[8] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000};
+        return w * scale[count] + ga__digits_value8(s + i, (unsigned)count);
+    }
+#endif
+    for (; count; count--, i++) w = w * 10 + (uint64_t)(s[i] - '0');
+    return w;
+}
+
+/* ga__scan_number (the same grammar and extent) that also converts what it can: plain integers below
+ * 2^32, and the numbers of the exact fast path (see ga__number_fast) as the float of their double.
+ * Numbers of more significant digits than that path takes are only scanned. */
+static inline __attribute__((always_inline)) size_t ga__scan_number_converting(const unsigned char* s, size_t n,
+                                                                               size_t i, uint16_t* kind,
+                                                                               uint32_t* value) {
+    size_t start = i;
+    *kind = GA_JSON_NUMBER_TEXT;
+    bool negative = i < n && s[i] == '-';
+    i += negative;
+    if (i >= n) return start;
+    uint64_t w = 0;
+    size_t digits = 0; /* significant digits and zeros, integer and fraction */
+    bool convertible = true;
+    if (s[i] == '0') i++;
+    else if (s[i] >= '1' && s[i] <= '9') {
+        size_t first = i;
+        w = (uint64_t)(s[i++] - '0');
+        /* integer parts are short: indices, counts, the "12" of 12.5 */
+        while (i < n && ga__is_digit(s[i]) && i - first < 19) w = w * 10 + (uint64_t)(s[i++] - '0');
+        if (i < n && ga__is_digit(s[i])) i = ga__skip_digits(s, n, i);
+        digits = i - first;
+        convertible = digits <= 19;
+    } else return start;
+    long e = 0;
+    bool plain = !negative;
+    if (i + 1 < n && s[i] == '.' && ga__is_digit(s[i + 1])) {
+        size_t fraction = i + 1;
+        i = ga__skip_digits(s, n, fraction + 1);
+        size_t length = i - fraction;
+        /* 17 digits after a non-zero digit are >= 10^16 > 2^53: not for the fast path */
+        if (convertible && digits + length <= (w ? 16u : 19u)) w = ga__digits_value(s, n, fraction, length, w);
+        else convertible = false;
+        digits += length;
+        e = -(long)length;
+        plain = false;
+    }
+    if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+        size_t j = i + 1;
+        bool exp_negative = false;
+        if (j < n && (s[j] == '+' || s[j] == '-')) exp_negative = s[j++] == '-';
+        if (j < n && ga__is_digit(s[j])) {
+            long x = 0;
+            for (; j < n && ga__is_digit(s[j]); j++)
+                if (x < 100000) x = x * 10 + (s[j] - '0');
+            e += exp_negative ? -x : x;
+            i = j;
+            plain = false;
+        }
+    }
+    if (!convertible) return i;
+    if (plain && w <= UINT32_MAX) {
+        *kind = GA_JSON_NUMBER_U32;
+        *value = (uint32_t)w;
+        return i;
+    }
+#if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
+    double d;
+    if (w == 0) d = 0.0;
+    else if (w <= ((uint64_t)1 << 53) && e >= -22 && e <= 22)
+        d = e < 0 ? (double)w / ga__exact_powers_of_ten[-e] : (double)w * ga__exact_powers_of_ten[e];
+    else return i;
+    float f = (float)(negative ? -d : d);
+    memcpy(value, &f, sizeof f);
+    *kind = GA_JSON_NUMBER_FLOAT;
+#endif
+    return i;
+}
+
 static bool ga__check_literal(tokenizer* t, size_t start, size_t end, ga_json_type* type) {
     size_t n = end - start;
     const char* s = (const char*)t->s + start;
@@ -358,9 +463,13 @@ value:
     {
         unsigned char c = s[i];
         if (c == '-' || ga__is_digit(c)) {
-            size_t end = ga__scan_number(s, n, i);
+            uint16_t kind;
+            uint32_t number = 0;
+            size_t end = ga__scan_number_converting(s, n, i, &kind, &number);
             if (end < n && end > i && (s[end] == ',' || s[end] == ']' || s[end] == '}' || ga__is_ws(s[end]))) {
                 ga__put_token(&tokens[count], GA_JSON_NUMBER, i, end, count + 1);
+                tokens[count].number = number;
+                tokens[count].number_kind = kind;
                 count++;
                 i = end;
             } else {
@@ -736,6 +845,10 @@ ga__number_slow(const char* s, size_t n, double* out) {
 bool ga__json_number(const ga_json* json, uint32_t token, double* out) {
     const ga_json_token* t = &json->tokens[token];
     if (t->type != GA_JSON_NUMBER) return false;
+    if (t->number_kind == GA_JSON_NUMBER_U32) {
+        *out = (double)t->number;
+        return true;
+    }
     const char* s = json->text + t->start;
     size_t n = t->end - t->start;
     if (ga__number_fast(s, n, out)) return true;

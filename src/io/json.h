@@ -15,13 +15,26 @@ typedef enum ga_json_type {
     GA_JSON_NULL
 } ga_json_type;
 
+/* What the tokenizer already converted of a number token (its `number_kind`; `number` holds it). */
+enum {
+    GA_JSON_NUMBER_TEXT = 0, /* nothing: convert the text (ga__json_number) */
+    GA_JSON_NUMBER_U32 = 1,  /* plain digits (no sign, fraction or exponent) < 2^32: the value */
+    GA_JSON_NUMBER_FLOAT = 2 /* the bits of (float)strtod(text), found by the exact fast path */
+};
+
 /* One token in document order. For strings, [start, end) excludes the quotes. */
 typedef struct ga_json_token {
     uint32_t start, end;
-    uint32_t size;    /* children: members of an object, elements of an array */
-    uint32_t next;    /* index of the token after this value's subtree */
-    uint16_t type;    /* ga_json_type */
-    uint16_t escaped; /* string contains backslash escapes */
+    union {
+        uint32_t size;   /* children: members of an object, elements of an array; keys: 1 */
+        uint32_t number; /* numbers: the value number_kind says */
+    };
+    uint32_t next; /* index of the token after this value's subtree */
+    uint16_t type; /* ga_json_type */
+    union {
+        uint16_t escaped;     /* strings: contains backslash escapes */
+        uint16_t number_kind; /* numbers: GA_JSON_NUMBER_TEXT, _U32 or _FLOAT */
+    };
 } ga_json_token;
 
 typedef struct ga_json {
@@ -68,6 +81,23 @@ static inline bool ga__json_next_member(const ga_json* json, ga_json_members* it
 
 /* Number value of a number token. Returns false for a non-number token. */
 bool ga__json_number(const ga_json* json, uint32_t token, double* out);
+
+/* (float) of the number value of a number token, from what the tokenizer converted when it can. */
+static inline bool ga__json_float(const ga_json* json, uint32_t token, float* out) {
+    const ga_json_token* t = &json->tokens[token];
+    if (t->type == GA_JSON_NUMBER && t->number_kind == GA_JSON_NUMBER_FLOAT) {
+        memcpy(out, &t->number, sizeof *out);
+        return true;
+    }
+    if (t->type == GA_JSON_NUMBER && t->number_kind == GA_JSON_NUMBER_U32) {
+        *out = (float)t->number;
+        return true;
+    }
+    double d;
+    if (!ga__json_number(json, token, &d)) return false;
+    *out = (float)d;
+    return true;
+}
 /* Decoded string (escapes resolved, lone surrogates -> U+FFFD) copied into the arena. */
 bool ga__json_string(const ga_json* json, uint32_t token, ga_arena* arena, ga_string* out);
 

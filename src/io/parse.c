@@ -210,6 +210,10 @@ static GA__NOINLINE int_status ga__number_as_u64_slow(const parser* p, uint32_t 
 
 static inline int_status ga__number_as_u64(const parser* p, uint32_t token, uint64_t* out) {
     const ga_json_token* t = ga__tok(p, token);
+    if (t->number_kind == GA_JSON_NUMBER_U32) { /* converted by the tokenizer (callers checked the type) */
+        *out = t->number;
+        return INT_OK;
+    }
     const char* s = p->json->text + t->start;
     size_t n = t->end - t->start;
     if (n - 1u < 19u) { /* the usual index or count: 1 to 19 plain digits, which cannot overflow */
@@ -355,6 +359,11 @@ static bool ga__read_float_elements(parser* p, uint32_t value, const char* leaf,
     bool ok = true;
     element_iter it = ga__elements(p, value);
     while (ga__elements_next(p, &it)) {
+        const ga_json_token* t = ga__tok(p, it.token);
+        if (t->type == GA_JSON_NUMBER && t->number_kind == GA_JSON_NUMBER_FLOAT) { /* converted by the tokenizer */
+            memcpy(&out[it.index - 1], &t->number, sizeof(float));
+            continue;
+        }
         double d = 0;
         if (ga__type_of(p, it.token) == GA_JSON_NUMBER && ga__json_number(p->json, it.token, &d) && isfinite(d)) {
             out[it.index - 1] = (float)d;
