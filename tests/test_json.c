@@ -216,14 +216,10 @@ static void test_token_structure(void** state) {
     assert_int_equal(ga__json_parse(text, strlen(text), &allocator, NULL, &sink, &json), GA_SUCCESS);
     static const ga_json_token expected[] = {
         /* start, end, size (numbers: the converted value), next, type, escaped (numbers: number_kind) */
-        {0, 30, {2}, 9, GA_JSON_OBJECT, {0}},
-        {2, 3, {1}, 2, GA_JSON_STRING, {0}},
-        {5, 19, {2}, 7, GA_JSON_ARRAY, {0}},
-        {6, 7, {1}, 4, GA_JSON_NUMBER, {GA_JSON_NUMBER_U32}},
-        {8, 18, {1}, 7, GA_JSON_OBJECT, {0}},
-        {10, 11, {1}, 6, GA_JSON_STRING, {0}},
-        {13, 17, {0}, 7, GA_JSON_NULL, {0}},
-        {21, 22, {1}, 8, GA_JSON_STRING, {0}},
+        {0, 30, {2}, 9, GA_JSON_OBJECT, {0}},  {2, 3, {1}, 2, GA_JSON_STRING, {0}},
+        {5, 19, {2}, 7, GA_JSON_ARRAY, {0}},   {6, 7, {1}, 4, GA_JSON_NUMBER, {GA_JSON_NUMBER_U32}},
+        {8, 18, {1}, 7, GA_JSON_OBJECT, {0}},  {10, 11, {1}, 6, GA_JSON_STRING, {0}},
+        {13, 17, {0}, 7, GA_JSON_NULL, {0}},   {21, 22, {1}, 8, GA_JSON_STRING, {0}},
         {25, 28, {0}, 9, GA_JSON_STRING, {1}},
     };
     assert_int_equal(json.count, 9);

@@ -200,9 +200,8 @@ static inline uint64_t ga__digits_value(const unsigned char* s, size_t n, size_t
 /* ga__scan_number (the same grammar and extent) that also converts what it can: plain integers below
  * 2^32, and the numbers of the exact fast path (see ga__number_fast) as the float of their double.
  * Numbers of more significant digits than that path takes are only scanned. */
-static inline __attribute__((always_inline)) size_t ga__scan_number_converting(const unsigned char* s, size_t n,
-                                                                               size_t i, uint16_t* kind,
-                                                                               uint32_t* value) {
+static inline __attribute__((always_inline)) size_t
+ga__scan_number_converting(const unsigned char* s, size_t n, size_t i, uint16_t* kind, uint32_t* value) {
     size_t start = i;
     *kind = GA_JSON_NUMBER_TEXT;
     bool negative = i < n && s[i] == '-';

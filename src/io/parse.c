@@ -111,6 +111,17 @@ static bool ga__elements_next(const parser* p, element_iter* it) {
 
 static bool ga__key_is(const parser* p, uint32_t key, const char* name) { return ga__json_equals(p->json, key, name); }
 
+/* Index in `names` of an enum-like string value written without escapes, or -1 (then the caller
+ * decodes the string: escapes, unknown values and their messages take the general path). No copy. */
+static int ga__plain_string_index(const parser* p, uint32_t value, const char* const* names, int count) {
+    const ga_json_token* t = ga__tok(p, value);
+    if (t->type != GA_JSON_STRING || t->escaped) return -1;
+    size_t n = t->end - t->start;
+    for (int i = 0; i < count; i++)
+        if (strlen(names[i]) == n && memcmp(p->json->text + t->start, names[i], n) == 0) return i;
+    return -1;
+}
+
 /* Key text for messages (keys are short; truncated at 63 bytes). */
 static const char* ga__key_text(const parser* p, uint32_t key, char* buffer, size_t size) {
     const ga_json_token* t = ga__tok(p, key);
@@ -960,9 +971,14 @@ static void ga__parse_accessor(parser* p, uint32_t value, uint32_t index, ga_acc
         } else if (ga__key_is(p, it.key, "normalized")) ga__read_bool(p, it.value, "normalized", &accessor->normalized);
         else if (ga__key_is(p, it.key, "count")) has_count = ga__read_u64(p, it.value, "count", 1, &count) || true;
         else if (ga__key_is(p, it.key, "type")) {
+            static const char* const types[] = {"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"};
             ga_string type;
             has_type = true;
-            if (ga__read_string(p, it.value, "type", &type)) {
+            int known = ga__plain_string_index(p, it.value, types, 7);
+            if (known >= 0) {
+                accessor->type = (ga_accessor_type)(known + 1);
+                type_known = true;
+            } else if (ga__read_string(p, it.value, "type", &type)) {
                 accessor->type = ga__accessor_type_from(&type);
                 type_known = accessor->type != GA_TYPE_NONE;
                 if (!type_known)
@@ -1263,6 +1279,14 @@ static void ga__parse_sampler(parser* p, uint32_t value, ga_animation_sampler* s
             has_output = true;
             ga__read_index(p, it.value, "output", accessor_count, &sampler->output);
         } else if (ga__key_is(p, it.key, "interpolation")) {
+            static const char* const modes[] = {"LINEAR", "STEP", "CUBICSPLINE"};
+            static const ga_interpolation values[] = {GA_INTERPOLATION_LINEAR, GA_INTERPOLATION_STEP,
+                                                      GA_INTERPOLATION_CUBICSPLINE};
+            int known = ga__plain_string_index(p, it.value, modes, 3);
+            if (known >= 0) {
+                sampler->interpolation = values[known];
+                continue;
+            }
             ga_string mode;
             if (!ga__read_string(p, it.value, "interpolation", &mode)) continue;
             if (strcmp(mode.data, "LINEAR") == 0) sampler->interpolation = GA_INTERPOLATION_LINEAR;
@@ -1312,8 +1336,16 @@ static void ga__parse_target(parser* p, uint32_t value, ga_animation_channel* ch
     while (ga__members_next(p, &it)) {
         if (ga__key_is(p, it.key, "node")) ga__read_index(p, it.value, "node", p->out->doc->node_count, &channel->node);
         else if (ga__key_is(p, it.key, "path")) {
+            static const char* const paths[] = {"translation", "rotation", "scale", "weights", "pointer"};
+            static const ga_path values[] = {GA_PATH_TRANSLATION, GA_PATH_ROTATION, GA_PATH_SCALE, GA_PATH_WEIGHTS,
+                                             GA_PATH_POINTER};
             ga_string path;
             has_path = true;
+            int known = ga__plain_string_index(p, it.value, paths, 5);
+            if (known >= 0) {
+                channel->path = values[known];
+                continue;
+            }
             if (!ga__read_string(p, it.value, "path", &path)) continue;
             if (strcmp(path.data, "translation") == 0) channel->path = GA_PATH_TRANSLATION;
             else if (strcmp(path.data, "rotation") == 0) channel->path = GA_PATH_ROTATION;
