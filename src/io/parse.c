@@ -366,6 +366,18 @@ static bool ga__expect_object(parser* p, uint32_t value, const char* leaf) {
 /* Reads every element of a number array into out[]; non-numbers and non-finite values are reported
  * at their own index and leave their slot untouched. */
 static bool ga__read_float_elements(parser* p, uint32_t value, const char* leaf, float* out) {
+    /* The usual array: numbers the tokenizer converted, next to each other (no nested values), so
+     * no path segment is pushed unless some element needs the general loop below. */
+    uint32_t n = ga__tok(p, value)->size, k = 0;
+    const ga_json_token* first = ga__tok(p, value + 1);
+    for (; k < n; k++) {
+        const ga_json_token* t = first + k;
+        if (t->type != GA_JSON_NUMBER) break;
+        if (t->number_kind == GA_JSON_NUMBER_FLOAT) memcpy(&out[k], &t->number, sizeof(float));
+        else if (t->number_kind == GA_JSON_NUMBER_U32) out[k] = (float)t->number;
+        else break;
+    }
+    if (k == n) return true;
     ga__path_push(p, leaf);
     bool ok = true;
     element_iter it = ga__elements(p, value);
@@ -436,9 +448,29 @@ static bool ga__read_index_list(parser* p, uint32_t value, const char* leaf, uin
     bool ok = true;
     uint32_t stamp = 0;
     if (unique && p->marks) stamp = ++p->mark_stamp;
-    ga__path_push(p, leaf);
+    /* The usual list: valid indices the tokenizer converted, next to each other; the general loop
+     * below (which pushes the path and reports) takes over at the first element that is not. */
     uint32_t kept = 0;
+    const ga_json_token* first = ga__tok(p, value + 1);
+    for (; kept < n; kept++) {
+        const ga_json_token* t = first + kept;
+        if (t->type != GA_JSON_NUMBER || t->number_kind != GA_JSON_NUMBER_U32 || t->number >= limit ||
+            t->number > INT32_MAX)
+            break;
+        if (unique && p->marks && t->number < p->mark_size) {
+            if (p->marks[t->number] == stamp) break;
+            p->marks[t->number] = stamp;
+        }
+        indices[kept] = t->number;
+    }
+    if (kept == n) {
+        *out = indices;
+        *count = kept;
+        return ok;
+    }
+    ga__path_push(p, leaf);
     element_iter it = ga__elements(p, value);
+    for (uint32_t skipped = 0; skipped < kept; skipped++) ga__elements_next(p, &it);
     while (ga__elements_next(p, &it)) {
         char index[16];
         ga__u32_text(index, it.index - 1);
