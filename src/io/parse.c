@@ -1247,7 +1247,7 @@ static void ga__parse_node(parser* p, uint32_t value, ga_node* node) {
             ga__unexpected_property(p, it.key);
     }
     bool has_mesh_key = node->mesh >= 0;
-    if (!has_mesh_key) {
+    if (!has_mesh_key && (has_skin || has_weights)) {
         /* A present but invalid mesh index was already reported as such. */
         member_iter again = ga__members(p, value);
         while (ga__members_next(p, &again)) has_mesh_key |= ga__key_is(p, again.key, "mesh");
