@@ -902,6 +902,17 @@ static void ga__read_min_max(parser* p, uint32_t value, const char* leaf, double
         ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", leaf, "Invalid array length %u.", n);
         return;
     }
+    /* The usual array: finite numbers next to each other; the general loop below (which pushes the
+     * path and reports) runs only when some element is not. */
+    uint32_t k = 0;
+    for (; k < n; k++)
+        if (ga__type_of(p, value + 1 + k) != GA_JSON_NUMBER || !ga__json_number(p->json, value + 1 + k, &out[k]) ||
+            !isfinite(out[k]))
+            break;
+    if (k == n) {
+        *present = (int)n;
+        return;
+    }
     ga__path_push(p, leaf);
     bool ok = true;
     element_iter it = ga__elements(p, value);
