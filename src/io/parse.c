@@ -15,9 +15,13 @@ typedef struct parser {
     ga_diag_sink* sink;
     ga_parsed* out;
     const ga_limits* limits;
-    char path[512];
-    size_t path_length;
-    size_t saved[64];
+    /* The JSON pointer of the current value, as segments: written out only when something is
+     * reported (ga__pointer_at), not for every element parsed. A text segment points at a string
+     * that outlives its push (a literal, or the caller's buffer until the matching pop). */
+    struct {
+        const char* text; /* NULL: the decimal index */
+        uint32_t index;
+    } segments[64];
     unsigned depth;
     uint32_t* marks; /* scratch for duplicate detection (stamp per node) */
     uint32_t mark_stamp;
@@ -43,37 +47,56 @@ static void ga__u32_text(char* out, uint32_t v) {
 }
 
 static void ga__path_push(parser* p, const char* segment) {
-    if (p->depth < 64) p->saved[p->depth] = p->path_length;
-    p->depth++;
-    /* "/" + segment, truncated to the buffer as snprintf did. */
-    size_t room = sizeof p->path - 1 - p->path_length;
-    size_t n = strlen(segment) + 1;
-    if (n > room) n = room;
-    if (n) {
-        p->path[p->path_length] = '/';
-        memcpy(p->path + p->path_length + 1, segment, n - 1);
-        p->path_length += n;
+    if (p->depth < 64) {
+        p->segments[p->depth].text = segment;
+        p->segments[p->depth].index = 0;
     }
-    p->path[p->path_length] = 0;
+    p->depth++;
 }
 
 static void ga__path_push_index(parser* p, uint32_t index) {
-    char buffer[16];
-    ga__u32_text(buffer, index);
-    ga__path_push(p, buffer);
+    if (p->depth < 64) {
+        p->segments[p->depth].text = NULL;
+        p->segments[p->depth].index = index;
+    }
+    p->depth++;
 }
 
 static void ga__path_pop(parser* p) {
-    if (p->depth == 0) return;
-    p->depth--;
-    if (p->depth < 64) p->path_length = p->saved[p->depth];
-    p->path[p->path_length] = 0;
+    if (p->depth) p->depth--;
 }
 
-/* The current path with an optional extra segment. */
+/* Appends "/" + segment at *length, truncated to size - 1 bytes (as snprintf did). */
+static void ga__path_append(char* buffer, size_t size, size_t* length, const char* segment) {
+    size_t room = size - 1 - *length;
+    size_t n = strlen(segment) + 1;
+    if (n > room) n = room;
+    if (n) {
+        buffer[*length] = '/';
+        memcpy(buffer + *length + 1, segment, n - 1);
+        *length += n;
+    }
+    buffer[*length] = 0;
+}
+
+/* The current path with an optional extra segment: the path alone is at most 511 bytes, the
+ * whole at most size - 1 (the bounds of the former eagerly built path). */
 static const char* ga__pointer_at(parser* p, const char* leaf, char* buffer, size_t size) {
-    if (leaf) snprintf(buffer, size, "%s/%s", p->path, leaf);
-    else snprintf(buffer, size, "%s", p->path);
+    char path[512];
+    size_t length = 0;
+    path[0] = 0;
+    unsigned depth = p->depth < 64 ? p->depth : 64;
+    for (unsigned i = 0; i < depth; i++) {
+        char index[16];
+        const char* segment = p->segments[i].text;
+        if (!segment) {
+            ga__u32_text(index, p->segments[i].index);
+            segment = index;
+        }
+        ga__path_append(path, sizeof path, &length, segment);
+    }
+    if (leaf) snprintf(buffer, size, "%s/%s", path, leaf);
+    else snprintf(buffer, size, "%s", path);
     return buffer;
 }
 
