@@ -163,9 +163,13 @@ static inline __attribute__((always_inline)) size_t ga__scan_number(const unsign
 
 /* ---- numbers converted while they are scanned ------------------------------------------------ */
 
+/* 10^0 .. 10^22: the powers of ten that are exact doubles (the fast paths need plain double
+ * evaluation, FLT_EVAL_METHOD 0: SSE2, NEON; not x87). */
+#if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
 static const double ga__exact_powers_of_ten[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                                    1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                                    1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+#endif
 
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
 #    define GA_JSON_SWAR 1
@@ -261,6 +265,8 @@ ga__scan_number_converting(const unsigned char* s, size_t n, size_t i, uint16_t*
     float f = (float)(negative ? -d : d);
     memcpy(value, &f, sizeof f);
     *kind = GA_JSON_NUMBER_FLOAT;
+#else
+    (void)e;
 #endif
     return i;
 }
@@ -765,8 +771,7 @@ static bool ga__eight_digits(const char* p, uint64_t* value) {
  * 19 digits, w > 2^53, |e| > 22). */
 static bool ga__number_fast(const char* s, size_t n, double* out) {
 #if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
-    static const double powers[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    const double* powers = ga__exact_powers_of_ten;
     const char* p = s;
     const char* end = s + n;
     bool negative = *p == '-';
