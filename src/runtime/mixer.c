@@ -35,7 +35,25 @@ typedef struct ga__mix_run {
     uint32_t count;  /* items */
     uint32_t kind;   /* ga_value_kind */
     float mask;      /* per-slot mask weight, > 0 */
+    uint32_t legacy; /* blended per float with weight-sum arrays (the property bank, DISCRETE), not by segments */
 } ga__mix_run;
+
+/* A segment: items of one bank (floats, or quaternions in the rotation bank) that the same layers
+ * drive with the same mask weights while the set of active actions stays the same, so that one weight
+ * sum serves them all and the kernels blend them with one t. Rebuilt by ga__plan at play and stop.
+ * Normal and additive layers have their own segments: their sums meet only in apply. */
+typedef struct ga__segment {
+    uint32_t bank, offset, count; /* offset: first float; count: items */
+    uint32_t quaternion;          /* items are x y z w quaternions */
+    uint32_t drivers;             /* additive segments: the active additive actions driving it */
+    float sum;                    /* this update: the weight sum (reset by apply) */
+} ga__segment;
+
+/* One action's part of one segment. */
+typedef struct ga__piece {
+    uint32_t segment;
+    float mask;
+} ga__piece;
 
 /* Where the weight sums of a run's items start in `weights` (cumulative or cumulative_additive): at the
  * item's float for vectors and property quaternions (one per run), at slot = float / 4 for the
@@ -57,8 +75,10 @@ typedef struct ga__action {
     ga_pose reference;
     uint32_t* cursor;
     uint32_t run_count;
-    ga__mix_run* runs; /* by bank, then offset */
-    int unmasked;      /* every track bound with mask 1: may sample straight into the mixer pose */
+    ga__mix_run* runs;                 /* by bank, then offset */
+    uint32_t segment_runs;             /* runs that are not legacy */
+    uint32_t piece_first, piece_count; /* its pieces in the mixer's plan (0 while inactive) */
+    int unmasked;                      /* every track bound with mask 1: may sample straight into the mixer pose */
     /* playback state, named as in three.js */
     uint32_t loop;
     double repetitions; /* INFINITY = forever */
@@ -113,7 +133,6 @@ struct ga_mixer {
     uint32_t active_count;
     uint32_t* active;       /* action indices in activation order */
     int normal_accumulated; /* some normal action accumulated in this update */
-    int apply_needed;       /* this update: the apply pass has work (0: one full-weight direct layer) */
     uint32_t sync_groups;   /* actions with a sync group */
     int32_t root_slot;      /* -1: no root motion */
     uint32_t root_axes;     /* GA_AXIS_* bits */
@@ -123,6 +142,14 @@ struct ga_mixer {
     ga_root_motion root_motion;
     uint32_t max_events, event_count, events_dropped;
     ga_mixer_event* events;
+    /* the plan (ga__plan): segments [0, normal_segments) for normal layers, then the additive ones */
+    void* plan_memory;
+    uint32_t segment_count, normal_segments, piece_count;
+    uint32_t segment_capacity, piece_capacity, boundary_capacity;
+    ga__segment* segments;
+    ga__piece* pieces;
+    uint32_t* boundaries; /* ga__plan's scratch */
+    float* signatures;    /* ga__plan's scratch: two rows of max_actions */
 };
 
 /* out = a * b (Hamilton product); out may alias neither. */
@@ -261,6 +288,7 @@ void ga_mixer_free(ga_mixer* mixer) {
     ga_allocator allocator = mixer->allocator;
     if (mixer->actions)
         for (uint32_t i = 0; i < mixer->action_count; i++) ga__action_release(&allocator, &mixer->actions[i]);
+    ga__free(&allocator, mixer->plan_memory);
     ga__free(&allocator, mixer->memory); /* one block (ga_mixer_create) */
 }
 
@@ -290,6 +318,39 @@ static void ga__action_defaults(ga__action* a) {
 }
 
 static void ga__root_prepare(ga_mixer* m, ga__action* a);
+static void ga__plan(ga_mixer* m);
+
+/* Sizes the plan for every action added so far plus `added` (setup time: play and stop, which
+ * rebuild the plan, allocate nothing). With R runs in all, a bank's run ends cut it into at most 2R
+ * intervals; each of the normal and the additive segments covers whole intervals, and an action has
+ * at most one piece per interval its runs cover (plus one per run). */
+static ga_result ga__plan_reserve(ga_mixer* m, const ga__action* added) {
+    uint64_t runs = added->segment_runs;
+    for (uint32_t i = 0; i < m->action_count; i++) runs += m->actions[i].segment_runs;
+    const uint64_t actions = (uint64_t)m->action_count + 1;
+    const uint64_t boundaries = 2 * runs + 1, segments = 2 * boundaries, pieces = runs + actions * boundaries;
+    if (pieces > UINT32_MAX / 2) return GA_ERROR_LIMIT_EXCEEDED;
+    ga__layout layout = {0, false};
+    const uint64_t at_segments = ga__layout_add(&layout, segments, sizeof(ga__segment));
+    const uint64_t at_pieces = ga__layout_add(&layout, pieces, sizeof(ga__piece));
+    const uint64_t at_boundaries = ga__layout_add(&layout, boundaries, sizeof(uint32_t));
+    const uint64_t at_signatures = ga__layout_add(&layout, 2 * (uint64_t)m->max_actions, sizeof(float));
+    if (layout.overflow) return GA_ERROR_OUT_OF_MEMORY;
+    uint8_t* memory = (uint8_t*)ga__alloc(&m->allocator, (size_t)layout.size);
+    if (!memory) return GA_ERROR_OUT_OF_MEMORY;
+    ga__free(&m->allocator, m->plan_memory);
+    m->plan_memory = memory;
+    m->segments = (ga__segment*)(memory + at_segments);
+    m->pieces = (ga__piece*)(memory + at_pieces);
+    m->boundaries = (uint32_t*)(memory + at_boundaries);
+    m->signatures = (float*)(memory + at_signatures);
+    m->segment_capacity = (uint32_t)segments;
+    m->piece_capacity = (uint32_t)pieces;
+    m->boundary_capacity = (uint32_t)boundaries;
+    m->segment_count = m->normal_segments = m->piece_count = 0;
+    for (uint32_t i = 0; i < m->action_count; i++) m->actions[i].piece_count = 0;
+    return GA_SUCCESS;
+}
 
 ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint32_t* out_action) {
     if (!mixer || !desc || !desc->clip || desc->clip->rig != mixer->rig) return GA_ERROR_INVALID_ARGUMENT;
@@ -335,6 +396,8 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
         run->kind = t->kind;
         run->count = t->kind == GA_VALUE_QUATERNION ? 1 : t->width;
         run->mask = mask;
+        run->legacy = t->bank == GA_BANK_PROPERTY || t->kind == GA_VALUE_DISCRETE ||
+                      (t->bank == GA_BANK_ROTATION) != (t->kind == GA_VALUE_QUATERNION);
     }
     if (a.run_count) qsort(a.runs, a.run_count, sizeof(ga__mix_run), ga__run_compare);
     a.unmasked = !additive && a.run_count == clip->track_count;
@@ -348,11 +411,12 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
         ga__mix_run* last = merged ? &a.runs[merged - 1] : NULL;
         const int single = run->kind == GA_VALUE_QUATERNION && run->bank == GA_BANK_PROPERTY; /* see ga__run_weights */
         if (last && !single && last->bank == run->bank && last->kind == run->kind && last->mask == run->mask &&
-            last->offset + ga__run_floats(last) == run->offset)
+            last->legacy == run->legacy && last->offset + ga__run_floats(last) == run->offset)
             last->count += run->count;
         else a.runs[merged++] = *run;
     }
     a.run_count = merged;
+    for (uint32_t i = 0; i < a.run_count; i++) a.segment_runs += !a.runs[i].legacy;
     if (additive) {
         if (desc->blend == GA_BLEND_ADDITIVE) {
             ga_sample(clip, desc->reference_time, NULL, &a.reference);
@@ -381,9 +445,12 @@ ga_result ga_mixer_add_action(ga_mixer* mixer, const ga_action_desc* desc, uint3
             }
         }
     }
+    result = ga__plan_reserve(mixer, &a);
+    if (result != GA_SUCCESS) goto fail;
     uint32_t index = mixer->action_count++;
     mixer->actions[index] = a;
     ga__root_prepare(mixer, &mixer->actions[index]);
+    ga__plan(mixer);
     if (out_action) *out_action = index;
     return GA_SUCCESS;
 fail:
@@ -631,7 +698,8 @@ static void ga__apply_discrete(float* value, const float* original, float* large
     }
 }
 
-/* PropertyMixer.accumulate / accumulateAdditive of every run of the action, sampled into the scratch. */
+/* PropertyMixer.accumulate / accumulateAdditive of the action's legacy runs (property bank, DISCRETE),
+ * sampled into the scratch, with per-float weight sums. */
 static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
     const ga__kernels* k = m->kernels;
     if (a->blend == GA_BLEND_ADDITIVE) {
@@ -639,6 +707,7 @@ static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
         ga__pose_banks(&a->reference, references);
         for (uint32_t i = 0; i < a->run_count; i++) {
             const ga__mix_run* run = &a->runs[i];
+            if (!run->legacy) continue;
             const uint32_t b = run->bank, o = run->offset;
             const float w = (float)(weight * (double)run->mask);
             if (run->kind == GA_VALUE_VECTOR)
@@ -653,6 +722,7 @@ static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
     }
     for (uint32_t i = 0; i < a->run_count; i++) {
         const ga__mix_run* run = &a->runs[i];
+        if (!run->legacy) continue;
         const uint32_t b = run->bank, o = run->offset;
         const float w = (float)(weight * (double)run->mask);
         if (run->kind == GA_VALUE_VECTOR)
@@ -669,6 +739,7 @@ static void ga__accumulate(ga_mixer* m, const ga__action* a, double weight) {
 static void ga__accumulate_direct(ga_mixer* m, const ga__action* a, double weight) {
     for (uint32_t i = 0; i < a->run_count; i++) {
         const ga__mix_run* run = &a->runs[i];
+        if (!run->legacy) continue;
         float* c = ga__run_weights(m->cumulative, run);
         const float w = (float)weight; /* direct layers are unmasked */
         for (uint32_t item = 0; item < run->count; item++) c[item] = w;
@@ -707,26 +778,76 @@ static void ga__action_advance(ga_mixer* m, uint32_t index, double time, double 
     if (!(a->update_weight > 0)) a->root_previous_valid = 0;
 }
 
-/* Second half: sample at the clip time and accumulate (in activation order). */
-static void ga__action_blend(ga_mixer* m, uint32_t index) {
+/* PropertyMixer.accumulate over the action's normal segments: sum += w, t = w / sum; the first layer
+ * of a segment copies (or, `direct`, has already sampled into the pose). */
+static void ga__blend_normal(ga_mixer* m, const ga__action* a, double weight, int direct) {
+    const ga__kernels* k = m->kernels;
+    const ga__piece* pieces = m->pieces + a->piece_first;
+    for (uint32_t i = 0; i < a->piece_count; i++) {
+        ga__segment* segment = &m->segments[pieces[i].segment];
+        const float w = (float)(weight * (double)pieces[i].mask);
+        if (!(w > 0.0f)) continue; /* a weight below float's range adds nothing (and no 0 / 0) */
+        const float sum = segment->sum + w, t = w / sum;
+        segment->sum = sum;
+        if (direct) continue;
+        const uint32_t b = segment->bank, o = segment->offset;
+        float* value = m->banks[b] + o;
+        const float* incoming = m->scratches[b] + o;
+        if (t == 1.0f) memcpy(value, incoming, (segment->quaternion ? 4 : 1) * (size_t)segment->count * sizeof(float));
+        else if (segment->quaternion) k->mix_blend_slerp(value, incoming, t, segment->count);
+        else k->mix_blend_lerp(value, incoming, t, segment->count);
+    }
+}
+
+/* accumulateAdditive over the action's additive segments (after rest fill): the only additive layer
+ * of a segment applies at once, several go through the additive accumulator. */
+static void ga__blend_additive(ga_mixer* m, const ga__action* a, double weight) {
+    const ga__kernels* k = m->kernels;
+    const ga__piece* pieces = m->pieces + a->piece_first;
+    float* references[GA_BANK_COUNT];
+    ga__pose_banks(&a->reference, references);
+    for (uint32_t i = 0; i < a->piece_count; i++) {
+        ga__segment* segment = &m->segments[pieces[i].segment];
+        const float w = (float)(weight * (double)pieces[i].mask);
+        if (!(w > 0.0f)) continue;
+        const uint32_t b = segment->bank, o = segment->offset, n = segment->count;
+        const float *incoming = m->scratches[b] + o, *reference = references[b] + o;
+        if (segment->drivers == 1) {
+            if (segment->quaternion) k->mix_add_slerp(m->banks[b] + o, incoming, reference, w, n);
+            else k->mix_add_lerp(m->banks[b] + o, incoming, reference, w, n);
+            continue;
+        }
+        const int first = segment->sum == 0.0f;
+        if (segment->quaternion)
+            k->mix_accumulate_additive_slerp(m->additives[b] + o, incoming, reference, w, first, n);
+        else k->mix_accumulate_additive_lerp(m->additives[b] + o, incoming, reference, w, first, n);
+        segment->sum += w;
+    }
+}
+
+/* Second half: sample at the clip time and accumulate; normal layers (pass GA_BLEND_NORMAL) all come
+ * before the additive ones (their sums are independent until apply), each pass in activation order. */
+static void ga__action_blend(ga_mixer* m, uint32_t index, uint32_t pass) {
     ga__action* a = &m->actions[index];
     const double weight = a->update_weight, clip_time = a->clip_time;
-    if (!(weight > 0) || !a->run_count) return;
+    if (a->blend != pass || !(weight > 0) || !a->run_count) return;
     const int direct = a->unmasked && !m->normal_accumulated;
     if (direct) {
         /* The first normal layer of the update copies its values (accumulate with a zero cumulative
          * weight): sample its targets straight into the mixer pose. */
         ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->pose);
-        /* The only active action, at full weight, driving every used property: apply would neither
-         * rest-fill nor add, so neither it nor the weight sums are needed. */
-        if (m->active_count == 1 && weight >= (double)GA__MIX_FULL) m->apply_needed = 0;
-        else ga__accumulate_direct(m, a, weight);
+        ga__accumulate_direct(m, a, weight);
     } else {
         ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->scratch);
     }
     if (a->root_bound) ga__root_accumulate(m, a, direct ? &m->pose : &m->scratch, weight);
-    if (!direct) ga__accumulate(m, a, weight);
-    if (a->blend == GA_BLEND_NORMAL) m->normal_accumulated = 1;
+    if (a->blend == GA_BLEND_NORMAL) {
+        ga__blend_normal(m, a, weight, direct);
+        m->normal_accumulated = 1;
+    } else {
+        ga__blend_additive(m, a, weight);
+    }
+    if (!direct && a->run_count > a->segment_runs) ga__accumulate(m, a, weight);
 }
 
 /* Sync groups (beyond three.js): per group the enabled active member with the largest effective
@@ -788,21 +909,37 @@ static void ga__apply_properties(ga_mixer* m, ga__span span) {
     }
 }
 
-/* PropertyMixer.apply over each bank's used span: rest fill below weight 1, then the additive layers. */
-static void ga__apply(ga_mixer* m) {
-    if (!m->apply_needed) return;
+/* PropertyMixer.apply, rest fill: every normal segment whose weights sum below 1 mixes the original
+ * in by 1 - sum (a copy at 0). */
+static void ga__apply_fill(ga_mixer* m) {
     const ga__kernels* k = m->kernels;
-    for (uint32_t b = 0; b < GA_BANK_COUNT; b++) {
-        const ga__span span = m->used[b];
-        if (span.first >= span.end) continue;
-        const uint32_t o = span.first, n = span.end - span.first;
-        if (b == GA_BANK_PROPERTY) ga__apply_properties(m, span);
-        else if (b == GA_BANK_ROTATION)
-            k->mix_apply_slerp(m->banks[b] + o, m->originals[b] + o, m->additives[b] + o, m->cumulative[b] + o / 4,
-                               m->cumulative_additive[b] + o / 4, n / 4);
-        else
-            k->mix_apply_lerp(m->banks[b] + o, m->originals[b] + o, m->additives[b] + o, m->cumulative[b] + o,
-                              m->cumulative_additive[b] + o, n);
+    for (uint32_t i = 0; i < m->normal_segments; i++) {
+        ga__segment* segment = &m->segments[i];
+        const float sum = segment->sum;
+        segment->sum = 0.0f;
+        if (!(sum < GA__MIX_FULL)) continue;
+        const uint32_t b = segment->bank, o = segment->offset;
+        const float t = 1.0f - sum;
+        if (t == 1.0f)
+            memcpy(m->banks[b] + o, m->originals[b] + o,
+                   (segment->quaternion ? 4 : 1) * (size_t)segment->count * sizeof(float));
+        else if (segment->quaternion) k->mix_blend_slerp(m->banks[b] + o, m->originals[b] + o, t, segment->count);
+        else k->mix_blend_lerp(m->banks[b] + o, m->originals[b] + o, t, segment->count);
+    }
+}
+
+/* PropertyMixer.apply, additive part of the segments with several additive layers. */
+static void ga__apply_additive(ga_mixer* m) {
+    const ga__kernels* k = m->kernels;
+    for (uint32_t i = m->normal_segments; i < m->segment_count; i++) {
+        ga__segment* segment = &m->segments[i];
+        if (segment->drivers < 2) continue;
+        const float sum = segment->sum;
+        segment->sum = 0.0f;
+        if (!(sum > 0.0f)) continue;
+        const uint32_t b = segment->bank, o = segment->offset;
+        if (segment->quaternion) k->mix_combine_slerp(m->banks[b] + o, m->additives[b] + o, segment->count);
+        else k->mix_combine_lerp(m->banks[b] + o, m->additives[b] + o, segment->count);
     }
 }
 
@@ -815,13 +952,16 @@ void ga_mixer_update(ga_mixer* mixer, double delta) {
     mixer->event_count = 0;
     mixer->events_dropped = 0;
     mixer->normal_accumulated = 0;
-    mixer->apply_needed = 1;
     if (mixer->sync_groups) ga__choose_leaders(mixer);
     for (uint32_t i = 0; i < mixer->active_count; i++)
         ga__action_advance(mixer, mixer->active[i], time, delta, direction);
     if (mixer->sync_groups) ga__follow_leaders(mixer);
-    for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_blend(mixer, mixer->active[i]);
-    ga__apply(mixer);
+    for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_blend(mixer, mixer->active[i], GA_BLEND_NORMAL);
+    ga__apply_fill(mixer);
+    for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_blend(mixer, mixer->active[i], GA_BLEND_ADDITIVE);
+    ga__apply_additive(mixer);
+    const ga__span properties = mixer->used[GA_BANK_PROPERTY];
+    if (properties.first < properties.end) ga__apply_properties(mixer, properties);
     ga__root_finish(mixer);
 }
 
@@ -855,6 +995,95 @@ static void ga__update_span(ga_mixer* m, uint32_t bank) {
     }
 }
 
+/* The mask with which `a` drives float `f` of `bank` through a segment run, or -1. */
+static float ga__covering_mask(const ga__action* a, uint32_t bank, uint32_t f) {
+    for (uint32_t i = 0; i < a->run_count; i++) {
+        const ga__mix_run* run = &a->runs[i];
+        if (run->bank > bank || (run->bank == bank && run->offset > f)) break;
+        if (run->bank == bank && !run->legacy && f < run->offset + ga__run_floats(run)) return run->mask;
+    }
+    return -1.0f;
+}
+
+static int ga__u32_compare(const void* x, const void* y) {
+    const uint32_t a = *(const uint32_t*)x, b = *(const uint32_t*)y;
+    return a < b ? -1 : a > b;
+}
+
+/* The segments of `pass` (normal or additive) in `bank`: the bank is cut at every run end of the
+ * active actions; neighbouring pieces that the pass's layers drive alike (the same masks, or, for the
+ * normal pass, none but additive layers, which rest fill needs) join into one segment. */
+static void ga__plan_bank(ga_mixer* m, uint32_t bank, uint32_t pass) {
+    uint32_t n = 0;
+    for (uint32_t i = 0; i < m->active_count; i++) {
+        const ga__action* a = &m->actions[m->active[i]];
+        for (uint32_t r = 0; r < a->run_count; r++) {
+            const ga__mix_run* run = &a->runs[r];
+            if (run->bank != bank || run->legacy) continue;
+            m->boundaries[n++] = run->offset;
+            m->boundaries[n++] = run->offset + ga__run_floats(run);
+        }
+    }
+    if (n == 0) return;
+    qsort(m->boundaries, n, sizeof(uint32_t), ga__u32_compare);
+    float *previous = m->signatures, *current = m->signatures + m->max_actions;
+    ga__segment* open = NULL;
+    for (uint32_t k = 0; k + 1 < n; k++) {
+        const uint32_t lo = m->boundaries[k], hi = m->boundaries[k + 1];
+        if (lo == hi) continue;
+        int covered = 0, driven = 0;
+        for (uint32_t i = 0; i < m->active_count; i++) {
+            const ga__action* a = &m->actions[m->active[i]];
+            const float mask = ga__covering_mask(a, bank, lo);
+            covered |= mask > 0.0f;
+            current[i] = a->blend == pass ? mask : -1.0f;
+            driven |= current[i] > 0.0f;
+        }
+        if (!covered || (pass == GA_BLEND_ADDITIVE && !driven)) {
+            open = NULL;
+            continue;
+        }
+        if (open && open->offset + (open->quaternion ? 4 : 1) * open->count == lo &&
+            memcmp(previous, current, m->active_count * sizeof(float)) == 0) {
+            open->count += open->quaternion ? (hi - lo) / 4 : hi - lo;
+            continue;
+        }
+        open = &m->segments[m->segment_count++];
+        memset(open, 0, sizeof *open);
+        open->bank = bank;
+        open->offset = lo;
+        open->quaternion = bank == GA_BANK_ROTATION;
+        open->count = open->quaternion ? (hi - lo) / 4 : hi - lo;
+        float* swap = previous;
+        previous = current;
+        current = swap;
+    }
+}
+
+/* Rebuilds the segments and every active action's pieces (play and stop; allocates nothing). */
+static void ga__plan(ga_mixer* m) {
+    m->segment_count = m->piece_count = 0;
+    for (uint32_t bank = 0; bank < GA_BANK_PROPERTY; bank++) ga__plan_bank(m, bank, GA_BLEND_NORMAL);
+    m->normal_segments = m->segment_count;
+    for (uint32_t bank = 0; bank < GA_BANK_PROPERTY; bank++) ga__plan_bank(m, bank, GA_BLEND_ADDITIVE);
+    for (uint32_t i = 0; i < m->action_count; i++) m->actions[i].piece_count = 0;
+    for (uint32_t i = 0; i < m->active_count; i++) {
+        ga__action* a = &m->actions[m->active[i]];
+        a->piece_first = m->piece_count;
+        const uint32_t first = a->blend == GA_BLEND_NORMAL ? 0 : m->normal_segments;
+        const uint32_t end = a->blend == GA_BLEND_NORMAL ? m->normal_segments : m->segment_count;
+        for (uint32_t s = first; s < end; s++) {
+            const float mask = ga__covering_mask(a, m->segments[s].bank, m->segments[s].offset);
+            if (!(mask > 0.0f)) continue;
+            ga__piece* piece = &m->pieces[m->piece_count++];
+            piece->segment = s;
+            piece->mask = mask;
+            m->segments[s].drivers += a->blend != GA_BLEND_NORMAL;
+        }
+        a->piece_count = m->piece_count - a->piece_first;
+    }
+}
+
 void ga_action_play(ga_mixer* mixer, uint32_t action) {
     ga__action* a = ga__get(mixer, action);
     if (!a || a->active_index >= 0) return;
@@ -872,6 +1101,7 @@ void ga_action_play(ga_mixer* mixer, uint32_t action) {
     a->active_index = (int32_t)mixer->active_count;
     mixer->active[mixer->active_count++] = action;
     a->root_previous_valid = 0;
+    ga__plan(mixer);
 }
 
 void ga_action_reset(ga_mixer* mixer, uint32_t action) {
@@ -907,6 +1137,7 @@ void ga_action_stop(ga_mixer* mixer, uint32_t action) {
         mixer->active[hole] = last;
         mixer->actions[last].active_index = (int32_t)hole;
         a->active_index = -1;
+        ga__plan(mixer);
     }
     ga_action_reset(mixer, action);
 }

@@ -548,8 +548,12 @@ GA__AVX2_INLINE __m256 ga__series_lanes_x8(__m256 u, __m256 d_minus_one) {
 }
 
 /* ga__slerp_flat_scalar on 8 lanes with per-lane t: q0 := slerpFlat(q0, q1, t) in the lanes of
- * `active` (the others may hold anything and are left as they are). */
-GA__AVX2_INLINE void ga__slerp_flat_x8(__m256* q0, const __m256* q1, __m256 t, __m256 active) {
+ * `active` (the others may hold anything and are left as they are). Both branches of the scalar code
+ * end in normalize(a * q0 + b * q1) (slerp: a, b the sine ratios; lerp: 1 - t and +-t; a product's
+ * operands commute exactly), so the lanes pick their pair first and share one combination. With
+ * `uniform` (the coefficients of t, the same in every lane) the series skips its per-lane k_i. */
+GA__AVX2_INLINE void ga__slerp_flat_x8(__m256* q0, const __m256* q1, __m256 t, __m256 active,
+                                       const ga__slerp_coefficients_x8* uniform) {
     const __m256 one = _mm256_set1_ps(1.0f), negative_zero = _mm256_set1_ps(-0.0f);
     const __m256 equal =
         _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(q0[0], q1[0], _CMP_EQ_OQ), _mm256_cmp_ps(q0[1], q1[1], _CMP_EQ_OQ)),
@@ -563,11 +567,16 @@ GA__AVX2_INLINE void ga__slerp_flat_x8(__m256* q0, const __m256* q1, __m256 t, _
     const __m256 sign = _mm256_and_ps(d, negative_zero);
     const __m256 abs_d = _mm256_xor_ps(d, sign);
     const __m256 use_slerp = _mm256_and_ps(change, _mm256_cmp_ps(abs_d, _mm256_set1_ps(0.9995f), _CMP_LT_OQ));
-    __m256 r[4];
-    for (int c = 0; c < 4; c++) r[c] = q0[c];
+    const __m256 u0 = _mm256_sub_ps(one, t);
+    /* lerp on the short path: (1 - t, +-t) */
+    __m256 w0 = u0,
+           w1 = ga__select_x8(_mm256_cmp_ps(d, _mm256_setzero_ps(), _CMP_LT_OQ), _mm256_xor_ps(t, negative_zero), t);
     if (_mm256_movemask_ps(use_slerp)) {
-        const __m256 u0 = _mm256_sub_ps(one, t), d_minus_one = _mm256_sub_ps(abs_d, one);
-        __m256 w0 = ga__series_lanes_x8(u0, d_minus_one), w1 = ga__series_lanes_x8(t, d_minus_one);
+        const __m256 d_minus_one = _mm256_sub_ps(abs_d, one);
+        __m256 s0 =
+            uniform ? ga__series_x8(uniform->u0, uniform->k0, d_minus_one) : ga__series_lanes_x8(u0, d_minus_one);
+        __m256 s1 =
+            uniform ? ga__series_x8(uniform->u1, uniform->k1, d_minus_one) : ga__series_lanes_x8(t, d_minus_one);
         const int wide = _mm256_movemask_ps(
             _mm256_and_ps(use_slerp, _mm256_cmp_ps(abs_d, _mm256_set1_ps(GA__SLERP_SERIES_MIN_DOT), _CMP_LT_OQ)));
         if (wide) { /* rare: more than ~91 degrees apart */
@@ -575,30 +584,20 @@ GA__AVX2_INLINE void ga__slerp_flat_x8(__m256* q0, const __m256* q1, __m256 t, _
             _mm256_storeu_ps(dots, abs_d);
             _mm256_storeu_ps(u0s, u0);
             _mm256_storeu_ps(u1s, t);
-            _mm256_storeu_ps(weights0, w0);
-            _mm256_storeu_ps(weights1, w1);
+            _mm256_storeu_ps(weights0, s0);
+            _mm256_storeu_ps(weights1, s1);
             for (int j = 0; j < 8; j++)
                 if (wide & (1 << j)) ga__slerp_weights_libm(dots[j], u0s[j], u1s[j], &weights0[j], &weights1[j]);
-            w0 = _mm256_loadu_ps(weights0);
-            w1 = _mm256_loadu_ps(weights1);
+            s0 = _mm256_loadu_ps(weights0);
+            s1 = _mm256_loadu_ps(weights1);
         }
-        w1 = _mm256_xor_ps(w1, sign);
-        __m256 s[4];
-        for (int c = 0; c < 4; c++) s[c] = _mm256_add_ps(_mm256_mul_ps(w0, q0[c]), _mm256_mul_ps(w1, q1[c]));
-        ga__normalize_x8(&s[0], &s[1], &s[2], &s[3]);
-        for (int c = 0; c < 4; c++) r[c] = ga__select_x8(use_slerp, s[c], r[c]);
+        w0 = ga__select_x8(use_slerp, s0, w0);
+        w1 = ga__select_x8(use_slerp, _mm256_xor_ps(s1, sign), w1);
     }
-    const __m256 use_lerp = _mm256_andnot_ps(use_slerp, change);
-    if (_mm256_movemask_ps(use_lerp)) {
-        const __m256 s = _mm256_sub_ps(one, t);
-        const __m256 u =
-            ga__select_x8(_mm256_cmp_ps(d, _mm256_setzero_ps(), _CMP_LT_OQ), _mm256_xor_ps(t, negative_zero), t);
-        __m256 l[4];
-        for (int c = 0; c < 4; c++) l[c] = _mm256_add_ps(_mm256_mul_ps(q0[c], s), _mm256_mul_ps(q1[c], u));
-        ga__normalize_x8(&l[0], &l[1], &l[2], &l[3]);
-        for (int c = 0; c < 4; c++) r[c] = ga__select_x8(use_lerp, l[c], r[c]);
-    }
-    for (int c = 0; c < 4; c++) q0[c] = r[c];
+    __m256 m[4];
+    for (int c = 0; c < 4; c++) m[c] = _mm256_add_ps(_mm256_mul_ps(w0, q0[c]), _mm256_mul_ps(w1, q1[c]));
+    ga__normalize_x8(&m[0], &m[1], &m[2], &m[3]);
+    for (int c = 0; c < 4; c++) q0[c] = ga__select_x8(change, m[c], q0[c]);
 }
 
 GA__AVX2_SHARED void ga__mix_lerp_avx2(float* value, const float* incoming, float weight, float* cumulative,
@@ -637,7 +636,7 @@ GA__AVX2_INLINE void ga__mix_slerp_x8(float* value, const float* incoming, float
     const __m256 c = _mm256_add_ps(ga__load_weights_x8(cumulative, lanes), w);
     const __m256 t = _mm256_div_ps(w, c);
     const __m256 first = _mm256_cmp_ps(t, _mm256_set1_ps(1.0f), _CMP_EQ_OQ);
-    ga__slerp_flat_x8(q0, q1, t, _mm256_andnot_ps(first, _mm256_castsi256_ps(ga__first_lanes_x8(lanes))));
+    ga__slerp_flat_x8(q0, q1, t, _mm256_andnot_ps(first, _mm256_castsi256_ps(ga__first_lanes_x8(lanes))), NULL);
     for (int k = 0; k < 4; k++) q0[k] = ga__select_x8(first, q1[k], q0[k]);
     ga__store_quats_contiguous_x8(q0, lanes, value);
     ga__store_weights_x8(c, lanes, cumulative);
@@ -684,7 +683,7 @@ GA__AVX2_INLINE void ga__mix_additive_slerp_x8(float* additive, const float* inc
     if (weight == 1.0f) {
         for (int k = 0; k < 4; k++) add[k] = work[k];
     } else {
-        ga__slerp_flat_x8(add, work, _mm256_set1_ps(weight), _mm256_castsi256_ps(ga__first_lanes_x8(lanes)));
+        ga__slerp_flat_x8(add, work, _mm256_set1_ps(weight), _mm256_castsi256_ps(ga__first_lanes_x8(lanes)), NULL);
     }
     ga__store_quats_contiguous_x8(add, lanes, additive);
     ga__store_weights_x8(_mm256_add_ps(c, _mm256_set1_ps(weight)), lanes, cumulative);
@@ -745,7 +744,7 @@ GA__AVX2_INLINE void ga__mix_apply_slerp_x8(float* value, const float* original,
             ga__load_quats_x8(original, lanes, o);
             const __m256 t = _mm256_sub_ps(one, c);
             const __m256 copy = _mm256_and_ps(fill, _mm256_cmp_ps(t, one, _CMP_EQ_OQ));
-            ga__slerp_flat_x8(q, o, t, _mm256_andnot_ps(copy, fill));
+            ga__slerp_flat_x8(q, o, t, _mm256_andnot_ps(copy, fill), NULL);
             for (int k = 0; k < 4; k++) q[k] = ga__select_x8(copy, o[k], q[k]);
         }
         if (_mm256_movemask_ps(add)) {
@@ -768,6 +767,97 @@ GA__AVX2_SHARED void ga__mix_apply_slerp_avx2(float* value, const float* origina
     GA__QUAT_STEPS(count, GA__STEP);
 #    undef GA__STEP
 }
+
+/* ---- segments of one weight (see ga__mix_blend_fn): t and the slerp coefficients broadcast once ---- */
+
+GA__AVX2_INLINE void ga__coefficients_x8(float t, ga__slerp_coefficients_x8* v) {
+    ga__slerp_coefficients c;
+    ga__slerp_coefficients_init(t, &c);
+    v->u0 = _mm256_set1_ps(c.u0);
+    v->u1 = _mm256_set1_ps(c.u1);
+    for (int k = 0; k < 6; k++) {
+        v->k0[k] = _mm256_set1_ps(c.k0[k]);
+        v->k1[k] = _mm256_set1_ps(c.k1[k]);
+    }
+}
+
+GA__AVX2_SHARED void ga__mix_blend_lerp_avx2(float* value, const float* incoming, float t, uint32_t count) {
+    const float s = 1.0f - t;
+    const __m256 tt = _mm256_set1_ps(t), ss = _mm256_set1_ps(s);
+    uint32_t i = 0;
+    for (; i + 8 <= count; i += 8)
+        _mm256_storeu_ps(value + i, _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(value + i), ss),
+                                                  _mm256_mul_ps(_mm256_loadu_ps(incoming + i), tt)));
+    if (i < count) {
+        const __m256i m = ga__first_lanes_x8(count - i);
+        _mm256_maskstore_ps(value + i, m,
+                            _mm256_add_ps(_mm256_mul_ps(_mm256_maskload_ps(value + i, m), ss),
+                                          _mm256_mul_ps(_mm256_maskload_ps(incoming + i, m), tt)));
+    }
+}
+
+GA__AVX2_INLINE void ga__mix_blend_slerp_x8(float* value, const float* incoming, __m256 t,
+                                            const ga__slerp_coefficients_x8* v, uint32_t lanes) {
+    __m256 q0[4], q1[4];
+    ga__load_quats_x8(value, lanes, q0);
+    ga__load_quats_x8(incoming, lanes, q1);
+    ga__slerp_flat_x8(q0, q1, t, _mm256_castsi256_ps(ga__first_lanes_x8(lanes)), v);
+    ga__store_quats_contiguous_x8(q0, lanes, value);
+}
+
+GA__AVX2_SHARED void ga__mix_blend_slerp_avx2(float* value, const float* incoming, float t, uint32_t count) {
+    ga__slerp_coefficients_x8 v;
+    ga__coefficients_x8(t, &v);
+    const __m256 tt = _mm256_set1_ps(t);
+#    define GA__STEP(i, lanes)                                                                                         \
+        ga__mix_blend_slerp_x8(value + 4 * (size_t)(i), incoming + 4 * (size_t)(i), tt, &v, lanes)
+    GA__QUAT_STEPS(count, GA__STEP);
+#    undef GA__STEP
+}
+
+GA__AVX2_SHARED void ga__mix_add_lerp_avx2(float* value, const float* incoming, const float* reference, float weight,
+                                           uint32_t count) {
+    const __m256 w = _mm256_set1_ps(weight);
+    uint32_t i = 0;
+    for (; i + 8 <= count; i += 8) {
+        const __m256 delta = _mm256_sub_ps(_mm256_loadu_ps(incoming + i), _mm256_loadu_ps(reference + i));
+        _mm256_storeu_ps(value + i, _mm256_add_ps(_mm256_loadu_ps(value + i), _mm256_mul_ps(delta, w)));
+    }
+    if (i < count) {
+        const __m256i m = ga__first_lanes_x8(count - i);
+        const __m256 delta = _mm256_sub_ps(_mm256_maskload_ps(incoming + i, m), _mm256_maskload_ps(reference + i, m));
+        _mm256_maskstore_ps(value + i, m, _mm256_add_ps(_mm256_maskload_ps(value + i, m), _mm256_mul_ps(delta, w)));
+    }
+}
+
+GA__AVX2_INLINE void ga__mix_add_slerp_x8(float* value, const float* incoming, const float* reference, float weight,
+                                          const ga__slerp_coefficients_x8* v, uint32_t lanes) {
+    __m256 in[4], ref[4], a[4], q[4], work[4];
+    ga__load_quats_x8(incoming, lanes, in);
+    ga__load_quats_x8(reference, lanes, ref);
+    ga__quat_multiply_x8(ref, in, work);
+    if (weight == 1.0f) {
+        for (int k = 0; k < 4; k++) a[k] = work[k];
+    } else {
+        a[0] = a[1] = a[2] = _mm256_setzero_ps();
+        a[3] = _mm256_set1_ps(1.0f);
+        ga__slerp_flat_x8(a, work, _mm256_set1_ps(weight), _mm256_castsi256_ps(ga__first_lanes_x8(lanes)), v);
+    }
+    ga__load_quats_x8(value, lanes, q);
+    ga__quat_multiply_x8(q, a, work);
+    ga__store_quats_contiguous_x8(work, lanes, value);
+}
+
+GA__AVX2_SHARED void ga__mix_add_slerp_avx2(float* value, const float* incoming, const float* reference, float weight,
+                                            uint32_t count) {
+    ga__slerp_coefficients_x8 v;
+    ga__coefficients_x8(weight, &v);
+#    define GA__STEP(i, lanes)                                                                                         \
+        ga__mix_add_slerp_x8(value + 4 * (size_t)(i), incoming + 4 * (size_t)(i), reference + 4 * (size_t)(i), weight, \
+                             &v, lanes)
+    GA__QUAT_STEPS(count, GA__STEP);
+#    undef GA__STEP
+}
 #    undef GA__QUAT_STEPS
 
 #    undef GA__AVX2_INLINE
@@ -785,5 +875,13 @@ const ga__kernels ga__kernels_avx2 = {GA__SIMD_AVX2,
                                       ga__mix_additive_slerp_avx2,
                                       ga__mix_apply_lerp_avx2,
                                       ga__mix_apply_slerp_avx2,
-                                      ga__world_x8_avx2};
+                                      ga__world_x8_avx2,
+                                      ga__mix_blend_lerp_avx2,
+                                      ga__mix_blend_slerp_avx2,
+                                      ga__mix_add_lerp_avx2,
+                                      ga__mix_add_slerp_avx2,
+                                      ga__mix_accumulate_additive_lerp_scalar,
+                                      ga__mix_accumulate_additive_slerp_scalar,
+                                      ga__mix_combine_lerp_scalar,
+                                      ga__mix_combine_slerp_scalar};
 #endif /* GA__KERNELS_AVX2 */

@@ -270,7 +270,15 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_additive_slerp_avx2,
                                         ga__mix_apply_lerp_avx2,
                                         ga__mix_apply_slerp_avx2,
-                                        NULL};
+                                        NULL,
+                                        ga__mix_blend_lerp_avx2,
+                                        ga__mix_blend_slerp_avx2,
+                                        ga__mix_add_lerp_avx2,
+                                        ga__mix_add_slerp_avx2,
+                                        ga__mix_accumulate_additive_lerp_scalar,
+                                        ga__mix_accumulate_additive_slerp_scalar,
+                                        ga__mix_combine_lerp_scalar,
+                                        ga__mix_combine_slerp_scalar};
 #    else /* built with GA_NO_AVX2: the scalar blend */
 const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         "avx512",
@@ -283,7 +291,15 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_additive_slerp_scalar,
                                         ga__mix_apply_lerp_scalar,
                                         ga__mix_apply_slerp_scalar,
-                                        NULL};
+                                        NULL,
+                                        ga__mix_blend_lerp_scalar,
+                                        ga__mix_blend_slerp_scalar,
+                                        ga__mix_add_lerp_scalar,
+                                        ga__mix_add_slerp_scalar,
+                                        ga__mix_accumulate_additive_lerp_scalar,
+                                        ga__mix_accumulate_additive_slerp_scalar,
+                                        ga__mix_combine_lerp_scalar,
+                                        ga__mix_combine_slerp_scalar};
 #    endif
 #    undef GA__AVX512_INLINE
 #    undef GA__AVX512_FUNCTION

@@ -139,6 +139,80 @@ void ga__mix_apply_slerp_scalar(float* value, const float* original, const float
     }
 }
 
+/* ---- segments of one weight (see ga__mix_blend_fn) ---- */
+
+void ga__mix_blend_lerp_scalar(float* value, const float* incoming, float t, uint32_t count) {
+    const float s = 1.0f - t;
+    for (uint32_t i = 0; i < count; i++) value[i] = value[i] * s + incoming[i] * t;
+}
+
+void ga__mix_blend_slerp_scalar(float* value, const float* incoming, float t, uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) ga__slerp_flat_scalar(value + 4 * (size_t)i, incoming + 4 * (size_t)i, t);
+}
+
+/* The A of ga__mix_add_fn: slerpFlat(identity, reference * incoming, weight). */
+static void ga__additive_delta_scalar(const float* incoming, const float* reference, float weight, float* out) {
+    ga__quat_multiply_scalar(reference, incoming, out);
+    if (weight != 1.0f) {
+        float a[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+        ga__slerp_flat_scalar(a, out, weight);
+        memcpy(out, a, sizeof a);
+    }
+}
+
+void ga__mix_add_lerp_scalar(float* value, const float* incoming, const float* reference, float weight,
+                             uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) value[i] = value[i] + (incoming[i] - reference[i]) * weight;
+}
+
+void ga__mix_add_slerp_scalar(float* value, const float* incoming, const float* reference, float weight,
+                              uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) {
+        const size_t f = 4 * (size_t)i;
+        float a[4], work[4];
+        ga__additive_delta_scalar(incoming + f, reference + f, weight, a);
+        ga__quat_multiply_scalar(value + f, a, work);
+        memcpy(value + f, work, sizeof work);
+    }
+}
+
+void ga__mix_accumulate_additive_lerp_scalar(float* additive, const float* incoming, const float* reference,
+                                             float weight, int first, uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) {
+        const float delta = (incoming[i] - reference[i]) * weight;
+        additive[i] = first ? delta : additive[i] + delta;
+    }
+}
+
+void ga__mix_accumulate_additive_slerp_scalar(float* additive, const float* incoming, const float* reference,
+                                              float weight, int first, uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) {
+        const size_t f = 4 * (size_t)i;
+        float* add = additive + f;
+        if (first) {
+            ga__additive_delta_scalar(incoming + f, reference + f, weight, add);
+            continue;
+        }
+        float delta[4], work[4];
+        ga__quat_multiply_scalar(reference + f, incoming + f, delta);
+        ga__quat_multiply_scalar(add, delta, work);
+        if (weight == 1.0f) memcpy(add, work, sizeof work);
+        else ga__slerp_flat_scalar(add, work, weight);
+    }
+}
+
+void ga__mix_combine_lerp_scalar(float* value, const float* additive, uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) value[i] = value[i] + additive[i];
+}
+
+void ga__mix_combine_slerp_scalar(float* value, const float* additive, uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) {
+        float work[4];
+        ga__quat_multiply_scalar(value + 4 * (size_t)i, additive + 4 * (size_t)i, work);
+        memcpy(value + 4 * (size_t)i, work, sizeof work);
+    }
+}
+
 const ga__kernels ga__kernels_scalar = {GA__SIMD_SCALAR,
                                         "scalar",
                                         ga__lerp_run_scalar,
@@ -150,4 +224,12 @@ const ga__kernels ga__kernels_scalar = {GA__SIMD_SCALAR,
                                         ga__mix_additive_slerp_scalar,
                                         ga__mix_apply_lerp_scalar,
                                         ga__mix_apply_slerp_scalar,
-                                        NULL};
+                                        NULL,
+                                        ga__mix_blend_lerp_scalar,
+                                        ga__mix_blend_slerp_scalar,
+                                        ga__mix_add_lerp_scalar,
+                                        ga__mix_add_slerp_scalar,
+                                        ga__mix_accumulate_additive_lerp_scalar,
+                                        ga__mix_accumulate_additive_slerp_scalar,
+                                        ga__mix_combine_lerp_scalar,
+                                        ga__mix_combine_slerp_scalar};

@@ -217,5 +217,13 @@ const ga__kernels ga__kernels_sse2 = {GA__SIMD_SSE2,
                                       ga__mix_additive_slerp_scalar,
                                       ga__mix_apply_lerp_scalar,
                                       ga__mix_apply_slerp_scalar,
-                                      NULL};
+                                      NULL,
+                                      ga__mix_blend_lerp_scalar,
+                                      ga__mix_blend_slerp_scalar,
+                                      ga__mix_add_lerp_scalar,
+                                      ga__mix_add_slerp_scalar,
+                                      ga__mix_accumulate_additive_lerp_scalar,
+                                      ga__mix_accumulate_additive_slerp_scalar,
+                                      ga__mix_combine_lerp_scalar,
+                                      ga__mix_combine_slerp_scalar};
 #endif /* GA__KERNELS_SSE2 */
