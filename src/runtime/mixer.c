@@ -133,6 +133,7 @@ struct ga_mixer {
     uint32_t active_count;
     uint32_t* active;       /* action indices in activation order */
     int normal_accumulated; /* some normal action accumulated in this update */
+    int fill_needed;        /* this update: rest fill has work (0: one full-weight direct layer) */
     uint32_t sync_groups;   /* actions with a sync group */
     int32_t root_slot;      /* -1: no root motion */
     uint32_t root_axes;     /* GA_AXIS_* bits */
@@ -836,12 +837,16 @@ static void ga__action_blend(ga_mixer* m, uint32_t index, uint32_t pass) {
         /* The first normal layer of the update copies its values (accumulate with a zero cumulative
          * weight): sample its targets straight into the mixer pose. */
         ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->pose);
-        ga__accumulate_direct(m, a, weight);
+        if (a->run_count > a->segment_runs) ga__accumulate_direct(m, a, weight);
     } else {
         ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->scratch);
     }
     if (a->root_bound) ga__root_accumulate(m, a, direct ? &m->pose : &m->scratch, weight);
-    if (a->blend == GA_BLEND_NORMAL) {
+    if (direct && m->active_count == 1 && weight >= (double)GA__MIX_FULL) {
+        /* The only active action, at full weight: rest fill has nothing to do, the sums stay 0. */
+        m->fill_needed = 0;
+        m->normal_accumulated = 1;
+    } else if (a->blend == GA_BLEND_NORMAL) {
         ga__blend_normal(m, a, weight, direct);
         m->normal_accumulated = 1;
     } else {
@@ -912,6 +917,7 @@ static void ga__apply_properties(ga_mixer* m, ga__span span) {
 /* PropertyMixer.apply, rest fill: every normal segment whose weights sum below 1 mixes the original
  * in by 1 - sum (a copy at 0). */
 static void ga__apply_fill(ga_mixer* m) {
+    if (!m->fill_needed) return;
     const ga__kernels* k = m->kernels;
     for (uint32_t i = 0; i < m->normal_segments; i++) {
         ga__segment* segment = &m->segments[i];
@@ -952,6 +958,7 @@ void ga_mixer_update(ga_mixer* mixer, double delta) {
     mixer->event_count = 0;
     mixer->events_dropped = 0;
     mixer->normal_accumulated = 0;
+    mixer->fill_needed = 1;
     if (mixer->sync_groups) ga__choose_leaders(mixer);
     for (uint32_t i = 0; i < mixer->active_count; i++)
         ga__action_advance(mixer, mixer->active[i], time, delta, direction);

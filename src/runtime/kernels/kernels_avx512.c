@@ -258,6 +258,176 @@ GA__AVX512_FUNCTION void ga__world_avx512(const int32_t* parents, const float* t
     }
 }
 
+/* ---- the mixer's segment kernels (see ga__mix_blend_fn): 16 items per step, quaternions as x, y, z,
+ * w lanes; the operations of kernels_scalar.c in the same order ---- */
+
+GA__AVX512_INLINE __mmask16 ga__first_lanes_x16(uint32_t lanes) {
+    return (__mmask16)(lanes >= 16 ? 0xFFFFu : (1u << lanes) - 1u);
+}
+
+/* `lanes` (1..16) quaternions at q (4 floats each) as x, y, z, w lanes (0 beyond; masked-out floats
+ * are never read). */
+GA__AVX512_INLINE void ga__load_quats_x16(const float* q, uint32_t lanes, __m512* out) {
+    __m512 v[4];
+    for (uint32_t i = 0; i < 4; i++) {
+        const uint32_t floats = 4 * lanes > 16 * i ? 4 * lanes - 16 * i : 0;
+        v[i] = floats ? _mm512_maskz_loadu_ps(ga__first_lanes_x16(floats), q + 16 * i) : _mm512_setzero_ps();
+    }
+    const __m512i xy = _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
+    const __m512i zw = _mm512_setr_epi32(2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31);
+    const __m512i low = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
+    const __m512i high = _mm512_setr_epi32(8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
+    /* per half of 8 quaternions: lanes 0-7 one component, 8-15 the next */
+    const __m512 a_xy = _mm512_permutex2var_ps(v[0], xy, v[1]), a_zw = _mm512_permutex2var_ps(v[0], zw, v[1]);
+    const __m512 b_xy = _mm512_permutex2var_ps(v[2], xy, v[3]), b_zw = _mm512_permutex2var_ps(v[2], zw, v[3]);
+    out[0] = _mm512_permutex2var_ps(a_xy, low, b_xy);
+    out[1] = _mm512_permutex2var_ps(a_xy, high, b_xy);
+    out[2] = _mm512_permutex2var_ps(a_zw, low, b_zw);
+    out[3] = _mm512_permutex2var_ps(a_zw, high, b_zw);
+}
+
+/* Stores lanes 0 .. lanes - 1 of x, y, z, w as quaternions at q. */
+GA__AVX512_INLINE void ga__store_quats_contiguous_x16(const __m512* in, uint32_t lanes, float* q) {
+    const __m512i low = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
+    const __m512i high = _mm512_setr_epi32(8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
+    const __m512i first = _mm512_setr_epi32(0, 8, 16, 24, 1, 9, 17, 25, 2, 10, 18, 26, 3, 11, 19, 27);
+    const __m512i second = _mm512_setr_epi32(4, 12, 20, 28, 5, 13, 21, 29, 6, 14, 22, 30, 7, 15, 23, 31);
+    /* a: quaternions 0-7 (x at 0-7, y at 8-15), b: 8-15 */
+    const __m512 a_xy = _mm512_permutex2var_ps(in[0], low, in[1]), b_xy = _mm512_permutex2var_ps(in[0], high, in[1]);
+    const __m512 a_zw = _mm512_permutex2var_ps(in[2], low, in[3]), b_zw = _mm512_permutex2var_ps(in[2], high, in[3]);
+    __m512 v[4];
+    v[0] = _mm512_permutex2var_ps(a_xy, first, a_zw);
+    v[1] = _mm512_permutex2var_ps(a_xy, second, a_zw);
+    v[2] = _mm512_permutex2var_ps(b_xy, first, b_zw);
+    v[3] = _mm512_permutex2var_ps(b_xy, second, b_zw);
+    for (uint32_t i = 0; i < 4; i++) {
+        const uint32_t floats = 4 * lanes > 16 * i ? 4 * lanes - 16 * i : 0;
+        if (floats >= 16) _mm512_storeu_ps(q + 16 * i, v[i]);
+        else if (floats) _mm512_mask_storeu_ps(q + 16 * i, ga__first_lanes_x16(floats), v[i]);
+    }
+}
+
+GA__AVX512_INLINE __m512 ga__negate_x16(__m512 v) {
+    return _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(v), _mm512_set1_epi32((int32_t)0x80000000u)));
+}
+
+/* (x, y, z, w) := a * b on 16 lanes: the operations of ga__quat_multiply_scalar. */
+GA__AVX512_INLINE void ga__quat_multiply_x16(const __m512* a, const __m512* b, __m512* out) {
+#    define GA__M(i, j) _mm512_mul_ps(a[i], b[j])
+    out[0] = _mm512_sub_ps(_mm512_add_ps(_mm512_add_ps(GA__M(0, 3), GA__M(3, 0)), GA__M(1, 2)), GA__M(2, 1));
+    out[1] = _mm512_sub_ps(_mm512_add_ps(_mm512_add_ps(GA__M(1, 3), GA__M(3, 1)), GA__M(2, 0)), GA__M(0, 2));
+    out[2] = _mm512_sub_ps(_mm512_add_ps(_mm512_add_ps(GA__M(2, 3), GA__M(3, 2)), GA__M(0, 1)), GA__M(1, 0));
+    out[3] = _mm512_sub_ps(_mm512_sub_ps(_mm512_sub_ps(GA__M(3, 3), GA__M(0, 0)), GA__M(1, 1)), GA__M(2, 2));
+#    undef GA__M
+}
+
+/* ga__slerp_flat_scalar on 16 lanes at the t of `c` (the same in every lane): q0 := slerpFlat(q0, q1, t)
+ * in the lanes of `active`. Both scalar branches end in normalize(a * q0 + b * q1), so the lanes pick
+ * their pair (sine ratios, or 1 - t and +-t) and share one combination. */
+GA__AVX512_INLINE void ga__slerp_flat_x16(__m512* q0, const __m512* q1, const ga__slerp_coefficients* c,
+                                          __mmask16 active) {
+    const __m512 one = _mm512_set1_ps(1.0f), t = _mm512_set1_ps(c->u1);
+    const __mmask16 equal = _mm512_cmp_ps_mask(q0[0], q1[0], _CMP_EQ_OQ) &
+                            _mm512_cmp_ps_mask(q0[1], q1[1], _CMP_EQ_OQ) &
+                            _mm512_cmp_ps_mask(q0[2], q1[2], _CMP_EQ_OQ) & _mm512_cmp_ps_mask(q0[3], q1[3], _CMP_EQ_OQ);
+    const __mmask16 change = (__mmask16)(active & ~equal);
+    if (!change) return;
+    const __m512 d =
+        _mm512_add_ps(_mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(q0[0], q1[0]), _mm512_mul_ps(q0[1], q1[1])),
+                                    _mm512_mul_ps(q0[2], q1[2])),
+                      _mm512_mul_ps(q0[3], q1[3]));
+    const __m512 sign =
+        _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(d), _mm512_set1_epi32((int32_t)0x80000000u)));
+    const __m512 abs_d = _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(d), _mm512_castps_si512(sign)));
+    const __mmask16 use_slerp = change & _mm512_cmp_ps_mask(abs_d, _mm512_set1_ps(0.9995f), _CMP_LT_OQ);
+    /* lerp on the short path: (1 - t, +-t) */
+    __m512 w0 = _mm512_sub_ps(one, t);
+    __m512 w1 = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(d, _mm512_setzero_ps(), _CMP_LT_OQ), t, ga__negate_x16(t));
+    if (use_slerp) {
+        const __m512 d_minus_one = _mm512_sub_ps(abs_d, one);
+        __m512 s0 = ga__series_x16(_mm512_set1_ps(c->u0), c->k0, d_minus_one);
+        __m512 s1 = ga__series_x16(t, c->k1, d_minus_one);
+        const __mmask16 wide =
+            use_slerp & _mm512_cmp_ps_mask(abs_d, _mm512_set1_ps(GA__SLERP_SERIES_MIN_DOT), _CMP_LT_OQ);
+        if (wide) { /* rare: more than ~91 degrees apart */
+            float dots[16], weights0[16], weights1[16];
+            _mm512_storeu_ps(dots, abs_d);
+            _mm512_storeu_ps(weights0, s0);
+            _mm512_storeu_ps(weights1, s1);
+            for (int j = 0; j < 16; j++)
+                if (wide & (1u << j)) ga__slerp_weights_libm(dots[j], c->u0, c->u1, &weights0[j], &weights1[j]);
+            s0 = _mm512_loadu_ps(weights0);
+            s1 = _mm512_loadu_ps(weights1);
+        }
+        w0 = _mm512_mask_blend_ps(use_slerp, w0, s0);
+        w1 = _mm512_mask_blend_ps(
+            use_slerp, w1, _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(s1), _mm512_castps_si512(sign))));
+    }
+    __m512 m[4];
+    for (int k = 0; k < 4; k++) m[k] = _mm512_add_ps(_mm512_mul_ps(w0, q0[k]), _mm512_mul_ps(w1, q1[k]));
+    ga__normalize_x16(&m[0], &m[1], &m[2], &m[3]);
+    for (int k = 0; k < 4; k++) q0[k] = _mm512_mask_blend_ps(change, q0[k], m[k]);
+}
+
+GA__AVX512_FUNCTION void ga__mix_blend_lerp_avx512(float* value, const float* incoming, float t, uint32_t count) {
+    const __m512 tt = _mm512_set1_ps(t), ss = _mm512_set1_ps(1.0f - t);
+    for (uint32_t i = 0; i < count; i += 16) {
+        const __mmask16 m = ga__first_lanes_x16(count - i);
+        _mm512_mask_storeu_ps(value + i, m,
+                              _mm512_add_ps(_mm512_mul_ps(_mm512_maskz_loadu_ps(m, value + i), ss),
+                                            _mm512_mul_ps(_mm512_maskz_loadu_ps(m, incoming + i), tt)));
+    }
+}
+
+GA__AVX512_FUNCTION void ga__mix_blend_slerp_avx512(float* value, const float* incoming, float t, uint32_t count) {
+    ga__slerp_coefficients c;
+    ga__slerp_coefficients_init(t, &c);
+    for (uint32_t i = 0; i < count; i += 16) {
+        const uint32_t lanes = count - i < 16 ? count - i : 16;
+        __m512 q0[4], q1[4];
+        ga__load_quats_x16(value + 4 * (size_t)i, lanes, q0);
+        ga__load_quats_x16(incoming + 4 * (size_t)i, lanes, q1);
+        ga__slerp_flat_x16(q0, q1, &c, ga__first_lanes_x16(lanes));
+        ga__store_quats_contiguous_x16(q0, lanes, value + 4 * (size_t)i);
+    }
+}
+
+GA__AVX512_FUNCTION void ga__mix_add_lerp_avx512(float* value, const float* incoming, const float* reference,
+                                                 float weight, uint32_t count) {
+    const __m512 w = _mm512_set1_ps(weight);
+    for (uint32_t i = 0; i < count; i += 16) {
+        const __mmask16 m = ga__first_lanes_x16(count - i);
+        const __m512 delta =
+            _mm512_sub_ps(_mm512_maskz_loadu_ps(m, incoming + i), _mm512_maskz_loadu_ps(m, reference + i));
+        _mm512_mask_storeu_ps(value + i, m,
+                              _mm512_add_ps(_mm512_maskz_loadu_ps(m, value + i), _mm512_mul_ps(delta, w)));
+    }
+}
+
+GA__AVX512_FUNCTION void ga__mix_add_slerp_avx512(float* value, const float* incoming, const float* reference,
+                                                  float weight, uint32_t count) {
+    ga__slerp_coefficients c;
+    ga__slerp_coefficients_init(weight, &c);
+    for (uint32_t i = 0; i < count; i += 16) {
+        const uint32_t lanes = count - i < 16 ? count - i : 16;
+        const size_t f = 4 * (size_t)i;
+        __m512 in[4], ref[4], a[4], q[4], work[4];
+        ga__load_quats_x16(incoming + f, lanes, in);
+        ga__load_quats_x16(reference + f, lanes, ref);
+        ga__quat_multiply_x16(ref, in, work);
+        if (weight == 1.0f) {
+            for (int k = 0; k < 4; k++) a[k] = work[k];
+        } else {
+            a[0] = a[1] = a[2] = _mm512_setzero_ps();
+            a[3] = _mm512_set1_ps(1.0f);
+            ga__slerp_flat_x16(a, work, &c, ga__first_lanes_x16(lanes));
+        }
+        ga__load_quats_x16(value + f, lanes, q);
+        ga__quat_multiply_x16(q, a, work);
+        ga__store_quats_contiguous_x16(work, lanes, value + f);
+    }
+}
+
 #    ifdef GA__KERNELS_AVX2
 const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         "avx512",
@@ -271,10 +441,10 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_apply_lerp_avx2,
                                         ga__mix_apply_slerp_avx2,
                                         NULL,
-                                        ga__mix_blend_lerp_avx2,
-                                        ga__mix_blend_slerp_avx2,
-                                        ga__mix_add_lerp_avx2,
-                                        ga__mix_add_slerp_avx2,
+                                        ga__mix_blend_lerp_avx512,
+                                        ga__mix_blend_slerp_avx512,
+                                        ga__mix_add_lerp_avx512,
+                                        ga__mix_add_slerp_avx512,
                                         ga__mix_accumulate_additive_lerp_scalar,
                                         ga__mix_accumulate_additive_slerp_scalar,
                                         ga__mix_combine_lerp_scalar,
@@ -292,10 +462,10 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_apply_lerp_scalar,
                                         ga__mix_apply_slerp_scalar,
                                         NULL,
-                                        ga__mix_blend_lerp_scalar,
-                                        ga__mix_blend_slerp_scalar,
-                                        ga__mix_add_lerp_scalar,
-                                        ga__mix_add_slerp_scalar,
+                                        ga__mix_blend_lerp_avx512,
+                                        ga__mix_blend_slerp_avx512,
+                                        ga__mix_add_lerp_avx512,
+                                        ga__mix_add_slerp_avx512,
                                         ga__mix_accumulate_additive_lerp_scalar,
                                         ga__mix_accumulate_additive_slerp_scalar,
                                         ga__mix_combine_lerp_scalar,
