@@ -652,18 +652,20 @@ static void kernel_run_all(const ga__kernels* k, kernel_data* d, float weight) {
         k->mix_additive_slerp(d->additive, d->incoming, d->reference, 1.0f, d->weights_additive, count);
         k->mix_apply_slerp(d->value, d->original, d->additive, d->weights, d->weights_additive, count);
         k->mix_apply_lerp(d->value, d->original, d->additive, d->weights, d->weights_additive, 4 * count);
-        /* the segment kernels (one t or weight for the whole run) */
+        /* the segment kernels (one t or weight for the whole run; quaternions in a scattered order) */
+        uint32_t at[KERNEL_ITEMS];
+        for (uint32_t j = 0; j < KERNEL_ITEMS; j++) at[j] = 4 * ((j * 7 + count) % KERNEL_ITEMS);
         const float t = 0.9f * weight; /* in (0, 1) */
         k->mix_blend_lerp(d->value, d->incoming, t, 4 * count);
-        k->mix_blend_slerp(d->value, d->incoming, t, count);
-        k->mix_blend_slerp(d->original, d->value, 1.0f - t, count);
+        k->mix_blend_slerp(d->value, d->incoming, at, t, count);
+        k->mix_blend_slerp(d->original, d->value, at, 1.0f - t, count);
         k->mix_add_lerp(d->value, d->incoming, d->reference, weight, 4 * count);
-        k->mix_add_slerp(d->value, d->incoming, d->reference, weight, count);
-        k->mix_add_slerp(d->original, d->incoming, d->reference, 1.0f, count);
-        k->mix_accumulate_additive_slerp(d->additive, d->incoming, d->reference, weight, 1, count);
-        k->mix_accumulate_additive_slerp(d->additive, d->original, d->reference, weight, 0, count);
+        k->mix_add_slerp(d->value, d->incoming, d->reference, at, weight, count);
+        k->mix_add_slerp(d->original, d->incoming, d->reference, at, 1.0f, count);
+        k->mix_accumulate_additive_slerp(d->additive, d->incoming, d->reference, at, weight, 1, count);
+        k->mix_accumulate_additive_slerp(d->additive, d->original, d->reference, at, weight, 0, count);
         k->mix_accumulate_additive_lerp(d->additive, d->incoming, d->reference, weight, (int)(count & 1), 4 * count);
-        k->mix_combine_slerp(d->value, d->additive, count);
+        k->mix_combine_slerp(d->value, d->additive, at, count);
         k->mix_combine_lerp(d->original, d->additive, 4 * count);
         for (uint32_t i = 0; i < 4 * KERNEL_ITEMS; i++) { /* the next round starts with fresh weight sums */
             d->weights[i] = (float)((i * 7u + count) % 4) * 0.4f;

@@ -41,12 +41,16 @@ typedef struct ga__mix_run {
 /* A segment: items of one bank (floats, or quaternions in the rotation bank) that the same layers
  * drive with the same mask weights while the set of active actions stays the same, so that one weight
  * sum serves them all and the kernels blend them with one t. Rebuilt by ga__plan at play and stop.
+ * Vector segments are contiguous; a quaternion segment gathers every rotation driven alike, wherever
+ * it is (the kernels load quaternions one by one), so that a mask that interleaves with the slot order
+ * still gives one kernel call per layer.
  * Normal and additive layers have their own segments: their sums meet only in apply. */
 typedef struct ga__segment {
     uint32_t bank, offset, count; /* offset: first float; count: items */
-    uint32_t quaternion;          /* items are x y z w quaternions */
-    uint32_t drivers;             /* additive segments: the active additive actions driving it */
-    float sum;                    /* this update: the weight sum (reset by apply) */
+    uint32_t quaternion;          /* items are x y z w quaternions, at the floats ats[first_at ..] (any order) */
+    uint32_t first_at;
+    uint32_t drivers; /* additive segments: the active additive actions driving it */
+    float sum;        /* this update: the weight sum (reset by apply) */
 } ga__segment;
 
 /* One action's part of one segment. */
@@ -149,8 +153,10 @@ struct ga_mixer {
     uint32_t segment_capacity, piece_capacity, boundary_capacity;
     ga__segment* segments;
     ga__piece* pieces;
+    uint32_t* ats; /* quaternion segments' float offsets */
+    uint32_t at_count, at_capacity;
     uint32_t* boundaries; /* ga__plan's scratch */
-    float* signatures;    /* ga__plan's scratch: two rows of max_actions */
+    float* signatures;    /* ga__plan's scratch: a row of max_actions per segment of one bank */
 };
 
 /* out = a * b (Hamilton product); out may alias neither. */
@@ -329,13 +335,15 @@ static ga_result ga__plan_reserve(ga_mixer* m, const ga__action* added) {
     uint64_t runs = added->segment_runs;
     for (uint32_t i = 0; i < m->action_count; i++) runs += m->actions[i].segment_runs;
     const uint64_t actions = (uint64_t)m->action_count + 1;
-    const uint64_t boundaries = 2 * runs + 1, segments = 2 * boundaries, pieces = runs + actions * boundaries;
+    const uint64_t boundaries = 2 * runs + 1, segments = 3 * boundaries, pieces = runs + actions * boundaries;
+    const uint64_t ats = 2 * (uint64_t)m->rig->node_count;
     if (pieces > UINT32_MAX / 2) return GA_ERROR_LIMIT_EXCEEDED;
     ga__layout layout = {0, false};
     const uint64_t at_segments = ga__layout_add(&layout, segments, sizeof(ga__segment));
     const uint64_t at_pieces = ga__layout_add(&layout, pieces, sizeof(ga__piece));
     const uint64_t at_boundaries = ga__layout_add(&layout, boundaries, sizeof(uint32_t));
-    const uint64_t at_signatures = ga__layout_add(&layout, 2 * (uint64_t)m->max_actions, sizeof(float));
+    const uint64_t at_ats = ga__layout_add(&layout, ats, sizeof(uint32_t));
+    const uint64_t at_signatures = ga__layout_add(&layout, boundaries * m->max_actions, sizeof(float));
     if (layout.overflow) return GA_ERROR_OUT_OF_MEMORY;
     uint8_t* memory = (uint8_t*)ga__alloc(&m->allocator, (size_t)layout.size);
     if (!memory) return GA_ERROR_OUT_OF_MEMORY;
@@ -345,6 +353,8 @@ static ga_result ga__plan_reserve(ga_mixer* m, const ga__action* added) {
     m->pieces = (ga__piece*)(memory + at_pieces);
     m->boundaries = (uint32_t*)(memory + at_boundaries);
     m->signatures = (float*)(memory + at_signatures);
+    m->ats = (uint32_t*)(memory + at_ats);
+    m->at_capacity = (uint32_t)ats;
     m->segment_capacity = (uint32_t)segments;
     m->piece_capacity = (uint32_t)pieces;
     m->boundary_capacity = (uint32_t)boundaries;
@@ -779,6 +789,15 @@ static void ga__action_advance(ga_mixer* m, uint32_t index, double time, double 
     if (!(a->update_weight > 0)) a->root_previous_valid = 0;
 }
 
+/* value := slerpFlat(value, incoming, t) over a quaternion segment (t == 1: a copy). */
+static void ga__segment_blend_quats(ga_mixer* m, const ga__segment* segment, const float* incoming, float t) {
+    float* value = m->banks[GA_BANK_ROTATION];
+    const uint32_t* at = m->ats + segment->first_at;
+    if (t == 1.0f)
+        for (uint32_t j = 0; j < segment->count; j++) memcpy(value + at[j], incoming + at[j], 4 * sizeof(float));
+    else m->kernels->mix_blend_slerp(value, incoming, at, t, segment->count);
+}
+
 /* PropertyMixer.accumulate over the action's normal segments: sum += w, t = w / sum; the first layer
  * of a segment copies (or, `direct`, has already sampled into the pose). */
 static void ga__blend_normal(ga_mixer* m, const ga__action* a, double weight, int direct) {
@@ -792,11 +811,9 @@ static void ga__blend_normal(ga_mixer* m, const ga__action* a, double weight, in
         segment->sum = sum;
         if (direct) continue;
         const uint32_t b = segment->bank, o = segment->offset;
-        float* value = m->banks[b] + o;
-        const float* incoming = m->scratches[b] + o;
-        if (t == 1.0f) memcpy(value, incoming, (segment->quaternion ? 4 : 1) * (size_t)segment->count * sizeof(float));
-        else if (segment->quaternion) k->mix_blend_slerp(value, incoming, t, segment->count);
-        else k->mix_blend_lerp(value, incoming, t, segment->count);
+        if (segment->quaternion) ga__segment_blend_quats(m, segment, m->scratches[b], t);
+        else if (t == 1.0f) memcpy(m->banks[b] + o, m->scratches[b] + o, (size_t)segment->count * sizeof(float));
+        else k->mix_blend_lerp(m->banks[b] + o, m->scratches[b] + o, t, segment->count);
     }
 }
 
@@ -812,17 +829,17 @@ static void ga__blend_additive(ga_mixer* m, const ga__action* a, double weight) 
         const float w = (float)(weight * (double)pieces[i].mask);
         if (!(w > 0.0f)) continue;
         const uint32_t b = segment->bank, o = segment->offset, n = segment->count;
-        const float *incoming = m->scratches[b] + o, *reference = references[b] + o;
-        if (segment->drivers == 1) {
-            if (segment->quaternion) k->mix_add_slerp(m->banks[b] + o, incoming, reference, w, n);
-            else k->mix_add_lerp(m->banks[b] + o, incoming, reference, w, n);
-            continue;
-        }
         const int first = segment->sum == 0.0f;
-        if (segment->quaternion)
-            k->mix_accumulate_additive_slerp(m->additives[b] + o, incoming, reference, w, first, n);
-        else k->mix_accumulate_additive_lerp(m->additives[b] + o, incoming, reference, w, first, n);
-        segment->sum += w;
+        if (segment->quaternion) {
+            const uint32_t* at = m->ats + segment->first_at;
+            if (segment->drivers == 1) k->mix_add_slerp(m->banks[b], m->scratches[b], references[b], at, w, n);
+            else k->mix_accumulate_additive_slerp(m->additives[b], m->scratches[b], references[b], at, w, first, n);
+        } else if (segment->drivers == 1) {
+            k->mix_add_lerp(m->banks[b] + o, m->scratches[b] + o, references[b] + o, w, n);
+        } else {
+            k->mix_accumulate_additive_lerp(m->additives[b] + o, m->scratches[b] + o, references[b] + o, w, first, n);
+        }
+        if (segment->drivers != 1) segment->sum += w;
     }
 }
 
@@ -926,10 +943,8 @@ static void ga__apply_fill(ga_mixer* m) {
         if (!(sum < GA__MIX_FULL)) continue;
         const uint32_t b = segment->bank, o = segment->offset;
         const float t = 1.0f - sum;
-        if (t == 1.0f)
-            memcpy(m->banks[b] + o, m->originals[b] + o,
-                   (segment->quaternion ? 4 : 1) * (size_t)segment->count * sizeof(float));
-        else if (segment->quaternion) k->mix_blend_slerp(m->banks[b] + o, m->originals[b] + o, t, segment->count);
+        if (segment->quaternion) ga__segment_blend_quats(m, segment, m->originals[b], t);
+        else if (t == 1.0f) memcpy(m->banks[b] + o, m->originals[b] + o, (size_t)segment->count * sizeof(float));
         else k->mix_blend_lerp(m->banks[b] + o, m->originals[b] + o, t, segment->count);
     }
 }
@@ -944,7 +959,8 @@ static void ga__apply_additive(ga_mixer* m) {
         segment->sum = 0.0f;
         if (!(sum > 0.0f)) continue;
         const uint32_t b = segment->bank, o = segment->offset;
-        if (segment->quaternion) k->mix_combine_slerp(m->banks[b] + o, m->additives[b] + o, segment->count);
+        if (segment->quaternion)
+            k->mix_combine_slerp(m->banks[b], m->additives[b], m->ats + segment->first_at, segment->count);
         else k->mix_combine_lerp(m->banks[b] + o, m->additives[b] + o, segment->count);
     }
 }
@@ -1019,7 +1035,8 @@ static int ga__u32_compare(const void* x, const void* y) {
 
 /* The segments of `pass` (normal or additive) in `bank`: the bank is cut at every run end of the
  * active actions; neighbouring pieces that the pass's layers drive alike (the same masks, or, for the
- * normal pass, none but additive layers, which rest fill needs) join into one segment. */
+ * normal pass, none but additive layers, which rest fill needs) join into one segment. In the rotation
+ * bank all pieces driven alike join, contiguous or not (their quaternions listed in ats). */
 static void ga__plan_bank(ga_mixer* m, uint32_t bank, uint32_t pass) {
     uint32_t n = 0;
     for (uint32_t i = 0; i < m->active_count; i++) {
@@ -1033,13 +1050,15 @@ static void ga__plan_bank(ga_mixer* m, uint32_t bank, uint32_t pass) {
     }
     if (n == 0) return;
     qsort(m->boundaries, n, sizeof(uint32_t), ga__u32_compare);
-    float *previous = m->signatures, *current = m->signatures + m->max_actions;
+    const uint32_t first = m->segment_count, width = m->active_count;
+    const size_t row_bytes = width * sizeof(float);
     ga__segment* open = NULL;
     for (uint32_t k = 0; k + 1 < n; k++) {
         const uint32_t lo = m->boundaries[k], hi = m->boundaries[k + 1];
         if (lo == hi) continue;
+        float* current = m->signatures + (size_t)(m->segment_count - first) * width;
         int covered = 0, driven = 0;
-        for (uint32_t i = 0; i < m->active_count; i++) {
+        for (uint32_t i = 0; i < width; i++) {
             const ga__action* a = &m->actions[m->active[i]];
             const float mask = ga__covering_mask(a, bank, lo);
             covered |= mask > 0.0f;
@@ -1050,26 +1069,44 @@ static void ga__plan_bank(ga_mixer* m, uint32_t bank, uint32_t pass) {
             open = NULL;
             continue;
         }
-        if (open && open->offset + (open->quaternion ? 4 : 1) * open->count == lo &&
-            memcmp(previous, current, m->active_count * sizeof(float)) == 0) {
-            open->count += open->quaternion ? (hi - lo) / 4 : hi - lo;
+        if (open && open->offset + open->count == lo && memcmp(current - width, current, row_bytes) == 0) {
+            open->count += hi - lo; /* floats until the rotation bank's grouping below */
             continue;
         }
         open = &m->segments[m->segment_count++];
         memset(open, 0, sizeof *open);
         open->bank = bank;
         open->offset = lo;
-        open->quaternion = bank == GA_BANK_ROTATION;
-        open->count = open->quaternion ? (hi - lo) / 4 : hi - lo;
-        float* swap = previous;
-        previous = current;
-        current = swap;
+        open->count = hi - lo;
     }
+    if (bank != GA_BANK_ROTATION) return;
+    /* group the rotation pieces by signature (built behind the pieces, then moved to `first`) */
+    const uint32_t end = m->segment_count;
+    uint32_t groups = end;
+    for (uint32_t i = first; i < end; i++) {
+        if (m->segments[i].drivers) continue; /* taken by an earlier group */
+        ga__segment* group = &m->segments[groups++];
+        *group = m->segments[i];
+        group->quaternion = 1;
+        group->first_at = m->at_count;
+        group->count = 0;
+        const float* signature = m->signatures + (size_t)(i - first) * width;
+        for (uint32_t j = i; j < end; j++) {
+            ga__segment* piece = &m->segments[j];
+            if (piece->drivers || memcmp(signature, m->signatures + (size_t)(j - first) * width, row_bytes) != 0)
+                continue;
+            piece->drivers = 1;
+            for (uint32_t f = piece->offset; f < piece->offset + piece->count; f += 4) m->ats[m->at_count++] = f;
+            group->count += piece->count / 4;
+        }
+    }
+    memmove(m->segments + first, m->segments + end, (groups - end) * sizeof(ga__segment));
+    m->segment_count = first + (groups - end);
 }
 
 /* Rebuilds the segments and every active action's pieces (play and stop; allocates nothing). */
 static void ga__plan(ga_mixer* m) {
-    m->segment_count = m->piece_count = 0;
+    m->segment_count = m->piece_count = m->at_count = 0;
     for (uint32_t bank = 0; bank < GA_BANK_PROPERTY; bank++) ga__plan_bank(m, bank, GA_BLEND_NORMAL);
     m->normal_segments = m->segment_count;
     for (uint32_t bank = 0; bank < GA_BANK_PROPERTY; bank++) ga__plan_bank(m, bank, GA_BLEND_ADDITIVE);

@@ -80,23 +80,31 @@ typedef void (*ga__mix_apply_fn)(float* value, const float* original, const floa
  * are scalars the mixer keeps (mixer.c), not per-item arrays ---- */
 
 /* Normal layer or rest fill with t in (0, 1) (t == 1 is a copy, done by the caller): vectors
- * value := value * (1 - t) + incoming * t, quaternions value := slerpFlat(value, incoming, t). */
+ * value := value * (1 - t) + incoming * t, quaternions value := slerpFlat(value, incoming, t).
+ * Quaternion segments need not be contiguous: quaternion j is at float at[j] of each bank pointer. */
 typedef void (*ga__mix_blend_fn)(float* value, const float* incoming, float t, uint32_t count);
+typedef void (*ga__mix_blend_quats_fn)(float* value, const float* incoming, const uint32_t* at, float t,
+                                       uint32_t count);
 
 /* The only additive layer of a segment, applied at once (after rest fill): vectors value := value +
  * (incoming - reference) * weight; quaternions value := value * A with delta = reference * incoming and
  * A = delta at weight 1, else slerpFlat(identity, delta, weight). */
 typedef void (*ga__mix_add_fn)(float* value, const float* incoming, const float* reference, float weight,
                                uint32_t count);
+typedef void (*ga__mix_add_quats_fn)(float* value, const float* incoming, const float* reference, const uint32_t* at,
+                                     float weight, uint32_t count);
 
 /* One of several additive layers of a segment: first: additive := the A (or (incoming - reference) *
  * weight) of ga__mix_add_fn; else vectors additive += (incoming - reference) * weight, quaternions
  * additive := slerpFlat(additive, additive * delta, weight) (weight 1: the product). */
 typedef void (*ga__mix_accumulate_additive_fn)(float* additive, const float* incoming, const float* reference,
                                                float weight, int first, uint32_t count);
+typedef void (*ga__mix_accumulate_additive_quats_fn)(float* additive, const float* incoming, const float* reference,
+                                                     const uint32_t* at, float weight, int first, uint32_t count);
 
 /* Applies an accumulated additive: value := value + additive (quaternions value * additive). */
 typedef void (*ga__mix_combine_fn)(float* value, const float* additive, uint32_t count);
+typedef void (*ga__mix_combine_quats_fn)(float* value, const float* additive, const uint32_t* at, uint32_t count);
 
 /* A weight sum from here on counts as 1 (1 - 6e-8 in float): the rest fill of a cross-fade whose
  * float32 weights sum to 1 within rounding changes nothing and is skipped. */
@@ -117,10 +125,14 @@ typedef struct ga__kernels {
     ga__mix_apply_fn mix_apply_lerp, mix_apply_slerp;
     ga__world_x8_fn world_x8; /* NULL: batches run `world` per instance */
     /* the mixer's blending over segments of one weight (see ga__mix_blend_fn) */
-    ga__mix_blend_fn mix_blend_lerp, mix_blend_slerp;
-    ga__mix_add_fn mix_add_lerp, mix_add_slerp;
-    ga__mix_accumulate_additive_fn mix_accumulate_additive_lerp, mix_accumulate_additive_slerp;
-    ga__mix_combine_fn mix_combine_lerp, mix_combine_slerp;
+    ga__mix_blend_fn mix_blend_lerp;
+    ga__mix_blend_quats_fn mix_blend_slerp;
+    ga__mix_add_fn mix_add_lerp;
+    ga__mix_add_quats_fn mix_add_slerp;
+    ga__mix_accumulate_additive_fn mix_accumulate_additive_lerp;
+    ga__mix_accumulate_additive_quats_fn mix_accumulate_additive_slerp;
+    ga__mix_combine_fn mix_combine_lerp;
+    ga__mix_combine_quats_fn mix_combine_slerp;
 } ga__kernels;
 
 /* Mixer kernels shared by several tables: SSE2 runs the scalar ones, AVX-512 the AVX2 ones (the blend
@@ -139,19 +151,20 @@ typedef struct ga__kernels {
 GA__MIX_DECLARE(scalar)
 #define GA__MIX_SEGMENT_DECLARE(suffix)                                                                                \
     void ga__mix_blend_lerp_##suffix(float* value, const float* incoming, float t, uint32_t count);                    \
-    void ga__mix_blend_slerp_##suffix(float* value, const float* incoming, float t, uint32_t count);                   \
+    void ga__mix_blend_slerp_##suffix(float* value, const float* incoming, const uint32_t* at, float t,                \
+                                      uint32_t count);                                                                 \
     void ga__mix_add_lerp_##suffix(float* value, const float* incoming, const float* reference, float weight,          \
                                    uint32_t count);                                                                    \
-    void ga__mix_add_slerp_##suffix(float* value, const float* incoming, const float* reference, float weight,         \
-                                    uint32_t count);
+    void ga__mix_add_slerp_##suffix(float* value, const float* incoming, const float* reference, const uint32_t* at,   \
+                                    float weight, uint32_t count);
 GA__MIX_SEGMENT_DECLARE(scalar)
 /* Several additive layers on one segment are rare: every table runs these. */
 void ga__mix_accumulate_additive_lerp_scalar(float* additive, const float* incoming, const float* reference,
                                              float weight, int first, uint32_t count);
 void ga__mix_accumulate_additive_slerp_scalar(float* additive, const float* incoming, const float* reference,
-                                              float weight, int first, uint32_t count);
+                                              const uint32_t* at, float weight, int first, uint32_t count);
 void ga__mix_combine_lerp_scalar(float* value, const float* additive, uint32_t count);
-void ga__mix_combine_slerp_scalar(float* value, const float* additive, uint32_t count);
+void ga__mix_combine_slerp_scalar(float* value, const float* additive, const uint32_t* at, uint32_t count);
 
 extern const ga__kernels ga__kernels_scalar;
 #ifdef GA__KERNELS_SSE2

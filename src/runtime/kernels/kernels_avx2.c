@@ -796,23 +796,38 @@ GA__AVX2_SHARED void ga__mix_blend_lerp_avx2(float* value, const float* incoming
     }
 }
 
-GA__AVX2_INLINE void ga__mix_blend_slerp_x8(float* value, const float* incoming, __m256 t,
-                                            const ga__slerp_coefficients_x8* v, uint32_t lanes) {
-    __m256 q0[4], q1[4];
-    ga__load_quats_x8(value, lanes, q0);
-    ga__load_quats_x8(incoming, lanes, q1);
-    ga__slerp_flat_x8(q0, q1, t, _mm256_castsi256_ps(ga__first_lanes_x8(lanes)), v);
-    ga__store_quats_contiguous_x8(q0, lanes, value);
+/* Quaternions value + at[j], j < lanes (1..8), as x, y, z, w lanes (0 beyond): the inverse of
+ * ga__store_quats_x8's layout (register j holds lanes j and j + 4). */
+GA__AVX2_INLINE void ga__gather_quats_x8(const float* base, const uint32_t* at, uint32_t lanes, __m256* out) {
+    __m256 q[4];
+    for (uint32_t j = 0; j < 4; j++) {
+        const __m128 low = j < lanes ? _mm_loadu_ps(base + at[j]) : _mm_setzero_ps();
+        const __m128 high = j + 4 < lanes ? _mm_loadu_ps(base + at[j + 4]) : _mm_setzero_ps();
+        q[j] = _mm256_insertf128_ps(_mm256_castps128_ps256(low), high, 1);
+    }
+    const __m256d xy01 = _mm256_castps_pd(_mm256_unpacklo_ps(q[0], q[1])),
+                  xy23 = _mm256_castps_pd(_mm256_unpacklo_ps(q[2], q[3]));
+    const __m256d zw01 = _mm256_castps_pd(_mm256_unpackhi_ps(q[0], q[1])),
+                  zw23 = _mm256_castps_pd(_mm256_unpackhi_ps(q[2], q[3]));
+    out[0] = _mm256_castpd_ps(_mm256_unpacklo_pd(xy01, xy23));
+    out[1] = _mm256_castpd_ps(_mm256_unpackhi_pd(xy01, xy23));
+    out[2] = _mm256_castpd_ps(_mm256_unpacklo_pd(zw01, zw23));
+    out[3] = _mm256_castpd_ps(_mm256_unpackhi_pd(zw01, zw23));
 }
 
-GA__AVX2_SHARED void ga__mix_blend_slerp_avx2(float* value, const float* incoming, float t, uint32_t count) {
+GA__AVX2_SHARED void ga__mix_blend_slerp_avx2(float* value, const float* incoming, const uint32_t* at, float t,
+                                              uint32_t count) {
     ga__slerp_coefficients_x8 v;
     ga__coefficients_x8(t, &v);
     const __m256 tt = _mm256_set1_ps(t);
-#    define GA__STEP(i, lanes)                                                                                         \
-        ga__mix_blend_slerp_x8(value + 4 * (size_t)(i), incoming + 4 * (size_t)(i), tt, &v, lanes)
-    GA__QUAT_STEPS(count, GA__STEP);
-#    undef GA__STEP
+    for (uint32_t i = 0; i < count; i += 8) {
+        const uint32_t lanes = count - i < 8 ? count - i : 8;
+        __m256 q0[4], q1[4];
+        ga__gather_quats_x8(value, at + i, lanes, q0);
+        ga__gather_quats_x8(incoming, at + i, lanes, q1);
+        ga__slerp_flat_x8(q0, q1, tt, _mm256_castsi256_ps(ga__first_lanes_x8(lanes)), &v);
+        ga__store_quats_x8(q0[0], q0[1], q0[2], q0[3], at + i, lanes, value);
+    }
 }
 
 GA__AVX2_SHARED void ga__mix_add_lerp_avx2(float* value, const float* incoming, const float* reference, float weight,
@@ -830,33 +845,28 @@ GA__AVX2_SHARED void ga__mix_add_lerp_avx2(float* value, const float* incoming, 
     }
 }
 
-GA__AVX2_INLINE void ga__mix_add_slerp_x8(float* value, const float* incoming, const float* reference, float weight,
-                                          const ga__slerp_coefficients_x8* v, uint32_t lanes) {
-    __m256 in[4], ref[4], a[4], q[4], work[4];
-    ga__load_quats_x8(incoming, lanes, in);
-    ga__load_quats_x8(reference, lanes, ref);
-    ga__quat_multiply_x8(ref, in, work);
-    if (weight == 1.0f) {
-        for (int k = 0; k < 4; k++) a[k] = work[k];
-    } else {
-        a[0] = a[1] = a[2] = _mm256_setzero_ps();
-        a[3] = _mm256_set1_ps(1.0f);
-        ga__slerp_flat_x8(a, work, _mm256_set1_ps(weight), _mm256_castsi256_ps(ga__first_lanes_x8(lanes)), v);
-    }
-    ga__load_quats_x8(value, lanes, q);
-    ga__quat_multiply_x8(q, a, work);
-    ga__store_quats_contiguous_x8(work, lanes, value);
-}
-
-GA__AVX2_SHARED void ga__mix_add_slerp_avx2(float* value, const float* incoming, const float* reference, float weight,
-                                            uint32_t count) {
+GA__AVX2_SHARED void ga__mix_add_slerp_avx2(float* value, const float* incoming, const float* reference,
+                                            const uint32_t* at, float weight, uint32_t count) {
     ga__slerp_coefficients_x8 v;
     ga__coefficients_x8(weight, &v);
-#    define GA__STEP(i, lanes)                                                                                         \
-        ga__mix_add_slerp_x8(value + 4 * (size_t)(i), incoming + 4 * (size_t)(i), reference + 4 * (size_t)(i), weight, \
-                             &v, lanes)
-    GA__QUAT_STEPS(count, GA__STEP);
-#    undef GA__STEP
+    const __m256 w = _mm256_set1_ps(weight);
+    for (uint32_t i = 0; i < count; i += 8) {
+        const uint32_t lanes = count - i < 8 ? count - i : 8;
+        __m256 in[4], ref[4], a[4], q[4], work[4];
+        ga__gather_quats_x8(incoming, at + i, lanes, in);
+        ga__gather_quats_x8(reference, at + i, lanes, ref);
+        ga__quat_multiply_x8(ref, in, work);
+        if (weight == 1.0f) {
+            for (int k = 0; k < 4; k++) a[k] = work[k];
+        } else {
+            a[0] = a[1] = a[2] = _mm256_setzero_ps();
+            a[3] = _mm256_set1_ps(1.0f);
+            ga__slerp_flat_x8(a, work, w, _mm256_castsi256_ps(ga__first_lanes_x8(lanes)), &v);
+        }
+        ga__gather_quats_x8(value, at + i, lanes, q);
+        ga__quat_multiply_x8(q, a, work);
+        ga__store_quats_x8(work[0], work[1], work[2], work[3], at + i, lanes, value);
+    }
 }
 #    undef GA__QUAT_STEPS
 

@@ -265,48 +265,6 @@ GA__AVX512_INLINE __mmask16 ga__first_lanes_x16(uint32_t lanes) {
     return (__mmask16)(lanes >= 16 ? 0xFFFFu : (1u << lanes) - 1u);
 }
 
-/* `lanes` (1..16) quaternions at q (4 floats each) as x, y, z, w lanes (0 beyond; masked-out floats
- * are never read). */
-GA__AVX512_INLINE void ga__load_quats_x16(const float* q, uint32_t lanes, __m512* out) {
-    __m512 v[4];
-    for (uint32_t i = 0; i < 4; i++) {
-        const uint32_t floats = 4 * lanes > 16 * i ? 4 * lanes - 16 * i : 0;
-        v[i] = floats ? _mm512_maskz_loadu_ps(ga__first_lanes_x16(floats), q + 16 * i) : _mm512_setzero_ps();
-    }
-    const __m512i xy = _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
-    const __m512i zw = _mm512_setr_epi32(2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31);
-    const __m512i low = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
-    const __m512i high = _mm512_setr_epi32(8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
-    /* per half of 8 quaternions: lanes 0-7 one component, 8-15 the next */
-    const __m512 a_xy = _mm512_permutex2var_ps(v[0], xy, v[1]), a_zw = _mm512_permutex2var_ps(v[0], zw, v[1]);
-    const __m512 b_xy = _mm512_permutex2var_ps(v[2], xy, v[3]), b_zw = _mm512_permutex2var_ps(v[2], zw, v[3]);
-    out[0] = _mm512_permutex2var_ps(a_xy, low, b_xy);
-    out[1] = _mm512_permutex2var_ps(a_xy, high, b_xy);
-    out[2] = _mm512_permutex2var_ps(a_zw, low, b_zw);
-    out[3] = _mm512_permutex2var_ps(a_zw, high, b_zw);
-}
-
-/* Stores lanes 0 .. lanes - 1 of x, y, z, w as quaternions at q. */
-GA__AVX512_INLINE void ga__store_quats_contiguous_x16(const __m512* in, uint32_t lanes, float* q) {
-    const __m512i low = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
-    const __m512i high = _mm512_setr_epi32(8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
-    const __m512i first = _mm512_setr_epi32(0, 8, 16, 24, 1, 9, 17, 25, 2, 10, 18, 26, 3, 11, 19, 27);
-    const __m512i second = _mm512_setr_epi32(4, 12, 20, 28, 5, 13, 21, 29, 6, 14, 22, 30, 7, 15, 23, 31);
-    /* a: quaternions 0-7 (x at 0-7, y at 8-15), b: 8-15 */
-    const __m512 a_xy = _mm512_permutex2var_ps(in[0], low, in[1]), b_xy = _mm512_permutex2var_ps(in[0], high, in[1]);
-    const __m512 a_zw = _mm512_permutex2var_ps(in[2], low, in[3]), b_zw = _mm512_permutex2var_ps(in[2], high, in[3]);
-    __m512 v[4];
-    v[0] = _mm512_permutex2var_ps(a_xy, first, a_zw);
-    v[1] = _mm512_permutex2var_ps(a_xy, second, a_zw);
-    v[2] = _mm512_permutex2var_ps(b_xy, first, b_zw);
-    v[3] = _mm512_permutex2var_ps(b_xy, second, b_zw);
-    for (uint32_t i = 0; i < 4; i++) {
-        const uint32_t floats = 4 * lanes > 16 * i ? 4 * lanes - 16 * i : 0;
-        if (floats >= 16) _mm512_storeu_ps(q + 16 * i, v[i]);
-        else if (floats) _mm512_mask_storeu_ps(q + 16 * i, ga__first_lanes_x16(floats), v[i]);
-    }
-}
-
 GA__AVX512_INLINE __m512 ga__negate_x16(__m512 v) {
     return _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(v), _mm512_set1_epi32((int32_t)0x80000000u)));
 }
@@ -369,6 +327,29 @@ GA__AVX512_INLINE void ga__slerp_flat_x16(__m512* q0, const __m512* q1, const ga
     for (int k = 0; k < 4; k++) q0[k] = _mm512_mask_blend_ps(change, q0[k], m[k]);
 }
 
+/* Quaternions base + at[j], j < lanes (1..16), as x, y, z, w lanes (0 beyond): the inverse of
+ * ga__store_quats_x16's layout (register j holds lanes j, j + 4, j + 8, j + 12). */
+GA__AVX512_INLINE void ga__gather_quats_x16(const float* base, const uint32_t* at, uint32_t lanes, __m512* out) {
+    __m512 q[4];
+    for (uint32_t j = 0; j < 4; j++) {
+        __m128 blocks[4];
+        for (uint32_t b = 0; b < 4; b++)
+            blocks[b] = j + 4 * b < lanes ? _mm_loadu_ps(base + at[j + 4 * b]) : _mm_setzero_ps();
+        __m512 v = _mm512_castps128_ps512(blocks[0]);
+        v = _mm512_insertf32x4(v, blocks[1], 1);
+        v = _mm512_insertf32x4(v, blocks[2], 2);
+        q[j] = _mm512_insertf32x4(v, blocks[3], 3);
+    }
+    const __m512d xy01 = _mm512_castps_pd(_mm512_unpacklo_ps(q[0], q[1])),
+                  xy23 = _mm512_castps_pd(_mm512_unpacklo_ps(q[2], q[3]));
+    const __m512d zw01 = _mm512_castps_pd(_mm512_unpackhi_ps(q[0], q[1])),
+                  zw23 = _mm512_castps_pd(_mm512_unpackhi_ps(q[2], q[3]));
+    out[0] = _mm512_castpd_ps(_mm512_unpacklo_pd(xy01, xy23));
+    out[1] = _mm512_castpd_ps(_mm512_unpackhi_pd(xy01, xy23));
+    out[2] = _mm512_castpd_ps(_mm512_unpacklo_pd(zw01, zw23));
+    out[3] = _mm512_castpd_ps(_mm512_unpackhi_pd(zw01, zw23));
+}
+
 GA__AVX512_FUNCTION void ga__mix_blend_lerp_avx512(float* value, const float* incoming, float t, uint32_t count) {
     const __m512 tt = _mm512_set1_ps(t), ss = _mm512_set1_ps(1.0f - t);
     for (uint32_t i = 0; i < count; i += 16) {
@@ -379,16 +360,17 @@ GA__AVX512_FUNCTION void ga__mix_blend_lerp_avx512(float* value, const float* in
     }
 }
 
-GA__AVX512_FUNCTION void ga__mix_blend_slerp_avx512(float* value, const float* incoming, float t, uint32_t count) {
+GA__AVX512_FUNCTION void ga__mix_blend_slerp_avx512(float* value, const float* incoming, const uint32_t* at, float t,
+                                                    uint32_t count) {
     ga__slerp_coefficients c;
     ga__slerp_coefficients_init(t, &c);
     for (uint32_t i = 0; i < count; i += 16) {
         const uint32_t lanes = count - i < 16 ? count - i : 16;
         __m512 q0[4], q1[4];
-        ga__load_quats_x16(value + 4 * (size_t)i, lanes, q0);
-        ga__load_quats_x16(incoming + 4 * (size_t)i, lanes, q1);
+        ga__gather_quats_x16(value, at + i, lanes, q0);
+        ga__gather_quats_x16(incoming, at + i, lanes, q1);
         ga__slerp_flat_x16(q0, q1, &c, ga__first_lanes_x16(lanes));
-        ga__store_quats_contiguous_x16(q0, lanes, value + 4 * (size_t)i);
+        ga__store_quats_x16(q0[0], q0[1], q0[2], q0[3], at + i, lanes, value);
     }
 }
 
@@ -405,15 +387,14 @@ GA__AVX512_FUNCTION void ga__mix_add_lerp_avx512(float* value, const float* inco
 }
 
 GA__AVX512_FUNCTION void ga__mix_add_slerp_avx512(float* value, const float* incoming, const float* reference,
-                                                  float weight, uint32_t count) {
+                                                  const uint32_t* at, float weight, uint32_t count) {
     ga__slerp_coefficients c;
     ga__slerp_coefficients_init(weight, &c);
     for (uint32_t i = 0; i < count; i += 16) {
         const uint32_t lanes = count - i < 16 ? count - i : 16;
-        const size_t f = 4 * (size_t)i;
         __m512 in[4], ref[4], a[4], q[4], work[4];
-        ga__load_quats_x16(incoming + f, lanes, in);
-        ga__load_quats_x16(reference + f, lanes, ref);
+        ga__gather_quats_x16(incoming, at + i, lanes, in);
+        ga__gather_quats_x16(reference, at + i, lanes, ref);
         ga__quat_multiply_x16(ref, in, work);
         if (weight == 1.0f) {
             for (int k = 0; k < 4; k++) a[k] = work[k];
@@ -422,9 +403,9 @@ GA__AVX512_FUNCTION void ga__mix_add_slerp_avx512(float* value, const float* inc
             a[3] = _mm512_set1_ps(1.0f);
             ga__slerp_flat_x16(a, work, &c, ga__first_lanes_x16(lanes));
         }
-        ga__load_quats_x16(value + f, lanes, q);
+        ga__gather_quats_x16(value, at + i, lanes, q);
         ga__quat_multiply_x16(q, a, work);
-        ga__store_quats_contiguous_x16(work, lanes, value + f);
+        ga__store_quats_x16(work[0], work[1], work[2], work[3], at + i, lanes, value);
     }
 }
 

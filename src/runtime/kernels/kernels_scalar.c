@@ -146,8 +146,8 @@ void ga__mix_blend_lerp_scalar(float* value, const float* incoming, float t, uin
     for (uint32_t i = 0; i < count; i++) value[i] = value[i] * s + incoming[i] * t;
 }
 
-void ga__mix_blend_slerp_scalar(float* value, const float* incoming, float t, uint32_t count) {
-    for (uint32_t i = 0; i < count; i++) ga__slerp_flat_scalar(value + 4 * (size_t)i, incoming + 4 * (size_t)i, t);
+void ga__mix_blend_slerp_scalar(float* value, const float* incoming, const uint32_t* at, float t, uint32_t count) {
+    for (uint32_t i = 0; i < count; i++) ga__slerp_flat_scalar(value + at[i], incoming + at[i], t);
 }
 
 /* The A of ga__mix_add_fn: slerpFlat(identity, reference * incoming, weight). */
@@ -165,10 +165,10 @@ void ga__mix_add_lerp_scalar(float* value, const float* incoming, const float* r
     for (uint32_t i = 0; i < count; i++) value[i] = value[i] + (incoming[i] - reference[i]) * weight;
 }
 
-void ga__mix_add_slerp_scalar(float* value, const float* incoming, const float* reference, float weight,
-                              uint32_t count) {
+void ga__mix_add_slerp_scalar(float* value, const float* incoming, const float* reference, const uint32_t* at,
+                              float weight, uint32_t count) {
     for (uint32_t i = 0; i < count; i++) {
-        const size_t f = 4 * (size_t)i;
+        const size_t f = at[i];
         float a[4], work[4];
         ga__additive_delta_scalar(incoming + f, reference + f, weight, a);
         ga__quat_multiply_scalar(value + f, a, work);
@@ -185,9 +185,9 @@ void ga__mix_accumulate_additive_lerp_scalar(float* additive, const float* incom
 }
 
 void ga__mix_accumulate_additive_slerp_scalar(float* additive, const float* incoming, const float* reference,
-                                              float weight, int first, uint32_t count) {
+                                              const uint32_t* at, float weight, int first, uint32_t count) {
     for (uint32_t i = 0; i < count; i++) {
-        const size_t f = 4 * (size_t)i;
+        const size_t f = at[i];
         float* add = additive + f;
         if (first) {
             ga__additive_delta_scalar(incoming + f, reference + f, weight, add);
@@ -205,11 +205,11 @@ void ga__mix_combine_lerp_scalar(float* value, const float* additive, uint32_t c
     for (uint32_t i = 0; i < count; i++) value[i] = value[i] + additive[i];
 }
 
-void ga__mix_combine_slerp_scalar(float* value, const float* additive, uint32_t count) {
+void ga__mix_combine_slerp_scalar(float* value, const float* additive, const uint32_t* at, uint32_t count) {
     for (uint32_t i = 0; i < count; i++) {
         float work[4];
-        ga__quat_multiply_scalar(value + 4 * (size_t)i, additive + 4 * (size_t)i, work);
-        memcpy(value + 4 * (size_t)i, work, sizeof work);
+        ga__quat_multiply_scalar(value + at[i], additive + at[i], work);
+        memcpy(value + at[i], work, sizeof work);
     }
 }
 
