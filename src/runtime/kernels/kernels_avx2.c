@@ -586,8 +586,10 @@ GA__AVX2_INLINE void ga__slerp_flat_x8(__m256* q0, const __m256* q1, __m256 t, _
             _mm256_storeu_ps(u1s, t);
             _mm256_storeu_ps(weights0, s0);
             _mm256_storeu_ps(weights1, s1);
-            for (int j = 0; j < 8; j++)
-                if (wide & (1 << j)) ga__slerp_weights_libm(dots[j], u0s[j], u1s[j], &weights0[j], &weights1[j]);
+            for (unsigned lanes = (unsigned)wide; lanes; lanes &= lanes - 1) {
+                const int j = __builtin_ctz(lanes);
+                ga__slerp_weights_libm(dots[j], u0s[j], u1s[j], &weights0[j], &weights1[j]);
+            }
             s0 = _mm256_loadu_ps(weights0);
             s1 = _mm256_loadu_ps(weights1);
         }
@@ -800,10 +802,16 @@ GA__AVX2_SHARED void ga__mix_blend_lerp_avx2(float* value, const float* incoming
  * ga__store_quats_x8's layout (register j holds lanes j and j + 4). */
 GA__AVX2_INLINE void ga__gather_quats_x8(const float* base, const uint32_t* at, uint32_t lanes, __m256* out) {
     __m256 q[4];
-    for (uint32_t j = 0; j < 4; j++) {
-        const __m128 low = j < lanes ? _mm_loadu_ps(base + at[j]) : _mm_setzero_ps();
-        const __m128 high = j + 4 < lanes ? _mm_loadu_ps(base + at[j + 4]) : _mm_setzero_ps();
-        q[j] = _mm256_insertf128_ps(_mm256_castps128_ps256(low), high, 1);
+    if (lanes == 8) { /* the common case, without a test per quaternion */
+        for (uint32_t j = 0; j < 4; j++)
+            q[j] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(base + at[j])),
+                                        _mm_loadu_ps(base + at[j + 4]), 1);
+    } else {
+        for (uint32_t j = 0; j < 4; j++) {
+            const __m128 low = j < lanes ? _mm_loadu_ps(base + at[j]) : _mm_setzero_ps();
+            const __m128 high = j + 4 < lanes ? _mm_loadu_ps(base + at[j + 4]) : _mm_setzero_ps();
+            q[j] = _mm256_insertf128_ps(_mm256_castps128_ps256(low), high, 1);
+        }
     }
     const __m256d xy01 = _mm256_castps_pd(_mm256_unpacklo_ps(q[0], q[1])),
                   xy23 = _mm256_castps_pd(_mm256_unpacklo_ps(q[2], q[3]));

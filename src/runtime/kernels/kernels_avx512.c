@@ -312,8 +312,10 @@ GA__AVX512_INLINE void ga__slerp_flat_x16(__m512* q0, const __m512* q1, const ga
             _mm512_storeu_ps(dots, abs_d);
             _mm512_storeu_ps(weights0, s0);
             _mm512_storeu_ps(weights1, s1);
-            for (int j = 0; j < 16; j++)
-                if (wide & (1u << j)) ga__slerp_weights_libm(dots[j], c->u0, c->u1, &weights0[j], &weights1[j]);
+            for (unsigned lanes = wide; lanes; lanes &= lanes - 1) {
+                const int j = __builtin_ctz(lanes);
+                ga__slerp_weights_libm(dots[j], c->u0, c->u1, &weights0[j], &weights1[j]);
+            }
             s0 = _mm512_loadu_ps(weights0);
             s1 = _mm512_loadu_ps(weights1);
         }
@@ -333,8 +335,11 @@ GA__AVX512_INLINE void ga__gather_quats_x16(const float* base, const uint32_t* a
     __m512 q[4];
     for (uint32_t j = 0; j < 4; j++) {
         __m128 blocks[4];
-        for (uint32_t b = 0; b < 4; b++)
-            blocks[b] = j + 4 * b < lanes ? _mm_loadu_ps(base + at[j + 4 * b]) : _mm_setzero_ps();
+        if (lanes == 16) /* the common case, without a test per quaternion */
+            for (uint32_t b = 0; b < 4; b++) blocks[b] = _mm_loadu_ps(base + at[j + 4 * b]);
+        else
+            for (uint32_t b = 0; b < 4; b++)
+                blocks[b] = j + 4 * b < lanes ? _mm_loadu_ps(base + at[j + 4 * b]) : _mm_setzero_ps();
         __m512 v = _mm512_castps128_ps512(blocks[0]);
         v = _mm512_insertf32x4(v, blocks[1], 1);
         v = _mm512_insertf32x4(v, blocks[2], 2);
