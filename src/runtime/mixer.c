@@ -137,7 +137,7 @@ struct ga_mixer {
     uint32_t active_count;
     uint32_t* active;       /* action indices in activation order */
     int normal_accumulated; /* some normal action accumulated in this update */
-    int fill_needed;        /* this update: rest fill has work (0: one full-weight direct layer) */
+    int apply_needed;       /* this update: apply has work (0: one full-weight direct layer) */
     uint32_t sync_groups;   /* actions with a sync group */
     int32_t root_slot;      /* -1: no root motion */
     uint32_t root_axes;     /* GA_AXIS_* bits */
@@ -850,18 +850,20 @@ static void ga__action_blend(ga_mixer* m, uint32_t index, uint32_t pass) {
     const double weight = a->update_weight, clip_time = a->clip_time;
     if (a->blend != pass || !(weight > 0) || !a->run_count) return;
     const int direct = a->unmasked && !m->normal_accumulated;
+    /* The only active action, at full weight: apply would neither fill nor add, so neither it nor
+     * the weight sums are needed (and the update touches no more of the mixer than ga_sample would). */
+    const int alone = direct && m->active_count == 1 && weight >= (double)GA__MIX_FULL;
     if (direct) {
         /* The first normal layer of the update copies its values (accumulate with a zero cumulative
          * weight): sample its targets straight into the mixer pose. */
         ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->pose);
-        if (a->run_count > a->segment_runs) ga__accumulate_direct(m, a, weight);
+        if (!alone && a->run_count > a->segment_runs) ga__accumulate_direct(m, a, weight);
     } else {
         ga_sample_ex(a->clip, (float)clip_time, a->cursor, GA_SAMPLE_TARGETS_ONLY, &m->scratch);
     }
     if (a->root_bound) ga__root_accumulate(m, a, direct ? &m->pose : &m->scratch, weight);
-    if (direct && m->active_count == 1 && weight >= (double)GA__MIX_FULL) {
-        /* The only active action, at full weight: rest fill has nothing to do, the sums stay 0. */
-        m->fill_needed = 0;
+    if (alone) {
+        m->apply_needed = 0;
         m->normal_accumulated = 1;
     } else if (a->blend == GA_BLEND_NORMAL) {
         ga__blend_normal(m, a, weight, direct);
@@ -934,7 +936,6 @@ static void ga__apply_properties(ga_mixer* m, ga__span span) {
 /* PropertyMixer.apply, rest fill: every normal segment whose weights sum below 1 mixes the original
  * in by 1 - sum (a copy at 0). */
 static void ga__apply_fill(ga_mixer* m) {
-    if (!m->fill_needed) return;
     const ga__kernels* k = m->kernels;
     for (uint32_t i = 0; i < m->normal_segments; i++) {
         ga__segment* segment = &m->segments[i];
@@ -974,17 +975,19 @@ void ga_mixer_update(ga_mixer* mixer, double delta) {
     mixer->event_count = 0;
     mixer->events_dropped = 0;
     mixer->normal_accumulated = 0;
-    mixer->fill_needed = 1;
+    mixer->apply_needed = 1;
     if (mixer->sync_groups) ga__choose_leaders(mixer);
     for (uint32_t i = 0; i < mixer->active_count; i++)
         ga__action_advance(mixer, mixer->active[i], time, delta, direction);
     if (mixer->sync_groups) ga__follow_leaders(mixer);
     for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_blend(mixer, mixer->active[i], GA_BLEND_NORMAL);
-    ga__apply_fill(mixer);
-    for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_blend(mixer, mixer->active[i], GA_BLEND_ADDITIVE);
-    ga__apply_additive(mixer);
-    const ga__span properties = mixer->used[GA_BANK_PROPERTY];
-    if (properties.first < properties.end) ga__apply_properties(mixer, properties);
+    if (mixer->apply_needed) {
+        ga__apply_fill(mixer);
+        for (uint32_t i = 0; i < mixer->active_count; i++) ga__action_blend(mixer, mixer->active[i], GA_BLEND_ADDITIVE);
+        ga__apply_additive(mixer);
+        const ga__span properties = mixer->used[GA_BANK_PROPERTY];
+        if (properties.first < properties.end) ga__apply_properties(mixer, properties);
+    }
     ga__root_finish(mixer);
 }
 
