@@ -3,14 +3,17 @@
  * rig, the three.js PropertyMixer of a track name; here it is a float range of a pose bank (from
  * ga_clip_targets: bank, offset, width, kind), so node properties and KHR_animation_pointer properties
  * blend alike. The mixer's own pose is the accumulator three calls accu; `original` holds the values
- * saved when a property's first user was activated; `additive` the additive accumulator; the weight
- * sums of an update live in two pose-shaped float blocks (`cumulative`, `cumulative_additive`).
+ * saved when a property's first user was activated; `additive` the additive accumulator.
  *
  * Each action keeps its targets as runs: consecutive floats (or quaternions) of one bank and kind that
- * it drives with one mask weight. A layer samples its clip into one scratch pose (targets only) and is
- * blended run by run by the rig's kernels (kernels.h: ga__mix_fn, 8 quaternions per step with AVX2);
- * apply then walks each bank's used span once. Everything is sized at setup; ga_mixer_update allocates
- * nothing. */
+ * it drives with one mask weight. At play and stop ga__plan cuts the node banks into segments that the
+ * active layers drive alike, so that a segment's weight sum is one scalar per update and the rig's
+ * kernels blend it with one t (kernels.h: ga__mix_blend_fn, 8 or 16 quaternions per step). A layer
+ * samples its clip into one scratch pose (targets only) and is blended segment by segment; normal
+ * layers first, then rest fill, then the additive layers (the only additive layer of a segment is
+ * applied at once). KHR_animation_pointer properties keep per-float weight sums in two pose-shaped
+ * blocks (`cumulative`, `cumulative_additive`). Everything is sized at setup; ga_mixer_update and
+ * play / stop allocate nothing. */
 #include <math.h>
 #include <stdlib.h>
 

@@ -135,8 +135,8 @@ typedef struct ga__kernels {
     ga__mix_combine_quats_fn mix_combine_slerp;
 } ga__kernels;
 
-/* Mixer kernels shared by several tables: SSE2 runs the scalar ones, AVX-512 the AVX2 ones (the blend
- * is a small part of an update; 8 lanes cover a rig's rotations in few steps). */
+/* Mixer kernels shared by several tables: SSE2 runs the scalar ones; AVX-512 the AVX2 per-float ones
+ * (the property bank only) and its own segment kernels. */
 #define GA__MIX_DECLARE(suffix)                                                                                        \
     void ga__mix_lerp_##suffix(float* value, const float* incoming, float weight, float* cumulative, uint32_t count);  \
     void ga__mix_slerp_##suffix(float* value, const float* incoming, float weight, float* cumulative, uint32_t count); \
