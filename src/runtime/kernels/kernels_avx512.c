@@ -271,6 +271,162 @@ GA__AVX512_FUNCTION void ga__world_avx512(const int32_t* parents, const float* t
     }
 }
 
+/* ---- the mixer's segment kernels (see ga__mix_blend_fn): 16 items per step, quaternions as x, y, z,
+ * w lanes; the operations of kernels_scalar.c in the same order ---- */
+
+GA__AVX512_INLINE __mmask16 ga__first_lanes_x16(uint32_t lanes) {
+    return (__mmask16)(lanes >= 16 ? 0xFFFFu : (1u << lanes) - 1u);
+}
+
+GA__AVX512_INLINE __m512 ga__negate_x16(__m512 v) {
+    return _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(v), _mm512_set1_epi32((int32_t)0x80000000u)));
+}
+
+/* (x, y, z, w) := a * b on 16 lanes: the operations of ga__quat_multiply_scalar. */
+GA__AVX512_INLINE void ga__quat_multiply_x16(const __m512* a, const __m512* b, __m512* out) {
+#    define GA__M(i, j) _mm512_mul_ps(a[i], b[j])
+    out[0] = _mm512_sub_ps(_mm512_add_ps(_mm512_add_ps(GA__M(0, 3), GA__M(3, 0)), GA__M(1, 2)), GA__M(2, 1));
+    out[1] = _mm512_sub_ps(_mm512_add_ps(_mm512_add_ps(GA__M(1, 3), GA__M(3, 1)), GA__M(2, 0)), GA__M(0, 2));
+    out[2] = _mm512_sub_ps(_mm512_add_ps(_mm512_add_ps(GA__M(2, 3), GA__M(3, 2)), GA__M(0, 1)), GA__M(1, 0));
+    out[3] = _mm512_sub_ps(_mm512_sub_ps(_mm512_sub_ps(GA__M(3, 3), GA__M(0, 0)), GA__M(1, 1)), GA__M(2, 2));
+#    undef GA__M
+}
+
+/* ga__slerp_flat_scalar on 16 lanes at the t of `c` (the same in every lane): q0 := slerpFlat(q0, q1, t)
+ * in the lanes of `active`. Both scalar branches end in normalize(a * q0 + b * q1), so the lanes pick
+ * their pair (sine ratios, or 1 - t and +-t) and share one combination. */
+GA__AVX512_INLINE void ga__slerp_flat_x16(__m512* q0, const __m512* q1, const ga__slerp_coefficients* c,
+                                          __mmask16 active) {
+    const __m512 one = _mm512_set1_ps(1.0f), t = _mm512_set1_ps(c->u1);
+    const __mmask16 equal = _mm512_cmp_ps_mask(q0[0], q1[0], _CMP_EQ_OQ) &
+                            _mm512_cmp_ps_mask(q0[1], q1[1], _CMP_EQ_OQ) &
+                            _mm512_cmp_ps_mask(q0[2], q1[2], _CMP_EQ_OQ) & _mm512_cmp_ps_mask(q0[3], q1[3], _CMP_EQ_OQ);
+    const __mmask16 change = (__mmask16)(active & ~equal);
+    if (!change) return;
+    const __m512 d =
+        _mm512_add_ps(_mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(q0[0], q1[0]), _mm512_mul_ps(q0[1], q1[1])),
+                                    _mm512_mul_ps(q0[2], q1[2])),
+                      _mm512_mul_ps(q0[3], q1[3]));
+    const __m512 sign =
+        _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(d), _mm512_set1_epi32((int32_t)0x80000000u)));
+    const __m512 abs_d = _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(d), _mm512_castps_si512(sign)));
+    const __mmask16 use_slerp = change & _mm512_cmp_ps_mask(abs_d, _mm512_set1_ps(0.9995f), _CMP_LT_OQ);
+    /* lerp on the short path: (1 - t, +-t) */
+    __m512 w0 = _mm512_sub_ps(one, t);
+    __m512 w1 = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(d, _mm512_setzero_ps(), _CMP_LT_OQ), t, ga__negate_x16(t));
+    if (use_slerp) {
+        const __m512 d_minus_one = _mm512_sub_ps(abs_d, one);
+        __m512 s0 = ga__series_x16(_mm512_set1_ps(c->u0), c->k0, d_minus_one);
+        __m512 s1 = ga__series_x16(t, c->k1, d_minus_one);
+        const __mmask16 wide =
+            use_slerp & _mm512_cmp_ps_mask(abs_d, _mm512_set1_ps(GA__SLERP_SERIES_MIN_DOT), _CMP_LT_OQ);
+        if (wide) { /* rare: more than ~91 degrees apart */
+            float dots[16], weights0[16], weights1[16];
+            _mm512_storeu_ps(dots, abs_d);
+            _mm512_storeu_ps(weights0, s0);
+            _mm512_storeu_ps(weights1, s1);
+            for (unsigned lanes = wide; lanes; lanes &= lanes - 1) {
+                const int j = __builtin_ctz(lanes);
+                ga__slerp_weights_libm(dots[j], c->u0, c->u1, &weights0[j], &weights1[j]);
+            }
+            s0 = _mm512_loadu_ps(weights0);
+            s1 = _mm512_loadu_ps(weights1);
+        }
+        w0 = _mm512_mask_blend_ps(use_slerp, w0, s0);
+        w1 = _mm512_mask_blend_ps(
+            use_slerp, w1, _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(s1), _mm512_castps_si512(sign))));
+    }
+    __m512 m[4];
+    for (int k = 0; k < 4; k++) m[k] = _mm512_add_ps(_mm512_mul_ps(w0, q0[k]), _mm512_mul_ps(w1, q1[k]));
+    ga__normalize_x16(&m[0], &m[1], &m[2], &m[3]);
+    for (int k = 0; k < 4; k++) q0[k] = _mm512_mask_blend_ps(change, q0[k], m[k]);
+}
+
+/* Quaternions base + at[j], j < lanes (1..16), as x, y, z, w lanes (0 beyond): the inverse of
+ * ga__store_quats_x16's layout (register j holds lanes j, j + 4, j + 8, j + 12). */
+GA__AVX512_INLINE void ga__gather_quats_x16(const float* base, const uint32_t* at, uint32_t lanes, __m512* out) {
+    __m512 q[4];
+    for (uint32_t j = 0; j < 4; j++) {
+        __m128 blocks[4];
+        if (lanes == 16) /* the common case, without a test per quaternion */
+            for (uint32_t b = 0; b < 4; b++) blocks[b] = _mm_loadu_ps(base + at[j + 4 * b]);
+        else
+            for (uint32_t b = 0; b < 4; b++)
+                blocks[b] = j + 4 * b < lanes ? _mm_loadu_ps(base + at[j + 4 * b]) : _mm_setzero_ps();
+        __m512 v = _mm512_castps128_ps512(blocks[0]);
+        v = _mm512_insertf32x4(v, blocks[1], 1);
+        v = _mm512_insertf32x4(v, blocks[2], 2);
+        q[j] = _mm512_insertf32x4(v, blocks[3], 3);
+    }
+    const __m512d xy01 = _mm512_castps_pd(_mm512_unpacklo_ps(q[0], q[1])),
+                  xy23 = _mm512_castps_pd(_mm512_unpacklo_ps(q[2], q[3]));
+    const __m512d zw01 = _mm512_castps_pd(_mm512_unpackhi_ps(q[0], q[1])),
+                  zw23 = _mm512_castps_pd(_mm512_unpackhi_ps(q[2], q[3]));
+    out[0] = _mm512_castpd_ps(_mm512_unpacklo_pd(xy01, xy23));
+    out[1] = _mm512_castpd_ps(_mm512_unpackhi_pd(xy01, xy23));
+    out[2] = _mm512_castpd_ps(_mm512_unpacklo_pd(zw01, zw23));
+    out[3] = _mm512_castpd_ps(_mm512_unpackhi_pd(zw01, zw23));
+}
+
+GA__AVX512_FUNCTION void ga__mix_blend_lerp_avx512(float* value, const float* incoming, float t, uint32_t count) {
+    const __m512 tt = _mm512_set1_ps(t), ss = _mm512_set1_ps(1.0f - t);
+    for (uint32_t i = 0; i < count; i += 16) {
+        const __mmask16 m = ga__first_lanes_x16(count - i);
+        _mm512_mask_storeu_ps(value + i, m,
+                              _mm512_add_ps(_mm512_mul_ps(_mm512_maskz_loadu_ps(m, value + i), ss),
+                                            _mm512_mul_ps(_mm512_maskz_loadu_ps(m, incoming + i), tt)));
+    }
+}
+
+GA__AVX512_FUNCTION void ga__mix_blend_slerp_avx512(float* value, const float* incoming, const uint32_t* at, float t,
+                                                    uint32_t count) {
+    ga__slerp_coefficients c;
+    ga__slerp_coefficients_init(t, &c);
+    for (uint32_t i = 0; i < count; i += 16) {
+        const uint32_t lanes = count - i < 16 ? count - i : 16;
+        __m512 q0[4], q1[4];
+        ga__gather_quats_x16(value, at + i, lanes, q0);
+        ga__gather_quats_x16(incoming, at + i, lanes, q1);
+        ga__slerp_flat_x16(q0, q1, &c, ga__first_lanes_x16(lanes));
+        ga__store_quats_x16(q0[0], q0[1], q0[2], q0[3], at + i, lanes, value);
+    }
+}
+
+GA__AVX512_FUNCTION void ga__mix_add_lerp_avx512(float* value, const float* incoming, const float* reference,
+                                                 float weight, uint32_t count) {
+    const __m512 w = _mm512_set1_ps(weight);
+    for (uint32_t i = 0; i < count; i += 16) {
+        const __mmask16 m = ga__first_lanes_x16(count - i);
+        const __m512 delta =
+            _mm512_sub_ps(_mm512_maskz_loadu_ps(m, incoming + i), _mm512_maskz_loadu_ps(m, reference + i));
+        _mm512_mask_storeu_ps(value + i, m,
+                              _mm512_add_ps(_mm512_maskz_loadu_ps(m, value + i), _mm512_mul_ps(delta, w)));
+    }
+}
+
+GA__AVX512_FUNCTION void ga__mix_add_slerp_avx512(float* value, const float* incoming, const float* reference,
+                                                  const uint32_t* at, float weight, uint32_t count) {
+    ga__slerp_coefficients c;
+    ga__slerp_coefficients_init(weight, &c);
+    for (uint32_t i = 0; i < count; i += 16) {
+        const uint32_t lanes = count - i < 16 ? count - i : 16;
+        __m512 in[4], ref[4], a[4], q[4], work[4];
+        ga__gather_quats_x16(incoming, at + i, lanes, in);
+        ga__gather_quats_x16(reference, at + i, lanes, ref);
+        ga__quat_multiply_x16(ref, in, work);
+        if (weight == 1.0f) {
+            for (int k = 0; k < 4; k++) a[k] = work[k];
+        } else {
+            a[0] = a[1] = a[2] = _mm512_setzero_ps();
+            a[3] = _mm512_set1_ps(1.0f);
+            ga__slerp_flat_x16(a, work, &c, ga__first_lanes_x16(lanes));
+        }
+        ga__gather_quats_x16(value, at + i, lanes, q);
+        ga__quat_multiply_x16(q, a, work);
+        ga__store_quats_x16(work[0], work[1], work[2], work[3], at + i, lanes, value);
+    }
+}
+
 #    ifdef GA__KERNELS_AVX2
 const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         "avx512",
@@ -283,7 +439,15 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_additive_slerp_avx2,
                                         ga__mix_apply_lerp_avx2,
                                         ga__mix_apply_slerp_avx2,
-                                        NULL};
+                                        NULL,
+                                        ga__mix_blend_lerp_avx512,
+                                        ga__mix_blend_slerp_avx512,
+                                        ga__mix_add_lerp_avx512,
+                                        ga__mix_add_slerp_avx512,
+                                        ga__mix_accumulate_additive_lerp_scalar,
+                                        ga__mix_accumulate_additive_slerp_scalar,
+                                        ga__mix_combine_lerp_scalar,
+                                        ga__mix_combine_slerp_scalar};
 #    else /* built with GA_NO_AVX2: the scalar blend */
 const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         "avx512",
@@ -296,7 +460,15 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_additive_slerp_scalar,
                                         ga__mix_apply_lerp_scalar,
                                         ga__mix_apply_slerp_scalar,
-                                        NULL};
+                                        NULL,
+                                        ga__mix_blend_lerp_avx512,
+                                        ga__mix_blend_slerp_avx512,
+                                        ga__mix_add_lerp_avx512,
+                                        ga__mix_add_slerp_avx512,
+                                        ga__mix_accumulate_additive_lerp_scalar,
+                                        ga__mix_accumulate_additive_slerp_scalar,
+                                        ga__mix_combine_lerp_scalar,
+                                        ga__mix_combine_slerp_scalar};
 #    endif
 #    undef GA__AVX512_INLINE
 #    undef GA__AVX512_FUNCTION
