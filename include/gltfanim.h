@@ -644,7 +644,22 @@ typedef struct ga_runtime_options {
     uint64_t max_memory_ratio;     /* default: 8, as ga_limits.max_memory_ratio (used when max_bytes is 0) */
     uint32_t kernel_path;          /* ga_kernel_path of ga_rig_create (default: GA_KERNEL_PATH_AUTO); one the
                                     * build or CPU lacks fails with GA_ERROR_UNSUPPORTED. Clips use their rig's. */
+    uint32_t clip_keys;            /* ga_clip_keys of ga_clip_create / ga_clip_create_from_raw
+                                    * (default: GA_CLIP_KEYS_FLOAT); another value: GA_ERROR_INVALID_ARGUMENT */
 } ga_runtime_options;
+
+/* How a runtime clip keeps its key values in memory (ga_runtime_options.clip_keys). */
+typedef enum ga_clip_keys {
+    GA_CLIP_KEYS_FLOAT = 0,   /* the keys as float32, sampled exactly per glTF Appendix C */
+    GA_CLIP_KEYS_COMPACT = 1  /* LINEAR and STEP translations, rotations and scales quantized and sampled
+                                 without expanding them, 6 bytes per key: rotations in smallest-three
+                                 form (15 bits per component, normalized first; within 1.5e-4 rad of the
+                                 key), translations and scales 16 bits per component over the track's
+                                 range (within range / 65534 / 2 per component, plus float rounding).
+                                 Weights, CUBICSPLINE and pointer-property tracks stay float. A compact
+                                 track with a NaN or infinite value fails the clip with
+                                 GA_ERROR_INVALID_DATA (COMPACT_KEY_NOT_FINITE). */
+} ga_clip_keys;
 
 /* Builds the rig of every node of the document: slots in level order (every root, then their
  * children, and so on; parents always first), rest pose (static TRS, a static matrix decomposed),
@@ -816,6 +831,21 @@ GA_API void ga_clip_free(ga_clip* clip);       /* clip may be NULL */
 GA_API float ga_clip_duration(const ga_clip* clip);
 GA_API uint32_t ga_clip_track_count(const ga_clip* clip);
 GA_API const ga_rig* ga_clip_rig(const ga_clip* clip);
+
+/* Memory of a clip's keys, per pose bank (ga_bank: translation, rotation, scale, weights, property).
+ * Bytes per key of a bank: value_bytes / keys. */
+typedef struct ga_clip_memory {
+    uint32_t clip_keys;                    /* ga_clip_keys the clip was built with */
+    uint64_t total_bytes;                  /* the clip's one allocation */
+    uint64_t time_bytes;                   /* key times (one array per set of equal times) */
+    uint64_t range_bytes;                  /* compact clips: the translations' and scales' ranges */
+    uint64_t keys[GA_BANK_COUNT];          /* keys of the tracks writing each bank (sum over tracks) */
+    uint64_t value_bytes[GA_BANK_COUNT];   /* bytes of those keys' values (CUBICSPLINE with tangents) */
+    uint64_t compact_keys[GA_BANK_COUNT];  /* how many of those keys are quantized (6 bytes each) */
+} ga_clip_memory;
+
+/* Fills *out. GA_ERROR_INVALID_ARGUMENT when clip or out is NULL. */
+GA_API ga_result ga_clip_memory_get(const ga_clip* clip, ga_clip_memory* out);
 
 /* How a target's values combine (for mixing). */
 typedef enum ga_value_kind {

@@ -591,6 +591,7 @@ static ga_result ga__clip_build(ga__clip_builder* b, uint64_t max_bytes, ga_clip
     memset(clip, 0, sizeof *clip);
     clip->allocator = b->allocator;
     clip->rig = b->rig;
+    clip->bytes = layout.size;
     ga__place_tracks(b, clip, (ga__track*)(block + tracks_at), (ga__time_group*)(block + groups_at),
                      (float*)(block + times_at));
     ga__interleave(b, clip, (ga__track*)(block + tracks_at), (ga__time_group*)(block + groups_at),
@@ -609,10 +610,18 @@ ga_result ga_clip_create_from_raw(const ga_rig* rig, const ga_raw_clip* raw, con
     if (!out_clip) return GA_ERROR_INVALID_ARGUMENT;
     *out_clip = NULL;
     if (!rig || !raw || (raw->track_count && !raw->tracks)) return GA_ERROR_INVALID_ARGUMENT;
+    const uint32_t clip_keys = options ? options->clip_keys : GA_CLIP_KEYS_FLOAT;
+    if (clip_keys > GA_CLIP_KEYS_COMPACT) return GA_ERROR_INVALID_ARGUMENT;
     ga__clip_builder builder;
     ga_result result = ga__clip_builder_init(&builder, rig, raw, options);
     if (result == GA_SUCCESS) result = ga__clip_build(&builder, options ? options->max_bytes : 0, out_clip);
     ga__clip_builder_free(&builder);
+    if (result == GA_SUCCESS && clip_keys == GA_CLIP_KEYS_COMPACT) { /* quantized from the float clip's layout */
+        ga_clip* compact = NULL;
+        result = ga__clip_compact(*out_clip, options, &compact);
+        ga_clip_free(*out_clip);
+        *out_clip = compact;
+    }
     return result;
 }
 

@@ -80,8 +80,8 @@ typedef struct ga__track {
     uint8_t bank;          /* ga_bank: selects the pose array */
     uint8_t kind;          /* ga__track_kind */
     uint8_t normalize;     /* 1 for rotations: results are renormalized */
-    uint8_t padding;
-    uint32_t channel; /* channel index in the document animation */
+    uint8_t compact;       /* 1: quantized keys in a compact batch of a GA_CLIP_KEYS_COMPACT clip (values NULL) */
+    uint32_t channel;      /* channel index in the document animation */
 } ga__track;
 
 /* How a batch of tracks of one time group is evaluated: one loop per batch, no per-track dispatch
@@ -90,8 +90,16 @@ typedef enum ga__batch_type {
     GA__BATCH_TRACKS = 0, /* tracks[first .. first + count): per-track evaluation (STEP, weights, cubic) */
     GA__BATCH_LERP3,      /* LINEAR translations or scales of consecutive slots: `count` floats, contiguous
                               * both in each key and in the pose bank (from `target`) */
-    GA__BATCH_SLERP       /* LINEAR rotations: `count` quaternions stored per key as x[count] y[count]
+    GA__BATCH_SLERP,      /* LINEAR rotations: `count` quaternions stored per key as x[count] y[count]
                               * z[count] w[count]; quaternion i goes to pose.rotations + targets[i] */
+    /* GA_CLIP_KEYS_COMPACT (clip_compact.c, sample_compact.c): `offset` counts int16 lanes inside the
+     * group's compact key. */
+    GA__BATCH_COMPACT_LERP3,        /* LINEAR translations or scales as LERP3: `count` lanes, value i = mid[i] +
+                              * lane[i] * step[i] with mid, step at the clip's compact_ranges + range */
+    GA__BATCH_COMPACT_STEP3,        /* STEP translations or scales: as COMPACT_LERP3, key k held */
+    GA__BATCH_COMPACT_SLERP,        /* LINEAR rotations as SLERP: `count` smallest-three rotations as lanes
+                              * a[count] b[count] c[count] (ga__compact_rotation) */
+    GA__BATCH_COMPACT_STEP_ROTATION /* STEP rotations: as COMPACT_SLERP, key k held (normalized) */
 } ga__batch_type;
 
 typedef struct ga__batch {
@@ -101,6 +109,7 @@ typedef struct ga__batch {
     uint32_t target; /* LERP3: float offset in pose bank `bank`; SLERP: first entry of the
                               * clip's slerp_targets */
     uint32_t bank;   /* LERP3: ga_bank (translation or scale) */
+    uint32_t range;  /* COMPACT_LERP3 / STEP3: first float of mid[count], step[count] in compact_ranges */
 } ga__batch;
 
 /* Tracks with identical key times (the same input accessor, or equal contents) share one key search
@@ -115,8 +124,10 @@ typedef struct ga__time_group {
     uint32_t track_count;
     uint32_t first_batch;
     uint32_t batch_count;
-    uint32_t uniform;      /* 1: key k is found in O(1) from (time - first) * inverse_spacing */
-    float inverse_spacing; /* (key_count - 1) / (last - first), when uniform */
+    uint32_t uniform;            /* 1: key k is found in O(1) from (time - first) * inverse_spacing */
+    float inverse_spacing;       /* (key_count - 1) / (last - first), when uniform */
+    const int16_t* compact_keys; /* GA_CLIP_KEYS_COMPACT: key k at compact_keys + k * compact_lanes */
+    uint32_t compact_lanes;      /* int16 lanes per key of the compact batches (0: none) */
 } ga__time_group;
 
 /* Floats of the pose that no track writes: copied from the rest pose by ga_sample. */
@@ -141,7 +152,27 @@ struct ga_clip {
     const uint32_t* slerp_targets; /* per LINEAR rotation track: float offset in pose.rotations */
     const ga__rest_span* rest_spans;
     const ga_clip_target* targets; /* track_count, the public list (ga_clip_targets) */
+    uint32_t clip_keys;            /* ga_clip_keys */
+    uint64_t bytes;                /* the one allocation */
+    uint64_t range_floats;         /* compact_ranges floats */
+    const float* compact_ranges;   /* compact translations and scales: per batch mid[count], step[count] */
 };
+
+/* ---- compact clips (GA_CLIP_KEYS_COMPACT) ---- */
+
+/* A rotation key in smallest-three form, three int16 lanes: the top 15 bits of lane j are the
+ * component s_j (|s_j| <= 16383) of the j-th of the three components other than the largest, in
+ * x y z w order, worth s_j / (16383 sqrt 2); lane a's low bit is bit 0 of the largest's index, lane
+ * b's bit 1, lane c's the largest's sign (1: negative). The largest is sqrt(1 - a^2 - b^2 - c^2). */
+#define GA__COMPACT_ROTATION_SCALE (0.70710678118654752440f / 32766.0f) /* a lane with its low bit cleared, to float */
+#define GA__COMPACT_ROTATION_MAX 16383
+#define GA__COMPACT_VECTOR_MAX 32767 /* translation and scale lanes are in [-32767, 32767] */
+
+/* The compact clip of a float clip built by clip.c (the float clip is left as it is). */
+ga_result ga__clip_compact(const ga_clip* source, const ga_runtime_options* options, ga_clip** out_clip);
+/* Evaluates one GA__BATCH_COMPACT_* batch of `group` at key k (exact: k as-is; else k -> k+1 at u). */
+void ga__sample_compact_batch(const ga_clip* clip, const ga__time_group* group, const ga__batch* batch, uint32_t k,
+                              int exact, float u, float* const* banks, const struct ga__kernels* kernels);
 
 /* The arrays of a pose by bank. */
 static inline void ga__pose_banks(const ga_pose* pose, float* banks[GA_BANK_COUNT]) {

@@ -201,6 +201,12 @@ static void ga__sample_with(const ga_clip* clip, float time, uint32_t* cursor, u
                 for (; track < last; track++) ga__eval_track(track, &span, targets[track->bank] + track->target);
                 break;
             }
+            case GA__BATCH_COMPACT_LERP3:
+            case GA__BATCH_COMPACT_STEP3:
+            case GA__BATCH_COMPACT_SLERP:
+            case GA__BATCH_COMPACT_STEP_ROTATION:
+                ga__sample_compact_batch(clip, group, batch, span.k, span.exact, span.u, targets, kernels);
+                break;
             }
         }
     }
