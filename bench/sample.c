@@ -1,8 +1,8 @@
 /* Sampling benchmark: ns per node per sample for ga_sample alone and ga_sample + ga_pose_world,
  * sequential playback (1/60 s steps, wrapping at the clip end) and random times, with 1 instance and
  * with 1000 instances sharing one clip (each with its own pose, cursor and world matrices).
- *   bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--threads N] [--seq-only] [--pointer] [--json]
- *   [CORPUS_DIR]
+ *   bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--threads N] [--seq-only] [--pointer]
+ *   [--compact] [--json] [CORPUS_DIR]
  *   (CORPUS_DIR defaults to ../shared/corpus, relative to the current directory; --help explains)
  * Assets: the corpus' CesiumMan, pab run and the pab character's 15 s atlas clip (animation 0), a generated 67-node character-like rig
  * with a 60 s clip at 30 fps, and a generated 1000-node rig (10 s at 30 fps); every generated node
@@ -26,7 +26,7 @@ enum { RANDOM_TIMES = 4096, MAX_REPEATS = 99, MANY = 1000 };
 
 static const char usage[] =
     "usage: bench_sample [--reps N] [--samples N] [--only TEXT] [--kernel PATH] [--threads N] [--seq-only] [--pointer] "
-    "[--json] [CORPUS_DIR]\n"
+    "[--compact] [--json] [CORPUS_DIR]\n"
     "  --reps N       median of N measurements per cell (default 5)\n"
     "  --samples N    node samples per measurement (default 3e6; small values for callgrind)\n"
     "  --only TEXT    only the assets whose label contains TEXT\n"
@@ -36,6 +36,8 @@ static const char usage[] =
     "  --threads N    instead of the table: 1000 instances, seq + world, through ga_sample_world_batch on 1 and\n"
     "                 on N pthreads (disjoint instance ranges), wall time per frame, and the scaling\n"
     "  --seq-only     skip the random-time cells (they print 0): instruction counts of playback under callgrind\n"
+    "  --compact      every cell also with the clip built with GA_CLIP_KEYS_COMPACT, right after the float one,\n"
+    "                 and the ratio compact / float\n"
     "  --json         one JSON object on stdout (CPU model, kernel path, ns per node per cell) instead of the table\n"
     "  CORPUS_DIR     the shared corpus (default ../shared/corpus)\n";
 
@@ -49,6 +51,7 @@ static int pointer_case = 0;
 static int json_rows = 0;
 static int seq_only = 0;     /* --seq-only: skip the random-time cells (they print 0) */
 static int thread_count = 0; /* --threads: the batch scaling rows instead of the table */
+static int compact_case = 0; /* --compact: every cell also with GA_CLIP_KEYS_COMPACT */
 
 typedef struct instance {
     ga_pose pose;
@@ -63,6 +66,7 @@ typedef struct bench_asset {
     ga_document* doc;
     ga_rig* rig;
     ga_clip* clip;
+    ga_clip* compact; /* --compact: the same animation with GA_CLIP_KEYS_COMPACT */
 } bench_asset;
 
 static double now_seconds(void) {
@@ -285,7 +289,9 @@ static void bench_row(const bench_asset* a, const float* randoms) {
             fputs("out of memory\n", stderr);
             exit(1);
         }
-    double v[8];
+    double v[8], w[8] = {0}; /* float clip, compact clip (--compact) */
+    bench_asset compact = *a;
+    compact.clip = a->compact;
     for (int m = 0; m < 4; m++) {
         if (seq_only && m >= 2) {
             v[m] = v[4 + m] = 0.0;
@@ -293,7 +299,9 @@ static void bench_row(const bench_asset* a, const float* randoms) {
         }
         run_config c = {m >= 2, m % 2, randoms};
         v[m] = measure(a, many, 1, &c);
+        if (a->compact) w[m] = measure(&compact, many, 1, &c); /* interleaved with the float cells */
         v[4 + m] = measure(a, many, MANY, &c);
+        if (a->compact) w[4 + m] = measure(&compact, many, MANY, &c);
     }
     if (json_output) {
         static const char* const cells[8] = {"1_seq",  "1_seq_world",  "1_rnd",  "1_rnd_world",
@@ -303,11 +311,24 @@ static void bench_row(const bench_asset* a, const float* randoms) {
         printf(",\"nodes\":%u,\"tracks\":%u,\"duration_s\":%.3f,\"ns_per_node\":{", ga_rig_node_count(a->rig),
                ga_clip_track_count(a->clip), (double)duration);
         for (int m = 0; m < 8; m++) printf("%s\"%s\":%.3f", m ? "," : "", cells[m], v[m]);
+        if (a->compact) {
+            printf("},\"compact_ns_per_node\":{");
+            for (int m = 0; m < 8; m++) printf("%s\"%s\":%.3f", m ? "," : "", cells[m], w[m]);
+            printf("},\"compact_ratio\":{");
+            for (int m = 0; m < 8; m++) printf("%s\"%s\":%.3f", m ? "," : "", cells[m], v[m] > 0 ? w[m] / v[m] : 0.0);
+        }
         printf("}}");
     } else {
         printf("| %-24s | %5u | %6u | %6.2f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f |\n",
                a->label, ga_rig_node_count(a->rig), ga_clip_track_count(a->clip), (double)duration, v[0], v[1], v[2],
                v[3], v[4], v[5], v[6], v[7]);
+        if (a->compact) {
+            printf("| %-24s | %5s | %6s | %6s | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f | %6.1f |\n",
+                   "  compact keys", "", "", "", w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]);
+            printf("| %-24s | %5s | %6s | %6s |", "  compact / float", "", "", "");
+            for (int m = 0; m < 8; m++) printf(" %6.3f |", v[m] > 0 ? w[m] / v[m] : 0.0);
+            printf("\n");
+        }
     }
     fflush(stdout);
     for (int i = 0; i < MANY; i++) instance_free(&many[i]);
@@ -430,10 +451,16 @@ static int asset_open(bench_asset* a, const char* label, ga_document* doc) {
         fprintf(stderr, "skipping %s\n", label);
         return 0;
     }
+    options.clip_keys = GA_CLIP_KEYS_COMPACT;
+    if (compact_case && ga_clip_create(doc, a->rig, 0, &options, &a->compact) != GA_SUCCESS) {
+        fprintf(stderr, "skipping %s (no compact clip)\n", label);
+        return 0;
+    }
     return 1;
 }
 
 static void asset_close(bench_asset* a) {
+    ga_clip_free(a->compact);
     ga_clip_free(a->clip);
     ga_rig_free(a->rig);
     ga_document_free(a->doc);
@@ -608,7 +635,7 @@ static void bench_pointer_case(int nodes, double seconds) {
     } else {
         static instance many[MANY];
         double ns[2][2]; /* [clip][1 or 1000 instances] */
-        bench_asset a = {label, doc, rig, clips[1]};
+        bench_asset a = {label, doc, rig, clips[1], NULL};
         for (int c = 0; c < 2; c++) {
             a.clip = clips[c];
             for (int i = 0; i < MANY; i++)
@@ -681,6 +708,8 @@ int main(int argc, char** argv) {
             json_output = 1;
         } else if (!strcmp(argv[i], "--pointer")) {
             pointer_case = 1;
+        } else if (!strcmp(argv[i], "--compact")) {
+            compact_case = 1;
         } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             fputs(usage, stdout);
             return 0;

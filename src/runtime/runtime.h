@@ -164,7 +164,6 @@ struct ga_clip {
  * component s_j (|s_j| <= 16383) of the j-th of the three components other than the largest, in
  * x y z w order, worth s_j / (16383 sqrt 2); lane a's low bit is bit 0 of the largest's index, lane
  * b's bit 1, lane c's the largest's sign (1: negative). The largest is sqrt(1 - a^2 - b^2 - c^2). */
-#define GA__COMPACT_ROTATION_SCALE (0.70710678118654752440f / 32766.0f) /* a lane with its low bit cleared, to float */
 #define GA__COMPACT_ROTATION_MAX 16383
 #define GA__COMPACT_VECTOR_MAX 32767 /* translation and scale lanes are in [-32767, 32767] */
 

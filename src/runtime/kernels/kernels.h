@@ -84,6 +84,23 @@ typedef void (*ga__mix_apply_fn)(float* value, const float* original, const floa
 typedef void (*ga__world_x8_fn)(const int32_t* parents, uint32_t count, const float* const* translations,
                                 const float* const* rotations, const float* const* scales, float* const* outs);
 
+/* ---- GA_CLIP_KEYS_COMPACT keys (runtime/clip_compact.c) ---- */
+
+/* A smallest-three rotation lane (runtime.h) with its low bit cleared, to float: the lane times this. */
+#define GA__COMPACT_ROTATION_SCALE (0.70710678118654752440f / 32766.0f)
+
+/* Rotations [first, first + n) of one key's lanes a[count] b[count] c[count] decoded to x[n] y[n] z[n]
+ * w[n] at out: a, b, c = lane (low bit cleared) * GA__COMPACT_ROTATION_SCALE, the largest component
+ * sqrt(max(0, 1 - ((a a + b b) + c c))), negated by lane c's low bit, placed by the index in the low
+ * bits of lanes a and b. */
+typedef void (*ga__compact_rotations_fn)(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n, float* out);
+
+/* `count` compact translation or scale floats of two keys: value i = mid[i] + (float)lane[i] * step[i]
+ * (ranges = mid[count], then step[count]); exact: out = key0's values (key1 is not read), else the lerp
+ * of ga__lerp_run_fn from key0's to key1's values at u. */
+typedef void (*ga__compact_lerp_fn)(const float* ranges, const int16_t* key0, const int16_t* key1, uint32_t count,
+                                    int exact, float u, float* out);
+
 typedef struct ga__kernels {
     ga__simd simd;
     const char* name; /* "scalar", "sse2", "avx2", "avx512" */
@@ -94,6 +111,8 @@ typedef struct ga__kernels {
     ga__mix_additive_fn mix_additive_lerp, mix_additive_slerp;
     ga__mix_apply_fn mix_apply_lerp, mix_apply_slerp;
     ga__world_x8_fn world_x8; /* NULL: batches run `world` per instance */
+    ga__compact_rotations_fn compact_rotations;
+    ga__compact_lerp_fn compact_lerp;
 } ga__kernels;
 
 /* Mixer kernels shared by several tables: SSE2 runs the scalar ones, AVX-512 the AVX2 ones (the blend
@@ -110,6 +129,9 @@ typedef struct ga__kernels {
     void ga__mix_apply_slerp_##suffix(float* value, const float* original, const float* additive, float* cumulative,   \
                                       float* cumulative_additive, uint32_t count);
 GA__MIX_DECLARE(scalar)
+void ga__compact_rotations_scalar(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n, float* out);
+void ga__compact_lerp_scalar(const float* ranges, const int16_t* key0, const int16_t* key1, uint32_t count, int exact,
+                             float u, float* out);
 
 extern const ga__kernels ga__kernels_scalar;
 #ifdef GA__KERNELS_SSE2
@@ -117,6 +139,9 @@ extern const ga__kernels ga__kernels_sse2;
 #endif
 #ifdef GA__KERNELS_AVX2
 GA__MIX_DECLARE(avx2)
+void ga__compact_rotations_avx2(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n, float* out);
+void ga__compact_lerp_avx2(const float* ranges, const int16_t* key0, const int16_t* key1, uint32_t count, int exact,
+                           float u, float* out);
 extern const ga__kernels ga__kernels_avx2;
 #endif
 #ifdef GA__KERNELS_AVX512

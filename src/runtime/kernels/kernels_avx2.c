@@ -770,6 +770,89 @@ GA__AVX2_SHARED void ga__mix_apply_slerp_avx2(float* value, const float* origina
 }
 #    undef GA__QUAT_STEPS
 
+/* ---- GA_CLIP_KEYS_COMPACT keys: ga__compact_rotations_scalar and ga__compact_lerp_scalar 8 at a time ---- */
+
+/* 8 int16 lanes (low bit cleared when `mask` is ~1) as floats. */
+GA__AVX2_INLINE __m256 ga__lanes_to_float_x8(__m128i lanes) { return _mm256_cvtepi32_ps(_mm256_cvtepi16_epi32(lanes)); }
+
+GA__AVX2_INLINE void ga__compact_rotations_x8(const int16_t* la, const int16_t* lb, const int16_t* lc, uint32_t n,
+                                              float* out) {
+    const __m128i clear = _mm_set1_epi16(~1), low = _mm_set1_epi16(1);
+    const __m128i ia = _mm_loadu_si128((const __m128i*)la), ib = _mm_loadu_si128((const __m128i*)lb),
+                  ic = _mm_loadu_si128((const __m128i*)lc);
+    const __m256 scale = _mm256_set1_ps(GA__COMPACT_ROTATION_SCALE);
+    const __m256 a = _mm256_mul_ps(ga__lanes_to_float_x8(_mm_and_si128(ia, clear)), scale);
+    const __m256 b = _mm256_mul_ps(ga__lanes_to_float_x8(_mm_and_si128(ib, clear)), scale);
+    const __m256 c = _mm256_mul_ps(ga__lanes_to_float_x8(_mm_and_si128(ic, clear)), scale);
+    const __m256 rest =
+        _mm256_sub_ps(_mm256_set1_ps(1.0f),
+                      _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a, a), _mm256_mul_ps(b, b)), _mm256_mul_ps(c, c)));
+    const __m256 root = _mm256_sqrt_ps(_mm256_max_ps(rest, _mm256_setzero_ps()));
+    const __m256i sign = _mm256_slli_epi32(_mm256_cvtepi16_epi32(_mm_and_si128(ic, low)), 31);
+    const __m256 d = _mm256_xor_ps(root, _mm256_castsi256_ps(sign));
+    const __m256i largest =
+        _mm256_cvtepi16_epi32(_mm_or_si128(_mm_and_si128(ia, low), _mm_slli_epi16(_mm_and_si128(ib, low), 1)));
+    const __m256 is0 = _mm256_castsi256_ps(_mm256_cmpeq_epi32(largest, _mm256_setzero_si256()));
+    const __m256 is1 = _mm256_castsi256_ps(_mm256_cmpeq_epi32(largest, _mm256_set1_epi32(1)));
+    const __m256 is2 = _mm256_castsi256_ps(_mm256_cmpeq_epi32(largest, _mm256_set1_epi32(2)));
+    const __m256 is3 = _mm256_castsi256_ps(_mm256_cmpeq_epi32(largest, _mm256_set1_epi32(3)));
+    _mm256_storeu_ps(out, _mm256_blendv_ps(a, d, is0));
+    _mm256_storeu_ps(out + n, _mm256_blendv_ps(_mm256_blendv_ps(b, d, is1), a, is0));
+    _mm256_storeu_ps(out + 2 * (size_t)n, _mm256_blendv_ps(_mm256_blendv_ps(c, d, is2), b, _mm256_or_ps(is0, is1)));
+    _mm256_storeu_ps(out + 3 * (size_t)n, _mm256_blendv_ps(c, d, is3));
+}
+
+GA__AVX2_SHARED void ga__compact_rotations_avx2(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n,
+                                                float* out) {
+    const int16_t* la = lanes + first;
+    const int16_t* lb = lanes + count + first;
+    const int16_t* lc = lanes + 2 * (size_t)count + first;
+    if (n < 8) {
+        ga__compact_rotations_scalar(lanes, count, first, n, out);
+        return;
+    }
+    uint32_t i = 0;
+    for (; i + 8 <= n; i += 8) ga__compact_rotations_x8(la + i, lb + i, lc + i, n, out + i);
+    if (i < n) { /* the last 8 again: each output is decoded from its own lanes only */
+        i = n - 8;
+        ga__compact_rotations_x8(la + i, lb + i, lc + i, n, out + i);
+    }
+}
+
+/* mid + lane * step for 8 floats. */
+GA__AVX2_INLINE __m256 ga__compact_values_x8(const int16_t* key, __m256 mid, __m256 step) {
+    return _mm256_add_ps(mid, _mm256_mul_ps(ga__lanes_to_float_x8(_mm_loadu_si128((const __m128i*)key)), step));
+}
+
+GA__AVX2_INLINE void ga__compact_lerp_x8(const float* mid, const float* step, const int16_t* key0, const int16_t* key1,
+                                         int exact, __m256 u, float* out) {
+    const __m256 m = _mm256_loadu_ps(mid), s = _mm256_loadu_ps(step);
+    const __m256 v0 = ga__compact_values_x8(key0, m, s);
+    if (exact) {
+        _mm256_storeu_ps(out, v0);
+        return;
+    }
+    const __m256 v1 = ga__compact_values_x8(key1, m, s);
+    _mm256_storeu_ps(out, _mm256_add_ps(v0, _mm256_mul_ps(u, _mm256_sub_ps(v1, v0))));
+}
+
+GA__AVX2_SHARED void ga__compact_lerp_avx2(const float* ranges, const int16_t* key0, const int16_t* key1,
+                                           uint32_t count, int exact, float u, float* out) {
+    if (count < 8) {
+        ga__compact_lerp_scalar(ranges, key0, key1, count, exact, u, out);
+        return;
+    }
+    const float* mid = ranges;
+    const float* step = ranges + count;
+    const __m256 uu = _mm256_set1_ps(u);
+    uint32_t i = 0;
+    for (; i + 8 <= count; i += 8) ga__compact_lerp_x8(mid + i, step + i, key0 + i, key1 + i, exact, uu, out + i);
+    if (i < count) { /* the last 8 again (out does not alias the keys) */
+        i = count - 8;
+        ga__compact_lerp_x8(mid + i, step + i, key0 + i, key1 + i, exact, uu, out + i);
+    }
+}
+
 #    undef GA__AVX2_INLINE
 #    undef GA__AVX2_FUNCTION
 #    undef GA__AVX2_SHARED
@@ -785,5 +868,7 @@ const ga__kernels ga__kernels_avx2 = {GA__SIMD_AVX2,
                                       ga__mix_additive_slerp_avx2,
                                       ga__mix_apply_lerp_avx2,
                                       ga__mix_apply_slerp_avx2,
-                                      ga__world_x8_avx2};
+                                      ga__world_x8_avx2,
+                                      ga__compact_rotations_avx2,
+                                      ga__compact_lerp_avx2};
 #endif /* GA__KERNELS_AVX2 */

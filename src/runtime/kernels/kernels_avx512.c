@@ -270,7 +270,9 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_additive_slerp_avx2,
                                         ga__mix_apply_lerp_avx2,
                                         ga__mix_apply_slerp_avx2,
-                                        NULL};
+                                        NULL,
+                                        ga__compact_rotations_avx2,
+                                        ga__compact_lerp_avx2};
 #    else /* built with GA_NO_AVX2: the scalar blend */
 const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         "avx512",
@@ -283,7 +285,9 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_additive_slerp_scalar,
                                         ga__mix_apply_lerp_scalar,
                                         ga__mix_apply_slerp_scalar,
-                                        NULL};
+                                        NULL,
+                                        ga__compact_rotations_scalar,
+                                        ga__compact_lerp_scalar};
 #    endif
 #    undef GA__AVX512_INLINE
 #    undef GA__AVX512_FUNCTION

@@ -139,6 +139,41 @@ void ga__mix_apply_slerp_scalar(float* value, const float* original, const float
     }
 }
 
+/* ---- GA_CLIP_KEYS_COMPACT keys (see ga__compact_rotations_fn, ga__compact_lerp_fn) ---- */
+
+void ga__compact_rotations_scalar(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n, float* out) {
+    const int16_t* la = lanes + first;
+    const int16_t* lb = lanes + count + first;
+    const int16_t* lc = lanes + 2 * (size_t)count + first;
+    for (uint32_t i = 0; i < n; i++) {
+        const float a = (float)(int16_t)(la[i] & ~1) * GA__COMPACT_ROTATION_SCALE;
+        const float b = (float)(int16_t)(lb[i] & ~1) * GA__COMPACT_ROTATION_SCALE;
+        const float c = (float)(int16_t)(lc[i] & ~1) * GA__COMPACT_ROTATION_SCALE;
+        const float rest = 1.0f - ((a * a + b * b) + c * c);
+        const float root = sqrtf(rest > 0.0f ? rest : 0.0f);
+        const float d = (lc[i] & 1) ? -root : root;
+        const int largest = (la[i] & 1) | ((lb[i] & 1) << 1);
+        out[i] = largest == 0 ? d : a;
+        out[n + i] = largest == 0 ? a : largest == 1 ? d : b;
+        out[2 * (size_t)n + i] = largest <= 1 ? b : largest == 2 ? d : c;
+        out[3 * (size_t)n + i] = largest == 3 ? d : c;
+    }
+}
+
+void ga__compact_lerp_scalar(const float* restrict ranges, const int16_t* restrict key0, const int16_t* restrict key1,
+                             uint32_t count, int exact, float u, float* restrict out) {
+    const float* mid = ranges;
+    const float* step = ranges + count;
+    if (exact) {
+        for (uint32_t i = 0; i < count; i++) out[i] = mid[i] + (float)key0[i] * step[i];
+        return;
+    }
+    for (uint32_t i = 0; i < count; i++) {
+        const float v0 = mid[i] + (float)key0[i] * step[i], v1 = mid[i] + (float)key1[i] * step[i];
+        out[i] = v0 + u * (v1 - v0);
+    }
+}
+
 const ga__kernels ga__kernels_scalar = {GA__SIMD_SCALAR,
                                         "scalar",
                                         ga__lerp_run_scalar,
@@ -150,4 +185,6 @@ const ga__kernels ga__kernels_scalar = {GA__SIMD_SCALAR,
                                         ga__mix_additive_slerp_scalar,
                                         ga__mix_apply_lerp_scalar,
                                         ga__mix_apply_slerp_scalar,
-                                        NULL};
+                                        NULL,
+                                        ga__compact_rotations_scalar,
+                                        ga__compact_lerp_scalar};

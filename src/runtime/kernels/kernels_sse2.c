@@ -217,5 +217,7 @@ const ga__kernels ga__kernels_sse2 = {GA__SIMD_SSE2,
                                       ga__mix_additive_slerp_scalar,
                                       ga__mix_apply_lerp_scalar,
                                       ga__mix_apply_slerp_scalar,
-                                      NULL};
+                                      NULL,
+                                      ga__compact_rotations_scalar,
+                                      ga__compact_lerp_scalar};
 #endif /* GA__KERNELS_SSE2 */
