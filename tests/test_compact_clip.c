@@ -26,8 +26,8 @@ static const double ROTATION_BOUND = 2.0 * 1.7320508075688772 / (16383.0 * 1.414
 typedef struct clip_pair {
     ga_clip* exact;   /* GA_CLIP_KEYS_FLOAT */
     ga_clip* compact; /* GA_CLIP_KEYS_COMPACT */
-    void* memory[2];
-    ga_pose pose[2];
+    void* memory[3];
+    ga_pose pose[3]; /* float, compact, compact on another kernel path */
 } clip_pair;
 
 static ga_result make_pair(const ga_rig* rig, const ga_raw_clip* raw, clip_pair* pair, ts_diags* diags) {
@@ -40,7 +40,7 @@ static ga_result make_pair(const ga_rig* rig, const ga_raw_clip* raw, clip_pair*
     options.clip_keys = GA_CLIP_KEYS_COMPACT;
     const ga_result result = ga_clip_create_from_raw(rig, raw, &options, &pair->compact);
     if (result != GA_SUCCESS) return result;
-    for (int i = 0; i < 2; i++) {
+    for (int i = 0; i < 3; i++) {
         const size_t bytes = ga_pose_bytes(rig);
         pair->memory[i] = aligned_alloc(16, (bytes + 15u) & ~(size_t)15u);
         assert_int_equal(ga_pose_init(rig, pair->memory[i], bytes, &pair->pose[i]), GA_SUCCESS);
@@ -51,8 +51,23 @@ static ga_result make_pair(const ga_rig* rig, const ga_raw_clip* raw, clip_pair*
 static void free_pair(clip_pair* pair) {
     ga_clip_free(pair->exact);
     ga_clip_free(pair->compact);
-    free(pair->memory[0]);
-    free(pair->memory[1]);
+    for (int i = 0; i < 3; i++) free(pair->memory[i]);
+}
+
+/* The compact clip at `time` gives the same bits on every kernel path as on the scalar one. */
+static void check_paths(const clip_pair* pair, float time) {
+    const ga_rig* rig = ga_clip_rig(pair->compact);
+    const size_t nodes = ga_rig_node_count(rig);
+    ga_pose* reference = (ga_pose*)&pair->pose[1];
+    ga_pose* other = (ga_pose*)&pair->pose[2];
+    ga__sample_using(pair->compact, time, NULL, reference, GA__SIMD_SCALAR);
+    for (int simd = GA__SIMD_SSE2; simd < GA__SIMD_COUNT; simd++) {
+        if (!ga__kernels_get(simd)) continue;
+        ga__sample_using(pair->compact, time, NULL, other, simd);
+        assert_memory_equal(reference->translations, other->translations, 3 * nodes * sizeof(float));
+        assert_memory_equal(reference->rotations, other->rotations, 4 * nodes * sizeof(float));
+        assert_memory_equal(reference->scales, other->scales, 3 * nodes * sizeof(float));
+    }
 }
 
 static const ga_raw_track* raw_track_of(const ga_raw_clip* raw, uint32_t channel) {
@@ -116,6 +131,7 @@ static vector_bounds* compute_bounds(const ga_clip* clip, const ga_raw_clip* raw
 /* Samples both clips at `time` and checks every target against its bound. */
 static void check_time(const clip_pair* pair, const ga_raw_clip* raw, const vector_bounds* bounds, float time,
                        pair_stats* stats) {
+    check_paths(pair, time);
     ga_sample(pair->exact, time, NULL, (ga_pose*)&pair->pose[0]);
     ga_sample(pair->compact, time, NULL, (ga_pose*)&pair->pose[1]);
     const ga_clip_target* targets = ga_clip_targets(pair->exact);
@@ -243,7 +259,7 @@ static void test_cesium_man_within_bound(void** state) {
 
 /* ---- synthetic raw clips on a rig of `nodes` nodes ---- */
 
-enum { NODES = 8, MAX_KEYS = 64 };
+enum { NODES = 12, MAX_KEYS = 64 };
 
 typedef struct synthetic {
     ga_document* doc;
@@ -257,8 +273,8 @@ typedef struct synthetic {
 static synthetic* synthetic_start(void) {
     synthetic* s = calloc(1, sizeof *s);
     rt_builder* b = calloc(1, sizeof *b);
-    s->doc = rt_load(b, "\"nodes\":[{\"children\":[1]},{\"children\":[2]},{},{},{},{},{},{}],"
-                        "\"scenes\":[{\"nodes\":[0,3,4,5,6,7]}]");
+    s->doc = rt_load(b, "\"nodes\":[{\"children\":[1]},{\"children\":[2]},{},{},{},{},{},{},{},{},{},{}],"
+                        "\"scenes\":[{\"nodes\":[0,3,4,5,6,7,8,9,10,11]}]");
     free(b);
     assert_int_equal(ga_rig_create(s->doc, NULL, &s->rig), GA_SUCCESS);
     s->raw.tracks = s->tracks;
@@ -360,7 +376,7 @@ static void test_rotation_index_boundaries_within_bound(void** state) {
         {0.57735f, 0.57735f, -0.57735f, 0.0001f},
     };
     const int n = (int)(sizeof cases / sizeof cases[0]);
-    for (int node = 0; node < 4; node++) { /* four LINEAR tracks: a slerp batch of 4 */
+    for (int node = 0; node < 11; node++) { /* LINEAR tracks: a slerp batch of 11 (8 lanes, then the last 8) */
         /* key 2j: a case, key 2j + 1: the midpoint to the next case on the short path, so that no
          * interval has keys 180 degrees apart (dot 0: the short path is undefined, either sampler may
          * go either way) */
@@ -380,7 +396,7 @@ static void test_rotation_index_boundaries_within_bound(void** state) {
                 for (int c = 0; c < 4; c++) v[8 * j + 4 + c] = -v[8 * j + 4 + c];
         }
     }
-    float* v = add_track(s, 4, GA_PATH_ROTATION, GA_INTERPOLATION_STEP, (uint32_t)n); /* compact STEP */
+    float* v = add_track(s, 11, GA_PATH_ROTATION, GA_INTERPOLATION_STEP, (uint32_t)n); /* compact STEP */
     for (int k = 0; k < n; k++) {
         memcpy(v + 4 * k, cases[n - 1 - k], 4 * sizeof(float));
         normalize(v + 4 * k);

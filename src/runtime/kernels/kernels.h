@@ -89,11 +89,10 @@ typedef void (*ga__world_x8_fn)(const int32_t* parents, uint32_t count, const fl
 /* A smallest-three rotation lane (runtime.h) with its low bit cleared, to float: the lane times this. */
 #define GA__COMPACT_ROTATION_SCALE (0.70710678118654752440f / 32766.0f)
 
-/* Rotations [first, first + n) of one key's lanes a[count] b[count] c[count] decoded to x[n] y[n] z[n]
- * w[n] at out: a, b, c = lane (low bit cleared) * GA__COMPACT_ROTATION_SCALE, the largest component
- * sqrt(max(0, 1 - ((a a + b b) + c c))), negated by lane c's low bit, placed by the index in the low
- * bits of lanes a and b. */
-typedef void (*ga__compact_rotations_fn)(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n, float* out);
+/* `count` LINEAR (or, exact, STEP) rotations between two keys' smallest-three lanes a[count] b[count]
+ * c[count] (runtime.h): each decoded (ga__compact_rotations_scalar), then ga__slerp_batch_fn on them. */
+typedef void (*ga__compact_slerp_fn)(const int16_t* a, const int16_t* b, uint32_t count, float u, int exact,
+                                     const uint32_t* targets, float* rotations);
 
 /* `count` compact translation or scale floats of two keys: value i = mid[i] + (float)lane[i] * step[i]
  * (ranges = mid[count], then step[count]); exact: out = key0's values (key1 is not read), else the lerp
@@ -110,9 +109,9 @@ typedef struct ga__kernels {
     ga__mix_fn mix_lerp, mix_slerp;
     ga__mix_additive_fn mix_additive_lerp, mix_additive_slerp;
     ga__mix_apply_fn mix_apply_lerp, mix_apply_slerp;
-    ga__world_x8_fn world_x8; /* NULL: batches run `world` per instance */
-    ga__compact_rotations_fn compact_rotations;
-    ga__compact_lerp_fn compact_lerp;
+    ga__world_x8_fn world_x8;           /* NULL: batches run `world` per instance */
+    ga__compact_slerp_fn compact_slerp; /* GA_CLIP_KEYS_COMPACT rotations */
+    ga__compact_lerp_fn compact_lerp;   /* GA_CLIP_KEYS_COMPACT translations and scales */
 } ga__kernels;
 
 /* Mixer kernels shared by several tables: SSE2 runs the scalar ones, AVX-512 the AVX2 ones (the blend
@@ -129,7 +128,32 @@ typedef struct ga__kernels {
     void ga__mix_apply_slerp_##suffix(float* value, const float* original, const float* additive, float* cumulative,   \
                                       float* cumulative_additive, uint32_t count);
 GA__MIX_DECLARE(scalar)
+/* Rotations [first, first + n) of one key's lanes a[count] b[count] c[count] decoded to x[n] y[n] z[n]
+ * w[n] at out: a, b, c = lane (low bit cleared) * GA__COMPACT_ROTATION_SCALE, the largest component
+ * sqrt(max(0, 1 - ((a a + b b) + c c))), negated by lane c's low bit, placed by the index in the low
+ * bits of lanes a and b. */
 void ga__compact_rotations_scalar(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n, float* out);
+void ga__compact_slerp_batch_scalar(const int16_t* a, const int16_t* b, uint32_t count, float u, int exact,
+                                    const uint32_t* targets, float* rotations);
+
+/* Rotations decoded per slerp call by ga__compact_slerp_chunks. */
+enum { GA__COMPACT_CHUNK = 128 };
+
+/* ga__compact_slerp_fn for a table without a fused kernel: decoded in even chunks (no short tail for
+ * the wide kernels) through a stack buffer, then `slerp`. */
+static inline void ga__compact_slerp_chunks(ga__slerp_batch_fn slerp, const int16_t* a, const int16_t* b,
+                                            uint32_t count, float u, int exact, const uint32_t* targets,
+                                            float* rotations) {
+    float qa[4 * GA__COMPACT_CHUNK], qb[4 * GA__COMPACT_CHUNK];
+    const uint32_t chunks = (count + GA__COMPACT_CHUNK - 1) / GA__COMPACT_CHUNK;
+    const uint32_t size = chunks ? (count + chunks - 1) / chunks : 0;
+    for (uint32_t first = 0; first < count; first += size) {
+        const uint32_t n = count - first < size ? count - first : size;
+        ga__compact_rotations_scalar(a, count, first, n, qa);
+        if (!exact) ga__compact_rotations_scalar(b, count, first, n, qb);
+        slerp(qa, exact ? qa : qb, n, u, exact, targets + first, rotations);
+    }
+}
 void ga__compact_lerp_scalar(const float* ranges, const int16_t* key0, const int16_t* key1, uint32_t count, int exact,
                              float u, float* out);
 
@@ -139,7 +163,8 @@ extern const ga__kernels ga__kernels_sse2;
 #endif
 #ifdef GA__KERNELS_AVX2
 GA__MIX_DECLARE(avx2)
-void ga__compact_rotations_avx2(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n, float* out);
+void ga__compact_slerp_batch_avx2(const int16_t* a, const int16_t* b, uint32_t count, float u, int exact,
+                                  const uint32_t* targets, float* rotations);
 void ga__compact_lerp_avx2(const float* ranges, const int16_t* key0, const int16_t* key1, uint32_t count, int exact,
                            float u, float* out);
 extern const ga__kernels ga__kernels_avx2;

@@ -108,17 +108,13 @@ GA__AVX2_INLINE void ga__store_quats_x8(__m256 x, __m256 y, __m256 z, __m256 w, 
     for (uint32_t j = 4; j < lanes; j++) _mm_storeu_ps(rotations + targets[j], _mm256_extractf128_ps(q[j - 4], 1));
 }
 
-/* 8 rotations, component c of lane j at a[c * stride + j] (and b); see ga__slerp_batch_fn. */
-GA__AVX2_INLINE void ga__slerp_x8(const float* a, const float* b, size_t stride, const ga__slerp_coefficients* c,
-                                  const ga__slerp_coefficients_x8* v, int exact, const uint32_t* targets,
-                                  uint32_t lanes, float* rotations) {
+/* 8 rotations given as x y z w lanes of key a (and b when not exact); see ga__slerp_batch_fn. */
+GA__AVX2_INLINE void ga__slerp_lanes_x8(__m256 ax, __m256 ay, __m256 az, __m256 aw, __m256 bx, __m256 by, __m256 bz,
+                                        __m256 bw, const ga__slerp_coefficients* c, const ga__slerp_coefficients_x8* v,
+                                        int exact, const uint32_t* targets, uint32_t lanes, float* rotations) {
     const __m256 one = _mm256_set1_ps(1.0f);
-    const __m256 ax = _mm256_loadu_ps(a), ay = _mm256_loadu_ps(a + stride), az = _mm256_loadu_ps(a + 2 * stride),
-                 aw = _mm256_loadu_ps(a + 3 * stride);
     __m256 x = ax, y = ay, z = az, w = aw;
     if (!exact) {
-        const __m256 bx = _mm256_loadu_ps(b), by = _mm256_loadu_ps(b + stride), bz = _mm256_loadu_ps(b + 2 * stride),
-                     bw = _mm256_loadu_ps(b + 3 * stride);
         const __m256 d = _mm256_add_ps(
             _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ax, bx), _mm256_mul_ps(ay, by)), _mm256_mul_ps(az, bz)),
             _mm256_mul_ps(aw, bw));
@@ -148,17 +144,37 @@ GA__AVX2_INLINE void ga__slerp_x8(const float* a, const float* b, size_t stride,
     ga__store_quats_x8(x, y, z, w, targets, lanes, rotations);
 }
 
+/* 8 rotations, component c of lane j at a[c * stride + j] (and b); see ga__slerp_batch_fn. */
+GA__AVX2_INLINE void ga__slerp_x8(const float* a, const float* b, size_t stride, const ga__slerp_coefficients* c,
+                                  const ga__slerp_coefficients_x8* v, int exact, const uint32_t* targets,
+                                  uint32_t lanes, float* rotations) {
+    const __m256 ax = _mm256_loadu_ps(a), ay = _mm256_loadu_ps(a + stride), az = _mm256_loadu_ps(a + 2 * stride),
+                 aw = _mm256_loadu_ps(a + 3 * stride);
+    __m256 bx = ax, by = ay, bz = az, bw = aw;
+    if (!exact) {
+        bx = _mm256_loadu_ps(b);
+        by = _mm256_loadu_ps(b + stride);
+        bz = _mm256_loadu_ps(b + 2 * stride);
+        bw = _mm256_loadu_ps(b + 3 * stride);
+    }
+    ga__slerp_lanes_x8(ax, ay, az, aw, bx, by, bz, bw, c, v, exact, targets, lanes, rotations);
+}
+
+GA__AVX2_INLINE void ga__slerp_coefficients_x8_init(float u, ga__slerp_coefficients* c, ga__slerp_coefficients_x8* v) {
+    ga__slerp_coefficients_init(u, c);
+    v->u0 = _mm256_set1_ps(c->u0);
+    v->u1 = _mm256_set1_ps(c->u1);
+    for (int k = 0; k < 6; k++) {
+        v->k0[k] = _mm256_set1_ps(c->k0[k]);
+        v->k1[k] = _mm256_set1_ps(c->k1[k]);
+    }
+}
+
 GA__AVX2_FUNCTION void ga__slerp_batch_avx2(const float* a, const float* b, uint32_t count, float u, int exact,
                                             const uint32_t* targets, float* rotations) {
     ga__slerp_coefficients c;
-    ga__slerp_coefficients_init(u, &c);
     ga__slerp_coefficients_x8 v;
-    v.u0 = _mm256_set1_ps(c.u0);
-    v.u1 = _mm256_set1_ps(c.u1);
-    for (int k = 0; k < 6; k++) {
-        v.k0[k] = _mm256_set1_ps(c.k0[k]);
-        v.k1[k] = _mm256_set1_ps(c.k1[k]);
-    }
+    ga__slerp_coefficients_x8_init(u, &c, &v);
     uint32_t i = 0;
     for (; i + 8 <= count; i += 8) ga__slerp_x8(a + i, b + i, count, &c, &v, exact, targets + i, 8, rotations);
     if (i < count && count >= 8) { /* the last 8 again: lanes are independent, rewriting a rotation gives its bits */
@@ -772,51 +788,58 @@ GA__AVX2_SHARED void ga__mix_apply_slerp_avx2(float* value, const float* origina
 
 /* ---- GA_CLIP_KEYS_COMPACT keys: ga__compact_rotations_scalar and ga__compact_lerp_scalar 8 at a time ---- */
 
-/* 8 int16 lanes (low bit cleared when `mask` is ~1) as floats. */
+/* 8 int16 lanes as floats. */
 GA__AVX2_INLINE __m256 ga__lanes_to_float_x8(__m128i lanes) { return _mm256_cvtepi32_ps(_mm256_cvtepi16_epi32(lanes)); }
 
-GA__AVX2_INLINE void ga__compact_rotations_x8(const int16_t* la, const int16_t* lb, const int16_t* lc, uint32_t n,
-                                              float* out) {
-    const __m128i clear = _mm_set1_epi16(~1), low = _mm_set1_epi16(1);
-    const __m128i ia = _mm_loadu_si128((const __m128i*)la), ib = _mm_loadu_si128((const __m128i*)lb),
-                  ic = _mm_loadu_si128((const __m128i*)lc);
+/* 8 smallest-three rotations to x y z w lanes (ga__compact_rotations_scalar). The flag bits go to the
+ * sign position, where blendv reads its mask: the index bits choose the placement in two levels. */
+GA__AVX2_INLINE void ga__compact_decode_x8(const int16_t* la, const int16_t* lb, const int16_t* lc, __m256* x,
+                                           __m256* y, __m256* z, __m256* w) {
+    const __m256i clear = _mm256_set1_epi32(~1);
+    const __m256i wa = _mm256_cvtepi16_epi32(_mm_loadu_si128((const __m128i*)la));
+    const __m256i wb = _mm256_cvtepi16_epi32(_mm_loadu_si128((const __m128i*)lb));
+    const __m256i wc = _mm256_cvtepi16_epi32(_mm_loadu_si128((const __m128i*)lc));
     const __m256 scale = _mm256_set1_ps(GA__COMPACT_ROTATION_SCALE);
-    const __m256 a = _mm256_mul_ps(ga__lanes_to_float_x8(_mm_and_si128(ia, clear)), scale);
-    const __m256 b = _mm256_mul_ps(ga__lanes_to_float_x8(_mm_and_si128(ib, clear)), scale);
-    const __m256 c = _mm256_mul_ps(ga__lanes_to_float_x8(_mm_and_si128(ic, clear)), scale);
+    const __m256 a = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(wa, clear)), scale);
+    const __m256 b = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(wb, clear)), scale);
+    const __m256 c = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(wc, clear)), scale);
     const __m256 rest =
         _mm256_sub_ps(_mm256_set1_ps(1.0f),
                       _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a, a), _mm256_mul_ps(b, b)), _mm256_mul_ps(c, c)));
     const __m256 root = _mm256_sqrt_ps(_mm256_max_ps(rest, _mm256_setzero_ps()));
-    const __m256i sign = _mm256_slli_epi32(_mm256_cvtepi16_epi32(_mm_and_si128(ic, low)), 31);
-    const __m256 d = _mm256_xor_ps(root, _mm256_castsi256_ps(sign));
-    const __m256i largest =
-        _mm256_cvtepi16_epi32(_mm_or_si128(_mm_and_si128(ia, low), _mm_slli_epi16(_mm_and_si128(ib, low), 1)));
-    const __m256 is0 = _mm256_castsi256_ps(_mm256_cmpeq_epi32(largest, _mm256_setzero_si256()));
-    const __m256 is1 = _mm256_castsi256_ps(_mm256_cmpeq_epi32(largest, _mm256_set1_epi32(1)));
-    const __m256 is2 = _mm256_castsi256_ps(_mm256_cmpeq_epi32(largest, _mm256_set1_epi32(2)));
-    const __m256 is3 = _mm256_castsi256_ps(_mm256_cmpeq_epi32(largest, _mm256_set1_epi32(3)));
-    _mm256_storeu_ps(out, _mm256_blendv_ps(a, d, is0));
-    _mm256_storeu_ps(out + n, _mm256_blendv_ps(_mm256_blendv_ps(b, d, is1), a, is0));
-    _mm256_storeu_ps(out + 2 * (size_t)n, _mm256_blendv_ps(_mm256_blendv_ps(c, d, is2), b, _mm256_or_ps(is0, is1)));
-    _mm256_storeu_ps(out + 3 * (size_t)n, _mm256_blendv_ps(c, d, is3));
+    const __m256 d = _mm256_xor_ps(root, _mm256_castsi256_ps(_mm256_slli_epi32(wc, 31))); /* lane c's bit: sign */
+    const __m256 bit0 = _mm256_castsi256_ps(_mm256_slli_epi32(wa, 31));                   /* index bit 0 */
+    const __m256 bit1 = _mm256_castsi256_ps(_mm256_slli_epi32(wb, 31));                   /* index bit 1 */
+    *x = _mm256_blendv_ps(d, a, _mm256_or_ps(bit0, bit1));                                /* index 0: d */
+    *y = _mm256_blendv_ps(_mm256_blendv_ps(a, d, bit0), b, bit1);                         /* 0: a, 1: d, 2 and 3: b */
+    *z = _mm256_blendv_ps(b, _mm256_blendv_ps(d, c, bit0), bit1);                         /* 0 and 1: b, 2: d, 3: c */
+    *w = _mm256_blendv_ps(c, d, _mm256_and_ps(bit0, bit1));                               /* index 3: d */
 }
 
-GA__AVX2_SHARED void ga__compact_rotations_avx2(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n,
-                                                float* out) {
-    const int16_t* la = lanes + first;
-    const int16_t* lb = lanes + count + first;
-    const int16_t* lc = lanes + 2 * (size_t)count + first;
-    if (n < 8) {
-        ga__compact_rotations_scalar(lanes, count, first, n, out);
+/* Rotations i .. i + 7 of two keys' lanes decoded in registers and slerped (ga__slerp_lanes_x8). */
+GA__AVX2_INLINE void ga__compact_slerp_x8(const int16_t* a, const int16_t* b, uint32_t count, uint32_t i,
+                                          const ga__slerp_coefficients* c, const ga__slerp_coefficients_x8* v,
+                                          int exact, const uint32_t* targets, float* rotations) {
+    __m256 ax, ay, az, aw;
+    ga__compact_decode_x8(a + i, a + count + i, a + 2 * (size_t)count + i, &ax, &ay, &az, &aw);
+    __m256 bx = ax, by = ay, bz = az, bw = aw;
+    if (!exact) ga__compact_decode_x8(b + i, b + count + i, b + 2 * (size_t)count + i, &bx, &by, &bz, &bw);
+    ga__slerp_lanes_x8(ax, ay, az, aw, bx, by, bz, bw, c, v, exact, targets + i, 8, rotations);
+}
+
+GA__AVX2_SHARED void ga__compact_slerp_batch_avx2(const int16_t* a, const int16_t* b, uint32_t count, float u,
+                                                  int exact, const uint32_t* targets, float* rotations) {
+    if (count < 8) { /* decoded to a buffer, then the padded path of the float kernel */
+        ga__compact_slerp_chunks(ga__slerp_batch_avx2, a, b, count, u, exact, targets, rotations);
         return;
     }
+    ga__slerp_coefficients c;
+    ga__slerp_coefficients_x8 v;
+    ga__slerp_coefficients_x8_init(u, &c, &v);
     uint32_t i = 0;
-    for (; i + 8 <= n; i += 8) ga__compact_rotations_x8(la + i, lb + i, lc + i, n, out + i);
-    if (i < n) { /* the last 8 again: each output is decoded from its own lanes only */
-        i = n - 8;
-        ga__compact_rotations_x8(la + i, lb + i, lc + i, n, out + i);
-    }
+    for (; i + 8 <= count; i += 8) ga__compact_slerp_x8(a, b, count, i, &c, &v, exact, targets, rotations);
+    if (i < count) /* the last 8 again: lanes are independent, rewriting a rotation gives its bits */
+        ga__compact_slerp_x8(a, b, count, count - 8, &c, &v, exact, targets, rotations);
 }
 
 /* mid + lane * step for 8 floats. */
@@ -869,6 +892,6 @@ const ga__kernels ga__kernels_avx2 = {GA__SIMD_AVX2,
                                       ga__mix_apply_lerp_avx2,
                                       ga__mix_apply_slerp_avx2,
                                       ga__world_x8_avx2,
-                                      ga__compact_rotations_avx2,
+                                      ga__compact_slerp_batch_avx2,
                                       ga__compact_lerp_avx2};
 #endif /* GA__KERNELS_AVX2 */

@@ -271,7 +271,7 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_apply_lerp_avx2,
                                         ga__mix_apply_slerp_avx2,
                                         NULL,
-                                        ga__compact_rotations_avx2,
+                                        ga__compact_slerp_batch_avx2,
                                         ga__compact_lerp_avx2};
 #    else /* built with GA_NO_AVX2: the scalar blend */
 const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
@@ -286,7 +286,7 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_apply_lerp_scalar,
                                         ga__mix_apply_slerp_scalar,
                                         NULL,
-                                        ga__compact_rotations_scalar,
+                                        ga__compact_slerp_batch_scalar,
                                         ga__compact_lerp_scalar};
 #    endif
 #    undef GA__AVX512_INLINE

@@ -205,6 +205,12 @@ static void ga__world_sse2(const int32_t* parents, const float* translations, co
     }
 }
 
+/* GA_CLIP_KEYS_COMPACT rotations: the scalar decode, then this file's slerp. */
+static void ga__compact_slerp_batch_sse2(const int16_t* a, const int16_t* b, uint32_t count, float u, int exact,
+                                         const uint32_t* targets, float* rotations) {
+    ga__compact_slerp_chunks(ga__slerp_batch_sse2, a, b, count, u, exact, targets, rotations);
+}
+
 /* The mixer's blending runs the scalar reference here (kernels.h, GA__MIX_DECLARE). */
 const ga__kernels ga__kernels_sse2 = {GA__SIMD_SSE2,
                                       "sse2",
@@ -218,6 +224,6 @@ const ga__kernels ga__kernels_sse2 = {GA__SIMD_SSE2,
                                       ga__mix_apply_lerp_scalar,
                                       ga__mix_apply_slerp_scalar,
                                       NULL,
-                                      ga__compact_rotations_scalar,
+                                      ga__compact_slerp_batch_sse2,
                                       ga__compact_lerp_scalar};
 #endif /* GA__KERNELS_SSE2 */
