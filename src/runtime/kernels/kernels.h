@@ -139,18 +139,19 @@ void ga__compact_slerp_batch_scalar(const int16_t* a, const int16_t* b, uint32_t
 /* Rotations decoded per slerp call by ga__compact_slerp_chunks. */
 enum { GA__COMPACT_CHUNK = 128 };
 
-/* ga__compact_slerp_fn for a table without a fused kernel: decoded in even chunks (no short tail for
- * the wide kernels) through a stack buffer, then `slerp`. */
-static inline void ga__compact_slerp_chunks(ga__slerp_batch_fn slerp, const int16_t* a, const int16_t* b,
-                                            uint32_t count, float u, int exact, const uint32_t* targets,
-                                            float* rotations) {
+/* ga__compact_slerp_fn from a decode (ga__compact_rotations_scalar or a wide one) and a table's slerp:
+ * both keys decoded in even chunks (no short tail for the wide kernels) to a stack buffer, then slerped. */
+typedef void (*ga__compact_rotations_fn)(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n, float* out);
+static inline void ga__compact_slerp_chunks(ga__compact_rotations_fn decode, ga__slerp_batch_fn slerp, const int16_t* a,
+                                            const int16_t* b, uint32_t count, float u, int exact,
+                                            const uint32_t* targets, float* rotations) {
     float qa[4 * GA__COMPACT_CHUNK], qb[4 * GA__COMPACT_CHUNK];
     const uint32_t chunks = (count + GA__COMPACT_CHUNK - 1) / GA__COMPACT_CHUNK;
     const uint32_t size = chunks ? (count + chunks - 1) / chunks : 0;
     for (uint32_t first = 0; first < count; first += size) {
         const uint32_t n = count - first < size ? count - first : size;
-        ga__compact_rotations_scalar(a, count, first, n, qa);
-        if (!exact) ga__compact_rotations_scalar(b, count, first, n, qb);
+        decode(a, count, first, n, qa);
+        if (!exact) decode(b, count, first, n, qb);
         slerp(qa, exact ? qa : qb, n, u, exact, targets + first, rotations);
     }
 }

@@ -108,13 +108,17 @@ GA__AVX2_INLINE void ga__store_quats_x8(__m256 x, __m256 y, __m256 z, __m256 w, 
     for (uint32_t j = 4; j < lanes; j++) _mm_storeu_ps(rotations + targets[j], _mm256_extractf128_ps(q[j - 4], 1));
 }
 
-/* 8 rotations given as x y z w lanes of key a (and b when not exact); see ga__slerp_batch_fn. */
-GA__AVX2_INLINE void ga__slerp_lanes_x8(__m256 ax, __m256 ay, __m256 az, __m256 aw, __m256 bx, __m256 by, __m256 bz,
-                                        __m256 bw, const ga__slerp_coefficients* c, const ga__slerp_coefficients_x8* v,
-                                        int exact, const uint32_t* targets, uint32_t lanes, float* rotations) {
+/* 8 rotations, component c of lane j at a[c * stride + j] (and b); see ga__slerp_batch_fn. */
+GA__AVX2_INLINE void ga__slerp_x8(const float* a, const float* b, size_t stride, const ga__slerp_coefficients* c,
+                                  const ga__slerp_coefficients_x8* v, int exact, const uint32_t* targets,
+                                  uint32_t lanes, float* rotations) {
     const __m256 one = _mm256_set1_ps(1.0f);
+    const __m256 ax = _mm256_loadu_ps(a), ay = _mm256_loadu_ps(a + stride), az = _mm256_loadu_ps(a + 2 * stride),
+                 aw = _mm256_loadu_ps(a + 3 * stride);
     __m256 x = ax, y = ay, z = az, w = aw;
     if (!exact) {
+        const __m256 bx = _mm256_loadu_ps(b), by = _mm256_loadu_ps(b + stride), bz = _mm256_loadu_ps(b + 2 * stride),
+                     bw = _mm256_loadu_ps(b + 3 * stride);
         const __m256 d = _mm256_add_ps(
             _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ax, bx), _mm256_mul_ps(ay, by)), _mm256_mul_ps(az, bz)),
             _mm256_mul_ps(aw, bw));
@@ -144,37 +148,17 @@ GA__AVX2_INLINE void ga__slerp_lanes_x8(__m256 ax, __m256 ay, __m256 az, __m256 
     ga__store_quats_x8(x, y, z, w, targets, lanes, rotations);
 }
 
-/* 8 rotations, component c of lane j at a[c * stride + j] (and b); see ga__slerp_batch_fn. */
-GA__AVX2_INLINE void ga__slerp_x8(const float* a, const float* b, size_t stride, const ga__slerp_coefficients* c,
-                                  const ga__slerp_coefficients_x8* v, int exact, const uint32_t* targets,
-                                  uint32_t lanes, float* rotations) {
-    const __m256 ax = _mm256_loadu_ps(a), ay = _mm256_loadu_ps(a + stride), az = _mm256_loadu_ps(a + 2 * stride),
-                 aw = _mm256_loadu_ps(a + 3 * stride);
-    __m256 bx = ax, by = ay, bz = az, bw = aw;
-    if (!exact) {
-        bx = _mm256_loadu_ps(b);
-        by = _mm256_loadu_ps(b + stride);
-        bz = _mm256_loadu_ps(b + 2 * stride);
-        bw = _mm256_loadu_ps(b + 3 * stride);
-    }
-    ga__slerp_lanes_x8(ax, ay, az, aw, bx, by, bz, bw, c, v, exact, targets, lanes, rotations);
-}
-
-GA__AVX2_INLINE void ga__slerp_coefficients_x8_init(float u, ga__slerp_coefficients* c, ga__slerp_coefficients_x8* v) {
-    ga__slerp_coefficients_init(u, c);
-    v->u0 = _mm256_set1_ps(c->u0);
-    v->u1 = _mm256_set1_ps(c->u1);
-    for (int k = 0; k < 6; k++) {
-        v->k0[k] = _mm256_set1_ps(c->k0[k]);
-        v->k1[k] = _mm256_set1_ps(c->k1[k]);
-    }
-}
-
 GA__AVX2_FUNCTION void ga__slerp_batch_avx2(const float* a, const float* b, uint32_t count, float u, int exact,
                                             const uint32_t* targets, float* rotations) {
     ga__slerp_coefficients c;
+    ga__slerp_coefficients_init(u, &c);
     ga__slerp_coefficients_x8 v;
-    ga__slerp_coefficients_x8_init(u, &c, &v);
+    v.u0 = _mm256_set1_ps(c.u0);
+    v.u1 = _mm256_set1_ps(c.u1);
+    for (int k = 0; k < 6; k++) {
+        v.k0[k] = _mm256_set1_ps(c.k0[k]);
+        v.k1[k] = _mm256_set1_ps(c.k1[k]);
+    }
     uint32_t i = 0;
     for (; i + 8 <= count; i += 8) ga__slerp_x8(a + i, b + i, count, &c, &v, exact, targets + i, 8, rotations);
     if (i < count && count >= 8) { /* the last 8 again: lanes are independent, rewriting a rotation gives its bits */
@@ -816,30 +800,35 @@ GA__AVX2_INLINE void ga__compact_decode_x8(const int16_t* la, const int16_t* lb,
     *w = _mm256_blendv_ps(c, d, _mm256_and_ps(bit0, bit1));                               /* index 3: d */
 }
 
-/* Rotations i .. i + 7 of two keys' lanes decoded in registers and slerped (ga__slerp_lanes_x8). */
-GA__AVX2_INLINE void ga__compact_slerp_x8(const int16_t* a, const int16_t* b, uint32_t count, uint32_t i,
-                                          const ga__slerp_coefficients* c, const ga__slerp_coefficients_x8* v,
-                                          int exact, const uint32_t* targets, float* rotations) {
-    __m256 ax, ay, az, aw;
-    ga__compact_decode_x8(a + i, a + count + i, a + 2 * (size_t)count + i, &ax, &ay, &az, &aw);
-    __m256 bx = ax, by = ay, bz = az, bw = aw;
-    if (!exact) ga__compact_decode_x8(b + i, b + count + i, b + 2 * (size_t)count + i, &bx, &by, &bz, &bw);
-    ga__slerp_lanes_x8(ax, ay, az, aw, bx, by, bz, bw, c, v, exact, targets + i, 8, rotations);
-}
-
-GA__AVX2_SHARED void ga__compact_slerp_batch_avx2(const int16_t* a, const int16_t* b, uint32_t count, float u,
-                                                  int exact, const uint32_t* targets, float* rotations) {
-    if (count < 8) { /* decoded to a buffer, then the padded path of the float kernel */
-        ga__compact_slerp_chunks(ga__slerp_batch_avx2, a, b, count, u, exact, targets, rotations);
+/* ga__compact_rotations_scalar 8 at a time (the last 8 again for a partial tail; fewer than 8: the
+ * scalar decode). */
+GA__AVX2_FUNCTION void ga__compact_rotations_avx2(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n,
+                                                  float* out) {
+    if (n < 8) {
+        ga__compact_rotations_scalar(lanes, count, first, n, out);
         return;
     }
-    ga__slerp_coefficients c;
-    ga__slerp_coefficients_x8 v;
-    ga__slerp_coefficients_x8_init(u, &c, &v);
-    uint32_t i = 0;
-    for (; i + 8 <= count; i += 8) ga__compact_slerp_x8(a, b, count, i, &c, &v, exact, targets, rotations);
-    if (i < count) /* the last 8 again: lanes are independent, rewriting a rotation gives its bits */
-        ga__compact_slerp_x8(a, b, count, count - 8, &c, &v, exact, targets, rotations);
+    const int16_t* la = lanes + first;
+    const int16_t* lb = lanes + count + first;
+    const int16_t* lc = lanes + 2 * (size_t)count + first;
+    for (uint32_t i = 0;; i += 8) {
+        if (i + 8 > n) i = n - 8; /* each output depends on its own lanes only: rewriting gives its bits */
+        __m256 x, y, z, w;
+        ga__compact_decode_x8(la + i, lb + i, lc + i, &x, &y, &z, &w);
+        _mm256_storeu_ps(out + i, x);
+        _mm256_storeu_ps(out + n + i, y);
+        _mm256_storeu_ps(out + 2 * (size_t)n + i, z);
+        _mm256_storeu_ps(out + 3 * (size_t)n + i, w);
+        if (i + 8 >= n) break;
+    }
+}
+
+/* Both keys decoded to a stack buffer first, then the float kernel: the decodes are short independent
+ * chains that overlap well, which a decode fused into the long slerp chain did not (measured). */
+GA__AVX2_SHARED void ga__compact_slerp_batch_avx2(const int16_t* a, const int16_t* b, uint32_t count, float u,
+                                                  int exact, const uint32_t* targets, float* rotations) {
+    ga__compact_slerp_chunks(ga__compact_rotations_avx2, ga__slerp_batch_avx2, a, b, count, u, exact, targets,
+                             rotations);
 }
 
 /* mid + lane * step for 8 floats. */

@@ -162,7 +162,8 @@ void ga__compact_rotations_scalar(const int16_t* lanes, uint32_t count, uint32_t
 
 void ga__compact_slerp_batch_scalar(const int16_t* a, const int16_t* b, uint32_t count, float u, int exact,
                                     const uint32_t* targets, float* rotations) {
-    ga__compact_slerp_chunks(ga__slerp_batch_scalar, a, b, count, u, exact, targets, rotations);
+    ga__compact_slerp_chunks(ga__compact_rotations_scalar, ga__slerp_batch_scalar, a, b, count, u, exact, targets,
+                             rotations);
 }
 
 void ga__compact_lerp_scalar(const float* restrict ranges, const int16_t* restrict key0, const int16_t* restrict key1,

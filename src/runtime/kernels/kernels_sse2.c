@@ -208,7 +208,8 @@ static void ga__world_sse2(const int32_t* parents, const float* translations, co
 /* GA_CLIP_KEYS_COMPACT rotations: the scalar decode, then this file's slerp. */
 static void ga__compact_slerp_batch_sse2(const int16_t* a, const int16_t* b, uint32_t count, float u, int exact,
                                          const uint32_t* targets, float* rotations) {
-    ga__compact_slerp_chunks(ga__slerp_batch_sse2, a, b, count, u, exact, targets, rotations);
+    ga__compact_slerp_chunks(ga__compact_rotations_scalar, ga__slerp_batch_sse2, a, b, count, u, exact, targets,
+                             rotations);
 }
 
 /* The mixer's blending runs the scalar reference here (kernels.h, GA__MIX_DECLARE). */
