@@ -38,6 +38,7 @@ typedef struct sample_options {
     unsigned long long max_samples;
     unsigned long long max_keys;
     int float32; /* world and joint matrices from the float pass */
+    int compact; /* --compact: clips built with GA_CLIP_KEYS_COMPACT */
     int quiet;
     const char* output; /* -o FILE */
 } sample_options;
@@ -83,7 +84,7 @@ typedef struct sampler_state {
 static void print_help(void) {
     fputs("Usage: gltfanim sample FILE [-a N|NAME|all|none] [--scene N]\n"
           "                       [-t T | --times T1,T2,... | --times keys | --fps F]\n"
-          "                       [-f table|json|csv] [--float32] [-o OUT] [-q]\n"
+          "                       [-f table|json|csv] [--float32] [--compact] [-o OUT] [-q]\n"
           "                       [--max-samples N] [--max-keys N]\n"
           "\n"
           "Samples animations of a glTF 2.0 file and prints, for every node in glTF index order, the\n"
@@ -112,6 +113,8 @@ static void print_help(void) {
           "                       joint matrices), json (docs/SAMPLE_FORMAT.md) or csv\n"
           "  --float32            world and joint matrices from the runtime's float32 pass (what\n"
           "                       ga_pose_world / ga_skin_joint_matrices return) instead of double\n"
+          "  --compact            sample clips with compact keys (GA_CLIP_KEYS_COMPACT: translations,\n"
+          "                       rotations and scales quantized to 6 bytes per key), to see their error\n"
           "  -o, --output OUT     write the output to OUT (replaced atomically, only on success)\n"
           "  -q, --quiet          no notes on stderr (errors are still printed)\n"
           "  --max-samples N      refuse runs of more than N node samples (sample times x nodes,\n"
@@ -204,7 +207,7 @@ static int set_times(sample_options* o, times_mode mode, const char* text, int* 
     return list_times(text, NULL);
 }
 
-enum { OPT_SCENE = 256, OPT_TIMES, OPT_FPS, OPT_FLOAT32, OPT_MAX_SAMPLES, OPT_MAX_KEYS };
+enum { OPT_SCENE = 256, OPT_TIMES, OPT_FPS, OPT_FLOAT32, OPT_COMPACT, OPT_MAX_SAMPLES, OPT_MAX_KEYS };
 
 /* Returns -1 to go on, or the exit code to stop with. */
 static int parse_arguments(int argc, char** argv, sample_options* o) {
@@ -215,6 +218,7 @@ static int parse_arguments(int argc, char** argv, sample_options* o) {
                                             {"fps", required_argument, NULL, OPT_FPS},
                                             {"format", required_argument, NULL, 'f'},
                                             {"float32", no_argument, NULL, OPT_FLOAT32},
+                                            {"compact", no_argument, NULL, OPT_COMPACT},
                                             {"output", required_argument, NULL, 'o'},
                                             {"quiet", no_argument, NULL, 'q'},
                                             {"max-samples", required_argument, NULL, OPT_MAX_SAMPLES},
@@ -242,6 +246,7 @@ static int parse_arguments(int argc, char** argv, sample_options* o) {
         case OPT_FPS: code = set_times(o, TIMES_FPS, value, &times_given); break;
         case 'f': code = parse_format(value, &o->format); break;
         case OPT_FLOAT32: o->float32 = 1; break;
+        case OPT_COMPACT: o->compact = 1; break;
         case 'o': o->output = value; break;
         case 'q': o->quiet = 1; break;
         case OPT_MAX_SAMPLES:
@@ -876,7 +881,10 @@ static int make_plan(const sample_options* o, const ga_document* doc, const ga_r
         ga_raw_clip* raw = NULL;
         if (run->animation >= 0) { /* the decoded keys (bounded by the runtime's memory limit), then the clip */
             ga_result result = ga_raw_clip_create(doc, (uint32_t)run->animation, NULL, &raw);
-            if (result == GA_SUCCESS) result = ga_clip_create_from_raw(rig, raw, NULL, &run->clip);
+            ga_runtime_options clip_options;
+            memset(&clip_options, 0, sizeof clip_options);
+            clip_options.clip_keys = o->compact ? GA_CLIP_KEYS_COMPACT : GA_CLIP_KEYS_FLOAT;
+            if (result == GA_SUCCESS) result = ga_clip_create_from_raw(rig, raw, &clip_options, &run->clip);
             if (result != GA_SUCCESS) {
                 fprintf(stderr, "gltfanim %s: cannot build animation %d: %s\n", verb, run->animation,
                         ga_result_string(result));
