@@ -212,6 +212,16 @@ expect_py "local values are the same in both" '
 [n["translation"] + n["rotation"] for s in d[0]["runs"][0]["samples"] for n in s["nodes"]] ==
 [n["translation"] + n["rotation"] for s in d[1]["runs"][0]["samples"] for n in s["nodes"]]' "$work/f64.json" "$work/f32.json"
 
+# ---- --compact: quantized keys, within the compact bound of the float clip ------------------------
+expect_rc "cesium --compact" 0 sample "$cesium" --times 0.5,1 --format json --compact
+cp "$out" "$work/compact.json"
+expect_py "--compact rotations within 1.5e-4 rad of the float clip's, some differ" '
+(lambda m, pairs: all(4 * m.atan2(m.dist(p, [c * m.copysign(1, sum(x * y for x, y in zip(p, q))) for c in q]),
+                                  m.dist([-c for c in p], [c * m.copysign(1, sum(x * y for x, y in zip(p, q))) for c in q]))
+                      <= 1.5e-4 + 2e-6 for p, q in pairs) and any(p != q for p, q in pairs))(__import__("math"),
+ [(a["rotation"], b["rotation"]) for r, t in zip(d[0]["runs"], d[1]["runs"]) for s, u in zip(r["samples"], t["samples"])
+  for a, b in zip(s["nodes"], u["nodes"])])' "$work/f64.json" "$work/compact.json"
+
 # ---- validate --format json: the Khronos report's fields ---------------------------------------------
 expect_rc "validate json of a .gltf" 0 validate "$box" --format json
 expect_py "uri, mimeType, validatorVersion, info" '
