@@ -164,6 +164,7 @@ extern const ga__kernels ga__kernels_sse2;
 #endif
 #ifdef GA__KERNELS_AVX2
 GA__MIX_DECLARE(avx2)
+void ga__compact_rotations_avx2(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n, float* out);
 void ga__compact_slerp_batch_avx2(const int16_t* a, const int16_t* b, uint32_t count, float u, int exact,
                                   const uint32_t* targets, float* rotations);
 void ga__compact_lerp_avx2(const float* ranges, const int16_t* key0, const int16_t* key1, uint32_t count, int exact,

@@ -802,8 +802,8 @@ GA__AVX2_INLINE void ga__compact_decode_x8(const int16_t* la, const int16_t* lb,
 
 /* ga__compact_rotations_scalar 8 at a time (the last 8 again for a partial tail; fewer than 8: the
  * scalar decode). */
-GA__AVX2_FUNCTION void ga__compact_rotations_avx2(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n,
-                                                  float* out) {
+GA__AVX2_SHARED void ga__compact_rotations_avx2(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n,
+                                                float* out) {
     if (n < 8) {
         ga__compact_rotations_scalar(lanes, count, first, n, out);
         return;

@@ -259,6 +259,45 @@ GA__AVX512_FUNCTION void ga__world_avx512(const int32_t* parents, const float* t
 }
 
 #    ifdef GA__KERNELS_AVX2
+/* ga__compact_lerp_scalar 16 at a time (the last 16 again for a partial tail; fewer than 16: AVX2). */
+GA__AVX512_INLINE void ga__compact_lerp_x16(const float* mid, const float* step, const int16_t* key0,
+                                            const int16_t* key1, int exact, __m512 u, float* out) {
+    const __m512 m = _mm512_loadu_ps(mid), s = _mm512_loadu_ps(step);
+    const __m512 v0 = _mm512_add_ps(
+        m, _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(_mm256_loadu_si256((const __m256i*)key0))), s));
+    if (exact) {
+        _mm512_storeu_ps(out, v0);
+        return;
+    }
+    const __m512 v1 = _mm512_add_ps(
+        m, _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(_mm256_loadu_si256((const __m256i*)key1))), s));
+    _mm512_storeu_ps(out, _mm512_add_ps(v0, _mm512_mul_ps(u, _mm512_sub_ps(v1, v0))));
+}
+
+GA__AVX512_FUNCTION void ga__compact_lerp_avx512(const float* ranges, const int16_t* key0, const int16_t* key1,
+                                                 uint32_t count, int exact, float u, float* out) {
+    if (count < 16) {
+        ga__compact_lerp_avx2(ranges, key0, key1, count, exact, u, out);
+        return;
+    }
+    const float* mid = ranges;
+    const float* step = ranges + count;
+    const __m512 uu = _mm512_set1_ps(u);
+    uint32_t i = 0;
+    for (; i + 16 <= count; i += 16) ga__compact_lerp_x16(mid + i, step + i, key0 + i, key1 + i, exact, uu, out + i);
+    if (i < count) { /* the last 16 again (out does not alias the keys) */
+        i = count - 16;
+        ga__compact_lerp_x16(mid + i, step + i, key0 + i, key1 + i, exact, uu, out + i);
+    }
+}
+
+/* GA_CLIP_KEYS_COMPACT rotations: the AVX2 decode, then this file's slerp. */
+static void ga__compact_slerp_batch_avx512(const int16_t* a, const int16_t* b, uint32_t count, float u, int exact,
+                                           const uint32_t* targets, float* rotations) {
+    ga__compact_slerp_chunks(ga__compact_rotations_avx2, ga__slerp_batch_avx512, a, b, count, u, exact, targets,
+                             rotations);
+}
+
 const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         "avx512",
                                         ga__lerp_run_avx512,
@@ -271,9 +310,15 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_apply_lerp_avx2,
                                         ga__mix_apply_slerp_avx2,
                                         NULL,
-                                        ga__compact_slerp_batch_avx2,
-                                        ga__compact_lerp_avx2};
+                                        ga__compact_slerp_batch_avx512,
+                                        ga__compact_lerp_avx512};
 #    else /* built with GA_NO_AVX2: the scalar blend */
+static void ga__compact_slerp_batch_avx512_scalar_decode(const int16_t* a, const int16_t* b, uint32_t count, float u,
+                                                         int exact, const uint32_t* targets, float* rotations) {
+    ga__compact_slerp_chunks(ga__compact_rotations_scalar, ga__slerp_batch_avx512, a, b, count, u, exact, targets,
+                             rotations);
+}
+
 const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         "avx512",
                                         ga__lerp_run_avx512,
@@ -286,7 +331,7 @@ const ga__kernels ga__kernels_avx512 = {GA__SIMD_AVX512,
                                         ga__mix_apply_lerp_scalar,
                                         ga__mix_apply_slerp_scalar,
                                         NULL,
-                                        ga__compact_slerp_batch_scalar,
+                                        ga__compact_slerp_batch_avx512_scalar_decode,
                                         ga__compact_lerp_scalar};
 #    endif
 #    undef GA__AVX512_INLINE
