@@ -506,6 +506,9 @@ static void test_non_finite_keys_are_refused(void** state) {
                 assert_int_equal(ga_clip_create_from_raw(s->rig, &s->raw, &options, &clip), GA_ERROR_INVALID_DATA);
                 assert_null(clip);
                 assert_true(ts_has(&diags, "COMPACT_KEY_NOT_FINITE"));
+                int named = 0; /* the message names the bad track's channel (1), not its run's first (0) */
+                for (size_t d = 0; d < diags.count; d++) named |= strstr(diags.items[d].message, "channel 1 ") != NULL;
+                assert_true(named);
                 synthetic_stop(s);
             }
         }

@@ -105,15 +105,18 @@ static int16_t ga__quantize(float v, float mid, float step) {
 }
 
 /* `count` floats per key at values + k * stride (k < key_count) as lanes at lanes + k * lane_stride,
- * their mid[count] and step[count] at ranges. */
-static ga_result ga__compact_vectors(ga__compactor* c, const float* values, uint32_t stride, uint32_t key_count,
-                                     uint32_t count, uint32_t channel, int16_t* lanes, uint32_t lane_stride,
-                                     float* ranges) {
+ * their mid[count] and step[count] at ranges. False, with the float's index in *bad, when one is not
+ * finite. */
+static bool ga__compact_vectors(const float* values, uint32_t stride, uint32_t key_count, uint32_t count,
+                                int16_t* lanes, uint32_t lane_stride, float* ranges, uint32_t* bad) {
     for (uint32_t i = 0; i < count; i++) {
         float low = values[i], high = values[i];
         for (uint32_t k = 0; k < key_count; k++) {
             const float v = values[(size_t)k * stride + i];
-            if (!isfinite(v)) return ga__not_finite(c, channel);
+            if (!isfinite(v)) {
+                *bad = i;
+                return false;
+            }
             low = v < low ? v : low;
             high = v > high ? v : high;
         }
@@ -127,7 +130,7 @@ static ga_result ga__compact_vectors(ga__compactor* c, const float* values, uint
         for (uint32_t k = 0; k < key_count; k++)
             lanes[(size_t)k * lane_stride + i] = ga__quantize(values[(size_t)k * stride + i], mid, step);
     }
-    return GA_SUCCESS;
+    return true;
 }
 
 /* One rotation key in smallest-three form (runtime.h); false when not finite. A zero quaternion is
@@ -200,17 +203,18 @@ static ga_result ga__compact_group(ga__compactor* c, uint32_t g, const ga__group
             out->target = batch->target;
             out->bank = batch->bank;
             out->range = (uint32_t)c->range_count;
-            uint32_t channel = 0;
-            for (uint32_t t = 0; t < from->track_count; t++) {
-                const ga__track* track = &source->tracks[from->first_track + t];
-                if (track->kind == GA__KIND_LERP3 && track->bank == batch->bank && track->target >= batch->target &&
-                    track->target < batch->target + batch->count) {
-                    channel = track->channel;
-                    break;
+            uint32_t bad = 0;
+            if (!ga__compact_vectors(key0, from->key_floats, key_count, batch->count, lanes + lane, lane_stride,
+                                     c->ranges + c->range_count, &bad)) {
+                uint32_t channel = 0; /* the track of the run writing float `bad` */
+                for (uint32_t t = 0; t < from->track_count; t++) {
+                    const ga__track* track = &source->tracks[from->first_track + t];
+                    if (track->kind == GA__KIND_LERP3 && track->bank == batch->bank &&
+                        track->target <= batch->target + bad && batch->target + bad < track->target + 3)
+                        channel = track->channel;
                 }
+                result = ga__not_finite(c, channel);
             }
-            result = ga__compact_vectors(c, key0, from->key_floats, key_count, batch->count, channel, lanes + lane,
-                                         lane_stride, c->ranges + c->range_count);
             c->range_count += 2 * (uint64_t)batch->count;
             lane += batch->count;
         } else if (batch->type == GA__BATCH_SLERP) {
@@ -277,8 +281,10 @@ static ga_result ga__compact_group(ga__compactor* c, uint32_t g, const ga__group
                 out->target = track->target;
                 out->bank = track->bank;
                 out->range = (uint32_t)c->range_count;
-                result = ga__compact_vectors(c, track->values, track->stride, key_count, 3, track->channel,
-                                             lanes + lane, lane_stride, c->ranges + c->range_count);
+                uint32_t bad = 0;
+                if (!ga__compact_vectors(track->values, track->stride, key_count, 3, lanes + lane, lane_stride,
+                                         c->ranges + c->range_count, &bad))
+                    result = ga__not_finite(c, track->channel);
                 c->range_count += 6;
                 lane += 3;
             }
