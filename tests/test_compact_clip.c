@@ -605,6 +605,51 @@ static void test_kernel_paths_agree_bit_for_bit(void** state) {
     ga_document_free(doc);
 }
 
+/* The mixer plays a compact clip: one action at weight 1 gives ga_sample's pose of that clip. */
+static void test_mixer_plays_compact_clip(void** state) {
+    (void)state;
+    if (!ts_corpus_available()) {
+        skip();
+        return;
+    }
+    ga_document* doc = load_corpus("real/pab/pab_character.glb");
+    ga_rig* rig = NULL;
+    assert_int_equal(ga_rig_create(doc, NULL, &rig), GA_SUCCESS);
+    ga_runtime_options options;
+    memset(&options, 0, sizeof options);
+    options.clip_keys = GA_CLIP_KEYS_COMPACT;
+    ga_clip* clip = NULL;
+    assert_int_equal(ga_clip_create(doc, rig, 0, &options, &clip), GA_SUCCESS);
+    ga_mixer* mixer = NULL;
+    assert_int_equal(ga_mixer_create(rig, NULL, &mixer), GA_SUCCESS);
+    ga_action_desc desc;
+    memset(&desc, 0, sizeof desc);
+    desc.clip = clip;
+    uint32_t action = 0;
+    assert_int_equal(ga_mixer_add_action(mixer, &desc, &action), GA_SUCCESS);
+    ga_action_play(mixer, action);
+    ga_mixer_update(mixer, 0.375); /* a float time: the action's time is exactly 0.375 */
+    const ga_pose* mixed = ga_mixer_pose(mixer);
+    const size_t bytes = ga_pose_bytes(rig);
+    void* memory = aligned_alloc(16, (bytes + 15u) & ~(size_t)15u);
+    ga_pose pose;
+    assert_int_equal(ga_pose_init(rig, memory, bytes, &pose), GA_SUCCESS);
+    ga_sample(clip, 0.375f, NULL, &pose);
+    const uint32_t nodes = ga_rig_node_count(rig);
+    for (uint32_t f = 0; f < 3 * nodes; f++) {
+        assert_true(fabsf(mixed->translations[f] - pose.translations[f]) <=
+                    1e-6f * (1.0f + fabsf(pose.translations[f])));
+        assert_true(fabsf(mixed->scales[f] - pose.scales[f]) <= 1e-6f * (1.0f + fabsf(pose.scales[f])));
+    }
+    for (uint32_t slot = 0; slot < nodes; slot++)
+        assert_true(rotation_angle(mixed->rotations + 4 * slot, pose.rotations + 4 * slot) <= 1e-5);
+    free(memory);
+    ga_mixer_free(mixer);
+    ga_clip_free(clip);
+    ga_rig_free(rig);
+    ga_document_free(doc);
+}
+
 /* Bytes per key: 6 for every compact key, the float clip's 12 and 16. */
 static void test_memory_report(void** state) {
     (void)state;
@@ -658,6 +703,7 @@ int main(void) {
         cmocka_unit_test(test_non_finite_keys_are_refused),
         cmocka_unit_test(test_invalid_option_is_refused),
         cmocka_unit_test(test_kernel_paths_agree_bit_for_bit),
+        cmocka_unit_test(test_mixer_plays_compact_clip),
         cmocka_unit_test(test_memory_report),
     };
     return ts_exit_code(cmocka_run_group_tests(tests, NULL, NULL));
