@@ -179,13 +179,13 @@ GA__AVX2_FUNCTION void ga__slerp_batch_avx2(const float* a, const float* b, uint
 /* ---- world pass: local matrices 8 slots at a time (SIMD across slots), then each slot times its
  * parent with two columns per 256-bit vector.
  *
- * A slot's world matrix is held as two vectors of interleaved columns, [c0x c1x c0y c1y c0z c1z c0w c1w]
- * and the same for c2 and c3. Its product with a local matrix L then takes three multiplies per
- * vector: D_i * [L_0j L_0k L_0j L_0k ...], where D_i = [c_ix c_ix c_iy c_iy ...] is parent column i
- * with each entry doubled (one vmovsldup / vmovshdup from the parent's vectors) and the local entries
- * of the column pair (j, k) come as one 64-bit broadcast. Each lane performs the operations of
- * ga__affine_mul12 in its order; the translation column's "+ P3" is added to the c2 lanes as -0.0,
- * which leaves every value (-0.0 included) unchanged, so the bits are those of the scalar path. */
+ * A slot's world matrix is computed as two vectors [c0 | c1] and [c2 | c3], which is its column-major
+ * layout: [c0 | c1] = (P0 E0 + P1 E1) + P2 E2, where P_i = [parent column i | parent column i] is one
+ * 128-bit broadcast load of the parent's stored matrix and E_i = [L_i0 x4 | L_i1 x4] is one permute of
+ * the local entry pair (L_i0, L_i1); likewise [c2 | c3] = (P0 E3 + P1 E4) + (P2 E5 + [-0 | P3]). Each
+ * lane performs the operations of ga__affine_mul12 in its order (the c2 lanes add -0.0, which leaves
+ * every value, -0.0 included, unchanged), so the bits are those of the scalar path; the last row is
+ * blended in as 0 0 0 1. No shuffle of the parent and none on the way out. */
 
 /* Lanes j = 0..7 of v[3 * j + c] for c = 0, 1, 2 (24 contiguous floats, 8 xyz triples). Each output
  * takes its elements from disjoint positions of the three loads: one blend pair, one permute. */
@@ -199,24 +199,25 @@ GA__AVX2_INLINE void ga__load_xyz_x8(const float* v, __m256* x, __m256* y, __m25
     *z = _mm256_permutevar8x32_ps(z_mixed, _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7));
 }
 
-/* Where slot j (0..7) of a block finds its local entry pair p (0..5): block + 16 * p + ga__pair_offset[j]
- * holds (entry a, entry b) of the pairs (0, 3), (1, 4), (2, 5), (6, 9), (7, 10), (8, 11) of the
- * ga__trs_to_affine12 order: the unpacks that interleave two entries keep slots 0 1 4 5 in one vector,
- * 2 3 6 7 in the other. */
-static const uint8_t ga__pair_offset[8] = {0, 2, 8, 10, 4, 6, 12, 14};
+/* The local entries of 8 slots are stored as 6 pairs of vectors: pair p (the entries (0, 3), (1, 4),
+ * (2, 5), (6, 9), (7, 10), (8, 11) of the ga__trs_to_affine12 order, i.e. (L_r0, L_r1) and (L_r2, L_r3)
+ * for r = 0, 1, 2) at block + 16 p, interleaved by unpacks: slots 0 1 4 5 in the first vector, 2 3 6 7
+ * in the second, slot j's two entries at lanes ga__pair_lane(j) and + 1. */
+GA__AVX2_INLINE uint32_t ga__pair_half(uint32_t j) { return (j >> 1) & 1u; }
+GA__AVX2_INLINE int ga__pair_lane(uint32_t j) { return (int)(2 * (j & 1u) + 4 * (j >> 2)); }
 
 GA__AVX2_INLINE void ga__store_pair_x8(__m256 a, __m256 b, float* out) {
     _mm256_storeu_ps(out, _mm256_unpacklo_ps(a, b));
     _mm256_storeu_ps(out + 8, _mm256_unpackhi_ps(a, b));
 }
 
-/* The ga__trs_to_affine12 entries of 8 consecutive slots as 6 interleaved pairs (ga__pair_offset). */
+/* The ga__trs_to_affine12 entries of 8 consecutive slots as 6 interleaved pairs (ga__pair_lane). */
 GA__AVX2_INLINE void ga__local_x8(const float* t, const float* q, const float* s, float* out) {
-    const __m256 q01 = _mm256_loadu_ps(q), q23 = _mm256_loadu_ps(q + 8), q45 = _mm256_loadu_ps(q + 16),
-                 q67 = _mm256_loadu_ps(q + 24);
-    /* quaternions j and j + 4 in the halves of one vector, then a 4 x 4 transpose per half */
-    const __m256 q04 = _mm256_permute2f128_ps(q01, q45, 0x20), q15 = _mm256_permute2f128_ps(q01, q45, 0x31);
-    const __m256 q26 = _mm256_permute2f128_ps(q23, q67, 0x20), q37 = _mm256_permute2f128_ps(q23, q67, 0x31);
+    /* quaternions j and j + 4 in the halves of one vector, then a 4 x 4 transpose per half; one
+     * 128-bit load per quaternion, as the sampler stores them (a wider load spanning two of its
+     * stores could not be forwarded from the store buffer) */
+    const __m256 q04 = _mm256_loadu2_m128(q + 16, q), q15 = _mm256_loadu2_m128(q + 20, q + 4);
+    const __m256 q26 = _mm256_loadu2_m128(q + 24, q + 8), q37 = _mm256_loadu2_m128(q + 28, q + 12);
     const __m256d xy01 = _mm256_castps_pd(_mm256_unpacklo_ps(q04, q15)),
                   xy23 = _mm256_castps_pd(_mm256_unpacklo_ps(q26, q37));
     const __m256d zw01 = _mm256_castps_pd(_mm256_unpackhi_ps(q04, q15)),
@@ -255,80 +256,55 @@ GA__AVX2_INLINE void ga__local_x8(const float* t, const float* q, const float* s
     ga__store_pair_x8(e8, t2, out + 80);
 }
 
-/* A world matrix as interleaved column pairs (see above). */
-typedef struct ga__pairs {
+/* World matrix of slot j of a block into o from its local entry pairs and its parent's stored matrix.
+ * E_p = [L_r0 x4 | L_r1 x4] is one permute of the whole stored pair vector (a load that matches the
+ * store exactly, so it is forwarded from the store buffer). */
+GA__AVX2_INLINE void ga__world_slot_x8(const float* block, uint32_t j, int32_t parent, float* o, const float* out) {
+    const float* m = block + 8 * ga__pair_half(j);
+    const __m256i spread =
+        _mm256_add_epi32(_mm256_set1_epi32(ga__pair_lane(j)), _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1));
+#    define GA__E(pair) _mm256_permutevar8x32_ps(_mm256_load_ps(m + 16 * (pair)), spread)
     __m256 c01, c23;
-} ga__pairs;
-
-GA__AVX2_INLINE __m256 ga__pair_broadcast(const float* pair) {
-    return _mm256_castpd_ps(_mm256_broadcast_sd((const double*)(const void*)pair));
-}
-
-/* The local matrix itself (a root slot: rare, out of line so that the common path keeps its
- * broadcasts from memory). */
-static __attribute__((noinline, target("avx2"))) ga__pairs ga__pairs_local(const float* m) {
-    ga__pairs r;
-    r.c01 = _mm256_setr_ps(m[0], m[1], m[16], m[17], m[32], m[33], 0.0f, 0.0f);
-    r.c23 = _mm256_setr_ps(m[48], m[49], m[64], m[65], m[80], m[81], 0.0f, 1.0f);
-    return r;
-}
-
-/* World of `slot` from its local entry pairs at m (block + ga__pair_offset[j]); `previous` holds the
- * world of slot - 1 and is replaced. */
-GA__AVX2_INLINE void ga__world_slot_x8(ga__pairs* previous, const float* m, uint32_t slot, int32_t parent, float* out) {
-    ga__pairs world;
-    if (parent < 0) {
-        world = ga__pairs_local(m);
+    if (parent < 0) { /* the local matrix itself: [L00 L10 L20 . | L01 L11 L21 .] and the same for c2 c3 */
+        c01 = _mm256_blend_ps(_mm256_blend_ps(GA__E(0), GA__E(1), 0x22), GA__E(2), 0x44);
+        c23 = _mm256_blend_ps(_mm256_blend_ps(GA__E(3), GA__E(4), 0x22), GA__E(5), 0x44);
     } else {
-        __m256 d0, d1, d2, d3;
-        if (parent == (int32_t)slot - 1) {
-            d0 = _mm256_moveldup_ps(previous->c01);
-            d1 = _mm256_movehdup_ps(previous->c01);
-            d2 = _mm256_moveldup_ps(previous->c23);
-            d3 = previous->c23; /* only its odd lanes (the translation column) are used */
-        } else {
-            const float* p = out + 16 * (size_t)parent;
-            const __m256i low = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3),
-                          high = _mm256_setr_epi32(4, 4, 5, 5, 6, 6, 7, 7);
-            const __m256 p01 = _mm256_loadu_ps(p), p23 = _mm256_loadu_ps(p + 8);
-            d0 = _mm256_permutevar8x32_ps(p01, low);
-            d1 = _mm256_permutevar8x32_ps(p01, high);
-            d2 = _mm256_permutevar8x32_ps(p23, low);
-            d3 = _mm256_permutevar8x32_ps(p23, high);
-        }
-        const __m256 t = _mm256_blend_ps(_mm256_set1_ps(-0.0f), d3, 0xAA); /* -0 P3x -0 P3y -0 P3z -0 P3w */
-        world.c01 = _mm256_add_ps(
-            _mm256_add_ps(_mm256_mul_ps(d0, ga__pair_broadcast(m)), _mm256_mul_ps(d1, ga__pair_broadcast(m + 16))),
-            _mm256_mul_ps(d2, ga__pair_broadcast(m + 32)));
-        world.c23 = _mm256_add_ps(
-            _mm256_add_ps(_mm256_mul_ps(d0, ga__pair_broadcast(m + 48)), _mm256_mul_ps(d1, ga__pair_broadcast(m + 64))),
-            _mm256_add_ps(_mm256_mul_ps(d2, ga__pair_broadcast(m + 80)), t));
+        const float* p = out + 16 * (size_t)parent;
+        /* vbroadcastf128 needs no alignment (the cast is the usual unaligned-load idiom) */
+        const __m256 p0 = _mm256_broadcast_ps((const __m128*)(const void*)p),
+                     p1 = _mm256_broadcast_ps((const __m128*)(const void*)(p + 4)),
+                     p2 = _mm256_broadcast_ps((const __m128*)(const void*)(p + 8));
+        const __m256 t = _mm256_blend_ps(_mm256_set1_ps(-0.0f), _mm256_loadu_ps(p + 8), 0xF0); /* -0 x4 | P3 */
+        c01 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(p0, GA__E(0)), _mm256_mul_ps(p1, GA__E(1))),
+                            _mm256_mul_ps(p2, GA__E(2)));
+        c23 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(p0, GA__E(3)), _mm256_mul_ps(p1, GA__E(4))),
+                            _mm256_add_ps(_mm256_mul_ps(p2, GA__E(5)), t));
     }
-    /* back to column-major, the last row as 0 0 0 1 */
-    const __m256i columns = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+#    undef GA__E
     const __m256 w_row = _mm256_setr_ps(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
-    float* o = out + 16 * (size_t)slot;
-    _mm256_storeu_ps(o, _mm256_blend_ps(_mm256_permutevar8x32_ps(world.c01, columns), _mm256_setzero_ps(), 0x88));
-    _mm256_storeu_ps(o + 8, _mm256_blend_ps(_mm256_permutevar8x32_ps(world.c23, columns), w_row, 0x88));
-    *previous = world;
+    _mm256_storeu_ps(o, _mm256_blend_ps(c01, _mm256_setzero_ps(), 0x88));
+    _mm256_storeu_ps(o + 8, _mm256_blend_ps(c23, w_row, 0x88));
 }
 
 GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* translations, const float* rotations,
                                       const float* scales, uint32_t n, float* out) {
-    ga__pairs previous = {_mm256_setzero_ps(), _mm256_setzero_ps()};
-    float block[96];
+    _Alignas(32) float block[96]; /* 6 pairs of 2 vectors */
     uint32_t slot = 0;
     for (; slot + 8 <= n; slot += 8) {
         ga__local_x8(translations + 3 * (size_t)slot, rotations + 4 * (size_t)slot, scales + 3 * (size_t)slot, block);
-        for (uint32_t j = 0; j < 8; j++)
-            ga__world_slot_x8(&previous, block + ga__pair_offset[j], slot + j, parents[slot + j], out);
+        float* o = out + 16 * (size_t)slot;
+        const int32_t* parent = parents + slot;
+#    if defined(__GNUC__) && !defined(__clang__)
+#        pragma GCC unroll 8 /* constant pair offsets and output addresses */
+#    endif
+        for (uint32_t j = 0; j < 8; j++) ga__world_slot_x8(block, j, parent[j], o + 16 * j, out);
     }
     if (slot < n && n >= 8) { /* the local entries of the last 8 slots, of which the first 8 - left are done */
         const uint32_t start = n - 8;
         ga__local_x8(translations + 3 * (size_t)start, rotations + 4 * (size_t)start, scales + 3 * (size_t)start,
                      block);
         for (uint32_t j = slot - start; j < 8; j++)
-            ga__world_slot_x8(&previous, block + ga__pair_offset[j], start + j, parents[start + j], out);
+            ga__world_slot_x8(block, j, parents[start + j], out + 16 * (size_t)(start + j), out);
     } else if (slot < n) { /* fewer than 8 slots in all: a padded copy */
         const uint32_t left = n - slot;
         float t[24] = {0}, q[32] = {0}, s[24] = {0};
@@ -337,7 +313,7 @@ GA__AVX2_FUNCTION void ga__world_avx2(const int32_t* parents, const float* trans
         memcpy(s, scales + 3 * (size_t)slot, 3 * sizeof(float) * left);
         ga__local_x8(t, q, s, block);
         for (uint32_t j = 0; j < left; j++)
-            ga__world_slot_x8(&previous, block + ga__pair_offset[j], slot + j, parents[slot + j], out);
+            ga__world_slot_x8(block, j, parents[slot + j], out + 16 * (size_t)(slot + j), out);
     }
 }
 
