@@ -114,6 +114,22 @@ typedef void (*ga__mix_combine_quats_fn)(float* value, const float* additive, co
 typedef void (*ga__world_x8_fn)(const int32_t* parents, uint32_t count, const float* const* translations,
                                 const float* const* rotations, const float* const* scales, float* const* outs);
 
+/* ---- GA_CLIP_KEYS_COMPACT keys (runtime/clip_compact.c) ---- */
+
+/* A smallest-three rotation lane (runtime.h) with its low bit cleared, to float: the lane times this. */
+#define GA__COMPACT_ROTATION_SCALE (0.70710678118654752440f / 32766.0f)
+
+/* `count` LINEAR (or, exact, STEP) rotations between two keys' smallest-three lanes a[count] b[count]
+ * c[count] (runtime.h): each decoded (ga__compact_rotations_scalar), then ga__slerp_batch_fn on them. */
+typedef void (*ga__compact_slerp_fn)(const int16_t* a, const int16_t* b, uint32_t count, float u, int exact,
+                                     const uint32_t* targets, float* rotations);
+
+/* `count` compact translation or scale floats of two keys: value i = mid[i] + (float)lane[i] * step[i]
+ * (ranges = mid[count], then step[count]); exact: out = key0's values (key1 is not read), else the lerp
+ * of ga__lerp_run_fn from key0's to key1's values at u. */
+typedef void (*ga__compact_lerp_fn)(const float* ranges, const int16_t* key0, const int16_t* key1, uint32_t count,
+                                    int exact, float u, float* out);
+
 typedef struct ga__kernels {
     ga__simd simd;
     const char* name; /* "scalar", "sse2", "avx2", "avx512" */
@@ -133,6 +149,8 @@ typedef struct ga__kernels {
     ga__mix_accumulate_additive_quats_fn mix_accumulate_additive_slerp;
     ga__mix_combine_fn mix_combine_lerp;
     ga__mix_combine_quats_fn mix_combine_slerp;
+    ga__compact_slerp_fn compact_slerp; /* GA_CLIP_KEYS_COMPACT rotations */
+    ga__compact_lerp_fn compact_lerp;   /* GA_CLIP_KEYS_COMPACT translations and scales */
 } ga__kernels;
 
 /* Mixer kernels shared by several tables: SSE2 runs the scalar ones; AVX-512 the AVX2 per-float ones
@@ -165,6 +183,35 @@ void ga__mix_accumulate_additive_slerp_scalar(float* additive, const float* inco
                                               const uint32_t* at, float weight, int first, uint32_t count);
 void ga__mix_combine_lerp_scalar(float* value, const float* additive, uint32_t count);
 void ga__mix_combine_slerp_scalar(float* value, const float* additive, const uint32_t* at, uint32_t count);
+/* Rotations [first, first + n) of one key's lanes a[count] b[count] c[count] decoded to x[n] y[n] z[n]
+ * w[n] at out: a, b, c = lane (low bit cleared) * GA__COMPACT_ROTATION_SCALE, the largest component
+ * sqrt(max(0, 1 - ((a a + b b) + c c))), negated by lane c's low bit, placed by the index in the low
+ * bits of lanes a and b. */
+void ga__compact_rotations_scalar(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n, float* out);
+void ga__compact_slerp_batch_scalar(const int16_t* a, const int16_t* b, uint32_t count, float u, int exact,
+                                    const uint32_t* targets, float* rotations);
+
+/* Rotations decoded per slerp call by ga__compact_slerp_chunks. */
+enum { GA__COMPACT_CHUNK = 128 };
+
+/* ga__compact_slerp_fn from a decode (ga__compact_rotations_scalar or a wide one) and a table's slerp:
+ * both keys decoded in even chunks (no short tail for the wide kernels) to a stack buffer, then slerped. */
+typedef void (*ga__compact_rotations_fn)(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n, float* out);
+static inline void ga__compact_slerp_chunks(ga__compact_rotations_fn decode, ga__slerp_batch_fn slerp, const int16_t* a,
+                                            const int16_t* b, uint32_t count, float u, int exact,
+                                            const uint32_t* targets, float* rotations) {
+    float qa[4 * GA__COMPACT_CHUNK], qb[4 * GA__COMPACT_CHUNK];
+    const uint32_t chunks = (count + GA__COMPACT_CHUNK - 1) / GA__COMPACT_CHUNK;
+    const uint32_t size = chunks ? (count + chunks - 1) / chunks : 0;
+    for (uint32_t first = 0; first < count; first += size) {
+        const uint32_t n = count - first < size ? count - first : size;
+        decode(a, count, first, n, qa);
+        if (!exact) decode(b, count, first, n, qb);
+        slerp(qa, exact ? qa : qb, n, u, exact, targets + first, rotations);
+    }
+}
+void ga__compact_lerp_scalar(const float* ranges, const int16_t* key0, const int16_t* key1, uint32_t count, int exact,
+                             float u, float* out);
 
 extern const ga__kernels ga__kernels_scalar;
 #ifdef GA__KERNELS_SSE2
@@ -173,6 +220,11 @@ extern const ga__kernels ga__kernels_sse2;
 #ifdef GA__KERNELS_AVX2
 GA__MIX_DECLARE(avx2)
 GA__MIX_SEGMENT_DECLARE(avx2)
+void ga__compact_rotations_avx2(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n, float* out);
+void ga__compact_slerp_batch_avx2(const int16_t* a, const int16_t* b, uint32_t count, float u, int exact,
+                                  const uint32_t* targets, float* rotations);
+void ga__compact_lerp_avx2(const float* ranges, const int16_t* key0, const int16_t* key1, uint32_t count, int exact,
+                           float u, float* out);
 extern const ga__kernels ga__kernels_avx2;
 #endif
 #ifdef GA__KERNELS_AVX512

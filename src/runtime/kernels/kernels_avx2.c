@@ -854,6 +854,101 @@ GA__AVX2_SHARED void ga__mix_add_slerp_avx2(float* value, const float* incoming,
 }
 #    undef GA__QUAT_STEPS
 
+/* ---- GA_CLIP_KEYS_COMPACT keys: ga__compact_rotations_scalar and ga__compact_lerp_scalar 8 at a time ---- */
+
+/* 8 int16 lanes as floats. */
+GA__AVX2_INLINE __m256 ga__lanes_to_float_x8(__m128i lanes) { return _mm256_cvtepi32_ps(_mm256_cvtepi16_epi32(lanes)); }
+
+/* 8 smallest-three rotations to x y z w lanes (ga__compact_rotations_scalar). The flag bits go to the
+ * sign position, where blendv reads its mask: the index bits choose the placement in two levels. */
+GA__AVX2_INLINE void ga__compact_decode_x8(const int16_t* la, const int16_t* lb, const int16_t* lc, __m256* x,
+                                           __m256* y, __m256* z, __m256* w) {
+    const __m256i clear = _mm256_set1_epi32(~1);
+    const __m256i wa = _mm256_cvtepi16_epi32(_mm_loadu_si128((const __m128i*)la));
+    const __m256i wb = _mm256_cvtepi16_epi32(_mm_loadu_si128((const __m128i*)lb));
+    const __m256i wc = _mm256_cvtepi16_epi32(_mm_loadu_si128((const __m128i*)lc));
+    const __m256 scale = _mm256_set1_ps(GA__COMPACT_ROTATION_SCALE);
+    const __m256 a = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(wa, clear)), scale);
+    const __m256 b = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(wb, clear)), scale);
+    const __m256 c = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(wc, clear)), scale);
+    const __m256 rest =
+        _mm256_sub_ps(_mm256_set1_ps(1.0f),
+                      _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a, a), _mm256_mul_ps(b, b)), _mm256_mul_ps(c, c)));
+    const __m256 root = _mm256_sqrt_ps(_mm256_max_ps(rest, _mm256_setzero_ps()));
+    const __m256 d = _mm256_xor_ps(root, _mm256_castsi256_ps(_mm256_slli_epi32(wc, 31))); /* lane c's bit: sign */
+    const __m256 bit0 = _mm256_castsi256_ps(_mm256_slli_epi32(wa, 31));                   /* index bit 0 */
+    const __m256 bit1 = _mm256_castsi256_ps(_mm256_slli_epi32(wb, 31));                   /* index bit 1 */
+    *x = _mm256_blendv_ps(d, a, _mm256_or_ps(bit0, bit1));                                /* index 0: d */
+    *y = _mm256_blendv_ps(_mm256_blendv_ps(a, d, bit0), b, bit1);                         /* 0: a, 1: d, 2 and 3: b */
+    *z = _mm256_blendv_ps(b, _mm256_blendv_ps(d, c, bit0), bit1);                         /* 0 and 1: b, 2: d, 3: c */
+    *w = _mm256_blendv_ps(c, d, _mm256_and_ps(bit0, bit1));                               /* index 3: d */
+}
+
+/* ga__compact_rotations_scalar 8 at a time (the last 8 again for a partial tail; fewer than 8: the
+ * scalar decode). */
+GA__AVX2_SHARED void ga__compact_rotations_avx2(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n,
+                                                float* out) {
+    if (n < 8) {
+        ga__compact_rotations_scalar(lanes, count, first, n, out);
+        return;
+    }
+    const int16_t* la = lanes + first;
+    const int16_t* lb = lanes + count + first;
+    const int16_t* lc = lanes + 2 * (size_t)count + first;
+    for (uint32_t i = 0;; i += 8) {
+        if (i + 8 > n) i = n - 8; /* each output depends on its own lanes only: rewriting gives its bits */
+        __m256 x, y, z, w;
+        ga__compact_decode_x8(la + i, lb + i, lc + i, &x, &y, &z, &w);
+        _mm256_storeu_ps(out + i, x);
+        _mm256_storeu_ps(out + n + i, y);
+        _mm256_storeu_ps(out + 2 * (size_t)n + i, z);
+        _mm256_storeu_ps(out + 3 * (size_t)n + i, w);
+        if (i + 8 >= n) break;
+    }
+}
+
+/* Both keys decoded to a stack buffer first, then the float kernel: the decodes are short independent
+ * chains that overlap well, which a decode fused into the long slerp chain did not (measured). */
+GA__AVX2_SHARED void ga__compact_slerp_batch_avx2(const int16_t* a, const int16_t* b, uint32_t count, float u,
+                                                  int exact, const uint32_t* targets, float* rotations) {
+    ga__compact_slerp_chunks(ga__compact_rotations_avx2, ga__slerp_batch_avx2, a, b, count, u, exact, targets,
+                             rotations);
+}
+
+/* mid + lane * step for 8 floats. */
+GA__AVX2_INLINE __m256 ga__compact_values_x8(const int16_t* key, __m256 mid, __m256 step) {
+    return _mm256_add_ps(mid, _mm256_mul_ps(ga__lanes_to_float_x8(_mm_loadu_si128((const __m128i*)key)), step));
+}
+
+GA__AVX2_INLINE void ga__compact_lerp_x8(const float* mid, const float* step, const int16_t* key0, const int16_t* key1,
+                                         int exact, __m256 u, float* out) {
+    const __m256 m = _mm256_loadu_ps(mid), s = _mm256_loadu_ps(step);
+    const __m256 v0 = ga__compact_values_x8(key0, m, s);
+    if (exact) {
+        _mm256_storeu_ps(out, v0);
+        return;
+    }
+    const __m256 v1 = ga__compact_values_x8(key1, m, s);
+    _mm256_storeu_ps(out, _mm256_add_ps(v0, _mm256_mul_ps(u, _mm256_sub_ps(v1, v0))));
+}
+
+GA__AVX2_SHARED void ga__compact_lerp_avx2(const float* ranges, const int16_t* key0, const int16_t* key1,
+                                           uint32_t count, int exact, float u, float* out) {
+    if (count < 8) {
+        ga__compact_lerp_scalar(ranges, key0, key1, count, exact, u, out);
+        return;
+    }
+    const float* mid = ranges;
+    const float* step = ranges + count;
+    const __m256 uu = _mm256_set1_ps(u);
+    uint32_t i = 0;
+    for (; i + 8 <= count; i += 8) ga__compact_lerp_x8(mid + i, step + i, key0 + i, key1 + i, exact, uu, out + i);
+    if (i < count) { /* the last 8 again (out does not alias the keys) */
+        i = count - 8;
+        ga__compact_lerp_x8(mid + i, step + i, key0 + i, key1 + i, exact, uu, out + i);
+    }
+}
+
 #    undef GA__AVX2_INLINE
 #    undef GA__AVX2_FUNCTION
 #    undef GA__AVX2_SHARED
@@ -877,5 +972,7 @@ const ga__kernels ga__kernels_avx2 = {GA__SIMD_AVX2,
                                       ga__mix_accumulate_additive_lerp_scalar,
                                       ga__mix_accumulate_additive_slerp_scalar,
                                       ga__mix_combine_lerp_scalar,
-                                      ga__mix_combine_slerp_scalar};
+                                      ga__mix_combine_slerp_scalar,
+                                      ga__compact_slerp_batch_avx2,
+                                      ga__compact_lerp_avx2};
 #endif /* GA__KERNELS_AVX2 */
