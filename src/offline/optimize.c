@@ -632,37 +632,12 @@ static bool ga__opt_meshopt_view(ga__opt_job* job, ga__opt_out* out, ga__sb* bin
 
 /* Raw (pre-codec) bytes of a meshopt stream of track values. */
 static bool ga__opt_meshopt_values(ga__sb* raw, const ga__opt_track* t, size_t* stride, const char** filter) {
-#if GA_WITH_MESHOPT
-    size_t floats = (size_t)t->key_count * t->components * (t->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
-    size_t comp = t->path == GA_PATH_WEIGHTS ? 1 : t->components;
-    size_t count = floats / comp;
-    if (t->filter == GA__OPT_FILTER_QUATERNION) {
-        *stride = 8;
-        *filter = "QUATERNION";
-        for (size_t i = 0; i < count; i++) {
-            int16_t q[4];
-            meshopt_encodeFilterQuat(q, 1, sizeof q, t->bits, t->values + 4 * i);
-            ga__sb_put(raw, q, sizeof q);
-        }
-    } else if (t->filter == GA__OPT_FILTER_EXPONENTIAL) {
-        *stride = comp * 4;
-        *filter = "EXPONENTIAL";
-        uint32_t e[4];
-        for (size_t i = 0; i < count; i++) {
-            meshopt_encodeFilterExp(e, 1, comp * 4, t->bits, t->values + comp * i);
-            ga__sb_put(raw, e, comp * 4);
-        }
-    } else {
-        *stride = comp * 4;
-        *filter = NULL;
-        if (t->normalized) return false;
-        ga__sb_put(raw, t->values, floats * 4);
-    }
+    size_t count = 0;
+    uint8_t* data = ga__opt_meshopt_stream(raw->allocator, t, &count, stride, filter);
+    if (!data) return false;
+    ga__sb_put(raw, data, count * *stride);
+    ga__free(raw->allocator, data);
     return !raw->failed;
-#else
-    (void)raw, (void)t, (void)stride, (void)filter;
-    return false;
-#endif
 }
 
 /* Appends the accessors, views and data of optimized animation `a`; `first_accessor` is the index the
@@ -894,8 +869,8 @@ static ga_result ga__opt_attempt(ga__opt_job* job, double tighten, const ga_rig*
             p.tighten *= 2.0;
             ga_result tr = ga__optimize_animation(d, rig, a, &p, &trial);
             if (tr != GA_SUCCESS && tr != GA_ERROR_UNSUPPORTED) return tr;
-            bool better =
-                tr == GA_SUCCESS && trial.passed && ga__opt_clip_cost(&trial) < ga__opt_clip_cost(&job->clips[a]);
+            bool better = tr == GA_SUCCESS && trial.passed &&
+                          ga__opt_clip_cost(&trial, o->meshopt, al) < ga__opt_clip_cost(&job->clips[a], o->meshopt, al);
             if (better) {
                 ga__opt_clip_free(al, &job->clips[a]);
                 job->clips[a] = trial;

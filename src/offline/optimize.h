@@ -36,8 +36,15 @@ typedef struct ga__opt_clip {
     double position; /* its position error (m) */
 } ga__opt_clip;
 
-/* Approximate stored bytes of the tracks (values + times, uncompressed). */
-double ga__opt_clip_cost(const ga__opt_clip* clip);
+/* Stored bytes of the tracks: values and times (shared times once); with meshopt, the codec's output
+ * of every stream as the writer stores it. */
+double ga__opt_clip_cost(const ga__opt_clip* clip, int meshopt, const ga_allocator* allocator);
+
+/* The values of track t as one meshopt stream before the codec: *count elements of *stride bytes,
+ * *filter the filter name (NULL: none). NULL on out of memory or when the values have no meshopt
+ * stream (normalized integers without a filter); free it with ga__free. */
+uint8_t* ga__opt_meshopt_stream(const ga_allocator* al, const ga__opt_track* t, size_t* count, size_t* stride,
+                                const char** filter);
 
 typedef struct ga__opt_params {
     double max_error, shell;

@@ -10,8 +10,9 @@
 #    include <meshoptimizer.h>
 #endif
 
-enum { GA__OPT_TRIES = 8, GA__OPT_MAX_SPAN = 4096 };
+enum { GA__OPT_TRIES = 8, GA__OPT_MAX_SPAN = 4096, GA__OPT_SQUEEZE_CHECKS = 96 };
 #define GA__OPT_OPTIMISM 8.0
+#define GA__OPT_QUANT_SHARE 0.3 /* share of a track's tolerance its quantization may take */
 
 /* Working state of one animation. */
 typedef struct ga__opt_ctx {
@@ -34,6 +35,10 @@ typedef struct ga__opt_ctx {
     uint8_t* keep_times;  /* per raw track: 1 = keep every input key time (quantized values), to share times */
     uint32_t* time_group; /* per raw track: how many tracks have exactly its key times */
     uint8_t* keep_track;  /* per raw track: 1 = never drop it (the clip needs it for its duration) */
+    double* quant_boost;  /* per raw track: multiplier of the quantization share (the squeeze raises it) */
+    double* track_scale;  /* per raw track: multiplier of the tolerance (the squeeze raises it) */
+    uint8_t* raw_norm;    /* per raw track: 1 = rotation keys keep the input's length (near 1), not renormalized */
+    double* step;         /* per raw track and squeeze move: the factor the move applies (shrinks when it fails) */
     float* rest;          /* rest pose of the rig, per raw track: components floats */
     uint32_t* rest_offset;
 } ga__opt_ctx;
@@ -151,18 +156,68 @@ static void ga__opt_interpolate(ga_path path, uint32_t components, const float* 
 
 /* ---- quantization: value -> stored -> decoded, exactly as a loader decodes it ---------------------- */
 
+/* Stored integer -> float exactly as a loader decodes it (a stored 0 decodes as +0, never -0: that
+ * matters for keys exactly 180 degrees apart, where the stored sign chooses the way). */
+static float ga__opt_decode_int(double stored, int bits, int is_signed) {
+    if (is_signed && bits == 8) {
+        int8_t q = (int8_t)stored;
+        return ga_decode_component(&q, GA_COMPONENT_BYTE, 1);
+    }
+    if (is_signed) {
+        int16_t q = (int16_t)stored;
+        return ga_decode_component(&q, GA_COMPONENT_SHORT, 1);
+    }
+    if (bits == 8) {
+        uint8_t q = (uint8_t)stored;
+        return ga_decode_component(&q, GA_COMPONENT_UNSIGNED_BYTE, 1);
+    }
+    uint16_t q = (uint16_t)stored;
+    return ga_decode_component(&q, GA_COMPONENT_UNSIGNED_SHORT, 1);
+}
 static float ga__opt_snorm(float x, int bits) {
     double m = (double)((1 << (bits - 1)) - 1);
-    double c = nearbyint(fmax(-1.0, fmin(1.0, (double)x)) * m);
-    return (float)(fmax(c / m, -1.0) + 0.0); /* + 0.0: a stored 0 decodes as +0, never -0 */
+    return ga__opt_decode_int(nearbyint(fmax(-1.0, fmin(1.0, (double)x)) * m), bits, 1);
 }
 static float ga__opt_unorm(float x, int bits) {
     double m = (double)((1 << bits) - 1);
-    return (float)(nearbyint(fmax(0.0, fmin(1.0, (double)x)) * m) / m + 0.0);
+    return ga__opt_decode_int(nearbyint(fmax(0.0, fmin(1.0, (double)x)) * m), bits, 0);
 }
 
-/* Quantizes one value (components floats) in place for the encoding of `t`. */
-static void ga__opt_quantize(const ga__opt_track* t, float* v, uint32_t components) {
+/* Rotation to snorm: of the 16 lattice points around the value (each component rounded down or up),
+ * the one whose direction is closest to the value's; loaders and the runtime normalize, so the
+ * direction is what is seen, and it is often much closer than the nearest point's. */
+static void ga__opt_snorm_rotation(float* v, int bits) {
+    double m = (double)((1 << (bits - 1)) - 1);
+    double x[4], lo[4], len = 0;
+    for (int i = 0; i < 4; i++) {
+        x[i] = fmax(-1.0, fmin(1.0, (double)v[i])) * m;
+        lo[i] = floor(x[i]);
+        len += x[i] * x[i];
+    }
+    if (!(len > 0)) return;
+    /* the nearest point, unless another one is closer in direction and as near to unit length as
+     * validators require (0.00769 in length) */
+    double best = -INFINITY, pick[4];
+    for (int i = 0; i < 4; i++) pick[i] = nearbyint(x[i]);
+    for (int mask = 0; mask < 16; mask++) {
+        double c[4], dot = 0, n2 = 0;
+        for (int i = 0; i < 4; i++) {
+            c[i] = fmax(-m, fmin(m, lo[i] + ((mask >> i) & 1)));
+            dot += c[i] * x[i];
+            n2 += c[i] * c[i];
+        }
+        if (!(n2 > 0) || fabs(sqrt(n2) / m - 1) > 0.005) continue;
+        double cosine = dot / sqrt(n2);
+        if (cosine > best) {
+            best = cosine;
+            memcpy(pick, c, sizeof pick);
+        }
+    }
+    for (int i = 0; i < 4; i++) v[i] = ga__opt_decode_int(pick[i], bits, 1);
+}
+
+/* One encode + decode of a meshopt filter. */
+static void ga__opt_filter_round(const ga__opt_track* t, float* v, uint32_t components) {
 #if GA_WITH_MESHOPT
     if (t->filter == GA__OPT_FILTER_QUATERNION) {
         int16_t q[4];
@@ -171,21 +226,44 @@ static void ga__opt_quantize(const ga__opt_track* t, float* v, uint32_t componen
         for (int i = 0; i < 4; i++) v[i] = ga_decode_component(&q[i], GA_COMPONENT_SHORT, 1);
         return;
     }
-    if (t->filter == GA__OPT_FILTER_EXPONENTIAL) {
-        uint32_t e[64];
-        for (uint32_t i = 0; i < components; i += 64) {
-            uint32_t n = components - i < 64 ? components - i : 64;
-            /* Weights: one shared exponent per scalar (stride 4), vectors per element (stride 12). */
-            size_t stride = t->path == GA_PATH_WEIGHTS ? 4 : (size_t)n * 4;
-            size_t count = t->path == GA_PATH_WEIGHTS ? n : 1;
-            meshopt_encodeFilterExp(e, count, stride, t->bits, v + i);
-            meshopt_decodeFilterExp(e, count, stride);
-            memcpy(v + i, e, (size_t)n * 4);
+    uint32_t e[64];
+    for (uint32_t i = 0; i < components; i += 64) {
+        uint32_t n = components - i < 64 ? components - i : 64;
+        /* Weights: one shared exponent per scalar (stride 4), vectors per element (stride 12). */
+        size_t stride = t->path == GA_PATH_WEIGHTS ? 4 : (size_t)n * 4;
+        size_t count = t->path == GA_PATH_WEIGHTS ? n : 1;
+        meshopt_encodeFilterExp(e, count, stride, t->bits, v + i);
+        meshopt_decodeFilterExp(e, count, stride);
+        memcpy(v + i, e, (size_t)n * 4);
+    }
+#else
+    (void)t, (void)v, (void)components;
+#endif
+}
+
+/* Quantizes one value (components floats) in place for the encoding of `t`. */
+static void ga__opt_quantize(const ga__opt_track* t, float* v, uint32_t components) {
+#if GA_WITH_MESHOPT
+    if (t->filter != GA__OPT_FILTER_NONE) {
+        /* The writer encodes the decoded values again: round until that gives them back (a decoded
+         * value can fall into another exponent or largest component, and the filters are not
+         * idempotent at few bits). */
+        float before[64];
+        for (int round = 0; round < 8 && components <= 64; round++) {
+            memcpy(before, v, components * sizeof(float));
+            ga__opt_filter_round(t, v, components);
+            if (round > 0 && memcmp(before, v, components * sizeof(float)) == 0) break;
         }
+        if (components > 64) ga__opt_filter_round(t, v, components);
         return;
     }
 #endif
     if (!t->normalized) return;
+    if (t->path == GA_PATH_ROTATION && t->interpolation != GA_INTERPOLATION_CUBICSPLINE && components == 4 &&
+        (t->component_type == GA_COMPONENT_BYTE || t->component_type == GA_COMPONENT_SHORT)) {
+        ga__opt_snorm_rotation(v, t->component_type == GA_COMPONENT_BYTE ? 8 : 16);
+        return;
+    }
     for (uint32_t i = 0; i < components; i++) {
         switch (t->component_type) {
         case GA_COMPONENT_BYTE: v[i] = ga__opt_snorm(v[i], 8); break;
@@ -221,6 +299,19 @@ static double ga__opt_quant_error(const ga__opt_ctx* c, uint32_t r, const ga__op
     return worst;
 }
 
+/* Quantization error of the stored CUBICSPLINE keys (values and tangents) of `rt`: the largest
+ * component change, doubled for rotations (about the angle it turns a unit quaternion by). */
+static double ga__opt_cubic_quant_error(const ga_raw_track* rt, const ga__opt_track* t) {
+    size_t n = (size_t)rt->key_count * 3 * rt->components;
+    double worst = 0;
+    for (size_t i = 0; i < n; i++) {
+        float v = rt->values[i];
+        ga__opt_quantize(t, &v, 1);
+        worst = fmax(worst, fabs((double)v - (double)rt->values[i]));
+    }
+    return rt->path == GA_PATH_ROTATION ? 2 * worst : worst;
+}
+
 /* Picks the smallest encoding whose error is within `limit`. */
 static void ga__opt_choose_encoding(const ga__opt_ctx* c, uint32_t r, double limit, ga__opt_track* t) {
     const ga_raw_track* rt = &c->raw->tracks[r];
@@ -228,7 +319,10 @@ static void ga__opt_choose_encoding(const ga__opt_ctx* c, uint32_t r, double lim
     t->normalized = 0;
     t->filter = GA__OPT_FILTER_NONE;
     t->bits = 0;
-    if (c->original[r] || t->interpolation == GA_INTERPOLATION_CUBICSPLINE) return;
+    bool cubic = t->interpolation == GA_INTERPOLATION_CUBICSPLINE;
+    if (c->original[r] && !(limit > 0)) return;
+    /* CUBICSPLINE keys are quantized only as the input's keys (values and tangents), without filters */
+    if (cubic && (!c->original[r] || c->params->meshopt)) return;
 #if GA_WITH_MESHOPT
     if (c->params->meshopt) {
         ga__opt_track trial = *t;
@@ -257,10 +351,13 @@ static void ga__opt_choose_encoding(const ga__opt_ctx* c, uint32_t r, double lim
     }
 #endif
     double lo = INFINITY, hi = -INFINITY;
-    for (size_t i = 0; i < (size_t)c->eval_count * rt->components; i++) {
-        lo = fmin(lo, c->ref[r][i]);
-        hi = fmax(hi, c->ref[r][i]);
+    size_t range_count = cubic ? (size_t)rt->key_count * 3 * rt->components : (size_t)c->eval_count * rt->components;
+    const float* range = cubic ? rt->values : c->ref[r];
+    for (size_t i = 0; i < range_count; i++) {
+        lo = fmin(lo, range[i]);
+        hi = fmax(hi, range[i]);
     }
+    if (cubic && (lo < -1 || hi > 1)) return;
     uint32_t types[2];
     if (rt->path == GA_PATH_ROTATION || (rt->path == GA_PATH_WEIGHTS && lo < 0 && lo >= -1 && hi <= 1)) {
         types[0] = GA_COMPONENT_BYTE;
@@ -275,7 +372,7 @@ static void ga__opt_choose_encoding(const ga__opt_ctx* c, uint32_t r, double lim
         ga__opt_track trial = *t;
         trial.component_type = types[i];
         trial.normalized = 1;
-        if (ga__opt_quant_error(c, r, &trial) <= limit) {
+        if ((cubic ? ga__opt_cubic_quant_error(rt, &trial) : ga__opt_quant_error(c, r, &trial)) <= limit) {
             *t = trial;
             return;
         }
@@ -288,7 +385,7 @@ static double ga__opt_track_tolerance(const ga__opt_ctx* c, uint32_t r, uint32_t
     const ga_raw_track* rt = &c->raw->tracks[r];
     int32_t slot = ga_rig_node_slot(c->rig, (uint32_t)rt->node);
     if (slot < 0) return 0;
-    double f = c->factor[slot] * c->params->tighten;
+    double f = c->factor[slot] * c->params->tighten * c->track_scale[r];
     if (rt->path == GA_PATH_WEIGHTS) return f * c->params->max_error;
     double b = c->budget[slot] * f / (double)(tracks_at_slot ? tracks_at_slot : 1);
     switch (rt->path) {
@@ -318,7 +415,20 @@ static bool ga__opt_reduce_track(ga__opt_ctx* c, uint32_t r, double tol, ga__opt
         if (!t->times || !t->values) return false;
         memcpy(t->times, rt->times, rt->key_count * sizeof(float));
         memcpy(t->values, rt->values, value_floats * sizeof(float));
-        ga__opt_choose_encoding(c, r, 0, t);
+        /* exact keys stay float unless the squeeze found that quantizing them holds the bound */
+        ga__opt_choose_encoding(c, r, c->quant_boost[r] > 1 ? GA__OPT_QUANT_SHARE * tol * c->quant_boost[r] : 0, t);
+        if (rt->interpolation == GA_INTERPOLATION_CUBICSPLINE) ga__opt_quantize(t, t->values, (uint32_t)value_floats);
+        else if (t->normalized || t->filter != GA__OPT_FILTER_NONE)
+            for (uint32_t k = 0; k < rt->key_count; k++) {
+                float* v = t->values + (size_t)k * comp;
+                if (rt->path == GA_PATH_ROTATION && !c->raw_norm[r]) {
+                    double n =
+                        sqrt((double)v[0] * v[0] + (double)v[1] * v[1] + (double)v[2] * v[2] + (double)v[3] * v[3]);
+                    if (n > 0)
+                        for (int i = 0; i < 4; i++) v[i] = (float)(v[i] / n);
+                }
+                ga__opt_quantize(t, v, comp);
+            }
         return true;
     }
     /* Candidate keys: indices into eval. LINEAR / STEP: the key times; CUBICSPLINE: every eval time
@@ -337,7 +447,7 @@ static bool ga__opt_reduce_track(ga__opt_ctx* c, uint32_t r, double tol, ga__opt
         cand[k] = cubic ? first + k : ga__opt_find(c->eval, c->eval_count, rt->times[k]);
 
     t->interpolation = cubic ? GA_INTERPOLATION_LINEAR : rt->interpolation;
-    ga__opt_choose_encoding(c, r, 0.3 * tol, t);
+    ga__opt_choose_encoding(c, r, GA__OPT_QUANT_SHARE * tol * c->quant_boost[r], t);
     /* quantized reference values at every eval time (flipped to the hemisphere of the previous one) */
     memcpy(qv, c->ref[r], (size_t)c->eval_count * comp * sizeof(float));
     for (uint32_t e = 0; e < c->eval_count; e++) {
@@ -348,6 +458,12 @@ static bool ga__opt_reduce_track(ga__opt_ctx* c, uint32_t r, double tol, ga__opt
         }
         ga__opt_quantize(t, v, comp);
     }
+    if (c->raw_norm[r] && !cubic) /* the input's keys as they are (near unit length): the runtime interpolates those */
+        for (uint32_t k = 0; k < cand_count; k++) {
+            float* v = qv + (size_t)cand[k] * comp;
+            memcpy(v, rt->values + (size_t)k * comp, comp * sizeof(float));
+            ga__opt_quantize(t, v, comp);
+        }
     const float* ref = c->ref[r];
 
     /* constant track: one key; dropped when the rest value matches */
@@ -534,16 +650,75 @@ ga_result ga__optimize_measure(const ga_document* a, uint32_t animation_a, const
 
 /* ---- the animation ----------------------------------------------------------------------------- */
 
-double ga__opt_clip_cost(const ga__opt_clip* clip) {
+uint8_t* ga__opt_meshopt_stream(const ga_allocator* al, const ga__opt_track* t, size_t* count, size_t* stride,
+                                const char** filter) {
+#if GA_WITH_MESHOPT
+    size_t floats = (size_t)t->key_count * t->components * (t->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
+    size_t comp = t->path == GA_PATH_WEIGHTS ? 1 : t->components;
+    *count = floats / comp;
+    *filter = NULL;
+    *stride = t->filter == GA__OPT_FILTER_QUATERNION ? 8 : comp * 4;
+    if (t->filter == GA__OPT_FILTER_NONE && t->normalized) return NULL;
+    uint8_t* data = (uint8_t*)ga__alloc_array(al, *count + 1, *stride);
+    if (!data) return NULL;
+    if (t->filter == GA__OPT_FILTER_QUATERNION) {
+        *filter = "QUATERNION";
+        meshopt_encodeFilterQuat(data, *count, 8, t->bits, t->values);
+    } else if (t->filter == GA__OPT_FILTER_EXPONENTIAL) {
+        *filter = "EXPONENTIAL";
+        /* one exponent per element (vectors) or per scalar (weights) */
+        meshopt_encodeFilterExp(data, *count, *stride, t->bits, t->values);
+    } else {
+        memcpy(data, t->values, floats * 4);
+    }
+    return data;
+#else
+    (void)al, (void)t, (void)count, (void)stride, (void)filter;
+    return NULL;
+#endif
+}
+
+#if GA_WITH_MESHOPT
+/* Bytes the writer stores for one meshopt stream: the codec's output, or the plain bytes when that is
+ * not smaller; 4-byte aligned. */
+static double ga__opt_codec_bytes(const ga_allocator* al, const uint8_t* raw, size_t count, size_t stride) {
+    size_t plain = count * stride;
+    size_t bound = meshopt_encodeVertexBufferBound(count, stride);
+    uint8_t* enc = (uint8_t*)ga__alloc(al, bound);
+    if (!enc) return (double)plain;
+    size_t n = meshopt_encodeVertexBuffer(enc, bound, raw, count, stride);
+    ga__free(al, enc);
+    if (n == 0 || n > plain) n = plain;
+    return (double)((n + 3) / 4 * 4);
+}
+#endif
+
+double ga__opt_clip_cost(const ga__opt_clip* clip, int meshopt, const ga_allocator* allocator) {
     double bytes = 0;
     for (uint32_t i = 0; i < clip->track_count; i++) {
         const ga__opt_track* t = &clip->tracks[i];
+        /* times shared with an earlier track are stored once */
+        bool shared = false;
+        for (uint32_t p = 0; p < i && !shared; p++)
+            shared = clip->tracks[p].key_count == t->key_count &&
+                     memcmp(clip->tracks[p].times, t->times, t->key_count * sizeof(float)) == 0;
         double values =
             (double)t->key_count * t->components * (t->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3 : 1);
         uint32_t size = ga_component_size((ga_component_type)t->component_type);
-        if (t->filter == GA__OPT_FILTER_QUATERNION) size = (uint32_t)(t->bits + 1) / 8 + 1;
-        if (t->filter == GA__OPT_FILTER_EXPONENTIAL) size = (uint32_t)(t->bits + 8) / 8;
-        bytes += values * size + 4.0 * t->key_count;
+#if GA_WITH_MESHOPT
+        if (meshopt) {
+            if (!shared) bytes += ga__opt_codec_bytes(allocator, (const uint8_t*)t->times, t->key_count, 4);
+            size_t count = 0, stride = 0;
+            const char* filter = NULL;
+            uint8_t* raw = ga__opt_meshopt_stream(allocator, t, &count, &stride, &filter);
+            bytes += raw ? ga__opt_codec_bytes(allocator, raw, count, stride) : values * size;
+            ga__free(allocator, raw);
+            continue;
+        }
+#else
+        (void)meshopt, (void)allocator;
+#endif
+        bytes += values * size + (shared ? 0.0 : 4.0 * t->key_count);
     }
     return bytes;
 }
@@ -574,6 +749,13 @@ static ga_result ga__opt_prepare(ga__opt_ctx* c) {
     c->keep_track = (uint8_t*)ga__calloc_array(al, tracks + 1, 1);
     c->time_group = (uint32_t*)ga__calloc_array(al, tracks + 1, sizeof(uint32_t));
     c->rest_offset = (uint32_t*)ga__calloc_array(al, tracks + 1, sizeof(uint32_t));
+    c->quant_boost = (double*)ga__calloc_array(al, tracks + 1, sizeof(double));
+    c->track_scale = (double*)ga__calloc_array(al, tracks + 1, sizeof(double));
+    c->raw_norm = (uint8_t*)ga__calloc_array(al, tracks + 1, 1);
+    c->step = (double*)ga__calloc_array(al, 2 * (size_t)tracks + 1, sizeof(double));
+    if (!c->quant_boost || !c->track_scale || !c->raw_norm || !c->step) return GA_ERROR_OUT_OF_MEMORY;
+    for (uint32_t r = 0; r < tracks; r++) c->step[2 * r] = 4.0, c->step[2 * r + 1] = 2.0;
+    for (uint32_t r = 0; r < tracks; r++) c->quant_boost[r] = c->track_scale[r] = 1.0;
     if (!c->eval || !c->ref || !c->lever || !c->parent_scale || !c->value_scale || !c->budget || !c->factor ||
         !c->original || !c->rest_offset || !c->keep_times || !c->time_group || !c->keep_track)
         return GA_ERROR_OUT_OF_MEMORY;
@@ -707,6 +889,10 @@ static void ga__opt_ctx_free(ga__opt_ctx* c) {
     ga__free(al, c->time_group);
     ga__free(al, c->rest);
     ga__free(al, c->rest_offset);
+    ga__free(al, c->quant_boost);
+    ga__free(al, c->track_scale);
+    ga__free(al, c->raw_norm);
+    ga__free(al, c->step);
     ga_clip_free(c->ref_clip);
     ga_raw_clip_free(c->raw);
 }
@@ -830,6 +1016,185 @@ static ga_raw_track* ga__opt_view(const ga_allocator* al, const ga__opt_clip* ou
     return tracks;
 }
 
+/* Builds the output under the current settings and measures it against the input in world space
+ * (per slot into node_error, which may be NULL). */
+static ga_result ga__opt_check(ga__opt_ctx* c, ga__opt_clip* out, double* node_error, double* position,
+                               double* weights) {
+    ga_runtime_options ro;
+    memset(&ro, 0, sizeof ro);
+    ro.allocator = c->allocator;
+    ga_result r = ga__opt_build(c, out);
+    if (r != GA_SUCCESS) return r;
+    ga_raw_clip view;
+    ga_raw_track* view_tracks = ga__opt_view(&c->allocator, out, &view, c->raw->duration);
+    ga_clip* candidate = NULL;
+    float* times = NULL;
+    uint32_t time_count = 0;
+    *position = *weights = 0;
+    if (!view_tracks) r = GA_ERROR_OUT_OF_MEMORY;
+    if (r == GA_SUCCESS) r = ga_clip_create_from_raw(c->rig, &view, &ro, &candidate);
+    if (r == GA_SUCCESS) {
+        times = ga__opt_times(&c->allocator, c->raw, &view, &time_count);
+        if (!times) r = GA_ERROR_OUT_OF_MEMORY;
+    }
+    if (node_error) memset(node_error, 0, c->slots * sizeof(double));
+    if (r == GA_SUCCESS)
+        r = ga__opt_compare(&c->allocator, c->rig, c->ref_clip, c->rig, candidate, times, time_count, c->params->shell,
+                            node_error, position, weights);
+    ga__free(&c->allocator, times);
+    ga__free(&c->allocator, view_tracks);
+    ga_clip_free(candidate);
+    return r;
+}
+
+/* ---- the squeeze: per-track moves past the budget split, kept when the whole clip still holds the
+ * bound and gets smaller ------------------------------------------------------------------------ */
+
+typedef enum ga__opt_move {
+    GA__OPT_MOVE_QUANTIZE, /* coarser values: the quantization may take 4x its share */
+    GA__OPT_MOVE_LOOSEN,   /* 2x the tolerance (exact keys: reduce them) */
+    GA__OPT_MOVE_TIMES,    /* toggle "every key on the input's times" (meshopt: uniform keys compress well) */
+    GA__OPT_MOVE_RAW_NORM, /* rotation keys keep the input's (near unit) length: renormalizing them moves
+                              the runtime's interpolation between them */
+    GA__OPT_MOVE_COUNT
+} ga__opt_move;
+
+typedef struct ga__opt_squeeze {
+    ga__opt_clip* best;
+    double best_cost, target;
+    int checks_left;
+    uint8_t *original, *keep_times, *keep_track, *raw_norm; /* snapshots of the flags */
+    double *quant_boost, *track_scale;
+} ga__opt_squeeze;
+
+static bool ga__opt_move_applies(const ga__opt_ctx* c, uint32_t r, int move) {
+    const ga_raw_track* rt = &c->raw->tracks[r];
+    switch (move) {
+    case GA__OPT_MOVE_QUANTIZE:
+        if (rt->interpolation == GA_INTERPOLATION_CUBICSPLINE && c->original[r]) return false;
+        if (!c->params->meshopt && rt->path != GA_PATH_ROTATION && rt->path != GA_PATH_WEIGHTS) return false;
+        return c->quant_boost[r] < 1e4 && c->step[2 * r] > 1.05;
+    case GA__OPT_MOVE_LOOSEN: return c->original[r] || (c->track_scale[r] < 64 && c->step[2 * r + 1] > 1.05);
+    case GA__OPT_MOVE_RAW_NORM:
+        if (rt->path != GA_PATH_ROTATION || c->raw_norm[r] || rt->interpolation == GA_INTERPOLATION_CUBICSPLINE)
+            return false;
+        for (uint32_t k = 0; k < rt->key_count; k++) {
+            const float* v = rt->values + 4 * (size_t)k;
+            double n = sqrt((double)v[0] * v[0] + (double)v[1] * v[1] + (double)v[2] * v[2] + (double)v[3] * v[3]);
+            if (!(fabs(n - 1) <= 1e-3)) return false;
+        }
+        return true;
+    default: return c->params->meshopt && !c->original[r] && rt->interpolation != GA_INTERPOLATION_CUBICSPLINE;
+    }
+}
+
+static void ga__opt_move_apply(ga__opt_ctx* c, uint32_t r, int move) {
+    switch (move) {
+    case GA__OPT_MOVE_QUANTIZE: c->quant_boost[r] *= c->step[2 * r]; break;
+    case GA__OPT_MOVE_LOOSEN:
+        if (c->original[r]) c->original[r] = 0;
+        else c->track_scale[r] *= c->step[2 * r + 1];
+        break;
+    case GA__OPT_MOVE_RAW_NORM: c->raw_norm[r] = 1; break;
+    default: c->keep_times[r] = (uint8_t)!c->keep_times[r]; break;
+    }
+}
+
+/* Tries `move` on every track of set[0..n); on failure on each half, down to single tracks. */
+static ga_result ga__opt_bisect(ga__opt_ctx* c, ga__opt_squeeze* q, const uint32_t* set, uint32_t n, int move) {
+    if (n == 0 || q->checks_left <= 0) return GA_SUCCESS;
+    uint32_t tracks = c->raw->track_count;
+    memcpy(q->original, c->original, tracks);
+    memcpy(q->keep_times, c->keep_times, tracks);
+    memcpy(q->keep_track, c->keep_track, tracks);
+    memcpy(q->raw_norm, c->raw_norm, tracks);
+    memcpy(q->quant_boost, c->quant_boost, tracks * sizeof(double));
+    memcpy(q->track_scale, c->track_scale, tracks * sizeof(double));
+    for (uint32_t i = 0; i < n; i++) ga__opt_move_apply(c, set[i], move);
+    q->checks_left--;
+    ga__opt_clip trial;
+    memset(&trial, 0, sizeof trial);
+    double position = 0, weights = 0;
+    ga_result r = ga__opt_check(c, &trial, NULL, &position, &weights);
+    if (r != GA_SUCCESS) {
+        ga__opt_clip_free(&c->allocator, &trial);
+        return r;
+    }
+    double cost = ga__opt_clip_cost(&trial, c->params->meshopt, &c->allocator);
+    /* smaller, or as small and more accurate (a move that only makes room for the next one) */
+    if (position <= q->target && weights <= q->target &&
+        (cost < q->best_cost || (cost == q->best_cost && position <= q->best->position))) {
+        trial.passed = 1;
+        trial.position = position;
+        trial.channels_before = q->best->channels_before;
+        trial.keys_before = q->best->keys_before;
+        ga__opt_clip_free(&c->allocator, q->best);
+        *q->best = trial;
+        q->best_cost = cost;
+        return GA_SUCCESS;
+    }
+    ga__opt_clip_free(&c->allocator, &trial);
+    memcpy(c->original, q->original, tracks);
+    memcpy(c->keep_times, q->keep_times, tracks);
+    memcpy(c->keep_track, q->keep_track, tracks);
+    memcpy(c->raw_norm, q->raw_norm, tracks);
+    memcpy(c->quant_boost, q->quant_boost, tracks * sizeof(double));
+    memcpy(c->track_scale, q->track_scale, tracks * sizeof(double));
+    if (n == 1) {
+        /* a single track failed: a smaller step next time */
+        if (move == GA__OPT_MOVE_QUANTIZE || move == GA__OPT_MOVE_LOOSEN) {
+            double* step = &c->step[2 * set[0] + (move == GA__OPT_MOVE_LOOSEN)];
+            *step = sqrt(*step);
+        }
+        return GA_SUCCESS;
+    }
+    r = ga__opt_bisect(c, q, set, n / 2, move);
+    if (r == GA_SUCCESS) r = ga__opt_bisect(c, q, set + n / 2, n - n / 2, move);
+    return r;
+}
+
+/* The per-node budgets are a conservative split of the bound: once the clip passes, push single
+ * tracks (and groups of them) further while the whole clip holds the bound, measured as the check
+ * measures it. Bounded: at most GA__OPT_SQUEEZE_CHECKS builds per animation. */
+static ga_result ga__opt_squeeze_clip(ga__opt_ctx* c, ga__opt_clip* out) {
+    uint32_t tracks = c->raw->track_count;
+    ga__opt_squeeze q;
+    memset(&q, 0, sizeof q);
+    q.best = out;
+    q.best_cost = ga__opt_clip_cost(out, c->params->meshopt, &c->allocator);
+    /* closer to the bound than the first passes: what is checked is what is written, decoded as a
+     * loader decodes it, and measured the same way */
+    q.target = c->params->max_error * 0.999;
+    q.checks_left = GA__OPT_SQUEEZE_CHECKS;
+    const ga_allocator* al = &c->allocator;
+    uint32_t* set = (uint32_t*)ga__alloc_array(al, tracks + 1, sizeof(uint32_t));
+    q.original = (uint8_t*)ga__alloc(al, tracks + 1);
+    q.keep_times = (uint8_t*)ga__alloc(al, tracks + 1);
+    q.keep_track = (uint8_t*)ga__alloc(al, tracks + 1);
+    q.raw_norm = (uint8_t*)ga__alloc(al, tracks + 1);
+    q.quant_boost = (double*)ga__alloc_array(al, tracks + 1, sizeof(double));
+    q.track_scale = (double*)ga__alloc_array(al, tracks + 1, sizeof(double));
+    ga_result r = set && q.original && q.keep_times && q.keep_track && q.raw_norm && q.quant_boost && q.track_scale
+                      ? GA_SUCCESS
+                      : GA_ERROR_OUT_OF_MEMORY;
+    for (int round = 0; r == GA_SUCCESS && round < 4 && q.checks_left > 0; round++) {
+        for (int move = 0; r == GA_SUCCESS && move < GA__OPT_MOVE_COUNT; move++) {
+            uint32_t n = 0;
+            for (uint32_t t = 0; t < tracks; t++)
+                if (ga__opt_move_applies(c, t, move)) set[n++] = t;
+            r = ga__opt_bisect(c, &q, set, n, move);
+        }
+    }
+    ga__free(al, set);
+    ga__free(al, q.original);
+    ga__free(al, q.keep_times);
+    ga__free(al, q.keep_track);
+    ga__free(al, q.raw_norm);
+    ga__free(al, q.quant_boost);
+    ga__free(al, q.track_scale);
+    return r;
+}
+
 ga_result ga__optimize_animation(const ga_document* document, const ga_rig* rig, uint32_t animation,
                                  const ga__opt_params* params, ga__opt_clip* out) {
     ga__opt_ctx c;
@@ -865,27 +1230,8 @@ ga_result ga__optimize_animation(const ga_document* document, const ga_rig* rig,
     double target = params->max_error * 0.98;
     for (int attempt = 0; r == GA_SUCCESS; attempt++) {
         if (attempt == GA__OPT_TRIES) memset(c.original, 1, c.raw->track_count);
-        r = ga__opt_build(&c, out);
-        if (r != GA_SUCCESS) break;
-        ga_raw_clip view;
-        ga_raw_track* view_tracks = ga__opt_view(&c.allocator, out, &view, c.raw->duration);
-        ga_clip* candidate = NULL;
-        float* times = NULL;
-        uint32_t time_count = 0;
         double position = 0, weights = 0;
-        if (!view_tracks) r = GA_ERROR_OUT_OF_MEMORY;
-        if (r == GA_SUCCESS) r = ga_clip_create_from_raw(rig, &view, &ro, &candidate);
-        if (r == GA_SUCCESS) {
-            times = ga__opt_times(&c.allocator, c.raw, &view, &time_count);
-            if (!times) r = GA_ERROR_OUT_OF_MEMORY;
-        }
-        memset(node_error, 0, c.slots * sizeof(double));
-        if (r == GA_SUCCESS)
-            r = ga__opt_compare(&c.allocator, rig, c.ref_clip, rig, candidate, times, time_count, params->shell,
-                                node_error, &position, &weights);
-        ga__free(&c.allocator, times);
-        ga__free(&c.allocator, view_tracks);
-        ga_clip_free(candidate);
+        r = ga__opt_check(&c, out, node_error, &position, &weights);
         if (r != GA_SUCCESS) break;
         out->passed = position <= target && weights <= target;
         out->position = position;
@@ -909,6 +1255,7 @@ ga_result ga__optimize_animation(const ga_document* document, const ga_rig* rig,
             }
         }
     }
+    if (r == GA_SUCCESS && out->passed) r = ga__opt_squeeze_clip(&c, out);
     ga__free(&c.allocator, node_error);
     ga__opt_ctx_free(&c);
     if (r != GA_SUCCESS) ga__opt_clip_free(&params->allocator, out);
