@@ -40,7 +40,9 @@ static void print_help(void) {
           "      --shell D        Shell distance in metres (default: 0.03)\n"
           "      --meshopt        Compress every animation stream with EXT_meshopt_compression\n"
           "                       (quaternion / exponential filters; adds it to extensionsRequired)\n"
-          "      --resample HZ    Accepted for compatibility; key times are never resampled (0 only)\n"
+          "      --resample HZ    Also try LINEAR and CUBICSPLINE tracks on a uniform grid of HZ\n"
+          "                       (1 .. 10000; default 0 = off), reduced under the same bound; the\n"
+          "                       smaller clip is kept, so resampling is never forced\n"
           "  -f, --format F       Report as 'table' (default) or 'json' on stdout\n"
           "  -h, --help           Show this help and exit\n"
           "\n"
@@ -77,9 +79,9 @@ static int parse_arguments(int argc, char** argv, optimize_options* o) {
             break;
         case OPT_MESHOPT: o->meshopt = 1; break;
         case OPT_RESAMPLE:
-            code = cli_number_option(verb, "--resample", value, 0, 1e6, &o->resample);
-            if (code == CLI_OK && o->resample != 0)
-                code = cli_usage(verb, "--resample: resampling is not implemented (keys are reduced, never resampled)");
+            code = cli_number_option(verb, "--resample", value, 0, 1e4, &o->resample);
+            if (code == CLI_OK && o->resample != 0 && o->resample < 1)
+                code = cli_usage(verb, "--resample needs 0 (off) or a rate in Hz in [1, 10000], got '%s'", value);
             break;
         case 'f':
             if (strcmp(value, "table") == 0) o->json = 0;
@@ -333,6 +335,7 @@ int cli_optimize(int argc, char** argv) {
     options.max_error = o.error;
     options.shell = o.shell;
     options.meshopt = o.meshopt;
+    options.resample = o.resample;
     options.bin_name = bin_name;
     options.diagnostic = print_diagnostic;
     ga_optimize_output* result = NULL;

@@ -630,15 +630,7 @@ static bool ga__opt_meshopt_view(ga__opt_job* job, ga__opt_out* out, ga__sb* bin
 #endif
 }
 
-/* Raw (pre-codec) bytes of a meshopt stream of track values. */
-static bool ga__opt_meshopt_values(ga__sb* raw, const ga__opt_track* t, size_t* stride, const char** filter) {
-    size_t count = 0;
-    uint8_t* data = ga__opt_meshopt_stream(raw->allocator, t, &count, stride, filter);
-    if (!data) return false;
-    ga__sb_put(raw, data, count * *stride);
-    ga__free(raw->allocator, data);
-    return !raw->failed;
-}
+enum { GA__OPT_MAX_GROUPS = 16 };
 
 /* Appends the accessors, views and data of optimized animation `a`; `first_accessor` is the index the
  * first new accessor will get; writes the sampler/channel indices into sampler_input/output. */
@@ -671,6 +663,118 @@ static const char* ga__opt_slot_text(const ga__opt_slots* slots, char* const* te
     return NULL;
 }
 
+/* meshopt: the streams of one clip that share a layout (element stride and filter) go into one
+ * compressed bufferView, each track's accessor at its byteOffset: one codec header and tail per
+ * layout instead of per track, and neighbouring tracks' keys are deltas of each other. */
+typedef struct ga__opt_group {
+    ga__sb raw;
+    size_t stride;
+    const char* filter;
+    uint32_t view;
+} ga__opt_group;
+
+static ga__opt_group* ga__opt_group_for(ga__opt_group* groups, uint32_t* count, size_t stride, const char* filter,
+                                        const ga_allocator* al) {
+    for (uint32_t g = 0; g < *count; g++)
+        if (groups[g].stride == stride &&
+            (groups[g].filter == filter || (groups[g].filter && filter && strcmp(groups[g].filter, filter) == 0)))
+            return &groups[g];
+    if (*count == GA__OPT_MAX_GROUPS) return NULL;
+    ga__opt_group* g = &groups[(*count)++];
+    memset(g, 0, sizeof *g);
+    g->raw.allocator = al;
+    g->stride = stride;
+    g->filter = filter;
+    return g;
+}
+
+static bool ga__opt_emit_clip_meshopt(ga__opt_job* job, ga__opt_out* out, const ga__opt_clip* clip, ga__sb* bin,
+                                      uint32_t bin_buffer, uint32_t fallback_buffer,
+                                      const ga__opt_slots* accessor_slots, const ga__opt_slots* view_slots,
+                                      uint32_t* input_of, uint32_t* output_of) {
+    const ga_allocator* al = &job->allocator;
+    ga__opt_group groups[GA__OPT_MAX_GROUPS];
+    uint32_t group_count = 0;
+    uint32_t n = clip->track_count;
+    size_t* offsets = (size_t*)ga__alloc_array(al, 2 * (size_t)n + 1, sizeof(size_t));
+    uint8_t* group_of = (uint8_t*)ga__alloc_array(al, 2 * (size_t)n + 1, 1);
+    uint32_t* shared_with = (uint32_t*)ga__alloc_array(al, (size_t)n + 1, sizeof(uint32_t));
+    bool ok = offsets && group_of && shared_with;
+    /* 1. the streams, grouped by layout: times (float, no filter) first */
+    for (uint32_t i = 0; ok && i < n; i++) {
+        const ga__opt_track* t = &clip->tracks[i];
+        shared_with[i] = UINT32_MAX;
+        for (uint32_t p = 0; p < i && shared_with[i] == UINT32_MAX; p++)
+            if (clip->tracks[p].key_count == t->key_count &&
+                memcmp(clip->tracks[p].times, t->times, t->key_count * sizeof(float)) == 0)
+                shared_with[i] = p;
+        if (shared_with[i] == UINT32_MAX) {
+            ga__opt_group* g = ga__opt_group_for(groups, &group_count, 4, NULL, al);
+            ok = g != NULL;
+            if (ok) {
+                group_of[2 * i] = (uint8_t)(g - groups);
+                offsets[2 * i] = g->raw.size;
+                ga__sb_put(&g->raw, t->times, (size_t)t->key_count * 4);
+            }
+        }
+        size_t count = 0, stride = 0;
+        const char* filter = NULL;
+        uint8_t* data = ok ? ga__opt_meshopt_stream(al, t, &count, &stride, &filter) : NULL;
+        ga__opt_group* g = data ? ga__opt_group_for(groups, &group_count, stride, filter, al) : NULL;
+        ok = g != NULL;
+        if (ok) {
+            group_of[2 * i + 1] = (uint8_t)(g - groups);
+            offsets[2 * i + 1] = g->raw.size;
+            ga__sb_put(&g->raw, data, count * stride);
+        }
+        ga__free(al, data);
+    }
+    /* 2. one view per layout */
+    for (uint32_t g = 0; ok && g < group_count; g++) {
+        ok = !groups[g].raw.failed &&
+             ga__opt_meshopt_view(job, out, bin, bin_buffer, fallback_buffer, (const uint8_t*)groups[g].raw.data,
+                                  groups[g].raw.size / groups[g].stride, groups[g].stride, groups[g].filter);
+        groups[g].view = ok ? ga__opt_slot(view_slots, out->view_count - 1) : 0;
+    }
+    /* 3. the accessors: each track's times (unless shared) and values */
+    for (uint32_t i = 0; ok && i < n; i++) {
+        const ga__opt_track* t = &clip->tracks[i];
+        for (int pass = 0; ok && pass < 2; pass++) {
+            if (pass == 0 && shared_with[i] != UINT32_MAX) {
+                input_of[i] = input_of[shared_with[i]];
+                continue;
+            }
+            ga__sb json = {0};
+            json.allocator = al;
+            uint32_t acc = out->accessor_count;
+            size_t offset = offsets[2 * i + (size_t)pass];
+            ga__sb_fmt(&json, "{\"bufferView\":%u,", groups[group_of[2 * i + (size_t)pass]].view);
+            if (offset) ga__sb_fmt(&json, "\"byteOffset\":%zu,", offset);
+            if (pass == 0) {
+                ga__sb_fmt(&json,
+                           "\"componentType\":5126,\"count\":%u,\"type\":\"SCALAR\",\"min\":[%.9g],\"max\":[%.9g]}",
+                           t->key_count, (double)t->times[0], (double)t->times[t->key_count - 1]);
+                input_of[i] = ga__opt_slot(accessor_slots, acc);
+            } else {
+                size_t floats =
+                    (size_t)t->key_count * t->components * (t->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
+                size_t count = floats / (t->path == GA_PATH_WEIGHTS ? 1 : t->components);
+                ga__sb_fmt(&json, "\"componentType\":%u,", t->component_type);
+                if (t->normalized) ga__sb_str(&json, "\"normalized\":true,");
+                ga__sb_fmt(&json, "\"count\":%zu,\"type\":\"%s\"}", count, ga__opt_type_name(t->components, t->path));
+                output_of[i] = ga__opt_slot(accessor_slots, acc);
+            }
+            ok = ga__opt_push(al, &out->accessor_json, &out->accessor_count, &out->accessor_capacity,
+                              ga__sb_take(&json));
+        }
+    }
+    for (uint32_t g = 0; g < group_count; g++) ga__sb_free(&groups[g].raw);
+    ga__free(al, offsets);
+    ga__free(al, group_of);
+    ga__free(al, shared_with);
+    return ok && !bin->failed;
+}
+
 static bool ga__opt_emit_clip(ga__opt_job* job, ga__opt_out* out, uint32_t a, ga__sb* bin, uint32_t bin_buffer,
                               uint32_t fallback_buffer, const ga__opt_slots* accessor_slots,
                               const ga__opt_slots* view_slots, uint32_t* input_of, uint32_t* output_of) {
@@ -679,12 +783,15 @@ static bool ga__opt_emit_clip(ga__opt_job* job, ga__opt_out* out, uint32_t a, ga
     bool meshopt = job->options->meshopt != 0;
     uint32_t view_first = out->view_count;
     out->clip_first_view[a] = view_first;
-    /* non-meshopt: one view per clip */
-    uint64_t clip_start = 0;
-    if (!meshopt) {
-        ga__sb_pad(bin, 16, 0);
-        clip_start = bin->size;
+    if (meshopt) {
+        bool ok = ga__opt_emit_clip_meshopt(job, out, clip, bin, bin_buffer, fallback_buffer, accessor_slots,
+                                            view_slots, input_of, output_of);
+        out->clip_view_count[a] = out->view_count - view_first;
+        return ok;
     }
+    /* one view per clip */
+    ga__sb_pad(bin, 16, 0);
+    uint64_t clip_start = bin->size;
     for (uint32_t i = 0; i < clip->track_count; i++) {
         const ga__opt_track* t = &clip->tracks[i];
         /* shared times: an earlier track with the same keys */
@@ -707,33 +814,17 @@ static bool ga__opt_emit_clip(ga__opt_job* job, ga__opt_out* out, uint32_t a, ga
             size_t floats = pass == 0 ? t->key_count
                                       : (size_t)t->key_count * t->components *
                                             (t->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
-            if (meshopt) {
-                ga__sb raw = {0};
-                raw.allocator = al;
-                size_t stride = 4;
-                const char* filter = NULL;
-                bool ok;
-                if (pass == 0) ga__sb_put(&raw, t->times, floats * 4), ok = !raw.failed;
-                else ok = ga__opt_meshopt_values(&raw, t, &stride, &filter);
-                if (ok)
-                    ok = ga__opt_meshopt_view(job, out, bin, bin_buffer, fallback_buffer, (const uint8_t*)raw.data,
-                                              raw.size / stride, stride, filter);
-                ga__sb_free(&raw);
-                if (!ok) return false;
-                view = ga__opt_slot(view_slots, out->view_count - 1);
+            size_t align = pass == 0 ? 4 : (t->component_type == GA_COMPONENT_FLOAT ? 4 : 4);
+            ga__sb_pad(bin, align, 0);
+            offset = bin->size - clip_start;
+            if (pass == 0) {
+                ga__opt_track times = *t;
+                times.component_type = GA_COMPONENT_FLOAT;
+                ga__opt_store(bin, &times, t->times, t->key_count);
             } else {
-                size_t align = pass == 0 ? 4 : (t->component_type == GA_COMPONENT_FLOAT ? 4 : 4);
-                ga__sb_pad(bin, align, 0);
-                offset = bin->size - clip_start;
-                if (pass == 0) {
-                    ga__opt_track times = *t;
-                    times.component_type = GA_COMPONENT_FLOAT;
-                    ga__opt_store(bin, &times, t->times, t->key_count);
-                } else {
-                    ga__opt_store(bin, t, t->values, floats);
-                }
-                view = ga__opt_slot(view_slots, view_first);
+                ga__opt_store(bin, t, t->values, floats);
             }
+            view = ga__opt_slot(view_slots, view_first);
             if (pass == 0) {
                 ga__sb_fmt(&json, "{\"bufferView\":%u,", view);
                 if (offset) ga__sb_fmt(&json, "\"byteOffset\":%llu,", (unsigned long long)offset);
@@ -756,7 +847,7 @@ static bool ga__opt_emit_clip(ga__opt_job* job, ga__opt_out* out, uint32_t a, ga
                 return false;
         }
     }
-    if (!meshopt) {
+    {
         uint64_t length = bin->size - clip_start;
         ga__sb view = {0};
         view.allocator = al;
@@ -877,6 +968,23 @@ static ga_result ga__opt_attempt(ga__opt_job* job, double tighten, const ga_rig*
             } else {
                 if (tr == GA_SUCCESS) ga__opt_clip_free(al, &trial);
                 break;
+            }
+        }
+        /* resampled to a uniform grid: a candidate, kept only when it passes and is smaller */
+        if (ar == GA_SUCCESS && o->resample > 0) {
+            ga__opt_clip trial;
+            p.tighten = tighten;
+            p.resample = o->resample;
+            ga_result tr = ga__optimize_animation(d, rig, a, &p, &trial);
+            if (tr != GA_SUCCESS && tr != GA_ERROR_UNSUPPORTED) return tr;
+            bool better = tr == GA_SUCCESS && trial.passed &&
+                          (!job->clips[a].passed || ga__opt_clip_cost(&trial, o->meshopt, al) <
+                                                        ga__opt_clip_cost(&job->clips[a], o->meshopt, al));
+            if (better) {
+                ga__opt_clip_free(al, &job->clips[a]);
+                job->clips[a] = trial;
+            } else if (tr == GA_SUCCESS) {
+                ga__opt_clip_free(al, &trial);
             }
         }
         job->optimized[a] = ar == GA_SUCCESS;
@@ -1334,6 +1442,9 @@ ga_result ga_optimize(const ga_optimize_options* options, const void* data, size
     if (!(o->shell == 0 || (o->shell > 0 && o->shell <= 1e3)))
         return ga__opt_fail(&job, GA_ERROR_INVALID_ARGUMENT, "OPTIMIZE_OPTIONS",
                             "shell must be a finite number of metres in (0, 1000] (0 = default 0.03)");
+    if (!(o->resample == 0 || (o->resample >= 1 && o->resample <= 1e4)))
+        return ga__opt_fail(&job, GA_ERROR_INVALID_ARGUMENT, "OPTIMIZE_OPTIONS",
+                            "resample must be 0 (off) or a finite rate in Hz in [1, 10000]");
     if (o->meshopt && !ga__meshopt_supported())
         return ga__opt_fail(&job, GA_ERROR_UNSUPPORTED, "OPTIMIZE_OPTIONS", "built without libmeshoptimizer");
     if (o->bin_name && (strchr(o->bin_name, '/') || strchr(o->bin_name, '\\') || strchr(o->bin_name, '"')))

@@ -49,7 +49,8 @@ uint8_t* ga__opt_meshopt_stream(const ga_allocator* al, const ga__opt_track* t, 
 typedef struct ga__opt_params {
     double max_error, shell;
     int meshopt;
-    double tighten; /* 1 on the first try; smaller to retry with tighter tolerances */
+    double tighten;  /* 1 on the first try; smaller to retry with tighter tolerances */
+    double resample; /* Hz; > 0: candidate keys of LINEAR and CUBICSPLINE tracks on a uniform grid */
     ga_allocator allocator;
     ga_diag_sink* sink;
 } ga__opt_params;

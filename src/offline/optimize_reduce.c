@@ -38,6 +38,8 @@ typedef struct ga__opt_ctx {
     double* quant_boost;  /* per raw track: multiplier of the quantization share (the squeeze raises it) */
     double* track_scale;  /* per raw track: multiplier of the tolerance (the squeeze raises it) */
     uint8_t* raw_norm;    /* per raw track: 1 = rotation keys keep the input's length (near 1), not renormalized */
+    uint32_t grid;        /* resampling: times on the uniform grid (0: not resampled) */
+    uint8_t* on_grid;     /* per eval time: 1 = a grid time */
     double* step;         /* per raw track and squeeze move: the factor the move applies (shrinks when it fails) */
     float* rest;          /* rest pose of the rig, per raw track: components floats */
     uint32_t* rest_offset;
@@ -58,10 +60,14 @@ static uint32_t ga__opt_unique(float* v, uint32_t n) {
     return m;
 }
 
-/* key times (+ cubic quarter points) of `raw`, then midpoints of the union, 0 and the duration. */
-static float* ga__opt_times(const ga_allocator* a, const ga_raw_clip* raw, const ga_raw_clip* extra,
-                            uint32_t* out_count) {
-    uint64_t n = 2;
+/* Time k of a uniform grid of `hz`. */
+static float ga__opt_grid_time(uint32_t k, double hz) { return (float)((double)k / hz); }
+
+/* key times (+ cubic quarter points) of `raw` and `extra`, `grid` times of a uniform grid of `hz`, 0
+ * and the duration, then the midpoints of that union. */
+static float* ga__opt_times(const ga_allocator* a, const ga_raw_clip* raw, const ga_raw_clip* extra, uint32_t grid,
+                            double hz, uint32_t* out_count) {
+    uint64_t n = 2 + (uint64_t)grid;
     const ga_raw_clip* clips[2] = {raw, extra};
     for (int c = 0; c < 2; c++)
         for (uint32_t i = 0; clips[c] && i < clips[c]->track_count; i++) n += 4ull * clips[c]->tracks[i].key_count;
@@ -70,6 +76,7 @@ static float* ga__opt_times(const ga_allocator* a, const ga_raw_clip* raw, const
     if (!t) return NULL;
     uint32_t m = 0;
     t[m++] = 0.0f;
+    for (uint32_t k = 0; k < grid; k++) t[m++] = ga__opt_grid_time(k, hz);
     for (int c = 0; c < 2; c++) {
         if (!clips[c]) continue;
         t[m++] = clips[c]->duration;
@@ -432,19 +439,28 @@ static bool ga__opt_reduce_track(ga__opt_ctx* c, uint32_t r, double tol, ga__opt
         return true;
     }
     /* Candidate keys: indices into eval. LINEAR / STEP: the key times; CUBICSPLINE: every eval time
-     * of its range (it may become LINEAR). */
+     * of its range (it may become LINEAR); resampled (LINEAR, CUBICSPLINE): the grid times of its
+     * range and its ends. */
     uint32_t first = ga__opt_find(c->eval, c->eval_count, rt->times[0]);
     uint32_t last = ga__opt_find(c->eval, c->eval_count, rt->times[rt->key_count - 1]);
     bool cubic = rt->interpolation == GA_INTERPOLATION_CUBICSPLINE;
-    uint32_t cand_count = cubic ? last - first + 1 : rt->key_count;
+    bool resampled = c->grid > 0 && rt->interpolation != GA_INTERPOLATION_STEP;
+    uint32_t cand_count = cubic || resampled ? last - first + 1 : rt->key_count;
     uint32_t* cand = (uint32_t*)ga__alloc_array(&c->allocator, cand_count, sizeof(uint32_t));
     uint32_t* kept = (uint32_t*)ga__alloc_array(&c->allocator, cand_count + 1, sizeof(uint32_t));
     float* qv = (float*)ga__alloc_array(&c->allocator, (size_t)c->eval_count * comp, sizeof(float));
     double* tmp = (double*)ga__alloc_array(&c->allocator, comp, sizeof(double));
     bool ok = cand && kept && qv && tmp;
     if (!ok) goto done;
-    for (uint32_t k = 0; k < cand_count; k++)
-        cand[k] = cubic ? first + k : ga__opt_find(c->eval, c->eval_count, rt->times[k]);
+    if (resampled) {
+        uint32_t n = 0;
+        for (uint32_t e = first; e <= last; e++)
+            if (e == first || e == last || c->on_grid[e]) cand[n++] = e;
+        cand_count = n;
+    } else {
+        for (uint32_t k = 0; k < cand_count; k++)
+            cand[k] = cubic ? first + k : ga__opt_find(c->eval, c->eval_count, rt->times[k]);
+    }
 
     t->interpolation = cubic ? GA_INTERPOLATION_LINEAR : rt->interpolation;
     ga__opt_choose_encoding(c, r, GA__OPT_QUANT_SHARE * tol * c->quant_boost[r], t);
@@ -458,7 +474,8 @@ static bool ga__opt_reduce_track(ga__opt_ctx* c, uint32_t r, double tol, ga__opt
         }
         ga__opt_quantize(t, v, comp);
     }
-    if (c->raw_norm[r] && !cubic) /* the input's keys as they are (near unit length): the runtime interpolates those */
+    if (c->raw_norm[r] && !cubic &&
+        !resampled) /* the input's keys as they are (near unit length): the runtime interpolates those */
         for (uint32_t k = 0; k < cand_count; k++) {
             float* v = qv + (size_t)cand[k] * comp;
             memcpy(v, rt->values + (size_t)k * comp, comp * sizeof(float));
@@ -481,7 +498,7 @@ static bool ga__opt_reduce_track(ga__opt_ctx* c, uint32_t r, double tol, ga__opt
     }
     if (worst_const <= tol) {
         kept[kept_count++] = cand[0];
-    } else if (c->keep_times[r] && !cubic) {
+    } else if (c->keep_times[r] && (!cubic || resampled)) {
         for (uint32_t k = 0; k < cand_count; k++) kept[kept_count++] = cand[k];
     } else if (t->interpolation == GA_INTERPOLATION_STEP) {
         kept[kept_count++] = cand[0];
@@ -632,7 +649,7 @@ ga_result ga__optimize_measure(const ga_document* a, uint32_t animation_a, const
     if (r == GA_SUCCESS) r = ga_clip_create_from_raw(rig_b, raw_b, &ro, &clip_b);
     if (r == GA_SUCCESS && ga_rig_node_count(rig_a) != ga_rig_node_count(rig_b)) r = GA_ERROR_INVALID_ARGUMENT;
     if (r == GA_SUCCESS) {
-        times = ga__opt_times(allocator, raw_a, raw_b, &count);
+        times = ga__opt_times(allocator, raw_a, raw_b, 0, 0, &count);
         if (!times) r = GA_ERROR_OUT_OF_MEMORY;
     }
     if (r == GA_SUCCESS)
@@ -693,7 +710,60 @@ static double ga__opt_codec_bytes(const ga_allocator* al, const uint8_t* raw, si
 }
 #endif
 
+#if GA_WITH_MESHOPT
+/* The meshopt bytes of a clip as the writer stores them: the streams of one layout (stride, filter)
+ * concatenated into one view, times (each distinct array once) first. */
+static double ga__opt_meshopt_cost(const ga__opt_clip* clip, const ga_allocator* al) {
+    enum { GROUPS = 16 };
+    size_t strides[GROUPS], sizes[GROUPS], capacity[GROUPS];
+    const char* filters[GROUPS];
+    uint8_t* data[GROUPS];
+    uint32_t groups = 0;
+    double bytes = 0;
+    bool ok = true;
+    for (uint32_t i = 0; ok && i < clip->track_count; i++) {
+        const ga__opt_track* t = &clip->tracks[i];
+        bool shared = false;
+        for (uint32_t p = 0; p < i && !shared; p++)
+            shared = clip->tracks[p].key_count == t->key_count &&
+                     memcmp(clip->tracks[p].times, t->times, t->key_count * sizeof(float)) == 0;
+        for (int pass = shared ? 1 : 0; ok && pass < 2; pass++) {
+            size_t count = t->key_count, stride = 4;
+            const char* filter = NULL;
+            uint8_t* stream = pass ? ga__opt_meshopt_stream(al, t, &count, &stride, &filter) : (uint8_t*)t->times;
+            uint32_t g = 0;
+            while (g < groups && !(strides[g] == stride && filters[g] == filter)) g++;
+            if (g == groups && groups < GROUPS) {
+                strides[g] = stride, filters[g] = filter, sizes[g] = capacity[g] = 0, data[g] = NULL;
+                groups++;
+            }
+            size_t more = count * stride;
+            ok = stream && g < groups;
+            if (ok && sizes[g] + more > capacity[g]) {
+                size_t cap = (sizes[g] + more) * 2;
+                uint8_t* next = (uint8_t*)ga__alloc(al, cap);
+                ok = next != NULL;
+                if (ok && sizes[g]) memcpy(next, data[g], sizes[g]);
+                if (ok) ga__free(al, data[g]), data[g] = next, capacity[g] = cap;
+            }
+            if (ok) memcpy(data[g] + sizes[g], stream, more), sizes[g] += more;
+            if (pass) ga__free(al, stream);
+        }
+    }
+    for (uint32_t g = 0; g < groups; g++) {
+        if (ok) bytes += ga__opt_codec_bytes(al, data[g], sizes[g] / strides[g], strides[g]);
+        ga__free(al, data[g]);
+    }
+    return ok ? bytes : INFINITY;
+}
+#endif
+
 double ga__opt_clip_cost(const ga__opt_clip* clip, int meshopt, const ga_allocator* allocator) {
+#if GA_WITH_MESHOPT
+    if (meshopt) return ga__opt_meshopt_cost(clip, allocator);
+#else
+    (void)meshopt, (void)allocator;
+#endif
     double bytes = 0;
     for (uint32_t i = 0; i < clip->track_count; i++) {
         const ga__opt_track* t = &clip->tracks[i];
@@ -704,21 +774,7 @@ double ga__opt_clip_cost(const ga__opt_clip* clip, int meshopt, const ga_allocat
                      memcmp(clip->tracks[p].times, t->times, t->key_count * sizeof(float)) == 0;
         double values =
             (double)t->key_count * t->components * (t->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3 : 1);
-        uint32_t size = ga_component_size((ga_component_type)t->component_type);
-#if GA_WITH_MESHOPT
-        if (meshopt) {
-            if (!shared) bytes += ga__opt_codec_bytes(allocator, (const uint8_t*)t->times, t->key_count, 4);
-            size_t count = 0, stride = 0;
-            const char* filter = NULL;
-            uint8_t* raw = ga__opt_meshopt_stream(allocator, t, &count, &stride, &filter);
-            bytes += raw ? ga__opt_codec_bytes(allocator, raw, count, stride) : values * size;
-            ga__free(allocator, raw);
-            continue;
-        }
-#else
-        (void)meshopt, (void)allocator;
-#endif
-        bytes += values * size + (shared ? 0.0 : 4.0 * t->key_count);
+        bytes += values * ga_component_size((ga_component_type)t->component_type) + (shared ? 0.0 : 4.0 * t->key_count);
     }
     return bytes;
 }
@@ -737,7 +793,17 @@ void ga__opt_clip_free(const ga_allocator* allocator, ga__opt_clip* clip) {
 static ga_result ga__opt_prepare(ga__opt_ctx* c) {
     const ga_allocator* al = &c->allocator;
     uint32_t n = c->slots, tracks = c->raw->track_count;
-    c->eval = ga__opt_times(al, c->raw, NULL, &c->eval_count);
+    /* resampling: the grid's times become sample times (and candidate keys); a grid far denser
+     * than any clip needs is not tried */
+    double hz = c->params->resample;
+    double grid = hz > 0 ? floor((double)c->raw->duration * hz) + 1 : 0;
+    if (grid > (double)(1u << 20)) grid = 0;
+    c->grid = (uint32_t)grid;
+    c->eval = ga__opt_times(al, c->raw, NULL, c->grid, hz, &c->eval_count);
+    c->on_grid = (uint8_t*)ga__calloc_array(al, (size_t)c->eval_count + 1, 1);
+    if (!c->eval || !c->on_grid) return GA_ERROR_OUT_OF_MEMORY;
+    for (uint32_t k = 0; k < c->grid; k++)
+        c->on_grid[ga__opt_find(c->eval, c->eval_count, ga__opt_grid_time(k, hz))] = 1;
     c->ref = (float**)ga__calloc_array(al, tracks + 1, sizeof(float*));
     c->lever = (double*)ga__calloc_array(al, n + 1, sizeof(double));
     c->parent_scale = (double*)ga__calloc_array(al, n + 1, sizeof(double));
@@ -893,6 +959,7 @@ static void ga__opt_ctx_free(ga__opt_ctx* c) {
     ga__free(al, c->track_scale);
     ga__free(al, c->raw_norm);
     ga__free(al, c->step);
+    ga__free(al, c->on_grid);
     ga_clip_free(c->ref_clip);
     ga_raw_clip_free(c->raw);
 }
@@ -1034,7 +1101,7 @@ static ga_result ga__opt_check(ga__opt_ctx* c, ga__opt_clip* out, double* node_e
     if (!view_tracks) r = GA_ERROR_OUT_OF_MEMORY;
     if (r == GA_SUCCESS) r = ga_clip_create_from_raw(c->rig, &view, &ro, &candidate);
     if (r == GA_SUCCESS) {
-        times = ga__opt_times(&c->allocator, c->raw, &view, &time_count);
+        times = ga__opt_times(&c->allocator, c->raw, &view, 0, 0, &time_count);
         if (!times) r = GA_ERROR_OUT_OF_MEMORY;
     }
     if (node_error) memset(node_error, 0, c->slots * sizeof(double));
@@ -1076,6 +1143,7 @@ static bool ga__opt_move_applies(const ga__opt_ctx* c, uint32_t r, int move) {
         return c->quant_boost[r] < 1e4 && c->step[2 * r] > 1.05;
     case GA__OPT_MOVE_LOOSEN: return c->original[r] || (c->track_scale[r] < 64 && c->step[2 * r + 1] > 1.05);
     case GA__OPT_MOVE_RAW_NORM:
+        if (c->grid > 0 && rt->interpolation != GA_INTERPOLATION_STEP) return false;
         if (rt->path != GA_PATH_ROTATION || c->raw_norm[r] || rt->interpolation == GA_INTERPOLATION_CUBICSPLINE)
             return false;
         for (uint32_t k = 0; k < rt->key_count; k++) {
@@ -1084,7 +1152,9 @@ static bool ga__opt_move_applies(const ga__opt_ctx* c, uint32_t r, int move) {
             if (!(fabs(n - 1) <= 1e-3)) return false;
         }
         return true;
-    default: return c->params->meshopt && !c->original[r] && rt->interpolation != GA_INTERPOLATION_CUBICSPLINE;
+    default:
+        return c->params->meshopt && !c->original[r] &&
+               (rt->interpolation != GA_INTERPOLATION_CUBICSPLINE || c->grid > 0);
     }
 }
 
