@@ -192,6 +192,26 @@ static double diff_max(const ga_document* a, const ga_document* b, uint32_t anim
     return m;
 }
 
+/* Every LINEAR rotation track of `d` keeps neighbouring keys in one hemisphere, as decoded (meshopt
+ * filters included): engines with a naive slerp or nlerp take the short way. */
+static void check_rotation_signs(const ga_document* d, const char* relative) {
+    for (uint32_t a = 0; a < d->animation_count; a++) {
+        const ga_animation* an = &d->animations[a];
+        for (uint32_t c = 0; c < an->channel_count; c++) {
+            const ga_animation_sampler* s = &an->samplers[an->channels[c].sampler];
+            if (an->channels[c].path != GA_PATH_ROTATION || s->interpolation != GA_INTERPOLATION_LINEAR) continue;
+            float prev[4] = {0}, q[4];
+            for (uint32_t k = 0; k < d->accessors[s->output].count; k++) {
+                assert_int_equal(ga_accessor_read_float(d, (uint32_t)s->output, k, q, 4), GA_SUCCESS);
+                double dot = prev[0] * q[0] + prev[1] * q[1] + prev[2] * q[2] + prev[3] * q[3];
+                if (k && dot < 0)
+                    fail_msg("%s animation %u channel %u: keys %u and %u flip sign", relative, a, c, k - 1, k);
+                memcpy(prev, q, sizeof prev);
+            }
+        }
+    }
+}
+
 static void round_trip(const char* relative, int meshopt, int twice) {
     char path[1024], dir[1024];
     snprintf(path, sizeof path, "%s/%s", ts_corpus_dir(), relative);
@@ -227,6 +247,7 @@ static void round_trip(const char* relative, int meshopt, int twice) {
         assert_true(r->clips[a].keys_after <= r->clips[a].keys_before + 1);
     }
     check_unchanged(data, size, in, r->data, r->size, out);
+    check_rotation_signs(out, relative);
     if (twice) {
         ga_optimize_output* r2 = NULL;
         assert_int_equal(ga_optimize(&o, r->data, r->size, NULL, &r2), r->file_count ? GA_ERROR_IO : GA_SUCCESS);

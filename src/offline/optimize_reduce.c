@@ -25,23 +25,24 @@ typedef struct ga__opt_ctx {
     uint32_t slots;
     float* eval; /* eval_count sorted sample times */
     uint32_t eval_count;
-    float** ref;          /* per raw track: eval_count * components reference values */
-    double* lever;        /* per slot: farthest point of the subtree (and own shell) from the origin */
-    double* parent_scale; /* per slot: largest world column length of the parent (1 for roots) */
-    double* value_scale;  /* per raw track: largest |component| (scale tracks) */
-    double* budget;       /* per slot: share of the bound */
-    double* factor;       /* per slot: tightening factor */
-    uint8_t* original;    /* per raw track: 1 = keep the input keys exactly */
-    uint8_t* keep_times;  /* per raw track: 1 = keep every input key time (quantized values), to share times */
-    uint32_t* time_group; /* per raw track: how many tracks have exactly its key times */
-    uint8_t* keep_track;  /* per raw track: 1 = never drop it (the clip needs it for its duration) */
-    double* quant_boost;  /* per raw track: multiplier of the quantization share (the squeeze raises it) */
-    double* track_scale;  /* per raw track: multiplier of the tolerance (the squeeze raises it) */
-    uint8_t* raw_norm;    /* per raw track: 1 = rotation keys keep the input's length (near 1), not renormalized */
-    uint32_t grid;        /* resampling: times on the uniform grid (0: not resampled) */
-    uint8_t* on_grid;     /* per eval time: 1 = a grid time */
-    double* step;         /* per raw track and squeeze move: the factor the move applies (shrinks when it fails) */
-    float* rest;          /* rest pose of the rig, per raw track: components floats */
+    float** ref;             /* per raw track: eval_count * components reference values */
+    double* lever;           /* per slot: farthest point of the subtree (and own shell) from the origin */
+    double* parent_scale;    /* per slot: largest world column length of the parent (1 for roots) */
+    double* value_scale;     /* per raw track: largest |component| (scale tracks) */
+    double* budget;          /* per slot: share of the bound */
+    double* factor;          /* per slot: tightening factor */
+    uint8_t* original;       /* per raw track: 1 = keep the input keys exactly */
+    uint8_t* keep_times;     /* per raw track: 1 = keep every input key time (quantized values), to share times */
+    uint32_t* time_group;    /* per raw track: how many tracks have exactly its key times */
+    uint8_t* keep_track;     /* per raw track: 1 = never drop it (the clip needs it for its duration) */
+    double* quant_boost;     /* per raw track: multiplier of the quantization share (the squeeze raises it) */
+    double* track_scale;     /* per raw track: multiplier of the tolerance (the squeeze raises it) */
+    uint8_t* raw_norm;       /* per raw track: 1 = rotation keys keep the input's length (near 1), not renormalized */
+    uint8_t* no_quat_filter; /* per raw track: 1 = the QUATERNION filter broke sign continuity: plain snorm */
+    uint32_t grid;           /* resampling: times on the uniform grid (0: not resampled) */
+    uint8_t* on_grid;        /* per eval time: 1 = a grid time */
+    double* step;            /* per raw track and squeeze move: the factor the move applies (shrinks when it fails) */
+    float* rest;             /* rest pose of the rig, per raw track: components floats */
     uint32_t* rest_offset;
 } ga__opt_ctx;
 
@@ -331,7 +332,8 @@ static void ga__opt_choose_encoding(const ga__opt_ctx* c, uint32_t r, double lim
     /* CUBICSPLINE keys are quantized only as the input's keys (values and tangents), without filters */
     if (cubic && (!c->original[r] || c->params->meshopt)) return;
 #if GA_WITH_MESHOPT
-    if (c->params->meshopt) {
+    /* meshopt rotations whose filtered keys would flip sign between neighbours go to plain snorm */
+    if (c->params->meshopt && !(rt->path == GA_PATH_ROTATION && c->no_quat_filter[r])) {
         ga__opt_track trial = *t;
         if (rt->path == GA_PATH_ROTATION) {
             trial.filter = GA__OPT_FILTER_QUATERNION;
@@ -402,6 +404,18 @@ static double ga__opt_track_tolerance(const ga__opt_ctx* c, uint32_t r, uint32_t
     }
 }
 
+/* The QUATERNION filter stores each key with its largest component positive, which picks the sign:
+ * false when that puts two neighbouring keys in opposite hemispheres (an engine with a naive slerp
+ * or nlerp would take the long way between them). */
+static bool ga__opt_signs_continuous(const ga__opt_track* t) {
+    if (t->filter != GA__OPT_FILTER_QUATERNION || t->interpolation == GA_INTERPOLATION_CUBICSPLINE) return true;
+    for (uint32_t k = 1; k < t->key_count; k++) {
+        const float *p = t->values + 4 * (size_t)(k - 1), *q = p + 4;
+        if ((double)p[0] * q[0] + (double)p[1] * q[1] + (double)p[2] * q[2] + (double)p[3] * q[3] < 0) return false;
+    }
+    return true;
+}
+
 /* Builds output track `t` of raw track `r` under tolerance `tol`. Returns false on out of memory;
  * sets *dropped when the track equals the rest value. */
 static bool ga__opt_reduce_track(ga__opt_ctx* c, uint32_t r, double tol, ga__opt_track* t, bool* dropped) {
@@ -435,6 +449,22 @@ static bool ga__opt_reduce_track(ga__opt_ctx* c, uint32_t r, double tol, ga__opt
                         for (int i = 0; i < 4; i++) v[i] = (float)(v[i] / n);
                 }
                 ga__opt_quantize(t, v, comp);
+            }
+        if (!ga__opt_signs_continuous(t)) {
+            c->no_quat_filter[r] = 1;
+            ga__free(&c->allocator, t->times);
+            ga__free(&c->allocator, t->values);
+            return ga__opt_reduce_track(c, r, tol, t, dropped);
+        }
+        /* exact keys too: each in the hemisphere of the previous one (the same rotation, and the
+         * path a spec slerp takes) */
+        if (rt->path == GA_PATH_ROTATION && rt->interpolation != GA_INTERPOLATION_CUBICSPLINE &&
+            t->filter == GA__OPT_FILTER_NONE)
+            for (uint32_t k = 1; k < rt->key_count; k++) {
+                float* q = t->values + 4 * (size_t)k;
+                const float* p = q - 4;
+                if ((double)p[0] * q[0] + (double)p[1] * q[1] + (double)p[2] * q[2] + (double)p[3] * q[3] < 0)
+                    for (int i = 0; i < 4; i++) q[i] = -q[i] + 0.0f;
             }
         return true;
     }
@@ -570,6 +600,12 @@ static bool ga__opt_reduce_track(ga__opt_ctx* c, uint32_t r, double tol, ga__opt
                 for (int i = 0; i < 4; i++) q[i] = -q[i] + 0.0f;
         }
     }
+    if (!ga__opt_signs_continuous(t)) {
+        c->no_quat_filter[r] = 1;
+        ga__free(&c->allocator, t->times);
+        ga__free(&c->allocator, t->values);
+        ok = ga__opt_reduce_track(c, r, tol, t, dropped);
+    }
 done:
     ga__free(&c->allocator, cand);
     ga__free(&c->allocator, kept);
@@ -675,9 +711,25 @@ uint8_t* ga__opt_meshopt_stream(const ga_allocator* al, const ga__opt_track* t, 
     *count = floats / comp;
     *filter = NULL;
     *stride = t->filter == GA__OPT_FILTER_QUATERNION ? 8 : comp * 4;
-    if (t->filter == GA__OPT_FILTER_NONE && t->normalized) return NULL;
+    /* normalized without a filter: snorm8 / snorm16 rotations (4 or 8 bytes per key) */
+    bool snorm = t->filter == GA__OPT_FILTER_NONE && t->normalized;
+    if (snorm && (t->path != GA_PATH_ROTATION ||
+                  (t->component_type != GA_COMPONENT_BYTE && t->component_type != GA_COMPONENT_SHORT)))
+        return NULL;
+    if (snorm) *stride = 4 * ga_component_size((ga_component_type)t->component_type);
     uint8_t* data = (uint8_t*)ga__alloc_array(al, *count + 1, *stride);
     if (!data) return NULL;
+    if (snorm) {
+        for (size_t i = 0; i < floats; i++) {
+            double x = nearbyint(fmax(-1.0, fmin(1.0, (double)t->values[i])) * (*stride == 4 ? 127.0 : 32767.0));
+            if (*stride == 4) data[i] = (uint8_t)(int8_t)x;
+            else {
+                int16_t v = (int16_t)x;
+                memcpy(data + 2 * i, &v, 2);
+            }
+        }
+        return data;
+    }
     if (t->filter == GA__OPT_FILTER_QUATERNION) {
         *filter = "QUATERNION";
         meshopt_encodeFilterQuat(data, *count, 8, t->bits, t->values);
@@ -818,6 +870,8 @@ static ga_result ga__opt_prepare(ga__opt_ctx* c) {
     c->quant_boost = (double*)ga__calloc_array(al, tracks + 1, sizeof(double));
     c->track_scale = (double*)ga__calloc_array(al, tracks + 1, sizeof(double));
     c->raw_norm = (uint8_t*)ga__calloc_array(al, tracks + 1, 1);
+    c->no_quat_filter = (uint8_t*)ga__calloc_array(al, tracks + 1, 1);
+    if (!c->no_quat_filter) return GA_ERROR_OUT_OF_MEMORY;
     c->step = (double*)ga__calloc_array(al, 2 * (size_t)tracks + 1, sizeof(double));
     if (!c->quant_boost || !c->track_scale || !c->raw_norm || !c->step) return GA_ERROR_OUT_OF_MEMORY;
     for (uint32_t r = 0; r < tracks; r++) c->step[2 * r] = 4.0, c->step[2 * r + 1] = 2.0;
@@ -960,6 +1014,7 @@ static void ga__opt_ctx_free(ga__opt_ctx* c) {
     ga__free(al, c->raw_norm);
     ga__free(al, c->step);
     ga__free(al, c->on_grid);
+    ga__free(al, c->no_quat_filter);
     ga_clip_free(c->ref_clip);
     ga_raw_clip_free(c->raw);
 }
