@@ -2,7 +2,7 @@
 # Tests of `gltfanim optimize` on the built executable: GLB and .gltf round trips (the output
 # validates, `gltfanim diff --max-error E` accepts it, the .gltf's external buffer is written beside
 # it, data: URIs stay embedded), --meshopt, the JSON report, a second run, and failures that must
-# leave nothing behind: bad --error / --shell values, an unwritable folder, a container mismatch.
+# leave nothing behind: bad --error / --shell / --resample values, an unwritable folder, a container mismatch.
 # Usage: cli_optimize.sh GLTFANIM CORPUS_DIR
 # Prints one line per check and a final "N passed, N failed" line; exits 1 on any failure and 77
 # (ctest SKIP_RETURN_CODE) when the corpus is missing (with the corpus, a missing python3 fails).
@@ -57,6 +57,17 @@ if [ "$GA_WITH_MESHOPT" != 0 ]; then
     expect_rc "meshopt diff" 0 diff "$cesium_c" "$work/c.glb" --max-error $E
 fi
 
+# --resample: a uniform-grid candidate, kept only when smaller; the bound holds either way
+expect_rc "resample 30 Hz" 0 optimize "$pab" "$work/rs.glb" --error $E --resample 30 --format json
+cp "$out" "$work/rs.json"
+expect_py "resample: no larger than without, within the bound" \
+    'd[0]["animation_bytes_after"] <= d[1]["animation_bytes_after"] and d[0]["diff_max_error"] <= 0.0001' \
+    "$work/rs.json" "$work/run.json"
+expect_rc "resample output validates" 0 validate "$work/rs.glb"
+expect_rc "resample diff within the bound" 0 diff "$pab" "$work/rs.glb" --max-error $E
+expect_rc "resample 0 = off" 0 optimize "$pab" "$work/rs0.glb" --error $E --resample 0
+if cmp -s "$work/rs0.glb" "$work/run.glb"; then pass "resample 0: the same file as without"; else fail "resample 0 differs"; fi
+
 # failures leave nothing behind
 usage_error "missing --error" "$pab" "$work/x.glb"
 usage_error "--error 0" "$pab" "$work/x.glb" --error 0
@@ -65,6 +76,11 @@ usage_error "--error nan" "$pab" "$work/x.glb" --error nan
 usage_error "--error text" "$pab" "$work/x.glb" --error abc
 usage_error "--shell 0" "$pab" "$work/x.glb" --error $E --shell 0
 usage_error "--shell -1" "$pab" "$work/x.glb" --error $E --shell -1
+usage_error "--resample -1" "$pab" "$work/x.glb" --error $E --resample -1
+usage_error "--resample 0.5" "$pab" "$work/x.glb" --error $E --resample 0.5
+usage_error "--resample 1e5" "$pab" "$work/x.glb" --error $E --resample 1e5
+usage_error "--resample nan" "$pab" "$work/x.glb" --error $E --resample nan
+usage_error "--resample text" "$pab" "$work/x.glb" --error $E --resample abc
 usage_error "--format xml" "$pab" "$work/x.glb" --error $E --format xml
 usage_error "one operand" "$pab" --error $E
 usage_error "GLB into .gltf" "$pab" "$work/x.gltf" --error $E

@@ -212,7 +212,7 @@ static void check_rotation_signs(const ga_document* d, const char* relative) {
     }
 }
 
-static void round_trip(const char* relative, int meshopt, int twice) {
+static void round_trip_at(const char* relative, int meshopt, int twice, double resample) {
     char path[1024], dir[1024];
     snprintf(path, sizeof path, "%s/%s", ts_corpus_dir(), relative);
     snprintf(dir, sizeof dir, "%s", path);
@@ -228,6 +228,7 @@ static void round_trip(const char* relative, int meshopt, int twice) {
     memset(&o, 0, sizeof o);
     o.max_error = bound;
     o.meshopt = meshopt;
+    o.resample = resample;
     ga_optimize_output* r = NULL;
     ga_result res = ga_optimize(&o, data, size, dir, &r);
     if (res != GA_SUCCESS) fail_msg("%s: %s", relative, ga_result_string(res));
@@ -244,7 +245,7 @@ static void round_trip(const char* relative, int meshopt, int twice) {
         double w = 0, m = diff_max(in, out, a, &w);
         if (m > bound || w > bound) fail_msg("%s animation %u: error %g m, weights %g", relative, a, m, w);
         assert_true(r->clips[a].max_error <= bound);
-        assert_true(r->clips[a].keys_after <= r->clips[a].keys_before + 1);
+        if (resample == 0) assert_true(r->clips[a].keys_after <= r->clips[a].keys_before + 1);
     }
     check_unchanged(data, size, in, r->data, r->size, out);
     check_rotation_signs(out, relative);
@@ -266,6 +267,16 @@ static void round_trip(const char* relative, int meshopt, int twice) {
     ga_document_free(in);
     ga_optimize_output_free(r);
     free(data);
+}
+
+static void round_trip(const char* relative, int meshopt, int twice) { round_trip_at(relative, meshopt, twice, 0); }
+
+/* --resample: the uniform-grid candidate holds the bound, validates, keeps the rest and the signs */
+static void test_corpus_resample(void** state) {
+    (void)state;
+    round_trip_at("real/pab/pab_run.glb", 0, 0, 30);
+    round_trip_at("real/ozz_interpolation_test/interpolation_test.gltf", 0, 0, 24); /* CUBICSPLINE, STEP */
+    if (GA_TEST_WITH_MESHOPT) round_trip_at("real/ozz_cesium_man/cesium_man.gltf", 1, 0, 30);
 }
 
 static void test_corpus_real(void** state) {
@@ -432,6 +443,21 @@ static void test_bad_options(void** state) {
         assert_int_equal(ga_optimize(&o, json, strlen(json), NULL, &r), GA_ERROR_INVALID_ARGUMENT);
         assert_null(r);
     }
+    const double bad_rates[] = {-1, 0.5, 1e5, NAN, INFINITY};
+    for (size_t i = 0; i < sizeof bad_rates / sizeof bad_rates[0]; i++) {
+        ga_optimize_options o;
+        memset(&o, 0, sizeof o);
+        o.max_error = 1e-3;
+        o.resample = bad_rates[i];
+        ts_diags* diags = calloc(1, sizeof *diags);
+        o.diagnostic = ts_collect;
+        o.diagnostic_user = diags;
+        ga_optimize_output* r = (ga_optimize_output*)1;
+        assert_int_equal(ga_optimize(&o, json, strlen(json), NULL, &r), GA_ERROR_INVALID_ARGUMENT);
+        assert_null(r);
+        assert_true(diag_has(diags, "OPTIMIZE_OPTIONS"));
+        free(diags);
+    }
     ga_optimize_options o;
     memset(&o, 0, sizeof o);
     o.max_error = 1e-3;
@@ -449,7 +475,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_options),    cmocka_unit_test(test_fixes),
         cmocka_unit_test(test_corpus_real),    cmocka_unit_test(test_corpus_variants),
-        cmocka_unit_test(test_corpus_meshopt),
+        cmocka_unit_test(test_corpus_meshopt), cmocka_unit_test(test_corpus_resample),
     };
     return ts_exit_code(cmocka_run_group_tests(tests, NULL, NULL));
 }
