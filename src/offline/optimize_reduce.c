@@ -303,6 +303,12 @@ static double ga__opt_quant_error(const ga__opt_ctx* c, uint32_t r, const ga__op
         for (uint32_t i = 0; i < comp; i++) ref[i] = v[i];
         ga__opt_quantize(t, buf, comp);
         worst = fmax(worst, ga__opt_distance(rt->path, comp, ref, buf));
+        if (rt->path == GA_PATH_ROTATION && t->filter == GA__OPT_FILTER_EXPONENTIAL) {
+            /* fixed point without renormalization: stay as near to unit length as validators require */
+            double length = sqrt((double)buf[0] * buf[0] + (double)buf[1] * buf[1] + (double)buf[2] * buf[2] +
+                                 (double)buf[3] * buf[3]);
+            if (!(fabs(length - 1) <= 0.005)) return INFINITY;
+        }
     }
     return worst;
 }
@@ -332,10 +338,11 @@ static void ga__opt_choose_encoding(const ga__opt_ctx* c, uint32_t r, double lim
     /* CUBICSPLINE keys are quantized only as the input's keys (values and tangents), without filters */
     if (cubic && (!c->original[r] || c->params->meshopt)) return;
 #if GA_WITH_MESHOPT
-    /* meshopt rotations whose filtered keys would flip sign between neighbours go to plain snorm */
-    if (c->params->meshopt && !(rt->path == GA_PATH_ROTATION && c->no_quat_filter[r])) {
+    /* meshopt rotations whose QUATERNION-filtered keys would flip sign between neighbours take the
+     * EXPONENTIAL filter, which keeps the sign */
+    if (c->params->meshopt) {
         ga__opt_track trial = *t;
-        if (rt->path == GA_PATH_ROTATION) {
+        if (rt->path == GA_PATH_ROTATION && !c->no_quat_filter[r]) {
             trial.filter = GA__OPT_FILTER_QUATERNION;
             trial.component_type = GA_COMPONENT_SHORT;
             trial.normalized = 1;
@@ -459,7 +466,7 @@ static bool ga__opt_reduce_track(ga__opt_ctx* c, uint32_t r, double tol, ga__opt
         /* exact keys too: each in the hemisphere of the previous one (the same rotation, and the
          * path a spec slerp takes) */
         if (rt->path == GA_PATH_ROTATION && rt->interpolation != GA_INTERPOLATION_CUBICSPLINE &&
-            t->filter == GA__OPT_FILTER_NONE)
+            t->filter != GA__OPT_FILTER_QUATERNION)
             for (uint32_t k = 1; k < rt->key_count; k++) {
                 float* q = t->values + 4 * (size_t)k;
                 const float* p = q - 4;
@@ -578,7 +585,7 @@ static bool ga__opt_reduce_track(ga__opt_ctx* c, uint32_t r, double tol, ga__opt
     for (uint32_t k = 0; k < kept_count; k++) {
         t->times[k] = c->eval[kept[k]];
         memcpy(t->values + (size_t)k * comp, qv + (size_t)kept[k] * comp, comp * sizeof(float));
-        if (rt->path == GA_PATH_ROTATION && k > 0 && t->filter == GA__OPT_FILTER_NONE) {
+        if (rt->path == GA_PATH_ROTATION && k > 0 && t->filter != GA__OPT_FILTER_QUATERNION) {
             float* q = t->values + (size_t)k * comp;
             const float* p = q - comp;
             double dot = (double)p[0] * q[0] + (double)p[1] * q[1] + (double)p[2] * q[2] + (double)p[3] * q[3];
@@ -711,25 +718,9 @@ uint8_t* ga__opt_meshopt_stream(const ga_allocator* al, const ga__opt_track* t, 
     *count = floats / comp;
     *filter = NULL;
     *stride = t->filter == GA__OPT_FILTER_QUATERNION ? 8 : comp * 4;
-    /* normalized without a filter: snorm8 / snorm16 rotations (4 or 8 bytes per key) */
-    bool snorm = t->filter == GA__OPT_FILTER_NONE && t->normalized;
-    if (snorm && (t->path != GA_PATH_ROTATION ||
-                  (t->component_type != GA_COMPONENT_BYTE && t->component_type != GA_COMPONENT_SHORT)))
-        return NULL;
-    if (snorm) *stride = 4 * ga_component_size((ga_component_type)t->component_type);
+    if (t->filter == GA__OPT_FILTER_NONE && t->normalized) return NULL;
     uint8_t* data = (uint8_t*)ga__alloc_array(al, *count + 1, *stride);
     if (!data) return NULL;
-    if (snorm) {
-        for (size_t i = 0; i < floats; i++) {
-            double x = nearbyint(fmax(-1.0, fmin(1.0, (double)t->values[i])) * (*stride == 4 ? 127.0 : 32767.0));
-            if (*stride == 4) data[i] = (uint8_t)(int8_t)x;
-            else {
-                int16_t v = (int16_t)x;
-                memcpy(data + 2 * i, &v, 2);
-            }
-        }
-        return data;
-    }
     if (t->filter == GA__OPT_FILTER_QUATERNION) {
         *filter = "QUATERNION";
         meshopt_encodeFilterQuat(data, *count, 8, t->bits, t->values);
