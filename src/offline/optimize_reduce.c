@@ -25,24 +25,25 @@ typedef struct ga__opt_ctx {
     uint32_t slots;
     float* eval; /* eval_count sorted sample times */
     uint32_t eval_count;
-    float** ref;             /* per raw track: eval_count * components reference values */
-    double* lever;           /* per slot: farthest point of the subtree (and own shell) from the origin */
-    double* parent_scale;    /* per slot: largest world column length of the parent (1 for roots) */
-    double* value_scale;     /* per raw track: largest |component| (scale tracks) */
-    double* budget;          /* per slot: share of the bound */
-    double* factor;          /* per slot: tightening factor */
-    uint8_t* original;       /* per raw track: 1 = keep the input keys exactly */
-    uint8_t* keep_times;     /* per raw track: 1 = keep every input key time (quantized values), to share times */
-    uint32_t* time_group;    /* per raw track: how many tracks have exactly its key times */
-    uint8_t* keep_track;     /* per raw track: 1 = never drop it (the clip needs it for its duration) */
-    double* quant_boost;     /* per raw track: multiplier of the quantization share (the squeeze raises it) */
-    double* track_scale;     /* per raw track: multiplier of the tolerance (the squeeze raises it) */
-    uint8_t* raw_norm;       /* per raw track: 1 = rotation keys keep the input's length (near 1), not renormalized */
-    uint8_t* no_quat_filter; /* per raw track: 1 = the QUATERNION filter broke sign continuity: plain snorm */
-    uint32_t grid;           /* resampling: times on the uniform grid (0: not resampled) */
-    uint8_t* on_grid;        /* per eval time: 1 = a grid time */
-    double* step;            /* per raw track and squeeze move: the factor the move applies (shrinks when it fails) */
-    float* rest;             /* rest pose of the rig, per raw track: components floats */
+    float** ref;               /* per raw track: eval_count * components reference values */
+    double* lever;             /* per slot: farthest point of the subtree (and own shell) from the origin */
+    double* parent_scale;      /* per slot: largest world column length of the parent (1 for roots) */
+    double* value_scale;       /* per raw track: largest |component| (scale tracks) */
+    double* budget;            /* per slot: share of the bound */
+    double* factor;            /* per slot: tightening factor */
+    uint8_t* original;         /* per raw track: 1 = keep the input keys exactly */
+    uint8_t* keep_times;       /* per raw track: 1 = keep every input key time (quantized values), to share times */
+    uint32_t* time_group;      /* per raw track: how many tracks have exactly its key times */
+    uint8_t* keep_track;       /* per raw track: 1 = never drop it (the clip needs it for its duration) */
+    double* quant_boost;       /* per raw track: multiplier of the quantization share (the squeeze raises it) */
+    double* track_scale;       /* per raw track: multiplier of the tolerance (the squeeze raises it) */
+    uint8_t* raw_norm;         /* per raw track: 1 = rotation keys keep the input's length (near 1), not renormalized */
+    struct ga__opt_memo* memo; /* per raw track: the last reduction and the settings it was made under */
+    uint8_t* no_quat_filter;   /* per raw track: 1 = the QUATERNION filter broke sign continuity: plain snorm */
+    uint32_t grid;             /* resampling: times on the uniform grid (0: not resampled) */
+    uint8_t* on_grid;          /* per eval time: 1 = a grid time */
+    double* step;              /* per raw track and squeeze move: the factor the move applies (shrinks when it fails) */
+    float* rest;               /* rest pose of the rig, per raw track: components floats */
     uint32_t* rest_offset;
 } ga__opt_ctx;
 
@@ -621,6 +622,72 @@ done:
     return ok;
 }
 
+/* ---- memo: the squeeze rebuilds the clip for every move, most tracks under unchanged settings ---- */
+
+typedef struct ga__opt_memo {
+    bool valid, dropped;
+    double tol, quant_boost;
+    uint8_t original, keep_times, keep_track, raw_norm, no_quat_filter;
+    ga__opt_track track;
+} ga__opt_memo;
+
+static bool ga__opt_copy_track(const ga_allocator* al, const ga__opt_track* from, ga__opt_track* to) {
+    size_t floats =
+        (size_t)from->key_count * from->components * (from->interpolation == GA_INTERPOLATION_CUBICSPLINE ? 3u : 1u);
+    *to = *from;
+    to->times = (float*)ga__alloc_array(al, (size_t)from->key_count + 1, sizeof(float));
+    to->values = (float*)ga__alloc_array(al, floats + 1, sizeof(float));
+    if (!to->times || !to->values) {
+        ga__free(al, to->times);
+        ga__free(al, to->values);
+        to->times = to->values = NULL;
+        return false;
+    }
+    if (from->key_count) memcpy(to->times, from->times, from->key_count * sizeof(float));
+    if (floats) memcpy(to->values, from->values, floats * sizeof(float));
+    return true;
+}
+
+static void ga__opt_memo_key(const ga__opt_ctx* c, uint32_t r, double tol, ga__opt_memo* key) {
+    key->tol = tol;
+    key->quant_boost = c->quant_boost[r];
+    key->original = c->original[r];
+    key->keep_times = c->keep_times[r];
+    key->keep_track = c->keep_track[r];
+    key->raw_norm = c->raw_norm[r];
+    key->no_quat_filter = c->no_quat_filter[r];
+}
+
+static bool ga__opt_memo_hit(const ga__opt_memo* m, const ga__opt_memo* key) {
+    return m->valid && m->tol == key->tol && m->quant_boost == key->quant_boost && m->original == key->original &&
+           m->keep_times == key->keep_times && m->keep_track == key->keep_track && m->raw_norm == key->raw_norm &&
+           m->no_quat_filter == key->no_quat_filter;
+}
+
+/* ga__opt_reduce_track through the memo. The key is taken after the reduction too: the flags a
+ * reduction sets (CUBICSPLINE kept, the QUATERNION filter refused) lead to the same result again. */
+static bool ga__opt_reduce_cached(ga__opt_ctx* c, uint32_t r, double tol, ga__opt_track* t, bool* dropped) {
+    ga__opt_memo* m = &c->memo[r];
+    ga__opt_memo key;
+    ga__opt_memo_key(c, r, tol, &key);
+    if (ga__opt_memo_hit(m, &key)) {
+        *dropped = m->dropped;
+        if (m->dropped) {
+            memset(t, 0, sizeof *t);
+            return true;
+        }
+        return ga__opt_copy_track(&c->allocator, &m->track, t);
+    }
+    if (!ga__opt_reduce_track(c, r, tol, t, dropped)) return false;
+    ga__free(&c->allocator, m->track.times);
+    ga__free(&c->allocator, m->track.values);
+    memset(m, 0, sizeof *m);
+    ga__opt_memo_key(c, r, tol, m);
+    m->dropped = *dropped;
+    m->valid = *dropped || ga__opt_copy_track(&c->allocator, t, &m->track);
+    return true;
+}
+
 /* ---- world-space error ------------------------------------------------------------------------- */
 
 static double ga__opt_point_error(const double* wa, const double* wb, double shell) {
@@ -862,7 +929,8 @@ static ga_result ga__opt_prepare(ga__opt_ctx* c) {
     c->track_scale = (double*)ga__calloc_array(al, tracks + 1, sizeof(double));
     c->raw_norm = (uint8_t*)ga__calloc_array(al, tracks + 1, 1);
     c->no_quat_filter = (uint8_t*)ga__calloc_array(al, tracks + 1, 1);
-    if (!c->no_quat_filter) return GA_ERROR_OUT_OF_MEMORY;
+    c->memo = (ga__opt_memo*)ga__calloc_array(al, tracks + 1, sizeof(ga__opt_memo));
+    if (!c->no_quat_filter || !c->memo) return GA_ERROR_OUT_OF_MEMORY;
     c->step = (double*)ga__calloc_array(al, 2 * (size_t)tracks + 1, sizeof(double));
     if (!c->quant_boost || !c->track_scale || !c->raw_norm || !c->step) return GA_ERROR_OUT_OF_MEMORY;
     for (uint32_t r = 0; r < tracks; r++) c->step[2 * r] = 4.0, c->step[2 * r + 1] = 2.0;
@@ -1006,6 +1074,11 @@ static void ga__opt_ctx_free(ga__opt_ctx* c) {
     ga__free(al, c->step);
     ga__free(al, c->on_grid);
     ga__free(al, c->no_quat_filter);
+    for (uint32_t r = 0; c->memo && c->raw && r < c->raw->track_count; r++) {
+        ga__free(al, c->memo[r].track.times);
+        ga__free(al, c->memo[r].track.values);
+    }
+    ga__free(al, c->memo);
     ga_clip_free(c->ref_clip);
     ga_raw_clip_free(c->raw);
 }
@@ -1031,7 +1104,7 @@ static ga_result ga__opt_build(ga__opt_ctx* c, ga__opt_clip* out) {
         double tol = ga__opt_track_tolerance(c, r, per_slot[slot]);
         bool dropped;
         ga__opt_track* t = &out->tracks[out->track_count];
-        if (!ga__opt_reduce_track(c, r, tol, t, &dropped)) {
+        if (!ga__opt_reduce_cached(c, r, tol, t, &dropped)) {
             ga__free(&c->allocator, per_slot);
             return GA_ERROR_OUT_OF_MEMORY;
         }
@@ -1046,7 +1119,7 @@ static ga_result ga__opt_build(ga__opt_ctx* c, ga__opt_clip* out) {
                 c->keep_times[r] = 1;
                 ga__free(&c->allocator, t->times);
                 ga__free(&c->allocator, t->values);
-                if (!ga__opt_reduce_track(c, r, tol, t, &dropped)) {
+                if (!ga__opt_reduce_cached(c, r, tol, t, &dropped)) {
                     ga__free(&c->allocator, per_slot);
                     return GA_ERROR_OUT_OF_MEMORY;
                 }
@@ -1070,7 +1143,7 @@ static ga_result ga__opt_build(ga__opt_ctx* c, ga__opt_clip* out) {
                 ga__opt_track* slot_t = &out->tracks[out->track_count];
                 bool dropped;
                 double tol = ga__opt_track_tolerance(c, (uint32_t)longest, 1);
-                if (!ga__opt_reduce_track(c, (uint32_t)longest, tol, slot_t, &dropped)) return GA_ERROR_OUT_OF_MEMORY;
+                if (!ga__opt_reduce_cached(c, (uint32_t)longest, tol, slot_t, &dropped)) return GA_ERROR_OUT_OF_MEMORY;
                 /* keep channel order */
                 ga__opt_track moved = *slot_t;
                 uint32_t at = out->track_count;
