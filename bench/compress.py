@@ -9,7 +9,7 @@ meshopt views), file bytes after gzip -9, max and p99 position error (origin + 3
 Also the raw-float : compressed ratio of the Pab character at 0.01 cm with a 3 cm shell.
 
 Usage: bench/compress.py --gltfanim build/gltfanim [--gltfpack gltfpack] [--corpus ../shared/corpus]
-                         [--json] [--assets a,b,...]
+                         [--json] [--assets a,b,...] [--resample HZ] [--from-json RUN.json]
 """
 import argparse
 import gzip
@@ -118,10 +118,12 @@ def named_copy(src, work, name):
     return out
 
 
-def optimize(gltfanim, src, dst, error, shell, meshopt):
+def optimize(gltfanim, src, dst, error, shell, meshopt, resample=0):
     cmd = [gltfanim, "optimize", src, dst, "--error", "%.9g" % error, "--shell", str(shell), "--format", "json"]
     if meshopt:
         cmd.append("--meshopt")
+    if resample:
+        cmd += ["--resample", "%g" % resample]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         raise RuntimeError("optimize failed: " + r.stderr.strip())
@@ -136,7 +138,12 @@ def main():
     p.add_argument("--assets", default=",".join(ASSETS))
     p.add_argument("--shell", type=float, default=0.03)
     p.add_argument("--json", action="store_true")
+    p.add_argument("--resample", type=float, default=0, help="pass --resample HZ to gltfanim optimize (0: off)")
+    p.add_argument("--from-json", help="print the tables of a saved --json run instead of running")
     args = p.parse_args()
+    if args.from_json:
+        print_tables(json.load(open(args.from_json)))
+        return
     work = tempfile.mkdtemp(prefix="bench_compress.")
     version = subprocess.run([args.gltfpack, "-v"], capture_output=True, text=True).stdout.strip().splitlines()
     results = {"gltfpack": version[0] if version else "?", "shell": args.shell, "assets": []}
@@ -157,7 +164,7 @@ def main():
                    "gltfpack": {"animation_bytes": animation_bytes(gp), "gzip_bytes": file_bytes_gzip(gp),
                                 "max_error": gmax, "p99_error": gp99, "weights_error": gweights}}
             try:
-                optimize(args.gltfanim, src, out, bound, args.shell, compressed)
+                optimize(args.gltfanim, src, out, bound, args.shell, compressed, args.resample)
                 omax, op99, oweights = diff(args.gltfanim, src, out, args.shell)
                 row["gltfanim"] = {"animation_bytes": animation_bytes(out), "gzip_bytes": file_bytes_gzip(out),
                                    "max_error": omax, "p99_error": op99, "weights_error": oweights,
@@ -174,18 +181,23 @@ def main():
     ratio = {"asset": "pab_character", "error": 1e-4, "shell": 0.03, "raw_bytes": raw}
     for meshopt in (False, True):
         out = os.path.join(work, "ratio.glb")
-        rep = optimize(args.gltfanim, src, out, 1e-4, 0.03, meshopt)
+        rep = optimize(args.gltfanim, src, out, 1e-4, 0.03, meshopt, args.resample)
         omax, op99, _ = diff(args.gltfanim, src, out, 0.03)
         key = "meshopt" if meshopt else "core"
         ratio[key] = {"bytes": rep["animation_bytes_after"], "ratio": raw / rep["animation_bytes_after"],
                       "max_error": omax, "p99_error": op99}
     results["ratio"] = ratio
+    results["resample"] = args.resample
     if args.json:
         json.dump(results, sys.stdout, indent=1)
         print()
         return
+    print_tables(results)
+
+
+def print_tables(results):
     print("gltfpack: %s; shell %.3g m; animation bytes / gzip -9 file bytes / max / p99 error (m)" %
-          (results["gltfpack"], args.shell))
+          (results["gltfpack"], results["shell"]))
     for entry in results["assets"]:
         print("\n%s (%s, input animation bytes %d)" % (entry["asset"], entry["file"], entry["input_animation_bytes"]))
         print("| mode | tool | anim bytes | gzip file | max error | p99 error | weights error | smaller, within |")
