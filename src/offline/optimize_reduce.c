@@ -225,9 +225,9 @@ static void ga__opt_snorm_rotation(float* v, int bits) {
     for (int i = 0; i < 4; i++) v[i] = ga__opt_decode_int(pick[i], bits, 1);
 }
 
+#if GA_WITH_MESHOPT
 /* One encode + decode of a meshopt filter. */
 static void ga__opt_filter_round(const ga__opt_track* t, float* v, uint32_t components) {
-#if GA_WITH_MESHOPT
     if (t->filter == GA__OPT_FILTER_QUATERNION) {
         int16_t q[4];
         meshopt_encodeFilterQuat(q, 1, sizeof q, t->bits, v);
@@ -245,10 +245,8 @@ static void ga__opt_filter_round(const ga__opt_track* t, float* v, uint32_t comp
         meshopt_decodeFilterExp(e, count, stride);
         memcpy(v + i, e, (size_t)n * 4);
     }
-#else
-    (void)t, (void)v, (void)components;
-#endif
 }
+#endif
 
 /* Quantizes one value (components floats) in place for the encoding of `t`. */
 static void ga__opt_quantize(const ga__opt_track* t, float* v, uint32_t components) {
