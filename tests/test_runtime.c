@@ -326,6 +326,8 @@ static void test_world_paths_agree_bit_for_bit(void** state) {
             for (int c = 0; c < 4; c++) q[c] = random_float(&random, -1.5f, 1.5f); /* not unit on purpose */
             if (slot % 13 == 5) memset(q, 0, 4 * sizeof(float));                   /* zero: the identity */
             if (slot % 29 == 11) t[1] = INFINITY;                                  /* non-finite: w row stays 0 0 0 1 */
+            if (slot % 7 == 3) s[2] = -0.0f; /* signed zeros in a column: a path adding +0 for -0 differs */
+            if (slot % 7 == 4) s[0] = -0.0f, s[1] = 0.0f;
         }
         float* expected = malloc(64 * (size_t)n);
         float* actual = malloc(64 * (size_t)n);
@@ -339,6 +341,11 @@ static void test_world_paths_agree_bit_for_bit(void** state) {
                     fail_msg("nodes %u, simd %d: entry %u of slot %u is %.9g, scalar %.9g", n, simd, i % 16, i / 16,
                              (double)actual[i], (double)expected[i]);
             }
+            /* `out` needs only float alignment */
+            float* unaligned = malloc(64 * (size_t)n + sizeof(float));
+            ga__pose_world_using(r.rig, &r.pose, unaligned + 1, simd);
+            for (uint32_t i = 0; i < 16 * n; i++) assert_true(same_float_bits(unaligned[1 + i], expected[i]));
+            free(unaligned);
         }
         for (uint32_t slot = 0; slot < n; slot++) { /* the last row, whatever the inputs */
             const float* m = expected + 16 * slot;

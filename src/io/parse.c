@@ -15,9 +15,13 @@ typedef struct parser {
     ga_diag_sink* sink;
     ga_parsed* out;
     const ga_limits* limits;
-    char path[512];
-    size_t path_length;
-    size_t saved[64];
+    /* The JSON pointer of the current value, as segments: written out only when something is
+     * reported (ga__pointer_at), not for every element parsed. A text segment points at a string
+     * that outlives its push (a literal, or the caller's buffer until the matching pop). */
+    struct {
+        const char* text; /* NULL: the decimal index */
+        uint32_t index;
+    } segments[64];
     unsigned depth;
     uint32_t* marks; /* scratch for duplicate detection (stamp per node) */
     uint32_t mark_stamp;
@@ -43,37 +47,56 @@ static void ga__u32_text(char* out, uint32_t v) {
 }
 
 static void ga__path_push(parser* p, const char* segment) {
-    if (p->depth < 64) p->saved[p->depth] = p->path_length;
-    p->depth++;
-    /* "/" + segment, truncated to the buffer as snprintf did. */
-    size_t room = sizeof p->path - 1 - p->path_length;
-    size_t n = strlen(segment) + 1;
-    if (n > room) n = room;
-    if (n) {
-        p->path[p->path_length] = '/';
-        memcpy(p->path + p->path_length + 1, segment, n - 1);
-        p->path_length += n;
+    if (p->depth < 64) {
+        p->segments[p->depth].text = segment;
+        p->segments[p->depth].index = 0;
     }
-    p->path[p->path_length] = 0;
+    p->depth++;
 }
 
 static void ga__path_push_index(parser* p, uint32_t index) {
-    char buffer[16];
-    ga__u32_text(buffer, index);
-    ga__path_push(p, buffer);
+    if (p->depth < 64) {
+        p->segments[p->depth].text = NULL;
+        p->segments[p->depth].index = index;
+    }
+    p->depth++;
 }
 
 static void ga__path_pop(parser* p) {
-    if (p->depth == 0) return;
-    p->depth--;
-    if (p->depth < 64) p->path_length = p->saved[p->depth];
-    p->path[p->path_length] = 0;
+    if (p->depth) p->depth--;
 }
 
-/* The current path with an optional extra segment. */
+/* Appends "/" + segment at *length, truncated to size - 1 bytes (as snprintf did). */
+static void ga__path_append(char* buffer, size_t size, size_t* length, const char* segment) {
+    size_t room = size - 1 - *length;
+    size_t n = strlen(segment) + 1;
+    if (n > room) n = room;
+    if (n) {
+        buffer[*length] = '/';
+        memcpy(buffer + *length + 1, segment, n - 1);
+        *length += n;
+    }
+    buffer[*length] = 0;
+}
+
+/* The current path with an optional extra segment: the path alone is at most 511 bytes, the
+ * whole at most size - 1 (the bounds of the former eagerly built path). */
 static const char* ga__pointer_at(parser* p, const char* leaf, char* buffer, size_t size) {
-    if (leaf) snprintf(buffer, size, "%s/%s", p->path, leaf);
-    else snprintf(buffer, size, "%s", p->path);
+    char path[512];
+    size_t length = 0;
+    path[0] = 0;
+    unsigned depth = p->depth < 64 ? p->depth : 64;
+    for (unsigned i = 0; i < depth; i++) {
+        char index[16];
+        const char* segment = p->segments[i].text;
+        if (!segment) {
+            ga__u32_text(index, p->segments[i].index);
+            segment = index;
+        }
+        ga__path_append(path, sizeof path, &length, segment);
+    }
+    if (leaf) snprintf(buffer, size, "%s/%s", path, leaf);
+    else snprintf(buffer, size, "%s", path);
     return buffer;
 }
 
@@ -110,6 +133,17 @@ static bool ga__elements_next(const parser* p, element_iter* it) {
 }
 
 static bool ga__key_is(const parser* p, uint32_t key, const char* name) { return ga__json_equals(p->json, key, name); }
+
+/* Index in `names` of an enum-like string value written without escapes, or -1 (then the caller
+ * decodes the string: escapes, unknown values and their messages take the general path). No copy. */
+static int ga__plain_string_index(const parser* p, uint32_t value, const char* const* names, int count) {
+    const ga_json_token* t = ga__tok(p, value);
+    if (t->type != GA_JSON_STRING || t->escaped) return -1;
+    size_t n = t->end - t->start;
+    for (int i = 0; i < count; i++)
+        if (strlen(names[i]) == n && memcmp(p->json->text + t->start, names[i], n) == 0) return i;
+    return -1;
+}
 
 /* Key text for messages (keys are short; truncated at 63 bytes). */
 static const char* ga__key_text(const parser* p, uint32_t key, char* buffer, size_t size) {
@@ -210,6 +244,10 @@ static GA__NOINLINE int_status ga__number_as_u64_slow(const parser* p, uint32_t 
 
 static inline int_status ga__number_as_u64(const parser* p, uint32_t token, uint64_t* out) {
     const ga_json_token* t = ga__tok(p, token);
+    if (t->number_kind == GA_JSON_NUMBER_U32) { /* converted by the tokenizer (callers checked the type) */
+        *out = t->number;
+        return INT_OK;
+    }
     const char* s = p->json->text + t->start;
     size_t n = t->end - t->start;
     if (n - 1u < 19u) { /* the usual index or count: 1 to 19 plain digits, which cannot overflow */
@@ -351,10 +389,27 @@ static bool ga__expect_object(parser* p, uint32_t value, const char* leaf) {
 /* Reads every element of a number array into out[]; non-numbers and non-finite values are reported
  * at their own index and leave their slot untouched. */
 static bool ga__read_float_elements(parser* p, uint32_t value, const char* leaf, float* out) {
+    /* The usual array: numbers the tokenizer converted, next to each other (no nested values), so
+     * no path segment is pushed unless some element needs the general loop below. */
+    uint32_t n = ga__tok(p, value)->size, k = 0;
+    const ga_json_token* first = ga__tok(p, value + 1);
+    for (; k < n; k++) {
+        const ga_json_token* t = first + k;
+        if (t->type != GA_JSON_NUMBER) break;
+        if (t->number_kind == GA_JSON_NUMBER_FLOAT) memcpy(&out[k], &t->number, sizeof(float));
+        else if (t->number_kind == GA_JSON_NUMBER_U32) out[k] = (float)t->number;
+        else break;
+    }
+    if (k == n) return true;
     ga__path_push(p, leaf);
     bool ok = true;
     element_iter it = ga__elements(p, value);
     while (ga__elements_next(p, &it)) {
+        const ga_json_token* t = ga__tok(p, it.token);
+        if (t->type == GA_JSON_NUMBER && t->number_kind == GA_JSON_NUMBER_FLOAT) { /* converted by the tokenizer */
+            memcpy(&out[it.index - 1], &t->number, sizeof(float));
+            continue;
+        }
         double d = 0;
         if (ga__type_of(p, it.token) == GA_JSON_NUMBER && ga__json_number(p->json, it.token, &d) && isfinite(d)) {
             out[it.index - 1] = (float)d;
@@ -416,9 +471,29 @@ static bool ga__read_index_list(parser* p, uint32_t value, const char* leaf, uin
     bool ok = true;
     uint32_t stamp = 0;
     if (unique && p->marks) stamp = ++p->mark_stamp;
-    ga__path_push(p, leaf);
+    /* The usual list: valid indices the tokenizer converted, next to each other; the general loop
+     * below (which pushes the path and reports) takes over at the first element that is not. */
     uint32_t kept = 0;
+    const ga_json_token* first = ga__tok(p, value + 1);
+    for (; kept < n; kept++) {
+        const ga_json_token* t = first + kept;
+        if (t->type != GA_JSON_NUMBER || t->number_kind != GA_JSON_NUMBER_U32 || t->number >= limit ||
+            t->number > INT32_MAX)
+            break;
+        if (unique && p->marks && t->number < p->mark_size) {
+            if (p->marks[t->number] == stamp) break;
+            p->marks[t->number] = stamp;
+        }
+        indices[kept] = t->number;
+    }
+    if (kept == n) {
+        *out = indices;
+        *count = kept;
+        return ok;
+    }
+    ga__path_push(p, leaf);
     element_iter it = ga__elements(p, value);
+    for (uint32_t skipped = 0; skipped < kept; skipped++) ga__elements_next(p, &it);
     while (ga__elements_next(p, &it)) {
         char index[16];
         ga__u32_text(index, it.index - 1);
@@ -850,6 +925,17 @@ static void ga__read_min_max(parser* p, uint32_t value, const char* leaf, double
         ERROR_AT(p, "ARRAY_LENGTH_NOT_IN_LIST", leaf, "Invalid array length %u.", n);
         return;
     }
+    /* The usual array: finite numbers next to each other; the general loop below (which pushes the
+     * path and reports) runs only when some element is not. */
+    uint32_t k = 0;
+    for (; k < n; k++)
+        if (ga__type_of(p, value + 1 + k) != GA_JSON_NUMBER || !ga__json_number(p->json, value + 1 + k, &out[k]) ||
+            !isfinite(out[k]))
+            break;
+    if (k == n) {
+        *present = (int)n;
+        return;
+    }
     ga__path_push(p, leaf);
     bool ok = true;
     element_iter it = ga__elements(p, value);
@@ -951,9 +1037,14 @@ static void ga__parse_accessor(parser* p, uint32_t value, uint32_t index, ga_acc
         } else if (ga__key_is(p, it.key, "normalized")) ga__read_bool(p, it.value, "normalized", &accessor->normalized);
         else if (ga__key_is(p, it.key, "count")) has_count = ga__read_u64(p, it.value, "count", 1, &count) || true;
         else if (ga__key_is(p, it.key, "type")) {
+            static const char* const types[] = {"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"};
             ga_string type;
             has_type = true;
-            if (ga__read_string(p, it.value, "type", &type)) {
+            int known = ga__plain_string_index(p, it.value, types, 7);
+            if (known >= 0) {
+                accessor->type = (ga_accessor_type)(known + 1);
+                type_known = true;
+            } else if (ga__read_string(p, it.value, "type", &type)) {
                 accessor->type = ga__accessor_type_from(&type);
                 type_known = accessor->type != GA_TYPE_NONE;
                 if (!type_known)
@@ -1190,7 +1281,7 @@ static void ga__parse_node(parser* p, uint32_t value, ga_node* node) {
             ga__unexpected_property(p, it.key);
     }
     bool has_mesh_key = node->mesh >= 0;
-    if (!has_mesh_key) {
+    if (!has_mesh_key && (has_skin || has_weights)) {
         /* A present but invalid mesh index was already reported as such. */
         member_iter again = ga__members(p, value);
         while (ga__members_next(p, &again)) has_mesh_key |= ga__key_is(p, again.key, "mesh");
@@ -1254,6 +1345,14 @@ static void ga__parse_sampler(parser* p, uint32_t value, ga_animation_sampler* s
             has_output = true;
             ga__read_index(p, it.value, "output", accessor_count, &sampler->output);
         } else if (ga__key_is(p, it.key, "interpolation")) {
+            static const char* const modes[] = {"LINEAR", "STEP", "CUBICSPLINE"};
+            static const ga_interpolation values[] = {GA_INTERPOLATION_LINEAR, GA_INTERPOLATION_STEP,
+                                                      GA_INTERPOLATION_CUBICSPLINE};
+            int known = ga__plain_string_index(p, it.value, modes, 3);
+            if (known >= 0) {
+                sampler->interpolation = values[known];
+                continue;
+            }
             ga_string mode;
             if (!ga__read_string(p, it.value, "interpolation", &mode)) continue;
             if (strcmp(mode.data, "LINEAR") == 0) sampler->interpolation = GA_INTERPOLATION_LINEAR;
@@ -1303,8 +1402,16 @@ static void ga__parse_target(parser* p, uint32_t value, ga_animation_channel* ch
     while (ga__members_next(p, &it)) {
         if (ga__key_is(p, it.key, "node")) ga__read_index(p, it.value, "node", p->out->doc->node_count, &channel->node);
         else if (ga__key_is(p, it.key, "path")) {
+            static const char* const paths[] = {"translation", "rotation", "scale", "weights", "pointer"};
+            static const ga_path values[] = {GA_PATH_TRANSLATION, GA_PATH_ROTATION, GA_PATH_SCALE, GA_PATH_WEIGHTS,
+                                             GA_PATH_POINTER};
             ga_string path;
             has_path = true;
+            int known = ga__plain_string_index(p, it.value, paths, 5);
+            if (known >= 0) {
+                channel->path = values[known];
+                continue;
+            }
             if (!ga__read_string(p, it.value, "path", &path)) continue;
             if (strcmp(path.data, "translation") == 0) channel->path = GA_PATH_TRANSLATION;
             else if (strcmp(path.data, "rotation") == 0) channel->path = GA_PATH_ROTATION;
