@@ -216,6 +216,32 @@ static ga_document* load_corpus(const char* relative) {
     return doc;
 }
 
+/* The Pab character with animation 0 as a float and as a compact clip (the corpus tests). */
+typedef struct pab_fixture {
+    ga_document* doc;
+    ga_rig* rig;
+    ga_clip* exact;   /* GA_CLIP_KEYS_FLOAT */
+    ga_clip* compact; /* GA_CLIP_KEYS_COMPACT */
+} pab_fixture;
+
+static void pab_open(pab_fixture* pab) {
+    memset(pab, 0, sizeof *pab);
+    pab->doc = load_corpus("real/pab/pab_character.glb");
+    assert_int_equal(ga_rig_create(pab->doc, NULL, &pab->rig), GA_SUCCESS);
+    ga_runtime_options options;
+    memset(&options, 0, sizeof options);
+    assert_int_equal(ga_clip_create(pab->doc, pab->rig, 0, &options, &pab->exact), GA_SUCCESS);
+    options.clip_keys = GA_CLIP_KEYS_COMPACT;
+    assert_int_equal(ga_clip_create(pab->doc, pab->rig, 0, &options, &pab->compact), GA_SUCCESS);
+}
+
+static void pab_close(pab_fixture* pab) {
+    ga_clip_free(pab->exact);
+    ga_clip_free(pab->compact);
+    ga_rig_free(pab->rig);
+    ga_document_free(pab->doc);
+}
+
 static void check_document(const char* relative, int* quantized_rotations) {
     ga_document* doc = load_corpus(relative);
     ga_rig* rig = NULL;
@@ -538,14 +564,10 @@ static void test_kernel_paths_agree_bit_for_bit(void** state) {
         skip();
         return;
     }
-    ga_document* doc = load_corpus("real/pab/pab_character.glb");
-    ga_rig* rig = NULL;
-    assert_int_equal(ga_rig_create(doc, NULL, &rig), GA_SUCCESS);
-    ga_runtime_options options;
-    memset(&options, 0, sizeof options);
-    options.clip_keys = GA_CLIP_KEYS_COMPACT;
-    ga_clip* clip = NULL;
-    assert_int_equal(ga_clip_create(doc, rig, 0, &options, &clip), GA_SUCCESS);
+    pab_fixture pab;
+    pab_open(&pab);
+    ga_rig* rig = pab.rig;
+    ga_clip* clip = pab.compact;
     const size_t bytes = ga_pose_bytes(rig);
     void* memory[2] = {aligned_alloc(16, (bytes + 15u) & ~(size_t)15u),
                        aligned_alloc(16, (bytes + 15u) & ~(size_t)15u)};
@@ -600,9 +622,7 @@ static void test_kernel_paths_agree_bit_for_bit(void** state) {
     free(cursor);
     free(memory[0]);
     free(memory[1]);
-    ga_clip_free(clip);
-    ga_rig_free(rig);
-    ga_document_free(doc);
+    pab_close(&pab);
 }
 
 /* The mixer plays a compact clip: one action at weight 1 gives ga_sample's pose of that clip. */
@@ -612,14 +632,10 @@ static void test_mixer_plays_compact_clip(void** state) {
         skip();
         return;
     }
-    ga_document* doc = load_corpus("real/pab/pab_character.glb");
-    ga_rig* rig = NULL;
-    assert_int_equal(ga_rig_create(doc, NULL, &rig), GA_SUCCESS);
-    ga_runtime_options options;
-    memset(&options, 0, sizeof options);
-    options.clip_keys = GA_CLIP_KEYS_COMPACT;
-    ga_clip* clip = NULL;
-    assert_int_equal(ga_clip_create(doc, rig, 0, &options, &clip), GA_SUCCESS);
+    pab_fixture pab;
+    pab_open(&pab);
+    ga_rig* rig = pab.rig;
+    ga_clip* clip = pab.compact;
     ga_mixer* mixer = NULL;
     assert_int_equal(ga_mixer_create(rig, NULL, &mixer), GA_SUCCESS);
     ga_action_desc desc;
@@ -645,9 +661,7 @@ static void test_mixer_plays_compact_clip(void** state) {
         assert_true(rotation_angle(mixed->rotations + 4 * slot, pose.rotations + 4 * slot) <= 1e-5);
     free(memory);
     ga_mixer_free(mixer);
-    ga_clip_free(clip);
-    ga_rig_free(rig);
-    ga_document_free(doc);
+    pab_close(&pab);
 }
 
 /* Bytes per key: 6 for every compact key, the float clip's 12 and 16. */
@@ -657,15 +671,9 @@ static void test_memory_report(void** state) {
         skip();
         return;
     }
-    ga_document* doc = load_corpus("real/pab/pab_character.glb");
-    ga_rig* rig = NULL;
-    assert_int_equal(ga_rig_create(doc, NULL, &rig), GA_SUCCESS);
-    ga_runtime_options options;
-    memset(&options, 0, sizeof options);
-    ga_clip *exact = NULL, *compact = NULL;
-    assert_int_equal(ga_clip_create(doc, rig, 0, &options, &exact), GA_SUCCESS);
-    options.clip_keys = GA_CLIP_KEYS_COMPACT;
-    assert_int_equal(ga_clip_create(doc, rig, 0, &options, &compact), GA_SUCCESS);
+    pab_fixture pab;
+    pab_open(&pab);
+    const ga_clip *exact = pab.exact, *compact = pab.compact;
     ga_clip_memory f, c;
     assert_int_equal(ga_clip_memory_get(exact, &f), GA_SUCCESS);
     assert_int_equal(ga_clip_memory_get(compact, &c), GA_SUCCESS);
@@ -685,10 +693,7 @@ static void test_memory_report(void** state) {
     assert_true(c.total_bytes < f.total_bytes);
     printf("  pab animation 0: float clip %llu bytes, compact %llu bytes\n", (unsigned long long)f.total_bytes,
            (unsigned long long)c.total_bytes);
-    ga_clip_free(exact);
-    ga_clip_free(compact);
-    ga_rig_free(rig);
-    ga_document_free(doc);
+    pab_close(&pab);
 }
 
 int main(void) {
