@@ -205,11 +205,97 @@ static void ga__world_sse2(const int32_t* parents, const float* translations, co
     }
 }
 
-/* GA_CLIP_KEYS_COMPACT rotations: the scalar decode, then this file's slerp. */
+/* ---- GA_CLIP_KEYS_COMPACT keys: ga__compact_rotations_scalar and ga__compact_lerp_scalar 4 at a time ---- */
+
+/* 4 int16 lanes sign-extended to int32 (SSE2 has no cvtepi16: unpack, then arithmetic shift). */
+static inline __m128i ga__lanes_to_int32_x4(const int16_t* lanes) {
+    const __m128i v = _mm_loadl_epi64((const __m128i*)lanes);
+    return _mm_srai_epi32(_mm_unpacklo_epi16(v, v), 16);
+}
+
+/* b where mask is all ones, else a. */
+static inline __m128 ga__select_x4(__m128 a, __m128 b, __m128 mask) {
+    return _mm_or_ps(_mm_and_ps(mask, b), _mm_andnot_ps(mask, a));
+}
+
+/* 4 smallest-three rotations to x y z w lanes (ga__compact_rotations_scalar): the same operations in
+ * the same order; the flag bits become full-lane masks for the placement. */
+static inline void ga__compact_decode_x4(const int16_t* la, const int16_t* lb, const int16_t* lc, __m128* x, __m128* y,
+                                         __m128* z, __m128* w) {
+    const __m128i clear = _mm_set1_epi32(~1);
+    const __m128i wa = ga__lanes_to_int32_x4(la), wb = ga__lanes_to_int32_x4(lb), wc = ga__lanes_to_int32_x4(lc);
+    const __m128 scale = _mm_set1_ps(GA__COMPACT_ROTATION_SCALE);
+    const __m128 a = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(wa, clear)), scale);
+    const __m128 b = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(wb, clear)), scale);
+    const __m128 c = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(wc, clear)), scale);
+    const __m128 rest =
+        _mm_sub_ps(_mm_set1_ps(1.0f), _mm_add_ps(_mm_add_ps(_mm_mul_ps(a, a), _mm_mul_ps(b, b)), _mm_mul_ps(c, c)));
+    const __m128 root = _mm_sqrt_ps(_mm_max_ps(rest, _mm_setzero_ps()));
+    const __m128 d = _mm_xor_ps(root, _mm_castsi128_ps(_mm_slli_epi32(wc, 31)));      /* lane c's bit: sign */
+    const __m128 bit0 = _mm_castsi128_ps(_mm_srai_epi32(_mm_slli_epi32(wa, 31), 31)); /* index bit 0 */
+    const __m128 bit1 = _mm_castsi128_ps(_mm_srai_epi32(_mm_slli_epi32(wb, 31), 31)); /* index bit 1 */
+    *x = ga__select_x4(d, a, _mm_or_ps(bit0, bit1));                                  /* index 0: d */
+    *y = ga__select_x4(ga__select_x4(a, d, bit0), b, bit1);                           /* 0: a, 1: d, 2 and 3: b */
+    *z = ga__select_x4(b, ga__select_x4(d, c, bit0), bit1);                           /* 0 and 1: b, 2: d, 3: c */
+    *w = ga__select_x4(c, d, _mm_and_ps(bit0, bit1));                                 /* index 3: d */
+}
+
+/* ga__compact_rotations_scalar 4 at a time (the last 4 again for a partial tail; fewer than 4: the
+ * scalar decode). */
+static void ga__compact_rotations_sse2(const int16_t* lanes, uint32_t count, uint32_t first, uint32_t n, float* out) {
+    if (n < 4) {
+        ga__compact_rotations_scalar(lanes, count, first, n, out);
+        return;
+    }
+    const int16_t* la = lanes + first;
+    const int16_t* lb = lanes + count + first;
+    const int16_t* lc = lanes + 2 * (size_t)count + first;
+    for (uint32_t i = 0;; i += 4) {
+        if (i + 4 > n) i = n - 4; /* each output depends on its own lanes only: rewriting gives its bits */
+        __m128 x, y, z, w;
+        ga__compact_decode_x4(la + i, lb + i, lc + i, &x, &y, &z, &w);
+        _mm_storeu_ps(out + i, x);
+        _mm_storeu_ps(out + n + i, y);
+        _mm_storeu_ps(out + 2 * (size_t)n + i, z);
+        _mm_storeu_ps(out + 3 * (size_t)n + i, w);
+        if (i + 4 >= n) break;
+    }
+}
+
 static void ga__compact_slerp_batch_sse2(const int16_t* a, const int16_t* b, uint32_t count, float u, int exact,
                                          const uint32_t* targets, float* rotations) {
-    ga__compact_slerp_chunks(ga__compact_rotations_scalar, ga__slerp_batch_sse2, a, b, count, u, exact, targets,
+    ga__compact_slerp_chunks(ga__compact_rotations_sse2, ga__slerp_batch_sse2, a, b, count, u, exact, targets,
                              rotations);
+}
+
+/* mid + lane * step for 4 floats, then the lerp (ga__compact_lerp_scalar's operations). */
+static inline void ga__compact_lerp_x4(const float* mid, const float* step, const int16_t* key0, const int16_t* key1,
+                                       int exact, __m128 u, float* out) {
+    const __m128 m = _mm_loadu_ps(mid), s = _mm_loadu_ps(step);
+    const __m128 v0 = _mm_add_ps(m, _mm_mul_ps(_mm_cvtepi32_ps(ga__lanes_to_int32_x4(key0)), s));
+    if (exact) {
+        _mm_storeu_ps(out, v0);
+        return;
+    }
+    const __m128 v1 = _mm_add_ps(m, _mm_mul_ps(_mm_cvtepi32_ps(ga__lanes_to_int32_x4(key1)), s));
+    _mm_storeu_ps(out, _mm_add_ps(v0, _mm_mul_ps(u, _mm_sub_ps(v1, v0))));
+}
+
+static void ga__compact_lerp_sse2(const float* ranges, const int16_t* key0, const int16_t* key1, uint32_t count,
+                                  int exact, float u, float* out) {
+    if (count < 4) {
+        ga__compact_lerp_scalar(ranges, key0, key1, count, exact, u, out);
+        return;
+    }
+    const float* mid = ranges;
+    const float* step = ranges + count;
+    const __m128 uu = _mm_set1_ps(u);
+    uint32_t i = 0;
+    for (; i + 4 <= count; i += 4) ga__compact_lerp_x4(mid + i, step + i, key0 + i, key1 + i, exact, uu, out + i);
+    if (i < count) { /* the last 4 again (out does not alias the keys) */
+        i = count - 4;
+        ga__compact_lerp_x4(mid + i, step + i, key0 + i, key1 + i, exact, uu, out + i);
+    }
 }
 
 /* The mixer's blending runs the scalar reference here (kernels.h, GA__MIX_DECLARE). */
@@ -234,5 +320,5 @@ const ga__kernels ga__kernels_sse2 = {GA__SIMD_SSE2,
                                       ga__mix_combine_lerp_scalar,
                                       ga__mix_combine_slerp_scalar,
                                       ga__compact_slerp_batch_sse2,
-                                      ga__compact_lerp_scalar};
+                                      ga__compact_lerp_sse2};
 #endif /* GA__KERNELS_SSE2 */
