@@ -95,9 +95,10 @@ static double ulp_of(double magnitude) {
 }
 
 typedef struct pair_stats {
-    double rotation;   /* worst angle / bound */
-    double vector;     /* worst component error / bound */
-    uint32_t compared; /* values compared */
+    double rotation;     /* worst angle / bound */
+    double vector;       /* worst component error / bound */
+    uint32_t compared;   /* values compared */
+    uint32_t overflowed; /* values where the float clip's lerp overflowed (compact finite) */
 } pair_stats;
 
 /* Per target: the bound of each of its three components (translations and scales). */
@@ -165,8 +166,16 @@ static void check_time(const clip_pair* pair, const ga_raw_clip* raw, const vect
         }
         for (uint32_t c = 0; c < 3; c++) {
             const double bound = bounds[t].component[c];
-            /* equal also when the float clip's own lerp overflows (keys +-FLT_MAX): both give inf */
-            const double error = exact[c] == compact[c] ? 0.0 : fabs((double)exact[c] - (double)compact[c]);
+            /* the float clip's own lerp overflows between keys -FLT_MAX and FLT_MAX (v1 - v0 = inf); the
+             * compact clip lerps in lane space and stays finite, which is all that can be compared */
+            if (!isfinite(exact[c])) {
+                if (!isfinite(compact[c]))
+                    fail_msg("channel %u component %u at t=%.9g: compact value %.9g is not finite", target->channel, c,
+                             (double)time, (double)compact[c]);
+                stats->overflowed++;
+                continue;
+            }
+            const double error = fabs((double)exact[c] - (double)compact[c]);
             if (!(error <= bound))
                 fail_msg("channel %u component %u at t=%.9g: error %.3g > bound %.3g (%.9g vs %.9g)", target->channel,
                          c, (double)time, error, bound, (double)exact[c], (double)compact[c]);
@@ -180,7 +189,7 @@ static pair_stats check_clip(const ga_rig* rig, const ga_raw_clip* raw) {
     ts_diags* diags = calloc(1, sizeof *diags);
     clip_pair pair;
     assert_int_equal(make_pair(rig, raw, &pair, diags), GA_SUCCESS);
-    pair_stats stats = {0, 0, 0};
+    pair_stats stats = {0, 0, 0, 0};
     vector_bounds* bounds = compute_bounds(pair.exact, raw);
     const float duration = ga_clip_duration(pair.exact);
     assert_true(ga_clip_duration(pair.compact) == duration);
@@ -377,7 +386,8 @@ static void test_huge_ranges_within_bound(void** state) {
     v = add_track(s, 3, GA_PATH_SCALE, GA_INTERPOLATION_LINEAR, 32);
     for (int k = 0; k < 32; k++) v[3 * k] = 1e-38f * (float)k, v[3 * k + 1] = 3e38f, v[3 * k + 2] = -1e-3f * (float)k;
     const pair_stats stats = check_clip(s->rig, &s->raw);
-    assert_true(stats.vector > 0.0); /* the keys do move */
+    assert_true(stats.vector > 0.0);   /* the keys do move */
+    assert_true(stats.overflowed > 0); /* the float clip overflows between -FLT_MAX and FLT_MAX */
     synthetic_stop(s);
 }
 

@@ -915,21 +915,17 @@ GA__AVX2_SHARED void ga__compact_slerp_batch_avx2(const int16_t* a, const int16_
                              rotations);
 }
 
-/* mid + lane * step for 8 floats. */
-GA__AVX2_INLINE __m256 ga__compact_values_x8(const int16_t* key, __m256 mid, __m256 step) {
-    return _mm256_add_ps(mid, _mm256_mul_ps(ga__lanes_to_float_x8(_mm_loadu_si128((const __m128i*)key)), step));
-}
-
 GA__AVX2_INLINE void ga__compact_lerp_x8(const float* mid, const float* step, const int16_t* key0, const int16_t* key1,
                                          int exact, __m256 u, float* out) {
     const __m256 m = _mm256_loadu_ps(mid), s = _mm256_loadu_ps(step);
-    const __m256 v0 = ga__compact_values_x8(key0, m, s);
+    const __m256 l0 = ga__lanes_to_float_x8(_mm_loadu_si128((const __m128i*)key0));
     if (exact) {
-        _mm256_storeu_ps(out, v0);
+        _mm256_storeu_ps(out, _mm256_add_ps(m, _mm256_mul_ps(l0, s)));
         return;
     }
-    const __m256 v1 = ga__compact_values_x8(key1, m, s);
-    _mm256_storeu_ps(out, _mm256_add_ps(v0, _mm256_mul_ps(u, _mm256_sub_ps(v1, v0))));
+    const __m256 l1 = ga__lanes_to_float_x8(_mm_loadu_si128((const __m128i*)key1));
+    const __m256 lane = _mm256_add_ps(l0, _mm256_mul_ps(u, _mm256_sub_ps(l1, l0))); /* lerp in lane space */
+    _mm256_storeu_ps(out, _mm256_add_ps(m, _mm256_mul_ps(lane, s)));
 }
 
 GA__AVX2_SHARED void ga__compact_lerp_avx2(const float* ranges, const int16_t* key0, const int16_t* key1,

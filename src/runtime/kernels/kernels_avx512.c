@@ -432,15 +432,14 @@ GA__AVX512_FUNCTION void ga__mix_add_slerp_avx512(float* value, const float* inc
 GA__AVX512_INLINE void ga__compact_lerp_x16(const float* mid, const float* step, const int16_t* key0,
                                             const int16_t* key1, int exact, __m512 u, float* out) {
     const __m512 m = _mm512_loadu_ps(mid), s = _mm512_loadu_ps(step);
-    const __m512 v0 = _mm512_add_ps(
-        m, _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(_mm256_loadu_si256((const __m256i*)key0))), s));
+    const __m512 l0 = _mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(_mm256_loadu_si256((const __m256i*)key0)));
     if (exact) {
-        _mm512_storeu_ps(out, v0);
+        _mm512_storeu_ps(out, _mm512_add_ps(m, _mm512_mul_ps(l0, s)));
         return;
     }
-    const __m512 v1 = _mm512_add_ps(
-        m, _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(_mm256_loadu_si256((const __m256i*)key1))), s));
-    _mm512_storeu_ps(out, _mm512_add_ps(v0, _mm512_mul_ps(u, _mm512_sub_ps(v1, v0))));
+    const __m512 l1 = _mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(_mm256_loadu_si256((const __m256i*)key1)));
+    const __m512 lane = _mm512_add_ps(l0, _mm512_mul_ps(u, _mm512_sub_ps(l1, l0))); /* lerp in lane space */
+    _mm512_storeu_ps(out, _mm512_add_ps(m, _mm512_mul_ps(lane, s)));
 }
 
 GA__AVX512_FUNCTION void ga__compact_lerp_avx512(const float* ranges, const int16_t* key0, const int16_t* key1,

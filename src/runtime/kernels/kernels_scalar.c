@@ -249,8 +249,8 @@ void ga__compact_lerp_scalar(const float* restrict ranges, const int16_t* restri
         return;
     }
     for (uint32_t i = 0; i < count; i++) {
-        const float v0 = mid[i] + (float)key0[i] * step[i], v1 = mid[i] + (float)key1[i] * step[i];
-        out[i] = v0 + u * (v1 - v0);
+        const float l0 = (float)key0[i], lane = l0 + u * ((float)key1[i] - l0); /* lerp in lane space */
+        out[i] = mid[i] + lane * step[i];
     }
 }
 

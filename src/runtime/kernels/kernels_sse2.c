@@ -272,13 +272,14 @@ static void ga__compact_slerp_batch_sse2(const int16_t* a, const int16_t* b, uin
 static inline void ga__compact_lerp_x4(const float* mid, const float* step, const int16_t* key0, const int16_t* key1,
                                        int exact, __m128 u, float* out) {
     const __m128 m = _mm_loadu_ps(mid), s = _mm_loadu_ps(step);
-    const __m128 v0 = _mm_add_ps(m, _mm_mul_ps(_mm_cvtepi32_ps(ga__lanes_to_int32_x4(key0)), s));
+    const __m128 l0 = _mm_cvtepi32_ps(ga__lanes_to_int32_x4(key0));
     if (exact) {
-        _mm_storeu_ps(out, v0);
+        _mm_storeu_ps(out, _mm_add_ps(m, _mm_mul_ps(l0, s)));
         return;
     }
-    const __m128 v1 = _mm_add_ps(m, _mm_mul_ps(_mm_cvtepi32_ps(ga__lanes_to_int32_x4(key1)), s));
-    _mm_storeu_ps(out, _mm_add_ps(v0, _mm_mul_ps(u, _mm_sub_ps(v1, v0))));
+    const __m128 l1 = _mm_cvtepi32_ps(ga__lanes_to_int32_x4(key1));
+    const __m128 lane = _mm_add_ps(l0, _mm_mul_ps(u, _mm_sub_ps(l1, l0)));
+    _mm_storeu_ps(out, _mm_add_ps(m, _mm_mul_ps(lane, s)));
 }
 
 static void ga__compact_lerp_sse2(const float* ranges, const int16_t* key0, const int16_t* key1, uint32_t count,
