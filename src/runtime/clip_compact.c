@@ -331,7 +331,8 @@ ga_result ga__clip_compact(const ga_clip* source, const ga_runtime_options* opti
     const uint64_t times_at = ga__layout_add(&layout, time_floats, sizeof(float));
     const uint64_t values_at = ga__layout_add(&layout, value_floats, sizeof(float));
     const uint64_t ranges_at = ga__layout_add(&layout, range_floats, sizeof(float));
-    const uint64_t lanes_at = ga__layout_add(&layout, lane_count, sizeof(int16_t));
+    /* 4 spare lanes: the kernels' 3-float runs read 4 lanes (and 4 range floats: the lanes follow) */
+    const uint64_t lanes_at = ga__layout_add(&layout, lane_count + 4, sizeof(int16_t));
     if (layout.overflow) return GA_ERROR_OUT_OF_MEMORY;
     const uint64_t max_bytes = options ? options->max_bytes : 0;
     if (max_bytes && layout.size > max_bytes) {
@@ -356,6 +357,7 @@ ga_result ga__clip_compact(const ga_clip* source, const ga_runtime_options* opti
     float* times = (float*)(block + times_at);
     float* values = (float*)(block + values_at);
     int16_t* lanes = (int16_t*)(block + lanes_at);
+    memset(lanes + lane_count, 0, 4 * sizeof(int16_t)); /* the spare lanes */
     if (source->track_count) {
         memcpy(c.tracks, source->tracks, source->track_count * sizeof(ga__track));
         memcpy(block + targets_at, source->targets, source->track_count * sizeof(ga_clip_target));

@@ -928,10 +928,40 @@ GA__AVX2_INLINE void ga__compact_lerp_x8(const float* mid, const float* step, co
     _mm256_storeu_ps(out, _mm256_add_ps(m, _mm256_mul_ps(lane, s)));
 }
 
+/* ga__compact_lerp_scalar's 4 floats at once; the lanes past `count` are computed and dropped. */
+GA__AVX2_INLINE __m128 ga__compact_lerp_x4(const float* mid, const float* step, const int16_t* key0,
+                                           const int16_t* key1, int exact, float u) {
+    const __m128 m = _mm_loadu_ps(mid), s = _mm_loadu_ps(step);
+    const __m128 l0 = _mm_cvtepi32_ps(_mm_cvtepi16_epi32(_mm_loadl_epi64((const __m128i*)key0)));
+    if (exact) return _mm_add_ps(m, _mm_mul_ps(l0, s));
+    const __m128 l1 = _mm_cvtepi32_ps(_mm_cvtepi16_epi32(_mm_loadl_epi64((const __m128i*)key1)));
+    const __m128 lane = _mm_add_ps(l0, _mm_mul_ps(_mm_set1_ps(u), _mm_sub_ps(l1, l0)));
+    return _mm_add_ps(m, _mm_mul_ps(lane, s));
+}
+
+/* Fewer than 8 floats: 4 at a time (the last 4 again), or 3 (one vector over the clip block's spare
+ * lanes, clip_compact.c; 3 floats stored), or the scalar reference. */
+GA__AVX2_INLINE void ga__compact_lerp_short(const float* ranges, const int16_t* key0, const int16_t* key1,
+                                            uint32_t count, int exact, float u, float* out) {
+    const float* mid = ranges;
+    const float* step = ranges + count;
+    if (count >= 4) {
+        _mm_storeu_ps(out, ga__compact_lerp_x4(mid, step, key0, key1, exact, u));
+        const uint32_t i = count - 4;
+        _mm_storeu_ps(out + i, ga__compact_lerp_x4(mid + i, step + i, key0 + i, key1 + i, exact, u));
+    } else if (count == 3) {
+        const __m128 v = ga__compact_lerp_x4(mid, step, key0, key1, exact, u);
+        _mm_storel_pi((__m64*)out, v);
+        _mm_store_ss(out + 2, _mm_movehl_ps(v, v));
+    } else {
+        ga__compact_lerp_scalar(ranges, key0, key1, count, exact, u, out);
+    }
+}
+
 GA__AVX2_SHARED void ga__compact_lerp_avx2(const float* ranges, const int16_t* key0, const int16_t* key1,
                                            uint32_t count, int exact, float u, float* out) {
     if (count < 8) {
-        ga__compact_lerp_scalar(ranges, key0, key1, count, exact, u, out);
+        ga__compact_lerp_short(ranges, key0, key1, count, exact, u, out);
         return;
     }
     const float* mid = ranges;
