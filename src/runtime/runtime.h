@@ -169,9 +169,7 @@ struct ga_clip {
 
 /* The compact clip of a float clip built by clip.c (the float clip is left as it is). */
 ga_result ga__clip_compact(const ga_clip* source, const ga_runtime_options* options, ga_clip** out_clip);
-/* Evaluates one GA__BATCH_COMPACT_* batch of `group` at key k (exact: k as-is; else k -> k+1 at u). */
-void ga__sample_compact_batch(const ga_clip* clip, const ga__time_group* group, const ga__batch* batch, uint32_t k,
-                              int exact, float u, float* const* banks, const struct ga__kernels* kernels);
+/* ga__sample_compact_batch: runtime/sample_compact.h */
 
 /* The arrays of a pose by bank. */
 static inline void ga__pose_banks(const ga_pose* pose, float* banks[GA_BANK_COUNT]) {

@@ -7,6 +7,7 @@
 #include "runtime/anim_math.h"
 #include "runtime/kernels/kernels.h"
 #include "runtime/runtime.h"
+#include "runtime/sample_compact.h"
 
 /* Where a time falls in a group's keys: copy key k as-is, or interpolate k -> k+1 at u. */
 typedef struct ga__key_span {

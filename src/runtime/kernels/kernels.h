@@ -125,8 +125,9 @@ typedef void (*ga__compact_slerp_fn)(const int16_t* a, const int16_t* b, uint32_
                                      const uint32_t* targets, float* rotations);
 
 /* `count` compact translation or scale floats of two keys: value i = mid[i] + (float)lane[i] * step[i]
- * (ranges = mid[count], then step[count]); exact: out = key0's values (key1 is not read), else the lerp
- * of ga__lerp_run_fn from key0's to key1's values at u. */
+ * (ranges = mid[count], then step[count]); exact: out = key0's values (key1 is not read), else
+ * mid[i] + lane * step[i] with lane = l0 + u * (l1 - l0) of the two keys' lanes as floats (the lerp in
+ * lane space: one decode per value, and finite where the float lerp of keys +-FLT_MAX overflows). */
 typedef void (*ga__compact_lerp_fn)(const float* ranges, const int16_t* key0, const int16_t* key1, uint32_t count,
                                     int exact, float u, float* out);
 

@@ -1,14 +1,18 @@
 /* Sampling the compact batches of a GA_CLIP_KEYS_COMPACT clip (clip_compact.c): both keys decoded
  * to float by the rig's kernels (the decode is exact integer-to-float conversion, one multiply and
- * add, or the smallest-three square root: the same bits on every path), then the float clip's
- * interpolation: the lerp of ga__lerp_run_fn, and the slerp of ga__slerp_batch_fn on the decoded
- * rotations (fused with the decode on AVX2). Allocation-free. */
-#include "runtime/anim_math.h"
+ * add, or the smallest-three square root: the same bits on every path). Translations and scales
+ * are lerped in lane space, then mid + lane * step; rotations are decoded and slerped by
+ * ga__slerp_batch_fn. Allocation-free. Inline in sample.c's batch loop (a call per batch cost more than
+ * the switch). */
+#ifndef GA_SAMPLE_COMPACT_H
+#define GA_SAMPLE_COMPACT_H
 #include "runtime/kernels/kernels.h"
 #include "runtime/runtime.h"
 
-void ga__sample_compact_batch(const ga_clip* clip, const ga__time_group* group, const ga__batch* batch, uint32_t k,
-                              int exact, float u, float* const* banks, const ga__kernels* kernels) {
+/* Evaluates one GA__BATCH_COMPACT_* batch of `group` at key k (exact: k as-is; else k -> k+1 at u). */
+static inline void ga__sample_compact_batch(const ga_clip* clip, const ga__time_group* group, const ga__batch* batch,
+                                            uint32_t k, int exact, float u, float* const* banks,
+                                            const ga__kernels* kernels) {
     const int16_t* key0 = group->compact_keys + (size_t)k * group->compact_lanes + batch->offset;
     const int16_t* key1 = exact ? key0 : key0 + group->compact_lanes; /* k + 1 exists unless exact */
     switch ((ga__batch_type)batch->type) {
@@ -33,3 +37,5 @@ void ga__sample_compact_batch(const ga_clip* clip, const ga__time_group* group, 
     case GA__BATCH_SLERP: break; /* float batches: sample.c */
     }
 }
+
+#endif /* GA_SAMPLE_COMPACT_H */
