@@ -119,7 +119,7 @@ def named_copy(src, work, name):
 
 
 def optimize(gltfanim, src, dst, error, shell, meshopt, resample=0):
-    cmd = [gltfanim, "optimize", src, dst, "--error", "%.9g" % error, "--shell", str(shell), "--format", "json"]
+    cmd = [gltfanim, "optimize", src, dst, "--error", repr(float(error)), "--shell", str(shell), "--format", "json"]
     if meshopt:
         cmd.append("--meshopt")
     if resample:

@@ -68,6 +68,19 @@ expect_rc "resample diff within the bound" 0 diff "$pab" "$work/rs.glb" --max-er
 expect_rc "resample 0 = off" 0 optimize "$pab" "$work/rs0.glb" --error $E --resample 0
 if cmp -s "$work/rs0.glb" "$work/run.glb"; then pass "resample 0: the same file as without"; else fail "resample 0 differs"; fi
 
+# The bound is "at most E": at E just above what a looser run reached, that run's (smaller) output
+# is within the bound and must be found again, not a larger one kept 0.1 % under E
+skin=$corpus/real/assimp_simple_skin/simple_skin.gltf
+expect_rc "SimpleSkin at 1e-6" 0 optimize "$skin" "$work/skin1.gltf" --error 1e-6 --format json
+cp "$out" "$work/skin1.json"
+skin_e=$(python3 -c 'import json,sys; print(repr(json.load(open(sys.argv[1]))["max_error"] * (1 + 1e-7)))' "$work/skin1.json")
+expect_rc "SimpleSkin at the error of that run" 0 optimize "$skin" "$work/skin2.gltf" --error "$skin_e" --format json
+cp "$out" "$work/skin2.json"
+skin_b=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["animation_bytes_after"])' "$work/skin1.json")
+expect_py "as small as the looser run, within the bound" \
+    "d[0][\"animation_bytes_after\"] <= $skin_b < d[0][\"animation_bytes_before\"] and d[0][\"diff_max_error\"] <= $skin_e" \
+    "$work/skin2.json"
+
 # failures leave nothing behind
 usage_error "missing --error" "$pab" "$work/x.glb"
 usage_error "--error 0" "$pab" "$work/x.glb" --error 0

@@ -1349,9 +1349,9 @@ static ga_result ga__opt_squeeze_clip(ga__opt_ctx* c, ga__opt_clip* out) {
     memset(&q, 0, sizeof q);
     q.best = out;
     q.best_cost = ga__opt_clip_cost(out, c->params->meshopt, &c->allocator);
-    /* closer to the bound than the first passes: what is checked is what is written, decoded as a
-     * loader decodes it, and measured the same way */
-    q.target = c->params->max_error * 0.999;
+    /* the bound itself ("at most E"): what is checked is what is written, decoded as a loader
+     * decodes it, and measured in double the same way as the final check */
+    q.target = c->params->max_error;
     q.checks_left = GA__OPT_SQUEEZE_CHECKS;
     const ga_allocator* al = &c->allocator;
     uint32_t* set = (uint32_t*)ga__alloc_array(al, tracks + 1, sizeof(uint32_t));
