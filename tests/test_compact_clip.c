@@ -721,5 +721,5 @@ int main(void) {
         cmocka_unit_test(test_mixer_plays_compact_clip),
         cmocka_unit_test(test_memory_report),
     };
-    return ts_exit_code(cmocka_run_group_tests(tests, NULL, NULL));
+    return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -477,5 +477,5 @@ int main(void) {
         cmocka_unit_test(test_corpus_real),    cmocka_unit_test(test_corpus_variants),
         cmocka_unit_test(test_corpus_meshopt), cmocka_unit_test(test_corpus_resample),
     };
-    return ts_exit_code(cmocka_run_group_tests(tests, NULL, NULL));
+    return cmocka_run_group_tests(tests, NULL, NULL);
 }
