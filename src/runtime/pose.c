@@ -78,9 +78,7 @@ ga_result ga_pose_create(const ga_rig* rig, const ga_allocator* allocator, ga_po
     if (!out_pose) return GA_ERROR_INVALID_ARGUMENT;
     memset(out_pose, 0, sizeof *out_pose);
     if (!rig) return GA_ERROR_INVALID_ARGUMENT;
-    ga_allocator none;
-    memset(&none, 0, sizeof none);
-    const ga_allocator a = ga__allocator_or_default(allocator ? allocator : &none);
+    const ga_allocator a = ga__allocator_or_default(allocator); /* NULL: malloc/free */
     const size_t bytes = ga_pose_bytes(rig);
     void* memory = NULL;
     if (bytes) {
@@ -97,10 +95,8 @@ ga_result ga_pose_create(const ga_rig* rig, const ga_allocator* allocator, ga_po
 
 void ga_pose_destroy(const ga_allocator* allocator, ga_pose* pose) {
     if (!pose) return;
-    ga_allocator none;
-    memset(&none, 0, sizeof none);
-    const ga_allocator a = ga__allocator_or_default(allocator ? allocator : &none);
-    ga__free(&a, pose->translations); /* the start of the block */
+    const ga_allocator a = ga__allocator_or_default(allocator); /* NULL: malloc/free */
+    ga__free(&a, pose->translations);                           /* the start of the block */
     memset(pose, 0, sizeof *pose);
 }
 

@@ -49,9 +49,7 @@ ga_result ga_pose_f64_create(const ga_rig* rig, const ga_allocator* allocator, g
     if (!out_pose) return GA_ERROR_INVALID_ARGUMENT;
     memset(out_pose, 0, sizeof *out_pose);
     if (!rig) return GA_ERROR_INVALID_ARGUMENT;
-    ga_allocator none;
-    memset(&none, 0, sizeof none);
-    const ga_allocator a = ga__allocator_or_default(allocator ? allocator : &none);
+    const ga_allocator a = ga__allocator_or_default(allocator); /* NULL: malloc/free */
     double* block = (double*)ga__calloc_array(&a, ga__pose_f64_doubles(rig), sizeof(double));
     if (!block) return GA_ERROR_OUT_OF_MEMORY;
     /* one block, banks in ga_bank order; translations first (ga_pose_f64_destroy frees it) */
@@ -70,9 +68,7 @@ ga_result ga_pose_f64_create(const ga_rig* rig, const ga_allocator* allocator, g
 
 void ga_pose_f64_destroy(const ga_allocator* allocator, ga_pose_f64* pose) {
     if (!pose) return;
-    ga_allocator none;
-    memset(&none, 0, sizeof none);
-    const ga_allocator a = ga__allocator_or_default(allocator ? allocator : &none);
+    const ga_allocator a = ga__allocator_or_default(allocator); /* NULL: malloc/free */
     ga__free(&a, pose->translations);
     memset(pose, 0, sizeof *pose);
 }
